@@ -1,0 +1,36 @@
+# buoyplan: `make run` serves, `make test` runs every test. Both install what is missing first.
+BUILD ?= build
+JOBS  ?= $(shell nproc)
+
+.PHONY: deps build run test test-sanitize bench clean
+
+# apt-get only when a package of deps.txt is missing.
+deps:
+	@missing=$$(grep -v '^\s*#' deps.txt | grep -v '^\s*$$' | while read -r p; do \
+	  dpkg-query -W -f='$${Status}\n' "$$p" 2>/dev/null | grep -q 'install ok installed' || echo "$$p"; done); \
+	if [ -n "$$missing" ]; then \
+	  echo "installing:" $$missing; \
+	  apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends $$missing; \
+	fi
+
+build: deps
+	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release >/dev/null
+	cmake --build $(BUILD) -j $(JOBS)
+
+run: build
+	$(BUILD)/buoyplan serve --host 127.0.0.1 --port 8080
+
+test: build
+	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
+
+# Unit tests once more under AddressSanitizer + UndefinedBehaviorSanitizer, in their own tree.
+test-sanitize: deps
+	cmake -S . -B $(BUILD)-asan -DCMAKE_BUILD_TYPE=Debug -DBUOYPLAN_SANITIZE=ON >/dev/null
+	cmake --build $(BUILD)-asan -j $(JOBS) --target unit_tests
+	ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 $(BUILD)-asan/unit_tests
+
+bench: build
+	$(BUILD)/buoyplan bench
+
+clean:
+	rm -rf $(BUILD) $(BUILD)-asan

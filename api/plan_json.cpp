@@ -1,0 +1,169 @@
+#include "api/plan_json.h"
+
+#include <cmath>
+#include <cstddef>
+
+#include "api/scenario_json.h"
+#include "solver/evaluate.h"
+
+namespace buoyplan::api {
+namespace {
+
+Json vec2_json(const Vec2& v) {
+  return Json::array({number_or_null(v.x()), number_or_null(v.y())});
+}
+
+Json numbers_json(const std::vector<double>& xs) {
+  Json out = Json::array();
+  for (double x : xs) out.push_back(number_or_null(x));
+  return out;
+}
+
+Json violations_json(const Violations& v, bool feasible) {
+  return {
+      {"position_dynamics_m", number_or_null(v.position_dynamics_m)},
+      {"velocity_dynamics_mps", number_or_null(v.velocity_dynamics_mps)},
+      {"min_airspeed_mps", number_or_null(v.min_airspeed_mps)},
+      {"max_airspeed_mps", number_or_null(v.max_airspeed_mps)},
+      {"max_acceleration_mps2", number_or_null(v.max_acceleration_mps2)},
+      {"tdma_s", number_or_null(v.tdma_s)},
+      {"negative_tau_s", number_or_null(v.negative_tau_s)},
+      {"throughput_bits", number_or_null(v.throughput_bits)},
+      {"throughput_relative", number_or_null(v.throughput_relative)},
+      {"boundary_m", number_or_null(v.boundary_m)},
+      {"boundary_mps", number_or_null(v.boundary_mps)},
+      {"worst_scaled", number_or_null(worst_scaled_violation(v, Tolerances{}))},
+      {"feasible", feasible},
+  };
+}
+
+// Points n = 0..N+1. The last point starts no slot, so its acceleration is written as 0.
+// Sizes are not trusted: a partial trajectory (from a failed solve) still serialises.
+Json trajectory_json(const Trajectory& t) {
+  Json points = Json::array();
+  for (std::size_t n = 0; n < t.q.size(); ++n) {
+    const Vec2 v = n < t.v.size() ? t.v[n] : Vec2(NAN, NAN);
+    const Vec2 a = n < t.a.size() ? t.a[n] : Vec2::Zero();
+    points.push_back({{"t", number_or_null(static_cast<double>(n) * t.slot_s)},
+                      {"x", number_or_null(t.q[n].x())}, {"y", number_or_null(t.q[n].y())},
+                      {"vx", number_or_null(v.x())}, {"vy", number_or_null(v.y())},
+                      {"ax", number_or_null(a.x())}, {"ay", number_or_null(a.y())}});
+  }
+  return points;
+}
+
+// One row per slot n = 0..N, one entry (seconds) per buoy.
+Json schedule_json(const Schedule& s) {
+  Json rows = Json::array();
+  for (Eigen::Index n = 0; n < s.tau.rows(); ++n) {
+    Json row = Json::array();
+    for (Eigen::Index k = 0; k < s.tau.cols(); ++k) row.push_back(number_or_null(s.tau(n, k)));
+    rows.push_back(std::move(row));
+  }
+  return rows;
+}
+
+Json buoys_json(const std::vector<Buoy>& buoys) {
+  Json out = Json::array();
+  for (const Buoy& b : buoys)
+    out.push_back({{"id", b.id}, {"position", vec2_json(b.position)},
+                   {"data_bits", number_or_null(b.data_bits)}});
+  return out;
+}
+
+Json benchmark_json(const BenchmarkResult& b) {
+  return {{"feasible", b.feasible},
+          {"energy_J", number_or_null(b.energy_J)},
+          {"airspeed", number_or_null(b.airspeed_mps)},
+          {"ground_speed", number_or_null(b.ground_speed_mps)},
+          {"duration_s", number_or_null(b.duration_s)},
+          {"capacity_bits", number_or_null(b.capacity_bits)},
+          {"message", b.message}};
+}
+
+Json record_json(const IterationRecord& r) {
+  return {{"iteration", r.iteration},
+          {"objective", number_or_null(r.objective)},
+          {"infeasibility", number_or_null(r.infeasibility)},
+          {"energy_J", number_or_null(r.energy_J)},
+          {"elapsed_s", number_or_null(r.elapsed_s)}};
+}
+
+Json summary_json(const Summary& s) {
+  Json records = Json::array();
+  for (const IterationRecord& r : s.records) records.push_back(record_json(r));
+  return {{"method", to_string(s.method)},
+          {"termination", to_string(s.termination)},
+          {"message", s.message},
+          {"raw_status", s.raw_status},
+          {"iterations", s.iterations},
+          {"inner_iterations", s.inner_iterations},
+          {"ipopt_solves", s.ipopt_solves},
+          {"wall_s", number_or_null(s.wall_s)},
+          {"energy_history", numbers_json(s.energy_history)},
+          {"records", std::move(records)}};
+}
+
+// Same names as the scenario's "params" input, so the echo can be fed back as it is.
+Json params_json(const Parameters& p) {
+  Json out = Json::object();
+  for (const ParameterField& field : parameter_fields())
+    out[field.name] = number_or_null(p.*field.member);
+  return out;
+}
+
+// Optional fields the user left out stay out: the echo parses back to the same mission.
+Json mission_json(const TransitMission& m) {
+  Json out = {{"type", "transit"}, {"start", vec2_json(m.start)}, {"end", vec2_json(m.end)}};
+  if (m.duration_s) out["duration_s"] = number_or_null(*m.duration_s);
+  if (m.start_velocity) out["start_velocity"] = vec2_json(*m.start_velocity);
+  if (m.end_velocity) out["end_velocity"] = vec2_json(*m.end_velocity);
+  return out;
+}
+
+Json gap_to_lower_bound(const Evaluation& e) {
+  if (!(e.lower_bound_J > 0)) return nullptr;
+  return number_or_null(e.energy_J / e.lower_bound_J - 1.0);
+}
+
+}  // namespace
+
+Json number_or_null(double x) { return std::isfinite(x) ? Json(x) : Json(nullptr); }
+
+Json evaluation_to_json(const Evaluation& e) {
+  return {{"energy_J", number_or_null(e.energy_J)},
+          {"collected_bits", numbers_json(e.collected_bits)},
+          {"violations", violations_json(e.violations, e.feasible)},
+          {"lower_bound_J", number_or_null(e.lower_bound_J)},
+          {"duration_s", number_or_null(e.duration_s)},
+          {"feasible", e.feasible}};
+}
+
+Json plan_to_json(const Plan& plan, const Scenario& scenario) {
+  Json out = evaluation_to_json(plan.evaluation);
+  // A plan states feasibility once, under violations, beside the numbers it rests on.
+  out.erase("feasible");
+  out["status"] = to_string(plan.status);
+  out["message"] = plan.message;
+  out["slot_s"] = number_or_null(plan.trajectory.slot_s);
+  out["trajectory"] = trajectory_json(plan.trajectory);
+  out["schedule"] = schedule_json(plan.schedule);
+  out["buoys"] = buoys_json(scenario.buoys);
+  out["gap_to_lower_bound"] = gap_to_lower_bound(plan.evaluation);
+  out["benchmark"] = benchmark_json(plan.benchmark);
+  out["solver"] = summary_json(plan.summary);
+  out["params"] = params_json(plan.params);
+  out["wind"] = {{"velocity", vec2_json(scenario.wind)}};
+  out["mission"] = mission_json(scenario.mission);
+  out["version"] = plan.version;
+  return out;
+}
+
+Json progress_to_json(const Progress& p) {
+  return {{"phase", p.phase},
+          {"iteration", p.iteration},
+          {"best_energy_J", number_or_null(p.best_energy_J)},
+          {"elapsed_s", number_or_null(p.elapsed_s)}};
+}
+
+}  // namespace buoyplan::api

@@ -1,0 +1,510 @@
+#include "api/scenario_json.h"
+
+#include <algorithm>
+#include <climits>
+#include <cmath>
+#include <map>
+#include <sstream>
+#include <utility>
+
+#include "solver/transit.h"
+
+namespace buoyplan::api {
+namespace {
+
+constexpr Presence kRequired = Presence::kRequired;
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
+const NumberRange kAtLeastOne{1.0, kInfinity, false};
+
+std::string join_errors(const std::vector<InputError>& errors) {
+  std::string joined;
+  for (const InputError& e : errors) {
+    if (!joined.empty()) joined += "; ";
+    joined += e.pointer + ": " + e.message;
+  }
+  return joined;
+}
+
+std::string format_number(double x) {
+  std::ostringstream s;
+  s << x;
+  return s.str();
+}
+
+std::string join_names(const std::vector<std::string_view>& names) {
+  std::string joined;
+  for (std::string_view name : names) joined += (joined.empty() ? "" : ", ") + std::string(name);
+  return joined;
+}
+
+// JSON has no NaN or infinity, but an overflowing literal such as 1e400 parses to infinity.
+std::optional<double> finite_number(const Json& value) {
+  if (!value.is_number()) return std::nullopt;
+  const double x = value.get<double>();
+  if (!std::isfinite(x)) return std::nullopt;
+  return x;
+}
+
+bool is_int(double x) { return std::floor(x) == x && std::abs(x) <= INT_MAX; }
+
+}  // namespace
+
+InvalidInput::InvalidInput(std::vector<InputError> errs)
+    : errors(std::move(errs)), what_(join_errors(errors)) {}
+
+Field member(const Field& parent, const std::string& key) {
+  Field f{nullptr, parent.at / key};
+  if (parent.value && parent.value->is_object()) {
+    const auto it = parent.value->find(key);
+    if (it != parent.value->end()) f.value = &*it;
+  }
+  return f;
+}
+
+Field element(const Field& parent, std::size_t i) {
+  Field f{nullptr, parent.at / i};
+  if (parent.value && parent.value->is_array() && i < parent.value->size())
+    f.value = &(*parent.value)[i];
+  return f;
+}
+
+bool NumberRange::contains(double x) const {
+  return std::isfinite(x) && (low_open ? x > low : x >= low) && x <= high;
+}
+
+std::string NumberRange::bounds() const {
+  const bool has_low = low > -kInfinity, has_high = high < kInfinity;
+  if (has_low && has_high)
+    return "in " + std::string(low_open ? "(" : "[") + format_number(low) + ", " +
+           format_number(high) + "]";
+  if (has_low) return (low_open ? "> " : ">= ") + format_number(low);
+  if (has_high) return "<= " + format_number(high);
+  return {};
+}
+
+// ---------------------------------------------------------------------------------------
+
+bool JsonReader::present(const Field& f, Presence presence) {
+  if (f.value) return true;
+  if (presence == kRequired) fail(f.at, "is required");
+  return false;
+}
+
+bool JsonReader::object(const Field& f, Presence presence) {
+  if (!present(f, presence)) return false;
+  if (f.value->is_object()) return true;
+  fail(f.at, "must be an object");
+  return false;
+}
+
+bool JsonReader::object(const Field& f, const std::vector<std::string_view>& known,
+                        Presence presence) {
+  if (!object(f, presence)) return false;
+  for (const auto& item : f.value->items()) {
+    bool is_known = false;
+    for (std::string_view name : known) is_known = is_known || name == item.key();
+    // A misspelt optional field would otherwise be silently replaced by its default.
+    if (!is_known)
+      fail(f.at / item.key(), "unknown key (expected one of: " + join_names(known) + ")");
+  }
+  return true;
+}
+
+bool JsonReader::array(const Field& f, Presence presence) {
+  if (!present(f, presence)) return false;
+  if (f.value->is_array()) return true;
+  fail(f.at, "must be an array");
+  return false;
+}
+
+std::optional<double> JsonReader::number(const Field& f, const NumberRange& range,
+                                         Presence presence) {
+  if (!present(f, presence)) return std::nullopt;
+  const std::optional<double> x = finite_number(*f.value);
+  if (x && range.contains(*x)) return x;
+  const std::string bounds = range.bounds();
+  fail(f.at, bounds.empty() ? "must be a finite number" : "must be a number " + bounds);
+  return std::nullopt;
+}
+
+std::optional<int> JsonReader::integer(const Field& f, const NumberRange& range,
+                                       Presence presence) {
+  if (!present(f, presence)) return std::nullopt;
+  const std::optional<double> x = finite_number(*f.value);
+  if (x && is_int(*x) && range.contains(*x)) return static_cast<int>(*x);
+  const std::string bounds = range.bounds();
+  fail(f.at, bounds.empty() ? "must be an integer" : "must be an integer " + bounds);
+  return std::nullopt;
+}
+
+std::optional<std::string> JsonReader::string(const Field& f, Presence presence) {
+  if (!present(f, presence)) return std::nullopt;
+  if (f.value->is_string() && !f.value->get_ref<const std::string&>().empty())
+    return f.value->get<std::string>();
+  fail(f.at, "must be a non-empty string");
+  return std::nullopt;
+}
+
+std::optional<Vec2> JsonReader::vec2(const Field& f, Presence presence) {
+  if (!present(f, presence)) return std::nullopt;
+  const Json& v = *f.value;
+  if (v.is_array() && v.size() == 2) {
+    const std::optional<double> x = finite_number(v[0]), y = finite_number(v[1]);
+    if (x && y) return Vec2(*x, *y);
+  }
+  fail(f.at, "must be an array of 2 numbers");
+  return std::nullopt;
+}
+
+void JsonReader::fail(const Pointer& at, std::string message) {
+  // The root has no pointer to print beside the message: name it in the message instead.
+  if (at.empty()) message = "the document " + message;
+  fail(at.to_string(), std::move(message));
+}
+
+void JsonReader::fail(std::string pointer, std::string message) {
+  errors_.push_back({std::move(pointer), std::move(message)});
+}
+
+bool JsonReader::failed_under(const std::string& pointer) const {
+  for (const InputError& e : errors_) {
+    if (e.pointer.compare(0, pointer.size(), pointer) != 0) continue;
+    if (e.pointer.size() == pointer.size() || e.pointer[pointer.size()] == '/') return true;
+  }
+  return false;
+}
+
+void JsonReader::throw_if_failed() const {
+  if (!ok()) throw InvalidInput(errors_);
+}
+
+// ---------------------------------------------------------------------------------------
+// Scenario.
+
+const std::vector<ParameterField>& parameter_fields() {
+  static const std::vector<ParameterField> fields = {
+      {"altitude_m", &Parameters::altitude_m, kPositive},
+      {"bandwidth_hz", &Parameters::bandwidth_hz, kPositive},
+      {"snr_ref_db", &Parameters::snr_ref_db, kFinite},  // dB: may be negative
+      {"v_max", &Parameters::v_max, kPositive},
+      {"v_stall", &Parameters::v_stall, kPositive},
+      {"a_max", &Parameters::a_max, kPositive},
+      {"A", &Parameters::A, kPositive},
+      {"C", &Parameters::C, kPositive},
+      {"g", &Parameters::g, kPositive},
+      {"mass_kg", &Parameters::mass_kg, kPositive},
+      {"slot_s", &Parameters::slot_s, kPositive},
+  };
+  return fields;
+}
+
+namespace {
+
+Buoy read_buoy(JsonReader& r, const Field& f, std::size_t index) {
+  Buoy buoy;
+  buoy.id = "b" + std::to_string(index + 1);
+  if (!r.object(f, {"id", "position", "data_bits"}, kRequired)) return buoy;
+  assign_if(r.string(member(f, "id")), buoy.id);
+  assign_if(r.vec2(member(f, "position"), kRequired), buoy.position);
+  assign_if(r.number(member(f, "data_bits"), kNonNegative, kRequired), buoy.data_bits);
+  return buoy;
+}
+
+// Ids name buoys in replies; a default id ("b2") may collide with a given one too.
+void check_unique_ids(JsonReader& r, const Field& buoys_field, const std::vector<Buoy>& buoys) {
+  std::map<std::string, std::size_t> first_use;
+  for (std::size_t i = 0; i < buoys.size(); ++i) {
+    const auto [it, inserted] = first_use.emplace(buoys[i].id, i);
+    if (!inserted)
+      r.fail(buoys_field.at / i / "id", "duplicate id \"" + buoys[i].id + "\", also used by " +
+                                            (buoys_field.at / it->second).to_string());
+  }
+}
+
+void read_buoys(JsonReader& r, const Field& f, std::vector<Buoy>& buoys) {
+  if (!r.array(f, kRequired)) return;
+  if (f.value->empty()) {
+    r.fail(f.at, "must hold at least one buoy");
+    return;
+  }
+  for (std::size_t i = 0; i < f.value->size(); ++i) buoys.push_back(read_buoy(r, element(f, i), i));
+  check_unique_ids(r, f, buoys);
+}
+
+// Either the vector the air moves with, or speed plus the compass direction it blows from.
+void read_wind(JsonReader& r, const Field& f, Vec2& wind) {
+  if (!r.object(f, {"velocity", "speed", "from_deg"})) return;
+  const Field velocity = member(f, "velocity"), speed = member(f, "speed"),
+              from_deg = member(f, "from_deg");
+  const bool meteorological = speed.value || from_deg.value;
+  if (velocity.value && meteorological) {
+    r.fail(f.at, "give either velocity or speed and from_deg, not both");
+  } else if (velocity.value) {
+    assign_if(r.vec2(velocity), wind);
+  } else if (!meteorological) {
+    r.fail(f.at, "needs velocity, or speed and from_deg");
+  } else {
+    const auto s = r.number(speed, kNonNegative, kRequired);
+    const auto d = r.number(from_deg, kFinite, kRequired);
+    if (s && d) wind = wind_from_direction(*s, *d);
+  }
+}
+
+void read_transit(JsonReader& r, const Field& f, TransitMission& m) {
+  if (!r.object(f, {"type", "start", "end", "duration_s", "start_velocity", "end_velocity"}))
+    return;
+  assign_if(r.vec2(member(f, "start"), kRequired), m.start);
+  assign_if(r.vec2(member(f, "end"), kRequired), m.end);
+  m.duration_s = r.number(member(f, "duration_s"), kPositive);
+  m.start_velocity = r.vec2(member(f, "start_velocity"));
+  m.end_velocity = r.vec2(member(f, "end_velocity"));
+}
+
+// The type decides which other keys are valid, so it is read first.
+void read_mission(JsonReader& r, const Field& f, TransitMission& m) {
+  if (!r.object(f, kRequired)) return;
+  const std::optional<std::string> type = r.string(member(f, "type"), kRequired);
+  if (!type) return;
+  if (*type != "transit") {
+    r.fail(f.at / "type", "unsupported mission type \"" + *type + "\" (supported: \"transit\")");
+    return;
+  }
+  read_transit(r, f, m);
+}
+
+std::vector<std::string_view> parameter_names() {
+  std::vector<std::string_view> names;
+  for (const ParameterField& field : parameter_fields()) names.push_back(field.name);
+  return names;
+}
+
+void read_params(JsonReader& r, const Field& f, Parameters& params) {
+  if (!r.object(f, parameter_names())) return;
+  for (const ParameterField& field : parameter_fields())
+    assign_if(r.number(member(f, field.name), field.range), params.*field.member);
+}
+
+void read_method(JsonReader& r, const Field& f, Method& method) {
+  const std::optional<std::string> name = r.string(f);
+  if (!name) return;
+  for (Method m : {Method::kNlp, Method::kSca}) {
+    if (*name == to_string(m)) {
+      method = m;
+      return;
+    }
+  }
+  r.fail(f.at, "must be \"nlp\" or \"sca\"");
+}
+
+// Only the bounds a field has on its own: SolverOptions::IsValid checks the upper limits.
+void read_solver(JsonReader& r, const Field& f, SolverOptions& solver) {
+  if (!r.object(f, {"method", "max_iterations", "time_limit_s", "sca_tolerance",
+                    "duration_search_evaluations"}))
+    return;
+  read_method(r, member(f, "method"), solver.method);
+  assign_if(r.integer(member(f, "max_iterations"), kAtLeastOne), solver.max_iterations);
+  assign_if(r.number(member(f, "time_limit_s"), kPositive), solver.time_limit_s);
+  assign_if(r.number(member(f, "sca_tolerance"), kPositive), solver.sca_tolerance);
+  assign_if(r.integer(member(f, "duration_search_evaluations"), kAtLeastOne),
+            solver.duration_search_evaluations);
+}
+
+// IsValid reports only its first problem, in a message that starts with the field's name.
+// Skipped when a field of the section was already bad: the rest may then be defaults.
+template <class Section>
+void check_section(JsonReader& r, const Section& section, const Pointer& at) {
+  std::string message;
+  if (r.failed_under(at.to_string()) || section.IsValid(&message)) return;
+  r.fail(at / message.substr(0, message.find(' ')), message);
+}
+
+}  // namespace
+
+Scenario parse_scenario(const Json& j) {
+  JsonReader r;
+  Scenario s;
+  const Field root{&j, Pointer()};
+  if (r.object(root, {"buoys", "wind", "mission", "params", "solver"}, kRequired)) {
+    read_buoys(r, member(root, "buoys"), s.buoys);
+    read_wind(r, member(root, "wind"), s.wind);
+    read_mission(r, member(root, "mission"), s.mission);
+    read_params(r, member(root, "params"), s.params);
+    read_solver(r, member(root, "solver"), s.solver);
+    check_section(r, s.params, Pointer("/params"));
+    check_section(r, s.solver, Pointer("/solver"));
+  }
+  // The solver's own checks see the whole scenario; on a partly defaulted one they could
+  // report a consequence of an error already listed.
+  if (r.ok()) {
+    if (const std::string problem = validate(s); !problem.empty()) {
+      InputError e = input_error_from_validation(problem);
+      r.fail(std::move(e.pointer), std::move(e.message));
+    }
+  }
+  r.throw_if_failed();
+  return s;
+}
+
+Json parse_json_text(const std::string& text) {
+  try {
+    return Json::parse(text);
+  } catch (const Json::exception& e) {
+    // parse_error, or out_of_range for a number too large for a double (1e400).
+    // Drop nlohmann's "[json.exception.parse_error.101] " prefix: it means nothing to users.
+    std::string what = e.what();
+    if (const auto end = what.find("] "); what.rfind('[', 0) == 0 && end != std::string::npos)
+      what.erase(0, end + 2);
+    throw InvalidInput({{"", "malformed JSON: " + what}});
+  }
+}
+
+InputError input_error_from_validation(const std::string& message) {
+  const auto colon = message.find(": ");
+  const std::string path = colon == std::string::npos ? "" : message.substr(0, colon);
+  if (path.empty() || path.find(' ') != std::string::npos) return {"", message};
+  Pointer pointer;
+  std::size_t begin = 0;
+  while (begin <= path.size()) {
+    const auto dot = std::min(path.find('.', begin), path.size());
+    pointer /= path.substr(begin, dot - begin);
+    begin = dot + 1;
+  }
+  return {pointer.to_string(), message.substr(colon + 2)};
+}
+
+// ---------------------------------------------------------------------------------------
+// Plan given back: trajectory and schedule.
+
+namespace {
+
+std::optional<Vec2> read_pair(JsonReader& r, const Field& point, const char* x_key,
+                              const char* y_key, Presence presence) {
+  const auto x = r.number(member(point, x_key), kFinite, presence);
+  const auto y = r.number(member(point, y_key), kFinite, presence);
+  if (x && y) return Vec2(*x, *y);
+  return std::nullopt;
+}
+
+// Point n sits at t = n * slot_s: a resampled or reordered file must not pass silently.
+void check_time(JsonReader& r, const Field& point, std::size_t n, std::optional<double> slot_s) {
+  const auto t = r.number(member(point, "t"), kFinite, kRequired);
+  if (!t || !slot_s) return;
+  const double expected = static_cast<double>(n) * *slot_s;
+  if (std::abs(*t - expected) > 1e-6 * std::max(1.0, std::abs(expected)))
+    r.fail(member(point, "t").at, "must be n * slot_s = " + format_number(expected));
+}
+
+// The acceleration of the last point belongs to no slot: it may be left out.
+void read_point(JsonReader& r, const Field& point, std::size_t n, std::optional<double> slot_s,
+                Trajectory& t) {
+  if (!r.object(point, {"t", "x", "y", "vx", "vy", "ax", "ay"}, kRequired)) return;
+  check_time(r, point, n, slot_s);
+  assign_if(read_pair(r, point, "x", "y", kRequired), t.q[n]);
+  assign_if(read_pair(r, point, "vx", "vy", kRequired), t.v[n]);
+  const bool last = n == t.a.size();
+  const auto a = read_pair(r, point, "ax", "ay", last ? Presence::kOptional : kRequired);
+  if (!last) assign_if(a, t.a[n]);
+}
+
+void read_points(JsonReader& r, const Field& f, std::optional<double> slot_s, Trajectory& t) {
+  if (slot_s) t.slot_s = *slot_s;
+  if (!r.array(f, kRequired)) return;
+  const std::size_t count = f.value->size();
+  if (count < 2) {
+    r.fail(f.at, "needs at least 2 points (one slot)");
+    return;
+  }
+  t.q.assign(count, Vec2::Zero());
+  t.v.assign(count, Vec2::Zero());
+  t.a.assign(count - 1, Vec2::Zero());
+  for (std::size_t n = 0; n < count; ++n) read_point(r, element(f, n), n, slot_s, t);
+}
+
+// Every row must be as long as the first; whether that is the number of buoys is the
+// caller's business (parse_plan checks it).
+void read_rows(JsonReader& r, const Field& f, Schedule& s) {
+  if (!r.array(f, kRequired)) return;
+  const Json& rows = *f.value;
+  const std::size_t cols = !rows.empty() && rows[0].is_array() ? rows[0].size() : 0;
+  s.tau = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(rows.size()),
+                                static_cast<Eigen::Index>(cols));
+  for (std::size_t n = 0; n < rows.size(); ++n) {
+    const Field row = element(f, n);
+    if (!r.array(row, kRequired)) continue;
+    if (row.value->size() != cols) {
+      r.fail(row.at, "must have " + std::to_string(cols) + " entries, like row 0");
+      continue;
+    }
+    for (std::size_t k = 0; k < cols; ++k)
+      assign_if(r.number(element(row, k), kFinite, kRequired),
+                s.tau(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(k)));
+  }
+}
+
+void read_plan_trajectory(JsonReader& r, const Field& plan, Trajectory& t) {
+  const auto slot_s = r.number(member(plan, "slot_s"), kPositive, kRequired);
+  read_points(r, member(plan, "trajectory"), slot_s, t);
+}
+
+void check_plan_shapes(JsonReader& r, const Field& plan, const PlanInput& p,
+                       std::size_t num_buoys) {
+  const Field schedule = member(plan, "schedule");
+  if (r.failed_under("/trajectory") || r.failed_under(schedule.at.to_string())) return;
+  const auto rows = static_cast<std::size_t>(p.schedule.tau.rows());
+  const auto cols = static_cast<std::size_t>(p.schedule.tau.cols());
+  if (rows != p.trajectory.a.size())
+    r.fail(schedule.at, "needs one row per slot (points - 1 = " +
+                            std::to_string(p.trajectory.a.size()) + "), got " +
+                            std::to_string(rows));
+  else if (cols != num_buoys)
+    r.fail(schedule.at / std::size_t{0}, "needs one entry per buoy (" +
+                                             std::to_string(num_buoys) + "), got " +
+                                             std::to_string(cols));
+}
+
+}  // namespace
+
+Trajectory parse_trajectory(const Json& plan) {
+  JsonReader r;
+  Trajectory t;
+  const Field root{&plan, Pointer()};
+  if (r.object(root, kRequired)) read_plan_trajectory(r, root, t);
+  r.throw_if_failed();
+  return t;
+}
+
+Trajectory parse_trajectory(const Json& points, double slot_s) {
+  JsonReader r;
+  Trajectory t;
+  if (!kPositive.contains(slot_s)) r.fail("", "slot_s must be a number > 0");
+  read_points(r, Field{&points, Pointer()}, slot_s, t);
+  r.throw_if_failed();
+  return t;
+}
+
+Schedule parse_schedule(const Json& plan_or_rows) {
+  JsonReader r;
+  Schedule s;
+  const Field root{&plan_or_rows, Pointer()};
+  if (plan_or_rows.is_array())
+    read_rows(r, root, s);
+  else if (r.object(root, kRequired))
+    read_rows(r, member(root, "schedule"), s);
+  r.throw_if_failed();
+  return s;
+}
+
+PlanInput parse_plan(const Json& plan, std::size_t num_buoys) {
+  JsonReader r;
+  PlanInput p;
+  const Field root{&plan, Pointer()};
+  if (r.object(root, kRequired)) {
+    read_plan_trajectory(r, root, p.trajectory);
+    read_rows(r, member(root, "schedule"), p.schedule);
+    check_plan_shapes(r, root, p, num_buoys);
+  }
+  r.throw_if_failed();
+  return p;
+}
+
+}  // namespace buoyplan::api

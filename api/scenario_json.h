@@ -1,0 +1,146 @@
+// JSON -> solver types: the scenario a user sends, and a plan given back to the evaluator.
+// Every bad field is reported, each named by its JSON pointer (RFC 6901), so that one reply
+// lists everything to fix. No HTTP here.
+#pragma once
+
+#include <cstddef>
+#include <exception>
+#include <limits>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "solver/plan.h"
+
+namespace buoyplan::api {
+
+using Json = nlohmann::json;
+using Pointer = nlohmann::json::json_pointer;
+
+struct InputError {
+  std::string pointer;  // JSON pointer to the bad value; "" is the whole document
+  std::string message;  // what is wrong with it, e.g. "must be a number > 0"
+};
+
+// Thrown by the parsers below; holds every problem found, not just the first.
+class InvalidInput : public std::exception {
+ public:
+  explicit InvalidInput(std::vector<InputError> errors);
+  // "pointer: message; pointer: message"
+  const char* what() const noexcept override { return what_.c_str(); }
+
+  std::vector<InputError> errors;
+
+ private:
+  std::string what_;
+};
+
+// ---------------------------------------------------------------------------------------
+// Typed getters (VROOM style), shared by every parser of this layer.
+
+// A value looked up in a document: value is null when the key or element is absent.
+struct Field {
+  const Json* value = nullptr;
+  Pointer at;
+};
+
+// The member `key` of the object held by parent (absent when parent holds no object).
+Field member(const Field& parent, const std::string& key);
+// The element i of the array held by parent.
+Field element(const Field& parent, std::size_t i);
+
+enum class Presence { kOptional, kRequired };
+
+// The numbers a number field accepts. Every number must also be finite.
+struct NumberRange {
+  double low = -std::numeric_limits<double>::infinity();
+  double high = std::numeric_limits<double>::infinity();
+  bool low_open = false;  // low itself is rejected
+
+  bool contains(double x) const;
+  std::string bounds() const;  // "" when unbounded, else "> 0", ">= 1", "in [1, 50]", ...
+};
+inline const NumberRange kFinite{};
+inline const NumberRange kPositive{0.0, std::numeric_limits<double>::infinity(), true};
+inline const NumberRange kNonNegative{0.0, std::numeric_limits<double>::infinity(), false};
+
+// Records what is wrong instead of throwing at once. Each getter returns nullopt (or false)
+// when the field is absent or bad; only bad fields, and absent required ones, are recorded.
+class JsonReader {
+ public:
+  bool object(const Field& f, Presence presence = Presence::kOptional);
+  // object(), and every key outside `known` is recorded as an error at its own pointer.
+  bool object(const Field& f, const std::vector<std::string_view>& known,
+              Presence presence = Presence::kOptional);
+  bool array(const Field& f, Presence presence = Presence::kOptional);
+  std::optional<double> number(const Field& f, const NumberRange& range = kFinite,
+                               Presence presence = Presence::kOptional);
+  std::optional<int> integer(const Field& f, const NumberRange& range = kFinite,
+                             Presence presence = Presence::kOptional);
+  std::optional<std::string> string(const Field& f, Presence presence = Presence::kOptional);
+  // A 2-element array of finite numbers: a position or a velocity.
+  std::optional<Vec2> vec2(const Field& f, Presence presence = Presence::kOptional);
+
+  void fail(const Pointer& at, std::string message);
+  void fail(std::string pointer, std::string message);
+  // True when an error was recorded at `pointer` or anywhere below it.
+  bool failed_under(const std::string& pointer) const;
+  bool ok() const { return errors_.empty(); }
+  const std::vector<InputError>& errors() const { return errors_; }
+  void throw_if_failed() const;
+
+ private:
+  bool present(const Field& f, Presence presence);
+
+  std::vector<InputError> errors_;
+};
+
+// Overwrites target only with a value that was present and good: defaults survive otherwise.
+template <class T>
+void assign_if(const std::optional<T>& value, T& target) {
+  if (value) target = *value;
+}
+
+// ---------------------------------------------------------------------------------------
+// The contracts.
+
+// Every field of buoyplan::Parameters, by the name it has in JSON (input and output alike).
+struct ParameterField {
+  const char* name;
+  double Parameters::*member;
+  NumberRange range;  // what the field alone must satisfy; Parameters::IsValid does the rest
+};
+const std::vector<ParameterField>& parameter_fields();
+
+// The scenario document (buoys, wind, mission, params, solver) as a buoyplan::Scenario, with
+// defaults applied. Throws InvalidInput naming every bad field, then any problem
+// Parameters::IsValid, SolverOptions::IsValid or buoyplan::validate finds.
+Scenario parse_scenario(const Json& j);
+
+// Parses JSON text; malformed text throws InvalidInput with pointer "".
+Json parse_json_text(const std::string& text);
+
+// buoyplan::validate's "<dotted.path>: <what>" as an InputError ("/dotted/path", "<what>").
+InputError input_error_from_validation(const std::string& message);
+
+// A plan document (as plan_to_json writes it) given back to the evaluator: its "slot_s" and
+// "trajectory" fields. Errors name pointers such as /trajectory/3/vx.
+Trajectory parse_trajectory(const Json& plan);
+// A bare trajectory array, with the slot length given; pointers are relative to the array.
+Trajectory parse_trajectory(const Json& points, double slot_s);
+// The plan's "schedule" field (when given a plan object) or a bare array of rows:
+// one row per slot, one entry (seconds) per buoy.
+Schedule parse_schedule(const Json& plan_or_rows);
+
+struct PlanInput {
+  Trajectory trajectory;
+  Schedule schedule;
+};
+// Trajectory and schedule of a plan document together, with every error of both, and their
+// shapes checked against each other and the number of buoys (pointers, not check_shapes text).
+PlanInput parse_plan(const Json& plan, std::size_t num_buoys);
+
+}  // namespace buoyplan::api

@@ -1,0 +1,245 @@
+#include "service/cli.h"
+
+#include <cerrno>
+#include <cstring>
+#include <fstream>
+#include <iostream>
+#include <iterator>
+#include <new>
+#include <optional>
+#include <sstream>
+#include <stdexcept>
+
+#include "api/plan_json.h"
+#include "api/scenario_json.h"
+#include "solver/evaluate.h"
+#include "solver/transit.h"
+
+namespace buoyplan::service {
+namespace {
+
+using api::Json;
+
+constexpr const char* kUsage = R"(usage:
+  buoyplan solve SCENARIO.json [-o PLAN.json] [--progress]
+      Plans the flight; prints the plan (JSON) to stdout, or writes it to PLAN.json.
+      --progress writes one JSON line per solver progress report to stderr.
+  buoyplan check SCENARIO.json PLAN.json
+      Re-evaluates the plan's trajectory and schedule against the scenario; prints the
+      evaluation (energy, bits, violations) as JSON.
+  buoyplan serve
+      The HTTP service (not implemented yet).
+  buoyplan --help | --version
+
+  A file name "-" reads standard input.
+
+exit codes:
+  0  a plan was found (optimal, feasible, time_limit) / the plan is feasible
+  1  internal error
+  2  bad input: errors go to stderr as "error: [FILE: ]JSON-POINTER: message"
+  3  no plan was found / the plan is infeasible
+)";
+
+struct Io {
+  std::istream& in;
+  std::ostream& out;
+  std::ostream& err;
+};
+
+// A command line that makes no sense.
+struct UsageError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+// A file that cannot be read or written: bad input too, but it has no JSON pointer.
+struct FileError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+bool is_option(const std::string& arg) { return arg.size() > 1 && arg[0] == '-'; }
+
+std::string read_text(const std::string& path, std::istream& in) {
+  std::ifstream file;
+  if (path != "-") {
+    file.open(path, std::ios::binary);
+    if (!file) throw FileError("cannot read " + path + ": " + std::strerror(errno));
+  }
+  std::istream& source = path == "-" ? in : file;
+  std::string text{std::istreambuf_iterator<char>(source), std::istreambuf_iterator<char>()};
+  if (source.bad()) throw FileError("cannot read " + path);
+  return text;
+}
+
+// "error: [LABEL: ][POINTER: ]MESSAGE", one line per problem.
+void print_input_errors(std::ostream& err, const api::InvalidInput& e, const std::string& label) {
+  for (const api::InputError& x : e.errors) {
+    err << "error: ";
+    if (!label.empty()) err << label << ": ";
+    if (!x.pointer.empty()) err << x.pointer << ": ";
+    err << x.message << "\n";
+  }
+}
+
+// Reads and parses one input file; on bad input prints every problem and returns nullopt.
+template <class Parse>
+auto load(const std::string& path, const std::string& label, const Io& io, Parse parse)
+    -> std::optional<decltype(parse(Json()))> {
+  const std::string text = read_text(path, io.in);
+  try {
+    return parse(api::parse_json_text(text));
+  } catch (const api::InvalidInput& e) {
+    print_input_errors(io.err, e, label);
+    return std::nullopt;
+  }
+}
+
+// Opened before a long solve, so that a bad -o fails at once rather than after it.
+class Output {
+ public:
+  Output(const std::string& path, std::ostream& standard) : path_(path), standard_(standard) {
+    if (path.empty() || path == "-") return;
+    file_.open(path, std::ios::binary | std::ios::trunc);
+    if (!file_) throw FileError("cannot write " + path + ": " + std::strerror(errno));
+  }
+  // Never throws on invalid UTF-8 (a string from a solver message): replaces it.
+  void write(const Json& j) {
+    std::ostream& out = file_.is_open() ? file_ : standard_;
+    out << j.dump(2, ' ', false, Json::error_handler_t::replace) << "\n";
+    out.flush();
+    if (!out) throw FileError("cannot write " + (path_.empty() ? "stdout" : path_));
+  }
+
+ private:
+  std::string path_;
+  std::ostream& standard_;
+  std::ofstream file_;
+};
+
+ProgressCallback progress_printer(std::ostream& err) {
+  return [&err](const Progress& p) {
+    err << api::progress_to_json(p).dump(-1, ' ', false, Json::error_handler_t::replace)
+        << std::endl;  // flushed: a watcher reads it line by line, live
+    return true;
+  };
+}
+
+bool plan_found(PlanStatus status) {
+  return status == PlanStatus::kOptimal || status == PlanStatus::kFeasible ||
+         status == PlanStatus::kTimeLimit;
+}
+
+struct SolveArgs {
+  std::string scenario_path;
+  std::string output_path;
+  bool progress = false;
+};
+
+SolveArgs parse_solve_args(const std::vector<std::string>& args) {
+  SolveArgs parsed;
+  std::vector<std::string> positional;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const std::string& arg = args[i];
+    if (arg == "-o" || arg == "--output") {
+      if (i + 1 == args.size()) throw UsageError(arg + " needs a file name");
+      parsed.output_path = args[++i];
+    } else if (arg == "--progress") {
+      parsed.progress = true;
+    } else if (is_option(arg)) {
+      throw UsageError("unknown option " + arg + " for solve");
+    } else {
+      positional.push_back(arg);
+    }
+  }
+  if (positional.size() != 1) throw UsageError("solve needs exactly one SCENARIO file");
+  parsed.scenario_path = positional[0];
+  return parsed;
+}
+
+int solve_command(const std::vector<std::string>& args, const Io& io) {
+  const SolveArgs parsed = parse_solve_args(args);
+  const auto scenario = load(parsed.scenario_path, "", io, api::parse_scenario);
+  if (!scenario) return kExitBadInput;
+  Output output(parsed.output_path, io.out);
+  const Plan plan =
+      solve_transit(*scenario, parsed.progress ? progress_printer(io.err) : ProgressCallback{});
+  output.write(api::plan_to_json(plan, *scenario));
+  return plan_found(plan.status) ? kExitOk : kExitInfeasible;
+}
+
+// Both files are labelled in error lines: a pointer alone would not say which file it is in.
+int check_command(const std::vector<std::string>& args, const Io& io) {
+  for (const std::string& arg : args)
+    if (is_option(arg)) throw UsageError("unknown option " + arg + " for check");
+  if (args.size() != 2) throw UsageError("check needs SCENARIO and PLAN files");
+  if (args[0] == "-" && args[1] == "-") throw UsageError("only one file can be read from stdin");
+
+  const auto scenario = load(args[0], args[0], io, api::parse_scenario);
+  if (!scenario) return kExitBadInput;
+  const auto plan = load(args[1], args[1], io, [&](const Json& j) {
+    return api::parse_plan(j, scenario->buoys.size());
+  });
+  if (!plan) return kExitBadInput;
+  const Evaluation evaluation =
+      evaluate(scenario->buoys, scenario->wind, scenario->params, boundary_of(scenario->mission),
+               plan->trajectory, plan->schedule);
+  Output(std::string(), io.out).write(api::evaluation_to_json(evaluation));
+  return evaluation.feasible ? kExitOk : kExitInfeasible;
+}
+
+bool wants_help(const std::vector<std::string>& args) {
+  for (const std::string& arg : args)
+    if (arg == "--help" || arg == "-h") return true;
+  return false;
+}
+
+int dispatch(const std::vector<std::string>& args, const Io& io) {
+  if (args.empty()) throw UsageError("no command given");
+  const std::string& command = args[0];
+  if (command == "help" || wants_help(args)) {
+    io.out << kUsage;
+    return kExitOk;
+  }
+  const std::vector<std::string> rest(args.begin() + 1, args.end());
+  if (command == "--version") {
+    io.out << "buoyplan " << BUOYPLAN_VERSION << "\n";
+    return kExitOk;
+  }
+  if (command == "solve") return solve_command(rest, io);
+  if (command == "check") return check_command(rest, io);
+  if (command == "serve") {
+    io.err << "serve: not implemented yet\n";
+    return kExitBadInput;
+  }
+  throw UsageError("unknown command \"" + command + "\"");
+}
+
+}  // namespace
+
+int run_cli(const std::vector<std::string>& args, std::istream& in, std::ostream& out,
+            std::ostream& err) {
+  const Io io{in, out, err};
+  try {
+    return dispatch(args, io);
+  } catch (const UsageError& e) {
+    err << "error: " << e.what() << "\nrun 'buoyplan --help' for usage\n";
+    return kExitBadInput;
+  } catch (const FileError& e) {
+    err << "error: " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const api::InvalidInput& e) {
+    print_input_errors(err, e, "");
+    return kExitBadInput;
+  } catch (const std::invalid_argument& e) {
+    // The solver's documented answer to a scenario it rejects: "<dotted.path>: <what>".
+    print_input_errors(err, api::InvalidInput({api::input_error_from_validation(e.what())}), "");
+    return kExitBadInput;
+  } catch (const std::bad_alloc&) {
+    err << "error: internal: out of memory\n";
+  } catch (const std::exception& e) {
+    err << "error: internal: " << e.what() << "\n";
+  } catch (...) {
+    err << "error: internal: unknown exception\n";
+  }
+  return kExitInternalError;
+}
+
+}  // namespace buoyplan::service

@@ -1,0 +1,118 @@
+#include "solver/benchmark.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "solver/evaluate.h"
+#include "solver/transit.h"
+
+namespace buoyplan {
+namespace {
+
+// Ground speeds below this are not searched: the flight would need over kMaxSlots slots.
+constexpr int kMaxSlots = 20000;
+
+std::vector<Vec2> slot_points(const Trajectory& t) {
+  return std::vector<Vec2>(t.q.begin(), t.q.end() - 1);
+}
+
+ScheduleResult schedule_line(const Scenario& s, const Trajectory& t) {
+  return schedule_lp(s.buoys, s.params, slot_points(t), t.slot_s);
+}
+
+double line_energy(const Scenario& s, double ground_speed) {
+  const Vec2 d = s.mission.end - s.mission.start;
+  const Vec2 air = ground_speed * d.normalized() - s.wind;
+  return d.norm() / ground_speed * level_flight_power(s.params, air.norm());
+}
+
+}  // namespace
+
+std::pair<double, double> straight_line_ground_speeds(const Scenario& s) {
+  // The airspeed |V u - w|^2 = (V - w_par)^2 + w_perp^2 must lie in [V*^2, V_max^2], V > 0.
+  // Since V* >= |w|, the low-airspeed gap always covers V <= w_par: one interval remains.
+  const Vec2 d = s.mission.end - s.mission.start;
+  const double w_par = d.normalized().dot(s.wind);
+  const double w_perp2 = std::max(0.0, s.wind.squaredNorm() - w_par * w_par);
+  const double v_min = min_airspeed(s.params, s.wind);
+  const double floor = d.norm() / (kMaxSlots * s.params.slot_s);
+  const double reach = s.params.v_max * s.params.v_max - w_perp2;
+  if (reach <= 0) return {1.0, 0.0};
+  const double lo = w_par + std::sqrt(std::max(0.0, v_min * v_min - w_perp2));
+  return {std::max(lo, floor), w_par + std::sqrt(reach)};
+}
+
+BenchmarkResult benchmark(const Scenario& s, BenchmarkLine* line) {
+  BenchmarkResult r;
+  const Vec2 d = s.mission.end - s.mission.start;
+  if (d.norm() < 1e-9) {
+    r.message = "start and end coincide: no straight line";
+    return r;
+  }
+  auto [lo, hi] = straight_line_ground_speeds(s);
+  if (s.mission.duration_s) lo = hi = d.norm() / *s.mission.duration_s;
+  auto make = [&](double speed) { return straight_line(s.mission.start, s.mission.end, s.wind, speed, s.params.slot_s); };
+  const double v_min = min_airspeed(s.params, s.wind);
+  const Vec2 air_at_lo = lo * d.normalized() - s.wind;
+  if (lo > hi || air_at_lo.norm() > s.params.v_max + 1e-9 || air_at_lo.norm() < v_min - 1e-9) {
+    std::ostringstream m;
+    m << "no constant airspeed in [" << v_min << ", " << s.params.v_max << "] m/s flies this line"
+      << (s.mission.duration_s ? " in the given duration" : "");
+    r.message = m.str();
+    return r;
+  }
+
+  // Capacity: slower is more time over the buoys, so the slowest allowed speed collects most.
+  ScheduleResult slowest = schedule_line(s, make(lo));
+  double total_bits = 0;
+  for (const Buoy& b : s.buoys) total_bits += b.data_bits;
+  r.capacity_bits = std::isfinite(slowest.min_ratio) ? slowest.min_ratio * total_bits : 0.0;
+
+  // The fastest feasible speed, by bisection on the LP's verdict (feasibility falls with speed).
+  double feasible_hi = hi;
+  if (!schedule_line(s, make(hi)).feasible) {
+    if (!slowest.feasible) {
+      r.message = "the straight line cannot collect the data at any allowed airspeed";
+      r.ground_speed_mps = lo;
+    } else {
+      double a = lo, b = hi;
+      for (int i = 0; i < 40 && b - a > 1e-4 * b; ++i) {
+        const double mid = 0.5 * (a + b);
+        (schedule_line(s, make(mid)).feasible ? a : b) = mid;
+      }
+      feasible_hi = a;
+    }
+  }
+  double best = lo;
+  if (slowest.feasible) {
+    // Energy along the line is cheap to compute: a dense scan, then golden-section polish.
+    const int samples = 400;
+    for (int i = 0; i <= samples; ++i) {
+      const double v = lo + (feasible_hi - lo) * i / samples;
+      if (line_energy(s, v) < line_energy(s, best)) best = v;
+    }
+    double a = std::max(lo, best - (feasible_hi - lo) / samples);
+    double b = std::min(feasible_hi, best + (feasible_hi - lo) / samples);
+    const double phi = 0.5 * (std::sqrt(5.0) - 1.0);
+    for (int i = 0; i < 60 && b - a > 1e-9 * b; ++i) {
+      const double x1 = b - phi * (b - a), x2 = a + phi * (b - a);
+      if (line_energy(s, x1) < line_energy(s, x2)) b = x2;
+      else a = x1;
+    }
+    best = 0.5 * (a + b);
+  }
+  const Trajectory t = make(best);
+  ScheduleResult sched = schedule_line(s, t);
+  const Evaluation e = evaluate(s.buoys, s.wind, s.params, boundary_of(s.mission), t, sched.schedule);
+  r.feasible = slowest.feasible && sched.feasible;
+  r.energy_J = e.energy_J;
+  r.ground_speed_mps = best;
+  r.airspeed_mps = t.v.front().norm();
+  r.duration_s = t.duration_s();
+  if (!r.feasible && r.message.empty()) r.message = "the straight line cannot collect the data";
+  if (line) *line = {t, std::move(sched)};
+  return r;
+}
+
+}  // namespace buoyplan

@@ -1,0 +1,96 @@
+#include "solver/evaluate.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace buoyplan {
+namespace {
+
+void raise(double& worst, double value) { worst = std::max(worst, value); }
+
+bool all_finite(const std::vector<Vec2>& xs) {
+  return std::all_of(xs.begin(), xs.end(), [](const Vec2& x) { return x.allFinite(); });
+}
+
+}  // namespace
+
+std::string check_shapes(const Trajectory& t, const Schedule& s, std::size_t num_buoys) {
+  const std::size_t slots = t.a.size();
+  if (slots < 1) return "trajectory needs at least one slot";
+  if (t.q.size() != slots + 1 || t.v.size() != slots + 1)
+    return "trajectory needs one more point than slots (q, v: N+2 points; a: N+1 slots)";
+  if (!(std::isfinite(t.slot_s) && t.slot_s > 0)) return "slot_s must be positive and finite";
+  if (static_cast<std::size_t>(s.tau.rows()) != slots ||
+      static_cast<std::size_t>(s.tau.cols()) != num_buoys)
+    return "schedule needs one row per slot and one column per buoy";
+  if (!all_finite(t.q) || !all_finite(t.v) || !all_finite(t.a) || !s.tau.allFinite())
+    return "trajectory and schedule must be finite numbers";
+  return {};
+}
+
+Evaluation evaluate(const std::vector<Buoy>& buoys, const Vec2& wind, const Parameters& params,
+                    const Boundary& boundary, const Trajectory& t, const Schedule& s,
+                    const Tolerances& tolerances) {
+  if (const std::string shape = check_shapes(t, s, buoys.size()); !shape.empty())
+    throw std::invalid_argument(shape);
+
+  const double T = t.slot_s;
+  const int slots = t.num_slots();
+  const double v_min = min_airspeed(params, wind);
+  Evaluation e;
+  Violations& x = e.violations;
+  e.duration_s = t.duration_s();
+  e.collected_bits.assign(buoys.size(), 0.0);
+
+  for (int n = 0; n < slots; ++n) {
+    e.energy_J += power(params, t.v[n], t.a[n], T) * T;
+    const Vec2 q_next = t.q[n] + (t.v[n] + wind) * T + 0.5 * t.a[n] * T * T;
+    raise(x.position_dynamics_m, (t.q[n + 1] - q_next).norm());
+    raise(x.velocity_dynamics_mps, (t.v[n + 1] - t.v[n] - t.a[n] * T).norm());
+    raise(x.max_acceleration_mps2, t.a[n].norm() - params.a_max);
+    raise(x.tdma_s, s.tau.row(n).sum() - T);
+    for (std::size_t k = 0; k < buoys.size(); ++k) {
+      raise(x.negative_tau_s, -s.tau(n, k));
+      e.collected_bits[k] += s.tau(n, k) * rate(params, t.q[n], buoys[k].position);
+    }
+  }
+  // Airspeed limits hold at every point, the last one included: the UAV still flies there.
+  for (const Vec2& v : t.v) {
+    raise(x.min_airspeed_mps, v_min - v.norm());
+    raise(x.max_airspeed_mps, v.norm() - params.v_max);
+  }
+  for (std::size_t k = 0; k < buoys.size(); ++k) {
+    const double shortfall = buoys[k].data_bits - e.collected_bits[k];
+    raise(x.throughput_bits, shortfall);
+    if (buoys[k].data_bits > 0) raise(x.throughput_relative, shortfall / buoys[k].data_bits);
+  }
+  if (boundary.start) raise(x.boundary_m, (t.q.front() - *boundary.start).norm());
+  if (boundary.end) raise(x.boundary_m, (t.q.back() - *boundary.end).norm());
+  if (boundary.start_velocity)
+    raise(x.boundary_mps, (t.v.front() - *boundary.start_velocity).norm());
+  if (boundary.end_velocity) raise(x.boundary_mps, (t.v.back() - *boundary.end_velocity).norm());
+  if (boundary.closed) raise(x.boundary_m, (t.q.back() - t.q.front()).norm());
+  if (boundary.ties_velocities()) raise(x.boundary_mps, (t.v.back() - t.v.front()).norm());
+
+  // |P| >= A v^3 + C / v + m a.v_mid, and the last term sums to the kinetic-energy change.
+  const double kinetic_change =
+      0.5 * params.mass_kg * (t.v.back().squaredNorm() - t.v.front().squaredNorm());
+  e.lower_bound_J =
+      min_level_flight_power(params, v_min, params.v_max) * e.duration_s + kinetic_change;
+  e.feasible = worst_scaled_violation(x, tolerances) <= 1.0;
+  return e;
+}
+
+double worst_scaled_violation(const Violations& v, const Tolerances& tol) {
+  const double scaled[] = {
+      v.position_dynamics_m / tol.position_m,      v.velocity_dynamics_mps / tol.velocity_mps,
+      v.min_airspeed_mps / tol.velocity_mps,       v.max_airspeed_mps / tol.velocity_mps,
+      v.max_acceleration_mps2 / tol.acceleration_mps2, v.tdma_s / tol.time_s,
+      v.negative_tau_s / tol.time_s,               v.throughput_relative / tol.throughput_relative,
+      v.boundary_m / tol.position_m,               v.boundary_mps / tol.velocity_mps,
+  };
+  return *std::max_element(std::begin(scaled), std::end(scaled));
+}
+
+}  // namespace buoyplan

@@ -1,0 +1,278 @@
+#include "solver/internal/nlp_problem.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "solver/internal/jet.h"
+
+namespace buoyplan::internal {
+namespace {
+
+constexpr double kInf = 2e19;
+using Jet5 = Jet2<5>;  // (vx, vy, ax, ay, T)
+using Jet2d = Jet2<2>;  // (x, y)
+
+Jet5 power_jet(const Parameters& p, const double* v, const double* a, double h) {
+  return signed_power(p, Jet5::variable(v[0], 0), Jet5::variable(v[1], 1),
+                      Jet5::variable(a[0], 2), Jet5::variable(a[1], 3), Jet5::variable(h, 4));
+}
+
+Jet2d rate_jet(const Parameters& p, const double* q, const Vec2& b) {
+  const Jet2d dx = Jet2d::variable(q[0], 0) - b.x(), dy = Jet2d::variable(q[1], 1) - b.y();
+  return rate_at_squared_distance(p, dx * dx + dy * dy);
+}
+
+}  // namespace
+
+NlpProblem::NlpProblem(FlightSetup setup)
+    : s_(std::move(setup)), S_(s_.slots()), K_(s_.num_buoys()) {
+  for (int k = 0; k < K_; ++k)
+    if (s_.buoys[k].data_bits > 0) with_data_.push_back(k);
+}
+
+int NlpProblem::num_constraints() const {
+  return closure_row() + (s_.boundary.closed ? 2 : 0) + (s_.boundary.ties_velocities() ? 2 : 0);
+}
+
+void NlpProblem::bounds(double* xl, double* xu, double* gl, double* gu) const {
+  const Parameters& p = s_.params;
+  auto set = [&](int i, double lo, double hi) { xl[i] = lo; xu[i] = hi; };
+  auto fix2 = [&](int i, const Vec2& value) { set(i, value.x(), value.x()); set(i + 1, value.y(), value.y()); };
+  for (int n = 0; n < points(); ++n) {
+    set(q(n), -kInf, kInf), set(q(n) + 1, -kInf, kInf);
+    set(v(n), -p.v_max, p.v_max), set(v(n) + 1, -p.v_max, p.v_max);
+  }
+  const Boundary& b = s_.boundary;
+  if (b.start) fix2(q(0), *b.start);
+  if (b.end) fix2(q(S_), *b.end);
+  if (b.start_velocity) fix2(v(0), *b.start_velocity);
+  if (b.end_velocity) fix2(v(S_), *b.end_velocity);
+  for (int n = 0; n < S_; ++n) {
+    set(a(n), -p.a_max, p.a_max), set(a(n) + 1, -p.a_max, p.a_max);
+    set(s_plus(n), 0, kInf), set(s_minus(n), 0, kInf);
+    for (int k = 0; k < K_; ++k) set(tau(n, k), 0, s_.slot_hi);
+  }
+  set(h_index(), s_.slot_lo, s_.slot_hi);
+  set(e_index(), 0, 1);
+
+  const double v_min = min_airspeed(p, s_.wind);
+  for (int r = 0; r < num_constraints(); ++r) gl[r] = gu[r] = 0;
+  for (int n = 0; n < S_; ++n) {
+    gl[7 * n + 5] = -kInf;  // TDMA: sum tau - T <= 0
+    gl[7 * n + 6] = -kInf, gu[7 * n + 6] = p.a_max * p.a_max;
+  }
+  for (int n = 0; n < points(); ++n) gl[speed_row(n)] = v_min * v_min, gu[speed_row(n)] = p.v_max * p.v_max;
+  for (std::size_t j = 0; j < with_data_.size(); ++j) gl[data_row(j)] = 1, gu[data_row(j)] = kInf;
+}
+
+void NlpProblem::starting_point(double* x) const {
+  const Trajectory& t = s_.initial;
+  for (int n = 0; n < points(); ++n) {
+    x[q(n)] = t.q[n].x(), x[q(n) + 1] = t.q[n].y();
+    x[v(n)] = t.v[n].x(), x[v(n) + 1] = t.v[n].y();
+  }
+  double min_ratio = 1;
+  for (int j : with_data_) {
+    double bits = 0;
+    for (int n = 0; n < S_; ++n) bits += s_.schedule.tau(n, j) * rate(s_.params, t.q[n], s_.buoys[j].position);
+    min_ratio = std::min(min_ratio, bits / s_.buoys[j].data_bits);
+  }
+  for (int n = 0; n < S_; ++n) {
+    x[a(n)] = t.a[n].x(), x[a(n) + 1] = t.a[n].y();
+    const double p = signed_power(s_.params, t.v[n].x(), t.v[n].y(), t.a[n].x(), t.a[n].y(), t.slot_s);
+    x[s_plus(n)] = std::max(p, 0.0);
+    x[s_minus(n)] = std::max(-p, 0.0);
+    for (int k = 0; k < K_; ++k) x[tau(n, k)] = s_.schedule.tau(n, k);
+  }
+  x[h_index()] = t.slot_s;
+  x[e_index()] = std::clamp(1.0 - min_ratio, 0.0, 1.0);
+}
+
+void NlpProblem::variable_scaling(double* sc) const {
+  const double slot = s_.initial.slot_s;
+  for (int n = 0; n < points(); ++n) {
+    sc[q(n)] = sc[q(n) + 1] = 1 / FlightSetup::kPosition;
+    sc[v(n)] = sc[v(n) + 1] = 1 / FlightSetup::kSpeed;
+  }
+  for (int n = 0; n < S_; ++n) {
+    sc[a(n)] = sc[a(n) + 1] = 1;
+    sc[s_plus(n)] = sc[s_minus(n)] = 1 / FlightSetup::kPower;
+    for (int k = 0; k < K_; ++k) sc[tau(n, k)] = 1 / slot;
+  }
+  sc[h_index()] = 1 / slot;
+  sc[e_index()] = 1;
+}
+
+double NlpProblem::objective_scaling() const {
+  return 1 / (FlightSetup::kPower * s_.initial.duration_s());
+}
+
+void NlpProblem::constraint_scaling(double* c) const {
+  const double slot = s_.initial.slot_s;
+  for (int n = 0; n < S_; ++n) {
+    c[7 * n] = c[7 * n + 1] = 1 / FlightSetup::kSpeed;
+    c[7 * n + 2] = c[7 * n + 3] = 1 / FlightSetup::kPosition;
+    c[7 * n + 4] = 1 / FlightSetup::kPower;
+    c[7 * n + 5] = 1 / slot;
+    c[7 * n + 6] = 1 / (s_.params.a_max * s_.params.a_max);
+  }
+  for (int n = 0; n < points(); ++n) c[speed_row(n)] = 1e-3;
+  for (std::size_t j = 0; j < with_data_.size(); ++j) c[data_row(j)] = 1;
+  for (int i = 0; i < 2; ++i) {
+    if (s_.boundary.closed) c[closure_q_row() + i] = 1 / FlightSetup::kPosition;
+    if (s_.boundary.ties_velocities()) c[closure_v_row() + i] = 1 / FlightSetup::kSpeed;
+  }
+}
+
+double NlpProblem::objective(const double* x) const {
+  double sum = 0;
+  for (int n = 0; n < S_; ++n) sum += x[s_plus(n)] + x[s_minus(n)];
+  return x[h_index()] * sum + s_.penalty_J * x[e_index()];
+}
+
+void NlpProblem::gradient(const double* x, double* g) const {
+  std::fill(g, g + num_variables(), 0.0);
+  double sum = 0;
+  for (int n = 0; n < S_; ++n) {
+    g[s_plus(n)] = g[s_minus(n)] = x[h_index()];
+    sum += x[s_plus(n)] + x[s_minus(n)];
+  }
+  g[h_index()] = sum;
+  g[e_index()] = s_.penalty_J;
+}
+
+void NlpProblem::constraints(const double* x, double* g) const {
+  const double h = x[h_index()];
+  const Vec2& w = s_.wind;
+  for (int n = 0; n < S_; ++n) {
+    const double* an = x + a(n);
+    for (int i = 0; i < 2; ++i) {
+      g[7 * n + i] = x[v(n + 1) + i] - x[v(n) + i] - an[i] * h;
+      g[7 * n + 2 + i] = x[q(n + 1) + i] - x[q(n) + i] - (x[v(n) + i] + w[i]) * h - 0.5 * an[i] * h * h;
+    }
+    g[7 * n + 4] = x[s_plus(n)] - x[s_minus(n)] -
+                   signed_power(s_.params, x[v(n)], x[v(n) + 1], an[0], an[1], h);
+    double used = -h;
+    for (int k = 0; k < K_; ++k) used += x[tau(n, k)];
+    g[7 * n + 5] = used;
+    g[7 * n + 6] = an[0] * an[0] + an[1] * an[1];
+  }
+  for (int n = 0; n < points(); ++n) g[speed_row(n)] = x[v(n)] * x[v(n)] + x[v(n) + 1] * x[v(n) + 1];
+  for (std::size_t j = 0; j < with_data_.size(); ++j) {
+    const int k = with_data_[j];
+    double bits = 0;
+    for (int n = 0; n < S_; ++n)
+      bits += x[tau(n, k)] * rate(s_.params, Vec2(x[q(n)], x[q(n) + 1]), s_.buoys[k].position);
+    g[data_row(j)] = bits / s_.buoys[k].data_bits + x[e_index()];
+  }
+  for (int i = 0; i < 2; ++i) {
+    if (s_.boundary.closed) g[closure_q_row() + i] = x[q(S_) + i] - x[q(0) + i];
+    if (s_.boundary.ties_velocities()) g[closure_v_row() + i] = x[v(S_) + i] - x[v(0) + i];
+  }
+}
+
+void NlpProblem::jacobian(const double* x, TripletSink& jac) const {
+  const double h = x[h_index()];
+  const Vec2& w = s_.wind;
+  for (int n = 0; n < S_; ++n) {
+    const double* an = x + a(n);
+    for (int i = 0; i < 2; ++i) {
+      const int rv = 7 * n + i, rq = 7 * n + 2 + i;
+      jac.add(rv, v(n + 1) + i, 1), jac.add(rv, v(n) + i, -1);
+      jac.add(rv, a(n) + i, -h), jac.add(rv, h_index(), -an[i]);
+      jac.add(rq, q(n + 1) + i, 1), jac.add(rq, q(n) + i, -1), jac.add(rq, v(n) + i, -h);
+      jac.add(rq, a(n) + i, -0.5 * h * h);
+      jac.add(rq, h_index(), -(x[v(n) + i] + w[i]) - an[i] * h);
+    }
+    const Jet5 p = power_jet(s_.params, x + v(n), an, h);
+    const int rp = 7 * n + 4;
+    jac.add(rp, s_plus(n), 1), jac.add(rp, s_minus(n), -1);
+    jac.add(rp, v(n), -p.g[0]), jac.add(rp, v(n) + 1, -p.g[1]);
+    jac.add(rp, a(n), -p.g[2]), jac.add(rp, a(n) + 1, -p.g[3]), jac.add(rp, h_index(), -p.g[4]);
+    for (int k = 0; k < K_; ++k) jac.add(7 * n + 5, tau(n, k), 1);
+    jac.add(7 * n + 5, h_index(), -1);
+    jac.add(7 * n + 6, a(n), 2 * an[0]), jac.add(7 * n + 6, a(n) + 1, 2 * an[1]);
+  }
+  for (int n = 0; n < points(); ++n)
+    jac.add(speed_row(n), v(n), 2 * x[v(n)]), jac.add(speed_row(n), v(n) + 1, 2 * x[v(n) + 1]);
+  for (std::size_t j = 0; j < with_data_.size(); ++j) {
+    const int k = with_data_[j];
+    const double inv_q = 1 / s_.buoys[k].data_bits;
+    for (int n = 0; n < S_; ++n) {
+      const Jet2d r = rate_jet(s_.params, x + q(n), s_.buoys[k].position);
+      jac.add(data_row(j), tau(n, k), r.v * inv_q);
+      jac.add(data_row(j), q(n), x[tau(n, k)] * r.g[0] * inv_q);
+      jac.add(data_row(j), q(n) + 1, x[tau(n, k)] * r.g[1] * inv_q);
+    }
+    jac.add(data_row(j), e_index(), 1);
+  }
+  for (int i = 0; i < 2; ++i) {
+    if (s_.boundary.closed)
+      jac.add(closure_q_row() + i, q(S_) + i, 1), jac.add(closure_q_row() + i, q(0) + i, -1);
+    if (s_.boundary.ties_velocities())
+      jac.add(closure_v_row() + i, v(S_) + i, 1), jac.add(closure_v_row() + i, v(0) + i, -1);
+  }
+}
+
+void NlpProblem::hessian(const double* x, double sigma, const double* lambda,
+                         TripletSink& hess) const {
+  const double h = x[h_index()];
+  const int hi = h_index();
+  double hh = 0;  // the (T, T) entry gathers terms from every slot
+  for (int n = 0; n < S_; ++n) {
+    const double* an = x + a(n);
+    const double* l = lambda + 7 * n;
+    hess.add(hi, s_plus(n), sigma), hess.add(hi, s_minus(n), sigma);
+    for (int i = 0; i < 2; ++i) {
+      hess.add(hi, a(n) + i, -l[i] - l[2 + i] * h);  // velocity and position dynamics
+      hess.add(hi, v(n) + i, -l[2 + i]);
+      hh -= l[2 + i] * an[i];
+    }
+    const Jet5 p = power_jet(s_.params, x + v(n), an, h);
+    const int vars[5] = {v(n), v(n) + 1, a(n), a(n) + 1, hi};
+    for (int r = 0; r < 4; ++r)
+      for (int c = 0; c <= r; ++c) hess.add(vars[r], vars[c], -l[4] * p.h(r, c));
+    for (int c = 0; c < 4; ++c) hess.add(hi, vars[c], -l[4] * p.h(4, c));
+    hh -= l[4] * p.h(4, 4);
+    hess.add(a(n), a(n), 2 * l[6]), hess.add(a(n) + 1, a(n) + 1, 2 * l[6]);
+  }
+  hess.add(hi, hi, hh);
+  for (int n = 0; n < points(); ++n) {
+    const double ls = lambda[speed_row(n)];
+    hess.add(v(n), v(n), 2 * ls), hess.add(v(n) + 1, v(n) + 1, 2 * ls);
+  }
+  for (std::size_t j = 0; j < with_data_.size(); ++j) {
+    const int k = with_data_[j];
+    const double scale = lambda[data_row(j)] / s_.buoys[k].data_bits;
+    for (int n = 0; n < S_; ++n) {
+      const Jet2d r = rate_jet(s_.params, x + q(n), s_.buoys[k].position);
+      const double t = x[tau(n, k)];
+      hess.add(q(n), q(n), scale * t * r.h(0, 0));
+      hess.add(q(n) + 1, q(n), scale * t * r.h(1, 0));
+      hess.add(q(n) + 1, q(n) + 1, scale * t * r.h(1, 1));
+      hess.add(tau(n, k), q(n), scale * r.g[0]);
+      hess.add(tau(n, k), q(n) + 1, scale * r.g[1]);
+    }
+  }
+}
+
+Trajectory NlpProblem::trajectory_of(const std::vector<double>& x) const {
+  Trajectory t;
+  t.slot_s = x[h_index()];
+  for (int n = 0; n < points(); ++n) {
+    t.q.emplace_back(x[q(n)], x[q(n) + 1]);
+    t.v.emplace_back(x[v(n)], x[v(n) + 1]);
+  }
+  for (int n = 0; n < S_; ++n) t.a.emplace_back(x[a(n)], x[a(n) + 1]);
+  return t;
+}
+
+Schedule NlpProblem::schedule_of(const std::vector<double>& x) const {
+  Schedule s;
+  s.tau = Eigen::MatrixXd::Zero(S_, K_);
+  for (int n = 0; n < S_; ++n)
+    for (int k = 0; k < K_; ++k) s.tau(n, k) = x[tau(n, k)];
+  return s;
+}
+
+}  // namespace buoyplan::internal

@@ -1,0 +1,301 @@
+#include "solver/internal/sca_subproblem.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "solver/internal/jet.h"
+
+namespace buoyplan::internal {
+namespace {
+
+constexpr double kInf = 2e19;
+using Jet5 = Jet2<5>;  // (vx, vy, y, ax, ay)
+
+// U = A |v|^3 + C / y + C |a|^2 / (g^2 y): convex for y > 0.
+template <class S>
+S power_bound(const Parameters& p, const S& vx, const S& vy, const S& y, const S& ax, const S& ay) {
+  using std::sqrt;
+  const S v2 = vx * vx + vy * vy;
+  return p.A * v2 * sqrt(v2) + p.C / y + p.C * (ax * ax + ay * ay) / (p.g * p.g * y);
+}
+
+Jet5 power_bound_jet(const Parameters& p, const double* v, double y, const double* a) {
+  return power_bound(p, Jet5::variable(v[0], 0), Jet5::variable(v[1], 1), Jet5::variable(y, 2),
+                     Jet5::variable(a[0], 3), Jet5::variable(a[1], 4));
+}
+
+double kinetic(const Parameters& p, const Vec2& v) { return 0.5 * p.mass_kg * v.squaredNorm(); }
+
+double least_power(const Parameters& p, const Vec2& wind) {
+  return min_level_flight_power(p, min_airspeed(p, wind), p.v_max);
+}
+
+// The braking excess at the tight point: max(0, -P_min T - (K[n+1] - K[n])).
+double braking(const Parameters& p, double p_min, double slot, const Vec2& v, const Vec2& v_next) {
+  return std::max(0.0, -p_min * slot + kinetic(p, v) - kinetic(p, v_next));
+}
+
+}  // namespace
+
+double sca_energy_bound(const Parameters& p, const Vec2& wind, const Trajectory& t) {
+  const double p_min = least_power(p, wind);
+  double sum = kinetic(p, t.v.back()) - kinetic(p, t.v.front());
+  for (int n = 0; n < t.num_slots(); ++n) {
+    const Vec2& v = t.v[n];
+    sum += t.slot_s * power_bound(p, v.x(), v.y(), v.norm(), t.a[n].x(), t.a[n].y()) +
+           2 * braking(p, p_min, t.slot_s, v, t.v[n + 1]);
+  }
+  return sum;
+}
+
+ScaSubproblem::ScaSubproblem(FlightSetup setup)
+    : s_(std::move(setup)), S_(s_.slots()), K_(s_.num_buoys()), T_(s_.initial.slot_s),
+      p_min_(least_power(s_.params, s_.wind)) {
+  for (int k = 0; k < K_; ++k)
+    if (s_.buoys[k].data_bits > 0) with_data_.push_back(k);
+  const Parameters& p = s_.params;
+  const double h2 = p.altitude_m * p.altitude_m, g0 = p.snr_ref_linear();
+  d2_ref_.resize(S_ * K_), beta_.resize(S_ * K_), r_ref_.resize(S_ * K_);
+  for (int n = 0; n < S_; ++n)
+    for (int k = 0; k < K_; ++k) {
+      const double d2 = (s_.initial.q[n] - s_.buoys[k].position).squaredNorm();
+      d2_ref_[n * K_ + k] = d2;
+      beta_[n * K_ + k] = g0 / (std::log(2.0) * (h2 + d2) * (h2 + d2 + g0));
+      r_ref_[n * K_ + k] = rate_at_squared_distance(p, d2) / p.bandwidth_hz;
+    }
+}
+
+int ScaSubproblem::num_constraints() const {
+  return closure_row() + (s_.boundary.closed ? 2 : 0) + (s_.boundary.ties_velocities() ? 2 : 0);
+}
+
+double ScaSubproblem::kinetic_tangent(int n, const Vec2& v) const {
+  const Vec2& vj = s_.initial.v[n];
+  return 0.5 * s_.params.mass_kg * (vj.squaredNorm() + 2 * vj.dot(v - vj));
+}
+
+void ScaSubproblem::bounds(double* xl, double* xu, double* gl, double* gu) const {
+  const Parameters& p = s_.params;
+  const double v_min = min_airspeed(p, s_.wind);
+  auto set = [&](int i, double lo, double hi) { xl[i] = lo; xu[i] = hi; };
+  auto fix2 = [&](int i, const Vec2& value) { set(i, value.x(), value.x()); set(i + 1, value.y(), value.y()); };
+  for (int n = 0; n < points(); ++n) {
+    set(q(n), -kInf, kInf), set(q(n) + 1, -kInf, kInf);
+    set(v(n), -p.v_max, p.v_max), set(v(n) + 1, -p.v_max, p.v_max);
+    set(y(n), v_min, p.v_max);
+  }
+  const Boundary& b = s_.boundary;
+  if (b.start) fix2(q(0), *b.start);
+  if (b.end) fix2(q(S_), *b.end);
+  if (b.start_velocity) fix2(v(0), *b.start_velocity);
+  if (b.end_velocity) fix2(v(S_), *b.end_velocity);
+  for (int n = 0; n < S_; ++n) {
+    set(a(n), -p.a_max, p.a_max), set(a(n) + 1, -p.a_max, p.a_max);
+    set(r(n), 0, kInf);
+  }
+  set(e_index(), 0, 1);
+
+  for (int row = 0; row < num_constraints(); ++row) gl[row] = gu[row] = 0;
+  for (int n = 0; n < S_; ++n) {
+    gl[6 * n + 4] = -kInf, gu[6 * n + 4] = p.a_max * p.a_max;
+    gu[6 * n + 5] = kInf;  // braking: r - (bound) >= 0
+  }
+  for (int n = 0; n < points(); ++n) {
+    gl[slack_row(n)] = -kInf;  // y^2 - lin(|v|^2) <= 0
+    gl[slack_row(n) + 1] = -kInf, gu[slack_row(n) + 1] = p.v_max * p.v_max;
+  }
+  for (std::size_t j = 0; j < with_data_.size(); ++j) gl[data_row(j)] = 1, gu[data_row(j)] = kInf;
+}
+
+void ScaSubproblem::starting_point(double* x) const {
+  const Trajectory& t = s_.initial;
+  const double v_min = min_airspeed(s_.params, s_.wind);
+  for (int n = 0; n < points(); ++n) {
+    x[q(n)] = t.q[n].x(), x[q(n) + 1] = t.q[n].y();
+    x[v(n)] = t.v[n].x(), x[v(n) + 1] = t.v[n].y();
+    x[y(n)] = std::clamp(t.v[n].norm(), v_min, s_.params.v_max);
+  }
+  for (int n = 0; n < S_; ++n) {
+    x[a(n)] = t.a[n].x(), x[a(n) + 1] = t.a[n].y();
+    x[r(n)] = braking(s_.params, p_min_, T_, t.v[n], t.v[n + 1]);
+  }
+  double min_ratio = 1;
+  for (int k : with_data_) {
+    double bits = 0;
+    for (int n = 0; n < S_; ++n) bits += s_.schedule.tau(n, k) * r_ref_[n * K_ + k] * s_.params.bandwidth_hz;
+    min_ratio = std::min(min_ratio, bits / s_.buoys[k].data_bits);
+  }
+  x[e_index()] = std::clamp(1.0 - min_ratio, 0.0, 1.0);
+}
+
+void ScaSubproblem::variable_scaling(double* sc) const {
+  for (int n = 0; n < points(); ++n) {
+    sc[q(n)] = sc[q(n) + 1] = 1 / FlightSetup::kPosition;
+    sc[v(n)] = sc[v(n) + 1] = sc[y(n)] = 1 / FlightSetup::kSpeed;
+  }
+  for (int n = 0; n < S_; ++n) {
+    sc[a(n)] = sc[a(n) + 1] = 1;
+    sc[r(n)] = 1 / (FlightSetup::kPower * T_);
+  }
+  sc[e_index()] = 1;
+}
+
+double ScaSubproblem::objective_scaling() const {
+  return 1 / (FlightSetup::kPower * s_.initial.duration_s());
+}
+
+void ScaSubproblem::constraint_scaling(double* c) const {
+  for (int n = 0; n < S_; ++n) {
+    c[6 * n] = c[6 * n + 1] = 1 / FlightSetup::kSpeed;
+    c[6 * n + 2] = c[6 * n + 3] = 1 / FlightSetup::kPosition;
+    c[6 * n + 4] = 1 / (s_.params.a_max * s_.params.a_max);
+    c[6 * n + 5] = 1 / (FlightSetup::kPower * T_);
+  }
+  for (int n = 0; n < points(); ++n) c[slack_row(n)] = c[slack_row(n) + 1] = 1e-3;
+  for (std::size_t j = 0; j < with_data_.size(); ++j) c[data_row(j)] = 1;
+  for (int i = 0; i < 2; ++i) {
+    if (s_.boundary.closed) c[closure_q_row() + i] = 1 / FlightSetup::kPosition;
+    if (s_.boundary.ties_velocities()) c[closure_v_row() + i] = 1 / FlightSetup::kSpeed;
+  }
+}
+
+double ScaSubproblem::objective(const double* x) const {
+  const Parameters& p = s_.params;
+  double sum = 0;
+  for (int n = 0; n < S_; ++n)
+    sum += T_ * power_bound(p, x[v(n)], x[v(n) + 1], x[y(n)], x[a(n)], x[a(n) + 1]) + 2 * x[r(n)];
+  const Vec2 v0(x[v(0)], x[v(0) + 1]), vend(x[v(S_)], x[v(S_) + 1]);
+  return sum + kinetic(p, vend) - kinetic_tangent(0, v0) + s_.penalty_J * x[e_index()];
+}
+
+void ScaSubproblem::gradient(const double* x, double* g) const {
+  std::fill(g, g + num_variables(), 0.0);
+  for (int n = 0; n < S_; ++n) {
+    const Jet5 f = power_bound_jet(s_.params, x + v(n), x[y(n)], x + a(n));
+    g[v(n)] += T_ * f.g[0], g[v(n) + 1] += T_ * f.g[1], g[y(n)] += T_ * f.g[2];
+    g[a(n)] += T_ * f.g[3], g[a(n) + 1] += T_ * f.g[4];
+    g[r(n)] = 2;
+  }
+  const double m = s_.params.mass_kg;
+  const Vec2& vj = s_.initial.v.front();
+  g[v(0)] -= m * vj.x(), g[v(0) + 1] -= m * vj.y();
+  g[v(S_)] += m * x[v(S_)], g[v(S_) + 1] += m * x[v(S_) + 1];
+  g[e_index()] = s_.penalty_J;
+}
+
+void ScaSubproblem::constraints(const double* x, double* g) const {
+  const Vec2& w = s_.wind;
+  const Parameters& p = s_.params;
+  for (int n = 0; n < S_; ++n) {
+    const double* an = x + a(n);
+    for (int i = 0; i < 2; ++i) {
+      g[6 * n + i] = x[v(n + 1) + i] - x[v(n) + i] - an[i] * T_;
+      g[6 * n + 2 + i] = x[q(n + 1) + i] - x[q(n) + i] - (x[v(n) + i] + w[i]) * T_ - 0.5 * an[i] * T_ * T_;
+    }
+    g[6 * n + 4] = an[0] * an[0] + an[1] * an[1];
+    const Vec2 vn(x[v(n)], x[v(n) + 1]), vnext(x[v(n + 1)], x[v(n + 1) + 1]);
+    g[6 * n + 5] = x[r(n)] + p_min_ * T_ - kinetic(p, vn) + kinetic_tangent(n + 1, vnext);
+  }
+  for (int n = 0; n < points(); ++n) {
+    const Vec2 vn(x[v(n)], x[v(n) + 1]), vj = s_.initial.v[n];
+    g[slack_row(n)] = x[y(n)] * x[y(n)] - vj.squaredNorm() - 2 * vj.dot(vn - vj);
+    g[slack_row(n) + 1] = vn.squaredNorm();
+  }
+  for (std::size_t j = 0; j < with_data_.size(); ++j) {
+    const int k = with_data_[j];
+    double ratio = 0;
+    for (int n = 0; n < S_; ++n) {
+      const int i = n * K_ + k;
+      const double d2 = (Vec2(x[q(n)], x[q(n) + 1]) - s_.buoys[k].position).squaredNorm();
+      ratio += s_.schedule.tau(n, k) * (r_ref_[i] - beta_[i] * (d2 - d2_ref_[i]));
+    }
+    g[data_row(j)] = ratio * p.bandwidth_hz / s_.buoys[k].data_bits + x[e_index()];
+  }
+  for (int i = 0; i < 2; ++i) {
+    if (s_.boundary.closed) g[closure_q_row() + i] = x[q(S_) + i] - x[q(0) + i];
+    if (s_.boundary.ties_velocities()) g[closure_v_row() + i] = x[v(S_) + i] - x[v(0) + i];
+  }
+}
+
+void ScaSubproblem::jacobian(const double* x, TripletSink& jac) const {
+  const double m = s_.params.mass_kg;
+  for (int n = 0; n < S_; ++n) {
+    for (int i = 0; i < 2; ++i) {
+      const int rv = 6 * n + i, rq = 6 * n + 2 + i;
+      jac.add(rv, v(n + 1) + i, 1), jac.add(rv, v(n) + i, -1), jac.add(rv, a(n) + i, -T_);
+      jac.add(rq, q(n + 1) + i, 1), jac.add(rq, q(n) + i, -1), jac.add(rq, v(n) + i, -T_);
+      jac.add(rq, a(n) + i, -0.5 * T_ * T_);
+    }
+    jac.add(6 * n + 4, a(n), 2 * x[a(n)]), jac.add(6 * n + 4, a(n) + 1, 2 * x[a(n) + 1]);
+    const int rb = 6 * n + 5;
+    const Vec2& vj_next = s_.initial.v[n + 1];
+    jac.add(rb, r(n), 1);
+    jac.add(rb, v(n), -m * x[v(n)]), jac.add(rb, v(n) + 1, -m * x[v(n) + 1]);
+    jac.add(rb, v(n + 1), m * vj_next.x()), jac.add(rb, v(n + 1) + 1, m * vj_next.y());
+  }
+  for (int n = 0; n < points(); ++n) {
+    const Vec2& vj = s_.initial.v[n];
+    jac.add(slack_row(n), y(n), 2 * x[y(n)]);
+    jac.add(slack_row(n), v(n), -2 * vj.x()), jac.add(slack_row(n), v(n) + 1, -2 * vj.y());
+    jac.add(slack_row(n) + 1, v(n), 2 * x[v(n)]), jac.add(slack_row(n) + 1, v(n) + 1, 2 * x[v(n) + 1]);
+  }
+  for (std::size_t j = 0; j < with_data_.size(); ++j) {
+    const int k = with_data_[j];
+    const double scale = s_.params.bandwidth_hz / s_.buoys[k].data_bits;
+    const Vec2& b = s_.buoys[k].position;
+    for (int n = 0; n < S_; ++n) {
+      const double c = -2 * scale * s_.schedule.tau(n, k) * beta_[n * K_ + k];
+      jac.add(data_row(j), q(n), c * (x[q(n)] - b.x()));
+      jac.add(data_row(j), q(n) + 1, c * (x[q(n) + 1] - b.y()));
+    }
+    jac.add(data_row(j), e_index(), 1);
+  }
+  for (int i = 0; i < 2; ++i) {
+    if (s_.boundary.closed)
+      jac.add(closure_q_row() + i, q(S_) + i, 1), jac.add(closure_q_row() + i, q(0) + i, -1);
+    if (s_.boundary.ties_velocities())
+      jac.add(closure_v_row() + i, v(S_) + i, 1), jac.add(closure_v_row() + i, v(0) + i, -1);
+  }
+}
+
+void ScaSubproblem::hessian(const double* x, double sigma, const double* lambda,
+                            TripletSink& hess) const {
+  const double m = s_.params.mass_kg;
+  for (int n = 0; n < S_; ++n) {
+    const Jet5 f = power_bound_jet(s_.params, x + v(n), x[y(n)], x + a(n));
+    const int vars[5] = {v(n), v(n) + 1, y(n), a(n), a(n) + 1};
+    for (int row = 0; row < 5; ++row)
+      for (int col = 0; col <= row; ++col) hess.add(vars[row], vars[col], sigma * T_ * f.h(row, col));
+    for (int i = 0; i < 2; ++i) {
+      hess.add(a(n) + i, a(n) + i, 2 * lambda[6 * n + 4]);
+      hess.add(v(n) + i, v(n) + i, -m * lambda[6 * n + 5]);  // braking row: -K(v[n])
+    }
+  }
+  hess.add(v(S_), v(S_), sigma * m), hess.add(v(S_) + 1, v(S_) + 1, sigma * m);
+  for (int n = 0; n < points(); ++n) {
+    hess.add(y(n), y(n), 2 * lambda[slack_row(n)]);
+    const double l = lambda[slack_row(n) + 1];
+    hess.add(v(n), v(n), 2 * l), hess.add(v(n) + 1, v(n) + 1, 2 * l);
+  }
+  for (std::size_t j = 0; j < with_data_.size(); ++j) {
+    const int k = with_data_[j];
+    const double scale = lambda[data_row(j)] * s_.params.bandwidth_hz / s_.buoys[k].data_bits;
+    for (int n = 0; n < S_; ++n) {
+      const double c = -2 * scale * s_.schedule.tau(n, k) * beta_[n * K_ + k];
+      hess.add(q(n), q(n), c), hess.add(q(n) + 1, q(n) + 1, c);
+    }
+  }
+}
+
+Trajectory ScaSubproblem::trajectory_of(const std::vector<double>& x) const {
+  Trajectory t;
+  t.slot_s = T_;
+  for (int n = 0; n < points(); ++n) {
+    t.q.emplace_back(x[q(n)], x[q(n) + 1]);
+    t.v.emplace_back(x[v(n)], x[v(n) + 1]);
+  }
+  for (int n = 0; n < S_; ++n) t.a.emplace_back(x[a(n)], x[a(n) + 1]);
+  return t;
+}
+
+}  // namespace buoyplan::internal

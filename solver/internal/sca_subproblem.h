@@ -1,0 +1,83 @@
+// The convex subproblem of one SCA step around a local point (q_j, v_j), TDMA times fixed.
+//
+// Scheduling: the paper and its cited SCA work alternate (block coordinate descent). Each
+// SCA step first re-solves the TDMA LP on the current trajectory (max-min data ratio), then
+// solves this subproblem with those tau fixed. With tau fixed, the data rows are concave in
+// q, so the subproblem is convex and one Ipopt solve finds its global optimum; the current
+// point stays feasible, so the upper bound below can only fall from step to step.
+//
+// Energy upper bound. Zeng & Zhang (2017) bound the aerodynamic power with a speed slack
+// y[n] <= |v[n]| and drop the -(a.v)^2 term:
+//   U[n] = A |v|^3 + C / y + C |a|^2 / (g^2 y),   y^2 <= |v_j|^2 + 2 v_j.(v - v_j), V* <= y,
+// and let the kinetic terms telescope: sum_n m a.v_mid T = K[N+1] - K[0], K = m |v|^2 / 2.
+// That ignores the paper's absolute value: braking would look free, and SCA plans brake
+// hard (measured: 10.3 kJ bound, 16.4 kJ exact). So we add what |.| costs, using
+// |P| = P + 2 max(0, -P) and, per slot, the exact identity m a.v_mid T = K[n+1] - K[n]:
+//   minimise  sum_n (U[n] T + 2 r[n]) + K[N+1] - lin K[0]
+//   r[n] >= 0,  r[n] >= -P_min T + K[n] - lin K[n+1]   (>= max(0, -P[n] T); P_aero >= P_min)
+// where lin K is the tangent of K at v_j (K is convex, so -lin K >= -K). The braking rows
+// only bind where the UAV brakes harder than drag alone would slow it; elsewhere r = 0 and
+// the kinetic terms telescope as in the cited work. (A per-slot epigraph of |P| everywhere
+// would add m/2 |v - v_j|^2 to every slot: a proximal term that made SCA crawl.)
+// Every bound is tight or conservative: the objective >= the exact energy at every iterate.
+// Rate lower bound (MODEL.md): R >= B [log2(1 + g0/(H^2 + d_j^2)) - beta_j (|q-b|^2 - d_j^2)].
+#pragma once
+
+#include "solver/internal/flight_setup.h"
+#include "solver/internal/sparse_nlp.h"
+
+namespace buoyplan::internal {
+
+// The SCA objective at a trajectory, with y = |v| (the bound's tight value), no penalty.
+double sca_energy_bound(const Parameters& p, const Vec2& wind, const Trajectory& t);
+
+class ScaSubproblem final : public SparseNlp {
+ public:
+  explicit ScaSubproblem(FlightSetup setup);
+
+  int num_variables() const override { return e_index() + 1; }
+  int num_constraints() const override;
+  void bounds(double* xl, double* xu, double* gl, double* gu) const override;
+  void starting_point(double* x) const override;
+  void variable_scaling(double* s) const override;
+  double objective_scaling() const override;
+  void constraint_scaling(double* c) const override;
+  double objective(const double* x) const override;
+  void gradient(const double* x, double* g) const override;
+  void constraints(const double* x, double* g) const override;
+  void jacobian(const double* x, TripletSink& jac) const override;
+  void hessian(const double* x, double sigma, const double* lambda,
+               TripletSink& hess) const override;
+
+  Trajectory trajectory_of(const std::vector<double>& x) const;
+  double shortfall_of(const std::vector<double>& x) const { return x[e_index()]; }
+
+ private:
+  int points() const { return S_ + 1; }
+  int q(int n) const { return 5 * n; }
+  int v(int n) const { return 5 * n + 2; }
+  int y(int n) const { return 5 * n + 4; }
+  int a(int n) const { return 5 * points() + 3 * n; }
+  int r(int n) const { return a(n) + 2; }
+  int e_index() const { return a(S_); }
+  // Rows: 6 per slot (velocity 2, position 2, acceleration, braking),
+  // 2 per point (speed slack,
+  // V_max), one data row per buoy with data, closure rows: q for a closed lap, v when the
+  // boundary ties the end velocities.
+  int slack_row(int n) const { return 6 * S_ + 2 * n; }
+  int data_row(int j) const { return 6 * S_ + 2 * points() + j; }
+  int closure_row() const { return data_row(static_cast<int>(with_data_.size())); }
+  int closure_q_row() const { return closure_row(); }  // only for a closed lap
+  int closure_v_row() const { return closure_row() + (s_.boundary.closed ? 2 : 0); }
+
+  double kinetic_tangent(int n, const Vec2& v) const;  // tangent of K at v_j[n]
+
+  FlightSetup s_;
+  int S_, K_;
+  double T_;
+  double p_min_;  // least aerodynamic power over [V*, V_max]
+  std::vector<int> with_data_;
+  std::vector<double> d2_ref_, beta_, r_ref_;  // per (n, k): d_j^2, beta_j, R(d_j^2) / B
+};
+
+}  // namespace buoyplan::internal

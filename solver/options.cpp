@@ -1,0 +1,70 @@
+#include "solver/options.h"
+
+#include <cmath>
+#include <sstream>
+
+#include "solver/plan.h"
+
+namespace buoyplan {
+
+const char* to_string(Method method) { return method == Method::kSca ? "sca" : "nlp"; }
+
+const char* to_string(Termination t) {
+  switch (t) {
+    case Termination::kConverged: return "converged";
+    case Termination::kIterationLimit: return "iteration_limit";
+    case Termination::kTimeLimit: return "time_limit";
+    case Termination::kCancelled: return "cancelled";
+    case Termination::kInfeasible: return "infeasible";
+    case Termination::kFailure: return "failure";
+  }
+  return "failure";
+}
+
+const char* to_string(PlanStatus status) {
+  switch (status) {
+    case PlanStatus::kOptimal: return "optimal";
+    case PlanStatus::kFeasible: return "feasible";
+    case PlanStatus::kInfeasible: return "infeasible";
+    case PlanStatus::kTimeLimit: return "time_limit";
+    case PlanStatus::kCancelled: return "cancelled";
+  }
+  return "infeasible";
+}
+
+bool SolverOptions::IsValid(std::string* error) const {
+  auto fail = [error](const char* message) {
+    if (error) *error = message;
+    return false;
+  };
+  if (max_iterations < 1 || max_iterations > 100000)
+    return fail("max_iterations must be an integer in [1, 100000]");
+  if (!(std::isfinite(time_limit_s) && time_limit_s > 0))
+    return fail("time_limit_s must be a positive finite number");
+  if (!(std::isfinite(sca_tolerance) && sca_tolerance > 0 && sca_tolerance < 1))
+    return fail("sca_tolerance must be in (0, 1)");
+  if (duration_search_evaluations < 1 || duration_search_evaluations > 50)
+    return fail("duration_search_evaluations must be an integer in [1, 50]");
+  return true;
+}
+
+std::string Summary::BriefReport() const {
+  std::ostringstream s;
+  s << "buoyplan " << to_string(method) << ": " << to_string(termination) << ", " << iterations
+    << " iterations (" << inner_iterations << " Ipopt iterations in " << ipopt_solves
+    << " solves), " << wall_s << " s";
+  if (!message.empty()) s << ": " << message;
+  return s.str();
+}
+
+std::string Summary::FullReport() const {
+  std::ostringstream s;
+  s << BriefReport() << "\nraw status: " << raw_status << "\n";
+  s << "iteration  objective  infeasibility  energy_J  elapsed_s\n";
+  for (const IterationRecord& r : records)
+    s << r.iteration << "  " << r.objective << "  " << r.infeasibility << "  " << r.energy_J
+      << "  " << r.elapsed_s << "\n";
+  return s.str();
+}
+
+}  // namespace buoyplan

@@ -1,0 +1,74 @@
+// How the solver runs (SolverOptions) and what it reports of a run (Summary).
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace buoyplan {
+
+enum class Method {
+  kSca,  // the paper's successive convex approximation
+  kNlp,  // Ipopt on the exact non-convex problem (P): our addition
+};
+const char* to_string(Method method);
+
+struct SolverOptions {
+  Method method = Method::kNlp;
+  int max_iterations = 200;      // SCA iterations, or Ipopt iterations for nlp
+  double time_limit_s = 60.0;    // wall clock, whole solve
+  double sca_tolerance = 1e-4;   // stop on relative energy change below this
+  int duration_search_evaluations = 8;  // golden-section steps on T (sca, free duration)
+
+  bool IsValid(std::string* error) const;
+};
+
+// Tolerances under which the evaluator calls a plan feasible, per constraint unit.
+struct Tolerances {
+  double position_m = 1e-3;
+  double velocity_mps = 1e-3;
+  double acceleration_mps2 = 1e-3;
+  double time_s = 1e-6;
+  double throughput_relative = 1e-4;
+};
+
+// One record per iteration (an Ipopt iteration for nlp, an SCA step for sca).
+struct IterationRecord {
+  int iteration = 0;
+  double objective = 0;       // the method's own objective (upper bound for sca)
+  double infeasibility = 0;   // Ipopt's primal infeasibility, or the SCA data shortfall
+  double energy_J = 0;        // exact energy of the iterate when known, else NaN
+  double elapsed_s = 0;
+};
+
+// Generic outcome of one run, with the raw Ipopt detail kept alongside.
+enum class Termination { kConverged, kIterationLimit, kTimeLimit, kCancelled, kInfeasible,
+                         kFailure };
+const char* to_string(Termination t);
+
+struct Summary {
+  Method method = Method::kNlp;
+  Termination termination = Termination::kFailure;
+  std::string message;             // one line, human-readable
+  std::string raw_status;          // Ipopt's last ApplicationReturnStatus, by name
+  int iterations = 0;              // outer iterations (SCA steps, or Ipopt iterations)
+  int inner_iterations = 0;        // Ipopt iterations summed over every solve
+  int ipopt_solves = 0;
+  double wall_s = 0;
+  std::vector<IterationRecord> records;
+  std::vector<double> energy_history;  // exact energy of every accepted iterate (sca)
+
+  std::string BriefReport() const;
+  std::string FullReport() const;
+};
+
+// Progress of a long solve. Return false from the callback to cancel it.
+struct Progress {
+  std::string phase;   // "benchmark", "duration_search", "sca", "nlp"
+  int iteration = 0;
+  double best_energy_J = 0;  // NaN until a feasible iterate exists
+  double elapsed_s = 0;
+};
+using ProgressCallback = std::function<bool(const Progress&)>;
+
+}  // namespace buoyplan

@@ -1,0 +1,118 @@
+// Plain data shared by every layer: what a user asks (Scenario) and what buoyplan answers
+// (Plan). No behaviour lives here.
+#pragma once
+
+#include <Eigen/Core>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "solver/model.h"
+#include "solver/options.h"
+
+namespace buoyplan {
+
+struct Buoy {
+  std::string id;
+  Vec2 position = Vec2::Zero();
+  double data_bits = 0.0;  // Q_k, bits to collect
+};
+
+// One flight from start to end: problem (P) of the paper.
+struct TransitMission {
+  Vec2 start = Vec2::Zero();
+  Vec2 end = Vec2::Zero();
+  std::optional<double> duration_s;      // searched when absent
+  std::optional<Vec2> start_velocity;    // airspeed vectors; free when absent
+  std::optional<Vec2> end_velocity;
+};
+
+struct Scenario {
+  std::vector<Buoy> buoys;
+  Vec2 wind = Vec2::Zero();  // velocity of the air over the sea, m/s
+  TransitMission mission;
+  Parameters params;
+  SolverOptions solver;
+};
+
+// Points n = 0..N+1 at t = n * slot_s. q is the ground position, v the airspeed vector;
+// a[n] (n = 0..N) is the constant acceleration over slot n.
+struct Trajectory {
+  double slot_s = 0.0;
+  std::vector<Vec2> q, v;
+  std::vector<Vec2> a;
+
+  int num_slots() const { return static_cast<int>(a.size()); }  // N + 1
+  double duration_s() const { return slot_s * num_slots(); }
+};
+
+// tau(n, k): seconds of slot n given to buoy k (TDMA), n = 0..N.
+struct Schedule {
+  Eigen::MatrixXd tau;
+};
+
+// What the trajectory must meet at its ends: fixed points and velocities, or a closed lap.
+struct Boundary {
+  std::optional<Vec2> start, end;
+  std::optional<Vec2> start_velocity, end_velocity;
+  bool closed = false;  // q[N+1] = q[0] and v[N+1] = v[0]
+  // v[N+1] = v[0]: set when a transit leaves an end velocity free, so that no plan is paid
+  // for by kinetic energy it was handed at the start (see transit.h).
+  bool same_end_velocity = false;
+
+  bool ties_velocities() const { return closed || same_end_velocity; }
+};
+
+// The worst violation of each constraint of (P), in the constraint's own unit. 0 = met.
+struct Violations {
+  double position_dynamics_m = 0;   // |q[n+1] - q[n] - (v[n] + v_w) T - a T^2 / 2|
+  double velocity_dynamics_mps = 0; // |v[n+1] - v[n] - a[n] T|
+  double min_airspeed_mps = 0;      // V* - |v[n]|
+  double max_airspeed_mps = 0;      // |v[n]| - V_max
+  double max_acceleration_mps2 = 0; // |a[n]| - a_max
+  double tdma_s = 0;                // sum_k tau_k[n] - T
+  double negative_tau_s = 0;        // -tau_k[n]
+  double throughput_bits = 0;       // Q_k - collected_k
+  double throughput_relative = 0;   // (Q_k - collected_k) / Q_k
+  double boundary_m = 0;            // start/end position, or closure of q
+  double boundary_mps = 0;          // start/end velocity, or closure of v
+};
+
+// The one evaluator's verdict on a trajectory and schedule.
+struct Evaluation {
+  double energy_J = 0;               // exact: sum_n |P(v[n], a[n])| T
+  std::vector<double> collected_bits;
+  Violations violations;
+  double lower_bound_J = 0;          // P_min * duration + kinetic-energy change
+  double duration_s = 0;
+  bool feasible = false;             // every violation within Tolerances
+};
+
+enum class PlanStatus { kOptimal, kFeasible, kInfeasible, kTimeLimit, kCancelled };
+const char* to_string(PlanStatus status);
+
+// The paper's baseline: a straight line at the best constant airspeed.
+struct BenchmarkResult {
+  bool feasible = false;
+  double energy_J = 0;
+  double airspeed_mps = 0;
+  double ground_speed_mps = 0;
+  double duration_s = 0;
+  double capacity_bits = 0;  // the most the straight line can collect (least data ratio
+                             // over buoys times their data, at its slowest allowed speed)
+  std::string message;
+};
+
+struct Plan {
+  PlanStatus status = PlanStatus::kInfeasible;
+  std::string message;  // why, for anything but optimal
+  Trajectory trajectory;
+  Schedule schedule;
+  Evaluation evaluation;
+  BenchmarkResult benchmark;
+  Summary summary;
+  Parameters params;  // effective, after defaults
+  std::string version = BUOYPLAN_VERSION;
+};
+
+}  // namespace buoyplan

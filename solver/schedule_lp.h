@@ -1,0 +1,24 @@
+// TDMA time allocation for a fixed trajectory: the paper's "linear programming" step.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "solver/plan.h"
+
+namespace buoyplan {
+
+struct ScheduleResult {
+  bool feasible = false;  // every buoy's data fits: min_ratio >= 1
+  double min_ratio = 0;   // max over schedules of min_k collected_k / Q_k
+  Schedule schedule;      // the schedule reaching min_ratio
+  std::string raw_status;
+};
+
+// Finds tau_k[n] >= 0 with sum_k tau_k[n] <= slot_s that maximises the smallest ratio of
+// collected to required bits over the buoys (buoys needing no data are left out of the
+// minimum). points holds q[0..N], one per slot. One LP, solved by Ipopt, for any K.
+ScheduleResult schedule_lp(const std::vector<Buoy>& buoys, const Parameters& params,
+                           const std::vector<Vec2>& points, double slot_s);
+
+}  // namespace buoyplan

@@ -1,0 +1,128 @@
+#!/usr/bin/env bash
+# End-to-end checks of the buoyplan command line: exit codes, error messages naming JSON
+# pointers, and a solve whose plan the check command accepts.
+#   BUOYPLAN=path/to/buoyplan bash tests/cli_test.sh SOURCE_DIR
+set -u
+
+src=${1:?usage: BUOYPLAN=path/to/buoyplan bash tests/cli_test.sh SOURCE_DIR}
+bin=${BUOYPLAN:?set BUOYPLAN to the buoyplan binary}
+example="$src/examples/chain_calm_200M.json"
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+
+passed=0
+failed=0
+pass() { passed=$((passed + 1)); echo "ok   $1"; }
+fail() { failed=$((failed + 1)); echo "FAIL $1"; sed 's/^/     stderr: /' "$work/err" | head -5; }
+
+# run CMD...: runs it with stdout in $work/out and stderr in $work/err; sets $code.
+run() { "$@" >"$work/out" 2>"$work/err"; code=$?; }
+
+# expect NAME CODE [STDERR_TEXT]: the last run exited with CODE (and said STDERR_TEXT).
+expect() {
+  local name=$1 want=$2 text=${3:-}
+  if [ "$code" -ne "$want" ]; then
+    fail "$name (exit $code, expected $want)"
+  elif [ -n "$text" ] && ! grep -qF -- "$text" "$work/err"; then
+    fail "$name (stderr lacks: $text)"
+  else
+    pass "$name"
+  fi
+}
+
+# py NAME SCRIPT FILE...: a python3 assertion script over JSON files (sys.argv[1:]).
+py() {
+  local name=$1 script=$2
+  shift 2
+  if python3 -c "import json, sys
+docs = [json.load(open(f)) for f in sys.argv[1:]]
+$script" "$@" 2>"$work/err"; then pass "$name"; else fail "$name"; fi
+}
+
+# --- command line ------------------------------------------------------------------------
+run "$bin" --help
+expect "--help exits 0" 0
+grep -q "buoyplan solve" "$work/out" && pass "--help shows usage" || fail "--help shows usage"
+run "$bin" --version
+expect "--version exits 0" 0
+run "$bin"
+expect "no command exits 2" 2 "no command"
+run "$bin" fly
+expect "unknown command exits 2" 2 "unknown command"
+run "$bin" solve
+expect "solve without a file exits 2" 2
+run "$bin" serve
+expect "serve is not implemented yet" 2 "serve: not implemented yet"
+
+# --- bad input ---------------------------------------------------------------------------
+cat >"$work/bad_position.json" <<'EOF'
+{"buoys": [{"position": [0, 0, 5], "data_bits": 2e8}],
+ "mission": {"type": "transit", "start": [-600, 0], "end": [600, 0]}}
+EOF
+run "$bin" solve "$work/bad_position.json"
+expect "3-element position names its pointer" 2 \
+  "error: /buoys/0/position: must be an array of 2 numbers"
+
+cat >"$work/many_bad.json" <<'EOF'
+{"buoys": [{"position": [0, 0], "data_bits": -1}],
+ "mission": {"type": "transit", "start": [-600, 0], "end": [600, 0], "duration_s": 0},
+ "params": {"vmax": 90}}
+EOF
+run "$bin" solve "$work/many_bad.json"
+expect "negative data_bits reported" 2 "/buoys/0/data_bits"
+grep -qF "/mission/duration_s" "$work/err" && grep -qF "/params/vmax" "$work/err" &&
+  pass "every bad field reported" || fail "every bad field reported"
+
+printf '{"buoys": [' >"$work/malformed.json"
+run "$bin" solve "$work/malformed.json"
+expect "malformed JSON exits 2" 2 "malformed JSON"
+run "$bin" solve - <"$work/bad_position.json"
+expect "stdin scenario is read" 2 "/buoys/0/position"
+run "$bin" solve "$work/no_such_file.json"
+expect "missing file exits 2" 2 "cannot read"
+
+# --- solve, then check -------------------------------------------------------------------
+run "$bin" solve "$example" -o "$work/plan.json" --progress
+expect "solve of the example exits 0" 0
+cp "$work/err" "$work/progress.txt"
+py "the plan has a status, an energy and the mission's end points" '
+p = docs[0]
+assert p["status"] in ("optimal", "feasible", "time_limit"), p["status"]
+assert p["energy_J"] >= 0 and p["violations"]["feasible"] is True
+t = p["trajectory"]
+assert len(t) == len(p["schedule"]) + 1 >= 2
+near = lambda point, x, y: abs(point["x"] - x) < 1e-3 and abs(point["y"] - y) < 1e-3
+assert near(t[0], -600, 0) and near(t[-1], 600, 0), (t[0], t[-1])
+' "$work/plan.json"
+if python3 -c "import json, sys
+lines = [json.loads(l) for l in open(sys.argv[1]) if l.strip()]
+assert lines and all(set(l) == {'phase', 'iteration', 'best_energy_J', 'elapsed_s'} for l in lines)
+" "$work/progress.txt" 2>"$work/err"; then
+  pass "--progress writes JSON lines"
+else
+  fail "--progress writes JSON lines"
+fi
+
+run "$bin" check "$example" "$work/plan.json"
+expect "check of the solved plan exits 0" 0
+cp "$work/out" "$work/evaluation.json"
+py "check agrees with the plan's energy" '
+p, e = docs
+assert e["feasible"] is True
+assert abs(e["energy_J"] - p["energy_J"]) <= 1e-9 * max(1.0, abs(p["energy_J"]))
+' "$work/plan.json" "$work/evaluation.json"
+
+python3 -c "import json, sys
+p = json.load(open(sys.argv[1])); p['trajectory'][1]['x'] += 50.0
+json.dump(p, open(sys.argv[2], 'w'))" "$work/plan.json" "$work/moved.json" 2>"$work/err"
+run "$bin" check "$example" "$work/moved.json"
+expect "check of a tampered plan exits 3" 3
+
+python3 -c "import json, sys
+p = json.load(open(sys.argv[1])); p['trajectory'][3]['vx'] = 'fast'
+json.dump(p, open(sys.argv[2], 'w'))" "$work/plan.json" "$work/typed.json" 2>"$work/err"
+run "$bin" check "$example" "$work/typed.json"
+expect "check of a broken plan names its pointer" 2 "/trajectory/3/vx"
+
+echo "$passed passed, $failed failed"
+[ "$failed" -eq 0 ]

@@ -1,0 +1,53 @@
+#include <doctest/doctest.h>
+
+#include "solver/schedule_lp.h"
+
+using namespace buoyplan;
+
+namespace {
+std::vector<Vec2> line_points(int count) {
+  std::vector<Vec2> points;
+  for (int n = 0; n < count; ++n) points.emplace_back(-600 + 15.0 * n, 0);
+  return points;
+}
+}  // namespace
+
+TEST_CASE("one buoy: the LP gives it every slot, and its ratio is capacity over demand") {
+  const Parameters p;
+  const auto points = line_points(80);
+  double capacity = 0;
+  for (const Vec2& q : points) capacity += 0.5 * rate(p, q, Vec2(0, 0));
+  const ScheduleResult r = schedule_lp({{"b1", Vec2(0, 0), capacity / 2}}, p, points, 0.5);
+  CHECK(r.feasible);
+  CHECK(r.min_ratio == doctest::Approx(2).epsilon(1e-6));
+  CHECK(r.schedule.tau.minCoeff() == doctest::Approx(0.5).epsilon(1e-6));
+
+  const ScheduleResult short_of = schedule_lp({{"b1", Vec2(0, 0), capacity * 1.25}}, p, points, 0.5);
+  CHECK_FALSE(short_of.feasible);
+  CHECK(short_of.min_ratio == doctest::Approx(0.8).epsilon(1e-6));
+}
+
+TEST_CASE("two buoys share the slots so that the worse-off one gets as much as possible") {
+  const Parameters p;
+  const auto points = line_points(80);
+  const std::vector<Buoy> buoys = {{"west", Vec2(-300, 0), 1e8}, {"east", Vec2(300, 0), 2e8}};
+  const ScheduleResult r = schedule_lp(buoys, p, points, 0.5);
+  REQUIRE(r.feasible);
+  double bits[2] = {0, 0};
+  for (int n = 0; n < 80; ++n) {
+    CHECK(r.schedule.tau.row(n).sum() <= 0.5 + 1e-12);
+    CHECK(r.schedule.tau.row(n).minCoeff() >= 0);
+    for (int k = 0; k < 2; ++k) bits[k] += r.schedule.tau(n, k) * rate(p, points[n], buoys[k].position);
+  }
+  // At the max-min optimum both ratios are equal (otherwise time could move to the worse).
+  CHECK(bits[0] / 1e8 == doctest::Approx(r.min_ratio).epsilon(1e-5));
+  CHECK(bits[1] / 2e8 == doctest::Approx(r.min_ratio).epsilon(1e-5));
+  // Each buoy is served mostly on its own side of the line.
+  CHECK(r.schedule.tau(5, 0) > r.schedule.tau(5, 1));
+  CHECK(r.schedule.tau(75, 1) > r.schedule.tau(75, 0));
+}
+
+TEST_CASE("a buoy with no data gets no minimum and does not block feasibility") {
+  const ScheduleResult r = schedule_lp({{"idle", Vec2(0, 0), 0}, {"b", Vec2(0, 0), 1e6}}, Parameters{}, line_points(10), 0.5);
+  CHECK(r.feasible);
+}

@@ -1,0 +1,19 @@
+// The paper's chain-like flight (Section V-A), shared by the solver tests.
+#pragma once
+
+#include "solver/plan.h"
+
+namespace buoyplan::testing {
+
+// One buoy at the origin, q0 = (-600, 0), qF = (600, 0). wind_x > 0 is a tailwind.
+inline Scenario chain_flight(double data_bits, double wind_x, Method method = Method::kNlp) {
+  Scenario s;
+  s.buoys = {{"b1", Vec2(0, 0), data_bits}};
+  s.wind = Vec2(wind_x, 0);
+  s.mission.start = Vec2(-600, 0);
+  s.mission.end = Vec2(600, 0);
+  s.solver.method = method;
+  return s;
+}
+
+}  // namespace buoyplan::testing

@@ -1,0 +1,166 @@
+// Problem (P), one flight, by both methods: feasible, better than the benchmark, honest.
+#include <doctest/doctest.h>
+
+#include <cmath>
+
+#include "solver/evaluate.h"
+#include "solver/internal/sca_subproblem.h"
+#include "solver/transit.h"
+#include "test_scenarios.h"
+
+using namespace buoyplan;
+using buoyplan::testing::chain_flight;
+
+namespace {
+
+// The evaluator's verdict, recomputed here from the plan's own trajectory and schedule.
+Evaluation recheck(const Scenario& s, const Plan& p) {
+  return evaluate(s.buoys, s.wind, s.params, boundary_of(s.mission), p.trajectory, p.schedule);
+}
+
+// SCA with the benchmark's duration and a bounded number of steps keeps the test short.
+Scenario sca_flight(double data_bits, double wind_x) {
+  Scenario s = chain_flight(data_bits, wind_x, Method::kSca);
+  s.solver.max_iterations = 25;
+  return s;
+}
+
+}  // namespace
+
+TEST_CASE("nlp beats the benchmark at 600 Mbit in calm air, tailwind and headwind") {
+  for (double wind : {0.0, 5.0, -5.0}) {
+    CAPTURE(wind);
+    const Scenario s = chain_flight(6e8, wind);
+    const Plan p = solve_transit(s);
+    CHECK(p.status == PlanStatus::kOptimal);
+    CHECK(p.evaluation.feasible);
+    CHECK(recheck(s, p).energy_J == doctest::Approx(p.evaluation.energy_J));
+    REQUIRE(p.benchmark.feasible);
+    CHECK(p.evaluation.energy_J < 0.9 * p.benchmark.energy_J);
+    CHECK(p.evaluation.energy_J > p.evaluation.lower_bound_J);
+    CHECK(p.evaluation.collected_bits[0] >= 6e8 * (1 - 1e-6));
+  }
+}
+
+TEST_CASE("sca beats the benchmark at 600 Mbit in all three winds, its bound never rising") {
+  for (double wind : {0.0, 5.0, -5.0}) {
+    CAPTURE(wind);
+    Scenario s = sca_flight(6e8, wind);
+    s.mission.duration_s = 86;  // near the benchmark's own duration in each wind
+    const Plan p = solve_transit(s);
+    CHECK(p.evaluation.feasible);
+    REQUIRE(p.benchmark.energy_J > 0);
+    const Plan free_line = solve_transit(chain_flight(6e8, wind));  // benchmark at its best speed
+    CHECK(p.evaluation.energy_J < free_line.benchmark.energy_J);
+    REQUIRE(p.summary.records.size() >= 3);
+    for (std::size_t i = 1; i < p.summary.records.size(); ++i) {
+      CAPTURE(i);
+      // The SCA objective (an upper bound on the exact energy) never rises...
+      CHECK(p.summary.records[i].objective <= p.summary.records[i - 1].objective * (1 + 1e-7));
+    }
+    for (const IterationRecord& r : p.summary.records) CHECK(r.energy_J <= r.objective * (1 + 1e-7));
+  }
+}
+
+TEST_CASE("the SCA bound with y = |v| is never below the exact energy, even when braking") {
+  Trajectory t;
+  t.slot_s = 0.5;
+  Vec2 q(0, 0), v(40, 0);
+  for (int n = 0; n < 40; ++n) {
+    const Vec2 a(n % 10 < 5 ? -4.0 : 3.0, n % 7 < 3 ? 2.0 : -1.0);  // hard braking slots
+    t.q.push_back(q), t.v.push_back(v), t.a.push_back(a);
+    q += v * 0.5 + 0.125 * a;
+    v += 0.5 * a;
+  }
+  t.q.push_back(q), t.v.push_back(v);
+  const Parameters p;
+  const Schedule none{Eigen::MatrixXd::Zero(40, 0)};
+  const double exact = evaluate({}, Vec2::Zero(), p, {}, t, none).energy_J;
+  CHECK(internal::sca_energy_bound(p, Vec2::Zero(), t) >= exact);
+}
+
+TEST_CASE("halving the slot changes the optimum energy by well under 1 %") {
+  Scenario coarse = chain_flight(6e8, 0);
+  Scenario fine = coarse;
+  fine.params.slot_s = 0.25;
+  const Plan a = solve_transit(coarse), b = solve_transit(fine);
+  REQUIRE(a.evaluation.feasible);
+  REQUIRE(b.evaluation.feasible);
+  CHECK(std::abs(a.evaluation.energy_J - b.evaluation.energy_J) < 0.005 * a.evaluation.energy_J);
+}
+
+TEST_CASE("a given duration is met exactly, with the slot stretched to fit") {
+  Scenario s = chain_flight(2e8, 0);
+  s.mission.duration_s = 40.1;
+  const Plan p = solve_transit(s);
+  CHECK(p.evaluation.feasible);
+  CHECK(p.trajectory.duration_s() == doctest::Approx(40.1));
+  CHECK(p.trajectory.num_slots() == 80);
+  CHECK(p.trajectory.slot_s == doctest::Approx(40.1 / 80));
+}
+
+TEST_CASE("given end velocities are met; a free one equals the other end's") {
+  Scenario s = chain_flight(4e8, 0);
+  s.mission.start_velocity = Vec2(30, 0);
+  s.mission.end_velocity = Vec2(20, 10);
+  const Plan p = solve_transit(s);
+  CHECK(p.evaluation.feasible);
+  CHECK((p.trajectory.v.front() - Vec2(30, 0)).norm() < 1e-4);
+  CHECK((p.trajectory.v.back() - Vec2(20, 10)).norm() < 1e-4);
+  s.mission.end_velocity.reset();
+  const Plan q = solve_transit(s);
+  CHECK((q.trajectory.v.back() - Vec2(30, 0)).norm() < 1e-4);
+}
+
+TEST_CASE("too much data for a short fixed flight is an infeasible plan with its shortfall") {
+  Scenario s = chain_flight(1.2e9, 5);
+  s.mission.duration_s = 60;
+  const Plan p = solve_transit(s);
+  CHECK(p.status == PlanStatus::kInfeasible);
+  CHECK(p.message.find("short by") != std::string::npos);
+  CHECK(p.evaluation.collected_bits[0] < 1.2e9);
+  CHECK(p.evaluation.collected_bits[0] > 3e8);  // the best attempt still collects a lot
+  CHECK(p.evaluation.violations.throughput_relative > 0.01);
+  // Everything but the data is still a valid flight.
+  CHECK(p.evaluation.violations.position_dynamics_m < 1e-3);
+  CHECK(p.evaluation.violations.boundary_m < 1e-3);
+}
+
+TEST_CASE("an end beyond reach in the given time is infeasible, with the reason") {
+  Scenario s = chain_flight(1e8, 0);
+  s.mission.duration_s = 5;
+  const Plan p = solve_transit(s);
+  CHECK(p.status == PlanStatus::kInfeasible);
+  CHECK(p.message.find("airspeed") != std::string::npos);
+}
+
+TEST_CASE("bad input is refused with the field's name") {
+  Scenario s = chain_flight(1e8, 0);
+  s.buoys[0].data_bits = -1;
+  CHECK_THROWS_WITH_AS(solve_transit(s), doctest::Contains("buoys.0.data_bits"), std::invalid_argument);
+  s = chain_flight(1e8, 0);
+  s.params.a_max = 0;
+  CHECK_THROWS_WITH_AS(solve_transit(s), doctest::Contains("a_max"), std::invalid_argument);
+}
+
+TEST_CASE("cancel from the progress callback stops the solve with a cancelled plan") {
+  int calls = 0;
+  const Plan p = solve_transit(chain_flight(1.4e9, 0), [&](const Progress& progress) {
+    ++calls;
+    return progress.iteration < 3 || progress.phase == "benchmark";
+  });
+  CHECK(calls >= 3);
+  CHECK(p.status == PlanStatus::kCancelled);
+  CHECK(p.summary.termination == Termination::kCancelled);
+}
+
+TEST_CASE("two buoys beside the line share the slots, each getting its data") {
+  Scenario s = chain_flight(0, 0);
+  s.buoys = {{"north", Vec2(-200, 150), 2e8}, {"south", Vec2(250, -150), 3e8}};
+  const Plan p = solve_transit(s);
+  CHECK(p.status == PlanStatus::kOptimal);
+  CHECK(p.evaluation.collected_bits[0] >= 2e8 * (1 - 1e-6));
+  CHECK(p.evaluation.collected_bits[1] >= 3e8 * (1 - 1e-6));
+  CHECK(p.evaluation.violations.tdma_s < 1e-6);
+  CHECK(p.evaluation.energy_J < p.benchmark.energy_J);
+}
