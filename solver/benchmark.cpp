@@ -10,8 +10,11 @@
 namespace buoyplan {
 namespace {
 
-// Ground speeds below this are not searched: the flight would need over kMaxSlots slots.
+// Ground speeds below these are not searched: a slower line hovers in a headwind, and its
+// LP would need more than kMaxSlots slots.
+constexpr double kMinGroundSpeed = 1.0;  // m/s
 constexpr int kMaxSlots = 20000;
+constexpr int kMaxSecantSteps = 12;
 
 std::vector<Vec2> slot_points(const Trajectory& t) {
   return std::vector<Vec2>(t.q.begin(), t.q.end() - 1);
@@ -36,7 +39,7 @@ std::pair<double, double> straight_line_ground_speeds(const Scenario& s) {
   const double w_par = d.normalized().dot(s.wind);
   const double w_perp2 = std::max(0.0, s.wind.squaredNorm() - w_par * w_par);
   const double v_min = min_airspeed(s.params, s.wind);
-  const double floor = d.norm() / (kMaxSlots * s.params.slot_s);
+  const double floor = std::max(kMinGroundSpeed, d.norm() / (kMaxSlots * s.params.slot_s));
   const double reach = s.params.v_max * s.params.v_max - w_perp2;
   if (reach <= 0) return {1.0, 0.0};
   const double lo = w_par + std::sqrt(std::max(0.0, v_min * v_min - w_perp2));
@@ -69,20 +72,20 @@ BenchmarkResult benchmark(const Scenario& s, BenchmarkLine* line) {
   for (const Buoy& b : s.buoys) total_bits += b.data_bits;
   r.capacity_bits = std::isfinite(slowest.min_ratio) ? slowest.min_ratio * total_bits : 0.0;
 
-  // The fastest feasible speed, by bisection on the LP's verdict (feasibility falls with speed).
+  // The fastest feasible speed. The data a line collects scales nearly as 1 / speed, so the
+  // fixed point of V <- V * ratio(V) finds it in a few LPs (bisection took 14).
   double feasible_hi = hi;
-  if (!schedule_line(s, make(hi)).feasible) {
-    if (!slowest.feasible) {
-      r.message = "the straight line cannot collect the data at any allowed airspeed";
-      r.ground_speed_mps = lo;
-    } else {
-      double a = lo, b = hi;
-      for (int i = 0; i < 40 && b - a > 1e-4 * b; ++i) {
-        const double mid = 0.5 * (a + b);
-        (schedule_line(s, make(mid)).feasible ? a : b) = mid;
-      }
-      feasible_hi = a;
+  if (!slowest.feasible) {
+    r.message = "the straight line cannot collect the data at any allowed airspeed";
+    r.ground_speed_mps = lo;
+  } else {
+    ScheduleResult at = schedule_line(s, make(hi));
+    for (int i = 0; i < kMaxSecantSteps && !(at.feasible && at.min_ratio < 1 + 1e-4); ++i) {
+      // Aim just below the fixed point so that the last step lands on the feasible side.
+      feasible_hi = std::clamp(feasible_hi * at.min_ratio * (1 - 1e-5), lo, hi);
+      at = schedule_line(s, make(feasible_hi));
     }
+    if (!at.feasible) feasible_hi = lo;  // the secant did not settle: the slowest line is safe
   }
   double best = lo;
   if (slowest.feasible) {

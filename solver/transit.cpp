@@ -132,7 +132,9 @@ OptimiserRun solve_sca(const Scenario& sc, const Trajectory& line, const RunLimi
     if (f1 < f2) b = x2, x2 = x1, f2 = f1, x1 = b - phi * (b - a), f1 = consider(x1);
     else a = x1, x1 = x2, f1 = f2, x2 = a + phi * (b - a), f2 = consider(x2);
   }
-  const Termination last = best.summary.termination;
+  // The search as a whole ran out of time when the deadline passed during it.
+  const Termination last = Clock::now() >= limits.deadline ? Termination::kTimeLimit
+                                                            : best.summary.termination;
   best.summary = total;
   best.summary.termination = last;
   return best;
