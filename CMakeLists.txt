@@ -22,47 +22,35 @@ find_package(doctest REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+list(APPEND CMAKE_MODULE_PATH /usr/share/cmake/geographiclib)
+find_package(GeographicLib REQUIRED)
+
+# Each layer is every .cpp in its folder: adding a file needs no edit here.
 # solver/: the paper's model and methods. No HTTP, no JSON.
-add_library(buoyplan_solver STATIC
-  solver/model.cpp
-  solver/options.cpp
-  solver/evaluate.cpp
-  solver/schedule_lp.cpp
-  solver/benchmark.cpp
-  solver/paths.cpp
-  solver/transit.cpp
-  solver/internal/ipopt_run.cpp
-  solver/internal/nlp_problem.cpp
-  solver/internal/sca_subproblem.cpp
-  solver/internal/sca.cpp
-)
+file(GLOB SOLVER_SOURCES CONFIGURE_DEPENDS solver/*.cpp solver/internal/*.cpp)
+add_library(buoyplan_solver STATIC ${SOLVER_SOURCES})
 target_include_directories(buoyplan_solver PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(buoyplan_solver PUBLIC Eigen3::Eigen PRIVATE PkgConfig::IPOPT)
 target_compile_definitions(buoyplan_solver PUBLIC BUOYPLAN_VERSION="${PROJECT_VERSION}")
 
 # api/: JSON <-> solver types, validation, output formats. No HTTP.
-add_library(buoyplan_api STATIC
-  api/scenario_json.cpp
-  api/plan_json.cpp
-)
-target_link_libraries(buoyplan_api PUBLIC buoyplan_solver nlohmann_json::nlohmann_json)
+file(GLOB API_SOURCES CONFIGURE_DEPENDS api/*.cpp)
+add_library(buoyplan_api STATIC ${API_SOURCES})
+target_include_directories(buoyplan_api PUBLIC ${GeographicLib_INCLUDE_DIRS})
+target_link_libraries(buoyplan_api PUBLIC buoyplan_solver nlohmann_json::nlohmann_json
+                      ${GeographicLib_LIBRARIES})
 
-# service/: the command-line tool (and, later, the HTTP service).
-add_executable(buoyplan service/main.cpp service/cli.cpp)
-target_link_libraries(buoyplan PRIVATE buoyplan_api spdlog::spdlog)
+# service/: the buoyplan binary: CLI, worker and HTTP service. httplib lives only here.
+file(GLOB SERVICE_SOURCES CONFIGURE_DEPENDS service/*.cpp)
+add_executable(buoyplan ${SERVICE_SOURCES})
+target_link_libraries(buoyplan PRIVATE buoyplan_api spdlog::spdlog PkgConfig::HTTPLIB)
+target_compile_definitions(buoyplan PRIVATE BUOYPLAN_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
 enable_testing()
 include(doctest)
-add_executable(unit_tests
-  tests/unit/main.cpp
-  tests/unit/model_test.cpp
-  tests/unit/evaluate_test.cpp
-  tests/unit/schedule_lp_test.cpp
-  tests/unit/derivatives_test.cpp
-  tests/unit/benchmark_test.cpp
-  tests/unit/transit_test.cpp
-  tests/unit/api_test.cpp
-)
+file(GLOB UNIT_TEST_SOURCES CONFIGURE_DEPENDS tests/unit/*.cpp)
+add_executable(unit_tests ${UNIT_TEST_SOURCES})
 target_link_libraries(unit_tests PRIVATE buoyplan_api doctest::doctest PkgConfig::IPOPT)
 target_compile_definitions(unit_tests PRIVATE BUOYPLAN_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 doctest_discover_tests(unit_tests)
@@ -70,3 +58,8 @@ doctest_discover_tests(unit_tests)
 add_test(NAME cli_end_to_end
   COMMAND ${CMAKE_COMMAND} -E env BUOYPLAN=$<TARGET_FILE:buoyplan>
           bash ${CMAKE_SOURCE_DIR}/tests/cli_test.sh ${CMAKE_SOURCE_DIR})
+
+# --- integration tests (service): owned by tests/integration/ ---
+if(EXISTS ${CMAKE_SOURCE_DIR}/tests/integration/tests.cmake)
+  include(${CMAKE_SOURCE_DIR}/tests/integration/tests.cmake)
+endif()

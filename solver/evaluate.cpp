@@ -43,8 +43,10 @@ Evaluation evaluate(const std::vector<Buoy>& buoys, const Vec2& wind, const Para
   e.duration_s = t.duration_s();
   e.collected_bits.assign(buoys.size(), 0.0);
 
+  e.power_W.resize(slots);
   for (int n = 0; n < slots; ++n) {
-    e.energy_J += power(params, t.v[n], t.a[n], T) * T;
+    e.power_W[n] = power(params, t.v[n], t.a[n], T);
+    e.energy_J += e.power_W[n] * T;
     const Vec2 q_next = t.q[n] + (t.v[n] + wind) * T + 0.5 * t.a[n] * T * T;
     raise(x.position_dynamics_m, (t.q[n + 1] - q_next).norm());
     raise(x.velocity_dynamics_mps, (t.v[n + 1] - t.v[n] - t.a[n] * T).norm());

@@ -82,6 +82,7 @@ struct Violations {
 struct Evaluation {
   double energy_J = 0;               // exact: sum_n |P(v[n], a[n])| T
   std::vector<double> collected_bits;
+  std::vector<double> power_W;       // |P(v[n], a[n])| per slot: what renderers plot
   Violations violations;
   double lower_bound_J = 0;          // P_min * duration + kinetic-energy change
   double duration_s = 0;
