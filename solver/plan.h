@@ -107,6 +107,7 @@ struct BenchmarkResult {
 struct Plan {
   PlanStatus status = PlanStatus::kInfeasible;
   std::string message;  // why, for anything but optimal
+  double energy_J = 0;  // the whole mission: the flight, or laps x the lap's energy
   Trajectory trajectory;
   Schedule schedule;
   Evaluation evaluation;

@@ -6,163 +6,15 @@
 
 #include "solver/benchmark.h"
 #include "solver/evaluate.h"
-#include "solver/internal/nlp_problem.h"
-#include "solver/internal/sca.h"
 #include "solver/paths.h"
+#include "solver/refine.h"
 
 namespace buoyplan {
 namespace {
 
-using internal::Clock;
-using internal::FlightSetup;
-using internal::OptimiserRun;
 using internal::RunLimits;
 
-// Energy charged per unit of relative data shortfall: far above any plan's energy, so the
-// elastic variable only stays positive when the data truly cannot be collected.
-constexpr double kShortfallPenaltyW = 1e4;
-// With a free duration the nlp slot may stretch within these factors of the nominal slot
-// before the grid is rebuilt at the nominal slot.
-constexpr double kSlotStretch = 1.5;
-constexpr int kMaxRegrids = 3;
-
-double seconds_since(Clock::time_point start) {
-  return std::chrono::duration<double>(Clock::now() - start).count();
-}
-
 bool finite2(const Vec2& x) { return x.allFinite(); }
-
-std::vector<Vec2> slot_points(const Trajectory& t) {
-  return std::vector<Vec2>(t.q.begin(), t.q.end() - 1);
-}
-
-FlightSetup setup_for(const Scenario& sc, const Trajectory& initial, bool free_duration) {
-  FlightSetup s;
-  s.buoys = sc.buoys;
-  s.wind = sc.wind;
-  s.params = sc.params;
-  s.boundary = boundary_of(sc.mission);
-  s.initial = initial;
-  s.schedule = schedule_lp(sc.buoys, sc.params, slot_points(initial), initial.slot_s).schedule;
-  s.slot_lo = free_duration ? initial.slot_s / kSlotStretch : initial.slot_s;
-  s.slot_hi = free_duration ? initial.slot_s * kSlotStretch : initial.slot_s;
-  s.penalty_J = kShortfallPenaltyW * initial.duration_s();
-  return s;
-}
-
-void add_run(Summary& total, const Summary& run) {
-  total.iterations += run.iterations;
-  total.inner_iterations += run.inner_iterations;
-  total.ipopt_solves += run.ipopt_solves;
-  total.raw_status = run.raw_status;
-  total.termination = run.termination;
-  if (!run.message.empty()) total.message = run.message;
-  total.records.insert(total.records.end(), run.records.begin(), run.records.end());
-  total.energy_history.insert(total.energy_history.end(), run.energy_history.begin(),
-                              run.energy_history.end());
-}
-
-// nlp: one Ipopt solve of (P); with a free duration the slot is a variable, and the grid is
-// rebuilt when it stretches to its bounds (so the slot stays near the nominal one).
-OptimiserRun solve_nlp(const Scenario& sc, Trajectory initial, const RunLimits& limits) {
-  OptimiserRun best;
-  best.summary.method = Method::kNlp;
-  const bool free_duration = !sc.mission.duration_s;
-  for (int round = 0; round <= kMaxRegrids; ++round) {
-    const internal::NlpProblem problem(setup_for(sc, initial, free_duration));
-    Summary run;
-    run.method = Method::kNlp;
-    const internal::IpoptOutcome out = internal::run_ipopt(problem, internal::settings_for(limits, "nlp", &run));
-    run.ipopt_solves = 1;
-    run.iterations = out.iterations;
-    run.raw_status = out.raw_status;
-    run.termination = out.termination;
-    if (out.x.empty()) {
-      run.message = "Ipopt returned no point: " + out.raw_status;
-      add_run(best.summary, run);
-      break;
-    }
-    best.trajectory = problem.trajectory_of(out.x);
-    best.schedule = problem.schedule_of(out.x);
-    const Evaluation e = evaluate(sc.buoys, sc.wind, sc.params, boundary_of(sc.mission), best.trajectory, best.schedule);
-    best.best_energy_J = e.energy_J;
-    run.energy_history.push_back(e.energy_J);
-    add_run(best.summary, run);
-    const double stretch = best.trajectory.slot_s / initial.slot_s;
-    const bool at_bound = stretch > 0.99 * kSlotStretch || stretch < 1.01 / kSlotStretch;
-    if (!free_duration || out.termination != Termination::kConverged || !at_bound) break;
-    initial = resample(best.trajectory, slots_for(best.trajectory.duration_s(), sc.params.slot_s));
-  }
-  if (best.trajectory.a.empty()) {
-    best.trajectory = initial;
-    best.schedule = schedule_lp(sc.buoys, sc.params, slot_points(initial), initial.slot_s).schedule;
-  }
-  return best;
-}
-
-// Exact energy of a run's best iterate, with infeasible runs ranked after feasible ones.
-double ranked_energy(const Scenario& sc, const OptimiserRun& run) {
-  const Evaluation e = evaluate(sc.buoys, sc.wind, sc.params, boundary_of(sc.mission), run.trajectory, run.schedule);
-  return e.energy_J + (e.feasible ? 0.0 : kShortfallPenaltyW * e.duration_s * (1 + e.violations.throughput_relative));
-}
-
-// sca with a free duration: golden-section search on T around the benchmark's T (SCA needs
-// a fixed grid for its subproblem to stay convex). Each evaluation is a whole SCA run,
-// started from the best flight so far retimed to the new T (the first from the bent line).
-OptimiserRun solve_sca(const Scenario& sc, const Trajectory& line, const RunLimits& limits) {
-  if (sc.mission.duration_s) return internal::run_sca(setup_for(sc, bent(line), false), limits);
-  Summary total;
-  total.method = Method::kSca;
-  OptimiserRun best;
-  best.trajectory = bent(line);
-  double best_energy = std::numeric_limits<double>::infinity();
-  auto consider = [&](double duration) {
-    const Trajectory start = retime(best.trajectory, duration, sc.wind, sc.params.slot_s);
-    OptimiserRun run = internal::run_sca(setup_for(sc, start, false), limits);
-    add_run(total, run.summary);
-    const double energy = ranked_energy(sc, run);
-    if (energy < best_energy) best_energy = energy, best = std::move(run);
-    return energy;
-  };
-  const double phi = 0.5 * (std::sqrt(5.0) - 1.0);
-  double a = 0.6 * line.duration_s(), b = 1.6 * line.duration_s();
-  double x1 = b - phi * (b - a), x2 = a + phi * (b - a);
-  double f1 = consider(x1), f2 = consider(x2);
-  for (int i = 2; i < sc.solver.duration_search_evaluations && Clock::now() < limits.deadline; ++i) {
-    if (f1 < f2) b = x2, x2 = x1, f2 = f1, x1 = b - phi * (b - a), f1 = consider(x1);
-    else a = x1, x1 = x2, f1 = f2, x2 = a + phi * (b - a), f2 = consider(x2);
-  }
-  // The search as a whole ran out of time when the deadline passed during it.
-  const Termination last = Clock::now() >= limits.deadline ? Termination::kTimeLimit
-                                                            : best.summary.termination;
-  best.summary = total;
-  best.summary.termination = last;
-  return best;
-}
-
-std::string describe_violation(const Scenario& sc, const Evaluation& e) {
-  std::ostringstream m;
-  for (std::size_t k = 0; k < sc.buoys.size(); ++k) {
-    const double need = sc.buoys[k].data_bits, got = e.collected_bits[k];
-    if (need > 0 && got < need * (1 - Tolerances{}.throughput_relative))
-      m << "collects " << got << " of " << need << " bits from buoy " << sc.buoys[k].id
-        << " (short by " << 100 * (1 - got / need) << " %); ";
-  }
-  const Violations& v = e.violations;
-  if (v.boundary_m > Tolerances{}.position_m) m << "misses an end point by " << v.boundary_m << " m; ";
-  if (v.max_airspeed_mps > Tolerances{}.velocity_mps) m << "exceeds v_max by " << v.max_airspeed_mps << " m/s; ";
-  if (v.min_airspeed_mps > Tolerances{}.velocity_mps) m << "flies below V* by " << v.min_airspeed_mps << " m/s; ";
-  std::string s = m.str();
-  if (s.empty()) s = "a constraint is violated by " + std::to_string(worst_scaled_violation(v, {})) + " times its tolerance; ";
-  return s.substr(0, s.size() - 2);
-}
-
-PlanStatus status_of(Termination t, bool feasible) {
-  if (t == Termination::kCancelled) return PlanStatus::kCancelled;
-  if (t == Termination::kTimeLimit) return PlanStatus::kTimeLimit;
-  if (!feasible) return PlanStatus::kInfeasible;
-  return t == Termination::kConverged ? PlanStatus::kOptimal : PlanStatus::kFeasible;
-}
 
 }  // namespace
 
@@ -213,14 +65,7 @@ std::string validate(const Scenario& sc) {
 
 Plan solve_transit(const Scenario& sc, const ProgressCallback& progress) {
   if (const std::string error = validate(sc); !error.empty()) throw std::invalid_argument(error);
-  const Clock::time_point start = Clock::now();
-  RunLimits limits;
-  limits.max_iterations = sc.solver.max_iterations;
-  limits.tolerance = sc.solver.sca_tolerance;
-  limits.start = start;
-  limits.deadline = start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(sc.solver.time_limit_s));
-  limits.progress = &progress;
-
+  const RunLimits limits = limits_for(sc.solver, progress);
   Plan plan;
   plan.params = sc.params;
   if (progress) progress({"benchmark", 0, std::numeric_limits<double>::quiet_NaN(), 0.0});
@@ -234,17 +79,22 @@ Plan solve_transit(const Scenario& sc, const ProgressCallback& progress) {
     plan.summary.message = plan.message;
     return plan;
   }
-
-  OptimiserRun run = sc.solver.method == Method::kNlp ? solve_nlp(sc, bent(line.trajectory), limits)
-                                                      : solve_sca(sc, line.trajectory, limits);
-  plan.trajectory = std::move(run.trajectory);
-  plan.schedule = std::move(run.schedule);
-  plan.summary = std::move(run.summary);
-  plan.summary.method = sc.solver.method;
-  plan.summary.wall_s = seconds_since(start);
-  plan.evaluation = evaluate(sc.buoys, sc.wind, sc.params, boundary_of(sc.mission), plan.trajectory, plan.schedule);
+  Flight flight;
+  flight.buoys = sc.buoys;
+  flight.wind = sc.wind;
+  flight.params = sc.params;
+  flight.boundary = boundary_of(sc.mission);
+  flight.solver = sc.solver;
+  flight.free_duration = !sc.mission.duration_s;
+  Refined r = refine(flight, bent(line.trajectory), limits);
+  plan.trajectory = std::move(r.trajectory);
+  plan.schedule = std::move(r.schedule);
+  plan.evaluation = std::move(r.evaluation);
+  plan.summary = std::move(r.summary);
+  plan.summary.wall_s = seconds_since(limits.start);
+  plan.energy_J = plan.evaluation.energy_J;
   plan.status = status_of(plan.summary.termination, plan.evaluation.feasible);
-  if (!plan.evaluation.feasible) plan.message = describe_violation(sc, plan.evaluation);
+  if (!plan.evaluation.feasible) plan.message = describe_violation(sc.buoys, plan.evaluation);
   else if (plan.status != PlanStatus::kOptimal) plan.message = plan.summary.message.empty() ? to_string(plan.summary.termination) : plan.summary.message;
   return plan;
 }

@@ -1,0 +1,193 @@
+#include "solver/refine.h"
+
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+#include "solver/evaluate.h"
+#include "solver/internal/nlp_problem.h"
+#include "solver/paths.h"
+#include "solver/schedule_lp.h"
+
+namespace buoyplan {
+namespace {
+
+using internal::Clock;
+using internal::FlightSetup;
+using internal::OptimiserRun;
+using internal::RunLimits;
+
+// Energy charged per unit of relative data shortfall: far above any plan's energy, so the
+// elastic variable only stays positive when the data truly cannot be collected.
+constexpr double kShortfallPenaltyW = 1e4;
+// With a free duration the nlp slot may stretch within these factors of the nominal slot
+// before the grid is rebuilt at the nominal slot.
+constexpr double kSlotStretch = 1.5;
+constexpr int kMaxRegrids = 3;
+
+std::vector<Vec2> slot_points(const Trajectory& t) {
+  return std::vector<Vec2>(t.q.begin(), t.q.end() - 1);
+}
+
+Schedule schedule_for(const Flight& f, const Trajectory& t) {
+  return schedule_lp(f.buoys, f.params, slot_points(t), t.slot_s).schedule;
+}
+
+Evaluation evaluate_flight(const Flight& f, const Trajectory& t, const Schedule& s) {
+  return evaluate(f.buoys, f.wind, f.params, f.boundary, t, s);
+}
+
+FlightSetup setup_for(const Flight& f, const Trajectory& initial, bool free_slot) {
+  FlightSetup s;
+  s.buoys = f.buoys;
+  s.wind = f.wind;
+  s.params = f.params;
+  s.boundary = f.boundary;
+  s.initial = initial;
+  s.schedule = schedule_for(f, initial);
+  s.slot_lo = free_slot ? initial.slot_s / kSlotStretch : initial.slot_s;
+  s.slot_hi = free_slot ? initial.slot_s * kSlotStretch : initial.slot_s;
+  s.penalty_J = kShortfallPenaltyW * initial.duration_s();
+  return s;
+}
+
+void add_run(Summary& total, const Summary& run) {
+  total.iterations += run.iterations;
+  total.inner_iterations += run.inner_iterations;
+  total.ipopt_solves += run.ipopt_solves;
+  total.raw_status = run.raw_status;
+  total.termination = run.termination;
+  if (!run.message.empty()) total.message = run.message;
+  total.records.insert(total.records.end(), run.records.begin(), run.records.end());
+  total.energy_history.insert(total.energy_history.end(), run.energy_history.begin(),
+                              run.energy_history.end());
+}
+
+// nlp: one Ipopt solve of (P); with a free duration the slot is a variable, and the grid is
+// rebuilt when it stretches to its bounds (so the slot stays near the nominal one).
+OptimiserRun refine_nlp(const Flight& f, Trajectory initial, const RunLimits& limits) {
+  OptimiserRun best;
+  best.summary.method = Method::kNlp;
+  for (int round = 0; round <= kMaxRegrids; ++round) {
+    const internal::NlpProblem problem(setup_for(f, initial, f.free_duration));
+    Summary run;
+    run.method = Method::kNlp;
+    const internal::IpoptOutcome out = internal::run_ipopt(problem, internal::settings_for(limits, "nlp", &run));
+    run.ipopt_solves = 1;
+    run.iterations = out.iterations;
+    run.raw_status = out.raw_status;
+    run.termination = out.termination;
+    if (out.x.empty()) {
+      run.message = "Ipopt returned no point: " + out.raw_status;
+      add_run(best.summary, run);
+      break;
+    }
+    best.trajectory = problem.trajectory_of(out.x);
+    best.schedule = problem.schedule_of(out.x);
+    run.energy_history.push_back(evaluate_flight(f, best.trajectory, best.schedule).energy_J);
+    add_run(best.summary, run);
+    const double stretch = best.trajectory.slot_s / initial.slot_s;
+    const bool at_bound = stretch > 0.99 * kSlotStretch || stretch < 1.01 / kSlotStretch;
+    if (!f.free_duration || out.termination != Termination::kConverged || !at_bound) break;
+    initial = resample(best.trajectory, slots_for(best.trajectory.duration_s(), f.params.slot_s));
+  }
+  if (best.trajectory.a.empty()) {
+    best.trajectory = initial;
+    best.schedule = schedule_for(f, initial);
+  }
+  return best;
+}
+
+// sca with a free duration: golden-section search on T around the initial duration (SCA
+// needs a fixed grid for its subproblem to stay convex). Each evaluation is a whole SCA run,
+// started from the best flight so far retimed to the new T.
+OptimiserRun refine_sca(const Flight& f, const Trajectory& initial, const RunLimits& limits) {
+  if (!f.free_duration) return internal::run_sca(setup_for(f, initial, false), limits);
+  Summary total;
+  total.method = Method::kSca;
+  OptimiserRun best;
+  best.trajectory = initial;
+  double best_energy = std::numeric_limits<double>::infinity();
+  auto consider = [&](double duration) {
+    const Trajectory start = retime(best.trajectory, duration, f.wind, f.params.slot_s);
+    OptimiserRun run = internal::run_sca(setup_for(f, start, false), limits);
+    add_run(total, run.summary);
+    const double energy = ranked_energy(evaluate_flight(f, run.trajectory, run.schedule));
+    if (energy < best_energy) best_energy = energy, best = std::move(run);
+    return energy;
+  };
+  const double phi = 0.5 * (std::sqrt(5.0) - 1.0);
+  double a = f.duration_lo * initial.duration_s(), b = f.duration_hi * initial.duration_s();
+  double x1 = b - phi * (b - a), x2 = a + phi * (b - a);
+  double f1 = consider(x1), f2 = consider(x2);
+  for (int i = 2; i < f.solver.duration_search_evaluations && Clock::now() < limits.deadline; ++i) {
+    if (f1 < f2) b = x2, x2 = x1, f2 = f1, x1 = b - phi * (b - a), f1 = consider(x1);
+    else a = x1, x1 = x2, f1 = f2, x2 = a + phi * (b - a), f2 = consider(x2);
+  }
+  // The search as a whole ran out of time when the deadline passed during it.
+  const Termination last = Clock::now() >= limits.deadline ? Termination::kTimeLimit
+                                                            : best.summary.termination;
+  best.summary = total;
+  best.summary.termination = last;
+  return best;
+}
+
+}  // namespace
+
+Refined refine(const Flight& f, const Trajectory& initial, const RunLimits& limits) {
+  OptimiserRun run = f.solver.method == Method::kNlp ? refine_nlp(f, initial, limits)
+                                                     : refine_sca(f, initial, limits);
+  Refined r;
+  r.trajectory = std::move(run.trajectory);
+  r.schedule = std::move(run.schedule);
+  r.summary = std::move(run.summary);
+  r.summary.method = f.solver.method;
+  r.evaluation = evaluate_flight(f, r.trajectory, r.schedule);
+  return r;
+}
+
+double ranked_energy(const Evaluation& e) {
+  return e.energy_J + (e.feasible ? 0.0 : kShortfallPenaltyW * e.duration_s * (1 + e.violations.throughput_relative));
+}
+
+PlanStatus status_of(Termination t, bool feasible) {
+  if (t == Termination::kCancelled) return PlanStatus::kCancelled;
+  if (t == Termination::kTimeLimit) return PlanStatus::kTimeLimit;
+  if (!feasible) return PlanStatus::kInfeasible;
+  return t == Termination::kConverged ? PlanStatus::kOptimal : PlanStatus::kFeasible;
+}
+
+std::string describe_violation(const std::vector<Buoy>& buoys, const Evaluation& e) {
+  const Tolerances tol;
+  std::ostringstream m;
+  for (std::size_t k = 0; k < buoys.size(); ++k) {
+    const double need = buoys[k].data_bits, got = e.collected_bits[k];
+    if (need > 0 && got < need * (1 - tol.throughput_relative))
+      m << "collects " << got << " of " << need << " bits from buoy " << buoys[k].id
+        << " (short by " << 100 * (1 - got / need) << " %); ";
+  }
+  const Violations& v = e.violations;
+  if (v.boundary_m > tol.position_m) m << "misses an end point by " << v.boundary_m << " m; ";
+  if (v.max_airspeed_mps > tol.velocity_mps) m << "exceeds v_max by " << v.max_airspeed_mps << " m/s; ";
+  if (v.min_airspeed_mps > tol.velocity_mps) m << "flies below V* by " << v.min_airspeed_mps << " m/s; ";
+  std::string s = m.str();
+  if (s.empty()) s = "a constraint is violated by " + std::to_string(worst_scaled_violation(v, tol)) + " times its tolerance; ";
+  return s.substr(0, s.size() - 2);
+}
+
+double seconds_since(internal::Clock::time_point start) {
+  return std::chrono::duration<double>(internal::Clock::now() - start).count();
+}
+
+internal::RunLimits limits_for(const SolverOptions& options, const ProgressCallback& progress) {
+  internal::RunLimits limits;
+  limits.max_iterations = options.max_iterations;
+  limits.tolerance = options.sca_tolerance;
+  limits.start = internal::Clock::now();
+  limits.deadline = limits.start + std::chrono::duration_cast<internal::Clock::duration>(
+                                       std::chrono::duration<double>(options.time_limit_s));
+  limits.progress = &progress;
+  return limits;
+}
+
+}  // namespace buoyplan
