@@ -113,12 +113,57 @@ Json params_json(const Parameters& p) {
 }
 
 // Optional fields the user left out stay out: the echo parses back to the same mission.
-Json mission_json(const TransitMission& m) {
+Json mission_json(const Scenario& s) {
+  if (s.type == MissionType::kCyclical) {
+    const CyclicalMission& c = s.cyclical;
+    Json out = {{"type", "cyclical"}, {"pattern", to_string(c.pattern)}};
+    if (c.laps) out["laps"] = *c.laps;
+    if (c.center) out["center"] = vec2_json(*c.center);
+    if (c.start) out["start"] = vec2_json(*c.start);
+    return out;
+  }
+  const TransitMission& m = s.mission;
   Json out = {{"type", "transit"}, {"start", vec2_json(m.start)}, {"end", vec2_json(m.end)}};
   if (m.duration_s) out["duration_s"] = number_or_null(*m.duration_s);
   if (m.start_velocity) out["start_velocity"] = vec2_json(*m.start_velocity);
   if (m.end_velocity) out["end_velocity"] = vec2_json(*m.end_velocity);
   return out;
+}
+
+Json shape_json(const LapShape& shape) {
+  Json out = {{"pattern", to_string(shape.pattern)}, {"loops", shape.loops},
+              {"radius_m", number_or_null(shape.radius_m)}, {"center", vec2_json(shape.center)}};
+  if (shape.pattern == Pattern::kEight) out["orientation_deg"] = number_or_null(shape.orientation_deg);
+  return out;
+}
+
+// The cyclical contract: laps, the lap, the pattern it was refined from, the sweep.
+void add_cyclical(Json& out, const Plan& plan) {
+  const CyclicalResult& c = *plan.cyclical;
+  out["laps"] = c.laps;
+  out["lap"] = {{"period_s", number_or_null(plan.evaluation.duration_s)},
+                {"energy_J", number_or_null(plan.evaluation.energy_J)},
+                {"collected_bits", numbers_json(plan.evaluation.collected_bits)}};
+  out["pattern"] = to_string(c.shape.pattern);
+  out["loops"] = c.shape.loops;
+  if (c.shape.pattern == Pattern::kEight) out["orientation_deg"] = number_or_null(c.shape.orientation_deg);
+  out["initial"] = {{"shape", shape_json(c.shape)},
+                    {"period_s", number_or_null(c.initial_period_s)},
+                    {"energy_J", number_or_null(c.initial_lap_energy_J)},
+                    {"total_energy_J", number_or_null(c.laps * c.initial_lap_energy_J)}};
+  Json sweep = Json::array();
+  for (const SweepEntry& row : c.sweep)
+    sweep.push_back({{"laps", row.laps}, {"pattern", to_string(row.shape.pattern)},
+                     {"loops", row.shape.loops}, {"initial_energy_J", number_or_null(row.initial_energy_J)},
+                     {"energy_J", number_or_null(row.energy_J)}});
+  if (!c.sweep.empty()) out["sweep"] = sweep;
+  if (c.entry) {
+    out["entry"] = {{"trajectory", trajectory_json(c.entry->trajectory)},
+                    {"slot_s", number_or_null(c.entry->trajectory.slot_s)},
+                    {"energy_J", number_or_null(c.entry->evaluation.energy_J)},
+                    {"duration_s", number_or_null(c.entry->evaluation.duration_s)},
+                    {"feasible", c.entry->evaluation.feasible}};
+  }
 }
 
 Json gap_to_lower_bound(const Evaluation& e) {
@@ -139,7 +184,8 @@ Json evaluation_to_json(const Evaluation& e) {
           {"feasible", e.feasible}};
 }
 
-Json plan_to_json(const Plan& plan, const Scenario& scenario) {
+Json plan_to_json(const Plan& plan, const Scenario& scenario,
+                  const std::optional<GeoOrigin>& origin) {
   Json out = evaluation_to_json(plan.evaluation);
   // A plan states feasibility once, under violations, beside the numbers it rests on.
   out.erase("feasible");
@@ -148,13 +194,17 @@ Json plan_to_json(const Plan& plan, const Scenario& scenario) {
   out["slot_s"] = number_or_null(plan.trajectory.slot_s);
   out["trajectory"] = trajectory_json(plan.trajectory);
   out["schedule"] = schedule_json(plan.schedule);
+  out["power_W"] = numbers_json(plan.evaluation.power_W);
   out["buoys"] = buoys_json(scenario.buoys);
   out["gap_to_lower_bound"] = gap_to_lower_bound(plan.evaluation);
   out["benchmark"] = benchmark_json(plan.benchmark);
   out["solver"] = summary_json(plan.summary);
   out["params"] = params_json(plan.params);
   out["wind"] = {{"velocity", vec2_json(scenario.wind)}};
-  out["mission"] = mission_json(scenario.mission);
+  out["mission"] = mission_json(scenario);
+  out["energy_J"] = number_or_null(plan.energy_J);  // the whole mission
+  if (plan.cyclical) add_cyclical(out, plan);
+  if (origin) out["origin"] = origin_to_json(*origin);
   out["version"] = plan.version;
   return out;
 }

@@ -3,16 +3,21 @@
 // and readers see "unknown" rather than a number. No HTTP here.
 #pragma once
 
+#include <optional>
+
 #include <nlohmann/json.hpp>
 
+#include "api/geo.h"
 #include "solver/plan.h"
 
 namespace buoyplan::api {
 
 // The plan document: status, energy, trajectory, schedule, violations, benchmark, solver
-// summary, and an echo of the scenario (buoys, wind, mission, effective params).
+// summary, and an echo of the scenario (buoys, wind, mission, effective params), power_W per
+// slot, and the scenario's "origin" when it had one (parse_origin, geo.h): GeoJSON needs it.
 // parse_trajectory / parse_schedule (scenario_json.h) read it back.
-nlohmann::json plan_to_json(const Plan& plan, const Scenario& scenario);
+nlohmann::json plan_to_json(const Plan& plan, const Scenario& scenario,
+                            const std::optional<GeoOrigin>& origin = std::nullopt);
 
 // energy_J, collected_bits, violations (every field of Violations, worst_scaled, feasible),
 // lower_bound_J, duration_s, feasible.

@@ -7,6 +7,8 @@
 #include <sstream>
 #include <utility>
 
+#include "api/geo.h"
+#include "solver/solve.h"
 #include "solver/transit.h"
 
 namespace buoyplan::api {
@@ -260,16 +262,40 @@ void read_transit(JsonReader& r, const Field& f, TransitMission& m) {
   m.end_velocity = r.vec2(member(f, "end_velocity"));
 }
 
+void read_pattern(JsonReader& r, const Field& f, Pattern& pattern) {
+  const std::optional<std::string> name = r.string(f);
+  if (!name) return;
+  for (Pattern p : {Pattern::kCircle, Pattern::kEight, Pattern::kLoops, Pattern::kAuto}) {
+    if (*name == to_string(p)) {
+      pattern = p;
+      return;
+    }
+  }
+  r.fail(f.at, "must be \"circle\", \"eight\", \"loops\" or \"auto\"");
+}
+
+void read_cyclical(JsonReader& r, const Field& f, CyclicalMission& m) {
+  if (!r.object(f, {"type", "laps", "pattern", "center", "start"})) return;
+  m.laps = r.integer(member(f, "laps"), kAtLeastOne);
+  read_pattern(r, member(f, "pattern"), m.pattern);
+  m.center = r.vec2(member(f, "center"));
+  m.start = r.vec2(member(f, "start"));
+}
+
 // The type decides which other keys are valid, so it is read first.
-void read_mission(JsonReader& r, const Field& f, TransitMission& m) {
+void read_mission(JsonReader& r, const Field& f, Scenario& s) {
   if (!r.object(f, kRequired)) return;
   const std::optional<std::string> type = r.string(member(f, "type"), kRequired);
   if (!type) return;
-  if (*type != "transit") {
-    r.fail(f.at / "type", "unsupported mission type \"" + *type + "\" (supported: \"transit\")");
-    return;
+  if (*type == "transit") {
+    s.type = MissionType::kTransit;
+    read_transit(r, f, s.mission);
+  } else if (*type == "cyclical") {
+    s.type = MissionType::kCyclical;
+    read_cyclical(r, f, s.cyclical);
+  } else {
+    r.fail(f.at / "type", "unsupported mission type \"" + *type + "\" (supported: \"transit\", \"cyclical\")");
   }
-  read_transit(r, f, m);
 }
 
 std::vector<std::string_view> parameter_names() {
@@ -320,14 +346,16 @@ void check_section(JsonReader& r, const Section& section, const Pointer& at) {
 
 }  // namespace
 
-Scenario parse_scenario(const Json& j) {
+Scenario parse_scenario(const Json& document) {
   JsonReader r;
   Scenario s;
+  // Positions given as {"lat", "lon"} become metres in the frame of "origin" (api/geo.h).
+  const Json j = with_local_positions(r, document);
   const Field root{&j, Pointer()};
-  if (r.object(root, {"buoys", "wind", "mission", "params", "solver"}, kRequired)) {
+  if (r.object(root, {"buoys", "wind", "mission", "params", "solver", "origin"}, kRequired)) {
     read_buoys(r, member(root, "buoys"), s.buoys);
     read_wind(r, member(root, "wind"), s.wind);
-    read_mission(r, member(root, "mission"), s.mission);
+    read_mission(r, member(root, "mission"), s);
     read_params(r, member(root, "params"), s.params);
     read_solver(r, member(root, "solver"), s.solver);
     check_section(r, s.params, Pointer("/params"));
@@ -336,7 +364,7 @@ Scenario parse_scenario(const Json& j) {
   // The solver's own checks see the whole scenario; on a partly defaulted one they could
   // report a consequence of an error already listed.
   if (r.ok()) {
-    if (const std::string problem = validate(s); !problem.empty()) {
+    if (const std::string problem = validate_scenario(s); !problem.empty()) {
       InputError e = input_error_from_validation(problem);
       r.fail(std::move(e.pointer), std::move(e.message));
     }
@@ -501,6 +529,7 @@ PlanInput parse_plan(const Json& plan, std::size_t num_buoys) {
   if (r.object(root, kRequired)) {
     read_plan_trajectory(r, root, p.trajectory);
     read_rows(r, member(root, "schedule"), p.schedule);
+    assign_if(r.integer(member(root, "laps"), kAtLeastOne), p.laps);
     check_plan_shapes(r, root, p, num_buoys);
   }
   r.throw_if_failed();

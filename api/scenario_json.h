@@ -138,6 +138,7 @@ Schedule parse_schedule(const Json& plan_or_rows);
 struct PlanInput {
   Trajectory trajectory;
   Schedule schedule;
+  int laps = 1;  // a cyclical plan's "laps": its trajectory is one lap of that many
 };
 // Trajectory and schedule of a plan document together, with every error of both, and their
 // shapes checked against each other and the number of buoys (pointers, not check_shapes text).

@@ -13,7 +13,7 @@
 #include "api/plan_json.h"
 #include "api/scenario_json.h"
 #include "solver/evaluate.h"
-#include "solver/transit.h"
+#include "solver/solve.h"
 
 namespace buoyplan::service {
 namespace {
@@ -160,7 +160,7 @@ int solve_command(const std::vector<std::string>& args, const Io& io) {
   if (!scenario) return kExitBadInput;
   Output output(parsed.output_path, io.out);
   const Plan plan =
-      solve_transit(*scenario, parsed.progress ? progress_printer(io.err) : ProgressCallback{});
+      solve(*scenario, parsed.progress ? progress_printer(io.err) : ProgressCallback{});
   output.write(api::plan_to_json(plan, *scenario));
   return plan_found(plan.status) ? kExitOk : kExitInfeasible;
 }
@@ -178,9 +178,9 @@ int check_command(const std::vector<std::string>& args, const Io& io) {
     return api::parse_plan(j, scenario->buoys.size());
   });
   if (!plan) return kExitBadInput;
-  const Evaluation evaluation =
-      evaluate(scenario->buoys, scenario->wind, scenario->params, boundary_of(scenario->mission),
-               plan->trajectory, plan->schedule);
+  const Requirements need = requirements(*scenario, plan->laps);
+  const Evaluation evaluation = evaluate(need.buoys, scenario->wind, scenario->params,
+                                         need.boundary, plan->trajectory, plan->schedule);
   Output(std::string(), io.out).write(api::evaluation_to_json(evaluation));
   return evaluation.feasible ? kExitOk : kExitInfeasible;
 }

@@ -21,6 +21,20 @@ const char* to_string(Termination t) {
   return "failure";
 }
 
+const char* to_string(Pattern pattern) {
+  switch (pattern) {
+    case Pattern::kCircle: return "circle";
+    case Pattern::kEight: return "eight";
+    case Pattern::kLoops: return "loops";
+    case Pattern::kAuto: return "auto";
+  }
+  return "auto";
+}
+
+const char* to_string(MissionType type) {
+  return type == MissionType::kTransit ? "transit" : "cyclical";
+}
+
 const char* to_string(PlanStatus status) {
   switch (status) {
     case PlanStatus::kOptimal: return "optimal";

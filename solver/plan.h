@@ -27,10 +27,28 @@ struct TransitMission {
   std::optional<Vec2> end_velocity;
 };
 
+// Initial lap patterns (Algorithm 2). kLoops is ours: a circle flown k >= 2 times per lap,
+// which MODEL.md found better than both of the paper's patterns for large data per lap.
+enum class Pattern { kCircle, kEight, kLoops, kAuto };
+const char* to_string(Pattern pattern);
+
+// M laps of one closed loop (the paper's cyclical framework, Algorithm 1).
+struct CyclicalMission {
+  std::optional<int> laps;            // M; searched when absent
+  Pattern pattern = Pattern::kAuto;   // auto tries circle, eight and loops
+  std::optional<Vec2> center;         // of the patterns; default: the buoys' centroid
+  std::optional<Vec2> start;          // when given, the entry leg start -> lap is planned too
+};
+
+enum class MissionType { kTransit, kCyclical };
+const char* to_string(MissionType type);
+
 struct Scenario {
   std::vector<Buoy> buoys;
   Vec2 wind = Vec2::Zero();  // velocity of the air over the sea, m/s
-  TransitMission mission;
+  MissionType type = MissionType::kTransit;
+  TransitMission mission;    // type kTransit
+  CyclicalMission cyclical;  // type kCyclical
   Parameters params;
   SolverOptions solver;
 };
@@ -104,6 +122,41 @@ struct BenchmarkResult {
   std::string message;
 };
 
+// A pattern shape (Algorithm 2): circle(s) of radius r about the center, or an 8-shape of
+// two tangent circles whose axis makes orientation_deg with the x axis (east).
+struct LapShape {
+  Pattern pattern = Pattern::kCircle;
+  int loops = 1;
+  double radius_m = 0;
+  double orientation_deg = 0;
+  Vec2 center = Vec2::Zero();
+};
+
+// One row of the laps sweep (the paper's Fig. MVE): total energies for M laps.
+struct SweepEntry {
+  int laps = 0;
+  LapShape shape;
+  double initial_energy_J = 0;  // M x the pattern lap's exact energy
+  double energy_J = 0;          // M x the refined lap's exact energy; NaN if not refined
+};
+
+// A flight that belongs to a plan beside its main trajectory (the entry leg to a loop).
+struct Leg {
+  std::string name;
+  Trajectory trajectory;
+  Schedule schedule;
+  Evaluation evaluation;
+};
+
+struct CyclicalResult {
+  int laps = 0;
+  LapShape shape;               // of the initial pattern the returned lap was refined from
+  double initial_lap_energy_J = 0;
+  double initial_period_s = 0;
+  std::vector<SweepEntry> sweep;  // when M or the pattern was searched
+  std::optional<Leg> entry;       // start -> the lap's first point, when a start was given
+};
+
 struct Plan {
   PlanStatus status = PlanStatus::kInfeasible;
   std::string message;  // why, for anything but optimal
@@ -113,6 +166,7 @@ struct Plan {
   Evaluation evaluation;
   BenchmarkResult benchmark;
   Summary summary;
+  std::optional<CyclicalResult> cyclical;  // cyclical missions: trajectory/schedule hold one lap
   Parameters params;  // effective, after defaults
   std::string version = BUOYPLAN_VERSION;
 };

@@ -78,6 +78,7 @@ Plan small_plan() {
   plan.schedule.tau.resize(2, 2);
   plan.schedule.tau << 0.1, 0.4, 0.3, 0.2;
   plan.evaluation.energy_J = 150.0;
+  plan.energy_J = 150.0;
   plan.evaluation.lower_bound_J = 100.0;
   plan.evaluation.collected_bits = {1e6, 2e6};
   plan.evaluation.duration_s = 1.0;
@@ -299,9 +300,9 @@ TEST_CASE("plan_to_json writes the documented fields") {
   for (const char* key : {"status", "message", "energy_J", "slot_s", "duration_s", "trajectory",
                           "schedule", "collected_bits", "buoys", "violations", "lower_bound_J",
                           "gap_to_lower_bound", "benchmark", "solver", "params", "wind",
-                          "mission", "version"})
+                          "mission", "version", "power_W"})
     CHECK_MESSAGE(j.contains(key), key);
-  CHECK(j.size() == 18);
+  CHECK(j.size() == 19);
   CHECK(j["status"] == "feasible");
   CHECK(j["energy_J"] == 150.0);
   CHECK(j["gap_to_lower_bound"].get<double>() == doctest::Approx(0.5));

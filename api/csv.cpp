@@ -1,0 +1,76 @@
+#include "api/csv.h"
+
+#include <charconv>
+#include <cmath>
+#include <vector>
+
+#include "api/plan_view.h"
+
+namespace buoyplan::api {
+namespace {
+
+constexpr const char* kLineEnd = "\r\n";
+
+// A field with a comma, quote or line break is quoted, its quotes doubled (RFC 4180 2.6-7).
+std::string csv_field(const std::string& text) {
+  if (text.find_first_of(",\"\r\n") == std::string::npos) return text;
+  std::string quoted = "\"";
+  for (char c : text) quoted += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return quoted + "\"";
+}
+
+// The shortest text that reads back as x; "" for NaN.
+std::string number_field(double x) {
+  if (!std::isfinite(x)) return "";
+  char buffer[32];
+  const auto result = std::to_chars(buffer, buffer + sizeof buffer, x);
+  return std::string(buffer, result.ptr);
+}
+
+double at_or_nan(const std::vector<double>& xs, std::size_t i) {
+  return i < xs.size() ? xs[i] : std::nan("");
+}
+
+void append_row(std::string& out, const std::vector<std::string>& fields) {
+  for (std::size_t i = 0; i < fields.size(); ++i) out += (i ? "," : "") + fields[i];
+  out += kLineEnd;
+}
+
+std::vector<std::string> header(const PlanView& view, bool with_leg) {
+  std::vector<std::string> names;
+  if (with_leg) names.push_back("leg");
+  for (const char* name : {"t", "x", "y", "vx", "vy", "speed", "ax", "ay", "power_W"})
+    names.push_back(name);
+  for (const PlanBuoy& buoy : view.buoys) names.push_back(csv_field("tau_" + buoy.id));
+  return names;
+}
+
+std::vector<std::string> slot_row(const PlanLeg& leg, std::size_t n, std::size_t num_buoys) {
+  const PlanPoint& p = leg.points[n];
+  std::vector<std::string> fields;
+  for (double x : {p.t, p.x, p.y, p.vx, p.vy, p.airspeed(), p.ax, p.ay, at_or_nan(leg.power_W, n)})
+    fields.push_back(number_field(x));
+  const std::vector<double> no_row;
+  const std::vector<double>& tau = n < leg.tau_s.size() ? leg.tau_s[n] : no_row;
+  for (std::size_t k = 0; k < num_buoys; ++k) fields.push_back(number_field(at_or_nan(tau, k)));
+  return fields;
+}
+
+}  // namespace
+
+std::string render_csv(const nlohmann::json& plan) {
+  const PlanView view = read_plan_view(plan);
+  const bool with_leg = view.legs.size() > 1;
+  std::string out;
+  append_row(out, header(view, with_leg));
+  for (std::size_t l = 0; l < view.legs.size(); ++l) {
+    for (std::size_t n = 0; n < view.legs[l].num_slots(); ++n) {
+      std::vector<std::string> fields = slot_row(view.legs[l], n, view.buoys.size());
+      if (with_leg) fields.insert(fields.begin(), std::to_string(l));
+      append_row(out, fields);
+    }
+  }
+  return out;
+}
+
+}  // namespace buoyplan::api

@@ -1,0 +1,17 @@
+// A plan as CSV (RFC 4180: CRLF line ends, quoted fields where needed): a header, then one
+// row per slot n = 0..N with t, x, y, vx, vy, speed, ax, ay, power_W and the TDMA seconds
+// tau_<buoy id> of every buoy. A plan of several legs gets a first column "leg".
+// Numbers are the plan's own, in their shortest exact form; a null one is an empty field.
+// No HTTP here.
+#pragma once
+
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+namespace buoyplan::api {
+
+// Throws InvalidInput when the plan document has the wrong shape.
+std::string render_csv(const nlohmann::json& plan);
+
+}  // namespace buoyplan::api

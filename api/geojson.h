@@ -1,0 +1,18 @@
+// A plan as GeoJSON (RFC 7946): a FeatureCollection in WGS84 longitude/latitude, mapped back
+// from the local frame at the plan's "origin" (geo.h). A LineString per leg or lap (points
+// n = 0..N+1) with the plan's status, energy_J and duration_s, and a Point per buoy with
+// id, data_bits and collected_bits. The plan summary is also a foreign member "properties"
+// of the collection. No HTTP here.
+#pragma once
+
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+namespace buoyplan::api {
+
+// Throws InvalidInput at "/origin" when the plan has no origin (its scenario gave positions
+// in metres only), and when the plan document has the wrong shape.
+std::string render_geojson(const nlohmann::json& plan);
+
+}  // namespace buoyplan::api

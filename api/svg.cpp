@@ -1,0 +1,635 @@
+#include "api/svg.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "api/plan_view.h"
+
+namespace buoyplan::api {
+namespace {
+
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
+constexpr double kPi = 3.14159265358979323846;
+constexpr const char* kInk = "#222222";
+constexpr const char* kMuted = "#666666";
+constexpr const char* kGrid = "#e6e6e6";
+
+// ---------------------------------------------------------------------------------------
+// Numbers and text.
+
+// A coordinate of the drawing: 1/100 px, trailing zeros dropped.
+std::string px(double x) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.2f", std::isfinite(x) ? x : 0.0);
+  std::string s = buffer;
+  s.erase(s.find_last_not_of('0') + 1);
+  if (s.back() == '.') s.pop_back();
+  return s == "-0" ? "0" : s;
+}
+
+// A number for people: fixed decimals and a typographic minus; "n/a" when unknown.
+std::string label(double x, int decimals) {
+  if (!std::isfinite(x)) return "n/a";
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, "%.*f", decimals, x);
+  std::string s = buffer;
+  if (s[0] == '-') s = s.find_first_not_of("-0.") == std::string::npos ? s.substr(1)
+                                                                       : "\u2212" + s.substr(1);
+  return s;
+}
+
+// Text content or attribute value; control characters, invalid in XML 1.0, become '?'.
+std::string escape_xml(const std::string& text) {
+  std::string out;
+  for (char c : text) {
+    switch (c) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      case '\'': out += "&apos;"; break;
+      default:
+        out += static_cast<unsigned char>(c) < 0x20 && c != '\t' && c != '\n' ? '?' : c;
+    }
+  }
+  return out;
+}
+
+// ---------------------------------------------------------------------------------------
+// Colours.
+
+struct Rgb {
+  double r, g, b;
+};
+
+std::string hex(const Rgb& c) {
+  char buffer[8];
+  std::snprintf(buffer, sizeof buffer, "#%02x%02x%02x", static_cast<int>(std::lround(c.r)),
+                static_cast<int>(std::lround(c.g)), static_cast<int>(std::lround(c.b)));
+  return buffer;
+}
+
+// Matplotlib's viridis at 0, 1/8, ..., 1: perceptually uniform, readable in grey.
+constexpr std::array<Rgb, 9> kViridis = {{{68, 1, 84},
+                                          {71, 45, 123},
+                                          {59, 82, 139},
+                                          {44, 114, 142},
+                                          {33, 145, 140},
+                                          {40, 174, 128},
+                                          {94, 201, 98},
+                                          {173, 220, 48},
+                                          {253, 231, 37}}};
+
+std::string viridis(double u) {
+  const double s = std::clamp(std::isfinite(u) ? u : 0.0, 0.0, 1.0) * (kViridis.size() - 1);
+  const std::size_t i = std::min(static_cast<std::size_t>(s), kViridis.size() - 2);
+  const double w = s - static_cast<double>(i);
+  const Rgb &a = kViridis[i], &b = kViridis[i + 1];
+  return hex({a.r + w * (b.r - a.r), a.g + w * (b.g - a.g), a.b + w * (b.b - a.b)});
+}
+
+// One colour per buoy (Tableau 10), apart from viridis' blues and greens where it can be.
+constexpr std::array<const char*, 10> kBuoyColours = {"#e15759", "#f28e2b", "#b07aa1",
+                                                      "#4e79a7", "#9c755f", "#ff9da7",
+                                                      "#76b7b2", "#edc948", "#59a14f",
+                                                      "#bab0ac"};
+
+const char* buoy_colour(std::size_t k) { return kBuoyColours[k % kBuoyColours.size()]; }
+
+// ---------------------------------------------------------------------------------------
+// Geometry: data ranges, boxes in pixels, and the linear maps between them.
+
+struct Range {
+  double lo = kInfinity, hi = -kInfinity;
+
+  void include(double v) {
+    if (!std::isfinite(v)) return;
+    lo = std::min(lo, v);
+    hi = std::max(hi, v);
+  }
+  bool empty() const { return !(lo <= hi); }
+  double span() const { return hi - lo; }
+  double mid() const { return 0.5 * (lo + hi); }
+  // At least min_span wide (a default when empty), then a margin of `fraction` each side.
+  Range padded(double fraction, double min_span, double fallback_mid = 0) const {
+    const double c = empty() ? fallback_mid : mid();
+    const double half = 0.5 * std::max(empty() ? 0.0 : span(), min_span) * (1 + 2 * fraction);
+    return {c - half, c + half};
+  }
+};
+
+struct Box {
+  double left, top, width, height;
+  double right() const { return left + width; }
+  double bottom() const { return top + height; }
+};
+
+// Data value -> pixel: data.lo at `from`, data.hi at `to`.
+struct Scale {
+  Range data;
+  double from, to;
+  double operator()(double v) const { return from + (v - data.lo) / data.span() * (to - from); }
+};
+
+// y grows upward in the data and downward on the screen.
+struct Axes {
+  Box box;
+  Scale x, y;
+};
+
+Axes axes_for(const Box& box, const Range& x, const Range& y) {
+  return {box, {x, box.left, box.right()}, {y, box.bottom(), box.top}};
+}
+
+// 1, 2 or 5 times a power of ten, giving about `count` intervals over span.
+double nice_step(double span, double count) {
+  const double raw = span / count;
+  const double magnitude = std::pow(10.0, std::floor(std::log10(raw)));
+  for (double m : {1.0, 2.0, 5.0})
+    if (m * magnitude >= raw * 0.999) return m * magnitude;
+  return 10 * magnitude;
+}
+
+// The largest 1, 2 or 5 times a power of ten that is at most x (> 0).
+double nice_floor(double x) {
+  const double magnitude = std::pow(10.0, std::floor(std::log10(x)));
+  for (double m : {5.0, 2.0})
+    if (m * magnitude <= x * 1.000001) return m * magnitude;
+  return magnitude;
+}
+
+Range snapped(const Range& r, double step) {
+  return {std::floor(r.lo / step) * step, std::ceil(r.hi / step) * step};
+}
+
+std::vector<double> ticks(const Range& r, double step) {
+  std::vector<double> out;
+  for (double v = std::ceil(r.lo / step - 1e-9) * step; v <= r.hi + 1e-9 * step; v += step)
+    out.push_back(std::abs(v) < 1e-9 * step ? 0.0 : v);
+  return out;
+}
+
+int decimals_for(double step) {
+  return step >= 1 ? 0 : static_cast<int>(std::ceil(-std::log10(step) - 1e-9));
+}
+
+// ---------------------------------------------------------------------------------------
+// Elements. Each writer appends one element (or a few) to out.
+
+using Points = std::vector<std::pair<double, double>>;
+
+void line(std::string& out, double x1, double y1, double x2, double y2, const std::string& attrs) {
+  out += "<line x1=\"" + px(x1) + "\" y1=\"" + px(y1) + "\" x2=\"" + px(x2) + "\" y2=\"" +
+         px(y2) + "\" " + attrs + "/>\n";
+}
+
+void rect(std::string& out, const Box& b, const std::string& attrs) {
+  out += "<rect x=\"" + px(b.left) + "\" y=\"" + px(b.top) + "\" width=\"" + px(b.width) +
+         "\" height=\"" + px(b.height) + "\" " + attrs + "/>\n";
+}
+
+void circle(std::string& out, double x, double y, double r, const std::string& attrs) {
+  out += "<circle cx=\"" + px(x) + "\" cy=\"" + px(y) + "\" r=\"" + px(r) + "\" " + attrs +
+         "/>\n";
+}
+
+void polyline(std::string& out, const char* element, const Points& points,
+              const std::string& attrs) {
+  if (points.size() < 2) return;
+  out += std::string("<") + element + " points=\"";
+  for (const auto& [x, y] : points) out += px(x) + "," + px(y) + " ";
+  out.back() = '"';
+  out += " " + attrs + "/>\n";
+}
+
+// content is plain text: it is escaped here.
+void text(std::string& out, double x, double y, const std::string& content,
+          const std::string& attrs = "") {
+  out += "<text x=\"" + px(x) + "\" y=\"" + px(y) + "\" " + attrs + ">" + escape_xml(content) +
+         "</text>\n";
+}
+
+// Text over a white outline, readable on top of the track and the grid.
+void halo_text(std::string& out, double x, double y, const std::string& content,
+               const std::string& attrs) {
+  text(out, x, y, content,
+       attrs + " fill=\"#ffffff\" stroke=\"#ffffff\" stroke-width=\"4\" stroke-linejoin=\"round\"");
+  text(out, x, y, content, attrs + " fill=\"" + kInk + "\"");
+}
+
+void vertical_text(std::string& out, double x, double y, const std::string& content) {
+  out += "<text transform=\"translate(" + px(x) + "," + px(y) +
+         ") rotate(-90)\" text-anchor=\"middle\" font-size=\"13\" fill=\"" + kInk + "\">" +
+         escape_xml(content) + "</text>\n";
+}
+
+// ---------------------------------------------------------------------------------------
+// The page: where each part goes.
+
+constexpr double kWidth = 1200;
+constexpr double kPlotLeft = 90, kPlotWidth = 960;
+constexpr double kMapTop = 104, kMinMapHeight = 300, kMaxMapHeight = 540;
+constexpr double kSpeedHeight = 150, kScheduleHeight = 130, kLegendRow = 20;
+
+struct Layout {
+  Box map, colour_bar, speed, schedule;
+  double legend_top, height;
+};
+
+Layout layout_for(double map_height, std::size_t legend_rows) {
+  Layout l;
+  l.map = {kPlotLeft, kMapTop, kPlotWidth, map_height};
+  l.colour_bar = {l.map.right() + 28, l.map.top + 20, 16, map_height - 40};
+  l.speed = {kPlotLeft, l.map.bottom() + 96, kPlotWidth, kSpeedHeight};
+  l.legend_top = l.speed.bottom() + 48;
+  const double schedule_top = l.legend_top + kLegendRow * static_cast<double>(legend_rows) + 8;
+  l.schedule = {kPlotLeft, schedule_top, kPlotWidth, kScheduleHeight};
+  l.height = l.schedule.bottom() + 60;
+  return l;
+}
+
+// ---------------------------------------------------------------------------------------
+// What is drawn, read from the plan once.
+
+struct Extent {
+  Range x, y, time, airspeed;
+};
+
+Extent extent_of(const PlanView& view) {
+  Extent e;
+  for (const PlanLeg& leg : view.legs) {
+    for (const PlanPoint& p : leg.points) {
+      e.x.include(p.x);
+      e.y.include(p.y);
+      e.time.include(p.t);
+      e.airspeed.include(p.airspeed());
+    }
+  }
+  for (const PlanBuoy& b : view.buoys) {
+    e.x.include(b.position.x());
+    e.y.include(b.position.y());
+  }
+  return e;
+}
+
+// Equal scale in x and y: the ranges grow until both fill the box at the same m per px.
+Axes map_axes(const Box& box, const Extent& e) {
+  const Range x = e.x.padded(0.06, 50), y = e.y.padded(0.10, 50);
+  const double metres_per_px = std::max(x.span() / box.width, y.span() / box.height);
+  const double half_w = 0.5 * metres_per_px * box.width, half_h = 0.5 * metres_per_px * box.height;
+  return axes_for(box, {x.mid() - half_w, x.mid() + half_w}, {y.mid() - half_h, y.mid() + half_h});
+}
+
+// The box height that fits the data's aspect at full width, within limits.
+double map_height_for(const Extent& e) {
+  const Range x = e.x.padded(0.06, 50), y = e.y.padded(0.10, 50);
+  return std::clamp(kPlotWidth * y.span() / x.span(), kMinMapHeight, kMaxMapHeight);
+}
+
+// ---------------------------------------------------------------------------------------
+// Shared parts of every panel.
+
+void panel_title(std::string& out, const Box& box, const std::string& title) {
+  text(out, box.left, box.top - 12, title,
+       std::string("font-size=\"14\" font-weight=\"bold\" fill=\"") + kInk + "\"");
+}
+
+void frame(std::string& out, const Box& box) {
+  rect(out, box, std::string("fill=\"none\" stroke=\"") + kInk + "\" stroke-width=\"1\"");
+}
+
+void vertical_grid(std::string& out, const Axes& a, double step, bool labelled) {
+  for (double v : ticks(a.x.data, step)) {
+    const double x = a.x(v);
+    line(out, x, a.box.top, x, a.box.bottom(), std::string("stroke=\"") + kGrid + "\"");
+    if (!labelled) continue;
+    line(out, x, a.box.bottom(), x, a.box.bottom() + 5, std::string("stroke=\"") + kInk + "\"");
+    text(out, x, a.box.bottom() + 19, label(v, decimals_for(step)),
+         std::string("font-size=\"12\" text-anchor=\"middle\" fill=\"") + kInk + "\"");
+  }
+}
+
+void horizontal_grid(std::string& out, const Axes& a, double step, const std::string& unit = "") {
+  for (double v : ticks(a.y.data, step)) {
+    const double y = a.y(v);
+    line(out, a.box.left, y, a.box.right(), y, std::string("stroke=\"") + kGrid + "\"");
+    line(out, a.box.left - 5, y, a.box.left, y, std::string("stroke=\"") + kInk + "\"");
+    text(out, a.box.left - 8, y + 4, label(v, decimals_for(step)) + unit,
+         std::string("font-size=\"12\" text-anchor=\"end\" fill=\"") + kInk + "\"");
+  }
+}
+
+void x_axis_title(std::string& out, const Box& box, const std::string& title) {
+  text(out, box.left + box.width / 2, box.bottom() + 40, title,
+       std::string("font-size=\"13\" text-anchor=\"middle\" fill=\"") + kInk + "\"");
+}
+
+// ---------------------------------------------------------------------------------------
+// Title.
+
+const char* status_colour(const std::string& status) {
+  if (status == "optimal") return "#2e7d32";
+  if (status == "feasible" || status == "time_limit") return "#b26a00";
+  return "#c62828";
+}
+
+// "from 090°": the compass direction the wind blows from (MODEL.md), as sailors say it.
+std::string wind_words(const Vec2& wind) {
+  const double speed = wind.norm();
+  if (!(speed > 0)) return "calm air";
+  const double from = std::fmod(std::atan2(-wind.x(), -wind.y()) * 180 / kPi + 360, 360);
+  char buffer[16];
+  std::snprintf(buffer, sizeof buffer, "%03.0f\u00b0", from >= 359.5 ? 0.0 : from);
+  return "wind " + label(speed, 1) + " m/s from " + buffer;
+}
+
+void draw_title(std::string& out, const PlanView& view) {
+  const std::string title = "Energy " + label(view.energy_J / 1e3, 2) + " kJ";
+  text(out, kPlotLeft, 40, title,
+       std::string("font-size=\"22\" font-weight=\"bold\" fill=\"") + kInk + "\"");
+  const double pill_left = kPlotLeft + 14.5 * static_cast<double>(title.size()) + 16;
+  const double pill_width = 8.0 * static_cast<double>(view.status.size()) + 22;
+  rect(out, {pill_left, 22, pill_width, 24},
+       std::string("rx=\"12\" fill=\"") + status_colour(view.status) + "\"");
+  text(out, pill_left + pill_width / 2, 39, view.status,
+       "font-size=\"13\" font-weight=\"bold\" text-anchor=\"middle\" fill=\"#ffffff\"");
+  const std::string subtitle = "flight " + label(view.duration_s, 1) + " s \u00b7 " +
+                               wind_words(view.wind) + " \u00b7 straight-line benchmark " +
+                               label(view.benchmark_energy_J / 1e3, 2) + " kJ";
+  text(out, kPlotLeft, 64, subtitle, std::string("font-size=\"13\" fill=\"") + kMuted + "\"");
+}
+
+// ---------------------------------------------------------------------------------------
+// Panel 1: the map.
+
+// Small arrowheads along the track, about every 1/12 of it, pointing the way it is flown.
+void draw_direction_marks(std::string& out, const Axes& a, const PlanLeg& leg) {
+  const std::size_t stride = std::max<std::size_t>(2, leg.points.size() / 12);
+  for (std::size_t n = stride / 2; n + 1 < leg.points.size(); n += stride) {
+    const double x = a.x(leg.points[n].x), y = a.y(leg.points[n].y);
+    const double dx = a.x(leg.points[n + 1].x) - x, dy = a.y(leg.points[n + 1].y) - y;
+    const double length = std::hypot(dx, dy);
+    if (!(length > 0)) continue;
+    const double ux = dx / length, uy = dy / length;
+    polyline(out, "polygon",
+             {{x + 6 * ux, y + 6 * uy},
+              {x - 5 * ux - 4.5 * uy, y - 5 * uy + 4.5 * ux},
+              {x - 5 * ux + 4.5 * uy, y - 5 * uy - 4.5 * ux}},
+             std::string("fill=\"#ffffff\" stroke=\"") + kInk + "\" stroke-width=\"1\"");
+  }
+}
+
+void draw_track(std::string& out, const Axes& a, const PlanView& view, const Range& speeds) {
+  for (const PlanLeg& leg : view.legs) {
+    Points shadow;
+    for (const PlanPoint& p : leg.points)
+      if (std::isfinite(p.x) && std::isfinite(p.y)) shadow.emplace_back(a.x(p.x), a.y(p.y));
+    polyline(out, "polyline", shadow,
+             "fill=\"none\" stroke=\"#000000\" stroke-opacity=\"0.25\" stroke-width=\"5.5\" "
+             "stroke-linejoin=\"round\" stroke-linecap=\"round\"");
+    for (std::size_t n = 0; n + 1 < leg.points.size(); ++n) {
+      const PlanPoint &p = leg.points[n], &q = leg.points[n + 1];
+      const double speed = 0.5 * (p.airspeed() + q.airspeed());
+      line(out, a.x(p.x), a.y(p.y), a.x(q.x), a.y(q.y),
+           "stroke=\"" + viridis((speed - speeds.lo) / speeds.span()) +
+               "\" stroke-width=\"3.5\" stroke-linecap=\"round\"");
+    }
+    draw_direction_marks(out, a, leg);
+  }
+}
+
+void draw_start_end(std::string& out, const Axes& a, const PlanView& view) {
+  if (view.legs.empty() || view.legs.front().points.empty() || view.legs.back().points.empty())
+    return;
+  const PlanPoint &start = view.legs.front().points.front(), &end = view.legs.back().points.back();
+  const std::string outline = std::string("stroke=\"") + kInk + "\" stroke-width=\"2\"";
+  circle(out, a.x(start.x), a.y(start.y), 7, "fill=\"#ffffff\" " + outline);
+  rect(out, {a.x(end.x) - 6, a.y(end.y) - 6, 12, 12}, "fill=\"" + std::string(kInk) + "\"");
+  const std::string font = "font-size=\"12\" font-weight=\"bold\" text-anchor=\"middle\"";
+  halo_text(out, a.x(start.x), a.y(start.y) + 24, "start", font);
+  halo_text(out, a.x(end.x), a.y(end.y) + 24, "end", font);
+}
+
+std::string megabits(double bits) { return label(bits / 1e6, 0) + " Mbit"; }
+
+void draw_buoys(std::string& out, const Axes& a, const PlanView& view) {
+  for (std::size_t k = 0; k < view.buoys.size(); ++k) {
+    const PlanBuoy& b = view.buoys[k];
+    const double x = a.x(b.position.x()), y = a.y(b.position.y());
+    out += "<g><title>" + escape_xml(b.id + ": " + megabits(b.data_bits)) + "</title>\n";
+    out += "<path d=\"M" + px(x) + "," + px(y - 9) + " L" + px(x + 9) + "," + px(y) + " L" +
+           px(x) + "," + px(y + 9) + " L" + px(x - 9) + "," + px(y) + " Z\" fill=\"" +
+           buoy_colour(k) + "\" stroke=\"" + kInk + "\" stroke-width=\"1.5\"/>\n";
+    halo_text(out, x + 13, y - 4, b.id, "font-size=\"13\" font-weight=\"bold\"");
+    halo_text(out, x + 13, y + 12, megabits(b.data_bits), "font-size=\"11\"");
+    out += "</g>\n";
+  }
+}
+
+// Top right inside the map: the direction the air moves, and its speed.
+void draw_wind(std::string& out, const Box& map, const Vec2& wind) {
+  const double speed = wind.norm();
+  const Box inset{map.right() - 150, map.top + 10, 140, speed > 0 ? 74.0 : 30.0};
+  rect(out, inset, "rx=\"6\" fill=\"#ffffff\" fill-opacity=\"0.9\" stroke=\"#bbbbbb\"");
+  const double cx = inset.left + 70, cy = inset.top + 30;
+  text(out, cx, inset.bottom() - 10, wind_words(wind),
+       std::string("font-size=\"12\" text-anchor=\"middle\" fill=\"") + kInk + "\"");
+  if (!(speed > 0)) return;
+  const double ux = wind.x() / speed, uy = -wind.y() / speed;  // screen y points down
+  const double tip_x = cx + 26 * ux, tip_y = cy + 26 * uy;
+  line(out, cx - 26 * ux, cy - 26 * uy, tip_x - 10 * ux, tip_y - 10 * uy,
+       "stroke=\"#1565c0\" stroke-width=\"3\"");
+  polyline(out, "polygon",
+           {{tip_x, tip_y},
+            {tip_x - 12 * ux - 6 * uy, tip_y - 12 * uy + 6 * ux},
+            {tip_x - 12 * ux + 6 * uy, tip_y - 12 * uy - 6 * ux}},
+           "fill=\"#1565c0\"");
+}
+
+// Bottom left inside the map: about a fifth of its width, in a round number of metres.
+void draw_scale_bar(std::string& out, const Axes& a) {
+  const double length = nice_floor(0.2 * a.x.data.span());
+  const double left = a.box.left + 16, bottom = a.box.bottom() - 16;
+  const double width = a.x(a.x.data.lo + length) - a.x(a.x.data.lo);
+  rect(out, {left - 6, bottom - 30, width + 12, 38},
+       "rx=\"4\" fill=\"#ffffff\" fill-opacity=\"0.9\"");
+  rect(out, {left, bottom - 6, width / 2, 6}, std::string("fill=\"") + kInk + "\"");
+  rect(out, {left + width / 2, bottom - 6, width / 2, 6},
+       std::string("fill=\"#ffffff\" stroke=\"") + kInk + "\"");
+  rect(out, {left, bottom - 6, width, 6}, std::string("fill=\"none\" stroke=\"") + kInk + "\"");
+  const std::string words = length >= 1000 ? label(length / 1000, length >= 2000 ? 0 : 1) + " km"
+                                           : label(length, 0) + " m";
+  text(out, left + width / 2, bottom - 12, words,
+       std::string("font-size=\"12\" text-anchor=\"middle\" fill=\"") + kInk + "\"");
+}
+
+void draw_colour_bar(std::string& out, const Box& bar, const Range& speeds) {
+  out += "<defs><linearGradient id=\"airspeed-gradient\" x1=\"0\" y1=\"1\" x2=\"0\" y2=\"0\">\n";
+  for (std::size_t i = 0; i < kViridis.size(); ++i) {
+    const double u = static_cast<double>(i) / (kViridis.size() - 1);
+    out += "<stop offset=\"" + px(u) + "\" stop-color=\"" + hex(kViridis[i]) + "\"/>\n";
+  }
+  out += "</linearGradient></defs>\n";
+  rect(out, bar, std::string("fill=\"url(#airspeed-gradient)\" stroke=\"") + kInk + "\"");
+  const Scale y{speeds, bar.bottom(), bar.top};
+  const double step = nice_step(speeds.span(), 6);
+  for (double v : ticks(speeds, step)) {
+    line(out, bar.right(), y(v), bar.right() + 4, y(v), std::string("stroke=\"") + kInk + "\"");
+    text(out, bar.right() + 7, y(v) + 4, label(v, decimals_for(step)),
+         std::string("font-size=\"11\" fill=\"") + kInk + "\"");
+  }
+  vertical_text(out, bar.right() + 52, bar.top + bar.height / 2, "airspeed (m/s)");
+}
+
+void draw_map(std::string& out, const Layout& layout, const PlanView& view, const Extent& e,
+              const Range& speeds) {
+  const Axes a = map_axes(layout.map, e);
+  panel_title(out, a.box, "Ground track, coloured by airspeed (equal scale, x east, y north)");
+  // The same step both ways (equal axes), and at least a few lines across the short side.
+  const double step =
+      std::min(nice_step(a.x.data.span(), 10), nice_step(a.y.data.span(), 4));
+  vertical_grid(out, a, step, true);
+  horizontal_grid(out, a, step);
+  out += "<defs><clipPath id=\"map-clip\">";
+  rect(out, a.box, "");
+  out += "</clipPath></defs>\n<g clip-path=\"url(#map-clip)\">\n";
+  draw_track(out, a, view, speeds);
+  draw_buoys(out, a, view);
+  draw_start_end(out, a, view);
+  out += "</g>\n";
+  draw_wind(out, a.box, view.wind);
+  draw_scale_bar(out, a);
+  frame(out, a.box);
+  x_axis_title(out, a.box, "x east (m)");
+  vertical_text(out, a.box.left - 62, a.box.top + a.box.height / 2, "y north (m)");
+  draw_colour_bar(out, layout.colour_bar, speeds);
+}
+
+// ---------------------------------------------------------------------------------------
+// Panel 2: airspeed and the TDMA schedule over time.
+
+void draw_airspeed(std::string& out, const Box& box, const PlanView& view, const Extent& e) {
+  const double step = nice_step(e.airspeed.padded(0.1, 2).span(), 4);
+  const Axes a = axes_for(box, e.time.padded(0, 1), snapped(e.airspeed.padded(0.1, 2), step));
+  panel_title(out, box, "Airspeed over time");
+  vertical_grid(out, a, nice_step(a.x.data.span(), 12), false);
+  horizontal_grid(out, a, step);
+  for (const PlanLeg& leg : view.legs) {
+    Points points;
+    for (const PlanPoint& p : leg.points)
+      if (std::isfinite(p.t) && std::isfinite(p.airspeed()))
+        points.emplace_back(a.x(p.t), a.y(p.airspeed()));
+    polyline(out, "polyline", points,
+             "fill=\"none\" stroke=\"#3b528b\" stroke-width=\"2\" stroke-linejoin=\"round\"");
+  }
+  frame(out, box);
+  vertical_text(out, box.left - 62, box.top + box.height / 2, "airspeed (m/s)");
+}
+
+double share_percent(const PlanLeg& leg, std::size_t n, std::size_t k, double slot_s) {
+  if (n >= leg.tau_s.size() || k >= leg.tau_s[n].size()) return 0;
+  const double share = 100 * leg.tau_s[n][k] / slot_s;
+  return std::isfinite(share) ? std::clamp(share, 0.0, 100.0) : 0;
+}
+
+// One polygon per buoy and leg: slot by slot, from the shares below it to its own on top.
+void draw_buoy_band(std::string& out, const Axes& a, const PlanLeg& leg, std::size_t k,
+                    double slot_s) {
+  Points top, bottom;
+  for (std::size_t n = 0; n < leg.num_slots(); ++n) {
+    double below = 0;
+    for (std::size_t j = 0; j < k; ++j) below += share_percent(leg, n, j, slot_s);
+    const double above = std::min(100.0, below + share_percent(leg, n, k, slot_s));
+    below = std::min(100.0, below);
+    for (double t : {leg.points[n].t, leg.points[n + 1].t}) {
+      top.emplace_back(a.x(t), a.y(above));
+      bottom.emplace_back(a.x(t), a.y(below));
+    }
+  }
+  top.insert(top.end(), bottom.rbegin(), bottom.rend());
+  polyline(out, "polygon", top, std::string("fill=\"") + buoy_colour(k) + "\" stroke=\"none\"");
+}
+
+std::vector<std::string> legend_entries(const PlanView& view) {
+  std::vector<std::string> entries;
+  for (const PlanBuoy& b : view.buoys)
+    entries.push_back(b.id + "  " + label(b.collected_bits / 1e6, 0) + " of " +
+                      megabits(b.data_bits));
+  return entries;
+}
+
+// Rough width of 12 px sans-serif text: enough to lay the legend out in rows.
+double text_width(const std::string& s) { return 6.8 * static_cast<double>(s.size()); }
+
+std::size_t legend_rows(const std::vector<std::string>& entries) {
+  std::size_t rows = entries.empty() ? 0 : 1;
+  double x = 0;
+  for (const std::string& entry : entries) {
+    const double w = 30 + text_width(entry);
+    if (x > 0 && x + w > kPlotWidth) {
+      ++rows;
+      x = 0;
+    }
+    x += w;
+  }
+  return rows;
+}
+
+void draw_legend(std::string& out, double top, const std::vector<std::string>& entries) {
+  double x = kPlotLeft, y = top;
+  for (std::size_t k = 0; k < entries.size(); ++k) {
+    const double w = 30 + text_width(entries[k]);
+    if (x > kPlotLeft && x + w > kPlotLeft + kPlotWidth) {
+      x = kPlotLeft;
+      y += kLegendRow;
+    }
+    rect(out, {x, y - 11, 14, 14}, std::string("fill=\"") + buoy_colour(k) + "\"");
+    text(out, x + 20, y, entries[k], std::string("font-size=\"12\" fill=\"") + kInk + "\"");
+    x += w;
+  }
+}
+
+void draw_schedule(std::string& out, const Layout& layout, const PlanView& view,
+                   const Extent& e) {
+  const Axes a = axes_for(layout.schedule, e.time.padded(0, 1), {0, 100});
+  text(out, a.box.left, layout.legend_top - 22,
+       "TDMA schedule: each slot's time given to each buoy, collected of required",
+       std::string("font-size=\"14\" font-weight=\"bold\" fill=\"") + kInk + "\"");
+  draw_legend(out, layout.legend_top, legend_entries(view));
+  vertical_grid(out, a, nice_step(a.x.data.span(), 12), true);
+  horizontal_grid(out, a, 50, " %");
+  for (const PlanLeg& leg : view.legs)
+    for (std::size_t k = 0; k < view.buoys.size(); ++k) draw_buoy_band(out, a, leg, k, view.slot_s);
+  frame(out, a.box);
+  x_axis_title(out, a.box, "time (s)");
+  vertical_text(out, a.box.left - 62, a.box.top + a.box.height / 2, "share of slot");
+}
+
+}  // namespace
+
+std::string render_svg(const nlohmann::json& plan) {
+  const PlanView view = read_plan_view(plan);
+  const Extent e = extent_of(view);
+  const Range speeds = e.airspeed.padded(0, 1, 30);
+  const Layout layout = layout_for(map_height_for(e), legend_rows(legend_entries(view)));
+  std::string out = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
+  out += "<svg xmlns=\"http://www.w3.org/2000/svg\" version=\"1.1\" width=\"" + px(kWidth) +
+         "\" height=\"" + px(layout.height) + "\" viewBox=\"0 0 " + px(kWidth) + " " +
+         px(layout.height) + "\" font-family=\"sans-serif\">\n";
+  out += "<title>" + escape_xml("buoyplan plan: " + view.status + ", " +
+                                label(view.energy_J / 1e3, 2) + " kJ") + "</title>\n";
+  rect(out, {0, 0, kWidth, layout.height}, "fill=\"#ffffff\"");
+  draw_title(out, view);
+  draw_map(out, layout, view, e, speeds);
+  draw_airspeed(out, layout.speed, view, e);
+  draw_schedule(out, layout, view, e);
+  return out + "</svg>\n";
+}
+
+}  // namespace buoyplan::api

@@ -1,0 +1,190 @@
+#include "solver/patterns.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "solver/evaluate.h"
+#include "solver/paths.h"
+#include "solver/schedule_lp.h"
+
+namespace buoyplan {
+namespace {
+
+constexpr double kMinRadius = 10.0;   // m
+constexpr double kRateSpeed = 30.0;   // m/s: the speed of the reference lap each LP rates
+constexpr int kRateSlotsPerCircle = 48;  // the reference lap's grid: the rate hardly depends on it
+constexpr int kMinSlotsPerLoop = 16;  // a loop sampled coarser than this is no pattern
+
+// Position and unit tangent of the shape at lap fraction s in [0, 1).
+void trace(const LapShape& shape, double s, Vec2* position, Vec2* tangent) {
+  const double u = std::fmod(s * shape.loops, 1.0);
+  const double theta = shape.orientation_deg * M_PI / 180.0;
+  const double r = shape.radius_m;
+  const Vec2 axis(std::cos(theta), std::sin(theta));
+  if (shape.pattern != Pattern::kEight) {  // counter-clockwise circle starting at the axis
+    const double a = theta + 2 * M_PI * u;
+    *position = shape.center + r * Vec2(std::cos(a), std::sin(a));
+    *tangent = Vec2(-std::sin(a), std::cos(a));
+  } else if (u < 0.5) {  // first circle, counter-clockwise, from the center point
+    const double a = theta + M_PI + 4 * M_PI * u;
+    *position = shape.center + r * axis + r * Vec2(std::cos(a), std::sin(a));
+    *tangent = Vec2(-std::sin(a), std::cos(a));
+  } else {  // second circle, clockwise, from the center point
+    const double b = theta - 4 * M_PI * (u - 0.5);
+    *position = shape.center - r * axis + r * Vec2(std::cos(b), std::sin(b));
+    *tangent = Vec2(std::sin(b), -std::cos(b));
+  }
+}
+
+// Slots per lap: a multiple of the shape's circles so that the samples of each circle are
+// uniform, which makes the integrated lap close exactly.
+int lap_slots(const LapShape& shape, double period_s, double nominal_slot_s) {
+  const int circles = shape.loops * (shape.pattern == Pattern::kEight ? 2 : 1);
+  const int per_circle = std::max(kMinSlotsPerLoop / (shape.pattern == Pattern::kEight ? 2 : 1),
+                                  static_cast<int>(std::lround(period_s / nominal_slot_s / circles)));
+  return per_circle * circles;
+}
+
+// Ground speeds a constant-ground-speed lap of this shape may fly: its airspeed |V t - w|
+// must stay in [V*, V_max] for every heading t, and V^2 / r <= a_max.
+std::pair<double, double> ground_speed_range(const LapShape& shape, const Vec2& wind,
+                                             const Parameters& p) {
+  const double w = wind.norm();
+  const double lo = min_airspeed(p, wind) + w;
+  const double hi = std::min(p.v_max - w, std::sqrt(p.a_max * shape.radius_m));
+  return {lo, hi};
+}
+
+std::vector<Vec2> slot_points(const Trajectory& t) {
+  return std::vector<Vec2>(t.q.begin(), t.q.end() - 1);
+}
+
+double lap_energy(const PatternSearch& s, const LapShape& shape, double period) {
+  const Trajectory lap = pattern_lap(shape, period, s.wind, s.params.slot_s);
+  const Schedule idle{Eigen::MatrixXd::Zero(lap.num_slots(), s.buoys.size())};
+  Boundary closed;
+  closed.closed = true;
+  return evaluate(s.buoys, s.wind, s.params, closed, lap, idle).energy_J;
+}
+
+}  // namespace
+
+double lap_length(const LapShape& shape) {
+  return 2 * M_PI * shape.radius_m * shape.loops * (shape.pattern == Pattern::kEight ? 2 : 1);
+}
+
+Trajectory pattern_lap(const LapShape& shape, double period_s, const Vec2& wind,
+                       double nominal_slot_s) {
+  const int slots = lap_slots(shape, period_s, nominal_slot_s);
+  const double speed = lap_length(shape) / period_s;
+  Trajectory t;
+  t.slot_s = period_s / slots;
+  Vec2 position, tangent;
+  for (int n = 0; n <= slots; ++n) {
+    trace(shape, static_cast<double>(n % slots) / slots, &position, &tangent);
+    t.v.push_back(speed * tangent - wind);
+    if (n == 0) t.q.push_back(position);
+  }
+  for (int n = 0; n < slots; ++n) {
+    t.a.push_back((t.v[n + 1] - t.v[n]) / t.slot_s);
+    t.q.push_back(t.q[n] + (0.5 * (t.v[n] + t.v[n + 1]) + wind) * t.slot_s);
+  }
+  t.q.back() = t.q.front();  // the sum of uniform tangents is zero: closes to round-off
+  return t;
+}
+
+std::vector<PatternSearch::RatedShape> PatternSearch::rate_shapes(Pattern pattern) const {
+  double spread = 0;
+  for (const Buoy& b : buoys) spread = std::max(spread, (b.position - center).norm());
+  const double max_radius = std::max(6 * params.altitude_m, 2 * spread);
+  std::vector<int> loops = {1};
+  if (pattern == Pattern::kLoops) {
+    loops.clear();
+    for (int k = 2; k <= options.max_loops; ++k) loops.push_back(k);
+  }
+  const int orientations = pattern == Pattern::kEight ? options.orientations : 1;
+  std::vector<RatedShape> rated;
+  for (int i = 0; i < options.radii; ++i) {
+    const double r = kMinRadius * std::pow(max_radius / kMinRadius, i / (options.radii - 1.0));
+    for (int j = 0; j < orientations; ++j) {
+      LapShape shape;
+      shape.pattern = pattern == Pattern::kLoops ? Pattern::kLoops : pattern;
+      shape.radius_m = r;
+      shape.orientation_deg = 180.0 * j / orientations;
+      shape.center = center;
+      // The data rate does not depend on how many times the same circle is flown per lap.
+      const double period = lap_length(shape) / kRateSpeed;
+      const int circles = shape.pattern == Pattern::kEight ? 2 : 1;
+      const Trajectory lap = pattern_lap(shape, period, wind, period / (kRateSlotsPerCircle * circles));
+      const ScheduleResult lp = schedule_lp(buoys, params, slot_points(lap), lap.slot_s);
+      for (int k : loops) {
+        shape.loops = k;
+        rated.push_back({shape, lp.min_ratio / lap.duration_s()});
+      }
+    }
+  }
+  return rated;
+}
+
+std::optional<PatternCandidate> PatternSearch::best_lap(const std::vector<RatedShape>& shapes,
+                                                        int laps) const {
+  std::vector<PatternCandidate> candidates;
+  for (const RatedShape& rs : shapes) {
+    if (!(rs.ratio_per_second > 0)) continue;
+    const auto [v_lo, v_hi] = ground_speed_range(rs.shape, wind, params);
+    const double length = lap_length(rs.shape);
+    // Collect Q / laps: a period of at least 1 / (laps * rate); speeds bound it both ways.
+    const double t_lo = std::max(1.0 / (laps * rs.ratio_per_second), length / v_hi);
+    const double t_hi = length / v_lo;
+    if (!(t_lo <= t_hi)) continue;
+    auto energy = [&](double period) { return lap_energy(*this, rs.shape, period); };
+    double a = t_lo, b = t_hi;
+    const double phi = 0.5 * (std::sqrt(5.0) - 1.0);
+    for (int i = 0; i < options.periods; ++i) {
+      const double x1 = b - phi * (b - a), x2 = a + phi * (b - a);
+      if (energy(x1) < energy(x2)) b = x2;
+      else a = x1;
+    }
+    // The data bound often binds: the least energy sits at t_lo, where the search stops short.
+    const double period = energy(t_lo) <= energy(0.5 * (a + b)) ? t_lo : 0.5 * (a + b);
+    candidates.push_back({rs.shape, period, energy(period), {}, {}});
+  }
+  std::sort(candidates.begin(), candidates.end(),
+            [](const PatternCandidate& x, const PatternCandidate& y) { return x.energy_J < y.energy_J; });
+  for (PatternCandidate& c : candidates)
+    if (confirm(c, laps)) return c;
+  return std::nullopt;
+}
+
+bool PatternSearch::confirm(PatternCandidate& c, int laps) const {
+  // The rate scaling is near-exact, so a few nudges of the period make the LP feasible.
+  const std::vector<Buoy> lap_buoys = per_lap(buoys, laps);
+  Boundary closed;
+  closed.closed = true;
+  for (int attempt = 0; attempt < 6; ++attempt) {
+    c.lap = pattern_lap(c.shape, c.period_s, wind, params.slot_s);
+    const ScheduleResult lp = schedule_lp(lap_buoys, params, slot_points(c.lap), c.lap.slot_s);
+    c.schedule = lp.schedule;
+    const Evaluation e = evaluate(lap_buoys, wind, params, closed, c.lap, c.schedule);
+    c.energy_J = e.energy_J;
+    if (e.feasible) return true;
+    if (lp.feasible) return false;  // speed or acceleration limits: not a pattern here
+    c.period_s /= std::max(lp.min_ratio, 0.5) * (1 - 1e-4);
+  }
+  return false;
+}
+
+Vec2 centroid(const std::vector<Buoy>& buoys) {
+  Vec2 sum = Vec2::Zero();
+  for (const Buoy& b : buoys) sum += b.position;
+  return buoys.empty() ? sum : Vec2(sum / static_cast<double>(buoys.size()));
+}
+
+std::vector<Buoy> per_lap(const std::vector<Buoy>& buoys, int laps) {
+  std::vector<Buoy> lap = buoys;
+  for (Buoy& b : lap) b.data_bits /= laps;
+  return lap;
+}
+
+}  // namespace buoyplan
