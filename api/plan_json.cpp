@@ -122,6 +122,11 @@ Json mission_json(const Scenario& s) {
     if (c.start) out["start"] = vec2_json(*c.start);
     return out;
   }
+  if (s.type == MissionType::kTour) {
+    return {{"type", "tour"}, {"start", vec2_json(s.tour.start)}, {"end", vec2_json(s.tour.end)},
+            {"loiter_bits", number_or_null(s.tour.loiter_bits)},
+            {"cluster_radius_m", number_or_null(s.tour.cluster_radius_m)}};
+  }
   const TransitMission& m = s.mission;
   Json out = {{"type", "transit"}, {"start", vec2_json(m.start)}, {"end", vec2_json(m.end)}};
   if (m.duration_s) out["duration_s"] = number_or_null(*m.duration_s);
@@ -134,6 +139,25 @@ Json shape_json(const LapShape& shape) {
   Json out = {{"pattern", to_string(shape.pattern)}, {"loops", shape.loops},
               {"radius_m", number_or_null(shape.radius_m)}, {"center", vec2_json(shape.center)}};
   if (shape.pattern == Pattern::kEight) out["orientation_deg"] = number_or_null(shape.orientation_deg);
+  return out;
+}
+
+// A tour's legs in order, each with its own trajectory, schedule and evaluation.
+Json legs_json(const std::vector<Leg>& legs) {
+  Json out = Json::array();
+  for (const Leg& leg : legs) {
+    Json j = evaluation_to_json(leg.evaluation);
+    j["kind"] = leg.name;
+    j["laps"] = leg.laps;
+    j["total_energy_J"] = number_or_null(leg.laps * leg.evaluation.energy_J);
+    j["slot_s"] = number_or_null(leg.trajectory.slot_s);
+    j["trajectory"] = trajectory_json(leg.trajectory);
+    j["schedule"] = schedule_json(leg.schedule);
+    j["power_W"] = numbers_json(leg.evaluation.power_W);
+    j["buoys"] = buoys_json(leg.buoys);
+    if (leg.shape) j["shape"] = shape_json(*leg.shape);
+    out.push_back(std::move(j));
+  }
   return out;
 }
 
@@ -204,6 +228,7 @@ Json plan_to_json(const Plan& plan, const Scenario& scenario,
   out["mission"] = mission_json(scenario);
   out["energy_J"] = number_or_null(plan.energy_J);  // the whole mission
   if (plan.cyclical) add_cyclical(out, plan);
+  if (!plan.legs.empty()) out["legs"] = legs_json(plan.legs);
   if (origin) out["origin"] = origin_to_json(*origin);
   out["version"] = plan.version;
   return out;

@@ -282,6 +282,14 @@ void read_cyclical(JsonReader& r, const Field& f, CyclicalMission& m) {
   m.start = r.vec2(member(f, "start"));
 }
 
+void read_tour(JsonReader& r, const Field& f, TourMission& m) {
+  if (!r.object(f, {"type", "start", "end", "loiter_bits", "cluster_radius_m"})) return;
+  assign_if(r.vec2(member(f, "start"), kRequired), m.start);
+  assign_if(r.vec2(member(f, "end"), kRequired), m.end);
+  assign_if(r.number(member(f, "loiter_bits"), kPositive), m.loiter_bits);
+  assign_if(r.number(member(f, "cluster_radius_m"), kNonNegative), m.cluster_radius_m);
+}
+
 // The type decides which other keys are valid, so it is read first.
 void read_mission(JsonReader& r, const Field& f, Scenario& s) {
   if (!r.object(f, kRequired)) return;
@@ -293,8 +301,12 @@ void read_mission(JsonReader& r, const Field& f, Scenario& s) {
   } else if (*type == "cyclical") {
     s.type = MissionType::kCyclical;
     read_cyclical(r, f, s.cyclical);
+  } else if (*type == "tour") {
+    s.type = MissionType::kTour;
+    read_tour(r, f, s.tour);
   } else {
-    r.fail(f.at / "type", "unsupported mission type \"" + *type + "\" (supported: \"transit\", \"cyclical\")");
+    r.fail(f.at / "type", "unsupported mission type \"" + *type +
+                              "\" (supported: \"transit\", \"cyclical\", \"tour\")");
   }
 }
 

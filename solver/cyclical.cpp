@@ -76,7 +76,7 @@ std::optional<Leg> entry_leg(const Scenario& sc, const Trajectory& lap) {
   leg.mission.end_velocity = lap.v.front();
   for (Buoy& b : leg.buoys) b.data_bits = 0;
   const Plan p = solve_transit(leg);
-  return Leg{"entry", p.trajectory, p.schedule, p.evaluation};
+  return Leg{"entry", p.trajectory, p.schedule, p.evaluation, leg.buoys, 1, std::nullopt};
 }
 
 }  // namespace

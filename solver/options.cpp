@@ -32,7 +32,12 @@ const char* to_string(Pattern pattern) {
 }
 
 const char* to_string(MissionType type) {
-  return type == MissionType::kTransit ? "transit" : "cyclical";
+  switch (type) {
+    case MissionType::kTransit: return "transit";
+    case MissionType::kCyclical: return "cyclical";
+    case MissionType::kTour: return "tour";
+  }
+  return "transit";
 }
 
 const char* to_string(PlanStatus status) {

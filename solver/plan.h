@@ -40,7 +40,16 @@ struct CyclicalMission {
   std::optional<Vec2> start;          // when given, the entry leg start -> lap is planned too
 };
 
-enum class MissionType { kTransit, kCyclical };
+// Far-apart buoys: visit them in a good order from start to end, loitering (a cyclical
+// plan) where the data is large and collecting the rest on the way.
+struct TourMission {
+  Vec2 start = Vec2::Zero();
+  Vec2 end = Vec2::Zero();
+  double loiter_bits = 1e9;        // a cluster whose largest buoy holds this much is loitered
+  double cluster_radius_m = 300;   // buoys this close form one cluster (one loiter)
+};
+
+enum class MissionType { kTransit, kCyclical, kTour };
 const char* to_string(MissionType type);
 
 struct Scenario {
@@ -49,6 +58,7 @@ struct Scenario {
   MissionType type = MissionType::kTransit;
   TransitMission mission;    // type kTransit
   CyclicalMission cyclical;  // type kCyclical
+  TourMission tour;          // type kTour
   Parameters params;
   SolverOptions solver;
 };
@@ -140,12 +150,16 @@ struct SweepEntry {
   double energy_J = 0;          // M x the refined lap's exact energy; NaN if not refined
 };
 
-// A flight that belongs to a plan beside its main trajectory (the entry leg to a loop).
+// A flight that belongs to a plan beside or instead of its main trajectory: the entry leg
+// to a loop, or the legs of a tour. A loiter leg is one lap flown `laps` times.
 struct Leg {
-  std::string name;
+  std::string name;             // "entry", "transit", "loiter"
   Trajectory trajectory;
-  Schedule schedule;
-  Evaluation evaluation;
+  Schedule schedule;            // one column per buoy of `buoys`
+  Evaluation evaluation;        // of one pass (one lap for a loiter)
+  std::vector<Buoy> buoys;      // what the leg collects, per pass
+  int laps = 1;
+  std::optional<LapShape> shape;  // a loiter's initial pattern
 };
 
 struct CyclicalResult {
@@ -167,6 +181,7 @@ struct Plan {
   BenchmarkResult benchmark;
   Summary summary;
   std::optional<CyclicalResult> cyclical;  // cyclical missions: trajectory/schedule hold one lap
+  std::vector<Leg> legs;                   // tours: the flights in order (trajectory is empty)
   Parameters params;  // effective, after defaults
   std::string version = BUOYPLAN_VERSION;
 };

@@ -201,6 +201,10 @@ IpoptOutcome run_ipopt(const SparseNlp& problem, const IpoptSettings& settings) 
   o.SetNumericValue("tol", settings.tol);
   o.SetNumericValue("constr_viol_tol", settings.constr_viol_tol);
   o.SetNumericValue("acceptable_tol", 1e-6);
+  // QAMD ordering: the data rows are dense (one per buoy, over every slot). MUMPS's automatic
+  // choice (METIS on larger systems) never finished the first factorisation of a 3200-slot
+  // two-buoy LP; QAMD detects quasi-dense rows and takes 0.8 s.
+  o.SetIntegerValue("mumps_pivot_order", 6);
   o.SetNumericValue("acceptable_constr_viol_tol", 10 * settings.constr_viol_tol);
   if (settings.derivative_test) {
     o.SetStringValue("derivative_test", "second-order");

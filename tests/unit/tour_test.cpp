@@ -1,0 +1,58 @@
+// Far-apart buoys: order, loiters, legs.
+#include <doctest/doctest.h>
+
+#include <cmath>
+
+#include "solver/solve.h"
+#include "solver/tour.h"
+
+using namespace buoyplan;
+
+TEST_CASE("clusters join buoys within the radius, transitively") {
+  const std::vector<Buoy> buoys = {{"a", Vec2(0, 0), 1}, {"b", Vec2(250, 0), 1}, {"c", Vec2(500, 0), 1},
+                                   {"d", Vec2(5000, 0), 1}};
+  const auto groups = clusters_of(buoys, 300);
+  REQUIRE(groups.size() == 2);
+  CHECK(groups[0] == std::vector<int>{0, 1, 2});
+  CHECK(groups[1] == std::vector<int>{3});
+  CHECK(clusters_of(buoys, 0).size() == 4);
+}
+
+TEST_CASE("the visiting order is the shortest in flight time, and wind changes it") {
+  const std::vector<Vec2> stops = {Vec2(3000, 0), Vec2(1000, 0), Vec2(2000, 0)};
+  const Parameters p;
+  CHECK(visiting_order(Vec2(0, 0), Vec2(4000, 0), stops, Vec2::Zero(), p) == std::vector<int>{1, 2, 0});
+  // Nine stops: the heuristic path; on a line it must still find the sweep.
+  std::vector<Vec2> many;
+  for (int i : {5, 2, 8, 1, 9, 3, 7, 4, 6}) many.emplace_back(1000.0 * i, 0);
+  const std::vector<int> order = visiting_order(Vec2(0, 0), Vec2(10000, 0), many, Vec2::Zero(), p);
+  for (std::size_t i = 1; i < order.size(); ++i) CHECK(many[order[i]].x() > many[order[i - 1]].x());
+}
+
+TEST_CASE("a tour loiters where the data is large and collects the rest on the way") {
+  Scenario s;
+  s.type = MissionType::kTour;
+  s.buoys = {{"far", Vec2(3000, 1500), 2e9}, {"near1", Vec2(800, 100), 1e8}, {"near2", Vec2(2000, -200), 1.5e8}};
+  s.wind = Vec2(-5, 0);
+  s.tour.start = Vec2(0, 0);
+  s.tour.end = Vec2(4000, 0);
+  const Plan p = solve(s);
+  CHECK(p.status == PlanStatus::kOptimal);
+  REQUIRE(p.legs.size() == 3);
+  CHECK(p.legs[0].name == "transit");
+  CHECK(p.legs[1].name == "loiter");
+  CHECK(p.legs[1].laps >= 2);
+  CHECK(p.legs[2].name == "transit");
+  // Legs join: end of one is the start of the next, at the same airspeed.
+  for (std::size_t i = 1; i < p.legs.size(); ++i) {
+    CHECK((p.legs[i - 1].trajectory.q.back() - p.legs[i].trajectory.q.front()).norm() < 1e-3);
+    CHECK((p.legs[i - 1].trajectory.v.back() - p.legs[i].trajectory.v.front()).norm() < 1e-3);
+  }
+  double energy = 0;
+  for (const Leg& leg : p.legs) {
+    CHECK(leg.evaluation.feasible);
+    energy += leg.laps * leg.evaluation.energy_J;
+  }
+  CHECK(p.energy_J == doctest::Approx(energy));
+  for (std::size_t k = 0; k < s.buoys.size(); ++k) CHECK(p.evaluation.collected_bits[k] >= s.buoys[k].data_bits * (1 - 1e-6));
+}
