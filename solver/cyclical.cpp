@@ -17,7 +17,7 @@ namespace {
 constexpr double kMaxBitsPerLap = 1e9;
 constexpr double kMinBitsPerLap = 1e8;
 constexpr int kMaxLapsTried = 16;
-constexpr int kRefinedPerPattern = 2;  // laps sweep: refine this many best M per pattern
+constexpr std::size_t kRefinedPerPattern = 2;  // laps sweep: refine this many M per pattern
 // nlp frees the period within kSlotStretch of the pattern's (refine.cpp); sca searches it
 // in [1/kPeriodWindow, kPeriodWindow] x T0: Algorithm 1's fine-tuning around T0.
 constexpr double kPeriodWindow = 1.25;
@@ -32,6 +32,19 @@ Boundary closed_lap() {
   Boundary b;
   b.closed = true;
   return b;
+}
+
+// The laps sweep refines the best initial lap of each pattern and then the best ones whose
+// M differs by a factor kDistinctLaps from every M refined so far: constant-speed patterns
+// rank M poorly in wind (measured: the best initial 8-shape was M = 6 at 139 kJ, the best
+// refined one M = 15 at 84.9 kJ), so the refined M should spread over the range.
+constexpr double kDistinctLaps = 1.5;
+
+bool worth_refining(int laps, const std::vector<int>& refined) {
+  if (refined.size() >= kRefinedPerPattern) return false;
+  for (int m : refined)
+    if (std::max(m, laps) < kDistinctLaps * std::min(m, laps)) return false;
+  return true;
 }
 
 struct RefinedLap {
@@ -143,10 +156,12 @@ Plan solve_cyclical(const Scenario& sc, const ProgressCallback& progress) {
     std::sort(candidates.begin(), candidates.end(), [](const auto& a, const auto& b) {
       return a.first * a.second.energy_J < b.first * b.second.energy_J;
     });
+    std::vector<int> refined_laps;
     for (std::size_t i = 0; i < candidates.size(); ++i) {
       const auto& [M, c] = candidates[i];
       SweepEntry row{M, c.shape, M * c.energy_J, kNaN};
-      if (i < kRefinedPerPattern && internal::Clock::now() < limits.deadline) {
+      if (worth_refining(M, refined_laps) && internal::Clock::now() < limits.deadline) {
+        refined_laps.push_back(M);
         RefinedLap r = refine_lap(sc, c, M, limits);
         plan.summary.ipopt_solves += r.lap.summary.ipopt_solves;
         plan.summary.iterations += r.lap.summary.iterations;
