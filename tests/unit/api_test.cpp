@@ -193,7 +193,7 @@ TEST_CASE("each bad input is reported at its own pointer") {
        "/mission/duration_s"},
       {"negative duration", [](Json& j) { j["mission"]["duration_s"] = -5; },
        "/mission/duration_s"},
-      {"unsupported mission type", [](Json& j) { j["mission"]["type"] = "cyclical"; },
+      {"unsupported mission type", [](Json& j) { j["mission"]["type"] = "survey"; },
        "/mission/type"},
       {"missing mission", [](Json& j) { j.erase("mission"); }, "/mission"},
       {"missing start", [](Json& j) { erase(j, "/mission/start"); }, "/mission/start"},
@@ -398,4 +398,25 @@ TEST_CASE("a bad plan file is reported at its pointers") {
   Json short_schedule = good;
   short_schedule["schedule"].erase(1);
   CHECK(contains(pointers_of(short_schedule, 2), "/schedule"));  // one row per slot
+}
+
+TEST_CASE("cyclical and tour missions parse, with their own fields checked") {
+  Json j = Json::parse(R"({"buoys": [{"position": [0, 0], "data_bits": 6e9}],
+                           "mission": {"type": "cyclical", "laps": 20, "pattern": "eight", "start": [-900, 0]}})");
+  const buoyplan::Scenario s = buoyplan::api::parse_scenario(j);
+  CHECK(s.type == buoyplan::MissionType::kCyclical);
+  CHECK(s.cyclical.laps == 20);
+  CHECK(s.cyclical.pattern == buoyplan::Pattern::kEight);
+  REQUIRE(s.cyclical.start);
+  CHECK(s.cyclical.start->x() == -900);
+  j["mission"]["pattern"] = "square";
+  CHECK_THROWS_WITH(buoyplan::api::parse_scenario(j), doctest::Contains("/mission/pattern"));
+  j["mission"]["pattern"] = "auto";
+  j["mission"]["laps"] = 0;
+  CHECK_THROWS_WITH(buoyplan::api::parse_scenario(j), doctest::Contains("/mission/laps"));
+  const Json tour = Json::parse(R"({"buoys": [{"position": [0, 0], "data_bits": 1e9}],
+                                   "mission": {"type": "tour", "start": [0, 0], "end": [5000, 0], "loiter_bits": 5e8}})");
+  const buoyplan::Scenario t = buoyplan::api::parse_scenario(tour);
+  CHECK(t.type == buoyplan::MissionType::kTour);
+  CHECK(t.tour.loiter_bits == 5e8);
 }
