@@ -2,7 +2,7 @@
 BUILD ?= build
 JOBS  ?= $(shell nproc)
 
-.PHONY: deps build run test test-sanitize bench clean
+.PHONY: deps build run test test-sanitize bench docker-test clean
 
 # apt-get only when a package of deps.txt is missing.
 deps:
@@ -31,6 +31,10 @@ test-sanitize: deps
 
 bench: build
 	$(BUILD)/buoyplan bench
+
+# The service image (docker/Dockerfile) built and smoke-tested with a dockerd of its own.
+docker-test:
+	bash docker/test.sh
 
 clean:
 	rm -rf $(BUILD) $(BUILD)-asan

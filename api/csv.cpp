@@ -38,7 +38,7 @@ void append_row(std::string& out, const std::vector<std::string>& fields) {
 
 std::vector<std::string> header(const PlanView& view, bool with_leg) {
   std::vector<std::string> names;
-  if (with_leg) names.push_back("leg");
+  if (with_leg) names.insert(names.end(), {"leg", "kind"});
   for (const char* name : {"t", "x", "y", "vx", "vy", "speed", "ax", "ay", "power_W"})
     names.push_back(name);
   for (const PlanBuoy& buoy : view.buoys) names.push_back(csv_field("tau_" + buoy.id));
@@ -66,7 +66,8 @@ std::string render_csv(const nlohmann::json& plan) {
   for (std::size_t l = 0; l < view.legs.size(); ++l) {
     for (std::size_t n = 0; n < view.legs[l].num_slots(); ++n) {
       std::vector<std::string> fields = slot_row(view.legs[l], n, view.buoys.size());
-      if (with_leg) fields.insert(fields.begin(), std::to_string(l));
+      if (with_leg)
+        fields.insert(fields.begin(), {std::to_string(l), csv_field(view.legs[l].kind)});
       append_row(out, fields);
     }
   }

@@ -1,6 +1,7 @@
 // A plan as CSV (RFC 4180: CRLF line ends, quoted fields where needed): a header, then one
 // row per slot n = 0..N with t, x, y, vx, vy, speed, ax, ay, power_W and the TDMA seconds
-// tau_<buoy id> of every buoy. A plan of several legs gets a first column "leg".
+// tau_<buoy id> of every buoy. A plan of several legs (plan_view.h) starts each row with the
+// leg's index and kind; t starts from 0 in each leg, and a leg flown several times is there once.
 // Numbers are the plan's own, in their shortest exact form; a null one is an empty field.
 // No HTTP here.
 #pragma once

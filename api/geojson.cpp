@@ -34,8 +34,9 @@ Json leg_feature(const GeoFrame& frame, const PlanView& view, std::size_t leg) {
   for (const PlanPoint& p : view.legs[leg].points)
     if (std::isfinite(p.x) && std::isfinite(p.y)) coordinates.push_back(lon_lat(frame, p.x, p.y));
   Json properties = plan_summary(view);
-  properties["kind"] = "trajectory";
+  properties["kind"] = view.legs[leg].kind;
   properties["leg"] = leg;
+  properties["laps"] = view.legs[leg].laps;
   return feature({{"type", "LineString"}, {"coordinates", std::move(coordinates)}},
                  std::move(properties));
 }

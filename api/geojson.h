@@ -1,6 +1,7 @@
 // A plan as GeoJSON (RFC 7946): a FeatureCollection in WGS84 longitude/latitude, mapped back
 // from the local frame at the plan's "origin" (geo.h). A LineString per leg or lap (points
-// n = 0..N+1) with the plan's status, energy_J and duration_s, and a Point per buoy with
+// n = 0..N+1) with its kind ("flight", "entry", "lap", "transit", "loiter"), its index leg and
+// laps, and the plan's status, energy_J and duration_s; a Point per buoy (kind "buoy") with
 // id, data_bits and collected_bits. The plan summary is also a foreign member "properties"
 // of the collection. No HTTP here.
 #pragma once

@@ -10,6 +10,7 @@ namespace {
 
 constexpr Presence kRequired = Presence::kRequired;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+const NumberRange kAtLeastOne{1.0, std::numeric_limits<double>::infinity(), false};
 
 double number_or_nan(const Json* value) {
   return value && value->is_number() ? value->get<double>() : kNaN;
@@ -40,28 +41,74 @@ std::vector<PlanPoint> read_points(JsonReader& r, const Field& f) {
   return points;
 }
 
-std::vector<std::vector<double>> read_rows(JsonReader& r, const Field& f) {
+// For each column of a leg's schedule, the plan buoy it belongs to (npos: none). A leg
+// without its own "buoys" has the plan's, in order.
+std::vector<std::size_t> column_owners(JsonReader& r, const Field& leg,
+                                       const std::vector<PlanBuoy>& buoys) {
+  std::vector<std::size_t> owners;
+  const Field own = member(leg, "buoys");
+  if (!own.value) {
+    for (std::size_t k = 0; k < buoys.size(); ++k) owners.push_back(k);
+    return owners;
+  }
+  if (!r.array(own)) return owners;
+  for (std::size_t j = 0; j < own.value->size(); ++j) {
+    const auto id = r.string(member(element(own, j), "id"));
+    std::size_t owner = std::string::npos;
+    for (std::size_t k = 0; k < buoys.size() && id; ++k)
+      if (buoys[k].id == *id) owner = k;
+    owners.push_back(owner);
+  }
+  return owners;
+}
+
+// Rows of the plan's width: a leg's own columns moved to their buoys, 0 for the others.
+std::vector<std::vector<double>> read_rows(JsonReader& r, const Field& leg,
+                                           const std::vector<PlanBuoy>& buoys) {
   std::vector<std::vector<double>> rows;
+  const Field f = member(leg, "schedule");
   if (!r.array(f)) return rows;
-  for (std::size_t n = 0; n < f.value->size(); ++n) rows.push_back(numbers(r, element(f, n)));
+  const std::vector<std::size_t> owners = column_owners(r, leg, buoys);
+  const double absent = member(leg, "buoys").value ? 0.0 : kNaN;
+  for (std::size_t n = 0; n < f.value->size(); ++n) {
+    const std::vector<double> own = numbers(r, element(f, n));
+    std::vector<double> row(buoys.size(), absent);
+    for (std::size_t j = 0; j < own.size() && j < owners.size(); ++j)
+      if (owners[j] < row.size()) row[owners[j]] = own[j];
+    rows.push_back(std::move(row));
+  }
   return rows;
 }
 
-PlanLeg read_leg(JsonReader& r, const Field& f) {
+PlanLeg read_leg(JsonReader& r, const Field& f, const std::vector<PlanBuoy>& buoys,
+                 const char* default_kind, double default_slot_s) {
   PlanLeg leg;
+  leg.kind = default_kind;
   if (!r.object(f, kRequired)) return leg;
+  assign_if(r.string(member(f, "kind")), leg.kind);
+  assign_if(r.integer(member(f, "laps"), kAtLeastOne), leg.laps);
+  const double slot_s = number_member(f, "slot_s");
+  leg.slot_s = std::isfinite(slot_s) ? slot_s : default_slot_s;
   leg.points = read_points(r, member(f, "trajectory"));
-  leg.tau_s = read_rows(r, member(f, "schedule"));
+  leg.tau_s = read_rows(r, f, buoys);
   leg.power_W = numbers(r, member(f, "power_W"));
   return leg;
 }
 
-std::vector<PlanLeg> read_legs(JsonReader& r, const Field& plan) {
-  const Field legs = member(plan, "legs");
-  if (!legs.value) return {read_leg(r, plan)};
+// A tour's "legs"; else a cyclical plan's "entry" and lap, or a transit's one flight.
+std::vector<PlanLeg> read_legs(JsonReader& r, const Field& plan,
+                               const std::vector<PlanBuoy>& buoys) {
+  const double slot_s = number_member(plan, "slot_s");
+  const Field legs = member(plan, "legs"), entry = member(plan, "entry");
   std::vector<PlanLeg> out;
-  if (r.array(legs))
-    for (std::size_t i = 0; i < legs.value->size(); ++i) out.push_back(read_leg(r, element(legs, i)));
+  if (legs.value) {
+    if (r.array(legs))
+      for (std::size_t i = 0; i < legs.value->size(); ++i)
+        out.push_back(read_leg(r, element(legs, i), buoys, "leg", slot_s));
+    return out;
+  }
+  if (entry.value) out.push_back(read_leg(r, entry, buoys, "entry", slot_s));
+  out.push_back(read_leg(r, plan, buoys, member(plan, "laps").value ? "lap" : "flight", slot_s));
   return out;
 }
 
@@ -98,11 +145,11 @@ PlanView read_plan_view(const Json& plan) {
     view.status = r.string(member(root, "status")).value_or("unknown");
     view.energy_J = number_member(root, "energy_J");
     view.duration_s = number_member(root, "duration_s");
-    view.slot_s = number_member(root, "slot_s");
     view.benchmark_energy_J = number_member(member(root, "benchmark"), "energy_J");
+    assign_if(r.integer(member(root, "laps"), kAtLeastOne), view.laps);
     view.wind = r.vec2(member(member(root, "wind"), "velocity")).value_or(Vec2::Zero());
-    view.legs = read_legs(r, root);
     view.buoys = read_buoys(r, root);
+    view.legs = read_legs(r, root, view.buoys);
     view.origin = read_lat_lon(r, member(root, "origin"));
   }
   r.throw_if_failed();

@@ -21,15 +21,6 @@ struct PlanPoint {
   double airspeed() const;  // |(vx, vy)|
 };
 
-// One flight leg or lap: points n = 0..N+1, and per slot n = 0..N the power and the TDMA
-// seconds of every buoy (power_W is empty in plans older than it).
-struct PlanLeg {
-  std::vector<PlanPoint> points;
-  std::vector<double> power_W;
-  std::vector<std::vector<double>> tau_s;  // [slot][buoy]
-  std::size_t num_slots() const { return points.empty() ? 0 : points.size() - 1; }
-};
-
 struct PlanBuoy {
   std::string id;
   Vec2 position = Vec2::Zero();
@@ -37,14 +28,31 @@ struct PlanBuoy {
   double collected_bits = 0;
 };
 
+// One flight leg or lap: points n = 0..N+1 (t from 0 in each leg), and per slot n = 0..N
+// the power and the TDMA seconds of every buoy of the plan. A leg that lists its own buoys
+// (a tour's) has its schedule's columns matched to the plan's buoys by id, and 0 for the
+// others. power_W and tau_s are empty when the plan gives none for the leg.
+struct PlanLeg {
+  std::string kind;  // a tour leg's "kind"; else "flight", "lap" or "entry"
+  int laps = 1;      // flown this many times (a loiter, or a cyclical plan's lap)
+  double slot_s = 0;
+  std::vector<PlanPoint> points;
+  std::vector<double> power_W;
+  std::vector<std::vector<double>> tau_s;  // [slot][buoy of PlanView::buoys]
+  std::size_t num_slots() const { return points.empty() ? 0 : points.size() - 1; }
+};
+
 struct PlanView {
   std::string status;
-  double energy_J = 0, duration_s = 0, slot_s = 0, benchmark_energy_J = 0;
+  double energy_J = 0;    // the whole mission
+  double duration_s = 0;  // the flight; for a cyclical plan, one lap
+  double benchmark_energy_J = 0;
+  int laps = 0;           // a cyclical plan's laps; 0 otherwise
   Vec2 wind = Vec2::Zero();  // velocity of the air over the sea
-  // A plan carries "trajectory", "schedule" and "power_W" at its top level (one leg), or a
-  // "legs" array of objects with those three fields each.
+  // In flight order. A transit plan is one leg (its "trajectory", "schedule", "power_W");
+  // a cyclical plan is its "entry" (when given) and its lap; a tour is its "legs".
   std::vector<PlanLeg> legs;
-  std::vector<PlanBuoy> buoys;       // collected_bits[k] belongs to buoys[k]
+  std::vector<PlanBuoy> buoys;      // collected_bits[k] belongs to buoys[k]
   std::optional<GeoOrigin> origin;  // the scenario's, echoed by the plan
 };
 

@@ -259,17 +259,26 @@ Layout layout_for(double map_height, std::size_t legend_rows) {
 
 struct Extent {
   Range x, y, time, airspeed;
+  // Panel 2 shows the legs one after another, each once: leg i starts at leg_start_s[i].
+  std::vector<double> leg_start_s;
 };
+
+double leg_end_s(const PlanLeg& leg) {
+  return leg.points.empty() || !std::isfinite(leg.points.back().t) ? 0 : leg.points.back().t;
+}
 
 Extent extent_of(const PlanView& view) {
   Extent e;
+  double start = 0;
   for (const PlanLeg& leg : view.legs) {
+    e.leg_start_s.push_back(start);
     for (const PlanPoint& p : leg.points) {
       e.x.include(p.x);
       e.y.include(p.y);
-      e.time.include(p.t);
+      e.time.include(start + p.t);
       e.airspeed.include(p.airspeed());
     }
+    start += leg_end_s(leg);
   }
   for (const PlanBuoy& b : view.buoys) {
     e.x.include(b.position.x());
@@ -349,6 +358,18 @@ std::string wind_words(const Vec2& wind) {
   return "wind " + label(speed, 1) + " m/s from " + buffer;
 }
 
+// "flight 80.2 s · wind 5.0 m/s from 090° · straight-line benchmark 10.73 kJ"
+std::string subtitle(const PlanView& view) {
+  const std::string duration = label(view.duration_s, 1) + " s";
+  std::string s = view.laps > 0 ? "lap " + duration + " \u00d7 " + std::to_string(view.laps) +
+                                      " laps"
+                                : "flight " + duration;
+  s += " \u00b7 " + wind_words(view.wind);
+  if (view.benchmark_energy_J > 0)
+    s += " \u00b7 straight-line benchmark " + label(view.benchmark_energy_J / 1e3, 2) + " kJ";
+  return s;
+}
+
 void draw_title(std::string& out, const PlanView& view) {
   const std::string title = "Energy " + label(view.energy_J / 1e3, 2) + " kJ";
   text(out, kPlotLeft, 40, title,
@@ -359,33 +380,40 @@ void draw_title(std::string& out, const PlanView& view) {
        std::string("rx=\"12\" fill=\"") + status_colour(view.status) + "\"");
   text(out, pill_left + pill_width / 2, 39, view.status,
        "font-size=\"13\" font-weight=\"bold\" text-anchor=\"middle\" fill=\"#ffffff\"");
-  const std::string subtitle = "flight " + label(view.duration_s, 1) + " s \u00b7 " +
-                               wind_words(view.wind) + " \u00b7 straight-line benchmark " +
-                               label(view.benchmark_energy_J / 1e3, 2) + " kJ";
-  text(out, kPlotLeft, 64, subtitle, std::string("font-size=\"13\" fill=\"") + kMuted + "\"");
+  text(out, kPlotLeft, 64, subtitle(view), std::string("font-size=\"13\" fill=\"") + kMuted + "\"");
 }
 
 // ---------------------------------------------------------------------------------------
 // Panel 1: the map.
 
-// Small arrowheads along the track, about every 1/12 of it, pointing the way it is flown.
-void draw_direction_marks(std::string& out, const Axes& a, const PlanLeg& leg) {
-  const std::size_t stride = std::max<std::size_t>(2, leg.points.size() / 12);
-  for (std::size_t n = stride / 2; n + 1 < leg.points.size(); n += stride) {
-    const double x = a.x(leg.points[n].x), y = a.y(leg.points[n].y);
-    const double dx = a.x(leg.points[n + 1].x) - x, dy = a.y(leg.points[n + 1].y) - y;
+void arrowhead(std::string& out, double x, double y, double ux, double uy) {
+  polyline(out, "polygon",
+           {{x + 6 * ux, y + 6 * uy},
+            {x - 5 * ux - 4.5 * uy, y - 5 * uy + 4.5 * ux},
+            {x - 5 * ux + 4.5 * uy, y - 5 * uy - 4.5 * ux}},
+           std::string("fill=\"#ffffff\" stroke=\"") + kInk + "\" stroke-width=\"1\"");
+}
+
+constexpr double kMarkSpacing = 110;  // px of track between arrowheads
+
+// Small arrowheads along the track, pointing the way it is flown. since_last (px) carries
+// the spacing on from one leg to the next.
+void draw_direction_marks(std::string& out, const Axes& a, const PlanLeg& leg,
+                          double& since_last) {
+  for (std::size_t n = 0; n + 1 < leg.points.size(); ++n) {
+    const double x = a.x(leg.points[n + 1].x), y = a.y(leg.points[n + 1].y);
+    const double dx = x - a.x(leg.points[n].x), dy = y - a.y(leg.points[n].y);
     const double length = std::hypot(dx, dy);
     if (!(length > 0)) continue;
-    const double ux = dx / length, uy = dy / length;
-    polyline(out, "polygon",
-             {{x + 6 * ux, y + 6 * uy},
-              {x - 5 * ux - 4.5 * uy, y - 5 * uy + 4.5 * ux},
-              {x - 5 * ux + 4.5 * uy, y - 5 * uy - 4.5 * ux}},
-             std::string("fill=\"#ffffff\" stroke=\"") + kInk + "\" stroke-width=\"1\"");
+    since_last += length;
+    if (since_last < kMarkSpacing) continue;
+    since_last = 0;
+    arrowhead(out, x, y, dx / length, dy / length);
   }
 }
 
 void draw_track(std::string& out, const Axes& a, const PlanView& view, const Range& speeds) {
+  double since_last_mark = kMarkSpacing / 2;
   for (const PlanLeg& leg : view.legs) {
     Points shadow;
     for (const PlanPoint& p : leg.points)
@@ -400,7 +428,7 @@ void draw_track(std::string& out, const Axes& a, const PlanView& view, const Ran
            "stroke=\"" + viridis((speed - speeds.lo) / speeds.span()) +
                "\" stroke-width=\"3.5\" stroke-linecap=\"round\"");
     }
-    draw_direction_marks(out, a, leg);
+    draw_direction_marks(out, a, leg, since_last_mark);
   }
 }
 
@@ -435,9 +463,9 @@ void draw_buoys(std::string& out, const Axes& a, const PlanView& view) {
 // Top right inside the map: the direction the air moves, and its speed.
 void draw_wind(std::string& out, const Box& map, const Vec2& wind) {
   const double speed = wind.norm();
-  const Box inset{map.right() - 150, map.top + 10, 140, speed > 0 ? 74.0 : 30.0};
+  const Box inset{map.right() - 190, map.top + 10, 180, speed > 0 ? 74.0 : 30.0};
   rect(out, inset, "rx=\"6\" fill=\"#ffffff\" fill-opacity=\"0.9\" stroke=\"#bbbbbb\"");
-  const double cx = inset.left + 70, cy = inset.top + 30;
+  const double cx = inset.left + inset.width / 2, cy = inset.top + 30;
   text(out, cx, inset.bottom() - 10, wind_words(wind),
        std::string("font-size=\"12\" text-anchor=\"middle\" fill=\"") + kInk + "\"");
   if (!(speed > 0)) return;
@@ -514,42 +542,60 @@ void draw_map(std::string& out, const Layout& layout, const PlanView& view, cons
 // ---------------------------------------------------------------------------------------
 // Panel 2: airspeed and the TDMA schedule over time.
 
+// Where each leg begins (a dashed line), and what it is: "entry", "loiter \u00d73", ...
+void draw_leg_bounds(std::string& out, const Axes& a, const PlanView& view, const Extent& e,
+                     bool labelled) {
+  if (view.legs.size() < 2) return;
+  for (std::size_t i = 0; i < view.legs.size(); ++i) {
+    const double x = a.x(e.leg_start_s[i]);
+    if (i > 0)
+      line(out, x, a.box.top, x, a.box.bottom(),
+           std::string("stroke=\"") + kInk + "\" stroke-dasharray=\"5,4\"");
+    const PlanLeg& leg = view.legs[i];
+    if (labelled)
+      halo_text(out, x + 6, a.box.top + 16,
+                leg.kind + (leg.laps > 1 ? " \u00d7" + std::to_string(leg.laps) : ""),
+                "font-size=\"12\" font-weight=\"bold\"");
+  }
+}
+
 void draw_airspeed(std::string& out, const Box& box, const PlanView& view, const Extent& e) {
   const double step = nice_step(e.airspeed.padded(0.1, 2).span(), 4);
   const Axes a = axes_for(box, e.time.padded(0, 1), snapped(e.airspeed.padded(0.1, 2), step));
   panel_title(out, box, "Airspeed over time");
   vertical_grid(out, a, nice_step(a.x.data.span(), 12), false);
   horizontal_grid(out, a, step);
-  for (const PlanLeg& leg : view.legs) {
+  for (std::size_t i = 0; i < view.legs.size(); ++i) {
     Points points;
-    for (const PlanPoint& p : leg.points)
+    for (const PlanPoint& p : view.legs[i].points)
       if (std::isfinite(p.t) && std::isfinite(p.airspeed()))
-        points.emplace_back(a.x(p.t), a.y(p.airspeed()));
+        points.emplace_back(a.x(e.leg_start_s[i] + p.t), a.y(p.airspeed()));
     polyline(out, "polyline", points,
              "fill=\"none\" stroke=\"#3b528b\" stroke-width=\"2\" stroke-linejoin=\"round\"");
   }
+  draw_leg_bounds(out, a, view, e, true);
   frame(out, box);
   vertical_text(out, box.left - 62, box.top + box.height / 2, "airspeed (m/s)");
 }
 
-double share_percent(const PlanLeg& leg, std::size_t n, std::size_t k, double slot_s) {
+double share_percent(const PlanLeg& leg, std::size_t n, std::size_t k) {
   if (n >= leg.tau_s.size() || k >= leg.tau_s[n].size()) return 0;
-  const double share = 100 * leg.tau_s[n][k] / slot_s;
+  const double share = 100 * leg.tau_s[n][k] / leg.slot_s;
   return std::isfinite(share) ? std::clamp(share, 0.0, 100.0) : 0;
 }
 
 // One polygon per buoy and leg: slot by slot, from the shares below it to its own on top.
-void draw_buoy_band(std::string& out, const Axes& a, const PlanLeg& leg, std::size_t k,
-                    double slot_s) {
+void draw_buoy_band(std::string& out, const Axes& a, const PlanLeg& leg, double start_s,
+                    std::size_t k) {
   Points top, bottom;
   for (std::size_t n = 0; n < leg.num_slots(); ++n) {
     double below = 0;
-    for (std::size_t j = 0; j < k; ++j) below += share_percent(leg, n, j, slot_s);
-    const double above = std::min(100.0, below + share_percent(leg, n, k, slot_s));
+    for (std::size_t j = 0; j < k; ++j) below += share_percent(leg, n, j);
+    const double above = std::min(100.0, below + share_percent(leg, n, k));
     below = std::min(100.0, below);
     for (double t : {leg.points[n].t, leg.points[n + 1].t}) {
-      top.emplace_back(a.x(t), a.y(above));
-      bottom.emplace_back(a.x(t), a.y(below));
+      top.emplace_back(a.x(start_s + t), a.y(above));
+      bottom.emplace_back(a.x(start_s + t), a.y(below));
     }
   }
   top.insert(top.end(), bottom.rbegin(), bottom.rend());
@@ -558,8 +604,11 @@ void draw_buoy_band(std::string& out, const Axes& a, const PlanLeg& leg, std::si
 
 std::vector<std::string> legend_entries(const PlanView& view) {
   std::vector<std::string> entries;
+  // A cyclical plan's collected bits are one lap's.
+  const std::string per_lap =
+      view.laps > 0 ? " per lap \u00d7 " + std::to_string(view.laps) + " laps," : "";
   for (const PlanBuoy& b : view.buoys)
-    entries.push_back(b.id + "  " + label(b.collected_bits / 1e6, 0) + " of " +
+    entries.push_back(b.id + "  " + label(b.collected_bits / 1e6, 0) + per_lap + " of " +
                       megabits(b.data_bits));
   return entries;
 }
@@ -604,10 +653,12 @@ void draw_schedule(std::string& out, const Layout& layout, const PlanView& view,
   draw_legend(out, layout.legend_top, legend_entries(view));
   vertical_grid(out, a, nice_step(a.x.data.span(), 12), true);
   horizontal_grid(out, a, 50, " %");
-  for (const PlanLeg& leg : view.legs)
-    for (std::size_t k = 0; k < view.buoys.size(); ++k) draw_buoy_band(out, a, leg, k, view.slot_s);
+  for (std::size_t i = 0; i < view.legs.size(); ++i)
+    for (std::size_t k = 0; k < view.buoys.size(); ++k)
+      draw_buoy_band(out, a, view.legs[i], e.leg_start_s[i], k);
+  draw_leg_bounds(out, a, view, e, false);
   frame(out, a.box);
-  x_axis_title(out, a.box, "time (s)");
+  x_axis_title(out, a.box, view.legs.size() > 1 ? "time (s), each leg shown once" : "time (s)");
   vertical_text(out, a.box.left - 62, a.box.top + a.box.height / 2, "share of slot");
 }
 

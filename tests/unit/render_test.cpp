@@ -1,0 +1,352 @@
+// api/: geography (geo.h) and the plan's other formats (geojson.h, csv.h, svg.h).
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "api/csv.h"
+#include "api/geo.h"
+#include "api/geojson.h"
+#include "api/plan_json.h"
+#include "api/scenario_json.h"
+#include "api/svg.h"
+
+using buoyplan::Vec2;
+using buoyplan::api::GeoFrame;
+using buoyplan::api::InvalidInput;
+using buoyplan::api::Json;
+using buoyplan::api::LatLon;
+
+namespace {
+
+// A 3-slot plan (4 points) flying east from the origin, two buoys; power and tau distinct.
+Json small_plan() {
+  return Json::parse(R"({
+    "status": "optimal", "energy_J": 1234.5, "duration_s": 1.5, "slot_s": 0.5,
+    "trajectory": [
+      {"t": 0.0, "x": 0,    "y": 0, "vx": 30, "vy": 0,  "ax": 0, "ay": 0},
+      {"t": 0.5, "x": 15,   "y": 0, "vx": 30, "vy": 0,  "ax": 0, "ay": 0},
+      {"t": 1.0, "x": 30,   "y": 0, "vx": 30, "vy": 0,  "ax": 0, "ay": 8},
+      {"t": 1.5, "x": 1000, "y": 0, "vx": 3,  "vy": 4}],
+    "schedule": [[0.5, 0], [0.25, 0.25], [0, 0.5]],
+    "power_W": [101, 102, 103],
+    "collected_bits": [5e6, 7e6],
+    "buoys": [{"id": "a<b&\"c\"", "position": [1000, 0], "data_bits": 5e6},
+              {"id": "two, words", "position": [0, 0], "data_bits": 7e6}],
+    "wind": {"velocity": [5, 0]},
+    "origin": {"lat": 0, "lon": 0}
+  })");
+}
+
+std::vector<std::string> split(const std::string& text, const std::string& separator) {
+  std::vector<std::string> parts;
+  std::size_t begin = 0;
+  for (std::size_t end; (end = text.find(separator, begin)) != std::string::npos;
+       begin = end + separator.size())
+    parts.push_back(text.substr(begin, end - begin));
+  parts.push_back(text.substr(begin));
+  return parts;
+}
+
+std::vector<std::string> error_pointers(const Json& scenario) {
+  std::vector<std::string> pointers;
+  try {
+    buoyplan::api::parse_scenario(scenario);
+  } catch (const InvalidInput& e) {
+    for (const auto& error : e.errors) pointers.push_back(error.pointer);
+  }
+  return pointers;
+}
+
+bool contains(const std::vector<std::string>& xs, const std::string& x) {
+  for (const std::string& y : xs)
+    if (y == x) return true;
+  return false;
+}
+
+// ---------------------------------------------------------------------------------------
+// A small XML 1.0 well-formedness check: the prolog, elements nested and closed in order,
+// attributes quoted, '<' never in text, '&' only as an entity. Returns "" or the problem.
+
+bool valid_entity(const std::string& s, std::size_t amp) {
+  for (const char* entity : {"&amp;", "&lt;", "&gt;", "&quot;", "&apos;"})
+    if (s.compare(amp, std::string(entity).size(), entity) == 0) return true;
+  return false;
+}
+
+std::string check_text(const std::string& s, std::size_t begin, std::size_t end) {
+  for (std::size_t i = begin; i < end; ++i)
+    if (s[i] == '&' && !valid_entity(s, i)) return "bare & at " + std::to_string(i);
+  return "";
+}
+
+// Attributes of a start tag body ("name a=\"1\" b=\"2\""): each name="value".
+std::string check_attributes(const std::string& s, std::size_t begin, std::size_t end) {
+  std::size_t i = s.find_first_of(" \t\n", begin);
+  while (i < end) {
+    i = s.find_first_not_of(" \t\n", i);
+    if (i >= end) break;
+    const std::size_t eq = s.find('=', i);
+    if (eq >= end || s[eq + 1] != '"') return "attribute without =\" at " + std::to_string(i);
+    const std::size_t close = s.find('"', eq + 2);
+    if (close >= end) return "unterminated attribute at " + std::to_string(i);
+    if (std::string problem = check_text(s, eq + 2, close); !problem.empty()) return problem;
+    i = close + 1;
+  }
+  return "";
+}
+
+std::string tag_name(const std::string& s, std::size_t begin, std::size_t end) {
+  return s.substr(begin, s.find_first_of(" \t\n/>", begin) - begin).substr(0, end - begin);
+}
+
+std::string xml_problem(const std::string& s) {
+  if (s.rfind("<?xml ", 0) != 0) return "no XML declaration";
+  std::vector<std::string> open;
+  std::size_t i = s.find("?>") + 2;
+  bool seen_root = false;
+  while (i < s.size()) {
+    const std::size_t lt = s.find('<', i);
+    if (std::string problem = check_text(s, i, std::min(lt, s.size())); !problem.empty())
+      return problem;
+    if (lt == std::string::npos) break;
+    const std::size_t gt = s.find('>', lt);
+    if (gt == std::string::npos) return "unterminated tag at " + std::to_string(lt);
+    if (s[lt + 1] == '/') {
+      const std::string name = tag_name(s, lt + 2, gt);
+      if (open.empty() || open.back() != name) return "unexpected </" + name + ">";
+      open.pop_back();
+    } else {
+      const bool empty_element = s[gt - 1] == '/';
+      if (open.empty() && seen_root) return "second root element";
+      seen_root = true;
+      if (std::string problem = check_attributes(s, lt + 1, empty_element ? gt - 1 : gt);
+          !problem.empty())
+        return problem;
+      if (!empty_element) open.push_back(tag_name(s, lt + 1, gt));
+    }
+    i = gt + 1;
+  }
+  if (!open.empty()) return "<" + open.back() + "> not closed";
+  return seen_root ? "" : "no root element";
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------
+// Geography.
+
+TEST_CASE("geo: a point 1000 m east of (0, 0) is at lon 0.008983, and maps back") {
+  const GeoFrame frame({0.0, 0.0});
+  const LatLon p = frame.to_geo(Vec2(1000, 0));
+  CHECK(p.lon == doctest::Approx(0.0089832).epsilon(1e-5));
+  CHECK(std::abs(p.lat) < 1e-12);
+  const Vec2 q = frame.to_local(p);
+  CHECK(q.x() == doctest::Approx(1000).epsilon(1e-9));
+  CHECK(std::abs(q.y()) < 1e-6);
+}
+
+TEST_CASE("geo: to_geo is the exact inverse of to_local, even 100 km out") {
+  const GeoFrame frame({54.3, 10.1});
+  for (const Vec2& q : {Vec2(100e3, 0), Vec2(-30e3, 70e3), Vec2(0, -100e3)}) {
+    const Vec2 back = frame.to_local(frame.to_geo(q));
+    CHECK((back - q).norm() < 1e-3);
+  }
+}
+
+TEST_CASE("geo: a scenario's lat/lon positions become metres in the frame of its origin") {
+  const Json scenario = Json::parse(R"({
+    "origin": {"lat": 54.0, "lon": 10.0},
+    "buoys": [{"id": "east", "position": {"lat": 54.0, "lon": 10.01}, "data_bits": 1e8},
+              {"id": "metres", "position": [100, -50], "data_bits": 1e8}],
+    "mission": {"type": "transit", "start": {"lat": 53.995, "lon": 9.99}, "end": [600, 0]}
+  })");
+  const buoyplan::Scenario s = buoyplan::api::parse_scenario(scenario);
+  const GeoFrame frame({54.0, 10.0});
+  // On WGS84 at 54 degrees north, 0.01 degree of longitude is N cos(54) pi / 18000 = 655.8 m
+  // (N = 6392.2 km, the prime vertical radius) and 0.005 degree of latitude M pi / 36000 =
+  // 556.5 m (M = 6377.3 km, the meridional radius).
+  CHECK(s.buoys[0].position.x() == doctest::Approx(655.8).epsilon(1e-3));
+  CHECK(std::abs(s.buoys[0].position.y()) < 0.1);
+  CHECK((s.buoys[0].position - frame.to_local({54.0, 10.01})).norm() < 1e-9);
+  CHECK(s.buoys[1].position == Vec2(100, -50));
+  CHECK((s.mission.start - frame.to_local({53.995, 9.99})).norm() < 1e-9);
+  CHECK(s.mission.start.y() == doctest::Approx(-556.5).epsilon(1e-3));
+  CHECK(s.mission.end == Vec2(600, 0));
+  REQUIRE(buoyplan::api::parse_origin(scenario).has_value());
+  CHECK(buoyplan::api::parse_origin(scenario)->lat == 54.0);
+  CHECK_FALSE(buoyplan::api::parse_origin(Json::object()).has_value());
+}
+
+TEST_CASE("geo: lat/lon errors name their pointers") {
+  const Json base = Json::parse(R"({
+    "buoys": [{"position": {"lat": 54.0, "lon": 10.0}, "data_bits": 1e8},
+              {"position": {"lat": 91, "lon": 10, "alt": 3}, "data_bits": 1e8}],
+    "mission": {"type": "transit", "start": {"lat": 54.0}, "end": [600, 0]}
+  })");
+  SUBCASE("without an origin, each lat/lon position says that origin is needed") {
+    try {
+      buoyplan::api::parse_scenario(base);
+      FAIL("accepted lat/lon without an origin");
+    } catch (const InvalidInput& e) {
+      bool names_origin = false;
+      for (const auto& error : e.errors)
+        names_origin = names_origin || (error.pointer == "/buoys/0/position" &&
+                                        error.message.find("origin") != std::string::npos);
+      CHECK(names_origin);
+    }
+    const std::vector<std::string> pointers = error_pointers(base);
+    CHECK(contains(pointers, "/buoys/1/position/lat"));
+    CHECK(contains(pointers, "/buoys/1/position/alt"));
+    CHECK(contains(pointers, "/mission/start/lon"));
+  }
+  SUBCASE("a bad origin is reported once, at the origin") {
+    Json j = base;
+    j["origin"] = {{"lat", 54}, {"lon", 200}};
+    const std::vector<std::string> pointers = error_pointers(j);
+    CHECK(contains(pointers, "/origin/lon"));
+    CHECK_FALSE(contains(pointers, "/buoys/0/position"));
+    CHECK_THROWS_AS(buoyplan::api::parse_origin(j), InvalidInput);
+  }
+  SUBCASE("with a good origin only the bad positions remain") {
+    Json j = base;
+    j["origin"] = {{"lat", 54}, {"lon", 10}};
+    CHECK(error_pointers(j) == std::vector<std::string>{"/buoys/1/position/alt",
+                                                        "/buoys/1/position/lat",
+                                                        "/mission/start/lon"});
+  }
+}
+
+TEST_CASE("geo: plan_to_json echoes the origin and writes power_W per slot") {
+  buoyplan::Plan plan;
+  plan.trajectory.slot_s = 0.5;
+  plan.trajectory.q = {Vec2(0, 0), Vec2(15, 0)};
+  plan.trajectory.v = {Vec2(30, 0), Vec2(30, 0)};
+  plan.trajectory.a = {Vec2(0, 0)};
+  plan.evaluation.power_W = {123.5};
+  const buoyplan::Scenario scenario;
+  const Json with = buoyplan::api::plan_to_json(plan, scenario, LatLon{54.5, 10.25});
+  CHECK(with["origin"] == Json({{"lat", 54.5}, {"lon", 10.25}}));
+  CHECK(with["power_W"] == Json::array({123.5}));
+  CHECK_FALSE(buoyplan::api::plan_to_json(plan, scenario).contains("origin"));
+}
+
+// ---------------------------------------------------------------------------------------
+// GeoJSON.
+
+TEST_CASE("render: geojson is lon/lat, a LineString per leg and a Point per buoy") {
+  const Json g = Json::parse(buoyplan::api::render_geojson(small_plan()));
+  CHECK(g["type"] == "FeatureCollection");
+  REQUIRE(g["features"].size() == 3);
+  const Json& track = g["features"][0];
+  CHECK(track["geometry"]["type"] == "LineString");
+  CHECK(track["properties"]["energy_J"] == 1234.5);
+  CHECK(track["properties"]["status"] == "optimal");
+  const Json& last = track["geometry"]["coordinates"][3];
+  CHECK(last[0].get<double>() == doctest::Approx(0.0089832).epsilon(1e-5));  // lon first
+  CHECK(last[1].get<double>() == doctest::Approx(0.0));
+  const Json& buoy = g["features"][1];
+  CHECK(buoy["geometry"]["type"] == "Point");
+  CHECK(buoy["geometry"]["coordinates"] == last);
+  CHECK(buoy["properties"]["id"] == "a<b&\"c\"");
+  CHECK(buoy["properties"]["data_bits"] == 5e6);
+  CHECK(buoy["properties"]["collected_bits"] == 5e6);
+}
+
+TEST_CASE("render: geojson of a plan without origin is an input error at /origin") {
+  Json plan = small_plan();
+  plan.erase("origin");
+  try {
+    buoyplan::api::render_geojson(plan);
+    FAIL("rendered without an origin");
+  } catch (const InvalidInput& e) {
+    REQUIRE(e.errors.size() == 1);
+    CHECK(e.errors[0].pointer == "/origin");
+  }
+}
+
+TEST_CASE("render: a plan of the wrong shape is an input error naming the field") {
+  Json plan = small_plan();
+  plan["trajectory"] = 3;
+  CHECK_THROWS_WITH_AS(buoyplan::api::render_csv(plan), doctest::Contains("/trajectory"),
+                       InvalidInput);
+  CHECK_THROWS_AS(buoyplan::api::render_svg(plan), InvalidInput);
+}
+
+// ---------------------------------------------------------------------------------------
+// CSV.
+
+TEST_CASE("render: csv has a header and one row per slot, RFC 4180") {
+  const std::string csv = buoyplan::api::render_csv(small_plan());
+  REQUIRE(csv.size() > 2);
+  CHECK(csv.substr(csv.size() - 2) == "\r\n");
+  std::vector<std::string> lines = split(csv, "\r\n");
+  lines.pop_back();  // after the last CRLF
+  REQUIRE(lines.size() == 3 + 1);
+  // Fields with a quote or a comma are quoted, their quotes doubled.
+  CHECK(lines[0] ==
+        "t,x,y,vx,vy,speed,ax,ay,power_W,\"tau_a<b&\"\"c\"\"\",\"tau_two, words\"");
+  CHECK(lines[2] == "0.5,15,0,30,0,30,0,0,102,0.25,0.25");
+  CHECK(split(lines[3], ",")[8] == "103");
+}
+
+TEST_CASE("render: csv of a tour has a leg column and matches legs' buoys by id") {
+  const Json plan = Json::parse(R"({
+    "status": "optimal", "energy_J": 10, "duration_s": 2, "slot_s": 0, "trajectory": [],
+    "buoys": [{"id": "near", "position": [0, 0], "data_bits": 1},
+              {"id": "far", "position": [9, 0], "data_bits": 1}],
+    "collected_bits": [1, 1],
+    "legs": [
+      {"kind": "transit", "slot_s": 0.5, "buoys": [{"id": "far"}], "schedule": [[0.3]],
+       "power_W": [99], "trajectory": [{"t": 0, "x": 0, "y": 0, "vx": 1, "vy": 0},
+                                       {"t": 0.5, "x": 1, "y": 0, "vx": 1, "vy": 0}]},
+      {"kind": "loiter", "laps": 3, "slot_s": 0.5, "schedule": [[0.1, 0.2]],
+       "trajectory": [{"t": 0, "x": 1, "y": 0, "vx": 1, "vy": 0},
+                      {"t": 0.5, "x": 2, "y": 0, "vx": 1, "vy": 0}]}]
+  })");
+  const std::vector<std::string> lines = split(buoyplan::api::render_csv(plan), "\r\n");
+  REQUIRE(lines.size() == 4);
+  CHECK(lines[0] == "leg,kind,t,x,y,vx,vy,speed,ax,ay,power_W,tau_near,tau_far");
+  CHECK(lines[1] == "0,transit,0,0,0,1,0,1,,,99,0,0.3");
+  CHECK(lines[2] == "1,loiter,0,1,0,1,0,1,,,,0.1,0.2");
+  Json with_origin = plan;
+  with_origin["origin"] = {{"lat", 1}, {"lon", 2}};
+  const Json g = Json::parse(buoyplan::api::render_geojson(with_origin));
+  CHECK(g["features"][1]["properties"]["kind"] == "loiter");
+  CHECK(g["features"][1]["properties"]["laps"] == 3);
+}
+
+// ---------------------------------------------------------------------------------------
+// SVG.
+
+TEST_CASE("render: the xml check finds what it is there to find") {
+  CHECK(xml_problem("<?xml version=\"1.0\"?>\n<svg><g></g></svg>\n").empty());
+  CHECK_FALSE(xml_problem("<?xml version=\"1.0\"?><svg><g></svg>").empty());
+  CHECK_FALSE(xml_problem("<?xml version=\"1.0\"?><svg><text>a<b</text></svg>").empty());
+  CHECK_FALSE(xml_problem("<?xml version=\"1.0\"?><svg><text>a & b</text></svg>").empty());
+  CHECK_FALSE(xml_problem("<?xml version=\"1.0\"?><svg x=1/>").empty());
+  CHECK_FALSE(xml_problem("<?xml version=\"1.0\"?><svg/><svg/>").empty());
+}
+
+TEST_CASE("render: svg is well-formed SVG 1.1 with both panels and escaped ids") {
+  const std::string svg = buoyplan::api::render_svg(small_plan());
+  CHECK(xml_problem(svg) == "");
+  CHECK(svg.find("<svg xmlns=\"http://www.w3.org/2000/svg\" version=\"1.1\"") !=
+        std::string::npos);
+  CHECK(svg.find("viewBox=\"0 0 1200 ") != std::string::npos);
+  CHECK(svg.find("<script") == std::string::npos);
+  CHECK(svg.find("a&lt;b&amp;&quot;c&quot;") != std::string::npos);
+  CHECK(svg.find("Energy 1.23 kJ") != std::string::npos);
+  CHECK(svg.find("airspeed-gradient") != std::string::npos);
+  CHECK(svg.find("TDMA schedule") != std::string::npos);
+}
+
+TEST_CASE("render: svg of an empty or partial plan is still well-formed") {
+  Json plan = small_plan();
+  plan["trajectory"] = Json::array();
+  plan["schedule"] = Json::array();
+  plan["energy_J"] = nullptr;
+  CHECK(xml_problem(buoyplan::api::render_svg(plan)) == "");
+}
