@@ -79,7 +79,7 @@ RefinedLap refine_lap(const Scenario& sc, const PatternCandidate& start, int lap
 
 // The entry leg: a transit from the mission's start to the lap's first point, arriving with
 // the lap's first airspeed. It collects nothing: every bit is collected on the laps.
-std::optional<Leg> entry_leg(const Scenario& sc, const Trajectory& lap) {
+std::optional<Leg> entry_leg(const Scenario& sc, const Trajectory& lap, double time_limit_s) {
   if (!sc.cyclical.start || (*sc.cyclical.start - lap.q.front()).norm() < 1.0) return std::nullopt;
   Scenario leg = sc;
   leg.type = MissionType::kTransit;
@@ -88,6 +88,7 @@ std::optional<Leg> entry_leg(const Scenario& sc, const Trajectory& lap) {
   leg.mission.end = lap.q.front();
   leg.mission.end_velocity = lap.v.front();
   for (Buoy& b : leg.buoys) b.data_bits = 0;
+  leg.solver.time_limit_s = time_limit_s;
   const Plan p = solve_transit(leg);
   return Leg{"entry", p.trajectory, p.schedule, p.evaluation, leg.buoys, 1, std::nullopt};
 }
@@ -141,10 +142,20 @@ Plan solve_cyclical(const Scenario& sc, const ProgressCallback& progress) {
   const std::vector<int> laps = m.laps ? std::vector<int>{*m.laps} : laps_to_try(sc.buoys);
   const bool sweeping = laps.size() > 1 || m.pattern == Pattern::kAuto;
 
+  // Set when a cancel or the deadline cuts the search short: the best so far is returned.
+  std::optional<Termination> stopped;
+
   // Algorithm 2 for every pattern and M: LPs only, one per shape.
   std::map<Pattern, std::vector<std::pair<int, PatternCandidate>>> initial;
   for (Pattern pattern : patterns_of(m.pattern)) {
-    if (progress && !progress({"patterns", static_cast<int>(pattern), kNaN, seconds_since(limits.start)})) break;
+    if (progress && !progress({"patterns", static_cast<int>(pattern), kNaN, seconds_since(limits.start)})) {
+      stopped = Termination::kCancelled;
+      break;
+    }
+    if (internal::Clock::now() >= limits.deadline) {
+      stopped = Termination::kTimeLimit;
+      break;
+    }
     const auto shapes = search.rate_shapes(pattern);
     for (int M : laps)
       if (auto c = search.best_lap(shapes, M)) initial[pattern].emplace_back(M, std::move(*c));
@@ -160,9 +171,12 @@ Plan solve_cyclical(const Scenario& sc, const ProgressCallback& progress) {
     for (std::size_t i = 0; i < candidates.size(); ++i) {
       const auto& [M, c] = candidates[i];
       SweepEntry row{M, c.shape, M * c.energy_J, kNaN};
-      if (worth_refining(M, refined_laps) && internal::Clock::now() < limits.deadline) {
+      if (!stopped && internal::Clock::now() >= limits.deadline) stopped = Termination::kTimeLimit;
+      if (!stopped && worth_refining(M, refined_laps)) {
         refined_laps.push_back(M);
         RefinedLap r = refine_lap(sc, c, M, limits);
+        const Termination t = r.lap.summary.termination;
+        if (t == Termination::kCancelled || t == Termination::kTimeLimit) stopped = t;
         plan.summary.ipopt_solves += r.lap.summary.ipopt_solves;
         plan.summary.iterations += r.lap.summary.iterations;
         plan.summary.inner_iterations += r.lap.summary.inner_iterations;
@@ -180,9 +194,10 @@ Plan solve_cyclical(const Scenario& sc, const ProgressCallback& progress) {
   if (!sweeping) result.sweep.clear();
   plan.summary.wall_s = seconds_since(limits.start);
   if (!best) {
-    plan.status = PlanStatus::kInfeasible;
-    plan.message = "no pattern lap collects the data within the speed and acceleration limits";
-    plan.summary.termination = Termination::kInfeasible;
+    plan.status = stopped ? status_of(*stopped, false) : PlanStatus::kInfeasible;
+    plan.message = stopped ? "stopped before any lap was refined"
+                           : "no pattern lap collects the data within the speed and acceleration limits";
+    plan.summary.termination = stopped.value_or(Termination::kInfeasible);
     plan.summary.message = plan.message;
     result.laps = laps.front();
     plan.cyclical = result;
@@ -202,8 +217,9 @@ Plan solve_cyclical(const Scenario& sc, const ProgressCallback& progress) {
   plan.summary.records = best->lap.summary.records;
   plan.summary.energy_history = best->lap.summary.energy_history;
   plan.summary.message = best->lap.summary.message;
-  plan.status = status_of(ended, plan.evaluation.feasible);
-  result.entry = entry_leg(sc, plan.trajectory);
+  plan.status = status_of(stopped.value_or(ended), plan.evaluation.feasible);
+  if (stopped) plan.message = *stopped == Termination::kCancelled ? "cancelled; the best lap so far" : "time limit; the best lap so far";
+  result.entry = entry_leg(sc, plan.trajectory, std::max(1e-3, sc.solver.time_limit_s - seconds_since(limits.start)));
   plan.cyclical = result;
   plan.summary.wall_s = seconds_since(limits.start);
   return plan;

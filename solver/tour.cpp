@@ -49,19 +49,28 @@ struct Stop {
   bool loiter = false;
 };
 
+// The tour's time limit covers all its legs: each sub-solve gets what is left of it.
+double remaining_s(const Scenario& sc, internal::Clock::time_point start) {
+  return std::max(1e-3, sc.solver.time_limit_s - seconds_since(start));
+}
+
+bool stopped(PlanStatus s) { return s == PlanStatus::kCancelled || s == PlanStatus::kTimeLimit; }
+
 // A transit leg a -> b collecting `buoys`, joining loiters at their laps' speed.
-Leg transit_leg(const Scenario& sc, const Vec2& a, const Vec2& b, std::optional<Vec2> v_a,
-                std::optional<Vec2> v_b, std::vector<Buoy> buoys, const ProgressCallback& progress) {
+Plan transit_leg(const Scenario& sc, const Vec2& a, const Vec2& b, std::optional<Vec2> v_a,
+                 std::optional<Vec2> v_b, std::vector<Buoy> buoys, const ProgressCallback& progress,
+                 double time_limit_s) {
   Scenario leg = sc;
+  leg.solver.time_limit_s = time_limit_s;
   leg.type = MissionType::kTransit;
   leg.mission = TransitMission{};
   leg.mission.start = a, leg.mission.end = b;
   leg.mission.start_velocity = v_a, leg.mission.end_velocity = v_b;
   if (buoys.empty()) buoys.push_back({"none", a, 0});  // (P) needs a buoy; this one needs no data
   leg.buoys = buoys;
-  const Plan p = solve_transit(leg, progress);
-  Leg out{"transit", p.trajectory, p.schedule, p.evaluation, buoys, 1, std::nullopt};
-  return out;
+  Plan p = solve_transit(leg, progress);
+  p.legs.push_back(Leg{"transit", p.trajectory, p.schedule, p.evaluation, buoys, 1, std::nullopt});
+  return p;
 }
 
 }  // namespace
@@ -172,19 +181,35 @@ Plan solve_tour(const Scenario& sc, const ProgressCallback& progress) {
     loiter.buoys = pick(sc.buoys, stop.buoys);
     loiter.cyclical = CyclicalMission{};
     loiter.cyclical.center = stop.position;
+    loiter.solver.time_limit_s = remaining_s(sc, start_clock);
     const Plan lap = solve_cyclical(loiter, progress);
+    if (stopped(lap.status)) {
+      plan.summary.termination = lap.summary.termination;
+      break;
+    }
     if (!lap.cyclical || lap.trajectory.a.empty()) {
       plan.status = PlanStatus::kInfeasible;
       plan.message = "no loiter lap for the cluster of buoy " + loiter.buoys.front().id + ": " + lap.message;
       return plan;
     }
-    add_leg(transit_leg(sc, at, lap.trajectory.q.front(), v_at, lap.trajectory.v.front(), on_the_way, progress));
+    const Plan to_loiter = transit_leg(sc, at, lap.trajectory.q.front(), v_at, lap.trajectory.v.front(),
+                                       on_the_way, progress, remaining_s(sc, start_clock));
+    add_leg(to_loiter.legs.front());
+    if (stopped(to_loiter.status)) {
+      plan.summary.termination = to_loiter.summary.termination;
+      break;
+    }
     add_leg(Leg{"loiter", lap.trajectory, lap.schedule, lap.evaluation, per_lap(loiter.buoys, lap.cyclical->laps),
                 lap.cyclical->laps, lap.cyclical->shape});
     at = lap.trajectory.q.front(), v_at = lap.trajectory.v.front();
     on_the_way.clear();
   }
-  add_leg(transit_leg(sc, at, sc.tour.end, v_at, std::nullopt, on_the_way, progress));
+  if (plan.summary.termination == Termination::kConverged) {
+    const Plan last = transit_leg(sc, at, sc.tour.end, v_at, std::nullopt, on_the_way, progress,
+                                  remaining_s(sc, start_clock));
+    add_leg(last.legs.front());
+    if (stopped(last.status)) plan.summary.termination = last.summary.termination;
+  }
 
   // The plan's evaluation adds up its legs' (each from the one evaluator).
   Evaluation& total = plan.evaluation;

@@ -191,3 +191,13 @@ TEST_CASE("cyclical bad input names the field") {
   s = one_buoy_laps(0, 5, Pattern::kCircle);
   CHECK_THROWS_WITH_AS(solve(s), doctest::Contains("buoys"), std::invalid_argument);
 }
+
+TEST_CASE("a cyclical search stops on cancel and on its time limit, returning what it has") {
+  Scenario s = one_buoy_laps(6e9, std::nullopt, Pattern::kAuto);
+  int calls = 0;
+  const Plan cancelled = solve(s, [&](const Progress&) { return ++calls < 3; });
+  CHECK(cancelled.status == PlanStatus::kCancelled);
+  s.solver.time_limit_s = 0.3;
+  const Plan limited = solve(s);
+  CHECK(limited.status == PlanStatus::kTimeLimit);
+}
