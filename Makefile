@@ -30,7 +30,7 @@ test-sanitize: deps
 	ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 $(BUILD)-asan/unit_tests
 
 bench: build
-	$(BUILD)/buoyplan bench
+	python3 bench/run.py --build $(BUILD)
 
 # The service image (docker/Dockerfile) built and smoke-tested with a dockerd of its own.
 docker-test:

@@ -1,5 +1,8 @@
 #include "service/cli.h"
 
+#include <signal.h>
+
+#include <atomic>
 #include <cerrno>
 #include <cstring>
 #include <fstream>
@@ -12,6 +15,8 @@
 
 #include "api/plan_json.h"
 #include "api/scenario_json.h"
+#include "service/render_command.h"
+#include "service/serve.h"
 #include "solver/evaluate.h"
 #include "solver/solve.h"
 
@@ -27,8 +32,10 @@ constexpr const char* kUsage = R"(usage:
   buoyplan check SCENARIO.json PLAN.json
       Re-evaluates the plan's trajectory and schedule against the scenario; prints the
       evaluation (energy, bits, violations) as JSON.
-  buoyplan serve
-      The HTTP service (not implemented yet).
+  buoyplan render PLAN.json [--format svg|csv|geojson|json] [-o FILE]
+      Draws or converts a plan with the service's renderers (default: svg).
+  buoyplan serve [OPTIONS]
+      The HTTP/JSON planning service; 'buoyplan serve --help' lists its options.
   buoyplan --help | --version
 
   A file name "-" reads standard input.
@@ -114,11 +121,39 @@ class Output {
   std::ofstream file_;
 };
 
-ProgressCallback progress_printer(std::ostream& err) {
-  return [&err](const Progress& p) {
-    err << api::progress_to_json(p).dump(-1, ' ', false, Json::error_handler_t::replace)
-        << std::endl;  // flushed: a watcher reads it line by line, live
-    return true;
+// SIGTERM asks a solve to stop: the progress callback then returns false, and the solver
+// returns its best plan so far with status "cancelled" within about one iteration. This is
+// how the service cancels a worker process (service/workers.cpp).
+std::atomic<bool> g_stop_requested{false};
+static_assert(std::atomic<bool>::is_always_lock_free, "set from a signal handler");
+
+extern "C" void request_stop(int) { g_stop_requested.store(true); }
+
+// Installs the handler for the lifetime of one solve and restores the old one after.
+class StopOnSigterm {
+ public:
+  StopOnSigterm() {
+    g_stop_requested.store(false);
+    struct sigaction action {};
+    action.sa_handler = request_stop;
+    sigemptyset(&action.sa_mask);
+    sigaction(SIGTERM, &action, &previous_);
+  }
+  ~StopOnSigterm() { sigaction(SIGTERM, &previous_, nullptr); }
+  StopOnSigterm(const StopOnSigterm&) = delete;
+  StopOnSigterm& operator=(const StopOnSigterm&) = delete;
+
+ private:
+  struct sigaction previous_ {};
+};
+
+// Reports progress (when asked to) and cancels the solve once SIGTERM has arrived.
+ProgressCallback progress_callback(std::ostream& err, bool print) {
+  return [&err, print](const Progress& p) {
+    if (print)
+      err << api::progress_to_json(p).dump(-1, ' ', false, Json::error_handler_t::replace)
+          << std::endl;  // flushed: a watcher reads it line by line, live
+    return !g_stop_requested.load();
   };
 }
 
@@ -159,8 +194,8 @@ int solve_command(const std::vector<std::string>& args, const Io& io) {
   const auto scenario = load(parsed.scenario_path, "", io, api::parse_scenario);
   if (!scenario) return kExitBadInput;
   Output output(parsed.output_path, io.out);
-  const Plan plan =
-      solve(*scenario, parsed.progress ? progress_printer(io.err) : ProgressCallback{});
+  const StopOnSigterm stop_on_sigterm;
+  const Plan plan = solve(*scenario, progress_callback(io.err, parsed.progress));
   output.write(api::plan_to_json(plan, *scenario));
   return plan_found(plan.status) ? kExitOk : kExitInfeasible;
 }
@@ -194,6 +229,8 @@ bool wants_help(const std::vector<std::string>& args) {
 int dispatch(const std::vector<std::string>& args, const Io& io) {
   if (args.empty()) throw UsageError("no command given");
   const std::string& command = args[0];
+  // serve has options of its own, and its own --help.
+  if (command == "serve") return run_serve({args.begin() + 1, args.end()}, io.out, io.err);
   if (command == "help" || wants_help(args)) {
     io.out << kUsage;
     return kExitOk;
@@ -205,10 +242,7 @@ int dispatch(const std::vector<std::string>& args, const Io& io) {
   }
   if (command == "solve") return solve_command(rest, io);
   if (command == "check") return check_command(rest, io);
-  if (command == "serve") {
-    io.err << "serve: not implemented yet\n";
-    return kExitBadInput;
-  }
+  if (command == "render") return render_command(rest, io.in, io.out, io.err);
   throw UsageError("unknown command \"" + command + "\"");
 }
 

@@ -51,8 +51,13 @@ run "$bin" fly
 expect "unknown command exits 2" 2 "unknown command"
 run "$bin" solve
 expect "solve without a file exits 2" 2
-run "$bin" serve
-expect "serve is not implemented yet" 2 "serve: not implemented yet"
+run "$bin" serve --help
+expect "serve --help exits 0" 0
+grep -q "BUOYPLAN_PORT" "$work/out" && pass "serve --help lists the variables" || fail "serve --help lists the variables"
+run "$bin" serve --no-such-option
+expect "serve with an unknown option exits 2" 2 "unknown option --no-such-option"
+run "$bin" serve --port 99999
+expect "serve with a bad port exits 2" 2 "port must be in [0, 65535]"
 
 # --- bad input ---------------------------------------------------------------------------
 cat >"$work/bad_position.json" <<'EOF'

@@ -1,0 +1,33 @@
+// What a request body must pass before the service accepts it: valid JSON, a valid scenario
+// (api::parse_scenario, every bad field named), and this server's limits (buoys, slots,
+// laps, time limit). No HTTP here, and no Eigen in this header: the HTTP layer includes it.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+namespace buoyplan::service {
+
+struct AdmissionLimits {
+  int max_buoys = 100;
+  int max_slots = 20000;
+  int max_laps = 50;
+  double job_time_limit_s = 600;
+};
+
+struct AdmittedScenario {
+  std::string canonical;      // the scenario the worker gets: compact JSON, keys sorted
+  std::uint64_t hash = 0;     // fingerprint(canonical)
+};
+
+// Parses a request body. Throws ProblemError malformed-json (pointer "").
+nlohmann::json parse_body(const std::string& text);
+
+// Throws ProblemError validation-failed listing every problem, each at its JSON pointer
+// (prefix is put in front of every pointer: "/scenario" for POST /v1/evaluate).
+AdmittedScenario admit_scenario(const nlohmann::json& scenario, const AdmissionLimits& limits,
+                                const std::string& prefix = "");
+
+}  // namespace buoyplan::service

@@ -1,0 +1,32 @@
+// GET /v1/jobs/{id}/events: Server-Sent Events. `state` (the job, on connect and on every
+// change of state), `progress` (while running), `done` (the final job; the stream then
+// ends) and `heartbeat` (on a quiet stream). A stream holds a server thread, so it never
+// blocks longer than one heartbeat interval between writes, ends after a maximum duration
+// (EventSource reconnects by itself), ends when the server stops, and the number of open
+// streams is capped.
+#pragma once
+
+#include <atomic>
+#include <string>
+
+#include "service/config.h"
+#include "service/jobs.h"
+
+namespace httplib {
+struct Request;
+struct Response;
+}  // namespace httplib
+
+namespace buoyplan::service {
+
+struct EventStreams {
+  const Config& config;
+  JobManager& jobs;
+  std::atomic<int> open{0};
+};
+
+// Answers the request with an event stream for the job. Throws ProblemError not-found,
+// too-many-streams.
+void serve_events(EventStreams& streams, const std::string& job_id, httplib::Response& res);
+
+}  // namespace buoyplan::service

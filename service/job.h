@@ -1,0 +1,71 @@
+// Plain data of a planning job, shared by the job store, the job manager, the workers and
+// the HTTP layer. No behaviour beyond names of states.
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <string_view>
+
+namespace buoyplan::service {
+
+using WallClock = std::chrono::system_clock;
+
+enum class JobState { kQueued, kRunning, kSucceeded, kFailed, kCancelled };
+inline constexpr JobState kAllJobStates[] = {JobState::kQueued, JobState::kRunning,
+                                             JobState::kSucceeded, JobState::kFailed,
+                                             JobState::kCancelled};
+const char* to_string(JobState state);
+std::optional<JobState> job_state_from_string(std::string_view name);
+inline bool is_terminal(JobState s) { return s != JobState::kQueued && s != JobState::kRunning; }
+
+// The latest progress line of the worker: as `buoyplan solve --progress` writes it.
+struct JobProgress {
+  std::string phase;
+  int iteration = 0;
+  std::optional<double> best_energy_J;  // absent until a feasible iterate exists
+  double elapsed_s = 0;
+};
+
+// Why a job failed or was cancelled: a fixed code and a sentence.
+struct JobError {
+  std::string code;  // one of the kJobError* below
+  std::string message;
+};
+inline constexpr const char* kJobErrorInfeasible = "infeasible";    // the plan says why
+inline constexpr const char* kJobErrorTimeLimit = "time_limit";     // the server's limit
+inline constexpr const char* kJobErrorWorkerCrashed = "worker_crashed";
+inline constexpr const char* kJobErrorInvalidInput = "invalid_input";
+inline constexpr const char* kJobErrorInternal = "internal";
+inline constexpr const char* kJobErrorCancelled = "cancelled";      // by a client
+inline constexpr const char* kJobErrorShutdown = "shutdown";        // by the server stopping
+
+struct JobRecord {
+  std::string id;
+  std::uint64_t sequence = 0;  // creation order, assigned by the store: newer is larger
+  std::uint64_t version = 0;   // bumped by the store on every change
+  JobState state = JobState::kQueued;
+  WallClock::time_point created_at{};
+  std::optional<WallClock::time_point> started_at, finished_at;
+  std::optional<JobProgress> progress;
+  std::optional<JobError> error;
+  bool cancel_requested = false;
+  bool cached = false;  // answered from the result of an earlier identical scenario
+
+  std::string idempotency_key;     // "" = none
+  std::uint64_t body_hash = 0;     // of the request body: an Idempotency-Key replay must match
+  std::uint64_t scenario_hash = 0; // of the canonical scenario: the result cache key
+  std::shared_ptr<const std::string> scenario;  // canonical scenario JSON, sent to the worker
+
+  std::shared_ptr<const std::string> result;  // the plan document (JSON text), once there is one
+  std::string plan_status;                    // the plan's "status", with the result
+  std::optional<double> energy_J;             // the plan's "energy_J", with the result
+};
+
+// 64-bit FNV-1a: a fingerprint of canonical JSON text (never trusted alone: the cache
+// compares the full text on a hit).
+std::uint64_t fingerprint(std::string_view text);
+
+}  // namespace buoyplan::service

@@ -1,0 +1,53 @@
+// The embedded job store: everything in this process's memory, behind one mutex.
+#pragma once
+
+#include <chrono>
+#include <list>
+#include <map>
+#include <mutex>
+#include <unordered_map>
+
+#include "service/job_store.h"
+
+namespace buoyplan::service {
+
+class MemoryStore final : public JobStore {
+ public:
+  // capacity: jobs kept at most; ttl: how long a finished job is kept;
+  // cache_entries: results remembered for identical scenarios (0 = no cache).
+  MemoryStore(std::size_t capacity, std::chrono::milliseconds ttl, std::size_t cache_entries);
+
+  InsertResult insert(JobRecord job) override;
+  std::optional<JobRecord> get(const std::string& id) const override;
+  std::optional<JobRecord> find_by_idempotency_key(const std::string& key) const override;
+  std::optional<JobRecord> update(const std::string& id,
+                                  const std::function<bool(JobRecord&)>& change) override;
+  std::optional<JobRecord> erase(const std::string& id) override;
+  JobPage list(std::size_t limit, std::optional<std::uint64_t> before,
+               std::optional<JobState> state) const override;
+  void remember_result(const JobRecord& succeeded) override;
+  std::optional<JobRecord> find_result(std::uint64_t scenario_hash,
+                                       const std::string& scenario) const override;
+  std::vector<std::string> expire(WallClock::time_point now) override;
+  StateCounts counts() const override;
+
+ private:
+  bool evict_one_finished();            // the oldest finished job; false when there is none
+  void erase_locked(const std::string& id);
+
+  const std::size_t capacity_;
+  const std::chrono::milliseconds ttl_;
+  const std::size_t cache_entries_;
+
+  mutable std::mutex mutex_;
+  std::uint64_t next_sequence_ = 1;
+  std::unordered_map<std::string, JobRecord> jobs_;
+  std::map<std::uint64_t, std::string> by_sequence_;          // oldest first
+  std::unordered_map<std::string, std::string> by_key_;       // Idempotency-Key -> id
+  // Result cache, least recently remembered first.
+  std::list<std::pair<std::uint64_t, std::string>> cache_order_;
+  std::unordered_map<std::uint64_t, std::list<std::pair<std::uint64_t, std::string>>::iterator>
+      cache_;
+};
+
+}  // namespace buoyplan::service

@@ -1,0 +1,134 @@
+#include "service/serve.h"
+
+#include <pthread.h>
+#include <signal.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <cstdlib>
+#include <ostream>
+#include <thread>
+
+#include "service/config.h"
+#include "service/jobs.h"
+#include "service/log.h"
+#include "service/memory_store.h"
+#include "service/metrics.h"
+#include "service/server.h"
+#include "service/workers.h"
+
+namespace buoyplan::service {
+namespace {
+
+// SIGTERM and SIGINT are blocked in every thread and taken by sigwait in the main thread:
+// no async-signal-safety concerns, and the children get them unblocked (workers.cpp).
+sigset_t stop_signals() {
+  sigset_t set;
+  sigemptyset(&set);
+  sigaddset(&set, SIGTERM);
+  sigaddset(&set, SIGINT);
+  return set;
+}
+
+// Waits up to timeout for SIGTERM or SIGINT; returns the signal, or 0.
+int wait_for_signal(std::chrono::milliseconds timeout) {
+  const sigset_t set = stop_signals();
+  timespec ts{static_cast<time_t>(timeout.count() / 1000),
+              static_cast<long>((timeout.count() % 1000) * 1000000)};
+  const int sig = sigtimedwait(&set, nullptr, &ts);
+  return sig > 0 ? sig : 0;
+}
+
+// Stop accepting, let running jobs finish within the grace period (a second signal cuts
+// it short), cancel the rest, stop the workers, then the HTTP server.
+void shut_down(const Config& config, JobManager& jobs, WorkerPool& pool, int signal_number) {
+  log::info("shutdown_started", {{"signal", signal_number},
+                                 {"grace_s", config.shutdown_grace_s},
+                                 {"running", jobs.running()},
+                                 {"queued", jobs.queue_depth()}});
+  jobs.stop_accepting();
+  jobs.cancel_queued({kJobErrorShutdown, "cancelled: the server shut down before the job started"});
+  const auto deadline = SteadyClock::now() + std::chrono::duration_cast<SteadyClock::duration>(
+                                                 std::chrono::duration<double>(config.shutdown_grace_s));
+  while (jobs.running() > 0 && SteadyClock::now() < deadline) {
+    if (const int again = wait_for_signal(std::chrono::milliseconds(50))) {
+      log::warn("shutdown_hurried", {{"signal", again}});
+      break;
+    }
+  }
+  if (jobs.running() > 0) {
+    log::info("shutdown_cancelling", {{"running", jobs.running()}});
+    jobs.stop_running(StopReason::kShutdown);
+  }
+  jobs.close();  // workers end after their current child; waits and streams return
+  pool.join();
+}
+
+}  // namespace
+
+int run_serve(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+  const ConfigResult parsed = parse_config(args, [](const char* name) { return std::getenv(name); });
+  if (parsed.help) {
+    out << config_help();
+    return 0;
+  }
+  if (!parsed.error.empty()) {
+    err << "error: serve: " << parsed.error << "\nrun 'buoyplan serve --help' for the options\n";
+    return 2;
+  }
+  const Config& config = parsed.config;
+  log::setup(config.log_format, config.log_level);
+
+  // Before any thread exists, so that every thread inherits the mask.
+  const sigset_t signals = stop_signals();
+  pthread_sigmask(SIG_BLOCK, &signals, nullptr);
+  ::signal(SIGPIPE, SIG_IGN);  // a client that hangs up must not kill the server
+
+  MemoryStore store(static_cast<std::size_t>(config.store_capacity),
+                    std::chrono::milliseconds(static_cast<long long>(config.result_ttl_s * 1000)),
+                    static_cast<std::size_t>(config.result_cache));
+  Metrics metrics;
+  JobManager jobs(store, metrics, static_cast<std::size_t>(config.queue_depth),
+                  config.retry_after_s);
+  WorkerOptions worker_options;
+  worker_options.count = config.effective_workers();
+  worker_options.job_time_limit_s = config.job_time_limit_s;
+  worker_options.kill_grace_s = config.kill_grace_s;
+  WorkerPool pool(jobs, worker_options);
+  HttpServer http(config, jobs, pool, metrics);
+
+  const int port = http.bind();
+  if (port < 0) {
+    log::error("listen_failed", {{"host", config.host}, {"port", config.port}});
+    err << "error: serve: cannot listen on " << config.host << ":" << config.port << "\n";
+    jobs.close();
+    return 1;
+  }
+  pool.start();
+  std::atomic<bool> stopping{false};
+  std::thread http_thread([&] {
+    const bool ok = http.run();
+    if (!stopping) {  // the server ended by itself: stop the rest as for a signal
+      log::error("server_stopped", {{"ok", ok}});
+      kill(getpid(), SIGTERM);
+    }
+  });
+  log::info("listening", {{"url", "http://" + config.host + ":" + std::to_string(port)},
+                          {"host", config.host},
+                          {"port", port},
+                          {"workers", pool.size()},
+                          {"queue_depth", config.queue_depth},
+                          {"pid", static_cast<long>(getpid())}});
+
+  int sig = 0;
+  while (sig == 0) sig = wait_for_signal(std::chrono::milliseconds(1000));
+  shut_down(config, jobs, pool, sig);
+  stopping = true;
+  http.stop();
+  http_thread.join();
+  log::info("shutdown_complete", {{"signal", sig}});
+  return 0;
+}
+
+}  // namespace buoyplan::service

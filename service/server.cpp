@@ -1,0 +1,570 @@
+// Routes of the HTTP API. This translation unit includes httplib.h and must never include
+// an Eigen or solver header (httplib pulls <resolv.h>, which #defines _res).
+#include "service/server.h"
+
+#include <httplib.h>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <random>
+#include <string_view>
+
+#include "service/admission.h"
+#include "service/evaluate_request.h"
+#include "service/events.h"
+#include "service/formats.h"
+#include "service/job_json.h"
+#include "service/log.h"
+#include "service/openapi_spec.h"
+#include "service/problem.h"
+
+namespace buoyplan::service {
+namespace {
+
+using Json = nlohmann::json;
+using httplib::Request;
+using httplib::Response;
+
+constexpr std::size_t kDefaultPageSize = 20, kMaxPageSize = 100;
+
+// Every route: its template (the metrics label) and the methods it answers. Matched by
+// path segments (no std::regex: this runs twice per request).
+struct Route {
+  const char* name;
+  std::vector<std::string> methods;
+};
+const Route kJobs{"/v1/jobs", {"GET", "POST"}};
+const Route kJob{"/v1/jobs/{id}", {"GET", "DELETE"}};
+const Route kJobResult{"/v1/jobs/{id}/result", {"GET"}};
+const Route kJobEvents{"/v1/jobs/{id}/events", {"GET"}};
+const Route kJobCancel{"/v1/jobs/{id}/cancel", {"POST"}};
+const Route kEvaluate{"/v1/evaluate", {"POST"}};
+const Route kHealth{"/healthz", {"GET"}};
+const Route kReady{"/readyz", {"GET"}};
+const Route kMetrics{"/metrics", {"GET"}};
+const Route kOpenApi{"/openapi.yaml", {"GET"}};
+
+// The route of a path, and the job id in it (when it has one).
+const Route* find_route(const std::string& path, std::string* job_id = nullptr) {
+  std::vector<std::string_view> parts;
+  const std::string_view p(path);
+  if (p.empty() || p[0] != '/') return nullptr;
+  for (std::size_t begin = 1; begin <= p.size();) {
+    const std::size_t end = std::min(p.find('/', begin), p.size());
+    parts.push_back(p.substr(begin, end - begin));
+    begin = end + 1;
+  }
+  for (std::string_view part : parts)
+    if (part.empty()) return nullptr;
+  if (parts.size() == 1) {
+    for (const Route* r : {&kHealth, &kReady, &kMetrics, &kOpenApi})
+      if (parts[0] == std::string_view(r->name).substr(1)) return r;
+    return nullptr;
+  }
+  if (parts[0] != "v1") return nullptr;
+  if (parts.size() == 2) return parts[1] == "jobs" ? &kJobs : parts[1] == "evaluate" ? &kEvaluate : nullptr;
+  if (parts[1] != "jobs" || parts.size() > 4) return nullptr;
+  if (job_id) *job_id = std::string(parts[2]);
+  if (parts.size() == 3) return &kJob;
+  if (parts[3] == "result") return &kJobResult;
+  if (parts[3] == "events") return &kJobEvents;
+  if (parts[3] == "cancel") return &kJobCancel;
+  return nullptr;
+}
+std::string allow_header(const Route& r) {
+  std::string out;
+  for (const std::string& m : r.methods) out += (out.empty() ? "" : ", ") + m;
+  return out + ", OPTIONS";
+}
+// Routes whose request has a body.
+bool takes_body(const Request& req) {
+  return req.method == "POST" && (req.path == "/v1/jobs" || req.path == "/v1/evaluate");
+}
+
+// The request being served by this thread: httplib serves a request on one thread from
+// the pre-routing handler to the logger.
+struct RequestContext {
+  bool armed = false;  // set by pre-routing; a request httplib rejected earlier has none
+  std::string id;
+  std::chrono::steady_clock::time_point start;
+};
+thread_local RequestContext tl_request;
+
+std::string new_request_id() {
+  static std::atomic<std::uint64_t> counter{0};
+  static const std::uint64_t salt = [] {
+    std::random_device rd;
+    return (static_cast<std::uint64_t>(rd()) << 32) ^ rd();
+  }();
+  char buffer[24];
+  std::snprintf(buffer, sizeof buffer, "r%06llx%06llx",
+                static_cast<unsigned long long>((salt >> 40) & 0xffffff),
+                static_cast<unsigned long long>(++counter & 0xffffff));
+  return buffer;
+}
+
+// A client's X-Request-Id is kept when it is a short token.
+bool good_request_id(const std::string& id) {
+  if (id.empty() || id.size() > 64) return false;
+  for (char c : id)
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' || c == '.'))
+      return false;
+  return true;
+}
+
+std::string media_type_of(const std::string& content_type) {
+  std::string t = content_type.substr(0, content_type.find(';'));
+  while (!t.empty() && (t.back() == ' ' || t.back() == '\t')) t.pop_back();
+  for (char& c : t) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return t;
+}
+bool is_json_media_type(const std::string& content_type) {
+  const std::string t = media_type_of(content_type);
+  return t == "application/json" ||
+         (t.rfind("application/", 0) == 0 && t.size() > 5 && t.compare(t.size() - 5, 5, "+json") == 0);
+}
+
+void send_json(Response& res, int status, const Json& body) {
+  res.status = status;
+  res.set_content(body.dump(-1, ' ', false, Json::error_handler_t::replace), "application/json");
+}
+
+void send_problem(Response& res, const ProblemError& problem, const std::string& path) {
+  const ProblemInfo& info = problem_info(problem.code);
+  res.status = info.status;
+  if (problem.retry_after_s > 0) res.set_header("Retry-After", std::to_string(problem.retry_after_s));
+  res.set_content(problem_json(problem, path, tl_request.id)
+                      .dump(-1, ' ', false, Json::error_handler_t::replace),
+                  "application/problem+json");
+}
+
+ProblemError bad_parameter(const std::string& name, const std::string& message) {
+  return ProblemError(ProblemCode::kInvalidParameter, name + " " + message,
+                      {{"", name, message}});
+}
+
+// ?wait=S: seconds, a number >= 0.
+std::optional<double> wait_parameter(const Request& req) {
+  if (!req.has_param("wait")) return std::nullopt;
+  const std::string text = req.get_param_value("wait");
+  char* end = nullptr;
+  const double s = std::strtod(text.c_str(), &end);
+  if (text.empty() || *end != '\0' || !std::isfinite(s) || s < 0)
+    throw bad_parameter("wait", "must be a number of seconds >= 0");
+  return s;
+}
+
+}  // namespace
+
+struct HttpServer::Impl {
+  const Config& config;
+  JobManager& jobs;
+  WorkerPool& workers;
+  Metrics& metrics;
+  httplib::Server server;
+  EventStreams streams{config, jobs};
+  std::atomic<int> waiters{0};
+  AdmissionLimits limits{config.max_buoys, config.max_slots, config.max_laps,
+                         config.job_time_limit_s};
+
+  Impl(const Config& c, JobManager& j, WorkerPool& w, Metrics& m)
+      : config(c), jobs(j), workers(w), metrics(m) {
+    configure();
+    add_routes();
+  }
+
+  // --- around every request ---------------------------------------------------------
+
+  void configure() {
+    const int threads = config.http_threads;
+    server.new_task_queue = [threads] { return new httplib::ThreadPool(static_cast<size_t>(threads)); };
+    server.set_payload_max_length(config.max_body_bytes);
+    server.set_read_timeout(10, 0);
+    server.set_write_timeout(10, 0);
+    server.set_keep_alive_timeout(config.keep_alive_s);
+    server.set_keep_alive_max_count(1000);
+    server.set_tcp_nodelay(true);
+    server.set_pre_routing_handler(
+        [this](const Request& req, Response& res) { return before_routing(req, res); });
+    server.set_error_handler(httplib::Server::HandlerWithResponse(
+        [this](const Request& req, Response& res) { return on_error(req, res); }));
+    server.set_exception_handler([](const Request& req, Response& res, std::exception_ptr ep) {
+      std::string what = "unknown exception";
+      try {
+        std::rethrow_exception(ep);
+      } catch (const std::exception& e) {
+        what = e.what();
+      } catch (...) {
+      }
+      log::error("internal_error", {{"request_id", tl_request.id}, {"what", what}});
+      send_problem(res, ProblemError(ProblemCode::kInternal, "internal error"), req.path);
+    });
+    server.set_logger([this](const Request& req, const Response& res) { after(req, res); });
+  }
+
+  // Request id, CORS, OPTIONS, 405, and the checks of a body before httplib reads it.
+  httplib::Server::HandlerResponse before_routing(const Request& req, Response& res) {
+    tl_request.armed = true;
+    tl_request.start = std::chrono::steady_clock::now();
+    const std::string given = req.get_header_value("X-Request-Id");
+    tl_request.id = good_request_id(given) ? given : new_request_id();
+    res.set_header("X-Request-Id", tl_request.id);
+    add_cors(req, res);
+
+    const Route* route = find_route(req.path);
+    if (req.method == "OPTIONS") {
+      res.status = route ? 204 : 404;
+      if (route) res.set_header("Allow", allow_header(*route));
+      if (route && !res.get_header_value("Access-Control-Allow-Origin").empty()) {
+        res.set_header("Access-Control-Allow-Methods", allow_header(*route));
+        res.set_header("Access-Control-Allow-Headers",
+                       "Content-Type, Accept, Idempotency-Key, Last-Event-ID, X-Request-Id");
+        res.set_header("Access-Control-Max-Age", "600");
+      }
+      return httplib::Server::HandlerResponse::Handled;
+    }
+    try {
+      if (route && std::find(route->methods.begin(), route->methods.end(), req.method) ==
+                       route->methods.end()) {
+        res.set_header("Allow", allow_header(*route));
+        throw ProblemError(ProblemCode::kMethodNotAllowed,
+                           req.method + " is not allowed on " + route->name + "; allowed: " +
+                               allow_header(*route));
+      }
+      check_body_framing(req);
+      // A POST with neither Content-Length nor Transfer-Encoding has no body (RFC 9112
+      // 6.3), but httplib 0.11.4 would wait for one until its read timeout: a route that
+      // takes no body is answered here, before httplib tries to read.
+      if (req.method == "POST" && !req.has_header("Content-Length") && route == &kJobCancel) {
+        std::string id;
+        find_route(req.path, &id);
+        cancel_job(id, res);
+        return httplib::Server::HandlerResponse::Handled;
+      }
+    } catch (const ProblemError& e) {
+      send_problem(res, e, req.path);
+      // The body was not read: the connection cannot carry another request.
+      res.set_header("Connection", "close");
+      return httplib::Server::HandlerResponse::Handled;
+    }
+    return httplib::Server::HandlerResponse::Unhandled;
+  }
+
+  // httplib 0.11.4 bounds a body only when it has a Content-Length: every other body is
+  // refused here, before it is read.
+  void check_body_framing(const Request& req) const {
+    const bool chunked = req.has_header("Transfer-Encoding");
+    const bool has_length = req.has_header("Content-Length");
+    if (chunked || (takes_body(req) && !has_length))
+      throw ProblemError(ProblemCode::kLengthRequired,
+                         "send the body with a Content-Length header (at most " +
+                             std::to_string(config.max_body_bytes) +
+                             " bytes); Transfer-Encoding is not accepted");
+    if (!has_length) return;
+    const std::string length = req.get_header_value("Content-Length");
+    char* end = nullptr;
+    const unsigned long long n = std::strtoull(length.c_str(), &end, 10);
+    if (length.empty() || *end != '\0')
+      throw ProblemError(ProblemCode::kLengthRequired, "Content-Length must be a number");
+    if (n > config.max_body_bytes)
+      throw ProblemError(ProblemCode::kPayloadTooLarge,
+                         "the body has " + length + " bytes; this server accepts at most " +
+                             std::to_string(config.max_body_bytes));
+    if (n == 0 && !takes_body(req)) return;
+    const std::string encoding = req.get_header_value("Content-Encoding");
+    if (!encoding.empty() && encoding != "identity")
+      throw ProblemError(ProblemCode::kUnsupportedMediaType,
+                         "Content-Encoding " + encoding + " is not accepted: send plain JSON");
+    if (takes_body(req) && !is_json_media_type(req.get_header_value("Content-Type")))
+      throw ProblemError(ProblemCode::kUnsupportedMediaType,
+                         "Content-Type must be application/json, not \"" +
+                             req.get_header_value("Content-Type") + "\"");
+  }
+
+  void add_cors(const Request& req, Response& res) const {
+    const std::string origin = req.get_header_value("Origin");
+    if (origin.empty() || config.cors_origins.empty()) return;
+    bool any = false, listed = false;
+    for (const std::string& o : config.cors_origins) {
+      any = any || o == "*";
+      listed = listed || o == origin;
+    }
+    if (!any && !listed) return;
+    res.set_header("Access-Control-Allow-Origin", listed ? origin : "*");
+    if (listed) res.set_header("Vary", "Origin");
+    res.set_header("Access-Control-Expose-Headers",
+                   "Location, Retry-After, X-Request-Id, Idempotent-Replayed");
+  }
+
+  // Fills in a problem for errors httplib answers itself (no route, bad request, 413).
+  httplib::Server::HandlerResponse on_error(const Request& req, Response& res) const {
+    if (!res.body.empty() || res.status == 204) return httplib::Server::HandlerResponse::Unhandled;
+    ProblemCode code = ProblemCode::kInternal;
+    std::string detail;
+    switch (res.status) {
+      case 404: code = ProblemCode::kNotFound; detail = "no route " + req.path; break;
+      case 400: code = ProblemCode::kMalformedJson; detail = "the request could not be read"; break;
+      case 413: code = ProblemCode::kPayloadTooLarge; detail = "the body is too large"; break;
+      case 405: code = ProblemCode::kMethodNotAllowed; break;
+      default: break;
+    }
+    if (code == ProblemCode::kInternal && res.status != 500) {
+      // A status httplib chose that the table lacks: keep it, say what it is.
+      res.set_content(Json{{"type", "about:blank"}, {"title", "HTTP error"}, {"status", res.status},
+                           {"request_id", tl_request.id}}.dump(),
+                      "application/problem+json");
+      return httplib::Server::HandlerResponse::Handled;
+    }
+    send_problem(res, ProblemError(code, detail), req.path);
+    return httplib::Server::HandlerResponse::Handled;
+  }
+
+  // One log line and one metric per request.
+  void after(const Request& req, const Response& res) {
+    const Route* route = find_route(req.path);
+    metrics.count_request(route ? route->name : "unmatched", res.status);
+    Json fields = {{"method", req.method}, {"path", req.path}, {"status", res.status}};
+    if (tl_request.armed) {
+      fields["request_id"] = tl_request.id;
+      fields["ms"] = std::round(std::chrono::duration<double, std::milli>(
+                                    std::chrono::steady_clock::now() - tl_request.start)
+                                    .count() * 1000) / 1000;
+    }
+    tl_request.armed = false;
+    log::info("request", fields);
+  }
+
+  // Wraps a handler: a ProblemError becomes its problem+json answer.
+  template <class F>
+  httplib::Server::Handler handle(F f) {
+    return [this, f](const Request& req, Response& res) {
+      try {
+        f(req, res);
+      } catch (const ProblemError& e) {
+        send_problem(res, e, req.path);
+      }
+    };
+  }
+
+  // --- routes -----------------------------------------------------------------------
+
+  void add_routes() {
+    const std::string job = "/v1/jobs/([^/]+)";
+    server.Post("/v1/jobs", handle([this](const Request& q, Response& r) { submit(q, r); }));
+    server.Get("/v1/jobs", handle([this](const Request& q, Response& r) { list(q, r); }));
+    server.Get(job, handle([this](const Request& q, Response& r) { get_job(q, r); }));
+    server.Delete(job, handle([this](const Request& q, Response& r) { remove(q, r); }));
+    server.Get(job + "/result", handle([this](const Request& q, Response& r) { result(q, r); }));
+    server.Get(job + "/events", handle([this](const Request& q, Response& r) {
+                 serve_events(streams, q.matches[1], r);
+               }));
+    server.Post(job + "/cancel", handle([this](const Request& q, Response& r) { cancel(q, r); }));
+    server.Post("/v1/evaluate", handle([this](const Request& q, Response& r) { evaluate(q, r); }));
+    server.Get("/healthz", [](const Request&, Response& r) { send_json(r, 200, {{"status", "ok"}}); });
+    server.Get("/readyz", handle([this](const Request& q, Response& r) { ready(q, r); }));
+    server.Get("/metrics", [this](const Request&, Response& r) {
+      r.set_content(metrics.render(gauges()), "text/plain; version=0.0.4; charset=utf-8");
+    });
+    server.Get("/openapi.yaml", [](const Request&, Response& r) {
+      const std::string_view spec = openapi_yaml();
+      r.set_content(spec.data(), spec.size(), "application/yaml");
+    });
+  }
+
+  Json job_json(const JobRecord& job) const {
+    return job_to_json(job, job.state == JobState::kQueued ? jobs.queue_position(job.id)
+                                                           : std::nullopt);
+  }
+
+  JobRecord find_job(const std::string& id) const {
+    const std::optional<JobRecord> job = jobs.get(id);
+    if (!job) throw ProblemError(ProblemCode::kNotFound, "no job " + id);
+    return *job;
+  }
+
+  // POST /v1/jobs
+  void submit(const Request& req, Response& res) {
+    std::string key = req.get_header_value("Idempotency-Key");
+    if (key.size() >= 2 && key.front() == '"' && key.back() == '"') key = key.substr(1, key.size() - 2);
+    if (req.has_header("Idempotency-Key")) {
+      bool good = !key.empty() && key.size() <= 255;
+      for (char c : key) good = good && c > ' ' && c < 127;
+      if (!good)
+        throw bad_parameter("Idempotency-Key", "must be 1 to 255 visible ASCII characters");
+    }
+    const Json body = parse_body(req.body);
+    const AdmittedScenario admitted = admit_scenario(body, limits);
+    SubmitRequest request;
+    request.scenario = admitted.canonical;
+    request.scenario_hash = admitted.hash;
+    request.idempotency_key = key;
+    request.body_hash = fingerprint(body.dump(-1, ' ', false, Json::error_handler_t::replace));
+    const SubmitResult submitted = jobs.submit(request);
+    res.set_header("Location", "/v1/jobs/" + submitted.job.id);
+    if (submitted.kind == SubmitKind::kReplayed) res.set_header("Idempotent-Replayed", "true");
+    // A worker may have taken it meanwhile: answer with the job as it is now.
+    send_json(res, 202, job_json(jobs.get(submitted.job.id).value_or(submitted.job)));
+  }
+
+  // GET /v1/jobs?limit=&cursor=&state=
+  void list(const Request& req, Response& res) {
+    std::size_t limit = kDefaultPageSize;
+    if (req.has_param("limit")) {
+      const std::string text = req.get_param_value("limit");
+      char* end = nullptr;
+      const long n = std::strtol(text.c_str(), &end, 10);
+      if (text.empty() || *end != '\0' || n < 1 || n > static_cast<long>(kMaxPageSize))
+        throw bad_parameter("limit", "must be an integer in [1, " + std::to_string(kMaxPageSize) + "]");
+      limit = static_cast<std::size_t>(n);
+    }
+    std::optional<std::uint64_t> before;
+    if (req.has_param("cursor")) {
+      const std::string text = req.get_param_value("cursor");
+      char* end = nullptr;
+      const unsigned long long n = std::strtoull(text.c_str(), &end, 10);
+      if (text.empty() || *end != '\0' || n == 0)
+        throw bad_parameter("cursor", "must be a next_cursor of an earlier page");
+      before = n;
+    }
+    std::optional<JobState> state;
+    if (req.has_param("state")) {
+      state = job_state_from_string(req.get_param_value("state"));
+      if (!state)
+        throw bad_parameter("state", "must be queued, running, succeeded, failed or cancelled");
+    }
+    const JobPage page = jobs.list(limit, before, state);
+    Json items = Json::array();
+    for (const JobRecord& job : page.jobs) items.push_back(job_json(job));
+    send_json(res, 200,
+              {{"jobs", std::move(items)},
+               {"next_cursor", page.next ? Json(std::to_string(*page.next)) : Json(nullptr)}});
+  }
+
+  // GET /v1/jobs/{id}?wait=S: long-polls up to S seconds (at most max_wait) for the end.
+  void get_job(const Request& req, Response& res) {
+    const std::string id = req.matches[1];
+    const std::optional<double> wait = wait_parameter(req);
+    JobRecord job = find_job(id);
+    if (wait && *wait > 0 && !is_terminal(job.state)) {
+      // Each long-poll holds a server thread: beyond max_waiters, answer at once.
+      struct Slot {
+        std::atomic<int>& count;
+        ~Slot() { --count; }
+      } slot{waiters};
+      if (++waiters <= config.max_waiters) {
+        const double seconds = std::min(*wait, config.max_wait_s);
+        const auto deadline = SteadyClock::now() + std::chrono::duration_cast<SteadyClock::duration>(
+                                                       std::chrono::duration<double>(seconds));
+        const std::optional<JobRecord> waited = jobs.wait(id, deadline);
+        if (!waited) throw ProblemError(ProblemCode::kNotFound, "job " + id + " was deleted");
+        job = *waited;
+      }
+    }
+    send_json(res, 200, job_json(job));
+  }
+
+  // DELETE /v1/jobs/{id}
+  void remove(const Request& req, Response& res) {
+    jobs.remove(req.matches[1]);
+    res.status = 204;
+  }
+
+  // POST /v1/jobs/{id}/cancel
+  void cancel(const Request& req, Response& res) { cancel_job(req.matches[1], res); }
+  void cancel_job(const std::string& id, Response& res) {
+    const JobRecord job = jobs.cancel(id);
+    send_json(res, is_terminal(job.state) ? 200 : 202, job_json(job));
+  }
+
+  // GET /v1/jobs/{id}/result?format=json|geojson|csv|svg (or Accept)
+  void result(const Request& req, Response& res) {
+    std::optional<ResultFormat> format;
+    if (req.has_param("format")) {
+      format = format_from_name(req.get_param_value("format"));
+      if (!format) throw bad_parameter("format", "must be json, geojson, csv or svg");
+    }
+    const JobRecord job = find_job(req.matches[1]);
+    if (!is_terminal(job.state))
+      throw ProblemError(ProblemCode::kJobNotFinished,
+                         "job " + job.id + " is " + to_string(job.state) +
+                             "; wait with GET /v1/jobs/" + job.id + "?wait=30");
+    if (!job.result)
+      throw ProblemError(ProblemCode::kNoResult,
+                         "job " + job.id + " " + to_string(job.state) + " without a plan" +
+                             (job.error ? ": " + job.error->message : std::string()));
+    if (!format) format = negotiate(req.get_header_value("Accept"));
+    if (!format)
+      throw ProblemError(ProblemCode::kNotAcceptable,
+                         "Accept offers none of application/json, application/geo+json, "
+                         "text/csv, image/svg+xml");
+    const std::optional<RenderedResult> rendered = render_result(*format, *job.result);
+    if (!rendered)
+      throw ProblemError(ProblemCode::kNotAcceptable,
+                         std::string("the ") + to_string(*format) +
+                             " format is not available in this build");
+    res.set_header("Vary", "Accept");
+    if (*format == ResultFormat::kCsv || *format == ResultFormat::kSvg ||
+        *format == ResultFormat::kGeoJson)
+      res.set_header("Content-Disposition",
+                     "inline; filename=\"" + job.id + "." + to_string(*format) + "\"");
+    res.status = 200;
+    res.set_content(rendered->body, rendered->media_type.c_str());
+  }
+
+  // POST /v1/evaluate
+  void evaluate(const Request& req, Response& res) {
+    send_json(res, 200, evaluate_request(parse_body(req.body), limits));
+  }
+
+  // GET /readyz: workers available and not shutting down.
+  void ready(const Request&, Response& res) {
+    const bool accepting = jobs.accepting();
+    const std::size_t depth = jobs.queue_depth();
+    Json reasons = Json::array();
+    if (!accepting) reasons.push_back("shutting down");
+    if (workers.size() < 1) reasons.push_back("no workers");
+    if (depth >= jobs.queue_capacity()) reasons.push_back("queue full");
+    const bool ok = reasons.empty();
+    send_json(res, ok ? 200 : 503,
+              {{"status", ok ? "ready" : "not_ready"},
+               {"reasons", reasons},
+               {"workers", workers.size()},
+               {"busy_workers", workers.busy()},
+               {"queue_depth", depth},
+               {"queue_capacity", jobs.queue_capacity()}});
+  }
+
+  Gauges gauges() const {
+    Gauges g;
+    g.jobs = jobs.counts();
+    g.queue_depth = jobs.queue_depth();
+    g.queue_capacity = jobs.queue_capacity();
+    g.workers = static_cast<std::size_t>(workers.size());
+    g.busy_workers = static_cast<std::size_t>(workers.busy());
+    g.sse_streams = static_cast<std::size_t>(std::max(0, streams.open.load()));
+    g.waiters = static_cast<std::size_t>(std::max(0, waiters.load()));
+    g.shutting_down = !jobs.accepting();
+    return g;
+  }
+};
+
+HttpServer::HttpServer(const Config& config, JobManager& jobs, WorkerPool& workers,
+                       Metrics& metrics)
+    : impl_(std::make_unique<Impl>(config, jobs, workers, metrics)) {}
+
+HttpServer::~HttpServer() = default;
+
+int HttpServer::bind() {
+  if (impl_->config.port == 0) return impl_->server.bind_to_any_port(impl_->config.host);
+  return impl_->server.bind_to_port(impl_->config.host, impl_->config.port)
+             ? impl_->config.port
+             : -1;
+}
+
+bool HttpServer::run() { return impl_->server.listen_after_bind(); }
+
+void HttpServer::stop() { impl_->server.stop(); }
+
+}  // namespace buoyplan::service

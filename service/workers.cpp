@@ -1,0 +1,211 @@
+#include "service/workers.h"
+
+#include <signal.h>
+
+#include <chrono>
+#include <cstring>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "service/job_json.h"
+#include "service/log.h"
+
+namespace buoyplan::service {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// Exit codes of `buoyplan solve` (service/cli.h).
+constexpr int kSolveFound = 0, kSolveInternal = 1, kSolveBadInput = 2, kSolveNoPlan = 3;
+
+std::string seconds_text(double s) {
+  std::ostringstream out;
+  out << s;
+  return out.str();
+}
+
+std::string signal_text(int sig) {
+  const char* name = strsignal(sig);
+  return "signal " + std::to_string(sig) + (name ? std::string(" (") + name + ")" : "");
+}
+
+JobError error(const char* code, std::string message) { return JobError{code, std::move(message)}; }
+
+// The plan the child wrote: parsed, then stored compact.
+struct ParsedPlan {
+  std::shared_ptr<const std::string> text;
+  std::string status;
+  std::string message;
+  std::optional<double> energy_J;
+};
+std::optional<ParsedPlan> parse_plan_output(const std::string& output) {
+  const nlohmann::json plan = nlohmann::json::parse(output, nullptr, false);
+  if (!plan.is_object() || !plan.contains("status") || !plan["status"].is_string())
+    return std::nullopt;
+  ParsedPlan p;
+  p.status = plan["status"].get<std::string>();
+  if (plan.contains("message") && plan["message"].is_string())
+    p.message = plan["message"].get<std::string>();
+  if (plan.contains("energy_J") && plan["energy_J"].is_number())
+    p.energy_J = plan["energy_J"].get<double>();
+  p.text = std::make_shared<const std::string>(
+      plan.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
+  return p;
+}
+
+std::string last_words(const std::string& tail) {
+  return tail.empty() ? std::string() : ": " + tail;
+}
+
+}  // namespace
+
+Outcome interpret_child_exit(const ChildExit& exit, StopCause why, const std::string& tail,
+                             double job_time_limit_s) {
+  Outcome o;
+  o.solve_seconds = exit.wall_s;
+  const JobError time_limit =
+      error(kJobErrorTimeLimit, "the solve exceeded this server's time limit of " +
+                                    seconds_text(job_time_limit_s) + " s");
+  const JobError cancelled = error(kJobErrorCancelled, "cancelled by request");
+  const JobError shutdown = error(kJobErrorShutdown, "cancelled: the server shut down");
+  // What a stop we asked for becomes; the plan the child wrote, if any, is kept with it.
+  auto stopped = [&]() -> Outcome& {
+    if (why == StopCause::kTimeLimit) {
+      o.state = JobState::kFailed;
+      o.error = time_limit;
+    } else {
+      o.state = JobState::kCancelled;
+      o.error = why == StopCause::kShutdown ? shutdown : cancelled;
+    }
+    return o;
+  };
+
+  if (!exit.spawned) {
+    o.error = error(kJobErrorInternal, "could not start a worker process: " + exit.spawn_error);
+    return o;
+  }
+  if (exit.signaled) {
+    if (why != StopCause::kNone) {
+      stopped();
+      if (exit.killed) o.error->message += " (the worker was killed after the grace period)";
+      return o;
+    }
+    o.error = error(kJobErrorWorkerCrashed,
+                    "the worker process died of " + signal_text(exit.signal) + last_words(tail));
+    return o;
+  }
+  if (exit.exit_code == kSolveFound || exit.exit_code == kSolveNoPlan) {
+    const std::optional<ParsedPlan> plan =
+        exit.output_truncated ? std::nullopt : parse_plan_output(exit.output);
+    if (!plan) {
+      o.error = error(kJobErrorInternal, exit.output_truncated
+                                             ? "the worker's plan exceeded the output limit"
+                                             : "the worker wrote no valid plan" + last_words(tail));
+      return o;
+    }
+    o.result = plan->text;
+    o.plan_status = plan->status;
+    o.energy_J = plan->energy_J;
+    if (exit.exit_code == kSolveFound) {
+      o.state = JobState::kSucceeded;
+      return o;
+    }
+    if (why != StopCause::kNone) return stopped();
+    if (plan->status == "cancelled") {  // nobody asked: a signal from outside
+      o.error = error(kJobErrorInternal, "the worker stopped without being asked");
+      return o;
+    }
+    o.error = error(kJobErrorInfeasible,
+                    plan->message.empty() ? "no feasible plan was found" : plan->message);
+    return o;
+  }
+  if (exit.exit_code == kSolveBadInput) {
+    o.error = error(kJobErrorInvalidInput, "the worker rejected the scenario" + last_words(tail));
+    return o;
+  }
+  (void)kSolveInternal;
+  o.error = error(kJobErrorInternal, "the worker exited with code " +
+                                         std::to_string(exit.exit_code) + last_words(tail));
+  return o;
+}
+
+WorkerPool::WorkerPool(JobManager& jobs, WorkerOptions options)
+    : jobs_(jobs), options_(std::move(options)) {}
+
+WorkerPool::~WorkerPool() { join(); }
+
+void WorkerPool::start() {
+  for (int i = 0; i < options_.count; ++i) threads_.emplace_back([this] { loop(); });
+}
+
+void WorkerPool::join() {
+  for (std::thread& t : threads_)
+    if (t.joinable()) t.join();
+  threads_.clear();
+}
+
+void WorkerPool::loop() {
+  while (const std::optional<Assignment> job = jobs_.take()) {
+    ++busy_;
+    run(*job);
+    --busy_;
+  }
+}
+
+void WorkerPool::run(const Assignment& job) {
+  ChildSpec spec;
+  spec.path = options_.executable;
+  spec.argv = {"buoyplan", "solve", "-", "--progress"};
+  spec.input = *job.scenario;
+  spec.kill_grace_s = options_.kill_grace_s;
+
+  const Clock::time_point deadline =
+      Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                         std::chrono::duration<double>(options_.job_time_limit_s));
+  const auto interval = std::chrono::duration<double>(options_.progress_interval_s);
+  StopCause why = StopCause::kNone;
+  std::string tail;  // stderr that is not progress: the child's last words
+  std::optional<JobProgress> pending;
+  Clock::time_point last_report{};
+
+  ChildHooks hooks;
+  hooks.started = [&](pid_t pid) {
+    log::event(log::Level::kDebug, "worker_started", {{"job_id", job.id}, {"pid", pid}});
+  };
+  hooks.stderr_line = [&](std::string_view line) {
+    if (std::optional<JobProgress> p = parse_progress_line(line)) {
+      pending = std::move(p);
+    } else if (!line.empty()) {
+      tail += (tail.empty() ? "" : " | ") + std::string(line);
+      if (tail.size() > 2048) tail.erase(0, tail.size() - 2048);
+    }
+  };
+  hooks.should_stop = [&] {
+    // Progress is passed on here, at most every interval, not on every line.
+    if (pending && Clock::now() - last_report >= interval) {
+      jobs_.report_progress(job.id, *pending);
+      pending.reset();
+      last_report = Clock::now();
+    }
+    if (why == StopCause::kNone) {
+      const auto reason = static_cast<StopReason>(job.stop->load());
+      if (reason == StopReason::kCancel)
+        why = StopCause::kCancel;
+      else if (reason == StopReason::kShutdown)
+        why = StopCause::kShutdown;
+      else if (Clock::now() >= deadline)
+        why = StopCause::kTimeLimit;
+    }
+    return why != StopCause::kNone;
+  };
+
+  const ChildExit exit = run_child(spec, hooks);
+  if (pending) jobs_.report_progress(job.id, *pending);
+  if (exit.signaled && why == StopCause::kNone)
+    log::warn("worker_crashed", {{"job_id", job.id}, {"pid", exit.pid}, {"signal", exit.signal}});
+  jobs_.report_finished(job.id,
+                        interpret_child_exit(exit, why, tail, options_.job_time_limit_s));
+}
+
+}  // namespace buoyplan::service

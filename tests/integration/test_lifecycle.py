@@ -1,0 +1,255 @@
+"""A job's whole life through Prism: submit, poll, long-poll, SSE, result in every format,
+list, cache, Idempotency-Key, cancel, delete, evaluate; and the operations endpoints."""
+
+import os
+import threading
+import time
+
+import harness
+from harness import Checks, Service, small_scenario, slow_scenario, submit, wait_terminal
+
+checks = Checks("lifecycle")
+check = checks.check
+svc = Service(checks, "--workers", "2", "--cors-origins", "http://dashboard.test")
+api, direct = svc.api, svc.direct
+
+
+def renderer_exists(name):
+    return os.path.exists(os.path.join(harness.SOURCE_DIR, "api", name + ".h"))
+
+
+try:
+    # --- operations ------------------------------------------------------------------
+    r = api.get("/healthz")
+    check(r.status == 200 and r.json() == {"status": "ok"}, "healthz answers ok", r)
+    r = api.get("/readyz")
+    check(r.status == 200 and r.json()["status"] == "ready" and r.json()["workers"] == 2,
+          "readyz is ready with 2 workers", r)
+    r = api.get("/openapi.yaml")
+    with open(harness.SPEC, "rb") as f:
+        check(r.status == 200 and r.body == f.read(), "openapi.yaml served is the one built", r)
+    r = direct.get("/healthz", headers={"X-Request-Id": "trace-42"})
+    check(r.header("X-Request-Id") == "trace-42", "a client's X-Request-Id is echoed", r.headers)
+
+    # --- submit, poll, wait, result ---------------------------------------------------
+    r = submit(api, small_scenario(1))
+    check(r.status == 202, "POST /v1/jobs answers 202", r)
+    job = r.json()
+    job_id = job["id"]
+    check(r.header("Location") == "/v1/jobs/" + job_id, "Location names the job", r.headers)
+    check(job["state"] in ("queued", "running"), "a new job is queued or running", job)
+    r = api.get("/v1/jobs/" + job_id)
+    check(r.status == 200 and r.json()["id"] == job_id, "GET /v1/jobs/{id} finds it", r)
+    t0 = time.time()
+    done = wait_terminal(api, job_id, 30)
+    check(done and done["state"] == "succeeded", "the job succeeds (long-poll ?wait=)", done)
+    check(time.time() - t0 < 10, "the long-poll returns as the job ends, not at its timeout")
+    check(done["plan_status"] == "optimal" and done["energy_J"] > 0 and done["result_available"],
+          "the job names its plan's status and energy", done)
+    check(done["progress"] and done["progress"]["phase"] and done["progress"]["iteration"] >= 0,
+          "the job carries the solver's progress", done)
+    r = api.get("/v1/jobs/%s/result" % job_id)
+    check(r.status == 200 and r.content_type == "application/json", "result is JSON", r)
+    plan = r.json()
+    check(plan["status"] == "optimal" and abs(plan["energy_J"] - done["energy_J"]) < 1e-6,
+          "the plan is the job's plan", plan.get("status"))
+    check(len(plan["trajectory"]) >= 2 and len(plan["schedule"]) == len(plan["trajectory"]) - 1,
+          "the plan has a trajectory and one schedule row per slot")
+    r = api.get("/v1/jobs/%s/result?format=json" % job_id)
+    check(r.status == 200 and r.json()["status"] == "optimal", "?format=json", r)
+
+    # Other formats: the renderers of api/ when this build has them, else 406.
+    for fmt, media, header in (("csv", "text/csv", "csv"), ("svg", "image/svg+xml", "svg")):
+        r = api.get("/v1/jobs/%s/result?format=%s" % (job_id, fmt))
+        if renderer_exists(header):
+            ok = r.status == 200 and r.content_type == media and len(r.body) > 100
+            if fmt == "csv":
+                lines = r.body.decode().strip().splitlines()
+                ok = ok and lines[0].startswith("t,") and len(lines) == len(plan["schedule"]) + 1
+            if fmt == "svg":
+                ok = ok and b"<svg" in r.body[:400]
+            check(ok, "?format=%s renders %s" % (fmt, media), r)
+        else:
+            check(r.status == 406 and r.json()["code"] == "not-acceptable",
+                  "?format=%s answers 406 until its renderer exists" % fmt, r)
+        r = api.get("/v1/jobs/%s/result" % job_id, headers={"Accept": media})
+        check(r.status == (200 if renderer_exists(header) else 406)
+              and (r.status != 200 or r.content_type == media),
+              "Accept: %s picks %s" % (media, fmt), r)
+    r = api.get("/v1/jobs/%s/result?format=geojson" % job_id)
+    if renderer_exists("geojson"):
+        check(r.status == 422 and r.json()["code"] == "format-needs-input"
+              and any(e.get("pointer") == "/origin" for e in r.json().get("errors", [])),
+              "GeoJSON of a metres-only scenario is 422 naming /origin", r)
+    else:
+        check(r.status == 406, "?format=geojson answers 406 until its renderer exists", r)
+    geo = small_scenario(2)
+    geo["origin"] = {"lat": 54.3, "lon": 10.1}
+    r = submit(api, geo)
+    check(r.status == 202, "a scenario with an origin is accepted", r)
+    g = wait_terminal(api, r.json()["id"], 30)
+    geo_plan = api.get("/v1/jobs/%s/result" % g["id"]).json()
+    r = api.get("/v1/jobs/%s/result?format=geojson" % g["id"])
+    if renderer_exists("geojson") and "origin" in geo_plan:
+        fc = r.json() if r.status == 200 else {}
+        kinds = sorted({f["geometry"]["type"] for f in fc.get("features", [])})
+        check(r.status == 200 and r.content_type == "application/geo+json"
+              and fc["type"] == "FeatureCollection" and kinds == ["LineString", "Point"],
+              "GeoJSON of a scenario with an origin: a LineString and buoy Points", r)
+    elif renderer_exists("geojson"):
+        # The worker's plan lacks the origin (the CLI does not pass it to plan_to_json yet).
+        check(r.status == 422 and r.json()["code"] == "format-needs-input",
+              "GeoJSON of a plan without origin is 422 (the worker's plan has no origin yet)", r)
+    else:
+        check(r.status == 406, "?format=geojson answers 406 until its renderer exists", r)
+    r = direct.get("/v1/jobs/%s/result" % job_id, headers={"Accept": "application/xml"})
+    check(r.status == 406 and r.json()["code"] == "not-acceptable",
+          "Accept with nothing we offer answers 406", r)
+
+    # --- SSE ------------------------------------------------------------------------
+    r = api.get("/v1/jobs/%s/events" % job_id)
+    text = r.body.decode()
+    check(r.status == 200 and r.content_type == "text/event-stream"
+          and "event: state" in text and "event: done" in text,
+          "SSE of a finished job: state, then done, then the stream ends", text[:300])
+    slow = submit(api, slow_scenario(1)).json()
+    seen = {}
+
+    def read_stream():
+        import http.client
+        conn = http.client.HTTPConnection(harness.HOST, svc.server.port, timeout=30)
+        conn.request("GET", "/v1/jobs/%s/events" % slow["id"])
+        resp = conn.getresponse()
+        seen["status"] = resp.status
+        buf = b""
+        while b"event: done" not in buf:
+            chunk = resp.read1(65536)
+            if not chunk:
+                break
+            buf += chunk
+            if b"event: progress" in buf and "progress_at" not in seen:
+                seen["progress_at"] = time.time()
+        seen["text"] = buf.decode()
+        conn.close()
+
+    reader = threading.Thread(target=read_stream)
+    reader.start()
+    ok = harness.wait_for(lambda: "progress_at" in seen, 20, 0.1)
+    check(ok, "SSE streams progress events live while the job runs", seen.get("text", "")[:300])
+
+    # --- cancel -----------------------------------------------------------------------
+    r = api.get("/v1/jobs/%s/result" % slow["id"])
+    check(r.status == 409 and r.json()["code"] == "job-not-finished",
+          "result of a running job is 409", r)
+    r = api.delete("/v1/jobs/" + slow["id"])
+    check(r.status == 409 and r.json()["code"] == "job-active", "DELETE of a running job is 409", r)
+    t0 = time.time()
+    r = api.post("/v1/jobs/%s/cancel" % slow["id"])
+    check(r.status == 202 and r.json()["cancel_requested"], "cancel of a running job is 202", r)
+    cancelled = wait_terminal(api, slow["id"], 15)
+    took = time.time() - t0
+    check(cancelled and cancelled["state"] == "cancelled" and took < 5,
+          "the cancelled job ends cancelled within 5 s (took %.2f s)" % took, cancelled)
+    check(cancelled["error"]["code"] == "cancelled", "its error says cancelled", cancelled)
+    reader.join(20)
+    text = seen.get("text", "")
+    check("event: done" in text and '"state":"cancelled"' in text.split("event: done")[-1],
+          "SSE ends with done: cancelled", text[-400:])
+    r = api.get("/v1/jobs/%s/result" % slow["id"])
+    check(r.status == 200 and r.json()["status"] == "cancelled"
+          or r.status == 409 and r.json()["code"] == "no-result",
+          "a cancelled job's result is its partial plan (status cancelled) or 409", r)
+    r = api.post("/v1/jobs/%s/cancel" % slow["id"])
+    check(r.status == 200 and r.json()["state"] == "cancelled", "cancel again is 200", r)
+    r = api.post("/v1/jobs/%s/cancel" % job_id)
+    check(r.status == 409 and r.json()["code"] == "job-finished",
+          "cancel of a succeeded job is 409", r)
+
+    # --- cache and Idempotency-Key ----------------------------------------------------------
+    r = submit(api, small_scenario(1))
+    check(r.status == 202 and r.json()["cached"] and r.json()["state"] == "succeeded"
+          and r.json()["id"] != job_id,
+          "an identical scenario is answered from the cache at once", r)
+    key = {"Idempotency-Key": "retry-me-7"}
+    a = submit(api, small_scenario(3), headers=key)
+    b = submit(api, small_scenario(3), headers=key)
+    check(a.status == 202 and b.status == 202 and a.json()["id"] == b.json()["id"]
+          and b.header("Idempotent-Replayed") == "true",
+          "a retry with the same Idempotency-Key gets the same job", (a, b))
+    c = submit(api, small_scenario(4), headers=key)
+    check(c.status == 422 and c.json()["code"] == "idempotency-key-reused",
+          "the same Idempotency-Key with another body is 422", c)
+    wait_terminal(api, a.json()["id"], 30)
+
+    # --- list, paging, delete -------------------------------------------------------------
+    ids = [submit(api, small_scenario(10 + i)).json()["id"] for i in range(3)]
+    for i in ids:
+        wait_terminal(api, i, 30)
+    r = api.get("/v1/jobs?limit=2")
+    page = r.json()
+    check(r.status == 200 and [j["id"] for j in page["jobs"]] == ids[::-1][:2]
+          and page["next_cursor"], "GET /v1/jobs lists newest first, 2 per page", page)
+    r = api.get("/v1/jobs?limit=2&cursor=" + page["next_cursor"])
+    check(r.status == 200 and r.json()["jobs"][0]["id"] == ids[0], "the next page goes on", r)
+    r = api.get("/v1/jobs?state=cancelled")
+    check(r.status == 200 and [j["id"] for j in r.json()["jobs"]] == [slow["id"]],
+          "?state=cancelled lists the cancelled job", r)
+    r = api.delete("/v1/jobs/" + ids[0])
+    check(r.status == 204, "DELETE of a finished job is 204", r)
+    r = api.get("/v1/jobs/" + ids[0])
+    check(r.status == 404 and r.json()["code"] == "not-found", "a deleted job is gone", r)
+    r = api.delete("/v1/jobs/" + ids[0])
+    check(r.status == 404, "DELETE again is 404", r)
+
+    # --- evaluate ---------------------------------------------------------------------------
+    r = api.post("/v1/evaluate", {"scenario": small_scenario(1), "plan": plan})
+    ev = r.json()
+    check(r.status == 200 and ev["feasible"] and abs(ev["energy_J"] - plan["energy_J"]) < 1e-6 * plan["energy_J"],
+          "evaluate of the solver's own plan agrees with it", r)
+    edited = {"slot_s": plan["slot_s"], "trajectory": plan["trajectory"],
+              "schedule": [[0.5 * x for x in row] for row in plan["schedule"]]}
+    r = api.post("/v1/evaluate", {"scenario": small_scenario(1), "plan": edited})
+    ev = r.json()
+    check(r.status == 200 and not ev["feasible"] and ev["violations"]["throughput_bits"] > 0,
+          "evaluate of a hand-edited plan (half the air time) finds the data short", r)
+
+    # --- CORS -------------------------------------------------------------------------------
+    r = direct.request("OPTIONS", "/v1/jobs", headers={
+        "Origin": "http://dashboard.test", "Access-Control-Request-Method": "POST",
+        "Access-Control-Request-Headers": "Content-Type, Idempotency-Key"})
+    check(r.status == 204 and r.header("Access-Control-Allow-Origin") == "http://dashboard.test"
+          and "POST" in (r.header("Access-Control-Allow-Methods") or "")
+          and "Idempotency-Key" in (r.header("Access-Control-Allow-Headers") or ""),
+          "CORS preflight from an allowed origin", r.headers)
+    r = direct.get("/v1/jobs", headers={"Origin": "http://dashboard.test"})
+    check(r.header("Access-Control-Allow-Origin") == "http://dashboard.test"
+          and "Location" in (r.header("Access-Control-Expose-Headers") or ""),
+          "CORS headers on a request from an allowed origin", r.headers)
+    r = direct.get("/v1/jobs", headers={"Origin": "http://evil.test"})
+    check(r.header("Access-Control-Allow-Origin") is None, "no CORS for other origins", r.headers)
+
+    # --- metrics ----------------------------------------------------------------------------
+    r = api.get("/metrics")
+    text = r.body.decode()
+    check(r.status == 200 and r.content_type == "text/plain", "metrics are text", r)
+    for needle in ('buoyplan_jobs{state="succeeded"}', 'buoyplan_jobs{state="cancelled"} 1',
+                   "buoyplan_queue_depth 0", "buoyplan_workers_busy",
+                   'buoyplan_solve_duration_seconds_bucket{le="+Inf"}',
+                   'buoyplan_http_requests_total{route="/v1/jobs",code="202"}',
+                   'buoyplan_http_requests_total{route="/v1/jobs/{id}",code="404"}',
+                   "buoyplan_jobs_cache_hits_total 1"):
+        check(needle in text, "metrics have " + needle, text[:2000])
+
+    # --- logs -------------------------------------------------------------------------------
+    events = svc.server.events()
+    requests = [e for e in events if e.get("event") == "request"]
+    check(requests and all({"request_id", "method", "path", "status", "ms"} <= set(e)
+                           for e in requests),
+          "one JSON log line per request with request id, method, path, status, ms",
+          requests[:2])
+    transitions = [e for e in events if e.get("event") == "job" and e.get("job_id") == job_id]
+    check([e["state"] for e in transitions] == ["queued", "running", "succeeded"],
+          "one log line per job transition", transitions)
+finally:
+    svc.close()
+checks.exit()

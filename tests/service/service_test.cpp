@@ -1,0 +1,413 @@
+// Unit tests of the service's parts that need no process or socket: configuration, the job
+// store, the job manager, how a worker's exit becomes a job's end, content negotiation,
+// admission limits and problem documents.
+#define DOCTEST_CONFIG_IMPLEMENT_WITH_MAIN
+#include <doctest/doctest.h>
+
+#include <chrono>
+#include <map>
+#include <set>
+#include <thread>
+
+#include "service/admission.h"
+#include "service/config.h"
+#include "service/formats.h"
+#include "service/job_json.h"
+#include "service/jobs.h"
+#include "service/memory_store.h"
+#include "service/metrics.h"
+#include "service/problem.h"
+#include "service/workers.h"
+
+using namespace buoyplan::service;
+using Json = nlohmann::json;
+
+namespace {
+
+ConfigResult parse(std::vector<std::string> args, std::map<std::string, std::string> env = {}) {
+  return parse_config(args, [env](const char* name) -> const char* {
+    const auto it = env.find(name);
+    return it == env.end() ? nullptr : it->second.c_str();
+  });
+}
+
+JobRecord record(const std::string& id, JobState state = JobState::kQueued) {
+  JobRecord j;
+  j.id = id;
+  j.state = state;
+  j.created_at = WallClock::now();
+  if (is_terminal(state)) j.finished_at = j.created_at;
+  return j;
+}
+
+SubmitRequest request(const std::string& scenario, const std::string& key = "") {
+  return {scenario, fingerprint(scenario), key, fingerprint(scenario)};
+}
+
+ProblemCode code_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const ProblemError& e) {
+    return e.code;
+  }
+  FAIL("no ProblemError thrown");
+  return ProblemCode::kInternal;
+}
+
+}  // namespace
+
+// ------------------------------------------------------------------------------ config
+
+TEST_CASE("the default configuration is valid and listens on loopback only") {
+  const ConfigResult r = parse({});
+  CHECK(r.error.empty());
+  CHECK(r.config.host == "127.0.0.1");
+  CHECK(r.config.port == 8080);
+  CHECK(r.config.effective_workers() >= 1);
+}
+
+TEST_CASE("a flag overrides its environment variable, which overrides the default") {
+  const ConfigResult r = parse({"--queue-depth", "7", "--port=0"},
+                               {{"BUOYPLAN_QUEUE_DEPTH", "3"}, {"BUOYPLAN_MAX_BUOYS", "9"}});
+  REQUIRE(r.error.empty());
+  CHECK(r.config.queue_depth == 7);
+  CHECK(r.config.max_buoys == 9);
+  CHECK(r.config.port == 0);
+}
+
+TEST_CASE("bad options are named, not ignored") {
+  CHECK(parse({"--no-such"}).error.find("--no-such") != std::string::npos);
+  CHECK(parse({"--port", "http"}).error.find("--port") != std::string::npos);
+  CHECK(parse({"--port"}).error.find("needs a value") != std::string::npos);
+  CHECK(parse({}, {{"BUOYPLAN_LOG_FORMAT", "xml"}}).error.find("BUOYPLAN_LOG_FORMAT") == 0);
+  CHECK(parse({"--cors-origins", "dashboard.test"}).error.find("cors-origins") != std::string::npos);
+  CHECK(parse({"--max-sse-streams", "100"}).error.find("http-threads") != std::string::npos);
+  CHECK(parse({"--workers", "2", "--queue-depth", "9000"}).error.find("store-capacity") !=
+        std::string::npos);
+  CHECK(parse({"--help"}).help);
+}
+
+TEST_CASE("--help lists every option with its variable") {
+  const std::string help = config_help();
+  for (const char* v : {"BUOYPLAN_HOST", "BUOYPLAN_PORT", "BUOYPLAN_WORKERS", "BUOYPLAN_QUEUE_DEPTH",
+                        "BUOYPLAN_MAX_BODY_BYTES", "BUOYPLAN_MAX_BUOYS", "BUOYPLAN_MAX_SLOTS",
+                        "BUOYPLAN_MAX_LAPS", "BUOYPLAN_JOB_TIME_LIMIT", "BUOYPLAN_RESULT_TTL",
+                        "BUOYPLAN_STORE_CAPACITY", "BUOYPLAN_MAX_SSE_STREAMS",
+                        "BUOYPLAN_CORS_ORIGINS", "BUOYPLAN_LOG_FORMAT", "BUOYPLAN_SHUTDOWN_GRACE"})
+    CHECK_MESSAGE(help.find(v) != std::string::npos, v);
+}
+
+// ------------------------------------------------------------------------------ store
+
+TEST_CASE("the store orders jobs, claims Idempotency-Keys and pages newest first") {
+  MemoryStore store(100, std::chrono::hours(1), 10);
+  for (int i = 0; i < 5; ++i)
+    CHECK(store.insert(record("j" + std::to_string(i))).status == JobStore::InsertStatus::kInserted);
+  JobRecord keyed = record("jk");
+  keyed.idempotency_key = "k";
+  CHECK(store.insert(keyed).status == JobStore::InsertStatus::kInserted);
+  JobRecord again = record("jk2");
+  again.idempotency_key = "k";
+  const auto dup = store.insert(again);
+  CHECK(dup.status == JobStore::InsertStatus::kKeyExists);
+  CHECK(dup.job.id == "jk");
+
+  const JobPage first = store.list(4, std::nullopt, std::nullopt);
+  REQUIRE(first.jobs.size() == 4);
+  CHECK(first.jobs[0].id == "jk");
+  CHECK(first.jobs[3].id == "j2");
+  REQUIRE(first.next);
+  const JobPage second = store.list(4, first.next, std::nullopt);
+  REQUIRE(second.jobs.size() == 2);
+  CHECK(second.jobs[0].id == "j1");
+  CHECK(!second.next);
+
+  store.erase("jk");
+  CHECK(!store.find_by_idempotency_key("k"));
+}
+
+TEST_CASE("a full store evicts the oldest finished job, never an active one") {
+  MemoryStore store(3, std::chrono::hours(1), 0);
+  store.insert(record("a", JobState::kQueued));
+  store.insert(record("b", JobState::kSucceeded));
+  store.insert(record("c", JobState::kRunning));
+  CHECK(store.insert(record("d")).status == JobStore::InsertStatus::kInserted);
+  CHECK(!store.get("b"));
+  CHECK(store.insert(record("e")).status == JobStore::InsertStatus::kFull);
+}
+
+TEST_CASE("finished jobs expire after the TTL, active ones do not") {
+  MemoryStore store(10, std::chrono::milliseconds(1000), 0);
+  store.insert(record("done", JobState::kFailed));
+  store.insert(record("busy", JobState::kRunning));
+  CHECK(store.expire(WallClock::now()).empty());
+  const auto later = WallClock::now() + std::chrono::seconds(2);
+  CHECK(store.expire(later) == std::vector<std::string>{"done"});
+  CHECK(store.get("busy"));
+}
+
+TEST_CASE("the result cache answers only the identical scenario of an existing success") {
+  MemoryStore store(10, std::chrono::hours(1), 2);
+  JobRecord ok = record("s", JobState::kSucceeded);
+  ok.scenario = std::make_shared<const std::string>("{\"a\":1}");
+  ok.scenario_hash = fingerprint(*ok.scenario);
+  ok.result = std::make_shared<const std::string>("{}");
+  store.insert(ok);
+  store.remember_result(ok);
+  CHECK(store.find_result(ok.scenario_hash, "{\"a\":1}"));
+  CHECK(!store.find_result(ok.scenario_hash, "{\"a\":2}"));  // a fingerprint collision
+  store.erase("s");
+  CHECK(!store.find_result(ok.scenario_hash, "{\"a\":1}"));
+}
+
+// ------------------------------------------------------------------------------ manager
+
+TEST_CASE("the job manager queues, refuses a full queue, and hands jobs to workers") {
+  MemoryStore store(100, std::chrono::hours(1), 10);
+  Metrics metrics;
+  JobManager jobs(store, metrics, 2, 4);
+  const auto a = jobs.submit(request("{\"a\":1}"));
+  CHECK(a.kind == SubmitKind::kCreated);
+  CHECK(a.job.state == JobState::kQueued);
+  jobs.submit(request("{\"a\":2}"));
+  try {
+    jobs.submit(request("{\"a\":3}"));
+    FAIL("a full queue accepted a job");
+  } catch (const ProblemError& e) {
+    CHECK(e.code == ProblemCode::kQueueFull);
+    CHECK(e.retry_after_s == 4);
+  }
+  CHECK(jobs.queue_position(a.job.id) == 0u);
+  const auto taken = jobs.take();
+  REQUIRE(taken);
+  CHECK(taken->id == a.job.id);
+  CHECK(jobs.get(a.job.id)->state == JobState::kRunning);
+  CHECK(jobs.running() == 1);
+
+  // Cancel of a running job asks its worker to stop; the worker reports the end.
+  jobs.cancel(a.job.id);
+  CHECK(taken->stop->load() == static_cast<int>(StopReason::kCancel));
+  Outcome o;
+  o.state = JobState::kCancelled;
+  o.error = JobError{kJobErrorCancelled, "cancelled by request"};
+  jobs.report_finished(a.job.id, o);
+  CHECK(jobs.get(a.job.id)->state == JobState::kCancelled);
+  CHECK(jobs.running() == 0);
+  CHECK(code_of([&] { jobs.remove("nope"); }) == ProblemCode::kNotFound);
+}
+
+TEST_CASE("a success is remembered: the same scenario is answered from the cache") {
+  MemoryStore store(100, std::chrono::hours(1), 10);
+  Metrics metrics;
+  JobManager jobs(store, metrics, 8, 1);
+  const auto first = jobs.submit(request("{\"x\":1}"));
+  const auto taken = jobs.take();
+  Outcome o;
+  o.state = JobState::kSucceeded;
+  o.result = std::make_shared<const std::string>("{\"status\":\"optimal\"}");
+  o.plan_status = "optimal";
+  jobs.report_finished(taken->id, o);
+  const auto second = jobs.submit(request("{\"x\":1}"));
+  CHECK(second.kind == SubmitKind::kCached);
+  CHECK(second.job.state == JobState::kSucceeded);
+  CHECK(second.job.id != first.job.id);
+  CHECK(*second.job.result == *o.result);
+  CHECK(code_of([&] { jobs.remove(first.job.id), jobs.remove(first.job.id); }) ==
+        ProblemCode::kNotFound);
+}
+
+TEST_CASE("an Idempotency-Key replays its job, and refuses another body") {
+  MemoryStore store(100, std::chrono::hours(1), 0);
+  Metrics metrics;
+  JobManager jobs(store, metrics, 8, 1);
+  const auto a = jobs.submit(request("{\"x\":1}", "key"));
+  const auto b = jobs.submit(request("{\"x\":1}", "key"));
+  CHECK(b.kind == SubmitKind::kReplayed);
+  CHECK(b.job.id == a.job.id);
+  CHECK(code_of([&] { jobs.submit(request("{\"x\":2}", "key")); }) ==
+        ProblemCode::kIdempotencyKeyReused);
+}
+
+TEST_CASE("queued jobs cancel at once, a long-poll returns when the job ends") {
+  MemoryStore store(100, std::chrono::hours(1), 0);
+  Metrics metrics;
+  JobManager jobs(store, metrics, 8, 1);
+  const auto a = jobs.submit(request("{\"x\":1}"));
+  CHECK(jobs.cancel(a.job.id).state == JobState::kCancelled);
+  CHECK(jobs.cancel(a.job.id).state == JobState::kCancelled);  // harmless again
+  const auto b = jobs.submit(request("{\"x\":2}"));
+  CHECK(code_of([&] { jobs.remove(b.job.id); }) == ProblemCode::kJobActive);
+  std::thread worker([&] {
+    const auto t = jobs.take();
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    Outcome o;
+    o.state = JobState::kFailed;
+    o.error = JobError{kJobErrorInfeasible, "no"};
+    jobs.report_finished(t->id, o);
+  });
+  const auto t0 = SteadyClock::now();
+  const auto done = jobs.wait(b.job.id, t0 + std::chrono::seconds(10));
+  worker.join();
+  REQUIRE(done);
+  CHECK(done->state == JobState::kFailed);
+  CHECK(SteadyClock::now() - t0 < std::chrono::seconds(5));
+  CHECK(code_of([&] { jobs.cancel(b.job.id); }) == ProblemCode::kJobFinished);
+}
+
+TEST_CASE("shutdown: no new jobs, queued ones cancelled, workers released") {
+  MemoryStore store(100, std::chrono::hours(1), 0);
+  Metrics metrics;
+  JobManager jobs(store, metrics, 8, 1);
+  const auto a = jobs.submit(request("{\"x\":1}"));
+  jobs.stop_accepting();
+  CHECK(code_of([&] { jobs.submit(request("{\"x\":2}")); }) == ProblemCode::kShuttingDown);
+  jobs.cancel_queued({kJobErrorShutdown, "bye"});
+  CHECK(jobs.get(a.job.id)->state == JobState::kCancelled);
+  CHECK(jobs.get(a.job.id)->error->code == kJobErrorShutdown);
+  jobs.close();
+  CHECK(!jobs.take());
+}
+
+// ------------------------------------------------------------------------------ workers
+
+TEST_CASE("a worker's exit becomes the job's end") {
+  ChildExit exit;
+  exit.spawned = true;
+  exit.wall_s = 1.5;
+  SUBCASE("exit 0 with a plan: succeeded") {
+    exit.exited = true;
+    exit.exit_code = 0;
+    exit.output = "{\"status\": \"optimal\", \"energy_J\": 12.5}";
+    const Outcome o = interpret_child_exit(exit, StopCause::kNone, "", 60);
+    CHECK(o.state == JobState::kSucceeded);
+    CHECK(o.plan_status == "optimal");
+    CHECK(o.energy_J == 12.5);
+    CHECK(*o.result == "{\"energy_J\":12.5,\"status\":\"optimal\"}");
+  }
+  SUBCASE("exit 3, infeasible: failed, the plan kept and its reason given") {
+    exit.exited = true;
+    exit.exit_code = 3;
+    exit.output = "{\"status\": \"infeasible\", \"message\": \"too much data\"}";
+    const Outcome o = interpret_child_exit(exit, StopCause::kNone, "", 60);
+    CHECK(o.state == JobState::kFailed);
+    CHECK(o.error->code == kJobErrorInfeasible);
+    CHECK(o.error->message == "too much data");
+    CHECK(o.result);
+  }
+  SUBCASE("exit 3 after our SIGTERM: cancelled with the partial plan") {
+    exit.exited = true;
+    exit.exit_code = 3;
+    exit.terminated = true;
+    exit.output = "{\"status\": \"cancelled\"}";
+    const Outcome o = interpret_child_exit(exit, StopCause::kCancel, "", 60);
+    CHECK(o.state == JobState::kCancelled);
+    CHECK(o.result);
+    CHECK(interpret_child_exit(exit, StopCause::kTimeLimit, "", 60).error->code ==
+          kJobErrorTimeLimit);
+    CHECK(interpret_child_exit(exit, StopCause::kShutdown, "", 60).error->code ==
+          kJobErrorShutdown);
+  }
+  SUBCASE("a signal nobody sent: failed, worker_crashed, naming the signal") {
+    exit.signaled = true;
+    exit.signal = 11;
+    const Outcome o = interpret_child_exit(exit, StopCause::kNone, "double free", 60);
+    CHECK(o.state == JobState::kFailed);
+    CHECK(o.error->code == kJobErrorWorkerCrashed);
+    CHECK(o.error->message.find("signal 11") != std::string::npos);
+    CHECK(o.error->message.find("double free") != std::string::npos);
+  }
+  SUBCASE("killed after the grace period of a cancel: cancelled") {
+    exit.signaled = true;
+    exit.signal = 9;
+    exit.killed = true;
+    CHECK(interpret_child_exit(exit, StopCause::kCancel, "", 60).state == JobState::kCancelled);
+  }
+  SUBCASE("garbage on stdout, or a spawn failure: failed, internal") {
+    exit.exited = true;
+    exit.exit_code = 0;
+    exit.output = "not json";
+    CHECK(interpret_child_exit(exit, StopCause::kNone, "", 60).error->code == kJobErrorInternal);
+    ChildExit never;
+    never.spawn_error = "posix_spawn: No such file";
+    CHECK(interpret_child_exit(never, StopCause::kNone, "", 60).error->code == kJobErrorInternal);
+  }
+}
+
+TEST_CASE("progress lines are read back, anything else is not progress") {
+  const auto p = parse_progress_line(
+      R"({"best_energy_J":null,"elapsed_s":0.5,"iteration":3,"phase":"nlp"})");
+  REQUIRE(p);
+  CHECK(p->phase == "nlp");
+  CHECK(p->iteration == 3);
+  CHECK(!p->best_energy_J);
+  CHECK(!parse_progress_line("error: internal: boom"));
+  CHECK(!parse_progress_line("{\"iteration\": 1}"));
+}
+
+// ------------------------------------------------------------------------------ formats
+
+TEST_CASE("Accept picks the best format offered, nothing acceptable is nullopt") {
+  CHECK(negotiate("") == ResultFormat::kJson);
+  CHECK(negotiate("*/*") == ResultFormat::kJson);
+  CHECK(negotiate("text/csv") == ResultFormat::kCsv);
+  CHECK(negotiate("application/json;q=0.5, image/svg+xml") == ResultFormat::kSvg);
+  CHECK(negotiate("application/geo+json, */*;q=0.1") == ResultFormat::kGeoJson);
+  CHECK(!negotiate("application/xml"));
+  CHECK(!negotiate("text/csv;q=0"));
+  CHECK(format_from_name("SVG") == ResultFormat::kSvg);
+  CHECK(!format_from_name("pdf"));
+}
+
+// ------------------------------------------------------------------------------ admission
+
+TEST_CASE("admission names the server's limits at their pointers, with other errors") {
+  Json s = Json::parse(R"({"buoys": [{"position": [0, 0], "data_bits": 1e11}],
+                           "mission": {"type": "transit", "start": [-600, 0], "end": [600, 0]}})");
+  AdmissionLimits limits;
+  limits.max_slots = 1000;
+  try {
+    admit_scenario(s, limits);
+    FAIL("too many slots admitted");
+  } catch (const ProblemError& e) {
+    CHECK(e.code == ProblemCode::kValidationFailed);
+    REQUIRE(e.errors.size() == 1);
+    CHECK(e.errors[0].pointer == "/buoys");
+  }
+  s["buoys"][0]["data_bits"] = 2e8;
+  s["solver"]["time_limit_s"] = 1000;
+  s["buoys"][0]["position"] = "here";
+  try {
+    admit_scenario(s, limits, "/scenario");
+    FAIL("bad scenario admitted");
+  } catch (const ProblemError& e) {
+    std::set<std::string> pointers;
+    for (const FieldError& x : e.errors) pointers.insert(x.pointer);
+    CHECK(pointers.count("/scenario/solver/time_limit_s"));
+    CHECK(pointers.count("/scenario/buoys/0/position"));
+  }
+  s["solver"].erase("time_limit_s");
+  s["buoys"][0]["position"] = {0, 0};
+  limits.job_time_limit_s = 30;  // below the solver's default of 60 s: made explicit
+  const AdmittedScenario ok = admit_scenario(s, limits);
+  CHECK(Json::parse(ok.canonical)["solver"]["time_limit_s"] == 30.0);
+  CHECK(ok.hash == fingerprint(ok.canonical));
+}
+
+// ------------------------------------------------------------------------------ problems
+
+TEST_CASE("problem documents come from one table of distinct codes") {
+  std::set<std::string> slugs;
+  for (const ProblemInfo& p : problem_table()) {
+    CHECK(slugs.insert(p.slug).second);
+    CHECK(p.status >= 400);
+  }
+  ProblemError e(ProblemCode::kValidationFailed, "2 problems",
+                 {{"/buoys/0/position", "", "must be an array of 2 numbers"},
+                  {"", "wait", "must be a number"}});
+  const Json j = problem_json(e, "/v1/jobs", "r1");
+  CHECK(j["type"] == "urn:buoyplan:problem:validation-failed");
+  CHECK(j["status"] == 422);
+  CHECK(j["errors"][0]["pointer"] == "/buoys/0/position");
+  CHECK(j["errors"][1]["parameter"] == "wait");
+  CHECK(!j["errors"][1].contains("pointer"));
+}
