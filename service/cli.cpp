@@ -13,6 +13,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "api/geo.h"
 #include "api/plan_json.h"
 #include "api/scenario_json.h"
 #include "service/render_command.h"
@@ -189,14 +190,24 @@ SolveArgs parse_solve_args(const std::vector<std::string>& args) {
   return parsed;
 }
 
+// The scenario with its GPS origin, if any: the plan echoes the origin for GeoJSON.
+struct LoadedScenario {
+  Scenario scenario;
+  std::optional<api::GeoOrigin> origin;
+};
+
+LoadedScenario parse_with_origin(const Json& document) {
+  return {api::parse_scenario(document), api::parse_origin(document)};
+}
+
 int solve_command(const std::vector<std::string>& args, const Io& io) {
   const SolveArgs parsed = parse_solve_args(args);
-  const auto scenario = load(parsed.scenario_path, "", io, api::parse_scenario);
-  if (!scenario) return kExitBadInput;
+  const auto loaded = load(parsed.scenario_path, "", io, parse_with_origin);
+  if (!loaded) return kExitBadInput;
   Output output(parsed.output_path, io.out);
   const StopOnSigterm stop_on_sigterm;
-  const Plan plan = solve(*scenario, progress_callback(io.err, parsed.progress));
-  output.write(api::plan_to_json(plan, *scenario));
+  const Plan plan = solve(loaded->scenario, progress_callback(io.err, parsed.progress));
+  output.write(api::plan_to_json(plan, loaded->scenario, loaded->origin));
   return plan_found(plan.status) ? kExitOk : kExitInfeasible;
 }
 
