@@ -2,7 +2,7 @@
 BUILD ?= build
 JOBS  ?= $(shell nproc)
 
-.PHONY: deps build run test test-sanitize bench docker-test clean
+.PHONY: deps build run test test-sanitize bench bench-service docker-test clean
 
 # apt-get only when a package of deps.txt is missing.
 deps:
@@ -31,6 +31,10 @@ test-sanitize: deps
 
 bench: build
 	python3 bench/run.py --build $(BUILD)
+
+# Service throughput with wrk on 127.0.0.1 (numbers in docs/service.md).
+bench-service: build
+	bash bench/service_bench.sh
 
 # The service image (docker/Dockerfile) built and smoke-tested with a dockerd of its own.
 docker-test:

@@ -1,5 +1,6 @@
 #include "service/admission.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -91,9 +92,39 @@ void check_slots(const Json& doc, const Scenario& s, const AdmissionLimits& limi
                           std::to_string(limits.max_slots) + " (raise /params/slot_s)"});
 }
 
+// Deeper nesting than any valid document has: refused before parsing, since copying or
+// printing such a value recurses once per level (a 1 MB body could be 500 000 levels and
+// overflow a server thread's stack).
+constexpr int kMaxDepth = 64;
+
+// The deepest nesting of arrays and objects in JSON text (brackets inside strings ignored).
+int nesting_depth(const std::string& text) {
+  int depth = 0, deepest = 0;
+  bool in_string = false, escaped = false;
+  for (char c : text) {
+    if (in_string) {
+      if (escaped) escaped = false;
+      else if (c == '\\') escaped = true;
+      else if (c == '"') in_string = false;
+    } else if (c == '"') {
+      in_string = true;
+    } else if (c == '[' || c == '{') {
+      deepest = std::max(deepest, ++depth);
+      if (deepest > kMaxDepth) break;
+    } else if (c == ']' || c == '}') {
+      --depth;
+    }
+  }
+  return deepest;
+}
+
 }  // namespace
 
 Json parse_body(const std::string& text) {
+  if (nesting_depth(text) > kMaxDepth)
+    throw ProblemError(ProblemCode::kMalformedJson,
+                       "the JSON is nested deeper than " + std::to_string(kMaxDepth) + " levels",
+                       {{"", "", "nested deeper than " + std::to_string(kMaxDepth) + " levels"}});
   try {
     return api::parse_json_text(text);
   } catch (const api::InvalidInput& e) {

@@ -302,9 +302,9 @@ def small_scenario(variant=0):
 
 
 def medium_scenario(variant=0):
-    """About 1.5 s of solving."""
-    s = example("chain_calm_1400M")
-    s["buoys"][0]["data_bits"] = 1.4e9 + 1000.0 * variant
+    """About 0.4 s of solving."""
+    s = example("chain_calm_600M")
+    s["buoys"][0]["data_bits"] = 6e8 + 1000.0 * variant
     return s
 
 

@@ -188,7 +188,10 @@ try:
     expect("a number too large for a double", r, 400, [""], code="malformed-json")
     deep = b"[" * 32000 + b"]" * 32000
     r = direct.request("POST", "/v1/jobs", body=deep, headers={"Content-Type": "application/json"})
-    expect("32000 nested arrays (and the server lives)", r, 422, [""])
+    expect("32000 nested arrays are refused before parsing", r, 400, [""], code="malformed-json")
+    r = direct.request("POST", "/v1/evaluate", body=b'{"a":' * 100 + b'1' + b'}' * 100,
+                       headers={"Content-Type": "application/json"})
+    expect("100 nested objects are refused", r, 400, [""], code="malformed-json")
     direct_scenario("the document is an array", [small_scenario()], [""])
     direct_scenario("buoys missing", with_(lambda s: s.pop("buoys")), ["/buoys"])
     direct_scenario("buoys empty", with_(lambda s: s.update(buoys=[])), ["/buoys"])

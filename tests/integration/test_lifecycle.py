@@ -89,13 +89,23 @@ try:
     check(r.status == 202, "a scenario with an origin is accepted", r)
     g = wait_terminal(api, r.json()["id"], 30)
     geo_plan = api.get("/v1/jobs/%s/result" % g["id"]).json()
-    r = api.get("/v1/jobs/%s/result?format=geojson" % g["id"])
+    # Directly, not through Prism: Prism 5.16 drops "+suffixes" when it matches media types
+    # (prism-http validator/utils/wildcardMediaTypeMatch.js), so it would check GeoJSON
+    # (application/geo+json) against the Plan schema of application/json. The test checks
+    # the FeatureCollection itself.
+    r = direct.get("/v1/jobs/%s/result?format=geojson" % g["id"])
     if renderer_exists("geojson") and "origin" in geo_plan:
         fc = r.json() if r.status == 200 else {}
         kinds = sorted({f["geometry"]["type"] for f in fc.get("features", [])})
+        lon_lat = [f["geometry"]["coordinates"] for f in fc.get("features", [])
+                   if f["geometry"]["type"] == "Point"]
         check(r.status == 200 and r.content_type == "application/geo+json"
-              and fc["type"] == "FeatureCollection" and kinds == ["LineString", "Point"],
-              "GeoJSON of a scenario with an origin: a LineString and buoy Points", r)
+              and fc["type"] == "FeatureCollection" and kinds == ["LineString", "Point"]
+              and lon_lat and abs(lon_lat[0][0] - 10.1) < 0.1 and abs(lon_lat[0][1] - 54.3) < 0.1,
+              "GeoJSON of a scenario with an origin: a LineString, buoy Points at lon/lat", r)
+        r = direct.get("/v1/jobs/%s/result" % g["id"], headers={"Accept": "application/geo+json"})
+        check(r.status == 200 and r.content_type == "application/geo+json",
+              "Accept: application/geo+json picks GeoJSON", r)
     elif renderer_exists("geojson"):
         # The worker's plan lacks the origin (the CLI does not pass it to plan_to_json yet).
         check(r.status == 422 and r.json()["code"] == "format-needs-input",

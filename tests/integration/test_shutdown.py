@@ -9,6 +9,7 @@ import time
 from harness import (Checks, Service, medium_scenario, slow_scenario, small_scenario, submit,
                      wait_running)
 
+
 checks = Checks("shutdown")
 check = checks.check
 GRACE = 8
@@ -19,7 +20,7 @@ api, server = svc.api, svc.server
 try:
     slow = submit(api, slow_scenario(1)).json()
     wait_running(api, slow["id"], 20)
-    small = submit(api, medium_scenario(1)).json()   # about 1.5 s on the second worker
+    small = submit(api, medium_scenario(1)).json()   # about 0.4 s on the second worker
     wait_running(api, small["id"], 20, with_progress=False)
     queued = [submit(api, slow_scenario(2 + i)).json() for i in range(3)]
     children = server.children()
@@ -45,7 +46,10 @@ try:
     for e in server.events():
         if e.get("event") == "job":
             final[e["job_id"]] = e
-    check(final[small["id"]]["state"] == "succeeded", "the running job that needs less than the grace period finished", final[small["id"]])
+    started = next(e["ts"] for e in server.events() if e.get("event") == "shutdown_started")
+    check(final[small["id"]]["state"] == "succeeded" and final[small["id"]]["ts"] >= started,
+          "a job running at SIGTERM that needs less than the grace period finished",
+          (started, final[small["id"]]))
     check(final[slow["id"]]["state"] == "cancelled" and final[slow["id"]]["error_code"] == "shutdown",
           "the long running job was cancelled at the end of the grace period", final[slow["id"]])
     check(all(final[q["id"]]["state"] == "cancelled" for q in queued), "every queued job was cancelled")

@@ -1,0 +1,141 @@
+#!/usr/bin/env bash
+# Benchmark of the HTTP service with wrk, against 127.0.0.1 only, bounded in time (about a
+# minute). Not a test: it prints numbers (docs/service.md holds a run).
+#   bench/service_bench.sh            (builds nothing: run `make build` first)
+#   BUOYPLAN=path/to/buoyplan DURATION=10 bench/service_bench.sh
+# 1. GET /healthz and GET /v1/jobs/{id}: throughput and latency percentiles.
+# 2. POST /v1/jobs of a small scenario at about 500 req/s until well past the queue limit:
+#    every 202 must become a job that ends, every other answer must be 503 queue-full.
+set -euo pipefail
+root="$(cd "$(dirname "$0")/.." && pwd)"
+bin="${BUOYPLAN:-$root/build/buoyplan}"
+duration="${DURATION:-10}"      # seconds of each GET run
+post_seconds="${POST_SECONDS:-4}"
+queue_depth="${QUEUE_DEPTH:-300}"
+connections="${CONNECTIONS:-16}"
+work="$(mktemp -d)"
+server_pid=""
+cleanup() {
+  if [ -n "$server_pid" ] && kill -0 "$server_pid" 2>/dev/null; then
+    kill -TERM "$server_pid"; wait "$server_pid" 2>/dev/null || true
+  fi
+  rm -rf "$work"
+}
+trap cleanup EXIT
+
+if ! command -v wrk >/dev/null 2>&1; then
+  echo "wrk is missing: installing the Debian package"
+  if [ "$(id -u)" -eq 0 ]; then
+    apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq wrk
+  else
+    sudo apt-get update -qq && sudo DEBIAN_FRONTEND=noninteractive apt-get install -y -qq wrk
+  fi
+fi
+[ -x "$bin" ] || { echo "error: $bin not found: run make build" >&2; exit 1; }
+
+port=$(python3 -c 'import socket; s=socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])')
+base="http://127.0.0.1:$port"
+"$bin" serve --host 127.0.0.1 --port "$port" --queue-depth "$queue_depth" \
+  --store-capacity 20000 --result-cache 0 --log-format json 2>"$work/server.log" &
+server_pid=$!
+for _ in $(seq 100); do curl -sf "$base/healthz" >/dev/null 2>&1 && break; sleep 0.1; done
+echo "buoyplan $("$bin" --version | cut -d' ' -f2) on $base: $(nproc) cores, workers $(nproc), queue depth $queue_depth"
+echo "wrk $(wrk -v 2>&1 | head -1 | cut -d' ' -f2), $connections connections, 2 threads, ${duration} s per GET run"
+
+scenario="$root/examples/chain_calm_200M.json"
+job=$(curl -sf -X POST -H 'Content-Type: application/json' --data-binary @"$scenario" "$base/v1/jobs" |
+      python3 -c 'import json,sys; print(json.load(sys.stdin)["id"])')
+curl -sf "$base/v1/jobs/$job?wait=30" >/dev/null
+
+# Requests/s, p50 and p99 (ms) from `wrk --latency` output, and non-2xx answers.
+summarise() {
+  python3 - "$1" "$2" <<'EOF'
+import re, sys
+label, path = sys.argv[1], sys.argv[2]
+text = open(path).read()
+def ms(v, unit):
+    return float(v) * {"us": 1e-3, "ms": 1.0, "s": 1e3}[unit]
+pct = {p: ms(v, u) for p, v, u in re.findall(r"^\s+(50|75|90|99)%\s+([\d.]+)(us|ms|s)", text, re.M)}
+rps = float(re.search(r"Requests/sec:\s+([\d.]+)", text).group(1))
+total = int(re.search(r"(\d+) requests in", text).group(1))
+bad = re.search(r"Non-2xx or 3xx responses: (\d+)", text)
+errors = re.search(r"Socket errors: (.*)", text)
+print("%-28s %8.0f req/s  p50 %6.3f ms  p99 %6.3f ms  requests %d  non-2xx %s%s" % (
+    label, rps, pct.get("50", float("nan")), pct.get("99", float("nan")), total,
+    bad.group(1) if bad else 0, ("  socket errors: " + errors.group(1)) if errors else ""))
+EOF
+}
+
+# At the target rate and a little more (each connection waits 7 ms between requests: with 16
+# connections about 2200 req/s), then flat out.
+cat >"$work/paced.lua" <<EOF
+function delay() return $((1000 * connections / 2200)) end
+EOF
+for path in /healthz "/v1/jobs/$job"; do
+  label="GET ${path/$job/{id\}}"
+  wrk -t2 -c"$connections" -d"${duration}s" --latency -s "$work/paced.lua" "$base$path" >"$work/paced.txt"
+  summarise "$label paced" "$work/paced.txt"
+  wrk -t2 -c"$connections" -d"${duration}s" --latency "$base$path" >"$work/flat.txt"
+  summarise "$label flat out" "$work/flat.txt"
+done
+
+# POST at ~500 req/s: 10 connections, each waiting 18 ms between requests; every request a
+# different scenario (data_bits), so that each accepted one is a real solve.
+cat >"$work/post.lua" <<EOF
+local body = [[$(python3 -c "import json; print(json.dumps(json.load(open('$scenario'))))")]]
+local threads = {}
+local counter = 0
+function setup(thread)
+  thread:set("tid", #threads)
+  table.insert(threads, thread)
+end
+function init(args)
+  accepted, full, other = 0, 0, 0
+end
+function delay() return 18 end
+function request()
+  counter = counter + 1
+  local bits = 200000000 + 10 * (tid * 1000000 + counter)  -- +- 0.01 %: a small solve each
+  local b = body:gsub("200000000%.0", string.format("%d", bits))
+  return wrk.format("POST", "/v1/jobs", {["Content-Type"] = "application/json"}, b)
+end
+function response(status, headers, body)
+  if status == 202 then accepted = accepted + 1
+  elseif status == 503 then full = full + 1
+  else other = other + 1 end
+end
+function done(summary, latency, requests)
+  local a, f, o = 0, 0, 0
+  for _, t in ipairs(threads) do
+    a = a + t:get("accepted"); f = f + t:get("full"); o = o + t:get("other")
+  end
+  io.write(string.format("POST_COUNTS %d %d %d\n", a, f, o))
+end
+EOF
+wrk -t2 -c10 -d"${post_seconds}s" --latency -s "$work/post.lua" "$base" >"$work/post.txt"
+summarise "POST /v1/jobs" "$work/post.txt"
+read -r _ accepted full other < <(grep POST_COUNTS "$work/post.txt")
+echo "POST answers: $accepted accepted (202), $full queue-full (503), $other other"
+
+# No lost job: every accepted job ends; the server's counters agree with wrk's.
+echo -n "draining the queue"
+for _ in $(seq 300); do
+  m=$(curl -sf "$base/metrics")
+  queued=$(awk '/^buoyplan_jobs\{state="queued"\}/ {print $2}' <<<"$m")
+  running=$(awk '/^buoyplan_jobs\{state="running"\}/ {print $2}' <<<"$m")
+  [ "$queued" = "0" ] && [ "$running" = "0" ] && break
+  echo -n "."; sleep 1
+done
+echo
+m=$(curl -sf "$base/metrics")
+submitted=$(awk '/^buoyplan_jobs_submitted_total / {print $2}' <<<"$m")
+finished=$(awk '/^buoyplan_jobs_finished_total/ {s += $2} END {print s}' <<<"$m")
+succeeded=$(awk '/^buoyplan_jobs_finished_total\{state="succeeded"\}/ {print $2}' <<<"$m")
+rejected=$(awk '/^buoyplan_jobs_rejected_total\{reason="queue_full"\}/ {print $2}' <<<"$m")
+echo "server: submitted $submitted (1 warm-up + POSTs), finished $finished, succeeded $succeeded, rejected queue_full ${rejected:-0}"
+if [ "$submitted" -eq $((accepted + 1)) ] && [ "$finished" -eq "$submitted" ] && [ "$other" -eq 0 ] &&
+   [ "${rejected:-0}" -eq "$full" ]; then
+  echo "no lost job: every 202 became a job that ended; every other answer was 503"
+else
+  echo "MISMATCH: jobs were lost or answers were unexpected"; exit 1
+fi
