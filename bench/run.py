@@ -10,7 +10,6 @@ docs/results.md. Python 3 standard library only. See bench/README.md.
 
 import argparse
 import concurrent.futures
-import copy
 import csv
 import datetime
 import json
@@ -769,6 +768,17 @@ class MVE(Section):
                    % (bc[1], bc[2], kj(bc[0], 1), ", ".join(map(str, circle_better)) or "none",
                       "8-shape" if bw[1] == "eight" else bw[1], bw[2], kj(bw[0], 1), 100 * (1 - bw[0] / bc[0]),
                       len(wind_beats)))
+        slack = []
+        for (w, p, M, m), j in sorted(self.j.items()):
+            s = j.summary
+            if m == "nlp" and s.get("passed") and s.get("collected_bits"):
+                extra = s["collected_bits"][0] / (MVE_Q_BITS / M) - 1
+                if extra > 1e-3:
+                    slack.append("%s %s M = %d (+%.1f %%, period %.1f s)" % (w, p, M, 100 * extra, s["lap_period_s"]))
+        if slack:
+            out.append("Laps that collect more than their share (the data constraint is slack: the lap is the "
+                       "cheapest closed lap that refinement found from that start, so more laps only add "
+                       "energy): " + ", ".join(slack) + ".\n")
         if infeas:
             out.append("No feasible plan: " + ", ".join("%s %s M = %d (%s)" % (w, p, M, get(w, p, M, "nlp", "message"))
                                                       for w, p, M in infeas) + ".\n")
@@ -957,6 +967,21 @@ class Multi(Section):
         return "\n".join(out)
 
 
+def mb_geometry(plan):
+    """TDMA-weighted distance to the buoy served, closest approach per buoy, lap length/width."""
+    tr = plan["trajectory"][:-1]
+    bs = [b["position"] for b in plan["buoys"]]
+    tau = plan["schedule"]
+    num = den = 0.0
+    for n, q in enumerate(tr):
+        for k, b in enumerate(bs):
+            num += tau[n][k] * math.hypot(q["x"] - b[0], q["y"] - b[1])
+            den += tau[n][k]
+    closest = [min(math.hypot(q["x"] - b[0], q["y"] - b[1]) for q in tr) for b in bs]
+    return dict(served_m=num / den if den else None, closest_m=closest,
+                aspect=principal_axis_deg([(q["x"], q["y"]) for q in tr])[1])
+
+
 class MB(Section):
     title = "6. Fig. MB: five clustered buoys, Q0 = 100 and 200 Mbit per lap"
 
@@ -979,40 +1004,58 @@ class MB(Section):
             sw = s.get("sweep") or []
             alt = "; ".join("%s%s %s" % (r["pattern"], "×%d" % r["loops"] if r["loops"] > 1 else "",
                                           kj(r["energy_J"]) if r.get("energy_J") else "–") for r in sw)
-            pos = [tuple(b["position"]) for b in j.plan["buoys"]] if j.plan else []
-            dist = None
-            if j.plan and s.get("passed"):
-                tr = j.plan["trajectory"]
-                dist = statistics.mean(min(math.hypot(p["x"] - bx, p["y"] - by) for p in tr) for bx, by in pos)
-                g = principal_axis_deg([(p["x"], p["y"]) for p in tr])
-            rows.append([topo, q0, s.get("pattern"), s.get("loops"),
+            geo = mb_geometry(j.plan) if j.plan and s.get("passed") else None
+            rows.append([topo, q0, "%s%s" % (s.get("pattern"), "×%d" % s["loops"] if (s.get("loops") or 1) > 1 else ""),
                          kj(s.get("lap_energy_J")), kj(s.get("energy_J")), fnum(s.get("lap_period_s"), 3),
-                         "%.0f" % dist if dist is not None else "–",
-                         "%.1f" % g[1] if dist is not None else "–", pct(s.get("gap")), alt])
+                         "%.0f" % geo["served_m"] if geo else "–",
+                         " / ".join("%.0f" % c for c in geo["closest_m"]) if geo else "–",
+                         "%.1f" % geo["aspect"] if geo else "–", pct(s.get("gap")), alt])
             data.append(dict(topology=topo, Q0_Mbit=q0, pattern=s.get("pattern"), loops=s.get("loops"),
                              lap_energy_J=s.get("lap_energy_J"), energy_J=s.get("energy_J"),
-                             lap_period_s=s.get("lap_period_s"), mean_closest_approach_m=dist,
+                             lap_period_s=s.get("lap_period_s"),
+                             served_distance_m=geo and geo["served_m"],
+                             closest_approach_m=geo and " ".join("%.1f" % c for c in geo["closest_m"]),
+                             aspect=geo and geo["aspect"],
                              gap=s.get("gap"), passed=s.get("passed"), wall_s=s.get("wall_s")))
         write_csv(self.b.out / "mb.csv", data)
-        out.append(md_table(["topology", "Q0 (Mbit)", "pattern", "loops", "lap (kJ)", "5 laps (kJ)",
-                             "period (s)", "mean closest approach to a buoy (m)", "length/width",
+        out.append(md_table(["topology", "Q0 (Mbit)", "initial pattern", "lap (kJ)", "5 laps (kJ)",
+                             "period (s)", "mean distance to the buoy served (m)",
+                             "closest approach b1 / … / b5 (m)", "length/width",
                              "gap", "refined alternatives (5 laps)"], rows))
+        out.append("(Distance: horizontal, weighted by each slot's TDMA time; the UAV flies 100 m above.)\n")
         imgs = []
         for (topo, q0), j in sorted(self.j.items()):
             name = "fig_mb_%s_Q0_%dM.svg" % (topo, q0)
             if j.summary.get("passed") and self.R.render(j, self.fig(name)):
                 imgs.append("| %s, Q0 = %d Mbit |\n|---|\n| ![](%s) |\n" % (topo, q0, self.rel(name)))
+                self.b.keep_plan(j, "mb_%s_Q0_%dM" % (topo, q0))
         out.extend(imgs)
-        d = {k: r for k, r in zip(sorted(self.j), data)}
-        closer = all((d[t, 200]["mean_closest_approach_m"] or 1e9) < (d[t, 100]["mean_closest_approach_m"] or 0)
-                     for t in ("spread", "line"))
-        out.append("**%s.** With more data per lap the lap comes closer to the buoys (mean closest approach "
-                   "%s), and the line topology gives a lap stretched along the line, as the paper describes. "
-                   "At 200 Mbit the spread topology prefers a lap of two loops, a pattern the paper does not have.\n"
-                   % ("Agrees" if closer else "Partly agrees",
-                      "; ".join("%s %.0f → %.0f m" % (t, d[t, 100]["mean_closest_approach_m"] or 0,
-                                                       d[t, 200]["mean_closest_approach_m"] or 0)
-                                for t in ("spread", "line"))))
+        d = {(r["topology"], r["Q0_Mbit"]): r for r in data}
+        verdict = {}
+        for t in ("spread", "line"):
+            a, b = d[t, 100]["served_distance_m"], d[t, 200]["served_distance_m"]
+            verdict[t] = None if a is None or b is None else (b < 0.95 * a, a, b)
+        line_flat = d["line", 200]["aspect"] and d["spread", 200]["aspect"] and d["line", 200]["aspect"] > d["spread", 200]["aspect"]
+        txt = []
+        for t in ("spread", "line"):
+            v = verdict[t]
+            if v:
+                txt.append("%s: %.0f → %.0f m, **%s**" % (t, v[1], v[2], "agrees" if v[0] else "differs"))
+        out.append("Paper: with more data per lap the lap gets closer to each buoy — " + "; ".join(txt) + ". "
+                   "Paper: the line topology flattens the lap to fit the buoys — **%s** (length/width %s against %s "
+                   "for the spread buoys at 200 Mbit). "
+                   % ("agrees" if line_flat else "differs",
+                      fnum(d["line", 200]["aspect"], 2), fnum(d["spread", 200]["aspect"], 2)))
+        if verdict["spread"] and not verdict["spread"][0]:
+            out.append("For the spread buoys our 200 Mbit lap is the 100 Mbit ellipse flown twice (pattern "
+                       "`%s`), which the pattern search found cheaper (%s kJ) than a single tighter lap (%s kJ): the "
+                       "paper had no multi-loop pattern, so it could not find this.\n"
+                       % (d["spread", 200]["pattern"] + ("×%d" % d["spread", 200]["loops"] if (d["spread", 200]["loops"] or 1) > 1 else ""),
+                          kj(d["spread", 200]["energy_J"]),
+                          kj(min((r["energy_J"] for r in (self.j["spread", 200].summary.get("sweep") or [])
+                                  if r.get("energy_J") and r.get("loops") == 1), default=None))))
+        else:
+            out.append("\n")
         return "\n".join(out)
 
 
@@ -1099,15 +1142,25 @@ class Scaling(Section):
                                     per_subproblem_coef=a2, iterations_exponent=b3,
                                     points=len(rs), finished=len(done),
                                     N_range=[min((r["N"] for r in rs), default=None), max((r["N"] for r in rs), default=None)])
+        rs = [r for r in sel("flight", "nlp") if r["termination"] != "time_limit"]
+        if len(rs) > 3:
+            top = max(r["N"] for r in rs)
+            sub = [r for r in rs if r["N"] < top]
+            b1, a1 = loglog_fit([r["N"] for r in sub], [r["wall_s"] for r in sub])
+            b3, _ = loglog_fit([r["N"] for r in sub], [r["iterations"] for r in sub])
+            fits["flight, N < %d" % top, "nlp"] = dict(
+                total_exponent=b1, total_coef=a1, per_subproblem_exponent=b1, per_subproblem_coef=a1,
+                iterations_exponent=b3, points=len(sub), finished=len(sub),
+                N_range=[min(r["N"] for r in sub), max(r["N"] for r in sub)])
         dump_json(self.b.out / "scaling_fit.json", {"%s/%s" % k: v for k, v in fits.items()})
         self.fits = fits
         colors = {"flight": 0, "data": 1, "lap": 2}
         c1 = svgplot.Chart("wall time of one solve", "slots N", "solve wall time (s)", xlog=True, ylog=True,
-                           width=600, height=460, legend="tl")
+                           width=600, height=460, legend="br")
         c2 = svgplot.Chart("time per Ipopt solve (sca: per convex subproblem)", "slots N", "seconds per solve",
-                           xlog=True, ylog=True, width=600, height=460, legend="tl")
+                           xlog=True, ylog=True, width=600, height=460, legend="br")
         c3 = svgplot.Chart("iterations", "slots N", "iterations (nlp: Ipopt; sca: SCA steps)", xlog=True,
-                           ylog=True, width=600, height=460, legend="tl")
+                           ylog=True, width=600, height=460, legend="br")
         for fam in fams:
             for m, mk, dash in (("nlp", "o", False), ("sca", "^", True)):
                 rs = sel(fam, m)
@@ -1117,6 +1170,13 @@ class Scaling(Section):
                 c1.series(lab, [r["N"] for r in rs], [r["wall_s"] for r in rs], color=colors[fam], marker=mk, dash=dash)
                 c2.series(lab, [r["N"] for r in rs], [r["per_subproblem_s"] for r in rs], color=colors[fam], marker=mk, dash=dash)
                 c3.series(lab, [r["N"] for r in rs], [r["iterations"] for r in rs], color=colors[fam], marker=mk, dash=dash)
+        ref = sorted(sel("flight", "sca"), key=lambda r: r["N"])
+        if ref and ref[0]["per_subproblem_s"]:
+            n0, t0 = ref[0]["N"], ref[0]["per_subproblem_s"]
+            ns = [n0 * 2 ** (k / 2) for k in range(0, 7)]
+            c2.series("∝ N^3.5 (paper's bound)", ns, [t0 * (n / n0) ** 3.5 for n in ns], color="#999999",
+                      dash=True, marker=None, width=1.2)
+            c2.series("∝ N", [n0, 10000], [t0, t0 * 10000 / n0], color="#bbbbbb", dash=True, marker=None, width=1.2)
         for fam in fams:
             f = fits[fam, "nlp"]
             if f["total_exponent"]:
@@ -1161,12 +1221,16 @@ class Scaling(Section):
                              "exponent: iterations", "finished runs"], frows))
         fn = fits["flight", "nlp"]
         fs = [fits[f, "sca"]["per_subproblem_exponent"] for f in fams if fits[f, "sca"]["per_subproblem_exponent"]]
+        sub = [v for k, v in fits.items() if k[0].startswith("flight, N <")]
         out.append("**Differs, favourably.** The paper bounds one SCA subproblem by O(N^3.5) (a generic "
-                   "interior-point bound). Measured, one subproblem grows as N^%s and a whole `nlp` solve of "
-                   "the exact problem as N^%.2f up to N = %d: sparse banded KKT systems (Ipopt + MUMPS) "
-                   "make each iteration nearly linear, and the iteration count hardly grows.\n"
+                   "interior-point bound). Measured, one subproblem grows as N^%s, and a whole `nlp` solve of "
+                   "the exact problem as N^%.2f over N = %d…%d (N^%.2f without the largest N), with an "
+                   "iteration count that hardly grows (N^%.2f): Ipopt factorises sparse, banded KKT systems. "
+                   "The step from N = 6400 to 10 000 costs far more than the trend (see the table); the "
+                   "largest runs also carry most of the machine's noise (one run each).\n"
                    % ("–".join("%.2f" % x for x in (min(fs), max(fs))) if fs else "?",
-                      fn["total_exponent"] or float("nan"), fn["N_range"][1] or 0))
+                      fn["total_exponent"] or float("nan"), fn["N_range"][0] or 0, fn["N_range"][1] or 0,
+                      sub[0]["total_exponent"] if sub else float("nan"), fn["iterations_exponent"] or float("nan")))
         # Ratio.
         one, ca, cm = self.one.summary, self.cyc_auto.summary, self.cyc_m20.summary
         ratio = {}
@@ -1247,9 +1311,13 @@ class Quality(Section):
         out.append(md_table(["plans", "count", "smallest gap", "median gap", "largest gap"],
                             [[names.get(g, g), len(v), pct(min(v)), pct(median(v)), pct(max(v))]
                              for g, v in groups.items()]))
-        out.append("The bound ignores turning and data, so a gap measures the price of collecting the data "
-                   "rather than the distance to the optimum: it is 0–20 % where the flight is nearly "
-                   "straight, and grows for short laps (large M) that must turn hard.\n")
+        allg = [s for s in self.b.on_page if s.get("passed") and s.get("gap") is not None]
+        hi = max(allg, key=lambda s: s["gap"]) if allg else None
+        lo = min(allg, key=lambda s: s["gap"]) if allg else None
+        if hi:
+            out.append("The bound ignores turning and data, so a gap measures the price of collecting the data "
+                       "rather than a distance to the optimum. Smallest: %s (`%s`); largest: %s (`%s`).\n"
+                       % (pct(lo["gap"]), lo["key"], pct(hi["gap"]), hi["key"]))
         # Bits per joule, calm cyclical.
         out.append("### Bits per joule, calm-air cyclical plans\n")
         rows = []
@@ -1268,10 +1336,12 @@ class Quality(Section):
         out.append(md_table(["M", "circle (kbit/J)", "8-shape (kbit/J)"], rows))
         if bpj:
             v, p, M = max(bpj)
-            out.append("**Agrees.** Best: %.1f kbit/J (%s, M = %d) against MODEL.md's best circle, %.1f kbit/J "
-                       "(%.1f %%); nothing exceeds it by more than the discretisation, and nothing comes near the "
-                       "99.7 kbit/J ceiling (max rate over min power).\n"
-                       % (v, p, M, PAPER["best_circle_kbit_per_J"], 100 * (v / PAPER["best_circle_kbit_per_J"] - 1)))
+            rel = v / PAPER["best_circle_kbit_per_J"] - 1
+            out.append("**%s** Best: %.1f kbit/J (%s, M = %d) against MODEL.md's best circle, %.1f kbit/J "
+                       "(%+.1f %%)%s; no plan comes near the 99.7 kbit/J ceiling (max rate over min power).\n"
+                       % ("Agrees." if abs(rel) < 0.02 else "Differs." if rel > 0 else "Agrees within %.0f %%." % (100 * -rel),
+                          v, p, M, PAPER["best_circle_kbit_per_J"], 100 * rel,
+                          "" if rel < 0.01 else ": above it, which MODEL.md says would mean a bug"))
         # Multi-start.
         out.append("### Multi-start: other initial patterns, M = %d (Q0 = %.0f Mbit)\n"
                    % (MULTISTART_M, MVE_Q_BITS / MULTISTART_M / 1e6))
@@ -1305,12 +1375,17 @@ class Quality(Section):
                 if len(es) > 1:
                     lo, hi = min(es), max(es)
                     summ.append("%s/%s: best from %s, worst from %s, %.0f %% apart" % (w, m, lo[1], hi[1], 100 * (hi[0] / lo[0] - 1)))
-        out.append("Different starts reach different local optima: " + "; ".join(summ) + ". `auto` "
-                   "refines the best two initial laps of every pattern and keeps the best, which recovers the "
-                   "best single start whenever that start also had a good initial lap. Whether a lap is "
-                   "started from a circle, an 8-shape or several loops changes the refined energy by up to the "
-                   "amounts above; the period is not a user input, but M sets it (Fig. MVE), and the M sweep "
-                   "below is the period multi-start.\n")
+        matched = []
+        for w in MVE_WINDS:
+            for m in ("nlp", "sca"):
+                es = [d["energy_J"] for d in data if d["wind"] == w and d["method"] == m and d["passed"] and d["start"] != "auto"]
+                au = [d["energy_J"] for d in data if d["wind"] == w and d["method"] == m and d["passed"] and d["start"] == "auto"]
+                if es and au:
+                    matched.append(au[0] <= min(es) * (1 + 1e-3))
+        out.append("**Yes: the start matters.** Different initial patterns reach different local optima: " +
+                   "; ".join(summ) + ". `auto` (refine the best two initial laps of each pattern, keep the best) "
+                   "matched the best single start in %d of %d cases. The period is not a user input: M sets it "
+                   "(Fig. MVE), so the M sweep below is the period multi-start.\n" % (sum(matched), len(matched)))
         sw = (self.auto_wind.summary or {}).get("sweep") or []
         ca = self.b.sections["scaling"].cyc_auto.summary
         if sw:
@@ -1323,6 +1398,21 @@ class Quality(Section):
                        % (self.auto_wind.summary.get("laps"), self.auto_wind.summary.get("pattern"),
                           kj(self.auto_wind.summary.get("energy_J"), 1), ca.get("laps"), ca.get("pattern"),
                           kj(ca.get("energy_J"), 1)))
+            for w, auto in (("wind10", self.auto_wind.summary), ("calm", ca)):
+                fixed = [(r["energy_J"], r["pattern"], r["M"]) for r in mve.rows
+                         if r["wind"] == w and r["method"] == "nlp" and r["passed"]]
+                if fixed and auto.get("passed"):
+                    e, p, Mx = min(fixed)
+                    d = auto["energy_J"] / e - 1
+                    row = next((r for r in (auto.get("sweep") or []) if r["laps"] == Mx and r["pattern"] == p), None)
+                    skipped = row is not None and row.get("energy_J") is None
+                    out.append("%s: the M search returned %s kJ; the best fixed-M run of Fig. MVE (%s, M = %d) "
+                               "has %s kJ, so the search is %s by %.1f %%%s.\n"
+                               % ("Wind" if w == "wind10" else "Calm", kj(auto["energy_J"], 2), p, Mx, kj(e, 2),
+                                  "worse" if d > 0 else "better", 100 * abs(d),
+                                  (" (it refines only the best two initial laps per pattern, and left %s M = %d "
+                                   "unrefined: its initial lap cost %s kJ)" % (p, Mx, kj(row["initial_energy_J"], 1)))
+                                  if d > 1e-3 and skipped else ""))
             out.append("<details><summary>sweep (%d rows)</summary>\n\n%s\n</details>\n"
                        % (len(srows), md_table(["M", "pattern", "initial (kJ)", "refined (kJ)"], srows)))
         return "\n".join(out)
@@ -1458,12 +1548,13 @@ class Bench:
             head.append("**This page was made in %s mode: it is not a full run.**\n"
                         % ("quick" if self.quick else "reuse"))
         head.append("## Set-up\n")
-        head.append("- Machine: %s CPUs (`nproc`), %s; load average at start %s, at end %s (other work "
+        head.append(("- Machine: %s CPUs (`nproc`), %s; load average at start %s, at end %s (other work "
                     "shares this machine, so timings carry its noise). %s, %d solver processes at a time.\n"
                     % (m["nproc"], m["cpu_model"], " / ".join(m["loadavg_1_5_15"]),
-                       " / ".join(m_end["loadavg_1_5_15"]), info["buoyplan"], self.args.jobs))
+                       " / ".join(m_end["loadavg_1_5_15"]), info["buoyplan"], self.args.jobs)).rstrip("\n"))
         head.append("- **Total wall time of this `make bench`: %.0f s (%.1f min)**, of which %.0f s solving "
-                    "(%d solves of %d scenarios)." % (total, total / 60, solve_wall, info["solves"], n_all))
+                    "(%d solves of %d scenarios), measured by `bench/run.py` (the `make build` before it is not counted)."
+                    % (total, total / 60, solve_wall, info["solves"], n_all))
         head.append("- Parameters (the paper's, MODEL.md): H = %g m, B = %g MHz, γ0 = %g dB, V_max = %g m/s, "
                     "V_s = %g m/s, a_max = %g m/s², A = %g, C = %g, g = %g m/s². **Assumptions** (neither paper "
                     "gives them): mass m = %g kg, slot T_t = %g s (nominal; with a free flight time the slot "
