@@ -713,8 +713,9 @@ class MVE(Section):
             c.series("circle, refined", Ms, kJ(ref(w, "circle")), color=2, marker="o")
             c.series("8-shape, initial", Ms, kJ(ini(w, "eight")), color=3, marker="^", hollow=True, dash=True)
             c.series("8-shape, refined", Ms, kJ(ref(w, "eight")), color=3, marker="^")
-            c.hline(MVE_Q_BITS / (PAPER["best_circle_kbit_per_J"] * 1e3) / 1e3,
-                    "Q / 68.5 kbit/J (best circle, MODEL.md)")
+            ref_kJ = MVE_Q_BITS / (PAPER["best_circle_kbit_per_J"] * 1e3) / 1e3
+            c.series("Q / 68.5 kbit/J (MODEL.md)", [Ms[0], Ms[-1]], [ref_kJ, ref_kJ], color="#777777",
+                     dash=True, marker=None, width=1.2)
             charts.append(c)
         svgplot.write_svg(self.fig("fig_mve.svg"), charts, cols=2,
                           title="Fig. MVE: 6 Gbit from one buoy in M laps (nlp refinement; hollow marks: sca)")
@@ -737,7 +738,7 @@ class MVE(Section):
                         r.append("–")
                         continue
                     if not ok(w, p, M, "nlp"):
-                        r.append("infeasible: " + (get(w, p, M, "nlp", "status") or ""))
+                        r.append(get(w, p, M, "nlp", "status") or "no plan")
                         continue
                     cell = "%s → **%s**" % (kj(get(w, p, M, "nlp", "initial_total_J"), 1),
                                              kj(get(w, p, M, "nlp", "energy_J"), 1))
@@ -894,6 +895,7 @@ class LapFigs(Section):
                 orow.append([Mx, fnum(j.summary.get("orientation_deg"), 3), deg(g["axis_deg"]),
                              deg(g["axis_vs_wind_deg"]), "%.1f" % g["aspect"],
                              ", ".join("%.2f" % x for x in g["cos_at_ends"])])
+        self.along = [r[0] for r in orow if int(r[3].rstrip("°")) < 45]
         out.append("8-shape orientation found at every M (wind blows towards 90°):\n")
         out.append(md_table(["M", "initial axis (deg from east)", "refined axis", "axis vs wind",
                              "length/width", "cos at the ends"], orow))
@@ -904,6 +906,10 @@ class LapFigs(Section):
                        "about 90°), is flattened (%.1f : 1), and both of its ends are flown into the wind "
                        "(cos = %s: negative is a headwind), where the UAV slows down to turn, as the paper "
                        "describes." % (g["axis_vs_wind_deg"], g["aspect"], ", ".join("%.2f" % x for x in g["cos_at_ends"])))
+            if self.along:
+                out.append(" Not at every M: at M = %s (Q0 ≥ %.0f Mbit) the refined 8-shape is nearly round "
+                           "and lies along the wind." % (", ".join(map(str, self.along)),
+                                                          MVE_Q_BITS / max(self.along) / 1e6))
         gc = getattr(self, "circle", None)
         if gc and gc["airspeed_into_wind"] and gc["airspeed_with_wind"]:
             out.append(" The circle's airspeed averages %.1f m/s on the half flown into the wind and %.1f m/s on "
@@ -913,6 +919,19 @@ class LapFigs(Section):
         else:
             out.append("\n")
         return "\n".join(out)
+
+
+def nearest_share(plan):
+    """Fraction of the slots with data whose largest TDMA share goes to the nearest buoy."""
+    bs = [b["position"] for b in plan["buoys"]]
+    hit = tot = 0
+    for q, row in zip(plan["trajectory"], plan["schedule"]):
+        if sum(row) <= 1e-9:
+            continue
+        tot += 1
+        near = min(range(len(bs)), key=lambda k: math.hypot(q["x"] - bs[k][0], q["y"] - bs[k][1]))
+        hit += max(range(len(bs)), key=lambda k: row[k]) == near
+    return hit / tot if tot else 0.0
 
 
 class Multi(Section):
@@ -958,12 +977,15 @@ class Multi(Section):
             out.append(("**Agrees in direction, differs in size.**" if h["energy_J"] < c["energy_J"] else "**Differs.**") + " The headwind plan costs %.1f %% %s than the "
                        "calm one (paper: %.1f %% less). Our energies are below the paper's, but its buoys sat "
                        "elsewhere: any 100 s flight costs at least P_min·T = %.2f kJ, and ours are within "
-                       "%.1f %% and %.1f %% of that bound. More time goes to the buoy the UAV is nearest "
-                       "(TDMA panel), as in the paper's Fig. Multi(b).\n"
+                       "%.1f %% and %.1f %% of that bound. In %.0f %% (calm) and %.0f %% (headwind) of the slots "
+                       "the largest share of time goes to the nearest buoy (TDMA panel), as in the paper's "
+                       "Fig. Multi(b).\n"
                        % (100 * abs(1 - h["energy_J"] / c["energy_J"]),
                           "less" if h["energy_J"] < c["energy_J"] else "more",
                           100 * (1 - PAPER["multi_headwind_kJ"] / PAPER["multi_calm_kJ"]),
-                          c["lower_bound_J"] / 1e3, 100 * c["gap"], 100 * h["gap"]))
+                          c["lower_bound_J"] / 1e3, 100 * c["gap"], 100 * h["gap"],
+                          100 * nearest_share(self.j["calm", "nlp"].plan),
+                          100 * nearest_share(self.j["headwind10", "nlp"].plan)))
         return "\n".join(out)
 
 
@@ -1158,7 +1180,7 @@ class Scaling(Section):
         c1 = svgplot.Chart("wall time of one solve", "slots N", "solve wall time (s)", xlog=True, ylog=True,
                            width=600, height=460, legend="br")
         c2 = svgplot.Chart("time per Ipopt solve (sca: per convex subproblem)", "slots N", "seconds per solve",
-                           xlog=True, ylog=True, width=600, height=460, legend="br")
+                           xlog=True, ylog=True, width=600, height=460, legend="tl")
         c3 = svgplot.Chart("iterations", "slots N", "iterations (nlp: Ipopt; sca: SCA steps)", xlog=True,
                            ylog=True, width=600, height=460, legend="br")
         for fam in fams:
@@ -1226,11 +1248,11 @@ class Scaling(Section):
                    "interior-point bound). Measured, one subproblem grows as N^%s, and a whole `nlp` solve of "
                    "the exact problem as N^%.2f over N = %d…%d (N^%.2f without the largest N), with an "
                    "iteration count that hardly grows (N^%.2f): Ipopt factorises sparse, banded KKT systems. "
-                   "The step from N = 6400 to 10 000 costs far more than the trend (see the table); the "
-                   "largest runs also carry most of the machine's noise (one run each).\n"
+                   "%s\n"
                    % ("–".join("%.2f" % x for x in (min(fs), max(fs))) if fs else "?",
                       fn["total_exponent"] or float("nan"), fn["N_range"][0] or 0, fn["N_range"][1] or 0,
-                      sub[0]["total_exponent"] if sub else float("nan"), fn["iterations_exponent"] or float("nan")))
+                      sub[0]["total_exponent"] if sub else float("nan"), fn["iterations_exponent"] or float("nan"),
+                      jump_note(sel("flight", "nlp"))))
         # Ratio.
         one, ca, cm = self.one.summary, self.cyc_auto.summary, self.cyc_m20.summary
         ratio = {}
@@ -1272,6 +1294,21 @@ class Scaling(Section):
 
     def refined_count(self, s):
         return sum(1 for r in (s.get("sweep") or []) if r.get("energy_J") is not None)
+
+
+def jump_note(rs):
+    """States how the last step of the flight family compares with the trend before it."""
+    rs = sorted((r for r in rs if r["wall_s"]), key=lambda r: r["N"])
+    if len(rs) < 4:
+        return ""
+    a, b = rs[-2], rs[-1]
+    k, _ = loglog_fit([r["N"] for r in rs[:-1]], [r["wall_s"] for r in rs[:-1]])
+    got = b["wall_s"] / a["wall_s"]
+    trend = (b["N"] / a["N"]) ** k
+    if got < 2 * trend:
+        return ""
+    return ("The last step, N = %d → %d, took %.1f× the time where the trend predicts %.1f× (one run each, "
+            "on a shared machine)." % (a["N"], b["N"], got, trend))
 
 
 class Quality(Section):
@@ -1394,7 +1431,7 @@ class Quality(Section):
                      for r in sw]
             self.used(self.auto_wind)
             out.append("M searched too (`examples/cyclical_6G_wind10_auto.json`, nlp): chose M = %s, %s, %s kJ "
-                       "(calm: `cyclical_6G_calm_auto`, M = %s, %s, %s kJ). Its sweep:\n"
+                       "(calm: `cyclical_6G_calm_auto`, M = %s, %s, %s kJ).\n"
                        % (self.auto_wind.summary.get("laps"), self.auto_wind.summary.get("pattern"),
                           kj(self.auto_wind.summary.get("energy_J"), 1), ca.get("laps"), ca.get("pattern"),
                           kj(ca.get("energy_J"), 1)))
@@ -1413,7 +1450,7 @@ class Quality(Section):
                                   (" (it refines only the best two initial laps per pattern, and left %s M = %d "
                                    "unrefined: its initial lap cost %s kJ)" % (p, Mx, kj(row["initial_energy_J"], 1)))
                                   if d > 1e-3 and skipped else ""))
-            out.append("<details><summary>sweep (%d rows)</summary>\n\n%s\n</details>\n"
+            out.append("<details><summary>the wind search's sweep (%d rows)</summary>\n\n%s\n</details>\n"
                        % (len(srows), md_table(["M", "pattern", "initial (kJ)", "refined (kJ)"], srows)))
         return "\n".join(out)
 
