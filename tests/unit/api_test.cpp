@@ -1,6 +1,8 @@
 // api/: the JSON contract of scenarios and plans.
 #include <doctest/doctest.h>
 
+#include "input_errors.h"
+
 #include <cmath>
 #include <functional>
 #include <limits>
@@ -44,22 +46,8 @@ Json minimal_example() {
   })");
 }
 
-// The pointers of every error parse_scenario reports; empty when it accepts j.
-std::vector<std::string> error_pointers(const Json& j) {
-  std::vector<std::string> pointers;
-  try {
-    buoyplan::api::parse_scenario(j);
-  } catch (const InvalidInput& e) {
-    for (const auto& error : e.errors) pointers.push_back(error.pointer);
-  }
-  return pointers;
-}
-
-bool contains(const std::vector<std::string>& xs, const std::string& x) {
-  for (const std::string& y : xs)
-    if (y == x) return true;
-  return false;
-}
+using buoyplan::testing::contains;
+using buoyplan::testing::error_pointers;
 
 void erase(Json& j, const std::string& pointer) {
   const Pointer p(pointer);

@@ -1,6 +1,8 @@
 // api/: geography (geo.h) and the plan's other formats (geojson.h, csv.h, svg.h).
 #include <doctest/doctest.h>
 
+#include "input_errors.h"
+
 #include <cmath>
 #include <cstddef>
 #include <string>
@@ -50,21 +52,8 @@ std::vector<std::string> split(const std::string& text, const std::string& separ
   return parts;
 }
 
-std::vector<std::string> error_pointers(const Json& scenario) {
-  std::vector<std::string> pointers;
-  try {
-    buoyplan::api::parse_scenario(scenario);
-  } catch (const InvalidInput& e) {
-    for (const auto& error : e.errors) pointers.push_back(error.pointer);
-  }
-  return pointers;
-}
-
-bool contains(const std::vector<std::string>& xs, const std::string& x) {
-  for (const std::string& y : xs)
-    if (y == x) return true;
-  return false;
-}
+using buoyplan::testing::contains;
+using buoyplan::testing::error_pointers;
 
 // ---------------------------------------------------------------------------------------
 // A small XML 1.0 well-formedness check: the prolog, elements nested and closed in order,
