@@ -437,11 +437,16 @@ void draw_start_end(std::string& out, const Axes& a, const PlanView& view) {
     return;
   const PlanPoint &start = view.legs.front().points.front(), &end = view.legs.back().points.back();
   const std::string outline = std::string("stroke=\"") + kInk + "\" stroke-width=\"2\"";
-  circle(out, a.x(start.x), a.y(start.y), 7, "fill=\"#ffffff\" " + outline);
-  rect(out, {a.x(end.x) - 6, a.y(end.y) - 6, 12, 12}, "fill=\"" + std::string(kInk) + "\"");
   const std::string font = "font-size=\"12\" font-weight=\"bold\" text-anchor=\"middle\"";
-  halo_text(out, a.x(start.x), a.y(start.y) + 24, "start", font);
-  halo_text(out, a.x(end.x), a.y(end.y) + 24, "end", font);
+  // A closed lap ends where it starts: one marker and one label, not two printed on top of
+  // each other.
+  const bool closed = std::hypot(end.x - start.x, end.y - start.y) < 1.0;
+  if (!closed) {
+    rect(out, {a.x(end.x) - 6, a.y(end.y) - 6, 12, 12}, "fill=\"" + std::string(kInk) + "\"");
+    halo_text(out, a.x(end.x), a.y(end.y) + 24, "end", font);
+  }
+  circle(out, a.x(start.x), a.y(start.y), 7, "fill=\"#ffffff\" " + outline);
+  halo_text(out, a.x(start.x), a.y(start.y) + 24, closed ? "start = end" : "start", font);
 }
 
 std::string megabits(double bits) { return label(bits / 1e6, 0) + " Mbit"; }
