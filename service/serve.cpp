@@ -101,7 +101,8 @@ int run_serve(const std::vector<std::string>& args, std::ostream& out, std::ostr
   const int port = http.bind();
   if (port < 0) {
     log::error("listen_failed", {{"host", config.host}, {"port", config.port}});
-    err << "error: serve: cannot listen on " << config.host << ":" << config.port << "\n";
+    err << "error: serve: cannot listen on " << config.host << ":" << config.port
+        << " (another process may hold the port, or the address is not on this machine)\n";
     jobs.close();
     return 1;
   }

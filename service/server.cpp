@@ -186,6 +186,12 @@ struct HttpServer::Impl {
     server.set_keep_alive_timeout(config.keep_alive_s);
     server.set_keep_alive_max_count(1000);
     server.set_tcp_nodelay(true);
+    // httplib's default options add SO_REUSEPORT, which lets a second server share a port that
+    // is already served; keep only SO_REUSEADDR (a restart may bind over TIME_WAIT sockets).
+    server.set_socket_options([](socket_t sock) {
+      int yes = 1;
+      setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof(yes));
+    });
     server.set_pre_routing_handler(
         [this](const Request& req, Response& res) { return before_routing(req, res); });
     server.set_error_handler(httplib::Server::HandlerWithResponse(

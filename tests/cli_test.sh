@@ -59,6 +59,15 @@ expect "serve with an unknown option exits 2" 2 "unknown option --no-such-option
 run "$bin" serve --port 99999
 expect "serve with a bad port exits 2" 2 "port must be in [0, 65535]"
 
+# A second server on a port that is already served must refuse to start (no SO_REUSEPORT).
+port=$(python3 -c "import socket; s = socket.socket(); s.bind(('127.0.0.1', 0)); print(s.getsockname()[1])")
+"$bin" serve --host 127.0.0.1 --port "$port" >"$work/first.log" 2>&1 &
+first=$!
+for _ in $(seq 50); do grep -q listening "$work/first.log" && break; sleep 0.1; done
+run timeout 10 "$bin" serve --host 127.0.0.1 --port "$port"
+expect "serve on a port already served exits 1" 1 "cannot listen on 127.0.0.1:$port"
+kill "$first" 2>/dev/null; wait "$first" 2>/dev/null
+
 # --- bad input ---------------------------------------------------------------------------
 cat >"$work/bad_position.json" <<'EOF'
 {"buoys": [{"position": [0, 0, 5], "data_bits": 2e8}],
