@@ -4,9 +4,10 @@ JOBS  ?= $(shell nproc)
 
 .PHONY: deps build run test test-sanitize bench bench-service docker-test clean
 
-# apt-get only when a package of deps.txt is missing.
+# apt-get only when a package of deps.txt is missing (see its header for `unless-command`).
 deps:
-	@missing=$$(grep -v '^\s*#' deps.txt | grep -v '^\s*$$' | while read -r p; do \
+	@missing=$$(grep -v '^\s*#' deps.txt | grep -v '^\s*$$' | while read -r p cond cmd; do \
+	  if [ "$$cond" = unless-command ] && command -v "$$cmd" >/dev/null 2>&1; then continue; fi; \
 	  dpkg-query -W -f='$${Status}\n' "$$p" 2>/dev/null | grep -q 'install ok installed' || echo "$$p"; done); \
 	if [ -n "$$missing" ]; then \
 	  echo "installing:" $$missing; \

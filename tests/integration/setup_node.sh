@@ -1,16 +1,16 @@
 #!/usr/bin/env bash
 # Installs the spec tools of the integration tests (Redocly CLI, Prism) into
 # tests/integration/node_modules from the committed package-lock.json, when they are missing.
-# Needs node and npm on PATH (not from deps.txt: this machine's nodejs is a NodeSource build).
+# Needs node and npm on PATH: `make deps` installs Debian's nodejs and npm (deps.txt) unless the
+# machine has a Node.js of its own. The pinned versions run on Debian 12's Node.js 18.
 set -euo pipefail
 cd "$(dirname "$0")"
 if ! command -v node >/dev/null 2>&1; then
-  echo "error: node is not on PATH. The spec conformance tests need Node.js >= 18 with npm" >&2
-  echo "       (https://nodejs.org or NodeSource); Debian's npm package would conflict here." >&2
+  echo "error: node is not on PATH: run 'make deps' (it installs Debian's nodejs and npm)" >&2
   exit 1
 fi
 if ! command -v npm >/dev/null 2>&1; then
-  echo "error: npm is not on PATH (it comes with Node.js)" >&2
+  echo "error: npm is not on PATH: run 'make deps' (it installs Debian's npm)" >&2
   exit 1
 fi
 want_redocly=$(node -p "require('./package.json').devDependencies['@redocly/cli']")
