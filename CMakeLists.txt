@@ -41,11 +41,21 @@ target_include_directories(buoyplan_api PUBLIC ${GeographicLib_INCLUDE_DIRS})
 target_link_libraries(buoyplan_api PUBLIC buoyplan_solver nlohmann_json::nlohmann_json
                       ${GeographicLib_LIBRARIES})
 
-# service/: the buoyplan binary: CLI, worker and HTTP service. httplib lives only here.
+# service/: HTTP, jobs, workers, config, logs, metrics; httplib lives only here. A library of
+# every source but main.cpp, so that tests link the service's parts by target.
 file(GLOB SERVICE_SOURCES CONFIGURE_DEPENDS service/*.cpp)
-add_executable(buoyplan ${SERVICE_SOURCES})
-target_link_libraries(buoyplan PRIVATE buoyplan_api spdlog::spdlog PkgConfig::HTTPLIB)
-target_compile_definitions(buoyplan PRIVATE BUOYPLAN_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+list(REMOVE_ITEM SERVICE_SOURCES ${CMAKE_SOURCE_DIR}/service/main.cpp)
+add_library(buoyplan_service STATIC ${SERVICE_SOURCES})
+target_link_libraries(buoyplan_service PUBLIC buoyplan_api spdlog::spdlog PkgConfig::HTTPLIB)
+target_compile_definitions(buoyplan_service PRIVATE BUOYPLAN_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+# openapi_spec.cpp embeds openapi.yaml with .incbin, which the compiler's dependency scan cannot
+# see: without this, an edit of the spec would not rebuild the binary's copy.
+set_source_files_properties(service/openapi_spec.cpp PROPERTIES
+  OBJECT_DEPENDS ${CMAKE_SOURCE_DIR}/openapi.yaml)
+
+# The buoyplan binary: CLI, worker and HTTP service.
+add_executable(buoyplan service/main.cpp)
+target_link_libraries(buoyplan PRIVATE buoyplan_service)
 
 enable_testing()
 include(doctest)

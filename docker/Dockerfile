@@ -5,10 +5,11 @@
 
 FROM debian:bookworm-slim AS build
 ARG DEBIAN_FRONTEND=noninteractive
-# deps.txt alone first: this layer is rebuilt only when the package list changes.
+# deps.txt alone first: this layer is rebuilt only when the package list changes. The
+# `unless-command` lines (Node.js for the spec tools of the tests) are not needed to build.
 COPY deps.txt /src/deps.txt
 RUN apt-get update \
- && grep -v '^\s*#' /src/deps.txt | grep -v '^\s*$' \
+ && grep -v '^\s*#' /src/deps.txt | grep -v '^\s*$' | grep -v unless-command \
     | xargs apt-get install -y --no-install-recommends \
  && rm -rf /var/lib/apt/lists/*
 COPY . /src

@@ -2,7 +2,7 @@
 
 // The file is assembled into .rodata at build time (GNU as .incbin), so the binary needs no
 // source tree at run time (a container holds only the binary). BUOYPLAN_SOURCE_DIR is set for
-// the buoyplan target by CMakeLists.txt; service/embed.cmake makes this object depend on
+// the buoyplan_service target by CMakeLists.txt, which also makes this object depend on
 // openapi.yaml, so that an edit of the spec rebuilds it.
 #ifndef BUOYPLAN_SOURCE_DIR
 #error "BUOYPLAN_SOURCE_DIR must name the source tree"
