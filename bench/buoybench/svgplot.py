@@ -1,4 +1,4 @@
-"""Small SVG line charts for bench/run.py: axes, ticks, legend, several series, markers,
+"""Small SVG line charts for the bench: axes, ticks, legend, several series, markers,
 linear or log axes, and several panels in one file. Python 3 standard library only.
 
     chart = Chart("Energy versus data", "Q (Mbit)", "energy (kJ)")

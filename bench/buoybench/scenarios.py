@@ -1,0 +1,65 @@
+"""The scenarios the bench solves, each derived from a file in examples/, and the expected
+solve time of each kind (for scheduling the longest first)."""
+
+from pathlib import Path
+
+from .config import SCA_DURATION_EVALUATIONS, SCA_TIME_LIMIT_S
+from .files import load_json
+
+ROOT = Path(__file__).resolve().parent.parent.parent
+EXAMPLES = ROOT / "examples"
+
+
+def chain(q_bits, wind, method="nlp", solver=None, **mission):
+    """The chain-like flight (-600, 0) -> (600, 0) with one buoy of `q_bits` at the origin."""
+    s = load_json(EXAMPLES / "chain_calm_600M.json")
+    s["buoys"][0]["data_bits"] = float(q_bits)
+    if any(wind):
+        s["wind"] = {"velocity": list(wind)}
+    s["mission"].update(mission)
+    s["solver"] = {"method": method, **(solver or {})}
+    return s
+
+
+def cyclical(q_bits, wind=None, laps=None, pattern=None, method="nlp", solver=None):
+    """Laps around one buoy holding `q_bits`; laps and pattern searched unless given."""
+    s = load_json(EXAMPLES / "cyclical_6G_calm_M20_circle.json")
+    s["buoys"][0]["data_bits"] = float(q_bits)
+    if wind:
+        s["wind"] = dict(wind)
+    s["mission"] = {"type": "cyclical"}
+    if laps:
+        s["mission"]["laps"] = laps
+    if pattern:
+        s["mission"]["pattern"] = pattern
+    if method != "nlp" or solver:
+        s["solver"] = {"method": method, **(solver or {})}
+    return s
+
+
+def example(name, method="nlp", solver=None):
+    """An example file as it is, with only its solver changed."""
+    s = load_json(EXAMPLES / (name + ".json"))
+    if method != "nlp" or solver:
+        s["solver"] = {**s.get("solver", {}), "method": method, **(solver or {})}
+    return s
+
+
+def sca_opts(limit=SCA_TIME_LIMIT_S, free_duration=True):
+    opts = {"time_limit_s": limit}
+    if free_duration:
+        opts["duration_search_evaluations"] = SCA_DURATION_EVALUATIONS
+    return opts
+
+
+def chain_estimate_s(q_mbit, method):
+    if method == "nlp":
+        return 0.3 + q_mbit / 500.0
+    return min(SCA_TIME_LIMIT_S + 2, 1.0 + q_mbit / 25.0)
+
+
+def cyclical_estimate_s(laps, wind, method="nlp"):
+    base = 1.0 if wind is None else 2.0
+    if method == "sca":
+        base *= 6
+    return base * (1.0 + 20.0 / laps)

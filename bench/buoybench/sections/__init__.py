@@ -1,0 +1,16 @@
+"""One module per part of the page, in the page's order. Each section adds the runs it needs
+(`add_jobs`) and, once they are done, writes its data, its figures and its text (`report`)."""
+
+from .curve import Curve
+from .lap_figures import LapFigures
+from .mb import FiveBuoys
+from .multi import ThreeBuoys
+from .mve import EnergyVersusLaps
+from .quality import Quality
+from .qve import EnergyVersusData
+from .scaling import Scaling
+
+# The page's order; the keys are how sections find each other's runs.
+SECTIONS = [("qve", EnergyVersusData), ("curve", Curve), ("mve", EnergyVersusLaps),
+            ("laps", LapFigures), ("multi", ThreeBuoys), ("mb", FiveBuoys),
+            ("scaling", Scaling), ("quality", Quality)]

@@ -1,0 +1,221 @@
+"""The page's verdicts: each claim of the paper (or of MODEL.md), the tolerance it is read
+with, and the function that decides it from the numbers it compares. Pure functions of
+numbers, tested in bench/tests/test_verdicts.py; the sections only print what they return."""
+
+# ---- the evaluator's re-check -------------------------------------------------------------
+
+# `buoyplan check` recomputes the plan's energy from its trajectory: the same number, up to
+# the rounding of a JSON round trip.
+CHECK_ENERGY_REL_TOL = 1e-6
+
+
+def energies_agree(checked_J, reported_J, rel_tol=CHECK_ENERGY_REL_TOL):
+    if checked_J is None or reported_J is None:
+        return False
+    return abs(checked_J - reported_J) <= rel_tol * max(1.0, abs(reported_J))
+
+
+# ---- Fig. QVE: the straight benchmark line in wind ----------------------------------------
+
+# Paper: the tailwind line is the cheapest for small Q, the dearest from about 400 Mbit, and
+# infeasible past about 1 Gbit. Read at one Q on each side of the crossover, and "about 1 Gbit"
+# as within 25 % of it.
+QVE_SMALL_Q_MBIT = 200
+QVE_LARGE_Q_MBIT = 600
+QVE_TAILWIND_CAPACITY_BITS = 1e9
+QVE_TAILWIND_CAPACITY_REL_TOL = 0.25
+
+
+def cheapest_and_dearest(energy_by_wind):
+    """(cheapest wind, dearest wind) of {wind: energy}; ties keep the dict's order."""
+    order = sorted(energy_by_wind, key=lambda w: energy_by_wind[w])
+    return order[0], order[-1]
+
+
+def benchmark_wind_order_agrees(small_q_J, large_q_J, capacity_bits):
+    """The paper's three claims on the benchmark line: {wind: energy} at the small and the
+    large Q, {wind: the most data its slowest allowed line collects}."""
+    if not all(small_q_J.values()) or not all(large_q_J.values()):
+        return False
+    cheapest_small, _ = cheapest_and_dearest(small_q_J)
+    cheapest_large, dearest_large = cheapest_and_dearest(large_q_J)
+    tail = capacity_bits.get("tailwind")
+    others = [capacity_bits.get("calm"), capacity_bits.get("headwind")]
+    if not tail or not all(others):
+        return False
+    near_1_gbit = (abs(tail / QVE_TAILWIND_CAPACITY_BITS - 1) <= QVE_TAILWIND_CAPACITY_REL_TOL)
+    return (cheapest_small == "tailwind" and cheapest_large == "headwind"
+            and dearest_large == "tailwind" and tail < min(others) and near_1_gbit)
+
+
+# An optimised plan saving less than this against the benchmark line is the line itself.
+SAME_AS_BENCHMARK_SAVING = 1e-3
+
+
+def same_as_benchmark(saving):
+    return saving < SAME_AS_BENCHMARK_SAVING
+
+
+# ---- Fig. CurveTrajectory -----------------------------------------------------------------
+
+def turning_grows(revolutions_small_q, revolutions_large_q):
+    """Paper: the trajectory grows more complex with Q (its heading turns more)."""
+    if revolutions_small_q is None or revolutions_large_q is None:
+        return False
+    return revolutions_large_q > revolutions_small_q
+
+
+# ---- Fig. MVE: laps M for 6 Gbit ----------------------------------------------------------
+
+# Paper: the calm-air optimum is a circle at M = 20; "near" is read as within 5 laps.
+MVE_CALM_BEST_M = 20
+MVE_CALM_BEST_M_TOL = 5
+# Paper: in wind the 8-shape is best, at Q0 = 400 Mbit per lap; "near" is within 100 Mbit.
+MVE_WIND_BEST_Q0_MBIT = 400
+MVE_WIND_BEST_Q0_TOL_MBIT = 100
+# Paper: in calm air the circle beats the 8-shape from M = 15 on.
+MVE_CIRCLE_FROM_M = 15
+
+
+def calm_optimum_agrees(best_pattern, best_laps):
+    return (best_pattern == "circle"
+            and abs(best_laps - MVE_CALM_BEST_M) <= MVE_CALM_BEST_M_TOL)
+
+
+def circle_beats_eight_from(laps, circle_J, eight_J, from_laps=MVE_CIRCLE_FROM_M):
+    """Paper: the circle is cheaper at every M >= from_laps, the 8-shape at some M below.
+    `circle_J`, `eight_J`: {M: energy} of the plans that passed."""
+    both = [m for m in laps if m in circle_J and m in eight_J]
+    circle_better = [m for m in both if circle_J[m] < eight_J[m]]
+    eight_better = [m for m in both if eight_J[m] < circle_J[m]]
+    return (all(m in circle_better for m in laps if m >= from_laps)
+            and bool(eight_better) and max(eight_better) < from_laps)
+
+
+def wind_beats_calm(best_wind_J, best_calm_J):
+    return best_wind_J < best_calm_J
+
+
+def wind_optimum_agrees(best_pattern, q0_mbit):
+    return (best_pattern == "eight"
+            and abs(q0_mbit - MVE_WIND_BEST_Q0_MBIT) <= MVE_WIND_BEST_Q0_TOL_MBIT)
+
+
+# ---- Figs. Circular / 8-shape -------------------------------------------------------------
+
+# Paper: the refined 8-shape lies across the wind (about 90°, read as within 20°) and turns
+# into the wind at both ends of its long axis.
+ACROSS_WIND_DEG = 90
+ACROSS_WIND_TOL_DEG = 20
+# Below this angle to the wind a lap lies along it.
+ALONG_WIND_BELOW_DEG = 45
+
+
+def eight_across_wind(axis_vs_wind_deg, cos_airspeed_wind_at_ends):
+    """`cos_airspeed_wind_at_ends` < 0: the UAV flies into the wind at that end."""
+    return (axis_vs_wind_deg >= ACROSS_WIND_DEG - ACROSS_WIND_TOL_DEG
+            and all(c < 0 for c in cos_airspeed_wind_at_ends))
+
+
+def lies_along_wind(axis_vs_wind_deg):
+    return round(axis_vs_wind_deg) % 180 < ALONG_WIND_BELOW_DEG
+
+
+# ---- Fig. Multi: three buoys, calm against a headwind -------------------------------------
+
+# Paper: the headwind plan is cheaper (11.17 -> 10.44 kJ, 6.5 % less). Its buoys sat
+# elsewhere, so the size is read loosely: within 2 percentage points of the paper's saving.
+MULTI_SAVING_TOL = 0.02
+
+
+def saving(base_J, other_J):
+    """How much cheaper `other` is than `base`, as a fraction of `base`."""
+    return 1 - other_J / base_J
+
+
+def headwind_saving_verdict(calm_J, headwind_J, paper_calm_J, paper_headwind_J):
+    ours, papers = saving(calm_J, headwind_J), saving(paper_calm_J, paper_headwind_J)
+    if (ours > 0) != (papers > 0):
+        return "Differs."
+    if abs(ours - papers) <= MULTI_SAVING_TOL:
+        return "Agrees."
+    return "Agrees in direction, differs in size."
+
+
+# ---- Fig. MB: five buoys ------------------------------------------------------------------
+
+# Paper: with more data per lap the lap gets closer to each buoy; "closer" is read as the
+# TDMA-weighted distance to the buoy served shrinking by more than 5 %.
+MB_CLOSER_BY = 0.05
+
+
+def lap_gets_closer(served_m_small_q, served_m_large_q):
+    return served_m_large_q < (1 - MB_CLOSER_BY) * served_m_small_q
+
+
+def line_lap_flatter(line_aspect, spread_aspect):
+    """Paper: buoys in a line flatten the lap (a larger length/width than for spread buoys)."""
+    return bool(line_aspect and spread_aspect and line_aspect > spread_aspect)
+
+
+# ---- computational cost -------------------------------------------------------------------
+
+# Paper: one SCA subproblem costs O(N^3.5), and a cyclical plan of M laps 1/M^3.5 of the one
+# flight. A measured power of N within 0.5 of 3.5 agrees.
+COMPLEXITY_EXPONENT_TOL = 0.5
+
+
+def complexity_verdict(measured_exponents, paper_exponent):
+    """The paper's bound against the measured exponents of time per subproblem."""
+    if not measured_exponents:
+        return "Not measured."
+    if max(measured_exponents) < paper_exponent - COMPLEXITY_EXPONENT_TOL:
+        return "Differs, favourably."
+    if min(measured_exponents) > paper_exponent + COMPLEXITY_EXPONENT_TOL:
+        return "Differs, unfavourably."
+    if all(abs(x - paper_exponent) <= COMPLEXITY_EXPONENT_TOL for x in measured_exponents):
+        return "Agrees."
+    return "Differs."
+
+
+def speedup_verdict(implied_exponent, paper_exponent):
+    """time(one flight) / time(one lap) = M^implied_exponent, against the paper's M^3.5."""
+    if abs(implied_exponent - paper_exponent) <= COMPLEXITY_EXPONENT_TOL:
+        return "Agrees."
+    return "Differs."
+
+
+# ---- solution quality ---------------------------------------------------------------------
+
+# MODEL.md's best circle (68.5 kbit/J) is the reference: within 2 % agrees; above it would
+# mean a bug; below it states how far.
+BITS_PER_JOULE_TOL = 0.02
+
+
+def bits_per_joule_verdict(best_kbit_per_J, reference_kbit_per_J):
+    rel = best_kbit_per_J / reference_kbit_per_J - 1
+    if abs(rel) < BITS_PER_JOULE_TOL:
+        return "Agrees."
+    if rel > 0:
+        return "Differs."
+    return "Agrees within %.0f %%." % (100 * -rel)
+
+
+# Two starts reach different optima when their refined energies differ by more than 1 %;
+# `auto` matches the best start when within 0.1 % of it.
+START_MATTERS_SPREAD = 0.01
+AUTO_MATCHES_REL_TOL = 1e-3
+
+
+def relative_spread(energies):
+    return max(energies) / min(energies) - 1
+
+
+def start_matters(spreads):
+    """Does the initial pattern change the refined optimum? `spreads`: best to worst start,
+    per wind and method."""
+    return any(s > START_MATTERS_SPREAD for s in spreads)
+
+
+def auto_matches_best(auto_J, best_start_J):
+    return auto_J <= best_start_J * (1 + AUTO_MATCHES_REL_TOL)
