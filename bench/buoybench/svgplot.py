@@ -87,7 +87,8 @@ class Axis:
 
     def frac(self, v):
         if self.log:
-            return (math.log10(v) - math.log10(self.lo)) / (math.log10(self.hi) - math.log10(self.lo))
+            lo, hi = math.log10(self.lo), math.log10(self.hi)
+            return (math.log10(v) - lo) / (hi - lo)
         return (v - self.lo) / (self.hi - self.lo)
 
 
@@ -224,12 +225,13 @@ class Chart:
                 bw, bh = self._legend_width(inside=True), 18 * len(named) + 10
                 lx = ox + left + 8 if self.legend_at[1] == "l" else ox + left + pw - bw - 8
                 ly = oy + top + 6 if self.legend_at[0] == "t" else oy + top + ph - bh - 6
-                a('<rect x="%.1f" y="%.1f" width="%.1f" height="%.1f" fill="#fff" fill-opacity="0.88" '
-                  'stroke="#bbb"/>' % (lx, ly, bw, bh))
+                a('<rect x="%.1f" y="%.1f" width="%.1f" height="%.1f" fill="#fff" '
+                  'fill-opacity="0.88" stroke="#bbb"/>' % (lx, ly, bw, bh))
                 lx, ly = lx + 6, ly + 2
             for it in named:
                 ly += 18
-                a('<line x1="%.1f" y1="%.1f" x2="%.1f" y2="%.1f" stroke="%s" stroke-width="%.1f"%s/>'
+                a('<line x1="%.1f" y1="%.1f" x2="%.1f" y2="%.1f" stroke="%s" '
+                  'stroke-width="%.1f"%s/>'
                   % (lx, ly - 4, lx + 26, ly - 4, it["color"], it["width"] if it["line"] else 0,
                      ' stroke-dasharray="6 4"' if it["dash"] else ""))
                 out.append(marker(it["marker"], lx + 13, ly - 4, it["color"], it["hollow"]))
@@ -249,7 +251,8 @@ def marker(kind, x, y, color, hollow=False, r=4.2):
     if kind == "o":
         return '<circle cx="%.1f" cy="%.1f" r="%.1f" %s/>' % (x, y, r, st)
     if kind == "s":
-        return '<rect x="%.1f" y="%.1f" width="%.1f" height="%.1f" %s/>' % (x - r, y - r, 2 * r, 2 * r, st)
+        return ('<rect x="%.1f" y="%.1f" width="%.1f" height="%.1f" %s/>'
+                % (x - r, y - r, 2 * r, 2 * r, st))
     if kind == "^":
         return '<polygon points="%.1f,%.1f %.1f,%.1f %.1f,%.1f" %s/>' % (
             x, y - 1.2 * r, x - 1.1 * r, y + 0.8 * r, x + 1.1 * r, y + 0.8 * r, st)
@@ -260,7 +263,8 @@ def marker(kind, x, y, color, hollow=False, r=4.2):
         return '<polygon points="%.1f,%.1f %.1f,%.1f %.1f,%.1f %.1f,%.1f" %s/>' % (
             x, y - 1.3 * r, x + r, y, x, y + 1.3 * r, x - r, y, st)
     if kind == "x":
-        return ('<path d="M%.1f %.1fL%.1f %.1fM%.1f %.1fL%.1f %.1f" stroke="%s" stroke-width="2.2"/>'
+        return ('<path d="M%.1f %.1fL%.1f %.1fM%.1f %.1fL%.1f %.1f" stroke="%s" '
+                'stroke-width="2.2"/>'
                 % (x - r, y - r, x + r, y + r, x - r, y + r, x + r, y - r, color))
     raise ValueError("unknown marker " + kind)
 

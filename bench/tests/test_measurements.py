@@ -123,7 +123,8 @@ class PageNumbers(unittest.TestCase):
         self.assertEqual(text.pattern_label("circle", 2), "circle×2")
 
     def test_md_table(self):
-        self.assertEqual(text.md_table(["a", "b"], [[1, "x"]]), "| a | b |\n|---|---|\n| 1 | x |\n")
+        self.assertEqual(text.md_table(["a", "b"], [[1, "x"]]),
+                         "| a | b |\n|---|---|\n| 1 | x |\n")
 
 
 if __name__ == "__main__":

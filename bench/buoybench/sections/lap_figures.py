@@ -87,8 +87,9 @@ class LapFigures(Section):
             job, g = self.wind_lap("eight", laps)
             if not job:
                 continue
-            rows.append([laps, fnum(job.summary.get("orientation_deg"), 3), axis_deg(g["axis_deg"]),
-                         axis_deg(g["axis_vs_wind_deg"]), "%.1f" % g["aspect"], _cosines(g)])
+            rows.append([laps, fnum(job.summary.get("orientation_deg"), 3),
+                         axis_deg(g["axis_deg"]), axis_deg(g["axis_vs_wind_deg"]),
+                         "%.1f" % g["aspect"], _cosines(g)])
             if verdicts.lies_along_wind(g["axis_vs_wind_deg"]):
                 along.append(laps)
         return rows, along

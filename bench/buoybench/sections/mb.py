@@ -79,7 +79,8 @@ class FiveBuoys(Section):
         d = {(r["topology"], r["Q0_Mbit"]): r for r in self.data}
         closer = {}  # topology -> (agrees, distance at 100 Mbit, at 200 Mbit)
         for topology in TOPOLOGIES:
-            small, large = d[topology, 100]["served_distance_m"], d[topology, 200]["served_distance_m"]
+            small = d[topology, 100]["served_distance_m"]
+            large = d[topology, 200]["served_distance_m"]
             if small is not None and large is not None:
                 closer[topology] = (verdicts.lap_gets_closer(small, large), small, large)
         line, spread = d["line", 200]["aspect"], d["spread", 200]["aspect"]

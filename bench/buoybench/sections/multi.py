@@ -35,7 +35,8 @@ class ThreeBuoys(Section):
         for (wind, method), job in sorted(self.jobs.items()):
             s = job.summary
             self.show_on_page(job)
-            rows.append([wind, method, kj(s.get("energy_J")) if s.get("passed") else s.get("status"),
+            energy = kj(s.get("energy_J")) if s.get("passed") else s.get("status")
+            rows.append([wind, method, energy,
                          "%.2f (paper's positions)" % PAPER_KJ[wind], kj(s.get("bench_energy_J")),
                          kj(s.get("lower_bound_J")), pct(s.get("gap")), secs(s.get("wall_s"))])
             data.append(dict(wind=wind, method=method, energy_J=s.get("energy_J"),

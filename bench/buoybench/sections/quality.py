@@ -95,7 +95,8 @@ class Quality(Section):
                        "(max rate over min power).\n"
                        % (verdicts.bits_per_joule_verdict(best, reference), best, pattern, laps,
                           reference, 100 * rel,
-                          "" if rel < 0.01 else ": above it, which MODEL.md says would mean a bug"))
+                          "" if rel < 0.01
+                          else ": above it, which MODEL.md says would mean a bug"))
         return out
 
     # ---- multi-start -----------------------------------------------------------------------
@@ -120,7 +121,8 @@ class Quality(Section):
                                  kj(s.get("energy_J"), 1) if s.get("passed") else s.get("status"),
                                  pct(s.get("gap")), secs(s.get("wall_s")), s.get("termination")])
                     data.append(dict(wind=wind, method=method, start=start, result_pattern=got,
-                                     loops=s.get("loops"), initial_total_J=s.get("initial_total_J"),
+                                     loops=s.get("loops"),
+                                     initial_total_J=s.get("initial_total_J"),
                                      energy_J=s.get("energy_J"), passed=s.get("passed"),
                                      gap=s.get("gap"), wall_s=s.get("wall_s"),
                                      termination=s.get("termination")))
