@@ -76,14 +76,14 @@ class FiveBuoys(Section):
         return row, datum
 
     def _verdicts(self):
-        d = {(r["topology"], r["Q0_Mbit"]): r for r in self.data}
+        by_run = {(r["topology"], r["Q0_Mbit"]): r for r in self.data}
         closer = {}  # topology -> (agrees, distance at 100 Mbit, at 200 Mbit)
         for topology in TOPOLOGIES:
-            small = d[topology, 100]["served_distance_m"]
-            large = d[topology, 200]["served_distance_m"]
+            small = by_run[topology, 100]["served_distance_m"]
+            large = by_run[topology, 200]["served_distance_m"]
             if small is not None and large is not None:
                 closer[topology] = (verdicts.lap_gets_closer(small, large), small, large)
-        line, spread = d["line", 200]["aspect"], d["spread", 200]["aspect"]
+        line, spread = by_run["line", 200]["aspect"], by_run["spread", 200]["aspect"]
         flatter = verdicts.line_lap_flatter(line, spread)
         parts = ["%s: %.0f → %.0f m, **%s**" % (t, v[1], v[2], "agrees" if v[0] else "differs")
                  for t, v in ((t, closer.get(t)) for t in TOPOLOGIES) if v]
@@ -92,7 +92,7 @@ class FiveBuoys(Section):
                "— **%s** (length/width %s against %s for the spread buoys at 200 Mbit). "
                % ("agrees" if flatter else "differs", fnum(line, 2), fnum(spread, 2))]
         if "spread" in closer and not closer["spread"][0]:
-            out.append(self._spread_text(d["spread", 200]))
+            out.append(self._spread_text(by_run["spread", 200]))
         else:
             out.append("\n")
         return out

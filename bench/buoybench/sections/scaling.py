@@ -305,19 +305,7 @@ class Scaling(Section):
                           self.cyclical_m20.summary)
         if not (one.get("passed") and auto.get("passed") and m20.get("passed")):
             return []
-        laps = m20["laps"]
-        ratio = dict(one_flight_wall_s=one["wall_s"], one_flight_runs_s=one["wall_runs_s"],
-                     one_flight_N=one["N"], one_flight_energy_J=one["energy_J"],
-                     one_flight_gap=one["gap"],
-                     cyclical_auto_wall_s=auto["wall_s"], cyclical_auto_runs_s=auto["wall_runs_s"],
-                     cyclical_auto_energy_J=auto["energy_J"], cyclical_auto_laps=auto["laps"],
-                     cyclical_auto_pattern=auto["pattern"], cyclical_auto_N=auto["N"],
-                     cyclical_M20_wall_s=m20["wall_s"], cyclical_M20_runs_s=m20["wall_runs_s"],
-                     cyclical_M20_energy_J=m20["energy_J"], cyclical_M20_N=m20["N"], M=laps,
-                     ratio_M20=m20["wall_s"] / one["wall_s"],
-                     ratio_auto=auto["wall_s"] / one["wall_s"],
-                     paper_claim_M20=1.0 / laps ** PAPER["complexity_exponent"],
-                     implied_exponent_M20=math.log(one["wall_s"] / m20["wall_s"]) / math.log(laps))
+        ratio = ratio_record(one, auto, m20)
         dump_json(self.data_path("ratio.json"), ratio)
         table = md_table(
             ["plan", "slots N", "energy (kJ)", "solve (s, median of %d)" % TIMING_REPEATS,
@@ -346,3 +334,21 @@ class Scaling(Section):
                    self.fits["flight", "nlp"]["total_exponent"] or float("nan"),
                    100 * verdicts.saving(one["energy_J"], auto["energy_J"]), one["N"]))
         return ["### Cyclical versus one flight only, 6 Gbit, calm\n", table, text]
+
+
+def ratio_record(one, auto, m20):
+    """ratio.json: solve times of the 6 Gbit one flight and the two cyclical plans, their
+    ratios, and the ratio the paper's 1/M^3.5 predicts."""
+    laps = m20["laps"]
+    return dict(one_flight_wall_s=one["wall_s"], one_flight_runs_s=one["wall_runs_s"],
+                one_flight_N=one["N"], one_flight_energy_J=one["energy_J"],
+                one_flight_gap=one["gap"],
+                cyclical_auto_wall_s=auto["wall_s"], cyclical_auto_runs_s=auto["wall_runs_s"],
+                cyclical_auto_energy_J=auto["energy_J"], cyclical_auto_laps=auto["laps"],
+                cyclical_auto_pattern=auto["pattern"], cyclical_auto_N=auto["N"],
+                cyclical_M20_wall_s=m20["wall_s"], cyclical_M20_runs_s=m20["wall_runs_s"],
+                cyclical_M20_energy_J=m20["energy_J"], cyclical_M20_N=m20["N"], M=laps,
+                ratio_M20=m20["wall_s"] / one["wall_s"],
+                ratio_auto=auto["wall_s"] / one["wall_s"],
+                paper_claim_M20=1.0 / laps ** PAPER["complexity_exponent"],
+                implied_exponent_M20=math.log(one["wall_s"] / m20["wall_s"]) / math.log(laps))
