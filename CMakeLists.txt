@@ -73,3 +73,6 @@ add_test(NAME cli_end_to_end
 if(EXISTS ${CMAKE_SOURCE_DIR}/tests/integration/tests.cmake)
   include(${CMAKE_SOURCE_DIR}/tests/integration/tests.cmake)
 endif()
+
+# --- bench: the verdict functions of docs/results.md, and that the page is current ---
+include(${CMAKE_SOURCE_DIR}/bench/tests.cmake)
