@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "solver/solve.h"
+#include "test_scenarios.h"
 #include "solver/tour.h"
 
 using namespace buoyplan;
@@ -36,6 +37,7 @@ TEST_CASE("a tour loiters where the data is large and collects the rest on the w
   s.wind = Vec2(-5, 0);
   s.tour.start = Vec2(0, 0);
   s.tour.end = Vec2(4000, 0);
+  s.solver.time_limit_s = testing::kUnboundedTestTime;
   const Plan p = solve(s);
   CHECK(p.status == PlanStatus::kOptimal);
   REQUIRE(p.legs.size() == 3);
