@@ -23,6 +23,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+pkg_check_modules(HIREDIS REQUIRED IMPORTED_TARGET hiredis)  # the Redis job store
 list(APPEND CMAKE_MODULE_PATH /usr/share/cmake/geographiclib)
 find_package(GeographicLib REQUIRED)
 
@@ -44,7 +45,8 @@ target_link_libraries(buoyplan_api PUBLIC buoyplan_solver nlohmann_json::nlohman
 # service/: the buoyplan binary: CLI, worker and HTTP service. httplib lives only here.
 file(GLOB SERVICE_SOURCES CONFIGURE_DEPENDS service/*.cpp)
 add_executable(buoyplan ${SERVICE_SOURCES})
-target_link_libraries(buoyplan PRIVATE buoyplan_api spdlog::spdlog PkgConfig::HTTPLIB)
+target_link_libraries(buoyplan PRIVATE buoyplan_api spdlog::spdlog PkgConfig::HTTPLIB
+                      PkgConfig::HIREDIS)
 target_compile_definitions(buoyplan PRIVATE BUOYPLAN_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
 enable_testing()

@@ -133,6 +133,8 @@ paths:
           $ref: '#/components/responses/BadRequest'
         '500':
           $ref: '#/components/responses/Internal'
+        '503':
+          $ref: '#/components/responses/Unavailable'
 
   /v1/jobs/{id}:
     parameters:
@@ -165,6 +167,8 @@ paths:
           $ref: '#/components/responses/NotFound'
         '500':
           $ref: '#/components/responses/Internal'
+        '503':
+          $ref: '#/components/responses/Unavailable'
     delete:
       tags: [jobs]
       operationId: deleteJob
@@ -178,6 +182,8 @@ paths:
           $ref: '#/components/responses/Conflict'
         '500':
           $ref: '#/components/responses/Internal'
+        '503':
+          $ref: '#/components/responses/Unavailable'
 
   /v1/jobs/{id}/result:
     parameters:
@@ -233,6 +239,8 @@ paths:
           $ref: '#/components/responses/Unprocessable'
         '500':
           $ref: '#/components/responses/Internal'
+        '503':
+          $ref: '#/components/responses/Unavailable'
 
   /v1/jobs/{id}/events:
     parameters:
@@ -245,7 +253,8 @@ paths:
         `text/event-stream`. Events: `state` (data: the Job; on connect and on every change
         of state), `progress` (data: Progress; while running), `done` (data: the final Job;
         the stream then ends) and `heartbeat` (data: `{}`; on a quiet stream). Each event has
-        an `id` (the job's version). A stream also ends after the server's
+        an `id` (the job's version); `Last-Event-ID` resumes after that event, on any replica
+        of a shared store without a gap or a repeat. A stream also ends after the server's
         `--sse-max-duration`, or when the server stops; an EventSource then reconnects by
         itself (`retry:` is sent). Open streams are capped: beyond the cap, `503`.
       responses:
@@ -299,6 +308,8 @@ paths:
           $ref: '#/components/responses/UnsupportedMediaType'
         '500':
           $ref: '#/components/responses/Internal'
+        '503':
+          $ref: '#/components/responses/Unavailable'
 
   /v1/evaluate:
     post:
@@ -397,6 +408,8 @@ paths:
                 type: string
         '500':
           $ref: '#/components/responses/Internal'
+        '503':
+          $ref: '#/components/responses/Unavailable'
 
   /openapi.yaml:
     get:
@@ -501,7 +514,9 @@ components:
           schema:
             $ref: '#/components/schemas/Problem'
     Unavailable:
-      description: '`queue-full`, `shutting-down` or `too-many-streams`; retry after `Retry-After` seconds.'
+      description: >-
+        `queue-full`, `shutting-down`, `too-many-streams` or `store-unavailable` (the shared
+        job store cannot be reached); retry after `Retry-After` seconds.
       headers:
         Retry-After:
           $ref: '#/components/headers/RetryAfter'
@@ -544,6 +559,7 @@ components:
             - urn:buoyplan:problem:queue-full
             - urn:buoyplan:problem:shutting-down
             - urn:buoyplan:problem:too-many-streams
+            - urn:buoyplan:problem:store-unavailable
             - urn:buoyplan:problem:internal
         code:
           type: string
@@ -567,6 +583,7 @@ components:
             - queue-full
             - shutting-down
             - too-many-streams
+            - store-unavailable
             - internal
         title:
           type: string
@@ -608,7 +625,7 @@ components:
     Job:
       type: object
       required: [id, state, created_at, started_at, finished_at, progress, error,
-                 cancel_requested, cached, result_available, plan_status, energy_J,
+                 cancel_requested, cached, attempts, result_available, plan_status, energy_J,
                  queue_position, links]
       properties:
         id:
@@ -638,6 +655,10 @@ components:
         cached:
           type: boolean
           description: Answered from the result of an earlier identical scenario.
+        attempts:
+          type: integer
+          minimum: 0
+          description: Times a worker took the job; more than 1 when a worker was lost.
         result_available:
           type: boolean
           description: GET /result has a plan.
@@ -671,12 +692,14 @@ components:
       properties:
         code:
           type: string
-          enum: [infeasible, time_limit, worker_crashed, invalid_input, internal, cancelled,
-                 shutdown]
+          enum: [infeasible, time_limit, worker_crashed, worker_lost, result_too_large,
+                 invalid_input, internal, cancelled, shutdown]
           description: |
             `infeasible`: no plan meets every constraint (the plan says why);
             `time_limit`: the server's per-job limit; `worker_crashed`: the solver process
-            died (the reason names the signal); `cancelled`: by request; `shutdown`: by the
+            died (the reason names the signal); `worker_lost`: the workers that took the job
+            went silent `max_attempts` times (a shared store); `result_too_large`: the plan
+            is over the server's per-job size; `cancelled`: by request; `shutdown`: by the
             server stopping.
         message:
           type: string
@@ -721,7 +744,8 @@ components:
         busy_workers:
           type: integer
         queue_depth:
-          type: integer
+          type: [integer, 'null']
+          description: null when the store cannot be reached.
         queue_capacity:
           type: integer
 

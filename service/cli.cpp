@@ -37,6 +37,8 @@ constexpr const char* kUsage = R"(usage:
       Draws or converts a plan with the service's renderers (default: svg).
   buoyplan serve [OPTIONS]
       The HTTP/JSON planning service; 'buoyplan serve --help' lists its options.
+  buoyplan worker --store redis://HOST:PORT [--workers N]
+      Solves jobs of a shared store's queue, with no HTTP (the options of serve).
   buoyplan --help | --version
 
   A file name "-" reads standard input.
@@ -242,6 +244,7 @@ int dispatch(const std::vector<std::string>& args, const Io& io) {
   const std::string& command = args[0];
   // serve has options of its own, and its own --help.
   if (command == "serve") return run_serve({args.begin() + 1, args.end()}, io.out, io.err);
+  if (command == "worker") return run_worker({args.begin() + 1, args.end()}, io.out, io.err);
   if (command == "help" || wants_help(args)) {
     io.out << kUsage;
     return kExitOk;

@@ -104,7 +104,9 @@ const std::vector<Option>& options() {
        },
        [](const Config& c) { return c.host; }},
       int_option("port", "TCP port; 0 picks a free one", &Config::port),
-      int_option("workers", "solver processes at once; 0 = number of cores", &Config::workers),
+      int_option("workers",
+                 "solver processes at once; -1 = number of cores; 0 = none (API only)",
+                 &Config::workers),
       int_option("http-threads", "threads serving HTTP", &Config::http_threads),
       int_option("keep-alive", "seconds an idle keep-alive connection stays open",
                  &Config::keep_alive_s),
@@ -114,6 +116,18 @@ const std::vector<Option>& options() {
       int_option("result-cache", "identical scenarios answered from a finished job (0 = off)",
                  &Config::result_cache),
       seconds_option("result-ttl", "seconds a finished job is kept", &Config::result_ttl_s),
+      {"store", "memory, redis://HOST:PORT[/DB] or unix:///PATH[?db=DB] (shared by replicas)",
+       [](Config& c, const std::string& v) -> std::string {
+         c.store = trim(v);
+         return {};
+       },
+       [](const Config& c) { return c.store; }},
+      seconds_option("lease", "seconds a silent worker keeps its job (shared store)",
+                     &Config::lease_s),
+      int_option("max-attempts", "takes of one job before it fails worker_lost",
+                 &Config::max_attempts),
+      size_option("max-job-bytes", "largest stored scenario or plan of one job",
+                  &Config::max_job_bytes),
       size_option("max-body-bytes", "largest request body", &Config::max_body_bytes),
       int_option("max-buoys", "most buoys in a scenario", &Config::max_buoys),
       int_option("max-slots", "most time slots of a flight", &Config::max_slots),
@@ -181,7 +195,7 @@ const Option* find_option(const std::string& name) {
 }  // namespace
 
 int Config::effective_workers() const {
-  if (workers > 0) return workers;
+  if (workers >= 0) return workers;
   const unsigned cores = std::thread::hardware_concurrency();
   return cores > 0 ? static_cast<int>(cores) : 1;
 }
@@ -193,7 +207,15 @@ bool Config::IsValid(std::string* error) const {
   };
   if (host.empty()) return fail("host must not be empty");
   if (port < 0 || port > 65535) return fail("port must be in [0, 65535]");
-  if (workers < 0 || workers > 1024) return fail("workers must be in [0, 1024]");
+  if (workers < -1 || workers > 1024) return fail("workers must be in [-1, 1024]");
+  const bool memory = store == "memory";
+  if (!memory && store.rfind("redis://", 0) != 0 && store.rfind("unix://", 0) != 0)
+    return fail("store must be memory, redis://HOST:PORT[/DB] or unix:///PATH");
+  if (memory && workers == 0)
+    return fail("workers 0 (API only) needs a shared store: --store redis://HOST:PORT");
+  if (!(lease_s >= 1 && lease_s <= 300)) return fail("lease must be in [1, 300] seconds");
+  if (max_attempts < 1) return fail("max-attempts must be >= 1");
+  if (max_job_bytes < 1024) return fail("max-job-bytes must be >= 1024");
   if (queue_depth < 1) return fail("queue-depth must be >= 1");
   if (keep_alive_s < 1 || keep_alive_s > 300) return fail("keep-alive must be in [1, 300]");
   if (max_body_bytes < 1024) return fail("max-body-bytes must be >= 1024");

@@ -17,7 +17,7 @@ struct Config {
   int port = 8080;  // 0 picks a free port (logged)
 
   // Capacity.
-  int workers = 0;               // solver processes at once; 0 = the number of cores
+  int workers = -1;  // solver processes at once; -1 = the number of cores; 0 = API only
   int http_threads = 64;         // threads serving HTTP (long-polls and streams hold one each)
   // An idle keep-alive connection is closed after this. Longer than clients' own idle
   // timeout (Node: 5 s), or a client may reuse a connection as it closes; each idle
@@ -27,6 +27,13 @@ struct Config {
   int store_capacity = 10000;    // jobs remembered (finished ones are evicted oldest first)
   int result_cache = 256;        // identical scenarios answered from a finished job; 0 = off
   double result_ttl_s = 3600;    // a finished job is forgotten this long after it ended
+
+  // Where jobs live: "memory" (this process only) or a Redis server shared by replicas and
+  // workers: redis://HOST:PORT[/DB] or unix:///PATH[?db=DB].
+  std::string store = "memory";
+  double lease_s = 10;           // a worker silent this long loses its job (<= 15 by default)
+  int max_attempts = 3;          // takes of one job before it fails worker_lost
+  std::size_t max_job_bytes = 4 << 20;  // stored scenario (413) and result (the job fails)
 
   // Limits on a request.
   std::size_t max_body_bytes = 1 << 20;
@@ -56,7 +63,7 @@ struct Config {
 
   // Names the first bad field in *error and returns false.
   bool IsValid(std::string* error) const;
-  // workers, with 0 resolved to the number of cores.
+  // workers, with -1 resolved to the number of cores.
   int effective_workers() const;
 };
 

@@ -23,13 +23,53 @@ struct Stream {
   EventStreams& owner;
   std::string job_id;
   SteadyClock::time_point closes_at;
+  std::optional<std::uint64_t> resume_after;  // Last-Event-ID: events up to it were seen
   bool started = false;
   std::uint64_t version = 0;
-  JobState state = JobState::kQueued;
+  std::optional<JobState> state;  // of the last snapshot sent (or seen before a resume)
   std::optional<JobProgress> progress;
 
   Json job_json(const JobRecord& job) const {
-    return job_to_json(job, owner.jobs.queue_position(job.id));
+    return job_to_json(job, job.state == JobState::kQueued ? owner.jobs.queue_position(job.id)
+                                                           : std::nullopt);
+  }
+
+  // The events of one snapshot, after the one remembered; true when it is the end.
+  bool describe(const JobRecord& job, std::string& out) {
+    if (!state || job.state != *state)
+      out += event("state", job.version, job_json(job));
+    else if (job.progress && !same_progress(*job.progress))
+      out += event("progress", job.version, progress_to_json(*job.progress));
+    remember(job);
+    if (!is_terminal(job.state)) return false;
+    out += event("done", job.version, job_json(job));
+    return true;
+  }
+
+  // The first write: the job as it is, or on a resume every snapshot after Last-Event-ID
+  // that the store still has (a shared store keeps them all: no gap, no repeat).
+  bool begin(std::string& out, bool& gone) {
+    out = "retry: 2000\n\n";
+    if (resume_after && *resume_after > 0) {
+      const std::vector<JobRecord> seen =
+          owner.jobs.changes(job_id, *resume_after - 1, SteadyClock::now());
+      std::size_t first = 0;
+      if (!seen.empty() && seen[0].version == *resume_after) {
+        remember(seen[0]);  // the last event the client has
+        if (is_terminal(seen[0].state)) return true;
+        first = 1;
+      }
+      for (std::size_t i = first; i < seen.size(); ++i)
+        if (describe(seen[i], out)) return true;
+      if (!seen.empty()) return false;
+    }
+    const std::optional<JobRecord> job = owner.jobs.get(job_id);
+    if (!job) {
+      gone = true;
+      return true;
+    }
+    state.reset();
+    return describe(*job, out);
   }
 
   // One call of httplib's content provider: waits at most one heartbeat interval, writes
@@ -39,38 +79,27 @@ struct Stream {
     bool finished = false;
     if (!started) {
       started = true;
-      const std::optional<JobRecord> job = owner.jobs.get(job_id);
-      if (!job) {
+      bool gone = false;
+      finished = begin(out, gone);
+      if (gone) {
         sink.done();
         return true;
-      }
-      out = "retry: 2000\n\n" + event("state", job->version, job_json(*job));
-      remember(*job);
-      if (is_terminal(job->state)) {
-        out += event("done", job->version, job_json(*job));
-        finished = true;
       }
     } else {
       const auto heartbeat = std::chrono::duration_cast<SteadyClock::duration>(
           std::chrono::duration<double>(owner.config.sse_heartbeat_s));
       const SteadyClock::time_point deadline = std::min(SteadyClock::now() + heartbeat, closes_at);
-      const std::optional<JobRecord> job = owner.jobs.wait(job_id, deadline, version);
-      if (!job) {  // deleted or expired meanwhile
-        finished = true;
-      } else if (job->version != version) {
-        if (job->state != state)
-          out += event("state", job->version, job_json(*job));
-        else if (job->progress && !same_progress(*job->progress))
-          out += event("progress", job->version, progress_to_json(*job->progress));
-        remember(*job);
-        if (is_terminal(job->state)) {
-          out += event("done", job->version, job_json(*job));
+      const std::vector<JobRecord> changed = owner.jobs.changes(job_id, version, deadline);
+      for (const JobRecord& job : changed)
+        if (describe(job, out)) {
           finished = true;
+          break;
         }
-      } else if (owner.jobs.closed() || SteadyClock::now() >= closes_at) {
-        finished = true;  // the client reconnects (retry:) and gets the state afresh
-      } else {
-        out += "event: heartbeat\ndata: {}\n\n";
+      if (changed.empty()) {
+        if (!owner.jobs.get(job_id) || owner.jobs.closed() || SteadyClock::now() >= closes_at)
+          finished = true;  // gone; or the client reconnects (retry:) and resumes
+        else
+          out += "event: heartbeat\ndata: {}\n\n";
       }
     }
     if (!out.empty() && (!sink.is_writable() || !sink.write(out.data(), out.size())))
@@ -90,9 +119,17 @@ struct Stream {
   }
 };
 
+std::optional<std::uint64_t> parse_event_id(const std::string& text) {
+  if (text.empty() || text.size() > 19) return std::nullopt;
+  for (char c : text)
+    if (c < '0' || c > '9') return std::nullopt;
+  return std::stoull(text);
+}
+
 }  // namespace
 
-void serve_events(EventStreams& streams, const std::string& job_id, httplib::Response& res) {
+void serve_events(EventStreams& streams, const std::string& job_id,
+                  const std::string& last_event_id, httplib::Response& res) {
   if (!streams.jobs.get(job_id)) throw ProblemError(ProblemCode::kNotFound, "no job " + job_id);
   if (++streams.open > streams.config.max_sse_streams) {
     --streams.open;
@@ -106,7 +143,7 @@ void serve_events(EventStreams& streams, const std::string& job_id, httplib::Res
       streams, job_id,
       SteadyClock::now() + std::chrono::duration_cast<SteadyClock::duration>(
                                std::chrono::duration<double>(streams.config.sse_max_duration_s)),
-      false, 0, JobState::kQueued, std::nullopt});
+      parse_event_id(last_event_id), false, 0, std::nullopt, std::nullopt});
   res.set_header("Cache-Control", "no-cache");
   res.set_header("X-Accel-Buffering", "no");
   res.set_chunked_content_provider(

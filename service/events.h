@@ -25,8 +25,10 @@ struct EventStreams {
   std::atomic<int> open{0};
 };
 
-// Answers the request with an event stream for the job. Throws ProblemError not-found,
+// Answers the request with an event stream for the job; a Last-Event-ID (an event's id is
+// the job's version) resumes after that event. Throws ProblemError not-found,
 // too-many-streams.
-void serve_events(EventStreams& streams, const std::string& job_id, httplib::Response& res);
+void serve_events(EventStreams& streams, const std::string& job_id,
+                  const std::string& last_event_id, httplib::Response& res);
 
 }  // namespace buoyplan::service

@@ -41,6 +41,8 @@ inline constexpr const char* kJobErrorInvalidInput = "invalid_input";
 inline constexpr const char* kJobErrorInternal = "internal";
 inline constexpr const char* kJobErrorCancelled = "cancelled";      // by a client
 inline constexpr const char* kJobErrorShutdown = "shutdown";        // by the server stopping
+inline constexpr const char* kJobErrorWorkerLost = "worker_lost";   // leases ran out, max_attempts
+inline constexpr const char* kJobErrorTooLarge = "result_too_large";  // over --max-job-bytes
 
 struct JobRecord {
   std::string id;
@@ -53,6 +55,7 @@ struct JobRecord {
   std::optional<JobError> error;
   bool cancel_requested = false;
   bool cached = false;  // answered from the result of an earlier identical scenario
+  int attempts = 0;     // times a worker took the job (a lost worker's job is taken again)
 
   std::string idempotency_key;     // "" = none
   std::uint64_t body_hash = 0;     // of the request body: an Idempotency-Key replay must match

@@ -39,6 +39,7 @@ Json job_to_json(const JobRecord& job, std::optional<std::size_t> queue_position
                           : Json(nullptr)},
       {"cancel_requested", job.cancel_requested},
       {"cached", job.cached},
+      {"attempts", job.attempts},
       {"result_available", static_cast<bool>(job.result)},
       {"plan_status", job.result ? Json(job.plan_status) : Json(nullptr)},
       {"energy_J", job.result ? finite_or_null(job.energy_J) : Json(nullptr)},

@@ -1,19 +1,25 @@
-// Where jobs live. The interface is what a shared store (Redis, for several replicas) must
-// offer too: every operation is one atomic step on one job or one index, with no reference
-// into the store held across calls, and records are values (copied out, changed by a
-// function applied atomically, e.g. a Lua script or WATCH/MULTI on Redis).
+// Where jobs live, and the queue of jobs waiting for a worker. The interface is what a
+// shared store (Redis, for several replicas) offers too: every operation is one atomic step
+// on one job or one index, with no reference into the store held across calls, and records
+// are values (copied out, changed by a function applied atomically: WATCH/MULTI on Redis).
 //
 // The store owns TTL and capacity: a finished job is kept result_ttl after it ended, and
 // when the store is full the oldest finished job makes room. Queued and running jobs are
-// never evicted. Change notification (for long-polls and event streams) is not part of the
-// store: the JobManager of this process signals its waiters; with a shared store that
-// becomes a pub/sub channel.
+// never evicted. It owns the queue too (positions are the store's answer), with leases: a
+// worker takes a job, renews its lease while it solves, acknowledges it at the end; a job
+// whose lease ran out is taken again by another worker. Waiting for a change of a job
+// (long-polls, event streams) is the store's as well: a condition variable in memory, a
+// per-job stream of snapshots in Redis (which also lets an event stream resume elsewhere).
+//
+// A shared store that cannot be reached throws StoreUnavailable from any operation.
 #pragma once
 
+#include <chrono>
 #include <cstddef>
 #include <cstdint>
 #include <functional>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -32,9 +38,27 @@ struct StateCounts {
   std::size_t of(JobState s) const { return by_state[static_cast<int>(s)]; }
 };
 
+// The store could not be reached (or answered an error): the request may be retried.
+struct StoreUnavailable : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// A job handed to a worker by JobStore::take, held until ack.
+struct Lease {
+  std::string job_id;
+  std::string token;         // the store's handle of the delivery (a stream entry id)
+  bool redelivered = false;  // an earlier worker took it and went silent
+};
+
 class JobStore {
  public:
+  using Deadline = std::chrono::steady_clock::time_point;
   virtual ~JobStore() = default;
+
+  // True when other processes share this store (then jobs outlive this process).
+  virtual bool shared() const = 0;
+  // "" when the store answers; else why not (readiness).
+  virtual std::string check_health() = 0;
 
   enum class InsertStatus {
     kInserted,      // job is the new record (sequence and version assigned)
@@ -45,7 +69,8 @@ class JobStore {
     InsertStatus status;
     JobRecord job;
   };
-  // Adds a job, claiming its Idempotency-Key (when it has one) in the same step.
+  // Adds a job, claiming its Idempotency-Key (when it has one) and, when it is queued,
+  // putting it on the queue, in the same step.
   virtual InsertResult insert(JobRecord job) = 0;
 
   virtual std::optional<JobRecord> get(const std::string& id) const = 0;
@@ -73,6 +98,28 @@ class JobStore {
   virtual std::vector<std::string> expire(WallClock::time_point now) = 0;
 
   virtual StateCounts counts() const = 0;
+
+  // --- change of one job ---
+  // Snapshots of the job newer than after_version, oldest first, waiting until deadline
+  // for the first one (empty: none came, or there is no such job). Snapshots carry no
+  // scenario; a shared store leaves the result text out too (an empty text stands for
+  // it: result_available stays true). A store without history (memory) returns only the
+  // latest.
+  virtual std::vector<JobRecord> changes(const std::string& id, std::uint64_t after_version,
+                                         Deadline deadline) const = 0;
+
+  // --- the queue ---
+  // Forgets a queued job that will not run (cancelled); a lease of it may still come.
+  virtual void dequeue(const std::string& id) = 0;
+  // The next job for this worker, or a job whose worker's lease ran out; waits until
+  // deadline for one (nullopt: none).
+  virtual std::optional<Lease> take(Deadline deadline) = 0;
+  virtual void renew(const Lease& lease) = 0;  // the worker still runs it
+  virtual void ack(const Lease& lease) = 0;    // the job has ended: never deliver it again
+  virtual std::optional<std::size_t> queue_position(const std::string& id) const = 0;
+  virtual std::size_t queue_depth() const = 0;
+  // take() returns at once from now on (this process is stopping).
+  virtual void close() = 0;
 };
 
 }  // namespace buoyplan::service

@@ -29,12 +29,13 @@ ProblemError unavailable(ProblemCode code, std::string detail, int retry_after_s
 }  // namespace
 
 JobManager::JobManager(JobStore& store, Metrics& metrics, std::size_t queue_capacity,
-                       int retry_after_s)
+                       int retry_after_s, JobLimits limits)
     : store_(store), metrics_(metrics), queue_capacity_(queue_capacity),
-      retry_after_s_(retry_after_s) {
+      retry_after_s_(retry_after_s), limits_(limits) {
   std::random_device rd;
   id_salt_ = (static_cast<std::uint64_t>(rd()) << 32) ^ rd();
   janitor_ = std::thread([this] { janitor(); });
+  keeper_ = std::thread([this] { keep_leases(); });
 }
 
 JobManager::~JobManager() {
@@ -44,6 +45,7 @@ JobManager::~JobManager() {
   }
   janitor_cv_.notify_all();
   janitor_.join();
+  keeper_.join();
 }
 
 std::string JobManager::new_id() {
@@ -51,11 +53,6 @@ std::string JobManager::new_id() {
   std::snprintf(buffer, sizeof buffer, "j%016llx",
                 static_cast<unsigned long long>(mix(id_salt_ + ++id_counter_)));
   return buffer;
-}
-
-void JobManager::notify_changed() {
-  { std::lock_guard<std::mutex> lock(mutex_); }  // orders the change before the wake-up
-  changed_cv_.notify_all();
 }
 
 void JobManager::log_transition(const JobRecord& job, const char* how) const {
@@ -84,6 +81,11 @@ SubmitResult JobManager::submit(const SubmitRequest& request) {
     }
   }
 
+  if (request.scenario.size() > limits_.max_job_bytes)
+    throw ProblemError(ProblemCode::kPayloadTooLarge,
+                       "the scenario has " + std::to_string(request.scenario.size()) +
+                           " bytes; this server stores at most " +
+                           std::to_string(limits_.max_job_bytes) + " per job");
   JobRecord job;
   job.created_at = WallClock::now();
   job.idempotency_key = request.idempotency_key;
@@ -91,8 +93,11 @@ SubmitResult JobManager::submit(const SubmitRequest& request) {
   job.scenario_hash = request.scenario_hash;
   job.scenario = std::make_shared<const std::string>(request.scenario);
 
-  std::unique_lock<std::mutex> lock(mutex_);
-  if (!accepting_) {
+  // In memory the queue limit is exact; a shared store's is approximate across replicas,
+  // and one replica's submissions should not wait for each other's round trips.
+  std::unique_lock<std::mutex> submitting(submit_mutex_, std::defer_lock);
+  if (!store_.shared()) submitting.lock();
+  if (!accepting()) {
     metrics_.count_rejected("shutting_down");
     throw unavailable(ProblemCode::kShuttingDown,
                       "the server is shutting down and accepts no new jobs", retry_after_s_);
@@ -106,7 +111,7 @@ SubmitResult JobManager::submit(const SubmitRequest& request) {
     job.result = cached->result;
     job.plan_status = cached->plan_status;
     job.energy_J = cached->energy_J;
-  } else if (queue_.size() >= queue_capacity_) {
+  } else if (store_.queue_depth() >= queue_capacity_) {
     metrics_.count_rejected("queue_full");
     throw unavailable(ProblemCode::kQueueFull,
                       "all " + std::to_string(queue_capacity_) +
@@ -115,7 +120,7 @@ SubmitResult JobManager::submit(const SubmitRequest& request) {
   }
   JobStore::InsertResult inserted = store_.insert(job);
   if (inserted.status == JobStore::InsertStatus::kKeyExists) {  // a concurrent retry won
-    lock.unlock();
+    submitting = {};
     if (inserted.job.body_hash != request.body_hash)
       throw ProblemError(ProblemCode::kIdempotencyKeyReused,
                          "Idempotency-Key \"" + request.idempotency_key +
@@ -129,92 +134,81 @@ SubmitResult JobManager::submit(const SubmitRequest& request) {
                       retry_after_s_);
   }
   log_transition(inserted.job, cached ? "cache" : "submit");  // before a worker can log
-  if (!cached) {
-    queue_.push_back(inserted.job.id);
-    queue_cv_.notify_one();
-  }
-  lock.unlock();
+  submitting = {};
   metrics_.count_submitted(static_cast<bool>(cached));
   if (cached) metrics_.count_finished(JobState::kSucceeded, 0, false);
-  notify_changed();
   return {cached ? SubmitKind::kCached : SubmitKind::kCreated, inserted.job};
 }
 
 std::optional<JobRecord> JobManager::get(const std::string& id) const { return store_.get(id); }
 
 std::optional<std::size_t> JobManager::queue_position(const std::string& id) const {
-  std::lock_guard<std::mutex> lock(mutex_);
-  for (std::size_t i = 0; i < queue_.size(); ++i)
-    if (queue_[i] == id) return i;
-  return std::nullopt;
+  return store_.queue_position(id);
+}
+
+std::vector<JobRecord> JobManager::changes(const std::string& id, std::uint64_t after_version,
+                                           SteadyClock::time_point deadline) const {
+  return store_.changes(id, after_version, deadline);
 }
 
 std::optional<JobRecord> JobManager::wait(const std::string& id,
                                           SteadyClock::time_point deadline,
                                           std::optional<std::uint64_t> since_version) {
-  std::unique_lock<std::mutex> lock(mutex_);
+  // In slices, so that close() is seen soon whatever the store's way of waiting.
+  constexpr auto kSlice = std::chrono::milliseconds(250);
   for (;;) {
     std::optional<JobRecord> job = store_.get(id);
-    if (!job || is_terminal(job->state) || closed_) return job;
+    if (!job || is_terminal(job->state) || closed()) return job;
     if (since_version && job->version != *since_version) return job;
-    if (changed_cv_.wait_until(lock, deadline) == std::cv_status::timeout) return store_.get(id);
+    const auto now = SteadyClock::now();
+    if (now >= deadline) return job;
+    store_.changes(id, job->version, std::min(deadline, now + kSlice));
   }
 }
 
 JobRecord JobManager::cancel(const std::string& id) {
-  std::unique_lock<std::mutex> lock(mutex_);
   const std::optional<JobRecord> before = store_.get(id);
   if (!before) throw ProblemError(ProblemCode::kNotFound, "no job " + id);
   if (before->state == JobState::kCancelled) return *before;
   if (is_terminal(before->state))
     throw ProblemError(ProblemCode::kJobFinished,
                        "job " + id + " has already ended " + to_string(before->state));
-  std::optional<JobRecord> after;
-  if (before->state == JobState::kQueued) {
-    for (auto it = queue_.begin(); it != queue_.end(); ++it)
-      if (*it == id) {
-        queue_.erase(it);
-        break;
-      }
-    after = store_.update(id, [](JobRecord& j) {
+  // A queued job ends now; a running one is asked to stop: its worker (here, or on another
+  // machine through the store) signals the child, which keeps its best plan.
+  const std::optional<JobRecord> after = store_.update(id, [](JobRecord& j) {
+    if (j.state == JobState::kQueued) {
       j.state = JobState::kCancelled;
       j.cancel_requested = true;
       j.finished_at = WallClock::now();
       j.error = JobError{kJobErrorCancelled, "cancelled by request before it started"};
       return true;
-    });
-  } else {
-    if (const auto it = running_.find(id); it != running_.end())
-      it->second->store(static_cast<int>(StopReason::kCancel));
-    after = store_.update(id, [](JobRecord& j) {
-      if (j.cancel_requested) return false;
-      j.cancel_requested = true;
-      return true;
-    });
-  }
-  lock.unlock();
-  if (after && after->state == JobState::kCancelled) {
+    }
+    if (is_terminal(j.state) || j.cancel_requested) return false;
+    j.cancel_requested = true;
+    return true;
+  });
+  if (!after) throw ProblemError(ProblemCode::kNotFound, "no job " + id);
+  if (after->state == JobState::kCancelled && !after->started_at) {
+    store_.dequeue(id);
     metrics_.count_finished(JobState::kCancelled, 0, false);
     log_transition(*after, "cancel");
-  } else if (after) {
+  } else if (after->state == JobState::kRunning) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (const auto it = running_.find(id); it != running_.end())
+      it->second.stop->store(static_cast<int>(StopReason::kCancel));
     log::info("job_cancel_requested", {{"job_id", id}});
   }
-  notify_changed();
-  if (!after) throw ProblemError(ProblemCode::kNotFound, "no job " + id);
   return *after;
 }
 
 JobRecord JobManager::remove(const std::string& id) {
-  std::unique_lock<std::mutex> lock(mutex_);
   const std::optional<JobRecord> job = store_.get(id);
   if (!job) throw ProblemError(ProblemCode::kNotFound, "no job " + id);
   if (!is_terminal(job->state))
     throw ProblemError(ProblemCode::kJobActive, "job " + id + " is " + to_string(job->state) +
                                                     ": cancel it first, or wait for it to end");
   store_.erase(id);
-  lock.unlock();
   log::info("job_deleted", {{"job_id", id}});
-  notify_changed();
   return *job;
 }
 
@@ -223,27 +217,57 @@ JobPage JobManager::list(std::size_t limit, std::optional<std::uint64_t> before,
   return store_.list(limit, before, state);
 }
 
-std::optional<Assignment> JobManager::take() {
-  std::unique_lock<std::mutex> lock(mutex_);
-  for (;;) {
-    queue_cv_.wait(lock, [&] { return closed_ || !queue_.empty(); });
-    if (closed_) return std::nullopt;
-    const std::string id = queue_.front();
-    queue_.pop_front();
-    const auto job = store_.update(id, [](JobRecord& j) {
-      if (j.state != JobState::kQueued) return false;
+std::optional<JobRecord> JobManager::start(const Lease& lease) {
+  const int max_attempts = limits_.max_attempts;
+  bool changed = false;
+  const auto job = store_.update(lease.job_id, [&](JobRecord& j) {
+    if (is_terminal(j.state)) return false;
+    const auto now = WallClock::now();
+    changed = true;
+    if (j.state == JobState::kRunning && j.cancel_requested) {
+      j.state = JobState::kCancelled;  // asked to stop while its worker was lost
+      j.error = JobError{kJobErrorCancelled, "cancelled by request; its worker was lost"};
+    } else if (j.attempts >= max_attempts) {
+      j.state = JobState::kFailed;
+      j.error = JobError{kJobErrorWorkerLost,
+                         "the job's worker went silent " + std::to_string(j.attempts) +
+                             " times (max_attempts " + std::to_string(max_attempts) + ")"};
+    } else {
       j.state = JobState::kRunning;
-      j.started_at = WallClock::now();
+      j.started_at = now;
+      j.progress.reset();
+      ++j.attempts;
       return true;
-    });
-    if (!job || job->state != JobState::kRunning) continue;  // gone meanwhile
-    auto stop = std::make_shared<std::atomic<int>>(static_cast<int>(StopReason::kNone));
-    running_.emplace(id, stop);
-    lock.unlock();
-    log_transition(*job, "worker");
-    notify_changed();
-    return Assignment{id, job->scenario, stop};
+    }
+    j.finished_at = now;
+    return true;
+  });
+  if (job && changed && is_terminal(job->state)) {
+    metrics_.count_finished(job->state, 0, false);
+    log_transition(*job, "lease");
   }
+  return changed ? job : std::nullopt;
+}
+
+std::optional<Assignment> JobManager::take() {
+  while (!closed()) {
+    const std::optional<Lease> lease =
+        store_.take(SteadyClock::now() + std::chrono::milliseconds(1000));
+    if (!lease) continue;
+    const std::optional<JobRecord> job = start(*lease);
+    if (!job || job->state != JobState::kRunning) {  // gone, ended, or lost for good
+      store_.ack(*lease);
+      continue;
+    }
+    auto stop = std::make_shared<std::atomic<int>>(static_cast<int>(StopReason::kNone));
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      running_[job->id] = Running{stop, *lease, SteadyClock::now()};
+    }
+    log_transition(*job, lease->redelivered ? "worker, again" : "worker");
+    return Assignment{job->id, job->scenario, stop};
+  }
+  return std::nullopt;
 }
 
 void JobManager::report_progress(const std::string& id, const JobProgress& progress) {
@@ -252,11 +276,21 @@ void JobManager::report_progress(const std::string& id, const JobProgress& progr
     j.progress = progress;
     return true;
   });
-  notify_changed();
 }
 
-void JobManager::report_finished(const std::string& id, const Outcome& outcome) {
+void JobManager::report_finished(const std::string& id, const Outcome& given) {
+  Outcome outcome = given;
+  if (outcome.result && outcome.result->size() > limits_.max_job_bytes) {
+    outcome.state = JobState::kFailed;
+    outcome.error = JobError{kJobErrorTooLarge,
+                             "the plan has " + std::to_string(outcome.result->size()) +
+                                 " bytes; this server stores at most " +
+                                 std::to_string(limits_.max_job_bytes) + " per job"};
+    outcome.result.reset();
+  }
+  bool written = false;
   const auto job = store_.update(id, [&](JobRecord& j) {
+    if (is_terminal(j.state)) return false;  // another attempt ended it: a result is final
     j.state = outcome.state;
     j.error = outcome.error;
     j.finished_at = WallClock::now();
@@ -265,37 +299,38 @@ void JobManager::report_finished(const std::string& id, const Outcome& outcome) 
       j.plan_status = outcome.plan_status;
       j.energy_J = outcome.energy_J;
     }
+    written = true;
     return true;
   });
+  std::optional<Lease> lease;
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    running_.erase(id);
+    if (const auto it = running_.find(id); it != running_.end()) {
+      lease = it->second.lease;
+      running_.erase(it);
+    }
   }
+  if (lease) store_.ack(*lease);
   idle_cv_.notify_all();
   metrics_.count_finished(outcome.state, outcome.solve_seconds, true);
-  if (job) {
+  if (!written) {
+    log::warn("job_end_discarded", {{"job_id", id}, {"state", to_string(outcome.state)},
+                                    {"reason", "the job had already ended"}});
+  } else if (job) {
     if (job->state == JobState::kSucceeded && job->result) store_.remember_result(*job);
     log_transition(*job, "");
   }
-  notify_changed();
 }
 
 void JobManager::stop_accepting() {
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    accepting_ = false;
-  }
-  notify_changed();
+  std::lock_guard<std::mutex> lock(mutex_);
+  accepting_ = false;
 }
 
 void JobManager::cancel_queued(const JobError& why) {
-  std::deque<std::string> queued;
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    queued.swap(queue_);
-  }
-  for (const std::string& id : queued) {
-    const auto job = store_.update(id, [&](JobRecord& j) {
+  if (store_.shared()) return;
+  while (const std::optional<Lease> lease = store_.take(SteadyClock::now())) {
+    const auto job = store_.update(lease->job_id, [&](JobRecord& j) {
       if (j.state != JobState::kQueued) return false;
       j.state = JobState::kCancelled;
       j.finished_at = WallClock::now();
@@ -307,14 +342,13 @@ void JobManager::cancel_queued(const JobError& why) {
       log_transition(*job, "shutdown");
     }
   }
-  notify_changed();
 }
 
 void JobManager::stop_running(StopReason why) {
   std::lock_guard<std::mutex> lock(mutex_);
-  for (auto& [id, stop] : running_) {
+  for (auto& [id, job] : running_) {
     int expected = static_cast<int>(StopReason::kNone);
-    stop->compare_exchange_strong(expected, static_cast<int>(why));
+    job.stop->compare_exchange_strong(expected, static_cast<int>(why));
   }
 }
 
@@ -329,8 +363,7 @@ void JobManager::close() {
     closed_ = true;
     accepting_ = false;
   }
-  queue_cv_.notify_all();
-  changed_cv_.notify_all();
+  store_.close();
 }
 
 bool JobManager::accepting() const {
@@ -343,11 +376,6 @@ bool JobManager::closed() const {
   return closed_;
 }
 
-std::size_t JobManager::queue_depth() const {
-  std::lock_guard<std::mutex> lock(mutex_);
-  return queue_.size();
-}
-
 std::size_t JobManager::running() const {
   std::lock_guard<std::mutex> lock(mutex_);
   return running_.size();
@@ -356,7 +384,6 @@ std::size_t JobManager::running() const {
 void JobManager::expire(WallClock::time_point now) {
   const std::vector<std::string> expired = store_.expire(now);
   for (const std::string& id : expired) log::info("job_expired", {{"job_id", id}});
-  if (!expired.empty()) notify_changed();
 }
 
 void JobManager::janitor() {
@@ -365,7 +392,44 @@ void JobManager::janitor() {
     janitor_cv_.wait_for(lock, std::chrono::seconds(1));
     if (janitor_stop_) break;
     lock.unlock();
-    expire(WallClock::now());
+    try {
+      expire(WallClock::now());
+    } catch (const StoreUnavailable& e) {
+      log::event(log::Level::kDebug, "expire_skipped", {{"reason", e.what()}});
+    }
+    lock.lock();
+  }
+}
+
+void JobManager::keep_leases() {
+  const auto renew_every = std::chrono::duration_cast<SteadyClock::duration>(
+      std::chrono::duration<double>(limits_.lease_s / 3));
+  std::unique_lock<std::mutex> lock(janitor_mutex_);
+  while (!janitor_stop_) {
+    janitor_cv_.wait_for(lock, std::chrono::milliseconds(200));
+    if (janitor_stop_ || !store_.shared()) continue;  // in memory, cancel() sets the flag
+    lock.unlock();
+    std::map<std::string, Running> mine;
+    {
+      std::lock_guard<std::mutex> guard(mutex_);
+      mine = running_;
+    }
+    for (auto& [id, job] : mine) {
+      try {
+        if (SteadyClock::now() - job.renewed >= renew_every) {
+          store_.renew(job.lease);
+          std::lock_guard<std::mutex> guard(mutex_);
+          if (const auto it = running_.find(id); it != running_.end())
+            it->second.renewed = SteadyClock::now();
+        }
+        const std::optional<JobRecord> now = store_.get(id);
+        int expected = static_cast<int>(StopReason::kNone);
+        if (!now || now->cancel_requested)
+          job.stop->compare_exchange_strong(expected, static_cast<int>(StopReason::kCancel));
+      } catch (const StoreUnavailable& e) {
+        log::warn("lease_not_renewed", {{"job_id", id}, {"reason", e.what()}});
+      }
+    }
     lock.lock();
   }
 }

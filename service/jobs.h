@@ -1,9 +1,11 @@
 // JobManager: the life of a job. Submission (Idempotency-Key, result cache, a bounded
 // queue), the hand-over to workers, progress, the end, cancel, delete, listing, and waiting
-// for a change (long-polls and event streams) on condition variables. Jobs themselves live
-// in a JobStore; the queue and the waiting are this process's.
+// for a change (long-polls and event streams). Jobs, the queue and change notification live
+// in a JobStore (memory, or Redis shared by replicas); what is this process's is the set of
+// jobs its own workers run, their stop flags and leases.
 //
 //   queued ──take──▶ running ──report_finished──▶ succeeded | failed | cancelled
+//     │                 └──lease ran out──▶ taken again (attempts + 1), or failed worker_lost
 //     └───────────cancel / shutdown───────────────▶ cancelled
 #pragma once
 
@@ -11,13 +13,13 @@
 #include <chrono>
 #include <condition_variable>
 #include <cstdint>
-#include <deque>
 #include <map>
 #include <memory>
 #include <mutex>
 #include <optional>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "service/job.h"
 #include "service/job_store.h"
@@ -26,6 +28,13 @@
 namespace buoyplan::service {
 
 using SteadyClock = std::chrono::steady_clock;
+
+// The queue's leases and the per-job size cap.
+struct JobLimits {
+  double lease_s = 10;           // a worker silent this long loses its job to another
+  int max_attempts = 3;          // takes of one job; then it fails worker_lost
+  std::size_t max_job_bytes = 4 << 20;  // scenario (413 at submit) and result (job fails)
+};
 
 struct SubmitRequest {
   std::string scenario;              // canonical scenario JSON, as the worker gets it
@@ -66,13 +75,14 @@ struct Outcome {
 
 class JobManager {
  public:
-  JobManager(JobStore& store, Metrics& metrics, std::size_t queue_capacity, int retry_after_s);
+  JobManager(JobStore& store, Metrics& metrics, std::size_t queue_capacity, int retry_after_s,
+             JobLimits limits = {});
   ~JobManager();
   JobManager(const JobManager&) = delete;
   JobManager& operator=(const JobManager&) = delete;
 
   // Throws ProblemError: shutting-down, queue-full (both with Retry-After),
-  // idempotency-key-reused.
+  // idempotency-key-reused, payload-too-large. Every method may throw StoreUnavailable.
   SubmitResult submit(const SubmitRequest& request);
 
   std::optional<JobRecord> get(const std::string& id) const;
@@ -96,13 +106,17 @@ class JobManager {
 
   // --- workers ---
   // Blocks until a job is queued (it is then running) or the manager closes (nullopt).
+  // A job whose lease ran out is taken again, or ends failed worker_lost after
+  // max_attempts.
   std::optional<Assignment> take();
   void report_progress(const std::string& id, const JobProgress& progress);
+  // Writes the end once: a job another attempt has ended already keeps its end.
   void report_finished(const std::string& id, const Outcome& outcome);
 
   // --- lifecycle ---
   void stop_accepting();                      // submit answers shutting-down from now on
-  void cancel_queued(const JobError& why);    // every queued job ends cancelled
+  // Every queued job ends cancelled; not with a shared store (other workers run them).
+  void cancel_queued(const JobError& why);
   void stop_running(StopReason why);          // every running job's worker is told to stop
   // Blocks until no job runs or the deadline passes; true when none runs.
   bool wait_idle(SteadyClock::time_point deadline);
@@ -110,7 +124,12 @@ class JobManager {
 
   bool accepting() const;
   bool closed() const;
-  std::size_t queue_depth() const;
+  bool shared_store() const { return store_.shared(); }
+  std::string store_health() { return store_.check_health(); }
+  // Snapshots of the job newer than after_version (JobStore::changes).
+  std::vector<JobRecord> changes(const std::string& id, std::uint64_t after_version,
+                                 SteadyClock::time_point deadline) const;
+  std::size_t queue_depth() const { return store_.queue_depth(); }
   std::size_t queue_capacity() const { return queue_capacity_; }
   std::size_t running() const;
   StateCounts counts() const { return store_.counts(); }
@@ -121,30 +140,38 @@ class JobManager {
 
  private:
   std::string new_id();
-  void notify_changed();
+  // A job this process's workers run.
+  struct Running {
+    std::shared_ptr<std::atomic<int>> stop;
+    Lease lease;
+    SteadyClock::time_point renewed;
+  };
+  // What take() makes of a delivered job: it runs now, or it ended (lost, or already over).
+  std::optional<JobRecord> start(const Lease& lease);
   void log_transition(const JobRecord& job, const char* how) const;
   void janitor();
+  void keep_leases();  // renews leases, and passes a cancel from another replica on
 
   JobStore& store_;
   Metrics& metrics_;
   const std::size_t queue_capacity_;
   const int retry_after_s_;
+  const JobLimits limits_;
 
   mutable std::mutex mutex_;  // before the store's mutex, never after
-  std::condition_variable queue_cv_;    // workers: a job was queued, or closed
-  std::condition_variable changed_cv_;  // waiters: some job changed, or closed
+  std::mutex submit_mutex_;   // a memory store's queue limit is exact
   std::condition_variable idle_cv_;     // shutdown: a running job ended
-  std::deque<std::string> queue_;
-  std::map<std::string, std::shared_ptr<std::atomic<int>>> running_;
+  std::map<std::string, Running> running_;
   bool accepting_ = true;
   bool closed_ = false;
-  std::uint64_t id_counter_ = 0;
+  std::atomic<std::uint64_t> id_counter_{0};
   std::uint64_t id_salt_ = 0;
 
   std::mutex janitor_mutex_;
   std::condition_variable janitor_cv_;
   bool janitor_stop_ = false;
   std::thread janitor_;
+  std::thread keeper_;
 };
 
 }  // namespace buoyplan::service

@@ -27,6 +27,11 @@ JobStore::InsertResult MemoryStore::insert(JobRecord job) {
   if (!job.idempotency_key.empty()) by_key_.emplace(job.idempotency_key, job.id);
   const JobRecord copy = job;
   jobs_.emplace(job.id, std::move(job));
+  if (copy.state == JobState::kQueued) {
+    queue_.push_back(copy.id);
+    queued_.notify_one();
+  }
+  changed_.notify_all();
   return {InsertStatus::kInserted, copy};
 }
 
@@ -55,6 +60,7 @@ std::optional<JobRecord> MemoryStore::update(const std::string& id,
     next.sequence = it->second.sequence;
     next.version = it->second.version + 1;
     it->second = std::move(next);
+    changed_.notify_all();
   }
   return it->second;
 }
@@ -66,6 +72,7 @@ void MemoryStore::erase_locked(const std::string& id) {
   if (!it->second.idempotency_key.empty()) by_key_.erase(it->second.idempotency_key);
   // A cache entry pointing here is dropped lazily: find_result checks the job exists.
   jobs_.erase(it);
+  changed_.notify_all();
 }
 
 std::optional<JobRecord> MemoryStore::erase(const std::string& id) {
@@ -148,6 +155,60 @@ StateCounts MemoryStore::counts() const {
   StateCounts c;
   for (const auto& [id, job] : jobs_) ++c.by_state[static_cast<int>(job.state)];
   return c;
+}
+
+std::vector<JobRecord> MemoryStore::changes(const std::string& id, std::uint64_t after_version,
+                                            Deadline deadline) const {
+  std::unique_lock<std::mutex> lock(mutex_);
+  for (;;) {
+    const auto it = jobs_.find(id);
+    if (it == jobs_.end()) return {};
+    if (it->second.version > after_version) {
+      JobRecord snapshot = it->second;
+      snapshot.scenario.reset();
+      return {snapshot};
+    }
+    if (closed_ || changed_.wait_until(lock, deadline) == std::cv_status::timeout) return {};
+  }
+}
+
+void MemoryStore::dequeue(const std::string& id) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  for (auto it = queue_.begin(); it != queue_.end(); ++it)
+    if (*it == id) {
+      queue_.erase(it);
+      return;
+    }
+}
+
+std::optional<Lease> MemoryStore::take(Deadline deadline) {
+  std::unique_lock<std::mutex> lock(mutex_);
+  if (!queued_.wait_until(lock, deadline, [&] { return closed_ || !queue_.empty(); }) || closed_)
+    return std::nullopt;
+  Lease lease{queue_.front(), {}, false};
+  queue_.pop_front();
+  return lease;
+}
+
+std::optional<std::size_t> MemoryStore::queue_position(const std::string& id) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  for (std::size_t i = 0; i < queue_.size(); ++i)
+    if (queue_[i] == id) return i;
+  return std::nullopt;
+}
+
+std::size_t MemoryStore::queue_depth() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return queue_.size();
+}
+
+void MemoryStore::close() {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    closed_ = true;
+  }
+  queued_.notify_all();
+  changed_.notify_all();
 }
 
 }  // namespace buoyplan::service

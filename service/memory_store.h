@@ -1,7 +1,10 @@
-// The embedded job store: everything in this process's memory, behind one mutex.
+// The embedded job store: everything in this process's memory, behind one mutex; the
+// queue is a deque, leases are implicit (a worker of this process cannot go silent alone).
 #pragma once
 
 #include <chrono>
+#include <condition_variable>
+#include <deque>
 #include <list>
 #include <map>
 #include <mutex>
@@ -31,6 +34,18 @@ class MemoryStore final : public JobStore {
   std::vector<std::string> expire(WallClock::time_point now) override;
   StateCounts counts() const override;
 
+  bool shared() const override { return false; }
+  std::string check_health() override { return {}; }
+  std::vector<JobRecord> changes(const std::string& id, std::uint64_t after_version,
+                                 Deadline deadline) const override;
+  void dequeue(const std::string& id) override;
+  std::optional<Lease> take(Deadline deadline) override;
+  void renew(const Lease&) override {}
+  void ack(const Lease&) override {}
+  std::optional<std::size_t> queue_position(const std::string& id) const override;
+  std::size_t queue_depth() const override;
+  void close() override;
+
  private:
   bool evict_one_finished();            // the oldest finished job; false when there is none
   void erase_locked(const std::string& id);
@@ -40,6 +55,10 @@ class MemoryStore final : public JobStore {
   const std::size_t cache_entries_;
 
   mutable std::mutex mutex_;
+  mutable std::condition_variable changed_;  // a job changed, or the store closed
+  std::condition_variable queued_;           // a job was queued, or the store closed
+  bool closed_ = false;
+  std::deque<std::string> queue_;
   std::uint64_t next_sequence_ = 1;
   std::unordered_map<std::string, JobRecord> jobs_;
   std::map<std::uint64_t, std::string> by_sequence_;          // oldest first

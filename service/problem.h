@@ -30,6 +30,7 @@ enum class ProblemCode {
   kQueueFull,               // 503 (Retry-After) every queue slot is taken
   kShuttingDown,            // 503 (Retry-After) the server is stopping
   kTooManyStreams,          // 503 (Retry-After) every event stream slot is taken
+  kStoreUnavailable,        // 503 (Retry-After) the shared job store cannot be reached
   kInternal,                // 500 a bug
 };
 

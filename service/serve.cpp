@@ -7,6 +7,8 @@
 #include <atomic>
 #include <chrono>
 #include <cstdlib>
+#include <memory>
+#include <optional>
 #include <ostream>
 #include <thread>
 
@@ -14,6 +16,7 @@
 #include "service/jobs.h"
 #include "service/log.h"
 #include "service/memory_store.h"
+#include "service/redis_store.h"
 #include "service/metrics.h"
 #include "service/server.h"
 #include "service/workers.h"
@@ -65,16 +68,47 @@ void shut_down(const Config& config, JobManager& jobs, WorkerPool& pool, int sig
   pool.join();
 }
 
-}  // namespace
+std::unique_ptr<JobStore> make_store(const Config& config) {
+  const auto ttl = std::chrono::milliseconds(static_cast<long long>(config.result_ttl_s * 1000));
+  if (config.store == "memory")
+    return std::make_unique<MemoryStore>(static_cast<std::size_t>(config.store_capacity), ttl,
+                                         static_cast<std::size_t>(config.result_cache));
+  RedisOptions options;
+  options.url = config.store;
+  options.capacity = static_cast<std::size_t>(config.store_capacity);
+  options.ttl = ttl;
+  options.cache_entries = static_cast<std::size_t>(config.result_cache);
+  options.lease = std::chrono::milliseconds(static_cast<long long>(config.lease_s * 1000));
+  return std::make_unique<RedisStore>(options);
+}
 
-int run_serve(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
-  const ConfigResult parsed = parse_config(args, [](const char* name) { return std::getenv(name); });
+// serve: HTTP (and workers, unless --workers 0); worker: workers of a shared store only.
+enum class Role { kServe, kWorker };
+
+int run_role(Role role, const std::vector<std::string>& args, std::ostream& out,
+             std::ostream& err) {
+  const char* name = role == Role::kServe ? "serve" : "worker";
+  const ConfigResult parsed = parse_config(args, [](const char* n) { return std::getenv(n); });
   if (parsed.help) {
     out << config_help();
     return 0;
   }
-  if (!parsed.error.empty()) {
-    err << "error: serve: " << parsed.error << "\nrun 'buoyplan serve --help' for the options\n";
+  std::string problem = parsed.error;
+  if (problem.empty() && role == Role::kWorker && parsed.config.store == "memory")
+    problem = "a worker needs a shared store: --store redis://HOST:PORT";
+  if (problem.empty() && role == Role::kWorker && parsed.config.workers == 0)
+    problem = "a worker needs --workers >= 1";
+  std::unique_ptr<JobStore> store;
+  if (problem.empty()) {
+    try {
+      store = make_store(parsed.config);
+    } catch (const std::invalid_argument& e) {
+      problem = e.what();
+    }
+  }
+  if (!problem.empty()) {
+    err << "error: " << name << ": " << problem << "\nrun 'buoyplan " << name
+        << " --help' for the options\n";
     return 2;
   }
   const Config& config = parsed.config;
@@ -85,50 +119,74 @@ int run_serve(const std::vector<std::string>& args, std::ostream& out, std::ostr
   pthread_sigmask(SIG_BLOCK, &signals, nullptr);
   ::signal(SIGPIPE, SIG_IGN);  // a client that hangs up must not kill the server
 
-  MemoryStore store(static_cast<std::size_t>(config.store_capacity),
-                    std::chrono::milliseconds(static_cast<long long>(config.result_ttl_s * 1000)),
-                    static_cast<std::size_t>(config.result_cache));
   Metrics metrics;
-  JobManager jobs(store, metrics, static_cast<std::size_t>(config.queue_depth),
-                  config.retry_after_s);
+  JobLimits limits;
+  limits.lease_s = config.lease_s;
+  limits.max_attempts = config.max_attempts;
+  limits.max_job_bytes = config.max_job_bytes;
+  JobManager jobs(*store, metrics, static_cast<std::size_t>(config.queue_depth),
+                  config.retry_after_s, limits);
   WorkerOptions worker_options;
   worker_options.count = config.effective_workers();
   worker_options.job_time_limit_s = config.job_time_limit_s;
   worker_options.kill_grace_s = config.kill_grace_s;
   WorkerPool pool(jobs, worker_options);
-  HttpServer http(config, jobs, pool, metrics);
-
-  const int port = http.bind();
-  if (port < 0) {
-    log::error("listen_failed", {{"host", config.host}, {"port", config.port}});
-    err << "error: serve: cannot listen on " << config.host << ":" << config.port << "\n";
-    jobs.close();
-    return 1;
+  std::optional<HttpServer> http;
+  int port = 0;
+  if (role == Role::kServe) {
+    http.emplace(config, jobs, pool, metrics);
+    port = http->bind();
+    if (port < 0) {
+      log::error("listen_failed", {{"host", config.host}, {"port", config.port}});
+      err << "error: serve: cannot listen on " << config.host << ":" << config.port << "\n";
+      jobs.close();
+      return 1;
+    }
   }
   pool.start();
   std::atomic<bool> stopping{false};
-  std::thread http_thread([&] {
-    const bool ok = http.run();
-    if (!stopping) {  // the server ended by itself: stop the rest as for a signal
-      log::error("server_stopped", {{"ok", ok}});
-      kill(getpid(), SIGTERM);
-    }
-  });
-  log::info("listening", {{"url", "http://" + config.host + ":" + std::to_string(port)},
-                          {"host", config.host},
-                          {"port", port},
-                          {"workers", pool.size()},
-                          {"queue_depth", config.queue_depth},
-                          {"pid", static_cast<long>(getpid())}});
+  std::thread http_thread;
+  if (http)
+    http_thread = std::thread([&] {
+      const bool ok = http->run();
+      if (!stopping) {  // the server ended by itself: stop the rest as for a signal
+        log::error("server_stopped", {{"ok", ok}});
+        kill(getpid(), SIGTERM);
+      }
+    });
+  nlohmann::json fields = {{"workers", pool.size()},
+                           {"store", config.store.rfind("memory", 0) == 0 ? "memory" : "redis"},
+                           {"pid", static_cast<long>(getpid())}};
+  if (http) {
+    fields["url"] = "http://" + config.host + ":" + std::to_string(port);
+    fields["host"] = config.host;
+    fields["port"] = port;
+    fields["queue_depth"] = config.queue_depth;
+  }
+  log::info(http ? "listening" : "worker_started", fields);
+  if (const std::string health = store->check_health(); !health.empty())
+    log::warn("store_unavailable", {{"reason", health}});
 
   int sig = 0;
   while (sig == 0) sig = wait_for_signal(std::chrono::milliseconds(1000));
   shut_down(config, jobs, pool, sig);
   stopping = true;
-  http.stop();
-  http_thread.join();
+  if (http) {
+    http->stop();
+    http_thread.join();
+  }
   log::info("shutdown_complete", {{"signal", sig}});
   return 0;
+}
+
+}  // namespace
+
+int run_serve(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+  return run_role(Role::kServe, args, out, err);
+}
+
+int run_worker(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+  return run_role(Role::kWorker, args, out, err);
 }
 
 }  // namespace buoyplan::service

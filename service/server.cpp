@@ -344,6 +344,12 @@ struct HttpServer::Impl {
         f(req, res);
       } catch (const ProblemError& e) {
         send_problem(res, e, req.path);
+      } catch (const StoreUnavailable& e) {
+        log::warn("store_unavailable", {{"request_id", tl_request.id}, {"reason", e.what()}});
+        ProblemError problem(ProblemCode::kStoreUnavailable,
+                             std::string("the job store cannot be reached: ") + e.what());
+        problem.retry_after_s = config.retry_after_s;
+        send_problem(res, problem, req.path);
       }
     };
   }
@@ -358,15 +364,15 @@ struct HttpServer::Impl {
     server.Delete(job, handle([this](const Request& q, Response& r) { remove(q, r); }));
     server.Get(job + "/result", handle([this](const Request& q, Response& r) { result(q, r); }));
     server.Get(job + "/events", handle([this](const Request& q, Response& r) {
-                 serve_events(streams, q.matches[1], r);
+                 serve_events(streams, q.matches[1], q.get_header_value("Last-Event-ID"), r);
                }));
     server.Post(job + "/cancel", handle([this](const Request& q, Response& r) { cancel(q, r); }));
     server.Post("/v1/evaluate", handle([this](const Request& q, Response& r) { evaluate(q, r); }));
     server.Get("/healthz", [](const Request&, Response& r) { send_json(r, 200, {{"status", "ok"}}); });
     server.Get("/readyz", handle([this](const Request& q, Response& r) { ready(q, r); }));
-    server.Get("/metrics", [this](const Request&, Response& r) {
+    server.Get("/metrics", handle([this](const Request&, Response& r) {
       r.set_content(metrics.render(gauges()), "text/plain; version=0.0.4; charset=utf-8");
-    });
+    }));
     server.Get("/openapi.yaml", [](const Request&, Response& r) {
       const std::string_view spec = openapi_yaml();
       r.set_content(spec.data(), spec.size(), "application/yaml");
@@ -518,21 +524,30 @@ struct HttpServer::Impl {
     send_json(res, 200, evaluate_request(parse_body(req.body), limits));
   }
 
-  // GET /readyz: workers available and not shutting down.
+  // GET /readyz: the store answers, workers available, queue room, not shutting down.
   void ready(const Request&, Response& res) {
-    const bool accepting = jobs.accepting();
-    const std::size_t depth = jobs.queue_depth();
     Json reasons = Json::array();
-    if (!accepting) reasons.push_back("shutting down");
-    if (workers.size() < 1) reasons.push_back("no workers");
-    if (depth >= jobs.queue_capacity()) reasons.push_back("queue full");
+    if (!jobs.accepting()) reasons.push_back("shutting down");
+    std::optional<std::size_t> depth;
+    if (const std::string store = jobs.store_health(); !store.empty()) {
+      reasons.push_back("store unavailable: " + store);
+    } else {
+      try {
+        depth = jobs.queue_depth();
+      } catch (const StoreUnavailable& e) {
+        reasons.push_back(std::string("store unavailable: ") + e.what());
+      }
+    }
+    // Workers of a shared store may be anywhere: only a memory store needs its own.
+    if (workers.size() < 1 && !jobs.shared_store()) reasons.push_back("no workers");
+    if (depth && *depth >= jobs.queue_capacity()) reasons.push_back("queue full");
     const bool ok = reasons.empty();
     send_json(res, ok ? 200 : 503,
               {{"status", ok ? "ready" : "not_ready"},
                {"reasons", reasons},
                {"workers", workers.size()},
                {"busy_workers", workers.busy()},
-               {"queue_depth", depth},
+               {"queue_depth", depth ? Json(*depth) : Json(nullptr)},
                {"queue_capacity", jobs.queue_capacity()}});
   }
 

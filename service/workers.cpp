@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cstring>
 #include <sstream>
+#include <thread>
 
 #include <nlohmann/json.hpp>
 
@@ -146,10 +147,44 @@ void WorkerPool::join() {
 }
 
 void WorkerPool::loop() {
-  while (const std::optional<Assignment> job = jobs_.take()) {
+  for (;;) {
+    std::optional<Assignment> job;
+    try {
+      job = jobs_.take();
+    } catch (const StoreUnavailable& e) {  // Redis is down: try again, it comes back
+      log::warn("worker_waiting_for_store", {{"reason", e.what()}});
+      std::this_thread::sleep_for(std::chrono::seconds(1));
+      continue;
+    }
+    if (!job) return;
     ++busy_;
     run(*job);
     --busy_;
+  }
+}
+
+// The end of a job is kept until the store takes it: a store that is down for a while
+// loses nothing a worker has finished (unless this process stops meanwhile; then the job's
+// lease runs out and another worker runs it again).
+void WorkerPool::finish(const std::string& id, const Outcome& outcome) {
+  for (int attempt = 0;; ++attempt) {
+    try {
+      jobs_.report_finished(id, outcome);
+      return;
+    } catch (const StoreUnavailable& e) {
+      if (attempt % 10 == 0) log::warn("job_end_waiting_for_store", {{"job_id", id},
+                                                                     {"reason", e.what()}});
+      if (jobs_.closed()) return;
+      std::this_thread::sleep_for(std::chrono::milliseconds(500));
+    }
+  }
+}
+
+void WorkerPool::progress(const std::string& id, const JobProgress& progress) {
+  try {
+    jobs_.report_progress(id, progress);
+  } catch (const StoreUnavailable&) {
+    // Progress is a hint: the next line replaces it.
   }
 }
 
@@ -184,7 +219,7 @@ void WorkerPool::run(const Assignment& job) {
   hooks.should_stop = [&] {
     // Progress is passed on here, at most every interval, not on every line.
     if (pending && Clock::now() - last_report >= interval) {
-      jobs_.report_progress(job.id, *pending);
+      progress(job.id, *pending);
       pending.reset();
       last_report = Clock::now();
     }
@@ -201,11 +236,10 @@ void WorkerPool::run(const Assignment& job) {
   };
 
   const ChildExit exit = run_child(spec, hooks);
-  if (pending) jobs_.report_progress(job.id, *pending);
+  if (pending) progress(job.id, *pending);
   if (exit.signaled && why == StopCause::kNone)
     log::warn("worker_crashed", {{"job_id", job.id}, {"pid", exit.pid}, {"signal", exit.signal}});
-  jobs_.report_finished(job.id,
-                        interpret_child_exit(exit, why, tail, options_.job_time_limit_s));
+  finish(job.id, interpret_child_exit(exit, why, tail, options_.job_time_limit_s));
 }
 
 }  // namespace buoyplan::service

@@ -45,6 +45,8 @@ class WorkerPool {
  private:
   void loop();
   void run(const Assignment& job);
+  void finish(const std::string& id, const Outcome& outcome);
+  void progress(const std::string& id, const JobProgress& progress);
 
   JobManager& jobs_;
   const WorkerOptions options_;
