@@ -55,6 +55,16 @@ std::optional<ParsedPlan> parse_plan_output(const std::string& output) {
   return p;
 }
 
+const char* stop_cause_name(StopCause why) {
+  switch (why) {
+    case StopCause::kCancel: return "cancel";
+    case StopCause::kShutdown: return "shutdown";
+    case StopCause::kTimeLimit: return "time_limit";
+    case StopCause::kNone: break;
+  }
+  return "none";
+}
+
 std::string last_words(const std::string& tail) {
   return tail.empty() ? std::string() : ": " + tail;
 }
@@ -231,6 +241,8 @@ void WorkerPool::run(const Assignment& job) {
         why = StopCause::kShutdown;
       else if (Clock::now() >= deadline)
         why = StopCause::kTimeLimit;
+      if (why != StopCause::kNone)
+        log::info("worker_stopping", {{"job_id", job.id}, {"reason", stop_cause_name(why)}});
     }
     return why != StopCause::kNone;
   };

@@ -10,6 +10,7 @@ Environment: BUOYPLAN (the binary), SOURCE_DIR (the source tree).
 import http.client
 import json
 import os
+import shutil
 import signal
 import socket
 import subprocess
@@ -76,27 +77,32 @@ def wait_for(predicate, timeout, interval=0.05):
 
 
 class Server:
-    """`buoyplan serve` on a free port (--port 0, read back from its JSON log)."""
+    """`buoyplan serve` on a free port (--port 0, read back from its JSON log), or with
+    role="worker" `buoyplan worker` (no port: started once it logs worker_started)."""
 
-    def __init__(self, *args, env=None):
-        self.log_path = tempfile.mktemp(prefix="buoyplan-serve-", suffix=".log")
+    def __init__(self, *args, env=None, role="serve"):
+        self.role = role
+        self.log_path = tempfile.mktemp(prefix="buoyplan-%s-" % role, suffix=".log")
         self.log = open(self.log_path, "w")
         full_env = dict(os.environ)
         full_env.update(env or {})
-        cmd = [BUOYPLAN, "serve", "--host", HOST, "--port", "0", "--log-format", "json"]
+        cmd = [BUOYPLAN, role, "--host", HOST, "--port", "0", "--log-format", "json"]
         cmd += [str(a) for a in args]
         self.proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=self.log,
                                      env=full_env)
         self.port = wait_for(self._listening_port, 20)
         if not self.port:
-            raise RuntimeError("server did not start:\n" + self.log_text())
+            raise RuntimeError("%s did not start:\n%s" % (role, self.log_text()))
 
     def _listening_port(self):
         if self.proc.poll() is not None:
-            raise RuntimeError("server exited %s:\n%s" % (self.proc.returncode, self.log_text()))
+            raise RuntimeError("%s exited %s:\n%s" % (self.role, self.proc.returncode,
+                                                      self.log_text()))
         for event in self.events():
             if event.get("event") == "listening":
                 return event["port"]
+            if event.get("event") == "worker_started" and self.role == "worker":
+                return -1
         return None
 
     @property
@@ -149,6 +155,73 @@ class Server:
                 self.proc.kill()
                 self.proc.wait()
         self.log.close()
+
+
+class RedisServer:
+    """A real redis-server on a free loopback port, its own temporary folder, AOF on
+    (appendfsync everysec, as compose runs it). stop() and start() again keep the data."""
+
+    def __init__(self):
+        self.dir = tempfile.mkdtemp(prefix="buoyplan-redis-")
+        self.port = free_port()
+        self.proc = None
+        self.start()
+
+    @property
+    def url(self):
+        return "redis://%s:%d" % (HOST, self.port)
+
+    def start(self):
+        self.log = open(os.path.join(self.dir, "redis.log"), "a")
+        self.proc = subprocess.Popen(
+            ["redis-server", "--bind", HOST, "--port", str(self.port), "--dir", self.dir,
+             "--appendonly", "yes", "--appendfsync", "everysec", "--save", "",
+             "--protected-mode", "yes"],
+            stdout=self.log, stderr=subprocess.STDOUT)
+        if not wait_for(self._ready, 20, 0.05):
+            raise RuntimeError("redis-server did not start:\n" + self.log_text())
+
+    def _ready(self):
+        if self.proc.poll() is not None:
+            raise RuntimeError("redis-server exited:\n" + self.log_text())
+        try:
+            with socket.create_connection((HOST, self.port), timeout=1) as s:
+                s.sendall(b"PING\r\n")
+                return s.recv(64).startswith(b"+PONG")
+        except OSError:
+            return False
+
+    def log_text(self):
+        self.log.flush()
+        with open(os.path.join(self.dir, "redis.log")) as f:
+            return f.read()
+
+    def stop(self):
+        """SIGTERM: redis-server flushes its AOF and exits."""
+        if self.proc and self.proc.poll() is None:
+            self.proc.terminate()
+            try:
+                self.proc.wait(20)
+            except subprocess.TimeoutExpired:
+                self.proc.kill()
+                self.proc.wait()
+        self.log.close()
+
+    def close(self):
+        self.stop()
+        shutil.rmtree(self.dir, ignore_errors=True)
+
+
+def kill_tree(server):
+    """kill -9 a buoyplan process and its solver children (as a machine that dies)."""
+    children = server.children()
+    server.proc.kill()
+    server.proc.wait()
+    for pid in children:
+        try:
+            os.killpg(pid, signal.SIGKILL)  # each child leads its own process group
+        except OSError:
+            pass
 
 
 class Prism:
