@@ -1,5 +1,7 @@
 # buoyplan's service image. Build from the repository root:
 #   docker build -f docker/Dockerfile -t buoyplan .
+# The stage `redis` is Debian's redis-server 7.0 alone, for docker/compose.yaml (no
+# registry image: it comes from the same Debian base).
 # Both stages start from debian:bookworm-slim (docker/test.sh makes one locally when no
 # registry is reachable). The runtime stage holds the binary and its shared libraries only.
 
@@ -17,6 +19,16 @@ RUN cmake -S . -B /build -DCMAKE_BUILD_TYPE=Release \
  && cmake --build /build -j "$(nproc)" --target buoyplan \
  && strip /build/buoyplan
 
+FROM debian:bookworm-slim AS redis
+ARG DEBIAN_FRONTEND=noninteractive
+RUN apt-get update \
+ && apt-get install -y --no-install-recommends redis-server \
+ && rm -rf /var/lib/apt/lists/* /var/cache/apt/archives/* \
+ && mkdir -p /data && chown redis:redis /data
+USER redis
+WORKDIR /data
+CMD ["redis-server", "--bind", "127.0.0.1", "--appendonly", "yes", "--dir", "/data"]
+
 FROM debian:bookworm-slim AS runtime
 ARG DEBIAN_FRONTEND=noninteractive
 # The libraries `ldd buoyplan` names, by the Debian packages that hold them (their own
@@ -24,6 +36,7 @@ ARG DEBIAN_FRONTEND=noninteractive
 RUN apt-get update \
  && apt-get install -y --no-install-recommends \
       coinor-libipopt1v5 libgeographiclib23 libspdlog1.10 libfmt9 libcpp-httplib0.11 \
+      libhiredis0.14 \
  && rm -rf /var/lib/apt/lists/* /var/cache/apt/archives/*
 RUN useradd --system --uid 10001 --user-group --no-create-home --home-dir /nonexistent \
       --shell /usr/sbin/nologin buoyplan

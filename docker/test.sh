@@ -7,7 +7,10 @@
 #    socket and pidfile in a temporary folder;
 # 3. the image is built with --network host, and run with --network host on a free port;
 # 4. the smoke test talks to 127.0.0.1 only: never to a container address;
-# 5. container and dockerd are stopped and the temporary folder removed, pass or fail.
+# 5. docker/compose.yaml (Debian's docker-compose) runs redis, two API replicas and two
+#    workers on free loopback ports: jobs submitted through one replica are read through the
+#    other, a worker container is killed mid-job, and every job still ends;
+# 6. containers and dockerd are stopped and the temporary folder removed, pass or fail.
 # Environment: BUOYPLAN_DOCKER_CACHE (default /var/cache/buoyplan-docker) keeps the engine's
 # data root between runs. Needs root.
 set -euo pipefail
@@ -20,6 +23,8 @@ RUN_DIR=$(mktemp -d /tmp/buoyplan-docker.XXXXXX)
 SOCKET=$RUN_DIR/docker.sock
 DOCKER=(/usr/bin/docker -H "unix://$SOCKET")  # Debian's client, whatever is first on PATH
 CONTAINER=buoyplan-test-$$
+COMPOSE=(env DOCKER_HOST="unix://$SOCKET" docker-compose -f docker/compose.yaml
+         -p "buoyplan-test-$$")
 STARTED=$SECONDS
 FAILED=0
 
@@ -30,6 +35,7 @@ fail() { printf 'FAIL %s\n' "$*"; FAILED=1; }
 cleanup() {
   set +e
   if [ -S "$SOCKET" ]; then
+    "${COMPOSE[@]}" down -v -t 5 >/dev/null 2>&1
     "${DOCKER[@]}" rm -f "$CONTAINER" >/dev/null 2>&1
     "${DOCKER[@]}" image prune -f >/dev/null 2>&1  # layers of earlier builds
   fi
@@ -107,9 +113,10 @@ base_size() {
 # The build stage is tagged too: the next run starts from its layers (packages, compile)
 # instead of the pruning at exit removing them as dangling.
 build_image() {
-  for target in build runtime; do
+  for target in build runtime redis; do
     DOCKER_BUILDKIT=0 "${DOCKER[@]}" build --network host -f docker/Dockerfile \
-      --target "$target" -t "$([ $target = build ] && echo "$IMAGE-build" || echo "$IMAGE")" . \
+      --target "$target" -t "$(case $target in build) echo "$IMAGE-build" ;;
+                                  redis) echo buoyplan-redis:latest ;; *) echo "$IMAGE" ;; esac)" . \
       >>"$RUN_DIR/build.log" 2>&1 || return 1
   done
 }
@@ -176,7 +183,7 @@ smoke_test() {
 }
 
 step "packages"
-install_missing docker.io debootstrap curl python3
+install_missing docker.io docker-compose debootstrap curl python3
 
 step "dockerd (bridge none, no iptables, data root $CACHE/data)"
 start_dockerd && pass "dockerd $("${DOCKER[@]}" version -f '{{.Server.Version}}')" \
@@ -215,4 +222,51 @@ else
   "${DOCKER[@]}" logs "$CONTAINER" 2>&1 | tail -n 20 | sed 's/^/    /'
 fi
 "${DOCKER[@]}" stop -t 20 "$CONTAINER" >/dev/null 2>&1 || true
+
+# The compose stack: submit through api-1, read through api-2, kill a worker mid-job.
+compose_test() {
+  "${DOCKER[@]}" tag "$IMAGE" buoyplan:latest
+  export BUOYPLAN_REDIS_PORT BUOYPLAN_API1_PORT BUOYPLAN_API2_PORT
+  BUOYPLAN_REDIS_PORT=$(free_port) BUOYPLAN_API1_PORT=$(free_port) BUOYPLAN_API2_PORT=$(free_port)
+  "${COMPOSE[@]}" up -d --no-build >>"$RUN_DIR/compose.log" 2>&1 \
+    || { tail -n 20 "$RUN_DIR/compose.log"; fail "compose up"; return; }
+  local api2=$BUOYPLAN_API2_PORT ids=() id state busy
+  for port in $BUOYPLAN_API1_PORT $api2; do
+    PORT=$port
+    for _ in $(seq 1 60); do http 200 GET /readyz >/dev/null 2>&1 && break; sleep 0.5; done
+    http 200 GET /readyz >/dev/null && pass "replica on $port ready (redis store)" \
+      || { fail "replica on $port not ready"; return; }
+  done
+  PORT=$BUOYPLAN_API1_PORT
+  for i in 1 2 3 4; do
+    id=$(python3 -c "import json; s = json.load(open('examples/chain_calm_600M.json'))
+s['buoys'][0]['data_bits'] += $i; s.setdefault('params', {})['slot_s'] = 0.2
+print(json.dumps(s))" | http 202 POST /v1/jobs -H 'Content-Type: application/json' \
+      --data-binary @- | json_field "['id']") || { fail "POST through api-1"; return; }
+    ids+=("$id")
+  done
+  pass "4 jobs submitted through api-1"
+  PORT=$api2
+  for _ in $(seq 1 120); do
+    busy=$(http 200 GET '/v1/jobs?state=running' | json_field "['jobs'].__len__()")
+    [ "${busy:-0}" -ge 2 ] && break
+    sleep 0.25
+  done
+  [ "${busy:-0}" -ge 2 ] && pass "both workers run a job (seen through api-2)" \
+    || fail "the workers did not both start"
+  "${COMPOSE[@]}" kill -s SIGKILL worker-1 >>"$RUN_DIR/compose.log" 2>&1 \
+    && pass "worker-1 killed mid-job" || fail "docker kill worker-1"
+  for id in "${ids[@]}"; do
+    state=queued
+    for _ in $(seq 1 30); do
+      state=$(http 200 GET "/v1/jobs/$id?wait=10" | json_field "['state']") || break
+      case $state in succeeded | failed | cancelled) break ;; esac
+    done
+    [ "$state" = succeeded ] && pass "job $id succeeded (read through api-2)" \
+      || fail "job $id: $state"
+  done
+}
+
+step "compose: redis, two API replicas, two workers (network host, loopback)"
+compose_test
 [ "$FAILED" = 0 ]
