@@ -30,9 +30,10 @@ endforeach()
 # Unit tests of the service's parts that need no process or socket (tests/service/). The
 # service has no library target, so the sources they need are compiled in here.
 set(_service_units config job memory_store jobs metrics log problem job_json workers
-    child_process formats admission)
+    child_process formats admission redis_store)
 list(TRANSFORM _service_units PREPEND ${CMAKE_SOURCE_DIR}/service/)
 list(TRANSFORM _service_units APPEND .cpp)
 add_executable(service_tests ${CMAKE_SOURCE_DIR}/tests/service/service_test.cpp ${_service_units})
-target_link_libraries(service_tests PRIVATE buoyplan_api spdlog::spdlog doctest::doctest)
+target_link_libraries(service_tests PRIVATE buoyplan_api spdlog::spdlog doctest::doctest
+                      PkgConfig::HIREDIS)
 doctest_discover_tests(service_tests TEST_PREFIX "service.")

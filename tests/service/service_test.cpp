@@ -17,6 +17,7 @@
 #include "service/memory_store.h"
 #include "service/metrics.h"
 #include "service/problem.h"
+#include "service/redis_store.h"
 #include "service/workers.h"
 
 using namespace buoyplan::service;
@@ -87,13 +88,73 @@ TEST_CASE("bad options are named, not ignored") {
   CHECK(parse({"--help"}).help);
 }
 
+TEST_CASE("the store is memory or a Redis URL; API-only needs a shared store") {
+  CHECK(parse({}).config.store == "memory");
+  const ConfigResult redis =
+      parse({"--workers", "0"}, {{"BUOYPLAN_STORE", "redis://10.0.0.5:6380/2"}});
+  CHECK(redis.error.empty());
+  CHECK(redis.config.store == "redis://10.0.0.5:6380/2");
+  CHECK(redis.config.effective_workers() == 0);
+  CHECK(parse({"--store", "unix:///run/redis.sock"}).error.empty());
+  CHECK(parse({"--store", "postgres://x"}).error.find("store") != std::string::npos);
+  CHECK(parse({"--workers", "0"}).error.find("shared store") != std::string::npos);
+  CHECK(parse({"--store", "redis://h:1", "--lease", "0.5"}).error.find("lease") !=
+        std::string::npos);
+  CHECK(parse({}).config.lease_s <= 15);
+  CHECK(parse({"--max-attempts", "0"}).error.find("max-attempts") != std::string::npos);
+  CHECK_THROWS_AS(RedisStore({"redis://:6379"}), std::invalid_argument);
+  CHECK_THROWS_AS(RedisStore({"redis://h:port"}), std::invalid_argument);
+  CHECK_THROWS_AS(RedisStore({"unix://relative.sock"}), std::invalid_argument);
+  CHECK_NOTHROW(RedisStore({"redis://127.0.0.1:6379/3"}));  // connects only when used
+}
+
+TEST_CASE("a job record survives the trip to the store and back") {
+  JobRecord j = record("j1", JobState::kSucceeded);
+  j.sequence = 7;
+  j.version = 12;
+  j.started_at = j.created_at;
+  j.progress = JobProgress{"nlp", 26, 9216.5, 0.3};
+  j.error = JobError{kJobErrorWorkerLost, "gone"};
+  j.cancel_requested = true;
+  j.attempts = 2;
+  j.idempotency_key = "key-1";
+  j.body_hash = 0xffffffffffffffffULL;
+  j.scenario_hash = 42;
+  j.result = std::make_shared<const std::string>("{}");
+  j.plan_status = "optimal";
+  j.energy_J = 9216.5;
+  const JobRecord back = record_from_meta(record_to_meta(j));
+  CHECK(back.id == j.id);
+  CHECK(back.sequence == 7);
+  CHECK(back.version == 12);
+  CHECK(back.state == JobState::kSucceeded);
+  // Milliseconds: what the API shows.
+  CHECK(std::chrono::duration_cast<std::chrono::milliseconds>(back.created_at - j.created_at)
+            .count() == 0);
+  CHECK(back.finished_at.has_value());
+  CHECK(back.progress->iteration == 26);
+  CHECK(back.progress->best_energy_J == 9216.5);
+  CHECK(back.error->code == kJobErrorWorkerLost);
+  CHECK(back.cancel_requested);
+  CHECK(back.attempts == 2);
+  CHECK(back.idempotency_key == "key-1");
+  CHECK(back.body_hash == j.body_hash);
+  CHECK(back.scenario_hash == 42);
+  CHECK(back.result);  // the text itself is a field of its own
+  CHECK(back.plan_status == "optimal");
+  CHECK(back.energy_J == 9216.5);
+  CHECK(!record_from_meta(record_to_meta(record("j2"))).result);
+}
+
 TEST_CASE("--help lists every option with its variable") {
   const std::string help = config_help();
   for (const char* v : {"BUOYPLAN_HOST", "BUOYPLAN_PORT", "BUOYPLAN_WORKERS", "BUOYPLAN_QUEUE_DEPTH",
                         "BUOYPLAN_MAX_BODY_BYTES", "BUOYPLAN_MAX_BUOYS", "BUOYPLAN_MAX_SLOTS",
                         "BUOYPLAN_MAX_LAPS", "BUOYPLAN_JOB_TIME_LIMIT", "BUOYPLAN_RESULT_TTL",
                         "BUOYPLAN_STORE_CAPACITY", "BUOYPLAN_MAX_SSE_STREAMS",
-                        "BUOYPLAN_CORS_ORIGINS", "BUOYPLAN_LOG_FORMAT", "BUOYPLAN_SHUTDOWN_GRACE"})
+                        "BUOYPLAN_CORS_ORIGINS", "BUOYPLAN_LOG_FORMAT", "BUOYPLAN_SHUTDOWN_GRACE",
+                        "BUOYPLAN_STORE", "BUOYPLAN_LEASE", "BUOYPLAN_MAX_ATTEMPTS",
+                        "BUOYPLAN_MAX_JOB_BYTES"})
     CHECK_MESSAGE(help.find(v) != std::string::npos, v);
 }
 
