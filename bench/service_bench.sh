@@ -1,11 +1,14 @@
 #!/usr/bin/env bash
-# Benchmark of the HTTP service with wrk, against 127.0.0.1 only, bounded in time (about a
-# minute). Not a test: it prints numbers (docs/service.md holds a run).
+# Benchmark of the HTTP service with wrk, against 127.0.0.1 only, bounded in time (about
+# three minutes). Not a test: it prints numbers (docs/service.md holds a run).
 #   bench/service_bench.sh            (builds nothing: run `make build` first)
-#   BUOYPLAN=path/to/buoyplan DURATION=10 bench/service_bench.sh
+#   BUOYPLAN=path/to/buoyplan DURATION=10 STORES="memory redis" bench/service_bench.sh
+# For each store (memory, then a redis-server of its own on a free port, AOF on):
 # 1. GET /healthz and GET /v1/jobs/{id}: throughput and latency percentiles.
 # 2. POST /v1/jobs of a small scenario at about 500 req/s until well past the queue limit:
 #    every 202 must become a job that ends, every other answer must be 503 queue-full.
+# Then bench/fleet_bench.py: dispatch latency (submit -> a worker starts it) of both
+# stores, and the time from kill -9 of a worker to its job running again elsewhere.
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 bin="${BUOYPLAN:-$root/build/buoyplan}"
@@ -13,11 +16,20 @@ duration="${DURATION:-10}"      # seconds of each GET run
 post_seconds="${POST_SECONDS:-4}"
 queue_depth="${QUEUE_DEPTH:-300}"
 connections="${CONNECTIONS:-16}"
+stores="${STORES:-memory redis}"
 work="$(mktemp -d)"
 server_pid=""
-cleanup() {
+redis_pid=""
+stop_server() {
   if [ -n "$server_pid" ] && kill -0 "$server_pid" 2>/dev/null; then
     kill -TERM "$server_pid"; wait "$server_pid" 2>/dev/null || true
+  fi
+  server_pid=""
+}
+cleanup() {
+  stop_server
+  if [ -n "$redis_pid" ]; then
+    kill -TERM "$redis_pid" 2>/dev/null; wait "$redis_pid" 2>/dev/null || true
   fi
   rm -rf "$work"
 }
@@ -33,12 +45,29 @@ if ! command -v wrk >/dev/null 2>&1; then
 fi
 [ -x "$bin" ] || { echo "error: $bin not found: run make build" >&2; exit 1; }
 
+# A redis-server of the bench's own: free port, its folder in $work, AOF as in compose.
+start_redis() {
+  local rport
+  rport=$(python3 -c 'import socket; s=socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])')
+  mkdir -p "$work/redis"
+  redis-server --bind 127.0.0.1 --port "$rport" --dir "$work/redis" --appendonly yes \
+    --appendfsync everysec --save '' >"$work/redis/log" 2>&1 &
+  redis_pid=$!
+  for _ in $(seq 100); do redis-cli -p "$rport" ping >/dev/null 2>&1 && break; sleep 0.1; done
+  redis_url="redis://127.0.0.1:$rport"
+}
+
+bench_store() {
+store_url=$1
 port=$(python3 -c 'import socket; s=socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])')
 base="http://127.0.0.1:$port"
 "$bin" serve --host 127.0.0.1 --port "$port" --queue-depth "$queue_depth" \
-  --store-capacity 20000 --result-cache 0 --log-format json 2>"$work/server.log" &
+  --store-capacity 20000 --result-cache 0 --log-format json --store "$store_url" \
+  2>"$work/server.log" &
 server_pid=$!
 for _ in $(seq 100); do curl -sf "$base/healthz" >/dev/null 2>&1 && break; sleep 0.1; done
+echo
+echo "== store $store_url"
 echo "buoyplan $("$bin" --version | cut -d' ' -f2) on $base: $(nproc) cores, workers $(nproc), queue depth $queue_depth"
 echo "wrk $(wrk -v 2>&1 | head -1 | cut -d' ' -f2), $connections connections, 2 threads, ${duration} s per GET run"
 
@@ -139,3 +168,12 @@ if [ "$submitted" -eq $((accepted + 1)) ] && [ "$finished" -eq "$submitted" ] &&
 else
   echo "MISMATCH: jobs were lost or answers were unexpected"; exit 1
 fi
+stop_server
+}
+
+for store in $stores; do
+  if [ "$store" = redis ]; then start_redis; bench_store "$redis_url"; else bench_store memory; fi
+done
+echo
+echo "== dispatch and re-run (bench/fleet_bench.py)"
+BUOYPLAN="$bin" python3 "$root/bench/fleet_bench.py"

@@ -6,6 +6,7 @@
 #include <memory>
 
 #include "service/job_json.h"
+#include "service/log.h"
 #include "service/problem.h"
 
 namespace buoyplan::service {
@@ -63,7 +64,7 @@ struct Stream {
         if (describe(seen[i], out)) return true;
       if (!seen.empty()) return false;
     }
-    const std::optional<JobRecord> job = owner.jobs.get(job_id);
+    const std::optional<JobRecord> job = owner.jobs.status(job_id);
     if (!job) {
       gone = true;
       return true;
@@ -74,7 +75,17 @@ struct Stream {
 
   // One call of httplib's content provider: waits at most one heartbeat interval, writes
   // what changed, ends the stream when the job is done. false aborts the connection.
+  // httplib calls it outside any handler's try: nothing may escape.
   bool step(httplib::DataSink& sink) {
+    try {
+      return write_next(sink);
+    } catch (const std::exception& e) {  // the store is down: the client resumes later
+      log::warn("event_stream_cut", {{"job_id", job_id}, {"reason", e.what()}});
+      return false;
+    }
+  }
+
+  bool write_next(httplib::DataSink& sink) {
     std::string out;
     bool finished = false;
     if (!started) {
@@ -96,7 +107,7 @@ struct Stream {
           break;
         }
       if (changed.empty()) {
-        if (!owner.jobs.get(job_id) || owner.jobs.closed() || SteadyClock::now() >= closes_at)
+        if (!owner.jobs.status(job_id) || owner.jobs.closed() || SteadyClock::now() >= closes_at)
           finished = true;  // gone; or the client reconnects (retry:) and resumes
         else
           out += "event: heartbeat\ndata: {}\n\n";
@@ -130,7 +141,7 @@ std::optional<std::uint64_t> parse_event_id(const std::string& text) {
 
 void serve_events(EventStreams& streams, const std::string& job_id,
                   const std::string& last_event_id, httplib::Response& res) {
-  if (!streams.jobs.get(job_id)) throw ProblemError(ProblemCode::kNotFound, "no job " + job_id);
+  if (!streams.jobs.status(job_id)) throw ProblemError(ProblemCode::kNotFound, "no job " + job_id);
   if (++streams.open > streams.config.max_sse_streams) {
     --streams.open;
     ProblemError e(ProblemCode::kTooManyStreams,

@@ -74,9 +74,13 @@ class JobStore {
   virtual InsertResult insert(JobRecord job) = 0;
 
   virtual std::optional<JobRecord> get(const std::string& id) const = 0;
+  // The job as changes() shows it: a shared store leaves the scenario and result texts
+  // in the store (enough for everything but the result itself, and much cheaper).
+  virtual std::optional<JobRecord> get_status(const std::string& id) const = 0;
   virtual std::optional<JobRecord> find_by_idempotency_key(const std::string& key) const = 0;
 
   // Applies change to the job atomically; change returns false to leave it as it was.
+  // It may be called more than once (a shared store retries after a concurrent write).
   // Returns the job as it is afterwards, or nullopt when there is no such job.
   virtual std::optional<JobRecord> update(const std::string& id,
                                           const std::function<bool(JobRecord&)>& change) = 0;

@@ -142,6 +142,10 @@ SubmitResult JobManager::submit(const SubmitRequest& request) {
 
 std::optional<JobRecord> JobManager::get(const std::string& id) const { return store_.get(id); }
 
+std::optional<JobRecord> JobManager::status(const std::string& id) const {
+  return store_.get_status(id);
+}
+
 std::optional<std::size_t> JobManager::queue_position(const std::string& id) const {
   return store_.queue_position(id);
 }
@@ -157,7 +161,7 @@ std::optional<JobRecord> JobManager::wait(const std::string& id,
   // In slices, so that close() is seen soon whatever the store's way of waiting.
   constexpr auto kSlice = std::chrono::milliseconds(250);
   for (;;) {
-    std::optional<JobRecord> job = store_.get(id);
+    std::optional<JobRecord> job = store_.get_status(id);
     if (!job || is_terminal(job->state) || closed()) return job;
     if (since_version && job->version != *since_version) return job;
     const auto now = SteadyClock::now();
@@ -167,7 +171,7 @@ std::optional<JobRecord> JobManager::wait(const std::string& id,
 }
 
 JobRecord JobManager::cancel(const std::string& id) {
-  const std::optional<JobRecord> before = store_.get(id);
+  const std::optional<JobRecord> before = store_.get_status(id);
   if (!before) throw ProblemError(ProblemCode::kNotFound, "no job " + id);
   if (before->state == JobState::kCancelled) return *before;
   if (is_terminal(before->state))
@@ -202,7 +206,7 @@ JobRecord JobManager::cancel(const std::string& id) {
 }
 
 JobRecord JobManager::remove(const std::string& id) {
-  const std::optional<JobRecord> job = store_.get(id);
+  const std::optional<JobRecord> job = store_.get_status(id);
   if (!job) throw ProblemError(ProblemCode::kNotFound, "no job " + id);
   if (!is_terminal(job->state))
     throw ProblemError(ProblemCode::kJobActive, "job " + id + " is " + to_string(job->state) +
@@ -221,6 +225,7 @@ std::optional<JobRecord> JobManager::start(const Lease& lease) {
   const int max_attempts = limits_.max_attempts;
   bool changed = false;
   const auto job = store_.update(lease.job_id, [&](JobRecord& j) {
+    changed = false;  // a shared store may apply the change more than once (a retry)
     if (is_terminal(j.state)) return false;
     const auto now = WallClock::now();
     changed = true;
@@ -250,7 +255,8 @@ std::optional<JobRecord> JobManager::start(const Lease& lease) {
 }
 
 std::optional<Assignment> JobManager::take() {
-  while (!closed()) {
+  // A process that stops takes no more jobs from a shared queue (others will run them).
+  while (!closed() && (accepting() || !store_.shared())) {
     const std::optional<Lease> lease =
         store_.take(SteadyClock::now() + std::chrono::milliseconds(1000));
     if (!lease) continue;
@@ -290,6 +296,7 @@ void JobManager::report_finished(const std::string& id, const Outcome& given) {
   }
   bool written = false;
   const auto job = store_.update(id, [&](JobRecord& j) {
+    written = false;  // a shared store may apply the change more than once (a retry)
     if (is_terminal(j.state)) return false;  // another attempt ended it: a result is final
     j.state = outcome.state;
     j.error = outcome.error;
@@ -320,6 +327,15 @@ void JobManager::report_finished(const std::string& id, const Outcome& given) {
     if (job->state == JobState::kSucceeded && job->result) store_.remember_result(*job);
     log_transition(*job, "");
   }
+}
+
+void JobManager::release(const std::string& id) {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    running_.erase(id);
+  }
+  idle_cv_.notify_all();
+  log::info("job_released", {{"job_id", id}, {"reason", "this worker stopped"}});
 }
 
 void JobManager::stop_accepting() {
@@ -422,7 +438,7 @@ void JobManager::keep_leases() {
           if (const auto it = running_.find(id); it != running_.end())
             it->second.renewed = SteadyClock::now();
         }
-        const std::optional<JobRecord> now = store_.get(id);
+        const std::optional<JobRecord> now = store_.get_status(id);
         int expected = static_cast<int>(StopReason::kNone);
         if (!now || now->cancel_requested)
           job.stop->compare_exchange_strong(expected, static_cast<int>(StopReason::kCancel));

@@ -86,6 +86,8 @@ class JobManager {
   SubmitResult submit(const SubmitRequest& request);
 
   std::optional<JobRecord> get(const std::string& id) const;
+  // The job without its texts (JobStore::get_status): for everything but the result.
+  std::optional<JobRecord> status(const std::string& id) const;
   // 0 = next to run; nullopt when the job is not queued.
   std::optional<std::size_t> queue_position(const std::string& id) const;
 
@@ -112,6 +114,9 @@ class JobManager {
   void report_progress(const std::string& id, const JobProgress& progress);
   // Writes the end once: a job another attempt has ended already keeps its end.
   void report_finished(const std::string& id, const Outcome& outcome);
+  // This process stops running the job without ending it: with a shared store its lease
+  // runs out and another worker runs it again (a worker shutting down).
+  void release(const std::string& id);
 
   // --- lifecycle ---
   void stop_accepting();                      // submit answers shutting-down from now on

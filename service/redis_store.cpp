@@ -442,6 +442,13 @@ std::optional<JobRecord> RedisStore::get(const std::string& id) const {
   return decode_job(c.run({"HMGET", job_key(id), "meta", "scenario", "result"}));
 }
 
+std::optional<JobRecord> RedisStore::get_status(const std::string& id) const {
+  Connection c(*pool_);
+  const Reply meta = c.run({"HGET", job_key(id), "meta"});
+  if (meta.nil()) return std::nullopt;
+  return record_from_meta(meta.str);
+}
+
 std::optional<JobRecord> RedisStore::find_by_idempotency_key(const std::string& key) const {
   Connection c(*pool_);
   const Reply id = c.run({"GET", idempotency_key(key)});
@@ -496,32 +503,30 @@ JobPage RedisStore::list(std::size_t limit, std::optional<std::uint64_t> before,
                          std::optional<JobState> state) const {
   Connection c(*pool_);
   const std::string index = state ? state_key(*state) : kJobs;
-  const std::string max = before ? "(" + std::to_string(*before) : "+inf";
+  std::string from = before ? "(" + std::to_string(*before) : "+inf";
   JobPage page;
-  // Ids whose job has expired but which the janitor has not removed yet are skipped.
-  std::string from = max;
-  while (page.jobs.size() < limit) {
-    const Reply ids = c.run({"ZREVRANGEBYSCORE", index, from, "-inf", "LIMIT", "0",
-                             std::to_string(limit + 1 - page.jobs.size())});
-    if (ids.elements.empty()) break;
+  // Ids whose job has expired but which the janitor has not removed yet are skipped, and
+  // more are read in their place.
+  for (;;) {
+    const std::size_t want = limit + 1 - page.jobs.size();
+    const Reply ids = c.run({"ZREVRANGEBYSCORE", index, from, "-inf", "WITHSCORES", "LIMIT",
+                             "0", std::to_string(want)});
     std::vector<Args> reads;
-    for (const Reply& id : ids.elements) reads.push_back({"HMGET", job_key(id.str), "meta"});
-    const std::vector<Reply> metas = c.pipeline(reads);
-    for (const Reply& m : metas) {
+    for (std::size_t i = 0; i < ids.elements.size(); i += 2)
+      reads.push_back({"HMGET", job_key(ids[i].str), "meta"});
+    if (reads.empty()) return page;
+    for (const Reply& m : c.pipeline(reads)) {
       std::optional<JobRecord> job = decode_job(m);
       if (!job || (state && job->state != *state)) continue;
-      if (page.jobs.size() >= limit) {
-        page.next = page.jobs.back().sequence;
+      if (page.jobs.size() == limit) {
+        page.next = page.jobs.back().sequence;  // there is at least one more
         return page;
       }
       page.jobs.push_back(std::move(*job));
     }
-    if (ids.elements.size() < limit + 1 - page.jobs.size() && page.jobs.size() < limit) break;
-    const Reply last = c.run({"ZSCORE", index, ids.elements.back().str});
-    if (last.nil()) break;
-    from = "(" + last.str;
+    if (reads.size() < want) return page;  // the index has no more
+    from = "(" + ids.elements.back().str;
   }
-  return page;
 }
 
 void RedisStore::remember_result(const JobRecord& succeeded) {

@@ -40,6 +40,7 @@ class RedisStore final : public JobStore {
 
   InsertResult insert(JobRecord job) override;
   std::optional<JobRecord> get(const std::string& id) const override;
+  std::optional<JobRecord> get_status(const std::string& id) const override;
   std::optional<JobRecord> find_by_idempotency_key(const std::string& key) const override;
   std::optional<JobRecord> update(const std::string& id,
                                   const std::function<bool(JobRecord&)>& change) override;

@@ -243,6 +243,9 @@ struct HttpServer::Impl {
         cancel_job(id, res);
         return httplib::Server::HandlerResponse::Handled;
       }
+    } catch (const StoreUnavailable& e) {
+      send_problem(res, store_problem(e), req.path);
+      return httplib::Server::HandlerResponse::Handled;
     } catch (const ProblemError& e) {
       send_problem(res, e, req.path);
       // The body was not read: the connection cannot carry another request.
@@ -336,7 +339,15 @@ struct HttpServer::Impl {
     log::info("request", fields);
   }
 
-  // Wraps a handler: a ProblemError becomes its problem+json answer.
+  ProblemError store_problem(const StoreUnavailable& e) const {
+    log::warn("store_unavailable", {{"request_id", tl_request.id}, {"reason", e.what()}});
+    ProblemError problem(ProblemCode::kStoreUnavailable,
+                         std::string("the job store cannot be reached: ") + e.what());
+    problem.retry_after_s = config.retry_after_s;
+    return problem;
+  }
+
+  // Wraps a handler: a ProblemError (or an unreachable store) becomes its problem+json.
   template <class F>
   httplib::Server::Handler handle(F f) {
     return [this, f](const Request& req, Response& res) {
@@ -345,11 +356,7 @@ struct HttpServer::Impl {
       } catch (const ProblemError& e) {
         send_problem(res, e, req.path);
       } catch (const StoreUnavailable& e) {
-        log::warn("store_unavailable", {{"request_id", tl_request.id}, {"reason", e.what()}});
-        ProblemError problem(ProblemCode::kStoreUnavailable,
-                             std::string("the job store cannot be reached: ") + e.what());
-        problem.retry_after_s = config.retry_after_s;
-        send_problem(res, problem, req.path);
+        send_problem(res, store_problem(e), req.path);
       }
     };
   }
@@ -384,8 +391,9 @@ struct HttpServer::Impl {
                                                            : std::nullopt);
   }
 
-  JobRecord find_job(const std::string& id) const {
-    const std::optional<JobRecord> job = jobs.get(id);
+  // The job with its result text (with_texts), or as its status only.
+  JobRecord find_job(const std::string& id, bool with_texts = false) const {
+    const std::optional<JobRecord> job = with_texts ? jobs.get(id) : jobs.status(id);
     if (!job) throw ProblemError(ProblemCode::kNotFound, "no job " + id);
     return *job;
   }
@@ -411,7 +419,7 @@ struct HttpServer::Impl {
     res.set_header("Location", "/v1/jobs/" + submitted.job.id);
     if (submitted.kind == SubmitKind::kReplayed) res.set_header("Idempotent-Replayed", "true");
     // A worker may have taken it meanwhile: answer with the job as it is now.
-    send_json(res, 202, job_json(jobs.get(submitted.job.id).value_or(submitted.job)));
+    send_json(res, 202, job_json(jobs.status(submitted.job.id).value_or(submitted.job)));
   }
 
   // GET /v1/jobs?limit=&cursor=&state=
@@ -491,7 +499,7 @@ struct HttpServer::Impl {
       format = format_from_name(req.get_param_value("format"));
       if (!format) throw bad_parameter("format", "must be json, geojson, csv or svg");
     }
-    const JobRecord job = find_job(req.matches[1]);
+    const JobRecord job = find_job(req.matches[1], true);
     if (!is_terminal(job.state))
       throw ProblemError(ProblemCode::kJobNotFinished,
                          "job " + job.id + " is " + to_string(job.state) +

@@ -251,6 +251,10 @@ void WorkerPool::run(const Assignment& job) {
   if (pending) progress(job.id, *pending);
   if (exit.signaled && why == StopCause::kNone)
     log::warn("worker_crashed", {{"job_id", job.id}, {"pid", exit.pid}, {"signal", exit.signal}});
+  if (why == StopCause::kShutdown && jobs_.shared_store()) {
+    jobs_.release(job.id);  // another worker runs it again; nothing is lost
+    return;
+  }
   finish(job.id, interpret_child_exit(exit, why, tail, options_.job_time_limit_s));
 }
 

@@ -146,8 +146,19 @@ try:
     check(not changed, "0 results overwritten (end and plan as first seen)", changed)
     check(not failed_check, "each of the %d plans passes buoyplan check" % len(ids),
           failed_check[:3])
-    listed = b.get("/v1/jobs?limit=100&state=succeeded").json()["jobs"]
-    check(len(listed) == 100, "the job list pages from the store", len(listed))
+    pages, seen, cursor = 0, [], None
+    while pages < 20:
+        page = b.get("/v1/jobs?limit=50&state=succeeded" +
+                     ("&cursor=" + cursor if cursor else "")).json()
+        seen += [j["id"] for j in page["jobs"]]
+        pages += 1
+        cursor = page["next_cursor"]
+        if not cursor:
+            break
+    everything = set(ids) | {j["id"] for j, _ in cached}
+    check(len(seen) == len(set(seen)) and set(seen) == everything and pages == 4,
+          "the job list pages newest first through every job, each once (%d jobs, %d pages)"
+          % (len(seen), pages))
     check(survivor.proc.poll() is None and api_b.proc.poll() is None,
           "the surviving worker and replica are alive")
 finally:
