@@ -48,7 +48,8 @@ fi
 # A redis-server of the bench's own: free port, its folder in $work, AOF as in compose.
 start_redis() {
   local rport
-  rport=$(python3 -c 'import socket; s=socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])')
+  rport=$(python3 -c 'import socket; s=socket.socket(); s.bind(("127.0.0.1", 0))
+print(s.getsockname()[1])')
   mkdir -p "$work/redis"
   redis-server --bind 127.0.0.1 --port "$rport" --dir "$work/redis" --appendonly yes \
     --appendfsync everysec --save '' >"$work/redis/log" 2>&1 &

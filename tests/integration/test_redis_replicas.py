@@ -3,13 +3,16 @@
   no event missing, none repeated (the reference is a replay of the whole stream);
 - a cancel sent to B reaches the worker that runs the job within a second, and the job
   keeps its best plan;
-- a restart of replica A loses nothing: jobs, results and Idempotency-Keys are all there."""
+- a restart of replica A loses nothing: jobs, results and Idempotency-Keys are all there;
+- a worker paused (SIGSTOP) past its lease loses its job to a second worker, which ends it;
+  resumed, the first worker's end is discarded: a result is written once."""
 
 import http.client
-import json
+import os
+import signal
 
 from harness import (HOST, Checks, Client, RedisServer, Server, slow_scenario, small_scenario,
-                     submit, wait_running, wait_terminal)
+                     medium_scenario, submit, wait_for, wait_running, wait_terminal)
 from datetime import datetime
 
 checks = Checks("redis_replicas")
@@ -117,6 +120,30 @@ try:
     fresh = submit(a, small_scenario(8)).json()
     check(wait_terminal(a, fresh["id"], 120)["state"] == "succeeded",
           "and a new job runs")
+
+    # --- a paused worker's late end does not overwrite the re-run's --------------------
+    paused = submit(a, medium_scenario(9)).json()
+    check(wait_running(b, paused["id"], 60, with_progress=False) is not None,
+          "a job runs on the only worker")
+    os.kill(worker.pid, signal.SIGSTOP)  # its child solves on; the worker renews no lease
+    second = Server(*common, "--workers", "1", role="worker")
+    try:
+        taken = wait_for(lambda: b.get("/v1/jobs/" + paused["id"]).json()["attempts"] == 2, 60)
+        check(taken, "after the lease a second worker takes the job (attempts = 2)")
+        end = wait_terminal(b, paused["id"], 120)
+        plan = b.get("/v1/jobs/%s/result" % paused["id"]).body
+        os.kill(worker.pid, signal.SIGCONT)
+        discarded = wait_for(lambda: any(
+            e.get("event") == "job_end_discarded" and e.get("job_id") == paused["id"]
+            for e in worker.events()), 120, 0.2)
+        check(discarded, "the resumed worker's end of the job is discarded (logged)")
+        now = b.get("/v1/jobs/" + paused["id"]).json()
+        check(end and end["state"] == "succeeded" and now == end
+              and b.get("/v1/jobs/%s/result" % paused["id"]).body == plan,
+              "the job and its plan are the second worker's, unchanged", now)
+    finally:
+        os.kill(worker.pid, signal.SIGCONT)
+        second.stop()
 finally:
     for s in (api_a, api_b, worker):
         s.stop()
