@@ -163,18 +163,65 @@ finished=$(awk '/^buoyplan_jobs_finished_total/ {s += $2} END {print s}' <<<"$m"
 succeeded=$(awk '/^buoyplan_jobs_finished_total\{state="succeeded"\}/ {print $2}' <<<"$m")
 rejected=$(awk '/^buoyplan_jobs_rejected_total\{reason="queue_full"\}/ {print $2}' <<<"$m")
 echo "server: submitted $submitted (1 warm-up + POSTs), finished $finished, succeeded $succeeded, rejected queue_full ${rejected:-0}"
-if [ "$submitted" -eq $((accepted + 1)) ] && [ "$finished" -eq "$submitted" ] && [ "$other" -eq 0 ] &&
-   [ "${rejected:-0}" -eq "$full" ]; then
-  echo "no lost job: every 202 became a job that ended; every other answer was 503"
+# wrk stops with a request in flight on some of its 10 connections: the server answered
+# it (and counted it), wrk did not read the answer. Those are the only allowed difference.
+unread=$(( (submitted - 1 - accepted) + (${rejected:-0} - full) ))
+if [ "$finished" -eq "$submitted" ] && [ "$other" -eq 0 ] && [ "$submitted" -gt "$accepted" ] &&
+   [ "${rejected:-0}" -ge "$full" ] && [ "$unread" -le 10 ]; then
+  echo "no lost job: every 202 became a job that ended; every other answer was 503" \
+       "($unread answered as wrk stopped, unread by it)"
 else
   echo "MISMATCH: jobs were lost or answers were unexpected"; exit 1
 fi
 stop_server
 }
 
+# GET /v1/jobs/{id} flat out, memory and Redis in turns (3 runs each): on a shared machine
+# the load of other processes changes from minute to minute, so the ratio of the two
+# stores is measured under the same load.
+side_by_side() {
+  local pids=() bases=() label i
+  for url in memory "$redis_url"; do
+    local p
+    p=$(python3 -c 'import socket; s=socket.socket(); s.bind(("127.0.0.1", 0))
+print(s.getsockname()[1])')
+    "$bin" serve --host 127.0.0.1 --port "$p" --workers 1 --log-format json --store "$url" \
+      2>>"$work/side.log" &
+    pids+=($!)
+    for _ in $(seq 100); do curl -sf "http://127.0.0.1:$p/healthz" >/dev/null 2>&1 && break; sleep 0.1; done
+    local id
+    id=$(curl -sf -X POST -H 'Content-Type: application/json' \
+           --data-binary @"$root/examples/chain_calm_200M.json" "http://127.0.0.1:$p/v1/jobs" |
+         python3 -c 'import json,sys; print(json.load(sys.stdin)["id"])')
+    curl -sf "http://127.0.0.1:$p/v1/jobs/$id?wait=60" >/dev/null
+    bases+=("http://127.0.0.1:$p/v1/jobs/$id")
+  done
+  echo
+  echo "== GET /v1/jobs/{id} flat out, memory and redis in turns ($connections connections, 5 s)"
+  for i in 1 2 3; do
+    for n in 0 1; do
+      label=$([ $n = 0 ] && echo memory || echo redis)
+      wrk -t2 -c"$connections" -d5s --latency "${bases[$n]}" >"$work/side.txt"
+      summarise "round $i $label" "$work/side.txt" | tee -a "$work/side.sum"
+    done
+  done
+  python3 - "$work/side.sum" <<'EOF2'
+import re, statistics, sys
+rates = {"memory": [], "redis": []}
+for line in open(sys.argv[1]):
+    m = re.match(r"round \d+ (\w+)\s+(\d+) req/s", line)
+    if m:
+        rates[m.group(1)].append(float(m.group(2)))
+ratio = statistics.median(r / m for r, m in zip(rates["redis"], rates["memory"]))
+print("redis / memory GET throughput, median of the 3 rounds: %.2f" % ratio)
+EOF2
+  kill -TERM "${pids[@]}"; wait "${pids[@]}" 2>/dev/null || true
+}
+
 for store in $stores; do
   if [ "$store" = redis ]; then start_redis; bench_store "$redis_url"; else bench_store memory; fi
 done
+[ -n "$redis_pid" ] && side_by_side
 echo
 echo "== dispatch and re-run (bench/fleet_bench.py)"
 BUOYPLAN="$bin" python3 "$root/bench/fleet_bench.py"
