@@ -1,7 +1,10 @@
-// The embedded job store: everything in this process's memory, behind one mutex.
+// The embedded job store: everything in this process's memory, behind one mutex; the
+// queue is a deque, leases are implicit (a worker of this process cannot go silent alone).
 #pragma once
 
 #include <chrono>
+#include <condition_variable>
+#include <deque>
 #include <list>
 #include <map>
 #include <mutex>
@@ -19,6 +22,7 @@ class MemoryStore final : public JobStore {
 
   InsertResult insert(JobRecord job) override;
   std::optional<JobRecord> get(const std::string& id) const override;
+  std::optional<JobRecord> get_status(const std::string& id) const override { return get(id); }
   std::optional<JobRecord> find_by_idempotency_key(const std::string& key) const override;
   std::optional<JobRecord> update(const std::string& id,
                                   const std::function<bool(JobRecord&)>& change) override;
@@ -31,6 +35,18 @@ class MemoryStore final : public JobStore {
   std::vector<std::string> expire(WallClock::time_point now) override;
   StateCounts counts() const override;
 
+  bool shared() const override { return false; }
+  std::string check_health() override { return {}; }
+  std::vector<JobRecord> changes(const std::string& id, std::uint64_t after_version,
+                                 Deadline deadline) const override;
+  void dequeue(const std::string& id) override;
+  std::optional<Lease> take(Deadline deadline) override;
+  void renew(const Lease&) override {}
+  void ack(const Lease&) override {}
+  std::optional<std::size_t> queue_position(const std::string& id) const override;
+  std::size_t queue_depth() const override;
+  void close() override;
+
  private:
   bool evict_one_finished();            // the oldest finished job; false when there is none
   void erase_locked(const std::string& id);
@@ -40,6 +56,10 @@ class MemoryStore final : public JobStore {
   const std::size_t cache_entries_;
 
   mutable std::mutex mutex_;
+  mutable std::condition_variable changed_;  // a job changed, or the store closed
+  std::condition_variable queued_;           // a job was queued, or the store closed
+  bool closed_ = false;
+  std::deque<std::string> queue_;
   std::uint64_t next_sequence_ = 1;
   std::unordered_map<std::string, JobRecord> jobs_;
   std::map<std::uint64_t, std::string> by_sequence_;          // oldest first

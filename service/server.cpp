@@ -249,6 +249,9 @@ struct HttpServer::Impl {
         cancel_job(id, res);
         return httplib::Server::HandlerResponse::Handled;
       }
+    } catch (const StoreUnavailable& e) {
+      send_problem(res, store_problem(e), req.path);
+      return httplib::Server::HandlerResponse::Handled;
     } catch (const ProblemError& e) {
       send_problem(res, e, req.path);
       // The body was not read: the connection cannot carry another request.
@@ -342,7 +345,15 @@ struct HttpServer::Impl {
     log::info("request", fields);
   }
 
-  // Wraps a handler: a ProblemError becomes its problem+json answer.
+  ProblemError store_problem(const StoreUnavailable& e) const {
+    log::warn("store_unavailable", {{"request_id", tl_request.id}, {"reason", e.what()}});
+    ProblemError problem(ProblemCode::kStoreUnavailable,
+                         std::string("the job store cannot be reached: ") + e.what());
+    problem.retry_after_s = config.retry_after_s;
+    return problem;
+  }
+
+  // Wraps a handler: a ProblemError (or an unreachable store) becomes its problem+json.
   template <class F>
   httplib::Server::Handler handle(F f) {
     return [this, f](const Request& req, Response& res) {
@@ -350,6 +361,8 @@ struct HttpServer::Impl {
         f(req, res);
       } catch (const ProblemError& e) {
         send_problem(res, e, req.path);
+      } catch (const StoreUnavailable& e) {
+        send_problem(res, store_problem(e), req.path);
       }
     };
   }
@@ -364,15 +377,15 @@ struct HttpServer::Impl {
     server.Delete(job, handle([this](const Request& q, Response& r) { remove(q, r); }));
     server.Get(job + "/result", handle([this](const Request& q, Response& r) { result(q, r); }));
     server.Get(job + "/events", handle([this](const Request& q, Response& r) {
-                 serve_events(streams, q.matches[1], r);
+                 serve_events(streams, q.matches[1], q.get_header_value("Last-Event-ID"), r);
                }));
     server.Post(job + "/cancel", handle([this](const Request& q, Response& r) { cancel(q, r); }));
     server.Post("/v1/evaluate", handle([this](const Request& q, Response& r) { evaluate(q, r); }));
     server.Get("/healthz", [](const Request&, Response& r) { send_json(r, 200, {{"status", "ok"}}); });
     server.Get("/readyz", handle([this](const Request& q, Response& r) { ready(q, r); }));
-    server.Get("/metrics", [this](const Request&, Response& r) {
+    server.Get("/metrics", handle([this](const Request&, Response& r) {
       r.set_content(metrics.render(gauges()), "text/plain; version=0.0.4; charset=utf-8");
-    });
+    }));
     server.Get("/openapi.yaml", [](const Request&, Response& r) {
       const std::string_view spec = openapi_yaml();
       r.set_content(spec.data(), spec.size(), "application/yaml");
@@ -384,8 +397,9 @@ struct HttpServer::Impl {
                                                            : std::nullopt);
   }
 
-  JobRecord find_job(const std::string& id) const {
-    const std::optional<JobRecord> job = jobs.get(id);
+  // The job with its result text (with_texts), or as its status only.
+  JobRecord find_job(const std::string& id, bool with_texts = false) const {
+    const std::optional<JobRecord> job = with_texts ? jobs.get(id) : jobs.status(id);
     if (!job) throw ProblemError(ProblemCode::kNotFound, "no job " + id);
     return *job;
   }
@@ -411,7 +425,7 @@ struct HttpServer::Impl {
     res.set_header("Location", "/v1/jobs/" + submitted.job.id);
     if (submitted.kind == SubmitKind::kReplayed) res.set_header("Idempotent-Replayed", "true");
     // A worker may have taken it meanwhile: answer with the job as it is now.
-    send_json(res, 202, job_json(jobs.get(submitted.job.id).value_or(submitted.job)));
+    send_json(res, 202, job_json(jobs.status(submitted.job.id).value_or(submitted.job)));
   }
 
   // GET /v1/jobs?limit=&cursor=&state=
@@ -491,7 +505,7 @@ struct HttpServer::Impl {
       format = format_from_name(req.get_param_value("format"));
       if (!format) throw bad_parameter("format", "must be json, geojson, csv or svg");
     }
-    const JobRecord job = find_job(req.matches[1]);
+    const JobRecord job = find_job(req.matches[1], true);
     if (!is_terminal(job.state))
       throw ProblemError(ProblemCode::kJobNotFinished,
                          "job " + job.id + " is " + to_string(job.state) +
@@ -524,21 +538,30 @@ struct HttpServer::Impl {
     send_json(res, 200, evaluate_request(parse_body(req.body), limits));
   }
 
-  // GET /readyz: workers available and not shutting down.
+  // GET /readyz: the store answers, workers available, queue room, not shutting down.
   void ready(const Request&, Response& res) {
-    const bool accepting = jobs.accepting();
-    const std::size_t depth = jobs.queue_depth();
     Json reasons = Json::array();
-    if (!accepting) reasons.push_back("shutting down");
-    if (workers.size() < 1) reasons.push_back("no workers");
-    if (depth >= jobs.queue_capacity()) reasons.push_back("queue full");
+    if (!jobs.accepting()) reasons.push_back("shutting down");
+    std::optional<std::size_t> depth;
+    if (const std::string store = jobs.store_health(); !store.empty()) {
+      reasons.push_back("store unavailable: " + store);
+    } else {
+      try {
+        depth = jobs.queue_depth();
+      } catch (const StoreUnavailable& e) {
+        reasons.push_back(std::string("store unavailable: ") + e.what());
+      }
+    }
+    // Workers of a shared store may be anywhere: only a memory store needs its own.
+    if (workers.size() < 1 && !jobs.shared_store()) reasons.push_back("no workers");
+    if (depth && *depth >= jobs.queue_capacity()) reasons.push_back("queue full");
     const bool ok = reasons.empty();
     send_json(res, ok ? 200 : 503,
               {{"status", ok ? "ready" : "not_ready"},
                {"reasons", reasons},
                {"workers", workers.size()},
                {"busy_workers", workers.busy()},
-               {"queue_depth", depth},
+               {"queue_depth", depth ? Json(*depth) : Json(nullptr)},
                {"queue_capacity", jobs.queue_capacity()}});
   }
 
