@@ -270,6 +270,11 @@ std::optional<Assignment> JobManager::take() {
       std::lock_guard<std::mutex> lock(mutex_);
       running_[job->id] = Running{stop, *lease, SteadyClock::now()};
     }
+    if (!store_.shared()) {
+      // submit() inserts and logs "queued" under this lock; waiting for it keeps the job's
+      // log lines in order when a worker takes the job before its submitter has logged.
+      std::lock_guard<std::mutex> submitted(submit_mutex_);
+    }
     log_transition(*job, lease->redelivered ? "worker, again" : "worker");
     return Assignment{job->id, job->scenario, stop};
   }
