@@ -459,7 +459,7 @@ components:
           schema:
             $ref: '#/components/schemas/Problem'
     NotAcceptable:
-      description: '`not-acceptable`: no format of the result matches `Accept`, or the format is not available in this build.'
+      description: '`not-acceptable`: no format of the result matches `Accept`.'
       content:
         application/problem+json:
           schema:

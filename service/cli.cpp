@@ -7,7 +7,6 @@
 #include <cstring>
 #include <fstream>
 #include <iostream>
-#include <iterator>
 #include <new>
 #include <optional>
 #include <sstream>
@@ -16,6 +15,7 @@
 #include "api/geo.h"
 #include "api/plan_json.h"
 #include "api/scenario_json.h"
+#include "service/input_file.h"
 #include "service/render_command.h"
 #include "service/serve.h"
 #include "solver/evaluate.h"
@@ -26,16 +26,16 @@ namespace {
 
 using api::Json;
 
-constexpr const char* kUsage = R"(usage:
+constexpr const char* kUsageHead = R"(usage:
   buoyplan solve SCENARIO.json [-o PLAN.json] [--progress]
       Plans the flight; prints the plan (JSON) to stdout, or writes it to PLAN.json.
       --progress writes one JSON line per solver progress report to stderr.
   buoyplan check SCENARIO.json PLAN.json
       Re-evaluates the plan's trajectory and schedule against the scenario; prints the
       evaluation (energy, bits, violations) as JSON.
-  buoyplan render PLAN.json [--format svg|csv|geojson|json] [-o FILE]
-      Draws or converts a plan with the service's renderers (default: svg).
-  buoyplan serve [OPTIONS]
+)";
+// Then render_usage() (render_command.h), which lists the registry's formats, and:
+constexpr const char* kUsageTail = R"(  buoyplan serve [OPTIONS]
       The HTTP/JSON planning service; 'buoyplan serve --help' lists its options.
   buoyplan --help | --version
 
@@ -58,24 +58,8 @@ struct Io {
 struct UsageError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
-// A file that cannot be read or written: bad input too, but it has no JSON pointer.
-struct FileError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
 
 bool is_option(const std::string& arg) { return arg.size() > 1 && arg[0] == '-'; }
-
-std::string read_text(const std::string& path, std::istream& in) {
-  std::ifstream file;
-  if (path != "-") {
-    file.open(path, std::ios::binary);
-    if (!file) throw FileError("cannot read " + path + ": " + std::strerror(errno));
-  }
-  std::istream& source = path == "-" ? in : file;
-  std::string text{std::istreambuf_iterator<char>(source), std::istreambuf_iterator<char>()};
-  if (source.bad()) throw FileError("cannot read " + path);
-  return text;
-}
 
 // "error: [LABEL: ][POINTER: ]MESSAGE", one line per problem.
 void print_input_errors(std::ostream& err, const api::InvalidInput& e, const std::string& label) {
@@ -91,7 +75,7 @@ void print_input_errors(std::ostream& err, const api::InvalidInput& e, const std
 template <class Parse>
 auto load(const std::string& path, const std::string& label, const Io& io, Parse parse)
     -> std::optional<decltype(parse(Json()))> {
-  const std::string text = read_text(path, io.in);
+  const std::string text = read_input_file(path, io.in);
   try {
     return parse(api::parse_json_text(text));
   } catch (const api::InvalidInput& e) {
@@ -243,7 +227,7 @@ int dispatch(const std::vector<std::string>& args, const Io& io) {
   // serve has options of its own, and its own --help.
   if (command == "serve") return run_serve({args.begin() + 1, args.end()}, io.out, io.err);
   if (command == "help" || wants_help(args)) {
-    io.out << kUsage;
+    io.out << kUsageHead << render_usage() << kUsageTail;
     return kExitOk;
   }
   const std::vector<std::string> rest(args.begin() + 1, args.end());

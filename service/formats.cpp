@@ -10,54 +10,10 @@
 #include "api/scenario_json.h"
 #include "service/problem.h"
 
-// ---------------------------------------------------------------------------------------
-// THE WIRING OF THE RENDERERS. Each output format is rendered by one function of api/:
-//   std::string buoyplan::api::render_geojson(const nlohmann::json& plan);  api/geojson.h
-//   std::string buoyplan::api::render_csv(const nlohmann::json& plan);      api/csv.h
-//   std::string buoyplan::api::render_svg(const nlohmann::json& plan);      api/svg.h
-// A format is offered as soon as its header is in api/ (api/*.cpp are built by a glob);
-// until then GET /result answers 406 for it. Nothing else in the service knows about them.
-#if __has_include("api/geojson.h")
-#include "api/geojson.h"
-#define BUOYPLAN_HAS_GEOJSON 1
-#else
-#define BUOYPLAN_HAS_GEOJSON 0
-#endif
-#if __has_include("api/csv.h")
-#include "api/csv.h"
-#define BUOYPLAN_HAS_CSV 1
-#else
-#define BUOYPLAN_HAS_CSV 0
-#endif
-#if __has_include("api/svg.h")
-#include "api/svg.h"
-#define BUOYPLAN_HAS_SVG 1
-#else
-#define BUOYPLAN_HAS_SVG 0
-#endif
-
 namespace buoyplan::service {
 namespace {
 
 using Json = nlohmann::json;
-
-std::string renderer_output(ResultFormat format, const Json& plan) {
-  switch (format) {
-#if BUOYPLAN_HAS_GEOJSON
-    case ResultFormat::kGeoJson: return api::render_geojson(plan);
-#endif
-#if BUOYPLAN_HAS_CSV
-    case ResultFormat::kCsv: return api::render_csv(plan);
-#endif
-#if BUOYPLAN_HAS_SVG
-    case ResultFormat::kSvg: return api::render_svg(plan);
-#endif
-    default: break;
-  }
-  (void)plan;
-  return {};
-}
-// ---------------------------------------------------------------------------------------
 
 std::string lower(std::string_view s) {
   std::string out(s);
@@ -71,54 +27,42 @@ std::string trim(std::string_view s) {
   return std::string(s.substr(begin, s.find_last_not_of(" \t") - begin + 1));
 }
 
+// "text/csv; charset=utf-8" -> "text/csv".
+std::string essence(std::string_view media_type) {
+  return lower(trim(media_type.substr(0, media_type.find(';'))));
+}
+
 }  // namespace
 
-const char* to_string(ResultFormat format) {
-  switch (format) {
-    case ResultFormat::kJson: return "json";
-    case ResultFormat::kGeoJson: return "geojson";
-    case ResultFormat::kCsv: return "csv";
-    case ResultFormat::kSvg: return "svg";
-  }
-  return "json";
-}
-
-const char* media_type(ResultFormat format) {
-  switch (format) {
-    case ResultFormat::kJson: return "application/json";
-    case ResultFormat::kGeoJson: return "application/geo+json";
-    case ResultFormat::kCsv: return "text/csv; charset=utf-8";
-    case ResultFormat::kSvg: return "image/svg+xml";
-  }
-  return "application/json";
-}
+const char* to_string(const ResultFormat& format) { return format.name(); }
 
 std::optional<ResultFormat> format_from_name(std::string_view name) {
-  for (ResultFormat f :
-       {ResultFormat::kJson, ResultFormat::kGeoJson, ResultFormat::kCsv, ResultFormat::kSvg})
-    if (lower(name) == to_string(f)) return f;
+  if (const api::OutputFormat* format = api::find_output_format(name))
+    return ResultFormat(*format);
   return std::nullopt;
 }
 
 std::optional<ResultFormat> format_from_media_type(std::string_view type) {
-  const std::string t = lower(trim(type));
-  if (t == "application/json" || t == "application/*" || t == "*/*")
-    return ResultFormat::kJson;
-  if (t == "application/geo+json") return ResultFormat::kGeoJson;
-  if (t == "text/csv" || t == "text/*") return ResultFormat::kCsv;
-  if (t == "image/svg+xml" || t == "image/*") return ResultFormat::kSvg;
+  const std::string wanted = essence(type);
+  const std::vector<api::OutputFormat>& formats = api::output_formats();
+  if (wanted == "*/*") return ResultFormat(formats.front());
+  const bool wildcard = wanted.size() > 2 && wanted.compare(wanted.size() - 2, 2, "/*") == 0;
+  for (const api::OutputFormat& format : formats) {
+    const std::string offered = essence(format.media_type);
+    if (wildcard ? offered.compare(0, wanted.size() - 1, wanted, 0, wanted.size() - 1) == 0
+                 : offered == wanted)
+      return ResultFormat(format);
+  }
   return std::nullopt;
 }
 
 std::optional<ResultFormat> negotiate(std::string_view accept) {
-  if (trim(accept).empty()) return ResultFormat::kJson;
+  if (trim(accept).empty()) return ResultFormat(api::output_formats().front());
   struct Choice {
     ResultFormat format;
     double q;
-    std::size_t order;
   };
   std::vector<Choice> choices;
-  std::size_t order = 0;
   std::size_t begin = 0;
   while (begin <= accept.size()) {
     const std::size_t end = std::min(accept.find(',', begin), accept.size());
@@ -132,7 +76,7 @@ std::optional<ResultFormat> negotiate(std::string_view accept) {
         q = std::atof(params.c_str() + at + 2);
     }
     if (const auto f = format_from_media_type(item.substr(0, semicolon)); f && q > 0)
-      choices.push_back({*f, q, order++});
+      choices.push_back({*f, q});
   }
   if (choices.empty()) return std::nullopt;
   std::stable_sort(choices.begin(), choices.end(),
@@ -140,26 +84,24 @@ std::optional<ResultFormat> negotiate(std::string_view accept) {
   return choices.front().format;
 }
 
-bool format_available(ResultFormat format) {
-  switch (format) {
-    case ResultFormat::kJson: return true;
-    case ResultFormat::kGeoJson: return BUOYPLAN_HAS_GEOJSON;
-    case ResultFormat::kCsv: return BUOYPLAN_HAS_CSV;
-    case ResultFormat::kSvg: return BUOYPLAN_HAS_SVG;
-  }
-  return false;
+std::string offered_media_types() {
+  std::string types;
+  for (const api::OutputFormat& format : api::output_formats())
+    types += (types.empty() ? "" : ", ") + essence(format.media_type);
+  return types;
 }
 
-std::optional<RenderedResult> render_result(ResultFormat format, const std::string& plan) {
-  if (format == ResultFormat::kJson) return RenderedResult{plan, media_type(format)};
-  if (!format_available(format)) return std::nullopt;
+RenderedResult render_result(const ResultFormat& format, const std::string& plan) {
+  const std::string media_type = format.format().media_type;
+  // The worker wrote the plan with the json format's own indentation: it is its rendering.
+  if (format.is_plan_document()) return {plan, media_type};
   try {
-    return RenderedResult{renderer_output(format, Json::parse(plan)), media_type(format)};
+    return {format.format().render(Json::parse(plan)), media_type};
   } catch (const api::InvalidInput& e) {
     std::vector<FieldError> errors;
     for (const api::InputError& x : e.errors) errors.push_back({x.pointer, "", x.message});
     throw ProblemError(ProblemCode::kFormatNeedsInput,
-                       std::string(to_string(format)) + " needs: " + e.what(), std::move(errors));
+                       std::string(format.name()) + " needs: " + e.what(), std::move(errors));
   }
 }
 

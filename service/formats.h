@@ -1,34 +1,55 @@
-// The representations of a job's result (GET /v1/jobs/{id}/result): the plan document as
-// JSON, or GeoJSON, CSV or SVG made from it by the renderers of api/. No HTTP here.
+// The representations of a job's result (GET /v1/jobs/{id}/result): the formats of the
+// registry (api/output_formats.h), chosen by name (?format=) or by Accept. No HTTP here.
 #pragma once
 
 #include <optional>
 #include <string>
 #include <string_view>
 
+#include "api/output_formats.h"
+
 namespace buoyplan::service {
 
-enum class ResultFormat { kJson, kGeoJson, kCsv, kSvg };
+// One entry of the registry.
+class ResultFormat {
+ public:
+  explicit ResultFormat(const api::OutputFormat& format) : format_(&format) {}
+  const api::OutputFormat& format() const { return *format_; }
+  const char* name() const { return format_->name; }
+  // True for the plan document itself (the default), which is stored already rendered.
+  bool is_plan_document() const { return format_->render == api::render_plan_json; }
 
-const char* to_string(ResultFormat format);
-const char* media_type(ResultFormat format);
+  // Names of the formats the service has always offered, for code that means one of them.
+  static constexpr std::string_view kJson = "json", kGeoJson = "geojson", kCsv = "csv",
+                                    kSvg = "svg";
+  friend bool operator==(const ResultFormat& a, const ResultFormat& b) {
+    return a.format_ == b.format_;
+  }
+  friend bool operator==(const ResultFormat& a, std::string_view name) {
+    return name == a.name();
+  }
+
+ private:
+  const api::OutputFormat* format_;
+};
+
+const char* to_string(const ResultFormat& format);
 std::optional<ResultFormat> format_from_name(std::string_view name);        // ?format=
 std::optional<ResultFormat> format_from_media_type(std::string_view type);  // Accept
 
-// The format an Accept header asks for, best quality first; json for a missing header or
-// */*; nullopt when nothing acceptable is offered.
+// The format an Accept header asks for, best quality first; the registry's first (json) for
+// a missing header or */*; nullopt when nothing acceptable is offered.
 std::optional<ResultFormat> negotiate(std::string_view accept);
 
-// True when this build has a renderer for the format.
-bool format_available(ResultFormat format);
+// "application/json, application/geo+json, ...": what Accept may ask for, for the 406.
+std::string offered_media_types();
 
 struct RenderedResult {
   std::string body;
   std::string media_type;
 };
-// Renders the plan document (JSON text). nullopt when the format is not available in this
-// build (answered 406). Throws ProblemError format-needs-input when the plan lacks what
-// the format needs (GeoJSON without an origin: pointer /origin).
-std::optional<RenderedResult> render_result(ResultFormat format, const std::string& plan);
+// Renders the plan document (JSON text). Throws ProblemError format-needs-input when the
+// plan lacks what the format needs (e.g. GeoJSON without an origin: pointer /origin).
+RenderedResult render_result(const ResultFormat& format, const std::string& plan);
 
 }  // namespace buoyplan::service

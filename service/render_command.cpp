@@ -2,39 +2,39 @@
 
 #include <fstream>
 #include <iostream>
-#include <iterator>
-#include <sstream>
 
-#include "api/csv.h"
-#include "api/geojson.h"
+#include "api/output_formats.h"
 #include "api/scenario_json.h"
-#include "api/svg.h"
+#include "service/input_file.h"
 
 namespace buoyplan::service {
 namespace {
 
-std::string read_all(const std::string& path, std::istream& in) {
-  if (path == "-") return std::string(std::istreambuf_iterator<char>(in), {});
-  std::ifstream file(path);
-  if (!file) throw std::runtime_error("cannot read " + path);
-  std::ostringstream text;
-  text << file.rdbuf();
-  return text.str();
-}
+constexpr const char* kDefaultFormat = "svg";
 
-std::string render(const nlohmann::json& plan, const std::string& format) {
-  if (format == "svg") return api::render_svg(plan);
-  if (format == "csv") return api::render_csv(plan);
-  if (format == "geojson") return api::render_geojson(plan);
-  if (format == "json") return plan.dump(2) + "\n";
-  throw std::invalid_argument("--format must be svg, csv, geojson or json");
+const api::OutputFormat& format_named(const std::string& name) {
+  if (const api::OutputFormat* format = api::find_output_format(name)) return *format;
+  throw std::invalid_argument("--format must be " + api::output_format_names());
 }
 
 }  // namespace
 
+std::string render_usage() {
+  std::string names, needing_origin;
+  for (const api::OutputFormat& format : api::output_formats()) {
+    names += (names.empty() ? "" : "|") + std::string(format.name);
+    if (format.needs_origin)
+      needing_origin += (needing_origin.empty() ? "" : ", ") + std::string(format.name);
+  }
+  return "  buoyplan render PLAN.json [--format " + names + "] [-o FILE]\n"
+         "      Draws or converts a plan with the service's renderers (default: " +
+         kDefaultFormat + ").\n      Formats that need the scenario's origin {lat, lon}: " +
+         needing_origin + ".\n";
+}
+
 int render_command(const std::vector<std::string>& args, std::istream& in, std::ostream& out,
                    std::ostream& err) {
-  std::string path, format = "svg", output;
+  std::string path, format = kDefaultFormat, output;
   for (std::size_t i = 0; i < args.size(); ++i) {
     const bool takes_value = args[i] == "--format" || args[i] == "-o";
     if (takes_value && i + 1 < args.size()) {
@@ -52,7 +52,8 @@ int render_command(const std::vector<std::string>& args, std::istream& in, std::
     return 2;
   }
   try {
-    const std::string text = render(api::parse_json_text(read_all(path, in)), format);
+    const api::OutputFormat& renderer = format_named(format);
+    const std::string text = renderer.render(api::parse_json_text(read_input_file(path, in)));
     if (output.empty()) {
       out << text;
     } else {
@@ -61,7 +62,8 @@ int render_command(const std::vector<std::string>& args, std::istream& in, std::
     }
     return 0;
   } catch (const api::InvalidInput& e) {
-    for (const api::InputError& x : e.errors) err << "error: " << path << ": " << x.pointer << ": " << x.message << "\n";
+    for (const api::InputError& x : e.errors)
+      err << "error: " << path << ": " << x.pointer << ": " << x.message << "\n";
   } catch (const std::exception& e) {
     err << "error: " << e.what() << "\n";
   }

@@ -1,5 +1,5 @@
-// `buoyplan render PLAN.json [--format svg|csv|geojson|json] [-o FILE]`: a plan file in the
-// formats the service serves, through the same api renderers.
+// `buoyplan render PLAN.json [--format NAME] [-o FILE]`: a plan file in any format of the
+// registry (api/output_formats.h), through the same renderers as the service.
 #pragma once
 
 #include <iosfwd>
@@ -11,5 +11,8 @@ namespace buoyplan::service {
 // Returns the exit code (0 rendered, 2 bad input). Throws nothing.
 int render_command(const std::vector<std::string>& args, std::istream& in, std::ostream& out,
                    std::ostream& err);
+
+// The command's lines of `buoyplan --help`, with every format of the registry.
+std::string render_usage();
 
 }  // namespace buoyplan::service

@@ -478,12 +478,12 @@ struct HttpServer::Impl {
     send_json(res, is_terminal(job.state) ? 200 : 202, job_json(job));
   }
 
-  // GET /v1/jobs/{id}/result?format=json|geojson|csv|svg (or Accept)
+  // GET /v1/jobs/{id}/result?format=NAME (or Accept): the formats of api/output_formats.h
   void result(const Request& req, Response& res) {
     std::optional<ResultFormat> format;
     if (req.has_param("format")) {
       format = format_from_name(req.get_param_value("format"));
-      if (!format) throw bad_parameter("format", "must be json, geojson, csv or svg");
+      if (!format) throw bad_parameter("format", "must be " + api::output_format_names());
     }
     const JobRecord job = find_job(req.matches[1]);
     if (!is_terminal(job.state))
@@ -497,20 +497,14 @@ struct HttpServer::Impl {
     if (!format) format = negotiate(req.get_header_value("Accept"));
     if (!format)
       throw ProblemError(ProblemCode::kNotAcceptable,
-                         "Accept offers none of application/json, application/geo+json, "
-                         "text/csv, image/svg+xml");
-    const std::optional<RenderedResult> rendered = render_result(*format, *job.result);
-    if (!rendered)
-      throw ProblemError(ProblemCode::kNotAcceptable,
-                         std::string("the ") + to_string(*format) +
-                             " format is not available in this build");
+                         "Accept offers none of " + offered_media_types());
+    const RenderedResult rendered = render_result(*format, *job.result);
     res.set_header("Vary", "Accept");
-    if (*format == ResultFormat::kCsv || *format == ResultFormat::kSvg ||
-        *format == ResultFormat::kGeoJson)
-      res.set_header("Content-Disposition",
-                     "inline; filename=\"" + job.id + "." + to_string(*format) + "\"");
+    if (!format->is_plan_document())
+      res.set_header("Content-Disposition", "inline; filename=\"" + job.id + "." +
+                                                format->format().extension + "\"");
     res.status = 200;
-    res.set_content(rendered->body, rendered->media_type.c_str());
+    res.set_content(rendered.body, rendered.media_type.c_str());
   }
 
   // POST /v1/evaluate

@@ -129,5 +129,19 @@ json.dump(p, open(sys.argv[2], 'w'))" "$work/plan.json" "$work/typed.json" 2>"$w
 run "$bin" check "$example" "$work/typed.json"
 expect "check of a broken plan names its pointer" 2 "/trajectory/3/vx"
 
+# --- render: the formats of the registry ------------------------------------------------
+run "$bin" render "$work/plan.json" --format csv -o "$work/plan.csv"
+expect "render --format csv exits 0" 0
+head -1 "$work/plan.csv" | grep -q '^t,x,y,' && pass "render writes the csv header" ||
+  fail "render writes the csv header"
+run "$bin" render "$work/plan.json" --format pdf
+expect "render of an unknown format lists the registry's" 2 \
+  "--format must be json, geojson, csv or svg"
+run "$bin" render "$work/plan.json" --format geojson
+expect "geojson of a plan without origin names /origin" 2 "/origin"
+run "$bin" --help
+grep -qF -- "--format json|geojson|csv|svg" "$work/out" && pass "--help lists every format" ||
+  fail "--help lists every format"
+
 echo "$passed passed, $failed failed"
 [ "$failed" -eq 0 ]

@@ -5,12 +5,15 @@
 
 #include <cmath>
 #include <cstddef>
+#include <fstream>
+#include <iterator>
 #include <string>
 #include <vector>
 
 #include "api/csv.h"
 #include "api/geo.h"
 #include "api/geojson.h"
+#include "api/output_formats.h"
 #include "api/plan_json.h"
 #include "api/scenario_json.h"
 #include "api/svg.h"
@@ -50,6 +53,11 @@ std::vector<std::string> split(const std::string& text, const std::string& separ
     parts.push_back(text.substr(begin, end - begin));
   parts.push_back(text.substr(begin));
   return parts;
+}
+
+// "text/csv; charset=utf-8" -> "text/csv".
+std::string essence_of(const std::string& media_type) {
+  return media_type.substr(0, media_type.find(';'));
 }
 
 using buoyplan::testing::contains;
@@ -338,4 +346,54 @@ TEST_CASE("render: svg of an empty or partial plan is still well-formed") {
   plan["schedule"] = Json::array();
   plan["energy_J"] = nullptr;
   CHECK(xml_problem(buoyplan::api::render_svg(plan)) == "");
+}
+
+// ---------------------------------------------------------------------------------------
+// The registry of formats.
+
+TEST_CASE("render: every format of the registry is found by name and renders the plan") {
+  const auto& formats = buoyplan::api::output_formats();
+  REQUIRE(!formats.empty());
+  CHECK(std::string(formats.front().name) == "json");
+  for (const buoyplan::api::OutputFormat& format : formats) {
+    CAPTURE(format.name);
+    CHECK(buoyplan::api::find_output_format(format.name) == &format);
+    CHECK(std::string(format.media_type).find('/') != std::string::npos);
+    CHECK(!std::string(format.extension).empty());
+    CHECK(!format.render(small_plan()).empty());
+  }
+  CHECK(buoyplan::api::find_output_format("GeoJSON") ==
+        buoyplan::api::find_output_format("geojson"));
+  CHECK(buoyplan::api::find_output_format("pdf") == nullptr);
+}
+
+TEST_CASE("render: a format that needs an origin refuses a plan without one at /origin") {
+  Json plan = small_plan();
+  plan.erase("origin");
+  for (const buoyplan::api::OutputFormat& format : buoyplan::api::output_formats()) {
+    CAPTURE(format.name);
+    if (!format.needs_origin) {
+      CHECK_NOTHROW(format.render(plan));
+      continue;
+    }
+    try {
+      format.render(plan);
+      FAIL("rendered without an origin");
+    } catch (const InvalidInput& e) {
+      REQUIRE(e.errors.size() == 1);
+      CHECK(e.errors[0].pointer == "/origin");
+    }
+  }
+}
+
+TEST_CASE("render: openapi.yaml offers exactly the registry's formats") {
+  std::ifstream file(std::string(BUOYPLAN_SOURCE_DIR) + "/openapi.yaml");
+  const std::string spec{std::istreambuf_iterator<char>(file), std::istreambuf_iterator<char>()};
+  std::string names;
+  for (const buoyplan::api::OutputFormat& format : buoyplan::api::output_formats()) {
+    names += (names.empty() ? "" : ", ") + std::string(format.name);
+    CHECK_MESSAGE(spec.find(essence_of(format.media_type) + ":") != std::string::npos,
+                  format.media_type, " is a response of /result");
+  }
+  CHECK(spec.find("enum: [" + names + "]") != std::string::npos);
 }

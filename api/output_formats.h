@@ -1,0 +1,37 @@
+// The registry of a plan's output formats: one entry per format, read by everything that
+// offers formats (the CLI's `buoyplan render --format` and its --help, the service's
+// GET /v1/jobs/{id}/result with ?format= and Accept, its 406 and 422 answers). Adding a
+// format is one renderer in api/ and one entry in output_formats.cpp. No HTTP here.
+#pragma once
+
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace buoyplan::api {
+
+struct OutputFormat {
+  const char* name;        // ?format=, --format
+  const char* media_type;  // Content-Type; Accept matches its type/subtype
+  const char* extension;   // of a file holding it, without the dot
+  bool needs_origin;       // without the plan's "origin" the renderer throws at /origin
+  // Throws InvalidInput naming the field when the plan lacks what the format needs.
+  std::string (*render)(const nlohmann::json& plan);
+};
+
+// In the order offered: the first is the default and answers */*; a wildcard "type/*"
+// picks the first entry of that type.
+const std::vector<OutputFormat>& output_formats();
+
+// The entry of that name (case-insensitive); nullptr when there is none.
+const OutputFormat* find_output_format(std::string_view name);
+
+// "json, geojson, csv or svg": every name, for messages.
+std::string output_format_names();
+
+// The plan document itself, indented: the "json" format.
+std::string render_plan_json(const nlohmann::json& plan);
+
+}  // namespace buoyplan::api
