@@ -1,10 +1,10 @@
 #include "api/csv.h"
 
-#include <charconv>
 #include <cmath>
 #include <vector>
 
 #include "api/plan_view.h"
+#include "api/text.h"
 
 namespace buoyplan::api {
 namespace {
@@ -17,14 +17,6 @@ std::string csv_field(const std::string& text) {
   std::string quoted = "\"";
   for (char c : text) quoted += c == '"' ? std::string("\"\"") : std::string(1, c);
   return quoted + "\"";
-}
-
-// The shortest text that reads back as x; "" for NaN.
-std::string number_field(double x) {
-  if (!std::isfinite(x)) return "";
-  char buffer[32];
-  const auto result = std::to_chars(buffer, buffer + sizeof buffer, x);
-  return std::string(buffer, result.ptr);
 }
 
 double at_or_nan(const std::vector<double>& xs, std::size_t i) {
@@ -49,10 +41,10 @@ std::vector<std::string> slot_row(const PlanLeg& leg, std::size_t n, std::size_t
   const PlanPoint& p = leg.points[n];
   std::vector<std::string> fields;
   for (double x : {p.t, p.x, p.y, p.vx, p.vy, p.airspeed(), p.ax, p.ay, at_or_nan(leg.power_W, n)})
-    fields.push_back(number_field(x));
+    fields.push_back(shortest_number(x));
   const std::vector<double> no_row;
   const std::vector<double>& tau = n < leg.tau_s.size() ? leg.tau_s[n] : no_row;
-  for (std::size_t k = 0; k < num_buoys; ++k) fields.push_back(number_field(at_or_nan(tau, k)));
+  for (std::size_t k = 0; k < num_buoys; ++k) fields.push_back(shortest_number(at_or_nan(tau, k)));
   return fields;
 }
 

@@ -2,19 +2,16 @@
 
 #include <cmath>
 
-#include "api/geo.h"
+#include "api/geo_output.h"
 #include "api/plan_json.h"
 #include "api/plan_view.h"
 
 namespace buoyplan::api {
 namespace {
 
-// 1e-7 degree is about 1 cm: RFC 7946 11.2 asks for no more precision than is meaningful.
-double round_degrees(double degrees) { return std::round(degrees * 1e7) / 1e7; }
-
 Json lon_lat(const GeoFrame& frame, double x, double y) {
-  const LatLon p = frame.to_geo(Vec2(x, y));
-  return Json::array({round_degrees(p.lon), round_degrees(p.lat)});
+  const LatLon p = output_lat_lon(frame, Vec2(x, y));
+  return Json::array({p.lon, p.lat});
 }
 
 Json feature(Json geometry, Json properties) {
@@ -54,10 +51,7 @@ Json buoy_feature(const GeoFrame& frame, const PlanBuoy& buoy) {
 
 std::string render_geojson(const Json& plan) {
   const PlanView view = read_plan_view(plan);
-  if (!view.origin)
-    throw InvalidInput(
-        std::vector<InputError>{{"/origin", "geojson needs the scenario's origin {lat, lon}"}});
-  const GeoFrame frame(*view.origin);
+  const GeoFrame frame = plan_frame(view, "geojson");
   Json features = Json::array();
   for (std::size_t leg = 0; leg < view.legs.size(); ++leg)
     features.push_back(leg_feature(frame, view, leg));

@@ -4,18 +4,45 @@
 
 #include "api/csv.h"
 #include "api/geojson.h"
+#include "api/kml.h"
+#include "api/mavlink_wpl.h"
+#include "api/qgc_plan.h"
 #include "api/svg.h"
 
 namespace buoyplan::api {
 
+namespace {
+
+// A format that reads no options and reports no waypoints.
+template <std::string (*render)(const nlohmann::json&)>
+Rendering text_only(const nlohmann::json& plan, const WaypointOptions&) {
+  return {render(plan), std::nullopt};
+}
+
+template <std::string (*render)(const nlohmann::json&, const WaypointOptions&,
+                                WaypointReport*)>
+Rendering with_waypoints(const nlohmann::json& plan, const WaypointOptions& options) {
+  WaypointReport report;
+  std::string body = render(plan, options, &report);
+  return {std::move(body), report};
+}
+
+// The plan document itself, indented as the CLI and the workers write it.
 std::string render_plan_json(const nlohmann::json& plan) { return plan.dump(2) + "\n"; }
+
+}  // namespace
 
 const std::vector<OutputFormat>& output_formats() {
   static const std::vector<OutputFormat> formats = {
-      {"json", "application/json", "json", false, render_plan_json},
-      {"geojson", "application/geo+json", "geojson", true, render_geojson},
-      {"csv", "text/csv; charset=utf-8", "csv", false, render_csv},
-      {"svg", "image/svg+xml", "svg", false, render_svg},
+      {"json", "application/json", "json", false, text_only<render_plan_json>},
+      {"geojson", "application/geo+json", "geojson", true, text_only<render_geojson>},
+      {"csv", "text/csv; charset=utf-8", "csv", false, text_only<render_csv>},
+      {"svg", "image/svg+xml", "svg", false, text_only<render_svg>},
+      {"qgc-plan", "application/vnd.qgroundcontrol.plan+json", "plan", true,
+       with_waypoints<render_qgc_plan>},
+      {"mavlink-wpl", "text/plain; charset=utf-8", "waypoints", true,
+       with_waypoints<render_mavlink_wpl>},
+      {"kml", "application/vnd.google-earth.kml+xml", "kml", true, text_only<render_kml>},
   };
   return formats;
 }

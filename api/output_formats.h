@@ -4,25 +4,34 @@
 // format is one renderer in api/ and one entry in output_formats.cpp. No HTTP here.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
+#include "api/waypoint_options.h"
+
 namespace buoyplan::api {
+
+struct Rendering {
+  std::string body;
+  std::optional<WaypointReport> waypoints;  // formats that decimate the trajectory
+};
 
 struct OutputFormat {
   const char* name;        // ?format=, --format
   const char* media_type;  // Content-Type; Accept matches its type/subtype
   const char* extension;   // of a file holding it, without the dot
   bool needs_origin;       // without the plan's "origin" the renderer throws at /origin
-  // Throws InvalidInput naming the field when the plan lacks what the format needs.
-  std::string (*render)(const nlohmann::json& plan);
+  // Throws InvalidInput naming the field when the plan lacks what the format needs. Only
+  // the waypoint formats read the options.
+  Rendering (*render)(const nlohmann::json& plan, const WaypointOptions& options);
 };
 
-// In the order offered: the first is the default and answers */*; a wildcard "type/*"
-// picks the first entry of that type.
+// In the order offered: the first ("json", the plan document itself) is the default and
+// answers */*; a wildcard "type/*" picks the first entry of that type.
 const std::vector<OutputFormat>& output_formats();
 
 // The entry of that name (case-insensitive); nullptr when there is none.
@@ -30,8 +39,5 @@ const OutputFormat* find_output_format(std::string_view name);
 
 // "json, geojson, csv or svg": every name, for messages.
 std::string output_format_names();
-
-// The plan document itself, indented: the "json" format.
-std::string render_plan_json(const nlohmann::json& plan);
 
 }  // namespace buoyplan::api

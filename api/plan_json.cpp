@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstddef>
 
+#include "api/airframe.h"
 #include "api/scenario_json.h"
 #include "solver/evaluate.h"
 
@@ -224,6 +225,7 @@ Json plan_to_json(const Plan& plan, const Scenario& scenario,
   out["benchmark"] = benchmark_json(plan.benchmark);
   out["solver"] = summary_json(plan.summary);
   out["params"] = params_json(plan.params);
+  out["warnings"] = airframe_warnings(plan.params);
   out["wind"] = {{"velocity", vec2_json(scenario.wind)}};
   out["mission"] = mission_json(scenario);
   out["energy_J"] = number_or_null(plan.energy_J);  // the whole mission

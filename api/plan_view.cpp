@@ -148,6 +148,9 @@ PlanView read_plan_view(const Json& plan) {
     view.benchmark_energy_J = number_member(member(root, "benchmark"), "energy_J");
     assign_if(r.integer(member(root, "laps"), kAtLeastOne), view.laps);
     view.wind = r.vec2(member(member(root, "wind"), "velocity")).value_or(Vec2::Zero());
+    for (const ParameterField& field : parameter_fields())
+      assign_if(r.number(member(member(root, "params"), field.name), field.range),
+                view.params.*field.member);
     view.buoys = read_buoys(r, root);
     view.legs = read_legs(r, root, view.buoys);
     view.origin = read_lat_lon(r, member(root, "origin"));

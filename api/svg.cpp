@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "api/plan_view.h"
+#include "api/text.h"
 
 namespace buoyplan::api {
 namespace {
@@ -42,23 +43,6 @@ std::string label(double x, int decimals) {
   if (s[0] == '-') s = s.find_first_not_of("-0.") == std::string::npos ? s.substr(1)
                                                                        : "\u2212" + s.substr(1);
   return s;
-}
-
-// Text content or attribute value; control characters, invalid in XML 1.0, become '?'.
-std::string escape_xml(const std::string& text) {
-  std::string out;
-  for (char c : text) {
-    switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      case '\'': out += "&apos;"; break;
-      default:
-        out += static_cast<unsigned char>(c) < 0x20 && c != '\t' && c != '\n' ? '?' : c;
-    }
-  }
-  return out;
 }
 
 // ---------------------------------------------------------------------------------------

@@ -91,12 +91,14 @@ std::string offered_media_types() {
   return types;
 }
 
-RenderedResult render_result(const ResultFormat& format, const std::string& plan) {
+RenderedResult render_result(const ResultFormat& format, const std::string& plan,
+                             const api::WaypointOptions& options) {
   const std::string media_type = format.format().media_type;
   // The worker wrote the plan with the json format's own indentation: it is its rendering.
-  if (format.is_plan_document()) return {plan, media_type};
+  if (format.is_plan_document()) return {plan, media_type, std::nullopt};
   try {
-    return {format.format().render(Json::parse(plan)), media_type};
+    api::Rendering rendering = format.format().render(Json::parse(plan), options);
+    return {std::move(rendering.body), media_type, rendering.waypoints};
   } catch (const api::InvalidInput& e) {
     std::vector<FieldError> errors;
     for (const api::InputError& x : e.errors) errors.push_back({x.pointer, "", x.message});

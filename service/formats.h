@@ -17,7 +17,7 @@ class ResultFormat {
   const api::OutputFormat& format() const { return *format_; }
   const char* name() const { return format_->name; }
   // True for the plan document itself (the default), which is stored already rendered.
-  bool is_plan_document() const { return format_->render == api::render_plan_json; }
+  bool is_plan_document() const { return format_ == &api::output_formats().front(); }
 
   // Names of the formats the service has always offered, for code that means one of them.
   static constexpr std::string_view kJson = "json", kGeoJson = "geojson", kCsv = "csv",
@@ -47,9 +47,11 @@ std::string offered_media_types();
 struct RenderedResult {
   std::string body;
   std::string media_type;
+  std::optional<api::WaypointReport> waypoints;  // of qgc-plan and mavlink-wpl
 };
 // Renders the plan document (JSON text). Throws ProblemError format-needs-input when the
 // plan lacks what the format needs (e.g. GeoJSON without an origin: pointer /origin).
-RenderedResult render_result(const ResultFormat& format, const std::string& plan);
+RenderedResult render_result(const ResultFormat& format, const std::string& plan,
+                             const api::WaypointOptions& options = {});
 
 }  // namespace buoyplan::service

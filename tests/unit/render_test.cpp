@@ -360,7 +360,7 @@ TEST_CASE("render: every format of the registry is found by name and renders the
     CHECK(buoyplan::api::find_output_format(format.name) == &format);
     CHECK(std::string(format.media_type).find('/') != std::string::npos);
     CHECK(!std::string(format.extension).empty());
-    CHECK(!format.render(small_plan()).empty());
+    CHECK(!format.render(small_plan(), {}).body.empty());
   }
   CHECK(buoyplan::api::find_output_format("GeoJSON") ==
         buoyplan::api::find_output_format("geojson"));
@@ -373,11 +373,11 @@ TEST_CASE("render: a format that needs an origin refuses a plan without one at /
   for (const buoyplan::api::OutputFormat& format : buoyplan::api::output_formats()) {
     CAPTURE(format.name);
     if (!format.needs_origin) {
-      CHECK_NOTHROW(format.render(plan));
+      CHECK_NOTHROW(format.render(plan, {}));
       continue;
     }
     try {
-      format.render(plan);
+      format.render(plan, {});
       FAIL("rendered without an origin");
     } catch (const InvalidInput& e) {
       REQUIRE(e.errors.size() == 1);

@@ -1,0 +1,17 @@
+// A plan as a KML 2.2 document (Google Earth): the flight path as one LineString per leg,
+// relativeToGround at the plan's altitude H (a lap drawn once, its name giving how often it
+// is flown), the buoys as Placemarks with their data, and the plan's status, energy and
+// warnings in the document's description. Positions from the plan's origin (geo_output.h).
+// No HTTP here.
+#pragma once
+
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+namespace buoyplan::api {
+
+// Throws InvalidInput at /origin without an origin, or naming what else it lacks.
+std::string render_kml(const nlohmann::json& plan);
+
+}  // namespace buoyplan::api

@@ -1,0 +1,25 @@
+// What the waypoint formats (qgc-plan, mavlink-wpl) are asked for and what they report:
+// plain data, free of Eigen, so that the service's HTTP code may include it. No HTTP here.
+#pragma once
+
+#include <string>
+
+namespace buoyplan::api {
+
+struct WaypointOptions {
+  double tolerance_m = 5.0;     // largest distance of the planned track from the segments
+  double speed_step_mps = 1.0;  // largest gap between commanded and planned airspeed
+  // Names the first bad field (as the query parameter is named) in *error.
+  bool IsValid(std::string* error) const;
+};
+
+// What the files and the service's headers report about the waypoints.
+struct WaypointReport {
+  double tolerance_m = 0;
+  double speed_step_mps = 0;
+  double max_deviation_m = 0;  // measured: the planned track from the segments
+  double min_spacing_m = 0;    // the shortest segment but a leg's last one
+  int waypoints = 0;           // NAV_WAYPOINT items in the file
+};
+
+}  // namespace buoyplan::api

@@ -1,0 +1,171 @@
+#include "api/waypoints.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "api/scenario_json.h"
+
+namespace buoyplan::api {
+namespace {
+
+constexpr std::size_t kSamplesPerSlot = 4;
+constexpr double kLargestToleranceM = 10000.0, kLargestSpeedStepMps = 100.0;
+
+struct Sample {
+  Vec2 q;
+  double airspeed;
+};
+
+bool finite(const PlanPoint& p) {
+  return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.vx) && std::isfinite(p.vy);
+}
+
+// Point n of the leg is samples[n * kSamplesPerSlot]. A slot without a finite acceleration
+// is taken as a straight line at its start's airspeed.
+std::vector<Sample> track_samples(const PlanLeg& leg, const Vec2& wind) {
+  std::vector<Sample> samples;
+  for (std::size_t n = 0; n < leg.points.size(); ++n) {
+    const PlanPoint& p = leg.points[n];
+    if (!finite(p))
+      throw InvalidInput(std::vector<InputError>{
+          {"/trajectory", leg.kind + " point " + std::to_string(n) +
+                              " has no finite position and airspeed: it cannot be flown"}});
+    const Vec2 q(p.x, p.y), v(p.vx, p.vy);
+    if (n + 1 == leg.points.size()) {
+      samples.push_back({q, v.norm()});
+      break;
+    }
+    const PlanPoint& next = leg.points[n + 1];
+    const bool accelerates = std::isfinite(p.ax) && std::isfinite(p.ay);
+    const Vec2 a = accelerates ? Vec2(p.ax, p.ay) : Vec2::Zero();
+    for (std::size_t k = 0; k < kSamplesPerSlot; ++k) {
+      const double f = static_cast<double>(k) / kSamplesPerSlot, t = f * leg.slot_s;
+      const Vec2 along = accelerates ? Vec2(q + (v + wind) * t + 0.5 * a * t * t)
+                                     : Vec2(q + f * (Vec2(next.x, next.y) - q));
+      samples.push_back({along, (v + a * t).norm()});
+    }
+  }
+  return samples;
+}
+
+double distance_to_segment(const Vec2& p, const Vec2& a, const Vec2& b) {
+  const Vec2 ab = b - a;
+  const double length2 = ab.squaredNorm();
+  const double f = length2 > 0 ? std::clamp((p - a).dot(ab) / length2, 0.0, 1.0) : 0.0;
+  return (p - (a + f * ab)).norm();
+}
+
+// The largest distance of samples [from, to] from the segment between the two.
+double deviation(const std::vector<Sample>& s, std::size_t from, std::size_t to) {
+  double worst = 0;
+  for (std::size_t i = from + 1; i < to; ++i)
+    worst = std::max(worst, distance_to_segment(s[i].q, s[from].q, s[to].q));
+  return worst;
+}
+
+// The airspeed that one segment is flown at: the one in force while every planned airspeed
+// is within the step of it, else the middle of their range, if that is within the step.
+std::optional<double> commanded_speed(double lowest, double highest, std::optional<double> held,
+                                      double step) {
+  if (held && highest - *held <= step && *held - lowest <= step) return held;
+  if (highest - lowest <= 2 * step) return 0.5 * (lowest + highest);
+  return std::nullopt;
+}
+
+// Shortest spacing for a segment over points [from, to]: the chord that the tightest turn
+// within the tolerance needs, at the slowest ground speed on the way (the tightest turn).
+double spacing_bound(const PlanLeg& leg, std::size_t from, std::size_t to, const Vec2& wind,
+                     double a_max, double tolerance) {
+  double ground_speed = std::numeric_limits<double>::infinity();
+  for (std::size_t n = from; n <= to; ++n)
+    ground_speed = std::min(ground_speed, (Vec2(leg.points[n].vx, leg.points[n].vy) + wind).norm());
+  const double radius = ground_speed * ground_speed / a_max;
+  const double sagitta = std::min(tolerance, radius);
+  return 2 * std::sqrt(std::max(0.0, 2 * radius * sagitta - sagitta * sagitta));
+}
+
+struct Segment {
+  std::size_t end;
+  double speed;
+};
+
+// From point `from`, the farthest next waypoint that keeps the tolerance and one speed.
+Segment longest_segment(const std::vector<Sample>& s, std::size_t from, std::size_t last,
+                        std::optional<double> held, const WaypointOptions& o) {
+  const std::size_t k = kSamplesPerSlot;
+  double lowest = s[from * k].airspeed, highest = lowest;
+  Segment best{from + 1, 0};
+  for (std::size_t to = from + 1; to <= last; ++to) {
+    for (std::size_t i = (to - 1) * k + 1; i <= to * k; ++i) {
+      lowest = std::min(lowest, s[i].airspeed);
+      highest = std::max(highest, s[i].airspeed);
+    }
+    const std::optional<double> speed = commanded_speed(lowest, highest, held, o.speed_step_mps);
+    const bool fits = speed && deviation(s, from * k, to * k) <= o.tolerance_m;
+    if (!fits && to > from + 1) break;
+    best = {to, speed ? *speed : 0.5 * (lowest + highest)};
+  }
+  return best;
+}
+
+// The commanded speed of samples [from, to]: as longest_segment chose, for a forced end.
+double speed_over(const std::vector<Sample>& s, std::size_t from, std::size_t to,
+                  std::optional<double> held, double step) {
+  double lowest = s[from].airspeed, highest = lowest;
+  for (std::size_t i = from; i <= to; ++i) {
+    lowest = std::min(lowest, s[i].airspeed);
+    highest = std::max(highest, s[i].airspeed);
+  }
+  return commanded_speed(lowest, highest, held, step).value_or(0.5 * (lowest + highest));
+}
+
+}  // namespace
+
+bool WaypointOptions::IsValid(std::string* error) const {
+  if (!(tolerance_m > 0 && tolerance_m <= kLargestToleranceM)) {
+    *error = "tolerance_m must be a number of metres in (0, 10000]";
+    return false;
+  }
+  if (!(speed_step_mps > 0 && speed_step_mps <= kLargestSpeedStepMps)) {
+    *error = "speed_step_mps must be a number of m/s in (0, 100]";
+    return false;
+  }
+  return true;
+}
+
+LegWaypoints leg_waypoints(const PlanLeg& leg, const Vec2& wind, double a_max,
+                           const WaypointOptions& options,
+                           std::optional<double> speed_in_force) {
+  LegWaypoints out;
+  if (leg.points.empty()) return out;
+  const std::vector<Sample> s = track_samples(leg, wind);
+  const std::size_t last = leg.points.size() - 1, k = kSamplesPerSlot;
+  out.points.push_back(0);
+  out.min_spacing_m = std::numeric_limits<double>::infinity();
+  std::optional<double> held = speed_in_force;
+  for (std::size_t from = 0; from < last;) {
+    Segment segment = longest_segment(s, from, last, held, options);
+    const std::size_t chosen = segment.end;
+    // Waypoints are slot points: the bound holds to within the next slot's length.
+    const auto too_short = [&](std::size_t end) {
+      const double next_slot = (s[(end + 1) * k].q - s[end * k].q).norm();
+      return (s[end * k].q - s[from * k].q).norm() + next_slot <
+             spacing_bound(leg, from, end, wind, a_max, options.tolerance_m);
+    };
+    while (segment.end < last && too_short(segment.end)) ++segment.end;
+    if (segment.end != chosen)
+      segment.speed = speed_over(s, from * k, segment.end * k, held, options.speed_step_mps);
+    const double length = (s[segment.end * k].q - s[from * k].q).norm();
+    if (segment.end < last) out.min_spacing_m = std::min(out.min_spacing_m, length);
+    out.max_deviation_m = std::max(out.max_deviation_m, deviation(s, from * k, segment.end * k));
+    out.points.push_back(segment.end);
+    out.speed_mps.push_back(segment.speed);
+    held = segment.speed;
+    from = segment.end;
+  }
+  if (!std::isfinite(out.min_spacing_m)) out.min_spacing_m = 0;
+  return out;
+}
+
+}  // namespace buoyplan::api

@@ -1,0 +1,42 @@
+// Waypoints from a dense trajectory: the fewest points of a leg (a subset of its slot
+// points, first and last kept) such that
+// - the straight segments between them stay within a tolerance of the planned track (the
+//   track between slot points is the plan's own motion, q + (v + w) t + a t^2 / 2, sampled
+//   every slot / 4; distance is to the segment; since the track runs from one end of a
+//   segment to the other inside that band, the segment stays as close to the track);
+// - each segment can be flown at one commanded airspeed that stays within the speed step of
+//   every planned airspeed along it (a new command only where the plan departs from the
+//   current one by more than the step);
+// - no two waypoints are closer than the chord a turn at the airframe's limit needs to stay
+//   within the tolerance: radius R = v_g^2 / a_max at the planned ground speed v_g, chord
+//   2 sqrt(2 R tol - tol^2). The plan never turns tighter (its acceleration is at most
+//   a_max), so closer waypoints would only ask for sharper turns than the airframe flies.
+//   Only a leg's last segment may be shorter. Where the bound forces a longer segment than
+//   the tolerance allows, the deviation measured says so.
+// Greedy: from each waypoint, the farthest next one that satisfies all three. No HTTP here.
+#pragma once
+
+#include <cstddef>
+#include <optional>
+#include <vector>
+
+#include "api/plan_view.h"
+#include "api/waypoint_options.h"
+
+namespace buoyplan::api {
+
+struct LegWaypoints {
+  std::vector<std::size_t> points;  // indices into the leg's points, ascending
+  std::vector<double> speed_mps;    // commanded airspeed of segment s: points[s] -> [s + 1]
+  double max_deviation_m = 0;       // measured, over every segment
+  double min_spacing_m = 0;         // the shortest segment but a leg's last one
+};
+
+// The leg's waypoints. speed_in_force is the airspeed already commanded when the leg starts
+// (kept while it fits); nullopt makes the first segment command its own. Throws
+// InvalidInput when the leg has a point with a non-finite position or velocity.
+LegWaypoints leg_waypoints(const PlanLeg& leg, const Vec2& wind, double a_max,
+                           const WaypointOptions& options,
+                           std::optional<double> speed_in_force);
+
+}  // namespace buoyplan::api
