@@ -6,7 +6,8 @@ info:
   description: |
     Submit a scenario (buoys, wind, mission, parameters) as an asynchronous job, follow it
     (poll, long-poll with `?wait=`, or Server-Sent Events), and fetch the plan as JSON,
-    GeoJSON, CSV or SVG. `POST /v1/evaluate` judges any trajectory and schedule against a
+    GeoJSON, CSV, SVG, or as a mission to fly: a QGroundControl `.plan`, a MAVLink
+    `QGC WPL 110` waypoint file, or KML for Google Earth. `POST /v1/evaluate` judges any trajectory and schedule against a
     scenario with the same evaluator the solver uses.
 
     Units are SI (metres, seconds, m/s, joules, bits); positions are `[x, y]` metres in a
@@ -185,20 +186,46 @@ paths:
     get:
       tags: [jobs]
       operationId: getJobResult
-      summary: The plan, as JSON, GeoJSON, CSV or SVG
+      summary: The plan, as JSON, GeoJSON, CSV, SVG, a QGC .plan, a WPL mission or KML
       description: |
         The plan document of a finished job (a failed or cancelled job has one when the
         solver got as far: its `status` says why). The format is chosen by `?format=`, else
         by `Accept` (`application/json`, `application/geo+json`, `text/csv`,
-        `image/svg+xml`); JSON by default. `409` while the job is unfinished. GeoJSON needs
-        geographic input: without an `origin` in the scenario the answer is `422` naming
-        `/origin`.
+        `image/svg+xml`, `application/vnd.qgroundcontrol.plan+json`, `text/plain`,
+        `application/vnd.google-earth.kml+xml`); JSON by default. `409` while the job is
+        unfinished. GeoJSON, `qgc-plan`, `mavlink-wpl` and `kml` need geographic input:
+        without an `origin` in the scenario the answer is `422` naming `/origin`; CSV gains
+        `lat` and `lon` columns with one.
+
+        `qgc-plan` and `mavlink-wpl` are waypoint missions for a fixed wing: waypoints at
+        the plan's altitude chosen so that the straight segments between them stay within
+        `tolerance_m` of the planned track, an airspeed command (MAV_CMD_DO_CHANGE_SPEED)
+        wherever the planned airspeed departs from the commanded one by more than
+        `speed_step_mps`, laps as one lap and MAV_CMD_DO_JUMP repeated laps - 1 times. The
+        `X-Waypoint-*` headers report the tolerance, the largest deviation measured and the
+        number of waypoints (docs/service.md, "Formats").
       parameters:
         - name: format
           in: query
           schema:
             type: string
-            enum: [json, geojson, csv, svg]
+            enum: [json, geojson, csv, svg, qgc-plan, mavlink-wpl, kml]
+        - name: tolerance_m
+          in: query
+          description: Waypoint formats; the largest distance of the planned track from the
+            waypoints' segments, metres (default 5).
+          schema:
+            type: number
+            exclusiveMinimum: 0
+            maximum: 10000
+        - name: speed_step_mps
+          in: query
+          description: Waypoint formats; the largest gap between the commanded and the
+            planned airspeed, m/s (default 1).
+          schema:
+            type: number
+            exclusiveMinimum: 0
+            maximum: 100
       responses:
         '200':
           description: The plan.
@@ -206,6 +233,19 @@ paths:
             Vary:
               schema:
                 type: string
+            X-Waypoint-Tolerance-M:
+              description: Waypoint formats; the tolerance asked for, metres.
+              schema:
+                type: number
+            X-Waypoint-Max-Deviation-M:
+              description: Waypoint formats; the largest distance measured between the
+                planned track and the waypoints' segments, metres.
+              schema:
+                type: number
+            X-Waypoint-Count:
+              description: Waypoint formats; the NAV_WAYPOINT items in the mission.
+              schema:
+                type: integer
           content:
             application/json:
               schema:
@@ -221,6 +261,20 @@ paths:
               schema:
                 type: string
                 description: The trajectory coloured by airspeed, buoys, wind, schedule.
+            application/vnd.qgroundcontrol.plan+json:
+              schema:
+                type: object
+                description: A QGroundControl plan file (fileType Plan, version 1); its
+                  top-level `buoyplan` object holds the comments.
+                required: [fileType, version, groundStation, mission]
+            text/plain:
+              schema:
+                type: string
+                description: A `QGC WPL 110` mission, tab-separated, home row first.
+            application/vnd.google-earth.kml+xml:
+              schema:
+                type: string
+                description: A KML 2.2 document; the path, the buoys, the plan's warnings.
         '400':
           $ref: '#/components/responses/BadRequest'
         '404':
@@ -495,7 +549,7 @@ components:
       description: |
         `validation-failed`: `errors` lists every bad field, each with its JSON pointer
         (`/buoys/2/position`) and a message; `idempotency-key-reused`;
-        `format-needs-input` (GeoJSON without `/origin`).
+        `format-needs-input` (a map or mission format without `/origin`).
       content:
         application/problem+json:
           schema:
@@ -1198,6 +1252,12 @@ components:
             type: object
         version:
           type: string
+        warnings:
+          type: array
+          description: Parameters a real airframe cannot fly (stall below 8 m/s, limit above
+            50 m/s); the plan is made with them all the same.
+          items:
+            type: string
     GeoJsonFeatureCollection:
       type: object
       description: RFC 7946, WGS84 lon/lat; a LineString per leg or lap, a Point per buoy.

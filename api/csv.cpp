@@ -1,8 +1,10 @@
 #include "api/csv.h"
 
 #include <cmath>
+#include <optional>
 #include <vector>
 
+#include "api/geo_output.h"
 #include "api/plan_view.h"
 #include "api/text.h"
 
@@ -34,7 +36,17 @@ std::vector<std::string> header(const PlanView& view, bool with_leg) {
   for (const char* name : {"t", "x", "y", "vx", "vy", "speed", "ax", "ay", "power_W"})
     names.push_back(name);
   for (const PlanBuoy& buoy : view.buoys) names.push_back(csv_field("tau_" + buoy.id));
+  if (view.origin) names.insert(names.end(), {"lat", "lon"});
   return names;
+}
+
+// The point's degrees as GeoJSON writes them; empty fields for a point without a position.
+void append_lat_lon(std::vector<std::string>& fields, const GeoFrame& frame,
+                    const PlanPoint& p) {
+  const bool placed = std::isfinite(p.x) && std::isfinite(p.y);
+  const LatLon q = placed ? output_lat_lon(frame, Vec2(p.x, p.y)) : LatLon{NAN, NAN};
+  fields.push_back(shortest_number(q.lat));
+  fields.push_back(shortest_number(q.lon));
 }
 
 std::vector<std::string> slot_row(const PlanLeg& leg, std::size_t n, std::size_t num_buoys) {
@@ -53,6 +65,8 @@ std::vector<std::string> slot_row(const PlanLeg& leg, std::size_t n, std::size_t
 std::string render_csv(const nlohmann::json& plan) {
   const PlanView view = read_plan_view(plan);
   const bool with_leg = view.legs.size() > 1;
+  const std::optional<GeoFrame> frame =
+      view.origin ? std::optional<GeoFrame>(GeoFrame(*view.origin)) : std::nullopt;
   std::string out;
   append_row(out, header(view, with_leg));
   for (std::size_t l = 0; l < view.legs.size(); ++l) {
@@ -60,6 +74,7 @@ std::string render_csv(const nlohmann::json& plan) {
       std::vector<std::string> fields = slot_row(view.legs[l], n, view.buoys.size());
       if (with_leg)
         fields.insert(fields.begin(), {std::to_string(l), csv_field(view.legs[l].kind)});
+      if (frame) append_lat_lon(fields, *frame, view.legs[l].points[n]);
       append_row(out, fields);
     }
   }

@@ -2,6 +2,7 @@
 // row per slot n = 0..N with t, x, y, vx, vy, speed, ax, ay, power_W and the TDMA seconds
 // tau_<buoy id> of every buoy. A plan of several legs (plan_view.h) starts each row with the
 // leg's index and kind; t starts from 0 in each leg, and a leg flown several times is there once.
+// A plan with an origin ends each row with the point's lat and lon (degrees as GeoJSON's).
 // Numbers are the plan's own, in their shortest exact form; a null one is an empty field.
 // No HTTP here.
 #pragma once

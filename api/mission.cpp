@@ -78,10 +78,13 @@ class MissionBuilder {
     mission_.warnings = airframe_warnings(view_.params);
     if (r.max_deviation_m > r.tolerance_m)
       mission_.warnings.push_back(
-          "the waypoints stay within " + fixed_number(r.max_deviation_m, 1) +
-          " m of the planned track, more than the tolerance of " +
-          shortest_number(r.tolerance_m) + " m: no two waypoints may be closer than a turn "
-          "at a_max needs");
+          "the planned track departs " + fixed_number(r.max_deviation_m, 1) +
+          " m from the waypoints' segments, more than the tolerance of " +
+          shortest_number(r.tolerance_m) + " m: one slot of it turns harder than that");
+    if (too_close_ > 0)
+      mission_.warnings.push_back(
+          std::to_string(too_close_) + " segments are shorter than a turn at a_max needs " +
+          "within the tolerance (airspeed changes ask for them): the autopilot may cut them");
     return std::move(mission_);
   }
 
@@ -124,6 +127,7 @@ class MissionBuilder {
                   int speed_changes) {
     WaypointReport& r = mission_.report;
     r.max_deviation_m = std::max(r.max_deviation_m, w.max_deviation_m);
+    too_close_ += w.too_close;
     if (w.min_spacing_m > 0) r.min_spacing_m = std::min(r.min_spacing_m, w.min_spacing_m);
     mission_.legs.push_back(
         "leg " + std::to_string(index) + " " + leg.kind + (leg.laps > 1 ? ", " +
@@ -138,6 +142,7 @@ class MissionBuilder {
   Mission mission_;
   std::optional<double> held_speed_;
   std::optional<Vec2> last_position_;
+  int too_close_ = 0;
 };
 
 }  // namespace

@@ -9,8 +9,9 @@ namespace buoyplan::api {
 struct WaypointOptions {
   double tolerance_m = 5.0;     // largest distance of the planned track from the segments
   double speed_step_mps = 1.0;  // largest gap between commanded and planned airspeed
-  // Names the first bad field (as the query parameter is named) in *error.
-  bool IsValid(std::string* error) const;
+  // The first bad field (named as the query parameter) in *field, what it must be in
+  // *message ("must be ...").
+  bool IsValid(std::string* field, std::string* message) const;
 };
 
 // What the files and the service's headers report about the waypoints.

@@ -109,26 +109,17 @@ Segment longest_segment(const std::vector<Sample>& s, std::size_t from, std::siz
   return best;
 }
 
-// The commanded speed of samples [from, to]: as longest_segment chose, for a forced end.
-double speed_over(const std::vector<Sample>& s, std::size_t from, std::size_t to,
-                  std::optional<double> held, double step) {
-  double lowest = s[from].airspeed, highest = lowest;
-  for (std::size_t i = from; i <= to; ++i) {
-    lowest = std::min(lowest, s[i].airspeed);
-    highest = std::max(highest, s[i].airspeed);
-  }
-  return commanded_speed(lowest, highest, held, step).value_or(0.5 * (lowest + highest));
-}
-
 }  // namespace
 
-bool WaypointOptions::IsValid(std::string* error) const {
+bool WaypointOptions::IsValid(std::string* field, std::string* message) const {
   if (!(tolerance_m > 0 && tolerance_m <= kLargestToleranceM)) {
-    *error = "tolerance_m must be a number of metres in (0, 10000]";
+    *field = "tolerance_m";
+    *message = "must be a number of metres in (0, 10000]";
     return false;
   }
   if (!(speed_step_mps > 0 && speed_step_mps <= kLargestSpeedStepMps)) {
-    *error = "speed_step_mps must be a number of m/s in (0, 100]";
+    *field = "speed_step_mps";
+    *message = "must be a number of m/s in (0, 100]";
     return false;
   }
   return true;
@@ -145,19 +136,16 @@ LegWaypoints leg_waypoints(const PlanLeg& leg, const Vec2& wind, double a_max,
   out.min_spacing_m = std::numeric_limits<double>::infinity();
   std::optional<double> held = speed_in_force;
   for (std::size_t from = 0; from < last;) {
-    Segment segment = longest_segment(s, from, last, held, options);
-    const std::size_t chosen = segment.end;
-    // Waypoints are slot points: the bound holds to within the next slot's length.
-    const auto too_short = [&](std::size_t end) {
-      const double next_slot = (s[(end + 1) * k].q - s[end * k].q).norm();
-      return (s[end * k].q - s[from * k].q).norm() + next_slot <
-             spacing_bound(leg, from, end, wind, a_max, options.tolerance_m);
-    };
-    while (segment.end < last && too_short(segment.end)) ++segment.end;
-    if (segment.end != chosen)
-      segment.speed = speed_over(s, from * k, segment.end * k, held, options.speed_step_mps);
+    const Segment segment = longest_segment(s, from, last, held, options);
     const double length = (s[segment.end * k].q - s[from * k].q).norm();
-    if (segment.end < last) out.min_spacing_m = std::min(out.min_spacing_m, length);
+    if (segment.end < last) {
+      out.min_spacing_m = std::min(out.min_spacing_m, length);
+      // Waypoints are slot points: a segment may fall short of the bound by one slot.
+      const double next_slot = (s[(segment.end + 1) * k].q - s[segment.end * k].q).norm();
+      if (length + next_slot <
+          spacing_bound(leg, from, segment.end, wind, a_max, options.tolerance_m))
+        ++out.too_close;
+    }
     out.max_deviation_m = std::max(out.max_deviation_m, deviation(s, from * k, segment.end * k));
     out.points.push_back(segment.end);
     out.speed_mps.push_back(segment.speed);

@@ -7,12 +7,12 @@
 // - each segment can be flown at one commanded airspeed that stays within the speed step of
 //   every planned airspeed along it (a new command only where the plan departs from the
 //   current one by more than the step);
-// - no two waypoints are closer than the chord a turn at the airframe's limit needs to stay
-//   within the tolerance: radius R = v_g^2 / a_max at the planned ground speed v_g, chord
-//   2 sqrt(2 R tol - tol^2). The plan never turns tighter (its acceleration is at most
-//   a_max), so closer waypoints would only ask for sharper turns than the airframe flies.
-//   Only a leg's last segment may be shorter. Where the bound forces a longer segment than
-//   the tolerance allows, the deviation measured says so.
+// The tolerance and the speed step are guarantees. The spacing is checked against the chord
+// that a turn at the airframe's limit needs to stay within the tolerance: radius
+// R = v_g^2 / a_max at the slowest planned ground speed v_g of the segment, chord
+// 2 sqrt(2 R tol - tol^2). The plan never turns tighter (its acceleration is at most a_max),
+// so a tolerance-driven segment is never much shorter; one that is (a speed change asked
+// for it, or the track turns harder than a_max allows) is counted, and the formats warn.
 // Greedy: from each waypoint, the farthest next one that satisfies all three. No HTTP here.
 #pragma once
 
@@ -30,6 +30,7 @@ struct LegWaypoints {
   std::vector<double> speed_mps;    // commanded airspeed of segment s: points[s] -> [s + 1]
   double max_deviation_m = 0;       // measured, over every segment
   double min_spacing_m = 0;         // the shortest segment but a leg's last one
+  int too_close = 0;                // segments shorter than the spacing bound, less a slot
 };
 
 // The leg's waypoints. speed_in_force is the airspeed already commanded when the leg starts

@@ -52,8 +52,8 @@ RenderArgs parse_args(const std::vector<std::string>& args) {
     }
   }
   if (out.path.empty()) throw std::invalid_argument("render needs a PLAN file");
-  if (std::string error; !out.waypoints.IsValid(&error))
-    throw std::invalid_argument("--" + error);
+  if (std::string field, message; !out.waypoints.IsValid(&field, &message))
+    throw std::invalid_argument(field + " " + message);
   return out;
 }
 

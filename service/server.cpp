@@ -11,6 +11,7 @@
 #include <random>
 #include <string_view>
 
+#include "api/text.h"
 #include "service/admission.h"
 #include "service/evaluate_request.h"
 #include "service/events.h"
@@ -156,6 +157,28 @@ std::optional<double> wait_parameter(const Request& req) {
   return s;
 }
 
+// ?tolerance_m=&speed_step_mps=: what the waypoint formats are asked for.
+api::WaypointOptions waypoint_parameters(const Request& req) {
+  api::WaypointOptions options;
+  for (auto [name, value] : {std::pair{"tolerance_m", &options.tolerance_m},
+                             std::pair{"speed_step_mps", &options.speed_step_mps}}) {
+    if (!req.has_param(name)) continue;
+    const std::string text = req.get_param_value(name);
+    char* end = nullptr;
+    *value = std::strtod(text.c_str(), &end);
+    if (text.empty() || *end != '\0') *value = std::nan("");
+  }
+  if (std::string field, message; !options.IsValid(&field, &message))
+    throw bad_parameter(field, message);
+  return options;
+}
+
+void set_waypoint_headers(Response& res, const api::WaypointReport& r) {
+  res.set_header("X-Waypoint-Tolerance-M", api::shortest_number(r.tolerance_m));
+  res.set_header("X-Waypoint-Max-Deviation-M", api::shortest_number(r.max_deviation_m));
+  res.set_header("X-Waypoint-Count", std::to_string(r.waypoints));
+}
+
 }  // namespace
 
 struct HttpServer::Impl {
@@ -295,7 +318,8 @@ struct HttpServer::Impl {
     res.set_header("Access-Control-Allow-Origin", listed ? origin : "*");
     if (listed) res.set_header("Vary", "Origin");
     res.set_header("Access-Control-Expose-Headers",
-                   "Location, Retry-After, X-Request-Id, Idempotent-Replayed");
+                   "Location, Retry-After, X-Request-Id, Idempotent-Replayed, "
+                   "X-Waypoint-Tolerance-M, X-Waypoint-Max-Deviation-M, X-Waypoint-Count");
   }
 
   // Fills in a problem for errors httplib answers itself (no route, bad request, 413).
@@ -485,6 +509,7 @@ struct HttpServer::Impl {
       format = format_from_name(req.get_param_value("format"));
       if (!format) throw bad_parameter("format", "must be " + api::output_format_names());
     }
+    const api::WaypointOptions waypoints = waypoint_parameters(req);
     const JobRecord job = find_job(req.matches[1]);
     if (!is_terminal(job.state))
       throw ProblemError(ProblemCode::kJobNotFinished,
@@ -498,7 +523,8 @@ struct HttpServer::Impl {
     if (!format)
       throw ProblemError(ProblemCode::kNotAcceptable,
                          "Accept offers none of " + offered_media_types());
-    const RenderedResult rendered = render_result(*format, *job.result);
+    const RenderedResult rendered = render_result(*format, *job.result, waypoints);
+    if (rendered.waypoints) set_waypoint_headers(res, *rendered.waypoints);
     res.set_header("Vary", "Accept");
     if (!format->is_plan_document())
       res.set_header("Content-Disposition", "inline; filename=\"" + job.id + "." +

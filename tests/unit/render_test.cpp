@@ -276,7 +276,9 @@ TEST_CASE("render: a plan of the wrong shape is an input error naming the field"
 // CSV.
 
 TEST_CASE("render: csv has a header and one row per slot, RFC 4180") {
-  const std::string csv = buoyplan::api::render_csv(small_plan());
+  Json metres_only = small_plan();
+  metres_only.erase("origin");
+  const std::string csv = buoyplan::api::render_csv(metres_only);
   REQUIRE(csv.size() > 2);
   CHECK(csv.substr(csv.size() - 2) == "\r\n");
   std::vector<std::string> lines = split(csv, "\r\n");
@@ -287,6 +289,19 @@ TEST_CASE("render: csv has a header and one row per slot, RFC 4180") {
         "t,x,y,vx,vy,speed,ax,ay,power_W,\"tau_a<b&\"\"c\"\"\",\"tau_two, words\"");
   CHECK(lines[2] == "0.5,15,0,30,0,30,0,0,102,0.25,0.25");
   CHECK(split(lines[3], ",")[8] == "103");
+}
+
+TEST_CASE("render: csv of a plan with an origin ends each row with GeoJSON's lat, lon") {
+  const std::vector<std::string> lines = split(buoyplan::api::render_csv(small_plan()), "\r\n");
+  REQUIRE(lines.size() == 3 + 2);
+  CHECK(lines[0].substr(lines[0].size() - 8) == ",lat,lon");
+  const Json g = Json::parse(buoyplan::api::render_geojson(small_plan()));
+  for (std::size_t n = 0; n < 3; ++n) {
+    const std::vector<std::string> fields = split(lines[n + 1], ",");
+    const Json& lon_lat = g["features"][0]["geometry"]["coordinates"][n];
+    CHECK(std::stod(fields[fields.size() - 2]) == lon_lat[1].get<double>());
+    CHECK(std::stod(fields.back()) == lon_lat[0].get<double>());
+  }
 }
 
 TEST_CASE("render: csv of a tour has a leg column and matches legs' buoys by id") {
@@ -392,8 +407,8 @@ TEST_CASE("render: openapi.yaml offers exactly the registry's formats") {
   std::string names;
   for (const buoyplan::api::OutputFormat& format : buoyplan::api::output_formats()) {
     names += (names.empty() ? "" : ", ") + std::string(format.name);
-    CHECK_MESSAGE(spec.find(essence_of(format.media_type) + ":") != std::string::npos,
-                  format.media_type, " is a response of /result");
+    const std::string media_type = essence_of(format.media_type);
+    CHECK_MESSAGE(spec.find(media_type + ":") != std::string::npos, media_type);
   }
   CHECK(spec.find("enum: [" + names + "]") != std::string::npos);
 }
