@@ -288,9 +288,9 @@ TEST_CASE("plan_to_json writes the documented fields") {
   for (const char* key : {"status", "message", "energy_J", "slot_s", "duration_s", "trajectory",
                           "schedule", "collected_bits", "buoys", "violations", "lower_bound_J",
                           "gap_to_lower_bound", "benchmark", "solver", "params", "wind",
-                          "mission", "version", "power_W"})
+                          "mission", "version", "power_W", "warnings"})
     CHECK_MESSAGE(j.contains(key), key);
-  CHECK(j.size() == 19);
+  CHECK(j.size() == 20);
   CHECK(j["status"] == "feasible");
   CHECK(j["energy_J"] == 150.0);
   CHECK(j["gap_to_lower_bound"].get<double>() == doctest::Approx(0.5));
