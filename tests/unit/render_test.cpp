@@ -13,6 +13,7 @@
 #include "api/csv.h"
 #include "api/geo.h"
 #include "api/geojson.h"
+#include "api/kml.h"
 #include "api/output_formats.h"
 #include "api/plan_json.h"
 #include "api/scenario_json.h"
@@ -411,4 +412,42 @@ TEST_CASE("render: openapi.yaml offers exactly the registry's formats") {
     CHECK_MESSAGE(spec.find(media_type + ":") != std::string::npos, media_type);
   }
   CHECK(spec.find("enum: [" + names + "]") != std::string::npos);
+}
+
+// ---------------------------------------------------------------------------------------
+// KML.
+
+std::size_t occurrences(const std::string& text, const std::string& what) {
+  std::size_t n = 0;
+  for (std::size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1))
+    ++n;
+  return n;
+}
+
+TEST_CASE("render: kml is well-formed KML 2.2: a path per leg at altitude H, buoy Placemarks") {
+  Json plan = small_plan();
+  plan["laps"] = 4;
+  plan["params"] = {{"altitude_m", 120}};
+  const std::string kml = buoyplan::api::render_kml(plan);
+  CHECK(xml_problem(kml) == "");
+  CHECK(kml.find("<kml xmlns=\"http://www.opengis.net/kml/2.2\">") != std::string::npos);
+  CHECK(occurrences(kml, "<Placemark>") == 1 + 2);
+  CHECK(occurrences(kml, "<LineString>") == 1);
+  CHECK(kml.find("<altitudeMode>relativeToGround</altitudeMode>") != std::string::npos);
+  CHECK(kml.find("flown 4 times") != std::string::npos);
+  CHECK(kml.find("<name>a&lt;b&amp;&quot;c&quot;</name>") != std::string::npos);
+  CHECK(kml.find("Warning: params.v_stall 3 m/s") != std::string::npos);
+  // lon,lat,alt as GeoJSON places the same points, at the plan's altitude.
+  const Json g = Json::parse(buoyplan::api::render_geojson(plan));
+  const Json& last = g["features"][0]["geometry"]["coordinates"][3];
+  const std::string begin = "<coordinates>", end = "</coordinates>";
+  const std::size_t from = kml.find(begin) + begin.size();
+  const std::vector<std::string> points =
+      split(kml.substr(from, kml.find(end, from) - from - 1), " ");
+  REQUIRE(points.size() == 4);
+  const std::vector<std::string> lon_lat_alt = split(points[3], ",");
+  REQUIRE(lon_lat_alt.size() == 3);
+  CHECK(std::stod(lon_lat_alt[0]) == last[0].get<double>());
+  CHECK(std::stod(lon_lat_alt[1]) == last[1].get<double>());
+  CHECK(lon_lat_alt[2] == "120");
 }
