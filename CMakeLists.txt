@@ -59,6 +59,12 @@ add_test(NAME cli_end_to_end
   COMMAND ${CMAKE_COMMAND} -E env BUOYPLAN=$<TARGET_FILE:buoyplan>
           bash ${CMAKE_SOURCE_DIR}/tests/cli_test.sh ${CMAKE_SOURCE_DIR})
 
+# Every example solved and exported as a mission (about two minutes).
+add_test(NAME examples_formats
+  COMMAND ${CMAKE_COMMAND} -E env BUOYPLAN=$<TARGET_FILE:buoyplan>
+          bash ${CMAKE_SOURCE_DIR}/tests/examples_formats_test.sh ${CMAKE_SOURCE_DIR})
+set_tests_properties(examples_formats PROPERTIES TIMEOUT 900)
+
 # --- integration tests (service): owned by tests/integration/ ---
 if(EXISTS ${CMAKE_SOURCE_DIR}/tests/integration/tests.cmake)
   include(${CMAKE_SOURCE_DIR}/tests/integration/tests.cmake)

@@ -136,12 +136,42 @@ head -1 "$work/plan.csv" | grep -q '^t,x,y,' && pass "render writes the csv head
   fail "render writes the csv header"
 run "$bin" render "$work/plan.json" --format pdf
 expect "render of an unknown format lists the registry's" 2 \
-  "--format must be json, geojson, csv or svg"
+  "--format must be json, geojson, csv, svg, qgc-plan, mavlink-wpl or kml"
 run "$bin" render "$work/plan.json" --format geojson
 expect "geojson of a plan without origin names /origin" 2 "/origin"
 run "$bin" --help
-grep -qF -- "--format json|geojson|csv|svg" "$work/out" && pass "--help lists every format" ||
-  fail "--help lists every format"
+grep -qF -- "--format json|geojson|csv|svg|qgc-plan|mavlink-wpl|kml" "$work/out" &&
+  pass "--help lists every format" || fail "--help lists every format"
+for fmt in qgc-plan mavlink-wpl kml; do
+  run "$bin" render "$work/plan.json" --format $fmt
+  expect "$fmt of a plan without origin names /origin" 2 "/origin"
+done
+python3 -c "import json, sys
+p = json.load(open(sys.argv[1])); p['origin'] = {'lat': 54.32, 'lon': 10.14}
+json.dump(p, open(sys.argv[2], 'w'))" "$work/plan.json" "$work/geo_plan.json" 2>"$work/err"
+run "$bin" render "$work/geo_plan.json" --format qgc-plan -o "$work/plan.plan" --tolerance-m 2
+expect "qgc-plan of a plan with an origin exits 0" 0 "tolerance 2 m, largest deviation"
+py "the .plan has QGC's keys and the report in its comments" '
+f = docs[0]
+assert f["fileType"] == "Plan" and f["mission"]["vehicleType"] == 1, f.keys()
+items = f["mission"]["items"]
+assert [i["doJumpId"] for i in items] == list(range(1, len(items) + 1))
+assert f["buoyplan"]["tolerance_m"] == 2 and f["buoyplan"]["max_deviation_m"] <= 2
+assert f["buoyplan"]["waypoints"] == sum(i["command"] == 16 for i in items) >= 2
+' "$work/plan.plan"
+run "$bin" render "$work/geo_plan.json" --format mavlink-wpl
+expect "mavlink-wpl exits 0" 0 "waypoints: "
+head -1 "$work/out" | grep -qx "QGC WPL 110" && pass "mavlink-wpl starts QGC WPL 110" ||
+  fail "mavlink-wpl starts QGC WPL 110"
+run "$bin" render "$work/geo_plan.json" --format kml
+expect "kml exits 0" 0
+grep -q "relativeToGround" "$work/out" && pass "kml flies relative to the ground" ||
+  fail "kml flies relative to the ground"
+run "$bin" render "$work/geo_plan.json" --format qgc-plan --tolerance-m 0
+expect "a tolerance of 0 is refused, named" 2 "tolerance_m must be"
+run "$bin" render "$work/geo_plan.json" --format csv
+head -1 "$work/out" | grep -q ",lat,lon" && pass "csv of a plan with an origin has lat, lon" ||
+  fail "csv of a plan with an origin has lat, lon"
 
 echo "$passed passed, $failed failed"
 [ "$failed" -eq 0 ]

@@ -1,0 +1,82 @@
+#!/usr/bin/env bash
+# Every example of examples/, solved, exported as qgc-plan, mavlink-wpl and kml: the .plan
+# passes QGroundControl's structural checks (required keys, item ids in sequence, doJumpIds
+# that exist, MAVLink common commands only, DO_JUMP counts = laps - 1), the WPL file holds
+# the same items, the KML is well-formed XML. An example without an origin is given one.
+# Solves two at a time: about two minutes on two cores.
+#   BUOYPLAN=path/to/buoyplan bash tests/examples_formats_test.sh SOURCE_DIR
+set -u
+src=${1:?usage: BUOYPLAN=path/to/buoyplan bash tests/examples_formats_test.sh SOURCE_DIR}
+bin=${BUOYPLAN:?set BUOYPLAN to the buoyplan binary}
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+
+solve_one() {  # scenario -> $work/NAME.plan.json, with an origin when it had none
+  local name
+  name=$(basename "$1" .json)
+  python3 -c "import json, sys
+s = json.load(open(sys.argv[1])); s.setdefault('origin', {'lat': 54.32, 'lon': 10.14})
+json.dump(s, open(sys.argv[2], 'w'))" "$1" "$work/$name.json"
+  "$bin" solve "$work/$name.json" -o "$work/$name.plan.json" 2>/dev/null
+  echo "$name $?" >>"$work/solved"
+}
+export -f solve_one
+export bin work
+ls "$src"/examples/*.json | xargs -P 2 -I{} bash -c 'solve_one {}'
+
+failed=0
+while read -r name code; do
+  if [ "$code" -ne 0 ] && [ "$code" -ne 3 ]; then
+    echo "FAIL $name: solve exited $code"; failed=$((failed + 1)); continue
+  fi
+  plan="$work/$name.plan.json"
+  if ! python3 -c "import json, sys; sys.exit(0 if json.load(open(sys.argv[1]))['trajectory'] or
+json.load(open(sys.argv[1])).get('legs') else 1)" "$plan"; then
+    echo "skip $name: no plan found (exit $code), nothing to fly"; continue
+  fi
+  ok=1
+  for fmt in qgc-plan mavlink-wpl kml; do
+    "$bin" render "$plan" --format $fmt -o "$work/$name.$fmt" 2>"$work/err" || {
+      echo "FAIL $name: render $fmt"; cat "$work/err"; ok=0; }
+  done
+  python3 - "$plan" "$work/$name.qgc-plan" "$work/$name.mavlink-wpl" "$work/$name.kml" <<'PY' ||
+import json, sys, xml.dom.minidom
+plan, f = json.load(open(sys.argv[1])), json.load(open(sys.argv[2]))
+for key in ("fileType", "version", "groundStation", "mission", "geoFence", "rallyPoints"):
+    assert key in f, key
+assert f["fileType"] == "Plan" and f["version"] == 1 and f["groundStation"] == "QGroundControl"
+m = f["mission"]
+for key in ("version", "firmwareType", "vehicleType", "cruiseSpeed", "hoverSpeed",
+            "plannedHomePosition", "items"):
+    assert key in m, key
+assert m["version"] == 2 and m["vehicleType"] == 1 and len(m["plannedHomePosition"]) == 3
+items = m["items"]
+assert items and [i["doJumpId"] for i in items] == list(range(1, len(items) + 1))
+ids = {i["doJumpId"] for i in items}
+common = {16: "NAV_WAYPOINT", 177: "DO_JUMP", 178: "DO_CHANGE_SPEED"}
+for i in items:
+    assert i["type"] == "SimpleItem" and i["autoContinue"] is True and len(i["params"]) == 7
+    assert i["command"] in common, i["command"]
+    if i["command"] == 16:
+        assert i["frame"] == 3 and i["Altitude"] == plan["params"]["altitude_m"]
+        assert -90 <= i["params"][4] <= 90 and -180 <= i["params"][5] <= 180
+    if i["command"] == 177:
+        assert i["params"][0] in ids and i["params"][0] < i["doJumpId"]
+legs = plan.get("legs") or [plan]
+laps = [l.get("laps", 1) - 1 for l in legs if l.get("laps", 1) > 1]
+assert [int(i["params"][1]) for i in items if i["command"] == 177] == laps
+rows = open(sys.argv[3]).read().splitlines()
+assert rows[0] == "QGC WPL 110" and len(rows) == len(items) + 2
+for row, item in zip(rows[2:], items):
+    fields = row.split("\t")
+    assert len(fields) == 12 and int(fields[3]) == item["command"], row
+xml.dom.minidom.parse(sys.argv[4])
+print("ok   %s: %d items, %d waypoints, largest deviation %.2f m" % (
+    sys.argv[1].split("/")[-1], len(items), f["buoyplan"]["waypoints"],
+    f["buoyplan"]["max_deviation_m"]))
+PY
+    ok=0
+  [ $ok -eq 1 ] || { echo "FAIL $name"; failed=$((failed + 1)); }
+done < <(sort "$work/solved")
+echo "$(wc -l <"$work/solved") examples, $failed failed"
+[ "$failed" -eq 0 ]
