@@ -267,6 +267,22 @@ paths:
                 description: A QGroundControl plan file (fileType Plan, version 1); its
                   top-level `buoyplan` object holds the comments.
                 required: [fileType, version, groundStation, mission]
+                properties:
+                  fileType:
+                    const: Plan
+                  version:
+                    const: 1
+                  groundStation:
+                    type: string
+                  mission:
+                    type: object
+                  geoFence:
+                    type: object
+                  rallyPoints:
+                    type: object
+                  buoyplan:
+                    type: object
+                    description: The comments; no autopilot reads them.
             text/plain:
               schema:
                 type: string

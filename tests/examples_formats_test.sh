@@ -32,7 +32,9 @@ while read -r name code; do
   plan="$work/$name.plan.json"
   if ! python3 -c "import json, sys; sys.exit(0 if json.load(open(sys.argv[1]))['trajectory'] or
 json.load(open(sys.argv[1])).get('legs') else 1)" "$plan"; then
-    echo "skip $name: no plan found (exit $code), nothing to fly"; continue
+    echo "skip $name: its plan has no trajectory (exit $code, status $(python3 -c \
+      "import json, sys; print(json.load(open(sys.argv[1]))['status'])" "$plan")): nothing to fly"
+    continue
   fi
   ok=1
   for fmt in qgc-plan mavlink-wpl kml; do

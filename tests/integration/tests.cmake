@@ -17,7 +17,7 @@ add_test(NAME integration_openapi_lint COMMAND bash ${_it}/lint_openapi.sh)
 set_tests_properties(integration_openapi_lint PROPERTIES
   FIXTURES_REQUIRED buoyplan_node_modules TIMEOUT 120)
 
-foreach(name lifecycle bad_inputs queue_full worker_killed concurrency shutdown)
+foreach(name lifecycle bad_inputs queue_full worker_killed concurrency shutdown formats)
   add_test(NAME integration_${name}
     COMMAND ${CMAKE_COMMAND} -E env BUOYPLAN=$<TARGET_FILE:buoyplan> SOURCE_DIR=${CMAKE_SOURCE_DIR}
             ${BUOYPLAN_PYTHON3} ${_it}/test_${name}.py

@@ -1,0 +1,60 @@
+"""The flyable formats over HTTP: qgc-plan, mavlink-wpl and kml of a job whose scenario has
+an origin, the X-Waypoint-* headers, ?tolerance_m=, and the 422 and 400 answers. WPL goes
+through Prism; the +json and +xml media types are fetched directly (Prism 5.16 drops a +suffix
+when it matches media types, see test_lifecycle.py)."""
+
+import xml.dom.minidom
+
+from harness import Checks, Service, small_scenario, submit, wait_terminal
+
+checks = Checks("formats")
+check = checks.check
+svc = Service(checks, "--workers", "1")
+api, direct = svc.api, svc.direct
+
+try:
+    metres = submit(api, small_scenario(7)).json()["id"]
+    scenario = small_scenario(8)
+    scenario["origin"] = {"lat": 54.32, "lon": 10.14}
+    geo = submit(api, scenario).json()["id"]
+    for job in (metres, geo):
+        done = wait_terminal(api, job, 60)
+        check(done and done["state"] == "succeeded", "the job succeeds", done)
+
+    for fmt in ("qgc-plan", "mavlink-wpl", "kml"):
+        r = direct.get("/v1/jobs/%s/result?format=%s" % (metres, fmt))
+        check(r.status == 422 and r.json()["code"] == "format-needs-input"
+              and r.json()["errors"][0]["pointer"] == "/origin",
+              "%s of a metres-only scenario is 422 naming /origin" % fmt, r)
+
+    r = api.get("/v1/jobs/%s/result?format=mavlink-wpl&tolerance_m=2" % geo)
+    check(r.status == 200 and r.body.startswith(b"QGC WPL 110\n"), "WPL through Prism", r)
+    check(r.header("X-Waypoint-Tolerance-M") == "2"
+          and float(r.header("X-Waypoint-Max-Deviation-M")) <= 2
+          and int(r.header("X-Waypoint-Count")) == r.body.count(b"\t16\t") - 1,
+          "X-Waypoint-* report the tolerance, the deviation and the waypoints (not home)",
+          r.headers)
+    check(r.header("Content-Disposition") == 'inline; filename="%s.waypoints"' % geo,
+          "the file is named by the registry's extension", r.headers)
+
+    r = direct.get("/v1/jobs/%s/result?format=qgc-plan" % geo)
+    plan = r.json() if r.status == 200 else {}
+    check(r.content_type.startswith("application/vnd.qgroundcontrol.plan+json")
+          and plan.get("fileType") == "Plan"
+          and plan["buoyplan"]["waypoints"] == int(r.header("X-Waypoint-Count"))
+          and plan["buoyplan"]["tolerance_m"] == 5, "qgc-plan, default tolerance 5 m", r)
+    r = direct.get("/v1/jobs/%s/result" % geo,
+                   headers={"Accept": "application/vnd.google-earth.kml+xml"})
+    check(r.status == 200 and xml.dom.minidom.parseString(r.body).documentElement.tagName
+          == "kml", "Accept picks KML, well-formed XML", r)
+    r = api.get("/v1/jobs/%s/result?format=csv" % geo)
+    check(r.status == 200 and r.body.split(b"\r\n")[0].endswith(b",lat,lon"),
+          "csv of a scenario with an origin has lat, lon", r)
+
+    for bad in ("tolerance_m=0", "tolerance_m=abc", "speed_step_mps=-1"):
+        r = direct.get("/v1/jobs/%s/result?format=qgc-plan&%s" % (geo, bad))
+        check(r.status == 400 and r.json()["errors"][0]["parameter"] == bad.split("=")[0],
+              "?%s is 400 naming the parameter" % bad, r)
+finally:
+    svc.close()
+checks.exit()
