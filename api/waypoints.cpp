@@ -78,8 +78,10 @@ std::optional<double> commanded_speed(double lowest, double highest, std::option
 double spacing_bound(const PlanLeg& leg, std::size_t from, std::size_t to, const Vec2& wind,
                      double a_max, double tolerance) {
   double ground_speed = std::numeric_limits<double>::infinity();
-  for (std::size_t n = from; n <= to; ++n)
-    ground_speed = std::min(ground_speed, (Vec2(leg.points[n].vx, leg.points[n].vy) + wind).norm());
+  for (std::size_t n = from; n <= to; ++n) {
+    const Vec2 air(leg.points[n].vx, leg.points[n].vy);
+    ground_speed = std::min(ground_speed, (air + wind).norm());
+  }
   const double radius = ground_speed * ground_speed / a_max;
   const double sagitta = std::min(tolerance, radius);
   return 2 * std::sqrt(std::max(0.0, 2 * radius * sagitta - sagitta * sagitta));
