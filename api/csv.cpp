@@ -1,10 +1,12 @@
 #include "api/csv.h"
 
-#include <charconv>
 #include <cmath>
+#include <optional>
 #include <vector>
 
+#include "api/geo_output.h"
 #include "api/plan_view.h"
+#include "api/text.h"
 
 namespace buoyplan::api {
 namespace {
@@ -17,14 +19,6 @@ std::string csv_field(const std::string& text) {
   std::string quoted = "\"";
   for (char c : text) quoted += c == '"' ? std::string("\"\"") : std::string(1, c);
   return quoted + "\"";
-}
-
-// The shortest text that reads back as x; "" for NaN.
-std::string number_field(double x) {
-  if (!std::isfinite(x)) return "";
-  char buffer[32];
-  const auto result = std::to_chars(buffer, buffer + sizeof buffer, x);
-  return std::string(buffer, result.ptr);
 }
 
 double at_or_nan(const std::vector<double>& xs, std::size_t i) {
@@ -42,17 +36,27 @@ std::vector<std::string> header(const PlanView& view, bool with_leg) {
   for (const char* name : {"t", "x", "y", "vx", "vy", "speed", "ax", "ay", "power_W"})
     names.push_back(name);
   for (const PlanBuoy& buoy : view.buoys) names.push_back(csv_field("tau_" + buoy.id));
+  if (view.origin) names.insert(names.end(), {"lat", "lon"});
   return names;
+}
+
+// The point's degrees as GeoJSON writes them; empty fields for a point without a position.
+void append_lat_lon(std::vector<std::string>& fields, const GeoFrame& frame,
+                    const PlanPoint& p) {
+  const bool placed = std::isfinite(p.x) && std::isfinite(p.y);
+  const LatLon q = placed ? output_lat_lon(frame, Vec2(p.x, p.y)) : LatLon{NAN, NAN};
+  fields.push_back(shortest_number(q.lat));
+  fields.push_back(shortest_number(q.lon));
 }
 
 std::vector<std::string> slot_row(const PlanLeg& leg, std::size_t n, std::size_t num_buoys) {
   const PlanPoint& p = leg.points[n];
   std::vector<std::string> fields;
   for (double x : {p.t, p.x, p.y, p.vx, p.vy, p.airspeed(), p.ax, p.ay, at_or_nan(leg.power_W, n)})
-    fields.push_back(number_field(x));
+    fields.push_back(shortest_number(x));
   const std::vector<double> no_row;
   const std::vector<double>& tau = n < leg.tau_s.size() ? leg.tau_s[n] : no_row;
-  for (std::size_t k = 0; k < num_buoys; ++k) fields.push_back(number_field(at_or_nan(tau, k)));
+  for (std::size_t k = 0; k < num_buoys; ++k) fields.push_back(shortest_number(at_or_nan(tau, k)));
   return fields;
 }
 
@@ -61,6 +65,8 @@ std::vector<std::string> slot_row(const PlanLeg& leg, std::size_t n, std::size_t
 std::string render_csv(const nlohmann::json& plan) {
   const PlanView view = read_plan_view(plan);
   const bool with_leg = view.legs.size() > 1;
+  const std::optional<GeoFrame> frame =
+      view.origin ? std::optional<GeoFrame>(GeoFrame(*view.origin)) : std::nullopt;
   std::string out;
   append_row(out, header(view, with_leg));
   for (std::size_t l = 0; l < view.legs.size(); ++l) {
@@ -68,6 +74,7 @@ std::string render_csv(const nlohmann::json& plan) {
       std::vector<std::string> fields = slot_row(view.legs[l], n, view.buoys.size());
       if (with_leg)
         fields.insert(fields.begin(), {std::to_string(l), csv_field(view.legs[l].kind)});
+      if (frame) append_lat_lon(fields, *frame, view.legs[l].points[n]);
       append_row(out, fields);
     }
   }

@@ -11,6 +11,7 @@
 #include <random>
 #include <string_view>
 
+#include "api/text.h"
 #include "service/admission.h"
 #include "service/evaluate_request.h"
 #include "service/events.h"
@@ -154,6 +155,28 @@ std::optional<double> wait_parameter(const Request& req) {
   if (text.empty() || *end != '\0' || !std::isfinite(s) || s < 0)
     throw bad_parameter("wait", "must be a number of seconds >= 0");
   return s;
+}
+
+// ?tolerance_m=&speed_step_mps=: what the waypoint formats are asked for.
+api::WaypointOptions waypoint_parameters(const Request& req) {
+  api::WaypointOptions options;
+  for (auto [name, value] : {std::pair{"tolerance_m", &options.tolerance_m},
+                             std::pair{"speed_step_mps", &options.speed_step_mps}}) {
+    if (!req.has_param(name)) continue;
+    const std::string text = req.get_param_value(name);
+    char* end = nullptr;
+    *value = std::strtod(text.c_str(), &end);
+    if (text.empty() || *end != '\0') *value = std::nan("");
+  }
+  if (std::string field, message; !options.IsValid(&field, &message))
+    throw bad_parameter(field, message);
+  return options;
+}
+
+void set_waypoint_headers(Response& res, const api::WaypointReport& r) {
+  res.set_header("X-Waypoint-Tolerance-M", api::shortest_number(r.tolerance_m));
+  res.set_header("X-Waypoint-Max-Deviation-M", api::shortest_number(r.max_deviation_m));
+  res.set_header("X-Waypoint-Count", std::to_string(r.waypoints));
 }
 
 }  // namespace
@@ -304,7 +327,8 @@ struct HttpServer::Impl {
     res.set_header("Access-Control-Allow-Origin", listed ? origin : "*");
     if (listed) res.set_header("Vary", "Origin");
     res.set_header("Access-Control-Expose-Headers",
-                   "Location, Retry-After, X-Request-Id, Idempotent-Replayed");
+                   "Location, Retry-After, X-Request-Id, Idempotent-Replayed, "
+                   "X-Waypoint-Tolerance-M, X-Waypoint-Max-Deviation-M, X-Waypoint-Count");
   }
 
   // Fills in a problem for errors httplib answers itself (no route, bad request, 413).
@@ -498,13 +522,14 @@ struct HttpServer::Impl {
     send_json(res, is_terminal(job.state) ? 200 : 202, job_json(job));
   }
 
-  // GET /v1/jobs/{id}/result?format=json|geojson|csv|svg (or Accept)
+  // GET /v1/jobs/{id}/result?format=NAME (or Accept): the formats of api/output_formats.h
   void result(const Request& req, Response& res) {
     std::optional<ResultFormat> format;
     if (req.has_param("format")) {
       format = format_from_name(req.get_param_value("format"));
-      if (!format) throw bad_parameter("format", "must be json, geojson, csv or svg");
+      if (!format) throw bad_parameter("format", "must be " + api::output_format_names());
     }
+    const api::WaypointOptions waypoints = waypoint_parameters(req);
     const JobRecord job = find_job(req.matches[1], true);
     if (!is_terminal(job.state))
       throw ProblemError(ProblemCode::kJobNotFinished,
@@ -517,20 +542,15 @@ struct HttpServer::Impl {
     if (!format) format = negotiate(req.get_header_value("Accept"));
     if (!format)
       throw ProblemError(ProblemCode::kNotAcceptable,
-                         "Accept offers none of application/json, application/geo+json, "
-                         "text/csv, image/svg+xml");
-    const std::optional<RenderedResult> rendered = render_result(*format, *job.result);
-    if (!rendered)
-      throw ProblemError(ProblemCode::kNotAcceptable,
-                         std::string("the ") + to_string(*format) +
-                             " format is not available in this build");
+                         "Accept offers none of " + offered_media_types());
+    const RenderedResult rendered = render_result(*format, *job.result, waypoints);
+    if (rendered.waypoints) set_waypoint_headers(res, *rendered.waypoints);
     res.set_header("Vary", "Accept");
-    if (*format == ResultFormat::kCsv || *format == ResultFormat::kSvg ||
-        *format == ResultFormat::kGeoJson)
-      res.set_header("Content-Disposition",
-                     "inline; filename=\"" + job.id + "." + to_string(*format) + "\"");
+    if (!format->is_plan_document())
+      res.set_header("Content-Disposition", "inline; filename=\"" + job.id + "." +
+                                                format->format().extension + "\"");
     res.status = 200;
-    res.set_content(rendered->body, rendered->media_type.c_str());
+    res.set_content(rendered.body, rendered.media_type.c_str());
   }
 
   // POST /v1/evaluate

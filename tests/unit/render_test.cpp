@@ -5,12 +5,16 @@
 
 #include <cmath>
 #include <cstddef>
+#include <fstream>
+#include <iterator>
 #include <string>
 #include <vector>
 
 #include "api/csv.h"
 #include "api/geo.h"
 #include "api/geojson.h"
+#include "api/kml.h"
+#include "api/output_formats.h"
 #include "api/plan_json.h"
 #include "api/scenario_json.h"
 #include "api/svg.h"
@@ -50,6 +54,11 @@ std::vector<std::string> split(const std::string& text, const std::string& separ
     parts.push_back(text.substr(begin, end - begin));
   parts.push_back(text.substr(begin));
   return parts;
+}
+
+// "text/csv; charset=utf-8" -> "text/csv".
+std::string essence_of(const std::string& media_type) {
+  return media_type.substr(0, media_type.find(';'));
 }
 
 using buoyplan::testing::contains;
@@ -268,7 +277,9 @@ TEST_CASE("render: a plan of the wrong shape is an input error naming the field"
 // CSV.
 
 TEST_CASE("render: csv has a header and one row per slot, RFC 4180") {
-  const std::string csv = buoyplan::api::render_csv(small_plan());
+  Json metres_only = small_plan();
+  metres_only.erase("origin");
+  const std::string csv = buoyplan::api::render_csv(metres_only);
   REQUIRE(csv.size() > 2);
   CHECK(csv.substr(csv.size() - 2) == "\r\n");
   std::vector<std::string> lines = split(csv, "\r\n");
@@ -279,6 +290,19 @@ TEST_CASE("render: csv has a header and one row per slot, RFC 4180") {
         "t,x,y,vx,vy,speed,ax,ay,power_W,\"tau_a<b&\"\"c\"\"\",\"tau_two, words\"");
   CHECK(lines[2] == "0.5,15,0,30,0,30,0,0,102,0.25,0.25");
   CHECK(split(lines[3], ",")[8] == "103");
+}
+
+TEST_CASE("render: csv of a plan with an origin ends each row with GeoJSON's lat, lon") {
+  const std::vector<std::string> lines = split(buoyplan::api::render_csv(small_plan()), "\r\n");
+  REQUIRE(lines.size() == 3 + 2);
+  CHECK(lines[0].substr(lines[0].size() - 8) == ",lat,lon");
+  const Json g = Json::parse(buoyplan::api::render_geojson(small_plan()));
+  for (std::size_t n = 0; n < 3; ++n) {
+    const std::vector<std::string> fields = split(lines[n + 1], ",");
+    const Json& lon_lat = g["features"][0]["geometry"]["coordinates"][n];
+    CHECK(std::stod(fields[fields.size() - 2]) == lon_lat[1].get<double>());
+    CHECK(std::stod(fields.back()) == lon_lat[0].get<double>());
+  }
 }
 
 TEST_CASE("render: csv of a tour has a leg column and matches legs' buoys by id") {
@@ -338,4 +362,92 @@ TEST_CASE("render: svg of an empty or partial plan is still well-formed") {
   plan["schedule"] = Json::array();
   plan["energy_J"] = nullptr;
   CHECK(xml_problem(buoyplan::api::render_svg(plan)) == "");
+}
+
+// ---------------------------------------------------------------------------------------
+// The registry of formats.
+
+TEST_CASE("render: every format of the registry is found by name and renders the plan") {
+  const auto& formats = buoyplan::api::output_formats();
+  REQUIRE(!formats.empty());
+  CHECK(std::string(formats.front().name) == "json");
+  for (const buoyplan::api::OutputFormat& format : formats) {
+    CAPTURE(format.name);
+    CHECK(buoyplan::api::find_output_format(format.name) == &format);
+    CHECK(std::string(format.media_type).find('/') != std::string::npos);
+    CHECK(!std::string(format.extension).empty());
+    CHECK(!format.render(small_plan(), {}).body.empty());
+  }
+  CHECK(buoyplan::api::find_output_format("GeoJSON") ==
+        buoyplan::api::find_output_format("geojson"));
+  CHECK(buoyplan::api::find_output_format("pdf") == nullptr);
+}
+
+TEST_CASE("render: a format that needs an origin refuses a plan without one at /origin") {
+  Json plan = small_plan();
+  plan.erase("origin");
+  for (const buoyplan::api::OutputFormat& format : buoyplan::api::output_formats()) {
+    CAPTURE(format.name);
+    if (!format.needs_origin) {
+      CHECK_NOTHROW(format.render(plan, {}));
+      continue;
+    }
+    try {
+      format.render(plan, {});
+      FAIL("rendered without an origin");
+    } catch (const InvalidInput& e) {
+      REQUIRE(e.errors.size() == 1);
+      CHECK(e.errors[0].pointer == "/origin");
+    }
+  }
+}
+
+TEST_CASE("render: openapi.yaml offers exactly the registry's formats") {
+  std::ifstream file(std::string(BUOYPLAN_SOURCE_DIR) + "/openapi.yaml");
+  const std::string spec{std::istreambuf_iterator<char>(file), std::istreambuf_iterator<char>()};
+  std::string names;
+  for (const buoyplan::api::OutputFormat& format : buoyplan::api::output_formats()) {
+    names += (names.empty() ? "" : ", ") + std::string(format.name);
+    const std::string media_type = essence_of(format.media_type);
+    CHECK_MESSAGE(spec.find(media_type + ":") != std::string::npos, media_type);
+  }
+  CHECK(spec.find("enum: [" + names + "]") != std::string::npos);
+}
+
+// ---------------------------------------------------------------------------------------
+// KML.
+
+std::size_t occurrences(const std::string& text, const std::string& what) {
+  std::size_t n = 0;
+  for (std::size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1))
+    ++n;
+  return n;
+}
+
+TEST_CASE("render: kml is well-formed KML 2.2: a path per leg at altitude H, buoy Placemarks") {
+  Json plan = small_plan();
+  plan["laps"] = 4;
+  plan["params"] = {{"altitude_m", 120}};
+  const std::string kml = buoyplan::api::render_kml(plan);
+  CHECK(xml_problem(kml) == "");
+  CHECK(kml.find("<kml xmlns=\"http://www.opengis.net/kml/2.2\">") != std::string::npos);
+  CHECK(occurrences(kml, "<Placemark>") == 1 + 2);
+  CHECK(occurrences(kml, "<LineString>") == 1);
+  CHECK(kml.find("<altitudeMode>relativeToGround</altitudeMode>") != std::string::npos);
+  CHECK(kml.find("flown 4 times") != std::string::npos);
+  CHECK(kml.find("<name>a&lt;b&amp;&quot;c&quot;</name>") != std::string::npos);
+  CHECK(kml.find("Warning: params.v_stall 3 m/s") != std::string::npos);
+  // lon,lat,alt as GeoJSON places the same points, at the plan's altitude.
+  const Json g = Json::parse(buoyplan::api::render_geojson(plan));
+  const Json& last = g["features"][0]["geometry"]["coordinates"][3];
+  const std::string begin = "<coordinates>", end = "</coordinates>";
+  const std::size_t from = kml.find(begin) + begin.size();
+  const std::vector<std::string> points =
+      split(kml.substr(from, kml.find(end, from) - from - 1), " ");
+  REQUIRE(points.size() == 4);
+  const std::vector<std::string> lon_lat_alt = split(points[3], ",");
+  REQUIRE(lon_lat_alt.size() == 3);
+  CHECK(std::stod(lon_lat_alt[0]) == last[0].get<double>());
+  CHECK(std::stod(lon_lat_alt[1]) == last[1].get<double>());
+  CHECK(lon_lat_alt[2] == "120");
 }

@@ -1,0 +1,73 @@
+#include "api/output_formats.h"
+
+#include <cctype>
+
+#include "api/csv.h"
+#include "api/geojson.h"
+#include "api/kml.h"
+#include "api/mavlink_wpl.h"
+#include "api/qgc_plan.h"
+#include "api/svg.h"
+
+namespace buoyplan::api {
+
+namespace {
+
+// A format that reads no options and reports no waypoints.
+template <std::string (*render)(const nlohmann::json&)>
+Rendering text_only(const nlohmann::json& plan, const WaypointOptions&) {
+  return {render(plan), std::nullopt};
+}
+
+template <std::string (*render)(const nlohmann::json&, const WaypointOptions&,
+                                WaypointReport*)>
+Rendering with_waypoints(const nlohmann::json& plan, const WaypointOptions& options) {
+  WaypointReport report;
+  std::string body = render(plan, options, &report);
+  return {std::move(body), report};
+}
+
+// The plan document itself, indented as the CLI and the workers write it.
+std::string render_plan_json(const nlohmann::json& plan) { return plan.dump(2) + "\n"; }
+
+}  // namespace
+
+const std::vector<OutputFormat>& output_formats() {
+  static const std::vector<OutputFormat> formats = {
+      {"json", "application/json", "json", false, text_only<render_plan_json>},
+      {"geojson", "application/geo+json", "geojson", true, text_only<render_geojson>},
+      {"csv", "text/csv; charset=utf-8", "csv", false, text_only<render_csv>},
+      {"svg", "image/svg+xml", "svg", false, text_only<render_svg>},
+      {"qgc-plan", "application/vnd.qgroundcontrol.plan+json", "plan", true,
+       with_waypoints<render_qgc_plan>},
+      {"mavlink-wpl", "text/plain; charset=utf-8", "waypoints", true,
+       with_waypoints<render_mavlink_wpl>},
+      {"kml", "application/vnd.google-earth.kml+xml", "kml", true, text_only<render_kml>},
+  };
+  return formats;
+}
+
+const OutputFormat* find_output_format(std::string_view name) {
+  const auto same = [name](const char* candidate) {
+    const std::string_view c(candidate);
+    if (c.size() != name.size()) return false;
+    for (std::size_t i = 0; i < c.size(); ++i)
+      if (std::tolower(static_cast<unsigned char>(name[i])) != c[i]) return false;
+    return true;
+  };
+  for (const OutputFormat& format : output_formats())
+    if (same(format.name)) return &format;
+  return nullptr;
+}
+
+std::string output_format_names() {
+  const std::vector<OutputFormat>& formats = output_formats();
+  std::string names;
+  for (std::size_t i = 0; i < formats.size(); ++i) {
+    if (i > 0) names += i + 1 == formats.size() ? " or " : ", ";
+    names += formats[i].name;
+  }
+  return names;
+}
+
+}  // namespace buoyplan::api
