@@ -10,6 +10,7 @@
 #include "api/geo.h"
 #include "solver/solve.h"
 #include "solver/transit.h"
+#include "solver/number_text.h"
 
 namespace buoyplan::api {
 namespace {
@@ -25,12 +26,6 @@ std::string join_errors(const std::vector<InputError>& errors) {
     joined += e.pointer + ": " + e.message;
   }
   return joined;
-}
-
-std::string format_number(double x) {
-  std::ostringstream s;
-  s << x;
-  return s.str();
 }
 
 std::string join_names(const std::vector<std::string_view>& names) {
@@ -77,10 +72,10 @@ bool NumberRange::contains(double x) const {
 std::string NumberRange::bounds() const {
   const bool has_low = low > -kInfinity, has_high = high < kInfinity;
   if (has_low && has_high)
-    return "in " + std::string(low_open ? "(" : "[") + format_number(low) + ", " +
-           format_number(high) + "]";
-  if (has_low) return (low_open ? "> " : ">= ") + format_number(low);
-  if (has_high) return "<= " + format_number(high);
+    return "in " + std::string(low_open ? "(" : "[") + number_text(low) + ", " +
+           number_text(high) + "]";
+  if (has_low) return (low_open ? "> " : ">= ") + number_text(low);
+  if (has_high) return "<= " + number_text(high);
   return {};
 }
 
@@ -431,7 +426,7 @@ void check_time(JsonReader& r, const Field& point, std::size_t n, std::optional<
   if (!t || !slot_s) return;
   const double expected = static_cast<double>(n) * *slot_s;
   if (std::abs(*t - expected) > 1e-6 * std::max(1.0, std::abs(expected)))
-    r.fail(member(point, "t").at, "must be n * slot_s = " + format_number(expected));
+    r.fail(member(point, "t").at, "must be n * slot_s = " + number_text(expected));
 }
 
 // The acceleration of the last point belongs to no slot: it may be left out.

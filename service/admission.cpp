@@ -9,17 +9,12 @@
 #include "service/job.h"
 #include "service/problem.h"
 #include "solver/model.h"
+#include "solver/number_text.h"
 
 namespace buoyplan::service {
 namespace {
 
 using Json = nlohmann::json;
-
-std::string number_text(double x) {
-  std::ostringstream s;
-  s << x;
-  return s.str();
-}
 
 const Json* find(const Json& object, const char* key) {
   if (!object.is_object()) return nullptr;

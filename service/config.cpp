@@ -8,6 +8,8 @@
 #include <sstream>
 #include <thread>
 
+#include "solver/number_text.h"
+
 namespace buoyplan::service {
 namespace {
 
@@ -55,12 +57,6 @@ bool parse_double(const std::string& text, double* out) {
   return true;
 }
 
-std::string show_double(double x) {
-  std::ostringstream s;
-  s << x;
-  return s.str();
-}
-
 Option int_option(const char* name, const char* help, int Config::*member) {
   return {name, help,
           [member](Config& c, const std::string& text) -> std::string {
@@ -92,7 +88,7 @@ Option seconds_option(const char* name, const char* help, double Config::*member
             c.*member = x;
             return {};
           },
-          [member](const Config& c) { return show_double(c.*member); }};
+          [member](const Config& c) { return number_text(c.*member); }};
 }
 
 const std::vector<Option>& options() {

@@ -2,6 +2,8 @@
 
 #include <sstream>
 
+#include "solver/number_text.h"
+
 namespace buoyplan::service {
 namespace {
 
@@ -21,12 +23,6 @@ std::string label(const std::string& value) {
 
 void header(std::ostringstream& out, const char* name, const char* type, const char* help) {
   out << "# HELP " << name << " " << help << "\n# TYPE " << name << " " << type << "\n";
-}
-
-std::string bound(double x) {
-  std::ostringstream s;
-  s << x;
-  return s.str();
 }
 
 }  // namespace
@@ -98,8 +94,8 @@ std::string Metrics::render(const Gauges& g) const {
   header(out, "buoyplan_solve_duration_seconds", "histogram",
          "Wall-clock seconds of worker processes, from start to exit.");
   for (std::size_t i = 0; i < kSolveBuckets.size(); ++i)
-    out << "buoyplan_solve_duration_seconds_bucket{le=\"" << bound(kSolveBuckets[i]) << "\"} "
-        << solve_buckets_[i] << "\n";
+    out << "buoyplan_solve_duration_seconds_bucket{le=\"" << number_text(kSolveBuckets[i])
+        << "\"} " << solve_buckets_[i] << "\n";
   out << "buoyplan_solve_duration_seconds_bucket{le=\"+Inf\"} " << solve_count_ << "\n";
   out << "buoyplan_solve_duration_seconds_sum " << solve_sum_ << "\n";
   out << "buoyplan_solve_duration_seconds_count " << solve_count_ << "\n";

@@ -10,6 +10,7 @@
 
 #include "service/job_json.h"
 #include "service/log.h"
+#include "solver/number_text.h"
 
 namespace buoyplan::service {
 namespace {
@@ -18,12 +19,6 @@ using Clock = std::chrono::steady_clock;
 
 // Exit codes of `buoyplan solve` (service/cli.h).
 constexpr int kSolveFound = 0, kSolveInternal = 1, kSolveBadInput = 2, kSolveNoPlan = 3;
-
-std::string seconds_text(double s) {
-  std::ostringstream out;
-  out << s;
-  return out.str();
-}
 
 std::string signal_text(int sig) {
   const char* name = strsignal(sig);
@@ -66,7 +61,7 @@ Outcome interpret_child_exit(const ChildExit& exit, StopCause why, const std::st
   o.solve_seconds = exit.wall_s;
   const JobError time_limit =
       error(kJobErrorTimeLimit, "the solve exceeded this server's time limit of " +
-                                    seconds_text(job_time_limit_s) + " s");
+                                    number_text(job_time_limit_s) + " s");
   const JobError cancelled = error(kJobErrorCancelled, "cancelled by request");
   const JobError shutdown = error(kJobErrorShutdown, "cancelled: the server shut down");
   // What a stop we asked for becomes; the plan the child wrote, if any, is kept with it.

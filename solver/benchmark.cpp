@@ -16,12 +16,8 @@ constexpr double kMinGroundSpeed = 1.0;  // m/s
 constexpr int kMaxSlots = 20000;
 constexpr int kMaxSecantSteps = 12;
 
-std::vector<Vec2> slot_points(const Trajectory& t) {
-  return std::vector<Vec2>(t.q.begin(), t.q.end() - 1);
-}
-
 ScheduleResult schedule_line(const Scenario& s, const Trajectory& t) {
-  return schedule_lp(s.buoys, s.params, slot_points(t), t.slot_s);
+  return schedule_lp(s.buoys, s.params, t);
 }
 
 double line_energy(const Scenario& s, double ground_speed) {

@@ -14,6 +14,8 @@
 namespace buoyplan {
 namespace {
 
+using internal::seconds_since;
+
 constexpr double kMaxBitsPerLap = 1e9;
 constexpr double kMinBitsPerLap = 1e8;
 constexpr int kMaxLapsTried = 16;

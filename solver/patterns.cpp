@@ -56,10 +56,6 @@ std::pair<double, double> ground_speed_range(const LapShape& shape, const Vec2& 
   return {lo, hi};
 }
 
-std::vector<Vec2> slot_points(const Trajectory& t) {
-  return std::vector<Vec2>(t.q.begin(), t.q.end() - 1);
-}
-
 double lap_energy(const PatternSearch& s, const LapShape& shape, double period) {
   const Trajectory lap = pattern_lap(shape, period, s.wind, s.params.slot_s);
   const Schedule idle{Eigen::MatrixXd::Zero(lap.num_slots(), s.buoys.size())};
@@ -117,7 +113,7 @@ std::vector<PatternSearch::RatedShape> PatternSearch::rate_shapes(Pattern patter
       const double period = lap_length(shape) / kRateSpeed;
       const int circles = shape.pattern == Pattern::kEight ? 2 : 1;
       const Trajectory lap = pattern_lap(shape, period, wind, period / (kRateSlotsPerCircle * circles));
-      const ScheduleResult lp = schedule_lp(buoys, params, slot_points(lap), lap.slot_s);
+      const ScheduleResult lp = schedule_lp(buoys, params, lap);
       for (int k : loops) {
         shape.loops = k;
         rated.push_back({shape, lp.min_ratio / lap.duration_s()});
@@ -164,7 +160,7 @@ bool PatternSearch::confirm(PatternCandidate& c, int laps) const {
   closed.closed = true;
   for (int attempt = 0; attempt < 6; ++attempt) {
     c.lap = pattern_lap(c.shape, c.period_s, wind, params.slot_s);
-    const ScheduleResult lp = schedule_lp(lap_buoys, params, slot_points(c.lap), c.lap.slot_s);
+    const ScheduleResult lp = schedule_lp(lap_buoys, params, c.lap);
     c.schedule = lp.schedule;
     const Evaluation e = evaluate(lap_buoys, wind, params, closed, c.lap, c.schedule);
     c.energy_J = e.energy_J;

@@ -25,12 +25,8 @@ constexpr double kShortfallPenaltyW = 1e4;
 constexpr double kSlotStretch = 1.5;
 constexpr int kMaxRegrids = 3;
 
-std::vector<Vec2> slot_points(const Trajectory& t) {
-  return std::vector<Vec2>(t.q.begin(), t.q.end() - 1);
-}
-
 Schedule schedule_for(const Flight& f, const Trajectory& t) {
-  return schedule_lp(f.buoys, f.params, slot_points(t), t.slot_s).schedule;
+  return schedule_lp(f.buoys, f.params, t).schedule;
 }
 
 Evaluation evaluate_flight(const Flight& f, const Trajectory& t, const Schedule& s) {
@@ -173,10 +169,6 @@ std::string describe_violation(const std::vector<Buoy>& buoys, const Evaluation&
   std::string s = m.str();
   if (s.empty()) s = "a constraint is violated by " + std::to_string(worst_scaled_violation(v, tol)) + " times its tolerance; ";
   return s.substr(0, s.size() - 2);
-}
-
-double seconds_since(internal::Clock::time_point start) {
-  return std::chrono::duration<double>(internal::Clock::now() - start).count();
 }
 
 internal::RunLimits limits_for(const SolverOptions& options, const ProgressCallback& progress) {

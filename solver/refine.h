@@ -44,8 +44,6 @@ PlanStatus status_of(Termination t, bool feasible);
 // Why a flight is infeasible, in words and numbers ("collects 8e8 of 1.2e9 bits ...").
 std::string describe_violation(const std::vector<Buoy>& buoys, const Evaluation& e);
 
-double seconds_since(internal::Clock::time_point start);
-
 // The run's clock, deadline (time_limit_s from now) and progress callback. The callback is
 // held by pointer: it must outlive the run.
 internal::RunLimits limits_for(const SolverOptions& options, const ProgressCallback& progress);

@@ -132,4 +132,10 @@ ScheduleResult schedule_lp(const std::vector<Buoy>& buoys, const Parameters& par
   return result;
 }
 
+ScheduleResult schedule_lp(const std::vector<Buoy>& buoys, const Parameters& params,
+                           const Trajectory& trajectory) {
+  const std::vector<Vec2> slot_points(trajectory.q.begin(), trajectory.q.end() - 1);
+  return schedule_lp(buoys, params, slot_points, trajectory.slot_s);
+}
+
 }  // namespace buoyplan

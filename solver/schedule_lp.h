@@ -21,4 +21,9 @@ struct ScheduleResult {
 ScheduleResult schedule_lp(const std::vector<Buoy>& buoys, const Parameters& params,
                            const std::vector<Vec2>& points, double slot_s);
 
+// The same LP over a trajectory's slots: the points q[0..N] (each slot starts at one; the
+// last point q[N+1] starts none) and its slot length.
+ScheduleResult schedule_lp(const std::vector<Buoy>& buoys, const Parameters& params,
+                           const Trajectory& trajectory);
+
 }  // namespace buoyplan

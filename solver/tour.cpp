@@ -15,6 +15,8 @@
 namespace buoyplan {
 namespace {
 
+using internal::seconds_since;
+
 constexpr int kExactOrderUpTo = 8;
 
 // Flight time from a to b at airspeed V in the wind: the ground speed along the track is

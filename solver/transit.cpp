@@ -12,6 +12,8 @@
 namespace buoyplan {
 namespace {
 
+using internal::seconds_since;
+
 using internal::RunLimits;
 
 bool finite2(const Vec2& x) { return x.allFinite(); }

@@ -2,17 +2,15 @@
 // This is the only place that includes Ipopt's headers.
 #pragma once
 
-#include <chrono>
 #include <functional>
 #include <string>
 #include <vector>
 
+#include "solver/internal/clock.h"
 #include "solver/internal/sparse_nlp.h"
 #include "solver/options.h"
 
 namespace buoyplan::internal {
-
-using Clock = std::chrono::steady_clock;
 
 struct IpoptSettings {
   int max_iterations = 3000;

@@ -10,14 +10,6 @@
 namespace buoyplan::internal {
 namespace {
 
-double seconds_since(Clock::time_point start) {
-  return std::chrono::duration<double>(Clock::now() - start).count();
-}
-
-std::vector<Vec2> slot_points(const Trajectory& t) {
-  return std::vector<Vec2>(t.q.begin(), t.q.end() - 1);
-}
-
 double shortfall(const std::vector<Buoy>& buoys, const Evaluation& e) {
   double worst = 0;
   for (std::size_t k = 0; k < buoys.size(); ++k)
@@ -60,7 +52,7 @@ OptimiserRun run_sca(FlightSetup setup, const RunLimits& limits) {
   double previous_bound = std::numeric_limits<double>::infinity();
   sum.termination = Termination::kIterationLimit;
   for (int it = 1; it <= limits.max_iterations; ++it) {
-    const ScheduleResult lp = schedule_lp(setup.buoys, setup.params, slot_points(current), current.slot_s);
+    const ScheduleResult lp = schedule_lp(setup.buoys, setup.params, current);
     setup.initial = current;
     setup.schedule = lp.schedule;
     const ScaSubproblem sub(setup);
@@ -100,7 +92,7 @@ OptimiserRun run_sca(FlightSetup setup, const RunLimits& limits) {
   }
   if (run.trajectory.a.empty()) {  // no step succeeded: return the starting point
     run.trajectory = setup.initial;
-    run.schedule = schedule_lp(setup.buoys, setup.params, slot_points(setup.initial), setup.initial.slot_s).schedule;
+    run.schedule = schedule_lp(setup.buoys, setup.params, setup.initial).schedule;
     run.best_energy_J = std::numeric_limits<double>::quiet_NaN();
   }
   return run;
