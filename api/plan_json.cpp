@@ -81,7 +81,7 @@ Json benchmark_json(const BenchmarkResult& b) {
           {"message", b.message}};
 }
 
-Json record_json(const IterationRecord& r) {
+Json record_json(const IterationSummary& r) {
   return {{"iteration", r.iteration},
           {"objective", number_or_null(r.objective)},
           {"infeasibility", number_or_null(r.infeasibility)},
@@ -91,7 +91,7 @@ Json record_json(const IterationRecord& r) {
 
 Json summary_json(const Summary& s) {
   Json records = Json::array();
-  for (const IterationRecord& r : s.records) records.push_back(record_json(r));
+  for (const IterationSummary& r : s.records) records.push_back(record_json(r));
   return {{"method", to_string(s.method)},
           {"termination", to_string(s.termination)},
           {"message", s.message},
@@ -234,7 +234,7 @@ Json plan_to_json(const Plan& plan, const Scenario& scenario,
   return out;
 }
 
-Json progress_to_json(const Progress& p) {
+Json progress_to_json(const IterationSummary& p) {
   return {{"phase", p.phase},
           {"iteration", p.iteration},
           {"best_energy_J", number_or_null(p.best_energy_J)},

@@ -23,8 +23,8 @@ nlohmann::json plan_to_json(const Plan& plan, const Scenario& scenario,
 // lower_bound_J, duration_s, feasible.
 nlohmann::json evaluation_to_json(const Evaluation& evaluation);
 
-// One progress report: phase, iteration, best_energy_J, elapsed_s.
-nlohmann::json progress_to_json(const Progress& progress);
+// One progress line: phase, iteration, best_energy_J, elapsed_s.
+nlohmann::json progress_to_json(const IterationSummary& progress);
 
 // x as a JSON number, or null when x is NaN or infinite.
 nlohmann::json number_or_null(double x);

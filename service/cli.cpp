@@ -149,8 +149,8 @@ class StopOnSigterm {
 };
 
 // Reports progress (when asked to) and cancels the solve once SIGTERM has arrived.
-ProgressCallback progress_callback(std::ostream& err, bool print) {
-  return [&err, print](const Progress& p) {
+IterationCallback progress_callback(std::ostream& err, bool print) {
+  return [&err, print](const IterationSummary& p) {
     if (print)
       err << api::progress_to_json(p).dump(-1, ' ', false, Json::error_handler_t::replace)
           << std::endl;  // flushed: a watcher reads it line by line, live

@@ -127,7 +127,7 @@ std::string validate_cyclical(const Scenario& sc) {
   return {};
 }
 
-Plan solve_cyclical(const Scenario& sc, const ProgressCallback& progress) {
+Plan solve_cyclical(const Scenario& sc, const IterationCallback& progress) {
   if (const std::string error = validate_cyclical(sc); !error.empty()) throw std::invalid_argument(error);
   const internal::RunLimits limits = limits_for(sc.solver, progress);
   const CyclicalMission& m = sc.cyclical;
@@ -150,7 +150,8 @@ Plan solve_cyclical(const Scenario& sc, const ProgressCallback& progress) {
   // Algorithm 2 for every pattern and M: LPs only, one per shape.
   std::map<Pattern, std::vector<std::pair<int, PatternCandidate>>> initial;
   for (Pattern pattern : patterns_of(m.pattern)) {
-    if (progress && !progress({"patterns", static_cast<int>(pattern), kNaN, seconds_since(limits.start)})) {
+    if (progress && !progress(IterationSummary::of_phase("patterns", static_cast<int>(pattern), kNaN,
+                                                        seconds_since(limits.start)))) {
       stopped = Termination::kCancelled;
       break;
     }

@@ -14,7 +14,7 @@ std::string validate_cyclical(const Scenario& scenario);
 // v[N+1] = v[0]); plan.energy_J = laps x the lap's exact energy; plan.cyclical tells the
 // pattern, the initial lap's energy and the laps sweep. Bad input throws
 // std::invalid_argument; no feasible lap is a plan with status kInfeasible and a reason.
-Plan solve_cyclical(const Scenario& scenario, const ProgressCallback& progress = {});
+Plan solve_cyclical(const Scenario& scenario, const IterationCallback& progress = {});
 
 // The laps M tried when the mission leaves them out: the data per lap of the buoy with the
 // most data runs from about 1 Gbit down to about 100 Mbit (the paper's Section V range).

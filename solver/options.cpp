@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <sstream>
+#include <utility>
 
 #include "solver/plan.h"
 
@@ -51,6 +52,16 @@ const char* to_string(PlanStatus status) {
   return "infeasible";
 }
 
+IterationSummary IterationSummary::of_phase(std::string phase, int iteration,
+                                            double best_energy_J, double elapsed_s) {
+  IterationSummary it;
+  it.phase = std::move(phase);
+  it.iteration = iteration;
+  it.best_energy_J = best_energy_J;
+  it.elapsed_s = elapsed_s;
+  return it;
+}
+
 bool SolverOptions::IsValid(std::string* error) const {
   auto fail = [error](const char* message) {
     if (error) *error = message;
@@ -80,7 +91,7 @@ std::string Summary::FullReport() const {
   std::ostringstream s;
   s << BriefReport() << "\nraw status: " << raw_status << "\n";
   s << "iteration  objective  infeasibility  energy_J  elapsed_s\n";
-  for (const IterationRecord& r : records)
+  for (const IterationSummary& r : records)
     s << r.iteration << "  " << r.objective << "  " << r.infeasibility << "  " << r.energy_J
       << "  " << r.elapsed_s << "\n";
   return s.str();

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <functional>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -32,14 +33,26 @@ struct Tolerances {
   double throughput_relative = 1e-4;
 };
 
-// One record per iteration (an Ipopt iteration for nlp, an SCA step for sca).
-struct IterationRecord {
+// One report per iteration of any phase of a solve, as Ceres's IterationSummary is: what
+// the progress callback receives and what Summary::records keeps (an Ipopt iteration for
+// nlp, an SCA step for sca). A number not known in the phase is NaN.
+struct IterationSummary {
+  std::string phase;          // "benchmark", "patterns", "nlp", "sca", "tour"
   int iteration = 0;
-  double objective = 0;       // the method's own objective (upper bound for sca)
-  double infeasibility = 0;   // Ipopt's primal infeasibility, or the SCA data shortfall
-  double energy_J = 0;        // exact energy of the iterate when known, else NaN
-  double elapsed_s = 0;
+  double objective = kUnknown;      // the method's own objective (upper bound for sca)
+  double infeasibility = kUnknown;  // Ipopt's primal infeasibility, or the SCA data shortfall
+  double energy_J = kUnknown;       // exact energy of this iterate
+  double best_energy_J = kUnknown;  // of the best iterate so far
+  double elapsed_s = 0;             // since the solve started
+
+  static constexpr double kUnknown = std::numeric_limits<double>::quiet_NaN();
+  // A report of a phase with no objective of its own (benchmark, patterns, tour).
+  static IterationSummary of_phase(std::string phase, int iteration, double best_energy_J,
+                                   double elapsed_s);
 };
+
+// Called from the solving thread at every iteration; return false to cancel the solve.
+using IterationCallback = std::function<bool(const IterationSummary&)>;
 
 // Generic outcome of one run, with the raw Ipopt detail kept alongside.
 enum class Termination { kConverged, kIterationLimit, kTimeLimit, kCancelled, kInfeasible,
@@ -55,20 +68,11 @@ struct Summary {
   int inner_iterations = 0;        // Ipopt iterations summed over every solve
   int ipopt_solves = 0;
   double wall_s = 0;
-  std::vector<IterationRecord> records;
+  std::vector<IterationSummary> records;
   std::vector<double> energy_history;  // exact energy of every accepted iterate (sca)
 
   std::string BriefReport() const;
   std::string FullReport() const;
 };
-
-// Progress of a long solve. Return false from the callback to cancel it.
-struct Progress {
-  std::string phase;   // "benchmark", "duration_search", "sca", "nlp"
-  int iteration = 0;
-  double best_energy_J = 0;  // NaN until a feasible iterate exists
-  double elapsed_s = 0;
-};
-using ProgressCallback = std::function<bool(const Progress&)>;
 
 }  // namespace buoyplan

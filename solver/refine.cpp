@@ -171,7 +171,7 @@ std::string describe_violation(const std::vector<Buoy>& buoys, const Evaluation&
   return s.substr(0, s.size() - 2);
 }
 
-internal::RunLimits limits_for(const SolverOptions& options, const ProgressCallback& progress) {
+internal::RunLimits limits_for(const SolverOptions& options, const IterationCallback& progress) {
   internal::RunLimits limits;
   limits.max_iterations = options.max_iterations;
   limits.tolerance = options.sca_tolerance;

@@ -46,6 +46,6 @@ std::string describe_violation(const std::vector<Buoy>& buoys, const Evaluation&
 
 // The run's clock, deadline (time_limit_s from now) and progress callback. The callback is
 // held by pointer: it must outlive the run.
-internal::RunLimits limits_for(const SolverOptions& options, const ProgressCallback& progress);
+internal::RunLimits limits_for(const SolverOptions& options, const IterationCallback& progress);
 
 }  // namespace buoyplan

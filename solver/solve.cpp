@@ -7,7 +7,7 @@
 
 namespace buoyplan {
 
-Plan solve(const Scenario& scenario, const ProgressCallback& progress) {
+Plan solve(const Scenario& scenario, const IterationCallback& progress) {
   switch (scenario.type) {
     case MissionType::kCyclical: return solve_cyclical(scenario, progress);
     case MissionType::kTour: return solve_tour(scenario, progress);

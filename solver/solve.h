@@ -7,7 +7,7 @@ namespace buoyplan {
 
 // Validates, plans by the mission's type, and returns a plan every number of which comes
 // from the one evaluator. Bad input throws std::invalid_argument ("<field>: <what>").
-Plan solve(const Scenario& scenario, const ProgressCallback& progress = {});
+Plan solve(const Scenario& scenario, const IterationCallback& progress = {});
 
 // Empty when the scenario makes sense for its mission type; else "<field>: <what>".
 std::string validate_scenario(const Scenario& scenario);

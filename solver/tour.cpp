@@ -60,7 +60,7 @@ bool stopped(PlanStatus s) { return s == PlanStatus::kCancelled || s == PlanStat
 
 // A transit leg a -> b collecting `buoys`, joining loiters at their laps' speed.
 Plan transit_leg(const Scenario& sc, const Vec2& a, const Vec2& b, std::optional<Vec2> v_a,
-                 std::optional<Vec2> v_b, std::vector<Buoy> buoys, const ProgressCallback& progress,
+                 std::optional<Vec2> v_b, std::vector<Buoy> buoys, const IterationCallback& progress,
                  double time_limit_s) {
   Scenario leg = sc;
   leg.solver.time_limit_s = time_limit_s;
@@ -143,7 +143,7 @@ std::string validate_tour(const Scenario& sc) {
   return {};
 }
 
-Plan solve_tour(const Scenario& sc, const ProgressCallback& progress) {
+Plan solve_tour(const Scenario& sc, const IterationCallback& progress) {
   if (const std::string error = validate_tour(sc); !error.empty()) throw std::invalid_argument(error);
   const auto start_clock = internal::Clock::now();
   std::vector<Stop> stops;
@@ -174,7 +174,8 @@ Plan solve_tour(const Scenario& sc, const ProgressCallback& progress) {
       for (int b : stop.buoys) on_the_way.push_back(sc.buoys[b]);
       continue;
     }
-    if (progress && !progress({"tour", static_cast<int>(plan.legs.size()), plan.energy_J, seconds_since(start_clock)})) {
+    if (progress && !progress(IterationSummary::of_phase("tour", static_cast<int>(plan.legs.size()),
+                                                        plan.energy_J, seconds_since(start_clock)))) {
       plan.summary.termination = Termination::kCancelled;
       break;
     }

@@ -13,7 +13,7 @@ std::string validate_tour(const Scenario& scenario);
 
 // plan.legs holds the flights in order; plan.energy_J = sum of leg energy x laps;
 // plan.evaluation aggregates them (energy, bits per buoy over all legs, worst violations).
-Plan solve_tour(const Scenario& scenario, const ProgressCallback& progress = {});
+Plan solve_tour(const Scenario& scenario, const IterationCallback& progress = {});
 
 // Buoys no farther than radius_m from some other buoy of the group (single linkage).
 std::vector<std::vector<int>> clusters_of(const std::vector<Buoy>& buoys, double radius_m);

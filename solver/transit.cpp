@@ -65,12 +65,12 @@ std::string validate(const Scenario& sc) {
   return {};
 }
 
-Plan solve_transit(const Scenario& sc, const ProgressCallback& progress) {
+Plan solve_transit(const Scenario& sc, const IterationCallback& progress) {
   if (const std::string error = validate(sc); !error.empty()) throw std::invalid_argument(error);
   const RunLimits limits = limits_for(sc.solver, progress);
   Plan plan;
   plan.params = sc.params;
-  if (progress) progress({"benchmark", 0, std::numeric_limits<double>::quiet_NaN(), 0.0});
+  if (progress) progress(IterationSummary::of_phase("benchmark", 0, IterationSummary::kUnknown, 0.0));
   BenchmarkLine line;
   plan.benchmark = benchmark(sc, &line);
   if (line.trajectory.a.empty()) {  // no straight line at any allowed airspeed: nothing to start from

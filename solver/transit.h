@@ -14,7 +14,7 @@ std::string validate(const Scenario& scenario);
 // Plans the flight. Bad input throws std::invalid_argument (message as validate()).
 // An infeasible scenario is a Plan with status kInfeasible and a reason, not an exception.
 // progress (optional) is called from the solving thread; returning false cancels.
-Plan solve_transit(const Scenario& scenario, const ProgressCallback& progress = {});
+Plan solve_transit(const Scenario& scenario, const IterationCallback& progress = {});
 
 // The boundary conditions a transit mission imposes on its trajectory. An end velocity the
 // mission leaves out is free but equal to the other end's: with both ends free the

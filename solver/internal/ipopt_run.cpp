@@ -121,7 +121,12 @@ class Adapter : public Ipopt::TNLP {
       deadline_hit_ = true;
       return false;
     }
-    return !s_.on_iteration || s_.on_iteration(iter, obj, inf_pr);
+    if (!s_.on_iteration) return true;
+    IterationSummary it;
+    it.iteration = iter;
+    it.objective = obj;
+    it.infeasibility = inf_pr;
+    return s_.on_iteration(it);
   }
   void finalize_solution(Ipopt::SolverReturn, Index n, const Number* x, const Number*,
                          const Number*, Index, const Number*, const Number*, Number obj,

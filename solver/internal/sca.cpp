@@ -27,18 +27,19 @@ bool better(double energy, double gap, double best_energy, double best_gap) {
 
 }  // namespace
 
+bool report(const RunLimits& limits, const IterationSummary& it) {
+  return !limits.progress || !*limits.progress || (*limits.progress)(it);
+}
+
 IpoptSettings settings_for(const RunLimits& limits, const char* phase, Summary* summary) {
   IpoptSettings s;
   s.deadline = limits.deadline;
-  s.on_iteration = [=](int iter, double objective, double infeasibility) {
+  s.on_iteration = [=](IterationSummary it) {
+    it.phase = phase;
+    it.elapsed_s = seconds_since(limits.start);
     summary->inner_iterations++;
-    if (summary->method == Method::kNlp)
-      summary->records.push_back({iter, objective, infeasibility,
-                                  std::numeric_limits<double>::quiet_NaN(),
-                                  seconds_since(limits.start)});
-    if (!limits.progress || !*limits.progress) return true;
-    return (*limits.progress)({phase, iter, std::numeric_limits<double>::quiet_NaN(),
-                               seconds_since(limits.start)});
+    if (summary->method == Method::kNlp) summary->records.push_back(it);
+    return report(limits, it);
   };
   return s;
 }
@@ -71,7 +72,6 @@ OptimiserRun run_sca(FlightSetup setup, const RunLimits& limits) {
     const Evaluation e = evaluate(setup.buoys, setup.wind, setup.params, setup.boundary, current, lp.schedule);
     const double gap = shortfall(setup.buoys, e);
     sum.iterations = it;
-    sum.records.push_back({it, out.objective, sub.shortfall_of(out.x), e.energy_J, seconds_since(limits.start)});
     sum.energy_history.push_back(e.energy_J);
     if (better(e.energy_J, gap, run.best_energy_J, run.best_shortfall)) {
       run.trajectory = current;
@@ -79,8 +79,16 @@ OptimiserRun run_sca(FlightSetup setup, const RunLimits& limits) {
       run.best_energy_J = e.energy_J;
       run.best_shortfall = gap;
     }
-    if (limits.progress && *limits.progress &&
-        !(*limits.progress)({"sca", it, run.best_energy_J, seconds_since(limits.start)})) {
+    IterationSummary step;
+    step.phase = "sca";
+    step.iteration = it;
+    step.objective = out.objective;
+    step.infeasibility = sub.shortfall_of(out.x);
+    step.energy_J = e.energy_J;
+    step.best_energy_J = run.best_energy_J;
+    step.elapsed_s = seconds_since(limits.start);
+    sum.records.push_back(step);
+    if (!report(limits, step)) {
       sum.termination = Termination::kCancelled;
       break;
     }

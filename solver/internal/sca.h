@@ -12,7 +12,7 @@ struct RunLimits {
   int max_iterations = 200;
   double tolerance = 1e-4;
   Clock::time_point start, deadline;
-  const ProgressCallback* progress = nullptr;
+  const IterationCallback* progress = nullptr;
 };
 
 // What one optimiser run returns: its best iterate and its account of the run.
@@ -25,6 +25,9 @@ struct OptimiserRun {
 };
 
 OptimiserRun run_sca(FlightSetup setup, const RunLimits& limits);
+
+// Passes one iteration to the run's progress callback, if any; false means cancel.
+bool report(const RunLimits& limits, const IterationSummary& it);
 
 // Ipopt settings that stop at the deadline and report progress/cancel through limits.
 IpoptSettings settings_for(const RunLimits& limits, const char* phase, Summary* summary);

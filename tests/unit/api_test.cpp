@@ -325,7 +325,7 @@ TEST_CASE("non-finite numbers are written as null") {
   Plan plan = small_plan();
   const double nan = std::numeric_limits<double>::quiet_NaN();
   plan.summary.energy_history = {160.0, nan, std::numeric_limits<double>::infinity()};
-  plan.summary.records = {{1, 10.0, 0.5, nan, 0.1}};
+  plan.summary.records = {{"nlp", 1, 10.0, 0.5, nan, nan, 0.1}};
   plan.evaluation.lower_bound_J = 0.0;
   const Json j = buoyplan::api::plan_to_json(plan, small_scenario());
   CHECK(j["solver"]["energy_history"][0] == 160.0);

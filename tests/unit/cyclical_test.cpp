@@ -195,7 +195,7 @@ TEST_CASE("cyclical bad input names the field") {
 TEST_CASE("a cyclical search stops on cancel and on its time limit, returning what it has") {
   Scenario s = one_buoy_laps(6e9, std::nullopt, Pattern::kAuto);
   int calls = 0;
-  const Plan cancelled = solve(s, [&](const Progress&) { return ++calls < 3; });
+  const Plan cancelled = solve(s, [&](const IterationSummary&) { return ++calls < 3; });
   CHECK(cancelled.status == PlanStatus::kCancelled);
   s.solver.time_limit_s = 0.3;
   const Plan limited = solve(s);

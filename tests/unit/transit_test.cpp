@@ -58,7 +58,7 @@ TEST_CASE("sca beats the benchmark at 600 Mbit in all three winds, its bound nev
       // The SCA objective (an upper bound on the exact energy) never rises...
       CHECK(p.summary.records[i].objective <= p.summary.records[i - 1].objective * (1 + 1e-7));
     }
-    for (const IterationRecord& r : p.summary.records) CHECK(r.energy_J <= r.objective * (1 + 1e-7));
+    for (const IterationSummary& r : p.summary.records) CHECK(r.energy_J <= r.objective * (1 + 1e-7));
   }
 }
 
@@ -145,7 +145,7 @@ TEST_CASE("bad input is refused with the field's name") {
 
 TEST_CASE("cancel from the progress callback stops the solve with a cancelled plan") {
   int calls = 0;
-  const Plan p = solve_transit(chain_flight(1.4e9, 0), [&](const Progress& progress) {
+  const Plan p = solve_transit(chain_flight(1.4e9, 0), [&](const IterationSummary& progress) {
     ++calls;
     return progress.iteration < 3 || progress.phase == "benchmark";
   });
