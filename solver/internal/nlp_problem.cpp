@@ -8,7 +8,6 @@
 namespace buoyplan::internal {
 namespace {
 
-constexpr double kInf = 2e19;
 using Jet5 = Jet2<5>;  // (vx, vy, ax, ay, T)
 using Jet2d = Jet2<2>;  // (x, y)
 
@@ -25,30 +24,17 @@ Jet2d rate_jet(const Parameters& p, const double* q, const Vec2& b) {
 }  // namespace
 
 NlpProblem::NlpProblem(FlightSetup setup)
-    : s_(std::move(setup)), S_(s_.slots()), K_(s_.num_buoys()) {
-  for (int k = 0; k < K_; ++k)
-    if (s_.buoys[k].data_bits > 0) with_data_.push_back(k);
-}
+    : s_(std::move(setup)), S_(s_.slots()), K_(s_.num_buoys()),
+      with_data_(buoys_with_data(s_.buoys)),
+      closure_(s_.boundary, closure_row(), S_) {}
 
-int NlpProblem::num_constraints() const {
-  return closure_row() + (s_.boundary.closed ? 2 : 0) + (s_.boundary.ties_velocities() ? 2 : 0);
-}
+int NlpProblem::num_constraints() const { return closure_row() + closure_.count(); }
 
 void NlpProblem::bounds(double* xl, double* xu, double* gl, double* gu) const {
   const Parameters& p = s_.params;
   auto set = [&](int i, double lo, double hi) { xl[i] = lo; xu[i] = hi; };
-  auto fix2 = [&](int i, const Vec2& value) { set(i, value.x(), value.x()); set(i + 1, value.y(), value.y()); };
-  for (int n = 0; n < points(); ++n) {
-    set(q(n), -kInf, kInf), set(q(n) + 1, -kInf, kInf);
-    set(v(n), -p.v_max, p.v_max), set(v(n) + 1, -p.v_max, p.v_max);
-  }
-  const Boundary& b = s_.boundary;
-  if (b.start) fix2(q(0), *b.start);
-  if (b.end) fix2(q(S_), *b.end);
-  if (b.start_velocity) fix2(v(0), *b.start_velocity);
-  if (b.end_velocity) fix2(v(S_), *b.end_velocity);
+  point_bounds(*this, s_, xl, xu);
   for (int n = 0; n < S_; ++n) {
-    set(a(n), -p.a_max, p.a_max), set(a(n) + 1, -p.a_max, p.a_max);
     set(s_plus(n), 0, kInf), set(s_minus(n), 0, kInf);
     for (int k = 0; k < K_; ++k) set(tau(n, k), 0, s_.slot_hi);
   }
@@ -58,8 +44,8 @@ void NlpProblem::bounds(double* xl, double* xu, double* gl, double* gu) const {
   const double v_min = min_airspeed(p, s_.wind);
   for (int r = 0; r < num_constraints(); ++r) gl[r] = gu[r] = 0;
   for (int n = 0; n < S_; ++n) {
-    gl[7 * n + 5] = -kInf;  // TDMA: sum tau - T <= 0
-    gl[7 * n + 6] = -kInf, gu[7 * n + 6] = p.a_max * p.a_max;
+    gl[row(n, kTdmaRow)] = -kInf;
+    gl[row(n, kAccelerationRow)] = -kInf, gu[row(n, kAccelerationRow)] = p.a_max * p.a_max;
   }
   for (int n = 0; n < points(); ++n) gl[speed_row(n)] = v_min * v_min, gu[speed_row(n)] = p.v_max * p.v_max;
   for (std::size_t j = 0; j < with_data_.size(); ++j) gl[data_row(j)] = 1, gu[data_row(j)] = kInf;
@@ -110,18 +96,15 @@ double NlpProblem::objective_scaling() const {
 void NlpProblem::constraint_scaling(double* c) const {
   const double slot = s_.initial.slot_s;
   for (int n = 0; n < S_; ++n) {
-    c[7 * n] = c[7 * n + 1] = 1 / FlightSetup::kSpeed;
-    c[7 * n + 2] = c[7 * n + 3] = 1 / FlightSetup::kPosition;
-    c[7 * n + 4] = 1 / FlightSetup::kPower;
-    c[7 * n + 5] = 1 / slot;
-    c[7 * n + 6] = 1 / (s_.params.a_max * s_.params.a_max);
+    c[row(n, kVelocityRow)] = c[row(n, kVelocityRow) + 1] = 1 / FlightSetup::kSpeed;
+    c[row(n, kPositionRow)] = c[row(n, kPositionRow) + 1] = 1 / FlightSetup::kPosition;
+    c[row(n, kPowerRow)] = 1 / FlightSetup::kPower;
+    c[row(n, kTdmaRow)] = 1 / slot;
+    c[row(n, kAccelerationRow)] = 1 / (s_.params.a_max * s_.params.a_max);
   }
   for (int n = 0; n < points(); ++n) c[speed_row(n)] = 1e-3;
   for (std::size_t j = 0; j < with_data_.size(); ++j) c[data_row(j)] = 1;
-  for (int i = 0; i < 2; ++i) {
-    if (s_.boundary.closed) c[closure_q_row() + i] = 1 / FlightSetup::kPosition;
-    if (s_.boundary.ties_velocities()) c[closure_v_row() + i] = 1 / FlightSetup::kSpeed;
-  }
+  closure_.scaling(c);
 }
 
 double NlpProblem::objective(const double* x) const {
@@ -147,15 +130,15 @@ void NlpProblem::constraints(const double* x, double* g) const {
   for (int n = 0; n < S_; ++n) {
     const double* an = x + a(n);
     for (int i = 0; i < 2; ++i) {
-      g[7 * n + i] = x[v(n + 1) + i] - x[v(n) + i] - an[i] * h;
-      g[7 * n + 2 + i] = x[q(n + 1) + i] - x[q(n) + i] - (x[v(n) + i] + w[i]) * h - 0.5 * an[i] * h * h;
+      g[row(n, kVelocityRow) + i] = x[v(n + 1) + i] - x[v(n) + i] - an[i] * h;
+      g[row(n, kPositionRow) + i] = x[q(n + 1) + i] - x[q(n) + i] - (x[v(n) + i] + w[i]) * h - 0.5 * an[i] * h * h;
     }
-    g[7 * n + 4] = x[s_plus(n)] - x[s_minus(n)] -
+    g[row(n, kPowerRow)] = x[s_plus(n)] - x[s_minus(n)] -
                    signed_power(s_.params, x[v(n)], x[v(n) + 1], an[0], an[1], h);
     double used = -h;
     for (int k = 0; k < K_; ++k) used += x[tau(n, k)];
-    g[7 * n + 5] = used;
-    g[7 * n + 6] = an[0] * an[0] + an[1] * an[1];
+    g[row(n, kTdmaRow)] = used;
+    g[row(n, kAccelerationRow)] = an[0] * an[0] + an[1] * an[1];
   }
   for (int n = 0; n < points(); ++n) g[speed_row(n)] = x[v(n)] * x[v(n)] + x[v(n) + 1] * x[v(n) + 1];
   for (std::size_t j = 0; j < with_data_.size(); ++j) {
@@ -165,10 +148,7 @@ void NlpProblem::constraints(const double* x, double* g) const {
       bits += x[tau(n, k)] * rate(s_.params, Vec2(x[q(n)], x[q(n) + 1]), s_.buoys[k].position);
     g[data_row(j)] = bits / s_.buoys[k].data_bits + x[e_index()];
   }
-  for (int i = 0; i < 2; ++i) {
-    if (s_.boundary.closed) g[closure_q_row() + i] = x[q(S_) + i] - x[q(0) + i];
-    if (s_.boundary.ties_velocities()) g[closure_v_row() + i] = x[v(S_) + i] - x[v(0) + i];
-  }
+  closure_.values(x, *this, g);
 }
 
 void NlpProblem::jacobian(const double* x, TripletSink& jac) const {
@@ -177,7 +157,7 @@ void NlpProblem::jacobian(const double* x, TripletSink& jac) const {
   for (int n = 0; n < S_; ++n) {
     const double* an = x + a(n);
     for (int i = 0; i < 2; ++i) {
-      const int rv = 7 * n + i, rq = 7 * n + 2 + i;
+      const int rv = row(n, kVelocityRow) + i, rq = row(n, kPositionRow) + i;
       jac.add(rv, v(n + 1) + i, 1), jac.add(rv, v(n) + i, -1);
       jac.add(rv, a(n) + i, -h), jac.add(rv, h_index(), -an[i]);
       jac.add(rq, q(n + 1) + i, 1), jac.add(rq, q(n) + i, -1), jac.add(rq, v(n) + i, -h);
@@ -185,13 +165,14 @@ void NlpProblem::jacobian(const double* x, TripletSink& jac) const {
       jac.add(rq, h_index(), -(x[v(n) + i] + w[i]) - an[i] * h);
     }
     const Jet5 p = power_jet(s_.params, x + v(n), an, h);
-    const int rp = 7 * n + 4;
+    const int rp = row(n, kPowerRow);
     jac.add(rp, s_plus(n), 1), jac.add(rp, s_minus(n), -1);
     jac.add(rp, v(n), -p.g[0]), jac.add(rp, v(n) + 1, -p.g[1]);
     jac.add(rp, a(n), -p.g[2]), jac.add(rp, a(n) + 1, -p.g[3]), jac.add(rp, h_index(), -p.g[4]);
-    for (int k = 0; k < K_; ++k) jac.add(7 * n + 5, tau(n, k), 1);
-    jac.add(7 * n + 5, h_index(), -1);
-    jac.add(7 * n + 6, a(n), 2 * an[0]), jac.add(7 * n + 6, a(n) + 1, 2 * an[1]);
+    const int rt = row(n, kTdmaRow), ra = row(n, kAccelerationRow);
+    for (int k = 0; k < K_; ++k) jac.add(rt, tau(n, k), 1);
+    jac.add(rt, h_index(), -1);
+    jac.add(ra, a(n), 2 * an[0]), jac.add(ra, a(n) + 1, 2 * an[1]);
   }
   for (int n = 0; n < points(); ++n)
     jac.add(speed_row(n), v(n), 2 * x[v(n)]), jac.add(speed_row(n), v(n) + 1, 2 * x[v(n) + 1]);
@@ -206,12 +187,7 @@ void NlpProblem::jacobian(const double* x, TripletSink& jac) const {
     }
     jac.add(data_row(j), e_index(), 1);
   }
-  for (int i = 0; i < 2; ++i) {
-    if (s_.boundary.closed)
-      jac.add(closure_q_row() + i, q(S_) + i, 1), jac.add(closure_q_row() + i, q(0) + i, -1);
-    if (s_.boundary.ties_velocities())
-      jac.add(closure_v_row() + i, v(S_) + i, 1), jac.add(closure_v_row() + i, v(0) + i, -1);
-  }
+  closure_.jacobian(*this, jac);
 }
 
 void NlpProblem::hessian(const double* x, double sigma, const double* lambda,
@@ -221,20 +197,23 @@ void NlpProblem::hessian(const double* x, double sigma, const double* lambda,
   double hh = 0;  // the (T, T) entry gathers terms from every slot
   for (int n = 0; n < S_; ++n) {
     const double* an = x + a(n);
-    const double* l = lambda + 7 * n;
+    const double* lv = lambda + row(n, kVelocityRow);
+    const double* lq = lambda + row(n, kPositionRow);
+    const double l_power = lambda[row(n, kPowerRow)];
+    const double l_acceleration = lambda[row(n, kAccelerationRow)];
     hess.add(hi, s_plus(n), sigma), hess.add(hi, s_minus(n), sigma);
     for (int i = 0; i < 2; ++i) {
-      hess.add(hi, a(n) + i, -l[i] - l[2 + i] * h);  // velocity and position dynamics
-      hess.add(hi, v(n) + i, -l[2 + i]);
-      hh -= l[2 + i] * an[i];
+      hess.add(hi, a(n) + i, -lv[i] - lq[i] * h);  // velocity and position dynamics
+      hess.add(hi, v(n) + i, -lq[i]);
+      hh -= lq[i] * an[i];
     }
     const Jet5 p = power_jet(s_.params, x + v(n), an, h);
     const int vars[5] = {v(n), v(n) + 1, a(n), a(n) + 1, hi};
     for (int r = 0; r < 4; ++r)
-      for (int c = 0; c <= r; ++c) hess.add(vars[r], vars[c], -l[4] * p.h(r, c));
-    for (int c = 0; c < 4; ++c) hess.add(hi, vars[c], -l[4] * p.h(4, c));
-    hh -= l[4] * p.h(4, 4);
-    hess.add(a(n), a(n), 2 * l[6]), hess.add(a(n) + 1, a(n) + 1, 2 * l[6]);
+      for (int c = 0; c <= r; ++c) hess.add(vars[r], vars[c], -l_power * p.h(r, c));
+    for (int c = 0; c < 4; ++c) hess.add(hi, vars[c], -l_power * p.h(4, c));
+    hh -= l_power * p.h(4, 4);
+    hess.add(a(n), a(n), 2 * l_acceleration), hess.add(a(n) + 1, a(n) + 1, 2 * l_acceleration);
   }
   hess.add(hi, hi, hh);
   for (int n = 0; n < points(); ++n) {
@@ -257,14 +236,7 @@ void NlpProblem::hessian(const double* x, double sigma, const double* lambda,
 }
 
 Trajectory NlpProblem::trajectory_of(const std::vector<double>& x) const {
-  Trajectory t;
-  t.slot_s = x[h_index()];
-  for (int n = 0; n < points(); ++n) {
-    t.q.emplace_back(x[q(n)], x[q(n) + 1]);
-    t.v.emplace_back(x[v(n)], x[v(n) + 1]);
-  }
-  for (int n = 0; n < S_; ++n) t.a.emplace_back(x[a(n)], x[a(n) + 1]);
-  return t;
+  return trajectory_in(x, *this, S_, x[h_index()]);
 }
 
 Schedule NlpProblem::schedule_of(const std::vector<double>& x) const {

@@ -7,12 +7,13 @@
 // time (one extra variable, still one solve); equal bounds fix it.
 #pragma once
 
+#include "solver/internal/flight_layout.h"
 #include "solver/internal/flight_setup.h"
 #include "solver/internal/sparse_nlp.h"
 
 namespace buoyplan::internal {
 
-class NlpProblem final : public SparseNlp {
+class NlpProblem final : public SparseNlp, private PointIndex {
  public:
   explicit NlpProblem(FlightSetup setup);
 
@@ -35,27 +36,34 @@ class NlpProblem final : public SparseNlp {
 
  private:
   int points() const { return S_ + 1; }
-  int q(int n) const { return 4 * n; }
-  int v(int n) const { return 4 * n + 2; }
+  int q(int n) const override { return 4 * n; }
+  int v(int n) const override { return 4 * n + 2; }
   int slot_base(int n) const { return 4 * points() + n * (4 + K_); }
-  int a(int n) const { return slot_base(n); }
+  int a(int n) const override { return slot_base(n); }
   int s_plus(int n) const { return slot_base(n) + 2; }
   int s_minus(int n) const { return slot_base(n) + 3; }
   int tau(int n, int k) const { return slot_base(n) + 4 + k; }
   int h_index() const { return slot_base(S_); }
   int e_index() const { return h_index() + 1; }
-  // Rows: 7 per slot (velocity 2, position 2, power, TDMA, acceleration), one airspeed row
-  // per point, one data row per buoy with data, closure rows: q for a closed lap, v when the
-  // boundary ties the end velocities.
-  int speed_row(int n) const { return 7 * S_ + n; }
-  int data_row(int j) const { return 7 * S_ + points() + j; }
+  // Rows: kRowsPerSlot per slot, one airspeed row per point, one data row per buoy with
+  // data, then the closure rows.
+  enum SlotRow {
+    kVelocityRow = 0,  // v[n+1] - v[n] - a[n] T = 0 (x, y)
+    kPositionRow = 2,  // q[n+1] - q[n] - (v[n] + v_w) T - a[n] T^2 / 2 = 0 (x, y)
+    kPowerRow = 4,     // s+[n] - s-[n] - P(v[n], a[n]) = 0
+    kTdmaRow = 5,      // sum_k tau_k[n] - T <= 0
+    kAccelerationRow = 6,  // |a[n]|^2 <= a_max^2
+    kRowsPerSlot = 7,
+  };
+  int row(int n, SlotRow r) const { return kRowsPerSlot * n + r; }
+  int speed_row(int n) const { return kRowsPerSlot * S_ + n; }
+  int data_row(int j) const { return kRowsPerSlot * S_ + points() + j; }
   int closure_row() const { return data_row(static_cast<int>(with_data_.size())); }
-  int closure_q_row() const { return closure_row(); }  // only for a closed lap
-  int closure_v_row() const { return closure_row() + (s_.boundary.closed ? 2 : 0); }
 
   FlightSetup s_;
   int S_, K_;
   std::vector<int> with_data_;
+  ClosureRows closure_;
 };
 
 }  // namespace buoyplan::internal

@@ -8,7 +8,6 @@
 namespace buoyplan::internal {
 namespace {
 
-constexpr double kInf = 2e19;
 using Jet5 = Jet2<5>;  // (vx, vy, y, ax, ay)
 
 // U = A |v|^3 + C / y + C |a|^2 / (g^2 y): convex for y > 0.
@@ -50,9 +49,8 @@ double sca_energy_bound(const Parameters& p, const Vec2& wind, const Trajectory&
 
 ScaSubproblem::ScaSubproblem(FlightSetup setup)
     : s_(std::move(setup)), S_(s_.slots()), K_(s_.num_buoys()), T_(s_.initial.slot_s),
-      p_min_(least_power(s_.params, s_.wind)) {
-  for (int k = 0; k < K_; ++k)
-    if (s_.buoys[k].data_bits > 0) with_data_.push_back(k);
+      p_min_(least_power(s_.params, s_.wind)), with_data_(buoys_with_data(s_.buoys)),
+      closure_(s_.boundary, closure_row(), S_) {
   const Parameters& p = s_.params;
   const double h2 = p.altitude_m * p.altitude_m, g0 = p.snr_ref_linear();
   d2_ref_.resize(S_ * K_), beta_.resize(S_ * K_), r_ref_.resize(S_ * K_);
@@ -65,9 +63,7 @@ ScaSubproblem::ScaSubproblem(FlightSetup setup)
     }
 }
 
-int ScaSubproblem::num_constraints() const {
-  return closure_row() + (s_.boundary.closed ? 2 : 0) + (s_.boundary.ties_velocities() ? 2 : 0);
-}
+int ScaSubproblem::num_constraints() const { return closure_row() + closure_.count(); }
 
 double ScaSubproblem::kinetic_tangent(int n, const Vec2& v) const {
   const Vec2& vj = s_.initial.v[n];
@@ -78,31 +74,19 @@ void ScaSubproblem::bounds(double* xl, double* xu, double* gl, double* gu) const
   const Parameters& p = s_.params;
   const double v_min = min_airspeed(p, s_.wind);
   auto set = [&](int i, double lo, double hi) { xl[i] = lo; xu[i] = hi; };
-  auto fix2 = [&](int i, const Vec2& value) { set(i, value.x(), value.x()); set(i + 1, value.y(), value.y()); };
-  for (int n = 0; n < points(); ++n) {
-    set(q(n), -kInf, kInf), set(q(n) + 1, -kInf, kInf);
-    set(v(n), -p.v_max, p.v_max), set(v(n) + 1, -p.v_max, p.v_max);
-    set(y(n), v_min, p.v_max);
-  }
-  const Boundary& b = s_.boundary;
-  if (b.start) fix2(q(0), *b.start);
-  if (b.end) fix2(q(S_), *b.end);
-  if (b.start_velocity) fix2(v(0), *b.start_velocity);
-  if (b.end_velocity) fix2(v(S_), *b.end_velocity);
-  for (int n = 0; n < S_; ++n) {
-    set(a(n), -p.a_max, p.a_max), set(a(n) + 1, -p.a_max, p.a_max);
-    set(r(n), 0, kInf);
-  }
+  point_bounds(*this, s_, xl, xu);
+  for (int n = 0; n < points(); ++n) set(y(n), v_min, p.v_max);
+  for (int n = 0; n < S_; ++n) set(r(n), 0, kInf);
   set(e_index(), 0, 1);
 
   for (int row = 0; row < num_constraints(); ++row) gl[row] = gu[row] = 0;
   for (int n = 0; n < S_; ++n) {
-    gl[6 * n + 4] = -kInf, gu[6 * n + 4] = p.a_max * p.a_max;
-    gu[6 * n + 5] = kInf;  // braking: r - (bound) >= 0
+    gl[row(n, kAccelerationRow)] = -kInf, gu[row(n, kAccelerationRow)] = p.a_max * p.a_max;
+    gu[row(n, kBrakingRow)] = kInf;
   }
   for (int n = 0; n < points(); ++n) {
-    gl[slack_row(n)] = -kInf;  // y^2 - lin(|v|^2) <= 0
-    gl[slack_row(n) + 1] = -kInf, gu[slack_row(n) + 1] = p.v_max * p.v_max;
+    gl[slack_row(n)] = -kInf;
+    gl[max_speed_row(n)] = -kInf, gu[max_speed_row(n)] = p.v_max * p.v_max;
   }
   for (std::size_t j = 0; j < with_data_.size(); ++j) gl[data_row(j)] = 1, gu[data_row(j)] = kInf;
 }
@@ -146,17 +130,14 @@ double ScaSubproblem::objective_scaling() const {
 
 void ScaSubproblem::constraint_scaling(double* c) const {
   for (int n = 0; n < S_; ++n) {
-    c[6 * n] = c[6 * n + 1] = 1 / FlightSetup::kSpeed;
-    c[6 * n + 2] = c[6 * n + 3] = 1 / FlightSetup::kPosition;
-    c[6 * n + 4] = 1 / (s_.params.a_max * s_.params.a_max);
-    c[6 * n + 5] = 1 / (FlightSetup::kPower * T_);
+    c[row(n, kVelocityRow)] = c[row(n, kVelocityRow) + 1] = 1 / FlightSetup::kSpeed;
+    c[row(n, kPositionRow)] = c[row(n, kPositionRow) + 1] = 1 / FlightSetup::kPosition;
+    c[row(n, kAccelerationRow)] = 1 / (s_.params.a_max * s_.params.a_max);
+    c[row(n, kBrakingRow)] = 1 / (FlightSetup::kPower * T_);
   }
-  for (int n = 0; n < points(); ++n) c[slack_row(n)] = c[slack_row(n) + 1] = 1e-3;
+  for (int n = 0; n < points(); ++n) c[slack_row(n)] = c[max_speed_row(n)] = 1e-3;
   for (std::size_t j = 0; j < with_data_.size(); ++j) c[data_row(j)] = 1;
-  for (int i = 0; i < 2; ++i) {
-    if (s_.boundary.closed) c[closure_q_row() + i] = 1 / FlightSetup::kPosition;
-    if (s_.boundary.ties_velocities()) c[closure_v_row() + i] = 1 / FlightSetup::kSpeed;
-  }
+  closure_.scaling(c);
 }
 
 double ScaSubproblem::objective(const double* x) const {
@@ -189,17 +170,17 @@ void ScaSubproblem::constraints(const double* x, double* g) const {
   for (int n = 0; n < S_; ++n) {
     const double* an = x + a(n);
     for (int i = 0; i < 2; ++i) {
-      g[6 * n + i] = x[v(n + 1) + i] - x[v(n) + i] - an[i] * T_;
-      g[6 * n + 2 + i] = x[q(n + 1) + i] - x[q(n) + i] - (x[v(n) + i] + w[i]) * T_ - 0.5 * an[i] * T_ * T_;
+      g[row(n, kVelocityRow) + i] = x[v(n + 1) + i] - x[v(n) + i] - an[i] * T_;
+      g[row(n, kPositionRow) + i] = x[q(n + 1) + i] - x[q(n) + i] - (x[v(n) + i] + w[i]) * T_ - 0.5 * an[i] * T_ * T_;
     }
-    g[6 * n + 4] = an[0] * an[0] + an[1] * an[1];
+    g[row(n, kAccelerationRow)] = an[0] * an[0] + an[1] * an[1];
     const Vec2 vn(x[v(n)], x[v(n) + 1]), vnext(x[v(n + 1)], x[v(n + 1) + 1]);
-    g[6 * n + 5] = x[r(n)] + p_min_ * T_ - kinetic(p, vn) + kinetic_tangent(n + 1, vnext);
+    g[row(n, kBrakingRow)] = x[r(n)] + p_min_ * T_ - kinetic(p, vn) + kinetic_tangent(n + 1, vnext);
   }
   for (int n = 0; n < points(); ++n) {
     const Vec2 vn(x[v(n)], x[v(n) + 1]), vj = s_.initial.v[n];
     g[slack_row(n)] = x[y(n)] * x[y(n)] - vj.squaredNorm() - 2 * vj.dot(vn - vj);
-    g[slack_row(n) + 1] = vn.squaredNorm();
+    g[max_speed_row(n)] = vn.squaredNorm();
   }
   for (std::size_t j = 0; j < with_data_.size(); ++j) {
     const int k = with_data_[j];
@@ -211,23 +192,20 @@ void ScaSubproblem::constraints(const double* x, double* g) const {
     }
     g[data_row(j)] = ratio * p.bandwidth_hz / s_.buoys[k].data_bits + x[e_index()];
   }
-  for (int i = 0; i < 2; ++i) {
-    if (s_.boundary.closed) g[closure_q_row() + i] = x[q(S_) + i] - x[q(0) + i];
-    if (s_.boundary.ties_velocities()) g[closure_v_row() + i] = x[v(S_) + i] - x[v(0) + i];
-  }
+  closure_.values(x, *this, g);
 }
 
 void ScaSubproblem::jacobian(const double* x, TripletSink& jac) const {
   const double m = s_.params.mass_kg;
   for (int n = 0; n < S_; ++n) {
     for (int i = 0; i < 2; ++i) {
-      const int rv = 6 * n + i, rq = 6 * n + 2 + i;
+      const int rv = row(n, kVelocityRow) + i, rq = row(n, kPositionRow) + i;
       jac.add(rv, v(n + 1) + i, 1), jac.add(rv, v(n) + i, -1), jac.add(rv, a(n) + i, -T_);
       jac.add(rq, q(n + 1) + i, 1), jac.add(rq, q(n) + i, -1), jac.add(rq, v(n) + i, -T_);
       jac.add(rq, a(n) + i, -0.5 * T_ * T_);
     }
-    jac.add(6 * n + 4, a(n), 2 * x[a(n)]), jac.add(6 * n + 4, a(n) + 1, 2 * x[a(n) + 1]);
-    const int rb = 6 * n + 5;
+    const int ra = row(n, kAccelerationRow), rb = row(n, kBrakingRow);
+    jac.add(ra, a(n), 2 * x[a(n)]), jac.add(ra, a(n) + 1, 2 * x[a(n) + 1]);
     const Vec2& vj_next = s_.initial.v[n + 1];
     jac.add(rb, r(n), 1);
     jac.add(rb, v(n), -m * x[v(n)]), jac.add(rb, v(n) + 1, -m * x[v(n) + 1]);
@@ -237,7 +215,8 @@ void ScaSubproblem::jacobian(const double* x, TripletSink& jac) const {
     const Vec2& vj = s_.initial.v[n];
     jac.add(slack_row(n), y(n), 2 * x[y(n)]);
     jac.add(slack_row(n), v(n), -2 * vj.x()), jac.add(slack_row(n), v(n) + 1, -2 * vj.y());
-    jac.add(slack_row(n) + 1, v(n), 2 * x[v(n)]), jac.add(slack_row(n) + 1, v(n) + 1, 2 * x[v(n) + 1]);
+    jac.add(max_speed_row(n), v(n), 2 * x[v(n)]);
+    jac.add(max_speed_row(n), v(n) + 1, 2 * x[v(n) + 1]);
   }
   for (std::size_t j = 0; j < with_data_.size(); ++j) {
     const int k = with_data_[j];
@@ -250,12 +229,7 @@ void ScaSubproblem::jacobian(const double* x, TripletSink& jac) const {
     }
     jac.add(data_row(j), e_index(), 1);
   }
-  for (int i = 0; i < 2; ++i) {
-    if (s_.boundary.closed)
-      jac.add(closure_q_row() + i, q(S_) + i, 1), jac.add(closure_q_row() + i, q(0) + i, -1);
-    if (s_.boundary.ties_velocities())
-      jac.add(closure_v_row() + i, v(S_) + i, 1), jac.add(closure_v_row() + i, v(0) + i, -1);
-  }
+  closure_.jacobian(*this, jac);
 }
 
 void ScaSubproblem::hessian(const double* x, double sigma, const double* lambda,
@@ -267,14 +241,14 @@ void ScaSubproblem::hessian(const double* x, double sigma, const double* lambda,
     for (int row = 0; row < 5; ++row)
       for (int col = 0; col <= row; ++col) hess.add(vars[row], vars[col], sigma * T_ * f.h(row, col));
     for (int i = 0; i < 2; ++i) {
-      hess.add(a(n) + i, a(n) + i, 2 * lambda[6 * n + 4]);
-      hess.add(v(n) + i, v(n) + i, -m * lambda[6 * n + 5]);  // braking row: -K(v[n])
+      hess.add(a(n) + i, a(n) + i, 2 * lambda[row(n, kAccelerationRow)]);
+      hess.add(v(n) + i, v(n) + i, -m * lambda[row(n, kBrakingRow)]);  // -K(v[n])
     }
   }
   hess.add(v(S_), v(S_), sigma * m), hess.add(v(S_) + 1, v(S_) + 1, sigma * m);
   for (int n = 0; n < points(); ++n) {
     hess.add(y(n), y(n), 2 * lambda[slack_row(n)]);
-    const double l = lambda[slack_row(n) + 1];
+    const double l = lambda[max_speed_row(n)];
     hess.add(v(n), v(n), 2 * l), hess.add(v(n) + 1, v(n) + 1, 2 * l);
   }
   for (std::size_t j = 0; j < with_data_.size(); ++j) {
@@ -288,14 +262,7 @@ void ScaSubproblem::hessian(const double* x, double sigma, const double* lambda,
 }
 
 Trajectory ScaSubproblem::trajectory_of(const std::vector<double>& x) const {
-  Trajectory t;
-  t.slot_s = T_;
-  for (int n = 0; n < points(); ++n) {
-    t.q.emplace_back(x[q(n)], x[q(n) + 1]);
-    t.v.emplace_back(x[v(n)], x[v(n) + 1]);
-  }
-  for (int n = 0; n < S_; ++n) t.a.emplace_back(x[a(n)], x[a(n) + 1]);
-  return t;
+  return trajectory_in(x, *this, S_, T_);
 }
 
 }  // namespace buoyplan::internal

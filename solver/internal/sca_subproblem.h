@@ -23,6 +23,7 @@
 // Rate lower bound (MODEL.md): R >= B [log2(1 + g0/(H^2 + d_j^2)) - beta_j (|q-b|^2 - d_j^2)].
 #pragma once
 
+#include "solver/internal/flight_layout.h"
 #include "solver/internal/flight_setup.h"
 #include "solver/internal/sparse_nlp.h"
 
@@ -31,7 +32,7 @@ namespace buoyplan::internal {
 // The SCA objective at a trajectory, with y = |v| (the bound's tight value), no penalty.
 double sca_energy_bound(const Parameters& p, const Vec2& wind, const Trajectory& t);
 
-class ScaSubproblem final : public SparseNlp {
+class ScaSubproblem final : public SparseNlp, private PointIndex {
  public:
   explicit ScaSubproblem(FlightSetup setup);
 
@@ -54,21 +55,26 @@ class ScaSubproblem final : public SparseNlp {
 
  private:
   int points() const { return S_ + 1; }
-  int q(int n) const { return 5 * n; }
-  int v(int n) const { return 5 * n + 2; }
+  int q(int n) const override { return 5 * n; }
+  int v(int n) const override { return 5 * n + 2; }
   int y(int n) const { return 5 * n + 4; }
-  int a(int n) const { return 5 * points() + 3 * n; }
+  int a(int n) const override { return 5 * points() + 3 * n; }
   int r(int n) const { return a(n) + 2; }
   int e_index() const { return a(S_); }
-  // Rows: 6 per slot (velocity 2, position 2, acceleration, braking),
-  // 2 per point (speed slack,
-  // V_max), one data row per buoy with data, closure rows: q for a closed lap, v when the
-  // boundary ties the end velocities.
-  int slack_row(int n) const { return 6 * S_ + 2 * n; }
-  int data_row(int j) const { return 6 * S_ + 2 * points() + j; }
+  // Rows: kRowsPerSlot per slot, 2 per point (speed slack, V_max), one data row per buoy
+  // with data, then the closure rows.
+  enum SlotRow {
+    kVelocityRow = 0,      // v[n+1] - v[n] - a[n] T = 0 (x, y)
+    kPositionRow = 2,      // q[n+1] - q[n] - (v[n] + v_w) T - a[n] T^2 / 2 = 0 (x, y)
+    kAccelerationRow = 4,  // |a[n]|^2 <= a_max^2
+    kBrakingRow = 5,       // r[n] + P_min T - K[n] + lin K[n+1] >= 0
+    kRowsPerSlot = 6,
+  };
+  int row(int n, SlotRow r) const { return kRowsPerSlot * n + r; }
+  int slack_row(int n) const { return kRowsPerSlot * S_ + 2 * n; }  // y^2 <= lin |v|^2
+  int max_speed_row(int n) const { return slack_row(n) + 1; }      // |v|^2 <= V_max^2
+  int data_row(int j) const { return kRowsPerSlot * S_ + 2 * points() + j; }
   int closure_row() const { return data_row(static_cast<int>(with_data_.size())); }
-  int closure_q_row() const { return closure_row(); }  // only for a closed lap
-  int closure_v_row() const { return closure_row() + (s_.boundary.closed ? 2 : 0); }
 
   double kinetic_tangent(int n, const Vec2& v) const;  // tangent of K at v_j[n]
 
@@ -77,6 +83,7 @@ class ScaSubproblem final : public SparseNlp {
   double T_;
   double p_min_;  // least aerodynamic power over [V*, V_max]
   std::vector<int> with_data_;
+  ClosureRows closure_;
   std::vector<double> d2_ref_, beta_, r_ref_;  // per (n, k): d_j^2, beta_j, R(d_j^2) / B
 };
 
