@@ -8,9 +8,8 @@
 #include <utility>
 
 #include "api/geo.h"
-#include "solver/solve.h"
-#include "solver/transit.h"
 #include "solver/number_text.h"
+#include "solver/solve.h"
 
 namespace buoyplan::api {
 namespace {
@@ -342,20 +341,34 @@ void read_solver(JsonReader& r, const Field& f, SolverOptions& solver) {
             solver.duration_search_evaluations);
 }
 
-// IsValid reports only its first problem, in a message that starts with the field's name.
-// Skipped when a field of the section was already bad: the rest may then be defaults.
+void add_bad_fields(JsonReader& r, const BadFields& errors) {
+  for (const BadField& e : errors) {
+    InputError x = input_error(e);
+    r.fail(std::move(x.pointer), std::move(x.message));
+  }
+}
+
+// A section's own relations (v_stall < v_max, ...). Skipped when a field of the section was
+// already bad: the rest may then be defaults.
 template <class Section>
-void check_section(JsonReader& r, const Section& section, const Pointer& at) {
-  std::string message;
-  if (r.failed_under(at.to_string()) || section.IsValid(&message)) return;
-  r.fail(at / message.substr(0, message.find(' ')), message);
+void check_section(JsonReader& r, const Section& section, const char* name) {
+  if (!r.failed_under(Pointer("/" + std::string(name)).to_string()))
+    add_bad_fields(r, within({name}, section.problems()));
 }
 
 }  // namespace
 
-Scenario parse_scenario(const Json& document) {
+InputError input_error(const BadField& e) {
+  Pointer pointer;
+  for (const std::string& name : e.field) pointer /= name;
+  return {pointer.to_string(), e.message};
+}
+
+ScenarioReading read_scenario(const Json& document, const SolverOptions& solver_defaults) {
   JsonReader r;
-  Scenario s;
+  ScenarioReading reading;
+  Scenario& s = reading.scenario;
+  s.solver = solver_defaults;
   // Positions given as {"lat", "lon"} become metres in the frame of "origin" (api/geo.h).
   const Json j = with_local_positions(r, document);
   const Field root{&j, Pointer()};
@@ -365,19 +378,20 @@ Scenario parse_scenario(const Json& document) {
     read_mission(r, member(root, "mission"), s);
     read_params(r, member(root, "params"), s.params);
     read_solver(r, member(root, "solver"), s.solver);
-    check_section(r, s.params, Pointer("/params"));
-    check_section(r, s.solver, Pointer("/solver"));
+    check_section(r, s.params, "params");
+    check_section(r, s.solver, "solver");
   }
   // The solver's own checks see the whole scenario; on a partly defaulted one they could
   // report a consequence of an error already listed.
-  if (r.ok()) {
-    if (const std::string problem = validate_scenario(s); !problem.empty()) {
-      InputError e = input_error_from_validation(problem);
-      r.fail(std::move(e.pointer), std::move(e.message));
-    }
-  }
-  r.throw_if_failed();
-  return s;
+  if (r.ok()) add_bad_fields(r, validate_scenario(s));
+  reading.errors = r.errors();
+  return reading;
+}
+
+Scenario parse_scenario(const Json& document) {
+  ScenarioReading reading = read_scenario(document);
+  if (!reading.errors.empty()) throw InvalidInput(std::move(reading.errors));
+  return std::move(reading.scenario);
 }
 
 Json parse_json_text(const std::string& text) {
@@ -391,20 +405,6 @@ Json parse_json_text(const std::string& text) {
       what.erase(0, end + 2);
     throw InvalidInput({{"", "malformed JSON: " + what}});
   }
-}
-
-InputError input_error_from_validation(const std::string& message) {
-  const auto colon = message.find(": ");
-  const std::string path = colon == std::string::npos ? "" : message.substr(0, colon);
-  if (path.empty() || path.find(' ') != std::string::npos) return {"", message};
-  Pointer pointer;
-  std::size_t begin = 0;
-  while (begin <= path.size()) {
-    const auto dot = std::min(path.find('.', begin), path.size());
-    pointer /= path.substr(begin, dot - begin);
-    begin = dot + 1;
-  }
-  return {pointer.to_string(), message.substr(colon + 2)};
 }
 
 // ---------------------------------------------------------------------------------------

@@ -111,20 +111,30 @@ void assign_if(const std::optional<T>& value, T& target) {
 struct ParameterField {
   const char* name;
   double Parameters::*member;
-  NumberRange range;  // what the field alone must satisfy; Parameters::IsValid does the rest
+  NumberRange range;  // what the field alone must satisfy; Parameters::problems() does the rest
 };
 const std::vector<ParameterField>& parameter_fields();
 
+// The one place a solver's field ({"buoys", "2", "data_bits"}) becomes a JSON pointer
+// ("/buoys/2/data_bits"): the solver names its fields as the scenario document does.
+InputError input_error(const BadField& error);
+
 // The scenario document (buoys, wind, mission, params, solver) as a buoyplan::Scenario, with
-// defaults applied. Throws InvalidInput naming every bad field, then any problem
-// Parameters::IsValid, SolverOptions::IsValid or buoyplan::validate finds.
+// defaults applied, and every bad field: first what the document itself gets wrong, then
+// what the solver's own checks (Parameters, SolverOptions, validate_scenario) find. The
+// scenario is filled as far as the document allows, so that limits can be checked on it
+// even when other fields are bad.
+struct ScenarioReading {
+  Scenario scenario;
+  std::vector<InputError> errors;  // empty: the scenario is valid
+};
+ScenarioReading read_scenario(const Json& j, const SolverOptions& solver_defaults = {});
+
+// read_scenario, throwing InvalidInput with every bad field unless the scenario is valid.
 Scenario parse_scenario(const Json& j);
 
 // Parses JSON text; malformed text throws InvalidInput with pointer "".
 Json parse_json_text(const std::string& text);
-
-// buoyplan::validate's "<dotted.path>: <what>" as an InputError ("/dotted/path", "<what>").
-InputError input_error_from_validation(const std::string& message);
 
 // A plan document (as plan_to_json writes it) given back to the evaluator: its "slot_s" and
 // "trajectory" fields. Errors name pointers such as /trajectory/3/vx.

@@ -2,89 +2,65 @@
 
 #include <algorithm>
 #include <cmath>
-#include <sstream>
-#include <stdexcept>
+#include <memory>
 
 #include "api/scenario_json.h"
 #include "service/job.h"
 #include "service/problem.h"
-#include "solver/model.h"
 #include "solver/number_text.h"
+#include "solver/solve.h"
 
 namespace buoyplan::service {
 namespace {
 
 using Json = nlohmann::json;
 
-const Json* find(const Json& object, const char* key) {
-  if (!object.is_object()) return nullptr;
-  const auto it = object.find(key);
-  return it == object.end() ? nullptr : &*it;
-}
-
-// Limits visible in the document itself: checked even when the scenario has other errors,
-// so that one reply lists everything to fix.
-void check_document_limits(const Json& doc, const AdmissionLimits& limits,
-                           std::vector<FieldError>& errors) {
-  if (const Json* buoys = find(doc, "buoys");
-      buoys && buoys->is_array() && buoys->size() > static_cast<std::size_t>(limits.max_buoys))
-    errors.push_back({"/buoys", "", "holds " + std::to_string(buoys->size()) +
+// Limits on what the scenario states itself: checked even when other fields are bad, so
+// that one reply lists everything to fix. A field that was itself bad keeps its default.
+void check_stated_limits(const Scenario& s, const AdmissionLimits& limits,
+                         std::vector<FieldError>& errors) {
+  if (s.buoys.size() > static_cast<std::size_t>(limits.max_buoys))
+    errors.push_back({"/buoys", "", "holds " + std::to_string(s.buoys.size()) +
                                         " buoys; this server accepts at most " +
                                         std::to_string(limits.max_buoys)});
-  if (const Json* mission = find(doc, "mission")) {
-    if (const Json* laps = find(*mission, "laps");
-        laps && laps->is_number() && laps->get<double>() > limits.max_laps)
-      errors.push_back({"/mission/laps", "", "must be <= " + std::to_string(limits.max_laps) +
-                                                 " (this server's limit)"});
-  }
-  if (const Json* solver = find(doc, "solver")) {
-    if (const Json* t = find(*solver, "time_limit_s");
-        t && t->is_number() && t->get<double>() > limits.job_time_limit_s)
-      errors.push_back({"/solver/time_limit_s", "",
-                        "must be <= " + number_text(limits.job_time_limit_s) +
-                            " (this server's time limit of a job)"});
-  }
+  if (const std::optional<int> laps = stated_laps(s); laps && *laps > limits.max_laps)
+    errors.push_back({"/mission/laps", "", "must be <= " + std::to_string(limits.max_laps) +
+                                               " (this server's limit)"});
+  if (s.solver.time_limit_s > limits.job_time_limit_s)
+    errors.push_back({"/solver/time_limit_s", "",
+                      "must be <= " + number_text(limits.job_time_limit_s) +
+                          " (this server's time limit of a job)"});
 }
 
-// Slots a flight needs at least: its given duration, or the time to collect every bit at
-// the best rate any buoy allows (straight above it) and to fly the distance at top speed.
-void check_slots(const Json& doc, const Scenario& s, const AdmissionLimits& limits,
-                 std::vector<FieldError>& errors) {
+// The longest grid one optimisation of a valid scenario runs over, and its memory.
+void check_demand(const Scenario& s, const AdmissionLimits& limits,
+                  std::vector<FieldError>& errors) {
+  const ResourceEstimate need = estimate_resources(s);
+  const std::string pointer = api::input_error({need.slots_field, ""}).pointer;
   const double slot = s.params.slot_s;
-  const Json* mission = find(doc, "mission");
-  if (const Json* duration = mission ? find(*mission, "duration_s") : nullptr;
-      duration && duration->is_number()) {
-    const double slots = std::ceil(duration->get<double>() / slot);
-    if (slots > limits.max_slots)
-      errors.push_back({"/mission/duration_s", "",
-                        "needs " + number_text(slots) + " slots of slot_s = " +
-                            number_text(slot) + " s; this server allows at most " +
-                            std::to_string(limits.max_slots) +
-                            " (shorten the flight or raise /params/slot_s)"});
-    return;
+  const std::string allowed = "; this server allows at most " + std::to_string(limits.max_slots);
+  if (need.slots > limits.max_slots && need.slots_field.back() == "duration_s") {
+    errors.push_back({pointer, "", "needs " + number_text(need.slots) + " slots of slot_s = " +
+                                       number_text(slot) + " s" + allowed +
+                                       " (shorten the flight or raise /params/slot_s)"});
+  } else if (need.slots > limits.max_slots && need.flight_s <= need.data_s) {
+    errors.push_back({pointer, "", "collecting " + number_text(need.data_bits) +
+                                       " bits takes at least " + number_text(need.flight_s) +
+                                       " s of flight (best rate " + number_text(need.best_rate) +
+                                       " bit/s), i.e. " + number_text(need.slots) + " slots of " +
+                                       number_text(slot) + " s" + allowed + " (raise /params/slot_s)"});
+  } else if (need.slots > limits.max_slots) {
+    errors.push_back({pointer, "", "one flight of this mission (a line, lap or leg) is " +
+                                       number_text(need.distance_m) + " m long: at least " +
+                                       number_text(need.flight_s) + " s at top speed, i.e. " +
+                                       number_text(need.slots) + " slots of " + number_text(slot) +
+                                       " s" + allowed + " (bring the buoys closer, or raise "
+                                       "/params/slot_s)"});
   }
-  double bits = 0;
-  for (const Buoy& b : s.buoys) bits += b.data_bits;
-  const double best_rate = rate_at_squared_distance(s.params, 0.0);
-  double seconds = best_rate > 0 ? bits / best_rate : 0;
-  if (const Json* start = mission ? find(*mission, "start") : nullptr) {
-    const Json* end = find(*mission, "end");
-    if (start->is_array() && start->size() == 2 && end && end->is_array() && end->size() == 2 &&
-        (*start)[0].is_number() && (*start)[1].is_number() && (*end)[0].is_number() &&
-        (*end)[1].is_number()) {
-      const double dx = (*end)[0].get<double>() - (*start)[0].get<double>();
-      const double dy = (*end)[1].get<double>() - (*start)[1].get<double>();
-      seconds = std::max(seconds, std::hypot(dx, dy) / (s.params.v_max + s.wind.norm()));
-    }
-  }
-  const double slots = std::ceil(seconds / slot);
-  if (slots > limits.max_slots)
-    errors.push_back({"/buoys", "",
-                      "collecting " + number_text(bits) + " bits takes at least " +
-                          number_text(seconds) + " s of flight (best rate " +
-                          number_text(best_rate) + " bit/s), i.e. " + number_text(slots) +
-                          " slots of " + number_text(slot) + " s; this server allows at most " +
-                          std::to_string(limits.max_slots) + " (raise /params/slot_s)"});
+  if (limits.max_memory_bytes > 0 && need.memory_bytes > limits.max_memory_bytes)
+    errors.push_back({pointer, "", "needs about " + number_text(need.memory_bytes / 1048576) +
+                                       " MiB to solve; this server allows " +
+                                       number_text(limits.max_memory_bytes / 1048576) + " MiB"});
 }
 
 // Deeper nesting than any valid document has: refused before parsing, since copying or
@@ -123,26 +99,21 @@ Json parse_body(const std::string& text) {
   try {
     return api::parse_json_text(text);
   } catch (const api::InvalidInput& e) {
-    std::vector<FieldError> errors;
-    for (const api::InputError& x : e.errors) errors.push_back({x.pointer, "", x.message});
-    throw ProblemError(ProblemCode::kMalformedJson, e.what(), std::move(errors));
+    throw ProblemError(ProblemCode::kMalformedJson, e.what(), field_errors(e.errors));
   }
 }
 
 AdmittedScenario admit_scenario(const Json& doc, const AdmissionLimits& limits,
                                 const std::string& prefix) {
-  std::vector<FieldError> errors;
-  check_document_limits(doc, limits, errors);
-  std::optional<Scenario> scenario;
-  try {
-    scenario = api::parse_scenario(doc);
-  } catch (const api::InvalidInput& e) {
-    for (const api::InputError& x : e.errors) errors.push_back({x.pointer, "", x.message});
-  } catch (const std::invalid_argument& e) {  // the solver's own check, as the CLI maps it
-    const api::InputError x = api::input_error_from_validation(e.what());
-    errors.push_back({x.pointer, "", x.message});
-  }
-  if (scenario && errors.empty()) check_slots(doc, *scenario, limits, errors);
+  // Parse -> validate -> estimate -> admit, all on the parsed scenario. A scenario without a
+  // time limit of its own gets this server's, when the solver's default would exceed it.
+  SolverOptions defaults;
+  defaults.time_limit_s = std::min(defaults.time_limit_s, limits.job_time_limit_s);
+  api::ScenarioReading reading = api::read_scenario(doc, defaults);
+  const Scenario& scenario = reading.scenario;
+  std::vector<FieldError> errors = field_errors(reading.errors);
+  check_stated_limits(scenario, limits, errors);
+  if (errors.empty()) check_demand(scenario, limits, errors);
   if (!errors.empty()) {
     for (FieldError& e : errors) e.pointer = prefix + e.pointer;
     const std::string detail =
@@ -155,9 +126,10 @@ AdmittedScenario admit_scenario(const Json& doc, const AdmissionLimits& limits,
   // The worker gets the scenario as sent, with the job's time limit made explicit when the
   // solver's default would exceed it.
   Json canonical = doc;
-  if (scenario->solver.time_limit_s > limits.job_time_limit_s)
-    canonical["solver"]["time_limit_s"] = limits.job_time_limit_s;
+  if (scenario.solver.time_limit_s != SolverOptions{}.time_limit_s)
+    canonical["solver"]["time_limit_s"] = scenario.solver.time_limit_s;
   AdmittedScenario admitted;
+  admitted.scenario = std::make_shared<const Scenario>(std::move(reading.scenario));
   admitted.canonical = canonical.dump(-1, ' ', false, Json::error_handler_t::replace);
   admitted.hash = fingerprint(admitted.canonical);
   return admitted;

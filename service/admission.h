@@ -4,9 +4,14 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <string>
 
 #include <nlohmann/json.hpp>
+
+namespace buoyplan {
+struct Scenario;
+}
 
 namespace buoyplan::service {
 
@@ -15,18 +20,22 @@ struct AdmissionLimits {
   int max_slots = 20000;
   int max_laps = 50;
   double job_time_limit_s = 600;
+  // The solver's memory estimate of one optimisation (resources.h); 0: not checked.
+  double max_memory_bytes = 0;
 };
 
 struct AdmittedScenario {
   std::string canonical;      // the scenario the worker gets: compact JSON, keys sorted
   std::uint64_t hash = 0;     // fingerprint(canonical)
+  std::shared_ptr<const Scenario> scenario;  // as parsed, with this server's time limit
 };
 
 // Parses a request body. Throws ProblemError malformed-json (pointer "").
 nlohmann::json parse_body(const std::string& text);
 
-// Throws ProblemError validation-failed listing every problem, each at its JSON pointer
-// (prefix is put in front of every pointer: "/scenario" for POST /v1/evaluate).
+// One path: parse -> validate -> estimate the resources -> admit. Throws ProblemError
+// validation-failed listing every problem, each at its JSON pointer (prefix is put in front
+// of every pointer: "/scenario" for POST /v1/evaluate).
 AdmittedScenario admit_scenario(const nlohmann::json& scenario, const AdmissionLimits& limits,
                                 const std::string& prefix = "");
 

@@ -273,10 +273,6 @@ int run_cli(const std::vector<std::string>& args, std::istream& in, std::ostream
   } catch (const api::InvalidInput& e) {
     print_input_errors(err, e, "");
     return kExitBadInput;
-  } catch (const std::invalid_argument& e) {
-    // The solver's documented answer to a scenario it rejects: "<dotted.path>: <what>".
-    print_input_errors(err, api::InvalidInput({api::input_error_from_validation(e.what())}), "");
-    return kExitBadInput;
   } catch (const std::bad_alloc&) {
     err << "error: internal: out of memory\n";
   } catch (const std::exception& e) {

@@ -13,11 +13,6 @@ namespace {
 
 using Json = nlohmann::json;
 
-void add(std::vector<FieldError>& errors, const std::string& prefix,
-         const std::vector<api::InputError>& found) {
-  for (const api::InputError& e : found) errors.push_back({prefix + e.pointer, "", e.message});
-}
-
 [[noreturn]] void reject(std::vector<FieldError> errors) {
   const std::string detail = std::to_string(errors.size()) +
                              (errors.size() == 1 ? " problem" : " problems") +
@@ -41,8 +36,7 @@ Json evaluate_request(const Json& body, const AdmissionLimits& limits) {
   std::optional<Scenario> scenario;
   if (body.contains("scenario")) {
     try {
-      admit_scenario(body["scenario"], limits, "/scenario");
-      scenario = api::parse_scenario(body["scenario"]);
+      scenario = *admit_scenario(body["scenario"], limits, "/scenario").scenario;
     } catch (const ProblemError& e) {
       errors.insert(errors.end(), e.errors.begin(), e.errors.end());
     }
@@ -68,7 +62,8 @@ Json evaluate_request(const Json& body, const AdmissionLimits& limits) {
                                                   ? p["schedule"][0].size()
                                                   : 0));
       } catch (const api::InvalidInput& e) {
-        add(errors, "/plan", e.errors);
+        const std::vector<FieldError> found = field_errors(e.errors, "/plan");
+        errors.insert(errors.end(), found.begin(), found.end());
       }
     }
   }

@@ -3,6 +3,8 @@
 #include <stdexcept>
 #include <utility>
 
+#include "api/scenario_json.h"
+
 namespace buoyplan::service {
 
 const std::vector<ProblemInfo>& problem_table() {
@@ -38,6 +40,13 @@ const ProblemInfo& problem_info(ProblemCode code) {
   for (const ProblemInfo& info : problem_table())
     if (info.code == code) return info;
   throw std::logic_error("problem code missing from the table");
+}
+
+std::vector<FieldError> field_errors(const std::vector<api::InputError>& errors,
+                                     const std::string& prefix) {
+  std::vector<FieldError> out;
+  for (const api::InputError& e : errors) out.push_back({prefix + e.pointer, "", e.message});
+  return out;
 }
 
 ProblemError::ProblemError(ProblemCode c, std::string d, std::vector<FieldError> e)

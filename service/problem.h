@@ -8,6 +8,10 @@
 
 #include <nlohmann/json.hpp>
 
+namespace buoyplan::api {
+struct InputError;  // api/scenario_json.h
+}
+
 namespace buoyplan::service {
 
 // The fixed list. openapi.yaml (components/schemas/Problem) lists the same slugs.
@@ -48,6 +52,10 @@ struct FieldError {
   std::string parameter;  // or a query parameter / header name; then pointer is unused
   std::string message;
 };
+
+// The api's input errors as this service's (prefix put in front of every pointer).
+std::vector<FieldError> field_errors(const std::vector<api::InputError>& errors,
+                                     const std::string& prefix = "");
 
 // Thrown by the service's request handling; the server answers it as problem+json.
 class ProblemError : public std::exception {

@@ -4,7 +4,6 @@
 #include <cmath>
 #include <limits>
 #include <map>
-#include <stdexcept>
 
 #include "solver/evaluate.h"
 #include "solver/patterns.h"
@@ -111,24 +110,29 @@ std::vector<int> laps_to_try(const std::vector<Buoy>& buoys) {
   return laps;
 }
 
-std::string validate_cyclical(const Scenario& sc) {
-  Scenario as_transit = sc;  // the shared checks: parameters, options, buoys, wind
-  as_transit.type = MissionType::kTransit;
-  as_transit.mission.start = Vec2::Zero();
-  as_transit.mission.end = Vec2(1, 0);
-  if (std::string e = validate(as_transit); !e.empty()) return e;
+BadFields validate_cyclical(const Scenario& sc) {
+  BadFields errors = validate_common(sc);
   const CyclicalMission& m = sc.cyclical;
-  if (m.laps && (*m.laps < 1 || *m.laps > 10000)) return "mission.laps: must be an integer in [1, 10000]";
-  if (m.center && !m.center->allFinite()) return "mission.center: must be finite";
-  if (m.start && !m.start->allFinite()) return "mission.start: must be finite";
+  if (m.laps && (*m.laps < 1 || *m.laps > 10000))
+    errors.push_back({{"mission", "laps"}, "must be an integer in [1, 10000]"});
+  if (m.center && !m.center->allFinite()) errors.push_back({{"mission", "center"}, "must be finite"});
+  if (m.start && !m.start->allFinite()) errors.push_back({{"mission", "start"}, "must be finite"});
   double total = 0;
   for (const Buoy& b : sc.buoys) total += b.data_bits;
-  if (!(total > 0)) return "buoys: a cyclical mission needs some buoy with data_bits > 0";
-  return {};
+  if (!sc.buoys.empty() && !(total > 0))
+    errors.push_back({{"buoys"}, "a cyclical mission needs some buoy with data_bits > 0"});
+  return errors;
+}
+
+ResourceEstimate estimate_cyclical(const Scenario& sc) {
+  const Vec2 center = sc.cyclical.center.value_or(centroid(sc.buoys));
+  double distance = reaching_lap_m(sc.buoys, center);
+  if (sc.cyclical.start) distance = std::max(distance, (*sc.cyclical.start - center).norm());
+  return flight_estimate(sc, distance);
 }
 
 Plan solve_cyclical(const Scenario& sc, const IterationCallback& progress) {
-  if (const std::string error = validate_cyclical(sc); !error.empty()) throw std::invalid_argument(error);
+  if (BadFields errors = validate_cyclical(sc); !errors.empty()) throw InvalidScenario(errors);
   const internal::RunLimits limits = limits_for(sc.solver, progress);
   const CyclicalMission& m = sc.cyclical;
   PatternSearch search;

@@ -4,16 +4,20 @@
 #pragma once
 
 #include "solver/plan.h"
+#include "solver/resources.h"
 
 namespace buoyplan {
 
-// Empty when the cyclical scenario makes sense; else "<dotted.field>: <what is wrong>".
-std::string validate_cyclical(const Scenario& scenario);
+// Every bad field of a cyclical scenario ({"mission", "laps"}, ...); empty when none.
+BadFields validate_cyclical(const Scenario& scenario);
+
+// A lap that reaches every buoy from the pattern centre, or the entry leg to it.
+ResourceEstimate estimate_cyclical(const Scenario& scenario);
 
 // Plans a cyclical mission: trajectory and schedule hold one lap (closed: q[N+1] = q[0],
 // v[N+1] = v[0]); plan.energy_J = laps x the lap's exact energy; plan.cyclical tells the
 // pattern, the initial lap's energy and the laps sweep. Bad input throws
-// std::invalid_argument; no feasible lap is a plan with status kInfeasible and a reason.
+// InvalidScenario; no feasible lap is a plan with status kInfeasible and a reason.
 Plan solve_cyclical(const Scenario& scenario, const IterationCallback& progress = {});
 
 // The laps M tried when the mission leaves them out: the data per lap of the buoy with the

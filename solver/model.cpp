@@ -6,35 +6,37 @@
 namespace buoyplan {
 namespace {
 
-bool positive(double value, const char* name, std::string* error) {
-  if (std::isfinite(value) && value > 0.0) return true;
-  if (error) *error = std::string(name) + " must be a positive finite number";
-  return false;
-}
+struct NamedValue {
+  const char* name;
+  double value;
+};
 
 }  // namespace
 
+BadFields Parameters::problems() const {
+  BadFields errors;
+  const NamedValue positives[] = {
+      {"altitude_m", altitude_m}, {"bandwidth_hz", bandwidth_hz}, {"v_max", v_max},
+      {"v_stall", v_stall},       {"a_max", a_max},               {"A", A},
+      {"C", C},                   {"g", g},                       {"mass_kg", mass_kg},
+      {"slot_s", slot_s},
+  };
+  for (const NamedValue& x : positives)
+    if (!(std::isfinite(x.value) && x.value > 0.0))
+      errors.push_back({{x.name}, "must be a positive finite number"});
+  if (!std::isfinite(snr_ref_db) || snr_ref_db < -50.0 || snr_ref_db > 200.0)
+    errors.push_back({{"snr_ref_db"}, "must be a finite number in [-50, 200] dB"});
+  if (!errors.empty()) return errors;  // the relations below need finite numbers
+  if (v_stall >= v_max) errors.push_back({{"v_stall"}, "must be below v_max"});
+  if (slot_s > 10.0)
+    errors.push_back({{"slot_s"}, "must be at most 10 s: the dynamics are a small-step Taylor model"});
+  return errors;
+}
+
 bool Parameters::IsValid(std::string* error) const {
-  if (!positive(altitude_m, "altitude_m", error) || !positive(bandwidth_hz, "bandwidth_hz", error) ||
-      !positive(v_max, "v_max", error) || !positive(v_stall, "v_stall", error) ||
-      !positive(a_max, "a_max", error) || !positive(A, "A", error) || !positive(C, "C", error) ||
-      !positive(g, "g", error) || !positive(mass_kg, "mass_kg", error) ||
-      !positive(slot_s, "slot_s", error)) {
-    return false;
-  }
-  if (!std::isfinite(snr_ref_db) || snr_ref_db < -50.0 || snr_ref_db > 200.0) {
-    if (error) *error = "snr_ref_db must be a finite number in [-50, 200] dB";
-    return false;
-  }
-  if (v_stall >= v_max) {
-    if (error) *error = "v_stall must be below v_max";
-    return false;
-  }
-  if (slot_s > 10.0) {
-    if (error) *error = "slot_s must be at most 10 s: the dynamics are a small-step Taylor model";
-    return false;
-  }
-  return true;
+  const BadFields errors = problems();
+  if (!errors.empty() && error) *error = describe({errors.front()});
+  return errors.empty();
 }
 
 double min_airspeed(const Parameters& p, const Vec2& wind) {

@@ -6,6 +6,8 @@
 #include <cmath>
 #include <string>
 
+#include "solver/validation.h"
+
 namespace buoyplan {
 
 using Vec2 = Eigen::Vector2d;
@@ -25,7 +27,9 @@ struct Parameters {
   double slot_s = 0.5;         // T_t, nominal slot length: an assumption
 
   double snr_ref_linear() const { return std::pow(10.0, snr_ref_db / 10.0); }
-  // Names the first bad field in *error and returns false.
+  // Every bad field, named as here ("v_max"); empty when the parameters make sense.
+  BadFields problems() const;
+  // Ceres style: false with the first problem in *error ("v_max: must be ...").
   bool IsValid(std::string* error) const;
 };
 

@@ -62,20 +62,23 @@ IterationSummary IterationSummary::of_phase(std::string phase, int iteration,
   return it;
 }
 
-bool SolverOptions::IsValid(std::string* error) const {
-  auto fail = [error](const char* message) {
-    if (error) *error = message;
-    return false;
-  };
+BadFields SolverOptions::problems() const {
+  BadFields errors;
   if (max_iterations < 1 || max_iterations > 100000)
-    return fail("max_iterations must be an integer in [1, 100000]");
+    errors.push_back({{"max_iterations"}, "must be an integer in [1, 100000]"});
   if (!(std::isfinite(time_limit_s) && time_limit_s > 0))
-    return fail("time_limit_s must be a positive finite number");
+    errors.push_back({{"time_limit_s"}, "must be a positive finite number"});
   if (!(std::isfinite(sca_tolerance) && sca_tolerance > 0 && sca_tolerance < 1))
-    return fail("sca_tolerance must be in (0, 1)");
+    errors.push_back({{"sca_tolerance"}, "must be in (0, 1)"});
   if (duration_search_evaluations < 1 || duration_search_evaluations > 50)
-    return fail("duration_search_evaluations must be an integer in [1, 50]");
-  return true;
+    errors.push_back({{"duration_search_evaluations"}, "must be an integer in [1, 50]"});
+  return errors;
+}
+
+bool SolverOptions::IsValid(std::string* error) const {
+  const BadFields errors = problems();
+  if (!errors.empty() && error) *error = describe({errors.front()});
+  return errors.empty();
 }
 
 std::string Summary::BriefReport() const {

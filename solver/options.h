@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "solver/validation.h"
+
 namespace buoyplan {
 
 enum class Method {
@@ -21,6 +23,9 @@ struct SolverOptions {
   double sca_tolerance = 1e-4;   // stop on relative energy change below this
   int duration_search_evaluations = 8;  // golden-section steps on T (sca, free duration)
 
+  // Every bad option, named as here; empty when the options make sense.
+  BadFields problems() const;
+  // Ceres style: false with the first problem in *error ("time_limit_s: must be ...").
   bool IsValid(std::string* error) const;
 };
 

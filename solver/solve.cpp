@@ -16,13 +16,27 @@ Plan solve(const Scenario& scenario, const IterationCallback& progress) {
   return solve_transit(scenario, progress);
 }
 
-std::string validate_scenario(const Scenario& scenario) {
+BadFields validate_scenario(const Scenario& scenario) {
   switch (scenario.type) {
     case MissionType::kCyclical: return validate_cyclical(scenario);
     case MissionType::kTour: return validate_tour(scenario);
     case MissionType::kTransit: break;
   }
-  return validate(scenario);
+  return validate_transit(scenario);
+}
+
+ResourceEstimate estimate_resources(const Scenario& scenario) {
+  switch (scenario.type) {
+    case MissionType::kCyclical: return estimate_cyclical(scenario);
+    case MissionType::kTour: return estimate_tour(scenario);
+    case MissionType::kTransit: break;
+  }
+  return estimate_transit(scenario);
+}
+
+std::optional<int> stated_laps(const Scenario& scenario) {
+  if (scenario.type == MissionType::kCyclical) return scenario.cyclical.laps;
+  return std::nullopt;
 }
 
 Requirements requirements(const Scenario& scenario, int laps) {

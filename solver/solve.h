@@ -2,15 +2,22 @@
 #pragma once
 
 #include "solver/plan.h"
+#include "solver/resources.h"
 
 namespace buoyplan {
 
 // Validates, plans by the mission's type, and returns a plan every number of which comes
-// from the one evaluator. Bad input throws std::invalid_argument ("<field>: <what>").
+// from the one evaluator. Bad input throws InvalidScenario, naming every bad field.
 Plan solve(const Scenario& scenario, const IterationCallback& progress = {});
 
-// Empty when the scenario makes sense for its mission type; else "<field>: <what>".
-std::string validate_scenario(const Scenario& scenario);
+// What the scenario will ask of the machine (resources.h), by its mission type.
+ResourceEstimate estimate_resources(const Scenario& scenario);
+
+// The laps the mission itself asks for, if it fixes them (a cyclical mission's "laps").
+std::optional<int> stated_laps(const Scenario& scenario);
+
+// Every bad field of the scenario for its mission type; empty when it makes sense.
+BadFields validate_scenario(const Scenario& scenario);
 
 // What a plan's trajectory and schedule must meet: the buoys with the data the trajectory
 // itself collects (Q_k / laps for a cyclical lap) and its boundary (closed for a lap).

@@ -5,7 +5,6 @@
 #include <limits>
 #include <functional>
 #include <numeric>
-#include <stdexcept>
 
 #include "solver/cyclical.h"
 #include "solver/patterns.h"
@@ -75,6 +74,8 @@ Plan transit_leg(const Scenario& sc, const Vec2& a, const Vec2& b, std::optional
   return p;
 }
 
+std::vector<Stop> stops_in_order(const Scenario& sc);
+
 }  // namespace
 
 std::vector<std::vector<int>> clusters_of(const std::vector<Buoy>& buoys, double radius_m) {
@@ -131,21 +132,10 @@ std::vector<int> visiting_order(const Vec2& start, const Vec2& end, const std::v
   return route;
 }
 
-std::string validate_tour(const Scenario& sc) {
-  Scenario as_transit = sc;
-  as_transit.type = MissionType::kTransit;
-  as_transit.mission.start = sc.tour.start;
-  as_transit.mission.end = sc.tour.end;
-  if ((sc.tour.end - sc.tour.start).norm() < 1e-6) as_transit.mission.end.x() += 1;  // a round trip is fine
-  if (std::string e = validate(as_transit); !e.empty()) return e;
-  if (!(std::isfinite(sc.tour.loiter_bits) && sc.tour.loiter_bits > 0)) return "mission.loiter_bits: must be a positive number";
-  if (!(std::isfinite(sc.tour.cluster_radius_m) && sc.tour.cluster_radius_m >= 0)) return "mission.cluster_radius_m: must be a number >= 0";
-  return {};
-}
+namespace {
 
-Plan solve_tour(const Scenario& sc, const IterationCallback& progress) {
-  if (const std::string error = validate_tour(sc); !error.empty()) throw std::invalid_argument(error);
-  const auto start_clock = internal::Clock::now();
+// The clusters of buoys, each one stop, in the order the tour visits them.
+std::vector<Stop> stops_in_order(const Scenario& sc) {
   std::vector<Stop> stops;
   for (const std::vector<int>& group : clusters_of(sc.buoys, sc.tour.cluster_radius_m)) {
     Stop s{group, centroid(pick(sc.buoys, group)), false};
@@ -154,7 +144,45 @@ Plan solve_tour(const Scenario& sc, const IterationCallback& progress) {
   }
   std::vector<Vec2> positions;
   for (const Stop& s : stops) positions.push_back(s.position);
-  const std::vector<int> order = visiting_order(sc.tour.start, sc.tour.end, positions, sc.wind, sc.params);
+  std::vector<Stop> ordered;
+  for (int i : visiting_order(sc.tour.start, sc.tour.end, positions, sc.wind, sc.params))
+    ordered.push_back(stops[i]);
+  return ordered;
+}
+
+}  // namespace
+
+// A round trip (end = start) is fine.
+BadFields validate_tour(const Scenario& sc) {
+  BadFields errors = validate_common(sc);
+  const TourMission& m = sc.tour;
+  if (!m.start.allFinite()) errors.push_back({{"mission", "start"}, "must be finite"});
+  if (!m.end.allFinite()) errors.push_back({{"mission", "end"}, "must be finite"});
+  if (!(std::isfinite(m.loiter_bits) && m.loiter_bits > 0))
+    errors.push_back({{"mission", "loiter_bits"}, "must be a positive number"});
+  if (!(std::isfinite(m.cluster_radius_m) && m.cluster_radius_m >= 0))
+    errors.push_back({{"mission", "cluster_radius_m"}, "must be a number >= 0"});
+  return errors;
+}
+
+ResourceEstimate estimate_tour(const Scenario& sc) {
+  const std::vector<Stop> stops = stops_in_order(sc);
+  // No less than the line start -> end, which the service has always counted.
+  double longest = (sc.tour.end - sc.tour.start).norm();
+  Vec2 at = sc.tour.start;
+  for (const Stop& stop : stops) {
+    if (!stop.loiter) continue;
+    longest = std::max({longest, (stop.position - at).norm(),
+                        reaching_lap_m(pick(sc.buoys, stop.buoys), stop.position)});
+    at = stop.position;
+  }
+  return flight_estimate(sc, std::max(longest, (sc.tour.end - at).norm()));
+}
+
+Plan solve_tour(const Scenario& sc, const IterationCallback& progress) {
+  if (BadFields errors = validate_tour(sc); !errors.empty()) throw InvalidScenario(errors);
+  const auto start_clock = internal::Clock::now();
+  const std::vector<Stop> stops = stops_in_order(sc);
 
   // Loiters first: their laps fix where and how fast the transit legs join them.
   Plan plan;
@@ -168,8 +196,7 @@ Plan solve_tour(const Scenario& sc, const IterationCallback& progress) {
     plan.energy_J += leg.laps * leg.evaluation.energy_J;
     plan.legs.push_back(std::move(leg));
   };
-  for (int i : order) {
-    const Stop& stop = stops[i];
+  for (const Stop& stop : stops) {
     if (!stop.loiter) {
       for (int b : stop.buoys) on_the_way.push_back(sc.buoys[b]);
       continue;

@@ -6,10 +6,15 @@
 #include <vector>
 
 #include "solver/plan.h"
+#include "solver/resources.h"
 
 namespace buoyplan {
 
-std::string validate_tour(const Scenario& scenario);
+// Every bad field of a tour scenario; empty when none.
+BadFields validate_tour(const Scenario& scenario);
+
+// The longest leg between loiters (start and end included), or a loiter's lap.
+ResourceEstimate estimate_tour(const Scenario& scenario);
 
 // plan.legs holds the flights in order; plan.energy_J = sum of leg energy x laps;
 // plan.evaluation aggregates them (energy, bits per buoy over all legs, worst violations).

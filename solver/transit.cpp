@@ -2,7 +2,6 @@
 
 #include <cmath>
 #include <sstream>
-#include <stdexcept>
 
 #include "solver/benchmark.h"
 #include "solver/evaluate.h"
@@ -16,8 +15,6 @@ using internal::seconds_since;
 
 using internal::RunLimits;
 
-bool finite2(const Vec2& x) { return x.allFinite(); }
-
 }  // namespace
 
 Boundary boundary_of(const TransitMission& m) {
@@ -30,43 +27,38 @@ Boundary boundary_of(const TransitMission& m) {
   return b;
 }
 
-std::string validate(const Scenario& sc) {
-  // IsValid messages start with the field's name: "a_max must be ..." -> "params.a_max: must be ...".
-  auto in_section = [](const char* section, const std::string& message) {
-    const auto space = message.find(' ');
-    return std::string(section) + "." + message.substr(0, space) + ": " + message.substr(space + 1);
-  };
-  std::string error;
-  if (!sc.params.IsValid(&error)) return in_section("params", error);
-  if (!sc.solver.IsValid(&error)) return in_section("solver", error);
-  if (sc.buoys.empty()) return "buoys: at least one buoy is needed";
-  for (std::size_t k = 0; k < sc.buoys.size(); ++k) {
-    const Buoy& b = sc.buoys[k];
-    const std::string at = "buoys." + std::to_string(k);
-    if (!finite2(b.position)) return at + ".position: must be finite";
-    if (!(std::isfinite(b.data_bits) && b.data_bits >= 0)) return at + ".data_bits: must be a finite number >= 0";
-  }
-  if (!finite2(sc.wind)) return "wind: must be finite";
-  if (sc.wind.norm() >= sc.params.v_max) return "wind: its speed must be below params.v_max";
+BadFields validate_transit(const Scenario& sc) {
+  BadFields errors = validate_common(sc);
+  const bool limits_known = errors.empty();  // V* and v_max mean something
   const TransitMission& m = sc.mission;
-  if (!finite2(m.start)) return "mission.start: must be finite";
-  if (!finite2(m.end)) return "mission.end: must be finite";
-  if ((m.end - m.start).norm() < 1e-6) return "mission.end: must differ from mission.start";
+  if (!m.start.allFinite()) errors.push_back({{"mission", "start"}, "must be finite"});
+  if (!m.end.allFinite())
+    errors.push_back({{"mission", "end"}, "must be finite"});
+  else if ((m.end - m.start).norm() < 1e-6)
+    errors.push_back({{"mission", "end"}, "must differ from mission.start"});
   if (m.duration_s && !(std::isfinite(*m.duration_s) && *m.duration_s > 0))
-    return "mission.duration_s: must be a positive finite number";
+    errors.push_back({{"mission", "duration_s"}, "must be a positive finite number"});
+  if (!limits_known) return errors;
   const double v_min = min_airspeed(sc.params, sc.wind);
-  for (const auto& [velocity, name] : {std::pair{m.start_velocity, "start_velocity"}, std::pair{m.end_velocity, "end_velocity"}}) {
+  for (const auto& [velocity, name] : {std::pair{m.start_velocity, "start_velocity"},
+                                       std::pair{m.end_velocity, "end_velocity"}}) {
     if (!velocity) continue;
-    if (!finite2(*velocity)) return std::string("mission.") + name + ": must be finite";
-    if (velocity->norm() < v_min - 1e-9 || velocity->norm() > sc.params.v_max + 1e-9)
-      return std::string("mission.") + name + ": airspeed must lie in [V*, v_max] = [" +
-             std::to_string(v_min) + ", " + std::to_string(sc.params.v_max) + "] m/s";
+    if (!velocity->allFinite())
+      errors.push_back({{"mission", name}, "must be finite"});
+    else if (velocity->norm() < v_min - 1e-9 || velocity->norm() > sc.params.v_max + 1e-9)
+      errors.push_back({{"mission", name}, "airspeed must lie in [V*, v_max] = [" +
+                                               std::to_string(v_min) + ", " +
+                                               std::to_string(sc.params.v_max) + "] m/s"});
   }
-  return {};
+  return errors;
+}
+
+ResourceEstimate estimate_transit(const Scenario& sc) {
+  return flight_estimate(sc, (sc.mission.end - sc.mission.start).norm(), sc.mission.duration_s);
 }
 
 Plan solve_transit(const Scenario& sc, const IterationCallback& progress) {
-  if (const std::string error = validate(sc); !error.empty()) throw std::invalid_argument(error);
+  if (BadFields errors = validate_transit(sc); !errors.empty()) throw InvalidScenario(errors);
   const RunLimits limits = limits_for(sc.solver, progress);
   Plan plan;
   plan.params = sc.params;

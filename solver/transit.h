@@ -4,14 +4,17 @@
 #include <string>
 
 #include "solver/plan.h"
+#include "solver/resources.h"
 
 namespace buoyplan {
 
-// Empty when the scenario makes sense; else "<field>: <what is wrong>", where field is a
-// dotted path such as "params.v_max", "buoys.2.data_bits" or "mission.duration_s".
-std::string validate(const Scenario& scenario);
+// Every bad field of a transit scenario ({"mission", "duration_s"}, ...); empty when none.
+BadFields validate_transit(const Scenario& scenario);
 
-// Plans the flight. Bad input throws std::invalid_argument (message as validate()).
+// The line start -> end, or the given duration.
+ResourceEstimate estimate_transit(const Scenario& scenario);
+
+// Plans the flight. Bad input throws InvalidScenario (every field validate_transit names).
 // An infeasible scenario is a Plan with status kInfeasible and a reason, not an exception.
 // progress (optional) is called from the solving thread; returning false cancels.
 Plan solve_transit(const Scenario& scenario, const IterationCallback& progress = {});

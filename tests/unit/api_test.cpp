@@ -252,10 +252,10 @@ TEST_CASE("malformed JSON text is an InvalidInput at the root pointer") {
 }
 
 TEST_CASE("validate's dotted paths become JSON pointers") {
-  const auto e = buoyplan::api::input_error_from_validation("buoys.2.data_bits: must be >= 0");
+  const auto e = buoyplan::api::input_error({{"buoys", "2", "data_bits"}, "must be >= 0"});
   CHECK(e.pointer == "/buoys/2/data_bits");
   CHECK(e.message == "must be >= 0");
-  const auto plain = buoyplan::api::input_error_from_validation("start and end coincide");
+  const auto plain = buoyplan::api::input_error({{}, "start and end coincide"});
   CHECK(plain.pointer == "");
   CHECK(plain.message == "start and end coincide");
 }

@@ -1,0 +1,40 @@
+// Bad input as data: every problem the solver finds in a scenario is a field, named in the
+// solver's own terms ({"buoys", "2", "data_bits"}), and what is wrong with it. api/ maps a
+// field to a JSON pointer; nothing parses these messages.
+#pragma once
+
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace buoyplan {
+
+struct Scenario;
+
+// A field of the scenario: member names and indices, outermost first.
+using FieldPath = std::vector<std::string>;
+
+struct BadField {
+  FieldPath field;      // empty: the scenario as a whole
+  std::string message;  // what is wrong, e.g. "must be a finite number >= 0"
+};
+using BadFields = std::vector<BadField>;
+
+// The fields of a section ("params", "solver", "buoys" / "2") named from the scenario.
+BadFields within(const FieldPath& section, BadFields errors);
+
+// "buoys.2.data_bits: must be ...; wind: ..." for people (logs, exception texts).
+std::string describe(const BadFields& errors);
+
+// Thrown by solve() for a scenario that validate_scenario() rejects: every bad field.
+class InvalidScenario : public std::invalid_argument {
+ public:
+  explicit InvalidScenario(BadFields errors);
+  BadFields errors;
+};
+
+// What every mission checks: parameters, solver options, buoys and wind. Parameters and
+// options come first: when they are bad, the other checks would only echo them.
+BadFields validate_common(const Scenario& scenario);
+
+}  // namespace buoyplan
