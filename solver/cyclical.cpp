@@ -131,105 +131,151 @@ ResourceEstimate estimate_cyclical(const Scenario& sc) {
   return flight_estimate(sc, distance);
 }
 
-Plan solve_cyclical(const Scenario& sc, const IterationCallback& progress) {
-  if (BadFields errors = validate_cyclical(sc); !errors.empty()) throw InvalidScenario(errors);
-  const internal::RunLimits limits = limits_for(sc.solver, progress);
-  const CyclicalMission& m = sc.cyclical;
-  PatternSearch search;
-  search.buoys = sc.buoys;
-  search.wind = sc.wind;
-  search.params = sc.params;
-  search.center = m.center.value_or(centroid(sc.buoys));
+namespace {
 
-  Plan plan;
-  plan.params = sc.params;
-  plan.summary.method = sc.solver.method;
-  CyclicalResult result;
-  const std::vector<int> laps = m.laps ? std::vector<int>{*m.laps} : laps_to_try(sc.buoys);
-  const bool sweeping = laps.size() > 1 || m.pattern == Pattern::kAuto;
+// Initial laps by pattern: (M, the best lap of the pattern for M laps).
+using InitialLaps = std::map<Pattern, std::vector<std::pair<int, PatternCandidate>>>;
 
-  // Set when a cancel or the deadline cuts the search short: the best so far is returned.
-  std::optional<Termination> stopped;
+// One cyclical search: Algorithm 2 for every pattern and M, then Algorithm 1 on the most
+// promising. A cancel or the deadline cuts it short; the best lap so far is returned.
+class CyclicalSearch {
+ public:
+  CyclicalSearch(const Scenario& sc, const IterationCallback& progress)
+      : sc_(sc), progress_(progress), limits_(limits_for(sc.solver, progress)),
+        laps_(sc.cyclical.laps ? std::vector<int>{*sc.cyclical.laps} : laps_to_try(sc.buoys)) {
+    plan_.params = sc.params;
+    plan_.summary.method = sc.solver.method;
+  }
 
   // Algorithm 2 for every pattern and M: LPs only, one per shape.
-  std::map<Pattern, std::vector<std::pair<int, PatternCandidate>>> initial;
-  for (Pattern pattern : patterns_of(m.pattern)) {
-    if (progress && !progress(IterationSummary::of_phase("patterns", static_cast<int>(pattern), kNaN,
-                                                        seconds_since(limits.start)))) {
-      stopped = Termination::kCancelled;
-      break;
+  InitialLaps initial_laps() {
+    PatternSearch search;
+    search.buoys = sc_.buoys;
+    search.wind = sc_.wind;
+    search.params = sc_.params;
+    search.center = sc_.cyclical.center.value_or(centroid(sc_.buoys));
+    InitialLaps initial;
+    for (Pattern pattern : patterns_of(sc_.cyclical.pattern)) {
+      if (progress_ && !progress_(IterationSummary::of_phase("patterns", static_cast<int>(pattern),
+                                                             kNaN, elapsed_s()))) {
+        stopped_ = Termination::kCancelled;
+        break;
+      }
+      if (internal::Clock::now() >= limits_.deadline) {
+        stopped_ = Termination::kTimeLimit;
+        break;
+      }
+      const auto shapes = search.rate_shapes(pattern);
+      for (int M : laps_)
+        if (auto c = search.best_lap(shapes, M)) initial[pattern].emplace_back(M, std::move(*c));
     }
-    if (internal::Clock::now() >= limits.deadline) {
-      stopped = Termination::kTimeLimit;
-      break;
-    }
-    const auto shapes = search.rate_shapes(pattern);
-    for (int M : laps)
-      if (auto c = search.best_lap(shapes, M)) initial[pattern].emplace_back(M, std::move(*c));
+    return initial;
   }
 
-  // Algorithm 1 on the most promising (pattern, M): the best few initial totals per pattern.
-  std::optional<RefinedLap> best;
-  for (auto& [pattern, candidates] : initial) {
-    std::sort(candidates.begin(), candidates.end(), [](const auto& a, const auto& b) {
-      return a.first * a.second.energy_J < b.first * b.second.energy_J;
-    });
-    std::vector<int> refined_laps;
-    for (std::size_t i = 0; i < candidates.size(); ++i) {
-      const auto& [M, c] = candidates[i];
-      SweepEntry row{M, c.shape, M * c.energy_J, kNaN};
-      if (!stopped && internal::Clock::now() >= limits.deadline) stopped = Termination::kTimeLimit;
-      if (!stopped && worth_refining(M, refined_laps)) {
-        refined_laps.push_back(M);
-        RefinedLap r = refine_lap(sc, c, M, limits);
-        const Termination t = r.lap.summary.termination;
-        if (t == Termination::kCancelled || t == Termination::kTimeLimit) stopped = t;
-        plan.summary.ipopt_solves += r.lap.summary.ipopt_solves;
-        plan.summary.iterations += r.lap.summary.iterations;
-        plan.summary.inner_iterations += r.lap.summary.inner_iterations;
-        if (r.lap.evaluation.feasible) row.energy_J = M * r.lap.evaluation.energy_J;
-        if (r.lap.evaluation.feasible &&
-            (!best || M * r.lap.evaluation.energy_J < best->laps * best->lap.evaluation.energy_J))
-          best = std::move(r);
+  // Algorithm 1 on the best few initial totals of each pattern; every (pattern, M) gets a
+  // row of the sweep.
+  void refine_most_promising(InitialLaps& initial) {
+    for (auto& [pattern, candidates] : initial) {
+      std::sort(candidates.begin(), candidates.end(), [](const auto& a, const auto& b) {
+        return a.first * a.second.energy_J < b.first * b.second.energy_J;
+      });
+      std::vector<int> refined_laps;
+      for (const auto& [M, c] : candidates) {
+        SweepEntry row{M, c.shape, M * c.energy_J, kNaN};
+        if (!stopped_ && internal::Clock::now() >= limits_.deadline)
+          stopped_ = Termination::kTimeLimit;
+        if (!stopped_ && worth_refining(M, refined_laps)) {
+          refined_laps.push_back(M);
+          row.energy_J = refine(c, M);
+        }
+        result_.sweep.push_back(row);
       }
-      result.sweep.push_back(row);
     }
+    std::sort(result_.sweep.begin(), result_.sweep.end(),
+              [](const SweepEntry& a, const SweepEntry& b) {
+                return a.laps != b.laps ? a.laps < b.laps : a.shape.pattern < b.shape.pattern;
+              });
+    const bool sweeping = laps_.size() > 1 || sc_.cyclical.pattern == Pattern::kAuto;
+    if (!sweeping) result_.sweep.clear();
   }
-  std::sort(result.sweep.begin(), result.sweep.end(), [](const SweepEntry& a, const SweepEntry& b) {
-    return a.laps != b.laps ? a.laps < b.laps : a.shape.pattern < b.shape.pattern;
-  });
-  if (!sweeping) result.sweep.clear();
-  plan.summary.wall_s = seconds_since(limits.start);
-  if (!best) {
-    plan.status = stopped ? status_of(*stopped, false) : PlanStatus::kInfeasible;
-    plan.message = stopped ? "stopped before any lap was refined"
-                           : "no pattern lap collects the data within the speed and acceleration limits";
-    plan.summary.termination = stopped.value_or(Termination::kInfeasible);
-    plan.summary.message = plan.message;
-    result.laps = laps.front();
-    plan.cyclical = result;
-    return plan;
+
+  // The plan of the best refined lap, with its entry leg; or why there is none.
+  Plan finish() {
+    plan_.summary.wall_s = elapsed_s();
+    if (!best_) return without_lap();
+    result_.laps = best_->laps;
+    result_.shape = best_->initial.shape;
+    result_.initial_lap_energy_J = best_->initial.energy_J;
+    result_.initial_period_s = best_->initial.period_s;
+    plan_.trajectory = best_->lap.trajectory;
+    plan_.schedule = best_->lap.schedule;
+    plan_.evaluation = best_->lap.evaluation;
+    plan_.energy_J = best_->laps * plan_.evaluation.energy_J;
+    const Summary& lap = best_->lap.summary;
+    plan_.summary.termination = lap.termination;
+    plan_.summary.raw_status = lap.raw_status;
+    plan_.summary.records = lap.records;
+    plan_.summary.energy_history = lap.energy_history;
+    plan_.summary.message = lap.message;
+    plan_.status = status_of(stopped_.value_or(lap.termination), plan_.evaluation.feasible);
+    if (stopped_)
+      plan_.message = *stopped_ == Termination::kCancelled ? "cancelled; the best lap so far"
+                                                           : "time limit; the best lap so far";
+    result_.entry = entry_leg(sc_, plan_.trajectory,
+                              std::max(1e-3, sc_.solver.time_limit_s - elapsed_s()));
+    plan_.cyclical = result_;
+    plan_.summary.wall_s = elapsed_s();
+    return std::move(plan_);
   }
-  result.laps = best->laps;
-  result.shape = best->initial.shape;
-  result.initial_lap_energy_J = best->initial.energy_J;
-  result.initial_period_s = best->initial.period_s;
-  plan.trajectory = best->lap.trajectory;
-  plan.schedule = best->lap.schedule;
-  plan.evaluation = best->lap.evaluation;
-  plan.energy_J = best->laps * plan.evaluation.energy_J;
-  const Termination ended = best->lap.summary.termination;
-  plan.summary.termination = ended;
-  plan.summary.raw_status = best->lap.summary.raw_status;
-  plan.summary.records = best->lap.summary.records;
-  plan.summary.energy_history = best->lap.summary.energy_history;
-  plan.summary.message = best->lap.summary.message;
-  plan.status = status_of(stopped.value_or(ended), plan.evaluation.feasible);
-  if (stopped) plan.message = *stopped == Termination::kCancelled ? "cancelled; the best lap so far" : "time limit; the best lap so far";
-  result.entry = entry_leg(sc, plan.trajectory, std::max(1e-3, sc.solver.time_limit_s - seconds_since(limits.start)));
-  plan.cyclical = result;
-  plan.summary.wall_s = seconds_since(limits.start);
-  return plan;
+
+ private:
+  double elapsed_s() const { return seconds_since(limits_.start); }
+
+  // Refines one initial lap for M laps; keeps it when it is the best total so far. Returns
+  // its total energy, NaN when infeasible.
+  double refine(const PatternCandidate& c, int M) {
+    RefinedLap r = refine_lap(sc_, c, M, limits_);
+    const Termination t = r.lap.summary.termination;
+    if (t == Termination::kCancelled || t == Termination::kTimeLimit) stopped_ = t;
+    plan_.summary.ipopt_solves += r.lap.summary.ipopt_solves;
+    plan_.summary.iterations += r.lap.summary.iterations;
+    plan_.summary.inner_iterations += r.lap.summary.inner_iterations;
+    if (!r.lap.evaluation.feasible) return kNaN;
+    const double total = M * r.lap.evaluation.energy_J;
+    if (!best_ || total < best_->laps * best_->lap.evaluation.energy_J) best_ = std::move(r);
+    return total;
+  }
+
+  Plan without_lap() {
+    plan_.status = stopped_ ? status_of(*stopped_, false) : PlanStatus::kInfeasible;
+    plan_.message = stopped_ ? "stopped before any lap was refined"
+                             : "no pattern lap collects the data within the speed and "
+                               "acceleration limits";
+    plan_.summary.termination = stopped_.value_or(Termination::kInfeasible);
+    plan_.summary.message = plan_.message;
+    result_.laps = laps_.front();
+    plan_.cyclical = result_;
+    return std::move(plan_);
+  }
+
+  const Scenario& sc_;
+  const IterationCallback& progress_;
+  const internal::RunLimits limits_;
+  const std::vector<int> laps_;
+  Plan plan_;
+  CyclicalResult result_;
+  std::optional<RefinedLap> best_;
+  std::optional<Termination> stopped_;  // set when a cancel or the deadline cut the search
+};
+
+}  // namespace
+
+Plan solve_cyclical(const Scenario& sc, const IterationCallback& progress) {
+  if (BadFields errors = validate_cyclical(sc); !errors.empty()) throw InvalidScenario(errors);
+  CyclicalSearch search(sc, progress);
+  InitialLaps initial = search.initial_laps();
+  search.refine_most_promising(initial);
+  return search.finish();
 }
 
 }  // namespace buoyplan

@@ -9,6 +9,16 @@ namespace {
 
 void raise(double& worst, double value) { worst = std::max(worst, value); }
 
+// The data each buoy lacks, in bits and relative to its data (buoys needing none excluded).
+void raise_throughput(const std::vector<Buoy>& buoys, const std::vector<double>& collected,
+                      Violations& x) {
+  for (std::size_t k = 0; k < buoys.size(); ++k) {
+    const double shortfall = buoys[k].data_bits - collected[k];
+    raise(x.throughput_bits, shortfall);
+    if (buoys[k].data_bits > 0) raise(x.throughput_relative, shortfall / buoys[k].data_bits);
+  }
+}
+
 bool all_finite(const std::vector<Vec2>& xs) {
   return std::all_of(xs.begin(), xs.end(), [](const Vec2& x) { return x.allFinite(); });
 }
@@ -62,11 +72,7 @@ Evaluation evaluate(const std::vector<Buoy>& buoys, const Vec2& wind, const Para
     raise(x.min_airspeed_mps, v_min - v.norm());
     raise(x.max_airspeed_mps, v.norm() - params.v_max);
   }
-  for (std::size_t k = 0; k < buoys.size(); ++k) {
-    const double shortfall = buoys[k].data_bits - e.collected_bits[k];
-    raise(x.throughput_bits, shortfall);
-    if (buoys[k].data_bits > 0) raise(x.throughput_relative, shortfall / buoys[k].data_bits);
-  }
+  raise_throughput(buoys, e.collected_bits, x);
   if (boundary.start) raise(x.boundary_m, (t.q.front() - *boundary.start).norm());
   if (boundary.end) raise(x.boundary_m, (t.q.back() - *boundary.end).norm());
   if (boundary.start_velocity)
@@ -82,6 +88,45 @@ Evaluation evaluate(const std::vector<Buoy>& buoys, const Vec2& wind, const Para
       min_level_flight_power(params, v_min, params.v_max) * e.duration_s + kinetic_change;
   e.feasible = worst_scaled_violation(x, tolerances) <= 1.0;
   return e;
+}
+
+Violations& Violations::operator+=(const Violations& o) {
+  raise(position_dynamics_m, o.position_dynamics_m);
+  raise(velocity_dynamics_mps, o.velocity_dynamics_mps);
+  raise(min_airspeed_mps, o.min_airspeed_mps);
+  raise(max_airspeed_mps, o.max_airspeed_mps);
+  raise(max_acceleration_mps2, o.max_acceleration_mps2);
+  raise(tdma_s, o.tdma_s);
+  raise(negative_tau_s, o.negative_tau_s);
+  raise(throughput_bits, o.throughput_bits);
+  raise(throughput_relative, o.throughput_relative);
+  raise(boundary_m, o.boundary_m);
+  raise(boundary_mps, o.boundary_mps);
+  return *this;
+}
+
+Evaluation evaluate_legs(const std::vector<Buoy>& buoys, const std::vector<Leg>& legs,
+                         const Tolerances& tolerances) {
+  Evaluation total;
+  total.collected_bits.assign(buoys.size(), 0.0);
+  total.feasible = true;
+  for (const Leg& leg : legs) {
+    const Evaluation& e = leg.evaluation;
+    total.energy_J += leg.laps * e.energy_J;
+    total.lower_bound_J += leg.laps * e.lower_bound_J;
+    total.duration_s += leg.laps * e.duration_s;
+    total.feasible = total.feasible && e.feasible;
+    for (std::size_t k = 0; k < leg.buoys.size(); ++k)
+      for (std::size_t j = 0; j < buoys.size(); ++j)
+        if (buoys[j].id == leg.buoys[k].id) total.collected_bits[j] += leg.laps * e.collected_bits[k];
+    Violations flown = e.violations;
+    flown.throughput_bits = flown.throughput_relative = 0;  // measured on the whole mission
+    total.violations += flown;
+  }
+  raise_throughput(buoys, total.collected_bits, total.violations);
+  total.feasible = total.feasible &&
+                   total.violations.throughput_relative <= tolerances.throughput_relative;
+  return total;
 }
 
 double worst_scaled_violation(const Violations& v, const Tolerances& tol) {

@@ -22,6 +22,14 @@ Evaluation evaluate(const std::vector<Buoy>& buoys, const Vec2& wind, const Para
 std::string check_shapes(const Trajectory& trajectory, const Schedule& schedule,
                          std::size_t num_buoys);
 
+// The evaluation of a mission flown as several flights (a tour's legs), each evaluated by
+// evaluate() and flown leg.laps times: energy, lower bound and duration add up, the bits
+// collected add up per buoy of `buoys` (legs name theirs by id), every dynamics, speed and
+// boundary violation is the worst of the legs', and the data each buoy still lacks is
+// measured against the whole mission. Feasible when every leg is and no buoy lacks data.
+Evaluation evaluate_legs(const std::vector<Buoy>& buoys, const std::vector<Leg>& legs,
+                         const Tolerances& tolerances = {});
+
 // The worst violation, each scaled by its tolerance (<= 1 means within tolerance).
 double worst_scaled_violation(const Violations& v, const Tolerances& tol);
 

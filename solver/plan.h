@@ -1,5 +1,5 @@
 // Plain data shared by every layer: what a user asks (Scenario) and what buoyplan answers
-// (Plan). No behaviour lives here.
+// (Plan). No behaviour lives here but how violations combine (evaluate.cpp).
 #pragma once
 
 #include <Eigen/Core>
@@ -104,6 +104,9 @@ struct Violations {
   double throughput_relative = 0;   // (Q_k - collected_k) / Q_k
   double boundary_m = 0;            // start/end position, or closure of q
   double boundary_mps = 0;          // start/end velocity, or closure of v
+
+  // The worst of each, as two flights of one mission meet them (VROOM's operator+=).
+  Violations& operator+=(const Violations& other);
 };
 
 // The one evaluator's verdict on a trajectory and schedule.

@@ -7,6 +7,7 @@
 #include <numeric>
 
 #include "solver/cyclical.h"
+#include "solver/evaluate.h"
 #include "solver/patterns.h"
 #include "solver/refine.h"
 #include "solver/transit.h"
@@ -49,11 +50,6 @@ struct Stop {
   Vec2 position;
   bool loiter = false;
 };
-
-// The tour's time limit covers all its legs: each sub-solve gets what is left of it.
-double remaining_s(const Scenario& sc, internal::Clock::time_point start) {
-  return std::max(1e-3, sc.solver.time_limit_s - seconds_since(start));
-}
 
 bool stopped(PlanStatus s) { return s == PlanStatus::kCancelled || s == PlanStatus::kTimeLimit; }
 
@@ -179,103 +175,124 @@ ResourceEstimate estimate_tour(const Scenario& sc) {
   return flight_estimate(sc, std::max(longest, (sc.tour.end - at).norm()));
 }
 
+namespace {
+
+// A tour flown leg by leg. Loiters come first at every loitered stop: their laps fix where
+// and how fast the transit legs join them.
+class TourFlight {
+ public:
+  TourFlight(const Scenario& sc, const IterationCallback& progress)
+      : sc_(sc), progress_(progress), start_clock_(internal::Clock::now()), at_(sc.tour.start) {
+    plan_.params = sc.params;
+    plan_.summary.method = sc.solver.method;
+    plan_.summary.termination = Termination::kConverged;
+  }
+
+  // The buoys of a stop that is not loitered are collected by the next transit leg.
+  void collect_on_the_way(const Stop& stop) {
+    for (int b : stop.buoys) on_the_way_.push_back(sc_.buoys[b]);
+  }
+
+  // The transit leg to the stop's loiter, then the loiter. False when the tour ends here:
+  // cancelled, out of time, or no lap for the cluster (the plan then says so).
+  bool visit(const Stop& stop) {
+    if (progress_ && !progress_(IterationSummary::of_phase(
+                         "tour", static_cast<int>(plan_.legs.size()), plan_.energy_J, elapsed_s()))) {
+      plan_.summary.termination = Termination::kCancelled;
+      return false;
+    }
+    const std::vector<Buoy> cluster = pick(sc_.buoys, stop.buoys);
+    const Plan lap = loiter_at(cluster, stop.position);
+    if (stopped(lap.status)) return stop_with(lap);
+    if (!lap.cyclical || lap.trajectory.a.empty()) {
+      plan_.status = PlanStatus::kInfeasible;
+      plan_.message = "no loiter lap for the cluster of buoy " + cluster.front().id + ": " + lap.message;
+      no_lap_ = true;
+      return false;
+    }
+    const Plan to_loiter = transit_to(lap.trajectory.q.front(), lap.trajectory.v.front());
+    if (stopped(to_loiter.status)) return stop_with(to_loiter);
+    const int laps = lap.cyclical->laps;
+    add_leg(Leg{"loiter", lap.trajectory, lap.schedule, lap.evaluation, per_lap(cluster, laps),
+                laps, lap.cyclical->shape});
+    at_ = lap.trajectory.q.front(), v_at_ = lap.trajectory.v.front();
+    on_the_way_.clear();
+    return true;
+  }
+
+  // The last transit leg, to the tour's end, unless the tour was stopped.
+  void fly_home() {
+    if (no_lap_ || plan_.summary.termination != Termination::kConverged) return;
+    const Plan last = transit_to(sc_.tour.end, std::nullopt);
+    if (stopped(last.status)) plan_.summary.termination = last.summary.termination;
+  }
+
+  // The plan, its evaluation added up from its legs' by the one evaluator (evaluate_legs).
+  Plan finish() {
+    if (no_lap_) return std::move(plan_);
+    plan_.evaluation = evaluate_legs(sc_.buoys, plan_.legs);
+    plan_.summary.wall_s = elapsed_s();
+    plan_.status = status_of(plan_.summary.termination, plan_.evaluation.feasible);
+    if (!plan_.evaluation.feasible) plan_.message = describe_violation(sc_.buoys, plan_.evaluation);
+    return std::move(plan_);
+  }
+
+ private:
+  double elapsed_s() const { return seconds_since(start_clock_); }
+  // The tour's time limit covers all its legs: each sub-solve gets what is left of it.
+  double remaining_s() const { return std::max(1e-3, sc_.solver.time_limit_s - elapsed_s()); }
+
+  Plan loiter_at(const std::vector<Buoy>& cluster, const Vec2& center) const {
+    Scenario loiter = sc_;
+    loiter.type = MissionType::kCyclical;
+    loiter.buoys = cluster;
+    loiter.cyclical = CyclicalMission{};
+    loiter.cyclical.center = center;
+    loiter.solver.time_limit_s = remaining_s();
+    return solve_cyclical(loiter, progress_);
+  }
+
+  // A transit leg from where the tour is to b, collecting the buoys on the way.
+  Plan transit_to(const Vec2& b, std::optional<Vec2> v_b) {
+    Plan leg = transit_leg(sc_, at_, b, v_at_, v_b, on_the_way_, progress_, remaining_s());
+    add_leg(leg.legs.front());
+    return leg;
+  }
+
+  bool stop_with(const Plan& part) {
+    plan_.summary.termination = part.summary.termination;
+    return false;
+  }
+
+  void add_leg(Leg leg) {
+    plan_.energy_J += leg.laps * leg.evaluation.energy_J;
+    plan_.legs.push_back(std::move(leg));
+  }
+
+  const Scenario& sc_;
+  const IterationCallback& progress_;
+  const internal::Clock::time_point start_clock_;
+  Plan plan_;
+  Vec2 at_;
+  std::optional<Vec2> v_at_;
+  std::vector<Buoy> on_the_way_;
+  bool no_lap_ = false;
+};
+
+}  // namespace
+
 Plan solve_tour(const Scenario& sc, const IterationCallback& progress) {
   if (BadFields errors = validate_tour(sc); !errors.empty()) throw InvalidScenario(errors);
-  const auto start_clock = internal::Clock::now();
-  const std::vector<Stop> stops = stops_in_order(sc);
-
-  // Loiters first: their laps fix where and how fast the transit legs join them.
-  Plan plan;
-  plan.params = sc.params;
-  plan.summary.method = sc.solver.method;
-  plan.summary.termination = Termination::kConverged;
-  Vec2 at = sc.tour.start;
-  std::optional<Vec2> v_at;
-  std::vector<Buoy> on_the_way;
-  auto add_leg = [&](Leg leg) {
-    plan.energy_J += leg.laps * leg.evaluation.energy_J;
-    plan.legs.push_back(std::move(leg));
-  };
-  for (const Stop& stop : stops) {
+  TourFlight tour(sc, progress);
+  for (const Stop& stop : stops_in_order(sc)) {
     if (!stop.loiter) {
-      for (int b : stop.buoys) on_the_way.push_back(sc.buoys[b]);
-      continue;
-    }
-    if (progress && !progress(IterationSummary::of_phase("tour", static_cast<int>(plan.legs.size()),
-                                                        plan.energy_J, seconds_since(start_clock)))) {
-      plan.summary.termination = Termination::kCancelled;
+      tour.collect_on_the_way(stop);
+    } else if (!tour.visit(stop)) {
       break;
     }
-    Scenario loiter = sc;
-    loiter.type = MissionType::kCyclical;
-    loiter.buoys = pick(sc.buoys, stop.buoys);
-    loiter.cyclical = CyclicalMission{};
-    loiter.cyclical.center = stop.position;
-    loiter.solver.time_limit_s = remaining_s(sc, start_clock);
-    const Plan lap = solve_cyclical(loiter, progress);
-    if (stopped(lap.status)) {
-      plan.summary.termination = lap.summary.termination;
-      break;
-    }
-    if (!lap.cyclical || lap.trajectory.a.empty()) {
-      plan.status = PlanStatus::kInfeasible;
-      plan.message = "no loiter lap for the cluster of buoy " + loiter.buoys.front().id + ": " + lap.message;
-      return plan;
-    }
-    const Plan to_loiter = transit_leg(sc, at, lap.trajectory.q.front(), v_at, lap.trajectory.v.front(),
-                                       on_the_way, progress, remaining_s(sc, start_clock));
-    add_leg(to_loiter.legs.front());
-    if (stopped(to_loiter.status)) {
-      plan.summary.termination = to_loiter.summary.termination;
-      break;
-    }
-    add_leg(Leg{"loiter", lap.trajectory, lap.schedule, lap.evaluation, per_lap(loiter.buoys, lap.cyclical->laps),
-                lap.cyclical->laps, lap.cyclical->shape});
-    at = lap.trajectory.q.front(), v_at = lap.trajectory.v.front();
-    on_the_way.clear();
   }
-  if (plan.summary.termination == Termination::kConverged) {
-    const Plan last = transit_leg(sc, at, sc.tour.end, v_at, std::nullopt, on_the_way, progress,
-                                  remaining_s(sc, start_clock));
-    add_leg(last.legs.front());
-    if (stopped(last.status)) plan.summary.termination = last.summary.termination;
-  }
-
-  // The plan's evaluation adds up its legs' (each from the one evaluator).
-  Evaluation& total = plan.evaluation;
-  total.collected_bits.assign(sc.buoys.size(), 0.0);
-  total.feasible = true;
-  for (const Leg& leg : plan.legs) {
-    const Evaluation& e = leg.evaluation;
-    total.energy_J += leg.laps * e.energy_J;
-    total.lower_bound_J += leg.laps * e.lower_bound_J;
-    total.duration_s += leg.laps * e.duration_s;
-    total.feasible = total.feasible && e.feasible;
-    for (std::size_t k = 0; k < leg.buoys.size(); ++k)
-      for (std::size_t j = 0; j < sc.buoys.size(); ++j)
-        if (sc.buoys[j].id == leg.buoys[k].id) total.collected_bits[j] += leg.laps * e.collected_bits[k];
-    Violations& v = total.violations;
-    const Violations& w = e.violations;
-    for (auto [mine, theirs] : {std::pair{&v.position_dynamics_m, w.position_dynamics_m},
-                                {&v.velocity_dynamics_mps, w.velocity_dynamics_mps},
-                                {&v.min_airspeed_mps, w.min_airspeed_mps},
-                                {&v.max_airspeed_mps, w.max_airspeed_mps},
-                                {&v.max_acceleration_mps2, w.max_acceleration_mps2},
-                                {&v.tdma_s, w.tdma_s}, {&v.negative_tau_s, w.negative_tau_s},
-                                {&v.boundary_m, w.boundary_m}, {&v.boundary_mps, w.boundary_mps}})
-      *mine = std::max(*mine, theirs);
-  }
-  for (std::size_t j = 0; j < sc.buoys.size(); ++j) {
-    const double short_by = sc.buoys[j].data_bits - total.collected_bits[j];
-    total.violations.throughput_bits = std::max(total.violations.throughput_bits, short_by);
-    if (sc.buoys[j].data_bits > 0)
-      total.violations.throughput_relative = std::max(total.violations.throughput_relative, short_by / sc.buoys[j].data_bits);
-  }
-  total.feasible = total.feasible && total.violations.throughput_relative <= Tolerances{}.throughput_relative;
-  plan.summary.wall_s = seconds_since(start_clock);
-  plan.status = status_of(plan.summary.termination, total.feasible);
-  if (!total.feasible) plan.message = describe_violation(sc.buoys, total);
-  return plan;
+  tour.fly_home();
+  return tour.finish();
 }
 
 }  // namespace buoyplan

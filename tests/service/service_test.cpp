@@ -411,3 +411,27 @@ TEST_CASE("problem documents come from one table of distinct codes") {
   CHECK(j["errors"][1]["parameter"] == "wait");
   CHECK(!j["errors"][1].contains("pointer"));
 }
+
+TEST_CASE("admission estimates on the parsed scenario: far-apart buoys and GPS positions") {
+  AdmissionLimits limits;
+  const Json far = Json::parse(R"({"buoys": [{"position": [0, 0], "data_bits": 1e9},
+                                             {"position": [1e6, 0], "data_bits": 1e9}],
+                                   "mission": {"type": "cyclical"}})");
+  try {
+    admit_scenario(far, limits);
+    FAIL("a lap of 3142 km admitted");
+  } catch (const ProblemError& e) {
+    REQUIRE(e.errors.size() == 1);
+    CHECK(e.errors[0].pointer == "/buoys");
+  }
+  // About 2.2 km apart, given as lat/lon: 0.5 s slots at v_max need some 45 of them.
+  const Json gps = Json::parse(R"({"origin": {"lat": 54.0, "lon": 10.0},
+      "buoys": [{"position": [0, 0], "data_bits": 1e6}],
+      "mission": {"type": "transit", "start": {"lat": 53.99, "lon": 10.0},
+                  "end": {"lat": 54.01, "lon": 10.0}}})");
+  limits.max_slots = 40;
+  CHECK_THROWS_AS(admit_scenario(gps, limits), ProblemError);
+  limits.max_slots = 60;
+  CHECK(admit_scenario(gps, limits).scenario);
+}
+

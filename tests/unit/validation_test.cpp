@@ -1,0 +1,139 @@
+// Typed validation errors, the resource estimate, and how the evaluations of several
+// flights combine.
+#include <doctest/doctest.h>
+
+#include "api/scenario_json.h"
+#include "solver/evaluate.h"
+#include "solver/solve.h"
+#include "test_scenarios.h"
+
+using namespace buoyplan;
+
+namespace {
+
+bool names(const BadFields& errors, const FieldPath& field) {
+  for (const BadField& e : errors)
+    if (e.field == field) return true;
+  return false;
+}
+
+Scenario far_apart_cyclical() {
+  Scenario s;
+  s.type = MissionType::kCyclical;
+  s.buoys = {{"near", Vec2(0, 0), 1e9}, {"far", Vec2(1e6, 0), 1e9}};
+  return s;
+}
+
+}  // namespace
+
+TEST_CASE("the solver names every bad field in its own terms, not only the first") {
+  Scenario s = testing::chain_flight(1e8, 0);
+  s.buoys.push_back({"b2", Vec2(1, 1), -5});
+  s.buoys[0].data_bits = -1;
+  s.mission.duration_s = -3;
+  const BadFields errors = validate_scenario(s);
+  CHECK(names(errors, {"buoys", "0", "data_bits"}));
+  CHECK(names(errors, {"buoys", "1", "data_bits"}));
+  CHECK(names(errors, {"mission", "duration_s"}));
+  CHECK_THROWS_AS(solve(s), InvalidScenario);
+  try {
+    solve(s);
+  } catch (const InvalidScenario& e) {
+    CHECK(e.errors.size() == errors.size());
+  }
+}
+
+TEST_CASE("parameters list each bad field; IsValid still names the first") {
+  Parameters p;
+  p.a_max = 0;
+  p.g = -1;
+  const BadFields errors = p.problems();
+  REQUIRE(errors.size() == 2);
+  CHECK(errors[0].field == FieldPath{"a_max"});
+  CHECK(errors[1].field == FieldPath{"g"});
+  std::string first;
+  CHECK_FALSE(p.IsValid(&first));
+  CHECK(first == "a_max: must be a positive finite number");
+}
+
+TEST_CASE("a tour may end where it starts; a cyclical mission has no start or end to check") {
+  Scenario tour = testing::chain_flight(1e8, 0);
+  tour.type = MissionType::kTour;
+  tour.tour.start = tour.tour.end = Vec2(100, 100);
+  CHECK(validate_scenario(tour).empty());
+  tour.tour.loiter_bits = 0;
+  CHECK(names(validate_scenario(tour), {"mission", "loiter_bits"}));
+
+  Scenario lap = far_apart_cyclical();
+  lap.mission.start = lap.mission.end = Vec2::Zero();  // a transit's fields mean nothing here
+  CHECK(validate_scenario(lap).empty());
+  lap.cyclical.laps = 0;
+  CHECK(names(validate_scenario(lap), {"mission", "laps"}));
+}
+
+TEST_CASE("api maps solver fields to JSON pointers, and parsing reports them") {
+  CHECK(api::input_error({{"params", "v_stall"}, "must be below v_max"}).pointer ==
+        "/params/v_stall");
+  const auto reading = api::read_scenario(nlohmann::json::parse(R"({
+    "buoys": [{"position": [0, 0], "data_bits": 1e8}],
+    "params": {"v_stall": 50, "v_max": 40},
+    "mission": {"type": "transit", "start": [0, 0], "end": [0, 0]}})"));
+  REQUIRE(reading.errors.size() == 1);  // the mission's check waits for valid parameters
+  CHECK(reading.errors[0].pointer == "/params/v_stall");
+  CHECK(reading.errors[0].message == "must be below v_max");
+}
+
+TEST_CASE("the resource estimate sees a lap's length, not only the data") {
+  const ResourceEstimate near = estimate_resources(testing::chain_flight(2e8, 0));
+  CHECK(near.slots < 100);
+  CHECK(near.distance_m == doctest::Approx(1200));
+  const ResourceEstimate far = estimate_resources(far_apart_cyclical());
+  // 2 Gbit take about 200 s at the best rate; a lap reaching both buoys is 3142 km long.
+  CHECK(far.data_s < 300);
+  CHECK(far.distance_m == doctest::Approx(2 * M_PI * 5e5));
+  CHECK(far.slots > 20000);
+  CHECK(far.slots_field == FieldPath{"buoys"});
+  Scenario timed = testing::chain_flight(2e8, 0);
+  timed.mission.duration_s = 5000;
+  CHECK(estimate_resources(timed).slots == 10000);
+  CHECK(estimate_resources(timed).slots_field == FieldPath{"mission", "duration_s"});
+}
+
+TEST_CASE("violations combine as the worst of each") {
+  Violations a, b;
+  a.tdma_s = 1e-3;
+  a.boundary_m = 2;
+  b.tdma_s = 5e-3;
+  b.min_airspeed_mps = 0.5;
+  a += b;
+  CHECK(a.tdma_s == 5e-3);
+  CHECK(a.boundary_m == 2);
+  CHECK(a.min_airspeed_mps == 0.5);
+}
+
+TEST_CASE("legs add up: energy times laps, bits per buoy by id, data lacking on the whole") {
+  const std::vector<Buoy> buoys = {{"a", Vec2::Zero(), 100}, {"b", Vec2::Zero(), 60}};
+  Leg transit;
+  transit.buoys = {{"b", Vec2::Zero(), 60}};
+  transit.evaluation.energy_J = 10;
+  transit.evaluation.duration_s = 2;
+  transit.evaluation.collected_bits = {60};
+  transit.evaluation.feasible = true;
+  transit.evaluation.violations.boundary_m = 1e-4;
+  Leg loiter;
+  loiter.laps = 4;
+  loiter.buoys = {{"a", Vec2::Zero(), 25}};
+  loiter.evaluation.energy_J = 5;
+  loiter.evaluation.duration_s = 3;
+  loiter.evaluation.collected_bits = {24};  // 96 of a's 100 bits over 4 laps
+  loiter.evaluation.feasible = true;
+  loiter.evaluation.violations.throughput_relative = 0.04;  // of one lap: measured anew
+  const Evaluation total = evaluate_legs(buoys, {transit, loiter});
+  CHECK(total.energy_J == 30);
+  CHECK(total.duration_s == 14);
+  CHECK(total.collected_bits == std::vector<double>{96, 60});
+  CHECK(total.violations.boundary_m == 1e-4);
+  CHECK(total.violations.throughput_bits == 4);
+  CHECK(total.violations.throughput_relative == doctest::Approx(0.04));
+  CHECK_FALSE(total.feasible);
+}
