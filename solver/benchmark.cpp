@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "solver/evaluate.h"
+#include "solver/golden_section.h"
 #include "solver/transit.h"
 
 namespace buoyplan {
@@ -91,14 +92,10 @@ BenchmarkResult benchmark(const Scenario& s, BenchmarkLine* line) {
       const double v = lo + (feasible_hi - lo) * i / samples;
       if (line_energy(s, v) < line_energy(s, best)) best = v;
     }
-    double a = std::max(lo, best - (feasible_hi - lo) / samples);
-    double b = std::min(feasible_hi, best + (feasible_hi - lo) / samples);
-    const double phi = 0.5 * (std::sqrt(5.0) - 1.0);
-    for (int i = 0; i < 60 && b - a > 1e-9 * b; ++i) {
-      const double x1 = b - phi * (b - a), x2 = a + phi * (b - a);
-      if (line_energy(s, x1) < line_energy(s, x2)) b = x2;
-      else a = x1;
-    }
+    const auto [a, b] = golden_section([&](double v) { return line_energy(s, v); },
+                                       std::max(lo, best - (feasible_hi - lo) / samples),
+                                       std::min(feasible_hi, best + (feasible_hi - lo) / samples),
+                                       60, 1e-9);
     best = 0.5 * (a + b);
   }
   const Trajectory t = make(best);

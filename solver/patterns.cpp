@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "solver/evaluate.h"
+#include "solver/golden_section.h"
 #include "solver/paths.h"
 #include "solver/schedule_lp.h"
 
@@ -135,13 +136,7 @@ std::optional<PatternCandidate> PatternSearch::best_lap(const std::vector<RatedS
     const double t_hi = length / v_lo;
     if (!(t_lo <= t_hi)) continue;
     auto energy = [&](double period) { return lap_energy(*this, rs.shape, period); };
-    double a = t_lo, b = t_hi;
-    const double phi = 0.5 * (std::sqrt(5.0) - 1.0);
-    for (int i = 0; i < options.periods; ++i) {
-      const double x1 = b - phi * (b - a), x2 = a + phi * (b - a);
-      if (energy(x1) < energy(x2)) b = x2;
-      else a = x1;
-    }
+    const auto [a, b] = golden_section(energy, t_lo, t_hi, options.periods);
     // The data bound often binds: the least energy sits at t_lo, where the search stops short.
     const double period = energy(t_lo) <= energy(0.5 * (a + b)) ? t_lo : 0.5 * (a + b);
     candidates.push_back({rs.shape, period, energy(period), {}, {}});

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "solver/evaluate.h"
+#include "solver/golden_section.h"
 #include "solver/internal/nlp_problem.h"
 #include "solver/paths.h"
 #include "solver/schedule_lp.h"
@@ -112,7 +113,8 @@ OptimiserRun refine_sca(const Flight& f, const Trajectory& initial, const RunLim
     if (energy < best_energy) best_energy = energy, best = std::move(run);
     return energy;
   };
-  const double phi = 0.5 * (std::sqrt(5.0) - 1.0);
+  // Classic golden section, one SCA run a step: the point kept from the last step is reused.
+  const double phi = kGoldenRatioConjugate;
   double a = f.duration_lo * initial.duration_s(), b = f.duration_hi * initial.duration_s();
   double x1 = b - phi * (b - a), x2 = a + phi * (b - a);
   double f1 = consider(x1), f2 = consider(x2);
