@@ -3,11 +3,11 @@
 #include <cmath>
 #include <cstddef>
 
+#include "api/mission_json.h"
 #include "api/scenario_json.h"
 #include "solver/evaluate.h"
 
 namespace buoyplan::api {
-namespace {
 
 Json vec2_json(const Vec2& v) {
   return Json::array({number_or_null(v.x()), number_or_null(v.y())});
@@ -18,6 +18,8 @@ Json numbers_json(const std::vector<double>& xs) {
   for (double x : xs) out.push_back(number_or_null(x));
   return out;
 }
+
+namespace {
 
 Json violations_json(const Violations& v, bool feasible) {
   return {
@@ -35,40 +37,6 @@ Json violations_json(const Violations& v, bool feasible) {
       {"worst_scaled", number_or_null(worst_scaled_violation(v, Tolerances{}))},
       {"feasible", feasible},
   };
-}
-
-// Points n = 0..N+1. The last point starts no slot, so its acceleration is written as 0.
-// Sizes are not trusted: a partial trajectory (from a failed solve) still serialises.
-Json trajectory_json(const Trajectory& t) {
-  Json points = Json::array();
-  for (std::size_t n = 0; n < t.q.size(); ++n) {
-    const Vec2 v = n < t.v.size() ? t.v[n] : Vec2(NAN, NAN);
-    const Vec2 a = n < t.a.size() ? t.a[n] : Vec2::Zero();
-    points.push_back({{"t", number_or_null(static_cast<double>(n) * t.slot_s)},
-                      {"x", number_or_null(t.q[n].x())}, {"y", number_or_null(t.q[n].y())},
-                      {"vx", number_or_null(v.x())}, {"vy", number_or_null(v.y())},
-                      {"ax", number_or_null(a.x())}, {"ay", number_or_null(a.y())}});
-  }
-  return points;
-}
-
-// One row per slot n = 0..N, one entry (seconds) per buoy.
-Json schedule_json(const Schedule& s) {
-  Json rows = Json::array();
-  for (Eigen::Index n = 0; n < s.tau.rows(); ++n) {
-    Json row = Json::array();
-    for (Eigen::Index k = 0; k < s.tau.cols(); ++k) row.push_back(number_or_null(s.tau(n, k)));
-    rows.push_back(std::move(row));
-  }
-  return rows;
-}
-
-Json buoys_json(const std::vector<Buoy>& buoys) {
-  Json out = Json::array();
-  for (const Buoy& b : buoys)
-    out.push_back({{"id", b.id}, {"position", vec2_json(b.position)},
-                   {"data_bits", number_or_null(b.data_bits)}});
-  return out;
 }
 
 Json benchmark_json(const BenchmarkResult& b) {
@@ -112,90 +80,54 @@ Json params_json(const Parameters& p) {
   return out;
 }
 
-// Optional fields the user left out stay out: the echo parses back to the same mission.
-Json mission_json(const Scenario& s) {
-  if (s.type == MissionType::kCyclical) {
-    const CyclicalMission& c = s.cyclical;
-    Json out = {{"type", "cyclical"}, {"pattern", to_string(c.pattern)}};
-    if (c.laps) out["laps"] = *c.laps;
-    if (c.center) out["center"] = vec2_json(*c.center);
-    if (c.start) out["start"] = vec2_json(*c.start);
-    return out;
-  }
-  if (s.type == MissionType::kTour) {
-    return {{"type", "tour"}, {"start", vec2_json(s.tour.start)}, {"end", vec2_json(s.tour.end)},
-            {"loiter_bits", number_or_null(s.tour.loiter_bits)},
-            {"cluster_radius_m", number_or_null(s.tour.cluster_radius_m)}};
-  }
-  const TransitMission& m = s.mission;
-  Json out = {{"type", "transit"}, {"start", vec2_json(m.start)}, {"end", vec2_json(m.end)}};
-  if (m.duration_s) out["duration_s"] = number_or_null(*m.duration_s);
-  if (m.start_velocity) out["start_velocity"] = vec2_json(*m.start_velocity);
-  if (m.end_velocity) out["end_velocity"] = vec2_json(*m.end_velocity);
-  return out;
-}
-
-Json shape_json(const LapShape& shape) {
-  Json out = {{"pattern", to_string(shape.pattern)}, {"loops", shape.loops},
-              {"radius_m", number_or_null(shape.radius_m)}, {"center", vec2_json(shape.center)}};
-  if (shape.pattern == Pattern::kEight) out["orientation_deg"] = number_or_null(shape.orientation_deg);
-  return out;
-}
-
-// A tour's legs in order, each with its own trajectory, schedule and evaluation.
-Json legs_json(const std::vector<Leg>& legs) {
-  Json out = Json::array();
-  for (const Leg& leg : legs) {
-    Json j = evaluation_to_json(leg.evaluation);
-    j["kind"] = leg.name;
-    j["laps"] = leg.laps;
-    j["total_energy_J"] = number_or_null(leg.laps * leg.evaluation.energy_J);
-    j["slot_s"] = number_or_null(leg.trajectory.slot_s);
-    j["trajectory"] = trajectory_json(leg.trajectory);
-    j["schedule"] = schedule_json(leg.schedule);
-    j["power_W"] = numbers_json(leg.evaluation.power_W);
-    j["buoys"] = buoys_json(leg.buoys);
-    if (leg.shape) j["shape"] = shape_json(*leg.shape);
-    out.push_back(std::move(j));
-  }
-  return out;
-}
-
-// The cyclical contract: laps, the lap, the pattern it was refined from, the sweep.
-void add_cyclical(Json& out, const Plan& plan) {
-  const CyclicalResult& c = *plan.cyclical;
-  out["laps"] = c.laps;
-  out["lap"] = {{"period_s", number_or_null(plan.evaluation.duration_s)},
-                {"energy_J", number_or_null(plan.evaluation.energy_J)},
-                {"collected_bits", numbers_json(plan.evaluation.collected_bits)}};
-  out["pattern"] = to_string(c.shape.pattern);
-  out["loops"] = c.shape.loops;
-  if (c.shape.pattern == Pattern::kEight) out["orientation_deg"] = number_or_null(c.shape.orientation_deg);
-  out["initial"] = {{"shape", shape_json(c.shape)},
-                    {"period_s", number_or_null(c.initial_period_s)},
-                    {"energy_J", number_or_null(c.initial_lap_energy_J)},
-                    {"total_energy_J", number_or_null(c.laps * c.initial_lap_energy_J)}};
-  Json sweep = Json::array();
-  for (const SweepEntry& row : c.sweep)
-    sweep.push_back({{"laps", row.laps}, {"pattern", to_string(row.shape.pattern)},
-                     {"loops", row.shape.loops}, {"initial_energy_J", number_or_null(row.initial_energy_J)},
-                     {"energy_J", number_or_null(row.energy_J)}});
-  if (!c.sweep.empty()) out["sweep"] = sweep;
-  if (c.entry) {
-    out["entry"] = {{"trajectory", trajectory_json(c.entry->trajectory)},
-                    {"slot_s", number_or_null(c.entry->trajectory.slot_s)},
-                    {"energy_J", number_or_null(c.entry->evaluation.energy_J)},
-                    {"duration_s", number_or_null(c.entry->evaluation.duration_s)},
-                    {"feasible", c.entry->evaluation.feasible}};
-  }
-}
-
 Json gap_to_lower_bound(const Evaluation& e) {
   if (!(e.lower_bound_J > 0)) return nullptr;
   return number_or_null(e.energy_J / e.lower_bound_J - 1.0);
 }
 
 }  // namespace
+
+// Points n = 0..N+1. The last point starts no slot, so its acceleration is written as 0.
+// Sizes are not trusted: a partial trajectory (from a failed solve) still serialises.
+Json trajectory_json(const Trajectory& t) {
+  Json points = Json::array();
+  for (std::size_t n = 0; n < t.q.size(); ++n) {
+    const Vec2 v = n < t.v.size() ? t.v[n] : Vec2(NAN, NAN);
+    const Vec2 a = n < t.a.size() ? t.a[n] : Vec2::Zero();
+    points.push_back({{"t", number_or_null(static_cast<double>(n) * t.slot_s)},
+                      {"x", number_or_null(t.q[n].x())}, {"y", number_or_null(t.q[n].y())},
+                      {"vx", number_or_null(v.x())}, {"vy", number_or_null(v.y())},
+                      {"ax", number_or_null(a.x())}, {"ay", number_or_null(a.y())}});
+  }
+  return points;
+}
+
+// One row per slot n = 0..N, one entry (seconds) per buoy.
+Json schedule_json(const Schedule& s) {
+  Json rows = Json::array();
+  for (Eigen::Index n = 0; n < s.tau.rows(); ++n) {
+    Json row = Json::array();
+    for (Eigen::Index k = 0; k < s.tau.cols(); ++k) row.push_back(number_or_null(s.tau(n, k)));
+    rows.push_back(std::move(row));
+  }
+  return rows;
+}
+
+Json buoys_json(const std::vector<Buoy>& buoys) {
+  Json out = Json::array();
+  for (const Buoy& b : buoys)
+    out.push_back({{"id", b.id}, {"position", vec2_json(b.position)},
+                   {"data_bits", number_or_null(b.data_bits)}});
+  return out;
+}
+
+Json shape_json(const LapShape& shape) {
+  Json out = {{"pattern", to_string(shape.pattern)}, {"loops", shape.loops},
+              {"radius_m", number_or_null(shape.radius_m)}, {"center", vec2_json(shape.center)}};
+  if (shape.pattern == Pattern::kEight)
+    out["orientation_deg"] = number_or_null(shape.orientation_deg);
+  return out;
+}
 
 Json number_or_null(double x) { return std::isfinite(x) ? Json(x) : Json(nullptr); }
 
@@ -225,10 +157,10 @@ Json plan_to_json(const Plan& plan, const Scenario& scenario,
   out["solver"] = summary_json(plan.summary);
   out["params"] = params_json(plan.params);
   out["wind"] = {{"velocity", vec2_json(scenario.wind)}};
-  out["mission"] = mission_json(scenario);
+  const MissionJson& mission = mission_json(scenario.type);
+  out["mission"] = mission.echo(scenario);
   out["energy_J"] = number_or_null(plan.energy_J);  // the whole mission
-  if (plan.cyclical) add_cyclical(out, plan);
-  if (!plan.legs.empty()) out["legs"] = legs_json(plan.legs);
+  mission.add_result(out, plan);
   if (origin) out["origin"] = origin_to_json(*origin);
   out["version"] = plan.version;
   return out;

@@ -29,4 +29,14 @@ nlohmann::json progress_to_json(const IterationSummary& progress);
 // x as a JSON number, or null when x is NaN or infinite.
 nlohmann::json number_or_null(double x);
 
+// Pieces of the plan document, shared with each mission type's part of it (mission_json.h).
+nlohmann::json vec2_json(const Vec2& v);
+nlohmann::json numbers_json(const std::vector<double>& xs);
+// Points n = 0..N+1 as {t, x, y, vx, vy, ax, ay}; one row of seconds per slot; the buoys.
+nlohmann::json trajectory_json(const Trajectory& t);
+nlohmann::json schedule_json(const Schedule& s);
+nlohmann::json buoys_json(const std::vector<Buoy>& buoys);
+// A lap pattern: pattern, loops, radius_m, center (and orientation_deg for an 8-shape).
+nlohmann::json shape_json(const LapShape& shape);
+
 }  // namespace buoyplan::api

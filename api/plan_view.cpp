@@ -10,7 +10,6 @@ namespace {
 
 constexpr Presence kRequired = Presence::kRequired;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-const NumberRange kAtLeastOne{1.0, std::numeric_limits<double>::infinity(), false};
 
 double number_or_nan(const Json* value) {
   return value && value->is_number() ? value->get<double>() : kNaN;

@@ -8,6 +8,7 @@
 #include <utility>
 
 #include "api/geo.h"
+#include "api/mission_json.h"
 #include "solver/number_text.h"
 #include "solver/solve.h"
 
@@ -16,7 +17,6 @@ namespace {
 
 constexpr Presence kRequired = Presence::kRequired;
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
-const NumberRange kAtLeastOne{1.0, kInfinity, false};
 
 std::string join_errors(const std::vector<InputError>& errors) {
   std::string joined;
@@ -246,62 +246,22 @@ void read_wind(JsonReader& r, const Field& f, Vec2& wind) {
   }
 }
 
-void read_transit(JsonReader& r, const Field& f, TransitMission& m) {
-  if (!r.object(f, {"type", "start", "end", "duration_s", "start_velocity", "end_velocity"}))
-    return;
-  assign_if(r.vec2(member(f, "start"), kRequired), m.start);
-  assign_if(r.vec2(member(f, "end"), kRequired), m.end);
-  m.duration_s = r.number(member(f, "duration_s"), kPositive);
-  m.start_velocity = r.vec2(member(f, "start_velocity"));
-  m.end_velocity = r.vec2(member(f, "end_velocity"));
-}
-
-void read_pattern(JsonReader& r, const Field& f, Pattern& pattern) {
-  const std::optional<std::string> name = r.string(f);
-  if (!name) return;
-  for (Pattern p : {Pattern::kCircle, Pattern::kEight, Pattern::kLoops, Pattern::kAuto}) {
-    if (*name == to_string(p)) {
-      pattern = p;
-      return;
-    }
-  }
-  r.fail(f.at, "must be \"circle\", \"eight\", \"loops\" or \"auto\"");
-}
-
-void read_cyclical(JsonReader& r, const Field& f, CyclicalMission& m) {
-  if (!r.object(f, {"type", "laps", "pattern", "center", "start"})) return;
-  m.laps = r.integer(member(f, "laps"), kAtLeastOne);
-  read_pattern(r, member(f, "pattern"), m.pattern);
-  m.center = r.vec2(member(f, "center"));
-  m.start = r.vec2(member(f, "start"));
-}
-
-void read_tour(JsonReader& r, const Field& f, TourMission& m) {
-  if (!r.object(f, {"type", "start", "end", "loiter_bits", "cluster_radius_m"})) return;
-  assign_if(r.vec2(member(f, "start"), kRequired), m.start);
-  assign_if(r.vec2(member(f, "end"), kRequired), m.end);
-  assign_if(r.number(member(f, "loiter_bits"), kPositive), m.loiter_bits);
-  assign_if(r.number(member(f, "cluster_radius_m"), kNonNegative), m.cluster_radius_m);
-}
-
 // The type decides which other keys are valid, so it is read first.
 void read_mission(JsonReader& r, const Field& f, Scenario& s) {
   if (!r.object(f, kRequired)) return;
   const std::optional<std::string> type = r.string(member(f, "type"), kRequired);
   if (!type) return;
-  if (*type == "transit") {
-    s.type = MissionType::kTransit;
-    read_transit(r, f, s.mission);
-  } else if (*type == "cyclical") {
-    s.type = MissionType::kCyclical;
-    read_cyclical(r, f, s.cyclical);
-  } else if (*type == "tour") {
-    s.type = MissionType::kTour;
-    read_tour(r, f, s.tour);
-  } else {
-    r.fail(f.at / "type", "unsupported mission type \"" + *type +
-                              "\" (supported: \"transit\", \"cyclical\", \"tour\")");
+  std::string supported;
+  for (const MissionJson& m : mission_json_modules()) {
+    const std::string name = to_string(m.type);
+    if (*type == name) {
+      s.type = m.type;
+      m.read(r, f, s);
+      return;
+    }
+    supported += (supported.empty() ? "\"" : ", \"") + name + "\"";
   }
+  r.fail(f.at / "type", "unsupported mission type \"" + *type + "\" (supported: " + supported + ")");
 }
 
 std::vector<std::string_view> parameter_names() {

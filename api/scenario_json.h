@@ -66,6 +66,7 @@ struct NumberRange {
 inline const NumberRange kFinite{};
 inline const NumberRange kPositive{0.0, std::numeric_limits<double>::infinity(), true};
 inline const NumberRange kNonNegative{0.0, std::numeric_limits<double>::infinity(), false};
+inline const NumberRange kAtLeastOne{1.0, std::numeric_limits<double>::infinity(), false};
 
 // Records what is wrong instead of throwing at once. Each getter returns nullopt (or false)
 // when the field is absent or bad; only bad fields, and absent required ones, are recorded.

@@ -124,6 +124,25 @@ BadFields validate_cyclical(const Scenario& sc) {
   return errors;
 }
 
+namespace {
+
+Requirements lap_requirements(const Scenario& sc, int laps) {
+  Requirements r{per_lap(sc.buoys, laps), {}};
+  r.boundary.closed = true;
+  return r;
+}
+
+std::optional<int> cyclical_laps(const Scenario& sc) { return sc.cyclical.laps; }
+
+}  // namespace
+
+const MissionModule& cyclical_module() {
+  static const MissionModule module{MissionType::kCyclical, "cyclical",     validate_cyclical,
+                                    estimate_cyclical,      solve_cyclical, lap_requirements,
+                                    cyclical_laps};
+  return module;
+}
+
 ResourceEstimate estimate_cyclical(const Scenario& sc) {
   const Vec2 center = sc.cyclical.center.value_or(centroid(sc.buoys));
   double distance = reaching_lap_m(sc.buoys, center);

@@ -3,10 +3,13 @@
 // sca or nlp and keeps the best exact energy. M and the pattern are searched when not given.
 #pragma once
 
-#include "solver/plan.h"
-#include "solver/resources.h"
+#include "solver/mission.h"
 
 namespace buoyplan {
+
+// The cyclical mission type (mission.h): a plan's trajectory is one closed lap that
+// collects Q_k / laps.
+const MissionModule& cyclical_module();
 
 // Every bad field of a cyclical scenario ({"mission", "laps"}, ...); empty when none.
 BadFields validate_cyclical(const Scenario& scenario);

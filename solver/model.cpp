@@ -33,11 +33,7 @@ BadFields Parameters::problems() const {
   return errors;
 }
 
-bool Parameters::IsValid(std::string* error) const {
-  const BadFields errors = problems();
-  if (!errors.empty() && error) *error = describe({errors.front()});
-  return errors.empty();
-}
+bool Parameters::IsValid(std::string* error) const { return first_problem(problems(), error); }
 
 double min_airspeed(const Parameters& p, const Vec2& wind) {
   return std::max(wind.norm(), p.v_stall);

@@ -4,7 +4,7 @@
 #include <sstream>
 #include <utility>
 
-#include "solver/plan.h"
+#include "solver/mission.h"
 
 namespace buoyplan {
 
@@ -32,14 +32,7 @@ const char* to_string(Pattern pattern) {
   return "auto";
 }
 
-const char* to_string(MissionType type) {
-  switch (type) {
-    case MissionType::kTransit: return "transit";
-    case MissionType::kCyclical: return "cyclical";
-    case MissionType::kTour: return "tour";
-  }
-  return "transit";
-}
+const char* to_string(MissionType type) { return mission_module(type).name; }
 
 const char* to_string(PlanStatus status) {
   switch (status) {
@@ -76,9 +69,7 @@ BadFields SolverOptions::problems() const {
 }
 
 bool SolverOptions::IsValid(std::string* error) const {
-  const BadFields errors = problems();
-  if (!errors.empty() && error) *error = describe({errors.front()});
-  return errors.empty();
+  return first_problem(problems(), error);
 }
 
 std::string Summary::BriefReport() const {

@@ -1,8 +1,7 @@
 // The solver's front door: plans any mission. service/ and api/ call only this.
 #pragma once
 
-#include "solver/plan.h"
-#include "solver/resources.h"
+#include "solver/mission.h"
 
 namespace buoyplan {
 
@@ -19,12 +18,7 @@ std::optional<int> stated_laps(const Scenario& scenario);
 // Every bad field of the scenario for its mission type; empty when it makes sense.
 BadFields validate_scenario(const Scenario& scenario);
 
-// What a plan's trajectory and schedule must meet: the buoys with the data the trajectory
-// itself collects (Q_k / laps for a cyclical lap) and its boundary (closed for a lap).
-struct Requirements {
-  std::vector<Buoy> buoys;
-  Boundary boundary;
-};
+// What a plan's trajectory and schedule must meet (mission.h).
 Requirements requirements(const Scenario& scenario, int laps = 1);
 
 }  // namespace buoyplan

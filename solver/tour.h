@@ -5,10 +5,12 @@
 
 #include <vector>
 
-#include "solver/plan.h"
-#include "solver/resources.h"
+#include "solver/mission.h"
 
 namespace buoyplan {
+
+// The tour mission type (mission.h).
+const MissionModule& tour_module();
 
 // Every bad field of a tour scenario; empty when none.
 BadFields validate_tour(const Scenario& scenario);

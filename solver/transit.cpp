@@ -53,6 +53,21 @@ BadFields validate_transit(const Scenario& sc) {
   return errors;
 }
 
+namespace {
+
+Requirements transit_requirements(const Scenario& sc, int) {
+  return {sc.buoys, boundary_of(sc.mission)};
+}
+
+}  // namespace
+
+const MissionModule& transit_module() {
+  static const MissionModule module{MissionType::kTransit, "transit",      validate_transit,
+                                    estimate_transit,      solve_transit,  transit_requirements,
+                                    no_stated_laps};
+  return module;
+}
+
 ResourceEstimate estimate_transit(const Scenario& sc) {
   return flight_estimate(sc, (sc.mission.end - sc.mission.start).norm(), sc.mission.duration_s);
 }

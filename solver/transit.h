@@ -3,10 +3,12 @@
 
 #include <string>
 
-#include "solver/plan.h"
-#include "solver/resources.h"
+#include "solver/mission.h"
 
 namespace buoyplan {
+
+// The transit mission type (mission.h).
+const MissionModule& transit_module();
 
 // Every bad field of a transit scenario ({"mission", "duration_s"}, ...); empty when none.
 BadFields validate_transit(const Scenario& scenario);

@@ -22,6 +22,11 @@ std::string describe(const BadFields& errors) {
   return text;
 }
 
+bool first_problem(const BadFields& problems, std::string* error) {
+  if (!problems.empty() && error) *error = describe({problems.front()});
+  return problems.empty();
+}
+
 InvalidScenario::InvalidScenario(BadFields errs)
     : std::invalid_argument(describe(errs)), errors(std::move(errs)) {}
 

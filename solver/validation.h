@@ -26,6 +26,9 @@ BadFields within(const FieldPath& section, BadFields errors);
 // "buoys.2.data_bits: must be ...; wind: ..." for people (logs, exception texts).
 std::string describe(const BadFields& errors);
 
+// Ceres-style IsValid(&error) over a list of problems: false with the first in *error.
+bool first_problem(const BadFields& problems, std::string* error);
+
 // Thrown by solve() for a scenario that validate_scenario() rejects: every bad field.
 class InvalidScenario : public std::invalid_argument {
  public:

@@ -1,0 +1,50 @@
+// The tour mission in JSON: start, end, loiter_bits and cluster_radius_m; a plan's legs.
+#include "api/mission_json.h"
+#include "api/plan_json.h"
+
+namespace buoyplan::api {
+namespace {
+
+void read_tour(JsonReader& r, const Field& f, Scenario& s) {
+  TourMission& m = s.tour;
+  if (!r.object(f, {"type", "start", "end", "loiter_bits", "cluster_radius_m"})) return;
+  assign_if(r.vec2(member(f, "start"), Presence::kRequired), m.start);
+  assign_if(r.vec2(member(f, "end"), Presence::kRequired), m.end);
+  assign_if(r.number(member(f, "loiter_bits"), kPositive), m.loiter_bits);
+  assign_if(r.number(member(f, "cluster_radius_m"), kNonNegative), m.cluster_radius_m);
+}
+
+Json echo_tour(const Scenario& s) {
+  return {{"type", "tour"}, {"start", vec2_json(s.tour.start)}, {"end", vec2_json(s.tour.end)},
+          {"loiter_bits", number_or_null(s.tour.loiter_bits)},
+          {"cluster_radius_m", number_or_null(s.tour.cluster_radius_m)}};
+}
+
+// The legs in order, each with its own trajectory, schedule and evaluation.
+void add_legs(Json& out, const Plan& plan) {
+  if (plan.legs.empty()) return;
+  Json legs = Json::array();
+  for (const Leg& leg : plan.legs) {
+    Json j = evaluation_to_json(leg.evaluation);
+    j["kind"] = leg.name;
+    j["laps"] = leg.laps;
+    j["total_energy_J"] = number_or_null(leg.laps * leg.evaluation.energy_J);
+    j["slot_s"] = number_or_null(leg.trajectory.slot_s);
+    j["trajectory"] = trajectory_json(leg.trajectory);
+    j["schedule"] = schedule_json(leg.schedule);
+    j["power_W"] = numbers_json(leg.evaluation.power_W);
+    j["buoys"] = buoys_json(leg.buoys);
+    if (leg.shape) j["shape"] = shape_json(*leg.shape);
+    legs.push_back(std::move(j));
+  }
+  out["legs"] = std::move(legs);
+}
+
+}  // namespace
+
+const MissionJson& tour_json() {
+  static const MissionJson module{MissionType::kTour, read_tour, echo_tour, add_legs};
+  return module;
+}
+
+}  // namespace buoyplan::api
