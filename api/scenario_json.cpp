@@ -261,7 +261,8 @@ void read_mission(JsonReader& r, const Field& f, Scenario& s) {
     }
     supported += (supported.empty() ? "\"" : ", \"") + name + "\"";
   }
-  r.fail(f.at / "type", "unsupported mission type \"" + *type + "\" (supported: " + supported + ")");
+  r.fail(f.at / "type",
+         "unsupported mission type \"" + *type + "\" (supported: " + supported + ")");
 }
 
 std::vector<std::string_view> parameter_names() {

@@ -48,7 +48,8 @@ void check_demand(const Scenario& s, const AdmissionLimits& limits,
                                        " bits takes at least " + number_text(need.flight_s) +
                                        " s of flight (best rate " + number_text(need.best_rate) +
                                        " bit/s), i.e. " + number_text(need.slots) + " slots of " +
-                                       number_text(slot) + " s" + allowed + " (raise /params/slot_s)"});
+                                       number_text(slot) + " s" + allowed +
+                                       " (raise /params/slot_s)"});
   } else if (need.slots > limits.max_slots) {
     errors.push_back({pointer, "", "one flight of this mission (a line, lap or leg) is " +
                                        number_text(need.distance_m) + " m long: at least " +

@@ -115,7 +115,8 @@ BadFields validate_cyclical(const Scenario& sc) {
   const CyclicalMission& m = sc.cyclical;
   if (m.laps && (*m.laps < 1 || *m.laps > 10000))
     errors.push_back({{"mission", "laps"}, "must be an integer in [1, 10000]"});
-  if (m.center && !m.center->allFinite()) errors.push_back({{"mission", "center"}, "must be finite"});
+  if (m.center && !m.center->allFinite())
+    errors.push_back({{"mission", "center"}, "must be finite"});
   if (m.start && !m.start->allFinite()) errors.push_back({{"mission", "start"}, "must be finite"});
   double total = 0;
   for (const Buoy& b : sc.buoys) total += b.data_bits;

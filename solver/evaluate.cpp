@@ -118,7 +118,8 @@ Evaluation evaluate_legs(const std::vector<Buoy>& buoys, const std::vector<Leg>&
     total.feasible = total.feasible && e.feasible;
     for (std::size_t k = 0; k < leg.buoys.size(); ++k)
       for (std::size_t j = 0; j < buoys.size(); ++j)
-        if (buoys[j].id == leg.buoys[k].id) total.collected_bits[j] += leg.laps * e.collected_bits[k];
+        if (buoys[j].id == leg.buoys[k].id)
+          total.collected_bits[j] += leg.laps * e.collected_bits[k];
     Violations flown = e.violations;
     flown.throughput_bits = flown.throughput_relative = 0;  // measured on the whole mission
     total.violations += flown;

@@ -29,7 +29,8 @@ BadFields Parameters::problems() const {
   if (!errors.empty()) return errors;  // the relations below need finite numbers
   if (v_stall >= v_max) errors.push_back({{"v_stall"}, "must be below v_max"});
   if (slot_s > 10.0)
-    errors.push_back({{"slot_s"}, "must be at most 10 s: the dynamics are a small-step Taylor model"});
+    errors.push_back(
+        {{"slot_s"}, "must be at most 10 s: the dynamics are a small-step Taylor model"});
   return errors;
 }
 

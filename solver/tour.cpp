@@ -55,7 +55,8 @@ bool stopped(PlanStatus s) { return s == PlanStatus::kCancelled || s == PlanStat
 
 // A transit leg a -> b collecting `buoys`, joining loiters at their laps' speed.
 Plan transit_leg(const Scenario& sc, const Vec2& a, const Vec2& b, std::optional<Vec2> v_a,
-                 std::optional<Vec2> v_b, std::vector<Buoy> buoys, const IterationCallback& progress,
+                 std::optional<Vec2> v_b, std::vector<Buoy> buoys,
+                 const IterationCallback& progress,
                  double time_limit_s) {
   Scenario leg = sc;
   leg.solver.time_limit_s = time_limit_s;
@@ -212,8 +213,9 @@ class TourFlight {
   // The transit leg to the stop's loiter, then the loiter. False when the tour ends here:
   // cancelled, out of time, or no lap for the cluster (the plan then says so).
   bool visit(const Stop& stop) {
-    if (progress_ && !progress_(IterationSummary::of_phase(
-                         "tour", static_cast<int>(plan_.legs.size()), plan_.energy_J, elapsed_s()))) {
+    const int legs = static_cast<int>(plan_.legs.size());
+    if (progress_ &&
+        !progress_(IterationSummary::of_phase("tour", legs, plan_.energy_J, elapsed_s()))) {
       plan_.summary.termination = Termination::kCancelled;
       return false;
     }
@@ -222,7 +224,8 @@ class TourFlight {
     if (stopped(lap.status)) return stop_with(lap);
     if (!lap.cyclical || lap.trajectory.a.empty()) {
       plan_.status = PlanStatus::kInfeasible;
-      plan_.message = "no loiter lap for the cluster of buoy " + cluster.front().id + ": " + lap.message;
+      plan_.message =
+          "no loiter lap for the cluster of buoy " + cluster.front().id + ": " + lap.message;
       no_lap_ = true;
       return false;
     }
@@ -249,7 +252,8 @@ class TourFlight {
     plan_.evaluation = evaluate_legs(sc_.buoys, plan_.legs);
     plan_.summary.wall_s = elapsed_s();
     plan_.status = status_of(plan_.summary.termination, plan_.evaluation.feasible);
-    if (!plan_.evaluation.feasible) plan_.message = describe_violation(sc_.buoys, plan_.evaluation);
+    if (!plan_.evaluation.feasible)
+      plan_.message = describe_violation(sc_.buoys, plan_.evaluation);
     return std::move(plan_);
   }
 

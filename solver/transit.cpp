@@ -77,7 +77,8 @@ Plan solve_transit(const Scenario& sc, const IterationCallback& progress) {
   const RunLimits limits = limits_for(sc.solver, progress);
   Plan plan;
   plan.params = sc.params;
-  if (progress) progress(IterationSummary::of_phase("benchmark", 0, IterationSummary::kUnknown, 0.0));
+  if (progress)
+    progress(IterationSummary::of_phase("benchmark", 0, IterationSummary::kUnknown, 0.0));
   BenchmarkLine line;
   plan.benchmark = benchmark(sc, &line);
   if (line.trajectory.a.empty()) {  // no straight line at any allowed airspeed: nothing to start from

@@ -59,10 +59,9 @@ void ClosureRows::values(const double* x, const PointIndex& at, double* g) const
 
 void ClosureRows::jacobian(const PointIndex& at, TripletSink& jac) const {
   for (int i = 0; i < 2; ++i) {
-    if (closes_)
-      jac.add(position_row() + i, at.q(last_) + i, 1), jac.add(position_row() + i, at.q(0) + i, -1);
-    if (ties_)
-      jac.add(velocity_row() + i, at.v(last_) + i, 1), jac.add(velocity_row() + i, at.v(0) + i, -1);
+    const int rq = position_row() + i, rv = velocity_row() + i;
+    if (closes_) jac.add(rq, at.q(last_) + i, 1), jac.add(rq, at.q(0) + i, -1);
+    if (ties_) jac.add(rv, at.v(last_) + i, 1), jac.add(rv, at.v(0) + i, -1);
   }
 }
 

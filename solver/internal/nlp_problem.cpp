@@ -131,7 +131,8 @@ void NlpProblem::constraints(const double* x, double* g) const {
     const double* an = x + a(n);
     for (int i = 0; i < 2; ++i) {
       g[row(n, kVelocityRow) + i] = x[v(n + 1) + i] - x[v(n) + i] - an[i] * h;
-      g[row(n, kPositionRow) + i] = x[q(n + 1) + i] - x[q(n) + i] - (x[v(n) + i] + w[i]) * h - 0.5 * an[i] * h * h;
+      g[row(n, kPositionRow) + i] =
+          x[q(n + 1) + i] - x[q(n) + i] - (x[v(n) + i] + w[i]) * h - 0.5 * an[i] * h * h;
     }
     g[row(n, kPowerRow)] = x[s_plus(n)] - x[s_minus(n)] -
                    signed_power(s_.params, x[v(n)], x[v(n) + 1], an[0], an[1], h);

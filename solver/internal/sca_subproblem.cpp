@@ -171,11 +171,13 @@ void ScaSubproblem::constraints(const double* x, double* g) const {
     const double* an = x + a(n);
     for (int i = 0; i < 2; ++i) {
       g[row(n, kVelocityRow) + i] = x[v(n + 1) + i] - x[v(n) + i] - an[i] * T_;
-      g[row(n, kPositionRow) + i] = x[q(n + 1) + i] - x[q(n) + i] - (x[v(n) + i] + w[i]) * T_ - 0.5 * an[i] * T_ * T_;
+      g[row(n, kPositionRow) + i] =
+          x[q(n + 1) + i] - x[q(n) + i] - (x[v(n) + i] + w[i]) * T_ - 0.5 * an[i] * T_ * T_;
     }
     g[row(n, kAccelerationRow)] = an[0] * an[0] + an[1] * an[1];
     const Vec2 vn(x[v(n)], x[v(n) + 1]), vnext(x[v(n + 1)], x[v(n + 1) + 1]);
-    g[row(n, kBrakingRow)] = x[r(n)] + p_min_ * T_ - kinetic(p, vn) + kinetic_tangent(n + 1, vnext);
+    g[row(n, kBrakingRow)] =
+        x[r(n)] + p_min_ * T_ - kinetic(p, vn) + kinetic_tangent(n + 1, vnext);
   }
   for (int n = 0; n < points(); ++n) {
     const Vec2 vn(x[v(n)], x[v(n) + 1]), vj = s_.initial.v[n];
