@@ -162,18 +162,9 @@ BadFields validate_tour(const Scenario& sc) {
   return errors;
 }
 
-namespace {
-
-// As a transit's: the mission's own boundary (a plan given back is checked as one flight).
-Requirements tour_requirements(const Scenario& sc, int) {
-  return {sc.buoys, boundary_of(sc.mission)};
-}
-
-}  // namespace
-
 const MissionModule& tour_module() {
   static const MissionModule module{MissionType::kTour, "tour",     validate_tour,
-                                    estimate_tour,      solve_tour, tour_requirements,
+                                    estimate_tour,      solve_tour, flight_requirements,
                                     no_stated_laps};
   return module;
 }

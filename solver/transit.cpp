@@ -53,17 +53,13 @@ BadFields validate_transit(const Scenario& sc) {
   return errors;
 }
 
-namespace {
-
-Requirements transit_requirements(const Scenario& sc, int) {
+Requirements flight_requirements(const Scenario& sc, int) {
   return {sc.buoys, boundary_of(sc.mission)};
 }
 
-}  // namespace
-
 const MissionModule& transit_module() {
   static const MissionModule module{MissionType::kTransit, "transit",      validate_transit,
-                                    estimate_transit,      solve_transit,  transit_requirements,
+                                    estimate_transit,      solve_transit,  flight_requirements,
                                     no_stated_laps};
   return module;
 }

@@ -28,4 +28,8 @@ Plan solve_transit(const Scenario& scenario, const IterationCallback& progress =
 // absolute value, would even brake at a_max from v_max.
 Boundary boundary_of(const TransitMission& mission);
 
+// What a plan checked as one flight meets: every buoy's data and the transit boundary. A
+// tour's plan given back is checked so too.
+Requirements flight_requirements(const Scenario& scenario, int laps = 1);
+
 }  // namespace buoyplan
