@@ -8,15 +8,15 @@
 #include <utility>
 
 #include "api/geo.h"
+#include "api/mission_json.h"
+#include "solver/number_text.h"
 #include "solver/solve.h"
-#include "solver/transit.h"
 
 namespace buoyplan::api {
 namespace {
 
 constexpr Presence kRequired = Presence::kRequired;
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
-const NumberRange kAtLeastOne{1.0, kInfinity, false};
 
 std::string join_errors(const std::vector<InputError>& errors) {
   std::string joined;
@@ -25,12 +25,6 @@ std::string join_errors(const std::vector<InputError>& errors) {
     joined += e.pointer + ": " + e.message;
   }
   return joined;
-}
-
-std::string format_number(double x) {
-  std::ostringstream s;
-  s << x;
-  return s.str();
 }
 
 std::string join_names(const std::vector<std::string_view>& names) {
@@ -77,10 +71,10 @@ bool NumberRange::contains(double x) const {
 std::string NumberRange::bounds() const {
   const bool has_low = low > -kInfinity, has_high = high < kInfinity;
   if (has_low && has_high)
-    return "in " + std::string(low_open ? "(" : "[") + format_number(low) + ", " +
-           format_number(high) + "]";
-  if (has_low) return (low_open ? "> " : ">= ") + format_number(low);
-  if (has_high) return "<= " + format_number(high);
+    return "in " + std::string(low_open ? "(" : "[") + number_text(low) + ", " +
+           number_text(high) + "]";
+  if (has_low) return (low_open ? "> " : ">= ") + number_text(low);
+  if (has_high) return "<= " + number_text(high);
   return {};
 }
 
@@ -252,62 +246,23 @@ void read_wind(JsonReader& r, const Field& f, Vec2& wind) {
   }
 }
 
-void read_transit(JsonReader& r, const Field& f, TransitMission& m) {
-  if (!r.object(f, {"type", "start", "end", "duration_s", "start_velocity", "end_velocity"}))
-    return;
-  assign_if(r.vec2(member(f, "start"), kRequired), m.start);
-  assign_if(r.vec2(member(f, "end"), kRequired), m.end);
-  m.duration_s = r.number(member(f, "duration_s"), kPositive);
-  m.start_velocity = r.vec2(member(f, "start_velocity"));
-  m.end_velocity = r.vec2(member(f, "end_velocity"));
-}
-
-void read_pattern(JsonReader& r, const Field& f, Pattern& pattern) {
-  const std::optional<std::string> name = r.string(f);
-  if (!name) return;
-  for (Pattern p : {Pattern::kCircle, Pattern::kEight, Pattern::kLoops, Pattern::kAuto}) {
-    if (*name == to_string(p)) {
-      pattern = p;
-      return;
-    }
-  }
-  r.fail(f.at, "must be \"circle\", \"eight\", \"loops\" or \"auto\"");
-}
-
-void read_cyclical(JsonReader& r, const Field& f, CyclicalMission& m) {
-  if (!r.object(f, {"type", "laps", "pattern", "center", "start"})) return;
-  m.laps = r.integer(member(f, "laps"), kAtLeastOne);
-  read_pattern(r, member(f, "pattern"), m.pattern);
-  m.center = r.vec2(member(f, "center"));
-  m.start = r.vec2(member(f, "start"));
-}
-
-void read_tour(JsonReader& r, const Field& f, TourMission& m) {
-  if (!r.object(f, {"type", "start", "end", "loiter_bits", "cluster_radius_m"})) return;
-  assign_if(r.vec2(member(f, "start"), kRequired), m.start);
-  assign_if(r.vec2(member(f, "end"), kRequired), m.end);
-  assign_if(r.number(member(f, "loiter_bits"), kPositive), m.loiter_bits);
-  assign_if(r.number(member(f, "cluster_radius_m"), kNonNegative), m.cluster_radius_m);
-}
-
 // The type decides which other keys are valid, so it is read first.
 void read_mission(JsonReader& r, const Field& f, Scenario& s) {
   if (!r.object(f, kRequired)) return;
   const std::optional<std::string> type = r.string(member(f, "type"), kRequired);
   if (!type) return;
-  if (*type == "transit") {
-    s.type = MissionType::kTransit;
-    read_transit(r, f, s.mission);
-  } else if (*type == "cyclical") {
-    s.type = MissionType::kCyclical;
-    read_cyclical(r, f, s.cyclical);
-  } else if (*type == "tour") {
-    s.type = MissionType::kTour;
-    read_tour(r, f, s.tour);
-  } else {
-    r.fail(f.at / "type", "unsupported mission type \"" + *type +
-                              "\" (supported: \"transit\", \"cyclical\", \"tour\")");
+  std::string supported;
+  for (const MissionJson& m : mission_json_modules()) {
+    const std::string name = to_string(m.type);
+    if (*type == name) {
+      s.type = m.type;
+      m.read(r, f, s);
+      return;
+    }
+    supported += (supported.empty() ? "\"" : ", \"") + name + "\"";
   }
+  r.fail(f.at / "type",
+         "unsupported mission type \"" + *type + "\" (supported: " + supported + ")");
 }
 
 std::vector<std::string_view> parameter_names() {
@@ -347,20 +302,34 @@ void read_solver(JsonReader& r, const Field& f, SolverOptions& solver) {
             solver.duration_search_evaluations);
 }
 
-// IsValid reports only its first problem, in a message that starts with the field's name.
-// Skipped when a field of the section was already bad: the rest may then be defaults.
+void add_bad_fields(JsonReader& r, const BadFields& errors) {
+  for (const BadField& e : errors) {
+    InputError x = input_error(e);
+    r.fail(std::move(x.pointer), std::move(x.message));
+  }
+}
+
+// A section's own relations (v_stall < v_max, ...). Skipped when a field of the section was
+// already bad: the rest may then be defaults.
 template <class Section>
-void check_section(JsonReader& r, const Section& section, const Pointer& at) {
-  std::string message;
-  if (r.failed_under(at.to_string()) || section.IsValid(&message)) return;
-  r.fail(at / message.substr(0, message.find(' ')), message);
+void check_section(JsonReader& r, const Section& section, const char* name) {
+  if (!r.failed_under(Pointer("/" + std::string(name)).to_string()))
+    add_bad_fields(r, within({name}, section.problems()));
 }
 
 }  // namespace
 
-Scenario parse_scenario(const Json& document) {
+InputError input_error(const BadField& e) {
+  Pointer pointer;
+  for (const std::string& name : e.field) pointer /= name;
+  return {pointer.to_string(), e.message};
+}
+
+ScenarioReading read_scenario(const Json& document, const SolverOptions& solver_defaults) {
   JsonReader r;
-  Scenario s;
+  ScenarioReading reading;
+  Scenario& s = reading.scenario;
+  s.solver = solver_defaults;
   // Positions given as {"lat", "lon"} become metres in the frame of "origin" (api/geo.h).
   const Json j = with_local_positions(r, document);
   const Field root{&j, Pointer()};
@@ -370,19 +339,20 @@ Scenario parse_scenario(const Json& document) {
     read_mission(r, member(root, "mission"), s);
     read_params(r, member(root, "params"), s.params);
     read_solver(r, member(root, "solver"), s.solver);
-    check_section(r, s.params, Pointer("/params"));
-    check_section(r, s.solver, Pointer("/solver"));
+    check_section(r, s.params, "params");
+    check_section(r, s.solver, "solver");
   }
   // The solver's own checks see the whole scenario; on a partly defaulted one they could
   // report a consequence of an error already listed.
-  if (r.ok()) {
-    if (const std::string problem = validate_scenario(s); !problem.empty()) {
-      InputError e = input_error_from_validation(problem);
-      r.fail(std::move(e.pointer), std::move(e.message));
-    }
-  }
-  r.throw_if_failed();
-  return s;
+  if (r.ok()) add_bad_fields(r, validate_scenario(s));
+  reading.errors = r.errors();
+  return reading;
+}
+
+Scenario parse_scenario(const Json& document) {
+  ScenarioReading reading = read_scenario(document);
+  if (!reading.errors.empty()) throw InvalidInput(std::move(reading.errors));
+  return std::move(reading.scenario);
 }
 
 Json parse_json_text(const std::string& text) {
@@ -396,20 +366,6 @@ Json parse_json_text(const std::string& text) {
       what.erase(0, end + 2);
     throw InvalidInput({{"", "malformed JSON: " + what}});
   }
-}
-
-InputError input_error_from_validation(const std::string& message) {
-  const auto colon = message.find(": ");
-  const std::string path = colon == std::string::npos ? "" : message.substr(0, colon);
-  if (path.empty() || path.find(' ') != std::string::npos) return {"", message};
-  Pointer pointer;
-  std::size_t begin = 0;
-  while (begin <= path.size()) {
-    const auto dot = std::min(path.find('.', begin), path.size());
-    pointer /= path.substr(begin, dot - begin);
-    begin = dot + 1;
-  }
-  return {pointer.to_string(), message.substr(colon + 2)};
 }
 
 // ---------------------------------------------------------------------------------------
@@ -431,7 +387,7 @@ void check_time(JsonReader& r, const Field& point, std::size_t n, std::optional<
   if (!t || !slot_s) return;
   const double expected = static_cast<double>(n) * *slot_s;
   if (std::abs(*t - expected) > 1e-6 * std::max(1.0, std::abs(expected)))
-    r.fail(member(point, "t").at, "must be n * slot_s = " + format_number(expected));
+    r.fail(member(point, "t").at, "must be n * slot_s = " + number_text(expected));
 }
 
 // The acceleration of the last point belongs to no slot: it may be left out.

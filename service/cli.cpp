@@ -135,8 +135,8 @@ class StopOnSigterm {
 };
 
 // Reports progress (when asked to) and cancels the solve once SIGTERM has arrived.
-ProgressCallback progress_callback(std::ostream& err, bool print) {
-  return [&err, print](const Progress& p) {
+IterationCallback progress_callback(std::ostream& err, bool print) {
+  return [&err, print](const IterationSummary& p) {
     if (print)
       err << api::progress_to_json(p).dump(-1, ' ', false, Json::error_handler_t::replace)
           << std::endl;  // flushed: a watcher reads it line by line, live
@@ -259,10 +259,6 @@ int run_cli(const std::vector<std::string>& args, std::istream& in, std::ostream
     return kExitBadInput;
   } catch (const api::InvalidInput& e) {
     print_input_errors(err, e, "");
-    return kExitBadInput;
-  } catch (const std::invalid_argument& e) {
-    // The solver's documented answer to a scenario it rejects: "<dotted.path>: <what>".
-    print_input_errors(err, api::InvalidInput({api::input_error_from_validation(e.what())}), "");
     return kExitBadInput;
   } catch (const std::bad_alloc&) {
     err << "error: internal: out of memory\n";

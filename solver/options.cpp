@@ -2,8 +2,9 @@
 
 #include <cmath>
 #include <sstream>
+#include <utility>
 
-#include "solver/plan.h"
+#include "solver/mission.h"
 
 namespace buoyplan {
 
@@ -31,14 +32,7 @@ const char* to_string(Pattern pattern) {
   return "auto";
 }
 
-const char* to_string(MissionType type) {
-  switch (type) {
-    case MissionType::kTransit: return "transit";
-    case MissionType::kCyclical: return "cyclical";
-    case MissionType::kTour: return "tour";
-  }
-  return "transit";
-}
+const char* to_string(MissionType type) { return mission_module(type).name; }
 
 const char* to_string(PlanStatus status) {
   switch (status) {
@@ -51,20 +45,31 @@ const char* to_string(PlanStatus status) {
   return "infeasible";
 }
 
-bool SolverOptions::IsValid(std::string* error) const {
-  auto fail = [error](const char* message) {
-    if (error) *error = message;
-    return false;
-  };
+IterationSummary IterationSummary::of_phase(std::string phase, int iteration,
+                                            double best_energy_J, double elapsed_s) {
+  IterationSummary it;
+  it.phase = std::move(phase);
+  it.iteration = iteration;
+  it.best_energy_J = best_energy_J;
+  it.elapsed_s = elapsed_s;
+  return it;
+}
+
+BadFields SolverOptions::problems() const {
+  BadFields errors;
   if (max_iterations < 1 || max_iterations > 100000)
-    return fail("max_iterations must be an integer in [1, 100000]");
+    errors.push_back({{"max_iterations"}, "must be an integer in [1, 100000]"});
   if (!(std::isfinite(time_limit_s) && time_limit_s > 0))
-    return fail("time_limit_s must be a positive finite number");
+    errors.push_back({{"time_limit_s"}, "must be a positive finite number"});
   if (!(std::isfinite(sca_tolerance) && sca_tolerance > 0 && sca_tolerance < 1))
-    return fail("sca_tolerance must be in (0, 1)");
+    errors.push_back({{"sca_tolerance"}, "must be in (0, 1)"});
   if (duration_search_evaluations < 1 || duration_search_evaluations > 50)
-    return fail("duration_search_evaluations must be an integer in [1, 50]");
-  return true;
+    errors.push_back({{"duration_search_evaluations"}, "must be an integer in [1, 50]"});
+  return errors;
+}
+
+bool SolverOptions::IsValid(std::string* error) const {
+  return first_problem(problems(), error);
 }
 
 std::string Summary::BriefReport() const {
@@ -80,7 +85,7 @@ std::string Summary::FullReport() const {
   std::ostringstream s;
   s << BriefReport() << "\nraw status: " << raw_status << "\n";
   s << "iteration  objective  infeasibility  energy_J  elapsed_s\n";
-  for (const IterationRecord& r : records)
+  for (const IterationSummary& r : records)
     s << r.iteration << "  " << r.objective << "  " << r.infeasibility << "  " << r.energy_J
       << "  " << r.elapsed_s << "\n";
   return s.str();

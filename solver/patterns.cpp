@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "solver/evaluate.h"
+#include "solver/golden_section.h"
 #include "solver/paths.h"
 #include "solver/schedule_lp.h"
 
@@ -54,10 +55,6 @@ std::pair<double, double> ground_speed_range(const LapShape& shape, const Vec2& 
   const double lo = min_airspeed(p, wind) + w;
   const double hi = std::min(p.v_max - w, std::sqrt(p.a_max * shape.radius_m));
   return {lo, hi};
-}
-
-std::vector<Vec2> slot_points(const Trajectory& t) {
-  return std::vector<Vec2>(t.q.begin(), t.q.end() - 1);
 }
 
 double lap_energy(const PatternSearch& s, const LapShape& shape, double period) {
@@ -117,7 +114,7 @@ std::vector<PatternSearch::RatedShape> PatternSearch::rate_shapes(Pattern patter
       const double period = lap_length(shape) / kRateSpeed;
       const int circles = shape.pattern == Pattern::kEight ? 2 : 1;
       const Trajectory lap = pattern_lap(shape, period, wind, period / (kRateSlotsPerCircle * circles));
-      const ScheduleResult lp = schedule_lp(buoys, params, slot_points(lap), lap.slot_s);
+      const ScheduleResult lp = schedule_lp(buoys, params, lap);
       for (int k : loops) {
         shape.loops = k;
         rated.push_back({shape, lp.min_ratio / lap.duration_s()});
@@ -139,13 +136,7 @@ std::optional<PatternCandidate> PatternSearch::best_lap(const std::vector<RatedS
     const double t_hi = length / v_lo;
     if (!(t_lo <= t_hi)) continue;
     auto energy = [&](double period) { return lap_energy(*this, rs.shape, period); };
-    double a = t_lo, b = t_hi;
-    const double phi = 0.5 * (std::sqrt(5.0) - 1.0);
-    for (int i = 0; i < options.periods; ++i) {
-      const double x1 = b - phi * (b - a), x2 = a + phi * (b - a);
-      if (energy(x1) < energy(x2)) b = x2;
-      else a = x1;
-    }
+    const auto [a, b] = golden_section(energy, t_lo, t_hi, options.periods);
     // The data bound often binds: the least energy sits at t_lo, where the search stops short.
     const double period = energy(t_lo) <= energy(0.5 * (a + b)) ? t_lo : 0.5 * (a + b);
     candidates.push_back({rs.shape, period, energy(period), {}, {}});
@@ -164,7 +155,7 @@ bool PatternSearch::confirm(PatternCandidate& c, int laps) const {
   closed.closed = true;
   for (int attempt = 0; attempt < 6; ++attempt) {
     c.lap = pattern_lap(c.shape, c.period_s, wind, params.slot_s);
-    const ScheduleResult lp = schedule_lp(lap_buoys, params, slot_points(c.lap), c.lap.slot_s);
+    const ScheduleResult lp = schedule_lp(lap_buoys, params, c.lap);
     c.schedule = lp.schedule;
     const Evaluation e = evaluate(lap_buoys, wind, params, closed, c.lap, c.schedule);
     c.energy_J = e.energy_J;

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "solver/evaluate.h"
+#include "solver/golden_section.h"
 #include "solver/internal/nlp_problem.h"
 #include "solver/paths.h"
 #include "solver/schedule_lp.h"
@@ -25,12 +26,8 @@ constexpr double kShortfallPenaltyW = 1e4;
 constexpr double kSlotStretch = 1.5;
 constexpr int kMaxRegrids = 3;
 
-std::vector<Vec2> slot_points(const Trajectory& t) {
-  return std::vector<Vec2>(t.q.begin(), t.q.end() - 1);
-}
-
 Schedule schedule_for(const Flight& f, const Trajectory& t) {
-  return schedule_lp(f.buoys, f.params, slot_points(t), t.slot_s).schedule;
+  return schedule_lp(f.buoys, f.params, t).schedule;
 }
 
 Evaluation evaluate_flight(const Flight& f, const Trajectory& t, const Schedule& s) {
@@ -116,7 +113,8 @@ OptimiserRun refine_sca(const Flight& f, const Trajectory& initial, const RunLim
     if (energy < best_energy) best_energy = energy, best = std::move(run);
     return energy;
   };
-  const double phi = 0.5 * (std::sqrt(5.0) - 1.0);
+  // Classic golden section, one SCA run a step: the point kept from the last step is reused.
+  const double phi = kGoldenRatioConjugate;
   double a = f.duration_lo * initial.duration_s(), b = f.duration_hi * initial.duration_s();
   double x1 = b - phi * (b - a), x2 = a + phi * (b - a);
   double f1 = consider(x1), f2 = consider(x2);
@@ -175,11 +173,7 @@ std::string describe_violation(const std::vector<Buoy>& buoys, const Evaluation&
   return s.substr(0, s.size() - 2);
 }
 
-double seconds_since(internal::Clock::time_point start) {
-  return std::chrono::duration<double>(internal::Clock::now() - start).count();
-}
-
-internal::RunLimits limits_for(const SolverOptions& options, const ProgressCallback& progress) {
+internal::RunLimits limits_for(const SolverOptions& options, const IterationCallback& progress) {
   internal::RunLimits limits;
   limits.max_iterations = options.max_iterations;
   limits.tolerance = options.sca_tolerance;

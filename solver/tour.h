@@ -5,15 +5,22 @@
 
 #include <vector>
 
-#include "solver/plan.h"
+#include "solver/mission.h"
 
 namespace buoyplan {
 
-std::string validate_tour(const Scenario& scenario);
+// The tour mission type (mission.h).
+const MissionModule& tour_module();
+
+// Every bad field of a tour scenario; empty when none.
+BadFields validate_tour(const Scenario& scenario);
+
+// The longest leg between loiters (start and end included), or a loiter's lap.
+ResourceEstimate estimate_tour(const Scenario& scenario);
 
 // plan.legs holds the flights in order; plan.energy_J = sum of leg energy x laps;
 // plan.evaluation aggregates them (energy, bits per buoy over all legs, worst violations).
-Plan solve_tour(const Scenario& scenario, const ProgressCallback& progress = {});
+Plan solve_tour(const Scenario& scenario, const IterationCallback& progress = {});
 
 // Buoys no farther than radius_m from some other buoy of the group (single linkage).
 std::vector<std::vector<int>> clusters_of(const std::vector<Buoy>& buoys, double radius_m);

@@ -3,18 +3,23 @@
 
 #include <string>
 
-#include "solver/plan.h"
+#include "solver/mission.h"
 
 namespace buoyplan {
 
-// Empty when the scenario makes sense; else "<field>: <what is wrong>", where field is a
-// dotted path such as "params.v_max", "buoys.2.data_bits" or "mission.duration_s".
-std::string validate(const Scenario& scenario);
+// The transit mission type (mission.h).
+const MissionModule& transit_module();
 
-// Plans the flight. Bad input throws std::invalid_argument (message as validate()).
+// Every bad field of a transit scenario ({"mission", "duration_s"}, ...); empty when none.
+BadFields validate_transit(const Scenario& scenario);
+
+// The line start -> end, or the given duration.
+ResourceEstimate estimate_transit(const Scenario& scenario);
+
+// Plans the flight. Bad input throws InvalidScenario (every field validate_transit names).
 // An infeasible scenario is a Plan with status kInfeasible and a reason, not an exception.
 // progress (optional) is called from the solving thread; returning false cancels.
-Plan solve_transit(const Scenario& scenario, const ProgressCallback& progress = {});
+Plan solve_transit(const Scenario& scenario, const IterationCallback& progress = {});
 
 // The boundary conditions a transit mission imposes on its trajectory. An end velocity the
 // mission leaves out is free but equal to the other end's: with both ends free the
@@ -22,5 +27,9 @@ Plan solve_transit(const Scenario& scenario, const ProgressCallback& progress = 
 // given (3.4 kJ of 10.6 kJ on the 600 Mbit chain flight); the SCA bound, which has no
 // absolute value, would even brake at a_max from v_max.
 Boundary boundary_of(const TransitMission& mission);
+
+// What a plan checked as one flight meets: every buoy's data and the transit boundary. A
+// tour's plan given back is checked so too.
+Requirements flight_requirements(const Scenario& scenario, int laps = 1);
 
 }  // namespace buoyplan

@@ -10,14 +10,6 @@
 namespace buoyplan::internal {
 namespace {
 
-double seconds_since(Clock::time_point start) {
-  return std::chrono::duration<double>(Clock::now() - start).count();
-}
-
-std::vector<Vec2> slot_points(const Trajectory& t) {
-  return std::vector<Vec2>(t.q.begin(), t.q.end() - 1);
-}
-
 double shortfall(const std::vector<Buoy>& buoys, const Evaluation& e) {
   double worst = 0;
   for (std::size_t k = 0; k < buoys.size(); ++k)
@@ -35,18 +27,19 @@ bool better(double energy, double gap, double best_energy, double best_gap) {
 
 }  // namespace
 
+bool report(const RunLimits& limits, const IterationSummary& it) {
+  return !limits.progress || !*limits.progress || (*limits.progress)(it);
+}
+
 IpoptSettings settings_for(const RunLimits& limits, const char* phase, Summary* summary) {
   IpoptSettings s;
   s.deadline = limits.deadline;
-  s.on_iteration = [=](int iter, double objective, double infeasibility) {
+  s.on_iteration = [=](IterationSummary it) {
+    it.phase = phase;
+    it.elapsed_s = seconds_since(limits.start);
     summary->inner_iterations++;
-    if (summary->method == Method::kNlp)
-      summary->records.push_back({iter, objective, infeasibility,
-                                  std::numeric_limits<double>::quiet_NaN(),
-                                  seconds_since(limits.start)});
-    if (!limits.progress || !*limits.progress) return true;
-    return (*limits.progress)({phase, iter, std::numeric_limits<double>::quiet_NaN(),
-                               seconds_since(limits.start)});
+    if (summary->method == Method::kNlp) summary->records.push_back(it);
+    return report(limits, it);
   };
   return s;
 }
@@ -60,7 +53,7 @@ OptimiserRun run_sca(FlightSetup setup, const RunLimits& limits) {
   double previous_bound = std::numeric_limits<double>::infinity();
   sum.termination = Termination::kIterationLimit;
   for (int it = 1; it <= limits.max_iterations; ++it) {
-    const ScheduleResult lp = schedule_lp(setup.buoys, setup.params, slot_points(current), current.slot_s);
+    const ScheduleResult lp = schedule_lp(setup.buoys, setup.params, current);
     setup.initial = current;
     setup.schedule = lp.schedule;
     const ScaSubproblem sub(setup);
@@ -79,7 +72,6 @@ OptimiserRun run_sca(FlightSetup setup, const RunLimits& limits) {
     const Evaluation e = evaluate(setup.buoys, setup.wind, setup.params, setup.boundary, current, lp.schedule);
     const double gap = shortfall(setup.buoys, e);
     sum.iterations = it;
-    sum.records.push_back({it, out.objective, sub.shortfall_of(out.x), e.energy_J, seconds_since(limits.start)});
     sum.energy_history.push_back(e.energy_J);
     if (better(e.energy_J, gap, run.best_energy_J, run.best_shortfall)) {
       run.trajectory = current;
@@ -87,8 +79,16 @@ OptimiserRun run_sca(FlightSetup setup, const RunLimits& limits) {
       run.best_energy_J = e.energy_J;
       run.best_shortfall = gap;
     }
-    if (limits.progress && *limits.progress &&
-        !(*limits.progress)({"sca", it, run.best_energy_J, seconds_since(limits.start)})) {
+    IterationSummary step;
+    step.phase = "sca";
+    step.iteration = it;
+    step.objective = out.objective;
+    step.infeasibility = sub.shortfall_of(out.x);
+    step.energy_J = e.energy_J;
+    step.best_energy_J = run.best_energy_J;
+    step.elapsed_s = seconds_since(limits.start);
+    sum.records.push_back(step);
+    if (!report(limits, step)) {
       sum.termination = Termination::kCancelled;
       break;
     }
@@ -100,7 +100,7 @@ OptimiserRun run_sca(FlightSetup setup, const RunLimits& limits) {
   }
   if (run.trajectory.a.empty()) {  // no step succeeded: return the starting point
     run.trajectory = setup.initial;
-    run.schedule = schedule_lp(setup.buoys, setup.params, slot_points(setup.initial), setup.initial.slot_s).schedule;
+    run.schedule = schedule_lp(setup.buoys, setup.params, setup.initial).schedule;
     run.best_energy_J = std::numeric_limits<double>::quiet_NaN();
   }
   return run;

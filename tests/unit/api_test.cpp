@@ -252,10 +252,10 @@ TEST_CASE("malformed JSON text is an InvalidInput at the root pointer") {
 }
 
 TEST_CASE("validate's dotted paths become JSON pointers") {
-  const auto e = buoyplan::api::input_error_from_validation("buoys.2.data_bits: must be >= 0");
+  const auto e = buoyplan::api::input_error({{"buoys", "2", "data_bits"}, "must be >= 0"});
   CHECK(e.pointer == "/buoys/2/data_bits");
   CHECK(e.message == "must be >= 0");
-  const auto plain = buoyplan::api::input_error_from_validation("start and end coincide");
+  const auto plain = buoyplan::api::input_error({{}, "start and end coincide"});
   CHECK(plain.pointer == "");
   CHECK(plain.message == "start and end coincide");
 }
@@ -325,7 +325,7 @@ TEST_CASE("non-finite numbers are written as null") {
   Plan plan = small_plan();
   const double nan = std::numeric_limits<double>::quiet_NaN();
   plan.summary.energy_history = {160.0, nan, std::numeric_limits<double>::infinity()};
-  plan.summary.records = {{1, 10.0, 0.5, nan, 0.1}};
+  plan.summary.records = {{"nlp", 1, 10.0, 0.5, nan, nan, 0.1}};
   plan.evaluation.lower_bound_J = 0.0;
   const Json j = buoyplan::api::plan_to_json(plan, small_scenario());
   CHECK(j["solver"]["energy_history"][0] == 160.0);
