@@ -254,6 +254,21 @@ TEST_CASE("queued jobs cancel at once, a long-poll returns when the job ends") {
   CHECK(code_of([&] { jobs.cancel(b.job.id); }) == ProblemCode::kJobFinished);
 }
 
+TEST_CASE("a cancelled queued job frees its queue slot") {
+  MemoryStore store(100, std::chrono::hours(1), 0);
+  Metrics metrics;
+  JobManager jobs(store, metrics, 1, 1);
+  const auto a = jobs.submit(request("{\"x\":1}"));
+  jobs.cancel(a.job.id);
+  CHECK(jobs.queue_depth() == 0);
+  CHECK(!jobs.queue_position(a.job.id));
+  const auto b = jobs.submit(request("{\"x\":2}"));  // the queue of one has room again
+  CHECK(b.kind == SubmitKind::kCreated);
+  const auto taken = jobs.take();
+  REQUIRE(taken);
+  CHECK(taken->id == b.job.id);
+}
+
 TEST_CASE("shutdown: no new jobs, queued ones cancelled, workers released") {
   MemoryStore store(100, std::chrono::hours(1), 0);
   Metrics metrics;

@@ -224,6 +224,17 @@ TEST_CASE("every bad field is reported, not only the first") {
     CHECK_MESSAGE(contains(pointers, p), p);
 }
 
+// A section's own check (IsValid) is skipped after an error inside that section, not after
+// one at a sibling whose name merely starts the same: /paramsX is not under /params.
+TEST_CASE("an error under a sibling key with a longer name does not hide a section's check") {
+  Json j = full_example();
+  j["paramsX"] = 1;
+  j["params"]["v_stall"] = 90;  // above v_max = 80: only Parameters::IsValid sees it
+  const std::vector<std::string> pointers = error_pointers(j);
+  CHECK(contains(pointers, "/paramsX"));
+  CHECK(contains(pointers, "/params/v_stall"));
+}
+
 TEST_CASE("InvalidInput names the pointer and the reason in what()") {
   Json j = full_example();
   j["buoys"][0]["position"] = {1, 2, 3};

@@ -1,6 +1,8 @@
 // The paper's baseline (straight line, best constant airspeed) reproduces its Section V-A.
 #include <doctest/doctest.h>
 
+#include <cmath>
+
 #include "solver/benchmark.h"
 #include "test_scenarios.h"
 
@@ -57,4 +59,37 @@ TEST_CASE("benchmark: a fixed duration fixes the speed, and may make the line in
   const BenchmarkResult fast = benchmark(s);
   CHECK_FALSE(fast.feasible);
   CHECK(fast.message.find("airspeed") != std::string::npos);
+}
+
+namespace {
+
+// The chain flight's line energy at airspeed u with the wind w along the line: the ground
+// speed is u + w, so 1200 m take 1200 / (u + w) s at A u^3 + C / u.
+double line_energy_at_airspeed(double u, double w) {
+  return 1200 / (u + w) * (9.26e-4 * u * u * u + 2250 / u);
+}
+
+// An independent 1-D minimisation: a scan of the airspeeds [V*, v_max] = [5, 100] in
+// 1 mm/s steps (the energy is smooth and unimodal there).
+double best_airspeed(double w) {
+  double best = 5;
+  for (double u = 5; u <= 100; u += 1e-3)
+    if (line_energy_at_airspeed(u, w) < line_energy_at_airspeed(best, w)) best = u;
+  return best;
+}
+
+}  // namespace
+
+// In calm air ground speed and airspeed are equal, so only wind tells them apart: the power
+// is paid at the airspeed, the time at the ground speed.
+TEST_CASE("benchmark: in head- and tailwind the airspeed and energy are the 1-D optimum's") {
+  for (double w : {5.0, -5.0}) {
+    CAPTURE(w);
+    const BenchmarkResult b = benchmark(chain_flight(1e7, w));
+    const double u = best_airspeed(w);
+    REQUIRE(b.feasible);
+    CHECK(b.airspeed_mps == doctest::Approx(u).epsilon(1e-4));
+    CHECK(b.ground_speed_mps == doctest::Approx(u + w).epsilon(1e-4));
+    CHECK(b.energy_J == doctest::Approx(line_energy_at_airspeed(u, w)).epsilon(1e-7));
+  }
 }

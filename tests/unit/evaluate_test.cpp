@@ -26,23 +26,91 @@ Schedule full_slots(int slots, int buoys) {
 
 }  // namespace
 
+// The buoy sits off the middle of the line on purpose: over a line symmetric about the buoy,
+// rates taken at q[n + 1] instead of q[n] sum to the same total.
 TEST_CASE("a straight constant-speed flight has the energy and bits computed by hand") {
   const Parameters p;
-  const std::vector<Buoy> buoys = {{"b1", Vec2(0, 0), 1e8}};
+  const std::vector<Buoy> buoys = {{"b1", Vec2(450, 40), 1e8}};
   const Trajectory t = straight_flight();
   const Evaluation e = evaluate(buoys, Vec2::Zero(), p, {}, t, full_slots(80, 1));
   // P = A v^3 + C / v for 40 s: 9.26e-4 * 27000 + 2250 / 30 = 25.002 + 75 W.
   CHECK(e.energy_J == doctest::Approx(40 * (9.26e-4 * 27000 + 75)));
   double bits = 0;
   for (int n = 0; n < 80; ++n) {
-    const double x = -600 + 15.0 * n;
-    bits += 0.5 * 1e6 * std::log2(1 + 1e7 / (100 * 100 + x * x));
+    const double dx = -600 + 15.0 * n - 450;
+    bits += 0.5 * 1e6 * std::log2(1 + 1e7 / (100 * 100 + dx * dx + 40 * 40));
   }
   CHECK(e.collected_bits[0] == doctest::Approx(bits));
   CHECK(e.duration_s == doctest::Approx(40));
   CHECK(e.lower_bound_J == doctest::Approx(40 * min_level_flight_power(p, 3, 100)));
   CHECK(e.lower_bound_J <= e.energy_J);
   CHECK(e.feasible);
+}
+
+// From 20 to 30 m/s in 20 s at a = 0.5 m/s^2 along x, calm air: the speed, the power, the
+// place and so the rate differ from every slot to the next, so a term taken at point n + 1
+// instead of n changes the total. P = A s^3 + C / s + m (a s + T a^2 / 2), since a is along v.
+TEST_CASE("an accelerating flight past an off-line buoy: energy, bits and bound by hand") {
+  const Parameters p;
+  const double T = 0.5, accel = 0.5;
+  const int slots = 40;
+  Trajectory t;
+  t.slot_s = T;
+  for (int n = 0; n <= slots; ++n) {
+    const double time = n * T;
+    t.q.emplace_back(-300 + 20 * time + 0.5 * accel * time * time, 0);
+    t.v.emplace_back(20 + accel * time, 0);
+  }
+  t.a.assign(slots, Vec2(accel, 0));
+  const std::vector<Buoy> buoys = {{"b1", Vec2(200, 30), 1e8}};
+  const Evaluation e = evaluate(buoys, Vec2::Zero(), p, {}, t, full_slots(slots, 1));
+
+  double energy = 0, bits = 0;
+  for (int n = 0; n < slots; ++n) {
+    const double s = 20 + accel * n * T, x = t.q[n].x();
+    energy += T * (9.26e-4 * s * s * s + 2250 / s + 10 * (accel * s + 0.5 * T * accel * accel));
+    bits += T * 1e6 * std::log2(1 + 1e7 / (100 * 100 + (x - 200) * (x - 200) + 30 * 30));
+  }
+  CHECK(e.energy_J == doctest::Approx(energy));
+  CHECK(e.collected_bits[0] == doctest::Approx(bits));
+  CHECK(e.violations.position_dynamics_m == doctest::Approx(0).scale(1));
+  CHECK(e.violations.velocity_dynamics_mps == doctest::Approx(0).scale(1));
+
+  // lower_bound_J = P_min * duration + m (v_end^2 - v_start^2) / 2, P_min at (C / 3A)^(1/4).
+  const double v_best = std::pow(2250 / (3 * 9.26e-4), 0.25);
+  const double p_min = 9.26e-4 * v_best * v_best * v_best + 2250 / v_best;
+  CHECK(e.lower_bound_J == doctest::Approx(p_min * 20 + 0.5 * 10 * (30 * 30 - 20 * 20)));
+  CHECK(e.lower_bound_J <= e.energy_J);
+}
+
+// Hard braking: the kinetic term outweighs the rest, and the signed power is negative.
+// Slot 0: v = (30, 0), a = (-5, 0): 25.002 + 75 + 10 (-150 + 6.25) = -1337.498 W.
+TEST_CASE("a braking slot's power is reported as |P| and counted in the energy") {
+  const Parameters p;
+  Trajectory t;
+  t.slot_s = 0.5;
+  t.q = {Vec2(0, 0), Vec2(14.375, 0), Vec2(28.125, 0)};
+  t.v = {Vec2(30, 0), Vec2(27.5, 0), Vec2(27.5, 0)};
+  t.a = {Vec2(-5, 0), Vec2(0, 0)};
+  const Evaluation e = evaluate({}, Vec2::Zero(), p, {}, t, full_slots(2, 0));
+  const double cruise = 9.26e-4 * 27.5 * 27.5 * 27.5 + 2250 / 27.5;
+  REQUIRE(e.power_W.size() == 2);
+  CHECK(e.power_W[0] == doctest::Approx(1337.498));
+  CHECK(e.power_W[1] == doctest::Approx(cruise));
+  CHECK(e.energy_J == doctest::Approx(0.5 * (1337.498 + cruise)));
+  CHECK(e.violations.position_dynamics_m == doctest::Approx(0).scale(1));
+}
+
+// The loop over slots stops one point short; the airspeed check must not.
+TEST_CASE("the airspeed limits are checked at the last point too") {
+  Trajectory fast = straight_flight();
+  fast.v.back() = Vec2(104, 0);
+  CHECK(evaluate({}, Vec2::Zero(), Parameters{}, {}, fast, full_slots(80, 0))
+            .violations.max_airspeed_mps == doctest::Approx(4));
+  Trajectory slow = straight_flight();
+  slow.v.back() = Vec2(0, 1);
+  CHECK(evaluate({}, Vec2::Zero(), Parameters{}, {}, slow, full_slots(80, 0))
+            .violations.min_airspeed_mps == doctest::Approx(2));
 }
 
 TEST_CASE("a crafted infeasible trajectory shows each violation") {
@@ -76,6 +144,45 @@ TEST_CASE("a crafted infeasible trajectory shows each violation") {
   CHECK(v.boundary_m == doctest::Approx(5));
   CHECK(v.boundary_mps == doctest::Approx(1));
   CHECK_FALSE(e.feasible);
+}
+
+TEST_CASE("each boundary condition is checked at its own end") {
+  Trajectory t = straight_flight();
+  t.q.back() = Vec2(600, 2);
+  t.v.back() = Vec2(31, 0);
+  Boundary b;
+  b.start = Vec2(-600, 0);
+  b.end = Vec2(600, 2);
+  b.start_velocity = Vec2(30, 0);
+  b.end_velocity = Vec2(31, 0);
+  const Evaluation met = evaluate({}, Vec2::Zero(), Parameters{}, b, t, full_slots(80, 0));
+  CHECK(met.violations.boundary_m == doctest::Approx(0).scale(1));
+  CHECK(met.violations.boundary_mps == doctest::Approx(0).scale(1));
+  b.start = Vec2(-600, 3);
+  b.end_velocity = Vec2(30, 0);  // the start's velocity: met at the start, not at the end
+  const Evaluation missed = evaluate({}, Vec2::Zero(), Parameters{}, b, t, full_slots(80, 0));
+  CHECK(missed.violations.boundary_m == doctest::Approx(3));
+  CHECK(missed.violations.boundary_mps == doctest::Approx(1));
+}
+
+// One slot accelerating along x at a = a_max + excess, its dynamics exact: only the
+// acceleration limit is broken, by `excess`; the tolerance is 1e-3 m/s^2.
+TEST_CASE("a plan is feasible within its tolerances and not beyond") {
+  auto one_slot = [](double excess) {
+    const double a = 5 + excess, T = 0.5;
+    Trajectory t;
+    t.slot_s = T;
+    t.q = {Vec2(0, 0), Vec2(30 * T + 0.5 * a * T * T, 0)};
+    t.v = {Vec2(30, 0), Vec2(30 + a * T, 0)};
+    t.a = {Vec2(a, 0)};
+    return evaluate({}, Vec2::Zero(), Parameters{}, {}, t, full_slots(1, 0));
+  };
+  const Evaluation within = one_slot(0.5e-3), beyond = one_slot(2e-3);
+  CHECK(within.violations.max_acceleration_mps2 == doctest::Approx(0.5e-3));
+  CHECK(within.feasible);
+  CHECK(beyond.violations.max_acceleration_mps2 == doctest::Approx(2e-3));
+  CHECK_FALSE(beyond.feasible);
+  CHECK(worst_scaled_violation(beyond.violations, Tolerances{}) == doctest::Approx(2));
 }
 
 TEST_CASE("a closed lap is checked for closure") {

@@ -53,10 +53,22 @@ TEST_CASE("Parameters::IsValid names the bad field") {
   p.v_stall = 200;
   CHECK_FALSE(p.IsValid(&error));
   CHECK(error.rfind("v_stall", 0) == 0);
+  p.v_stall = p.v_max;  // no airspeed left between them
+  CHECK_FALSE(p.IsValid(&error));
+  CHECK(error.rfind("v_stall", 0) == 0);
   p = Parameters{};
   p.slot_s = std::nan("");
   CHECK_FALSE(p.IsValid(&error));
   CHECK(error.rfind("slot_s", 0) == 0);
+}
+
+// v = (30, 0), a = (-5, 0), T_t = 0.5 s: A v^3 = 25.002 W, C / v = 75 W (a is along v, so
+// the load factor is 1), m a.v_mid = 10 * 5 * -28.75 = -1437.5 W.
+TEST_CASE("hard braking signs the power negative; power() is its absolute value") {
+  const Parameters p;
+  CHECK(signed_power(p, 30.0, 0.0, -5.0, 0.0, 0.5) == doctest::Approx(-1337.498));
+  CHECK(power(p, Vec2(30, 0), Vec2(-5, 0), 0.5) == doctest::Approx(1337.498));
+  CHECK(power(p, Vec2(30, 0), Vec2(5, 0), 0.5) == doctest::Approx(1662.502));
 }
 
 TEST_CASE("the kinetic terms telescope exactly to the kinetic-energy change") {
