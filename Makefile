@@ -2,7 +2,7 @@
 BUILD ?= build
 JOBS  ?= $(shell nproc)
 
-.PHONY: deps build run test test-sanitize bench bench-service docker-test clean
+.PHONY: deps build run test test-sanitize bench bench-service docker-test mutate clean
 
 # apt-get only when a package of deps.txt is missing.
 deps:
@@ -35,6 +35,11 @@ bench: build
 # Service throughput with wrk on 127.0.0.1 (numbers in docs/service.md).
 bench-service: build
 	bash bench/service_bench.sh
+
+# Mutation testing of the fast suites, outside CI: a build per mutant (docs/testing.md).
+# MUTANTS="evaluate jobs-04" runs only the mutants whose names contain one of the words.
+mutate: deps
+	python3 tests/mutation/run.py --jobs $(JOBS) $(MUTANTS)
 
 # The service image (docker/Dockerfile) built and smoke-tested with a dockerd of its own.
 docker-test:
