@@ -47,7 +47,17 @@ TEST_CASE("two buoys share the slots so that the worse-off one gets as much as p
   CHECK(r.schedule.tau(75, 1) > r.schedule.tau(75, 0));
 }
 
+// The data buoy needs 90 % of what the slots can carry: it must get nearly all of every
+// slot, so an idle buoy counted in the minimum (ratio 0 for it, whatever it is given) would
+// pin the LP's ratio at 0 and leave the schedule anywhere.
 TEST_CASE("a buoy with no data gets no minimum and does not block feasibility") {
-  const ScheduleResult r = schedule_lp({{"idle", Vec2(0, 0), 0}, {"b", Vec2(0, 0), 1e6}}, Parameters{}, line_points(10), 0.5);
+  const Parameters p;
+  const auto points = line_points(10);
+  double capacity = 0;
+  for (const Vec2& q : points) capacity += 0.5 * rate(p, q, Vec2(0, 0));
+  const std::vector<Buoy> buoys = {{"idle", Vec2(0, 0), 0}, {"b", Vec2(0, 0), 0.9 * capacity}};
+  const ScheduleResult r = schedule_lp(buoys, p, points, 0.5);
   CHECK(r.feasible);
+  CHECK(r.min_ratio == doctest::Approx(1 / 0.9).epsilon(1e-6));
+  CHECK(r.schedule.tau.col(0).sum() < 1e-6);  // every second goes to the buoy with data
 }
