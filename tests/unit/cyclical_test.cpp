@@ -8,8 +8,10 @@
 #include "solver/patterns.h"
 #include "solver/schedule_lp.h"
 #include "solver/solve.h"
+#include "test_scenarios.h"
 
 using namespace buoyplan;
+using buoyplan::testing::kNoWallClockLimit_s;
 
 namespace {
 
@@ -20,6 +22,7 @@ Scenario one_buoy_laps(double data_bits, std::optional<int> laps, Pattern patter
   s.wind = wind;
   s.cyclical.laps = laps;
   s.cyclical.pattern = pattern;
+  s.solver.time_limit_s = kNoWallClockLimit_s;
   return s;
 }
 
@@ -137,6 +140,7 @@ TEST_CASE("five buoys on a line: the lap is longer along the line than across it
   s.type = MissionType::kCyclical;
   for (int k = 0; k < 5; ++k) s.buoys.push_back({"b" + std::to_string(k), Vec2(-400 + 200.0 * k, 0), 1e9});
   s.cyclical.laps = 5;  // 200 Mbit per buoy and lap
+  s.solver.time_limit_s = kNoWallClockLimit_s;
   const Plan p = solve(s);
   REQUIRE(p.status == PlanStatus::kOptimal);
   check_closed_and_evaluated(s, p);

@@ -63,7 +63,7 @@ TEST_CASE("Parameters::IsValid names the bad field") {
 }
 
 // v = (30, 0), a = (-5, 0), T_t = 0.5 s: A v^3 = 25.002 W, C / v = 75 W (a is along v, so
-// the load factor is 1), m a.v_mid = 10 * 5 * -28.75 = -1437.5 W.
+// the load factor is 1), m a.v_mid = 10 * (-5) * 28.75 = -1437.5 W: -1337.498 W in all.
 TEST_CASE("hard braking signs the power negative; power() is its absolute value") {
   const Parameters p;
   CHECK(signed_power(p, 30.0, 0.0, -5.0, 0.0, 0.5) == doctest::Approx(-1337.498));

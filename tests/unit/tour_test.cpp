@@ -5,6 +5,7 @@
 
 #include "solver/solve.h"
 #include "solver/tour.h"
+#include "test_scenarios.h"
 
 using namespace buoyplan;
 
@@ -36,6 +37,7 @@ TEST_CASE("a tour loiters where the data is large and collects the rest on the w
   s.wind = Vec2(-5, 0);
   s.tour.start = Vec2(0, 0);
   s.tour.end = Vec2(4000, 0);
+  s.solver.time_limit_s = buoyplan::testing::kNoWallClockLimit_s;
   const Plan p = solve(s);
   CHECK(p.status == PlanStatus::kOptimal);
   REQUIRE(p.legs.size() == 3);
