@@ -21,6 +21,7 @@ import hashlib
 import os
 import re
 import shutil
+import signal
 import subprocess
 import sys
 import tempfile
@@ -166,10 +167,14 @@ def run_suite(build_dir, suite, filters, timeout):
 
 
 def first_failure(output):
+    """The first failing test case and its first failed check, from doctest's report."""
+    case, check = "", ""
     for line in output.splitlines():
-        if "TEST CASE:" in line:
-            return line.split("TEST CASE:", 1)[1].strip()
-    return ""
+        if "TEST CASE:" in line and not case:
+            case = line.split("TEST CASE:", 1)[1].strip()
+        elif re.search(r": (ERROR|FATAL ERROR): ", line) and not check:
+            check = re.split(r": (?:ERROR|FATAL ERROR): ", line, 1)[1].strip()
+    return f"{case} [{check}]" if check else case
 
 
 def try_to_kill(m, build_dir, timeout):
@@ -208,8 +213,9 @@ def main():
 
     mutants = [read_mutant(os.path.join(MUTANTS_DIR, f))
                for f in sorted(os.listdir(MUTANTS_DIR)) if f.endswith(".patch")]
-    if args.names:
-        mutants = [m for m in mutants if any(n in m.name for n in args.names)]
+    if args.names:  # in the order the names are given
+        mutants = [m for n in args.names for m in mutants if n in m.name]
+        mutants = [m for i, m in enumerate(mutants) if m not in mutants[:i]]
     if not mutants:
         sys.exit("no mutant selected")
 
@@ -300,5 +306,12 @@ def report(results, seconds):
     return 0
 
 
+def stop(signum, _frame):
+    # SystemExit unwinds through subprocess.run (which kills the running child) and through
+    # mutate_one's finally (which puts the mutated file back).
+    sys.exit(128 + signum)
+
+
 if __name__ == "__main__":
+    signal.signal(signal.SIGTERM, stop)
     sys.exit(main())
