@@ -227,6 +227,9 @@ def main():
     log(f"scratch tree {src_root}; {len(mutants)} mutants")
 
     os.makedirs(src_root, exist_ok=True)
+    inside = run(["git", "-C", src_root, "rev-parse", "--is-inside-work-tree"], src_root, 60)
+    if inside[0] == 0:  # git apply would then take paths from that repository's top
+        sys.exit(f"the scratch directory {scratch} must not be inside a git work tree")
     sync_tree(src_root)
     if args.tests_at:
         use_tests_from(src_root, args.tests_at)
