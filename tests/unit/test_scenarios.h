@@ -5,9 +5,11 @@
 
 namespace buoyplan::testing {
 
-// A time limit no solve in these tests reaches: an outcome a test asserts must not depend on
-// how loaded the machine is (a 2-core CI box at load 10 ran 60 s solves out of time).
-constexpr double kUnboundedTestTime = 3600.0;
+// Tests check what a solve finds, not how fast (GUIDE: no timing threshold in a test). The
+// default 60 s wall-clock limit is one: on a loaded shared machine a solve that would end
+// optimal ends time_limit, and a test fails for the load, not for a bug. Iteration limits
+// still bound every solve.
+constexpr double kNoWallClockLimit_s = 3600;
 
 // One buoy at the origin, q0 = (-600, 0), qF = (600, 0). wind_x > 0 is a tailwind.
 inline Scenario chain_flight(double data_bits, double wind_x, Method method = Method::kNlp) {
@@ -17,7 +19,7 @@ inline Scenario chain_flight(double data_bits, double wind_x, Method method = Me
   s.mission.start = Vec2(-600, 0);
   s.mission.end = Vec2(600, 0);
   s.solver.method = method;
-  s.solver.time_limit_s = kUnboundedTestTime;
+  s.solver.time_limit_s = kNoWallClockLimit_s;
   return s;
 }
 
