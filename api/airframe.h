@@ -10,7 +10,7 @@
 
 namespace buoyplan::api {
 
-constexpr double kLowestRealisticStallMps = 8.0;   // a small fixed wing stalls above this
+constexpr double kLowestRealisticStallMps = 8.0;    // a small fixed wing stalls above this
 constexpr double kHighestRealisticLimitMps = 50.0;  // and flies no faster than this
 
 // One sentence per speed outside that envelope; empty when both are inside.

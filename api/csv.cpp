@@ -41,8 +41,7 @@ std::vector<std::string> header(const PlanView& view, bool with_leg) {
 }
 
 // The point's degrees as GeoJSON writes them; empty fields for a point without a position.
-void append_lat_lon(std::vector<std::string>& fields, const GeoFrame& frame,
-                    const PlanPoint& p) {
+void append_lat_lon(std::vector<std::string>& fields, const GeoFrame& frame, const PlanPoint& p) {
   const bool placed = std::isfinite(p.x) && std::isfinite(p.y);
   const LatLon q = placed ? output_lat_lon(frame, Vec2(p.x, p.y)) : LatLon{NAN, NAN};
   fields.push_back(shortest_number(q.lat));

@@ -17,8 +17,7 @@ std::vector<Pointer> position_pointers(const Json& scenario) {
   if (buoys.value && buoys.value->is_array())
     for (std::size_t i = 0; i < buoys.value->size(); ++i)
       pointers.push_back(buoys.at / i / "position");
-  for (const char* key : {"start", "end", "center"})
-    pointers.push_back(Pointer("/mission") / key);
+  for (const char* key : {"start", "end", "center"}) pointers.push_back(Pointer("/mission") / key);
   return pointers;
 }
 

@@ -12,8 +12,8 @@ double round_degrees(double degrees) { return std::round(degrees * 1e7) / 1e7; }
 
 GeoFrame plan_frame(const PlanView& view, const std::string& format) {
   if (!view.origin)
-    throw InvalidInput(std::vector<InputError>{
-        {"/origin", format + " needs the scenario's origin {lat, lon}"}});
+    throw InvalidInput(
+        std::vector<InputError>{{"/origin", format + " needs the scenario's origin {lat, lon}"}});
   return GeoFrame(*view.origin);
 }
 

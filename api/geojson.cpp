@@ -15,7 +15,8 @@ Json lon_lat(const GeoFrame& frame, double x, double y) {
 }
 
 Json feature(Json geometry, Json properties) {
-  return {{"type", "Feature"}, {"geometry", std::move(geometry)},
+  return {{"type", "Feature"},
+          {"geometry", std::move(geometry)},
           {"properties", std::move(properties)}};
 }
 
@@ -39,12 +40,12 @@ Json leg_feature(const GeoFrame& frame, const PlanView& view, std::size_t leg) {
 }
 
 Json buoy_feature(const GeoFrame& frame, const PlanBuoy& buoy) {
-  return feature({{"type", "Point"},
-                  {"coordinates", lon_lat(frame, buoy.position.x(), buoy.position.y())}},
-                 {{"kind", "buoy"},
-                  {"id", buoy.id},
-                  {"data_bits", number_or_null(buoy.data_bits)},
-                  {"collected_bits", number_or_null(buoy.collected_bits)}});
+  return feature(
+      {{"type", "Point"}, {"coordinates", lon_lat(frame, buoy.position.x(), buoy.position.y())}},
+      {{"kind", "buoy"},
+       {"id", buoy.id},
+       {"data_bits", number_or_null(buoy.data_bits)},
+       {"collected_bits", number_or_null(buoy.collected_bits)}});
 }
 
 }  // namespace
@@ -58,7 +59,8 @@ std::string render_geojson(const Json& plan) {
   for (const PlanBuoy& buoy : view.buoys) features.push_back(buoy_feature(frame, buoy));
   Json properties = plan_summary(view);
   properties["origin"] = origin_to_json(*view.origin);
-  return Json{{"type", "FeatureCollection"}, {"features", std::move(features)},
+  return Json{{"type", "FeatureCollection"},
+              {"features", std::move(features)},
               {"properties", std::move(properties)}}
       .dump();
 }

@@ -18,8 +18,8 @@ std::string element(const std::string& name, const std::string& text) {
 
 std::string coordinate(const GeoFrame& frame, const Vec2& q, double altitude_m) {
   const LatLon p = output_lat_lon(frame, q);
-  return fixed_number(p.lon, kDegreeDecimals) + "," + fixed_number(p.lat, kDegreeDecimals) +
-         "," + shortest_number(altitude_m);
+  return fixed_number(p.lon, kDegreeDecimals) + "," + fixed_number(p.lat, kDegreeDecimals) + "," +
+         shortest_number(altitude_m);
 }
 
 std::string leg_name(const PlanLeg& leg, std::size_t index) {
@@ -39,8 +39,8 @@ std::string leg_placemark(const GeoFrame& frame, const PlanView& view, std::size
          element("description", fixed_number(duration, 1) + " s per flight of the leg, " +
                                     std::to_string(leg.points.size()) + " points") +
          "<styleUrl>#path</styleUrl><LineString><tessellate>1</tessellate>"
-         "<altitudeMode>relativeToGround</altitudeMode><coordinates>" + coordinates +
-         "</coordinates></LineString></Placemark>\n";
+         "<altitudeMode>relativeToGround</altitudeMode><coordinates>" +
+         coordinates + "</coordinates></LineString></Placemark>\n";
 }
 
 std::string data(const std::string& name, double value) {
@@ -58,12 +58,11 @@ std::string buoy_placemark(const GeoFrame& frame, const PlanBuoy& buoy) {
 }
 
 std::string description(const PlanView& view) {
-  std::string text = "status " + view.status + ", energy " +
-                     fixed_number(view.energy_J / 1e3, 2) + " kJ, altitude " +
-                     shortest_number(view.params.altitude_m) + " m above the sea";
+  std::string text = "status " + view.status + ", energy " + fixed_number(view.energy_J / 1e3, 2) +
+                     " kJ, altitude " + shortest_number(view.params.altitude_m) +
+                     " m above the sea";
   if (view.laps > 0) text += ", " + std::to_string(view.laps) + " laps";
-  for (const std::string& warning : airframe_warnings(view.params))
-    text += ". Warning: " + warning;
+  for (const std::string& warning : airframe_warnings(view.params)) text += ". Warning: " + warning;
   return element("description", text);
 }
 
@@ -76,12 +75,12 @@ constexpr const char* kStyles =
 std::string render_kml(const nlohmann::json& plan) {
   const PlanView view = read_plan_view(plan);
   const GeoFrame frame = plan_frame(view, "kml");
-  std::string out = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
-                    "<kml xmlns=\"http://www.opengis.net/kml/2.2\">\n<Document>" +
-                    element("name", "buoyplan: " + view.status) + description(view) + "\n" +
-                    kStyles + "<Folder>" + element("name", "flight path") + "\n";
-  for (std::size_t leg = 0; leg < view.legs.size(); ++leg)
-    out += leg_placemark(frame, view, leg);
+  std::string out =
+      "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
+      "<kml xmlns=\"http://www.opengis.net/kml/2.2\">\n<Document>" +
+      element("name", "buoyplan: " + view.status) + description(view) + "\n" + kStyles +
+      "<Folder>" + element("name", "flight path") + "\n";
+  for (std::size_t leg = 0; leg < view.legs.size(); ++leg) out += leg_placemark(frame, view, leg);
   out += "</Folder>\n<Folder>" + element("name", "buoys") + "\n";
   for (const PlanBuoy& buoy : view.buoys) out += buoy_placemark(frame, buoy);
   return out + "</Folder>\n</Document>\n</kml>\n";

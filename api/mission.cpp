@@ -14,9 +14,7 @@ namespace {
 
 constexpr double kSamePlaceM = 0.01;  // a leg that starts where the last one ended
 
-Vec2 position(const PlanLeg& leg, std::size_t n) {
-  return Vec2(leg.points[n].x, leg.points[n].y);
-}
+Vec2 position(const PlanLeg& leg, std::size_t n) { return Vec2(leg.points[n].x, leg.points[n].y); }
 
 // "TDMA b1 40%, b2 60%" over slots [from, to): each buoy's share of the time.
 std::string tdma_shares(const PlanView& view, const PlanLeg& leg, std::size_t from,
@@ -72,8 +70,8 @@ class MissionBuilder {
   Mission finish() {
     WaypointReport& r = mission_.report;
     if (r.waypoints == 0)
-      throw InvalidInput(std::vector<InputError>{
-          {"/trajectory", "has no points: the plan has nothing to fly"}});
+      throw InvalidInput(
+          std::vector<InputError>{{"/trajectory", "has no points: the plan has nothing to fly"}});
     if (!std::isfinite(r.min_spacing_m)) r.min_spacing_m = 0;
     mission_.warnings = airframe_warnings(view_.params);
     if (r.max_deviation_m > r.tolerance_m)
@@ -105,9 +103,8 @@ class MissionBuilder {
     const LatLon p = output_lat_lon(frame_, position(leg, n));
     MissionItem item;
     item.params = {0, 0, 0, 0, p.lat, p.lon, view_.params.altitude_m};
-    item.note = leg.kind + " " + std::to_string(index) + " t=" +
-                fixed_number(leg.points[n].t, 1) + " s" +
-                (next > n ? ", then " + tdma_shares(view_, leg, n, next) : std::string());
+    item.note = leg.kind + " " + std::to_string(index) + " t=" + fixed_number(leg.points[n].t, 1) +
+                " s" + (next > n ? ", then " + tdma_shares(view_, leg, n, next) : std::string());
     if (mission_.report.waypoints == 0) mission_.home = {p.lat, p.lon};
     mission_.items.push_back(item);
     ++mission_.report.waypoints;
@@ -118,20 +115,19 @@ class MissionBuilder {
     item.command = kMavCmdDoJump;
     item.frame = kMavFrameMission;
     item.params = {static_cast<double>(target), static_cast<double>(repeats), 0, 0, 0, 0, 0};
-    item.note = "back to item " + std::to_string(target) + ", " + std::to_string(repeats) +
-                " more laps";
+    item.note =
+        "back to item " + std::to_string(target) + ", " + std::to_string(repeats) + " more laps";
     mission_.items.push_back(item);
   }
 
-  void record_leg(const PlanLeg& leg, std::size_t index, const LegWaypoints& w,
-                  int speed_changes) {
+  void record_leg(const PlanLeg& leg, std::size_t index, const LegWaypoints& w, int speed_changes) {
     WaypointReport& r = mission_.report;
     r.max_deviation_m = std::max(r.max_deviation_m, w.max_deviation_m);
     too_close_ += w.too_close;
     if (w.min_spacing_m > 0) r.min_spacing_m = std::min(r.min_spacing_m, w.min_spacing_m);
     mission_.legs.push_back(
-        "leg " + std::to_string(index) + " " + leg.kind + (leg.laps > 1 ? ", " +
-        std::to_string(leg.laps) + " laps" : std::string()) + ": " +
+        "leg " + std::to_string(index) + " " + leg.kind +
+        (leg.laps > 1 ? ", " + std::to_string(leg.laps) + " laps" : std::string()) + ": " +
         std::to_string(w.points.size()) + " waypoints, " + std::to_string(speed_changes) +
         " airspeed commands, largest deviation " + fixed_number(w.max_deviation_m, 2) + " m");
   }

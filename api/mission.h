@@ -39,7 +39,7 @@ struct Mission {
   std::vector<MissionItem> items;  // items[i] has sequence number (and doJumpId) i + 1
   LatLon home;
   double altitude_m = 0;
-  double cruise_speed_mps = 0;     // the first commanded airspeed
+  double cruise_speed_mps = 0;  // the first commanded airspeed
   WaypointReport report;
   std::vector<std::string> legs;      // one line per leg: its waypoints, laps, deviation
   std::vector<std::string> warnings;  // airframe.h's, and a tolerance the spacing broke

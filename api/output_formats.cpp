@@ -19,8 +19,7 @@ Rendering text_only(const nlohmann::json& plan, const WaypointOptions&) {
   return {render(plan), std::nullopt};
 }
 
-template <std::string (*render)(const nlohmann::json&, const WaypointOptions&,
-                                WaypointReport*)>
+template <std::string (*render)(const nlohmann::json&, const WaypointOptions&, WaypointReport*)>
 Rendering with_waypoints(const nlohmann::json& plan, const WaypointOptions& options) {
   WaypointReport report;
   std::string body = render(plan, options, &report);

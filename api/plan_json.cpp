@@ -96,9 +96,12 @@ Json trajectory_json(const Trajectory& t) {
     const Vec2 v = n < t.v.size() ? t.v[n] : Vec2(NAN, NAN);
     const Vec2 a = n < t.a.size() ? t.a[n] : Vec2::Zero();
     points.push_back({{"t", number_or_null(static_cast<double>(n) * t.slot_s)},
-                      {"x", number_or_null(t.q[n].x())}, {"y", number_or_null(t.q[n].y())},
-                      {"vx", number_or_null(v.x())}, {"vy", number_or_null(v.y())},
-                      {"ax", number_or_null(a.x())}, {"ay", number_or_null(a.y())}});
+                      {"x", number_or_null(t.q[n].x())},
+                      {"y", number_or_null(t.q[n].y())},
+                      {"vx", number_or_null(v.x())},
+                      {"vy", number_or_null(v.y())},
+                      {"ax", number_or_null(a.x())},
+                      {"ay", number_or_null(a.y())}});
   }
   return points;
 }
@@ -117,14 +120,17 @@ Json schedule_json(const Schedule& s) {
 Json buoys_json(const std::vector<Buoy>& buoys) {
   Json out = Json::array();
   for (const Buoy& b : buoys)
-    out.push_back({{"id", b.id}, {"position", vec2_json(b.position)},
+    out.push_back({{"id", b.id},
+                   {"position", vec2_json(b.position)},
                    {"data_bits", number_or_null(b.data_bits)}});
   return out;
 }
 
 Json shape_json(const LapShape& shape) {
-  Json out = {{"pattern", to_string(shape.pattern)}, {"loops", shape.loops},
-              {"radius_m", number_or_null(shape.radius_m)}, {"center", vec2_json(shape.center)}};
+  Json out = {{"pattern", to_string(shape.pattern)},
+              {"loops", shape.loops},
+              {"radius_m", number_or_null(shape.radius_m)},
+              {"center", vec2_json(shape.center)}};
   if (shape.pattern == Pattern::kEight)
     out["orientation_deg"] = number_or_null(shape.orientation_deg);
   return out;

@@ -47,8 +47,8 @@ struct PlanView {
   double energy_J = 0;    // the whole mission
   double duration_s = 0;  // the flight; for a cyclical plan, one lap
   double benchmark_energy_J = 0;
-  int laps = 0;           // a cyclical plan's laps; 0 otherwise
-  Parameters params;      // the plan's "params" echo; defaults for what it lacks
+  int laps = 0;              // a cyclical plan's laps; 0 otherwise
+  Parameters params;         // the plan's "params" echo; defaults for what it lacks
   Vec2 wind = Vec2::Zero();  // velocity of the air over the sea
   // In flight order. A transit plan is one leg (its "trajectory", "schedule", "power_W");
   // a cyclical plan is its "entry" (when given) and its lap; a tour is its "legs".

@@ -14,7 +14,7 @@ Json item_json(const MissionItem& item, int sequence) {
   Json params = Json::array();
   for (double p : item.params) params.push_back(p);
   Json j = {{"type", "SimpleItem"}, {"autoContinue", true}, {"command", item.command},
-            {"doJumpId", sequence}, {"frame", item.frame}, {"params", std::move(params)}};
+            {"doJumpId", sequence}, {"frame", item.frame},  {"params", std::move(params)}};
   if (item.command == kMavCmdNavWaypoint) {
     j["AMSLAltAboveTerrain"] = nullptr;
     j["Altitude"] = item.params[6];

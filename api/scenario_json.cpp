@@ -71,8 +71,8 @@ bool NumberRange::contains(double x) const {
 std::string NumberRange::bounds() const {
   const bool has_low = low > -kInfinity, has_high = high < kInfinity;
   if (has_low && has_high)
-    return "in " + std::string(low_open ? "(" : "[") + number_text(low) + ", " +
-           number_text(high) + "]";
+    return "in " + std::string(low_open ? "(" : "[") + number_text(low) + ", " + number_text(high) +
+           "]";
   if (has_low) return (low_open ? "> " : ">= ") + number_text(low);
   if (has_high) return "<= " + number_text(high);
   return {};
@@ -449,13 +449,12 @@ void check_plan_shapes(JsonReader& r, const Field& plan, const PlanInput& p,
   const auto rows = static_cast<std::size_t>(p.schedule.tau.rows());
   const auto cols = static_cast<std::size_t>(p.schedule.tau.cols());
   if (rows != p.trajectory.a.size())
-    r.fail(schedule.at, "needs one row per slot (points - 1 = " +
-                            std::to_string(p.trajectory.a.size()) + "), got " +
-                            std::to_string(rows));
+    r.fail(schedule.at,
+           "needs one row per slot (points - 1 = " + std::to_string(p.trajectory.a.size()) +
+               "), got " + std::to_string(rows));
   else if (cols != num_buoys)
-    r.fail(schedule.at / std::size_t{0}, "needs one entry per buoy (" +
-                                             std::to_string(num_buoys) + "), got " +
-                                             std::to_string(cols));
+    r.fail(schedule.at / std::size_t{0}, "needs one entry per buoy (" + std::to_string(num_buoys) +
+                                             "), got " + std::to_string(cols));
 }
 
 }  // namespace

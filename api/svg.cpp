@@ -40,8 +40,8 @@ std::string label(double x, int decimals) {
   char buffer[64];
   std::snprintf(buffer, sizeof buffer, "%.*f", decimals, x);
   std::string s = buffer;
-  if (s[0] == '-') s = s.find_first_not_of("-0.") == std::string::npos ? s.substr(1)
-                                                                       : "\u2212" + s.substr(1);
+  if (s[0] == '-')
+    s = s.find_first_not_of("-0.") == std::string::npos ? s.substr(1) : "\u2212" + s.substr(1);
   return s;
 }
 
@@ -79,10 +79,9 @@ std::string viridis(double u) {
 }
 
 // One colour per buoy (Tableau 10), apart from viridis' blues and greens where it can be.
-constexpr std::array<const char*, 10> kBuoyColours = {"#e15759", "#f28e2b", "#b07aa1",
-                                                      "#4e79a7", "#9c755f", "#ff9da7",
-                                                      "#76b7b2", "#edc948", "#59a14f",
-                                                      "#bab0ac"};
+constexpr std::array<const char*, 10> kBuoyColours = {"#e15759", "#f28e2b", "#b07aa1", "#4e79a7",
+                                                      "#9c755f", "#ff9da7", "#76b7b2", "#edc948",
+                                                      "#59a14f", "#bab0ac"};
 
 const char* buoy_colour(std::size_t k) { return kBuoyColours[k % kBuoyColours.size()]; }
 
@@ -169,8 +168,8 @@ int decimals_for(double step) {
 using Points = std::vector<std::pair<double, double>>;
 
 void line(std::string& out, double x1, double y1, double x2, double y2, const std::string& attrs) {
-  out += "<line x1=\"" + px(x1) + "\" y1=\"" + px(y1) + "\" x2=\"" + px(x2) + "\" y2=\"" +
-         px(y2) + "\" " + attrs + "/>\n";
+  out += "<line x1=\"" + px(x1) + "\" y1=\"" + px(y1) + "\" x2=\"" + px(x2) + "\" y2=\"" + px(y2) +
+         "\" " + attrs + "/>\n";
 }
 
 void rect(std::string& out, const Box& b, const std::string& attrs) {
@@ -179,8 +178,7 @@ void rect(std::string& out, const Box& b, const std::string& attrs) {
 }
 
 void circle(std::string& out, double x, double y, double r, const std::string& attrs) {
-  out += "<circle cx=\"" + px(x) + "\" cy=\"" + px(y) + "\" r=\"" + px(r) + "\" " + attrs +
-         "/>\n";
+  out += "<circle cx=\"" + px(x) + "\" cy=\"" + px(y) + "\" r=\"" + px(r) + "\" " + attrs + "/>\n";
 }
 
 void polyline(std::string& out, const char* element, const Points& points,
@@ -345,9 +343,9 @@ std::string wind_words(const Vec2& wind) {
 // "flight 80.2 s · wind 5.0 m/s from 090° · straight-line benchmark 10.73 kJ"
 std::string subtitle(const PlanView& view) {
   const std::string duration = label(view.duration_s, 1) + " s";
-  std::string s = view.laps > 0 ? "lap " + duration + " \u00d7 " + std::to_string(view.laps) +
-                                      " laps"
-                                : "flight " + duration;
+  std::string s = view.laps > 0
+                      ? "lap " + duration + " \u00d7 " + std::to_string(view.laps) + " laps"
+                      : "flight " + duration;
   s += " \u00b7 " + wind_words(view.wind);
   if (view.benchmark_energy_J > 0)
     s += " \u00b7 straight-line benchmark " + label(view.benchmark_energy_J / 1e3, 2) + " kJ";
@@ -382,8 +380,7 @@ constexpr double kMarkSpacing = 110;  // px of track between arrowheads
 
 // Small arrowheads along the track, pointing the way it is flown. since_last (px) carries
 // the spacing on from one leg to the next.
-void draw_direction_marks(std::string& out, const Axes& a, const PlanLeg& leg,
-                          double& since_last) {
+void draw_direction_marks(std::string& out, const Axes& a, const PlanLeg& leg, double& since_last) {
   for (std::size_t n = 0; n + 1 < leg.points.size(); ++n) {
     const double x = a.x(leg.points[n + 1].x), y = a.y(leg.points[n + 1].y);
     const double dx = x - a.x(leg.points[n].x), dy = y - a.y(leg.points[n].y);
@@ -440,9 +437,9 @@ void draw_buoys(std::string& out, const Axes& a, const PlanView& view) {
     const PlanBuoy& b = view.buoys[k];
     const double x = a.x(b.position.x()), y = a.y(b.position.y());
     out += "<g><title>" + escape_xml(b.id + ": " + megabits(b.data_bits)) + "</title>\n";
-    out += "<path d=\"M" + px(x) + "," + px(y - 9) + " L" + px(x + 9) + "," + px(y) + " L" +
-           px(x) + "," + px(y + 9) + " L" + px(x - 9) + "," + px(y) + " Z\" fill=\"" +
-           buoy_colour(k) + "\" stroke=\"" + kInk + "\" stroke-width=\"1.5\"/>\n";
+    out += "<path d=\"M" + px(x) + "," + px(y - 9) + " L" + px(x + 9) + "," + px(y) + " L" + px(x) +
+           "," + px(y + 9) + " L" + px(x - 9) + "," + px(y) + " Z\" fill=\"" + buoy_colour(k) +
+           "\" stroke=\"" + kInk + "\" stroke-width=\"1.5\"/>\n";
     halo_text(out, x + 13, y - 4, b.id, "font-size=\"13\" font-weight=\"bold\"");
     halo_text(out, x + 13, y + 12, megabits(b.data_bits), "font-size=\"11\"");
     out += "</g>\n";
@@ -509,8 +506,7 @@ void draw_map(std::string& out, const Layout& layout, const PlanView& view, cons
   const Axes a = map_axes(layout.map, e);
   panel_title(out, a.box, "Ground track, coloured by airspeed (equal scale, x east, y north)");
   // The same step both ways (equal axes), and at least a few lines across the short side.
-  const double step =
-      std::min(nice_step(a.x.data.span(), 10), nice_step(a.y.data.span(), 4));
+  const double step = std::min(nice_step(a.x.data.span(), 10), nice_step(a.y.data.span(), 4));
   vertical_grid(out, a, step, true);
   horizontal_grid(out, a, step);
   out += "<defs><clipPath id=\"map-clip\">";
@@ -633,8 +629,7 @@ void draw_legend(std::string& out, double top, const std::vector<std::string>& e
   }
 }
 
-void draw_schedule(std::string& out, const Layout& layout, const PlanView& view,
-                   const Extent& e) {
+void draw_schedule(std::string& out, const Layout& layout, const PlanView& view, const Extent& e) {
   const Axes a = axes_for(layout.schedule, e.time.padded(0, 1), {0, 100});
   text(out, a.box.left, layout.legend_top - 22,
        "TDMA schedule: each slot's time given to each buoy, collected of required",
@@ -662,8 +657,10 @@ std::string render_svg(const nlohmann::json& plan) {
   out += "<svg xmlns=\"http://www.w3.org/2000/svg\" version=\"1.1\" width=\"" + px(kWidth) +
          "\" height=\"" + px(layout.height) + "\" viewBox=\"0 0 " + px(kWidth) + " " +
          px(layout.height) + "\" font-family=\"sans-serif\">\n";
-  out += "<title>" + escape_xml("buoyplan plan: " + view.status + ", " +
-                                label(view.energy_J / 1e3, 2) + " kJ") + "</title>\n";
+  out +=
+      "<title>" +
+      escape_xml("buoyplan plan: " + view.status + ", " + label(view.energy_J / 1e3, 2) + " kJ") +
+      "</title>\n";
   rect(out, {0, 0, kWidth, layout.height}, "fill=\"#ffffff\"");
   draw_title(out, view);
   draw_map(out, layout, view, e, speeds);

@@ -15,7 +15,9 @@ void read_tour(JsonReader& r, const Field& f, Scenario& s) {
 }
 
 Json echo_tour(const Scenario& s) {
-  return {{"type", "tour"}, {"start", vec2_json(s.tour.start)}, {"end", vec2_json(s.tour.end)},
+  return {{"type", "tour"},
+          {"start", vec2_json(s.tour.start)},
+          {"end", vec2_json(s.tour.end)},
           {"loiter_bits", number_or_null(s.tour.loiter_bits)},
           {"cluster_radius_m", number_or_null(s.tour.cluster_radius_m)}};
 }

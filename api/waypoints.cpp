@@ -128,8 +128,7 @@ bool WaypointOptions::IsValid(std::string* field, std::string* message) const {
 }
 
 LegWaypoints leg_waypoints(const PlanLeg& leg, const Vec2& wind, double a_max,
-                           const WaypointOptions& options,
-                           std::optional<double> speed_in_force) {
+                           const WaypointOptions& options, std::optional<double> speed_in_force) {
   LegWaypoints out;
   if (leg.points.empty()) return out;
   const std::vector<Sample> s = track_samples(leg, wind);

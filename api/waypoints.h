@@ -37,7 +37,6 @@ struct LegWaypoints {
 // (kept while it fits); nullopt makes the first segment command its own. Throws
 // InvalidInput when the leg has a point with a non-finite position or velocity.
 LegWaypoints leg_waypoints(const PlanLeg& leg, const Vec2& wind, double a_max,
-                           const WaypointOptions& options,
-                           std::optional<double> speed_in_force);
+                           const WaypointOptions& options, std::optional<double> speed_in_force);
 
 }  // namespace buoyplan::api

@@ -20,12 +20,13 @@ using Json = nlohmann::json;
 void check_stated_limits(const Scenario& s, const AdmissionLimits& limits,
                          std::vector<FieldError>& errors) {
   if (s.buoys.size() > static_cast<std::size_t>(limits.max_buoys))
-    errors.push_back({"/buoys", "", "holds " + std::to_string(s.buoys.size()) +
-                                        " buoys; this server accepts at most " +
-                                        std::to_string(limits.max_buoys)});
+    errors.push_back({"/buoys", "",
+                      "holds " + std::to_string(s.buoys.size()) +
+                          " buoys; this server accepts at most " +
+                          std::to_string(limits.max_buoys)});
   if (const std::optional<int> laps = stated_laps(s); laps && *laps > limits.max_laps)
-    errors.push_back({"/mission/laps", "", "must be <= " + std::to_string(limits.max_laps) +
-                                               " (this server's limit)"});
+    errors.push_back({"/mission/laps", "",
+                      "must be <= " + std::to_string(limits.max_laps) + " (this server's limit)"});
   if (s.solver.time_limit_s > limits.job_time_limit_s)
     errors.push_back({"/solver/time_limit_s", "",
                       "must be <= " + number_text(limits.job_time_limit_s) +
@@ -40,28 +41,31 @@ void check_demand(const Scenario& s, const AdmissionLimits& limits,
   const double slot = s.params.slot_s;
   const std::string allowed = "; this server allows at most " + std::to_string(limits.max_slots);
   if (need.slots > limits.max_slots && need.slots_field.back() == "duration_s") {
-    errors.push_back({pointer, "", "needs " + number_text(need.slots) + " slots of slot_s = " +
-                                       number_text(slot) + " s" + allowed +
-                                       " (shorten the flight or raise /params/slot_s)"});
+    errors.push_back({pointer, "",
+                      "needs " + number_text(need.slots) +
+                          " slots of slot_s = " + number_text(slot) + " s" + allowed +
+                          " (shorten the flight or raise /params/slot_s)"});
   } else if (need.slots > limits.max_slots && need.flight_s <= need.data_s) {
-    errors.push_back({pointer, "", "collecting " + number_text(need.data_bits) +
-                                       " bits takes at least " + number_text(need.flight_s) +
-                                       " s of flight (best rate " + number_text(need.best_rate) +
-                                       " bit/s), i.e. " + number_text(need.slots) + " slots of " +
-                                       number_text(slot) + " s" + allowed +
-                                       " (raise /params/slot_s)"});
+    errors.push_back({pointer, "",
+                      "collecting " + number_text(need.data_bits) + " bits takes at least " +
+                          number_text(need.flight_s) + " s of flight (best rate " +
+                          number_text(need.best_rate) + " bit/s), i.e. " + number_text(need.slots) +
+                          " slots of " + number_text(slot) + " s" + allowed +
+                          " (raise /params/slot_s)"});
   } else if (need.slots > limits.max_slots) {
-    errors.push_back({pointer, "", "one flight of this mission (a line, lap or leg) is " +
-                                       number_text(need.distance_m) + " m long: at least " +
-                                       number_text(need.flight_s) + " s at top speed, i.e. " +
-                                       number_text(need.slots) + " slots of " + number_text(slot) +
-                                       " s" + allowed + " (bring the buoys closer, or raise "
-                                       "/params/slot_s)"});
+    errors.push_back(
+        {pointer, "",
+         "one flight of this mission (a line, lap or leg) is " + number_text(need.distance_m) +
+             " m long: at least " + number_text(need.flight_s) + " s at top speed, i.e. " +
+             number_text(need.slots) + " slots of " + number_text(slot) + " s" + allowed +
+             " (bring the buoys closer, or raise "
+             "/params/slot_s)"});
   }
   if (limits.max_memory_bytes > 0 && need.memory_bytes > limits.max_memory_bytes)
-    errors.push_back({pointer, "", "needs about " + number_text(need.memory_bytes / 1048576) +
-                                       " MiB to solve; this server allows " +
-                                       number_text(limits.max_memory_bytes / 1048576) + " MiB"});
+    errors.push_back({pointer, "",
+                      "needs about " + number_text(need.memory_bytes / 1048576) +
+                          " MiB to solve; this server allows " +
+                          number_text(limits.max_memory_bytes / 1048576) + " MiB"});
 }
 
 // Deeper nesting than any valid document has: refused before parsing, since copying or
@@ -75,9 +79,12 @@ int nesting_depth(const std::string& text) {
   bool in_string = false, escaped = false;
   for (char c : text) {
     if (in_string) {
-      if (escaped) escaped = false;
-      else if (c == '\\') escaped = true;
-      else if (c == '"') in_string = false;
+      if (escaped)
+        escaped = false;
+      else if (c == '\\')
+        escaped = true;
+      else if (c == '"')
+        in_string = false;
     } else if (c == '"') {
       in_string = true;
     } else if (c == '[' || c == '{') {
@@ -119,8 +126,8 @@ AdmittedScenario admit_scenario(const Json& doc, const AdmissionLimits& limits,
     for (FieldError& e : errors) e.pointer = prefix + e.pointer;
     const std::string detail =
         std::to_string(errors.size()) + (errors.size() == 1 ? " problem" : " problems") +
-        " in the scenario; the first: " + (errors[0].pointer.empty() ? "" : errors[0].pointer + ": ") +
-        errors[0].message;
+        " in the scenario; the first: " +
+        (errors[0].pointer.empty() ? "" : errors[0].pointer + ": ") + errors[0].message;
     throw ProblemError(ProblemCode::kValidationFailed, detail, std::move(errors));
   }
 

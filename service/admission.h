@@ -25,8 +25,8 @@ struct AdmissionLimits {
 };
 
 struct AdmittedScenario {
-  std::string canonical;      // the scenario the worker gets: compact JSON, keys sorted
-  std::uint64_t hash = 0;     // fingerprint(canonical)
+  std::string canonical;   // the scenario the worker gets: compact JSON, keys sorted
+  std::uint64_t hash = 0;  // fingerprint(canonical)
   std::shared_ptr<const Scenario> scenario;  // as parsed, with this server's time limit
 };
 

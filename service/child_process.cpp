@@ -78,8 +78,8 @@ int spawn(const ChildSpec& spec, int in, int out, int err, pid_t* pid) {
   posix_spawnattr_setsigmask(&attr, &none);
   posix_spawnattr_setsigdefault(&attr, &defaults);
   posix_spawnattr_setpgroup(&attr, 0);
-  posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETSIGMASK | POSIX_SPAWN_SETSIGDEF |
-                                      POSIX_SPAWN_SETPGROUP);
+  posix_spawnattr_setflags(&attr,
+                           POSIX_SPAWN_SETSIGMASK | POSIX_SPAWN_SETSIGDEF | POSIX_SPAWN_SETPGROUP);
   std::vector<char*> argv;
   for (const std::string& a : spec.argv) argv.push_back(const_cast<char*>(a.c_str()));
   argv.push_back(nullptr);
@@ -101,8 +101,7 @@ ChildExit run_child(const ChildSpec& spec, const ChildHooks& hooks) {
     return result;
   }
   pid_t pid = -1;
-  if (const int rc = spawn(spec, in_read.get(), out_write.get(), err_write.get(), &pid);
-      rc != 0) {
+  if (const int rc = spawn(spec, in_read.get(), out_write.get(), err_write.get(), &pid); rc != 0) {
     result.spawn_error = errno_text("posix_spawn", rc);
     return result;
   }
@@ -156,8 +155,8 @@ ChildExit run_child(const ChildSpec& spec, const ChildHooks& hooks) {
       if (fds[in_index].revents & (POLLERR | POLLHUP)) {
         in_write.close();  // the child stopped reading: it will say why
       } else {
-        const ssize_t w = write(in_write.get(), spec.input.data() + written,
-                                spec.input.size() - written);
+        const ssize_t w =
+            write(in_write.get(), spec.input.data() + written, spec.input.size() - written);
         if (w > 0) written += static_cast<std::size_t>(w);
         if ((w < 0 && errno != EAGAIN && errno != EINTR) || written == spec.input.size())
           in_write.close();

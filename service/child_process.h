@@ -14,11 +14,11 @@
 namespace buoyplan::service {
 
 struct ChildSpec {
-  std::string path;               // the executable
-  std::vector<std::string> argv;  // argv[0] included
-  std::string input;              // written to stdin, which is then closed
+  std::string path;                           // the executable
+  std::vector<std::string> argv;              // argv[0] included
+  std::string input;                          // written to stdin, which is then closed
   std::size_t max_output_bytes = 256u << 20;  // more stdout is read and dropped
-  double kill_grace_s = 2;        // SIGTERM, then SIGKILL this much later
+  double kill_grace_s = 2;                    // SIGTERM, then SIGKILL this much later
 };
 
 struct ChildHooks {
@@ -31,14 +31,14 @@ struct ChildExit {
   bool spawned = false;
   std::string spawn_error;  // when !spawned
   pid_t pid = -1;
-  bool exited = false;      // exit_code is valid
+  bool exited = false;  // exit_code is valid
   int exit_code = -1;
-  bool signaled = false;    // signal is valid
+  bool signaled = false;  // signal is valid
   int signal = 0;
   bool terminated = false;  // we sent SIGTERM
   bool killed = false;      // we sent SIGKILL
   bool output_truncated = false;
-  std::string output;       // stdout
+  std::string output;  // stdout
   double wall_s = 0;
 };
 

@@ -206,9 +206,8 @@ int check_command(const std::vector<std::string>& args, const Io& io) {
 
   const auto scenario = load(args[0], args[0], io, api::parse_scenario);
   if (!scenario) return kExitBadInput;
-  const auto plan = load(args[1], args[1], io, [&](const Json& j) {
-    return api::parse_plan(j, scenario->buoys.size());
-  });
+  const auto plan = load(args[1], args[1], io,
+                         [&](const Json& j) { return api::parse_plan(j, scenario->buoys.size()); });
   if (!plan) return kExitBadInput;
   const Requirements need = requirements(*scenario, plan->laps);
   const Evaluation evaluation = evaluate(need.buoys, scenario->wind, scenario->params,

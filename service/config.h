@@ -17,39 +17,39 @@ struct Config {
   int port = 8080;  // 0 picks a free port (logged)
 
   // Capacity.
-  int workers = -1;  // solver processes at once; -1 = the number of cores; 0 = API only
-  int http_threads = 64;         // threads serving HTTP (long-polls and streams hold one each)
+  int workers = -1;       // solver processes at once; -1 = the number of cores; 0 = API only
+  int http_threads = 64;  // threads serving HTTP (long-polls and streams hold one each)
   // An idle keep-alive connection is closed after this. Longer than clients' own idle
   // timeout (Node: 5 s), or a client may reuse a connection as it closes; each idle
   // connection holds an HTTP thread, and shutdown waits up to this for idle connections.
   int keep_alive_s = 10;
-  int queue_depth = 64;          // jobs waiting for a worker; more are answered 503
-  int store_capacity = 10000;    // jobs remembered (finished ones are evicted oldest first)
-  int result_cache = 256;        // identical scenarios answered from a finished job; 0 = off
-  double result_ttl_s = 3600;    // a finished job is forgotten this long after it ended
+  int queue_depth = 64;        // jobs waiting for a worker; more are answered 503
+  int store_capacity = 10000;  // jobs remembered (finished ones are evicted oldest first)
+  int result_cache = 256;      // identical scenarios answered from a finished job; 0 = off
+  double result_ttl_s = 3600;  // a finished job is forgotten this long after it ended
 
   // Where jobs live: "memory" (this process only) or a Redis server shared by replicas and
   // workers: redis://HOST:PORT[/DB] or unix:///PATH[?db=DB].
   std::string store = "memory";
-  double lease_s = 10;           // a worker silent this long loses its job (<= 15 by default)
-  int max_attempts = 3;          // takes of one job before it fails worker_lost
+  double lease_s = 10;   // a worker silent this long loses its job (<= 15 by default)
+  int max_attempts = 3;  // takes of one job before it fails worker_lost
   std::size_t max_job_bytes = 4 << 20;  // stored scenario (413) and result (the job fails)
 
   // Limits on a request.
   std::size_t max_body_bytes = 1 << 20;
   int max_buoys = 100;
-  int max_slots = 20000;   // time slots of a flight (duration / slot_s)
-  int max_laps = 50;       // laps of a cyclical mission
+  int max_slots = 20000;          // time slots of a flight (duration / slot_s)
+  int max_laps = 50;              // laps of a cyclical mission
   double job_time_limit_s = 600;  // wall clock of one solve; the worker is then stopped
   double kill_grace_s = 2;        // SIGTERM, then SIGKILL this much later
 
   // Waiting.
-  double max_wait_s = 60;          // longest ?wait= of a long-poll
-  int max_waiters = 16;            // long-polls at once; more are answered at once
-  int max_sse_streams = 16;        // open event streams; more are answered 503
-  double sse_heartbeat_s = 15;     // a heartbeat event this often on a quiet stream
-  double sse_max_duration_s = 600; // a stream is closed after this (clients reconnect)
-  int retry_after_s = 2;           // Retry-After of 503 answers
+  double max_wait_s = 60;           // longest ?wait= of a long-poll
+  int max_waiters = 16;             // long-polls at once; more are answered at once
+  int max_sse_streams = 16;         // open event streams; more are answered 503
+  double sse_heartbeat_s = 15;      // a heartbeat event this often on a quiet stream
+  double sse_max_duration_s = 600;  // a stream is closed after this (clients reconnect)
+  int retry_after_s = 2;            // Retry-After of 503 answers
 
   // Browsers: origins allowed to call the API ("*" = any). Empty = no CORS headers.
   std::vector<std::string> cors_origins;
@@ -69,8 +69,8 @@ struct Config {
 
 struct ConfigResult {
   Config config;
-  bool help = false;   // --help was given: print config_help() and exit 0
-  std::string error;   // non-empty: a bad flag, variable or value
+  bool help = false;  // --help was given: print config_help() and exit 0
+  std::string error;  // non-empty: a bad flag, variable or value
 };
 
 // Flags of `buoyplan serve`, then BUOYPLAN_* variables read through getenv, then defaults;

@@ -14,10 +14,9 @@ namespace {
 using Json = nlohmann::json;
 
 [[noreturn]] void reject(std::vector<FieldError> errors) {
-  const std::string detail = std::to_string(errors.size()) +
-                             (errors.size() == 1 ? " problem" : " problems") +
-                             " in the request; the first: " + errors[0].pointer + ": " +
-                             errors[0].message;
+  const std::string detail =
+      std::to_string(errors.size()) + (errors.size() == 1 ? " problem" : " problems") +
+      " in the request; the first: " + errors[0].pointer + ": " + errors[0].message;
   throw ProblemError(ProblemCode::kValidationFailed, detail, std::move(errors));
 }
 
@@ -54,13 +53,12 @@ Json evaluate_request(const Json& body, const AdmissionLimits& limits) {
     } else {
       try {
         // Without a valid scenario the buoy count is unknown: shapes are checked on their own.
-        plan = api::parse_plan(p, scenario ? scenario->buoys.size()
-                                           : (p.is_object() && p.contains("schedule") &&
-                                                      p["schedule"].is_array() &&
-                                                      !p["schedule"].empty() &&
-                                                      p["schedule"][0].is_array()
-                                                  ? p["schedule"][0].size()
-                                                  : 0));
+        plan = api::parse_plan(
+            p, scenario ? scenario->buoys.size()
+                        : (p.is_object() && p.contains("schedule") && p["schedule"].is_array() &&
+                                   !p["schedule"].empty() && p["schedule"][0].is_array()
+                               ? p["schedule"][0].size()
+                               : 0));
       } catch (const api::InvalidInput& e) {
         const std::vector<FieldError> found = field_errors(e.errors, "/plan");
         errors.insert(errors.end(), found.begin(), found.end());

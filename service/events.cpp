@@ -15,8 +15,8 @@ namespace {
 using Json = nlohmann::json;
 
 std::string event(const char* name, std::uint64_t id, const Json& data) {
-  return std::string("event: ") + name + "\nid: " + std::to_string(id) + "\ndata: " +
-         data.dump(-1, ' ', false, Json::error_handler_t::replace) + "\n\n";
+  return std::string("event: ") + name + "\nid: " + std::to_string(id) +
+         "\ndata: " + data.dump(-1, ' ', false, Json::error_handler_t::replace) + "\n\n";
 }
 
 // One open stream: what it has sent so far.
@@ -31,8 +31,8 @@ struct Stream {
   std::optional<JobProgress> progress;
 
   Json job_json(const JobRecord& job) const {
-    return job_to_json(job, job.state == JobState::kQueued ? owner.jobs.queue_position(job.id)
-                                                           : std::nullopt);
+    return job_to_json(
+        job, job.state == JobState::kQueued ? owner.jobs.queue_position(job.id) : std::nullopt);
   }
 
   // The events of one snapshot, after the one remembered; true when it is the end.

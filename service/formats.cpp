@@ -37,8 +37,7 @@ std::string essence(std::string_view media_type) {
 const char* to_string(const ResultFormat& format) { return format.name(); }
 
 std::optional<ResultFormat> format_from_name(std::string_view name) {
-  if (const api::OutputFormat* format = api::find_output_format(name))
-    return ResultFormat(*format);
+  if (const api::OutputFormat* format = api::find_output_format(name)) return ResultFormat(*format);
   return std::nullopt;
 }
 

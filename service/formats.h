@@ -25,9 +25,7 @@ class ResultFormat {
   friend bool operator==(const ResultFormat& a, const ResultFormat& b) {
     return a.format_ == b.format_;
   }
-  friend bool operator==(const ResultFormat& a, std::string_view name) {
-    return name == a.name();
-  }
+  friend bool operator==(const ResultFormat& a, std::string_view name) { return name == a.name(); }
 
  private:
   const api::OutputFormat* format_;

@@ -34,14 +34,14 @@ struct JobError {
   std::string code;  // one of the kJobError* below
   std::string message;
 };
-inline constexpr const char* kJobErrorInfeasible = "infeasible";    // the plan says why
-inline constexpr const char* kJobErrorTimeLimit = "time_limit";     // the server's limit
+inline constexpr const char* kJobErrorInfeasible = "infeasible";  // the plan says why
+inline constexpr const char* kJobErrorTimeLimit = "time_limit";   // the server's limit
 inline constexpr const char* kJobErrorWorkerCrashed = "worker_crashed";
 inline constexpr const char* kJobErrorInvalidInput = "invalid_input";
 inline constexpr const char* kJobErrorInternal = "internal";
-inline constexpr const char* kJobErrorCancelled = "cancelled";      // by a client
-inline constexpr const char* kJobErrorShutdown = "shutdown";        // by the server stopping
-inline constexpr const char* kJobErrorWorkerLost = "worker_lost";   // leases ran out, max_attempts
+inline constexpr const char* kJobErrorCancelled = "cancelled";     // by a client
+inline constexpr const char* kJobErrorShutdown = "shutdown";       // by the server stopping
+inline constexpr const char* kJobErrorWorkerLost = "worker_lost";  // leases ran out, max_attempts
 inline constexpr const char* kJobErrorTooLarge = "result_too_large";  // over --max-job-bytes
 
 struct JobRecord {
@@ -57,9 +57,9 @@ struct JobRecord {
   bool cached = false;  // answered from the result of an earlier identical scenario
   int attempts = 0;     // times a worker took the job (a lost worker's job is taken again)
 
-  std::string idempotency_key;     // "" = none
-  std::uint64_t body_hash = 0;     // of the request body: an Idempotency-Key replay must match
-  std::uint64_t scenario_hash = 0; // of the canonical scenario: the result cache key
+  std::string idempotency_key;      // "" = none
+  std::uint64_t body_hash = 0;      // of the request body: an Idempotency-Key replay must match
+  std::uint64_t scenario_hash = 0;  // of the canonical scenario: the result cache key
   std::shared_ptr<const std::string> scenario;  // canonical scenario JSON, sent to the worker
 
   std::shared_ptr<const std::string> result;  // the plan document (JSON text), once there is one

@@ -44,7 +44,9 @@ Json job_to_json(const JobRecord& job, std::optional<std::size_t> queue_position
       {"plan_status", job.result ? Json(job.plan_status) : Json(nullptr)},
       {"energy_J", job.result ? finite_or_null(job.energy_J) : Json(nullptr)},
       {"links",
-       {{"self", self}, {"result", self + "/result"}, {"events", self + "/events"},
+       {{"self", self},
+        {"result", self + "/result"},
+        {"events", self + "/events"},
         {"cancel", self + "/cancel"}}},
   };
   out["queue_position"] =

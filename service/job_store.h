@@ -28,7 +28,7 @@
 namespace buoyplan::service {
 
 struct JobPage {
-  std::vector<JobRecord> jobs;      // newest first
+  std::vector<JobRecord> jobs;        // newest first
   std::optional<std::uint64_t> next;  // pass as `before` for the next page; absent = last page
 };
 
@@ -61,9 +61,9 @@ class JobStore {
   virtual std::string check_health() = 0;
 
   enum class InsertStatus {
-    kInserted,      // job is the new record (sequence and version assigned)
-    kKeyExists,     // job.idempotency_key already names a job: that job is returned
-    kFull,          // no room: every stored job is queued or running
+    kInserted,   // job is the new record (sequence and version assigned)
+    kKeyExists,  // job.idempotency_key already names a job: that job is returned
+    kFull,       // no room: every stored job is queued or running
   };
   struct InsertResult {
     InsertStatus status;

@@ -30,8 +30,11 @@ ProblemError unavailable(ProblemCode code, std::string detail, int retry_after_s
 
 JobManager::JobManager(JobStore& store, Metrics& metrics, std::size_t queue_capacity,
                        int retry_after_s, JobLimits limits)
-    : store_(store), metrics_(metrics), queue_capacity_(queue_capacity),
-      retry_after_s_(retry_after_s), limits_(limits) {
+    : store_(store),
+      metrics_(metrics),
+      queue_capacity_(queue_capacity),
+      retry_after_s_(retry_after_s),
+      limits_(limits) {
   std::random_device rd;
   id_salt_ = (static_cast<std::uint64_t>(rd()) << 32) ^ rd();
   janitor_ = std::thread([this] { janitor(); });
@@ -75,8 +78,7 @@ SubmitResult JobManager::submit(const SubmitRequest& request) {
       if (existing->body_hash != request.body_hash)
         throw ProblemError(ProblemCode::kIdempotencyKeyReused,
                            "Idempotency-Key \"" + request.idempotency_key +
-                               "\" was first used with a different body, for job " +
-                               existing->id);
+                               "\" was first used with a different body, for job " + existing->id);
       return {SubmitKind::kReplayed, *existing};
     }
   }
@@ -113,10 +115,10 @@ SubmitResult JobManager::submit(const SubmitRequest& request) {
     job.energy_J = cached->energy_J;
   } else if (store_.queue_depth() >= queue_capacity_) {
     metrics_.count_rejected("queue_full");
-    throw unavailable(ProblemCode::kQueueFull,
-                      "all " + std::to_string(queue_capacity_) +
-                          " queue slots are taken; retry later",
-                      retry_after_s_);
+    throw unavailable(
+        ProblemCode::kQueueFull,
+        "all " + std::to_string(queue_capacity_) + " queue slots are taken; retry later",
+        retry_after_s_);
   }
   JobStore::InsertResult inserted = store_.insert(job);
   if (inserted.status == JobStore::InsertStatus::kKeyExists) {  // a concurrent retry won
@@ -124,8 +126,7 @@ SubmitResult JobManager::submit(const SubmitRequest& request) {
     if (inserted.job.body_hash != request.body_hash)
       throw ProblemError(ProblemCode::kIdempotencyKeyReused,
                          "Idempotency-Key \"" + request.idempotency_key +
-                             "\" was first used with a different body, for job " +
-                             inserted.job.id);
+                             "\" was first used with a different body, for job " + inserted.job.id);
     return {SubmitKind::kReplayed, inserted.job};
   }
   if (inserted.status == JobStore::InsertStatus::kFull) {
@@ -155,8 +156,7 @@ std::vector<JobRecord> JobManager::changes(const std::string& id, std::uint64_t 
   return store_.changes(id, after_version, deadline);
 }
 
-std::optional<JobRecord> JobManager::wait(const std::string& id,
-                                          SteadyClock::time_point deadline,
+std::optional<JobRecord> JobManager::wait(const std::string& id, SteadyClock::time_point deadline,
                                           std::optional<std::uint64_t> since_version) {
   // In slices, so that close() is seen soon whatever the store's way of waiting.
   constexpr auto kSlice = std::chrono::milliseconds(250);
@@ -293,10 +293,10 @@ void JobManager::report_finished(const std::string& id, const Outcome& given) {
   Outcome outcome = given;
   if (outcome.result && outcome.result->size() > limits_.max_job_bytes) {
     outcome.state = JobState::kFailed;
-    outcome.error = JobError{kJobErrorTooLarge,
-                             "the plan has " + std::to_string(outcome.result->size()) +
-                                 " bytes; this server stores at most " +
-                                 std::to_string(limits_.max_job_bytes) + " per job"};
+    outcome.error =
+        JobError{kJobErrorTooLarge, "the plan has " + std::to_string(outcome.result->size()) +
+                                        " bytes; this server stores at most " +
+                                        std::to_string(limits_.max_job_bytes) + " per job"};
     outcome.result.reset();
   }
   bool written = false;
@@ -326,7 +326,8 @@ void JobManager::report_finished(const std::string& id, const Outcome& given) {
   idle_cv_.notify_all();
   metrics_.count_finished(outcome.state, outcome.solve_seconds, true);
   if (!written) {
-    log::warn("job_end_discarded", {{"job_id", id}, {"state", to_string(outcome.state)},
+    log::warn("job_end_discarded", {{"job_id", id},
+                                    {"state", to_string(outcome.state)},
                                     {"reason", "the job had already ended"}});
   } else if (job) {
     if (job->state == JobState::kSucceeded && job->result) store_.remember_result(*job);

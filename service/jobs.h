@@ -31,16 +31,16 @@ using SteadyClock = std::chrono::steady_clock;
 
 // The queue's leases and the per-job size cap.
 struct JobLimits {
-  double lease_s = 10;           // a worker silent this long loses its job to another
-  int max_attempts = 3;          // takes of one job; then it fails worker_lost
+  double lease_s = 10;                  // a worker silent this long loses its job to another
+  int max_attempts = 3;                 // takes of one job; then it fails worker_lost
   std::size_t max_job_bytes = 4 << 20;  // scenario (413 at submit) and result (job fails)
 };
 
 struct SubmitRequest {
-  std::string scenario;              // canonical scenario JSON, as the worker gets it
-  std::uint64_t scenario_hash = 0;   // fingerprint(scenario)
-  std::string idempotency_key;       // "" = none
-  std::uint64_t body_hash = 0;       // fingerprint of the request body
+  std::string scenario;             // canonical scenario JSON, as the worker gets it
+  std::uint64_t scenario_hash = 0;  // fingerprint(scenario)
+  std::string idempotency_key;      // "" = none
+  std::uint64_t body_hash = 0;      // fingerprint of the request body
 };
 
 enum class SubmitKind {
@@ -119,13 +119,13 @@ class JobManager {
   void release(const std::string& id);
 
   // --- lifecycle ---
-  void stop_accepting();                      // submit answers shutting-down from now on
+  void stop_accepting();  // submit answers shutting-down from now on
   // Every queued job ends cancelled; not with a shared store (other workers run them).
   void cancel_queued(const JobError& why);
-  void stop_running(StopReason why);          // every running job's worker is told to stop
+  void stop_running(StopReason why);  // every running job's worker is told to stop
   // Blocks until no job runs or the deadline passes; true when none runs.
   bool wait_idle(SteadyClock::time_point deadline);
-  void close();                               // take() and wait() return at once from now on
+  void close();  // take() and wait() return at once from now on
 
   bool accepting() const;
   bool closed() const;
@@ -163,9 +163,9 @@ class JobManager {
   const int retry_after_s_;
   const JobLimits limits_;
 
-  mutable std::mutex mutex_;  // before the store's mutex, never after
-  std::mutex submit_mutex_;   // a memory store's queue limit is exact
-  std::condition_variable idle_cv_;     // shutdown: a running job ended
+  mutable std::mutex mutex_;         // before the store's mutex, never after
+  std::mutex submit_mutex_;          // a memory store's queue limit is exact
+  std::condition_variable idle_cv_;  // shutdown: a running job ended
   std::map<std::string, Running> running_;
   bool accepting_ = true;
   bool closed_ = false;

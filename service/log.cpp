@@ -15,8 +15,8 @@ std::atomic<LogFormat> g_format{LogFormat::kPlain};
 
 std::shared_ptr<spdlog::logger> logger() {
   static const std::shared_ptr<spdlog::logger> instance = [] {
-    auto l = std::make_shared<spdlog::logger>(
-        "buoyplan", std::make_shared<spdlog::sinks::stderr_sink_mt>());
+    auto l = std::make_shared<spdlog::logger>("buoyplan",
+                                              std::make_shared<spdlog::sinks::stderr_sink_mt>());
     l->set_pattern("%v");  // the line is composed here, time included
     l->flush_on(spdlog::level::trace);
     return l;
@@ -84,7 +84,8 @@ void event(Level level, const char* name, const nlohmann::json& fields) {
     line = j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
   } else {
     line = ts + " " + level_name(level) + " " + name;
-    for (const auto& item : fields.items()) line += " " + item.key() + "=" + plain_value(item.value());
+    for (const auto& item : fields.items())
+      line += " " + item.key() + "=" + plain_value(item.value());
   }
   l->log(to_spdlog(level), "{}", line);
 }

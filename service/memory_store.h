@@ -48,7 +48,7 @@ class MemoryStore final : public JobStore {
   void close() override;
 
  private:
-  bool evict_one_finished();            // the oldest finished job; false when there is none
+  bool evict_one_finished();  // the oldest finished job; false when there is none
   void erase_locked(const std::string& id);
 
   const std::size_t capacity_;
@@ -62,8 +62,8 @@ class MemoryStore final : public JobStore {
   std::deque<std::string> queue_;
   std::uint64_t next_sequence_ = 1;
   std::unordered_map<std::string, JobRecord> jobs_;
-  std::map<std::uint64_t, std::string> by_sequence_;          // oldest first
-  std::unordered_map<std::string, std::string> by_key_;       // Idempotency-Key -> id
+  std::map<std::uint64_t, std::string> by_sequence_;     // oldest first
+  std::unordered_map<std::string, std::string> by_key_;  // Idempotency-Key -> id
   // Result cache, least recently remembered first.
   std::list<std::pair<std::uint64_t, std::string>> cache_order_;
   std::unordered_map<std::uint64_t, std::list<std::pair<std::uint64_t, std::string>>::iterator>

@@ -77,8 +77,7 @@ std::string Metrics::render(const Gauges& g) const {
   std::lock_guard<std::mutex> lock(mutex_);
   header(out, "buoyplan_jobs_submitted_total", "counter", "Jobs accepted.");
   out << "buoyplan_jobs_submitted_total " << submitted_ << "\n";
-  header(out, "buoyplan_jobs_cache_hits_total", "counter",
-         "Jobs answered from the result cache.");
+  header(out, "buoyplan_jobs_cache_hits_total", "counter", "Jobs answered from the result cache.");
   out << "buoyplan_jobs_cache_hits_total " << cache_hits_ << "\n";
   header(out, "buoyplan_jobs_finished_total", "counter", "Jobs that reached a terminal state.");
   for (JobState s : kAllJobStates) {
@@ -94,16 +93,16 @@ std::string Metrics::render(const Gauges& g) const {
   header(out, "buoyplan_solve_duration_seconds", "histogram",
          "Wall-clock seconds of worker processes, from start to exit.");
   for (std::size_t i = 0; i < kSolveBuckets.size(); ++i)
-    out << "buoyplan_solve_duration_seconds_bucket{le=\"" << number_text(kSolveBuckets[i])
-        << "\"} " << solve_buckets_[i] << "\n";
+    out << "buoyplan_solve_duration_seconds_bucket{le=\"" << number_text(kSolveBuckets[i]) << "\"} "
+        << solve_buckets_[i] << "\n";
   out << "buoyplan_solve_duration_seconds_bucket{le=\"+Inf\"} " << solve_count_ << "\n";
   out << "buoyplan_solve_duration_seconds_sum " << solve_sum_ << "\n";
   out << "buoyplan_solve_duration_seconds_count " << solve_count_ << "\n";
 
   header(out, "buoyplan_http_requests_total", "counter", "HTTP requests by route and status.");
   for (const auto& [key, n] : requests_)
-    out << "buoyplan_http_requests_total{route=\"" << label(key.first) << "\",code=\""
-        << key.second << "\"} " << n << "\n";
+    out << "buoyplan_http_requests_total{route=\"" << label(key.first) << "\",code=\"" << key.second
+        << "\"} " << n << "\n";
   return out.str();
 }
 

@@ -29,7 +29,7 @@ struct Gauges {
 class Metrics {
  public:
   // Upper bounds (seconds) of the solve-duration histogram buckets; +Inf is implied.
-  static constexpr std::array<double, 12> kSolveBuckets = {0.1, 0.25, 0.5, 1,  2.5, 5,
+  static constexpr std::array<double, 12> kSolveBuckets = {0.1, 0.25, 0.5, 1,   2.5, 5,
                                                            10,  30,   60,  120, 300, 600};
 
   void count_request(const std::string& route, int status);

@@ -15,7 +15,8 @@ asm(".section .rodata\n"
     ".globl buoyplan_openapi_end\n"
     ".hidden buoyplan_openapi_end\n"
     "buoyplan_openapi_begin:\n"
-    ".incbin \"" BUOYPLAN_SOURCE_DIR "/openapi.yaml\"\n"
+    ".incbin \"" BUOYPLAN_SOURCE_DIR
+    "/openapi.yaml\"\n"
     "buoyplan_openapi_end:\n"
     ".byte 0\n"
     ".previous\n");

@@ -16,26 +16,26 @@ namespace buoyplan::service {
 
 // The fixed list. openapi.yaml (components/schemas/Problem) lists the same slugs.
 enum class ProblemCode {
-  kMalformedJson,           // 400 the body is not JSON
-  kInvalidParameter,        // 400 a query parameter or header is bad
-  kNotFound,                // 404 no such job, or no such route
-  kMethodNotAllowed,        // 405 the route exists, the method does not
-  kNotAcceptable,           // 406 no representation of the result matches Accept / format
-  kJobNotFinished,          // 409 the job has no result yet
-  kNoResult,                // 409 the job ended without a plan
-  kJobFinished,             // 409 cancel of a job that has already ended
-  kJobActive,               // 409 delete of a job that is still queued or running
-  kLengthRequired,          // 411 a body without Content-Length
-  kPayloadTooLarge,         // 413 a body over the configured limit
-  kUnsupportedMediaType,    // 415 a body that is not application/json (or is compressed)
-  kValidationFailed,        // 422 the document is JSON but wrong: errors lists every field
-  kIdempotencyKeyReused,    // 422 an Idempotency-Key sent again with a different body
-  kFormatNeedsInput,        // 422 the format needs input the scenario lacks (GeoJSON: /origin)
-  kQueueFull,               // 503 (Retry-After) every queue slot is taken
-  kShuttingDown,            // 503 (Retry-After) the server is stopping
-  kTooManyStreams,          // 503 (Retry-After) every event stream slot is taken
-  kStoreUnavailable,        // 503 (Retry-After) the shared job store cannot be reached
-  kInternal,                // 500 a bug
+  kMalformedJson,         // 400 the body is not JSON
+  kInvalidParameter,      // 400 a query parameter or header is bad
+  kNotFound,              // 404 no such job, or no such route
+  kMethodNotAllowed,      // 405 the route exists, the method does not
+  kNotAcceptable,         // 406 no representation of the result matches Accept / format
+  kJobNotFinished,        // 409 the job has no result yet
+  kNoResult,              // 409 the job ended without a plan
+  kJobFinished,           // 409 cancel of a job that has already ended
+  kJobActive,             // 409 delete of a job that is still queued or running
+  kLengthRequired,        // 411 a body without Content-Length
+  kPayloadTooLarge,       // 413 a body over the configured limit
+  kUnsupportedMediaType,  // 415 a body that is not application/json (or is compressed)
+  kValidationFailed,      // 422 the document is JSON but wrong: errors lists every field
+  kIdempotencyKeyReused,  // 422 an Idempotency-Key sent again with a different body
+  kFormatNeedsInput,      // 422 the format needs input the scenario lacks (GeoJSON: /origin)
+  kQueueFull,             // 503 (Retry-After) every queue slot is taken
+  kShuttingDown,          // 503 (Retry-After) the server is stopping
+  kTooManyStreams,        // 503 (Retry-After) every event stream slot is taken
+  kStoreUnavailable,      // 503 (Retry-After) the shared job store cannot be reached
+  kInternal,              // 500 a bug
 };
 
 struct ProblemInfo {

@@ -21,9 +21,9 @@ using Millis = std::chrono::milliseconds;
 using SteadyClock = std::chrono::steady_clock;
 
 constexpr const char* kGroup = "workers";
-constexpr int kUpdateRetries = 100;         // WATCH conflicts before giving up
-constexpr long long kEventsKept = 2000;     // snapshots per job stream (progress included)
-constexpr Millis kBlockSlice{1000};         // longest single blocking read
+constexpr int kUpdateRetries = 100;      // WATCH conflicts before giving up
+constexpr long long kEventsKept = 2000;  // snapshots per job stream (progress included)
+constexpr Millis kBlockSlice{1000};      // longest single blocking read
 
 std::string job_key(const std::string& id) { return "bp:job:" + id; }
 std::string events_key(const std::string& id) { return "bp:ev:" + id; }
@@ -55,8 +55,7 @@ Reply copy_reply(const redisReply* r) {
 }
 
 timeval to_timeval(Millis m) {
-  return {static_cast<time_t>(m.count() / 1000),
-          static_cast<suseconds_t>(m.count() % 1000 * 1000)};
+  return {static_cast<time_t>(m.count() / 1000), static_cast<suseconds_t>(m.count() % 1000 * 1000)};
 }
 
 std::int64_t to_ms(WallClock::time_point t) {
@@ -145,12 +144,12 @@ std::string record_to_meta(const JobRecord& j) {
               {"plan_status", j.plan_status},
               {"energy_J", j.energy_J ? Json(*j.energy_J) : Json(nullptr)}};
   if (j.progress) {
-    out["progress"] = {{"phase", j.progress->phase},
-                       {"iteration", j.progress->iteration},
-                       {"best_energy_J", j.progress->best_energy_J
-                                             ? Json(*j.progress->best_energy_J)
-                                             : Json(nullptr)},
-                       {"elapsed_s", j.progress->elapsed_s}};
+    out["progress"] = {
+        {"phase", j.progress->phase},
+        {"iteration", j.progress->iteration},
+        {"best_energy_J",
+         j.progress->best_energy_J ? Json(*j.progress->best_energy_J) : Json(nullptr)},
+        {"elapsed_s", j.progress->elapsed_s}};
   }
   if (j.error) out["error"] = {{"code", j.error->code}, {"message", j.error->message}};
   return out.dump(-1, ' ', false, Json::error_handler_t::replace);
@@ -386,8 +385,7 @@ std::string entry_field(const Reply& entry, const std::string& field) {
 // --- the store --------------------------------------------------------------------------
 
 RedisStore::RedisStore(RedisOptions options)
-    : options_(std::move(options)), consumer_(consumer_name()),
-      pool_(std::make_unique<Pool>()) {
+    : options_(std::move(options)), consumer_(consumer_name()), pool_(std::make_unique<Pool>()) {
   pool_->endpoint = parse_url(options_.url);
   pool_->timeout = options_.timeout;
 }
@@ -509,8 +507,8 @@ JobPage RedisStore::list(std::size_t limit, std::optional<std::uint64_t> before,
   // more are read in their place.
   for (;;) {
     const std::size_t want = limit + 1 - page.jobs.size();
-    const Reply ids = c.run({"ZREVRANGEBYSCORE", index, from, "-inf", "WITHSCORES", "LIMIT",
-                             "0", std::to_string(want)});
+    const Reply ids = c.run({"ZREVRANGEBYSCORE", index, from, "-inf", "WITHSCORES", "LIMIT", "0",
+                             std::to_string(want)});
     std::vector<Args> reads;
     for (std::size_t i = 0; i < ids.elements.size(); i += 2)
       reads.push_back({"HMGET", job_key(ids[i].str), "meta"});
@@ -558,8 +556,8 @@ std::optional<JobRecord> RedisStore::find_result(std::uint64_t scenario_hash,
 
 std::vector<std::string> RedisStore::expire(WallClock::time_point now) {
   Connection c(*pool_);
-  const Reply due = c.run({"ZRANGEBYSCORE", kFinished, "-inf", std::to_string(to_ms(now)),
-                           "LIMIT", "0", "500"});
+  const Reply due =
+      c.run({"ZRANGEBYSCORE", kFinished, "-inf", std::to_string(to_ms(now)), "LIMIT", "0", "500"});
   std::vector<std::string> expired;
   for (const Reply& id : due.elements) {
     // The keys may have expired already (PEXPIRE): then only the indexes are left.
@@ -590,11 +588,11 @@ std::vector<JobRecord> RedisStore::changes(const std::string& id, std::uint64_t 
   std::vector<JobRecord> out;
   while (out.empty() && !closed_) {
     const auto left = std::chrono::duration_cast<Millis>(deadline - SteadyClock::now());
-    const std::vector<Reply> replies = c.pipeline(
-        {{"EXISTS", job_key(id)},
-         {"XREAD", "COUNT", "500", "BLOCK", std::to_string(std::clamp(left, Millis(1),
-                                                                      kBlockSlice).count()),
-          "STREAMS", events_key(id), "0-" + std::to_string(after_version)}});
+    const std::vector<Reply> replies =
+        c.pipeline({{"EXISTS", job_key(id)},
+                    {"XREAD", "COUNT", "500", "BLOCK",
+                     std::to_string(std::clamp(left, Millis(1), kBlockSlice).count()), "STREAMS",
+                     events_key(id), "0-" + std::to_string(after_version)}});
     if (replies[0].integer == 0) break;  // deleted or expired
     if (!replies[1].nil())
       for (const Reply& entry : replies[1][0][1].elements)

@@ -72,11 +72,13 @@ std::string render_usage() {
     if (format.needs_origin)
       needing_origin += (needing_origin.empty() ? "" : ", ") + std::string(format.name);
   }
-  return "  buoyplan render PLAN.json [--format " + names + "] [-o FILE]\n"
+  return "  buoyplan render PLAN.json [--format " + names +
+         "] [-o FILE]\n"
          "                  [--tolerance-m M] [--speed-step-mps V]\n"
          "      Draws or converts a plan with the service's renderers (default: " +
-         kDefaultFormat + ").\n      Formats that need the scenario's origin {lat, lon}: " +
-         needing_origin + ".\n      Waypoint formats keep the track within M metres "
+         kDefaultFormat +
+         ").\n      Formats that need the scenario's origin {lat, lon}: " + needing_origin +
+         ".\n      Waypoint formats keep the track within M metres "
          "(default 5) and command a new\n      airspeed where the plan's departs by more than "
          "V m/s (default 1); stderr reports them.\n";
 }

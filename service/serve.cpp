@@ -52,8 +52,9 @@ void shut_down(const Config& config, JobManager& jobs, WorkerPool& pool, int sig
                                  {"queued", jobs.queue_depth()}});
   jobs.stop_accepting();
   jobs.cancel_queued({kJobErrorShutdown, "cancelled: the server shut down before the job started"});
-  const auto deadline = SteadyClock::now() + std::chrono::duration_cast<SteadyClock::duration>(
-                                                 std::chrono::duration<double>(config.shutdown_grace_s));
+  const auto deadline =
+      SteadyClock::now() + std::chrono::duration_cast<SteadyClock::duration>(
+                               std::chrono::duration<double>(config.shutdown_grace_s));
   while (jobs.running() > 0 && SteadyClock::now() < deadline) {
     if (const int again = wait_for_signal(std::chrono::milliseconds(50))) {
       log::warn("shutdown_hurried", {{"signal", again}});

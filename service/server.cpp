@@ -65,7 +65,8 @@ const Route* find_route(const std::string& path, std::string* job_id = nullptr) 
     return nullptr;
   }
   if (parts[0] != "v1") return nullptr;
-  if (parts.size() == 2) return parts[1] == "jobs" ? &kJobs : parts[1] == "evaluate" ? &kEvaluate : nullptr;
+  if (parts.size() == 2)
+    return parts[1] == "jobs" ? &kJobs : parts[1] == "evaluate" ? &kEvaluate : nullptr;
   if (parts[1] != "jobs" || parts.size() > 4) return nullptr;
   if (job_id) *job_id = std::string(parts[2]);
   if (parts.size() == 3) return &kJob;
@@ -123,8 +124,8 @@ std::string media_type_of(const std::string& content_type) {
 }
 bool is_json_media_type(const std::string& content_type) {
   const std::string t = media_type_of(content_type);
-  return t == "application/json" ||
-         (t.rfind("application/", 0) == 0 && t.size() > 5 && t.compare(t.size() - 5, 5, "+json") == 0);
+  return t == "application/json" || (t.rfind("application/", 0) == 0 && t.size() > 5 &&
+                                     t.compare(t.size() - 5, 5, "+json") == 0);
 }
 
 void send_json(Response& res, int status, const Json& body) {
@@ -135,15 +136,15 @@ void send_json(Response& res, int status, const Json& body) {
 void send_problem(Response& res, const ProblemError& problem, const std::string& path) {
   const ProblemInfo& info = problem_info(problem.code);
   res.status = info.status;
-  if (problem.retry_after_s > 0) res.set_header("Retry-After", std::to_string(problem.retry_after_s));
+  if (problem.retry_after_s > 0)
+    res.set_header("Retry-After", std::to_string(problem.retry_after_s));
   res.set_content(problem_json(problem, path, tl_request.id)
                       .dump(-1, ' ', false, Json::error_handler_t::replace),
                   "application/problem+json");
 }
 
 ProblemError bad_parameter(const std::string& name, const std::string& message) {
-  return ProblemError(ProblemCode::kInvalidParameter, name + " " + message,
-                      {{"", name, message}});
+  return ProblemError(ProblemCode::kInvalidParameter, name + " " + message, {{"", name, message}});
 }
 
 // ?wait=S: seconds, a number >= 0.
@@ -202,7 +203,9 @@ struct HttpServer::Impl {
 
   void configure() {
     const int threads = config.http_threads;
-    server.new_task_queue = [threads] { return new httplib::ThreadPool(static_cast<size_t>(threads)); };
+    server.new_task_queue = [threads] {
+      return new httplib::ThreadPool(static_cast<size_t>(threads));
+    };
     server.set_payload_max_length(config.max_body_bytes);
     server.set_read_timeout(10, 0);
     server.set_write_timeout(10, 0);
@@ -259,8 +262,8 @@ struct HttpServer::Impl {
                        route->methods.end()) {
         res.set_header("Allow", allow_header(*route));
         throw ProblemError(ProblemCode::kMethodNotAllowed,
-                           req.method + " is not allowed on " + route->name + "; allowed: " +
-                               allow_header(*route));
+                           req.method + " is not allowed on " + route->name +
+                               "; allowed: " + allow_header(*route));
       }
       check_body_framing(req);
       // A POST with neither Content-Length nor Transfer-Encoding has no body (RFC 9112
@@ -301,9 +304,9 @@ struct HttpServer::Impl {
     if (length.empty() || *end != '\0')
       throw ProblemError(ProblemCode::kLengthRequired, "Content-Length must be a number");
     if (n > config.max_body_bytes)
-      throw ProblemError(ProblemCode::kPayloadTooLarge,
-                         "the body has " + length + " bytes; this server accepts at most " +
-                             std::to_string(config.max_body_bytes));
+      throw ProblemError(ProblemCode::kPayloadTooLarge, "the body has " + length +
+                                                            " bytes; this server accepts at most " +
+                                                            std::to_string(config.max_body_bytes));
     if (n == 0 && !takes_body(req)) return;
     const std::string encoding = req.get_header_value("Content-Encoding");
     if (!encoding.empty() && encoding != "identity")
@@ -337,16 +340,28 @@ struct HttpServer::Impl {
     ProblemCode code = ProblemCode::kInternal;
     std::string detail;
     switch (res.status) {
-      case 404: code = ProblemCode::kNotFound; detail = "no route " + req.path; break;
-      case 400: code = ProblemCode::kMalformedJson; detail = "the request could not be read"; break;
-      case 413: code = ProblemCode::kPayloadTooLarge; detail = "the body is too large"; break;
+      case 404:
+        code = ProblemCode::kNotFound;
+        detail = "no route " + req.path;
+        break;
+      case 400:
+        code = ProblemCode::kMalformedJson;
+        detail = "the request could not be read";
+        break;
+      case 413:
+        code = ProblemCode::kPayloadTooLarge;
+        detail = "the body is too large";
+        break;
       case 405: code = ProblemCode::kMethodNotAllowed; break;
       default: break;
     }
     if (code == ProblemCode::kInternal && res.status != 500) {
       // A status httplib chose that the table lacks: keep it, say what it is.
-      res.set_content(Json{{"type", "about:blank"}, {"title", "HTTP error"}, {"status", res.status},
-                           {"request_id", tl_request.id}}.dump(),
+      res.set_content(Json{{"type", "about:blank"},
+                           {"title", "HTTP error"},
+                           {"status", res.status},
+                           {"request_id", tl_request.id}}
+                          .dump(),
                       "application/problem+json");
       return httplib::Server::HandlerResponse::Handled;
     }
@@ -363,7 +378,9 @@ struct HttpServer::Impl {
       fields["request_id"] = tl_request.id;
       fields["ms"] = std::round(std::chrono::duration<double, std::milli>(
                                     std::chrono::steady_clock::now() - tl_request.start)
-                                    .count() * 1000) / 1000;
+                                    .count() *
+                                1000) /
+                     1000;
     }
     tl_request.armed = false;
     log::info("request", fields);
@@ -405,11 +422,14 @@ struct HttpServer::Impl {
                }));
     server.Post(job + "/cancel", handle([this](const Request& q, Response& r) { cancel(q, r); }));
     server.Post("/v1/evaluate", handle([this](const Request& q, Response& r) { evaluate(q, r); }));
-    server.Get("/healthz", [](const Request&, Response& r) { send_json(r, 200, {{"status", "ok"}}); });
+    server.Get("/healthz", [](const Request&, Response& r) {
+      send_json(r, 200, {{"status", "ok"}});
+    });
     server.Get("/readyz", handle([this](const Request& q, Response& r) { ready(q, r); }));
     server.Get("/metrics", handle([this](const Request&, Response& r) {
-      r.set_content(metrics.render(gauges()), "text/plain; version=0.0.4; charset=utf-8");
-    }));
+                 r.set_content(metrics.render(gauges()),
+                               "text/plain; version=0.0.4; charset=utf-8");
+               }));
     server.Get("/openapi.yaml", [](const Request&, Response& r) {
       const std::string_view spec = openapi_yaml();
       r.set_content(spec.data(), spec.size(), "application/yaml");
@@ -417,8 +437,8 @@ struct HttpServer::Impl {
   }
 
   Json job_json(const JobRecord& job) const {
-    return job_to_json(job, job.state == JobState::kQueued ? jobs.queue_position(job.id)
-                                                           : std::nullopt);
+    return job_to_json(job,
+                       job.state == JobState::kQueued ? jobs.queue_position(job.id) : std::nullopt);
   }
 
   // The job with its result text (with_texts), or as its status only.
@@ -431,7 +451,8 @@ struct HttpServer::Impl {
   // POST /v1/jobs
   void submit(const Request& req, Response& res) {
     std::string key = req.get_header_value("Idempotency-Key");
-    if (key.size() >= 2 && key.front() == '"' && key.back() == '"') key = key.substr(1, key.size() - 2);
+    if (key.size() >= 2 && key.front() == '"' && key.back() == '"')
+      key = key.substr(1, key.size() - 2);
     if (req.has_header("Idempotency-Key")) {
       bool good = !key.empty() && key.size() <= 255;
       for (char c : key) good = good && c > ' ' && c < 127;
@@ -460,7 +481,8 @@ struct HttpServer::Impl {
       char* end = nullptr;
       const long n = std::strtol(text.c_str(), &end, 10);
       if (text.empty() || *end != '\0' || n < 1 || n > static_cast<long>(kMaxPageSize))
-        throw bad_parameter("limit", "must be an integer in [1, " + std::to_string(kMaxPageSize) + "]");
+        throw bad_parameter("limit",
+                            "must be an integer in [1, " + std::to_string(kMaxPageSize) + "]");
       limit = static_cast<std::size_t>(n);
     }
     std::optional<std::uint64_t> before;
@@ -499,8 +521,9 @@ struct HttpServer::Impl {
       } slot{waiters};
       if (++waiters <= config.max_waiters) {
         const double seconds = std::min(*wait, config.max_wait_s);
-        const auto deadline = SteadyClock::now() + std::chrono::duration_cast<SteadyClock::duration>(
-                                                       std::chrono::duration<double>(seconds));
+        const auto deadline =
+            SteadyClock::now() + std::chrono::duration_cast<SteadyClock::duration>(
+                                     std::chrono::duration<double>(seconds));
         const std::optional<JobRecord> waited = jobs.wait(id, deadline);
         if (!waited) throw ProblemError(ProblemCode::kNotFound, "job " + id + " was deleted");
         job = *waited;
@@ -547,8 +570,8 @@ struct HttpServer::Impl {
     if (rendered.waypoints) set_waypoint_headers(res, *rendered.waypoints);
     res.set_header("Vary", "Accept");
     if (!format->is_plan_document())
-      res.set_header("Content-Disposition", "inline; filename=\"" + job.id + "." +
-                                                format->format().extension + "\"");
+      res.set_header("Content-Disposition",
+                     "inline; filename=\"" + job.id + "." + format->format().extension + "\"");
     res.status = 200;
     res.set_content(rendered.body, rendered.media_type.c_str());
   }
@@ -607,9 +630,8 @@ HttpServer::~HttpServer() = default;
 
 int HttpServer::bind() {
   if (impl_->config.port == 0) return impl_->server.bind_to_any_port(impl_->config.host);
-  return impl_->server.bind_to_port(impl_->config.host, impl_->config.port)
-             ? impl_->config.port
-             : -1;
+  return impl_->server.bind_to_port(impl_->config.host, impl_->config.port) ? impl_->config.port
+                                                                            : -1;
 }
 
 bool HttpServer::run() { return impl_->server.listen_after_bind(); }

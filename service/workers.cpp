@@ -177,8 +177,8 @@ void WorkerPool::finish(const std::string& id, const Outcome& outcome) {
       jobs_.report_finished(id, outcome);
       return;
     } catch (const StoreUnavailable& e) {
-      if (attempt % 10 == 0) log::warn("job_end_waiting_for_store", {{"job_id", id},
-                                                                     {"reason", e.what()}});
+      if (attempt % 10 == 0)
+        log::warn("job_end_waiting_for_store", {{"job_id", id}, {"reason", e.what()}});
       if (jobs_.closed()) return;
       std::this_thread::sleep_for(std::chrono::milliseconds(500));
     }

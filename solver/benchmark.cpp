@@ -52,7 +52,9 @@ BenchmarkResult benchmark(const Scenario& s, BenchmarkLine* line) {
   }
   auto [lo, hi] = straight_line_ground_speeds(s);
   if (s.mission.duration_s) lo = hi = d.norm() / *s.mission.duration_s;
-  auto make = [&](double speed) { return straight_line(s.mission.start, s.mission.end, s.wind, speed, s.params.slot_s); };
+  auto make = [&](double speed) {
+    return straight_line(s.mission.start, s.mission.end, s.wind, speed, s.params.slot_s);
+  };
   const double v_min = min_airspeed(s.params, s.wind);
   const Vec2 air_at_lo = lo * d.normalized() - s.wind;
   if (lo > hi || air_at_lo.norm() > s.params.v_max + 1e-9 || air_at_lo.norm() < v_min - 1e-9) {
@@ -92,15 +94,16 @@ BenchmarkResult benchmark(const Scenario& s, BenchmarkLine* line) {
       const double v = lo + (feasible_hi - lo) * i / samples;
       if (line_energy(s, v) < line_energy(s, best)) best = v;
     }
-    const auto [a, b] = golden_section([&](double v) { return line_energy(s, v); },
-                                       std::max(lo, best - (feasible_hi - lo) / samples),
-                                       std::min(feasible_hi, best + (feasible_hi - lo) / samples),
-                                       60, 1e-9);
+    const auto [a, b] =
+        golden_section([&](double v) { return line_energy(s, v); },
+                       std::max(lo, best - (feasible_hi - lo) / samples),
+                       std::min(feasible_hi, best + (feasible_hi - lo) / samples), 60, 1e-9);
     best = 0.5 * (a + b);
   }
   const Trajectory t = make(best);
   ScheduleResult sched = schedule_line(s, t);
-  const Evaluation e = evaluate(s.buoys, s.wind, s.params, boundary_of(s.mission), t, sched.schedule);
+  const Evaluation e =
+      evaluate(s.buoys, s.wind, s.params, boundary_of(s.mission), t, sched.schedule);
   r.feasible = slowest.feasible && sched.feasible;
   r.energy_J = e.energy_J;
   r.ground_speed_mps = best;

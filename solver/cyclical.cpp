@@ -71,7 +71,8 @@ RefinedLap refine_lap(const Scenario& sc, const PatternCandidate& start, int lap
     const Termination ended = r.lap.summary.termination;
     r.lap.trajectory = start.lap;
     r.lap.schedule = start.schedule;
-    r.lap.evaluation = evaluate(flight.buoys, sc.wind, sc.params, flight.boundary, start.lap, start.schedule);
+    r.lap.evaluation =
+        evaluate(flight.buoys, sc.wind, sc.params, flight.boundary, start.lap, start.schedule);
     r.lap.summary.termination = ended;
     r.lap.summary.message = "refinement found nothing better than the initial pattern";
   }
@@ -161,7 +162,9 @@ using InitialLaps = std::map<Pattern, std::vector<std::pair<int, PatternCandidat
 class CyclicalSearch {
  public:
   CyclicalSearch(const Scenario& sc, const IterationCallback& progress)
-      : sc_(sc), progress_(progress), limits_(limits_for(sc.solver, progress)),
+      : sc_(sc),
+        progress_(progress),
+        limits_(limits_for(sc.solver, progress)),
         laps_(sc.cyclical.laps ? std::vector<int>{*sc.cyclical.laps} : laps_to_try(sc.buoys)) {
     plan_.params = sc.params;
     plan_.summary.method = sc.solver.method;
@@ -241,8 +244,8 @@ class CyclicalSearch {
     if (stopped_)
       plan_.message = *stopped_ == Termination::kCancelled ? "cancelled; the best lap so far"
                                                            : "time limit; the best lap so far";
-    result_.entry = entry_leg(sc_, plan_.trajectory,
-                              std::max(1e-3, sc_.solver.time_limit_s - elapsed_s()));
+    result_.entry =
+        entry_leg(sc_, plan_.trajectory, std::max(1e-3, sc_.solver.time_limit_s - elapsed_s()));
     plan_.cyclical = result_;
     plan_.summary.wall_s = elapsed_s();
     return std::move(plan_);

@@ -125,18 +125,23 @@ Evaluation evaluate_legs(const std::vector<Buoy>& buoys, const std::vector<Leg>&
     total.violations += flown;
   }
   raise_throughput(buoys, total.collected_bits, total.violations);
-  total.feasible = total.feasible &&
-                   total.violations.throughput_relative <= tolerances.throughput_relative;
+  total.feasible =
+      total.feasible && total.violations.throughput_relative <= tolerances.throughput_relative;
   return total;
 }
 
 double worst_scaled_violation(const Violations& v, const Tolerances& tol) {
   const double scaled[] = {
-      v.position_dynamics_m / tol.position_m,      v.velocity_dynamics_mps / tol.velocity_mps,
-      v.min_airspeed_mps / tol.velocity_mps,       v.max_airspeed_mps / tol.velocity_mps,
-      v.max_acceleration_mps2 / tol.acceleration_mps2, v.tdma_s / tol.time_s,
-      v.negative_tau_s / tol.time_s,               v.throughput_relative / tol.throughput_relative,
-      v.boundary_m / tol.position_m,               v.boundary_mps / tol.velocity_mps,
+      v.position_dynamics_m / tol.position_m,
+      v.velocity_dynamics_mps / tol.velocity_mps,
+      v.min_airspeed_mps / tol.velocity_mps,
+      v.max_airspeed_mps / tol.velocity_mps,
+      v.max_acceleration_mps2 / tol.acceleration_mps2,
+      v.tdma_s / tol.time_s,
+      v.negative_tau_s / tol.time_s,
+      v.throughput_relative / tol.throughput_relative,
+      v.boundary_m / tol.position_m,
+      v.boundary_mps / tol.velocity_mps,
   };
   return *std::max_element(std::begin(scaled), std::end(scaled));
 }

@@ -19,8 +19,10 @@ std::pair<double, double> golden_section(F f, double a, double b, int max_steps,
   for (int i = 0; i < max_steps && b - a > min_relative_width * b; ++i) {
     const double x1 = b - kGoldenRatioConjugate * (b - a);
     const double x2 = a + kGoldenRatioConjugate * (b - a);
-    if (f(x1) < f(x2)) b = x2;
-    else a = x1;
+    if (f(x1) < f(x2))
+      b = x2;
+    else
+      a = x1;
   }
   return {a, b};
 }

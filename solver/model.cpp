@@ -16,9 +16,15 @@ struct NamedValue {
 BadFields Parameters::problems() const {
   BadFields errors;
   const NamedValue positives[] = {
-      {"altitude_m", altitude_m}, {"bandwidth_hz", bandwidth_hz}, {"v_max", v_max},
-      {"v_stall", v_stall},       {"a_max", a_max},               {"A", A},
-      {"C", C},                   {"g", g},                       {"mass_kg", mass_kg},
+      {"altitude_m", altitude_m},
+      {"bandwidth_hz", bandwidth_hz},
+      {"v_max", v_max},
+      {"v_stall", v_stall},
+      {"a_max", a_max},
+      {"A", A},
+      {"C", C},
+      {"g", g},
+      {"mass_kg", mass_kg},
       {"slot_s", slot_s},
   };
   for (const NamedValue& x : positives)

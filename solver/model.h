@@ -14,17 +14,17 @@ using Vec2 = Eigen::Vector2d;
 
 // The paper's numerical defaults, plus the two values it does not give (mass, slot length).
 struct Parameters {
-  double altitude_m = 100.0;   // H: the UAV flies this high above every buoy
-  double bandwidth_hz = 1e6;   // B
-  double snr_ref_db = 70.0;    // gamma0, the SNR at 1 m, in dB (used linear)
-  double v_max = 100.0;        // maximum airspeed, m/s
-  double v_stall = 3.0;        // V_s, stall speed, m/s
-  double a_max = 5.0;          // maximum acceleration, m/s^2
-  double A = 9.26e-4;          // parasitic-power coefficient
-  double C = 2250.0;           // induced-power coefficient
-  double g = 9.8;              // m/s^2
-  double mass_kg = 10.0;       // an assumption: neither paper gives it
-  double slot_s = 0.5;         // T_t, nominal slot length: an assumption
+  double altitude_m = 100.0;  // H: the UAV flies this high above every buoy
+  double bandwidth_hz = 1e6;  // B
+  double snr_ref_db = 70.0;   // gamma0, the SNR at 1 m, in dB (used linear)
+  double v_max = 100.0;       // maximum airspeed, m/s
+  double v_stall = 3.0;       // V_s, stall speed, m/s
+  double a_max = 5.0;         // maximum acceleration, m/s^2
+  double A = 9.26e-4;         // parasitic-power coefficient
+  double C = 2250.0;          // induced-power coefficient
+  double g = 9.8;             // m/s^2
+  double mass_kg = 10.0;      // an assumption: neither paper gives it
+  double slot_s = 0.5;        // T_t, nominal slot length: an assumption
 
   double snr_ref_linear() const { return std::pow(10.0, snr_ref_db / 10.0); }
   // Every bad field, named as here ("v_max"); empty when the parameters make sense.

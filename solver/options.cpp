@@ -45,8 +45,8 @@ const char* to_string(PlanStatus status) {
   return "infeasible";
 }
 
-IterationSummary IterationSummary::of_phase(std::string phase, int iteration,
-                                            double best_energy_J, double elapsed_s) {
+IterationSummary IterationSummary::of_phase(std::string phase, int iteration, double best_energy_J,
+                                            double elapsed_s) {
   IterationSummary it;
   it.phase = std::move(phase);
   it.iteration = iteration;
@@ -68,9 +68,7 @@ BadFields SolverOptions::problems() const {
   return errors;
 }
 
-bool SolverOptions::IsValid(std::string* error) const {
-  return first_problem(problems(), error);
-}
+bool SolverOptions::IsValid(std::string* error) const { return first_problem(problems(), error); }
 
 std::string Summary::BriefReport() const {
   std::ostringstream s;
@@ -86,8 +84,8 @@ std::string Summary::FullReport() const {
   s << BriefReport() << "\nraw status: " << raw_status << "\n";
   s << "iteration  objective  infeasibility  energy_J  elapsed_s\n";
   for (const IterationSummary& r : records)
-    s << r.iteration << "  " << r.objective << "  " << r.infeasibility << "  " << r.energy_J
-      << "  " << r.elapsed_s << "\n";
+    s << r.iteration << "  " << r.objective << "  " << r.infeasibility << "  " << r.energy_J << "  "
+      << r.elapsed_s << "\n";
   return s.str();
 }
 

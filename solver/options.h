@@ -18,9 +18,9 @@ const char* to_string(Method method);
 
 struct SolverOptions {
   Method method = Method::kNlp;
-  int max_iterations = 200;      // SCA iterations, or Ipopt iterations for nlp
-  double time_limit_s = 60.0;    // wall clock, whole solve
-  double sca_tolerance = 1e-4;   // stop on relative energy change below this
+  int max_iterations = 200;             // SCA iterations, or Ipopt iterations for nlp
+  double time_limit_s = 60.0;           // wall clock, whole solve
+  double sca_tolerance = 1e-4;          // stop on relative energy change below this
   int duration_search_evaluations = 8;  // golden-section steps on T (sca, free duration)
 
   // Every bad option, named as here; empty when the options make sense.
@@ -42,7 +42,7 @@ struct Tolerances {
 // the progress callback receives and what Summary::records keeps (an Ipopt iteration for
 // nlp, an SCA step for sca). A number not known in the phase is NaN.
 struct IterationSummary {
-  std::string phase;          // "benchmark", "patterns", "nlp", "sca", "tour"
+  std::string phase;  // "benchmark", "patterns", "nlp", "sca", "tour"
   int iteration = 0;
   double objective = kUnknown;      // the method's own objective (upper bound for sca)
   double infeasibility = kUnknown;  // Ipopt's primal infeasibility, or the SCA data shortfall
@@ -60,17 +60,23 @@ struct IterationSummary {
 using IterationCallback = std::function<bool(const IterationSummary&)>;
 
 // Generic outcome of one run, with the raw Ipopt detail kept alongside.
-enum class Termination { kConverged, kIterationLimit, kTimeLimit, kCancelled, kInfeasible,
-                         kFailure };
+enum class Termination {
+  kConverged,
+  kIterationLimit,
+  kTimeLimit,
+  kCancelled,
+  kInfeasible,
+  kFailure
+};
 const char* to_string(Termination t);
 
 struct Summary {
   Method method = Method::kNlp;
   Termination termination = Termination::kFailure;
-  std::string message;             // one line, human-readable
-  std::string raw_status;          // Ipopt's last ApplicationReturnStatus, by name
-  int iterations = 0;              // outer iterations (SCA steps, or Ipopt iterations)
-  int inner_iterations = 0;        // Ipopt iterations summed over every solve
+  std::string message;       // one line, human-readable
+  std::string raw_status;    // Ipopt's last ApplicationReturnStatus, by name
+  int iterations = 0;        // outer iterations (SCA steps, or Ipopt iterations)
+  int inner_iterations = 0;  // Ipopt iterations summed over every solve
   int ipopt_solves = 0;
   double wall_s = 0;
   std::vector<IterationSummary> records;

@@ -12,10 +12,10 @@
 namespace buoyplan {
 namespace {
 
-constexpr double kMinRadius = 10.0;   // m
-constexpr double kRateSpeed = 30.0;   // m/s: the speed of the reference lap each LP rates
+constexpr double kMinRadius = 10.0;      // m
+constexpr double kRateSpeed = 30.0;      // m/s: the speed of the reference lap each LP rates
 constexpr int kRateSlotsPerCircle = 48;  // the reference lap's grid: the rate hardly depends on it
-constexpr int kMinSlotsPerLoop = 16;  // a loop sampled coarser than this is no pattern
+constexpr int kMinSlotsPerLoop = 16;     // a loop sampled coarser than this is no pattern
 
 // Position and unit tangent of the shape at lap fraction s in [0, 1).
 void trace(const LapShape& shape, double s, Vec2* position, Vec2* tangent) {
@@ -42,8 +42,9 @@ void trace(const LapShape& shape, double s, Vec2* position, Vec2* tangent) {
 // uniform, which makes the integrated lap close exactly.
 int lap_slots(const LapShape& shape, double period_s, double nominal_slot_s) {
   const int circles = shape.loops * (shape.pattern == Pattern::kEight ? 2 : 1);
-  const int per_circle = std::max(kMinSlotsPerLoop / (shape.pattern == Pattern::kEight ? 2 : 1),
-                                  static_cast<int>(std::lround(period_s / nominal_slot_s / circles)));
+  const int per_circle =
+      std::max(kMinSlotsPerLoop / (shape.pattern == Pattern::kEight ? 2 : 1),
+               static_cast<int>(std::lround(period_s / nominal_slot_s / circles)));
   return per_circle * circles;
 }
 
@@ -113,7 +114,8 @@ std::vector<PatternSearch::RatedShape> PatternSearch::rate_shapes(Pattern patter
       // The data rate does not depend on how many times the same circle is flown per lap.
       const double period = lap_length(shape) / kRateSpeed;
       const int circles = shape.pattern == Pattern::kEight ? 2 : 1;
-      const Trajectory lap = pattern_lap(shape, period, wind, period / (kRateSlotsPerCircle * circles));
+      const Trajectory lap =
+          pattern_lap(shape, period, wind, period / (kRateSlotsPerCircle * circles));
       const ScheduleResult lp = schedule_lp(buoys, params, lap);
       for (int k : loops) {
         shape.loops = k;
@@ -141,8 +143,9 @@ std::optional<PatternCandidate> PatternSearch::best_lap(const std::vector<RatedS
     const double period = energy(t_lo) <= energy(0.5 * (a + b)) ? t_lo : 0.5 * (a + b);
     candidates.push_back({rs.shape, period, energy(period), {}, {}});
   }
-  std::sort(candidates.begin(), candidates.end(),
-            [](const PatternCandidate& x, const PatternCandidate& y) { return x.energy_J < y.energy_J; });
+  std::sort(
+      candidates.begin(), candidates.end(),
+      [](const PatternCandidate& x, const PatternCandidate& y) { return x.energy_J < y.energy_J; });
   for (PatternCandidate& c : candidates)
     if (confirm(c, laps)) return c;
   return std::nullopt;

@@ -28,10 +28,10 @@ struct PatternCandidate {
 
 // Bounds of the search, the paper's l1 (periods), l2 (radii), l3 (orientations).
 struct PatternSearchOptions {
-  int radii = 16;          // log-spaced, from kMinRadius to the largest sensible radius
-  int orientations = 8;    // 8-shape axis angles in [0, 180) degrees
-  int max_loops = 4;       // kLoops tries 2 .. max_loops circles per lap
-  int periods = 18;        // golden-section steps on the period per shape
+  int radii = 16;        // log-spaced, from kMinRadius to the largest sensible radius
+  int orientations = 8;  // 8-shape axis angles in [0, 180) degrees
+  int max_loops = 4;     // kLoops tries 2 .. max_loops circles per lap
+  int periods = 18;      // golden-section steps on the period per shape
 };
 
 // What one pattern search sees: buoys (with their whole data), wind, parameters, center.

@@ -22,8 +22,8 @@ struct Buoy {
 struct TransitMission {
   Vec2 start = Vec2::Zero();
   Vec2 end = Vec2::Zero();
-  std::optional<double> duration_s;      // searched when absent
-  std::optional<Vec2> start_velocity;    // airspeed vectors; free when absent
+  std::optional<double> duration_s;    // searched when absent
+  std::optional<Vec2> start_velocity;  // airspeed vectors; free when absent
   std::optional<Vec2> end_velocity;
 };
 
@@ -34,10 +34,10 @@ const char* to_string(Pattern pattern);
 
 // M laps of one closed loop (the paper's cyclical framework, Algorithm 1).
 struct CyclicalMission {
-  std::optional<int> laps;            // M; searched when absent
-  Pattern pattern = Pattern::kAuto;   // auto tries circle, eight and loops
-  std::optional<Vec2> center;         // of the patterns; default: the buoys' centroid
-  std::optional<Vec2> start;          // when given, the entry leg start -> lap is planned too
+  std::optional<int> laps;           // M; searched when absent
+  Pattern pattern = Pattern::kAuto;  // auto tries circle, eight and loops
+  std::optional<Vec2> center;        // of the patterns; default: the buoys' centroid
+  std::optional<Vec2> start;         // when given, the entry leg start -> lap is planned too
 };
 
 // Far-apart buoys: visit them in a good order from start to end, loitering (a cyclical
@@ -45,8 +45,8 @@ struct CyclicalMission {
 struct TourMission {
   Vec2 start = Vec2::Zero();
   Vec2 end = Vec2::Zero();
-  double loiter_bits = 1e9;        // a cluster whose largest buoy holds this much is loitered
-  double cluster_radius_m = 300;   // buoys this close form one cluster (one loiter)
+  double loiter_bits = 1e9;       // a cluster whose largest buoy holds this much is loitered
+  double cluster_radius_m = 300;  // buoys this close form one cluster (one loiter)
 };
 
 enum class MissionType { kTransit, kCyclical, kTour };
@@ -93,17 +93,17 @@ struct Boundary {
 
 // The worst violation of each constraint of (P), in the constraint's own unit. 0 = met.
 struct Violations {
-  double position_dynamics_m = 0;   // |q[n+1] - q[n] - (v[n] + v_w) T - a T^2 / 2|
-  double velocity_dynamics_mps = 0; // |v[n+1] - v[n] - a[n] T|
-  double min_airspeed_mps = 0;      // V* - |v[n]|
-  double max_airspeed_mps = 0;      // |v[n]| - V_max
-  double max_acceleration_mps2 = 0; // |a[n]| - a_max
-  double tdma_s = 0;                // sum_k tau_k[n] - T
-  double negative_tau_s = 0;        // -tau_k[n]
-  double throughput_bits = 0;       // Q_k - collected_k
-  double throughput_relative = 0;   // (Q_k - collected_k) / Q_k
-  double boundary_m = 0;            // start/end position, or closure of q
-  double boundary_mps = 0;          // start/end velocity, or closure of v
+  double position_dynamics_m = 0;    // |q[n+1] - q[n] - (v[n] + v_w) T - a T^2 / 2|
+  double velocity_dynamics_mps = 0;  // |v[n+1] - v[n] - a[n] T|
+  double min_airspeed_mps = 0;       // V* - |v[n]|
+  double max_airspeed_mps = 0;       // |v[n]| - V_max
+  double max_acceleration_mps2 = 0;  // |a[n]| - a_max
+  double tdma_s = 0;                 // sum_k tau_k[n] - T
+  double negative_tau_s = 0;         // -tau_k[n]
+  double throughput_bits = 0;        // Q_k - collected_k
+  double throughput_relative = 0;    // (Q_k - collected_k) / Q_k
+  double boundary_m = 0;             // start/end position, or closure of q
+  double boundary_mps = 0;           // start/end velocity, or closure of v
 
   // The worst of each, as two flights of one mission meet them (VROOM's operator+=).
   Violations& operator+=(const Violations& other);
@@ -111,13 +111,13 @@ struct Violations {
 
 // The one evaluator's verdict on a trajectory and schedule.
 struct Evaluation {
-  double energy_J = 0;               // exact: sum_n |P(v[n], a[n])| T
+  double energy_J = 0;  // exact: sum_n |P(v[n], a[n])| T
   std::vector<double> collected_bits;
-  std::vector<double> power_W;       // |P(v[n], a[n])| per slot: what renderers plot
+  std::vector<double> power_W;  // |P(v[n], a[n])| per slot: what renderers plot
   Violations violations;
-  double lower_bound_J = 0;          // P_min * duration + kinetic-energy change
+  double lower_bound_J = 0;  // P_min * duration + kinetic-energy change
   double duration_s = 0;
-  bool feasible = false;             // every violation within Tolerances
+  bool feasible = false;  // every violation within Tolerances
 };
 
 enum class PlanStatus { kOptimal, kFeasible, kInfeasible, kTimeLimit, kCancelled };
@@ -156,18 +156,18 @@ struct SweepEntry {
 // A flight that belongs to a plan beside or instead of its main trajectory: the entry leg
 // to a loop, or the legs of a tour. A loiter leg is one lap flown `laps` times.
 struct Leg {
-  std::string name;             // "entry", "transit", "loiter"
+  std::string name;  // "entry", "transit", "loiter"
   Trajectory trajectory;
-  Schedule schedule;            // one column per buoy of `buoys`
-  Evaluation evaluation;        // of one pass (one lap for a loiter)
-  std::vector<Buoy> buoys;      // what the leg collects, per pass
+  Schedule schedule;        // one column per buoy of `buoys`
+  Evaluation evaluation;    // of one pass (one lap for a loiter)
+  std::vector<Buoy> buoys;  // what the leg collects, per pass
   int laps = 1;
   std::optional<LapShape> shape;  // a loiter's initial pattern
 };
 
 struct CyclicalResult {
   int laps = 0;
-  LapShape shape;               // of the initial pattern the returned lap was refined from
+  LapShape shape;  // of the initial pattern the returned lap was refined from
   double initial_lap_energy_J = 0;
   double initial_period_s = 0;
   std::vector<SweepEntry> sweep;  // when M or the pattern was searched
@@ -185,7 +185,7 @@ struct Plan {
   Summary summary;
   std::optional<CyclicalResult> cyclical;  // cyclical missions: trajectory/schedule hold one lap
   std::vector<Leg> legs;                   // tours: the flights in order (trajectory is empty)
-  Parameters params;  // effective, after defaults
+  Parameters params;                       // effective, after defaults
   std::string version = BUOYPLAN_VERSION;
 };
 

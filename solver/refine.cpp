@@ -69,7 +69,8 @@ OptimiserRun refine_nlp(const Flight& f, Trajectory initial, const RunLimits& li
     const internal::NlpProblem problem(setup_for(f, initial, f.free_duration));
     Summary run;
     run.method = Method::kNlp;
-    const internal::IpoptOutcome out = internal::run_ipopt(problem, internal::settings_for(limits, "nlp", &run));
+    const internal::IpoptOutcome out =
+        internal::run_ipopt(problem, internal::settings_for(limits, "nlp", &run));
     run.ipopt_solves = 1;
     run.iterations = out.iterations;
     run.raw_status = out.raw_status;
@@ -119,12 +120,14 @@ OptimiserRun refine_sca(const Flight& f, const Trajectory& initial, const RunLim
   double x1 = b - phi * (b - a), x2 = a + phi * (b - a);
   double f1 = consider(x1), f2 = consider(x2);
   for (int i = 2; i < f.solver.duration_search_evaluations && Clock::now() < limits.deadline; ++i) {
-    if (f1 < f2) b = x2, x2 = x1, f2 = f1, x1 = b - phi * (b - a), f1 = consider(x1);
-    else a = x1, x1 = x2, f1 = f2, x2 = a + phi * (b - a), f2 = consider(x2);
+    if (f1 < f2)
+      b = x2, x2 = x1, f2 = f1, x1 = b - phi * (b - a), f1 = consider(x1);
+    else
+      a = x1, x1 = x2, f1 = f2, x2 = a + phi * (b - a), f2 = consider(x2);
   }
   // The search as a whole ran out of time when the deadline passed during it.
-  const Termination last = Clock::now() >= limits.deadline ? Termination::kTimeLimit
-                                                            : best.summary.termination;
+  const Termination last =
+      Clock::now() >= limits.deadline ? Termination::kTimeLimit : best.summary.termination;
   best.summary = total;
   best.summary.termination = last;
   return best;
@@ -145,7 +148,9 @@ Refined refine(const Flight& f, const Trajectory& initial, const RunLimits& limi
 }
 
 double ranked_energy(const Evaluation& e) {
-  return e.energy_J + (e.feasible ? 0.0 : kShortfallPenaltyW * e.duration_s * (1 + e.violations.throughput_relative));
+  return e.energy_J +
+         (e.feasible ? 0.0
+                     : kShortfallPenaltyW * e.duration_s * (1 + e.violations.throughput_relative));
 }
 
 PlanStatus status_of(Termination t, bool feasible) {
@@ -166,10 +171,14 @@ std::string describe_violation(const std::vector<Buoy>& buoys, const Evaluation&
   }
   const Violations& v = e.violations;
   if (v.boundary_m > tol.position_m) m << "misses an end point by " << v.boundary_m << " m; ";
-  if (v.max_airspeed_mps > tol.velocity_mps) m << "exceeds v_max by " << v.max_airspeed_mps << " m/s; ";
-  if (v.min_airspeed_mps > tol.velocity_mps) m << "flies below V* by " << v.min_airspeed_mps << " m/s; ";
+  if (v.max_airspeed_mps > tol.velocity_mps)
+    m << "exceeds v_max by " << v.max_airspeed_mps << " m/s; ";
+  if (v.min_airspeed_mps > tol.velocity_mps)
+    m << "flies below V* by " << v.min_airspeed_mps << " m/s; ";
   std::string s = m.str();
-  if (s.empty()) s = "a constraint is violated by " + std::to_string(worst_scaled_violation(v, tol)) + " times its tolerance; ";
+  if (s.empty())
+    s = "a constraint is violated by " + std::to_string(worst_scaled_violation(v, tol)) +
+        " times its tolerance; ";
   return s.substr(0, s.size() - 2);
 }
 

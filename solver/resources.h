@@ -15,12 +15,12 @@ struct ResourceEstimate {
   // that drives it: {"mission", "duration_s"} when the duration is given, else {"buoys"}.
   double slots = 0;
   FieldPath slots_field;
-  double flight_s = 0;     // the flight those slots cover
-  double data_bits = 0;    // every buoy's data
-  double best_rate = 0;    // bit/s straight above a buoy: no flight collects faster
-  double data_s = 0;       // data_bits / best_rate: the least time that collects it all
-  double distance_m = 0;   // the longest way one optimisation flies: line, lap, leg
-  double memory_bytes = 0; // a rough peak of that optimisation (Ipopt and MUMPS)
+  double flight_s = 0;      // the flight those slots cover
+  double data_bits = 0;     // every buoy's data
+  double best_rate = 0;     // bit/s straight above a buoy: no flight collects faster
+  double data_s = 0;        // data_bits / best_rate: the least time that collects it all
+  double distance_m = 0;    // the longest way one optimisation flies: line, lap, leg
+  double memory_bytes = 0;  // a rough peak of that optimisation (Ipopt and MUMPS)
 };
 
 // The estimate for a flight of at least max(data_s, distance / top ground speed) seconds

@@ -125,7 +125,8 @@ ScheduleResult schedule_lp(const std::vector<Buoy>& buoys, const Parameters& par
   for (int k = 0; k < K; ++k) {
     if (buoys[k].data_bits <= 0) continue;
     double bits = 0;
-    for (int n = 0; n < slots; ++n) bits += result.schedule.tau(n, k) * rate(params, points[n], buoys[k].position);
+    for (int n = 0; n < slots; ++n)
+      bits += result.schedule.tau(n, k) * rate(params, points[n], buoys[k].position);
     result.min_ratio = std::min(result.min_ratio, bits / buoys[k].data_bits);
   }
   result.feasible = result.min_ratio >= 1.0 - 1e-9;

@@ -56,8 +56,7 @@ bool stopped(PlanStatus s) { return s == PlanStatus::kCancelled || s == PlanStat
 // A transit leg a -> b collecting `buoys`, joining loiters at their laps' speed.
 Plan transit_leg(const Scenario& sc, const Vec2& a, const Vec2& b, std::optional<Vec2> v_a,
                  std::optional<Vec2> v_b, std::vector<Buoy> buoys,
-                 const IterationCallback& progress,
-                 double time_limit_s) {
+                 const IterationCallback& progress, double time_limit_s) {
   Scenario leg = sc;
   leg.solver.time_limit_s = time_limit_s;
   leg.type = MissionType::kTransit;
@@ -79,7 +78,9 @@ std::vector<std::vector<int>> clusters_of(const std::vector<Buoy>& buoys, double
   const int n = static_cast<int>(buoys.size());
   std::vector<int> label(n);
   std::iota(label.begin(), label.end(), 0);
-  std::function<int(int)> root = [&](int i) { return label[i] == i ? i : label[i] = root(label[i]); };
+  std::function<int(int)> root = [&](int i) {
+    return label[i] == i ? i : label[i] = root(label[i]);
+  };
   for (int i = 0; i < n; ++i)
     for (int j = i + 1; j < n; ++j)
       if ((buoys[i].position - buoys[j].position).norm() <= radius_m) label[root(i)] = root(j);
@@ -95,10 +96,13 @@ std::vector<std::vector<int>> clusters_of(const std::vector<Buoy>& buoys, double
 
 std::vector<int> visiting_order(const Vec2& start, const Vec2& end, const std::vector<Vec2>& stops,
                                 const Vec2& wind, const Parameters& params) {
-  const double airspeed = std::max(std::pow(params.C / params.A, 0.25), min_airspeed(params, wind) + 1);
+  const double airspeed =
+      std::max(std::pow(params.C / params.A, 0.25), min_airspeed(params, wind) + 1);
   std::vector<int> order(stops.size());
   std::iota(order.begin(), order.end(), 0);
-  auto cost = [&](const std::vector<int>& o) { return route_time(start, end, stops, o, wind, airspeed); };
+  auto cost = [&](const std::vector<int>& o) {
+    return route_time(start, end, stops, o, wind, airspeed);
+  };
   if (stops.size() <= kExactOrderUpTo) {
     std::vector<int> best = order;
     do {
@@ -113,7 +117,8 @@ std::vector<int> visiting_order(const Vec2& start, const Vec2& end, const std::v
   for (std::size_t step = 0; step < stops.size(); ++step) {
     int next = -1;
     for (std::size_t i = 0; i < stops.size(); ++i)
-      if (!used[i] && (next < 0 || flight_time(at, stops[i], wind, airspeed) < flight_time(at, stops[next], wind, airspeed)))
+      if (!used[i] && (next < 0 || flight_time(at, stops[i], wind, airspeed) <
+                                       flight_time(at, stops[next], wind, airspeed)))
         next = static_cast<int>(i);
     used[next] = true, route.push_back(next), at = stops[next];
   }
@@ -243,8 +248,7 @@ class TourFlight {
     plan_.evaluation = evaluate_legs(sc_.buoys, plan_.legs);
     plan_.summary.wall_s = elapsed_s();
     plan_.status = status_of(plan_.summary.termination, plan_.evaluation.feasible);
-    if (!plan_.evaluation.feasible)
-      plan_.message = describe_violation(sc_.buoys, plan_.evaluation);
+    if (!plan_.evaluation.feasible) plan_.message = describe_violation(sc_.buoys, plan_.evaluation);
     return std::move(plan_);
   }
 

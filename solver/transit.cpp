@@ -40,15 +40,15 @@ BadFields validate_transit(const Scenario& sc) {
     errors.push_back({{"mission", "duration_s"}, "must be a positive finite number"});
   if (!limits_known) return errors;
   const double v_min = min_airspeed(sc.params, sc.wind);
-  for (const auto& [velocity, name] : {std::pair{m.start_velocity, "start_velocity"},
-                                       std::pair{m.end_velocity, "end_velocity"}}) {
+  for (const auto& [velocity, name] :
+       {std::pair{m.start_velocity, "start_velocity"}, std::pair{m.end_velocity, "end_velocity"}}) {
     if (!velocity) continue;
     if (!velocity->allFinite())
       errors.push_back({{"mission", name}, "must be finite"});
     else if (velocity->norm() < v_min - 1e-9 || velocity->norm() > sc.params.v_max + 1e-9)
-      errors.push_back({{"mission", name}, "airspeed must lie in [V*, v_max] = [" +
-                                               std::to_string(v_min) + ", " +
-                                               std::to_string(sc.params.v_max) + "] m/s"});
+      errors.push_back({{"mission", name},
+                        "airspeed must lie in [V*, v_max] = [" + std::to_string(v_min) + ", " +
+                            std::to_string(sc.params.v_max) + "] m/s"});
   }
   return errors;
 }
@@ -58,8 +58,8 @@ Requirements flight_requirements(const Scenario& sc, int) {
 }
 
 const MissionModule& transit_module() {
-  static const MissionModule module{MissionType::kTransit, "transit",      validate_transit,
-                                    estimate_transit,      solve_transit,  flight_requirements,
+  static const MissionModule module{MissionType::kTransit, "transit",     validate_transit,
+                                    estimate_transit,      solve_transit, flight_requirements,
                                     no_stated_laps};
   return module;
 }
@@ -77,7 +77,8 @@ Plan solve_transit(const Scenario& sc, const IterationCallback& progress) {
     progress(IterationSummary::of_phase("benchmark", 0, IterationSummary::kUnknown, 0.0));
   BenchmarkLine line;
   plan.benchmark = benchmark(sc, &line);
-  if (line.trajectory.a.empty()) {  // no straight line at any allowed airspeed: nothing to start from
+  if (line.trajectory.a
+          .empty()) {  // no straight line at any allowed airspeed: nothing to start from
     plan.status = PlanStatus::kInfeasible;
     plan.message = plan.benchmark.message;
     plan.summary.method = sc.solver.method;
@@ -100,8 +101,11 @@ Plan solve_transit(const Scenario& sc, const IterationCallback& progress) {
   plan.summary.wall_s = seconds_since(limits.start);
   plan.energy_J = plan.evaluation.energy_J;
   plan.status = status_of(plan.summary.termination, plan.evaluation.feasible);
-  if (!plan.evaluation.feasible) plan.message = describe_violation(sc.buoys, plan.evaluation);
-  else if (plan.status != PlanStatus::kOptimal) plan.message = plan.summary.message.empty() ? to_string(plan.summary.termination) : plan.summary.message;
+  if (!plan.evaluation.feasible)
+    plan.message = describe_violation(sc.buoys, plan.evaluation);
+  else if (plan.status != PlanStatus::kOptimal)
+    plan.message =
+        plan.summary.message.empty() ? to_string(plan.summary.termination) : plan.summary.message;
   return plan;
 }
 

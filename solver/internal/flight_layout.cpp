@@ -40,7 +40,9 @@ Trajectory trajectory_in(const std::vector<double>& x, const PointIndex& at, int
 }
 
 ClosureRows::ClosureRows(const Boundary& boundary, int first_row, int last_point)
-    : closes_(boundary.closed), ties_(boundary.ties_velocities()), first_(first_row),
+    : closes_(boundary.closed),
+      ties_(boundary.ties_velocities()),
+      first_(first_row),
       last_(last_point) {}
 
 void ClosureRows::scaling(double* c) const {

@@ -12,8 +12,8 @@ struct FlightSetup {
   Vec2 wind = Vec2::Zero();
   Parameters params;
   Boundary boundary;
-  Trajectory initial;     // starting point; its grid (N+1 slots) is kept
-  Schedule schedule;      // starting TDMA times (fixed in an SCA subproblem)
+  Trajectory initial;               // starting point; its grid (N+1 slots) is kept
+  Schedule schedule;                // starting TDMA times (fixed in an SCA subproblem)
   double slot_lo = 0, slot_hi = 0;  // bounds on the slot length; equal = fixed duration
   // Energy (J) charged per unit of relative data shortfall, so that a scenario that cannot
   // collect everything still yields its best attempt. Large: an exact penalty.

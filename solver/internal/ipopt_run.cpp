@@ -114,8 +114,8 @@ class Adapter : public Ipopt::TNLP {
     return true;
   }
   bool intermediate_callback(Ipopt::AlgorithmMode, Index iter, Number obj, Number inf_pr, Number,
-                             Number, Number, Number, Number, Number, Index,
-                             const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
+                             Number, Number, Number, Number, Number, Index, const Ipopt::IpoptData*,
+                             Ipopt::IpoptCalculatedQuantities*) override {
     out_.iterations = iter;
     if (Clock::now() > s_.deadline) {
       deadline_hit_ = true;

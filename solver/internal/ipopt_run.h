@@ -14,14 +14,14 @@ namespace buoyplan::internal {
 
 struct IpoptSettings {
   int max_iterations = 3000;
-  double tol = 1e-8;                // on the scaled problem
-  double constr_viol_tol = 1e-7;    // on the unscaled constraints: keep them natural units
+  double tol = 1e-8;              // on the scaled problem
+  double constr_viol_tol = 1e-7;  // on the unscaled constraints: keep them natural units
   Clock::time_point deadline = Clock::time_point::max();
   // Called every Ipopt iteration with its iteration, objective and primal infeasibility
   // filled in. Return false to stop (cancel).
   IterationCallback on_iteration;
-  bool derivative_test = false;     // Ipopt's second-order derivative checker
-  bool capture_output = false;      // keep Ipopt's printout (print_level 5) in the outcome
+  bool derivative_test = false;  // Ipopt's second-order derivative checker
+  bool capture_output = false;   // keep Ipopt's printout (print_level 5) in the outcome
 };
 
 struct IpoptOutcome {

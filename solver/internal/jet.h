@@ -69,13 +69,21 @@ Jet2<N> operator/(const Jet2<N>& a, const Jet2<N>& b) {
   return a * inverse(b);
 }
 template <int N>
-Jet2<N> operator+(const Jet2<N>& a, double b) { return a + Jet2<N>(b); }
+Jet2<N> operator+(const Jet2<N>& a, double b) {
+  return a + Jet2<N>(b);
+}
 template <int N>
-Jet2<N> operator+(double a, const Jet2<N>& b) { return Jet2<N>(a) + b; }
+Jet2<N> operator+(double a, const Jet2<N>& b) {
+  return Jet2<N>(a) + b;
+}
 template <int N>
-Jet2<N> operator-(const Jet2<N>& a, double b) { return a - Jet2<N>(b); }
+Jet2<N> operator-(const Jet2<N>& a, double b) {
+  return a - Jet2<N>(b);
+}
 template <int N>
-Jet2<N> operator-(double a, const Jet2<N>& b) { return Jet2<N>(a) - b; }
+Jet2<N> operator-(double a, const Jet2<N>& b) {
+  return Jet2<N>(a) - b;
+}
 template <int N>
 Jet2<N> operator*(const Jet2<N>& a, double b) {
   Jet2<N> r(a.v * b);
@@ -84,11 +92,17 @@ Jet2<N> operator*(const Jet2<N>& a, double b) {
   return r;
 }
 template <int N>
-Jet2<N> operator*(double a, const Jet2<N>& b) { return b * a; }
+Jet2<N> operator*(double a, const Jet2<N>& b) {
+  return b * a;
+}
 template <int N>
-Jet2<N> operator/(const Jet2<N>& a, double b) { return a * (1.0 / b); }
+Jet2<N> operator/(const Jet2<N>& a, double b) {
+  return a * (1.0 / b);
+}
 template <int N>
-Jet2<N> operator/(double a, const Jet2<N>& b) { return a * inverse(b); }
+Jet2<N> operator/(double a, const Jet2<N>& b) {
+  return a * inverse(b);
+}
 
 template <int N>
 Jet2<N> sqrt(const Jet2<N>& x) {

@@ -8,12 +8,12 @@
 namespace buoyplan::internal {
 namespace {
 
-using Jet5 = Jet2<5>;  // (vx, vy, ax, ay, T)
+using Jet5 = Jet2<5>;   // (vx, vy, ax, ay, T)
 using Jet2d = Jet2<2>;  // (x, y)
 
 Jet5 power_jet(const Parameters& p, const double* v, const double* a, double h) {
-  return signed_power(p, Jet5::variable(v[0], 0), Jet5::variable(v[1], 1),
-                      Jet5::variable(a[0], 2), Jet5::variable(a[1], 3), Jet5::variable(h, 4));
+  return signed_power(p, Jet5::variable(v[0], 0), Jet5::variable(v[1], 1), Jet5::variable(a[0], 2),
+                      Jet5::variable(a[1], 3), Jet5::variable(h, 4));
 }
 
 Jet2d rate_jet(const Parameters& p, const double* q, const Vec2& b) {
@@ -24,7 +24,9 @@ Jet2d rate_jet(const Parameters& p, const double* q, const Vec2& b) {
 }  // namespace
 
 NlpProblem::NlpProblem(FlightSetup setup)
-    : s_(std::move(setup)), S_(s_.slots()), K_(s_.num_buoys()),
+    : s_(std::move(setup)),
+      S_(s_.slots()),
+      K_(s_.num_buoys()),
       with_data_(buoys_with_data(s_.buoys)),
       closure_(s_.boundary, closure_row(), S_) {}
 
@@ -32,7 +34,10 @@ int NlpProblem::num_constraints() const { return closure_row() + closure_.count(
 
 void NlpProblem::bounds(double* xl, double* xu, double* gl, double* gu) const {
   const Parameters& p = s_.params;
-  auto set = [&](int i, double lo, double hi) { xl[i] = lo; xu[i] = hi; };
+  auto set = [&](int i, double lo, double hi) {
+    xl[i] = lo;
+    xu[i] = hi;
+  };
   point_bounds(*this, s_, xl, xu);
   for (int n = 0; n < S_; ++n) {
     set(s_plus(n), 0, kInf), set(s_minus(n), 0, kInf);
@@ -47,7 +52,8 @@ void NlpProblem::bounds(double* xl, double* xu, double* gl, double* gu) const {
     gl[row(n, kTdmaRow)] = -kInf;
     gl[row(n, kAccelerationRow)] = -kInf, gu[row(n, kAccelerationRow)] = p.a_max * p.a_max;
   }
-  for (int n = 0; n < points(); ++n) gl[speed_row(n)] = v_min * v_min, gu[speed_row(n)] = p.v_max * p.v_max;
+  for (int n = 0; n < points(); ++n)
+    gl[speed_row(n)] = v_min * v_min, gu[speed_row(n)] = p.v_max * p.v_max;
   for (std::size_t j = 0; j < with_data_.size(); ++j) gl[data_row(j)] = 1, gu[data_row(j)] = kInf;
 }
 
@@ -60,12 +66,14 @@ void NlpProblem::starting_point(double* x) const {
   double min_ratio = 1;
   for (int j : with_data_) {
     double bits = 0;
-    for (int n = 0; n < S_; ++n) bits += s_.schedule.tau(n, j) * rate(s_.params, t.q[n], s_.buoys[j].position);
+    for (int n = 0; n < S_; ++n)
+      bits += s_.schedule.tau(n, j) * rate(s_.params, t.q[n], s_.buoys[j].position);
     min_ratio = std::min(min_ratio, bits / s_.buoys[j].data_bits);
   }
   for (int n = 0; n < S_; ++n) {
     x[a(n)] = t.a[n].x(), x[a(n) + 1] = t.a[n].y();
-    const double p = signed_power(s_.params, t.v[n].x(), t.v[n].y(), t.a[n].x(), t.a[n].y(), t.slot_s);
+    const double p =
+        signed_power(s_.params, t.v[n].x(), t.v[n].y(), t.a[n].x(), t.a[n].y(), t.slot_s);
     x[s_plus(n)] = std::max(p, 0.0);
     x[s_minus(n)] = std::max(-p, 0.0);
     for (int k = 0; k < K_; ++k) x[tau(n, k)] = s_.schedule.tau(n, k);
@@ -135,13 +143,14 @@ void NlpProblem::constraints(const double* x, double* g) const {
           x[q(n + 1) + i] - x[q(n) + i] - (x[v(n) + i] + w[i]) * h - 0.5 * an[i] * h * h;
     }
     g[row(n, kPowerRow)] = x[s_plus(n)] - x[s_minus(n)] -
-                   signed_power(s_.params, x[v(n)], x[v(n) + 1], an[0], an[1], h);
+                           signed_power(s_.params, x[v(n)], x[v(n) + 1], an[0], an[1], h);
     double used = -h;
     for (int k = 0; k < K_; ++k) used += x[tau(n, k)];
     g[row(n, kTdmaRow)] = used;
     g[row(n, kAccelerationRow)] = an[0] * an[0] + an[1] * an[1];
   }
-  for (int n = 0; n < points(); ++n) g[speed_row(n)] = x[v(n)] * x[v(n)] + x[v(n) + 1] * x[v(n) + 1];
+  for (int n = 0; n < points(); ++n)
+    g[speed_row(n)] = x[v(n)] * x[v(n)] + x[v(n) + 1] * x[v(n) + 1];
   for (std::size_t j = 0; j < with_data_.size(); ++j) {
     const int k = with_data_[j];
     double bits = 0;

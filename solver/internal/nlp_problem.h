@@ -48,10 +48,10 @@ class NlpProblem final : public SparseNlp, private PointIndex {
   // Rows: kRowsPerSlot per slot, one airspeed row per point, one data row per buoy with
   // data, then the closure rows.
   enum SlotRow {
-    kVelocityRow = 0,  // v[n+1] - v[n] - a[n] T = 0 (x, y)
-    kPositionRow = 2,  // q[n+1] - q[n] - (v[n] + v_w) T - a[n] T^2 / 2 = 0 (x, y)
-    kPowerRow = 4,     // s+[n] - s-[n] - P(v[n], a[n]) = 0
-    kTdmaRow = 5,      // sum_k tau_k[n] - T <= 0
+    kVelocityRow = 0,      // v[n+1] - v[n] - a[n] T = 0 (x, y)
+    kPositionRow = 2,      // q[n+1] - q[n] - (v[n] + v_w) T - a[n] T^2 / 2 = 0 (x, y)
+    kPowerRow = 4,         // s+[n] - s-[n] - P(v[n], a[n]) = 0
+    kTdmaRow = 5,          // sum_k tau_k[n] - T <= 0
     kAccelerationRow = 6,  // |a[n]|^2 <= a_max^2
     kRowsPerSlot = 7,
   };

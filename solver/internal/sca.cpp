@@ -64,12 +64,14 @@ OptimiserRun run_sca(FlightSetup setup, const RunLimits& limits) {
     sum.ipopt_solves += 2;  // the LP and the subproblem
     sum.raw_status = out.raw_status;
     if (out.termination != Termination::kConverged || out.x.empty()) {
-      sum.termination = out.termination == Termination::kConverged ? Termination::kFailure : out.termination;
+      sum.termination =
+          out.termination == Termination::kConverged ? Termination::kFailure : out.termination;
       sum.message = "SCA subproblem " + std::to_string(it) + " ended: " + out.raw_status;
       break;
     }
     current = sub.trajectory_of(out.x);
-    const Evaluation e = evaluate(setup.buoys, setup.wind, setup.params, setup.boundary, current, lp.schedule);
+    const Evaluation e =
+        evaluate(setup.buoys, setup.wind, setup.params, setup.boundary, current, lp.schedule);
     const double gap = shortfall(setup.buoys, e);
     sum.iterations = it;
     sum.energy_history.push_back(e.energy_J);

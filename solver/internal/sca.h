@@ -20,8 +20,8 @@ struct OptimiserRun {
   Trajectory trajectory;
   Schedule schedule;
   Summary summary;
-  double best_energy_J = 0;  // exact energy of the returned iterate (NaN if none)
-  double best_shortfall = 1; // its relative data shortfall
+  double best_energy_J = 0;   // exact energy of the returned iterate (NaN if none)
+  double best_shortfall = 1;  // its relative data shortfall
 };
 
 OptimiserRun run_sca(FlightSetup setup, const RunLimits& limits);

@@ -48,8 +48,12 @@ double sca_energy_bound(const Parameters& p, const Vec2& wind, const Trajectory&
 }
 
 ScaSubproblem::ScaSubproblem(FlightSetup setup)
-    : s_(std::move(setup)), S_(s_.slots()), K_(s_.num_buoys()), T_(s_.initial.slot_s),
-      p_min_(least_power(s_.params, s_.wind)), with_data_(buoys_with_data(s_.buoys)),
+    : s_(std::move(setup)),
+      S_(s_.slots()),
+      K_(s_.num_buoys()),
+      T_(s_.initial.slot_s),
+      p_min_(least_power(s_.params, s_.wind)),
+      with_data_(buoys_with_data(s_.buoys)),
       closure_(s_.boundary, closure_row(), S_) {
   const Parameters& p = s_.params;
   const double h2 = p.altitude_m * p.altitude_m, g0 = p.snr_ref_linear();
@@ -73,7 +77,10 @@ double ScaSubproblem::kinetic_tangent(int n, const Vec2& v) const {
 void ScaSubproblem::bounds(double* xl, double* xu, double* gl, double* gu) const {
   const Parameters& p = s_.params;
   const double v_min = min_airspeed(p, s_.wind);
-  auto set = [&](int i, double lo, double hi) { xl[i] = lo; xu[i] = hi; };
+  auto set = [&](int i, double lo, double hi) {
+    xl[i] = lo;
+    xu[i] = hi;
+  };
   point_bounds(*this, s_, xl, xu);
   for (int n = 0; n < points(); ++n) set(y(n), v_min, p.v_max);
   for (int n = 0; n < S_; ++n) set(r(n), 0, kInf);
@@ -106,7 +113,8 @@ void ScaSubproblem::starting_point(double* x) const {
   double min_ratio = 1;
   for (int k : with_data_) {
     double bits = 0;
-    for (int n = 0; n < S_; ++n) bits += s_.schedule.tau(n, k) * r_ref_[n * K_ + k] * s_.params.bandwidth_hz;
+    for (int n = 0; n < S_; ++n)
+      bits += s_.schedule.tau(n, k) * r_ref_[n * K_ + k] * s_.params.bandwidth_hz;
     min_ratio = std::min(min_ratio, bits / s_.buoys[k].data_bits);
   }
   x[e_index()] = std::clamp(1.0 - min_ratio, 0.0, 1.0);
@@ -176,8 +184,7 @@ void ScaSubproblem::constraints(const double* x, double* g) const {
     }
     g[row(n, kAccelerationRow)] = an[0] * an[0] + an[1] * an[1];
     const Vec2 vn(x[v(n)], x[v(n) + 1]), vnext(x[v(n + 1)], x[v(n + 1) + 1]);
-    g[row(n, kBrakingRow)] =
-        x[r(n)] + p_min_ * T_ - kinetic(p, vn) + kinetic_tangent(n + 1, vnext);
+    g[row(n, kBrakingRow)] = x[r(n)] + p_min_ * T_ - kinetic(p, vn) + kinetic_tangent(n + 1, vnext);
   }
   for (int n = 0; n < points(); ++n) {
     const Vec2 vn(x[v(n)], x[v(n) + 1]), vj = s_.initial.v[n];
@@ -241,7 +248,8 @@ void ScaSubproblem::hessian(const double* x, double sigma, const double* lambda,
     const Jet5 f = power_bound_jet(s_.params, x + v(n), x[y(n)], x + a(n));
     const int vars[5] = {v(n), v(n) + 1, y(n), a(n), a(n) + 1};
     for (int row = 0; row < 5; ++row)
-      for (int col = 0; col <= row; ++col) hess.add(vars[row], vars[col], sigma * T_ * f.h(row, col));
+      for (int col = 0; col <= row; ++col)
+        hess.add(vars[row], vars[col], sigma * T_ * f.h(row, col));
     for (int i = 0; i < 2; ++i) {
       hess.add(a(n) + i, a(n) + i, 2 * lambda[row(n, kAccelerationRow)]);
       hess.add(v(n) + i, v(n) + i, -m * lambda[row(n, kBrakingRow)]);  // -K(v[n])

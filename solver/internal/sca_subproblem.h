@@ -72,7 +72,7 @@ class ScaSubproblem final : public SparseNlp, private PointIndex {
   };
   int row(int n, SlotRow r) const { return kRowsPerSlot * n + r; }
   int slack_row(int n) const { return kRowsPerSlot * S_ + 2 * n; }  // y^2 <= lin |v|^2
-  int max_speed_row(int n) const { return slack_row(n) + 1; }      // |v|^2 <= V_max^2
+  int max_speed_row(int n) const { return slack_row(n) + 1; }       // |v|^2 <= V_max^2
   int data_row(int j) const { return kRowsPerSlot * S_ + 2 * points() + j; }
   int closure_row() const { return data_row(static_cast<int>(with_data_.size())); }
 

@@ -50,8 +50,7 @@ class SparseNlp {
   virtual ~SparseNlp() = default;
   virtual int num_variables() const = 0;
   virtual int num_constraints() const = 0;
-  virtual void bounds(double* x_lower, double* x_upper, double* g_lower,
-                      double* g_upper) const = 0;
+  virtual void bounds(double* x_lower, double* x_upper, double* g_lower, double* g_upper) const = 0;
   virtual void starting_point(double* x) const = 0;
   // Ipopt works on x * x_scale and objective * objective_scale: both of order one.
   virtual void variable_scaling(double* x_scale) const = 0;

@@ -81,7 +81,8 @@ TEST_CASE("bad options are named, not ignored") {
   CHECK(parse({"--port", "http"}).error.find("--port") != std::string::npos);
   CHECK(parse({"--port"}).error.find("needs a value") != std::string::npos);
   CHECK(parse({}, {{"BUOYPLAN_LOG_FORMAT", "xml"}}).error.find("BUOYPLAN_LOG_FORMAT") == 0);
-  CHECK(parse({"--cors-origins", "dashboard.test"}).error.find("cors-origins") != std::string::npos);
+  CHECK(parse({"--cors-origins", "dashboard.test"}).error.find("cors-origins") !=
+        std::string::npos);
   CHECK(parse({"--max-sse-streams", "100"}).error.find("http-threads") != std::string::npos);
   CHECK(parse({"--workers", "2", "--queue-depth", "9000"}).error.find("store-capacity") !=
         std::string::npos);
@@ -148,13 +149,13 @@ TEST_CASE("a job record survives the trip to the store and back") {
 
 TEST_CASE("--help lists every option with its variable") {
   const std::string help = config_help();
-  for (const char* v : {"BUOYPLAN_HOST", "BUOYPLAN_PORT", "BUOYPLAN_WORKERS", "BUOYPLAN_QUEUE_DEPTH",
-                        "BUOYPLAN_MAX_BODY_BYTES", "BUOYPLAN_MAX_BUOYS", "BUOYPLAN_MAX_SLOTS",
-                        "BUOYPLAN_MAX_LAPS", "BUOYPLAN_JOB_TIME_LIMIT", "BUOYPLAN_RESULT_TTL",
-                        "BUOYPLAN_STORE_CAPACITY", "BUOYPLAN_MAX_SSE_STREAMS",
-                        "BUOYPLAN_CORS_ORIGINS", "BUOYPLAN_LOG_FORMAT", "BUOYPLAN_SHUTDOWN_GRACE",
-                        "BUOYPLAN_STORE", "BUOYPLAN_LEASE", "BUOYPLAN_MAX_ATTEMPTS",
-                        "BUOYPLAN_MAX_JOB_BYTES"})
+  for (const char* v :
+       {"BUOYPLAN_HOST", "BUOYPLAN_PORT", "BUOYPLAN_WORKERS", "BUOYPLAN_QUEUE_DEPTH",
+        "BUOYPLAN_MAX_BODY_BYTES", "BUOYPLAN_MAX_BUOYS", "BUOYPLAN_MAX_SLOTS", "BUOYPLAN_MAX_LAPS",
+        "BUOYPLAN_JOB_TIME_LIMIT", "BUOYPLAN_RESULT_TTL", "BUOYPLAN_STORE_CAPACITY",
+        "BUOYPLAN_MAX_SSE_STREAMS", "BUOYPLAN_CORS_ORIGINS", "BUOYPLAN_LOG_FORMAT",
+        "BUOYPLAN_SHUTDOWN_GRACE", "BUOYPLAN_STORE", "BUOYPLAN_LEASE", "BUOYPLAN_MAX_ATTEMPTS",
+        "BUOYPLAN_MAX_JOB_BYTES"})
     CHECK_MESSAGE(help.find(v) != std::string::npos, v);
 }
 
@@ -163,7 +164,8 @@ TEST_CASE("--help lists every option with its variable") {
 TEST_CASE("the store orders jobs, claims Idempotency-Keys and pages newest first") {
   MemoryStore store(100, std::chrono::hours(1), 10);
   for (int i = 0; i < 5; ++i)
-    CHECK(store.insert(record("j" + std::to_string(i))).status == JobStore::InsertStatus::kInserted);
+    CHECK(store.insert(record("j" + std::to_string(i))).status ==
+          JobStore::InsertStatus::kInserted);
   JobRecord keyed = record("jk");
   keyed.idempotency_key = "k";
   CHECK(store.insert(keyed).status == JobStore::InsertStatus::kInserted);
@@ -410,8 +412,8 @@ TEST_CASE("a worker's exit becomes the job's end") {
 }
 
 TEST_CASE("progress lines are read back, anything else is not progress") {
-  const auto p = parse_progress_line(
-      R"({"best_energy_J":null,"elapsed_s":0.5,"iteration":3,"phase":"nlp"})");
+  const auto p =
+      parse_progress_line(R"({"best_energy_J":null,"elapsed_s":0.5,"iteration":3,"phase":"nlp"})");
   REQUIRE(p);
   CHECK(p->phase == "nlp");
   CHECK(p->iteration == 3);
@@ -510,4 +512,3 @@ TEST_CASE("admission estimates on the parsed scenario: far-apart buoys and GPS p
   limits.max_slots = 60;
   CHECK(admit_scenario(gps, limits).scenario);
 }
-

@@ -147,38 +147,44 @@ TEST_CASE("each bad input is reported at its own pointer") {
   };
   const double inf = std::numeric_limits<double>::infinity();
   const std::vector<Case> cases = {
-      {"document not an object", [](Json& j) { j = Json::array({1, 2}); }, ""},
+      {"document not an object",
+       [](Json& j) {
+         j = Json::array({1, 2});
+       },
+       ""},
       {"missing buoys", [](Json& j) { j.erase("buoys"); }, "/buoys"},
       {"empty buoys", [](Json& j) { j["buoys"] = Json::array(); }, "/buoys"},
       {"buoys not an array", [](Json& j) { j["buoys"] = 3; }, "/buoys"},
-      {"3-element position", [](Json& j) { j["buoys"][1]["position"] = {1, 2, 3}; },
+      {"3-element position",
+       [](Json& j) {
+         j["buoys"][1]["position"] = {1, 2, 3};
+       },
        "/buoys/1/position"},
-      {"position of strings", [](Json& j) { j["buoys"][0]["position"] = {"0", "0"}; },
+      {"position of strings",
+       [](Json& j) {
+         j["buoys"][0]["position"] = {"0", "0"};
+       },
        "/buoys/0/position"},
       {"negative data_bits", [](Json& j) { j["buoys"][0]["data_bits"] = -1; },
        "/buoys/0/data_bits"},
       {"infinite data_bits", [&](Json& j) { j["buoys"][0]["data_bits"] = inf; },
        "/buoys/0/data_bits"},
-      {"missing data_bits", [](Json& j) { erase(j, "/buoys/1/data_bits"); },
-       "/buoys/1/data_bits"},
+      {"missing data_bits", [](Json& j) { erase(j, "/buoys/1/data_bits"); }, "/buoys/1/data_bits"},
       {"empty id", [](Json& j) { j["buoys"][0]["id"] = ""; }, "/buoys/0/id"},
       {"duplicate id", [](Json& j) { j["buoys"][1]["id"] = "north"; }, "/buoys/1/id"},
       {"default id taken", [](Json& j) { j["buoys"][0]["id"] = "b2"; }, "/buoys/1/id"},
       {"unknown top-level key", [](Json& j) { j["buoy"] = Json::array(); }, "/buoy"},
       {"unknown buoy key", [](Json& j) { j["buoys"][0]["bits"] = 1; }, "/buoys/0/bits"},
       {"unknown params key", [](Json& j) { j["params"]["vmax"] = 90; }, "/params/vmax"},
-      {"unknown solver key", [](Json& j) { j["solver"]["tolerance"] = 1e-3; },
-       "/solver/tolerance"},
-      {"unknown mission key", [](Json& j) { j["mission"]["duration"] = 100; },
-       "/mission/duration"},
+      {"unknown solver key", [](Json& j) { j["solver"]["tolerance"] = 1e-3; }, "/solver/tolerance"},
+      {"unknown mission key", [](Json& j) { j["mission"]["duration"] = 100; }, "/mission/duration"},
       {"unknown wind key", [](Json& j) { j["wind"]["direction"] = 90; }, "/wind/direction"},
       {"bad method", [](Json& j) { j["solver"]["method"] = "ipopt"; }, "/solver/method"},
       {"fractional max_iterations", [](Json& j) { j["solver"]["max_iterations"] = 2.5; },
        "/solver/max_iterations"},
       {"max_iterations over the limit", [](Json& j) { j["solver"]["max_iterations"] = 1e6; },
        "/solver/max_iterations"},
-      {"zero duration", [](Json& j) { j["mission"]["duration_s"] = 0; },
-       "/mission/duration_s"},
+      {"zero duration", [](Json& j) { j["mission"]["duration_s"] = 0; }, "/mission/duration_s"},
       {"negative duration", [](Json& j) { j["mission"]["duration_s"] = -5; },
        "/mission/duration_s"},
       {"unsupported mission type", [](Json& j) { j["mission"]["type"] = "survey"; },
@@ -189,15 +195,20 @@ TEST_CASE("each bad input is reported at its own pointer") {
        "/mission/start_velocity"},
       {"both wind forms", [](Json& j) { j["wind"]["speed"] = 5; }, "/wind"},
       {"empty wind", [](Json& j) { j["wind"] = Json::object(); }, "/wind"},
-      {"speed without from_deg", [](Json& j) { j["wind"] = {{"speed", 5}}; },
+      {"speed without from_deg",
+       [](Json& j) {
+         j["wind"] = {{"speed", 5}};
+       },
        "/wind/from_deg"},
-      {"negative wind speed", [](Json& j) { j["wind"] = {{"speed", -5}, {"from_deg", 0}}; },
+      {"negative wind speed",
+       [](Json& j) {
+         j["wind"] = {{"speed", -5}, {"from_deg", 0}};
+       },
        "/wind/speed"},
       {"params not an object", [](Json& j) { j["params"] = Json::array(); }, "/params"},
       {"boolean v_max", [](Json& j) { j["params"]["v_max"] = true; }, "/params/v_max"},
       {"negative slot", [](Json& j) { j["params"]["slot_s"] = -0.5; }, "/params/slot_s"},
-      {"v_stall above v_max", [](Json& j) { j["params"]["v_stall"] = 90; },
-       "/params/v_stall"},
+      {"v_stall above v_max", [](Json& j) { j["params"]["v_stall"] = 90; }, "/params/v_stall"},
       {"snr_ref_db out of range", [](Json& j) { j["params"]["snr_ref_db"] = 300; },
        "/params/snr_ref_db"},
   };
@@ -219,8 +230,8 @@ TEST_CASE("every bad field is reported, not only the first") {
   j["colour"] = "red";
   const std::vector<std::string> pointers = error_pointers(j);
   CHECK(pointers.size() == 5);
-  for (const char* p : {"/buoys/0/data_bits", "/buoys/1/position", "/params/v_max",
-                        "/solver/method", "/colour"})
+  for (const char* p :
+       {"/buoys/0/data_bits", "/buoys/1/position", "/params/v_max", "/solver/method", "/colour"})
     CHECK_MESSAGE(contains(pointers, p), p);
 }
 
@@ -296,10 +307,11 @@ TEST_CASE("a plan's trajectory and schedule read back as written") {
 
 TEST_CASE("plan_to_json writes the documented fields") {
   const Json j = buoyplan::api::plan_to_json(small_plan(), small_scenario());
-  for (const char* key : {"status", "message", "energy_J", "slot_s", "duration_s", "trajectory",
-                          "schedule", "collected_bits", "buoys", "violations", "lower_bound_J",
-                          "gap_to_lower_bound", "benchmark", "solver", "params", "wind",
-                          "mission", "version", "power_W", "warnings"})
+  for (const char* key : {"status",     "message",    "energy_J",      "slot_s",
+                          "duration_s", "trajectory", "schedule",      "collected_bits",
+                          "buoys",      "violations", "lower_bound_J", "gap_to_lower_bound",
+                          "benchmark",  "solver",     "params",        "wind",
+                          "mission",    "version",    "power_W",       "warnings"})
     CHECK_MESSAGE(j.contains(key), key);
   CHECK(j.size() == 20);
   CHECK(j["status"] == "feasible");
@@ -322,7 +334,9 @@ TEST_CASE("the params and mission echoed by a plan parse back as a scenario") {
   Plan plan = small_plan();
   plan.params = scenario.params;
   const Json j = buoyplan::api::plan_to_json(plan, scenario);
-  Json echo = {{"buoys", j["buoys"]}, {"wind", j["wind"]}, {"mission", j["mission"]},
+  Json echo = {{"buoys", j["buoys"]},
+               {"wind", j["wind"]},
+               {"mission", j["mission"]},
                {"params", j["params"]}};
   const Scenario back = buoyplan::api::parse_scenario(echo);
   CHECK(back.params.slot_s == scenario.params.slot_s);
@@ -401,7 +415,8 @@ TEST_CASE("a bad plan file is reported at its pointers") {
 
 TEST_CASE("cyclical and tour missions parse, with their own fields checked") {
   Json j = Json::parse(R"({"buoys": [{"position": [0, 0], "data_bits": 6e9}],
-                           "mission": {"type": "cyclical", "laps": 20, "pattern": "eight", "start": [-900, 0]}})");
+                           "mission": {"type": "cyclical", "laps": 20, "pattern": "eight",
+                                       "start": [-900, 0]}})");
   const buoyplan::Scenario s = buoyplan::api::parse_scenario(j);
   CHECK(s.type == buoyplan::MissionType::kCyclical);
   CHECK(s.cyclical.laps == 20);
@@ -414,7 +429,8 @@ TEST_CASE("cyclical and tour missions parse, with their own fields checked") {
   j["mission"]["laps"] = 0;
   CHECK_THROWS_WITH(buoyplan::api::parse_scenario(j), doctest::Contains("/mission/laps"));
   const Json tour = Json::parse(R"({"buoys": [{"position": [0, 0], "data_bits": 1e9}],
-                                   "mission": {"type": "tour", "start": [0, 0], "end": [5000, 0], "loiter_bits": 5e8}})");
+                                   "mission": {"type": "tour", "start": [0, 0], "end": [5000, 0],
+                                               "loiter_bits": 5e8}})");
   const buoyplan::Scenario t = buoyplan::api::parse_scenario(tour);
   CHECK(t.type == buoyplan::MissionType::kTour);
   CHECK(t.tour.loiter_bits == 5e8);

@@ -45,7 +45,8 @@ TEST_CASE("benchmark: with little data the best airspeed is the range speed (C/A
   const BenchmarkResult b = benchmark(chain_flight(1e7, 0));
   CHECK(b.feasible);
   CHECK(b.airspeed_mps == doctest::Approx(39.5).epsilon(0.01));
-  CHECK(b.energy_J == doctest::Approx(1200 * (9.26e-4 * 39.5 * 39.5 + 2250 / (39.5 * 39.5))).epsilon(0.01));
+  CHECK(b.energy_J ==
+        doctest::Approx(1200 * (9.26e-4 * 39.5 * 39.5 + 2250 / (39.5 * 39.5))).epsilon(0.01));
 }
 
 TEST_CASE("benchmark: a fixed duration fixes the speed, and may make the line infeasible") {

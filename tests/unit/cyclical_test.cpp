@@ -15,7 +15,8 @@ using buoyplan::testing::kNoWallClockLimit_s;
 
 namespace {
 
-Scenario one_buoy_laps(double data_bits, std::optional<int> laps, Pattern pattern, Vec2 wind = Vec2::Zero()) {
+Scenario one_buoy_laps(double data_bits, std::optional<int> laps, Pattern pattern,
+                       Vec2 wind = Vec2::Zero()) {
   Scenario s;
   s.type = MissionType::kCyclical;
   s.buoys = {{"b1", Vec2(0, 0), data_bits}};
@@ -29,7 +30,8 @@ Scenario one_buoy_laps(double data_bits, std::optional<int> laps, Pattern patter
 void check_closed_and_evaluated(const Scenario& s, const Plan& p) {
   REQUIRE(p.cyclical);
   const Requirements need = requirements(s, p.cyclical->laps);
-  const Evaluation e = evaluate(need.buoys, s.wind, s.params, need.boundary, p.trajectory, p.schedule);
+  const Evaluation e =
+      evaluate(need.buoys, s.wind, s.params, need.boundary, p.trajectory, p.schedule);
   CHECK(e.feasible);
   CHECK((p.trajectory.q.back() - p.trajectory.q.front()).norm() < 1e-3);
   CHECK((p.trajectory.v.back() - p.trajectory.v.front()).norm() < 1e-3);
@@ -57,7 +59,8 @@ TEST_CASE("a pattern lap satisfies the dynamics exactly and closes") {
     const Trajectory lap = pattern_lap(shape, lap_length(shape) / 25.0, wind, 0.5);
     Boundary closed;
     closed.closed = true;
-    const Evaluation e = evaluate({}, wind, Parameters{}, closed, lap, Schedule{Eigen::MatrixXd::Zero(lap.num_slots(), 0)});
+    const Evaluation e = evaluate({}, wind, Parameters{}, closed, lap,
+                                  Schedule{Eigen::MatrixXd::Zero(lap.num_slots(), 0)});
     CHECK(e.feasible);
     CHECK(e.violations.position_dynamics_m < 1e-9);
     CHECK(lap.duration_s() == doctest::Approx(lap_length(shape) / 25.0));
@@ -69,14 +72,16 @@ TEST_CASE("the initial-pattern search is deterministic and its laps pass the LP"
   for (Pattern pattern : {Pattern::kCircle, Pattern::kEight}) {
     const auto shapes = search.rate_shapes(pattern);
     for (int laps : {8, 20}) {
-      const auto a = search.best_lap(shapes, laps), b = search.best_lap(search.rate_shapes(pattern), laps);
+      const auto a = search.best_lap(shapes, laps),
+                 b = search.best_lap(search.rate_shapes(pattern), laps);
       REQUIRE(a);
       REQUIRE(b);
       CHECK(a->energy_J == b->energy_J);
       CHECK(a->period_s == b->period_s);
       const std::vector<Buoy> lap_buoys = per_lap(search.buoys, laps);
-      const ScheduleResult lp = schedule_lp(lap_buoys, search.params,
-                                            std::vector<Vec2>(a->lap.q.begin(), a->lap.q.end() - 1), a->lap.slot_s);
+      const ScheduleResult lp =
+          schedule_lp(lap_buoys, search.params,
+                      std::vector<Vec2>(a->lap.q.begin(), a->lap.q.end() - 1), a->lap.slot_s);
       CHECK(lp.feasible);
     }
   }
@@ -93,7 +98,8 @@ TEST_CASE("calm air: the best circle is MODEL.md's (about 158 m, 25 m/s, 68.5 kb
 
 TEST_CASE("calm air crossover: the 8-shape is better at M = 6, the circle at M = 20") {
   const PatternSearch search = calm_search(6e9);
-  const auto circles = search.rate_shapes(Pattern::kCircle), eights = search.rate_shapes(Pattern::kEight);
+  const auto circles = search.rate_shapes(Pattern::kCircle),
+             eights = search.rate_shapes(Pattern::kEight);
   CHECK(search.best_lap(eights, 6)->energy_J < search.best_lap(circles, 6)->energy_J);
   CHECK(search.best_lap(circles, 20)->energy_J < search.best_lap(eights, 20)->energy_J);
   // ... and after refinement, as the paper's Fig. MVE.
@@ -131,14 +137,16 @@ TEST_CASE("10 m/s wind: the refined 8-shape lap flies its axis across the wind")
   // The lap is wider across the wind (x) than along it (y).
   double x_lo = 1e9, x_hi = -1e9, y_lo = 1e9, y_hi = -1e9;
   for (const Vec2& q : p.trajectory.q)
-    x_lo = std::min(x_lo, q.x()), x_hi = std::max(x_hi, q.x()), y_lo = std::min(y_lo, q.y()), y_hi = std::max(y_hi, q.y());
+    x_lo = std::min(x_lo, q.x()), x_hi = std::max(x_hi, q.x()), y_lo = std::min(y_lo, q.y()),
+    y_hi = std::max(y_hi, q.y());
   CHECK(x_hi - x_lo > y_hi - y_lo);
 }
 
 TEST_CASE("five buoys on a line: the lap is longer along the line than across it") {
   Scenario s;
   s.type = MissionType::kCyclical;
-  for (int k = 0; k < 5; ++k) s.buoys.push_back({"b" + std::to_string(k), Vec2(-400 + 200.0 * k, 0), 1e9});
+  for (int k = 0; k < 5; ++k)
+    s.buoys.push_back({"b" + std::to_string(k), Vec2(-400 + 200.0 * k, 0), 1e9});
   s.cyclical.laps = 5;  // 200 Mbit per buoy and lap
   s.solver.time_limit_s = kNoWallClockLimit_s;
   const Plan p = solve(s);
@@ -146,7 +154,8 @@ TEST_CASE("five buoys on a line: the lap is longer along the line than across it
   check_closed_and_evaluated(s, p);
   double x_lo = 1e9, x_hi = -1e9, y_lo = 1e9, y_hi = -1e9;
   for (const Vec2& q : p.trajectory.q)
-    x_lo = std::min(x_lo, q.x()), x_hi = std::max(x_hi, q.x()), y_lo = std::min(y_lo, q.y()), y_hi = std::max(y_hi, q.y());
+    x_lo = std::min(x_lo, q.x()), x_hi = std::max(x_hi, q.x()), y_lo = std::min(y_lo, q.y()),
+    y_hi = std::max(y_hi, q.y());
   CHECK(x_hi - x_lo > 1.5 * (y_hi - y_lo));
   for (std::size_t k = 0; k < 5; ++k) CHECK(p.evaluation.collected_bits[k] >= 2e8 * (1 - 1e-6));
 }

@@ -73,7 +73,9 @@ TEST_CASE("the derivative checker catches a wrong derivative (it is not a test t
     explicit Wrong(const NlpProblem& p) : p_(p) {}
     int num_variables() const override { return p_.num_variables(); }
     int num_constraints() const override { return p_.num_constraints(); }
-    void bounds(double* a, double* b, double* c, double* d) const override { p_.bounds(a, b, c, d); }
+    void bounds(double* a, double* b, double* c, double* d) const override {
+      p_.bounds(a, b, c, d);
+    }
     void starting_point(double* x) const override { p_.starting_point(x); }
     void variable_scaling(double* s) const override { p_.variable_scaling(s); }
     double objective_scaling() const override { return p_.objective_scaling(); }
@@ -85,7 +87,10 @@ TEST_CASE("the derivative checker catches a wrong derivative (it is not a test t
     }
     void constraints(const double* x, double* g) const override { p_.constraints(x, g); }
     void jacobian(const double* x, TripletSink& j) const override { p_.jacobian(x, j); }
-    void hessian(const double* x, double s, const double* l, TripletSink& h) const override { p_.hessian(x, s, l, h); }
+    void hessian(const double* x, double s, const double* l, TripletSink& h) const override {
+      p_.hessian(x, s, l, h);
+    }
+
    private:
     const NlpProblem& p_;
   };

@@ -118,18 +118,18 @@ TEST_CASE("a crafted infeasible trajectory shows each violation") {
   const Vec2 wind(2, 0);
   const std::vector<Buoy> buoys = {{"b1", Vec2(0, 0), 1e12}, {"b2", Vec2(50, 0), 0}};
   Trajectory t = straight_flight();
-  for (Vec2& v : t.v) v = Vec2(28, 0);   // ground speed 30 with the 2 m/s wind
-  t.q[10].y() += 0.7;                    // breaks two position-dynamics rows by 0.7 m
-  t.v[20] = Vec2(1, 0);                  // below V* = 3: by 2 m/s (and breaks v-dynamics)
-  t.v[30] = Vec2(104, 0);                // above v_max by 4 m/s
-  t.a[40] = Vec2(0, 6);                  // above a_max by 1 m/s^2
+  for (Vec2& v : t.v) v = Vec2(28, 0);  // ground speed 30 with the 2 m/s wind
+  t.q[10].y() += 0.7;                   // breaks two position-dynamics rows by 0.7 m
+  t.v[20] = Vec2(1, 0);                 // below V* = 3: by 2 m/s (and breaks v-dynamics)
+  t.v[30] = Vec2(104, 0);               // above v_max by 4 m/s
+  t.a[40] = Vec2(0, 6);                 // above a_max by 1 m/s^2
   Schedule s = full_slots(80, 2);
-  s.tau(50, 0) = 0.6;                    // TDMA sum 0.6 + 0.25 = 0.85 > 0.5 by 0.35 s
+  s.tau(50, 0) = 0.6;  // TDMA sum 0.6 + 0.25 = 0.85 > 0.5 by 0.35 s
   s.tau(60, 1) = -0.1;
   Boundary b;
   b.start = Vec2(-600, 0);
-  b.end = Vec2(600, 5);                  // misses the end by 5 m
-  b.end_velocity = Vec2(28, 1);          // misses by 1 m/s
+  b.end = Vec2(600, 5);          // misses the end by 5 m
+  b.end_velocity = Vec2(28, 1);  // misses by 1 m/s
   const Evaluation e = evaluate(buoys, wind, p, b, t, s);
   const Violations& v = e.violations;
   CHECK(v.position_dynamics_m >= 0.7 - 1e-9);
@@ -189,13 +189,16 @@ TEST_CASE("a closed lap is checked for closure") {
   Trajectory t = straight_flight();
   Boundary closed;
   closed.closed = true;
-  const Evaluation e = evaluate({{"b", Vec2(0, 0), 0}}, Vec2::Zero(), Parameters{}, closed, t, full_slots(80, 1));
+  const Evaluation e =
+      evaluate({{"b", Vec2(0, 0), 0}}, Vec2::Zero(), Parameters{}, closed, t, full_slots(80, 1));
   CHECK(e.violations.boundary_m == doctest::Approx(1200));
 }
 
 TEST_CASE("shapes that do not fit are refused, not read out of bounds") {
   Trajectory t = straight_flight();
   t.v.pop_back();
-  CHECK_THROWS_AS(evaluate({}, Vec2::Zero(), Parameters{}, {}, t, full_slots(80, 0)), std::invalid_argument);
-  CHECK(check_shapes(straight_flight(), full_slots(79, 1), 1).find("schedule") != std::string::npos);
+  CHECK_THROWS_AS(evaluate({}, Vec2::Zero(), Parameters{}, {}, t, full_slots(80, 0)),
+                  std::invalid_argument);
+  CHECK(check_shapes(straight_flight(), full_slots(79, 1), 1).find("schedule") !=
+        std::string::npos);
 }

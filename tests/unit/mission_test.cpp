@@ -47,8 +47,8 @@ std::vector<Item> read_qgc_plan(const Json& file) {
   REQUIRE(file.at("fileType") == "Plan");
   std::vector<Item> items;
   for (const Json& j : file.at("mission").at("items")) {
-    Item item{j.at("doJumpId").get<int>(), j.at("frame").get<int>(), j.at("command").get<int>(),
-              {}};
+    Item item{
+        j.at("doJumpId").get<int>(), j.at("frame").get<int>(), j.at("command").get<int>(), {}};
     REQUIRE(j.at("params").size() == 7);
     for (int i = 0; i < 7; ++i) item.params[i] = j.at("params")[i].get<double>();
     items.push_back(item);
@@ -82,9 +82,9 @@ std::vector<Item> read_wpl(const std::string& text) {
 
 // The mission as an autopilot flies it.
 struct Flight {
-  std::vector<Vec2> path;             // the waypoints in the order flown, local metres
-  std::vector<double> segment_speed;  // the airspeed commanded towards path[i + 1]
-  std::vector<int> jump_repeats;      // every DO_JUMP's repeat count, in the file's order
+  std::vector<Vec2> path;                       // the waypoints in the order flown, local metres
+  std::vector<double> segment_speed;            // the airspeed commanded towards path[i + 1]
+  std::vector<int> jump_repeats;                // every DO_JUMP's repeat count, in the file's order
   std::vector<std::pair<Vec2, Vec2>> lap_ends;  // each DO_JUMP: where the lap starts, ends
   std::set<std::pair<double, double>> lat_lons;
 };
@@ -144,8 +144,8 @@ Flight fly(const std::vector<Item>& items, const GeoFrame& frame, double altitud
 
 double distance_to_segment(const Vec2& p, const Vec2& a, const Vec2& b) {
   const Vec2 ab = b - a;
-  const double f = ab.squaredNorm() > 0 ? std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0)
-                                        : 0.0;
+  const double f =
+      ab.squaredNorm() > 0 ? std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0) : 0.0;
   return (p - (a + f * ab)).norm();
 }
 
@@ -190,8 +190,8 @@ void check_round_trip(const Json& plan, const Flight& flight, const WaypointOpti
     }
     if (!matched) {
       const std::size_t k = std::min(segment, flight.path.size() - 2);
-      MESSAGE("unmatched point ", p.q.x(), ",", p.q.y(), " airspeed ", p.airspeed, " segment ",
-              k, " distance ", distance_to_segment(p.q, flight.path[k], flight.path[k + 1]),
+      MESSAGE("unmatched point ", p.q.x(), ",", p.q.y(), " airspeed ", p.airspeed, " segment ", k,
+              " distance ", distance_to_segment(p.q, flight.path[k], flight.path[k + 1]),
               " commanded ", flight.segment_speed[k]);
     }
     unmatched += !matched;
@@ -224,8 +224,8 @@ void check_against_geojson(const Json& plan, const Flight& flight) {
 }
 
 void check_qgc_structure(const Json& file) {
-  for (const char* key : {"fileType", "version", "groundStation", "mission", "geoFence",
-                          "rallyPoints"})
+  for (const char* key :
+       {"fileType", "version", "groundStation", "mission", "geoFence", "rallyPoints"})
     CHECK(file.contains(key));
   CHECK(file["version"] == 1);
   const Json& m = file["mission"];
@@ -282,12 +282,20 @@ Json straight_leg(const Vec2& a, const Vec2& b, int n, double slot_s, const Vec2
   Json trajectory = Json::array(), schedule = Json::array();
   for (int i = 0; i <= n; ++i) {
     const Vec2 q = a + ground * (i * slot_s);
-    trajectory.push_back({{"t", i * slot_s}, {"x", q.x()}, {"y", q.y()}, {"vx", air.x()},
-                          {"vy", air.y()}, {"ax", 0}, {"ay", 0}});
+    trajectory.push_back({{"t", i * slot_s},
+                          {"x", q.x()},
+                          {"y", q.y()},
+                          {"vx", air.x()},
+                          {"vy", air.y()},
+                          {"ax", 0},
+                          {"ay", 0}});
     if (i < n) schedule.push_back({0.0});
   }
-  return {{"kind", "transit"}, {"laps", 1}, {"slot_s", slot_s},
-          {"trajectory", std::move(trajectory)}, {"schedule", std::move(schedule)}};
+  return {{"kind", "transit"},
+          {"laps", 1},
+          {"slot_s", slot_s},
+          {"trajectory", std::move(trajectory)},
+          {"schedule", std::move(schedule)}};
 }
 
 // A tour: a straight transit to the wind circle's start, the circle as a 3-lap loiter, a
@@ -298,8 +306,11 @@ Json tour_plan() {
                   plan["wind"]["velocity"][1].get<double>());
   const Json& first = plan["trajectory"][0];
   const Vec2 start(first["x"].get<double>(), first["y"].get<double>());
-  Json loiter = {{"kind", "loiter"}, {"laps", 3}, {"slot_s", plan["slot_s"]},
-                 {"trajectory", plan["trajectory"]}, {"schedule", plan["schedule"]}};
+  Json loiter = {{"kind", "loiter"},
+                 {"laps", 3},
+                 {"slot_s", plan["slot_s"]},
+                 {"trajectory", plan["trajectory"]},
+                 {"schedule", plan["schedule"]}};
   plan["legs"] = {straight_leg(Vec2(-1500, -800), start, 60, 0.5, wind), std::move(loiter),
                   straight_leg(start, Vec2(1500, 900), 50, 0.5, wind)};
   plan.erase("laps");
@@ -309,8 +320,8 @@ Json tour_plan() {
 }  // namespace
 
 TEST_CASE("mission: a cyclical lap round-trips through .plan and WPL within the tolerance") {
-  for (const char* name : {"lap_circle_wind_M15.json", "lap_eight_wind_M15.json",
-                           "mb_spread_Q0_200M.json"}) {
+  for (const char* name :
+       {"lap_circle_wind_M15.json", "lap_eight_wind_M15.json", "mb_spread_Q0_200M.json"}) {
     CAPTURE(name);
     check_everything(load_plan(name), WaypointOptions{});
   }

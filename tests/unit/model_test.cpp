@@ -29,7 +29,8 @@ TEST_CASE("rate right above a buoy is B log2(1 + gamma0 / H^2), about 9.97 Mbit/
   const Parameters p;
   CHECK(rate(p, Vec2(0, 0), Vec2(0, 0)) == doctest::Approx(1e6 * std::log2(1 + 1e7 / 1e4)));
   CHECK(rate(p, Vec2(0, 0), Vec2(0, 0)) == doctest::Approx(9.97e6).epsilon(0.001));
-  CHECK(rate(p, Vec2(300, 400), Vec2(0, 0)) == doctest::Approx(1e6 * std::log2(1 + 1e7 / (1e4 + 2.5e5))));
+  CHECK(rate(p, Vec2(300, 400), Vec2(0, 0)) ==
+        doctest::Approx(1e6 * std::log2(1 + 1e7 / (1e4 + 2.5e5))));
 }
 
 TEST_CASE("a south wind (from 180 deg) blows toward the north") {
@@ -88,7 +89,8 @@ TEST_CASE("the kinetic terms telescope exactly to the kinetic-energy change") {
     sum += (with - without) * T;
     v += a * T;
   }
-  CHECK(sum == doctest::Approx(0.5 * p.mass_kg * (v.squaredNorm() - v0.squaredNorm())).epsilon(1e-9));
+  CHECK(sum ==
+        doctest::Approx(0.5 * p.mass_kg * (v.squaredNorm() - v0.squaredNorm())).epsilon(1e-9));
 }
 
 TEST_CASE("Jet2 gives the same derivatives as central differences") {
@@ -107,8 +109,10 @@ TEST_CASE("Jet2 gives the same derivatives as central differences") {
     CHECK(jet.g[i] == doctest::Approx((f(xp) - f(xm)) / (2 * h)).epsilon(1e-6));
     for (int j = 0; j < 5; ++j) {
       double xpp[5], xpm[5], xmp[5], xmm[5];
-      std::copy(x0, x0 + 5, xpp), std::copy(x0, x0 + 5, xpm), std::copy(x0, x0 + 5, xmp), std::copy(x0, x0 + 5, xmm);
-      xpp[i] += h, xpp[j] += h, xpm[i] += h, xpm[j] -= h, xmp[i] -= h, xmp[j] += h, xmm[i] -= h, xmm[j] -= h;
+      std::copy(x0, x0 + 5, xpp), std::copy(x0, x0 + 5, xpm), std::copy(x0, x0 + 5, xmp),
+          std::copy(x0, x0 + 5, xmm);
+      xpp[i] += h, xpp[j] += h, xpm[i] += h, xpm[j] -= h, xmp[i] -= h, xmp[j] += h, xmm[i] -= h,
+          xmm[j] -= h;
       const double fd = (f(xpp) - f(xpm) - f(xmp) + f(xmm)) / (4 * h * h);
       CHECK(jet.h(i, j) == doctest::Approx(fd).epsilon(1e-4).scale(1.0));
     }

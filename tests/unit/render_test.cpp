@@ -286,8 +286,7 @@ TEST_CASE("render: csv has a header and one row per slot, RFC 4180") {
   lines.pop_back();  // after the last CRLF
   REQUIRE(lines.size() == 3 + 1);
   // Fields with a quote or a comma are quoted, their quotes doubled.
-  CHECK(lines[0] ==
-        "t,x,y,vx,vy,speed,ax,ay,power_W,\"tau_a<b&\"\"c\"\"\",\"tau_two, words\"");
+  CHECK(lines[0] == "t,x,y,vx,vy,speed,ax,ay,power_W,\"tau_a<b&\"\"c\"\"\",\"tau_two, words\"");
   CHECK(lines[2] == "0.5,15,0,30,0,30,0,0,102,0.25,0.25");
   CHECK(split(lines[3], ",")[8] == "103");
 }
@@ -346,8 +345,7 @@ TEST_CASE("render: the xml check finds what it is there to find") {
 TEST_CASE("render: svg is well-formed SVG 1.1 with both panels and escaped ids") {
   const std::string svg = buoyplan::api::render_svg(small_plan());
   CHECK(xml_problem(svg) == "");
-  CHECK(svg.find("<svg xmlns=\"http://www.w3.org/2000/svg\" version=\"1.1\"") !=
-        std::string::npos);
+  CHECK(svg.find("<svg xmlns=\"http://www.w3.org/2000/svg\" version=\"1.1\"") != std::string::npos);
   CHECK(svg.find("viewBox=\"0 0 1200 ") != std::string::npos);
   CHECK(svg.find("<script") == std::string::npos);
   CHECK(svg.find("a&lt;b&amp;&quot;c&quot;") != std::string::npos);
@@ -419,8 +417,7 @@ TEST_CASE("render: openapi.yaml offers exactly the registry's formats") {
 
 std::size_t occurrences(const std::string& text, const std::string& what) {
   std::size_t n = 0;
-  for (std::size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1))
-    ++n;
+  for (std::size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
   return n;
 }
 

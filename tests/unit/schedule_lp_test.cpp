@@ -22,7 +22,8 @@ TEST_CASE("one buoy: the LP gives it every slot, and its ratio is capacity over 
   CHECK(r.min_ratio == doctest::Approx(2).epsilon(1e-6));
   CHECK(r.schedule.tau.minCoeff() == doctest::Approx(0.5).epsilon(1e-6));
 
-  const ScheduleResult short_of = schedule_lp({{"b1", Vec2(0, 0), capacity * 1.25}}, p, points, 0.5);
+  const ScheduleResult short_of =
+      schedule_lp({{"b1", Vec2(0, 0), capacity * 1.25}}, p, points, 0.5);
   CHECK_FALSE(short_of.feasible);
   CHECK(short_of.min_ratio == doctest::Approx(0.8).epsilon(1e-6));
 }
@@ -37,7 +38,8 @@ TEST_CASE("two buoys share the slots so that the worse-off one gets as much as p
   for (int n = 0; n < 80; ++n) {
     CHECK(r.schedule.tau.row(n).sum() <= 0.5 + 1e-12);
     CHECK(r.schedule.tau.row(n).minCoeff() >= 0);
-    for (int k = 0; k < 2; ++k) bits[k] += r.schedule.tau(n, k) * rate(p, points[n], buoys[k].position);
+    for (int k = 0; k < 2; ++k)
+      bits[k] += r.schedule.tau(n, k) * rate(p, points[n], buoys[k].position);
   }
   // At the max-min optimum both ratios are equal (otherwise time could move to the worse).
   CHECK(bits[0] / 1e8 == doctest::Approx(r.min_ratio).epsilon(1e-5));

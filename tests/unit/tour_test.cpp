@@ -10,7 +10,9 @@
 using namespace buoyplan;
 
 TEST_CASE("clusters join buoys within the radius, transitively") {
-  const std::vector<Buoy> buoys = {{"a", Vec2(0, 0), 1}, {"b", Vec2(250, 0), 1}, {"c", Vec2(500, 0), 1},
+  const std::vector<Buoy> buoys = {{"a", Vec2(0, 0), 1},
+                                   {"b", Vec2(250, 0), 1},
+                                   {"c", Vec2(500, 0), 1},
                                    {"d", Vec2(5000, 0), 1}};
   const auto groups = clusters_of(buoys, 300);
   REQUIRE(groups.size() == 2);
@@ -22,7 +24,8 @@ TEST_CASE("clusters join buoys within the radius, transitively") {
 TEST_CASE("the visiting order is the shortest in flight time, and wind changes it") {
   const std::vector<Vec2> stops = {Vec2(3000, 0), Vec2(1000, 0), Vec2(2000, 0)};
   const Parameters p;
-  CHECK(visiting_order(Vec2(0, 0), Vec2(4000, 0), stops, Vec2::Zero(), p) == std::vector<int>{1, 2, 0});
+  CHECK(visiting_order(Vec2(0, 0), Vec2(4000, 0), stops, Vec2::Zero(), p) ==
+        std::vector<int>{1, 2, 0});
   // Nine stops: the heuristic path; on a line it must still find the sweep.
   std::vector<Vec2> many;
   for (int i : {5, 2, 8, 1, 9, 3, 7, 4, 6}) many.emplace_back(1000.0 * i, 0);
@@ -33,7 +36,9 @@ TEST_CASE("the visiting order is the shortest in flight time, and wind changes i
 TEST_CASE("a tour loiters where the data is large and collects the rest on the way") {
   Scenario s;
   s.type = MissionType::kTour;
-  s.buoys = {{"far", Vec2(3000, 1500), 2e9}, {"near1", Vec2(800, 100), 1e8}, {"near2", Vec2(2000, -200), 1.5e8}};
+  s.buoys = {{"far", Vec2(3000, 1500), 2e9},
+             {"near1", Vec2(800, 100), 1e8},
+             {"near2", Vec2(2000, -200), 1.5e8}};
   s.wind = Vec2(-5, 0);
   s.tour.start = Vec2(0, 0);
   s.tour.end = Vec2(4000, 0);
@@ -56,5 +61,6 @@ TEST_CASE("a tour loiters where the data is large and collects the rest on the w
     energy += leg.laps * leg.evaluation.energy_J;
   }
   CHECK(p.energy_J == doctest::Approx(energy));
-  for (std::size_t k = 0; k < s.buoys.size(); ++k) CHECK(p.evaluation.collected_bits[k] >= s.buoys[k].data_bits * (1 - 1e-6));
+  for (std::size_t k = 0; k < s.buoys.size(); ++k)
+    CHECK(p.evaluation.collected_bits[k] >= s.buoys[k].data_bits * (1 - 1e-6));
 }

@@ -58,7 +58,8 @@ TEST_CASE("sca beats the benchmark at 600 Mbit in all three winds, its bound nev
       // The SCA objective (an upper bound on the exact energy) never rises...
       CHECK(p.summary.records[i].objective <= p.summary.records[i - 1].objective * (1 + 1e-7));
     }
-    for (const IterationSummary& r : p.summary.records) CHECK(r.energy_J <= r.objective * (1 + 1e-7));
+    for (const IterationSummary& r : p.summary.records)
+      CHECK(r.energy_J <= r.objective * (1 + 1e-7));
   }
 }
 
@@ -137,7 +138,8 @@ TEST_CASE("an end beyond reach in the given time is infeasible, with the reason"
 TEST_CASE("bad input is refused with the field's name") {
   Scenario s = chain_flight(1e8, 0);
   s.buoys[0].data_bits = -1;
-  CHECK_THROWS_WITH_AS(solve_transit(s), doctest::Contains("buoys.0.data_bits"), std::invalid_argument);
+  CHECK_THROWS_WITH_AS(solve_transit(s), doctest::Contains("buoys.0.data_bits"),
+                       std::invalid_argument);
   s = chain_flight(1e8, 0);
   s.params.a_max = 0;
   CHECK_THROWS_WITH_AS(solve_transit(s), doctest::Contains("a_max"), std::invalid_argument);
