@@ -24,6 +24,7 @@ pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 pkg_check_modules(HIREDIS REQUIRED IMPORTED_TARGET hiredis)  # the Redis job store
+find_package(OpenSSL REQUIRED)  # SHA-256 of API keys (httplib links it already)
 list(APPEND CMAKE_MODULE_PATH /usr/share/cmake/geographiclib)
 find_package(GeographicLib REQUIRED)
 
@@ -48,7 +49,7 @@ file(GLOB SERVICE_SOURCES CONFIGURE_DEPENDS service/*.cpp)
 list(REMOVE_ITEM SERVICE_SOURCES ${CMAKE_SOURCE_DIR}/service/main.cpp)
 add_library(buoyplan_service STATIC ${SERVICE_SOURCES})
 target_link_libraries(buoyplan_service PUBLIC buoyplan_api spdlog::spdlog PkgConfig::HTTPLIB
-                      PkgConfig::HIREDIS)
+                      PkgConfig::HIREDIS OpenSSL::Crypto)
 target_compile_definitions(buoyplan_service PRIVATE BUOYPLAN_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 # openapi_spec.cpp embeds openapi.yaml with .incbin, which the compiler's dependency scan cannot
 # see: without this, an edit of the spec would not rebuild the binary's copy.

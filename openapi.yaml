@@ -612,6 +612,9 @@ components:
           type: string
           enum:
             - urn:buoyplan:problem:malformed-json
+            - urn:buoyplan:problem:bad-request
+            - urn:buoyplan:problem:unauthorized
+            - urn:buoyplan:problem:forbidden
             - urn:buoyplan:problem:invalid-parameter
             - urn:buoyplan:problem:not-found
             - urn:buoyplan:problem:method-not-allowed
@@ -622,20 +625,27 @@ components:
             - urn:buoyplan:problem:job-active
             - urn:buoyplan:problem:length-required
             - urn:buoyplan:problem:payload-too-large
+            - urn:buoyplan:problem:uri-too-long
             - urn:buoyplan:problem:unsupported-media-type
             - urn:buoyplan:problem:validation-failed
             - urn:buoyplan:problem:idempotency-key-reused
             - urn:buoyplan:problem:format-needs-input
+            - urn:buoyplan:problem:headers-too-large
             - urn:buoyplan:problem:queue-full
             - urn:buoyplan:problem:shutting-down
             - urn:buoyplan:problem:too-many-streams
             - urn:buoyplan:problem:store-unavailable
             - urn:buoyplan:problem:internal
+            - urn:buoyplan:problem:not-implemented
+            - urn:buoyplan:problem:too-many-connections
         code:
           type: string
           description: The last part of `type`.
           enum:
             - malformed-json
+            - bad-request
+            - unauthorized
+            - forbidden
             - invalid-parameter
             - not-found
             - method-not-allowed
@@ -646,15 +656,19 @@ components:
             - job-active
             - length-required
             - payload-too-large
+            - uri-too-long
             - unsupported-media-type
             - validation-failed
             - idempotency-key-reused
             - format-needs-input
+            - headers-too-large
             - queue-full
             - shutting-down
             - too-many-streams
             - store-unavailable
             - internal
+            - not-implemented
+            - too-many-connections
         title:
           type: string
         status:

@@ -17,6 +17,7 @@
 #include "api/scenario_json.h"
 #include "service/input_file.h"
 #include "service/render_command.h"
+#include "service/auth.h"
 #include "service/serve.h"
 #include "solver/evaluate.h"
 #include "solver/solve.h"
@@ -39,6 +40,9 @@ constexpr const char* kUsageTail = R"(  buoyplan serve [OPTIONS]
       The HTTP/JSON planning service; 'buoyplan serve --help' lists its options.
   buoyplan worker --store redis://HOST:PORT [--workers N]
       Solves jobs of a shared store's queue, with no HTTP (the options of serve).
+  buoyplan hash-key NAME submit|read|admin [--generate]
+      Prints the --api-keys line of the key read from stdin; --generate makes a random
+      key instead and prints it to stderr.
   buoyplan --help | --version
 
   A file name "-" reads standard input.
@@ -216,6 +220,28 @@ int check_command(const std::vector<std::string>& args, const Io& io) {
   return evaluation.feasible ? kExitOk : kExitInfeasible;
 }
 
+// The key is read from stdin, not from the command line (which other users can see).
+int hash_key_command(const std::vector<std::string>& args, const Io& io) {
+  const bool generate = args.size() == 3 && args[2] == "--generate";
+  if (args.size() != 2 && !generate) throw UsageError("hash-key needs NAME ROLE [--generate]");
+  const std::optional<ClientRole> role = client_role_from_string(args[1]);
+  if (!role) throw UsageError("ROLE must be submit, read or admin");
+  std::string key;
+  if (generate) {
+    key = generate_api_key();
+    io.err << "key: " << key << "\n";
+  } else {
+    std::getline(io.in, key);
+    if (!key.empty() && key.back() == '\r') key.pop_back();
+  }
+  try {
+    io.out << api_key_line(args[0], *role, key) << "\n";
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(e.what());
+  }
+  return kExitOk;
+}
+
 bool wants_help(const std::vector<std::string>& args) {
   for (const std::string& arg : args)
     if (arg == "--help" || arg == "-h") return true;
@@ -239,6 +265,7 @@ int dispatch(const std::vector<std::string>& args, const Io& io) {
   }
   if (command == "solve") return solve_command(rest, io);
   if (command == "check") return check_command(rest, io);
+  if (command == "hash-key") return hash_key_command(rest, io);
   if (command == "render") return render_command(rest, io.in, io.out, io.err);
   throw UsageError("unknown command \"" + command + "\"");
 }

@@ -102,7 +102,14 @@ const std::vector<Option>& options() {
       int_option("port", "TCP port; 0 picks a free one", &Config::port),
       int_option("workers", "solver processes at once; -1 = number of cores; 0 = none (API only)",
                  &Config::workers),
-      int_option("http-threads", "threads serving HTTP", &Config::http_threads),
+      int_option("max-connections",
+                 "connections open at once (at the cap idle keep-alives are closed, then 503)",
+                 &Config::max_connections),
+      int_option("listen-backlog", "connections waiting to be accepted", &Config::listen_backlog),
+      seconds_option("header-timeout", "seconds to read a request's headers",
+                     &Config::header_timeout_s),
+      seconds_option("body-timeout", "seconds to read a request's body after its headers",
+                     &Config::body_timeout_s),
       int_option("keep-alive", "seconds an idle keep-alive connection stays open",
                  &Config::keep_alive_s),
       int_option("queue-depth", "jobs waiting for a worker; beyond it POST answers 503",
@@ -141,6 +148,12 @@ const std::vector<Option>& options() {
       seconds_option("sse-max-duration", "seconds an event stream stays open",
                      &Config::sse_max_duration_s),
       int_option("retry-after", "seconds in Retry-After of 503 answers", &Config::retry_after_s),
+      {"api-keys", "file of API keys (NAME ROLE SHA256HEX lines); empty = /v1 is open",
+       [](Config& c, const std::string& v) -> std::string {
+         c.api_keys_file = trim(v);
+         return {};
+       },
+       [](const Config& c) { return c.api_keys_file.empty() ? "(none)" : c.api_keys_file; }},
       {"cors-origins", "comma-separated origins allowed by CORS (* = any); empty = none",
        [](Config& c, const std::string& v) -> std::string {
          c.cors_origins.clear();
@@ -230,8 +243,11 @@ bool Config::IsValid(std::string* error) const {
   if (retry_after_s < 1) return fail("retry-after must be >= 1");
   if (shutdown_grace_s < 0) return fail("shutdown-grace must be >= 0");
   // Long-polls and event streams each hold a thread: keep some for everything else.
-  if (http_threads < max_waiters + max_sse_streams + 4)
-    return fail("http-threads must be >= max-waiters + max-sse-streams + 4 (" +
+  if (listen_backlog < 1) return fail("listen-backlog must be >= 1");
+  if (!(header_timeout_s > 0)) return fail("header-timeout must be > 0");
+  if (!(body_timeout_s > 0)) return fail("body-timeout must be > 0");
+  if (max_connections < max_waiters + max_sse_streams + 4)
+    return fail("max-connections must be >= max-waiters + max-sse-streams + 4 (" +
                 std::to_string(max_waiters + max_sse_streams + 4) + ")");
   // Every queued and running job must fit, with room for finished ones to be read.
   if (store_capacity < 2 * (queue_depth + effective_workers()))

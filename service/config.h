@@ -17,11 +17,16 @@ struct Config {
   int port = 8080;  // 0 picks a free port (logged)
 
   // Capacity.
-  int workers = -1;       // solver processes at once; -1 = the number of cores; 0 = API only
-  int http_threads = 64;  // threads serving HTTP (long-polls and streams hold one each)
+  int workers = -1;  // solver processes at once; -1 = the number of cores; 0 = API only
+  // Connections open at once, each served by its own thread (long-polls and streams hold
+  // one each). At the cap, an idle keep-alive is closed to make room; else 503.
+  int max_connections = 512;
+  int listen_backlog = 1024;     // connections the kernel holds before they are accepted
+  double header_timeout_s = 10;  // to read a request's headers (slow clients are cut)
+  double body_timeout_s = 30;    // to read a request's body, after its headers
   // An idle keep-alive connection is closed after this. Longer than clients' own idle
-  // timeout (Node: 5 s), or a client may reuse a connection as it closes; each idle
-  // connection holds an HTTP thread, and shutdown waits up to this for idle connections.
+  // timeout (Node: 5 s), or a client may reuse a connection as it closes; shutdown waits
+  // up to this for idle connections.
   int keep_alive_s = 10;
   int queue_depth = 64;        // jobs waiting for a worker; more are answered 503
   int store_capacity = 10000;  // jobs remembered (finished ones are evicted oldest first)
@@ -50,6 +55,10 @@ struct Config {
   double sse_heartbeat_s = 15;      // a heartbeat event this often on a quiet stream
   double sse_max_duration_s = 600;  // a stream is closed after this (clients reconnect)
   int retry_after_s = 2;            // Retry-After of 503 answers
+
+  // API keys (auth.h): a file of "NAME ROLE SHA256HEX" lines. Empty = no keys: /v1 is open
+  // (fine on 127.0.0.1; anything wider needs keys).
+  std::string api_keys_file;
 
   // Browsers: origins allowed to call the API ("*" = any). Empty = no CORS headers.
   std::vector<std::string> cors_origins;

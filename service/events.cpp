@@ -5,6 +5,7 @@
 #include <chrono>
 #include <memory>
 
+#include "service/http_limits.h"
 #include "service/job_json.h"
 #include "service/log.h"
 #include "service/problem.h"
@@ -100,7 +101,8 @@ struct Stream {
       const auto heartbeat = std::chrono::duration_cast<SteadyClock::duration>(
           std::chrono::duration<double>(owner.config.sse_heartbeat_s));
       const SteadyClock::time_point deadline = std::min(SteadyClock::now() + heartbeat, closes_at);
-      const std::vector<JobRecord> changed = owner.jobs.changes(job_id, version, deadline);
+      const std::vector<JobRecord> changed = wait_for_changes(deadline);
+      if (!connection::client_connected()) return false;  // gone: the stream's slot is freed
       for (const JobRecord& job : changed)
         if (describe(job, out)) {
           finished = true;
@@ -117,6 +119,16 @@ struct Stream {
       return false;  // the client has gone
     if (finished) sink.done();
     return true;
+  }
+
+  // Store changes in slices: a client that hangs up is noticed within one.
+  std::vector<JobRecord> wait_for_changes(SteadyClock::time_point deadline) const {
+    constexpr auto kSlice = std::chrono::milliseconds(250);
+    std::vector<JobRecord> changed;
+    while (changed.empty() && SteadyClock::now() < deadline && connection::client_connected())
+      changed =
+          owner.jobs.changes(job_id, version, std::min(deadline, SteadyClock::now() + kSlice));
+    return changed;
   }
 
   void remember(const JobRecord& job) {

@@ -57,6 +57,7 @@ struct JobRecord {
   bool cached = false;  // answered from the result of an earlier identical scenario
   int attempts = 0;     // times a worker took the job (a lost worker's job is taken again)
 
+  std::string owner;                // name of the API key that created it; "" = keys off
   std::string idempotency_key;      // "" = none
   std::uint64_t body_hash = 0;      // of the request body: an Idempotency-Key replay must match
   std::uint64_t scenario_hash = 0;  // of the canonical scenario: the result cache key

@@ -90,6 +90,7 @@ SubmitResult JobManager::submit(const SubmitRequest& request) {
                            std::to_string(limits_.max_job_bytes) + " per job");
   JobRecord job;
   job.created_at = WallClock::now();
+  job.owner = request.owner;
   job.idempotency_key = request.idempotency_key;
   job.body_hash = request.body_hash;
   job.scenario_hash = request.scenario_hash;

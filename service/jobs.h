@@ -41,6 +41,7 @@ struct SubmitRequest {
   std::uint64_t scenario_hash = 0;  // fingerprint(scenario)
   std::string idempotency_key;      // "" = none
   std::uint64_t body_hash = 0;      // fingerprint of the request body
+  std::string owner;                // the API key's name ("" = keys off)
 };
 
 enum class SubmitKind {

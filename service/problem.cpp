@@ -11,6 +11,9 @@ const std::vector<ProblemInfo>& problem_table() {
   using C = ProblemCode;
   static const std::vector<ProblemInfo> table = {
       {C::kMalformedJson, 400, "malformed-json", "The body is not valid JSON"},
+      {C::kBadRequest, 400, "bad-request", "The HTTP request is malformed"},
+      {C::kUnauthorized, 401, "unauthorized", "An API key is required"},
+      {C::kForbidden, 403, "forbidden", "The API key's role does not allow this"},
       {C::kInvalidParameter, 400, "invalid-parameter", "A parameter of the request is invalid"},
       {C::kNotFound, 404, "not-found", "No such resource"},
       {C::kMethodNotAllowed, 405, "method-not-allowed", "Method not allowed on this resource"},
@@ -21,6 +24,7 @@ const std::vector<ProblemInfo>& problem_table() {
       {C::kJobActive, 409, "job-active", "The job is still queued or running"},
       {C::kLengthRequired, 411, "length-required", "Content-Length is required"},
       {C::kPayloadTooLarge, 413, "payload-too-large", "The body is too large"},
+      {C::kUriTooLong, 414, "uri-too-long", "The request line is too long"},
       {C::kUnsupportedMediaType, 415, "unsupported-media-type",
        "The body must be uncompressed application/json"},
       {C::kValidationFailed, 422, "validation-failed", "The request document is invalid"},
@@ -28,11 +32,14 @@ const std::vector<ProblemInfo>& problem_table() {
        "The Idempotency-Key was used with a different body"},
       {C::kFormatNeedsInput, 422, "format-needs-input",
        "The requested format needs input the scenario does not give"},
+      {C::kHeadersTooLarge, 431, "headers-too-large", "A request header is too large"},
       {C::kQueueFull, 503, "queue-full", "The job queue is full"},
       {C::kShuttingDown, 503, "shutting-down", "The server is shutting down"},
       {C::kTooManyStreams, 503, "too-many-streams", "Too many open event streams"},
       {C::kStoreUnavailable, 503, "store-unavailable", "The job store cannot be reached"},
       {C::kInternal, 500, "internal", "Internal server error"},
+      {C::kNotImplemented, 501, "not-implemented", "The method is not implemented"},
+      {C::kTooManyConnections, 503, "too-many-connections", "Too many open connections"},
   };
   return table;
 }

@@ -17,6 +17,9 @@ namespace buoyplan::service {
 // The fixed list. openapi.yaml (components/schemas/Problem) lists the same slugs.
 enum class ProblemCode {
   kMalformedJson,         // 400 the body is not JSON
+  kBadRequest,            // 400 the HTTP framing is wrong (Content-Length, a cut body)
+  kUnauthorized,          // 401 (WWW-Authenticate) no API key, or an unknown one
+  kForbidden,             // 403 the API key's role does not allow this
   kInvalidParameter,      // 400 a query parameter or header is bad
   kNotFound,              // 404 no such job, or no such route
   kMethodNotAllowed,      // 405 the route exists, the method does not
@@ -27,15 +30,19 @@ enum class ProblemCode {
   kJobActive,             // 409 delete of a job that is still queued or running
   kLengthRequired,        // 411 a body without Content-Length
   kPayloadTooLarge,       // 413 a body over the configured limit
+  kUriTooLong,            // 414 a request line over the HTTP library's limit
   kUnsupportedMediaType,  // 415 a body that is not application/json (or is compressed)
   kValidationFailed,      // 422 the document is JSON but wrong: errors lists every field
   kIdempotencyKeyReused,  // 422 an Idempotency-Key sent again with a different body
   kFormatNeedsInput,      // 422 the format needs input the scenario lacks (GeoJSON: /origin)
+  kHeadersTooLarge,       // 431 a header line over the HTTP library's limit
   kQueueFull,             // 503 (Retry-After) every queue slot is taken
   kShuttingDown,          // 503 (Retry-After) the server is stopping
   kTooManyStreams,        // 503 (Retry-After) every event stream slot is taken
   kStoreUnavailable,      // 503 (Retry-After) the shared job store cannot be reached
   kInternal,              // 500 a bug
+  kNotImplemented,        // 501 a method this server serves on no route (TRACE, PUT, ...)
+  kTooManyConnections,    // 503 (Retry-After) every connection slot is taken
 };
 
 struct ProblemInfo {

@@ -137,6 +137,7 @@ std::string record_to_meta(const JobRecord& j) {
               {"cancel_requested", j.cancel_requested},
               {"cached", j.cached},
               {"attempts", j.attempts},
+              {"owner", j.owner},
               {"idempotency_key", j.idempotency_key},
               {"body_hash", j.body_hash},
               {"scenario_hash", j.scenario_hash},
@@ -168,6 +169,7 @@ JobRecord record_from_meta(const std::string& meta) {
   j.cancel_requested = m.at("cancel_requested").get<bool>();
   j.cached = m.at("cached").get<bool>();
   j.attempts = m.value("attempts", 0);
+  j.owner = m.value("owner", "");  // records written before keys had none
   j.idempotency_key = m.at("idempotency_key").get<std::string>();
   j.body_hash = m.at("body_hash").get<std::uint64_t>();
   j.scenario_hash = m.at("scenario_hash").get<std::uint64_t>();

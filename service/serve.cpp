@@ -99,6 +99,14 @@ int run_role(Role role, const std::vector<std::string>& args, std::ostream& out,
     problem = "a worker needs a shared store: --store redis://HOST:PORT";
   if (problem.empty() && role == Role::kWorker && parsed.config.workers == 0)
     problem = "a worker needs --workers >= 1";
+  ApiKeys keys;
+  if (problem.empty() && !parsed.config.api_keys_file.empty()) {
+    try {
+      keys = ApiKeys::load(parsed.config.api_keys_file);
+    } catch (const std::runtime_error& e) {
+      problem = e.what();
+    }
+  }
   std::unique_ptr<JobStore> store;
   if (problem.empty()) {
     try {
@@ -135,7 +143,7 @@ int run_role(Role role, const std::vector<std::string>& args, std::ostream& out,
   std::optional<HttpServer> http;
   int port = 0;
   if (role == Role::kServe) {
-    http.emplace(config, jobs, pool, metrics);
+    http.emplace(config, jobs, pool, metrics, std::move(keys));
     port = http->bind();
     if (port < 0) {
       log::error("listen_failed", {{"host", config.host}, {"port", config.port}});

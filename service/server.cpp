@@ -13,9 +13,11 @@
 
 #include "api/text.h"
 #include "service/admission.h"
+#include "service/auth.h"
 #include "service/evaluate_request.h"
 #include "service/events.h"
 #include "service/formats.h"
+#include "service/http_limits.h"
 #include "service/job_json.h"
 #include "service/log.h"
 #include "service/openapi_spec.h"
@@ -80,6 +82,19 @@ std::string allow_header(const Route& r) {
   for (const std::string& m : r.methods) out += (out.empty() ? "" : ", ") + m;
   return out + ", OPTIONS";
 }
+// What a request on a route does with jobs (the API key's role must allow it).
+JobAction action_of(const Route& route, const std::string& method) {
+  if (&route == &kJobs && method == "POST") return JobAction::kCreate;
+  if (&route == &kEvaluate) return JobAction::kEvaluate;
+  if (method == "DELETE" || &route == &kJobCancel) return JobAction::kChange;
+  return JobAction::kRead;
+}
+// Methods some route serves; any other gets 501 (RFC 9110 15.6.2), not a 400.
+bool served_method(const std::string& method) {
+  for (const char* m : {"GET", "HEAD", "POST", "DELETE", "OPTIONS"})
+    if (method == m) return true;
+  return false;
+}
 // Routes whose request has a body.
 bool takes_body(const Request& req) {
   return req.method == "POST" && (req.path == "/v1/jobs" || req.path == "/v1/evaluate");
@@ -88,9 +103,11 @@ bool takes_body(const Request& req) {
 // The request being served by this thread: httplib serves a request on one thread from
 // the pre-routing handler to the logger.
 struct RequestContext {
-  bool armed = false;  // set by pre-routing; a request httplib rejected earlier has none
+  bool armed = false;   // has an id: set by pre-routing, or by the error handler
+  bool routed = false;  // pre-routing saw it (httplib read its request line and headers)
   std::string id;
   std::chrono::steady_clock::time_point start;
+  Client client;  // of its API key (an admin when keys are off)
 };
 thread_local RequestContext tl_request;
 
@@ -193,8 +210,11 @@ struct HttpServer::Impl {
   AdmissionLimits limits{config.max_buoys, config.max_slots, config.max_laps,
                          config.job_time_limit_s};
 
-  Impl(const Config& c, JobManager& j, WorkerPool& w, Metrics& m)
-      : config(c), jobs(j), workers(w), metrics(m) {
+  const ApiKeys keys;
+  int listen_socket = -1;
+
+  Impl(const Config& c, JobManager& j, WorkerPool& w, Metrics& m, ApiKeys k)
+      : config(c), jobs(j), workers(w), metrics(m), keys(std::move(k)) {
     configure();
     add_routes();
   }
@@ -202,21 +222,22 @@ struct HttpServer::Impl {
   // --- around every request ---------------------------------------------------------
 
   void configure() {
-    const int threads = config.http_threads;
-    server.new_task_queue = [threads] {
-      return new httplib::ThreadPool(static_cast<size_t>(threads));
-    };
+    const ConnectionLimits connections{config.max_connections, config.header_timeout_s,
+                                       config.body_timeout_s, double(config.keep_alive_s),
+                                       config.retry_after_s};
+    server.new_task_queue = [connections] { return new ConnectionGuard(connections); };
     server.set_payload_max_length(config.max_body_bytes);
-    server.set_read_timeout(10, 0);
+    server.set_read_timeout(10, 0);  // one recv; ConnectionGuard bounds a whole request
     server.set_write_timeout(10, 0);
     server.set_keep_alive_timeout(config.keep_alive_s);
     server.set_keep_alive_max_count(1000);
     server.set_tcp_nodelay(true);
     // httplib's default options add SO_REUSEPORT, which lets a second server share a port that
     // is already served; keep only SO_REUSEADDR (a restart may bind over TIME_WAIT sockets).
-    server.set_socket_options([](socket_t sock) {
+    server.set_socket_options([this](socket_t sock) {
       int yes = 1;
       setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof(yes));
+      listen_socket = sock;  // bind() widens its backlog
     });
     server.set_pre_routing_handler(
         [this](const Request& req, Response& res) { return before_routing(req, res); });
@@ -238,11 +259,10 @@ struct HttpServer::Impl {
 
   // Request id, CORS, OPTIONS, 405, and the checks of a body before httplib reads it.
   httplib::Server::HandlerResponse before_routing(const Request& req, Response& res) {
-    tl_request.armed = true;
-    tl_request.start = std::chrono::steady_clock::now();
-    const std::string given = req.get_header_value("X-Request-Id");
-    tl_request.id = good_request_id(given) ? given : new_request_id();
-    res.set_header("X-Request-Id", tl_request.id);
+    begin_request(req, res);
+    tl_request.routed = true;
+    connection::headers_read(req.has_header("Content-Length") &&
+                             req.get_header_value("Content-Length") != "0");
     add_cors(req, res);
 
     const Route* route = find_route(req.path);
@@ -258,6 +278,9 @@ struct HttpServer::Impl {
       return httplib::Server::HandlerResponse::Handled;
     }
     try {
+      if (!route && !served_method(req.method))
+        throw ProblemError(ProblemCode::kNotImplemented,
+                           req.method + " is served on no route of this server");
       if (route && std::find(route->methods.begin(), route->methods.end(), req.method) ==
                        route->methods.end()) {
         res.set_header("Allow", allow_header(*route));
@@ -265,6 +288,7 @@ struct HttpServer::Impl {
                            req.method + " is not allowed on " + route->name +
                                "; allowed: " + allow_header(*route));
       }
+      authenticate(req, res, route);
       check_body_framing(req);
       // A POST with neither Content-Length nor Transfer-Encoding has no body (RFC 9112
       // 6.3), but httplib 0.11.4 would wait for one until its read timeout: a route that
@@ -287,6 +311,37 @@ struct HttpServer::Impl {
     return httplib::Server::HandlerResponse::Unhandled;
   }
 
+  // An id for the request (the client's X-Request-Id when it is a good one).
+  void begin_request(const Request& req, Response& res) const {
+    tl_request.armed = true;
+    tl_request.start = std::chrono::steady_clock::now();
+    tl_request.client = Client{};
+    const std::string given = req.get_header_value("X-Request-Id");
+    tl_request.id = good_request_id(given) ? given : new_request_id();
+    res.set_header("X-Request-Id", tl_request.id);
+  }
+
+  // With --api-keys, every /v1 request names its key: 401 without a known one, 403 when
+  // its role does not allow the route's action.
+  void authenticate(const Request& req, Response& res, const Route* route) const {
+    if (!keys.enabled() || req.path.rfind("/v1/", 0) != 0) return;
+    const std::string token = bearer_token(req.get_header_value("Authorization"));
+    const std::optional<Client> client = token.empty() ? std::nullopt : keys.find(token);
+    if (!client) {
+      res.set_header("WWW-Authenticate",
+                     token.empty() ? "Bearer realm=\"buoyplan\""
+                                   : "Bearer realm=\"buoyplan\", error=\"invalid_token\"");
+      throw ProblemError(ProblemCode::kUnauthorized,
+                         token.empty() ? "send the API key as Authorization: Bearer KEY"
+                                       : "the API key is not known");
+    }
+    tl_request.client = *client;
+    if (route && !role_allows(client->role, action_of(*route, req.method)))
+      throw ProblemError(ProblemCode::kForbidden, "the key " + client->name + " has the role " +
+                                                      to_string(client->role) + ", which may not " +
+                                                      req.method + " " + route->name);
+  }
+
   // httplib 0.11.4 bounds a body only when it has a Content-Length: every other body is
   // refused here, before it is read.
   void check_body_framing(const Request& req) const {
@@ -299,10 +354,14 @@ struct HttpServer::Impl {
                              " bytes); Transfer-Encoding is not accepted");
     if (!has_length) return;
     const std::string length = req.get_header_value("Content-Length");
-    char* end = nullptr;
-    const unsigned long long n = std::strtoull(length.c_str(), &end, 10);
-    if (length.empty() || *end != '\0')
-      throw ProblemError(ProblemCode::kLengthRequired, "Content-Length must be a number");
+    for (std::size_t i = 1; i < req.get_header_value_count("Content-Length"); ++i)
+      if (req.get_header_value("Content-Length", i) != length)
+        throw ProblemError(ProblemCode::kBadRequest, "two different Content-Length headers");
+    // Digits only (RFC 9110 8.6): strtoull would read "-1" as 2^64 - 1.
+    if (length.empty() || length.find_first_not_of("0123456789") != std::string::npos)
+      throw ProblemError(ProblemCode::kBadRequest,
+                         "Content-Length must be a number of bytes, not \"" + length + "\"");
+    const unsigned long long n = std::strtoull(length.c_str(), nullptr, 10);
     if (n > config.max_body_bytes)
       throw ProblemError(ProblemCode::kPayloadTooLarge, "the body has " + length +
                                                             " bytes; this server accepts at most " +
@@ -334,8 +393,10 @@ struct HttpServer::Impl {
                    "X-Waypoint-Tolerance-M, X-Waypoint-Max-Deviation-M, X-Waypoint-Count");
   }
 
-  // Fills in a problem for errors httplib answers itself (no route, bad request, 413).
+  // Fills in a problem for errors httplib answers itself (no route, bad request, 413). A
+  // request it rejected before pre-routing gets an id of its own here.
   httplib::Server::HandlerResponse on_error(const Request& req, Response& res) const {
+    if (!tl_request.armed) begin_request(req, res);
     if (!res.body.empty() || res.status == 204) return httplib::Server::HandlerResponse::Unhandled;
     ProblemCode code = ProblemCode::kInternal;
     std::string detail;
@@ -344,9 +405,10 @@ struct HttpServer::Impl {
         code = ProblemCode::kNotFound;
         detail = "no route " + req.path;
         break;
-      case 400:
-        code = ProblemCode::kMalformedJson;
-        detail = "the request could not be read";
+      case 400: std::tie(code, detail) = unreadable_request(req); break;
+      case 414:
+        code = ProblemCode::kUriTooLong;
+        detail = "the request line is too long";
         break;
       case 413:
         code = ProblemCode::kPayloadTooLarge;
@@ -369,6 +431,19 @@ struct HttpServer::Impl {
     return httplib::Server::HandlerResponse::Handled;
   }
 
+  // Why httplib could not read a request (its 400). After pre-routing only the body is
+  // left: it ended early. Before, the request line or a header failed; httplib skips
+  // malformed header lines, so a client still connected sent one over its length limit.
+  static std::pair<ProblemCode, std::string> unreadable_request(const Request& req) {
+    if (tl_request.routed)
+      return {ProblemCode::kBadRequest, "the body ended before its Content-Length of " +
+                                            req.get_header_value("Content-Length") + " bytes"};
+    if (!req.method.empty() && !req.version.empty() && connection::client_connected())
+      return {ProblemCode::kHeadersTooLarge,
+              "a header line is over " + std::to_string(CPPHTTPLIB_HEADER_MAX_LENGTH) + " bytes"};
+    return {ProblemCode::kBadRequest, "the request line or headers could not be read"};
+  }
+
   // One log line and one metric per request.
   void after(const Request& req, const Response& res) {
     const Route* route = find_route(req.path);
@@ -376,13 +451,15 @@ struct HttpServer::Impl {
     Json fields = {{"method", req.method}, {"path", req.path}, {"status", res.status}};
     if (tl_request.armed) {
       fields["request_id"] = tl_request.id;
+      if (!tl_request.client.name.empty()) fields["client"] = tl_request.client.name;
       fields["ms"] = std::round(std::chrono::duration<double, std::milli>(
                                     std::chrono::steady_clock::now() - tl_request.start)
                                     .count() *
                                 1000) /
                      1000;
     }
-    tl_request.armed = false;
+    tl_request.armed = tl_request.routed = false;
+    connection::answered();
     log::info("request", fields);
   }
 
@@ -398,6 +475,7 @@ struct HttpServer::Impl {
   template <class F>
   httplib::Server::Handler handle(F f) {
     return [this, f](const Request& req, Response& res) {
+      connection::body_read();
       try {
         f(req, res);
       } catch (const ProblemError& e) {
@@ -418,6 +496,7 @@ struct HttpServer::Impl {
     server.Delete(job, handle([this](const Request& q, Response& r) { remove(q, r); }));
     server.Get(job + "/result", handle([this](const Request& q, Response& r) { result(q, r); }));
     server.Get(job + "/events", handle([this](const Request& q, Response& r) {
+                 find_job(q.matches[1], JobAction::kRead);
                  serve_events(streams, q.matches[1], q.get_header_value("Last-Event-ID"), r);
                }));
     server.Post(job + "/cancel", handle([this](const Request& q, Response& r) { cancel(q, r); }));
@@ -441,10 +520,12 @@ struct HttpServer::Impl {
                        job.state == JobState::kQueued ? jobs.queue_position(job.id) : std::nullopt);
   }
 
-  // The job with its result text (with_texts), or as its status only.
-  JobRecord find_job(const std::string& id, bool with_texts = false) const {
+  // The job with its result text (with_texts), or as its status only; a job of another
+  // client is not found.
+  JobRecord find_job(const std::string& id, JobAction action, bool with_texts = false) const {
     const std::optional<JobRecord> job = with_texts ? jobs.get(id) : jobs.status(id);
-    if (!job) throw ProblemError(ProblemCode::kNotFound, "no job " + id);
+    if (!job || !may_see_job(tl_request.client, action, job->owner))
+      throw ProblemError(ProblemCode::kNotFound, "no job " + id);
     return *job;
   }
 
@@ -464,7 +545,10 @@ struct HttpServer::Impl {
     SubmitRequest request;
     request.scenario = admitted.canonical;
     request.scenario_hash = admitted.hash;
-    request.idempotency_key = key;
+    // Each client's keys are its own: another's key neither replays nor blocks its job.
+    request.idempotency_key =
+        key.empty() || tl_request.client.name.empty() ? key : tl_request.client.name + " " + key;
+    request.owner = tl_request.client.name;
     request.body_hash = fingerprint(body.dump(-1, ' ', false, Json::error_handler_t::replace));
     const SubmitResult submitted = jobs.submit(request);
     res.set_header("Location", "/v1/jobs/" + submitted.job.id);
@@ -500,7 +584,9 @@ struct HttpServer::Impl {
       if (!state)
         throw bad_parameter("state", "must be queued, running, succeeded, failed or cancelled");
     }
-    const JobPage page = jobs.list(limit, before, state);
+    const JobPage page = tl_request.client.role == ClientRole::kSubmit
+                             ? own_jobs(limit, before, state)
+                             : jobs.list(limit, before, state);
     Json items = Json::array();
     for (const JobRecord& job : page.jobs) items.push_back(job_json(job));
     send_json(res, 200,
@@ -508,11 +594,33 @@ struct HttpServer::Impl {
                {"next_cursor", page.next ? Json(std::to_string(*page.next)) : Json(nullptr)}});
   }
 
+  // A page of the client's own jobs: pages of every job, filtered, at most kScanPages of
+  // them per request (then next points past what was scanned).
+  JobPage own_jobs(std::size_t limit, std::optional<std::uint64_t> before,
+                   std::optional<JobState> state) const {
+    constexpr int kScanPages = 20;
+    JobPage out;
+    for (int scanned = 0; scanned < kScanPages; ++scanned) {
+      const JobPage page = jobs.list(kMaxPageSize, before, state);
+      for (const JobRecord& job : page.jobs) {
+        if (job.owner != tl_request.client.name) continue;
+        out.jobs.push_back(job);
+        if (out.jobs.size() == limit) {
+          out.next = job.sequence;
+          return out;
+        }
+      }
+      if (!page.next) return out;
+      before = out.next = page.next;
+    }
+    return out;
+  }
+
   // GET /v1/jobs/{id}?wait=S: long-polls up to S seconds (at most max_wait) for the end.
   void get_job(const Request& req, Response& res) {
     const std::string id = req.matches[1];
     const std::optional<double> wait = wait_parameter(req);
-    JobRecord job = find_job(id);
+    JobRecord job = find_job(id, JobAction::kRead);
     if (wait && *wait > 0 && !is_terminal(job.state)) {
       // Each long-poll holds a server thread: beyond max_waiters, answer at once.
       struct Slot {
@@ -524,7 +632,7 @@ struct HttpServer::Impl {
         const auto deadline =
             SteadyClock::now() + std::chrono::duration_cast<SteadyClock::duration>(
                                      std::chrono::duration<double>(seconds));
-        const std::optional<JobRecord> waited = jobs.wait(id, deadline);
+        const std::optional<JobRecord> waited = wait_while_connected(id, deadline);
         if (!waited) throw ProblemError(ProblemCode::kNotFound, "job " + id + " was deleted");
         job = *waited;
       }
@@ -532,8 +640,21 @@ struct HttpServer::Impl {
     send_json(res, 200, job_json(job));
   }
 
+  // jobs.wait in slices: a client that hangs up frees its slot within one.
+  std::optional<JobRecord> wait_while_connected(const std::string& id,
+                                                SteadyClock::time_point deadline) {
+    constexpr auto kSlice = std::chrono::milliseconds(250);
+    for (;;) {
+      std::optional<JobRecord> job = jobs.wait(id, std::min(deadline, SteadyClock::now() + kSlice));
+      if (!job || is_terminal(job->state) || SteadyClock::now() >= deadline ||
+          !connection::client_connected())
+        return job;
+    }
+  }
+
   // DELETE /v1/jobs/{id}
   void remove(const Request& req, Response& res) {
+    find_job(req.matches[1], JobAction::kChange);
     jobs.remove(req.matches[1]);
     res.status = 204;
   }
@@ -541,6 +662,7 @@ struct HttpServer::Impl {
   // POST /v1/jobs/{id}/cancel
   void cancel(const Request& req, Response& res) { cancel_job(req.matches[1], res); }
   void cancel_job(const std::string& id, Response& res) {
+    find_job(id, JobAction::kChange);
     const JobRecord job = jobs.cancel(id);
     send_json(res, is_terminal(job.state) ? 200 : 202, job_json(job));
   }
@@ -553,7 +675,7 @@ struct HttpServer::Impl {
       if (!format) throw bad_parameter("format", "must be " + api::output_format_names());
     }
     const api::WaypointOptions waypoints = waypoint_parameters(req);
-    const JobRecord job = find_job(req.matches[1], true);
+    const JobRecord job = find_job(req.matches[1], JobAction::kRead, true);
     if (!is_terminal(job.state))
       throw ProblemError(ProblemCode::kJobNotFinished,
                          "job " + job.id + " is " + to_string(job.state) +
@@ -623,15 +745,18 @@ struct HttpServer::Impl {
 };
 
 HttpServer::HttpServer(const Config& config, JobManager& jobs, WorkerPool& workers,
-                       Metrics& metrics)
-    : impl_(std::make_unique<Impl>(config, jobs, workers, metrics)) {}
+                       Metrics& metrics, ApiKeys keys)
+    : impl_(std::make_unique<Impl>(config, jobs, workers, metrics, std::move(keys))) {}
 
 HttpServer::~HttpServer() = default;
 
 int HttpServer::bind() {
-  if (impl_->config.port == 0) return impl_->server.bind_to_any_port(impl_->config.host);
-  return impl_->server.bind_to_port(impl_->config.host, impl_->config.port) ? impl_->config.port
-                                                                            : -1;
+  const Config& c = impl_->config;
+  const int port = c.port == 0 ? impl_->server.bind_to_any_port(c.host)
+                   : impl_->server.bind_to_port(c.host, c.port) ? c.port
+                                                                : -1;
+  if (port >= 0 && !set_listen_backlog(impl_->listen_socket, c.listen_backlog)) return -1;
+  return port;
 }
 
 bool HttpServer::run() { return impl_->server.listen_after_bind(); }

@@ -4,6 +4,7 @@
 
 #include <memory>
 
+#include "service/auth.h"
 #include "service/config.h"
 #include "service/jobs.h"
 #include "service/metrics.h"
@@ -13,7 +14,9 @@ namespace buoyplan::service {
 
 class HttpServer {
  public:
-  HttpServer(const Config& config, JobManager& jobs, WorkerPool& workers, Metrics& metrics);
+  // keys: --api-keys (none: /v1 is open).
+  HttpServer(const Config& config, JobManager& jobs, WorkerPool& workers, Metrics& metrics,
+             ApiKeys keys = {});
   ~HttpServer();
   HttpServer(const HttpServer&) = delete;
   HttpServer& operator=(const HttpServer&) = delete;

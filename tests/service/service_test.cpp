@@ -83,7 +83,7 @@ TEST_CASE("bad options are named, not ignored") {
   CHECK(parse({}, {{"BUOYPLAN_LOG_FORMAT", "xml"}}).error.find("BUOYPLAN_LOG_FORMAT") == 0);
   CHECK(parse({"--cors-origins", "dashboard.test"}).error.find("cors-origins") !=
         std::string::npos);
-  CHECK(parse({"--max-sse-streams", "100"}).error.find("http-threads") != std::string::npos);
+  CHECK(parse({"--max-sse-streams", "1000"}).error.find("max-connections") != std::string::npos);
   CHECK(parse({"--workers", "2", "--queue-depth", "9000"}).error.find("store-capacity") !=
         std::string::npos);
   CHECK(parse({"--help"}).help);

@@ -1,0 +1,94 @@
+// Connections at the door: a thread for each connection up to a cap, deadlines for reading
+// a request's headers and body, and room for new clients when idle keep-alives fill the cap.
+//
+// Why not httplib's ThreadPool: its threads are fixed and each connection holds one for as
+// long as it lives, so 64 slow or idle connections starve every other client, and
+// set_read_timeout bounds one recv, not a request (a header line every 5 s never trips a
+// 10 s timeout). httplib 0.11.4 hands a task queue no socket, so this file also defines
+// accept(): the dynamic linker binds httplib's call to it, and it hands the accepted socket
+// to ConnectionGuard::enqueue, which httplib calls next on the same thread. The guard keeps
+// a dup() of each socket, so that a watchdog can shutdown() one whose deadline passed (the
+// dup's number is never reused while the guard holds it).
+//
+// This translation unit includes httplib.h: never include an Eigen or solver header with it.
+#pragma once
+
+#include <httplib.h>
+
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <cstdint>
+#include <list>
+#include <mutex>
+#include <string>
+#include <thread>
+
+namespace buoyplan::service {
+
+struct ConnectionLimits {
+  int max_connections = 512;     // open at once; beyond, idle keep-alives are closed, then 503
+  double header_timeout_s = 10;  // from accept (or the end of the last answer) to the headers
+  double body_timeout_s = 30;    // from the headers to the end of the body
+  double keep_alive_s = 10;      // httplib's own idle limit, before the next request's headers
+  int retry_after_s = 2;         // of the 503 to a connection over the cap
+};
+
+struct ConnectionCounts {
+  std::uint64_t accepted = 0;
+  std::uint64_t refused = 0;      // over the cap with no idle connection to close: 503
+  std::uint64_t timed_out = 0;    // cut by the header or body deadline
+  std::uint64_t idle_closed = 0;  // idle keep-alives closed to make room
+  std::size_t open = 0;
+};
+
+// httplib's task queue (Server::new_task_queue): one thread per connection.
+class ConnectionGuard : public httplib::TaskQueue {
+ public:
+  explicit ConnectionGuard(const ConnectionLimits& limits);
+  ~ConnectionGuard() override;
+  void enqueue(std::function<void()> serve) override;
+  // Waits for every connection to end (httplib calls it when listening stops).
+  void shutdown() override;
+  ConnectionCounts counts() const;
+
+  // One open connection; its thread keeps a pointer to it (connection::*).
+  struct Connection {
+    int fd = -1;  // a dup() of the socket, closed when the connection ends
+    std::atomic<std::int64_t> deadline_ns{kNoDeadline};  // steady clock
+    std::atomic<bool> idle{false};  // between an answer and the next request's headers
+    bool cut = false;               // shut down by the watchdog (guarded by mutex_)
+    static constexpr std::int64_t kNoDeadline = INT64_MAX;
+  };
+
+ private:
+  void serve_connection(std::list<Connection>::iterator connection, std::function<void()> serve);
+  bool close_an_idle_connection();  // with mutex_ held
+  void refuse(int socket);
+  void watch();
+
+  const ConnectionLimits limits_;
+  mutable std::mutex mutex_;
+  std::condition_variable ended_;
+  std::list<Connection> open_;
+  ConnectionCounts counts_;
+  bool stopping_ = false;
+  std::thread watchdog_;
+};
+
+// Calls on the thread that serves a connection (no-ops on any other thread).
+namespace connection {
+// The headers are read; a body follows (its deadline starts) or not (no deadline: the
+// handler may long-poll or stream).
+void headers_read(bool body_follows);
+void body_read();
+// The answer was written: the connection is idle until the next request.
+void answered();
+// False when the client has closed its side (or reset): a long-poll or stream can end.
+bool client_connected();
+}  // namespace connection
+
+// The backlog of a listening socket (httplib 0.11.4 listens with 5).
+bool set_listen_backlog(int listening_socket, int backlog);
+
+}  // namespace buoyplan::service
