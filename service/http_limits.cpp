@@ -172,6 +172,12 @@ bool client_connected() {
   return n > 0 || errno == EAGAIN || errno == EWOULDBLOCK || errno == EINTR;
 }
 
+bool send_past_httplib(const std::string& text) {
+  if (!tl_connection || tl_connection->fd < 0) return false;
+  return ::send(tl_connection->fd, text.data(), text.size(), MSG_NOSIGNAL) ==
+         static_cast<ssize_t>(text.size());
+}
+
 }  // namespace connection
 
 bool set_listen_backlog(int listening_socket, int backlog) {

@@ -86,6 +86,9 @@ void body_read();
 void answered();
 // False when the client has closed its side (or reset): a long-poll or stream can end.
 bool client_connected();
+// Writes text to the client past httplib, which writes nothing once the client has
+// half-closed (its is_writable() peeks for the FIN); false when it could not.
+bool send_past_httplib(const std::string& text);
 }  // namespace connection
 
 // The backlog of a listening socket (httplib 0.11.4 listens with 5).

@@ -428,7 +428,17 @@ struct HttpServer::Impl {
       return httplib::Server::HandlerResponse::Handled;
     }
     send_problem(res, ProblemError(code, detail), req.path);
+    // A body cut short by a half-close: the client still reads, httplib would not write.
+    if (code == ProblemCode::kBadRequest && tl_request.routed && !connection::client_connected())
+      answer_half_closed(res);
     return httplib::Server::HandlerResponse::Handled;
+  }
+
+  static void answer_half_closed(const Response& res) {
+    std::string text = "HTTP/1.1 400 Bad Request\r\nConnection: close\r\n";
+    for (const auto& [name, value] : res.headers) text += name + ": " + value + "\r\n";
+    text += "Content-Length: " + std::to_string(res.body.size()) + "\r\n\r\n" + res.body;
+    connection::send_past_httplib(text);
   }
 
   // Why httplib could not read a request (its 400). After pre-routing only the body is
