@@ -26,7 +26,10 @@ info:
 servers:
   - url: http://127.0.0.1:8080
     description: "`make run` on this machine"
-security: []
+# Open unless the server runs with --api-keys: then every /v1 operation needs a key.
+security:
+  - {}
+  - bearerAuth: []
 tags:
   - name: jobs
     description: Asynchronous planning jobs.
@@ -69,6 +72,10 @@ paths:
                     start: [-600, 0]
                     end: [600, 0]
       responses:
+        '401':
+          $ref: '#/components/responses/Unauthorized'
+        '403':
+          $ref: '#/components/responses/Forbidden'
         '202':
           description: Accepted; the job is queued (or already succeeded from the cache).
           headers:
@@ -124,6 +131,10 @@ paths:
           schema:
             $ref: '#/components/schemas/JobState'
       responses:
+        '401':
+          $ref: '#/components/responses/Unauthorized'
+        '403':
+          $ref: '#/components/responses/Forbidden'
         '200':
           description: One page of jobs.
           content:
@@ -156,6 +167,10 @@ paths:
             type: number
             minimum: 0
       responses:
+        '401':
+          $ref: '#/components/responses/Unauthorized'
+        '403':
+          $ref: '#/components/responses/Forbidden'
         '200':
           description: The job.
           content:
@@ -175,6 +190,10 @@ paths:
       operationId: deleteJob
       summary: Forget a finished job
       responses:
+        '401':
+          $ref: '#/components/responses/Unauthorized'
+        '403':
+          $ref: '#/components/responses/Forbidden'
         '204':
           description: Forgotten.
         '404':
@@ -233,6 +252,10 @@ paths:
             exclusiveMinimum: 0
             maximum: 100
       responses:
+        '401':
+          $ref: '#/components/responses/Unauthorized'
+        '403':
+          $ref: '#/components/responses/Forbidden'
         '200':
           description: The plan.
           headers:
@@ -328,6 +351,10 @@ paths:
         `--sse-max-duration`, or when the server stops; an EventSource then reconnects by
         itself (`retry:` is sent). Open streams are capped: beyond the cap, `503`.
       responses:
+        '401':
+          $ref: '#/components/responses/Unauthorized'
+        '403':
+          $ref: '#/components/responses/Forbidden'
         '200':
           description: The event stream.
           content:
@@ -354,6 +381,10 @@ paths:
         ends `cancelled`). Cancelling a cancelled job is harmless (`200`); cancelling a job
         that succeeded or failed is `409`. No body is needed.
       responses:
+        '401':
+          $ref: '#/components/responses/Unauthorized'
+        '403':
+          $ref: '#/components/responses/Forbidden'
         '200':
           description: The job, cancelled.
           content:
@@ -398,6 +429,10 @@ paths:
             schema:
               $ref: '#/components/schemas/EvaluateRequest'
       responses:
+        '401':
+          $ref: '#/components/responses/Unauthorized'
+        '403':
+          $ref: '#/components/responses/Forbidden'
         '200':
           description: The evaluation.
           content:
@@ -440,6 +475,7 @@ paths:
 
   /readyz:
     get:
+      security: []
       tags: [operations]
       operationId: getReadiness
       summary: Readiness
@@ -462,6 +498,7 @@ paths:
 
   /metrics:
     get:
+      security: []
       tags: [operations]
       operationId: getMetrics
       summary: Prometheus metrics
@@ -483,6 +520,7 @@ paths:
 
   /openapi.yaml:
     get:
+      security: []
       tags: [operations]
       operationId: getOpenApi
       summary: This document, as the server was built with it
@@ -497,6 +535,15 @@ paths:
           $ref: '#/components/responses/Internal'
 
 components:
+  securitySchemes:
+    bearerAuth:
+      type: http
+      scheme: bearer
+      description: |
+        With `buoyplan serve --api-keys FILE`, every `/v1` request sends `Authorization:
+        Bearer KEY`. A key's role is `submit` (create jobs; read, cancel and delete its own),
+        `read` (read any job) or `admin` (everything). Another client's job is `404`.
+        `/healthz`, `/readyz`, `/metrics` and `/openapi.yaml` stay open.
   parameters:
     JobId:
       name: id
@@ -527,6 +574,23 @@ components:
         minimum: 1
 
   responses:
+    Unauthorized:
+      description: '`unauthorized`: no API key, or one the server does not know.'
+      headers:
+        WWW-Authenticate:
+          description: '`Bearer realm="buoyplan"` (with `error="invalid_token"` for a bad key).'
+          schema:
+            type: string
+      content:
+        application/problem+json:
+          schema:
+            $ref: '#/components/schemas/Problem'
+    Forbidden:
+      description: "`forbidden`: the key's role does not allow this operation."
+      content:
+        application/problem+json:
+          schema:
+            $ref: '#/components/schemas/Problem'
     BadRequest:
       description: |
         `malformed-json`: the body is not JSON; `invalid-parameter`: a query parameter or
