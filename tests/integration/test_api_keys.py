@@ -39,10 +39,10 @@ def auth(name):
 
 
 def run(checks, label, *args):
-    path = tempfile.mktemp(prefix="buoyplan-keys-")
-    with open(path, "w") as f:
+    keys_file = tempfile.mktemp(prefix="buoyplan-keys-")
+    with open(keys_file, "w") as f:
         f.write("# test keys\n" + "\n".join(hash_key_lines(checks)) + "\n")
-    service = Service(checks, "--workers", "1", "--api-keys", path, *args)
+    service = Service(checks, "--workers", "1", "--api-keys", keys_file, *args)
     api = service.api
     try:
         r = api.get("/v1/jobs")
@@ -107,7 +107,7 @@ def run(checks, label, *args):
         checks.check(not any(k in log for _, k in KEYS.values()), label + ": no key in the log")
     finally:
         service.close()
-        os.unlink(path)
+        os.unlink(keys_file)
 
 
 class api_as:
