@@ -252,6 +252,16 @@ paths:
               description: Waypoint formats; the NAV_WAYPOINT items in the mission.
               schema:
                 type: integer
+            X-Waypoint-Min-Spacing-M:
+              description: Waypoint formats; the shortest segment but a leg's last, metres
+                (never below the chord that a turn at a_max needs within the tolerance).
+              schema:
+                type: number
+            X-Waypoint-Max-Speed-Departure-Mps:
+              description: Waypoint formats; the largest gap measured between a planned and
+                the commanded airspeed, m/s. Above the speed step only on speed ramps.
+              schema:
+                type: number
           content:
             application/json:
               schema:

@@ -82,7 +82,13 @@ class MissionBuilder {
     if (too_close_ > 0)
       mission_.warnings.push_back(
           std::to_string(too_close_) + " segments are shorter than a turn at a_max needs " +
-          "within the tolerance (airspeed changes ask for them): the autopilot may cut them");
+          "within the tolerance (the ground track turns harder): the autopilot may cut them");
+    if (ramps_ > 0)
+      mission_.warnings.push_back(
+          std::to_string(ramps_) + " segments hold one airspeed over a speed ramp, up to " +
+          fixed_number(r.max_speed_departure_mps, 1) + " m/s from the plan (more than the " +
+          "step of " + shortest_number(r.speed_step_mps) + " m/s), so that waypoints stay a " +
+          "turn's spacing apart: the autopilot ramps at its own rate");
     return std::move(mission_);
   }
 
@@ -124,6 +130,8 @@ class MissionBuilder {
     WaypointReport& r = mission_.report;
     r.max_deviation_m = std::max(r.max_deviation_m, w.max_deviation_m);
     too_close_ += w.too_close;
+    ramps_ += w.ramps;
+    r.max_speed_departure_mps = std::max(r.max_speed_departure_mps, w.max_speed_departure_mps);
     if (w.min_spacing_m > 0) r.min_spacing_m = std::min(r.min_spacing_m, w.min_spacing_m);
     mission_.legs.push_back(
         "leg " + std::to_string(index) + " " + leg.kind +
@@ -139,6 +147,7 @@ class MissionBuilder {
   std::optional<double> held_speed_;
   std::optional<Vec2> last_position_;
   int too_close_ = 0;
+  int ramps_ = 0;
 };
 
 }  // namespace

@@ -36,6 +36,7 @@ Json comments_json(const Mission& m) {
           {"waypoints", m.report.waypoints},
           {"speed_step_mps", m.report.speed_step_mps},
           {"min_spacing_m", m.report.min_spacing_m},
+          {"max_speed_departure_mps", m.report.max_speed_departure_mps},
           {"warnings", m.warnings},
           {"legs", m.legs},
           {"notes", std::move(notes)}};

@@ -8,7 +8,7 @@ namespace buoyplan::api {
 
 struct WaypointOptions {
   double tolerance_m = 5.0;     // largest distance of the planned track from the segments
-  double speed_step_mps = 1.0;  // largest gap between commanded and planned airspeed
+  double speed_step_mps = 1.0;  // gap between commanded and planned airspeed, but on ramps
   // The first bad field (named as the query parameter) in *field, what it must be in
   // *message ("must be ...").
   bool IsValid(std::string* field, std::string* message) const;
@@ -18,9 +18,10 @@ struct WaypointOptions {
 struct WaypointReport {
   double tolerance_m = 0;
   double speed_step_mps = 0;
-  double max_deviation_m = 0;  // measured: the planned track from the segments
-  double min_spacing_m = 0;    // the shortest segment but a leg's last one
-  int waypoints = 0;           // NAV_WAYPOINT items in the file
+  double max_deviation_m = 0;          // measured: the planned track from the segments
+  double min_spacing_m = 0;            // the shortest segment but a leg's last one
+  double max_speed_departure_mps = 0;  // measured: planned from commanded airspeed
+  int waypoints = 0;                   // NAV_WAYPOINT items in the file
 };
 
 }  // namespace buoyplan::api

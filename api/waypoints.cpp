@@ -90,23 +90,44 @@ double spacing_bound(const PlanLeg& leg, std::size_t from, std::size_t to, const
 struct Segment {
   std::size_t end;
   double speed;
+  double speed_departure;  // the largest |planned - commanded| airspeed along it
 };
 
-// From point `from`, the farthest next waypoint that keeps the tolerance and one speed.
-Segment longest_segment(const std::vector<Sample>& s, std::size_t from, std::size_t last,
-                        std::optional<double> held, const WaypointOptions& o) {
+// What the greedy search of one leg reads.
+struct LegTrack {
+  const PlanLeg& leg;
+  const std::vector<Sample>& samples;
+  const Vec2& wind;
+  double a_max;
+  const WaypointOptions& options;
+};
+
+// From point `from`, the farthest next waypoint that keeps the tolerance and one speed. A
+// speed change ends a segment only once it is as long as the spacing bound: on a ramp the
+// segment then holds the middle of the ramp's airspeeds (the autopilot accelerates at its
+// own rate), so that waypoints never crowd closer than a turn needs.
+Segment longest_segment(const LegTrack& track, std::size_t from, std::size_t last,
+                        std::optional<double> held) {
+  const std::vector<Sample>& s = track.samples;
+  const WaypointOptions& o = track.options;
   const std::size_t k = kSamplesPerSlot;
   double lowest = s[from * k].airspeed, highest = lowest;
-  Segment best{from + 1, 0};
+  Segment best{from + 1, 0, 0};
   for (std::size_t to = from + 1; to <= last; ++to) {
     for (std::size_t i = (to - 1) * k + 1; i <= to * k; ++i) {
       lowest = std::min(lowest, s[i].airspeed);
       highest = std::max(highest, s[i].airspeed);
     }
-    const std::optional<double> speed = commanded_speed(lowest, highest, held, o.speed_step_mps);
-    const bool fits = speed && deviation(s, from * k, to * k) <= o.tolerance_m;
-    if (!fits && to > from + 1) break;
-    best = {to, speed ? *speed : 0.5 * (lowest + highest)};
+    if (to > from + 1) {
+      if (deviation(s, from * k, to * k) > o.tolerance_m) break;
+      const double length = (s[best.end * k].q - s[from * k].q).norm();
+      const bool spaced = length >= spacing_bound(track.leg, from, best.end, track.wind,
+                                                  track.a_max, o.tolerance_m);
+      if (spaced && !commanded_speed(lowest, highest, held, o.speed_step_mps)) break;
+    }
+    const double speed =
+        commanded_speed(lowest, highest, held, o.speed_step_mps).value_or(0.5 * (lowest + highest));
+    best = {to, speed, std::max(highest - speed, speed - lowest)};
   }
   return best;
 }
@@ -132,12 +153,13 @@ LegWaypoints leg_waypoints(const PlanLeg& leg, const Vec2& wind, double a_max,
   LegWaypoints out;
   if (leg.points.empty()) return out;
   const std::vector<Sample> s = track_samples(leg, wind);
+  const LegTrack track{leg, s, wind, a_max, options};
   const std::size_t last = leg.points.size() - 1, k = kSamplesPerSlot;
   out.points.push_back(0);
   out.min_spacing_m = std::numeric_limits<double>::infinity();
   std::optional<double> held = speed_in_force;
   for (std::size_t from = 0; from < last;) {
-    const Segment segment = longest_segment(s, from, last, held, options);
+    const Segment segment = longest_segment(track, from, last, held);
     const double length = (s[segment.end * k].q - s[from * k].q).norm();
     if (segment.end < last) {
       out.min_spacing_m = std::min(out.min_spacing_m, length);
@@ -148,6 +170,8 @@ LegWaypoints leg_waypoints(const PlanLeg& leg, const Vec2& wind, double a_max,
         ++out.too_close;
     }
     out.max_deviation_m = std::max(out.max_deviation_m, deviation(s, from * k, segment.end * k));
+    out.max_speed_departure_mps = std::max(out.max_speed_departure_mps, segment.speed_departure);
+    out.ramps += segment.speed_departure > options.speed_step_mps + 1e-9;
     out.points.push_back(segment.end);
     out.speed_mps.push_back(segment.speed);
     held = segment.speed;

@@ -60,7 +60,9 @@ RenderArgs parse_args(const std::vector<std::string>& args) {
 void report_waypoints(const api::WaypointReport& r, std::ostream& err) {
   err << "waypoints: " << r.waypoints << ", tolerance " << api::shortest_number(r.tolerance_m)
       << " m, largest deviation " << api::fixed_number(r.max_deviation_m, 2)
-      << " m, shortest spacing " << api::fixed_number(r.min_spacing_m, 1) << " m\n";
+      << " m, shortest spacing " << api::fixed_number(r.min_spacing_m, 1)
+      << " m, largest airspeed departure " << api::fixed_number(r.max_speed_departure_mps, 2)
+      << " m/s\n";
 }
 
 }  // namespace

@@ -178,6 +178,9 @@ void set_waypoint_headers(Response& res, const api::WaypointReport& r) {
   res.set_header("X-Waypoint-Tolerance-M", api::shortest_number(r.tolerance_m));
   res.set_header("X-Waypoint-Max-Deviation-M", api::shortest_number(r.max_deviation_m));
   res.set_header("X-Waypoint-Count", std::to_string(r.waypoints));
+  res.set_header("X-Waypoint-Min-Spacing-M", api::shortest_number(r.min_spacing_m));
+  res.set_header("X-Waypoint-Max-Speed-Departure-Mps",
+                 api::shortest_number(r.max_speed_departure_mps));
 }
 
 }  // namespace

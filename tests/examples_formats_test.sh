@@ -2,7 +2,9 @@
 # Every example of examples/, solved, exported as qgc-plan, mavlink-wpl and kml: the .plan
 # passes QGroundControl's structural checks (required keys, item ids in sequence, doJumpIds
 # that exist, MAVLink common commands only, DO_JUMP counts = laps - 1), the WPL file holds
-# the same items, the KML is well-formed XML. An example without an origin is given one.
+# the same items, the KML is well-formed XML, and the waypoints keep the track within the
+# tolerance. An example without an origin is given one, and every example runs with no wall
+# clock limit, so that a loaded machine cannot stop a solve early with a partial iterate.
 # Solves two at a time: about two minutes on two cores.
 #   BUOYPLAN=path/to/buoyplan bash tests/examples_formats_test.sh SOURCE_DIR
 set -u
@@ -16,6 +18,7 @@ solve_one() {  # scenario -> $work/NAME.plan.json, with an origin when it had no
   name=$(basename "$1" .json)
   python3 -c "import json, sys
 s = json.load(open(sys.argv[1])); s.setdefault('origin', {'lat': 54.32, 'lon': 10.14})
+s.setdefault('solver', {})['time_limit_s'] = 3600
 json.dump(s, open(sys.argv[2], 'w'))" "$1" "$work/$name.json"
   "$bin" solve "$work/$name.json" -o "$work/$name.plan.json" 2>/dev/null
   echo "$name $?" >>"$work/solved"
@@ -26,7 +29,7 @@ ls "$src"/examples/*.json | xargs -P 2 -I{} bash -c 'solve_one {}'
 
 failed=0
 while read -r name code; do
-  if [ "$code" -ne 0 ] && [ "$code" -ne 3 ]; then
+  if [ "$code" -ne 0 ] && [ "$code" -ne 3 ]; then  # 3: a result that is not a plan to fly
     echo "FAIL $name: solve exited $code"; failed=$((failed + 1)); continue
   fi
   plan="$work/$name.plan.json"
@@ -73,6 +76,8 @@ for row, item in zip(rows[2:], items):
     fields = row.split("\t")
     assert len(fields) == 12 and int(fields[3]) == item["command"], row
 xml.dom.minidom.parse(sys.argv[4])
+report = f["buoyplan"]
+assert report["max_deviation_m"] <= report["tolerance_m"], report["max_deviation_m"]
 print("ok   %s: %d items, %d waypoints, largest deviation %.2f m" % (
     sys.argv[1].split("/")[-1], len(items), f["buoyplan"]["waypoints"],
     f["buoyplan"]["max_deviation_m"]))

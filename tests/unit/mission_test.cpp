@@ -173,8 +173,10 @@ std::vector<PlanPoint> flown_points(const Json& plan) {
 }
 
 // Every point of the plan, in order, lies within the tolerance of the segment flown then,
-// at an airspeed within the step of the one commanded there; the whole path is flown.
-void check_round_trip(const Json& plan, const Flight& flight, const WaypointOptions& o) {
+// at an airspeed within `speed_allowance` of the one commanded there (the step, or the
+// departure reported for speed ramps); the whole path is flown.
+void check_round_trip(const Json& plan, const Flight& flight, const WaypointOptions& o,
+                      double speed_allowance) {
   REQUIRE(flight.path.size() >= 2);
   const std::vector<PlanPoint> points = flown_points(plan);
   std::size_t segment = 0, unmatched = 0;
@@ -183,7 +185,7 @@ void check_round_trip(const Json& plan, const Flight& flight, const WaypointOpti
     for (std::size_t k = segment; k < segment + 3 && k + 1 < flight.path.size() && !matched; ++k) {
       const double d = distance_to_segment(p.q, flight.path[k], flight.path[k + 1]);
       if (d <= o.tolerance_m + kDegreeRounding &&
-          std::abs(p.airspeed - flight.segment_speed[k]) <= o.speed_step_mps + 1e-9) {
+          std::abs(p.airspeed - flight.segment_speed[k]) <= speed_allowance + 1e-9) {
         segment = k;
         matched = true;
       }
@@ -263,8 +265,9 @@ Exported export_both(const Json& plan, const WaypointOptions& options) {
 void check_everything(const Json& plan, const WaypointOptions& options) {
   const Exported e = export_both(plan, options);
   check_qgc_structure(e.qgc_file);
+  const double speed_allowance = std::max(options.speed_step_mps, e.report.max_speed_departure_mps);
   for (const Flight* flight : {&e.qgc, &e.wpl}) {
-    check_round_trip(plan, *flight, options);
+    check_round_trip(plan, *flight, options, speed_allowance);
     check_laps(plan, *flight);
     check_against_geojson(plan, *flight);
   }
@@ -274,6 +277,7 @@ void check_everything(const Json& plan, const WaypointOptions& options) {
   CHECK(comments["waypoints"] == e.report.waypoints);
   CHECK(comments["tolerance_m"] == options.tolerance_m);
   CHECK(comments["max_deviation_m"] == e.report.max_deviation_m);
+  CHECK(comments["max_speed_departure_mps"] == e.report.max_speed_departure_mps);
 }
 
 // A straight leg at constant airspeed from a to b in n slots, in the wind: exact dynamics.
@@ -360,6 +364,49 @@ TEST_CASE("mission: airspeed commands follow the plan; a smaller step needs more
   };
   CHECK(speed_commands(0.25) > speed_commands(1.0));
   CHECK(speed_commands(1.0) >= 2);  // the lap body's own, and at least one change
+}
+
+// A straight transit along x that speeds up from v0 at a constant acceleration: exact
+// dynamics, in calm air.
+Json ramp_plan(double v0, double acceleration, int n, double slot_s) {
+  Json plan = load_plan("curve_1400M_nlp.json");
+  Json trajectory = Json::array(), schedule = Json::array();
+  for (int i = 0; i <= n; ++i) {
+    const double t = i * slot_s;
+    trajectory.push_back({{"t", t},
+                          {"x", v0 * t + 0.5 * acceleration * t * t},
+                          {"y", 0},
+                          {"vx", v0 + acceleration * t},
+                          {"vy", 0},
+                          {"ax", i < n ? acceleration : 0},
+                          {"ay", 0}});
+    if (i < n) schedule.push_back({0.0});
+  }
+  plan["slot_s"] = slot_s;
+  plan["trajectory"] = std::move(trajectory);
+  plan["schedule"] = std::move(schedule);
+  return plan;
+}
+
+TEST_CASE("mission: on a speed ramp waypoints stay a turn's spacing apart") {
+  // 20 -> 30 m/s at 2 m/s^2: a 1 m/s step alone would ask for a waypoint every 12 m.
+  const Json plan = ramp_plan(20, 2, 20, 0.5);
+  const WaypointOptions options{};
+  const double a_max = plan["params"]["a_max"].get<double>(), tol = options.tolerance_m;
+  const double radius = 20.0 * 20.0 / a_max;  // the slowest ground speed: the tightest turn
+  const double chord = 2 * std::sqrt(2 * radius * tol - tol * tol);
+  check_everything(plan, options);
+  const Exported e = export_both(plan, options);
+  REQUIRE(e.qgc.path.size() >= 3);
+  for (std::size_t i = 0; i + 2 < e.qgc.path.size(); ++i)  // every segment but the last
+    CHECK((e.qgc.path[i + 1] - e.qgc.path[i]).norm() >= chord);
+  CHECK(e.report.min_spacing_m >= chord);
+  CHECK(e.report.max_speed_departure_mps > options.speed_step_mps);  // the ramp, reported
+  CHECK(e.report.max_speed_departure_mps < 5.0);                     // half the ramp, at most
+  bool warned = false;
+  for (const Json& w : e.qgc_file["buoyplan"]["warnings"])
+    warned |= w.get<std::string>().find("speed ramp") != std::string::npos;
+  CHECK(warned);
 }
 
 TEST_CASE("mission: warnings for an unrealistic airframe are in the file, not the items") {
