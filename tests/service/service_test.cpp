@@ -43,7 +43,7 @@ JobRecord record(const std::string& id, JobState state = JobState::kQueued) {
 }
 
 SubmitRequest request(const std::string& scenario, const std::string& key = "") {
-  return {scenario, fingerprint(scenario), key, fingerprint(scenario)};
+  return {scenario, fingerprint(scenario), key, fingerprint(scenario), ""};
 }
 
 ProblemCode code_of(const std::function<void()>& f) {
