@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <system_error>
 
 #include "service/log.h"
 #include "service/problem.h"
@@ -65,9 +66,18 @@ void ConnectionGuard::enqueue(std::function<void()> serve) {
   connection->fd = socket >= 0 ? ::dup(socket) : -1;
   connection->deadline_ns = after_s(limits_.header_timeout_s);
   lock.unlock();
-  std::thread([this, connection, serve = std::move(serve)]() mutable {
-    serve_connection(connection, std::move(serve));
-  }).detach();
+  try {
+    std::thread([this, connection, serve = std::move(serve)]() mutable {
+      serve_connection(connection, std::move(serve));
+    }).detach();
+  } catch (const std::system_error&) {  // no thread to be had: as over the cap
+    lock.lock();
+    if (connection->fd >= 0) ::close(connection->fd);
+    open_.erase(connection);
+    ++counts_.refused;
+    lock.unlock();
+    if (socket >= 0) refuse(socket);
+  }
 }
 
 void ConnectionGuard::serve_connection(std::list<Connection>::iterator connection,
