@@ -19,7 +19,7 @@ void read_pattern(JsonReader& r, const Field& f, Pattern& pattern) {
 }
 
 void read_cyclical(JsonReader& r, const Field& f, Scenario& s) {
-  CyclicalMission& m = s.cyclical;
+  CyclicalMission& m = s.mission.emplace<CyclicalMission>();
   if (!r.object(f, {"type", "laps", "pattern", "center", "start"})) return;
   m.laps = r.integer(member(f, "laps"), kAtLeastOne);
   read_pattern(r, member(f, "pattern"), m.pattern);
@@ -28,7 +28,7 @@ void read_cyclical(JsonReader& r, const Field& f, Scenario& s) {
 }
 
 Json echo_cyclical(const Scenario& s) {
-  const CyclicalMission& c = s.cyclical;
+  const CyclicalMission& c = std::get<CyclicalMission>(s.mission);
   Json out = {{"type", "cyclical"}, {"pattern", to_string(c.pattern)}};
   if (c.laps) out["laps"] = *c.laps;
   if (c.center) out["center"] = vec2_json(*c.center);
@@ -78,7 +78,7 @@ void add_cyclical(Json& out, const Plan& plan) {
 }  // namespace
 
 const MissionJson& cyclical_json() {
-  static const MissionJson module{MissionType::kCyclical, read_cyclical, echo_cyclical,
+  static const MissionJson module{mission_index<CyclicalMission>(), read_cyclical, echo_cyclical,
                                   add_cyclical};
   return module;
 }

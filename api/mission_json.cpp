@@ -9,9 +9,9 @@ const std::vector<MissionJson>& mission_json_modules() {
   return modules;
 }
 
-const MissionJson& mission_json(MissionType type) {
+const MissionJson& mission_json(const MissionOptions& mission) {
   for (const MissionJson& m : mission_json_modules())
-    if (m.type == type) return m;
+    if (m.index == mission.index()) return m;
   throw std::logic_error("no JSON module for a mission type");
 }
 

@@ -13,8 +13,8 @@
 namespace buoyplan::api {
 
 struct MissionJson {
-  MissionType type;
-  // Reads the "mission" object, its "type" already read, into the scenario.
+  std::size_t index;  // of its mission in MissionOptions, as its solver module's
+  // Reads the "mission" object, its "type" already read, into the scenario's mission.
   void (*read)(JsonReader& r, const Field& mission, Scenario& s);
   // The plan's "mission": optional fields left out stay out, so it parses back the same.
   Json (*echo)(const Scenario& s);
@@ -23,7 +23,7 @@ struct MissionJson {
 };
 
 const std::vector<MissionJson>& mission_json_modules();
-const MissionJson& mission_json(MissionType type);
+const MissionJson& mission_json(const MissionOptions& mission);
 
 const MissionJson& transit_json();
 const MissionJson& cyclical_json();

@@ -165,7 +165,7 @@ Json plan_to_json(const Plan& plan, const Scenario& scenario,
   out["params"] = params_json(plan.params);
   out["warnings"] = airframe_warnings(plan.params);
   out["wind"] = {{"velocity", vec2_json(scenario.wind)}};
-  const MissionJson& mission = mission_json(scenario.type);
+  const MissionJson& mission = mission_json(scenario.mission);
   out["mission"] = mission.echo(scenario);
   out["energy_J"] = number_or_null(plan.energy_J);  // the whole mission
   mission.add_result(out, plan);

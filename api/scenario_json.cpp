@@ -253,9 +253,8 @@ void read_mission(JsonReader& r, const Field& f, Scenario& s) {
   if (!type) return;
   std::string supported;
   for (const MissionJson& m : mission_json_modules()) {
-    const std::string name = to_string(m.type);
+    const std::string name = mission_module(m.index).name;
     if (*type == name) {
-      s.type = m.type;
       m.read(r, f, s);
       return;
     }

@@ -6,7 +6,7 @@ namespace buoyplan::api {
 namespace {
 
 void read_tour(JsonReader& r, const Field& f, Scenario& s) {
-  TourMission& m = s.tour;
+  TourMission& m = s.mission.emplace<TourMission>();
   if (!r.object(f, {"type", "start", "end", "loiter_bits", "cluster_radius_m"})) return;
   assign_if(r.vec2(member(f, "start"), Presence::kRequired), m.start);
   assign_if(r.vec2(member(f, "end"), Presence::kRequired), m.end);
@@ -15,11 +15,12 @@ void read_tour(JsonReader& r, const Field& f, Scenario& s) {
 }
 
 Json echo_tour(const Scenario& s) {
+  const TourMission& m = std::get<TourMission>(s.mission);
   return {{"type", "tour"},
-          {"start", vec2_json(s.tour.start)},
-          {"end", vec2_json(s.tour.end)},
-          {"loiter_bits", number_or_null(s.tour.loiter_bits)},
-          {"cluster_radius_m", number_or_null(s.tour.cluster_radius_m)}};
+          {"start", vec2_json(m.start)},
+          {"end", vec2_json(m.end)},
+          {"loiter_bits", number_or_null(m.loiter_bits)},
+          {"cluster_radius_m", number_or_null(m.cluster_radius_m)}};
 }
 
 // The legs in order, each with its own trajectory, schedule and evaluation.
@@ -45,7 +46,7 @@ void add_legs(Json& out, const Plan& plan) {
 }  // namespace
 
 const MissionJson& tour_json() {
-  static const MissionJson module{MissionType::kTour, read_tour, echo_tour, add_legs};
+  static const MissionJson module{mission_index<TourMission>(), read_tour, echo_tour, add_legs};
   return module;
 }
 

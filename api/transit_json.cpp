@@ -6,7 +6,7 @@ namespace buoyplan::api {
 namespace {
 
 void read_transit(JsonReader& r, const Field& f, Scenario& s) {
-  TransitMission& m = s.mission;
+  TransitMission& m = s.mission.emplace<TransitMission>();
   if (!r.object(f, {"type", "start", "end", "duration_s", "start_velocity", "end_velocity"}))
     return;
   assign_if(r.vec2(member(f, "start"), Presence::kRequired), m.start);
@@ -17,7 +17,7 @@ void read_transit(JsonReader& r, const Field& f, Scenario& s) {
 }
 
 Json echo_transit(const Scenario& s) {
-  const TransitMission& m = s.mission;
+  const TransitMission& m = std::get<TransitMission>(s.mission);
   Json out = {{"type", "transit"}, {"start", vec2_json(m.start)}, {"end", vec2_json(m.end)}};
   if (m.duration_s) out["duration_s"] = number_or_null(*m.duration_s);
   if (m.start_velocity) out["start_velocity"] = vec2_json(*m.start_velocity);
@@ -31,7 +31,8 @@ void no_result(Json&, const Plan&) {}
 }  // namespace
 
 const MissionJson& transit_json() {
-  static const MissionJson module{MissionType::kTransit, read_transit, echo_transit, no_result};
+  static const MissionJson module{mission_index<TransitMission>(), read_transit, echo_transit,
+                                  no_result};
   return module;
 }
 

@@ -22,7 +22,8 @@ ScheduleResult schedule_line(const Scenario& s, const Trajectory& t) {
 }
 
 double line_energy(const Scenario& s, double ground_speed) {
-  const Vec2 d = s.mission.end - s.mission.start;
+  const TransitMission& m = std::get<TransitMission>(s.mission);
+  const Vec2 d = m.end - m.start;
   const Vec2 air = ground_speed * d.normalized() - s.wind;
   return d.norm() / ground_speed * level_flight_power(s.params, air.norm());
 }
@@ -32,7 +33,8 @@ double line_energy(const Scenario& s, double ground_speed) {
 std::pair<double, double> straight_line_ground_speeds(const Scenario& s) {
   // The airspeed |V u - w|^2 = (V - w_par)^2 + w_perp^2 must lie in [V*^2, V_max^2], V > 0.
   // Since V* >= |w|, the low-airspeed gap always covers V <= w_par: one interval remains.
-  const Vec2 d = s.mission.end - s.mission.start;
+  const TransitMission& m = std::get<TransitMission>(s.mission);
+  const Vec2 d = m.end - m.start;
   const double w_par = d.normalized().dot(s.wind);
   const double w_perp2 = std::max(0.0, s.wind.squaredNorm() - w_par * w_par);
   const double v_min = min_airspeed(s.params, s.wind);
@@ -45,22 +47,23 @@ std::pair<double, double> straight_line_ground_speeds(const Scenario& s) {
 
 BenchmarkResult benchmark(const Scenario& s, BenchmarkLine* line) {
   BenchmarkResult r;
-  const Vec2 d = s.mission.end - s.mission.start;
+  const TransitMission& mission = std::get<TransitMission>(s.mission);
+  const Vec2 d = mission.end - mission.start;
   if (d.norm() < 1e-9) {
     r.message = "start and end coincide: no straight line";
     return r;
   }
   auto [lo, hi] = straight_line_ground_speeds(s);
-  if (s.mission.duration_s) lo = hi = d.norm() / *s.mission.duration_s;
+  if (mission.duration_s) lo = hi = d.norm() / *mission.duration_s;
   auto make = [&](double speed) {
-    return straight_line(s.mission.start, s.mission.end, s.wind, speed, s.params.slot_s);
+    return straight_line(mission.start, mission.end, s.wind, speed, s.params.slot_s);
   };
   const double v_min = min_airspeed(s.params, s.wind);
   const Vec2 air_at_lo = lo * d.normalized() - s.wind;
   if (lo > hi || air_at_lo.norm() > s.params.v_max + 1e-9 || air_at_lo.norm() < v_min - 1e-9) {
     std::ostringstream m;
     m << "no constant airspeed in [" << v_min << ", " << s.params.v_max << "] m/s flies this line"
-      << (s.mission.duration_s ? " in the given duration" : "");
+      << (mission.duration_s ? " in the given duration" : "");
     r.message = m.str();
     return r;
   }
@@ -102,8 +105,7 @@ BenchmarkResult benchmark(const Scenario& s, BenchmarkLine* line) {
   }
   const Trajectory t = make(best);
   ScheduleResult sched = schedule_line(s, t);
-  const Evaluation e =
-      evaluate(s.buoys, s.wind, s.params, boundary_of(s.mission), t, sched.schedule);
+  const Evaluation e = evaluate(s.buoys, s.wind, s.params, boundary_of(mission), t, sched.schedule);
   r.feasible = slowest.feasible && sched.feasible;
   r.energy_J = e.energy_J;
   r.ground_speed_mps = best;

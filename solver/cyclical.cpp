@@ -82,13 +82,13 @@ RefinedLap refine_lap(const Scenario& sc, const PatternCandidate& start, int lap
 // The entry leg: a transit from the mission's start to the lap's first point, arriving with
 // the lap's first airspeed. It collects nothing: every bit is collected on the laps.
 std::optional<Leg> entry_leg(const Scenario& sc, const Trajectory& lap, double time_limit_s) {
-  if (!sc.cyclical.start || (*sc.cyclical.start - lap.q.front()).norm() < 1.0) return std::nullopt;
+  const std::optional<Vec2>& start = std::get<CyclicalMission>(sc.mission).start;
+  if (!start || (*start - lap.q.front()).norm() < 1.0) return std::nullopt;
   Scenario leg = sc;
-  leg.type = MissionType::kTransit;
-  leg.mission = TransitMission{};
-  leg.mission.start = *sc.cyclical.start;
-  leg.mission.end = lap.q.front();
-  leg.mission.end_velocity = lap.v.front();
+  TransitMission& transit = leg.mission.emplace<TransitMission>();
+  transit.start = *start;
+  transit.end = lap.q.front();
+  transit.end_velocity = lap.v.front();
   for (Buoy& b : leg.buoys) b.data_bits = 0;
   leg.solver.time_limit_s = time_limit_s;
   const Plan p = solve_transit(leg);
@@ -113,7 +113,7 @@ std::vector<int> laps_to_try(const std::vector<Buoy>& buoys) {
 
 BadFields validate_cyclical(const Scenario& sc) {
   BadFields errors = validate_common(sc);
-  const CyclicalMission& m = sc.cyclical;
+  const CyclicalMission& m = std::get<CyclicalMission>(sc.mission);
   if (m.laps && (*m.laps < 1 || *m.laps > 10000))
     errors.push_back({{"mission", "laps"}, "must be an integer in [1, 10000]"});
   if (m.center && !m.center->allFinite())
@@ -134,21 +134,28 @@ Requirements lap_requirements(const Scenario& sc, int laps) {
   return r;
 }
 
-std::optional<int> cyclical_laps(const Scenario& sc) { return sc.cyclical.laps; }
+std::optional<int> cyclical_laps(const Scenario& sc) {
+  return std::get<CyclicalMission>(sc.mission).laps;
+}
 
 }  // namespace
 
 const MissionModule& cyclical_module() {
-  static const MissionModule module{MissionType::kCyclical, "cyclical",     validate_cyclical,
-                                    estimate_cyclical,      solve_cyclical, lap_requirements,
+  static const MissionModule module{mission_index<CyclicalMission>(),
+                                    "cyclical",
+                                    validate_cyclical,
+                                    estimate_cyclical,
+                                    solve_cyclical,
+                                    lap_requirements,
                                     cyclical_laps};
   return module;
 }
 
 ResourceEstimate estimate_cyclical(const Scenario& sc) {
-  const Vec2 center = sc.cyclical.center.value_or(centroid(sc.buoys));
+  const CyclicalMission& m = std::get<CyclicalMission>(sc.mission);
+  const Vec2 center = m.center.value_or(centroid(sc.buoys));
   double distance = reaching_lap_m(sc.buoys, center);
-  if (sc.cyclical.start) distance = std::max(distance, (*sc.cyclical.start - center).norm());
+  if (m.start) distance = std::max(distance, (*m.start - center).norm());
   return flight_estimate(sc, distance);
 }
 
@@ -163,9 +170,10 @@ class CyclicalSearch {
  public:
   CyclicalSearch(const Scenario& sc, const IterationCallback& progress)
       : sc_(sc),
+        mission_(std::get<CyclicalMission>(sc.mission)),
         progress_(progress),
         limits_(limits_for(sc.solver, progress)),
-        laps_(sc.cyclical.laps ? std::vector<int>{*sc.cyclical.laps} : laps_to_try(sc.buoys)) {
+        laps_(mission_.laps ? std::vector<int>{*mission_.laps} : laps_to_try(sc.buoys)) {
     plan_.params = sc.params;
     plan_.summary.method = sc.solver.method;
   }
@@ -176,9 +184,9 @@ class CyclicalSearch {
     search.buoys = sc_.buoys;
     search.wind = sc_.wind;
     search.params = sc_.params;
-    search.center = sc_.cyclical.center.value_or(centroid(sc_.buoys));
+    search.center = mission_.center.value_or(centroid(sc_.buoys));
     InitialLaps initial;
-    for (Pattern pattern : patterns_of(sc_.cyclical.pattern)) {
+    for (Pattern pattern : patterns_of(mission_.pattern)) {
       if (progress_ && !progress_(IterationSummary::of_phase("patterns", static_cast<int>(pattern),
                                                              kNaN, elapsed_s()))) {
         stopped_ = Termination::kCancelled;
@@ -218,7 +226,7 @@ class CyclicalSearch {
               [](const SweepEntry& a, const SweepEntry& b) {
                 return a.laps != b.laps ? a.laps < b.laps : a.shape.pattern < b.shape.pattern;
               });
-    const bool sweeping = laps_.size() > 1 || sc_.cyclical.pattern == Pattern::kAuto;
+    const bool sweeping = laps_.size() > 1 || mission_.pattern == Pattern::kAuto;
     if (!sweeping) result_.sweep.clear();
   }
 
@@ -282,6 +290,7 @@ class CyclicalSearch {
   }
 
   const Scenario& sc_;
+  const CyclicalMission& mission_;
   const IterationCallback& progress_;
   const internal::RunLimits limits_;
   const std::vector<int> laps_;

@@ -20,8 +20,8 @@ struct Requirements {
 };
 
 struct MissionModule {
-  MissionType type;
-  const char* name;  // as the scenario document names it ("transit")
+  std::size_t index;  // of its mission in MissionOptions: mission_index<TransitMission>()
+  const char* name;   // as the scenario document names it ("transit")
   BadFields (*validate)(const Scenario&);
   ResourceEstimate (*estimate)(const Scenario&);
   Plan (*solve)(const Scenario&, const IterationCallback&);
@@ -31,7 +31,10 @@ struct MissionModule {
 
 // Every mission type, in the order the documentation lists them.
 const std::vector<MissionModule>& mission_modules();
-const MissionModule& mission_module(MissionType type);
+const MissionModule& mission_module(std::size_t index);
+inline const MissionModule& mission_module(const MissionOptions& mission) {
+  return mission_module(mission.index());
+}
 
 // For modules whose mission states no laps.
 inline std::optional<int> no_stated_laps(const Scenario&) { return std::nullopt; }

@@ -4,7 +4,7 @@
 #include <sstream>
 #include <utility>
 
-#include "solver/mission.h"
+#include "solver/plan.h"
 
 namespace buoyplan {
 
@@ -31,8 +31,6 @@ const char* to_string(Pattern pattern) {
   }
   return "auto";
 }
-
-const char* to_string(MissionType type) { return mission_module(type).name; }
 
 const char* to_string(PlanStatus status) {
   switch (status) {

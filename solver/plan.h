@@ -5,6 +5,8 @@
 #include <Eigen/Core>
 #include <optional>
 #include <string>
+#include <type_traits>
+#include <variant>
 #include <vector>
 
 #include "solver/model.h"
@@ -49,16 +51,24 @@ struct TourMission {
   double cluster_radius_m = 300;  // buoys this close form one cluster (one loiter)
 };
 
-enum class MissionType { kTransit, kCyclical, kTour };
-const char* to_string(MissionType type);
+// What the flight is for: one of the mission types, each planned by its module
+// (solver/mission.h). Its type is which alternative it holds.
+using MissionOptions = std::variant<TransitMission, CyclicalMission, TourMission>;
+
+// The position of mission type M in MissionOptions: what a module names its type by.
+template <class M, std::size_t I = 0>
+constexpr std::size_t mission_index() {
+  static_assert(I < std::variant_size_v<MissionOptions>, "not an alternative of MissionOptions");
+  if constexpr (std::is_same_v<M, std::variant_alternative_t<I, MissionOptions>>)
+    return I;
+  else
+    return mission_index<M, I + 1>();
+}
 
 struct Scenario {
   std::vector<Buoy> buoys;
   Vec2 wind = Vec2::Zero();  // velocity of the air over the sea, m/s
-  MissionType type = MissionType::kTransit;
-  TransitMission mission;    // type kTransit
-  CyclicalMission cyclical;  // type kCyclical
-  TourMission tour;          // type kTour
+  MissionOptions mission;    // a transit unless set
   Parameters params;
   SolverOptions solver;
 };

@@ -14,30 +14,30 @@ const std::vector<MissionModule>& mission_modules() {
   return modules;
 }
 
-const MissionModule& mission_module(MissionType type) {
+const MissionModule& mission_module(std::size_t index) {
   for (const MissionModule& m : mission_modules())
-    if (m.type == type) return m;
+    if (m.index == index) return m;
   throw std::logic_error("no module for a mission type");
 }
 
 Plan solve(const Scenario& scenario, const IterationCallback& progress) {
-  return mission_module(scenario.type).solve(scenario, progress);
+  return mission_module(scenario.mission).solve(scenario, progress);
 }
 
 BadFields validate_scenario(const Scenario& scenario) {
-  return mission_module(scenario.type).validate(scenario);
+  return mission_module(scenario.mission).validate(scenario);
 }
 
 ResourceEstimate estimate_resources(const Scenario& scenario) {
-  return mission_module(scenario.type).estimate(scenario);
+  return mission_module(scenario.mission).estimate(scenario);
 }
 
 std::optional<int> stated_laps(const Scenario& scenario) {
-  return mission_module(scenario.type).stated_laps(scenario);
+  return mission_module(scenario.mission).stated_laps(scenario);
 }
 
 Requirements requirements(const Scenario& scenario, int laps) {
-  return mission_module(scenario.type).requirements(scenario, laps);
+  return mission_module(scenario.mission).requirements(scenario, laps);
 }
 
 }  // namespace buoyplan

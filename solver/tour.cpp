@@ -59,10 +59,9 @@ Plan transit_leg(const Scenario& sc, const Vec2& a, const Vec2& b, std::optional
                  const IterationCallback& progress, double time_limit_s) {
   Scenario leg = sc;
   leg.solver.time_limit_s = time_limit_s;
-  leg.type = MissionType::kTransit;
-  leg.mission = TransitMission{};
-  leg.mission.start = a, leg.mission.end = b;
-  leg.mission.start_velocity = v_a, leg.mission.end_velocity = v_b;
+  TransitMission& transit = leg.mission.emplace<TransitMission>();
+  transit.start = a, transit.end = b;
+  transit.start_velocity = v_a, transit.end_velocity = v_b;
   if (buoys.empty()) buoys.push_back({"none", a, 0});  // (P) needs a buoy; this one needs no data
   leg.buoys = buoys;
   Plan p = solve_transit(leg, progress);
@@ -138,16 +137,17 @@ namespace {
 
 // The clusters of buoys, each one stop, in the order the tour visits them.
 std::vector<Stop> stops_in_order(const Scenario& sc) {
+  const TourMission& m = std::get<TourMission>(sc.mission);
   std::vector<Stop> stops;
-  for (const std::vector<int>& group : clusters_of(sc.buoys, sc.tour.cluster_radius_m)) {
+  for (const std::vector<int>& group : clusters_of(sc.buoys, m.cluster_radius_m)) {
     Stop s{group, centroid(pick(sc.buoys, group)), false};
-    for (int i : group) s.loiter = s.loiter || sc.buoys[i].data_bits >= sc.tour.loiter_bits;
+    for (int i : group) s.loiter = s.loiter || sc.buoys[i].data_bits >= m.loiter_bits;
     stops.push_back(s);
   }
   std::vector<Vec2> positions;
   for (const Stop& s : stops) positions.push_back(s.position);
   std::vector<Stop> ordered;
-  for (int i : visiting_order(sc.tour.start, sc.tour.end, positions, sc.wind, sc.params))
+  for (int i : visiting_order(m.start, m.end, positions, sc.wind, sc.params))
     ordered.push_back(stops[i]);
   return ordered;
 }
@@ -157,7 +157,7 @@ std::vector<Stop> stops_in_order(const Scenario& sc) {
 // A round trip (end = start) is fine.
 BadFields validate_tour(const Scenario& sc) {
   BadFields errors = validate_common(sc);
-  const TourMission& m = sc.tour;
+  const TourMission& m = std::get<TourMission>(sc.mission);
   if (!m.start.allFinite()) errors.push_back({{"mission", "start"}, "must be finite"});
   if (!m.end.allFinite()) errors.push_back({{"mission", "end"}, "must be finite"});
   if (!(std::isfinite(m.loiter_bits) && m.loiter_bits > 0))
@@ -167,9 +167,26 @@ BadFields validate_tour(const Scenario& sc) {
   return errors;
 }
 
+namespace {
+
+// A tour's plan given back is checked as one flight, from the tour's start to its end.
+Requirements tour_requirements(const Scenario& sc, int laps) {
+  const TourMission& m = std::get<TourMission>(sc.mission);
+  Scenario flight = sc;
+  TransitMission& transit = flight.mission.emplace<TransitMission>();
+  transit.start = m.start, transit.end = m.end;
+  return flight_requirements(flight, laps);
+}
+
+}  // namespace
+
 const MissionModule& tour_module() {
-  static const MissionModule module{MissionType::kTour, "tour",     validate_tour,
-                                    estimate_tour,      solve_tour, flight_requirements,
+  static const MissionModule module{mission_index<TourMission>(),
+                                    "tour",
+                                    validate_tour,
+                                    estimate_tour,
+                                    solve_tour,
+                                    tour_requirements,
                                     no_stated_laps};
   return module;
 }
@@ -177,15 +194,16 @@ const MissionModule& tour_module() {
 ResourceEstimate estimate_tour(const Scenario& sc) {
   const std::vector<Stop> stops = stops_in_order(sc);
   // No less than the line start -> end, which the service has always counted.
-  double longest = (sc.tour.end - sc.tour.start).norm();
-  Vec2 at = sc.tour.start;
+  const TourMission& m = std::get<TourMission>(sc.mission);
+  double longest = (m.end - m.start).norm();
+  Vec2 at = m.start;
   for (const Stop& stop : stops) {
     if (!stop.loiter) continue;
     longest = std::max({longest, (stop.position - at).norm(),
                         reaching_lap_m(pick(sc.buoys, stop.buoys), stop.position)});
     at = stop.position;
   }
-  return flight_estimate(sc, std::max(longest, (sc.tour.end - at).norm()));
+  return flight_estimate(sc, std::max(longest, (m.end - at).norm()));
 }
 
 namespace {
@@ -195,7 +213,11 @@ namespace {
 class TourFlight {
  public:
   TourFlight(const Scenario& sc, const IterationCallback& progress)
-      : sc_(sc), progress_(progress), start_clock_(internal::Clock::now()), at_(sc.tour.start) {
+      : sc_(sc),
+        mission_(std::get<TourMission>(sc.mission)),
+        progress_(progress),
+        start_clock_(internal::Clock::now()),
+        at_(mission_.start) {
     plan_.params = sc.params;
     plan_.summary.method = sc.solver.method;
     plan_.summary.termination = Termination::kConverged;
@@ -238,7 +260,7 @@ class TourFlight {
   // The last transit leg, to the tour's end, unless the tour was stopped.
   void fly_home() {
     if (no_lap_ || plan_.summary.termination != Termination::kConverged) return;
-    const Plan last = transit_to(sc_.tour.end, std::nullopt);
+    const Plan last = transit_to(mission_.end, std::nullopt);
     if (stopped(last.status)) plan_.summary.termination = last.summary.termination;
   }
 
@@ -259,10 +281,8 @@ class TourFlight {
 
   Plan loiter_at(const std::vector<Buoy>& cluster, const Vec2& center) const {
     Scenario loiter = sc_;
-    loiter.type = MissionType::kCyclical;
     loiter.buoys = cluster;
-    loiter.cyclical = CyclicalMission{};
-    loiter.cyclical.center = center;
+    loiter.mission.emplace<CyclicalMission>().center = center;
     loiter.solver.time_limit_s = remaining_s();
     return solve_cyclical(loiter, progress_);
   }
@@ -285,6 +305,7 @@ class TourFlight {
   }
 
   const Scenario& sc_;
+  const TourMission& mission_;
   const IterationCallback& progress_;
   const internal::Clock::time_point start_clock_;
   Plan plan_;

@@ -30,7 +30,7 @@ Boundary boundary_of(const TransitMission& m) {
 BadFields validate_transit(const Scenario& sc) {
   BadFields errors = validate_common(sc);
   const bool limits_known = errors.empty();  // V* and v_max mean something
-  const TransitMission& m = sc.mission;
+  const TransitMission& m = std::get<TransitMission>(sc.mission);
   if (!m.start.allFinite()) errors.push_back({{"mission", "start"}, "must be finite"});
   if (!m.end.allFinite())
     errors.push_back({{"mission", "end"}, "must be finite"});
@@ -54,18 +54,23 @@ BadFields validate_transit(const Scenario& sc) {
 }
 
 Requirements flight_requirements(const Scenario& sc, int) {
-  return {sc.buoys, boundary_of(sc.mission)};
+  return {sc.buoys, boundary_of(std::get<TransitMission>(sc.mission))};
 }
 
 const MissionModule& transit_module() {
-  static const MissionModule module{MissionType::kTransit, "transit",     validate_transit,
-                                    estimate_transit,      solve_transit, flight_requirements,
+  static const MissionModule module{mission_index<TransitMission>(),
+                                    "transit",
+                                    validate_transit,
+                                    estimate_transit,
+                                    solve_transit,
+                                    flight_requirements,
                                     no_stated_laps};
   return module;
 }
 
 ResourceEstimate estimate_transit(const Scenario& sc) {
-  return flight_estimate(sc, (sc.mission.end - sc.mission.start).norm(), sc.mission.duration_s);
+  const TransitMission& m = std::get<TransitMission>(sc.mission);
+  return flight_estimate(sc, (m.end - m.start).norm(), m.duration_s);
 }
 
 Plan solve_transit(const Scenario& sc, const IterationCallback& progress) {
@@ -90,9 +95,9 @@ Plan solve_transit(const Scenario& sc, const IterationCallback& progress) {
   flight.buoys = sc.buoys;
   flight.wind = sc.wind;
   flight.params = sc.params;
-  flight.boundary = boundary_of(sc.mission);
+  flight.boundary = boundary_of(std::get<TransitMission>(sc.mission));
   flight.solver = sc.solver;
-  flight.free_duration = !sc.mission.duration_s;
+  flight.free_duration = !std::get<TransitMission>(sc.mission).duration_s;
   Refined r = refine(flight, bent(line.trajectory), limits);
   plan.trajectory = std::move(r.trajectory);
   plan.schedule = std::move(r.schedule);

@@ -12,11 +12,14 @@
 #include "api/plan_json.h"
 #include "api/scenario_json.h"
 
+using buoyplan::CyclicalMission;
 using buoyplan::Method;
 using buoyplan::Parameters;
 using buoyplan::Plan;
 using buoyplan::Scenario;
 using buoyplan::SolverOptions;
+using buoyplan::TourMission;
+using buoyplan::TransitMission;
 using buoyplan::Vec2;
 using buoyplan::api::InvalidInput;
 using buoyplan::api::Json;
@@ -77,8 +80,8 @@ Plan small_plan() {
 Scenario small_scenario() {
   Scenario s;
   s.buoys = {{"a", Vec2(0, 0), 1e6}, {"b", Vec2(10, 0), 2e6}};
-  s.mission.start = Vec2(-10, 1);
-  s.mission.end = Vec2(20.125, 3.75);
+  std::get<TransitMission>(s.mission).start = Vec2(-10, 1);
+  std::get<TransitMission>(s.mission).end = Vec2(20.125, 3.75);
   return s;
 }
 
@@ -92,11 +95,11 @@ TEST_CASE("parse_scenario reads every field of the full example") {
   CHECK(s.buoys[0].data_bits == 1.4e9);
   CHECK(s.buoys[1].id == "b2");  // default: "b<index+1>"
   CHECK(s.wind == Vec2(5, -1));
-  CHECK(s.mission.start == Vec2(-600, 0));
-  CHECK(s.mission.end == Vec2(600, 0));
-  CHECK(s.mission.duration_s == 120.0);
-  CHECK(s.mission.start_velocity == Vec2(30, 0));
-  CHECK(s.mission.end_velocity == Vec2(29, 1));
+  CHECK(std::get<TransitMission>(s.mission).start == Vec2(-600, 0));
+  CHECK(std::get<TransitMission>(s.mission).end == Vec2(600, 0));
+  CHECK(std::get<TransitMission>(s.mission).duration_s == 120.0);
+  CHECK(std::get<TransitMission>(s.mission).start_velocity == Vec2(30, 0));
+  CHECK(std::get<TransitMission>(s.mission).end_velocity == Vec2(29, 1));
   CHECK(s.params.altitude_m == 90);
   CHECK(s.params.bandwidth_hz == 2e6);
   CHECK(s.params.snr_ref_db == 60);
@@ -126,9 +129,9 @@ TEST_CASE("parse_scenario applies the defaults of Parameters and SolverOptions")
   CHECK(s.solver.time_limit_s == solver.time_limit_s);
   CHECK(s.wind == Vec2::Zero());
   CHECK(s.buoys[0].id == "b1");
-  CHECK_FALSE(s.mission.duration_s);
-  CHECK_FALSE(s.mission.start_velocity);
-  CHECK_FALSE(s.mission.end_velocity);
+  CHECK_FALSE(std::get<TransitMission>(s.mission).duration_s);
+  CHECK_FALSE(std::get<TransitMission>(s.mission).start_velocity);
+  CHECK_FALSE(std::get<TransitMission>(s.mission).end_velocity);
 }
 
 TEST_CASE("a south wind (from 180 degrees) blows toward the north") {
@@ -341,7 +344,8 @@ TEST_CASE("the params and mission echoed by a plan parse back as a scenario") {
   const Scenario back = buoyplan::api::parse_scenario(echo);
   CHECK(back.params.slot_s == scenario.params.slot_s);
   CHECK(back.params.A == scenario.params.A);
-  CHECK(back.mission.end_velocity == scenario.mission.end_velocity);
+  CHECK(std::get<TransitMission>(back.mission).end_velocity ==
+        std::get<TransitMission>(scenario.mission).end_velocity);
   CHECK(back.wind == scenario.wind);
   CHECK(back.buoys[1].id == "b2");
 }
@@ -418,11 +422,11 @@ TEST_CASE("cyclical and tour missions parse, with their own fields checked") {
                            "mission": {"type": "cyclical", "laps": 20, "pattern": "eight",
                                        "start": [-900, 0]}})");
   const buoyplan::Scenario s = buoyplan::api::parse_scenario(j);
-  CHECK(s.type == buoyplan::MissionType::kCyclical);
-  CHECK(s.cyclical.laps == 20);
-  CHECK(s.cyclical.pattern == buoyplan::Pattern::kEight);
-  REQUIRE(s.cyclical.start);
-  CHECK(s.cyclical.start->x() == -900);
+  CHECK(std::holds_alternative<CyclicalMission>(s.mission));
+  CHECK(std::get<CyclicalMission>(s.mission).laps == 20);
+  CHECK(std::get<CyclicalMission>(s.mission).pattern == buoyplan::Pattern::kEight);
+  REQUIRE(std::get<CyclicalMission>(s.mission).start);
+  CHECK(std::get<CyclicalMission>(s.mission).start->x() == -900);
   j["mission"]["pattern"] = "square";
   CHECK_THROWS_WITH(buoyplan::api::parse_scenario(j), doctest::Contains("/mission/pattern"));
   j["mission"]["pattern"] = "auto";
@@ -432,6 +436,6 @@ TEST_CASE("cyclical and tour missions parse, with their own fields checked") {
                                    "mission": {"type": "tour", "start": [0, 0], "end": [5000, 0],
                                                "loiter_bits": 5e8}})");
   const buoyplan::Scenario t = buoyplan::api::parse_scenario(tour);
-  CHECK(t.type == buoyplan::MissionType::kTour);
-  CHECK(t.tour.loiter_bits == 5e8);
+  CHECK(std::holds_alternative<TourMission>(t.mission));
+  CHECK(std::get<TourMission>(t.mission).loiter_bits == 5e8);
 }

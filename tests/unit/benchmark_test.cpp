@@ -51,12 +51,12 @@ TEST_CASE("benchmark: with little data the best airspeed is the range speed (C/A
 
 TEST_CASE("benchmark: a fixed duration fixes the speed, and may make the line infeasible") {
   Scenario s = chain_flight(6e8, 0);
-  s.mission.duration_s = 40;
+  std::get<TransitMission>(s.mission).duration_s = 40;
   const BenchmarkResult b = benchmark(s);
   CHECK(b.ground_speed_mps == doctest::Approx(30));
   CHECK(b.duration_s == doctest::Approx(40));
   CHECK_FALSE(b.feasible);
-  s.mission.duration_s = 5;  // 240 m/s: beyond v_max
+  std::get<TransitMission>(s.mission).duration_s = 5;  // 240 m/s: beyond v_max
   const BenchmarkResult fast = benchmark(s);
   CHECK_FALSE(fast.feasible);
   CHECK(fast.message.find("airspeed") != std::string::npos);

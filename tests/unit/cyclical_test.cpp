@@ -18,11 +18,11 @@ namespace {
 Scenario one_buoy_laps(double data_bits, std::optional<int> laps, Pattern pattern,
                        Vec2 wind = Vec2::Zero()) {
   Scenario s;
-  s.type = MissionType::kCyclical;
+  s.mission = CyclicalMission{};
   s.buoys = {{"b1", Vec2(0, 0), data_bits}};
   s.wind = wind;
-  s.cyclical.laps = laps;
-  s.cyclical.pattern = pattern;
+  std::get<CyclicalMission>(s.mission).laps = laps;
+  std::get<CyclicalMission>(s.mission).pattern = pattern;
   s.solver.time_limit_s = kNoWallClockLimit_s;
   return s;
 }
@@ -144,10 +144,10 @@ TEST_CASE("10 m/s wind: the refined 8-shape lap flies its axis across the wind")
 
 TEST_CASE("five buoys on a line: the lap is longer along the line than across it") {
   Scenario s;
-  s.type = MissionType::kCyclical;
+  s.mission = CyclicalMission{};
   for (int k = 0; k < 5; ++k)
     s.buoys.push_back({"b" + std::to_string(k), Vec2(-400 + 200.0 * k, 0), 1e9});
-  s.cyclical.laps = 5;  // 200 Mbit per buoy and lap
+  std::get<CyclicalMission>(s.mission).laps = 5;  // 200 Mbit per buoy and lap
   s.solver.time_limit_s = kNoWallClockLimit_s;
   const Plan p = solve(s);
   REQUIRE(p.status == PlanStatus::kOptimal);
@@ -176,7 +176,7 @@ TEST_CASE("laps searched: the sweep covers 100 Mbit to 1 Gbit per lap and the pl
 
 TEST_CASE("an entry leg from the mission's start joins the lap at its first point and speed") {
   Scenario s = one_buoy_laps(3e9, 10, Pattern::kCircle);
-  s.cyclical.start = Vec2(-1500, 300);
+  std::get<CyclicalMission>(s.mission).start = Vec2(-1500, 300);
   const Plan p = solve(s);
   REQUIRE(p.cyclical);
   REQUIRE(p.cyclical->entry);

@@ -19,6 +19,7 @@
 #include "api/scenario_json.h"
 #include "api/svg.h"
 
+using buoyplan::TransitMission;
 using buoyplan::Vec2;
 using buoyplan::api::GeoFrame;
 using buoyplan::api::InvalidInput;
@@ -170,9 +171,9 @@ TEST_CASE("geo: a scenario's lat/lon positions become metres in the frame of its
   CHECK(std::abs(s.buoys[0].position.y()) < 0.1);
   CHECK((s.buoys[0].position - frame.to_local({54.0, 10.01})).norm() < 1e-9);
   CHECK(s.buoys[1].position == Vec2(100, -50));
-  CHECK((s.mission.start - frame.to_local({53.995, 9.99})).norm() < 1e-9);
-  CHECK(s.mission.start.y() == doctest::Approx(-556.5).epsilon(1e-3));
-  CHECK(s.mission.end == Vec2(600, 0));
+  CHECK((std::get<TransitMission>(s.mission).start - frame.to_local({53.995, 9.99})).norm() < 1e-9);
+  CHECK(std::get<TransitMission>(s.mission).start.y() == doctest::Approx(-556.5).epsilon(1e-3));
+  CHECK(std::get<TransitMission>(s.mission).end == Vec2(600, 0));
   REQUIRE(buoyplan::api::parse_origin(scenario).has_value());
   CHECK(buoyplan::api::parse_origin(scenario)->lat == 54.0);
   CHECK_FALSE(buoyplan::api::parse_origin(Json::object()).has_value());

@@ -16,8 +16,8 @@ inline Scenario chain_flight(double data_bits, double wind_x, Method method = Me
   Scenario s;
   s.buoys = {{"b1", Vec2(0, 0), data_bits}};
   s.wind = Vec2(wind_x, 0);
-  s.mission.start = Vec2(-600, 0);
-  s.mission.end = Vec2(600, 0);
+  std::get<TransitMission>(s.mission).start = Vec2(-600, 0);
+  std::get<TransitMission>(s.mission).end = Vec2(600, 0);
   s.solver.method = method;
   s.solver.time_limit_s = kNoWallClockLimit_s;
   return s;

@@ -35,13 +35,13 @@ TEST_CASE("the visiting order is the shortest in flight time, and wind changes i
 
 TEST_CASE("a tour loiters where the data is large and collects the rest on the way") {
   Scenario s;
-  s.type = MissionType::kTour;
+  s.mission = TourMission{};
   s.buoys = {{"far", Vec2(3000, 1500), 2e9},
              {"near1", Vec2(800, 100), 1e8},
              {"near2", Vec2(2000, -200), 1.5e8}};
   s.wind = Vec2(-5, 0);
-  s.tour.start = Vec2(0, 0);
-  s.tour.end = Vec2(4000, 0);
+  std::get<TourMission>(s.mission).start = Vec2(0, 0);
+  std::get<TourMission>(s.mission).end = Vec2(4000, 0);
   s.solver.time_limit_s = buoyplan::testing::kNoWallClockLimit_s;
   const Plan p = solve(s);
   CHECK(p.status == PlanStatus::kOptimal);

@@ -15,7 +15,8 @@ namespace {
 
 // The evaluator's verdict, recomputed here from the plan's own trajectory and schedule.
 Evaluation recheck(const Scenario& s, const Plan& p) {
-  return evaluate(s.buoys, s.wind, s.params, boundary_of(s.mission), p.trajectory, p.schedule);
+  return evaluate(s.buoys, s.wind, s.params, boundary_of(std::get<TransitMission>(s.mission)),
+                  p.trajectory, p.schedule);
 }
 
 // SCA with the benchmark's duration and a bounded number of steps keeps the test short.
@@ -46,7 +47,8 @@ TEST_CASE("sca beats the benchmark at 600 Mbit in all three winds, its bound nev
   for (double wind : {0.0, 5.0, -5.0}) {
     CAPTURE(wind);
     Scenario s = sca_flight(6e8, wind);
-    s.mission.duration_s = 86;  // near the benchmark's own duration in each wind
+    std::get<TransitMission>(s.mission).duration_s =
+        86;  // near the benchmark's own duration in each wind
     const Plan p = solve_transit(s);
     CHECK(p.evaluation.feasible);
     REQUIRE(p.benchmark.energy_J > 0);
@@ -92,7 +94,7 @@ TEST_CASE("halving the slot changes the optimum energy by well under 1 %") {
 
 TEST_CASE("a given duration is met exactly, with the slot stretched to fit") {
   Scenario s = chain_flight(2e8, 0);
-  s.mission.duration_s = 40.1;
+  std::get<TransitMission>(s.mission).duration_s = 40.1;
   const Plan p = solve_transit(s);
   CHECK(p.evaluation.feasible);
   CHECK(p.trajectory.duration_s() == doctest::Approx(40.1));
@@ -102,20 +104,20 @@ TEST_CASE("a given duration is met exactly, with the slot stretched to fit") {
 
 TEST_CASE("given end velocities are met; a free one equals the other end's") {
   Scenario s = chain_flight(4e8, 0);
-  s.mission.start_velocity = Vec2(30, 0);
-  s.mission.end_velocity = Vec2(20, 10);
+  std::get<TransitMission>(s.mission).start_velocity = Vec2(30, 0);
+  std::get<TransitMission>(s.mission).end_velocity = Vec2(20, 10);
   const Plan p = solve_transit(s);
   CHECK(p.evaluation.feasible);
   CHECK((p.trajectory.v.front() - Vec2(30, 0)).norm() < 1e-4);
   CHECK((p.trajectory.v.back() - Vec2(20, 10)).norm() < 1e-4);
-  s.mission.end_velocity.reset();
+  std::get<TransitMission>(s.mission).end_velocity.reset();
   const Plan q = solve_transit(s);
   CHECK((q.trajectory.v.back() - Vec2(30, 0)).norm() < 1e-4);
 }
 
 TEST_CASE("too much data for a short fixed flight is an infeasible plan with its shortfall") {
   Scenario s = chain_flight(1.2e9, 5);
-  s.mission.duration_s = 60;
+  std::get<TransitMission>(s.mission).duration_s = 60;
   const Plan p = solve_transit(s);
   CHECK(p.status == PlanStatus::kInfeasible);
   CHECK(p.message.find("short by") != std::string::npos);
@@ -129,7 +131,7 @@ TEST_CASE("too much data for a short fixed flight is an infeasible plan with its
 
 TEST_CASE("an end beyond reach in the given time is infeasible, with the reason") {
   Scenario s = chain_flight(1e8, 0);
-  s.mission.duration_s = 5;
+  std::get<TransitMission>(s.mission).duration_s = 5;
   const Plan p = solve_transit(s);
   CHECK(p.status == PlanStatus::kInfeasible);
   CHECK(p.message.find("airspeed") != std::string::npos);

@@ -19,7 +19,7 @@ bool names(const BadFields& errors, const FieldPath& field) {
 
 Scenario far_apart_cyclical() {
   Scenario s;
-  s.type = MissionType::kCyclical;
+  s.mission = CyclicalMission{};
   s.buoys = {{"near", Vec2(0, 0), 1e9}, {"far", Vec2(1e6, 0), 1e9}};
   return s;
 }
@@ -30,7 +30,7 @@ TEST_CASE("the solver names every bad field in its own terms, not only the first
   Scenario s = testing::chain_flight(1e8, 0);
   s.buoys.push_back({"b2", Vec2(1, 1), -5});
   s.buoys[0].data_bits = -1;
-  s.mission.duration_s = -3;
+  std::get<TransitMission>(s.mission).duration_s = -3;
   const BadFields errors = validate_scenario(s);
   CHECK(names(errors, {"buoys", "0", "data_bits"}));
   CHECK(names(errors, {"buoys", "1", "data_bits"}));
@@ -58,16 +58,16 @@ TEST_CASE("parameters list each bad field; IsValid still names the first") {
 
 TEST_CASE("a tour may end where it starts; a cyclical mission has no start or end to check") {
   Scenario tour = testing::chain_flight(1e8, 0);
-  tour.type = MissionType::kTour;
-  tour.tour.start = tour.tour.end = Vec2(100, 100);
+  tour.mission = TourMission{};
+  std::get<TourMission>(tour.mission).start = std::get<TourMission>(tour.mission).end =
+      Vec2(100, 100);
   CHECK(validate_scenario(tour).empty());
-  tour.tour.loiter_bits = 0;
+  std::get<TourMission>(tour.mission).loiter_bits = 0;
   CHECK(names(validate_scenario(tour), {"mission", "loiter_bits"}));
 
   Scenario lap = far_apart_cyclical();
-  lap.mission.start = lap.mission.end = Vec2::Zero();  // a transit's fields mean nothing here
   CHECK(validate_scenario(lap).empty());
-  lap.cyclical.laps = 0;
+  std::get<CyclicalMission>(lap.mission).laps = 0;
   CHECK(names(validate_scenario(lap), {"mission", "laps"}));
 }
 
@@ -94,7 +94,7 @@ TEST_CASE("the resource estimate sees a lap's length, not only the data") {
   CHECK(far.slots > 20000);
   CHECK(far.slots_field == FieldPath{"buoys"});
   Scenario timed = testing::chain_flight(2e8, 0);
-  timed.mission.duration_s = 5000;
+  std::get<TransitMission>(timed.mission).duration_s = 5000;
   CHECK(estimate_resources(timed).slots == 10000);
   CHECK(estimate_resources(timed).slots_field == FieldPath{"mission", "duration_s"});
 }
