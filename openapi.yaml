@@ -26,7 +26,10 @@ info:
 servers:
   - url: http://127.0.0.1:8080
     description: "`make run` on this machine"
-security: []
+# Open unless the server runs with --api-keys: then every /v1 operation needs a key.
+security:
+  - {}
+  - bearerAuth: []
 tags:
   - name: jobs
     description: Asynchronous planning jobs.
@@ -69,6 +72,10 @@ paths:
                     start: [-600, 0]
                     end: [600, 0]
       responses:
+        '401':
+          $ref: '#/components/responses/Unauthorized'
+        '403':
+          $ref: '#/components/responses/Forbidden'
         '202':
           description: Accepted; the job is queued (or already succeeded from the cache).
           headers:
@@ -124,6 +131,10 @@ paths:
           schema:
             $ref: '#/components/schemas/JobState'
       responses:
+        '401':
+          $ref: '#/components/responses/Unauthorized'
+        '403':
+          $ref: '#/components/responses/Forbidden'
         '200':
           description: One page of jobs.
           content:
@@ -156,6 +167,10 @@ paths:
             type: number
             minimum: 0
       responses:
+        '401':
+          $ref: '#/components/responses/Unauthorized'
+        '403':
+          $ref: '#/components/responses/Forbidden'
         '200':
           description: The job.
           content:
@@ -175,6 +190,10 @@ paths:
       operationId: deleteJob
       summary: Forget a finished job
       responses:
+        '401':
+          $ref: '#/components/responses/Unauthorized'
+        '403':
+          $ref: '#/components/responses/Forbidden'
         '204':
           description: Forgotten.
         '404':
@@ -233,6 +252,10 @@ paths:
             exclusiveMinimum: 0
             maximum: 100
       responses:
+        '401':
+          $ref: '#/components/responses/Unauthorized'
+        '403':
+          $ref: '#/components/responses/Forbidden'
         '200':
           description: The plan.
           headers:
@@ -338,6 +361,10 @@ paths:
         `--sse-max-duration`, or when the server stops; an EventSource then reconnects by
         itself (`retry:` is sent). Open streams are capped: beyond the cap, `503`.
       responses:
+        '401':
+          $ref: '#/components/responses/Unauthorized'
+        '403':
+          $ref: '#/components/responses/Forbidden'
         '200':
           description: The event stream.
           content:
@@ -364,6 +391,10 @@ paths:
         ends `cancelled`). Cancelling a cancelled job is harmless (`200`); cancelling a job
         that succeeded or failed is `409`. No body is needed.
       responses:
+        '401':
+          $ref: '#/components/responses/Unauthorized'
+        '403':
+          $ref: '#/components/responses/Forbidden'
         '200':
           description: The job, cancelled.
           content:
@@ -408,6 +439,10 @@ paths:
             schema:
               $ref: '#/components/schemas/EvaluateRequest'
       responses:
+        '401':
+          $ref: '#/components/responses/Unauthorized'
+        '403':
+          $ref: '#/components/responses/Forbidden'
         '200':
           description: The evaluation.
           content:
@@ -450,6 +485,7 @@ paths:
 
   /readyz:
     get:
+      security: []
       tags: [operations]
       operationId: getReadiness
       summary: Readiness
@@ -472,6 +508,7 @@ paths:
 
   /metrics:
     get:
+      security: []
       tags: [operations]
       operationId: getMetrics
       summary: Prometheus metrics
@@ -493,6 +530,7 @@ paths:
 
   /openapi.yaml:
     get:
+      security: []
       tags: [operations]
       operationId: getOpenApi
       summary: This document, as the server was built with it
@@ -507,6 +545,15 @@ paths:
           $ref: '#/components/responses/Internal'
 
 components:
+  securitySchemes:
+    bearerAuth:
+      type: http
+      scheme: bearer
+      description: |
+        With `buoyplan serve --api-keys FILE`, every `/v1` request sends `Authorization:
+        Bearer KEY`. A key's role is `submit` (create jobs; read, cancel and delete its own),
+        `read` (read any job) or `admin` (everything). Another client's job is `404`.
+        `/healthz`, `/readyz`, `/metrics` and `/openapi.yaml` stay open.
   parameters:
     JobId:
       name: id
@@ -537,6 +584,23 @@ components:
         minimum: 1
 
   responses:
+    Unauthorized:
+      description: '`unauthorized`: no API key, or one the server does not know.'
+      headers:
+        WWW-Authenticate:
+          description: '`Bearer realm="buoyplan"` (with `error="invalid_token"` for a bad key).'
+          schema:
+            type: string
+      content:
+        application/problem+json:
+          schema:
+            $ref: '#/components/schemas/Problem'
+    Forbidden:
+      description: "`forbidden`: the key's role does not allow this operation."
+      content:
+        application/problem+json:
+          schema:
+            $ref: '#/components/schemas/Problem'
     BadRequest:
       description: |
         `malformed-json`: the body is not JSON; `invalid-parameter`: a query parameter or
@@ -622,6 +686,9 @@ components:
           type: string
           enum:
             - urn:buoyplan:problem:malformed-json
+            - urn:buoyplan:problem:bad-request
+            - urn:buoyplan:problem:unauthorized
+            - urn:buoyplan:problem:forbidden
             - urn:buoyplan:problem:invalid-parameter
             - urn:buoyplan:problem:not-found
             - urn:buoyplan:problem:method-not-allowed
@@ -632,20 +699,27 @@ components:
             - urn:buoyplan:problem:job-active
             - urn:buoyplan:problem:length-required
             - urn:buoyplan:problem:payload-too-large
+            - urn:buoyplan:problem:uri-too-long
             - urn:buoyplan:problem:unsupported-media-type
             - urn:buoyplan:problem:validation-failed
             - urn:buoyplan:problem:idempotency-key-reused
             - urn:buoyplan:problem:format-needs-input
+            - urn:buoyplan:problem:headers-too-large
             - urn:buoyplan:problem:queue-full
             - urn:buoyplan:problem:shutting-down
             - urn:buoyplan:problem:too-many-streams
             - urn:buoyplan:problem:store-unavailable
             - urn:buoyplan:problem:internal
+            - urn:buoyplan:problem:not-implemented
+            - urn:buoyplan:problem:too-many-connections
         code:
           type: string
           description: The last part of `type`.
           enum:
             - malformed-json
+            - bad-request
+            - unauthorized
+            - forbidden
             - invalid-parameter
             - not-found
             - method-not-allowed
@@ -656,15 +730,19 @@ components:
             - job-active
             - length-required
             - payload-too-large
+            - uri-too-long
             - unsupported-media-type
             - validation-failed
             - idempotency-key-reused
             - format-needs-input
+            - headers-too-large
             - queue-full
             - shutting-down
             - too-many-streams
             - store-unavailable
             - internal
+            - not-implemented
+            - too-many-connections
         title:
           type: string
         status:
