@@ -46,7 +46,8 @@ target_link_libraries(buoyplan_api PUBLIC buoyplan_solver nlohmann_json::nlohman
 # every source but main.cpp, so that tests link the service's parts by target.
 file(GLOB SERVICE_SOURCES CONFIGURE_DEPENDS service/*.cpp)
 list(REMOVE_ITEM SERVICE_SOURCES ${CMAKE_SOURCE_DIR}/service/main.cpp)
-add_library(buoyplan_service STATIC ${SERVICE_SOURCES})
+include(${CMAKE_SOURCE_DIR}/web/embed.cmake)  # the page at / and /docs: BUOYPLAN_WEB_ASSETS_SOURCE
+add_library(buoyplan_service STATIC ${SERVICE_SOURCES} ${BUOYPLAN_WEB_ASSETS_SOURCE})
 target_link_libraries(buoyplan_service PUBLIC buoyplan_api spdlog::spdlog PkgConfig::HTTPLIB
                       PkgConfig::HIREDIS)
 target_compile_definitions(buoyplan_service PRIVATE BUOYPLAN_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

@@ -20,6 +20,7 @@
 #include "service/log.h"
 #include "service/openapi_spec.h"
 #include "service/problem.h"
+#include "service/web_assets.h"
 
 namespace buoyplan::service {
 namespace {
@@ -46,11 +47,16 @@ const Route kHealth{"/healthz", {"GET"}};
 const Route kReady{"/readyz", {"GET"}};
 const Route kMetrics{"/metrics", {"GET"}};
 const Route kOpenApi{"/openapi.yaml", {"GET"}};
+// The dispatcher page, the API reference and their files (service/web_assets.h).
+const Route kPage{"/", {"GET"}};
+const Route kDocs{"/docs", {"GET"}};
+const Route kUiFile{"/ui/{file}", {"GET"}};
 
 // The route of a path, and the job id in it (when it has one).
 const Route* find_route(const std::string& path, std::string* job_id = nullptr) {
   std::vector<std::string_view> parts;
   const std::string_view p(path);
+  if (p == "/") return &kPage;
   if (p.empty() || p[0] != '/') return nullptr;
   for (std::size_t begin = 1; begin <= p.size();) {
     const std::size_t end = std::min(p.find('/', begin), p.size());
@@ -60,10 +66,11 @@ const Route* find_route(const std::string& path, std::string* job_id = nullptr) 
   for (std::string_view part : parts)
     if (part.empty()) return nullptr;
   if (parts.size() == 1) {
-    for (const Route* r : {&kHealth, &kReady, &kMetrics, &kOpenApi})
+    for (const Route* r : {&kHealth, &kReady, &kMetrics, &kOpenApi, &kDocs})
       if (parts[0] == std::string_view(r->name).substr(1)) return r;
     return nullptr;
   }
+  if (parts[0] == "ui") return &kUiFile;
   if (parts[0] != "v1") return nullptr;
   if (parts.size() == 2)
     return parts[1] == "jobs" ? &kJobs : parts[1] == "evaluate" ? &kEvaluate : nullptr;
@@ -434,6 +441,17 @@ struct HttpServer::Impl {
       const std::string_view spec = openapi_yaml();
       r.set_content(spec.data(), spec.size(), "application/yaml");
     });
+    for (const char* pattern : {"/", "/docs", "/ui/.+"})
+      server.Get(pattern, handle([](const Request& q, Response& r) { web_asset(q, r); }));
+  }
+
+  // GET /, /docs, /ui/NAME: the embedded page and reference. no-cache: a new binary's page is
+  // picked up at once (the browser revalidates; the files are small but for the reference's).
+  static void web_asset(const Request& req, Response& res) {
+    const WebAsset asset = find_web_asset(req.path);
+    if (!asset.media_type) throw ProblemError(ProblemCode::kNotFound, "no file " + req.path);
+    res.set_header("Cache-Control", "no-cache");
+    res.set_content(asset.body.data(), asset.body.size(), asset.media_type);
   }
 
   Json job_json(const JobRecord& job) const {
