@@ -2,7 +2,7 @@
 BUILD ?= build
 JOBS  ?= $(shell nproc)
 
-.PHONY: deps build run test test-sanitize bench bench-service docker-test mutate clean
+.PHONY: deps build run test test-sanitize bench bench-service docker-test mutate docs-html clean
 
 # apt-get only when a package of deps.txt is missing (see its header for `unless-command`).
 deps:
@@ -45,6 +45,11 @@ mutate: deps
 # The service image (docker/Dockerfile) built and smoke-tested with a dockerd of its own.
 docker-test:
 	bash docker/test.sh
+
+# The API reference served at /docs, regenerated from openapi.yaml (commit web/docs.html and
+# web/redoc.standalone.js; the test web_docs_current fails until they are current).
+docs-html:
+	bash web/build_docs.sh
 
 clean:
 	rm -rf $(BUILD) $(BUILD)-asan

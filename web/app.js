@@ -164,6 +164,7 @@ function showJob(job) {
   if (state.jobId !== job.id) {
     stopFollowing();
     state.jobId = job.id;
+    state.planShown = null;
     $('plan-panel').hidden = true;
   }
   $('job-panel').hidden = false;

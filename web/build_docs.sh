@@ -4,7 +4,7 @@
 # build-docs, and web/redoc.standalone.js, the Redoc bundle that page loads, copied from
 # node_modules (pinned by tests/integration/package-lock.json). The page would load that bundle
 # from Redocly's CDN and its fonts from Google: the fonts are off, the bundle is served at
-# /ui/redoc.standalone.js.
+# /ui/redoc.standalone.js, less its one CDN image.
 #   web/build_docs.sh           regenerate both files (`make docs-html`)
 #   web/build_docs.sh --check   exit 1 when the committed files differ from what openapi.yaml
 #                               gives (the ctest web_docs_current)
@@ -19,7 +19,10 @@ trap 'rm -rf "$out"' EXIT
   --disableGoogleFont --title "buoyplan API reference" -o "$out/raw.html" >/dev/null
 sed -E 's#https://cdn\.redocly\.com/redoc/v[0-9.]+/bundles/redoc\.standalone\.js#/ui/redoc.standalone.js#' \
   "$out/raw.html" >"$out/docs.html"
-cp "$modules/redoc/bundles/redoc.standalone.js" "$out/redoc.standalone.js"
+# The bundle shows Redocly's logo from its CDN once the page runs: an empty image instead (its
+# onError handler then hides it).
+sed 's#https://cdn\.redoc\.ly/redoc/logo-mini\.svg#data:,#g' \
+  "$modules/redoc/bundles/redoc.standalone.js" >"$out/redoc.standalone.js"
 # Anything the page would still load from elsewhere (a link to a site is not a load).
 if grep -oE '(src|href)="https?://[^"]*"|url\(https?://' "$out/docs.html" | grep -v '^href=' ; then
   echo "FAIL the generated reference loads an external URL (above)" >&2

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Installs the spec tools of the integration tests (Redocly CLI, Prism) into
+# Installs the spec tools of the integration tests (Redocly CLI, Prism, playwright-core) into
 # tests/integration/node_modules from the committed package-lock.json, when they are missing.
 # Needs node and npm on PATH: `make deps` installs Debian's nodejs and npm (deps.txt) unless the
 # machine has a Node.js of its own. The pinned versions run on Debian 12's Node.js 18.
@@ -15,9 +15,10 @@ if ! command -v npm >/dev/null 2>&1; then
 fi
 want_redocly=$(node -p "require('./package.json').devDependencies['@redocly/cli']")
 want_prism=$(node -p "require('./package.json').devDependencies['@stoplight/prism-cli']")
+want_playwright=$(node -p "require('./package.json').devDependencies['playwright-core']")
 have() { node -p "require('./node_modules/$1/package.json').version" 2>/dev/null || true; }
 if [ "$(have @redocly/cli)" = "$want_redocly" ] && [ "$(have @stoplight/prism-cli)" = "$want_prism" ] &&
-   [ -x node_modules/.bin/prism ] && [ -x node_modules/.bin/redocly ]; then
+   [ "$(have playwright-core)" = "$want_playwright" ] && [ -x node_modules/.bin/prism ] && [ -x node_modules/.bin/redocly ]; then
   echo "node modules present: @redocly/cli@$want_redocly @stoplight/prism-cli@$want_prism"
   exit 0
 fi

@@ -24,6 +24,20 @@ foreach(name lifecycle bad_inputs queue_full worker_killed concurrency shutdown 
     FIXTURES_REQUIRED buoyplan_node_modules TIMEOUT 180)
 endforeach()
 
+# The dispatcher page and /docs in Debian's headless chromium (playwright-core), against the
+# memory store and a real redis-server; and that the committed /docs is what openapi.yaml gives.
+find_program(BUOYPLAN_NODE node)
+if(BUOYPLAN_NODE)
+  add_test(NAME integration_dispatcher_page
+    COMMAND ${CMAKE_COMMAND} -E env BUOYPLAN=$<TARGET_FILE:buoyplan> SOURCE_DIR=${CMAKE_SOURCE_DIR}
+            ${BUOYPLAN_NODE} ${_it}/test_dispatcher_page.js
+    WORKING_DIRECTORY ${_it})
+  set_tests_properties(integration_dispatcher_page PROPERTIES
+    FIXTURES_REQUIRED buoyplan_node_modules TIMEOUT 240)
+endif()
+add_test(NAME web_docs_current COMMAND bash ${CMAKE_SOURCE_DIR}/web/build_docs.sh --check)
+set_tests_properties(web_docs_current PROPERTIES FIXTURES_REQUIRED buoyplan_node_modules TIMEOUT 120)
+
 # Unit tests of the service's parts that need no process or socket (tests/service/).
 add_executable(service_tests ${CMAKE_SOURCE_DIR}/tests/service/service_test.cpp)
 target_link_libraries(service_tests PRIVATE buoyplan_service doctest::doctest)
