@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -214,10 +215,14 @@ void vertical_text(std::string& out, double x, double y, const std::string& cont
 // ---------------------------------------------------------------------------------------
 // The page: where each part goes.
 
+// The whole picture fits a 1200 x 900 screen (876 px tall but for many buoys' legend rows).
 constexpr double kWidth = 1200;
 constexpr double kPlotLeft = 90, kPlotWidth = 960;
-constexpr double kMapTop = 104, kMinMapHeight = 300, kMaxMapHeight = 540;
-constexpr double kSpeedHeight = 150, kScheduleHeight = 130, kLegendRow = 20;
+constexpr double kMapTop = 104, kMinMapHeight = 240, kMaxMapHeight = 380;
+constexpr double kSpeedHeight = 110, kScheduleHeight = 100, kLegendRow = 20;
+// Top right, above the map (never on the track): the wind's arrow and words.
+constexpr double kWindBoxWidth = 180, kWindBoxHeight = 84;
+const Box kWindBox{kWidth - kWindBoxWidth - 20, 10, kWindBoxWidth, kWindBoxHeight};
 
 struct Layout {
   Box map, colour_bar, speed, schedule;
@@ -225,14 +230,17 @@ struct Layout {
 };
 
 Layout layout_for(double map_height, std::size_t legend_rows) {
+  // Each legend row past the first is taken from the map, which keeps the height.
+  const double extra_rows = legend_rows > 1 ? static_cast<double>(legend_rows - 1) : 0;
+  map_height = std::max(kMinMapHeight, map_height - kLegendRow * extra_rows);
   Layout l;
   l.map = {kPlotLeft, kMapTop, kPlotWidth, map_height};
   l.colour_bar = {l.map.right() + 28, l.map.top + 20, 16, map_height - 40};
-  l.speed = {kPlotLeft, l.map.bottom() + 96, kPlotWidth, kSpeedHeight};
-  l.legend_top = l.speed.bottom() + 48;
-  const double schedule_top = l.legend_top + kLegendRow * static_cast<double>(legend_rows) + 8;
+  l.speed = {kPlotLeft, l.map.bottom() + 72, kPlotWidth, kSpeedHeight};
+  l.legend_top = l.speed.bottom() + 42;
+  const double schedule_top = l.legend_top + kLegendRow * (extra_rows + 1) - 4;
   l.schedule = {kPlotLeft, schedule_top, kPlotWidth, kScheduleHeight};
-  l.height = l.schedule.bottom() + 60;
+  l.height = l.schedule.bottom() + 52;
   return l;
 }
 
@@ -241,12 +249,18 @@ Layout layout_for(double map_height, std::size_t legend_rows) {
 
 struct Extent {
   Range x, y, time, airspeed;
-  // Panel 2 shows the legs one after another, each once: leg i starts at leg_start_s[i].
+  // Panel 2 shows the flight's time: leg i starts at leg_start_s[i] and is drawn
+  // shown_laps times over, so that a tour's axis ends where its flight does (the subtitle's
+  // time). A cyclical plan shows its lap once, as its subtitle says "lap ... x N laps".
   std::vector<double> leg_start_s;
 };
 
 double leg_end_s(const PlanLeg& leg) {
   return leg.points.empty() || !std::isfinite(leg.points.back().t) ? 0 : leg.points.back().t;
+}
+
+int shown_laps(const PlanView& view, const PlanLeg& leg) {
+  return view.laps > 0 ? 1 : std::max(1, leg.laps);
 }
 
 Extent extent_of(const PlanView& view) {
@@ -260,7 +274,8 @@ Extent extent_of(const PlanView& view) {
       e.time.include(start + p.t);
       e.airspeed.include(p.airspeed());
     }
-    start += leg_end_s(leg);
+    start += leg_end_s(leg) * shown_laps(view, leg);
+    e.time.include(start);
   }
   for (const PlanBuoy& b : view.buoys) {
     e.x.include(b.position.x());
@@ -432,38 +447,122 @@ void draw_start_end(std::string& out, const Axes& a, const PlanView& view) {
 
 std::string megabits(double bits) { return label(bits / 1e6, 0) + " Mbit"; }
 
+// Rough width of 12 px sans-serif text: enough to lay labels out.
+double text_width(const std::string& s) { return 6.8 * static_cast<double>(s.size()); }
+
+// The track as drawn, in pixels: one polyline per leg.
+std::vector<Points> track_pixels(const Axes& a, const PlanView& view) {
+  std::vector<Points> legs;
+  for (const PlanLeg& leg : view.legs) {
+    Points points;
+    for (const PlanPoint& p : leg.points)
+      if (std::isfinite(p.x) && std::isfinite(p.y)) points.emplace_back(a.x(p.x), a.y(p.y));
+    legs.push_back(std::move(points));
+  }
+  return legs;
+}
+
+// How much of the track runs through the box: its points sampled every 2 px that fall inside.
+int track_inside(const std::vector<Points>& track, const Box& box) {
+  int count = 0;
+  for (const Points& leg : track)
+    for (std::size_t n = 0; n + 1 < leg.size(); ++n) {
+      const auto [x0, y0] = leg[n];
+      const auto [x1, y1] = leg[n + 1];
+      const int steps = 1 + static_cast<int>(std::hypot(x1 - x0, y1 - y0) / 2);
+      for (int i = 0; i <= steps; ++i) {
+        const double x = x0 + (x1 - x0) * i / steps, y = y0 + (y1 - y0) * i / steps;
+        count += x >= box.left && x <= box.right() && y >= box.top && y <= box.bottom();
+      }
+    }
+  return count;
+}
+
+// Where a buoy's two label lines go: the first baseline at (x, y), anchored so.
+struct LabelSpot {
+  double x, y;
+  const char* anchor;
+  Box box;  // both lines, with the track's half width around them
+};
+
+// Beside the buoy, then farther out (past a loiter circle around it), to the right, left,
+// above and below: the nearest spot no track crosses, else the one it crosses least.
+LabelSpot label_spot(double x, double y, double width, const std::vector<Points>& track) {
+  constexpr double kAscent = 12, kDescent = 19, kPad = 3;
+  std::optional<LabelSpot> best;
+  int best_count = 0;
+  for (double d : {13.0, 30.0, 55.0, 90.0, 140.0}) {
+    const std::array<LabelSpot, 4> spots = {{
+        {x + d, y - 4, "start", {x + d, y - 4 - kAscent, width, kAscent + kDescent}},
+        {x - d, y - 4, "end", {x - d - width, y - 4 - kAscent, width, kAscent + kDescent}},
+        {x,
+         y - d - kDescent,
+         "middle",
+         {x - width / 2, y - d - kDescent - kAscent, width, kAscent + kDescent}},
+        {x, y + d + kAscent, "middle", {x - width / 2, y + d, width, kAscent + kDescent}},
+    }};
+    for (LabelSpot spot : spots) {
+      spot.box = {spot.box.left - kPad, spot.box.top - kPad, spot.box.width + 2 * kPad,
+                  spot.box.height + 2 * kPad};
+      const int count = track_inside(track, spot.box);
+      if (count == 0) return spot;
+      if (!best || count < best_count) {
+        best = spot;
+        best_count = count;
+      }
+    }
+  }
+  return *best;
+}
+
 void draw_buoys(std::string& out, const Axes& a, const PlanView& view) {
+  const std::vector<Points> track = track_pixels(a, view);
   for (std::size_t k = 0; k < view.buoys.size(); ++k) {
     const PlanBuoy& b = view.buoys[k];
     const double x = a.x(b.position.x()), y = a.y(b.position.y());
-    out += "<g><title>" + escape_xml(b.id + ": " + megabits(b.data_bits)) + "</title>\n";
+    const std::string data = megabits(b.data_bits);
+    const double width = std::max(text_width(b.id) * 13 / 12, text_width(data) * 11 / 12);
+    const LabelSpot spot = label_spot(x, y, width, track);
+    out += "<g><title>" + escape_xml(b.id + ": " + data) + "</title>\n";
+    if (std::hypot(spot.x - x, spot.y - y) > 20) {  // moved out: a leader back to the buoy
+      const double lx = std::clamp(x, spot.box.left, spot.box.right());
+      const double ly = std::clamp(y, spot.box.top, spot.box.bottom());
+      line(out, x, y, lx, ly, std::string("stroke=\"") + kMuted + "\" stroke-width=\"1\"");
+    }
     out += "<path d=\"M" + px(x) + "," + px(y - 9) + " L" + px(x + 9) + "," + px(y) + " L" + px(x) +
            "," + px(y + 9) + " L" + px(x - 9) + "," + px(y) + " Z\" fill=\"" + buoy_colour(k) +
            "\" stroke=\"" + kInk + "\" stroke-width=\"1.5\"/>\n";
-    halo_text(out, x + 13, y - 4, b.id, "font-size=\"13\" font-weight=\"bold\"");
-    halo_text(out, x + 13, y + 12, megabits(b.data_bits), "font-size=\"11\"");
+    const std::string anchor = std::string(" text-anchor=\"") + spot.anchor + "\"";
+    halo_text(out, spot.x, spot.y, b.id, "font-size=\"13\" font-weight=\"bold\"" + anchor);
+    halo_text(out, spot.x, spot.y + 16, data, "font-size=\"11\"" + anchor);
     out += "</g>\n";
   }
 }
 
-// Top right inside the map: the direction the air moves, and its speed.
-void draw_wind(std::string& out, const Box& map, const Vec2& wind) {
+// Above the map, top right (kWindBox): the direction the air moves, and its speed. The arrow
+// fits a circle of kArrowRadius, which ends kLabelGap px above the words' cap height.
+void draw_wind(std::string& out, const Vec2& wind) {
+  constexpr double kArrowRadius = 22, kLabelGap = 10, kCapHeight = 9;
   const double speed = wind.norm();
-  const Box inset{map.right() - 190, map.top + 10, 180, speed > 0 ? 74.0 : 30.0};
-  rect(out, inset, "rx=\"6\" fill=\"#ffffff\" fill-opacity=\"0.9\" stroke=\"#bbbbbb\"");
-  const double cx = inset.left + inset.width / 2, cy = inset.top + 30;
-  text(out, cx, inset.bottom() - 10, wind_words(wind),
+  const Box inset = kWindBox;
+  out += "<g id=\"wind\">\n";
+  rect(out, inset, "rx=\"6\" fill=\"#ffffff\" stroke=\"#bbbbbb\"");
+  const double cx = inset.left + inset.width / 2, cy = inset.top + 8 + kArrowRadius;
+  const double baseline = speed > 0 ? cy + kArrowRadius + kLabelGap + kCapHeight : cy + 4;
+  text(out, cx, baseline, wind_words(wind),
        std::string("font-size=\"12\" text-anchor=\"middle\" fill=\"") + kInk + "\"");
-  if (!(speed > 0)) return;
-  const double ux = wind.x() / speed, uy = -wind.y() / speed;  // screen y points down
-  const double tip_x = cx + 26 * ux, tip_y = cy + 26 * uy;
-  line(out, cx - 26 * ux, cy - 26 * uy, tip_x - 10 * ux, tip_y - 10 * uy,
-       "stroke=\"#1565c0\" stroke-width=\"3\"");
-  polyline(out, "polygon",
-           {{tip_x, tip_y},
-            {tip_x - 12 * ux - 6 * uy, tip_y - 12 * uy + 6 * ux},
-            {tip_x - 12 * ux + 6 * uy, tip_y - 12 * uy - 6 * ux}},
-           "fill=\"#1565c0\"");
+  if (speed > 0) {
+    const double ux = wind.x() / speed, uy = -wind.y() / speed;  // screen y points down
+    const double tip_x = cx + kArrowRadius * ux, tip_y = cy + kArrowRadius * uy;
+    line(out, cx - kArrowRadius * ux, cy - kArrowRadius * uy, tip_x - 10 * ux, tip_y - 10 * uy,
+         "stroke=\"#1565c0\" stroke-width=\"3\"");
+    polyline(out, "polygon",
+             {{tip_x, tip_y},
+              {tip_x - 12 * ux - 6 * uy, tip_y - 12 * uy + 6 * ux},
+              {tip_x - 12 * ux + 6 * uy, tip_y - 12 * uy - 6 * ux}},
+             "fill=\"#1565c0\"");
+  }
+  out += "</g>\n";
 }
 
 // Bottom left inside the map: about a fifth of its width, in a round number of metres.
@@ -501,10 +600,59 @@ void draw_colour_bar(std::string& out, const Box& bar, const Range& speeds) {
   vertical_text(out, bar.right() + 52, bar.top + bar.height / 2, "airspeed (m/s)");
 }
 
+// "54.500°N", "10.400°E": degrees, the hemisphere's letter instead of a sign.
+std::string degrees(double value, int decimals, const char* positive, const char* negative) {
+  return label(std::abs(value), decimals) + "\u00b0" + (value < 0 ? negative : positive);
+}
+
+// With an origin, the lat/lon lines over the map (dashed), labelled along its top and right
+// edges: each line is mapped point by point, so that it bends as the local frame does.
+void draw_graticule(std::string& out, const Axes& a, const GeoOrigin& origin) {
+  const GeoFrame frame(origin);
+  Range lat, lon;
+  for (double x : {a.x.data.lo, a.x.data.hi})
+    for (double y : {a.y.data.lo, a.y.data.hi}) {
+      const LatLon p = frame.to_geo(Vec2(x, y));
+      lat.include(p.lat);
+      lon.include(p.lon);
+    }
+  const double lat_step = nice_step(lat.span(), 4), lon_step = nice_step(lon.span(), 6);
+  const std::string style = "fill=\"none\" stroke=\"#7f9cc0\" stroke-dasharray=\"6,4\"";
+  const std::string font = "font-size=\"11\" fill=\"#3d5a80\"";
+  constexpr int kSamples = 24;
+  constexpr double kCornerPx = 80;
+  for (double v : ticks(lon, lon_step)) {
+    Points meridian;
+    for (int i = 0; i <= kSamples; ++i) {
+      const Vec2 q = frame.to_local({lat.lo + lat.span() * i / kSamples, v});
+      meridian.emplace_back(a.x(q.x()), a.y(q.y()));
+    }
+    polyline(out, "polyline", meridian, style);
+    const Vec2 top = frame.to_local({frame.to_geo(Vec2(a.x.data.mid(), a.y.data.hi)).lat, v});
+    if (a.x(top.x()) < a.box.right() - kCornerPx)  // the corner is the parallels' labels'
+      halo_text(out, a.x(top.x()) + 4, a.box.top + 14, degrees(v, decimals_for(lon_step), "E", "W"),
+                font);
+  }
+  for (double v : ticks(lat, lat_step)) {
+    Points parallel;
+    for (int i = 0; i <= kSamples; ++i) {
+      const Vec2 q = frame.to_local({v, lon.lo + lon.span() * i / kSamples});
+      parallel.emplace_back(a.x(q.x()), a.y(q.y()));
+    }
+    polyline(out, "polyline", parallel, style);
+    const Vec2 right = frame.to_local({v, frame.to_geo(Vec2(a.x.data.hi, a.y.data.mid())).lon});
+    if (a.y(right.y()) > a.box.top + 24)  // below the meridians' labels
+      halo_text(out, a.box.right() - 6, a.y(right.y()) - 4,
+                degrees(v, decimals_for(lat_step), "N", "S"), font + " text-anchor=\"end\"");
+  }
+}
+
 void draw_map(std::string& out, const Layout& layout, const PlanView& view, const Extent& e,
               const Range& speeds) {
   const Axes a = map_axes(layout.map, e);
-  panel_title(out, a.box, "Ground track, coloured by airspeed (equal scale, x east, y north)");
+  panel_title(out, a.box,
+              std::string("Ground track, coloured by airspeed (equal scale, x east, y north") +
+                  (view.origin ? "; dashed: latitude and longitude, WGS84)" : ")"));
   // The same step both ways (equal axes), and at least a few lines across the short side.
   const double step = std::min(nice_step(a.x.data.span(), 10), nice_step(a.y.data.span(), 4));
   vertical_grid(out, a, step, true);
@@ -512,11 +660,12 @@ void draw_map(std::string& out, const Layout& layout, const PlanView& view, cons
   out += "<defs><clipPath id=\"map-clip\">";
   rect(out, a.box, "");
   out += "</clipPath></defs>\n<g clip-path=\"url(#map-clip)\">\n";
+  if (view.origin) draw_graticule(out, a, *view.origin);
   draw_track(out, a, view, speeds);
   draw_buoys(out, a, view);
   draw_start_end(out, a, view);
   out += "</g>\n";
-  draw_wind(out, a.box, view.wind);
+  draw_wind(out, view.wind);
   draw_scale_bar(out, a);
   frame(out, a.box);
   x_axis_title(out, a.box, "x east (m)");
@@ -537,6 +686,11 @@ void draw_leg_bounds(std::string& out, const Axes& a, const PlanView& view, cons
       line(out, x, a.box.top, x, a.box.bottom(),
            std::string("stroke=\"") + kInk + "\" stroke-dasharray=\"5,4\"");
     const PlanLeg& leg = view.legs[i];
+    for (int lap = 1; lap < shown_laps(view, leg); ++lap) {
+      const double between = a.x(e.leg_start_s[i] + lap * leg_end_s(leg));
+      line(out, between, a.box.top, between, a.box.bottom(),
+           std::string("stroke=\"") + kMuted + "\" stroke-dasharray=\"1,3\"");
+    }
     if (labelled)
       halo_text(out, x + 6, a.box.top + 16,
                 leg.kind + (leg.laps > 1 ? " \u00d7" + std::to_string(leg.laps) : ""),
@@ -550,14 +704,16 @@ void draw_airspeed(std::string& out, const Box& box, const PlanView& view, const
   panel_title(out, box, "Airspeed over time");
   vertical_grid(out, a, nice_step(a.x.data.span(), 12), false);
   horizontal_grid(out, a, step);
-  for (std::size_t i = 0; i < view.legs.size(); ++i) {
-    Points points;
-    for (const PlanPoint& p : view.legs[i].points)
-      if (std::isfinite(p.t) && std::isfinite(p.airspeed()))
-        points.emplace_back(a.x(e.leg_start_s[i] + p.t), a.y(p.airspeed()));
-    polyline(out, "polyline", points,
-             "fill=\"none\" stroke=\"#3b528b\" stroke-width=\"2\" stroke-linejoin=\"round\"");
-  }
+  for (std::size_t i = 0; i < view.legs.size(); ++i)
+    for (int lap = 0; lap < shown_laps(view, view.legs[i]); ++lap) {
+      const double start = e.leg_start_s[i] + lap * leg_end_s(view.legs[i]);
+      Points points;
+      for (const PlanPoint& p : view.legs[i].points)
+        if (std::isfinite(p.t) && std::isfinite(p.airspeed()))
+          points.emplace_back(a.x(start + p.t), a.y(p.airspeed()));
+      polyline(out, "polyline", points,
+               "fill=\"none\" stroke=\"#3b528b\" stroke-width=\"2\" stroke-linejoin=\"round\"");
+    }
   draw_leg_bounds(out, a, view, e, true);
   frame(out, box);
   vertical_text(out, box.left - 62, box.top + box.height / 2, "airspeed (m/s)");
@@ -589,17 +745,16 @@ void draw_buoy_band(std::string& out, const Axes& a, const PlanLeg& leg, double 
 
 std::vector<std::string> legend_entries(const PlanView& view) {
   std::vector<std::string> entries;
-  // A cyclical plan's collected bits are one lap's.
-  const std::string per_lap =
-      view.laps > 0 ? " per lap \u00d7 " + std::to_string(view.laps) + " laps," : "";
-  for (const PlanBuoy& b : view.buoys)
-    entries.push_back(b.id + "  " + label(b.collected_bits / 1e6, 0) + per_lap + " of " +
-                      megabits(b.data_bits));
+  // A cyclical plan's collected bits are one lap's: "400 Mbit per lap x 15 laps = 6000 Mbit".
+  for (const PlanBuoy& b : view.buoys) {
+    std::string collected = megabits(b.collected_bits);
+    if (view.laps > 0)
+      collected += " per lap \u00d7 " + std::to_string(view.laps) +
+                   " laps = " + megabits(b.collected_bits * view.laps) + ",";
+    entries.push_back(b.id + "  " + collected + " of " + megabits(b.data_bits));
+  }
   return entries;
 }
-
-// Rough width of 12 px sans-serif text: enough to lay the legend out in rows.
-double text_width(const std::string& s) { return 6.8 * static_cast<double>(s.size()); }
 
 std::size_t legend_rows(const std::vector<std::string>& entries) {
   std::size_t rows = entries.empty() ? 0 : 1;
@@ -638,11 +793,12 @@ void draw_schedule(std::string& out, const Layout& layout, const PlanView& view,
   vertical_grid(out, a, nice_step(a.x.data.span(), 12), true);
   horizontal_grid(out, a, 50, " %");
   for (std::size_t i = 0; i < view.legs.size(); ++i)
-    for (std::size_t k = 0; k < view.buoys.size(); ++k)
-      draw_buoy_band(out, a, view.legs[i], e.leg_start_s[i], k);
+    for (int lap = 0; lap < shown_laps(view, view.legs[i]); ++lap)
+      for (std::size_t k = 0; k < view.buoys.size(); ++k)
+        draw_buoy_band(out, a, view.legs[i], e.leg_start_s[i] + lap * leg_end_s(view.legs[i]), k);
   draw_leg_bounds(out, a, view, e, false);
   frame(out, a.box);
-  x_axis_title(out, a.box, view.legs.size() > 1 ? "time (s), each leg shown once" : "time (s)");
+  x_axis_title(out, a.box, view.laps > 0 ? "time (s), one lap" : "time (s)");
   vertical_text(out, a.box.left - 62, a.box.top + a.box.height / 2, "share of slot");
 }
 

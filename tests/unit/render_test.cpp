@@ -362,6 +362,146 @@ TEST_CASE("render: svg of an empty or partial plan is still well-formed") {
   CHECK(xml_problem(buoyplan::api::render_svg(plan)) == "");
 }
 
+// What the SVG tests read back of a picture: numbers of attributes, points of polylines.
+double attribute(const std::string& svg, std::size_t from, const std::string& name) {
+  const std::size_t at = svg.find(" " + name + "=\"", from);
+  REQUIRE(at != std::string::npos);
+  return std::stod(svg.substr(at + name.size() + 3));
+}
+
+std::vector<std::pair<double, double>> points_of(const std::string& svg, std::size_t element) {
+  std::vector<std::pair<double, double>> points;
+  const std::size_t begin = svg.find("points=\"", element) + 8, end = svg.find('"', begin);
+  for (const std::string& pair : split(svg.substr(begin, end - begin), " ")) {
+    const std::size_t comma = pair.find(',');
+    if (comma != std::string::npos)
+      points.emplace_back(std::stod(pair.substr(0, comma)), std::stod(pair.substr(comma + 1)));
+  }
+  return points;
+}
+
+std::size_t count_of(const std::string& text, const std::string& what) {
+  std::size_t n = 0;
+  for (std::size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
+  return n;
+}
+
+// A tour: a transit to the far buoy, 3 laps of a 60 m circle around it, a transit on.
+Json tour_plan() {
+  Json transit_in = Json::array(), loiter = Json::array(), transit_out = Json::array();
+  for (int n = 0; n <= 20; ++n)
+    transit_in.push_back({{"t", n * 5.0}, {"x", n * 125.0}, {"y", -60}, {"vx", 25}, {"vy", 0}});
+  for (int n = 0; n <= 30; ++n) {
+    const double phase = 2 * M_PI * n / 30 - M_PI / 2;
+    loiter.push_back({{"t", n * 0.5},
+                      {"x", 2500 + 60 * std::cos(phase)},
+                      {"y", 60 * std::sin(phase)},
+                      {"vx", -25 * std::sin(phase)},
+                      {"vy", 25 * std::cos(phase)}});
+  }
+  for (int n = 0; n <= 12; ++n)
+    transit_out.push_back(
+        {{"t", n * 5.0}, {"x", 2500 + n * 125.0}, {"y", -60}, {"vx", 25}, {"vy", 0}});
+  const auto leg = [](const char* kind, int laps, double slot_s, const Json& trajectory) {
+    Json schedule = Json::array();
+    for (std::size_t n = 0; n + 1 < trajectory.size(); ++n) schedule.push_back({0.1});
+    return Json{{"kind", kind},         {"laps", laps},
+                {"slot_s", slot_s},     {"trajectory", trajectory},
+                {"schedule", schedule}, {"buoys", {{{"id", "far"}}}}};
+  };
+  Json plan = Json::parse(R"({
+    "status": "optimal", "energy_J": 49000, "duration_s": 205, "slot_s": 0, "trajectory": [],
+    "schedule": [], "buoys": [{"id": "far", "position": [2500, 0], "data_bits": 2e9}],
+    "collected_bits": [2e9], "wind": {"velocity": [0, -5]}
+  })");
+  plan["legs"] = {leg("transit", 1, 5, transit_in), leg("loiter", 3, 0.5, loiter),
+                  leg("transit", 1, 5, transit_out)};
+  return plan;
+}
+
+TEST_CASE("render: svg's wind box is above the map, its words clear of its arrow") {
+  Json plan = small_plan();
+  plan["wind"]["velocity"] = {0, -5};  // blowing south: the arrow points down at the words
+  const std::string svg = buoyplan::api::render_svg(plan);
+  const std::size_t wind = svg.find("<g id=\"wind\">");
+  REQUIRE(wind != std::string::npos);
+  const std::size_t map = svg.find("<clipPath id=\"map-clip\">");
+  CHECK(attribute(svg, wind, "y") + attribute(svg, wind, "height") <= attribute(svg, map, "y"));
+  double arrow_bottom = 0;
+  for (const auto& [x, y] : points_of(svg, svg.find("<polygon", wind)))
+    arrow_bottom = std::max(arrow_bottom, y);
+  const double words_top = attribute(svg, svg.find("<text", wind), "y") - 9;  // 12 px caps
+  CHECK(words_top - arrow_bottom >= 8);
+}
+
+TEST_CASE("render: svg's legend gives a cyclical plan's bits with their unit, per lap and all") {
+  Json plan = small_plan();
+  plan["laps"] = 15;
+  const std::string svg = buoyplan::api::render_svg(plan);
+  CHECK(svg.find("5 Mbit per lap \u00d7 15 laps = 75 Mbit, of 5 Mbit") != std::string::npos);
+  CHECK(svg.find("time (s), one lap") != std::string::npos);
+}
+
+TEST_CASE("render: svg of a tour runs its time axis over every lap, to the flight's end") {
+  const std::string svg = buoyplan::api::render_svg(tour_plan());
+  // The airspeed line: the two transits once, the loiter three times.
+  CHECK(count_of(svg, "stroke=\"#3b528b\"") == 5);
+  // Flight: 100 s + 3 x 15 s + 60 s = 205 s, the subtitle's; the last tick is 200 s.
+  CHECK(svg.find("flight 205.0 s") != std::string::npos);
+  CHECK(svg.find(">200</text>") != std::string::npos);
+  CHECK(svg.find("each leg shown once") == std::string::npos);
+}
+
+TEST_CASE("render: svg fits a 900 px screen, for a tour and for ten buoys") {
+  Json many = small_plan();
+  for (int k = 0; k < 10; ++k)
+    many["buoys"].push_back({{"id", "buoy number " + std::to_string(k)},
+                             {"position", {100 * k, 50}},
+                             {"data_bits", 1e8}});
+  for (const Json& plan : {tour_plan(), many, small_plan()}) {
+    const std::string svg = buoyplan::api::render_svg(plan);
+    CHECK(attribute(svg, svg.find("<svg "), "height") <= 900);
+  }
+}
+
+TEST_CASE("render: svg keeps a buoy's label off a loiter circle around it") {
+  const std::string svg = buoyplan::api::render_svg(tour_plan());
+  // The label is the second (inked) of the halo pair "far"; its box: 13 px caps, the data
+  // line 16 px below, "2000 Mbit" at 11 px about 56 px wide.
+  const std::size_t ink = svg.find("fill=\"#222222\">far</text>");
+  REQUIRE(ink != std::string::npos);
+  const std::size_t text = svg.rfind("<text", ink);
+  const double x = attribute(svg, text, "x"), y = attribute(svg, text, "y");
+  const std::string anchor = svg.substr(svg.find("text-anchor=\"", text) + 13, 3);
+  const double width = 56, left = anchor == "end" ? x - width : anchor == "mid" ? x - width / 2 : x;
+  int inside = 0;
+  std::size_t sampled = 0;
+  for (std::size_t leg = svg.find("stroke-opacity=\"0.25\""); leg != std::string::npos;
+       leg = svg.find("stroke-opacity=\"0.25\"", leg + 1)) {  // each leg's track, drawn
+    const auto points = points_of(svg, svg.rfind("<polyline", leg));
+    sampled += points.size();
+    for (std::size_t n = 0; n + 1 < points.size(); ++n)
+      for (int i = 0; i <= 20; ++i) {
+        const double px = points[n].first + (points[n + 1].first - points[n].first) * i / 20;
+        const double py = points[n].second + (points[n + 1].second - points[n].second) * i / 20;
+        inside += px >= left && px <= left + width && py >= y - 12 && py <= y + 19;
+      }
+  }
+  CHECK(sampled == 21 + 31 + 13);
+  CHECK(inside == 0);
+}
+
+TEST_CASE("render: svg with an origin draws a lat/lon graticule, without one none") {
+  const std::string with = buoyplan::api::render_svg(small_plan());
+  CHECK(with.find("\u00b0N</text>") != std::string::npos);
+  CHECK(with.find("\u00b0E</text>") != std::string::npos);
+  Json plan = small_plan();
+  plan.erase("origin");
+  const std::string without = buoyplan::api::render_svg(plan);
+  CHECK(without.find("\u00b0N</text>") == std::string::npos);
+  CHECK(without.find("latitude and longitude") == std::string::npos);
+}
+
 // ---------------------------------------------------------------------------------------
 // The registry of formats.
 
