@@ -661,12 +661,12 @@ void draw_map(std::string& out, const Layout& layout, const PlanView& view, cons
   rect(out, a.box, "");
   out += "</clipPath></defs>\n<g clip-path=\"url(#map-clip)\">\n";
   if (view.origin) draw_graticule(out, a, *view.origin);
+  draw_scale_bar(out, a);  // under the track and its labels, which stay readable on it
   draw_track(out, a, view, speeds);
   draw_buoys(out, a, view);
   draw_start_end(out, a, view);
   out += "</g>\n";
   draw_wind(out, view.wind);
-  draw_scale_bar(out, a);
   frame(out, a.box);
   x_axis_title(out, a.box, "x east (m)");
   vertical_text(out, a.box.left - 62, a.box.top + a.box.height / 2, "y north (m)");
