@@ -189,10 +189,16 @@ async function docs(browser, base) {
   const errors = [];
   page.on('pageerror', (e) => errors.push(e.message));
   await page.goto(`${base}/docs`, { waitUntil: 'networkidle' });
-  const text = await page.textContent('body');
-  check(text.includes('Submit a scenario for planning') && text.includes('List jobs, newest first'),
+  // What Redoc rendered (innerText: not the spec inside the page's script).
+  const rendered = () => page.evaluate(() => document.getElementById('redoc').innerText);
+  await page.waitForFunction(() => document.getElementById('redoc').innerText
+    .includes('Submit a scenario for planning'), null, { timeout: STEP_TIMEOUT_MS });
+  const text = await rendered();
+  check(text.includes('List jobs, newest first') && text.includes('Server-Sent Events of a job'),
         '/docs: the operations are rendered');
-  check(text.includes('One buoy, calm air'), '/docs: the request example is rendered');
+  const sample = text.slice(text.indexOf('Request samples'));
+  check(/"type": "transit"/.test(sample.slice(0, 400)), '/docs: the request example is rendered',
+        sample.slice(0, 400));
   check(elsewhere.length === 0, '/docs: no request leaves the server', elsewhere.join(' '));
   check(errors.length === 0, '/docs: no script error', errors.join(' '));
   await page.close();
