@@ -19,10 +19,14 @@ trap 'rm -rf "$out"' EXIT
   --disableGoogleFont --title "buoyplan API reference" -o "$out/raw.html" >/dev/null
 # The bundle, from the binary. Hydrating the prerendered page makes React 18 report a
 # mismatch (error #418) and render it again anyway: render it from the spec at once instead.
-sed -E -e 's#https://cdn\.redocly\.com/redoc/v[0-9.]+/bundles/redoc\.standalone\.js#/ui/redoc.standalone.js#' \
-  -e 's#Redoc\.hydrate\(__redoc_state, container\);#Redoc.init(__redoc_state.spec.data, __redoc_state.options, container);#' \
-  "$out/raw.html" >"$out/docs.html"
-grep -q 'Redoc.init(__redoc_state' "$out/docs.html" || { echo "FAIL no Redoc.hydrate call to replace" >&2; exit 1; }
+cdn='https://cdn\.redocly\.com/redoc/v[0-9.]+/bundles/redoc\.standalone\.js'
+hydrate='Redoc\.hydrate\(__redoc_state, container\);'
+init='Redoc.init(__redoc_state.spec.data, __redoc_state.options, container);'
+sed -E -e "s#$cdn#/ui/redoc.standalone.js#" -e "s#$hydrate#$init#" "$out/raw.html" >"$out/docs.html"
+if ! grep -q 'Redoc.init(__redoc_state' "$out/docs.html"; then
+  echo "FAIL no Redoc.hydrate call to replace" >&2
+  exit 1
+fi
 # The bundle shows Redocly's logo from its CDN once the page runs: an empty image instead (its
 # onError handler then hides it).
 sed 's#https://cdn\.redoc\.ly/redoc/logo-mini\.svg#data:,#g' \
