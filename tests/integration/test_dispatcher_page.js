@@ -180,6 +180,7 @@ async function jobList(page, ids, label) {
 
 async function docs(browser, base) {
   const page = await browser.newPage();
+  page.setDefaultTimeout(STEP_TIMEOUT_MS);
   const elsewhere = [];
   page.on('request', (r) => {
     // Redoc's search runs in a worker made from a blob of the page's own origin.
@@ -189,13 +190,15 @@ async function docs(browser, base) {
   const errors = [];
   page.on('pageerror', (e) => errors.push(e.message));
   await page.goto(`${base}/docs`, { waitUntil: 'networkidle' });
-  // What Redoc rendered (innerText: not the spec inside the page's script).
-  const rendered = () => page.evaluate(() => document.getElementById('redoc').innerText);
-  await page.waitForFunction(() => document.getElementById('redoc').innerText
-    .includes('Submit a scenario for planning'), null, { timeout: STEP_TIMEOUT_MS });
-  const text = await rendered();
-  check(text.includes('List jobs, newest first') && text.includes('Server-Sent Events of a job'),
-        '/docs: the operations are rendered');
+  // What Redoc rendered (innerText: not the spec inside the page's script), read once it holds
+  // the last operation and the samples: Redoc clears the page while it renders.
+  const text = await page.waitForFunction(() => {
+    const shown = document.getElementById('redoc').innerText;
+    return shown.includes('This document, as the server was built with it') &&
+      shown.includes('Request samples') && shown;
+  }, null, { timeout: STEP_TIMEOUT_MS }).then((h) => h.jsonValue(), () => '');
+  check(text.includes('Submit a scenario for planning') && text.includes('List jobs, newest first')
+        && text.includes('Server-Sent Events of a job'), '/docs: the operations are rendered');
   const sample = text.slice(text.indexOf('Request samples'));
   check(/"type": "transit"/.test(sample.slice(0, 400)), '/docs: the request example is rendered',
         sample.slice(0, 400));
@@ -208,6 +211,7 @@ async function run(browser, store, label) {
   const server = await startServer(store);
   try {
     const page = await browser.newPage({ acceptDownloads: true });
+    page.setDefaultTimeout(STEP_TIMEOUT_MS);
     const errors = [];
     page.on('pageerror', (e) => errors.push(e.message));
     await page.goto(`${server.base}/`);
