@@ -5,6 +5,7 @@
 #include <httplib.h>
 
 #include <atomic>
+#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
@@ -488,9 +489,11 @@ struct HttpServer::Impl {
     std::optional<std::uint64_t> before;
     if (req.has_param("cursor")) {
       const std::string text = req.get_param_value("cursor");
-      char* end = nullptr;
-      const unsigned long long n = std::strtoull(text.c_str(), &end, 10);
-      if (text.empty() || *end != '\0' || n == 0)
+      // strtoull takes "-1" and saturates past 2^64 - 1: only digits, in range, are a cursor.
+      errno = 0;
+      const unsigned long long n = std::strtoull(text.c_str(), nullptr, 10);
+      if (text.empty() || text.find_first_not_of("0123456789") != std::string::npos ||
+          errno == ERANGE || n == 0)
         throw bad_parameter("cursor", "must be a next_cursor of an earlier page");
       before = n;
     }
