@@ -82,5 +82,8 @@ if(EXISTS ${CMAKE_SOURCE_DIR}/tests/integration/tests.cmake)
   include(${CMAKE_SOURCE_DIR}/tests/integration/tests.cmake)
 endif()
 
+# --- the hostile-input suite (service): owned by tests/hostile/ ---
+include(${CMAKE_SOURCE_DIR}/tests/hostile/tests.cmake)
+
 # --- bench: the verdict functions of docs/results.md, and that the page is current ---
 include(${CMAKE_SOURCE_DIR}/bench/tests.cmake)
