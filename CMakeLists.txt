@@ -13,6 +13,22 @@ if(BUOYPLAN_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
+# The libFuzzer targets of tests/fuzz/ (`make fuzz`): clang only; every object instrumented.
+option(BUOYPLAN_FUZZ "Build the libFuzzer targets (clang) with ASan and UBSan" OFF)
+if(BUOYPLAN_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "BUOYPLAN_FUZZ needs clang++ (-DCMAKE_CXX_COMPILER=clang++)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+# The service unit tests under ThreadSanitizer (`make test-tsan`).
+option(BUOYPLAN_TSAN "Build with ThreadSanitizer" OFF)
+if(BUOYPLAN_TSAN)
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=thread)
+endif()
 add_compile_options(-Wall -Wextra -Wpedantic)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
@@ -84,6 +100,11 @@ endif()
 
 # --- the hostile-input suite (service): owned by tests/hostile/ ---
 include(${CMAKE_SOURCE_DIR}/tests/hostile/tests.cmake)
+
+# --- fuzzing: owned by tests/fuzz/ ---
+if(BUOYPLAN_FUZZ)
+  include(${CMAKE_SOURCE_DIR}/tests/fuzz/fuzz.cmake)
+endif()
 
 # --- bench: the verdict functions of docs/results.md, and that the page is current ---
 include(${CMAKE_SOURCE_DIR}/bench/tests.cmake)

@@ -2,17 +2,25 @@
 BUILD ?= build
 JOBS  ?= $(shell nproc)
 
-.PHONY: deps build run test test-sanitize bench bench-service docker-test mutate clean
+.PHONY: deps deps-fuzz build run test test-sanitize test-tsan fuzz bench bench-service docker-test mutate clean
 
-# apt-get only when a package of deps.txt is missing (see its header for `unless-command`).
-deps:
-	@missing=$$(grep -v '^\s*#' deps.txt | grep -v '^\s*$$' | while read -r p cond cmd; do \
+# apt-get only when a package of the list is missing (see deps.txt's header for
+# `unless-command`): deps.txt for building and testing, deps-fuzz.txt for `make fuzz` alone.
+define install_missing
+	@missing=$$(grep -v '^\s*#' $(1) | grep -v '^\s*$$' | while read -r p cond cmd; do \
 	  if [ "$$cond" = unless-command ] && command -v "$$cmd" >/dev/null 2>&1; then continue; fi; \
 	  dpkg-query -W -f='$${Status}\n' "$$p" 2>/dev/null | grep -q 'install ok installed' || echo "$$p"; done); \
 	if [ -n "$$missing" ]; then \
 	  echo "installing:" $$missing; \
 	  apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends $$missing; \
 	fi
+endef
+
+deps:
+	$(call install_missing,deps.txt)
+
+deps-fuzz: deps
+	$(call install_missing,deps-fuzz.txt)
 
 build: deps
 	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release >/dev/null
@@ -29,6 +37,21 @@ test-sanitize: deps
 	cmake -S . -B $(BUILD)-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DBUOYPLAN_SANITIZE=ON >/dev/null
 	cmake --build $(BUILD)-asan -j $(JOBS) --target unit_tests
 	ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 $(BUILD)-asan/unit_tests
+
+# The service unit tests (tests/service/) under ThreadSanitizer, in their own tree.
+test-tsan: deps
+	cmake -S . -B $(BUILD)-tsan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DBUOYPLAN_TSAN=ON >/dev/null
+	cmake --build $(BUILD)-tsan -j $(JOBS) --target service_tests
+	TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1" $(BUILD)-tsan/service_tests
+
+# libFuzzer (clang, ASan + UBSan) on the scenario, plan and evaluate parsers and the
+# evaluator, FUZZ_SECONDS per target, in their own tree (tests/fuzz/, docs/testing.md).
+FUZZ_SECONDS ?= 60
+fuzz: deps-fuzz
+	cmake -S . -B $(BUILD)-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ \
+	  -DBUOYPLAN_FUZZ=ON >/dev/null
+	cmake --build $(BUILD)-fuzz -j $(JOBS) --target fuzz_scenario fuzz_plan fuzz_evaluate
+	bash tests/fuzz/run.sh $(BUILD)-fuzz $(FUZZ_SECONDS)
 
 bench: build
 	python3 bench/run.py --build $(BUILD)
@@ -47,4 +70,4 @@ docker-test:
 	bash docker/test.sh
 
 clean:
-	rm -rf $(BUILD) $(BUILD)-asan
+	rm -rf $(BUILD) $(BUILD)-asan $(BUILD)-tsan $(BUILD)-fuzz
