@@ -579,7 +579,8 @@ def admission_cases():
         Case("admission/cyclical-far-apart", c, Http("POST", "/v1/jobs", json_body=FAR_CYCLICAL),
              Expect(422, v422, [geometry])),
         Case("admission/cyclical-far-apart-laps", c, Http("POST", "/v1/jobs", json_body=dict(
-            FAR_CYCLICAL, mission={"type": "cyclical", "laps": 20})), Expect(422, v422, [geometry])),
+            FAR_CYCLICAL, mission={"type": "cyclical", "laps": 20})),
+            Expect(422, v422, [geometry])),
         Case("admission/cyclical-three-far-buoys", c, Http("POST", "/v1/jobs", json_body={
             "buoys": [buoy(0, 0, 0, 5e8), buoy(1, 3e5, 0, 5e8), buoy(2, 0, 3e5, 5e8)],
             "mission": {"type": "cyclical"}}), Expect(422, v422, [geometry])),
@@ -612,8 +613,8 @@ def admission_cases():
         Case("admission/laps-1e9", c, Http("POST", "/v1/jobs", json_body={
             "buoys": [buoy(0, 0, 0, 1e9)], "mission": {"type": "cyclical", "laps": 1000000000}}),
             Expect(422, v422, ["/mission/laps"])),
-        Case("admission/max-iterations-int-overflow", c, Http("POST", "/v1/jobs", json_body=scenario(
-            6, lambda s: s.update(solver={"max_iterations": 2147483648}))),
+        Case("admission/max-iterations-int-overflow", c, Http("POST", "/v1/jobs",
+             json_body=scenario(6, lambda s: s.update(solver={"max_iterations": 2147483648}))),
             Expect(422, v422, ["/solver/max_iterations"])),
         Case("admission/time-limit-1e308", c, Http("POST", "/v1/jobs", json_body=scenario(
             7, lambda s: s.update(solver={"time_limit_s": 1e308}))),
@@ -801,8 +802,10 @@ def protocol_cases():
             b"GET /healthz HTTP/1.1\r\nHost: x\r\nNoColon\r\n\r\n"), Expect((200, 400))),
         Case("protocol/nul-in-a-header", c, Raw(
             b"GET /healthz HTTP/1.1\r\nHost: x\r\nX-A: a\x00b\r\n\r\n"), Expect((200, 400))),
-        Case("protocol/a-thousand-headers", c, Raw(b"GET /healthz HTTP/1.1\r\nHost: x\r\n" + b"".join(
-            b"X-H%d: v\r\n" % i for i in range(1000)) + b"\r\n"), Expect((200, 400, 431))),
+        Case("protocol/a-thousand-headers", c, Raw(
+            b"GET /healthz HTTP/1.1\r\nHost: x\r\n"
+            + b"".join(b"X-H%d: v\r\n" % i for i in range(1000)) + b"\r\n"),
+            Expect((200, 400, 431))),
         Case("protocol/chunked-and-content-length", c, Raw(raw_post(
             b"/v1/jobs", b"0\r\n\r\n", extra_headers=b"Transfer-Encoding: chunked\r\n")),
             Expect((400, 411))),

@@ -17,7 +17,6 @@ Environment: BUOYPLAN (the binary), SOURCE_DIR (the source tree).
 import argparse
 import os
 import sys
-import time
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.join(HERE, "..", "integration"))
