@@ -421,6 +421,8 @@ def problem_document(answer, ctx, expect):
         out.append("no request_id")
     elif rid in ctx.seen_request_ids:
         out.append("request_id %s is another request's" % rid)
+    elif rid != answer.header("x-request-id"):  # openapi.yaml: "Also in the header"
+        out.append("request_id %s, X-Request-Id header %s" % (rid, answer.header("x-request-id")))
     errors = doc.get("errors") or []
     pointers = {e.get("pointer") for e in errors if isinstance(e, dict)}
     for wanted in expect.pointers:
