@@ -157,6 +157,8 @@ def main():
              len([c for c in selected if c.name in awaiting]),
              max(suite.peaks_kb.values(), default=0) / 1024, max(fixed, default=0) / 1024),
           flush=True)
+    top = sorted(suite.peaks_kb.items(), key=lambda kv: -kv[1])[:5]
+    print("hostile: largest peaks: " + ", ".join("%s %.1f MB" % (n, kb / 1024) for n, kb in top))
     if not options.only:
         floor = 10 if options.auth else 80
         checks.check(len(selected) >= floor, "at least %d cases (%d)" % (floor, len(selected)))
