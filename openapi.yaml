@@ -1029,7 +1029,10 @@ components:
       description: null when not finite.
     PlanStatus:
       type: string
-      enum: [optimal, feasible, infeasible, time_limit, cancelled]
+      enum: [optimal, feasible, infeasible, time_limit, cancelled, failed]
+      description: |
+        `infeasible` only with `infeasibility`, the bound that proves no plan exists;
+        `failed`: the solver found no feasible plan, but nothing proves there is none.
     TrajectoryPoint:
       type: object
       required: [t, x, y, vx, vy]
@@ -1183,6 +1186,26 @@ components:
           $ref: '#/components/schemas/NumberOrNull'
         gap_to_lower_bound:
           $ref: '#/components/schemas/NumberOrNull'
+        infeasibility:
+          type: object
+          description: |
+            Only with status `infeasible`: the bound every flight of the mission obeys and
+            the mission exceeds (`needed` > `limit`). `data_volume`: the buoys' bits against
+            the duration times the rate directly above a buoy; `reach`: |end - start -
+            wind * duration| against v_max * duration, in metres. Both widened by the
+            evaluator's tolerances.
+          required: [bound, unit, needed, limit]
+          properties:
+            bound:
+              type: string
+              enum: [data_volume, reach]
+            unit:
+              type: string
+              enum: [bit, m]
+            needed:
+              $ref: '#/components/schemas/NumberOrNull'
+            limit:
+              $ref: '#/components/schemas/NumberOrNull'
         slot_s:
           $ref: '#/components/schemas/NumberOrNull'
         trajectory:

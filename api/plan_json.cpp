@@ -50,6 +50,14 @@ Json benchmark_json(const BenchmarkResult& b) {
           {"message", b.message}};
 }
 
+// The bound that proves an infeasible plan so (plan.h): which, and by how much.
+Json infeasibility_json(const InfeasibilityBound& b) {
+  return {{"bound", b.bound},
+          {"unit", b.unit},
+          {"needed", number_or_null(b.needed)},
+          {"limit", number_or_null(b.limit)}};
+}
+
 Json record_json(const IterationSummary& r) {
   return {{"iteration", r.iteration},
           {"objective", number_or_null(r.objective)},
@@ -161,6 +169,7 @@ Json plan_to_json(const Plan& plan, const Scenario& scenario,
   out["buoys"] = buoys_json(scenario.buoys);
   out["gap_to_lower_bound"] = gap_to_lower_bound(plan.evaluation);
   out["benchmark"] = benchmark_json(plan.benchmark);
+  if (plan.infeasibility) out["infeasibility"] = infeasibility_json(*plan.infeasibility);
   out["solver"] = summary_json(plan.summary);
   out["params"] = params_json(plan.params);
   out["warnings"] = airframe_warnings(plan.params);

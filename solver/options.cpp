@@ -41,6 +41,7 @@ const char* to_string(PlanStatus status) {
     case PlanStatus::kInfeasible: return "infeasible";
     case PlanStatus::kTimeLimit: return "time_limit";
     case PlanStatus::kCancelled: return "cancelled";
+    case PlanStatus::kFailed: return "failed";
   }
   return "infeasible";
 }

@@ -4,15 +4,10 @@
 #include <cmath>
 
 namespace buoyplan {
-namespace {
-
-// a[n] from the airspeeds, so that v[n+1] = v[n] + a[n] T holds exactly.
 void accelerations_from_airspeed(Trajectory& t) {
   t.a.resize(t.v.size() - 1);
   for (std::size_t n = 0; n + 1 < t.v.size(); ++n) t.a[n] = (t.v[n + 1] - t.v[n]) / t.slot_s;
 }
-
-}  // namespace
 
 int slots_for(double duration_s, double nominal_slot_s) {
   return std::max(1, static_cast<int>(std::lround(duration_s / nominal_slot_s)));

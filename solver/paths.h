@@ -10,6 +10,9 @@ namespace buoyplan {
 // the slot stretched so that (N+1) * slot = duration exactly.
 int slots_for(double duration_s, double nominal_slot_s);
 
+// a[n] from the airspeeds, so that v[n+1] = v[n] + a[n] T holds exactly.
+void accelerations_from_airspeed(Trajectory& t);
+
 // Straight flight start -> end with ground speed V along the line (air velocity V u - v_w),
 // a = 0. Needs start != end.
 Trajectory straight_line(const Vec2& start, const Vec2& end, const Vec2& wind, double ground_speed,

@@ -120,7 +120,9 @@ struct Evaluation {
   bool feasible = false;  // every violation within Tolerances
 };
 
-enum class PlanStatus { kOptimal, kFeasible, kInfeasible, kTimeLimit, kCancelled };
+// kInfeasible only with an InfeasibilityBound that proves it; kFailed: the solver found no
+// feasible plan, but nothing proves there is none.
+enum class PlanStatus { kOptimal, kFeasible, kInfeasible, kTimeLimit, kCancelled, kFailed };
 const char* to_string(PlanStatus status);
 
 // The paper's baseline: a straight line at the best constant airspeed.
@@ -174,6 +176,15 @@ struct CyclicalResult {
   std::optional<Leg> entry;       // start -> the lap's first point, when a start was given
 };
 
+// A bound every flight of the mission obeys, which the mission exceeds: the proof behind
+// an infeasible plan. needed > limit, both in unit.
+struct InfeasibilityBound {
+  std::string bound;  // "data_volume" (bits vs T x the rate over a buoy), "reach" (metres)
+  std::string unit;   // "bit" or "m"
+  double needed = 0;  // the buoys' data, or |end - start - wind T|
+  double limit = 0;   // T x the rate directly over a buoy, or V_max T
+};
+
 struct Plan {
   PlanStatus status = PlanStatus::kInfeasible;
   std::string message;  // why, for anything but optimal
@@ -185,7 +196,8 @@ struct Plan {
   Summary summary;
   std::optional<CyclicalResult> cyclical;  // cyclical missions: trajectory/schedule hold one lap
   std::vector<Leg> legs;                   // tours: the flights in order (trajectory is empty)
-  Parameters params;                       // effective, after defaults
+  std::optional<InfeasibilityBound> infeasibility;  // status kInfeasible: why, proven
+  Parameters params;                                // effective, after defaults
   std::string version = BUOYPLAN_VERSION;
 };
 

@@ -1,10 +1,12 @@
 #include "solver/transit.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
 #include "solver/benchmark.h"
 #include "solver/evaluate.h"
+#include "solver/loiter.h"
 #include "solver/paths.h"
 #include "solver/refine.h"
 
@@ -68,6 +70,51 @@ ResourceEstimate estimate_transit(const Scenario& sc) {
   return flight_estimate(sc, (sc.mission.end - sc.mission.start).norm(), sc.mission.duration_s);
 }
 
+namespace {
+
+bool holds_data(const std::vector<Buoy>& buoys) {
+  return std::any_of(buoys.begin(), buoys.end(), [](const Buoy& b) { return b.data_bits > 0; });
+}
+
+Plan proven_infeasible(Plan plan, const InfeasibilityBound& bound, Method method) {
+  std::ostringstream m;
+  if (bound.bound == "data_volume")
+    m << "infeasible, proven: the buoys hold " << bound.needed << " bit, but no flight of this "
+      << "duration collects more than " << bound.limit
+      << " bit (the duration times the rate directly above a buoy)";
+  else
+    m << "infeasible, proven: the end is " << bound.needed << " m from where the wind carries "
+      << "the start in the duration, but no flight reaches farther than " << bound.limit
+      << " m (v_max times the duration)";
+  m << ": " << 100 * (bound.needed / bound.limit - 1) << " % over";
+  plan.status = PlanStatus::kInfeasible;
+  plan.message = m.str();
+  plan.infeasibility = bound;
+  plan.summary.method = method;
+  plan.summary.termination = Termination::kInfeasible;
+  plan.summary.message = plan.message;
+  return plan;
+}
+
+// A plan the solver could not make feasible, with nothing that proves it infeasible.
+Plan failed(Plan plan, const std::string& why) {
+  plan.status = PlanStatus::kFailed;
+  plan.message = "failed (not proven infeasible): " + why;
+  return plan;
+}
+
+// The bent benchmark line, or a loiter when the data or the duration asks for one.
+std::optional<Trajectory> initial_path(const Scenario& sc, const BenchmarkLine& line) {
+  std::optional<Trajectory> bent_line;
+  if (!line.trajectory.a.empty()) bent_line = bent(line.trajectory);
+  if (bent_line && !holds_data(sc.buoys)) return bent_line;
+  LoiterRequest loiter{sc.mission.start,        sc.mission.end,       sc.buoys, sc.wind, sc.params,
+                       boundary_of(sc.mission), sc.mission.duration_s};
+  return cheaper_start(loiter, std::move(bent_line));
+}
+
+}  // namespace
+
 Plan solve_transit(const Scenario& sc, const IterationCallback& progress) {
   if (BadFields errors = validate_transit(sc); !errors.empty()) throw InvalidScenario(errors);
   const RunLimits limits = limits_for(sc.solver, progress);
@@ -77,14 +124,15 @@ Plan solve_transit(const Scenario& sc, const IterationCallback& progress) {
     progress(IterationSummary::of_phase("benchmark", 0, IterationSummary::kUnknown, 0.0));
   BenchmarkLine line;
   plan.benchmark = benchmark(sc, &line);
-  if (line.trajectory.a
-          .empty()) {  // no straight line at any allowed airspeed: nothing to start from
-    plan.status = PlanStatus::kInfeasible;
-    plan.message = plan.benchmark.message;
+  if (std::optional<InfeasibilityBound> bound = infeasibility_bound(sc))
+    return proven_infeasible(std::move(plan), *bound, sc.solver.method);
+  std::optional<Trajectory> initial = initial_path(sc, line);
+  if (!initial) {
     plan.summary.method = sc.solver.method;
-    plan.summary.termination = Termination::kInfeasible;
-    plan.summary.message = plan.message;
-    return plan;
+    plan.summary.termination = Termination::kFailure;
+    const std::string why =
+        "no initial path: " + plan.benchmark.message + ", and no loiter circle fits";
+    return failed(std::move(plan), why);
   }
   Flight flight;
   flight.buoys = sc.buoys;
@@ -93,7 +141,7 @@ Plan solve_transit(const Scenario& sc, const IterationCallback& progress) {
   flight.boundary = boundary_of(sc.mission);
   flight.solver = sc.solver;
   flight.free_duration = !sc.mission.duration_s;
-  Refined r = refine(flight, bent(line.trajectory), limits);
+  Refined r = refine(flight, *initial, limits);
   plan.trajectory = std::move(r.trajectory);
   plan.schedule = std::move(r.schedule);
   plan.evaluation = std::move(r.evaluation);
@@ -101,6 +149,10 @@ Plan solve_transit(const Scenario& sc, const IterationCallback& progress) {
   plan.summary.wall_s = seconds_since(limits.start);
   plan.energy_J = plan.evaluation.energy_J;
   plan.status = status_of(plan.summary.termination, plan.evaluation.feasible);
+  if (plan.status == PlanStatus::kInfeasible) {  // the solver's verdict, not a proof
+    const std::string why = describe_violation(sc.buoys, plan.evaluation);
+    return failed(std::move(plan), why);
+  }
   if (!plan.evaluation.feasible)
     plan.message = describe_violation(sc.buoys, plan.evaluation);
   else if (plan.status != PlanStatus::kOptimal)

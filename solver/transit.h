@@ -17,7 +17,9 @@ BadFields validate_transit(const Scenario& scenario);
 ResourceEstimate estimate_transit(const Scenario& scenario);
 
 // Plans the flight. Bad input throws InvalidScenario (every field validate_transit names).
-// An infeasible scenario is a Plan with status kInfeasible and a reason, not an exception.
+// A scenario a bound proves infeasible (loiter.h) is a Plan with status kInfeasible, the
+// bound and a reason, not an exception; a flight the solver cannot make feasible without
+// such a proof is a Plan with status kFailed.
 // progress (optional) is called from the solving thread; returning false cancels.
 Plan solve_transit(const Scenario& scenario, const IterationCallback& progress = {});
 
