@@ -5,6 +5,8 @@
 
 #include "solver/evaluate.h"
 #include "solver/internal/sca_subproblem.h"
+#include "solver/loiter.h"
+#include "solver/schedule_lp.h"
 #include "solver/transit.h"
 #include "test_scenarios.h"
 
@@ -113,26 +115,82 @@ TEST_CASE("given end velocities are met; a free one equals the other end's") {
   CHECK((q.trajectory.v.back() - Vec2(30, 0)).norm() < 1e-4);
 }
 
-TEST_CASE("too much data for a short fixed flight is an infeasible plan with its shortfall") {
+TEST_CASE("more data than the duration times the best rate is infeasible, with its bound") {
   Scenario s = chain_flight(1.2e9, 5);
   s.mission.duration_s = 60;
   const Plan p = solve_transit(s);
   CHECK(p.status == PlanStatus::kInfeasible);
-  CHECK(p.message.find("short by") != std::string::npos);
-  CHECK(p.evaluation.collected_bits[0] < 1.2e9);
-  CHECK(p.evaluation.collected_bits[0] > 3e8);  // the best attempt still collects a lot
-  CHECK(p.evaluation.violations.throughput_relative > 0.01);
-  // Everything but the data is still a valid flight.
-  CHECK(p.evaluation.violations.position_dynamics_m < 1e-3);
-  CHECK(p.evaluation.violations.boundary_m < 1e-3);
+  REQUIRE(p.infeasibility);
+  CHECK(p.infeasibility->bound == "data_volume");
+  CHECK(p.infeasibility->needed == doctest::Approx(1.2e9));
+  // 60 s directly above the buoy: log2(1 + 1e7 / 100^2) Mbit/s.
+  CHECK(p.infeasibility->limit == doctest::Approx(60e6 * std::log2(1001.0)).epsilon(1e-4));
+  CHECK(p.message.find("proven") != std::string::npos);
 }
 
-TEST_CASE("an end beyond reach in the given time is infeasible, with the reason") {
-  Scenario s = chain_flight(1e8, 0);
+TEST_CASE("an end beyond reach in the given time is infeasible, with its bound") {
+  Scenario s = chain_flight(1e7, 0);  // within the data bound of 5 s
   s.mission.duration_s = 5;
   const Plan p = solve_transit(s);
   CHECK(p.status == PlanStatus::kInfeasible);
-  CHECK(p.message.find("airspeed") != std::string::npos);
+  REQUIRE(p.infeasibility);
+  CHECK(p.infeasibility->bound == "reach");
+  CHECK(p.infeasibility->needed == doctest::Approx(1200));
+  CHECK(p.infeasibility->limit == doctest::Approx(500).epsilon(1e-3));
+}
+
+TEST_CASE("a plan the solver cannot make feasible without a proof is failed, not infeasible") {
+  // Under the data bound (6.0e8 bit in 60 s) but far more than 1200 m of flight in 60 s
+  // lets the solver collect: nothing proves it infeasible.
+  Scenario s = chain_flight(5.5e8, 0);
+  s.mission.duration_s = 60;
+  const Plan p = solve_transit(s);
+  CHECK_FALSE(p.infeasibility);
+  CHECK(p.status != PlanStatus::kInfeasible);
+  if (!p.evaluation.feasible) {
+    CHECK(p.status == PlanStatus::kFailed);
+    CHECK(p.message.find("not proven infeasible") != std::string::npos);
+  }
+}
+
+TEST_CASE("a fixed duration longer than the straight line can use is flown by loitering") {
+  Scenario s = chain_flight(1e8, 0);
+  s.mission.start = Vec2(-200, 0), s.mission.end = Vec2(200, 0);
+  s.mission.duration_s = 300;  // 400 m at 1.3 m/s: below the stall speed
+  s.params.slot_s = 1.0;
+  const Plan p = solve_transit(s);
+  CHECK_FALSE(p.benchmark.feasible);
+  CHECK(p.status == PlanStatus::kOptimal);
+  const Evaluation e = recheck(s, p);
+  CHECK(e.feasible);
+  CHECK(e.energy_J == doctest::Approx(p.evaluation.energy_J));
+  CHECK(e.duration_s == doctest::Approx(300));
+  double flown = 0;
+  for (std::size_t n = 0; n + 1 < p.trajectory.q.size(); ++n)
+    flown += (p.trajectory.q[n + 1] - p.trajectory.q[n]).norm();
+  CHECK(flown > 3 * 400);  // it circled
+}
+
+TEST_CASE("a loiter path fits the duration, the ends and the airspeed limits") {
+  const Scenario s = chain_flight(6e9, 5);
+  LoiterRequest r{s.mission.start, s.mission.end,          s.buoys, s.wind,
+                  s.params,        boundary_of(s.mission), 1000.0};
+  const std::optional<Trajectory> t = loiter_path(r);
+  REQUIRE(t);
+  CHECK(t->duration_s() == doctest::Approx(1000));
+  CHECK((t->q.front() - s.mission.start).norm() < 1e-9);
+  CHECK((t->q.back() - s.mission.end).norm() < 1e-9);
+  for (const Vec2& v : t->v) {
+    CHECK(v.norm() >= min_airspeed(s.params, s.wind) - 1e-9);
+    CHECK(v.norm() <= s.params.v_max + 1e-9);
+  }
+  // Sized by the data: the LP finds every bit on it.
+  CHECK(schedule_lp(s.buoys, s.params, *t).feasible);
+  r.duration_s.reset();  // as long as the data needs
+  const std::optional<Trajectory> free = loiter_path(r);
+  REQUIRE(free);
+  CHECK(schedule_lp(s.buoys, s.params, *free).feasible);
+  CHECK(free->duration_s() < 1000);
 }
 
 TEST_CASE("bad input is refused with the field's name") {
