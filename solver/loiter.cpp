@@ -175,13 +175,6 @@ std::optional<Trajectory> loiter_path(const LoiterRequest& r) {
   return std::move(best->trajectory);
 }
 
-std::optional<Trajectory> cheaper_start(const LoiterRequest& r, std::optional<Trajectory> other) {
-  std::optional<Candidate> loiter = best_loiter(r);
-  if (!loiter) return other;
-  if (other && rank(r, *other).ranked_energy <= loiter->ranked_energy) return other;
-  return std::move(loiter->trajectory);
-}
-
 std::optional<InfeasibilityBound> infeasibility_bound(const Scenario& sc) {
   if (!sc.mission.duration_s) return std::nullopt;  // a free duration can always be longer
   const double T = *sc.mission.duration_s;

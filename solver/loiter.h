@@ -29,11 +29,6 @@ struct LoiterRequest {
 // the duration, or no ground speed keeps the airspeed in [V*, V_max]).
 std::optional<Trajectory> loiter_path(const LoiterRequest& request);
 
-// The cheaper start of the loiter and `other` (the bent straight line, when one flies), by
-// the same ranking; nullopt when neither exists.
-std::optional<Trajectory> cheaper_start(const LoiterRequest& request,
-                                        std::optional<Trajectory> other);
-
 // The bounds that prove a fixed-duration transit infeasible, whatever the path: the data
 // above T x the rate directly over a buoy (TDMA shares one slot's time between buoys), or
 // the end out of reach, |end - start - wind T| > V_max T. nullopt when neither holds.

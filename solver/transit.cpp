@@ -1,6 +1,5 @@
 #include "solver/transit.h"
 
-#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -72,10 +71,6 @@ ResourceEstimate estimate_transit(const Scenario& sc) {
 
 namespace {
 
-bool holds_data(const std::vector<Buoy>& buoys) {
-  return std::any_of(buoys.begin(), buoys.end(), [](const Buoy& b) { return b.data_bits > 0; });
-}
-
 Plan proven_infeasible(Plan plan, const InfeasibilityBound& bound, Method method) {
   std::ostringstream m;
   if (bound.bound == "data_volume")
@@ -103,14 +98,14 @@ Plan failed(Plan plan, const std::string& why) {
   return plan;
 }
 
-// The bent benchmark line, or a loiter when the data or the duration asks for one.
+// The bent benchmark line; a loiter when no straight line flies the duration. Why not the
+// cheaper of the two whenever there is data: measured (issue 15), a loiter start cut the
+// Ipopt iterations of the 1.4 Gbit chain flight from 71 to 34 and of the data family at
+// N = 100 from 297 to 28, but led the 2.2 Gbit flight to a local optimum 10 % worse.
 std::optional<Trajectory> initial_path(const Scenario& sc, const BenchmarkLine& line) {
-  std::optional<Trajectory> bent_line;
-  if (!line.trajectory.a.empty()) bent_line = bent(line.trajectory);
-  if (bent_line && !holds_data(sc.buoys)) return bent_line;
-  LoiterRequest loiter{sc.mission.start,        sc.mission.end,       sc.buoys, sc.wind, sc.params,
-                       boundary_of(sc.mission), sc.mission.duration_s};
-  return cheaper_start(loiter, std::move(bent_line));
+  if (!line.trajectory.a.empty()) return bent(line.trajectory);
+  return loiter_path({sc.mission.start, sc.mission.end, sc.buoys, sc.wind, sc.params,
+                      boundary_of(sc.mission), sc.mission.duration_s});
 }
 
 }  // namespace
