@@ -5,6 +5,7 @@
 
 #include "solver/benchmark.h"
 #include "solver/evaluate.h"
+#include "solver/loiter.h"
 #include "solver/paths.h"
 #include "solver/refine.h"
 
@@ -73,6 +74,47 @@ ResourceEstimate estimate_transit(const Scenario& sc) {
   return flight_estimate(sc, (m.end - m.start).norm(), m.duration_s);
 }
 
+namespace {
+
+Plan proven_infeasible(Plan plan, const InfeasibilityBound& bound, Method method) {
+  std::ostringstream m;
+  if (bound.bound == "data_volume")
+    m << "infeasible, proven: the buoys hold " << bound.needed << " bit, but no flight of this "
+      << "duration collects more than " << bound.limit
+      << " bit (the duration times the rate directly above a buoy)";
+  else
+    m << "infeasible, proven: the end is " << bound.needed << " m from where the wind carries "
+      << "the start in the duration, but no flight reaches farther than " << bound.limit
+      << " m (v_max times the duration)";
+  m << ": " << 100 * (bound.needed / bound.limit - 1) << " % over";
+  plan.status = PlanStatus::kInfeasible;
+  plan.message = m.str();
+  plan.infeasibility = bound;
+  plan.summary.method = method;
+  plan.summary.termination = Termination::kInfeasible;
+  plan.summary.message = plan.message;
+  return plan;
+}
+
+// A plan the solver could not make feasible, with nothing that proves it infeasible.
+Plan failed(Plan plan, const std::string& why) {
+  plan.status = PlanStatus::kFailed;
+  plan.message = "failed (not proven infeasible): " + why;
+  return plan;
+}
+
+// The bent benchmark line; a loiter when no straight line flies the duration. Why not the
+// cheaper of the two whenever there is data: measured (issue 15), a loiter start cut the
+// Ipopt iterations of the 1.4 Gbit chain flight from 71 to 34 and of the data family at
+// N = 100 from 297 to 28, but led the 2.2 Gbit flight to a local optimum 10 % worse.
+std::optional<Trajectory> initial_path(const Scenario& sc, const BenchmarkLine& line) {
+  if (!line.trajectory.a.empty()) return bent(line.trajectory);
+  const TransitMission& m = std::get<TransitMission>(sc.mission);
+  return loiter_path({m.start, m.end, sc.buoys, sc.wind, sc.params, boundary_of(m), m.duration_s});
+}
+
+}  // namespace
+
 Plan solve_transit(const Scenario& sc, const IterationCallback& progress) {
   if (BadFields errors = validate_transit(sc); !errors.empty()) throw InvalidScenario(errors);
   const RunLimits limits = limits_for(sc.solver, progress);
@@ -82,14 +124,15 @@ Plan solve_transit(const Scenario& sc, const IterationCallback& progress) {
     progress(IterationSummary::of_phase("benchmark", 0, IterationSummary::kUnknown, 0.0));
   BenchmarkLine line;
   plan.benchmark = benchmark(sc, &line);
-  if (line.trajectory.a
-          .empty()) {  // no straight line at any allowed airspeed: nothing to start from
-    plan.status = PlanStatus::kInfeasible;
-    plan.message = plan.benchmark.message;
+  if (std::optional<InfeasibilityBound> bound = infeasibility_bound(sc))
+    return proven_infeasible(std::move(plan), *bound, sc.solver.method);
+  std::optional<Trajectory> initial = initial_path(sc, line);
+  if (!initial) {
     plan.summary.method = sc.solver.method;
-    plan.summary.termination = Termination::kInfeasible;
-    plan.summary.message = plan.message;
-    return plan;
+    plan.summary.termination = Termination::kFailure;
+    const std::string why =
+        "no initial path: " + plan.benchmark.message + ", and no loiter circle fits";
+    return failed(std::move(plan), why);
   }
   Flight flight;
   flight.buoys = sc.buoys;
@@ -98,7 +141,7 @@ Plan solve_transit(const Scenario& sc, const IterationCallback& progress) {
   flight.boundary = boundary_of(std::get<TransitMission>(sc.mission));
   flight.solver = sc.solver;
   flight.free_duration = !std::get<TransitMission>(sc.mission).duration_s;
-  Refined r = refine(flight, bent(line.trajectory), limits);
+  Refined r = refine(flight, *initial, limits);
   plan.trajectory = std::move(r.trajectory);
   plan.schedule = std::move(r.schedule);
   plan.evaluation = std::move(r.evaluation);
@@ -106,6 +149,10 @@ Plan solve_transit(const Scenario& sc, const IterationCallback& progress) {
   plan.summary.wall_s = seconds_since(limits.start);
   plan.energy_J = plan.evaluation.energy_J;
   plan.status = status_of(plan.summary.termination, plan.evaluation.feasible);
+  if (plan.status == PlanStatus::kInfeasible) {  // the solver's verdict, not a proof
+    const std::string why = describe_violation(sc.buoys, plan.evaluation);
+    return failed(std::move(plan), why);
+  }
   if (!plan.evaluation.feasible)
     plan.message = describe_violation(sc.buoys, plan.evaluation);
   else if (plan.status != PlanStatus::kOptimal)
