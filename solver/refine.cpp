@@ -1,8 +1,11 @@
 #include "solver/refine.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <sstream>
+#include <utility>
+#include <vector>
 
 #include "solver/evaluate.h"
 #include "solver/golden_section.h"
@@ -114,17 +117,20 @@ OptimiserRun refine_sca(const Flight& f, const Trajectory& initial, const RunLim
     if (energy < best_energy) best_energy = energy, best = std::move(run);
     return energy;
   };
-  // Classic golden section, one SCA run a step: the point kept from the last step is reused.
-  const double phi = kGoldenRatioConjugate;
-  double a = f.duration_lo * initial.duration_s(), b = f.duration_hi * initial.duration_s();
-  double x1 = b - phi * (b - a), x2 = a + phi * (b - a);
-  double f1 = consider(x1), f2 = consider(x2);
-  for (int i = 2; i < f.solver.duration_search_evaluations && Clock::now() < limits.deadline; ++i) {
-    if (f1 < f2)
-      b = x2, x2 = x1, f2 = f1, x1 = b - phi * (b - a), f1 = consider(x1);
-    else
-      a = x1, x1 = x2, f1 = f2, x2 = a + phi * (b - a), f2 = consider(x2);
-  }
+  // One SCA run a point: the point a step keeps from the last one comes back recomputed,
+  // equal to within round-off, and is answered from memory.
+  std::vector<std::pair<double, double>> runs;  // (duration, ranked energy)
+  auto energy_at = [&](double duration) {
+    for (const auto& [run_duration, energy] : runs)
+      if (std::abs(run_duration - duration) <= 1e-12 * duration) return energy;
+    runs.emplace_back(duration, consider(duration));
+    return runs.back().second;
+  };
+  // The first step runs both points; each further step one, while time is left.
+  golden_section(energy_at, f.duration_lo * initial.duration_s(),
+                 f.duration_hi * initial.duration_s(),
+                 std::max(1, f.solver.duration_search_evaluations - 1), 0,
+                 [&] { return Clock::now() < limits.deadline; });
   // The search as a whole ran out of time when the deadline passed during it.
   const Termination last =
       Clock::now() >= limits.deadline ? Termination::kTimeLimit : best.summary.termination;
