@@ -99,10 +99,8 @@ RenderedResult render_result(const ResultFormat& format, const std::string& plan
     api::Rendering rendering = format.format().render(Json::parse(plan), options);
     return {std::move(rendering.body), media_type, rendering.waypoints};
   } catch (const api::InvalidInput& e) {
-    std::vector<FieldError> errors;
-    for (const api::InputError& x : e.errors) errors.push_back({x.pointer, "", x.message});
     throw ProblemError(ProblemCode::kFormatNeedsInput,
-                       std::string(format.name()) + " needs: " + e.what(), std::move(errors));
+                       std::string(format.name()) + " needs: " + e.what(), field_errors(e.errors));
   }
 }
 
