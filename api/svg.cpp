@@ -330,7 +330,8 @@ const char* status_colour(const std::string& status) {
   return "#c62828";
 }
 
-// "from 090°": the compass direction the wind blows from (MODEL.md), as sailors say it.
+// "from 090°": the compass direction the wind blows from (docs/model.md, "Wind"), as sailors
+// say it.
 std::string wind_words(const Vec2& wind) {
   const double speed = wind.norm();
   if (!(speed > 0)) return "calm air";

@@ -1,5 +1,5 @@
 // Section II of the paper: parameters, channel rate, fixed-wing power, wind kinematics.
-// Units are SI (../shared/MODEL.md); the frame is x east, y north.
+// Units are SI; the frame is x east, y north (docs/model.md, "Units and frame").
 #pragma once
 
 #include <Eigen/Core>
@@ -58,7 +58,7 @@ inline double rate(const Parameters& p, const Vec2& uav, const Vec2& buoy) {
 // with v = v[n] and a = a[n]. The kinetic term uses the slot's mean airspeed
 // v_mid = v[n] + a[n] T_t / 2 (= (v[n] + v[n+1]) / 2). Why: with the discrete dynamics
 // v[n+1] = v[n] + a[n] T_t, only this choice makes sum(m a.v T_t) the exact kinetic-energy
-// change (the telescoping MODEL.md and the paper rely on). Taking v[n] instead adds
+// change (the telescoping docs/model.md, "Energy", and the paper rely on). Taking v[n] instead adds
 // -m T_t |a|^2 / 2 per slot: -40 W on the paper's best circle (119 W), a discretisation
 // artefact an optimiser would exploit by turning hard. See docs/model-notes.md.
 template <class S>

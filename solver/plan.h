@@ -30,7 +30,8 @@ struct TransitMission {
 };
 
 // Initial lap patterns (Algorithm 2). kLoops is ours: a circle flown k >= 2 times per lap,
-// which MODEL.md found better than both of the paper's patterns for large data per lap.
+// better than both of the paper's patterns for large data per lap (docs/model.md,
+// "Reference figures").
 enum class Pattern { kCircle, kEight, kLoops, kAuto };
 const char* to_string(Pattern pattern);
 

@@ -37,6 +37,6 @@ REPEAT_IF_FASTER_THAN_S = 20.0  # slower runs are timed once (stated on the page
 PAPER = {  # the paper's own figures (Zhang, Lyu & Fu), quoted, never computed
     "multi_calm_kJ": 11.17,
     "multi_headwind_kJ": 10.44,
-    "best_circle_kbit_per_J": 68.5,  # MODEL.md (from Zeng & Zhang)
+    "best_circle_kbit_per_J": 68.5,  # docs/model.md, "Reference figures" (from Zeng & Zhang)
     "complexity_exponent": 3.5,
 }

@@ -70,7 +70,8 @@ def _head(info, params, failed):
                 "solving (%d solves of %d scenarios), measured by `bench/run.py` (the `make "
                 "build` before it is not counted)."
                 % (total, total / 60, info["solve_wall_s"], info["solves"], info["scenarios"]))
-    head.append("- Parameters (the paper's, MODEL.md): H = %g m, B = %g MHz, γ0 = %g dB, "
+    head.append("- Parameters (the paper's; docs/model.md, \"Defaults\"): H = %g m, "
+                "B = %g MHz, γ0 = %g dB, "
                 "V_max = %g m/s, V_s = %g m/s, a_max = %g m/s², A = %g, C = %g, g = %g m/s². "
                 "**Assumptions** (neither paper gives them): mass m = %g kg, slot T_t = %g s "
                 "(nominal; with a free flight time the slot length is a variable within 1.5× of "

@@ -1,5 +1,5 @@
-"""The page's verdicts: each claim of the paper (or of MODEL.md), the tolerance it is read
-with, and the function that decides it from the numbers it compares. Pure functions of
+"""The page's verdicts: each claim of the paper (or of docs/model.md), the tolerance it is
+read with, and the function that decides it from the numbers it compares. Pure functions of
 numbers, tested in bench/tests/test_verdicts.py; the sections only print what they return."""
 
 # ---- the evaluator's re-check -------------------------------------------------------------
@@ -187,8 +187,8 @@ def speedup_verdict(implied_exponent, paper_exponent):
 
 # ---- solution quality ---------------------------------------------------------------------
 
-# MODEL.md's best circle (68.5 kbit/J) is the reference: within 2 % agrees; above it would
-# mean a bug; below it states how far.
+# The best circle of docs/model.md (68.5 kbit/J) is the reference: within 2 % agrees; above
+# it would mean a bug; below it states how far.
 BITS_PER_JOULE_TOL = 0.02
 
 

@@ -1,4 +1,5 @@
-// The cyclical framework (Algorithms 1 and 2) against the paper and MODEL.md's figures.
+// The cyclical framework (Algorithms 1 and 2) against the paper and the reference figures of
+// docs/model.md.
 #include <doctest/doctest.h>
 
 #include <cmath>
@@ -87,7 +88,7 @@ TEST_CASE("the initial-pattern search is deterministic and its laps pass the LP"
   }
 }
 
-TEST_CASE("calm air: the best circle is MODEL.md's (about 158 m, 25 m/s, 68.5 kbit/J)") {
+TEST_CASE("calm air: the best circle is docs/model.md's (about 158 m, 25 m/s, 68.5 kbit/J)") {
   const PatternSearch search = calm_search(6e9);
   const auto c = search.best_lap(search.rate_shapes(Pattern::kCircle), 20);
   REQUIRE(c);
@@ -122,7 +123,7 @@ TEST_CASE("every returned lap is closed, passes the evaluator, and is no worse t
   }
 }
 
-TEST_CASE("calm air: no cyclical plan beats the bits-per-joule bounds of MODEL.md") {
+TEST_CASE("calm air: no cyclical plan beats the bits-per-joule bounds of docs/model.md") {
   const Plan p = solve(one_buoy_laps(6e9, 20, Pattern::kCircle));
   const double bits_per_joule = 6e9 / p.energy_J;
   CHECK(bits_per_joule < 99.7e3);  // max rate over min power: no path can beat it

@@ -8,7 +8,7 @@
 
 using namespace buoyplan;
 
-TEST_CASE("minimum-power airspeed is 30 m/s at 100 W (MODEL.md)") {
+TEST_CASE("minimum-power airspeed is 30 m/s at 100 W (docs/model.md, reference figures)") {
   const Parameters p;
   CHECK(std::pow(p.C / (3 * p.A), 0.25) == doctest::Approx(30.0).epsilon(0.01));
   CHECK(min_level_flight_power(p, 3, 100) == doctest::Approx(100.0).epsilon(0.01));

@@ -51,7 +51,7 @@ class Curve(Section):
         return ("**%s** The paper's figure is lost, but its text says the trajectory grows more "
                 "complex with Q. Ours leaves the line to circle the buoy: its heading turns "
                 "through %s revolutions at %d Mbit and %s at %d Mbit (nlp), at a median airspeed "
-                "of %.1f and %.1f m/s (MODEL.md's best circle: 25.2 m/s).\n"
+                "of %.1f and %.1f m/s (docs/model.md's best circle: 25.2 m/s).\n"
                 % ("Agrees qualitatively." if agrees else "Differs:", fnum(turns_small), small,
                    fnum(turns_large), large, self.airspeed.get((small, "nlp"), 0),
                    self.airspeed.get((large, "nlp"), 0)))

@@ -143,7 +143,7 @@ class EnergyVersusLaps(Section):
         chart.series("8-shape, refined", laps, _kilo(self.refined_J(wind, "eight")), color=3,
                      marker="^")
         reference_kJ = MVE_Q_BITS / (PAPER["best_circle_kbit_per_J"] * 1e3) / 1e3
-        chart.series("Q / 68.5 kbit/J (MODEL.md)", [laps[0], laps[-1]],
+        chart.series("Q / 68.5 kbit/J (docs/model.md)", [laps[0], laps[-1]],
                      [reference_kJ, reference_kJ], color="#777777", dash=True, marker=None,
                      width=1.2)
         return chart
@@ -257,5 +257,6 @@ class EnergyVersusLaps(Section):
                   for p in PATTERNS for m in self.laps_values() if self.passed("wind10", p, m)]
         return ("Beyond the paper: in wind the initial constant-ground-speed patterns cost up to "
                 "%.1f× the refined lap, so it is the refinement, not the pattern, that exploits "
-                "the wind (MODEL.md: constant-speed patterns in 10 m/s wind cost 40–100 %% more "
+                "the wind (docs/model.md, \"Reference figures\": constant-speed patterns in "
+                "10 m/s wind cost 40–100 %% more "
                 "than calm air).\n" % max(ratios or [0]))

@@ -1,5 +1,5 @@
 """Solution quality: the gap to the lower bound over the page, bits per joule against
-MODEL.md's best circle, and multi-start (other initial patterns, the M search)."""
+the best circle of docs/model.md, and multi-start (other initial patterns, the M search)."""
 
 from .. import verdicts
 from ..config import MULTISTART_M, MVE_M, MVE_Q_BITS, MVE_SCA_M, MVE_WINDS, PAPER
@@ -49,8 +49,9 @@ class Quality(Section):
 
     def _gap_text(self):
         out = ["### Gap to the lower bound\n",
-               "Every plan reports `gap_to_lower_bound` = E / (P_min·T + ΔK) − 1 (MODEL.md; "
-               "P_min = 100 W in calm air). The tables above give it per result; over the page:\n"]
+               "Every plan reports `gap_to_lower_bound` = E / (P_min·T + ΔK) − 1 "
+               "(docs/model.md, \"Energy\"; P_min = 100 W in calm air). The tables above give "
+               "it per result; over the page:\n"]
         shown = [s for s in self.bench.on_page if s.get("passed") and s.get("gap") is not None]
         groups = {}  # the key's first word -> gaps
         for s in shown:
@@ -90,13 +91,14 @@ class Quality(Section):
             best, pattern, laps = max(found)
             reference = PAPER["best_circle_kbit_per_J"]
             rel = best / reference - 1
-            out.append("**%s** Best: %.1f kbit/J (%s, M = %d) against MODEL.md's best circle, "
+            out.append("**%s** Best: %.1f kbit/J (%s, M = %d) against the best circle of "
+                       "docs/model.md, "
                        "%.1f kbit/J (%+.1f %%)%s; no plan comes near the 99.7 kbit/J ceiling "
                        "(max rate over min power).\n"
                        % (verdicts.bits_per_joule_verdict(best, reference), best, pattern, laps,
                           reference, 100 * rel,
                           "" if rel < 0.01
-                          else ": above it, which MODEL.md says would mean a bug"))
+                          else ": above it, which docs/model.md says would mean a bug"))
         return out
 
     # ---- multi-start -----------------------------------------------------------------------
