@@ -1,7 +1,7 @@
 // Geographic input and output: latitude/longitude (WGS84, degrees) <-> the local frame of
 // docs/model.md, "Units and frame" (x east, y north, metres) on the plane tangent to the
-// ellipsoid at the scenario's "origin". The solver never sees an origin: it lives in this layer, and in the plan's echo.
-// No HTTP here.
+// ellipsoid at the scenario's "origin". The solver never sees an origin: it lives in this
+// layer, and in the plan's echo. No HTTP here.
 #pragma once
 
 #include <optional>

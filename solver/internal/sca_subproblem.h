@@ -20,7 +20,8 @@
 // the kinetic terms telescope as in the cited work. (A per-slot epigraph of |P| everywhere
 // would add m/2 |v - v_j|^2 to every slot: a proximal term that made SCA crawl.)
 // Every bound is tight or conservative: the objective >= the exact energy at every iterate.
-// Rate lower bound (docs/model.md, "Problem (P)"): R >= B [log2(1 + g0/(H^2 + d_j^2)) - beta_j (|q-b|^2 - d_j^2)].
+// Rate lower bound (docs/model.md, "Problem (P)"):
+// R >= B [log2(1 + g0/(H^2 + d_j^2)) - beta_j (|q-b|^2 - d_j^2)].
 #pragma once
 
 #include "solver/internal/flight_layout.h"
