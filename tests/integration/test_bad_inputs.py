@@ -43,7 +43,8 @@ def expect(name, response, status, pointers=(), parameter=None, code=None):
     body = {}
     if ok:
         body = response.json()
-        ok = (body.get("status") == status and body.get("type", "").startswith("urn:buoyplan:problem:")
+        ok = (body.get("status") == status
+              and body.get("type", "").startswith("urn:buoyplan:problem:")
               and body["type"].endswith(":" + body.get("code", "?"))
               and isinstance(body.get("title"), str) and isinstance(body.get("detail"), str)
               and body.get("request_id"))
@@ -94,7 +95,8 @@ try:
     two["buoys"].append({"id": "b1", "position": [100, 0], "data_bits": 1e6})
     post_scenario("duplicate buoy id", two, ["/buoys/1/id"])
     post_scenario("v_stall above v_max",
-                  with_(lambda s: s.update(params={"v_stall": 50, "v_max": 40})), ["/params/v_stall"])
+                  with_(lambda s: s.update(params={"v_stall": 50, "v_max": 40})),
+                  ["/params/v_stall"])
     post_scenario("snr_ref_db out of range", with_(lambda s: s.update(params={"snr_ref_db": 500})),
                   ["/params/snr_ref_db"])
     post_scenario("slot_s above 10 s", with_(lambda s: s.update(params={"slot_s": 20})),
@@ -121,7 +123,8 @@ try:
                   with_(lambda s: set_path(s, ["mission", "start_velocity"], [200, 0])),
                   ["/mission/start_velocity"])
     post_scenario("lat/lon position without origin",
-                  with_(lambda s: set_path(s, ["buoys", 0, "position"], {"lat": 54.3, "lon": 10.1})),
+                  with_(lambda s: set_path(s, ["buoys", 0, "position"],
+                                           {"lat": 54.3, "lon": 10.1})),
                   ["/buoys/0/position"])
     post_scenario("sca_tolerance not below 1",
                   with_(lambda s: set_path(s, ["solver", "sca_tolerance"], 2)),
@@ -161,7 +164,8 @@ try:
         {"t": 1.0, "x": -570, "y": 0, "vx": 30, "vy": 0}],
         "schedule": [[0.5], [0.5]]}
     r = api.post("/v1/evaluate", {"scenario": small_scenario(), "plan": plan})
-    check(r.status == 200 and r.json()["feasible"] is False, "evaluate of a valid short plan is 200", r)
+    check(r.status == 200 and r.json()["feasible"] is False,
+          "evaluate of a valid short plan is 200", r)
     bad = copy.deepcopy(plan)
     bad["schedule"] = [[0.5]]
     r = api.post("/v1/evaluate", {"scenario": small_scenario(), "plan": bad})
@@ -174,17 +178,20 @@ try:
     bad["schedule"] = [[0.5, 0.1], [0.5, 0.1]]
     r = api.post("/v1/evaluate", {"scenario": small_scenario(), "plan": bad})
     expect("evaluate: two entries per row for one buoy", r, 422, ["/plan/schedule/0"])
-    r = api.post("/v1/evaluate", {"scenario": with_(lambda s: set_path(s, ["mission", "end"], [-600, 0])),
-                                  "plan": plan})
+    r = api.post("/v1/evaluate",
+                 {"scenario": with_(lambda s: set_path(s, ["mission", "end"], [-600, 0])),
+                  "plan": plan})
     expect("evaluate: a bad scenario is named under /scenario", r, 422, ["/scenario/mission/end"])
 
     # ---- refused by the schemas already: straight to the server ---------------------------
     def direct_scenario(name, scenario, pointers, status=422, code="validation-failed"):
         post_scenario(name, scenario, pointers, status, client=direct, code=code)
 
-    r = direct.request("POST", "/v1/jobs", body=b'{"buoys": [', headers={"Content-Type": "application/json"})
+    r = direct.request("POST", "/v1/jobs", body=b'{"buoys": [',
+                       headers={"Content-Type": "application/json"})
     expect("malformed JSON", r, 400, [""], code="malformed-json")
-    r = direct.request("POST", "/v1/jobs", body=b'{"x": 1e400}', headers={"Content-Type": "application/json"})
+    r = direct.request("POST", "/v1/jobs", body=b'{"x": 1e400}',
+                       headers={"Content-Type": "application/json"})
     expect("a number too large for a double", r, 400, [""], code="malformed-json")
     deep = b"[" * 32000 + b"]" * 32000
     r = direct.request("POST", "/v1/jobs", body=deep, headers={"Content-Type": "application/json"})
@@ -196,20 +203,27 @@ try:
     direct_scenario("buoys missing", with_(lambda s: s.pop("buoys")), ["/buoys"])
     direct_scenario("buoys empty", with_(lambda s: s.update(buoys=[])), ["/buoys"])
     direct_scenario("position with one number",
-                    with_(lambda s: set_path(s, ["buoys", 0, "position"], [1])), ["/buoys/0/position"])
+                    with_(lambda s: set_path(s, ["buoys", 0, "position"], [1])),
+                    ["/buoys/0/position"])
     direct_scenario("negative data_bits",
-                    with_(lambda s: set_path(s, ["buoys", 0, "data_bits"], -5)), ["/buoys/0/data_bits"])
+                    with_(lambda s: set_path(s, ["buoys", 0, "data_bits"], -5)),
+                    ["/buoys/0/data_bits"])
     direct_scenario("data_bits a string",
-                    with_(lambda s: set_path(s, ["buoys", 0, "data_bits"], "lots")), ["/buoys/0/data_bits"])
-    direct_scenario("empty buoy id", with_(lambda s: set_path(s, ["buoys", 0, "id"], "")), ["/buoys/0/id"])
+                    with_(lambda s: set_path(s, ["buoys", 0, "data_bits"], "lots")),
+                    ["/buoys/0/data_bits"])
+    direct_scenario("empty buoy id", with_(lambda s: set_path(s, ["buoys", 0, "id"], "")),
+                    ["/buoys/0/id"])
     direct_scenario("misspelt top-level key", with_(lambda s: s.update(bouys=[])), ["/bouys"])
-    direct_scenario("misspelt parameter", with_(lambda s: s.update(params={"vmax": 30})), ["/params/vmax"])
+    direct_scenario("misspelt parameter", with_(lambda s: s.update(params={"vmax": 30})),
+                    ["/params/vmax"])
     direct_scenario("mission missing", with_(lambda s: s.pop("mission")), ["/mission"])
     direct_scenario("unknown mission type",
                     with_(lambda s: set_path(s, ["mission", "type"], "hover")), ["/mission/type"])
-    direct_scenario("transit without end", with_(lambda s: s["mission"].pop("end")), ["/mission/end"])
+    direct_scenario("transit without end", with_(lambda s: s["mission"].pop("end")),
+                    ["/mission/end"])
     direct_scenario("negative duration",
-                    with_(lambda s: set_path(s, ["mission", "duration_s"], -5)), ["/mission/duration_s"])
+                    with_(lambda s: set_path(s, ["mission", "duration_s"], -5)),
+                    ["/mission/duration_s"])
     direct_scenario("wind given two ways",
                     with_(lambda s: s.update(wind={"velocity": [1, 0], "speed": 1, "from_deg": 0})),
                     ["/wind"])
@@ -227,17 +241,20 @@ try:
                     ["/mission/pattern"])
     direct_scenario("origin latitude out of range",
                     with_(lambda s: s.update(origin={"lat": 95, "lon": 0})), ["/origin/lat"])
-    several = with_(lambda s: (set_path(s, ["buoys", 0, "data_bits"], -1), s.update(params={"g": -9.8}),
+    several = with_(lambda s: (set_path(s, ["buoys", 0, "data_bits"], -1),
+                               s.update(params={"g": -9.8}),
                                set_path(s, ["mission", "start"], "west")))
     direct_scenario("every bad field of a document is named", several,
                     ["/buoys/0/data_bits", "/params/g", "/mission/start"])
     r = direct.post("/v1/evaluate", {"scenario": small_scenario()})
     expect("evaluate without a plan", r, 422, ["/plan"])
-    r = direct.post("/v1/evaluate", {"scenario": small_scenario(), "plan": dict(plan, trajectory=plan["trajectory"][:1])})
+    r = direct.post("/v1/evaluate", {"scenario": small_scenario(),
+                                     "plan": dict(plan, trajectory=plan["trajectory"][:1])})
     expect("evaluate with a one-point trajectory", r, 422, ["/plan/trajectory"])
     r = direct.post("/v1/evaluate", {"scenario": small_scenario(), "plan": plan, "extra": 1})
     expect("evaluate with an unknown member", r, 422, ["/extra"])
-    r = direct.request("POST", "/v1/evaluate", body=b"nope", headers={"Content-Type": "application/json"})
+    r = direct.request("POST", "/v1/evaluate", body=b"nope",
+                       headers={"Content-Type": "application/json"})
     expect("evaluate with malformed JSON", r, 400, [""], code="malformed-json")
     r = direct.get("/v1/jobs/j0000000000000000?wait=-1")
     expect("a negative wait", r, 400, parameter="wait", code="invalid-parameter")
@@ -268,7 +285,8 @@ try:
     check(status == 404 and took < 2,
           "POST cancel without Content-Length (curl -X POST) is answered at once", (head, took))
     cases += 3
-    r = direct.request("POST", "/v1/jobs", body=b"x" * 70000, headers={"Content-Type": "application/json"})
+    r = direct.request("POST", "/v1/jobs", body=b"x" * 70000,
+                       headers={"Content-Type": "application/json"})
     expect("a body over --max-body-bytes", r, 413, code="payload-too-large")
     r = direct.request("POST", "/v1/jobs", body=body, headers={"Content-Type": "text/plain"})
     expect("a body that is not JSON by type", r, 415, code="unsupported-media-type")

@@ -214,7 +214,8 @@ try:
     # --- evaluate ---------------------------------------------------------------------------
     r = api.post("/v1/evaluate", {"scenario": small_scenario(1), "plan": plan})
     ev = r.json()
-    check(r.status == 200 and ev["feasible"] and abs(ev["energy_J"] - plan["energy_J"]) < 1e-6 * plan["energy_J"],
+    check(r.status == 200 and ev["feasible"]
+          and abs(ev["energy_J"] - plan["energy_J"]) < 1e-6 * plan["energy_J"],
           "evaluate of the solver's own plan agrees with it", r)
     edited = {"slot_s": plan["slot_s"], "trajectory": plan["trajectory"],
               "schedule": [[0.5 * x for x in row] for row in plan["schedule"]]}

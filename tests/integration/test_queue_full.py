@@ -4,7 +4,8 @@ Event streams of a queued job: heartbeats, the cap on open streams, the maximum 
 import threading
 import time
 
-from harness import Checks, Service, slow_scenario, small_scenario, submit, wait_running, wait_terminal
+from harness import (Checks, Service, slow_scenario, small_scenario, submit, wait_running,
+                     wait_terminal)
 
 checks = Checks("queue_full")
 check = checks.check
@@ -24,7 +25,8 @@ try:
     check(r.status == 503 and "queue full" in r.json()["reasons"], "readyz is 503: queue full", r)
     r = api.get("/metrics")
     check('buoyplan_jobs_rejected_total{reason="queue_full"} 1' in r.body.decode()
-          and "buoyplan_queue_depth 2" in r.body.decode() and "buoyplan_workers_busy 1" in r.body.decode(),
+          and "buoyplan_queue_depth 2" in r.body.decode()
+          and "buoyplan_workers_busy 1" in r.body.decode(),
           "metrics count the rejection, the queue depth and the busy worker", r.body[:400])
     # A queued job's stream is quiet: heartbeats, then it ends at --sse-max-duration.
     waiting = queued[0].json()["id"]
@@ -46,12 +48,15 @@ try:
     check(streams["first"].status == 200 and text.startswith("retry:") and "event: state" in text
           and text.count("event: heartbeat") >= 2 and "event: done" not in text,
           "a quiet stream sends heartbeats", text[:500])
-    check(1.5 < streams["took"] < 5, "and ends by itself after --sse-max-duration (%.1f s)" % streams["took"])
+    check(1.5 < streams["took"] < 5,
+          "and ends by itself after --sse-max-duration (%.1f s)" % streams["took"])
     r = api.get("/metrics")
-    check("buoyplan_sse_streams 0" in r.body.decode(), "the closed stream frees its slot", r.body[:300])
+    check("buoyplan_sse_streams 0" in r.body.decode(), "the closed stream frees its slot",
+          r.body[:300])
 
     r = api.post("/v1/jobs/%s/cancel" % queued[1].json()["id"])
-    check(r.status == 200 and r.json()["state"] == "cancelled", "a queued job cancels at once (200)", r)
+    check(r.status == 200 and r.json()["state"] == "cancelled",
+          "a queued job cancels at once (200)", r)
     r = submit(api, small_scenario(2))
     check(r.status == 202, "a freed queue slot accepts a job again", r)
     for job in [running, queued[0].json()]:

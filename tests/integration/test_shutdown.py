@@ -50,9 +50,11 @@ try:
     check(final[small["id"]]["state"] == "succeeded" and final[small["id"]]["ts"] >= started,
           "a job running at SIGTERM that needs less than the grace period finished",
           (started, final[small["id"]]))
-    check(final[slow["id"]]["state"] == "cancelled" and final[slow["id"]]["error_code"] == "shutdown",
+    check(final[slow["id"]]["state"] == "cancelled"
+          and final[slow["id"]]["error_code"] == "shutdown",
           "the long running job was cancelled at the end of the grace period", final[slow["id"]])
-    check(all(final[q["id"]]["state"] == "cancelled" for q in queued), "every queued job was cancelled")
+    check(all(final[q["id"]]["state"] == "cancelled" for q in queued),
+          "every queued job was cancelled")
     check(any(e.get("event") == "shutdown_complete" for e in server.events()), "shutdown is logged")
     alive = [p for p in children if os.path.exists("/proc/%d" % p)
              and open("/proc/%d/stat" % p).read().split(") ")[1].split()[0] != "Z"]

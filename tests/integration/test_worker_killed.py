@@ -3,7 +3,8 @@
 import os
 import signal
 
-from harness import Checks, Service, slow_scenario, small_scenario, submit, wait_running, wait_terminal
+from harness import (Checks, Service, slow_scenario, small_scenario, submit, wait_running,
+                     wait_terminal)
 
 checks = Checks("worker_killed")
 check = checks.check
@@ -24,7 +25,8 @@ try:
     check(job["error"]["code"] == "worker_crashed" and "signal 9" in job["error"]["message"],
           "its reason names the signal", job["error"])
     r = api.get("/v1/jobs/%s/result" % victim["id"])
-    check(r.status == 409 and r.json()["code"] == "no-result", "it has no result (409 no-result)", r)
+    check(r.status == 409 and r.json()["code"] == "no-result",
+          "it has no result (409 no-result)", r)
     after = submit(api, small_scenario(1)).json()
     done = wait_terminal(api, after["id"], 30)
     check(done and done["state"] == "succeeded", "the next job succeeds on a new worker", done)
