@@ -2,6 +2,8 @@
 throughput, how to reproduce), and the run records: runs.json and bench.json."""
 
 import math
+import re
+import textwrap
 
 from .files import dump_json
 from .scenarios import ROOT
@@ -44,7 +46,29 @@ def write_page(path, info, texts, params, failed):
     body = ("\n".join(_head(info, params, failed)) + "\n" + "\n".join(texts[k] for k in ORDER) +
             "\n" + "\n".join(_tail(info["total_wall_s"])))
     with open(path, "w") as f:
-        f.write(body)
+        f.write(reflow(body))
+
+
+PAGE_WIDTH = 100
+_LIST_ITEM = re.compile(r"(\s*(?:[-*]|\d+\.) )")
+
+
+def reflow(markdown):
+    """Prose lines wrapped at PAGE_WIDTH columns, list items with a hanging indent; tables,
+    headings, images, HTML and code blocks as they are (Markdown renders both the same)."""
+    out, in_code = [], False
+    for line in markdown.split("\n"):
+        if line.startswith("```"):
+            in_code = not in_code
+        if (in_code or len(line) <= PAGE_WIDTH or line.lstrip().startswith(("|", "#", "<", "!["))
+                or line.startswith("    ")):
+            out.append(line)
+            continue
+        item = _LIST_ITEM.match(line)
+        indent = " " * len(item.group(1)) if item else ""
+        out.append(textwrap.fill(line, width=PAGE_WIDTH, subsequent_indent=indent,
+                                 break_long_words=False, break_on_hyphens=False))
+    return "\n".join(out)
 
 
 def _head(info, params, failed):
