@@ -2,6 +2,8 @@
 throughput, how to reproduce), and the run records: runs.json and bench.json."""
 
 import math
+import re
+import textwrap
 
 from .files import dump_json
 from .scenarios import ROOT
@@ -44,7 +46,29 @@ def write_page(path, info, texts, params, failed):
     body = ("\n".join(_head(info, params, failed)) + "\n" + "\n".join(texts[k] for k in ORDER) +
             "\n" + "\n".join(_tail(info["total_wall_s"])))
     with open(path, "w") as f:
-        f.write(body)
+        f.write(reflow(body))
+
+
+PAGE_WIDTH = 100
+_LIST_ITEM = re.compile(r"(\s*(?:[-*]|\d+\.) )")
+
+
+def reflow(markdown):
+    """Prose lines wrapped at PAGE_WIDTH columns, list items with a hanging indent; tables,
+    headings, images, HTML and code blocks as they are (Markdown renders both the same)."""
+    out, in_code = [], False
+    for line in markdown.split("\n"):
+        if line.startswith("```"):
+            in_code = not in_code
+        if (in_code or len(line) <= PAGE_WIDTH or line.lstrip().startswith(("|", "#", "<", "!["))
+                or line.startswith("    ")):
+            out.append(line)
+            continue
+        item = _LIST_ITEM.match(line)
+        indent = " " * len(item.group(1)) if item else ""
+        out.append(textwrap.fill(line, width=PAGE_WIDTH, subsequent_indent=indent,
+                                 break_long_words=False, break_on_hyphens=False))
+    return "\n".join(out)
 
 
 def _head(info, params, failed):
@@ -70,7 +94,8 @@ def _head(info, params, failed):
                 "solving (%d solves of %d scenarios), measured by `bench/run.py` (the `make "
                 "build` before it is not counted)."
                 % (total, total / 60, info["solve_wall_s"], info["solves"], info["scenarios"]))
-    head.append("- Parameters (the paper's, MODEL.md): H = %g m, B = %g MHz, γ0 = %g dB, "
+    head.append("- Parameters (the paper's; docs/model.md, \"Defaults\"): H = %g m, "
+                "B = %g MHz, γ0 = %g dB, "
                 "V_max = %g m/s, V_s = %g m/s, a_max = %g m/s², A = %g, C = %g, g = %g m/s². "
                 "**Assumptions** (neither paper gives them): mass m = %g kg, slot T_t = %g s "
                 "(nominal; with a free flight time the slot length is a variable within 1.5× of "
