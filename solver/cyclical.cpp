@@ -19,9 +19,6 @@ constexpr double kMaxBitsPerLap = 1e9;
 constexpr double kMinBitsPerLap = 1e8;
 constexpr int kMaxLapsTried = 16;
 constexpr std::size_t kRefinedPerPattern = 2;  // laps sweep: refine this many M per pattern
-// nlp frees the period within kSlotStretch of the pattern's (refine.cpp); sca searches it
-// in [1/kPeriodWindow, kPeriodWindow] x T0: Algorithm 1's fine-tuning around T0.
-constexpr double kPeriodWindow = 1.25;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 std::vector<Pattern> patterns_of(Pattern requested) {
@@ -64,8 +61,6 @@ RefinedLap refine_lap(const Scenario& sc, const PatternCandidate& start, int lap
   flight.boundary = closed_lap();
   flight.solver = sc.solver;
   flight.free_duration = true;
-  flight.duration_lo = 1 / kPeriodWindow;
-  flight.duration_hi = kPeriodWindow;
   RefinedLap r{start, refine(flight, start.lap, limits), laps};
   if (!r.lap.evaluation.feasible || r.lap.evaluation.energy_J > start.energy_J) {
     const Termination ended = r.lap.summary.termination;

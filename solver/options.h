@@ -21,7 +21,7 @@ struct SolverOptions {
   int max_iterations = 200;             // SCA iterations, or Ipopt iterations for nlp
   double time_limit_s = 60.0;           // wall clock, whole solve
   double sca_tolerance = 1e-4;          // stop on relative energy change below this
-  int duration_search_evaluations = 8;  // golden-section steps on T (sca, free duration)
+  int duration_search_evaluations = 8;  // unused since sca frees the slot in each subproblem
 
   // Every bad option, named as here; empty when the options make sense.
   BadFields problems() const;

@@ -5,7 +5,6 @@
 #include <sstream>
 
 #include "solver/evaluate.h"
-#include "solver/golden_section.h"
 #include "solver/internal/nlp_problem.h"
 #include "solver/paths.h"
 #include "solver/schedule_lp.h"
@@ -60,84 +59,60 @@ void add_run(Summary& total, const Summary& run) {
                               run.energy_history.end());
 }
 
-// nlp: one Ipopt solve of (P); with a free duration the slot is a variable, and the grid is
-// rebuilt when it stretches to its bounds (so the slot stays near the nominal one).
-OptimiserRun refine_nlp(const Flight& f, Trajectory initial, const RunLimits& limits) {
-  OptimiserRun best;
-  best.summary.method = Method::kNlp;
-  for (int round = 0; round <= kMaxRegrids; ++round) {
-    const internal::NlpProblem problem(setup_for(f, initial, f.free_duration));
-    Summary run;
-    run.method = Method::kNlp;
-    const internal::IpoptOutcome out =
-        internal::run_ipopt(problem, internal::settings_for(limits, "nlp", &run));
-    run.ipopt_solves = 1;
-    run.iterations = out.iterations;
-    run.raw_status = out.raw_status;
-    run.termination = out.termination;
-    if (out.x.empty()) {
-      run.message = "Ipopt returned no point: " + out.raw_status;
-      add_run(best.summary, run);
-      break;
-    }
-    best.trajectory = problem.trajectory_of(out.x);
-    best.schedule = problem.schedule_of(out.x);
-    run.energy_history.push_back(evaluate_flight(f, best.trajectory, best.schedule).energy_J);
-    add_run(best.summary, run);
-    const double stretch = best.trajectory.slot_s / initial.slot_s;
-    const bool at_bound = stretch > 0.99 * kSlotStretch || stretch < 1.01 / kSlotStretch;
-    if (!f.free_duration || out.termination != Termination::kConverged || !at_bound) break;
-    initial = resample(best.trajectory, slots_for(best.trajectory.duration_s(), f.params.slot_s));
+// nlp: one Ipopt solve of (P) on the grid of `initial`.
+OptimiserRun solve_nlp(const Flight& f, const Trajectory& initial, const RunLimits& limits) {
+  const internal::NlpProblem problem(setup_for(f, initial, f.free_duration));
+  OptimiserRun run;
+  Summary& sum = run.summary;
+  sum.method = Method::kNlp;
+  const internal::IpoptOutcome out =
+      internal::run_ipopt(problem, internal::settings_for(limits, "nlp", &sum));
+  sum.ipopt_solves = 1;
+  sum.iterations = out.iterations;
+  sum.raw_status = out.raw_status;
+  sum.termination = out.termination;
+  if (out.x.empty()) {
+    sum.message = "Ipopt returned no point: " + out.raw_status;
+    run.trajectory = initial;
+    run.schedule = schedule_for(f, initial);
+    return run;
   }
-  if (best.trajectory.a.empty()) {
-    best.trajectory = initial;
-    best.schedule = schedule_for(f, initial);
-  }
-  return best;
+  run.trajectory = problem.trajectory_of(out.x);
+  run.schedule = problem.schedule_of(out.x);
+  sum.energy_history.push_back(evaluate_flight(f, run.trajectory, run.schedule).energy_J);
+  return run;
 }
 
-// sca with a free duration: golden-section search on T around the initial duration (SCA
-// needs a fixed grid for its subproblem to stay convex). Each evaluation is a whole SCA run,
-// started from the best flight so far retimed to the new T.
-OptimiserRun refine_sca(const Flight& f, const Trajectory& initial, const RunLimits& limits) {
-  if (!f.free_duration) return internal::run_sca(setup_for(f, initial, false), limits);
+// Either method on the grid of `initial`; with a free duration the slot length is a variable
+// of the solve (nlp: of (P); sca: of every subproblem), within kSlotStretch of the nominal
+// slot, and the grid is rebuilt when the slot stretches to its bounds.
+OptimiserRun refine_on_grids(const Flight& f, Trajectory initial, const RunLimits& limits) {
   Summary total;
-  total.method = Method::kSca;
+  total.method = f.solver.method;
   OptimiserRun best;
-  best.trajectory = initial;
   double best_energy = std::numeric_limits<double>::infinity();
-  auto consider = [&](double duration) {
-    const Trajectory start = retime(best.trajectory, duration, f.wind, f.params.slot_s);
-    OptimiserRun run = internal::run_sca(setup_for(f, start, false), limits);
+  for (int round = 0; round <= kMaxRegrids; ++round) {
+    OptimiserRun run = f.solver.method == Method::kNlp
+                           ? solve_nlp(f, initial, limits)
+                           : internal::run_sca(setup_for(f, initial, f.free_duration), limits);
     add_run(total, run.summary);
     const double energy = ranked_energy(evaluate_flight(f, run.trajectory, run.schedule));
-    if (energy < best_energy) best_energy = energy, best = std::move(run);
-    return energy;
-  };
-  // Classic golden section, one SCA run a step: the point kept from the last step is reused.
-  const double phi = kGoldenRatioConjugate;
-  double a = f.duration_lo * initial.duration_s(), b = f.duration_hi * initial.duration_s();
-  double x1 = b - phi * (b - a), x2 = a + phi * (b - a);
-  double f1 = consider(x1), f2 = consider(x2);
-  for (int i = 2; i < f.solver.duration_search_evaluations && Clock::now() < limits.deadline; ++i) {
-    if (f1 < f2)
-      b = x2, x2 = x1, f2 = f1, x1 = b - phi * (b - a), f1 = consider(x1);
-    else
-      a = x1, x1 = x2, f1 = f2, x2 = a + phi * (b - a), f2 = consider(x2);
+    const double stretch = run.trajectory.slot_s / initial.slot_s;
+    const bool at_bound = stretch > 0.99 * kSlotStretch || stretch < 1.01 / kSlotStretch;
+    const Termination ended = run.summary.termination;
+    if (best.trajectory.a.empty() || energy < best_energy)
+      best_energy = energy, best = std::move(run);
+    if (!f.free_duration || ended != Termination::kConverged || !at_bound) break;
+    initial = resample(best.trajectory, slots_for(best.trajectory.duration_s(), f.params.slot_s));
   }
-  // The search as a whole ran out of time when the deadline passed during it.
-  const Termination last =
-      Clock::now() >= limits.deadline ? Termination::kTimeLimit : best.summary.termination;
   best.summary = total;
-  best.summary.termination = last;
   return best;
 }
 
 }  // namespace
 
 Refined refine(const Flight& f, const Trajectory& initial, const RunLimits& limits) {
-  OptimiserRun run = f.solver.method == Method::kNlp ? refine_nlp(f, initial, limits)
-                                                     : refine_sca(f, initial, limits);
+  OptimiserRun run = refine_on_grids(f, initial, limits);
   Refined r;
   r.trajectory = std::move(run.trajectory);
   r.schedule = std::move(run.schedule);

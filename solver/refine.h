@@ -18,8 +18,6 @@ struct Flight {
   Boundary boundary;
   SolverOptions solver;
   bool free_duration = false;
-  // sca with a free duration searches T in [lo, hi] times the initial path's duration.
-  double duration_lo = 0.6, duration_hi = 1.6;
 };
 
 struct Refined {
@@ -29,10 +27,10 @@ struct Refined {
   Summary summary;
 };
 
-// nlp: one Ipopt solve of the exact (P); a free duration makes the slot length a variable.
-// sca: the SCA loop; a free duration is a golden-section search on T, each evaluation a
-// whole SCA run from the best flight so far, retimed. The result is the best iterate by
-// exact energy (feasible first), evaluated by the one evaluator.
+// nlp: one Ipopt solve of the exact (P); sca: the SCA loop. A free duration makes the slot
+// length a variable of the solve (of every SCA subproblem), the grid rebuilt when it
+// stretches too far. The result is the best iterate by exact energy (feasible first),
+// evaluated by the one evaluator.
 Refined refine(const Flight& flight, const Trajectory& initial, const internal::RunLimits& limits);
 
 // Exact energy with infeasible flights ranked after every feasible one.

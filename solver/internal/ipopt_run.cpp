@@ -36,6 +36,11 @@ class StringJournal : public Ipopt::Journal {
   std::string* out_;
 };
 
+bool warm_start_fits(const SparseNlp& p, const Multipliers* warm) {
+  const std::size_t n = p.num_variables(), m = p.num_constraints();
+  return warm && warm->z_lower.size() == n && warm->z_upper.size() == n && warm->lambda.size() == m;
+}
+
 // The adapter lives for one solve and forwards everything to the SparseNlp.
 class Adapter : public Ipopt::TNLP {
  public:
@@ -64,10 +69,14 @@ class Adapter : public Ipopt::TNLP {
     p_.bounds(xl, xu, gl, gu);
     return true;
   }
-  bool get_starting_point(Index, bool init_x, Number* x, bool init_z, Number*, Number*, Index,
-                          bool init_lambda, Number*) override {
-    if (init_z || init_lambda) return false;
+  bool get_starting_point(Index, bool init_x, Number* x, bool init_z, Number* z_l, Number* z_u,
+                          Index, bool init_lambda, Number* lambda) override {
+    const Multipliers* warm = warm_start_fits(p_, s_.warm_start) ? s_.warm_start : nullptr;
+    if ((init_z || init_lambda) && !warm) return false;
     if (init_x) p_.starting_point(x);
+    if (init_z) std::copy(warm->z_lower.begin(), warm->z_lower.end(), z_l);
+    if (init_z) std::copy(warm->z_upper.begin(), warm->z_upper.end(), z_u);
+    if (init_lambda) std::copy(warm->lambda.begin(), warm->lambda.end(), lambda);
     return true;
   }
   bool get_scaling_parameters(Number& obj_scaling, bool& use_x_scaling, Index, Number* x_scaling,
@@ -128,10 +137,14 @@ class Adapter : public Ipopt::TNLP {
     it.infeasibility = inf_pr;
     return s_.on_iteration(it);
   }
-  void finalize_solution(Ipopt::SolverReturn, Index n, const Number* x, const Number*,
-                         const Number*, Index, const Number*, const Number*, Number obj,
-                         const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
+  void finalize_solution(Ipopt::SolverReturn, Index n, const Number* x, const Number* z_l,
+                         const Number* z_u, Index m, const Number*, const Number* lambda,
+                         Number obj, const Ipopt::IpoptData*,
+                         Ipopt::IpoptCalculatedQuantities*) override {
     out_.x.assign(x, x + n);
+    out_.multipliers.z_lower.assign(z_l, z_l + n);
+    out_.multipliers.z_upper.assign(z_u, z_u + n);
+    out_.multipliers.lambda.assign(lambda, lambda + m);
     out_.objective = obj;
   }
 
@@ -211,6 +224,16 @@ IpoptOutcome run_ipopt(const SparseNlp& problem, const IpoptSettings& settings) 
   // two-buoy LP; QAMD detects quasi-dense rows and takes 0.8 s.
   o.SetIntegerValue("mumps_pivot_order", 6);
   o.SetNumericValue("acceptable_constr_viol_tol", 10 * settings.constr_viol_tol);
+  if (warm_start_fits(problem, settings.warm_start)) {
+    o.SetStringValue("warm_start_init_point", "yes");
+    o.SetNumericValue("warm_start_bound_push", 1e-9);
+    o.SetNumericValue("warm_start_bound_frac", 1e-9);
+    o.SetNumericValue("warm_start_slack_bound_push", 1e-9);
+    o.SetNumericValue("warm_start_slack_bound_frac", 1e-9);
+    o.SetNumericValue("warm_start_mult_bound_push", 1e-9);
+    o.SetStringValue("mu_strategy", "monotone");
+    o.SetNumericValue("mu_init", 1e-6);
+  }
   if (settings.derivative_test) {
     o.SetStringValue("derivative_test", "second-order");
     o.SetNumericValue("derivative_test_perturbation", 1e-7);

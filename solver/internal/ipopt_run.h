@@ -12,6 +12,11 @@
 
 namespace buoyplan::internal {
 
+// The bound and constraint multipliers of a solve, in Ipopt's sign convention.
+struct Multipliers {
+  std::vector<double> z_lower, z_upper, lambda;
+};
+
 struct IpoptSettings {
   int max_iterations = 3000;
   double tol = 1e-8;              // on the scaled problem
@@ -22,6 +27,10 @@ struct IpoptSettings {
   IterationCallback on_iteration;
   bool derivative_test = false;  // Ipopt's second-order derivative checker
   bool capture_output = false;   // keep Ipopt's printout (print_level 5) in the outcome
+  // Warm start: the problem's starting point with these multipliers (a solve of a problem of
+  // the same shape), a small barrier parameter and small pushes off the bounds, so that a
+  // nearby optimum is found in a few iterations. Ignored when the sizes differ.
+  const Multipliers* warm_start = nullptr;
 };
 
 struct IpoptOutcome {
@@ -29,6 +38,7 @@ struct IpoptOutcome {
   std::string raw_status;
   std::vector<double> x;
   double objective = 0;
+  Multipliers multipliers;  // at x
   int iterations = 0;
   std::string output;  // Ipopt's printout when captured
 };

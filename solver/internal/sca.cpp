@@ -44,13 +44,31 @@ IpoptSettings settings_for(const RunLimits& limits, const char* phase, Summary* 
   return s;
 }
 
+namespace {
+
+IterationSummary step_record(int it, double bound, double shortfall, double energy,
+                             double best_energy, const RunLimits& limits) {
+  IterationSummary step;
+  step.phase = "sca";
+  step.iteration = it;
+  step.objective = bound;
+  step.infeasibility = shortfall;
+  step.energy_J = energy;
+  step.best_energy_J = best_energy;
+  step.elapsed_s = seconds_since(limits.start);
+  return step;
+}
+
+}  // namespace
+
 OptimiserRun run_sca(FlightSetup setup, const RunLimits& limits) {
   OptimiserRun run;
   Summary& sum = run.summary;
   sum.method = Method::kSca;
   run.best_energy_J = std::numeric_limits<double>::infinity();
   Trajectory current = setup.initial;
-  double previous_bound = std::numeric_limits<double>::infinity();
+  double bound = std::numeric_limits<double>::infinity();  // of the accepted iterate
+  Multipliers warm;  // of the last accepted subproblem, to warm-start the next one
   sum.termination = Termination::kIterationLimit;
   for (int it = 1; it <= limits.max_iterations; ++it) {
     const ScheduleResult lp = schedule_lp(setup.buoys, setup.params, current);
@@ -59,50 +77,67 @@ OptimiserRun run_sca(FlightSetup setup, const RunLimits& limits) {
     const ScaSubproblem sub(setup);
     Summary inner;
     inner.method = Method::kSca;
-    const IpoptOutcome out = run_ipopt(sub, settings_for(limits, "sca", &inner));
+    IpoptSettings settings = settings_for(limits, "sca", &inner);
+    settings.warm_start = &warm;
+    const IpoptOutcome out = run_ipopt(sub, settings);
     sum.inner_iterations += inner.inner_iterations;
     sum.ipopt_solves += 2;  // the LP and the subproblem
     sum.raw_status = out.raw_status;
+    sum.iterations = it;
     if (out.termination != Termination::kConverged || out.x.empty()) {
       sum.termination =
           out.termination == Termination::kConverged ? Termination::kFailure : out.termination;
       sum.message = "SCA subproblem " + std::to_string(it) + " ended: " + out.raw_status;
       break;
     }
+    // The start is feasible for the subproblem: a step must end below it and the bound.
+    std::vector<double> start(sub.num_variables());
+    sub.starting_point(start.data());
+    const bool lowers = out.objective < std::min(bound, sub.objective(start.data()));
+    const bool free_slot = setup.slot_lo < setup.slot_hi;
+    if (!lowers && !free_slot) {  // a convex step that cannot lower the bound: converged
+      sum.termination = Termination::kConverged;
+      break;
+    }
+    if (!lowers) {
+      // With h free the step is not convex and went uphill: keep the bound (the method's
+      // guarantee) and go on with the slot fixed, where every step is convex.
+      setup.slot_lo = setup.slot_hi = current.slot_s;
+      warm = Multipliers{};
+      continue;
+    }
+    const double previous_bound = bound;
+    bound = out.objective;
+    warm = out.multipliers;
     current = sub.trajectory_of(out.x);
+    Schedule schedule = lp.schedule;  // the LP's shares of the new slot length
+    schedule.tau *= current.slot_s / setup.initial.slot_s;
     const Evaluation e =
-        evaluate(setup.buoys, setup.wind, setup.params, setup.boundary, current, lp.schedule);
+        evaluate(setup.buoys, setup.wind, setup.params, setup.boundary, current, schedule);
     const double gap = shortfall(setup.buoys, e);
-    sum.iterations = it;
     sum.energy_history.push_back(e.energy_J);
     if (better(e.energy_J, gap, run.best_energy_J, run.best_shortfall)) {
       run.trajectory = current;
-      run.schedule = lp.schedule;
+      run.schedule = schedule;
       run.best_energy_J = e.energy_J;
       run.best_shortfall = gap;
     }
-    IterationSummary step;
-    step.phase = "sca";
-    step.iteration = it;
-    step.objective = out.objective;
-    step.infeasibility = sub.shortfall_of(out.x);
-    step.energy_J = e.energy_J;
-    step.best_energy_J = run.best_energy_J;
-    step.elapsed_s = seconds_since(limits.start);
+    const IterationSummary step =
+        step_record(it, bound, sub.shortfall_of(out.x), e.energy_J, run.best_energy_J, limits);
     sum.records.push_back(step);
     if (!report(limits, step)) {
       sum.termination = Termination::kCancelled;
       break;
     }
-    if (std::abs(previous_bound - out.objective) <= limits.tolerance * std::abs(out.objective)) {
+    // Stop on the relative decrease of the bound.
+    if (previous_bound - bound <= limits.tolerance * std::abs(bound)) {
       sum.termination = Termination::kConverged;
       break;
     }
-    previous_bound = out.objective;
   }
   if (run.trajectory.a.empty()) {  // no step succeeded: return the starting point
-    run.trajectory = setup.initial;
-    run.schedule = schedule_lp(setup.buoys, setup.params, setup.initial).schedule;
+    run.trajectory = current;
+    run.schedule = schedule_lp(setup.buoys, setup.params, current).schedule;
     run.best_energy_J = std::numeric_limits<double>::quiet_NaN();
   }
   return run;

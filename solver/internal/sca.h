@@ -1,5 +1,6 @@
-// The SCA loop: alternate the TDMA LP and the convex trajectory subproblem until the
-// upper bound stops falling. Keeps the iterate with the least exact energy.
+// The SCA loop: alternate the TDMA LP and the trajectory subproblem (flight time included)
+// until the upper bound stops falling by more than the tolerance (relative); each subproblem
+// is warm-started from the last one. The bound never rises. Keeps the least exact energy.
 #pragma once
 
 #include "solver/internal/flight_setup.h"

@@ -84,6 +84,7 @@ void ScaSubproblem::bounds(double* xl, double* xu, double* gl, double* gu) const
   point_bounds(*this, s_, xl, xu);
   for (int n = 0; n < points(); ++n) set(y(n), v_min, p.v_max);
   for (int n = 0; n < S_; ++n) set(r(n), 0, kInf);
+  set(h_index(), s_.slot_lo, s_.slot_hi);
   set(e_index(), 0, 1);
 
   for (int row = 0; row < num_constraints(); ++row) gl[row] = gu[row] = 0;
@@ -110,11 +111,12 @@ void ScaSubproblem::starting_point(double* x) const {
     x[a(n)] = t.a[n].x(), x[a(n) + 1] = t.a[n].y();
     x[r(n)] = braking(s_.params, p_min_, T_, t.v[n], t.v[n + 1]);
   }
+  x[h_index()] = T_;
   double min_ratio = 1;
   for (int k : with_data_) {
     double bits = 0;
     for (int n = 0; n < S_; ++n)
-      bits += s_.schedule.tau(n, k) * r_ref_[n * K_ + k] * s_.params.bandwidth_hz;
+      bits += share(n, k) * T_ * r_ref_[n * K_ + k] * s_.params.bandwidth_hz;
     min_ratio = std::min(min_ratio, bits / s_.buoys[k].data_bits);
   }
   x[e_index()] = std::clamp(1.0 - min_ratio, 0.0, 1.0);
@@ -129,6 +131,7 @@ void ScaSubproblem::variable_scaling(double* sc) const {
     sc[a(n)] = sc[a(n) + 1] = 1;
     sc[r(n)] = 1 / (FlightSetup::kPower * T_);
   }
+  sc[h_index()] = 1 / T_;
   sc[e_index()] = 1;
 }
 
@@ -150,19 +153,22 @@ void ScaSubproblem::constraint_scaling(double* c) const {
 
 double ScaSubproblem::objective(const double* x) const {
   const Parameters& p = s_.params;
+  const double h = x[h_index()];
   double sum = 0;
   for (int n = 0; n < S_; ++n)
-    sum += T_ * power_bound(p, x[v(n)], x[v(n) + 1], x[y(n)], x[a(n)], x[a(n) + 1]) + 2 * x[r(n)];
+    sum += h * power_bound(p, x[v(n)], x[v(n) + 1], x[y(n)], x[a(n)], x[a(n) + 1]) + 2 * x[r(n)];
   const Vec2 v0(x[v(0)], x[v(0) + 1]), vend(x[v(S_)], x[v(S_) + 1]);
   return sum + kinetic(p, vend) - kinetic_tangent(0, v0) + s_.penalty_J * x[e_index()];
 }
 
 void ScaSubproblem::gradient(const double* x, double* g) const {
   std::fill(g, g + num_variables(), 0.0);
+  const double h = x[h_index()];
   for (int n = 0; n < S_; ++n) {
     const Jet5 f = power_bound_jet(s_.params, x + v(n), x[y(n)], x + a(n));
-    g[v(n)] += T_ * f.g[0], g[v(n) + 1] += T_ * f.g[1], g[y(n)] += T_ * f.g[2];
-    g[a(n)] += T_ * f.g[3], g[a(n) + 1] += T_ * f.g[4];
+    g[v(n)] += h * f.g[0], g[v(n) + 1] += h * f.g[1], g[y(n)] += h * f.g[2];
+    g[a(n)] += h * f.g[3], g[a(n) + 1] += h * f.g[4];
+    g[h_index()] += f.v;
     g[r(n)] = 2;
   }
   const double m = s_.params.mass_kg;
@@ -175,16 +181,17 @@ void ScaSubproblem::gradient(const double* x, double* g) const {
 void ScaSubproblem::constraints(const double* x, double* g) const {
   const Vec2& w = s_.wind;
   const Parameters& p = s_.params;
+  const double h = x[h_index()];
   for (int n = 0; n < S_; ++n) {
     const double* an = x + a(n);
     for (int i = 0; i < 2; ++i) {
-      g[row(n, kVelocityRow) + i] = x[v(n + 1) + i] - x[v(n) + i] - an[i] * T_;
+      g[row(n, kVelocityRow) + i] = x[v(n + 1) + i] - x[v(n) + i] - an[i] * h;
       g[row(n, kPositionRow) + i] =
-          x[q(n + 1) + i] - x[q(n) + i] - (x[v(n) + i] + w[i]) * T_ - 0.5 * an[i] * T_ * T_;
+          x[q(n + 1) + i] - x[q(n) + i] - (x[v(n) + i] + w[i]) * h - 0.5 * an[i] * h * h;
     }
     g[row(n, kAccelerationRow)] = an[0] * an[0] + an[1] * an[1];
     const Vec2 vn(x[v(n)], x[v(n) + 1]), vnext(x[v(n + 1)], x[v(n + 1) + 1]);
-    g[row(n, kBrakingRow)] = x[r(n)] + p_min_ * T_ - kinetic(p, vn) + kinetic_tangent(n + 1, vnext);
+    g[row(n, kBrakingRow)] = x[r(n)] + p_min_ * h - kinetic(p, vn) + kinetic_tangent(n + 1, vnext);
   }
   for (int n = 0; n < points(); ++n) {
     const Vec2 vn(x[v(n)], x[v(n) + 1]), vj = s_.initial.v[n];
@@ -197,26 +204,31 @@ void ScaSubproblem::constraints(const double* x, double* g) const {
     for (int n = 0; n < S_; ++n) {
       const int i = n * K_ + k;
       const double d2 = (Vec2(x[q(n)], x[q(n) + 1]) - s_.buoys[k].position).squaredNorm();
-      ratio += s_.schedule.tau(n, k) * (r_ref_[i] - beta_[i] * (d2 - d2_ref_[i]));
+      ratio += share(n, k) * (r_ref_[i] - beta_[i] * (d2 - d2_ref_[i]));
     }
-    g[data_row(j)] = ratio * p.bandwidth_hz / s_.buoys[k].data_bits + x[e_index()];
+    g[data_row(j)] = h * ratio * p.bandwidth_hz / s_.buoys[k].data_bits + x[e_index()];
   }
   closure_.values(x, *this, g);
 }
 
 void ScaSubproblem::jacobian(const double* x, TripletSink& jac) const {
   const double m = s_.params.mass_kg;
+  const double h = x[h_index()];
+  const int hi = h_index();
   for (int n = 0; n < S_; ++n) {
     for (int i = 0; i < 2; ++i) {
       const int rv = row(n, kVelocityRow) + i, rq = row(n, kPositionRow) + i;
-      jac.add(rv, v(n + 1) + i, 1), jac.add(rv, v(n) + i, -1), jac.add(rv, a(n) + i, -T_);
-      jac.add(rq, q(n + 1) + i, 1), jac.add(rq, q(n) + i, -1), jac.add(rq, v(n) + i, -T_);
-      jac.add(rq, a(n) + i, -0.5 * T_ * T_);
+      const double an = x[a(n) + i];
+      jac.add(rv, v(n + 1) + i, 1), jac.add(rv, v(n) + i, -1), jac.add(rv, a(n) + i, -h);
+      jac.add(rv, hi, -an);
+      jac.add(rq, q(n + 1) + i, 1), jac.add(rq, q(n) + i, -1), jac.add(rq, v(n) + i, -h);
+      jac.add(rq, a(n) + i, -0.5 * h * h);
+      jac.add(rq, hi, -(x[v(n) + i] + s_.wind[i]) - an * h);
     }
     const int ra = row(n, kAccelerationRow), rb = row(n, kBrakingRow);
     jac.add(ra, a(n), 2 * x[a(n)]), jac.add(ra, a(n) + 1, 2 * x[a(n) + 1]);
     const Vec2& vj_next = s_.initial.v[n + 1];
-    jac.add(rb, r(n), 1);
+    jac.add(rb, r(n), 1), jac.add(rb, hi, p_min_);
     jac.add(rb, v(n), -m * x[v(n)]), jac.add(rb, v(n) + 1, -m * x[v(n) + 1]);
     jac.add(rb, v(n + 1), m * vj_next.x()), jac.add(rb, v(n + 1) + 1, m * vj_next.y());
   }
@@ -231,11 +243,16 @@ void ScaSubproblem::jacobian(const double* x, TripletSink& jac) const {
     const int k = with_data_[j];
     const double scale = s_.params.bandwidth_hz / s_.buoys[k].data_bits;
     const Vec2& b = s_.buoys[k].position;
+    double ratio = 0;
     for (int n = 0; n < S_; ++n) {
-      const double c = -2 * scale * s_.schedule.tau(n, k) * beta_[n * K_ + k];
-      jac.add(data_row(j), q(n), c * (x[q(n)] - b.x()));
-      jac.add(data_row(j), q(n) + 1, c * (x[q(n) + 1] - b.y()));
+      const int i = n * K_ + k;
+      const Vec2 d = Vec2(x[q(n)], x[q(n) + 1]) - b;
+      ratio += share(n, k) * (r_ref_[i] - beta_[i] * (d.squaredNorm() - d2_ref_[i]));
+      const double c = -2 * scale * h * share(n, k) * beta_[i];
+      jac.add(data_row(j), q(n), c * d.x());
+      jac.add(data_row(j), q(n) + 1, c * d.y());
     }
+    jac.add(data_row(j), hi, scale * ratio);
     jac.add(data_row(j), e_index(), 1);
   }
   closure_.jacobian(*this, jac);
@@ -244,17 +261,30 @@ void ScaSubproblem::jacobian(const double* x, TripletSink& jac) const {
 void ScaSubproblem::hessian(const double* x, double sigma, const double* lambda,
                             TripletSink& hess) const {
   const double m = s_.params.mass_kg;
+  const double h = x[h_index()];
+  const int hi = h_index();
+  double hh = 0;  // the (h, h) entry gathers the position rows of every slot
   for (int n = 0; n < S_; ++n) {
     const Jet5 f = power_bound_jet(s_.params, x + v(n), x[y(n)], x + a(n));
     const int vars[5] = {v(n), v(n) + 1, y(n), a(n), a(n) + 1};
-    for (int row = 0; row < 5; ++row)
+    for (int row = 0; row < 5; ++row) {
       for (int col = 0; col <= row; ++col)
-        hess.add(vars[row], vars[col], sigma * T_ * f.h(row, col));
+        hess.add(vars[row], vars[col], sigma * h * f.h(row, col));
+      hess.add(hi, vars[row], sigma * f.g[row]);
+    }
+    const double* lv = lambda + row(n, kVelocityRow);
+    const double* lq = lambda + row(n, kPositionRow);
+    for (int i = 0; i < 2; ++i) {
+      hess.add(hi, a(n) + i, -lv[i] - lq[i] * h);  // velocity and position dynamics
+      hess.add(hi, v(n) + i, -lq[i]);
+      hh -= lq[i] * x[a(n) + i];
+    }
     for (int i = 0; i < 2; ++i) {
       hess.add(a(n) + i, a(n) + i, 2 * lambda[row(n, kAccelerationRow)]);
       hess.add(v(n) + i, v(n) + i, -m * lambda[row(n, kBrakingRow)]);  // -K(v[n])
     }
   }
+  hess.add(hi, hi, hh);
   hess.add(v(S_), v(S_), sigma * m), hess.add(v(S_) + 1, v(S_) + 1, sigma * m);
   for (int n = 0; n < points(); ++n) {
     hess.add(y(n), y(n), 2 * lambda[slack_row(n)]);
@@ -264,15 +294,17 @@ void ScaSubproblem::hessian(const double* x, double sigma, const double* lambda,
   for (std::size_t j = 0; j < with_data_.size(); ++j) {
     const int k = with_data_[j];
     const double scale = lambda[data_row(j)] * s_.params.bandwidth_hz / s_.buoys[k].data_bits;
+    const Vec2& b = s_.buoys[k].position;
     for (int n = 0; n < S_; ++n) {
-      const double c = -2 * scale * s_.schedule.tau(n, k) * beta_[n * K_ + k];
-      hess.add(q(n), q(n), c), hess.add(q(n) + 1, q(n) + 1, c);
+      const double c = -2 * scale * share(n, k) * beta_[n * K_ + k];
+      hess.add(q(n), q(n), c * h), hess.add(q(n) + 1, q(n) + 1, c * h);
+      hess.add(hi, q(n), c * (x[q(n)] - b.x())), hess.add(hi, q(n) + 1, c * (x[q(n) + 1] - b.y()));
     }
   }
 }
 
 Trajectory ScaSubproblem::trajectory_of(const std::vector<double>& x) const {
-  return trajectory_in(x, *this, S_, T_);
+  return trajectory_in(x, *this, S_, x[h_index()]);
 }
 
 }  // namespace buoyplan::internal

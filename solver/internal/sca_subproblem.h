@@ -1,10 +1,16 @@
-// The convex subproblem of one SCA step around a local point (q_j, v_j), TDMA times fixed.
+// The subproblem of one SCA step around a local point (q_j, v_j), TDMA shares fixed.
+//
+// Flight time: the slot length h is a variable within [slot_lo, slot_hi], as in `nlp`, so one
+// SCA run also chooses the duration (no outer search on T, each point a whole SCA run). The
+// LP's tau enter as shares of the slot (tau = share x h). With h fixed (slot_lo = slot_hi)
+// the subproblem is convex; with h free the dynamics and data rows are bilinear in h, so
+// run_sca accepts a step only when it lowers the bound (and falls back to a fixed h).
 //
 // Scheduling: the paper and its cited SCA work alternate (block coordinate descent). Each
 // SCA step first re-solves the TDMA LP on the current trajectory (max-min data ratio), then
-// solves this subproblem with those tau fixed. With tau fixed, the data rows are concave in
-// q, so the subproblem is convex and one Ipopt solve finds its global optimum; the current
-// point stays feasible, so the upper bound below can only fall from step to step.
+// solves this subproblem with those tau fixed. With tau (and h) fixed, the data rows are
+// concave in q, so the subproblem is convex and one Ipopt solve finds its global optimum; the
+// current point stays feasible, so the upper bound below can only fall from step to step.
 //
 // Energy upper bound. Zeng & Zhang (2017) bound the aerodynamic power with a speed slack
 // y[n] <= |v[n]| and drop the -(a.v)^2 term:
@@ -60,7 +66,8 @@ class ScaSubproblem final : public SparseNlp, private PointIndex {
   int y(int n) const { return 5 * n + 4; }
   int a(int n) const override { return 5 * points() + 3 * n; }
   int r(int n) const { return a(n) + 2; }
-  int e_index() const { return a(S_); }
+  int h_index() const { return a(S_); }  // the slot length
+  int e_index() const { return h_index() + 1; }
   // Rows: kRowsPerSlot per slot, 2 per point (speed slack, V_max), one data row per buoy
   // with data, then the closure rows.
   enum SlotRow {
@@ -77,6 +84,8 @@ class ScaSubproblem final : public SparseNlp, private PointIndex {
   int closure_row() const { return data_row(static_cast<int>(with_data_.size())); }
 
   double kinetic_tangent(int n, const Vec2& v) const;  // tangent of K at v_j[n]
+  // The LP's share of slot n given to buoy k: tau is share x h, so it scales with the slot.
+  double share(int n, int k) const { return s_.schedule.tau(n, k) / T_; }
 
   FlightSetup s_;
   int S_, K_;
