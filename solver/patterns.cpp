@@ -119,11 +119,20 @@ std::vector<PatternSearch::RatedShape> PatternSearch::rate_shapes(Pattern patter
       const ScheduleResult lp = schedule_lp(buoys, params, lap);
       for (int k : loops) {
         shape.loops = k;
-        rated.push_back({shape, lp.min_ratio / lap.duration_s()});
+        rated.push_back({shape, lp.min_ratio / lap.duration_s(), free_period(shape)});
       }
     }
   }
   return rated;
+}
+
+double PatternSearch::free_period(const LapShape& shape) const {
+  const auto [v_lo, v_hi] = ground_speed_range(shape, wind, params);
+  const double length = lap_length(shape);
+  if (!(v_lo <= v_hi)) return std::numeric_limits<double>::quiet_NaN();
+  auto energy = [&](double period) { return lap_energy(*this, shape, period); };
+  const auto [a, b] = golden_section(energy, length / v_hi, length / v_lo, options.periods);
+  return 0.5 * (a + b);
 }
 
 std::optional<PatternCandidate> PatternSearch::best_lap(const std::vector<RatedShape>& shapes,
@@ -137,11 +146,10 @@ std::optional<PatternCandidate> PatternSearch::best_lap(const std::vector<RatedS
     const double t_lo = std::max(1.0 / (laps * rs.ratio_per_second), length / v_hi);
     const double t_hi = length / v_lo;
     if (!(t_lo <= t_hi)) continue;
-    auto energy = [&](double period) { return lap_energy(*this, rs.shape, period); };
-    const auto [a, b] = golden_section(energy, t_lo, t_hi, options.periods);
-    // The data bound often binds: the least energy sits at t_lo, where the search stops short.
-    const double period = energy(t_lo) <= energy(0.5 * (a + b)) ? t_lo : 0.5 * (a + b);
-    candidates.push_back({rs.shape, period, energy(period), {}, {}});
+    // The lap energy is unimodal in the period: either the data bound t_lo binds, or the
+    // least-energy period of the shape (the same for every M) is the answer.
+    const double period = std::max(t_lo, rs.free_period_s);
+    candidates.push_back({rs.shape, period, lap_energy(*this, rs.shape, period), {}, {}});
   }
   std::sort(
       candidates.begin(), candidates.end(),

@@ -48,6 +48,7 @@ struct PatternSearch {
   struct RatedShape {
     LapShape shape;
     double ratio_per_second = 0;  // min_k collected_k / Q_k per second of lap, whole data
+    double free_period_s = 0;     // the least-energy period when the data do not bind
   };
   std::vector<RatedShape> rate_shapes(Pattern pattern) const;
 
@@ -57,6 +58,8 @@ struct PatternSearch {
   std::optional<PatternCandidate> best_lap(const std::vector<RatedShape>& shapes, int laps) const;
 
  private:
+  // The period of least lap energy within the speed limits (golden section), data aside.
+  double free_period(const LapShape& shape) const;
   // Fills c.lap and c.schedule; true when the exact LP and the evaluator accept the lap.
   bool confirm(PatternCandidate& c, int laps) const;
 };

@@ -1,6 +1,7 @@
 #include "solver/schedule_lp.h"
 
 #include <cmath>
+#include <optional>
 
 #include "solver/internal/ipopt_run.h"
 
@@ -100,25 +101,43 @@ class ScheduleLp final : public SparseNlp {
   std::vector<double> rate_over_q_;
 };
 
+// The index of the one buoy that needs data, when exactly one does.
+std::optional<int> only_buoy_with_data(const std::vector<Buoy>& buoys) {
+  std::optional<int> only;
+  for (int k = 0; k < static_cast<int>(buoys.size()); ++k) {
+    if (!(buoys[k].data_bits > 0)) continue;
+    if (only) return std::nullopt;
+    only = k;
+  }
+  return only;
+}
+
 }  // namespace
 
 ScheduleResult schedule_lp(const std::vector<Buoy>& buoys, const Parameters& params,
                            const std::vector<Vec2>& points, double slot_s) {
-  const ScheduleLp lp(buoys, params, points, slot_s);
-  internal::IpoptSettings settings;
-  settings.tol = 1e-9;
-  const internal::IpoptOutcome out = internal::run_ipopt(lp, settings);
   ScheduleResult result;
-  result.raw_status = out.raw_status;
   const int slots = static_cast<int>(points.size());
   const int K = static_cast<int>(buoys.size());
   result.schedule.tau = Eigen::MatrixXd::Zero(slots, K);
-  if (out.x.empty()) return result;
-  // Clip Ipopt's interior-point round-off so that tau >= 0 and each slot sums to <= T exactly.
-  for (int n = 0; n < slots; ++n) {
-    for (int k = 0; k < K; ++k) result.schedule.tau(n, k) = std::max(0.0, out.x[n * K + k]);
-    const double used = result.schedule.tau.row(n).sum();
-    if (used > slot_s) result.schedule.tau.row(n) *= slot_s / used;
+  if (const std::optional<int> k = only_buoy_with_data(buoys)) {
+    // The LP's optimum in closed form: every slot to the one buoy that needs data (the
+    // pattern search rates hundreds of laps, and an Ipopt solve each dominated it).
+    result.schedule.tau.col(*k).setConstant(slot_s);
+    result.raw_status = "closed_form";
+  } else {
+    const ScheduleLp lp(buoys, params, points, slot_s);
+    internal::IpoptSettings settings;
+    settings.tol = 1e-9;
+    const internal::IpoptOutcome out = internal::run_ipopt(lp, settings);
+    result.raw_status = out.raw_status;
+    if (out.x.empty()) return result;
+    // Clip Ipopt's interior-point round-off: tau >= 0 and each slot sums to <= T exactly.
+    for (int n = 0; n < slots; ++n) {
+      for (int k = 0; k < K; ++k) result.schedule.tau(n, k) = std::max(0.0, out.x[n * K + k]);
+      const double used = result.schedule.tau.row(n).sum();
+      if (used > slot_s) result.schedule.tau.row(n) *= slot_s / used;
+    }
   }
   // The ratio reached, recomputed from the clipped schedule rather than taken from Ipopt.
   result.min_ratio = std::numeric_limits<double>::infinity();
