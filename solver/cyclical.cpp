@@ -4,10 +4,13 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <set>
 
 #include "solver/evaluate.h"
+#include "solver/paths.h"
 #include "solver/patterns.h"
 #include "solver/refine.h"
+#include "solver/schedule_lp.h"
 #include "solver/transit.h"
 
 namespace buoyplan {
@@ -18,7 +21,11 @@ using internal::seconds_since;
 constexpr double kMaxBitsPerLap = 1e9;
 constexpr double kMinBitsPerLap = 1e8;
 constexpr int kMaxLapsTried = 16;
-constexpr std::size_t kRefinedPerPattern = 2;  // laps sweep: refine this many M per pattern
+constexpr std::size_t kRefinedPerPattern = 1;  // laps sweep: refine this many M per pattern
+// Probing M goes on while a refined total stays within this fraction of the best one: the
+// refined totals over M are not unimodal (wind, 8-shape: M = 6, 10, 15 gave 85.4, 88.5 and
+// 84.9 kJ), so one worse probe must not end the search.
+constexpr double kProbeSlack = 0.05;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 std::vector<Pattern> patterns_of(Pattern requested) {
@@ -204,6 +211,7 @@ class CyclicalSearch {
           stopped_ = Termination::kTimeLimit;
         if (!stopped_ && worth_refining(M, refined_laps)) {
           refined_laps.push_back(M);
+          refined_.insert({pattern, M});
           row.energy_J = refine(c, M);
         }
         result_.sweep.push_back(row);
@@ -213,13 +221,60 @@ class CyclicalSearch {
               [](const SweepEntry& a, const SweepEntry& b) {
                 return a.laps != b.laps ? a.laps < b.laps : a.shape.pattern < b.shape.pattern;
               });
-    const bool sweeping = laps_.size() > 1 || sc_.cyclical.pattern == Pattern::kAuto;
-    if (!sweeping) result_.sweep.clear();
+  }
+
+  // Refines the initial laps of the best refined lap's pattern at M a factor kDistinctLaps
+  // apart, up and then down from the best M, while each refined total stays within
+  // kProbeSlack of the best: refined energies, not initial ones, choose the region of M.
+  void probe_laps(const InitialLaps& initial) {
+    if (!best_ || laps_.size() < 2) return;
+    const Pattern pattern = best_->initial.shape.pattern;
+    const auto found = initial.find(pattern);
+    if (found == initial.end()) return;
+    const int from = best_->laps;
+    for (double factor : {kDistinctLaps, 1 / kDistinctLaps}) {
+      int last = from;
+      while (!stopped_) {
+        const auto* next = nearest_beyond(found->second, last, last * factor);
+        if (!next) break;
+        last = next->first;
+        if (internal::Clock::now() >= limits_.deadline) stopped_ = Termination::kTimeLimit;
+        if (stopped_ || refined_.count({pattern, last})) continue;
+        refined_.insert({pattern, last});
+        const double total = refine(next->second, last);
+        record(pattern, last, total);
+        if (!(total <= (1 + kProbeSlack) * best_->laps * best_->lap.evaluation.energy_J)) break;
+      }
+    }
+  }
+
+  // Refining steers the search over M: from the best refined lap, step to the next M of the
+  // sweep (up, then down) warm-started from the refined lap, and go on while the refined
+  // total falls. Constant-speed patterns rank M poorly in wind (the best initial 8-shape
+  // was M = 6, the best refined one M = 15); refined laps of adjacent M are close.
+  void descend_over_laps() {
+    if (laps_.size() < 2) return;
+    for (int direction : {+1, -1}) {
+      bool improved = true;
+      while (improved && best_ && !stopped_) {
+        const auto at = std::find(laps_.begin(), laps_.end(), best_->laps) - laps_.begin();
+        const long next = at + direction;
+        if (next < 0 || next >= static_cast<long>(laps_.size())) break;
+        if (internal::Clock::now() >= limits_.deadline) stopped_ = Termination::kTimeLimit;
+        if (stopped_) break;
+        const double before = best_->laps * best_->lap.evaluation.energy_J;
+        const int M = laps_[next];
+        record(best_->initial.shape.pattern, M, refine(warm_start(*best_, M), M));
+        improved = best_->laps * best_->lap.evaluation.energy_J < before;
+      }
+    }
   }
 
   // The plan of the best refined lap, with its entry leg; or why there is none.
   Plan finish() {
     plan_.summary.wall_s = elapsed_s();
+    const bool sweeping = laps_.size() > 1 || sc_.cyclical.pattern == Pattern::kAuto;
+    if (!sweeping) result_.sweep.clear();
     if (!best_) return without_lap();
     result_.laps = best_->laps;
     result_.shape = best_->initial.shape;
@@ -264,6 +319,44 @@ class CyclicalSearch {
     return total;
   }
 
+  // The refined lap for `from.laps` as the start for M laps: the same lap when it needs less
+  // data (it stays feasible), stretched by from.laps / M when it needs more.
+  PatternCandidate warm_start(const RefinedLap& from, int M) const {
+    PatternCandidate start = from.initial;
+    const Trajectory& lap = from.lap.trajectory;
+    start.lap = M >= from.laps
+                    ? lap
+                    : retime(lap, lap.duration_s() * from.laps / M, sc_.wind, sc_.params.slot_s);
+    const std::vector<Buoy> buoys = per_lap(sc_.buoys, M);
+    start.schedule = schedule_lp(buoys, sc_.params, start.lap).schedule;
+    start.period_s = start.lap.duration_s();
+    const Evaluation e =
+        evaluate(buoys, sc_.wind, sc_.params, closed_lap(), start.lap, start.schedule);
+    start.energy_J = e.feasible ? e.energy_J : std::numeric_limits<double>::infinity();
+    return start;
+  }
+
+  // The candidate past `last` (in the direction of target) whose M is nearest target.
+  static const std::pair<int, PatternCandidate>* nearest_beyond(
+      const std::vector<std::pair<int, PatternCandidate>>& candidates, int last, double target) {
+    const std::pair<int, PatternCandidate>* best = nullptr;
+    for (const auto& c : candidates) {
+      const bool beyond = target > last ? c.first > last : c.first < last;
+      if (beyond && (!best || std::abs(std::log(c.first / target)) <
+                                  std::abs(std::log(best->first / target))))
+        best = &c;
+    }
+    return best;
+  }
+
+  // Keeps the better refined total of a (pattern, M) row of the sweep.
+  void record(Pattern pattern, int M, double total) {
+    for (SweepEntry& row : result_.sweep)
+      if (row.laps == M && row.shape.pattern == pattern &&
+          !(row.energy_J <= total))  // NaN rows take any total
+        row.energy_J = std::isnan(total) ? row.energy_J : total;
+  }
+
   Plan without_lap() {
     plan_.status = stopped_ ? status_of(*stopped_, false) : PlanStatus::kInfeasible;
     plan_.message = stopped_ ? "stopped before any lap was refined"
@@ -283,7 +376,8 @@ class CyclicalSearch {
   Plan plan_;
   CyclicalResult result_;
   std::optional<RefinedLap> best_;
-  std::optional<Termination> stopped_;  // set when a cancel or the deadline cut the search
+  std::optional<Termination> stopped_;         // set when a cancel or the deadline cut the search
+  std::set<std::pair<Pattern, int>> refined_;  // (pattern, M) refined from the pattern's lap
 };
 
 }  // namespace
@@ -293,6 +387,8 @@ Plan solve_cyclical(const Scenario& sc, const IterationCallback& progress) {
   CyclicalSearch search(sc, progress);
   InitialLaps initial = search.initial_laps();
   search.refine_most_promising(initial);
+  search.probe_laps(initial);
+  search.descend_over_laps();
   return search.finish();
 }
 
