@@ -90,10 +90,9 @@ OptimiserRun run_sca(FlightSetup setup, const RunLimits& limits) {
       sum.message = "SCA subproblem " + std::to_string(it) + " ended: " + out.raw_status;
       break;
     }
-    // The start is feasible for the subproblem: a step must end below it and the bound.
-    std::vector<double> start(sub.num_variables());
-    sub.starting_point(start.data());
-    const bool lowers = out.objective < std::min(bound, sub.objective(start.data()));
+    // Every accepted iterate is feasible for the next subproblem and its bound is at most
+    // the last one: a step must end below it (the first start may be infeasible).
+    const bool lowers = out.objective < bound;
     const bool free_slot = setup.slot_lo < setup.slot_hi;
     if (!lowers && !free_slot) {  // a convex step that cannot lower the bound: converged
       sum.termination = Termination::kConverged;

@@ -174,6 +174,33 @@ TEST_CASE("laps searched: the sweep covers 100 Mbit to 1 Gbit per lap and the pl
   CHECK(p.cyclical->laps <= 25);
 }
 
+// The paper's 6 Gbit cases: auto, told neither M nor pattern, against fixed-M refinements
+// of the circle and the 8-shape over the M where the best laps lie (calm: M near 20; wind:
+// the best fixed-M lap found was the 8-shape at M = 15, where auto once returned M = 6).
+namespace {
+
+void check_auto_beats_fixed_laps(Vec2 wind) {
+  const Plan automatic = solve(one_buoy_laps(6e9, std::nullopt, Pattern::kAuto, wind));
+  check_closed_and_evaluated(one_buoy_laps(6e9, std::nullopt, Pattern::kAuto, wind), automatic);
+  for (Pattern pattern : {Pattern::kCircle, Pattern::kEight})
+    for (int laps : {6, 10, 15, 20}) {
+      const Plan fixed = solve(one_buoy_laps(6e9, laps, pattern, wind));
+      if (!fixed.evaluation.feasible) continue;
+      INFO("M = " << laps << ", pattern " << static_cast<int>(pattern));
+      CHECK(automatic.energy_J <= fixed.energy_J * (1 + 1e-6));
+    }
+}
+
+}  // namespace
+
+TEST_CASE("auto is never worse than the best fixed-M refinement: calm air") {
+  check_auto_beats_fixed_laps(Vec2::Zero());
+}
+
+TEST_CASE("auto is never worse than the best fixed-M refinement: 10 m/s wind") {
+  check_auto_beats_fixed_laps(Vec2(0, 10));
+}
+
 TEST_CASE("an entry leg from the mission's start joins the lap at its first point and speed") {
   Scenario s = one_buoy_laps(3e9, 10, Pattern::kCircle);
   s.cyclical.start = Vec2(-1500, 300);

@@ -59,8 +59,9 @@ TEST_CASE("the exact NLP of a closed lap passes the checker too") {
   check_derivatives(NlpProblem(s));
 }
 
-TEST_CASE("an SCA subproblem's derivatives pass Ipopt's checker") {
-  FlightSetup s = curved_setup();
+TEST_CASE("an SCA subproblem's derivatives pass Ipopt's checker, slot length free or fixed") {
+  FlightSetup s = curved_setup();  // slot in [0.3, 0.8] s: h is a live variable
+  check_derivatives(ScaSubproblem(s));
   s.slot_hi = s.slot_lo = s.initial.slot_s;
   check_derivatives(ScaSubproblem(s));
 }
