@@ -218,7 +218,6 @@ TEST_CASE("an entry leg from the mission's start joins the lap at its first poin
 TEST_CASE("sca refines a lap too, never rising, never worse than the pattern") {
   Scenario s = one_buoy_laps(6e9, 20, Pattern::kCircle);
   s.solver.method = Method::kSca;
-  s.solver.duration_search_evaluations = 3;
   s.solver.max_iterations = 20;
   const Plan p = solve(s);
   check_closed_and_evaluated(s, p);
