@@ -15,7 +15,9 @@ namespace {
 constexpr double kMinRadius = 10.0;      // m
 constexpr double kRateSpeed = 30.0;      // m/s: the speed of the reference lap each LP rates
 constexpr int kRateSlotsPerCircle = 48;  // the reference lap's grid: the rate hardly depends on it
-constexpr int kMinSlotsPerLoop = 16;     // a loop sampled coarser than this is no pattern
+constexpr int kMinSlotsPerLoop = 16;
+constexpr double kNaN =
+    std::numeric_limits<double>::quiet_NaN();  // a loop sampled coarser than this is no pattern
 
 // Position and unit tangent of the shape at lap fraction s in [0, 1).
 void trace(const LapShape& shape, double s, Vec2* position, Vec2* tangent) {
@@ -119,7 +121,9 @@ std::vector<PatternSearch::RatedShape> PatternSearch::rate_shapes(Pattern patter
       const ScheduleResult lp = schedule_lp(buoys, params, lap);
       for (int k : loops) {
         shape.loops = k;
-        rated.push_back({shape, lp.min_ratio / lap.duration_s(), free_period(shape)});
+        // A shape that collects nothing from some buoy is never a candidate: skip its search.
+        const double period = lp.min_ratio > 0 ? free_period(shape) : kNaN;
+        rated.push_back({shape, lp.min_ratio / lap.duration_s(), period});
       }
     }
   }
@@ -129,7 +133,7 @@ std::vector<PatternSearch::RatedShape> PatternSearch::rate_shapes(Pattern patter
 double PatternSearch::free_period(const LapShape& shape) const {
   const auto [v_lo, v_hi] = ground_speed_range(shape, wind, params);
   const double length = lap_length(shape);
-  if (!(v_lo <= v_hi)) return std::numeric_limits<double>::quiet_NaN();
+  if (!(v_lo <= v_hi)) return kNaN;
   auto energy = [&](double period) { return lap_energy(*this, shape, period); };
   const auto [a, b] = golden_section(energy, length / v_hi, length / v_lo, options.periods);
   return 0.5 * (a + b);
