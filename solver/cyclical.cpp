@@ -190,7 +190,7 @@ class CyclicalSearch {
         stopped_ = Termination::kTimeLimit;
         break;
       }
-      const auto shapes = search.rate_shapes(pattern);
+      const auto shapes = search.rate_shapes(pattern, laps_.back());
       for (int M : laps_)
         if (auto c = search.best_lap(shapes, M)) initial[pattern].emplace_back(M, std::move(*c));
     }

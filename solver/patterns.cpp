@@ -94,7 +94,8 @@ Trajectory pattern_lap(const LapShape& shape, double period_s, const Vec2& wind,
   return t;
 }
 
-std::vector<PatternSearch::RatedShape> PatternSearch::rate_shapes(Pattern pattern) const {
+std::vector<PatternSearch::RatedShape> PatternSearch::rate_shapes(Pattern pattern,
+                                                                  int most_laps) const {
   double spread = 0;
   for (const Buoy& b : buoys) spread = std::max(spread, (b.position - center).norm());
   const double max_radius = std::max(6 * params.altitude_m, 2 * spread);
@@ -121,9 +122,12 @@ std::vector<PatternSearch::RatedShape> PatternSearch::rate_shapes(Pattern patter
       const ScheduleResult lp = schedule_lp(buoys, params, lap);
       for (int k : loops) {
         shape.loops = k;
-        // A shape that collects nothing from some buoy is never a candidate: skip its search.
-        const double period = lp.min_ratio > 0 ? free_period(shape) : kNaN;
-        rated.push_back({shape, lp.min_ratio / lap.duration_s(), period});
+        // A shape that cannot collect the data even at most_laps at its slowest is never a
+        // candidate: skip its period search.
+        const double rate = lp.min_ratio / lap.duration_s();
+        const double slowest = lap_length(shape) / ground_speed_range(shape, wind, params).first;
+        const bool fits = rate > 0 && 1.0 / (static_cast<double>(most_laps) * rate) <= slowest;
+        rated.push_back({shape, rate, fits ? free_period(shape) : kNaN});
       }
     }
   }

@@ -2,6 +2,7 @@
 // and the cheap search over their period, radius and orientation. It solves LPs only.
 #pragma once
 
+#include <limits>
 #include <vector>
 
 #include "solver/plan.h"
@@ -50,7 +51,9 @@ struct PatternSearch {
     double ratio_per_second = 0;  // min_k collected_k / Q_k per second of lap, whole data
     double free_period_s = 0;     // the least-energy period when the data do not bind
   };
-  std::vector<RatedShape> rate_shapes(Pattern pattern) const;
+  // Shapes that cannot collect the data in most_laps laps get no free period (never chosen).
+  std::vector<RatedShape> rate_shapes(Pattern pattern,
+                                      int most_laps = std::numeric_limits<int>::max()) const;
 
   // The least-energy feasible lap over the rated shapes for `laps` laps; nullopt if none.
   // Candidates are confirmed in order of energy by an exact LP (the period nudged up until
