@@ -15,7 +15,9 @@ namespace {
 constexpr double kMinRadius = 10.0;      // m
 constexpr double kRateSpeed = 30.0;      // m/s: the speed of the reference lap each LP rates
 constexpr int kRateSlotsPerCircle = 48;  // the reference lap's grid: the rate hardly depends on it
-constexpr int kMinSlotsPerLoop = 16;     // a loop sampled coarser than this is no pattern
+constexpr int kMinSlotsPerLoop = 16;
+constexpr double kNaN =
+    std::numeric_limits<double>::quiet_NaN();  // a loop sampled coarser than this is no pattern
 
 // Position and unit tangent of the shape at lap fraction s in [0, 1).
 void trace(const LapShape& shape, double s, Vec2* position, Vec2* tangent) {
@@ -92,7 +94,8 @@ Trajectory pattern_lap(const LapShape& shape, double period_s, const Vec2& wind,
   return t;
 }
 
-std::vector<PatternSearch::RatedShape> PatternSearch::rate_shapes(Pattern pattern) const {
+std::vector<PatternSearch::RatedShape> PatternSearch::rate_shapes(Pattern pattern,
+                                                                  int most_laps) const {
   double spread = 0;
   for (const Buoy& b : buoys) spread = std::max(spread, (b.position - center).norm());
   const double max_radius = std::max(6 * params.altitude_m, 2 * spread);
@@ -119,11 +122,25 @@ std::vector<PatternSearch::RatedShape> PatternSearch::rate_shapes(Pattern patter
       const ScheduleResult lp = schedule_lp(buoys, params, lap);
       for (int k : loops) {
         shape.loops = k;
-        rated.push_back({shape, lp.min_ratio / lap.duration_s()});
+        // A shape that cannot collect the data even at most_laps at its slowest is never a
+        // candidate: skip its period search.
+        const double rate = lp.min_ratio / lap.duration_s();
+        const double slowest = lap_length(shape) / ground_speed_range(shape, wind, params).first;
+        const bool fits = rate > 0 && 1.0 / (static_cast<double>(most_laps) * rate) <= slowest;
+        rated.push_back({shape, rate, fits ? free_period(shape) : kNaN});
       }
     }
   }
   return rated;
+}
+
+double PatternSearch::free_period(const LapShape& shape) const {
+  const auto [v_lo, v_hi] = ground_speed_range(shape, wind, params);
+  const double length = lap_length(shape);
+  if (!(v_lo <= v_hi)) return kNaN;
+  auto energy = [&](double period) { return lap_energy(*this, shape, period); };
+  const auto [a, b] = golden_section(energy, length / v_hi, length / v_lo, options.periods);
+  return 0.5 * (a + b);
 }
 
 std::optional<PatternCandidate> PatternSearch::best_lap(const std::vector<RatedShape>& shapes,
@@ -137,11 +154,10 @@ std::optional<PatternCandidate> PatternSearch::best_lap(const std::vector<RatedS
     const double t_lo = std::max(1.0 / (laps * rs.ratio_per_second), length / v_hi);
     const double t_hi = length / v_lo;
     if (!(t_lo <= t_hi)) continue;
-    auto energy = [&](double period) { return lap_energy(*this, rs.shape, period); };
-    const auto [a, b] = golden_section(energy, t_lo, t_hi, options.periods);
-    // The data bound often binds: the least energy sits at t_lo, where the search stops short.
-    const double period = energy(t_lo) <= energy(0.5 * (a + b)) ? t_lo : 0.5 * (a + b);
-    candidates.push_back({rs.shape, period, energy(period), {}, {}});
+    // The lap energy is unimodal in the period: either the data bound t_lo binds, or the
+    // least-energy period of the shape (the same for every M) is the answer.
+    const double period = std::max(t_lo, rs.free_period_s);
+    candidates.push_back({rs.shape, period, lap_energy(*this, rs.shape, period), {}, {}});
   }
   std::sort(
       candidates.begin(), candidates.end(),

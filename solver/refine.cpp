@@ -8,7 +8,6 @@
 #include <vector>
 
 #include "solver/evaluate.h"
-#include "solver/golden_section.h"
 #include "solver/internal/nlp_problem.h"
 #include "solver/paths.h"
 #include "solver/schedule_lp.h"
@@ -63,87 +62,60 @@ void add_run(Summary& total, const Summary& run) {
                               run.energy_history.end());
 }
 
-// nlp: one Ipopt solve of (P); with a free duration the slot is a variable, and the grid is
-// rebuilt when it stretches to its bounds (so the slot stays near the nominal one).
-OptimiserRun refine_nlp(const Flight& f, Trajectory initial, const RunLimits& limits) {
-  OptimiserRun best;
-  best.summary.method = Method::kNlp;
-  for (int round = 0; round <= kMaxRegrids; ++round) {
-    const internal::NlpProblem problem(setup_for(f, initial, f.free_duration));
-    Summary run;
-    run.method = Method::kNlp;
-    const internal::IpoptOutcome out =
-        internal::run_ipopt(problem, internal::settings_for(limits, "nlp", &run));
-    run.ipopt_solves = 1;
-    run.iterations = out.iterations;
-    run.raw_status = out.raw_status;
-    run.termination = out.termination;
-    if (out.x.empty()) {
-      run.message = "Ipopt returned no point: " + out.raw_status;
-      add_run(best.summary, run);
-      break;
-    }
-    best.trajectory = problem.trajectory_of(out.x);
-    best.schedule = problem.schedule_of(out.x);
-    run.energy_history.push_back(evaluate_flight(f, best.trajectory, best.schedule).energy_J);
-    add_run(best.summary, run);
-    const double stretch = best.trajectory.slot_s / initial.slot_s;
-    const bool at_bound = stretch > 0.99 * kSlotStretch || stretch < 1.01 / kSlotStretch;
-    if (!f.free_duration || out.termination != Termination::kConverged || !at_bound) break;
-    initial = resample(best.trajectory, slots_for(best.trajectory.duration_s(), f.params.slot_s));
+// nlp: one Ipopt solve of (P) on the grid of `initial`.
+OptimiserRun solve_nlp(const Flight& f, const Trajectory& initial, const RunLimits& limits) {
+  const internal::NlpProblem problem(setup_for(f, initial, f.free_duration));
+  OptimiserRun run;
+  Summary& sum = run.summary;
+  sum.method = Method::kNlp;
+  const internal::IpoptOutcome out =
+      internal::run_ipopt(problem, internal::settings_for(limits, "nlp", &sum));
+  sum.ipopt_solves = 1;
+  sum.iterations = out.iterations;
+  sum.raw_status = out.raw_status;
+  sum.termination = out.termination;
+  if (out.x.empty()) {
+    sum.message = "Ipopt returned no point: " + out.raw_status;
+    run.trajectory = initial;
+    run.schedule = schedule_for(f, initial);
+    return run;
   }
-  if (best.trajectory.a.empty()) {
-    best.trajectory = initial;
-    best.schedule = schedule_for(f, initial);
-  }
-  return best;
+  run.trajectory = problem.trajectory_of(out.x);
+  run.schedule = problem.schedule_of(out.x);
+  sum.energy_history.push_back(evaluate_flight(f, run.trajectory, run.schedule).energy_J);
+  return run;
 }
 
-// sca with a free duration: golden-section search on T around the initial duration (SCA
-// needs a fixed grid for its subproblem to stay convex). Each evaluation is a whole SCA run,
-// started from the best flight so far retimed to the new T.
-OptimiserRun refine_sca(const Flight& f, const Trajectory& initial, const RunLimits& limits) {
-  if (!f.free_duration) return internal::run_sca(setup_for(f, initial, false), limits);
+// Either method on the grid of `initial`; with a free duration the slot length is a variable
+// of the solve (nlp: of (P); sca: of every subproblem), within kSlotStretch of the nominal
+// slot, and the grid is rebuilt when the slot stretches to its bounds.
+OptimiserRun refine_on_grids(const Flight& f, Trajectory initial, const RunLimits& limits) {
   Summary total;
-  total.method = Method::kSca;
+  total.method = f.solver.method;
   OptimiserRun best;
-  best.trajectory = initial;
   double best_energy = std::numeric_limits<double>::infinity();
-  auto consider = [&](double duration) {
-    const Trajectory start = retime(best.trajectory, duration, f.wind, f.params.slot_s);
-    OptimiserRun run = internal::run_sca(setup_for(f, start, false), limits);
+  for (int round = 0; round <= kMaxRegrids; ++round) {
+    OptimiserRun run = f.solver.method == Method::kNlp
+                           ? solve_nlp(f, initial, limits)
+                           : internal::run_sca(setup_for(f, initial, f.free_duration), limits);
     add_run(total, run.summary);
     const double energy = ranked_energy(evaluate_flight(f, run.trajectory, run.schedule));
-    if (energy < best_energy) best_energy = energy, best = std::move(run);
-    return energy;
-  };
-  // One SCA run a point: the point a step keeps from the last one comes back recomputed,
-  // equal to within round-off, and is answered from memory.
-  std::vector<std::pair<double, double>> runs;  // (duration, ranked energy)
-  auto energy_at = [&](double duration) {
-    for (const auto& [run_duration, energy] : runs)
-      if (std::abs(run_duration - duration) <= 1e-12 * duration) return energy;
-    runs.emplace_back(duration, consider(duration));
-    return runs.back().second;
-  };
-  // The first step runs both points; each further step one, while time is left.
-  golden_section(energy_at, f.duration_lo * initial.duration_s(),
-                 f.duration_hi * initial.duration_s(),
-                 std::max(1, f.solver.duration_search_evaluations - 1), 0,
-                 [&] { return Clock::now() < limits.deadline; });
-  // The search as a whole ran out of time when the deadline passed during it.
-  const Termination last =
-      Clock::now() >= limits.deadline ? Termination::kTimeLimit : best.summary.termination;
+    const double stretch = run.trajectory.slot_s / initial.slot_s;
+    const bool at_bound = stretch > 0.99 * kSlotStretch || stretch < 1.01 / kSlotStretch;
+    const Termination ended = run.summary.termination;
+    if (best.trajectory.a.empty() || energy < best_energy)
+      best_energy = energy, best = std::move(run);
+    if (!f.free_duration || ended != Termination::kConverged || !at_bound) break;
+    initial = resample(best.trajectory, slots_for(best.trajectory.duration_s(), f.params.slot_s));
+  }
   best.summary = total;
-  best.summary.termination = last;
   return best;
 }
 
 }  // namespace
 
 Refined refine(const Flight& f, const Trajectory& initial, const RunLimits& limits) {
-  OptimiserRun run = f.solver.method == Method::kNlp ? refine_nlp(f, initial, limits)
-                                                     : refine_sca(f, initial, limits);
+  OptimiserRun run = refine_on_grids(f, initial, limits);
   Refined r;
   r.trajectory = std::move(run.trajectory);
   r.schedule = std::move(run.schedule);
