@@ -630,6 +630,7 @@ components:
             - urn:buoyplan:problem:shutting-down
             - urn:buoyplan:problem:too-many-streams
             - urn:buoyplan:problem:store-unavailable
+            - urn:buoyplan:problem:insufficient-storage
             - urn:buoyplan:problem:internal
         code:
           type: string
@@ -654,6 +655,7 @@ components:
             - shutting-down
             - too-many-streams
             - store-unavailable
+            - insufficient-storage
             - internal
         title:
           type: string
@@ -763,14 +765,15 @@ components:
         code:
           type: string
           enum: [infeasible, time_limit, worker_crashed, worker_lost, result_too_large,
-                 invalid_input, internal, cancelled, shutdown]
+                 memory_limit, invalid_input, internal, cancelled, shutdown]
           description: |
             `infeasible`: no plan meets every constraint (the plan says why);
             `time_limit`: the server's per-job limit; `worker_crashed`: the solver process
             died (the reason names the signal); `worker_lost`: the workers that took the job
             went silent `max_attempts` times (a shared store); `result_too_large`: the plan
-            is over the server's per-job size; `cancelled`: by request; `shutdown`: by the
-            server stopping.
+            is over the server's per-job size; `memory_limit`: the solver process ran out of
+            the server's `--job-memory-limit` (RLIMIT_AS); `cancelled`: by request;
+            `shutdown`: by the server stopping.
         message:
           type: string
     Progress:
@@ -1001,6 +1004,13 @@ components:
         duration_search_evaluations:
           type: integer
           minimum: 1
+        max_slots:
+          type: integer
+          minimum: 2
+          default: 20000
+          description: >-
+            The longest time grid any phase of the solve builds (initial pattern laps
+            included). At most the server's --max-slots, which the server makes explicit.
     Scenario:
       type: object
       required: [buoys, mission]

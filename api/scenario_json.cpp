@@ -159,10 +159,20 @@ void JsonReader::fail(const Pointer& at, std::string message) {
 }
 
 void JsonReader::fail(std::string pointer, std::string message) {
-  errors_.push_back({std::move(pointer), std::move(message)});
+  if (errors_.size() + 1 < kMaxErrors) {
+    errors_.push_back({std::move(pointer), std::move(message)});
+    return;
+  }
+  ++dropped_;
+  InputError more{"", "and " + std::to_string(dropped_) + " more problems (not listed)"};
+  if (errors_.size() < kMaxErrors)
+    errors_.push_back(std::move(more));
+  else
+    errors_.back() = std::move(more);
 }
 
 bool JsonReader::failed_under(const std::string& pointer) const {
+  if (dropped_ > 0) return true;  // the error may be among those not listed
   for (const InputError& e : errors_) {
     if (e.pointer.compare(0, pointer.size(), pointer) != 0) continue;
     if (e.pointer.size() == pointer.size() || e.pointer[pointer.size()] == '/') return true;
@@ -292,7 +302,7 @@ void read_method(JsonReader& r, const Field& f, Method& method) {
 // Only the bounds a field has on its own: SolverOptions::IsValid checks the upper limits.
 void read_solver(JsonReader& r, const Field& f, SolverOptions& solver) {
   if (!r.object(f, {"method", "max_iterations", "time_limit_s", "sca_tolerance",
-                    "duration_search_evaluations"}))
+                    "duration_search_evaluations", "max_slots"}))
     return;
   read_method(r, member(f, "method"), solver.method);
   assign_if(r.integer(member(f, "max_iterations"), kAtLeastOne), solver.max_iterations);
@@ -300,6 +310,7 @@ void read_solver(JsonReader& r, const Field& f, SolverOptions& solver) {
   assign_if(r.number(member(f, "sca_tolerance"), kPositive), solver.sca_tolerance);
   assign_if(r.integer(member(f, "duration_search_evaluations"), kAtLeastOne),
             solver.duration_search_evaluations);
+  assign_if(r.integer(member(f, "max_slots"), kAtLeastOne), solver.max_slots);
 }
 
 void add_bad_fields(JsonReader& r, const BadFields& errors) {
@@ -422,15 +433,23 @@ void read_rows(JsonReader& r, const Field& f, Schedule& s) {
   if (!r.array(f, kRequired)) return;
   const Json& rows = *f.value;
   const std::size_t cols = !rows.empty() && rows[0].is_array() ? rows[0].size() : 0;
+  // Shapes first: the matrix is allocated only when every row holds its numbers, so its
+  // size is bounded by the document's (one long row 0 and many short rows would not be).
+  bool rectangular = true;
+  for (std::size_t n = 0; n < rows.size(); ++n) {
+    const Field row = element(f, n);
+    if (!r.array(row, kRequired)) {
+      rectangular = false;
+    } else if (row.value->size() != cols) {
+      r.fail(row.at, "must have " + std::to_string(cols) + " entries, like row 0");
+      rectangular = false;
+    }
+  }
+  if (!rectangular) return;
   s.tau = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(rows.size()),
                                 static_cast<Eigen::Index>(cols));
   for (std::size_t n = 0; n < rows.size(); ++n) {
     const Field row = element(f, n);
-    if (!r.array(row, kRequired)) continue;
-    if (row.value->size() != cols) {
-      r.fail(row.at, "must have " + std::to_string(cols) + " entries, like row 0");
-      continue;
-    }
     for (std::size_t k = 0; k < cols; ++k)
       assign_if(r.number(element(row, k), kFinite, kRequired),
                 s.tau(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(k)));

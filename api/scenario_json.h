@@ -90,13 +90,19 @@ class JsonReader {
   // True when an error was recorded at `pointer` or anywhere below it.
   bool failed_under(const std::string& pointer) const;
   bool ok() const { return errors_.empty(); }
+  // At most kMaxErrors, the last of them saying how many more there were.
   const std::vector<InputError>& errors() const { return errors_; }
   void throw_if_failed() const;
+
+  // Errors recorded at most: a document of a million bad entries gets a short answer,
+  // not one a hundred times its size.
+  static constexpr std::size_t kMaxErrors = 100;
 
  private:
   bool present(const Field& f, Presence presence);
 
   std::vector<InputError> errors_;
+  std::size_t dropped_ = 0;  // errors beyond kMaxErrors
 };
 
 // Overwrites target only with a value that was present and good: defaults survive otherwise.

@@ -27,6 +27,10 @@ void check_stated_limits(const Scenario& s, const AdmissionLimits& limits,
   if (const std::optional<int> laps = stated_laps(s); laps && *laps > limits.max_laps)
     errors.push_back({"/mission/laps", "",
                       "must be <= " + std::to_string(limits.max_laps) + " (this server's limit)"});
+  if (s.solver.max_slots > limits.max_slots)
+    errors.push_back(
+        {"/solver/max_slots", "",
+         "must be <= " + std::to_string(limits.max_slots) + " (this server's --max-slots)"});
   if (s.solver.time_limit_s > limits.job_time_limit_s)
     errors.push_back({"/solver/time_limit_s", "",
                       "must be <= " + number_text(limits.job_time_limit_s) +
@@ -97,6 +101,41 @@ int nesting_depth(const std::string& text) {
   return deepest;
 }
 
+std::size_t utf8_chars(const std::string& s) {
+  std::size_t n = 0;
+  for (unsigned char c : s) n += (c & 0xC0) != 0x80;
+  return n;
+}
+
+// Every string value and key longer than the limit, at its pointer (a key at its object).
+void check_string_lengths(const Json& j, const api::Pointer& at, std::size_t limit,
+                          std::vector<FieldError>& errors) {
+  const std::string most =
+      "; this server accepts at most " + std::to_string(limit) + " characters (--max-string-chars)";
+  if (j.is_string()) {
+    if (const std::size_t n = utf8_chars(j.get_ref<const std::string&>()); n > limit)
+      errors.push_back({at.to_string(), "", "is a string of " + std::to_string(n) + most});
+  } else if (j.is_object()) {
+    for (const auto& item : j.items()) {
+      if (const std::size_t n = utf8_chars(item.key()); n > limit)
+        errors.push_back({at.to_string(), "", "has a key of " + std::to_string(n) + most});
+      else
+        check_string_lengths(item.value(), at / item.key(), limit, errors);
+    }
+  } else if (j.is_array()) {
+    for (std::size_t i = 0; i < j.size(); ++i) check_string_lengths(j[i], at / i, limit, errors);
+  }
+}
+
+[[noreturn]] void reject(std::vector<FieldError> errors, const std::string& prefix) {
+  for (FieldError& e : errors) e.pointer = prefix + e.pointer;
+  const std::string detail =
+      std::to_string(errors.size()) + (errors.size() == 1 ? " problem" : " problems") +
+      " in the scenario; the first: " +
+      (errors[0].pointer.empty() ? "" : errors[0].pointer + ": ") + errors[0].message;
+  throw ProblemError(ProblemCode::kValidationFailed, detail, std::move(errors));
+}
+
 }  // namespace
 
 Json parse_body(const std::string& text) {
@@ -115,27 +154,27 @@ AdmittedScenario admit_scenario(const Json& doc, const AdmissionLimits& limits,
                                 const std::string& prefix) {
   // Parse -> validate -> estimate -> admit, all on the parsed scenario. A scenario without a
   // time limit of its own gets this server's, when the solver's default would exceed it.
+  std::vector<FieldError> too_long;
+  check_string_lengths(doc, api::Pointer(), limits.max_string_chars, too_long);
+  if (!too_long.empty()) reject(std::move(too_long), prefix);
+
   SolverOptions defaults;
   defaults.time_limit_s = std::min(defaults.time_limit_s, limits.job_time_limit_s);
+  defaults.max_slots = limits.max_slots;
   api::ScenarioReading reading = api::read_scenario(doc, defaults);
   const Scenario& scenario = reading.scenario;
   std::vector<FieldError> errors = field_errors(reading.errors);
   check_stated_limits(scenario, limits, errors);
   if (errors.empty()) check_demand(scenario, limits, errors);
-  if (!errors.empty()) {
-    for (FieldError& e : errors) e.pointer = prefix + e.pointer;
-    const std::string detail =
-        std::to_string(errors.size()) + (errors.size() == 1 ? " problem" : " problems") +
-        " in the scenario; the first: " +
-        (errors[0].pointer.empty() ? "" : errors[0].pointer + ": ") + errors[0].message;
-    throw ProblemError(ProblemCode::kValidationFailed, detail, std::move(errors));
-  }
+  if (!errors.empty()) reject(std::move(errors), prefix);
 
-  // The worker gets the scenario as sent, with the job's time limit made explicit when the
-  // solver's default would exceed it.
+  // The worker gets the scenario as sent, with the job's time limit and the server's grid
+  // limit made explicit where they differ from the solver's defaults.
   Json canonical = doc;
   if (scenario.solver.time_limit_s != SolverOptions{}.time_limit_s)
     canonical["solver"]["time_limit_s"] = scenario.solver.time_limit_s;
+  if (scenario.solver.max_slots != SolverOptions{}.max_slots)
+    canonical["solver"]["max_slots"] = scenario.solver.max_slots;
   AdmittedScenario admitted;
   admitted.scenario = std::make_shared<const Scenario>(std::move(reading.scenario));
   admitted.canonical = canonical.dump(-1, ' ', false, Json::error_handler_t::replace);

@@ -22,6 +22,9 @@ struct AdmissionLimits {
   double job_time_limit_s = 600;
   // The solver's memory estimate of one optimisation (resources.h); 0: not checked.
   double max_memory_bytes = 0;
+  // Every string and key of the scenario (buoy ids): checked before anything else, so
+  // that no error message repeats an overlong one.
+  std::size_t max_string_chars = 64;
 };
 
 struct AdmittedScenario {

@@ -4,6 +4,7 @@
 #include <poll.h>
 #include <signal.h>
 #include <spawn.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -107,6 +108,18 @@ ChildExit run_child(const ChildSpec& spec, const ChildHooks& hooks) {
   }
   result.spawned = true;
   result.pid = pid;
+  if (spec.memory_limit_bytes > 0) {
+    // glibc's posix_spawn returns once the child has exec'd (CLONE_VFORK): the limit
+    // applies to the new program from (almost) its first allocation.
+    const rlimit limit{spec.memory_limit_bytes, spec.memory_limit_bytes};
+    if (prlimit(pid, RLIMIT_AS, &limit, nullptr) != 0) {
+      result.spawn_error = errno_text("prlimit", errno);
+      kill(pid, SIGKILL);
+      waitpid(pid, nullptr, 0);
+      result.spawned = false;
+      return result;
+    }
+  }
   in_read.close();
   out_write.close();
   err_write.close();

@@ -19,6 +19,9 @@ struct ChildSpec {
   std::string input;                          // written to stdin, which is then closed
   std::size_t max_output_bytes = 256u << 20;  // more stdout is read and dropped
   double kill_grace_s = 2;                    // SIGTERM, then SIGKILL this much later
+  // The child's address space (RLIMIT_AS), set before it runs a line of its own; 0 = none.
+  // Past it allocations fail: `buoyplan solve` then exits kExitOutOfMemory (cli.h).
+  std::size_t memory_limit_bytes = 0;
 };
 
 struct ChildHooks {

@@ -48,6 +48,7 @@ exit codes:
   1  internal error
   2  bad input: errors go to stderr as "error: [FILE: ]JSON-POINTER: message"
   3  no plan was found / the plan is infeasible
+  4  out of memory (an allocation failed)
 )";
 
 struct Io {
@@ -260,7 +261,8 @@ int run_cli(const std::vector<std::string>& args, std::istream& in, std::ostream
     print_input_errors(err, e, "");
     return kExitBadInput;
   } catch (const std::bad_alloc&) {
-    err << "error: internal: out of memory\n";
+    err << "error: out of memory\n";
+    return kExitOutOfMemory;
   } catch (const std::exception& e) {
     err << "error: internal: " << e.what() << "\n";
   } catch (...) {

@@ -13,6 +13,7 @@ enum ExitCode : int {
   kExitInternalError = 1,  // a bug, or the machine ran out of something
   kExitBadInput = 2,       // bad command line, unreadable file, or invalid scenario / plan
   kExitInfeasible = 3,     // solve found no plan; check found the plan infeasible
+  kExitOutOfMemory = 4,    // an allocation failed (past the service's --job-memory-limit)
 };
 
 // Runs `buoyplan ARGS...` (args exclude the program name). Never throws.

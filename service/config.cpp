@@ -123,12 +123,20 @@ const std::vector<Option>& options() {
                  &Config::max_attempts),
       size_option("max-job-bytes", "largest stored scenario or plan of one job",
                   &Config::max_job_bytes),
+      size_option("max-store-bytes",
+                  "bytes of scenarios and plans the memory store holds (finished jobs go first)",
+                  &Config::max_store_bytes),
       size_option("max-body-bytes", "largest request body", &Config::max_body_bytes),
       int_option("max-buoys", "most buoys in a scenario", &Config::max_buoys),
       int_option("max-slots", "most time slots of a flight", &Config::max_slots),
+      size_option("max-string-chars", "longest string (a buoy id) or key of a scenario",
+                  &Config::max_string_chars),
       int_option("max-laps", "most laps of a cyclical mission", &Config::max_laps),
       seconds_option("job-time-limit", "wall-clock seconds of one solve",
                      &Config::job_time_limit_s),
+      size_option("job-memory-limit",
+                  "bytes of address space of one solver process (RLIMIT_AS); 0 = none",
+                  &Config::job_memory_limit_bytes),
       seconds_option("kill-grace", "seconds between SIGTERM and SIGKILL of a worker",
                      &Config::kill_grace_s),
       seconds_option("max-wait", "longest long-poll (?wait=)", &Config::max_wait_s),
@@ -212,14 +220,21 @@ bool Config::IsValid(std::string* error) const {
   if (!(lease_s >= 1 && lease_s <= 300)) return fail("lease must be in [1, 300] seconds");
   if (max_attempts < 1) return fail("max-attempts must be >= 1");
   if (max_job_bytes < 1024) return fail("max-job-bytes must be >= 1024");
+  if (max_store_bytes < 2 * max_job_bytes)
+    return fail("max-store-bytes must be >= 2 * max-job-bytes (" +
+                std::to_string(2 * max_job_bytes) + ")");
   if (queue_depth < 1) return fail("queue-depth must be >= 1");
   if (keep_alive_s < 1 || keep_alive_s > 300) return fail("keep-alive must be in [1, 300]");
   if (max_body_bytes < 1024) return fail("max-body-bytes must be >= 1024");
   if (max_buoys < 1) return fail("max-buoys must be >= 1");
   if (max_slots < 2) return fail("max-slots must be >= 2");
   if (max_laps < 1) return fail("max-laps must be >= 1");
+  if (max_string_chars < 16) return fail("max-string-chars must be >= 16");
   if (!(job_time_limit_s > 0)) return fail("job-time-limit must be > 0");
   if (!(kill_grace_s > 0)) return fail("kill-grace must be > 0");
+  // A solver process maps some 100 MB before it allocates anything (Ipopt, MUMPS, libc).
+  if (job_memory_limit_bytes != 0 && job_memory_limit_bytes < (std::size_t{256} << 20))
+    return fail("job-memory-limit must be 0 (none) or >= 268435456 (256 MiB)");
   if (!(result_ttl_s > 0)) return fail("result-ttl must be > 0");
   if (result_cache < 0) return fail("result-cache must be >= 0");
   if (max_wait_s < 0) return fail("max-wait must be >= 0");

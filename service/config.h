@@ -34,14 +34,21 @@ struct Config {
   double lease_s = 10;   // a worker silent this long loses its job (<= 15 by default)
   int max_attempts = 3;  // takes of one job before it fails worker_lost
   std::size_t max_job_bytes = 4 << 20;  // stored scenario (413) and result (the job fails)
+  // Bytes of every job's texts the memory store holds; finished jobs are evicted oldest
+  // first to make room, and past it (unfinished jobs alone) POST answers 507.
+  std::size_t max_store_bytes = 64 << 20;
 
   // Limits on a request.
   std::size_t max_body_bytes = 1 << 20;
   int max_buoys = 100;
-  int max_slots = 20000;          // time slots of a flight (duration / slot_s)
-  int max_laps = 50;              // laps of a cyclical mission
-  double job_time_limit_s = 600;  // wall clock of one solve; the worker is then stopped
-  double kill_grace_s = 2;        // SIGTERM, then SIGKILL this much later
+  int max_slots = 20000;              // time slots of a flight (duration / slot_s)
+  int max_laps = 50;                  // laps of a cyclical mission
+  std::size_t max_string_chars = 64;  // any string of a scenario (buoy ids), and its keys
+  double job_time_limit_s = 600;      // wall clock of one solve; the worker is then stopped
+  double kill_grace_s = 2;            // SIGTERM, then SIGKILL this much later
+  // Address space of one solver process (RLIMIT_AS): past it the job fails memory_limit,
+  // and admission refuses a scenario whose estimated memory exceeds it.
+  std::size_t job_memory_limit_bytes = std::size_t{2} << 30;
 
   // Waiting.
   double max_wait_s = 60;           // longest ?wait= of a long-poll

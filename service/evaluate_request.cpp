@@ -20,6 +20,30 @@ using Json = nlohmann::json;
   throw ProblemError(ProblemCode::kValidationFailed, detail, std::move(errors));
 }
 
+// The plan's arrays against this server's limits, before any of them is read: the
+// evaluator's work and memory grow with points x buoys.
+std::vector<FieldError> oversized_plan(const Json& plan, const AdmissionLimits& limits) {
+  std::vector<FieldError> errors;
+  auto check = [&](const Json* array, std::size_t most, const std::string& pointer,
+                   const char* what, const char* limit) {
+    if (array && array->is_array() && array->size() > most)
+      errors.push_back({pointer, "",
+                        "holds " + std::to_string(array->size()) + " " + what +
+                            "; this server allows at most " + std::to_string(most) + " (" + limit +
+                            ")"});
+  };
+  if (!plan.is_object()) return errors;
+  const auto slots = static_cast<std::size_t>(limits.max_slots);
+  const Json* points = plan.contains("trajectory") ? &plan["trajectory"] : nullptr;
+  const Json* rows = plan.contains("schedule") ? &plan["schedule"] : nullptr;
+  check(points, slots + 1, "/plan/trajectory", "points", "max slots + 1");
+  check(rows, slots, "/plan/schedule", "rows", "max slots");
+  if (rows && rows->is_array() && !rows->empty())
+    check(&(*rows)[0], static_cast<std::size_t>(limits.max_buoys), "/plan/schedule/0", "entries",
+          "max buoys");
+  return errors;
+}
+
 }  // namespace
 
 Json evaluate_request(const Json& body, const AdmissionLimits& limits) {
@@ -43,13 +67,9 @@ Json evaluate_request(const Json& body, const AdmissionLimits& limits) {
   std::optional<api::PlanInput> plan;
   if (body.contains("plan")) {
     const Json& p = body["plan"];
-    const Json* points = p.is_object() && p.contains("trajectory") ? &p["trajectory"] : nullptr;
-    if (points && points->is_array() &&
-        points->size() > static_cast<std::size_t>(limits.max_slots) + 1) {
-      errors.push_back({"/plan/trajectory", "",
-                        "holds " + std::to_string(points->size()) +
-                            " points; this server allows at most " +
-                            std::to_string(limits.max_slots + 1) + " (max slots + 1)"});
+    const std::vector<FieldError> too_large = oversized_plan(p, limits);
+    if (!too_large.empty()) {
+      errors.insert(errors.end(), too_large.begin(), too_large.end());
     } else {
       try {
         // Without a valid scenario the buoy count is unknown: shapes are checked on their own.

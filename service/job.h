@@ -43,6 +43,7 @@ inline constexpr const char* kJobErrorCancelled = "cancelled";     // by a clien
 inline constexpr const char* kJobErrorShutdown = "shutdown";       // by the server stopping
 inline constexpr const char* kJobErrorWorkerLost = "worker_lost";  // leases ran out, max_attempts
 inline constexpr const char* kJobErrorTooLarge = "result_too_large";  // over --max-job-bytes
+inline constexpr const char* kJobErrorMemoryLimit = "memory_limit";   // over --job-memory-limit
 
 struct JobRecord {
   std::string id;

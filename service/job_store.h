@@ -64,6 +64,7 @@ class JobStore {
     kInserted,   // job is the new record (sequence and version assigned)
     kKeyExists,  // job.idempotency_key already names a job: that job is returned
     kFull,       // no room: every stored job is queued or running
+    kNoBytes,    // the job's bytes do not fit beside the unfinished jobs' (max bytes)
   };
   struct InsertResult {
     InsertStatus status;

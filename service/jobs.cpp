@@ -1,7 +1,10 @@
 #include "service/jobs.h"
 
+#include <sys/random.h>
+
+#include <cerrno>
 #include <cstdio>
-#include <random>
+#include <stdexcept>
 
 #include "service/log.h"
 #include "service/problem.h"
@@ -9,11 +12,16 @@
 namespace buoyplan::service {
 namespace {
 
-// A bijection on 64 bits (splitmix64's finaliser): distinct counters give distinct ids.
-std::uint64_t mix(std::uint64_t x) {
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
-  return x ^ (x >> 31);
+// Bytes from the OS's random source (getrandom blocks only before the pool is seeded).
+void fill_random(unsigned char* out, std::size_t size) {
+  std::size_t filled = 0;
+  while (filled < size) {
+    const ssize_t n = getrandom(out + filled, size - filled, 0);
+    if (n > 0)
+      filled += static_cast<std::size_t>(n);
+    else if (errno != EINTR)
+      throw std::runtime_error("getrandom failed");
+  }
 }
 
 double seconds_between(WallClock::time_point a, WallClock::time_point b) {
@@ -35,8 +43,6 @@ JobManager::JobManager(JobStore& store, Metrics& metrics, std::size_t queue_capa
       queue_capacity_(queue_capacity),
       retry_after_s_(retry_after_s),
       limits_(limits) {
-  std::random_device rd;
-  id_salt_ = (static_cast<std::uint64_t>(rd()) << 32) ^ rd();
   janitor_ = std::thread([this] { janitor(); });
   keeper_ = std::thread([this] { keep_leases(); });
 }
@@ -51,11 +57,18 @@ JobManager::~JobManager() {
   keeper_.join();
 }
 
+// 128 random bits: an id names its job and says nothing of any other (they are the only
+// thing between a client and another's job when no API keys are configured).
 std::string JobManager::new_id() {
-  char buffer[24];
-  std::snprintf(buffer, sizeof buffer, "j%016llx",
-                static_cast<unsigned long long>(mix(id_salt_ + ++id_counter_)));
-  return buffer;
+  unsigned char bits[16];
+  fill_random(bits, sizeof bits);
+  std::string id = "j";
+  for (unsigned char b : bits) {
+    char hex[3];
+    std::snprintf(hex, sizeof hex, "%02x", b);
+    id += hex;
+  }
+  return id;
 }
 
 void JobManager::log_transition(const JobRecord& job, const char* how) const {
@@ -128,6 +141,13 @@ SubmitResult JobManager::submit(const SubmitRequest& request) {
                          "Idempotency-Key \"" + request.idempotency_key +
                              "\" was first used with a different body, for job " + inserted.job.id);
     return {SubmitKind::kReplayed, inserted.job};
+  }
+  if (inserted.status == JobStore::InsertStatus::kNoBytes) {
+    metrics_.count_rejected("store_bytes");
+    throw unavailable(ProblemCode::kInsufficientStorage,
+                      "the job store holds as many bytes of unfinished jobs as it may "
+                      "(--max-store-bytes); retry when some have ended",
+                      retry_after_s_);
   }
   if (inserted.status == JobStore::InsertStatus::kFull) {
     metrics_.count_rejected("store_full");

@@ -169,8 +169,6 @@ class JobManager {
   std::map<std::string, Running> running_;
   bool accepting_ = true;
   bool closed_ = false;
-  std::atomic<std::uint64_t> id_counter_{0};
-  std::uint64_t id_salt_ = 0;
 
   std::mutex janitor_mutex_;
   std::condition_variable janitor_cv_;

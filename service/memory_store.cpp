@@ -10,9 +10,24 @@ std::size_t StateCounts::total() const {
   return n;
 }
 
+namespace {
+
+// The bytes a job's texts hold: what grows with a client's input or a plan.
+std::size_t stored_bytes(const JobRecord& j) {
+  return j.id.size() + j.idempotency_key.size() + (j.scenario ? j.scenario->size() : 0) +
+         (j.result ? j.result->size() : 0);
+}
+
+}  // namespace
+
 MemoryStore::MemoryStore(std::size_t capacity, std::chrono::milliseconds ttl,
-                         std::size_t cache_entries)
-    : capacity_(capacity), ttl_(ttl), cache_entries_(cache_entries) {}
+                         std::size_t cache_entries, std::size_t max_bytes)
+    : capacity_(capacity), ttl_(ttl), cache_entries_(cache_entries), max_bytes_(max_bytes) {}
+
+std::size_t MemoryStore::bytes() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return bytes_;
+}
 
 JobStore::InsertResult MemoryStore::insert(JobRecord job) {
   std::lock_guard<std::mutex> lock(mutex_);
@@ -21,6 +36,12 @@ JobStore::InsertResult MemoryStore::insert(JobRecord job) {
     if (it != by_key_.end()) return {InsertStatus::kKeyExists, jobs_.at(it->second)};
   }
   if (jobs_.size() >= capacity_ && !evict_one_finished()) return {InsertStatus::kFull, job};
+  const std::size_t need = stored_bytes(job);
+  auto over = [&] { return max_bytes_ > 0 && bytes_ + need > max_bytes_; };
+  while (over() && evict_one_finished()) {
+  }
+  if (over()) return {InsertStatus::kNoBytes, job};
+  bytes_ += need;
   job.sequence = next_sequence_++;
   job.version = 1;
   by_sequence_.emplace(job.sequence, job.id);
@@ -59,6 +80,8 @@ std::optional<JobRecord> MemoryStore::update(const std::string& id,
     next.id = it->second.id;  // identity and order are the store's
     next.sequence = it->second.sequence;
     next.version = it->second.version + 1;
+    bytes_ += stored_bytes(next);
+    bytes_ -= stored_bytes(it->second);
     it->second = std::move(next);
     changed_.notify_all();
   }
@@ -70,6 +93,7 @@ void MemoryStore::erase_locked(const std::string& id) {
   if (it == jobs_.end()) return;
   by_sequence_.erase(it->second.sequence);
   if (!it->second.idempotency_key.empty()) by_key_.erase(it->second.idempotency_key);
+  bytes_ -= stored_bytes(it->second);
   // A cache entry pointing here is dropped lazily: find_result checks the job exists.
   jobs_.erase(it);
   changed_.notify_all();

@@ -17,8 +17,10 @@ namespace buoyplan::service {
 class MemoryStore final : public JobStore {
  public:
   // capacity: jobs kept at most; ttl: how long a finished job is kept;
-  // cache_entries: results remembered for identical scenarios (0 = no cache).
-  MemoryStore(std::size_t capacity, std::chrono::milliseconds ttl, std::size_t cache_entries);
+  // cache_entries: results remembered for identical scenarios (0 = no cache);
+  // max_bytes: texts held at most (scenarios, plans, ids, keys), 0 = no limit.
+  MemoryStore(std::size_t capacity, std::chrono::milliseconds ttl, std::size_t cache_entries,
+              std::size_t max_bytes = 0);
 
   InsertResult insert(JobRecord job) override;
   std::optional<JobRecord> get(const std::string& id) const override;
@@ -47,6 +49,8 @@ class MemoryStore final : public JobStore {
   std::size_t queue_depth() const override;
   void close() override;
 
+  std::size_t bytes() const;  // what the stored texts take now
+
  private:
   bool evict_one_finished();  // the oldest finished job; false when there is none
   void erase_locked(const std::string& id);
@@ -54,6 +58,8 @@ class MemoryStore final : public JobStore {
   const std::size_t capacity_;
   const std::chrono::milliseconds ttl_;
   const std::size_t cache_entries_;
+  const std::size_t max_bytes_;
+  std::size_t bytes_ = 0;  // stored_bytes() of every job
 
   mutable std::mutex mutex_;
   mutable std::condition_variable changed_;  // a job changed, or the store closed

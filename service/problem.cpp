@@ -32,6 +32,7 @@ const std::vector<ProblemInfo>& problem_table() {
       {C::kShuttingDown, 503, "shutting-down", "The server is shutting down"},
       {C::kTooManyStreams, 503, "too-many-streams", "Too many open event streams"},
       {C::kStoreUnavailable, 503, "store-unavailable", "The job store cannot be reached"},
+      {C::kInsufficientStorage, 507, "insufficient-storage", "The job store is full"},
       {C::kInternal, 500, "internal", "Internal server error"},
   };
   return table;

@@ -35,6 +35,7 @@ enum class ProblemCode {
   kShuttingDown,          // 503 (Retry-After) the server is stopping
   kTooManyStreams,        // 503 (Retry-After) every event stream slot is taken
   kStoreUnavailable,      // 503 (Retry-After) the shared job store cannot be reached
+  kInsufficientStorage,   // 507 (Retry-After) the store holds --max-store-bytes of jobs
   kInternal,              // 500 a bug
 };
 

@@ -73,7 +73,8 @@ std::unique_ptr<JobStore> make_store(const Config& config) {
   const auto ttl = std::chrono::milliseconds(static_cast<long long>(config.result_ttl_s * 1000));
   if (config.store == "memory")
     return std::make_unique<MemoryStore>(static_cast<std::size_t>(config.store_capacity), ttl,
-                                         static_cast<std::size_t>(config.result_cache));
+                                         static_cast<std::size_t>(config.result_cache),
+                                         config.max_store_bytes);
   RedisOptions options;
   options.url = config.store;
   options.capacity = static_cast<std::size_t>(config.store_capacity);
@@ -131,6 +132,7 @@ int run_role(Role role, const std::vector<std::string>& args, std::ostream& out,
   worker_options.count = config.effective_workers();
   worker_options.job_time_limit_s = config.job_time_limit_s;
   worker_options.kill_grace_s = config.kill_grace_s;
+  worker_options.memory_limit_bytes = config.job_memory_limit_bytes;
   WorkerPool pool(jobs, worker_options);
   std::optional<HttpServer> http;
   int port = 0;

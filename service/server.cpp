@@ -190,8 +190,12 @@ struct HttpServer::Impl {
   httplib::Server server;
   EventStreams streams{config, jobs};
   std::atomic<int> waiters{0};
-  AdmissionLimits limits{config.max_buoys, config.max_slots, config.max_laps,
-                         config.job_time_limit_s};
+  AdmissionLimits limits{config.max_buoys,
+                         config.max_slots,
+                         config.max_laps,
+                         config.job_time_limit_s,
+                         static_cast<double>(config.job_memory_limit_bytes),
+                         config.max_string_chars};
 
   Impl(const Config& c, JobManager& j, WorkerPool& w, Metrics& m)
       : config(c), jobs(j), workers(w), metrics(m) {

@@ -19,7 +19,8 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 // Exit codes of `buoyplan solve` (service/cli.h).
-constexpr int kSolveFound = 0, kSolveInternal = 1, kSolveBadInput = 2, kSolveNoPlan = 3;
+constexpr int kSolveFound = 0, kSolveInternal = 1, kSolveBadInput = 2, kSolveNoPlan = 3,
+              kSolveOutOfMemory = 4;
 
 std::string signal_text(int sig) {
   const char* name = strsignal(sig);
@@ -67,7 +68,7 @@ std::string last_words(const std::string& tail) {
 }  // namespace
 
 Outcome interpret_child_exit(const ChildExit& exit, StopCause why, const std::string& tail,
-                             double job_time_limit_s) {
+                             double job_time_limit_s, std::size_t memory_limit_bytes) {
   Outcome o;
   o.solve_seconds = exit.wall_s;
   const JobError time_limit =
@@ -124,6 +125,15 @@ Outcome interpret_child_exit(const ChildExit& exit, StopCause why, const std::st
     }
     o.error = error(kJobErrorInfeasible,
                     plan->message.empty() ? "no feasible plan was found" : plan->message);
+    return o;
+  }
+  if (exit.exit_code == kSolveOutOfMemory) {
+    o.error = error(
+        kJobErrorMemoryLimit,
+        "the solve ran out of memory" +
+            (memory_limit_bytes > 0 ? " (this server's limit of a job is " +
+                                          number_text(memory_limit_bytes / 1048576.0) + " MiB)"
+                                    : std::string()));
     return o;
   }
   if (exit.exit_code == kSolveBadInput) {
@@ -199,6 +209,7 @@ void WorkerPool::run(const Assignment& job) {
   spec.argv = {"buoyplan", "solve", "-", "--progress"};
   spec.input = *job.scenario;
   spec.kill_grace_s = options_.kill_grace_s;
+  spec.memory_limit_bytes = options_.memory_limit_bytes;
 
   const Clock::time_point deadline =
       Clock::now() + std::chrono::duration_cast<Clock::duration>(
@@ -250,7 +261,8 @@ void WorkerPool::run(const Assignment& job) {
     jobs_.release(job.id);  // another worker runs it again; nothing is lost
     return;
   }
-  finish(job.id, interpret_child_exit(exit, why, tail, options_.job_time_limit_s));
+  finish(job.id, interpret_child_exit(exit, why, tail, options_.job_time_limit_s,
+                                      options_.memory_limit_bytes));
 }
 
 }  // namespace buoyplan::service

@@ -20,13 +20,15 @@ struct WorkerOptions {
   double job_time_limit_s = 600;              // then SIGTERM (the job fails: time_limit)
   double kill_grace_s = 2;                    // then SIGKILL
   double progress_interval_s = 0.1;           // progress is passed on at most this often
+  std::size_t memory_limit_bytes = std::size_t{2} << 30;  // each child's RLIMIT_AS; 0 = none
 };
 
 // Turns what a child did into the job's end. Pure: unit-testable without processes.
 // why_stopped: what made us signal the child (kNone when we did not).
 enum class StopCause { kNone, kCancel, kShutdown, kTimeLimit };
 Outcome interpret_child_exit(const ChildExit& exit, StopCause why_stopped,
-                             const std::string& stderr_tail, double job_time_limit_s);
+                             const std::string& stderr_tail, double job_time_limit_s,
+                             std::size_t memory_limit_bytes = 0);
 
 class WorkerPool {
  public:

@@ -177,6 +177,8 @@ class CyclicalSearch {
     search.wind = sc_.wind;
     search.params = sc_.params;
     search.center = sc_.cyclical.center.value_or(centroid(sc_.buoys));
+    search.options.max_slots = sc_.solver.max_slots;
+    search.keep_going = [this] { return still_searching(); };
     InitialLaps initial;
     for (Pattern pattern : patterns_of(sc_.cyclical.pattern)) {
       if (progress_ && !progress_(IterationSummary::of_phase("patterns", static_cast<int>(pattern),
@@ -191,6 +193,7 @@ class CyclicalSearch {
       const auto shapes = search.rate_shapes(pattern);
       for (int M : laps_)
         if (auto c = search.best_lap(shapes, M)) initial[pattern].emplace_back(M, std::move(*c));
+      if (stopped_) break;
     }
     return initial;
   }
@@ -254,6 +257,26 @@ class CyclicalSearch {
  private:
   double elapsed_s() const { return seconds_since(limits_.start); }
 
+  // The pattern search's poll, between laps: a progress report every kPatternReportS
+  // (which passes a cancel on) and the deadline.
+  bool still_searching() {
+    constexpr double kPatternReportS = 0.5;
+    if (stopped_) return false;
+    if (internal::Clock::now() >= limits_.deadline) {
+      stopped_ = Termination::kTimeLimit;
+      return false;
+    }
+    const double now = elapsed_s();
+    if (progress_ && now - last_report_s_ >= kPatternReportS) {
+      last_report_s_ = now;
+      if (!progress_(IterationSummary::of_phase("patterns", ++pattern_reports_, kNaN, now))) {
+        stopped_ = Termination::kCancelled;
+        return false;
+      }
+    }
+    return true;
+  }
+
   // Refines one initial lap for M laps; keeps it when it is the best total so far. Returns
   // its total energy, NaN when infeasible.
   double refine(const PatternCandidate& c, int M) {
@@ -289,6 +312,8 @@ class CyclicalSearch {
   CyclicalResult result_;
   std::optional<RefinedLap> best_;
   std::optional<Termination> stopped_;  // set when a cancel or the deadline cut the search
+  double last_report_s_ = 0;            // elapsed_s() of the last "patterns" report
+  int pattern_reports_ = 0;
 };
 
 }  // namespace

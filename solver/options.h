@@ -22,6 +22,9 @@ struct SolverOptions {
   double time_limit_s = 60.0;           // wall clock, whole solve
   double sca_tolerance = 1e-4;          // stop on relative energy change below this
   int duration_search_evaluations = 8;  // golden-section steps on T (sca, free duration)
+  // The longest time grid any phase builds (an initial pattern lap too): its memory and
+  // time grow with it. A server makes its --max-slots explicit here.
+  int max_slots = 20000;
 
   // Every bad option, named as here; empty when the options make sense.
   BadFields problems() const;

@@ -103,7 +103,7 @@ std::vector<PatternSearch::RatedShape> PatternSearch::rate_shapes(Pattern patter
   }
   const int orientations = pattern == Pattern::kEight ? options.orientations : 1;
   std::vector<RatedShape> rated;
-  for (int i = 0; i < options.radii; ++i) {
+  for (int i = 0; i < options.radii && !stopping(); ++i) {
     const double r = kMinRadius * std::pow(max_radius / kMinRadius, i / (options.radii - 1.0));
     for (int j = 0; j < orientations; ++j) {
       LapShape shape;
@@ -130,19 +130,25 @@ std::optional<PatternCandidate> PatternSearch::best_lap(const std::vector<RatedS
                                                         int laps) const {
   std::vector<PatternCandidate> candidates;
   for (const RatedShape& rs : shapes) {
+    if (stopping()) return std::nullopt;
     if (!(rs.ratio_per_second > 0)) continue;
     const auto [v_lo, v_hi] = ground_speed_range(rs.shape, wind, params);
     const double length = lap_length(rs.shape);
-    // Collect Q / laps: a period of at least 1 / (laps * rate); speeds bound it both ways.
+    // Collect Q / laps: a period of at least 1 / (laps * rate); speeds bound it both ways,
+    // and so does the longest grid allowed.
     const double t_lo = std::max(1.0 / (laps * rs.ratio_per_second), length / v_hi);
-    const double t_hi = length / v_lo;
+    const double t_hi = std::min(length / v_lo, longest_period_s());
     if (!(t_lo <= t_hi)) continue;
-    auto energy = [&](double period) { return lap_energy(*this, rs.shape, period); };
+    auto energy = [&](double period) {
+      return stopping() ? std::numeric_limits<double>::infinity()
+                        : lap_energy(*this, rs.shape, period);
+    };
     const auto [a, b] = golden_section(energy, t_lo, t_hi, options.periods);
     // The data bound often binds: the least energy sits at t_lo, where the search stops short.
     const double period = energy(t_lo) <= energy(0.5 * (a + b)) ? t_lo : 0.5 * (a + b);
     candidates.push_back({rs.shape, period, energy(period), {}, {}});
   }
+  if (stopping()) return std::nullopt;
   std::sort(
       candidates.begin(), candidates.end(),
       [](const PatternCandidate& x, const PatternCandidate& y) { return x.energy_J < y.energy_J; });
@@ -157,6 +163,7 @@ bool PatternSearch::confirm(PatternCandidate& c, int laps) const {
   Boundary closed;
   closed.closed = true;
   for (int attempt = 0; attempt < 6; ++attempt) {
+    if (c.period_s > longest_period_s() || stopping()) return false;
     c.lap = pattern_lap(c.shape, c.period_s, wind, params.slot_s);
     const ScheduleResult lp = schedule_lp(lap_buoys, params, c.lap);
     c.schedule = lp.schedule;

@@ -2,6 +2,7 @@
 // and the cheap search over their period, radius and orientation. It solves LPs only.
 #pragma once
 
+#include <functional>
 #include <vector>
 
 #include "solver/plan.h"
@@ -28,10 +29,11 @@ struct PatternCandidate {
 
 // Bounds of the search, the paper's l1 (periods), l2 (radii), l3 (orientations).
 struct PatternSearchOptions {
-  int radii = 16;        // log-spaced, from kMinRadius to the largest sensible radius
-  int orientations = 8;  // 8-shape axis angles in [0, 180) degrees
-  int max_loops = 4;     // kLoops tries 2 .. max_loops circles per lap
-  int periods = 18;      // golden-section steps on the period per shape
+  int radii = 16;         // log-spaced, from kMinRadius to the largest sensible radius
+  int orientations = 8;   // 8-shape axis angles in [0, 180) degrees
+  int max_loops = 4;      // kLoops tries 2 .. max_loops circles per lap
+  int periods = 18;       // golden-section steps on the period per shape
+  int max_slots = 20000;  // a lap on a longer grid is not tried (SolverOptions::max_slots)
 };
 
 // What one pattern search sees: buoys (with their whole data), wind, parameters, center.
@@ -41,6 +43,9 @@ struct PatternSearch {
   Parameters params;
   Vec2 center = Vec2::Zero();
   PatternSearchOptions options;
+  // Polled before every lap it builds: false (a cancel, the deadline) ends the search,
+  // which returns what it has. Empty: it never stops early.
+  std::function<bool()> keep_going;
 
   // Every shape of the pattern family, each with the LP's data rate measured once: the
   // max-min data ratio a lap collects grows in proportion to its period, so one LP per
@@ -59,6 +64,8 @@ struct PatternSearch {
  private:
   // Fills c.lap and c.schedule; true when the exact LP and the evaluator accept the lap.
   bool confirm(PatternCandidate& c, int laps) const;
+  bool stopping() const { return keep_going && !keep_going(); }
+  double longest_period_s() const { return options.max_slots * params.slot_s; }
 };
 
 // The geometric centre of the buoys.

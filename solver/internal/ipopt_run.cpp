@@ -8,6 +8,7 @@
 #include <cstdarg>
 #include <cstdio>
 #include <mutex>
+#include <new>
 
 namespace buoyplan::internal {
 namespace {
@@ -228,6 +229,8 @@ IpoptOutcome run_ipopt(const SparseNlp& problem, const IpoptSettings& settings) 
     return out;
   }
   const Ipopt::ApplicationReturnStatus status = app->OptimizeTNLP(adapter);
+  // Ipopt caught a failed allocation: the process is out of memory, not the problem wrong.
+  if (status == Ipopt::Insufficient_Memory) throw std::bad_alloc();
   out.raw_status = status_name(status);
   out.termination = termination_of(status, adapter->stopped_by_deadline());
   return out;

@@ -4,6 +4,7 @@
 #define DOCTEST_CONFIG_IMPLEMENT_WITH_MAIN
 #include <doctest/doctest.h>
 
+#include <array>
 #include <chrono>
 #include <map>
 #include <set>
@@ -257,6 +258,32 @@ TEST_CASE("the job manager queues, refuses a full queue, and hands jobs to worke
   CHECK(jobs.get(a.job.id)->state == JobState::kCancelled);
   CHECK(jobs.running() == 0);
   CHECK(code_of([&] { jobs.remove("nope"); }) == ProblemCode::kNotFound);
+}
+
+TEST_CASE("job ids are 128 random bits: distinct, and no id tells the next") {
+  MemoryStore store(1000, std::chrono::hours(1), 0);
+  Metrics metrics;
+  JobManager jobs(store, metrics, 500, 1);
+  std::set<std::string> ids;
+  std::array<int, 128> ones{};
+  const int n = 400;
+  for (int i = 0; i < n; ++i) {
+    const std::string id = jobs.submit(request("{\"n\":" + std::to_string(i) + "}")).job.id;
+    REQUIRE(id.size() == 33);  // "j" and 32 hex digits
+    CHECK(id[0] == 'j');
+    CHECK(id.find_first_not_of("0123456789abcdef", 1) == std::string::npos);
+    ids.insert(id);
+    for (int bit = 0; bit < 128; ++bit) {
+      const int digit = std::stoi(id.substr(1 + bit / 4, 1), nullptr, 16);
+      ones[bit] += (digit >> (3 - bit % 4)) & 1;
+    }
+  }
+  CHECK(ids.size() == static_cast<std::size_t>(n));
+  // Every bit varies: none is fixed by a prefix, a counter's high bits or a zero padding.
+  for (int bit = 0; bit < 128; ++bit) {
+    CHECK(ones[bit] > n / 4);
+    CHECK(ones[bit] < 3 * n / 4);
+  }
 }
 
 TEST_CASE("a success is remembered: the same scenario is answered from the cache") {
