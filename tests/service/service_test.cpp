@@ -11,6 +11,7 @@
 #include <thread>
 
 #include "service/admission.h"
+#include "service/child_process.h"
 #include "service/config.h"
 #include "service/formats.h"
 #include "service/job_json.h"
@@ -427,6 +428,14 @@ TEST_CASE("a worker's exit becomes the job's end") {
     exit.killed = true;
     CHECK(interpret_child_exit(exit, StopCause::kCancel, "", 60).state == JobState::kCancelled);
   }
+  SUBCASE("out of memory (exit 4, past RLIMIT_AS): failed, memory_limit, naming the limit") {
+    exit.exited = true;
+    exit.exit_code = 4;
+    const Outcome o = interpret_child_exit(exit, StopCause::kNone, "", 60, std::size_t{1} << 30);
+    CHECK(o.state == JobState::kFailed);
+    CHECK(o.error->code == kJobErrorMemoryLimit);
+    CHECK(o.error->message.find("1024 MiB") != std::string::npos);
+  }
   SUBCASE("garbage on stdout, or a spawn failure: failed, internal") {
     exit.exited = true;
     exit.exit_code = 0;
@@ -538,4 +547,61 @@ TEST_CASE("admission estimates on the parsed scenario: far-apart buoys and GPS p
   CHECK_THROWS_AS(admit_scenario(gps, limits), ProblemError);
   limits.max_slots = 60;
   CHECK(admit_scenario(gps, limits).scenario);
+}
+
+TEST_CASE("a child's address space is limited: past it, its allocations fail") {
+  ChildSpec spec;
+  spec.path = "/usr/bin/python3";
+  // 300 MiB in one allocation: within 256 MiB of address space it fails (MemoryError).
+  spec.argv = {"python3", "-c", "print(len(bytearray(300 << 20)))"};
+  spec.memory_limit_bytes = std::size_t{256} << 20;
+  const ChildExit limited = run_child(spec, {});
+  REQUIRE(limited.spawned);
+  CHECK(limited.exit_code != 0);
+  CHECK(limited.output.find("314572800") == std::string::npos);
+  spec.memory_limit_bytes = 0;
+  CHECK(run_child(spec, {}).output.find("314572800") != std::string::npos);
+}
+
+TEST_CASE("strings of a scenario are capped, and named at their pointers") {
+  Json s = Json::parse(R"({"buoys": [{"id": "b1", "position": [0, 0], "data_bits": 1e6}],
+                           "mission": {"type": "transit", "start": [-600, 0], "end": [600, 0]}})");
+  AdmissionLimits limits;
+  CHECK(admit_scenario(s, limits).scenario);
+  s["buoys"][0]["id"] = std::string(65, 'x');
+  s[std::string(100000, 'k')] = 1;
+  try {
+    admit_scenario(s, limits);
+    FAIL("a 65-character id admitted");
+  } catch (const ProblemError& e) {
+    CHECK(e.code == ProblemCode::kValidationFailed);
+    REQUIRE(e.errors.size() == 2);
+    std::set<std::string> pointers;
+    std::size_t longest = 0;
+    for (const FieldError& x : e.errors) {
+      pointers.insert(x.pointer);
+      longest = std::max(longest, x.pointer.size() + x.message.size());
+    }
+    CHECK(pointers.count("/buoys/0/id"));
+    CHECK(pointers.count(""));
+    CHECK(longest < 200);  // no error repeats the 100 000-character key
+  }
+}
+
+TEST_CASE("the memory store holds at most its bytes: finished jobs go first, then 507") {
+  MemoryStore store(100, std::chrono::hours(1), 0, 10000);
+  Metrics metrics;
+  JobManager jobs(store, metrics, 50, 1);
+  const std::string big(4000, ' ');
+  const auto first = jobs.submit(request("[1" + big + "]"));
+  jobs.submit(request("[2" + big + "]"));
+  CHECK(code_of([&] { jobs.submit(request("[3" + big + "]")); }) ==
+        ProblemCode::kInsufficientStorage);
+  CHECK(problem_info(ProblemCode::kInsufficientStorage).status == 507);
+  CHECK(store.bytes() <= 10000);
+  // The first job ends: it makes room for the next.
+  jobs.cancel(first.job.id);
+  CHECK(jobs.submit(request("[3" + big + "]")).kind == SubmitKind::kCreated);
+  CHECK(!jobs.status(first.job.id));
+  CHECK(store.bytes() <= 10000);
 }

@@ -435,3 +435,21 @@ TEST_CASE("cyclical and tour missions parse, with their own fields checked") {
   CHECK(t.type == buoyplan::MissionType::kTour);
   CHECK(t.tour.loiter_bits == 5e8);
 }
+
+TEST_CASE("a schedule's shape is checked before its matrix is allocated") {
+  // Row 0 of 100 000 entries and 100 000 empty rows: 80 GB as a matrix, a few hundred KB
+  // as JSON. Every short row is an error; nothing of the matrix's size is allocated.
+  Json plan = buoyplan::api::plan_to_json(small_plan(), small_scenario());
+  Json rows = Json::array();
+  rows.push_back(Json(std::vector<double>(100000, 0.0)));
+  for (int n = 0; n < 100000; ++n) rows.push_back(Json::array());
+  plan["schedule"] = rows;
+  try {
+    buoyplan::api::parse_plan(plan, 2);
+    FAIL("a ragged schedule was accepted");
+  } catch (const InvalidInput& e) {
+    CHECK(e.errors.size() == buoyplan::api::JsonReader::kMaxErrors);
+    CHECK(e.errors[0].pointer == "/schedule/1");
+    CHECK(e.errors.back().message.find("more problems") != std::string::npos);
+  }
+}
