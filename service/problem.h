@@ -40,6 +40,7 @@ enum class ProblemCode {
   kShuttingDown,          // 503 (Retry-After) the server is stopping
   kTooManyStreams,        // 503 (Retry-After) every event stream slot is taken
   kStoreUnavailable,      // 503 (Retry-After) the shared job store cannot be reached
+  kInsufficientStorage,   // 507 (Retry-After) the store holds --max-store-bytes of jobs
   kInternal,              // 500 a bug
   kNotImplemented,        // 501 a method this server serves on no route (TRACE, PUT, ...)
   kTooManyConnections,    // 503 (Retry-After) every connection slot is taken

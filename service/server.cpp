@@ -218,8 +218,12 @@ struct HttpServer::Impl {
   httplib::Server server;
   EventStreams streams{config, jobs};
   std::atomic<int> waiters{0};
-  AdmissionLimits limits{config.max_buoys, config.max_slots, config.max_laps,
-                         config.job_time_limit_s};
+  AdmissionLimits limits{config.max_buoys,
+                         config.max_slots,
+                         config.max_laps,
+                         config.job_time_limit_s,
+                         static_cast<double>(config.job_memory_limit_bytes),
+                         config.max_string_chars};
 
   const ApiKeys keys;
   int listen_socket = -1;

@@ -4,6 +4,8 @@
 #define DOCTEST_CONFIG_IMPLEMENT_WITH_MAIN
 #include <doctest/doctest.h>
 
+#include <algorithm>
+#include <array>
 #include <chrono>
 #include <map>
 #include <set>
@@ -11,6 +13,7 @@
 
 #include "service/admission.h"
 #include "service/auth.h"
+#include "service/child_process.h"
 #include "service/config.h"
 #include "service/formats.h"
 #include "service/job_json.h"
@@ -260,6 +263,32 @@ TEST_CASE("the job manager queues, refuses a full queue, and hands jobs to worke
   CHECK(code_of([&] { jobs.remove("nope"); }) == ProblemCode::kNotFound);
 }
 
+TEST_CASE("job ids are 128 random bits: distinct, and no id tells the next") {
+  MemoryStore store(1000, std::chrono::hours(1), 0);
+  Metrics metrics;
+  JobManager jobs(store, metrics, 500, 1);
+  std::set<std::string> ids;
+  std::array<int, 128> ones{};
+  const int n = 400;
+  for (int i = 0; i < n; ++i) {
+    const std::string id = jobs.submit(request("{\"n\":" + std::to_string(i) + "}")).job.id;
+    REQUIRE(id.size() == 33);  // "j" and 32 hex digits
+    CHECK(id[0] == 'j');
+    CHECK(id.find_first_not_of("0123456789abcdef", 1) == std::string::npos);
+    ids.insert(id);
+    for (int bit = 0; bit < 128; ++bit) {
+      const int digit = std::stoi(id.substr(1 + bit / 4, 1), nullptr, 16);
+      ones[bit] += (digit >> (3 - bit % 4)) & 1;
+    }
+  }
+  CHECK(ids.size() == static_cast<std::size_t>(n));
+  // Every bit varies: none is fixed by a prefix, a counter's high bits or a zero padding.
+  for (int bit = 0; bit < 128; ++bit) {
+    CHECK(ones[bit] > n / 4);
+    CHECK(ones[bit] < 3 * n / 4);
+  }
+}
+
 TEST_CASE("a success is remembered: the same scenario is answered from the cache") {
   MemoryStore store(100, std::chrono::hours(1), 10);
   Metrics metrics;
@@ -400,6 +429,14 @@ TEST_CASE("a worker's exit becomes the job's end") {
     exit.signal = 9;
     exit.killed = true;
     CHECK(interpret_child_exit(exit, StopCause::kCancel, "", 60).state == JobState::kCancelled);
+  }
+  SUBCASE("out of memory (exit 4, past RLIMIT_AS): failed, memory_limit, naming the limit") {
+    exit.exited = true;
+    exit.exit_code = 4;
+    const Outcome o = interpret_child_exit(exit, StopCause::kNone, "", 60, std::size_t{1} << 30);
+    CHECK(o.state == JobState::kFailed);
+    CHECK(o.error->code == kJobErrorMemoryLimit);
+    CHECK(o.error->message.find("1024 MiB") != std::string::npos);
   }
   SUBCASE("garbage on stdout, or a spawn failure: failed, internal") {
     exit.exited = true;
@@ -554,4 +591,61 @@ TEST_CASE("a job's owner survives the Redis record") {
   job.id = "j1";
   job.owner = "alice";
   CHECK(record_from_meta(record_to_meta(job)).owner == "alice");
+}
+
+TEST_CASE("a child's address space is limited: past it, its allocations fail") {
+  ChildSpec spec;
+  spec.path = "/usr/bin/python3";
+  // 300 MiB in one allocation: within 256 MiB of address space it fails (MemoryError).
+  spec.argv = {"python3", "-c", "print(len(bytearray(300 << 20)))"};
+  spec.memory_limit_bytes = std::size_t{256} << 20;
+  const ChildExit limited = run_child(spec, {});
+  REQUIRE(limited.spawned);
+  CHECK(limited.exit_code != 0);
+  CHECK(limited.output.find("314572800") == std::string::npos);
+  spec.memory_limit_bytes = 0;
+  CHECK(run_child(spec, {}).output.find("314572800") != std::string::npos);
+}
+
+TEST_CASE("strings of a scenario are capped, and named at their pointers") {
+  Json s = Json::parse(R"({"buoys": [{"id": "b1", "position": [0, 0], "data_bits": 1e6}],
+                           "mission": {"type": "transit", "start": [-600, 0], "end": [600, 0]}})");
+  AdmissionLimits limits;
+  CHECK(admit_scenario(s, limits).scenario);
+  s["buoys"][0]["id"] = std::string(65, 'x');
+  s[std::string(100000, 'k')] = 1;
+  try {
+    admit_scenario(s, limits);
+    FAIL("a 65-character id admitted");
+  } catch (const ProblemError& e) {
+    CHECK(e.code == ProblemCode::kValidationFailed);
+    REQUIRE(e.errors.size() == 2);
+    std::set<std::string> pointers;
+    std::size_t longest = 0;
+    for (const FieldError& x : e.errors) {
+      pointers.insert(x.pointer);
+      longest = std::max(longest, x.pointer.size() + x.message.size());
+    }
+    CHECK(pointers.count("/buoys/0/id"));
+    CHECK(pointers.count(""));
+    CHECK(longest < 200);  // no error repeats the 100 000-character key
+  }
+}
+
+TEST_CASE("the memory store holds at most its bytes: finished jobs go first, then 507") {
+  MemoryStore store(100, std::chrono::hours(1), 0, 10000);
+  Metrics metrics;
+  JobManager jobs(store, metrics, 50, 1);
+  const std::string big(4000, ' ');
+  const auto first = jobs.submit(request("[1" + big + "]"));
+  jobs.submit(request("[2" + big + "]"));
+  CHECK(code_of([&] { jobs.submit(request("[3" + big + "]")); }) ==
+        ProblemCode::kInsufficientStorage);
+  CHECK(problem_info(ProblemCode::kInsufficientStorage).status == 507);
+  CHECK(store.bytes() <= 10000);
+  // The first job ends: it makes room for the next.
+  jobs.cancel(first.job.id);
+  CHECK(jobs.submit(request("[3" + big + "]")).kind == SubmitKind::kCreated);
+  CHECK(!jobs.status(first.job.id));
+  CHECK(store.bytes() <= 10000);
 }
