@@ -59,10 +59,11 @@ Json entry_json(const Leg& entry) {
 void add_cyclical(Json& out, const Plan& plan) {
   if (!plan.cyclical) return;
   const CyclicalResult& c = *plan.cyclical;
+  // The mission's totals at the top, the one lap's (the trajectory's) under "lap".
+  const Json mission = mission_evaluation_to_json(plan.evaluation, c.laps);
+  for (const char* key : {"collected_bits", "lower_bound_J", "duration_s"}) out[key] = mission[key];
   out["laps"] = c.laps;
-  out["lap"] = {{"period_s", number_or_null(plan.evaluation.duration_s)},
-                {"energy_J", number_or_null(plan.evaluation.energy_J)},
-                {"collected_bits", numbers_json(plan.evaluation.collected_bits)}};
+  out["lap"] = lap_json(plan.evaluation);
   out["pattern"] = to_string(c.shape.pattern);
   out["loops"] = c.shape.loops;
   if (c.shape.pattern == Pattern::kEight)

@@ -20,21 +20,21 @@ Json feature(Json geometry, Json properties) {
           {"properties", std::move(properties)}};
 }
 
-Json plan_summary(const PlanView& view) {
-  return {{"status", view.status},
-          {"energy_J", number_or_null(view.energy_J)},
-          {"duration_s", number_or_null(view.duration_s)}};
-}
-
-// Points with a null coordinate cannot be placed and are left out.
+// Points with a null coordinate cannot be placed and are left out. A leg's energy and
+// duration are its own, all its laps together; one lap's are beside them.
 Json leg_feature(const GeoFrame& frame, const PlanView& view, std::size_t leg) {
+  const PlanLeg& l = view.legs[leg];
   Json coordinates = Json::array();
-  for (const PlanPoint& p : view.legs[leg].points)
+  for (const PlanPoint& p : l.points)
     if (std::isfinite(p.x) && std::isfinite(p.y)) coordinates.push_back(lon_lat(frame, p.x, p.y));
-  Json properties = plan_summary(view);
-  properties["kind"] = view.legs[leg].kind;
-  properties["leg"] = leg;
-  properties["laps"] = view.legs[leg].laps;
+  Json properties = {{"status", view.status},
+                     {"kind", l.kind},
+                     {"leg", leg},
+                     {"laps", l.laps},
+                     {"energy_J", number_or_null(l.laps * l.energy_J)},
+                     {"duration_s", number_or_null(l.laps * l.duration_s)},
+                     {"lap_energy_J", number_or_null(l.energy_J)},
+                     {"lap_duration_s", number_or_null(l.duration_s)}};
   return feature({{"type", "LineString"}, {"coordinates", std::move(coordinates)}},
                  std::move(properties));
 }
@@ -57,12 +57,8 @@ std::string render_geojson(const Json& plan) {
   for (std::size_t leg = 0; leg < view.legs.size(); ++leg)
     features.push_back(leg_feature(frame, view, leg));
   for (const PlanBuoy& buoy : view.buoys) features.push_back(buoy_feature(frame, buoy));
-  Json properties = plan_summary(view);
-  properties["origin"] = origin_to_json(*view.origin);
-  return Json{{"type", "FeatureCollection"},
-              {"features", std::move(features)},
-              {"properties", std::move(properties)}}
-      .dump();
+  // RFC 7946 gives a FeatureCollection no "properties": the plan's figures are its legs'.
+  return Json{{"type", "FeatureCollection"}, {"features", std::move(features)}}.dump();
 }
 
 }  // namespace buoyplan::api

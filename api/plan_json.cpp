@@ -88,10 +88,24 @@ Json gap_to_lower_bound(const Evaluation& e) {
 
 }  // namespace
 
+namespace {
+
+bool all_finite(const Trajectory& t) {
+  if (!std::isfinite(t.slot_s) || t.v.size() != t.q.size()) return false;
+  for (const std::vector<Vec2>* vs : {&t.q, &t.v, &t.a})
+    for (const Vec2& v : *vs)
+      if (!v.allFinite()) return false;
+  return true;
+}
+
+}  // namespace
+
 // Points n = 0..N+1. The last point starts no slot, so its acceleration is written as 0.
-// Sizes are not trusted: a partial trajectory (from a failed solve) still serialises.
+// A trajectory with a number that is not finite (a failed solve's) is no trajectory: it is
+// written as [], so every point a reader gets is finite (the schema says number).
 Json trajectory_json(const Trajectory& t) {
   Json points = Json::array();
+  if (!all_finite(t)) return points;
   for (std::size_t n = 0; n < t.q.size(); ++n) {
     const Vec2 v = n < t.v.size() ? t.v[n] : Vec2(NAN, NAN);
     const Vec2 a = n < t.a.size() ? t.a[n] : Vec2::Zero();
@@ -106,9 +120,10 @@ Json trajectory_json(const Trajectory& t) {
   return points;
 }
 
-// One row per slot n = 0..N, one entry (seconds) per buoy.
+// One row per slot n = 0..N, one entry (seconds) per buoy; [] when one is not finite.
 Json schedule_json(const Schedule& s) {
   Json rows = Json::array();
+  if (!s.tau.allFinite()) return rows;
   for (Eigen::Index n = 0; n < s.tau.rows(); ++n) {
     Json row = Json::array();
     for (Eigen::Index k = 0; k < s.tau.cols(); ++k) row.push_back(number_or_null(s.tau(n, k)));
@@ -145,6 +160,27 @@ Json evaluation_to_json(const Evaluation& e) {
           {"lower_bound_J", number_or_null(e.lower_bound_J)},
           {"duration_s", number_or_null(e.duration_s)},
           {"feasible", e.feasible}};
+}
+
+Json mission_evaluation_to_json(const Evaluation& lap, int laps) {
+  Json out = evaluation_to_json(lap);
+  if (laps <= 1) return out;
+  std::vector<double> mission_bits;
+  for (double bits : lap.collected_bits) mission_bits.push_back(laps * bits);
+  out["energy_J"] = number_or_null(laps * lap.energy_J);
+  out["collected_bits"] = numbers_json(mission_bits);
+  out["lower_bound_J"] = number_or_null(laps * lap.lower_bound_J);
+  out["duration_s"] = number_or_null(laps * lap.duration_s);
+  out["laps"] = laps;
+  out["lap"] = lap_json(lap);
+  return out;
+}
+
+Json lap_json(const Evaluation& lap) {
+  return {{"energy_J", number_or_null(lap.energy_J)},
+          {"collected_bits", numbers_json(lap.collected_bits)},
+          {"lower_bound_J", number_or_null(lap.lower_bound_J)},
+          {"duration_s", number_or_null(lap.duration_s)}};
 }
 
 Json plan_to_json(const Plan& plan, const Scenario& scenario,

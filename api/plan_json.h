@@ -23,6 +23,14 @@ nlohmann::json plan_to_json(const Plan& plan, const Scenario& scenario,
 // lower_bound_J, duration_s, feasible.
 nlohmann::json evaluation_to_json(const Evaluation& evaluation);
 
+// The verdict on a mission of `laps` laps of one evaluated lap: energy_J, collected_bits,
+// lower_bound_J and duration_s are the mission's (laps times the lap's), violations are the
+// lap's (every lap is the same), and "lap" holds the one lap's figures beside them. With
+// laps = 1 it is evaluation_to_json. /v1/evaluate, `buoyplan check` and cyclical plans.
+nlohmann::json mission_evaluation_to_json(const Evaluation& lap, int laps);
+// One lap's energy_J, collected_bits, lower_bound_J and duration_s.
+nlohmann::json lap_json(const Evaluation& lap);
+
 // One progress line: phase, iteration, best_energy_J, elapsed_s.
 nlohmann::json progress_to_json(const IterationSummary& progress);
 

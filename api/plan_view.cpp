@@ -88,6 +88,10 @@ PlanLeg read_leg(JsonReader& r, const Field& f, const std::vector<PlanBuoy>& buo
   assign_if(r.integer(member(f, "laps"), kAtLeastOne), leg.laps);
   const double slot_s = number_member(f, "slot_s");
   leg.slot_s = std::isfinite(slot_s) ? slot_s : default_slot_s;
+  // A cyclical plan's lap is read from the plan, whose own figures are the mission's.
+  const Field figures = member(f, "lap").value ? member(f, "lap") : f;
+  leg.energy_J = number_member(figures, "energy_J");
+  leg.duration_s = number_member(figures, "duration_s");
   leg.points = read_points(r, member(f, "trajectory"));
   leg.tau_s = read_rows(r, f, buoys);
   leg.power_W = numbers(r, member(f, "power_W"));
@@ -122,8 +126,9 @@ PlanBuoy read_buoy(JsonReader& r, const Field& f, std::size_t index, double coll
   return buoy;
 }
 
-std::vector<PlanBuoy> read_buoys(JsonReader& r, const Field& plan) {
-  const std::vector<double> collected = numbers(r, member(plan, "collected_bits"));
+// The buoys of `plan`, with the collected_bits of `figures` (the plan, or its lap).
+std::vector<PlanBuoy> read_buoys(JsonReader& r, const Field& figures, const Field& plan) {
+  const std::vector<double> collected = numbers(r, member(figures, "collected_bits"));
   const Field buoys = member(plan, "buoys");
   std::vector<PlanBuoy> out;
   if (!r.array(buoys, kRequired)) return out;
@@ -143,14 +148,16 @@ PlanView read_plan_view(const Json& plan) {
   if (r.object(root, kRequired)) {
     view.status = r.string(member(root, "status")).value_or("unknown");
     view.energy_J = number_member(root, "energy_J");
-    view.duration_s = number_member(root, "duration_s");
+    // A cyclical plan's figures per lap are under "lap": its trajectory is one lap.
+    const Field lap = member(root, "lap");
+    view.duration_s = number_member(lap.value ? lap : root, "duration_s");
     view.benchmark_energy_J = number_member(member(root, "benchmark"), "energy_J");
     assign_if(r.integer(member(root, "laps"), kAtLeastOne), view.laps);
     view.wind = r.vec2(member(member(root, "wind"), "velocity")).value_or(Vec2::Zero());
     for (const ParameterField& field : parameter_fields())
       assign_if(r.number(member(member(root, "params"), field.name), field.range),
                 view.params.*field.member);
-    view.buoys = read_buoys(r, root);
+    view.buoys = read_buoys(r, lap.value ? lap : root, root);
     view.legs = read_legs(r, root, view.buoys);
     view.origin = read_lat_lon(r, member(root, "origin"));
   }

@@ -36,6 +36,8 @@ struct PlanLeg {
   std::string kind;  // a tour leg's "kind"; else "flight", "lap" or "entry"
   int laps = 1;      // flown this many times (a loiter, or a cyclical plan's lap)
   double slot_s = 0;
+  double energy_J = 0;    // one flight of the leg (one of its laps); NaN when not given
+  double duration_s = 0;  // likewise
   std::vector<PlanPoint> points;
   std::vector<double> power_W;
   std::vector<std::vector<double>> tau_s;  // [slot][buoy of PlanView::buoys]

@@ -212,7 +212,7 @@ int check_command(const std::vector<std::string>& args, const Io& io) {
   const Requirements need = requirements(*scenario, plan->laps);
   const Evaluation evaluation = evaluate(need.buoys, scenario->wind, scenario->params,
                                          need.boundary, plan->trajectory, plan->schedule);
-  Output(std::string(), io.out).write(api::evaluation_to_json(evaluation));
+  Output(std::string(), io.out).write(api::mission_evaluation_to_json(evaluation, plan->laps));
   return evaluation.feasible ? kExitOk : kExitInfeasible;
 }
 

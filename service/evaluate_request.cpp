@@ -72,7 +72,7 @@ Json evaluate_request(const Json& body, const AdmissionLimits& limits) {
     const Requirements need = requirements(*scenario, plan->laps);
     const Evaluation evaluation = evaluate(need.buoys, scenario->wind, scenario->params,
                                            need.boundary, plan->trajectory, plan->schedule);
-    return api::evaluation_to_json(evaluation);
+    return api::mission_evaluation_to_json(evaluation, plan->laps);
   } catch (const std::invalid_argument& e) {  // shapes the parsers let through
     reject({{"/plan", "", e.what()}});
   }

@@ -199,12 +199,13 @@ def summarize(job):
         lap, ini = p.get("lap") or {}, p.get("initial") or {}
         s.update(laps=p.get("laps"), pattern=p.get("pattern"), loops=p.get("loops"),
                  orientation_deg=p.get("orientation_deg"), lap_energy_J=lap.get("energy_J"),
-                 lap_period_s=lap.get("period_s"), initial_total_J=ini.get("total_energy_J"),
+                 lap_period_s=lap.get("duration_s"), initial_total_J=ini.get("total_energy_J"),
                  initial_period_s=ini.get("period_s"),
                  initial_radius_m=(ini.get("shape") or {}).get("radius_m"))
     # The independent re-check: `buoyplan check` recomputes energy and every violation.
     if check and "violations" in check:
-        reference = s.get("lap_energy_J") if "laps" in p else s.get("energy_J")
+        # `check` of a cyclical plan totals its laps, as the plan does.
+        reference = s.get("energy_J")
         s["check_feasible"] = bool(check.get("feasible"))
         s["check_worst_scaled"] = check["violations"].get("worst_scaled")
         s["check_energy_agrees"] = energies_agree(check.get("energy_J"), reference)

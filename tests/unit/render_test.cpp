@@ -237,6 +237,7 @@ TEST_CASE("geo: plan_to_json echoes the origin and writes power_W per slot") {
 TEST_CASE("render: geojson is lon/lat, a LineString per leg and a Point per buoy") {
   const Json g = Json::parse(buoyplan::api::render_geojson(small_plan()));
   CHECK(g["type"] == "FeatureCollection");
+  CHECK_FALSE(g.contains("properties"));  // RFC 7946: a FeatureCollection has none
   REQUIRE(g["features"].size() == 3);
   const Json& track = g["features"][0];
   CHECK(track["geometry"]["type"] == "LineString");
@@ -315,6 +316,7 @@ TEST_CASE("render: csv of a tour has a leg column and matches legs' buoys by id"
        "power_W": [99], "trajectory": [{"t": 0, "x": 0, "y": 0, "vx": 1, "vy": 0},
                                        {"t": 0.5, "x": 1, "y": 0, "vx": 1, "vy": 0}]},
       {"kind": "loiter", "laps": 3, "slot_s": 0.5, "schedule": [[0.1, 0.2]],
+       "energy_J": 7, "duration_s": 0.5,
        "trajectory": [{"t": 0, "x": 1, "y": 0, "vx": 1, "vy": 0},
                       {"t": 0.5, "x": 2, "y": 0, "vx": 1, "vy": 0}]}]
   })");
@@ -328,6 +330,11 @@ TEST_CASE("render: csv of a tour has a leg column and matches legs' buoys by id"
   const Json g = Json::parse(buoyplan::api::render_geojson(with_origin));
   CHECK(g["features"][1]["properties"]["kind"] == "loiter");
   CHECK(g["features"][1]["properties"]["laps"] == 3);
+  // Each leg's own figures, all its laps together, not the plan's.
+  CHECK(g["features"][1]["properties"]["energy_J"] == 21.0);
+  CHECK(g["features"][1]["properties"]["duration_s"] == 1.5);
+  CHECK(g["features"][1]["properties"]["lap_energy_J"] == 7.0);
+  CHECK(g["features"][0]["properties"]["energy_J"].is_null());
 }
 
 // ---------------------------------------------------------------------------------------
@@ -447,4 +454,33 @@ TEST_CASE("render: kml is well-formed KML 2.2: a path per leg at altitude H, buo
   CHECK(std::stod(lon_lat_alt[0]) == last[0].get<double>());
   CHECK(std::stod(lon_lat_alt[1]) == last[1].get<double>());
   CHECK(lon_lat_alt[2] == "120");
+}
+
+TEST_CASE("plan json: a mission of laps totals its lap, with the lap's figures beside") {
+  buoyplan::Evaluation lap;
+  lap.energy_J = 100;
+  lap.duration_s = 30;
+  lap.lower_bound_J = 80;
+  lap.collected_bits = {5e6};
+  const Json mission = buoyplan::api::mission_evaluation_to_json(lap, 15);
+  CHECK(mission["energy_J"] == 1500.0);
+  CHECK(mission["duration_s"] == 450.0);
+  CHECK(mission["lower_bound_J"] == 1200.0);
+  CHECK(mission["collected_bits"] == Json::array({7.5e7}));
+  CHECK(mission["laps"] == 15);
+  CHECK(mission["lap"]["energy_J"] == 100.0);
+  CHECK(mission["lap"]["duration_s"] == 30.0);
+  CHECK(buoyplan::api::mission_evaluation_to_json(lap, 1) ==
+        buoyplan::api::evaluation_to_json(lap));
+}
+
+TEST_CASE("plan json: a trajectory with a number that is not finite is written as []") {
+  buoyplan::Trajectory t;
+  t.slot_s = 0.5;
+  t.q = {Vec2(0, 0), Vec2(15, 0)};
+  t.v = {Vec2(30, 0), Vec2(30, 0)};
+  t.a = {Vec2(0, 0)};
+  CHECK(buoyplan::api::trajectory_json(t).size() == 2);
+  t.v[1].y() = NAN;
+  CHECK(buoyplan::api::trajectory_json(t).empty());
 }
