@@ -18,6 +18,18 @@ info:
     fixed list (see `Problem`); validation errors list every bad field as a JSON pointer.
     Limits (body size, buoys, slots, laps, time limit, queue depth, event streams) are the
     server's configuration: see `buoyplan serve --help`.
+
+    Every response carries `X-Request-Id` (the client's, when it sent a short token; else a
+    new one), also in the server's log line.
+
+    CORS: off by default (a same-origin page needs none). With `--cors-origin ORIGIN`
+    (repeatable, or `*`), a request from a listed `Origin` gets
+    `Access-Control-Allow-Origin` (the origin, with `Vary: Origin`; or `*`) and
+    `Access-Control-Expose-Headers: Location, Retry-After, X-Request-Id,
+    Idempotent-Replayed, ETag, X-Waypoint-*`; a preflight `OPTIONS` is answered `204` with
+    `Access-Control-Allow-Methods` (the route's), `Access-Control-Allow-Headers:
+    Content-Type, Accept, Idempotency-Key, Last-Event-ID, X-Request-Id` and
+    `Access-Control-Max-Age: 600`. An `Origin` not listed gets no CORS header.
   license:
     name: Proprietary
     identifier: LicenseRef-buoyplan
@@ -72,6 +84,8 @@ paths:
         '202':
           description: Accepted; the job is queued (or already succeeded from the cache).
           headers:
+            X-Request-Id:
+              $ref: '#/components/headers/RequestId'
             Location:
               description: The job, `/v1/jobs/{id}`.
               required: true
@@ -82,6 +96,8 @@ paths:
               schema:
                 type: string
                 enum: ['true']
+            Retry-After:
+              $ref: '#/components/headers/PollAfter'
           content:
             application/json:
               schema:
@@ -125,6 +141,9 @@ paths:
             $ref: '#/components/schemas/JobState'
       responses:
         '200':
+          headers:
+            X-Request-Id:
+              $ref: '#/components/headers/RequestId'
           description: One page of jobs.
           content:
             application/json:
@@ -157,6 +176,9 @@ paths:
             minimum: 0
       responses:
         '200':
+          headers:
+            X-Request-Id:
+              $ref: '#/components/headers/RequestId'
           description: The job.
           content:
             application/json:
@@ -176,6 +198,9 @@ paths:
       summary: Forget a finished job
       responses:
         '204':
+          headers:
+            X-Request-Id:
+              $ref: '#/components/headers/RequestId'
           description: Forgotten.
         '404':
           $ref: '#/components/responses/NotFound'
@@ -192,16 +217,20 @@ paths:
     get:
       tags: [jobs]
       operationId: getJobResult
-      summary: The plan, as JSON, GeoJSON, CSV, SVG, a QGC .plan, a WPL mission or KML
+      summary: The plan document (JSON)
       description: |
         The plan document of a finished job (a failed or cancelled job has one when the
-        solver got as far: its `status` says why). The format is chosen by `?format=`, else
-        by `Accept` (`application/json`, `application/geo+json`, `text/csv`,
-        `image/svg+xml`, `application/vnd.qgroundcontrol.plan+json`, `text/plain`,
-        `application/vnd.google-earth.kml+xml`); JSON by default. `409` while the job is
-        unfinished. GeoJSON, `qgc-plan`, `mavlink-wpl` and `kml` need geographic input:
-        without an `origin` in the scenario the answer is `422` naming `/origin`; CSV gains
-        `lat` and `lon` columns with one.
+        solver got as far: its `status` says why); `409` while the job is unfinished. This
+        operation answers JSON only, so that a typed client reads a `Plan`; every other
+        format has an operation of its own, `/result.{format}` (`geojson`, `csv`, `svg`,
+        `qgc-plan`, `mavlink-wpl`, `kml`). Asking this one for another format, by
+        `?format=` or by `Accept` (`application/geo+json`, `text/csv`, `image/svg+xml`,
+        `application/vnd.qgroundcontrol.plan+json`, `text/plain`,
+        `application/vnd.google-earth.kml+xml`), is answered `303 See Other` with
+        `Location: /v1/jobs/{id}/result.{format}` and the rest of the query (use `curl -L`).
+        GeoJSON, `qgc-plan`, `mavlink-wpl` and `kml` need geographic input: without an
+        `origin` in the scenario the answer is `422` naming `/origin`; CSV gains `lat` and
+        `lon` columns with one.
 
         `qgc-plan` and `mavlink-wpl` are waypoint missions for a fixed wing: waypoints at
         the plan's altitude chosen so that the straight segments between them stay within
@@ -210,99 +239,341 @@ paths:
         `speed_step_mps`, laps as one lap and MAV_CMD_DO_JUMP repeated laps - 1 times. The
         `X-Waypoint-*` headers report the tolerance, the largest deviation measured and the
         number of waypoints (docs/service.md, "Formats").
+
+        A finished job's result never changes: it has an `ETag` and
+        `Cache-Control: max-age=31536000, immutable`, and `If-None-Match` answers `304`.
       parameters:
         - name: format
           in: query
+          description: '`json`, or another format: then a `303` to `/result.{format}`.'
           schema:
             type: string
             enum: [json, geojson, csv, svg, qgc-plan, mavlink-wpl, kml]
-        - name: tolerance_m
-          in: query
-          description: Waypoint formats; the largest distance of the planned track from the
-            waypoints' segments, metres (default 5).
-          schema:
-            type: number
-            exclusiveMinimum: 0
-            maximum: 10000
-        - name: speed_step_mps
-          in: query
-          description: Waypoint formats; the largest gap between the commanded and the
-            planned airspeed, m/s (default 1).
-          schema:
-            type: number
-            exclusiveMinimum: 0
-            maximum: 100
+        - $ref: '#/components/parameters/ToleranceM'
+        - $ref: '#/components/parameters/SpeedStepMps'
       responses:
         '200':
           description: The plan.
           headers:
+            ETag:
+              $ref: '#/components/headers/ETag'
+            Cache-Control:
+              $ref: '#/components/headers/CacheControl'
             Vary:
+              description: '`Accept`.'
               schema:
                 type: string
-            X-Waypoint-Tolerance-M:
-              description: Waypoint formats; the tolerance asked for, metres.
-              schema:
-                type: number
-            X-Waypoint-Max-Deviation-M:
-              description: Waypoint formats; the largest distance measured between the
-                planned track and the waypoints' segments, metres.
-              schema:
-                type: number
-            X-Waypoint-Count:
-              description: Waypoint formats; the NAV_WAYPOINT items in the mission.
-              schema:
-                type: integer
+            X-Request-Id:
+              $ref: '#/components/headers/RequestId'
           content:
             application/json:
               schema:
                 $ref: '#/components/schemas/Plan'
-            application/geo+json:
-              schema:
-                $ref: '#/components/schemas/GeoJsonFeatureCollection'
-            text/csv:
-              schema:
-                type: string
-                description: A header row, then one row per slot n = 0..N.
-            image/svg+xml:
+        '303':
+          description: Another format was asked for; it is at `Location`.
+          headers:
+            Location:
+              description: '`/v1/jobs/{id}/result.{format}`, with the query but `format`.'
+              required: true
               schema:
                 type: string
-                description: The trajectory coloured by airspeed, buoys, wind, schedule.
-            application/vnd.qgroundcontrol.plan+json:
-              schema:
-                type: object
-                description: A QGroundControl plan file (fileType Plan, version 1); its
-                  top-level `buoyplan` object holds the comments.
-                required: [fileType, version, groundStation, mission]
-                properties:
-                  fileType:
-                    const: Plan
-                  version:
-                    const: 1
-                  groundStation:
-                    type: string
-                  mission:
-                    type: object
-                  geoFence:
-                    type: object
-                  rallyPoints:
-                    type: object
-                  buoyplan:
-                    type: object
-                    description: The comments; no autopilot reads them.
-            text/plain:
+            Vary:
+              description: '`Accept`.'
               schema:
                 type: string
-                description: A `QGC WPL 110` mission, tab-separated, home row first.
-            application/vnd.google-earth.kml+xml:
-              schema:
-                type: string
-                description: A KML 2.2 document; the path, the buoys, the plan's warnings.
+            X-Request-Id:
+              $ref: '#/components/headers/RequestId'
+        '304':
+          $ref: '#/components/responses/NotModified'
         '400':
           $ref: '#/components/responses/BadRequest'
         '404':
           $ref: '#/components/responses/NotFound'
         '406':
           $ref: '#/components/responses/NotAcceptable'
+        '409':
+          $ref: '#/components/responses/Conflict'
+        '422':
+          $ref: '#/components/responses/Unprocessable'
+        '500':
+          $ref: '#/components/responses/Internal'
+        '503':
+          $ref: '#/components/responses/Unavailable'
+
+  /v1/jobs/{id}/result.geojson:
+    parameters:
+      - $ref: '#/components/parameters/JobId'
+    get:
+      tags: [jobs]
+      operationId: getJobResultGeoJson
+      summary: The plan as GeoJSON (RFC 7946)
+      description: >-
+        The plan of a finished job as GeoJSON (RFC 7946) (`?format=geojson` on `/result`
+        redirects here). Needs geographic input: without an `origin` in the scenario the answer
+        is `422` naming `/origin`.
+      responses:
+        '200':
+          description: The plan as GeoJSON (RFC 7946).
+          headers:
+            ETag:
+              $ref: '#/components/headers/ETag'
+            Cache-Control:
+              $ref: '#/components/headers/CacheControl'
+            X-Request-Id:
+              $ref: '#/components/headers/RequestId'
+            Content-Disposition:
+              description: '`inline; filename="{id}.EXT"`, the registry''s extension.'
+              schema:
+                type: string
+          content:
+            application/geo+json:
+              schema:
+                $ref: '#/components/schemas/GeoJsonFeatureCollection'
+        '304':
+          $ref: '#/components/responses/NotModified'
+        '400':
+          $ref: '#/components/responses/BadRequest'
+        '404':
+          $ref: '#/components/responses/NotFound'
+        '409':
+          $ref: '#/components/responses/Conflict'
+        '422':
+          $ref: '#/components/responses/Unprocessable'
+        '500':
+          $ref: '#/components/responses/Internal'
+        '503':
+          $ref: '#/components/responses/Unavailable'
+
+  /v1/jobs/{id}/result.csv:
+    parameters:
+      - $ref: '#/components/parameters/JobId'
+    get:
+      tags: [jobs]
+      operationId: getJobResultCsv
+      summary: The plan as CSV
+      description: >-
+        The plan of a finished job as CSV (`?format=csv` on `/result` redirects here).
+      responses:
+        '200':
+          description: The plan as CSV.
+          headers:
+            ETag:
+              $ref: '#/components/headers/ETag'
+            Cache-Control:
+              $ref: '#/components/headers/CacheControl'
+            X-Request-Id:
+              $ref: '#/components/headers/RequestId'
+            Content-Disposition:
+              description: '`inline; filename="{id}.EXT"`, the registry''s extension.'
+              schema:
+                type: string
+          content:
+            text/csv:
+              schema:
+                type: string
+                description: A header row (units in the names), then one row per slot n = 0..N; `lat`, `lon` columns with an origin.
+        '304':
+          $ref: '#/components/responses/NotModified'
+        '400':
+          $ref: '#/components/responses/BadRequest'
+        '404':
+          $ref: '#/components/responses/NotFound'
+        '409':
+          $ref: '#/components/responses/Conflict'
+        '422':
+          $ref: '#/components/responses/Unprocessable'
+        '500':
+          $ref: '#/components/responses/Internal'
+        '503':
+          $ref: '#/components/responses/Unavailable'
+
+  /v1/jobs/{id}/result.svg:
+    parameters:
+      - $ref: '#/components/parameters/JobId'
+    get:
+      tags: [jobs]
+      operationId: getJobResultSvg
+      summary: The plan as an SVG picture
+      description: >-
+        The plan of a finished job as an SVG picture (`?format=svg` on `/result` redirects
+        here).
+      responses:
+        '200':
+          description: The plan as an SVG picture.
+          headers:
+            ETag:
+              $ref: '#/components/headers/ETag'
+            Cache-Control:
+              $ref: '#/components/headers/CacheControl'
+            X-Request-Id:
+              $ref: '#/components/headers/RequestId'
+            Content-Disposition:
+              description: '`inline; filename="{id}.EXT"`, the registry''s extension.'
+              schema:
+                type: string
+          content:
+            image/svg+xml:
+              schema:
+                type: string
+                description: The trajectory coloured by airspeed, buoys, wind, schedule.
+        '304':
+          $ref: '#/components/responses/NotModified'
+        '400':
+          $ref: '#/components/responses/BadRequest'
+        '404':
+          $ref: '#/components/responses/NotFound'
+        '409':
+          $ref: '#/components/responses/Conflict'
+        '422':
+          $ref: '#/components/responses/Unprocessable'
+        '500':
+          $ref: '#/components/responses/Internal'
+        '503':
+          $ref: '#/components/responses/Unavailable'
+
+  /v1/jobs/{id}/result.qgc-plan:
+    parameters:
+      - $ref: '#/components/parameters/JobId'
+    get:
+      tags: [jobs]
+      operationId: getJobResultQgcPlan
+      summary: The plan as a QGroundControl .plan
+      description: >-
+        The plan of a finished job as a QGroundControl .plan (`?format=qgc-plan` on `/result`
+        redirects here). Needs geographic input: without an `origin` in the scenario the answer
+        is `422` naming `/origin`. See `/result` for how waypoints are chosen.
+      parameters:
+        - $ref: '#/components/parameters/ToleranceM'
+        - $ref: '#/components/parameters/SpeedStepMps'
+      responses:
+        '200':
+          description: The plan as a QGroundControl .plan.
+          headers:
+            ETag:
+              $ref: '#/components/headers/ETag'
+            Cache-Control:
+              $ref: '#/components/headers/CacheControl'
+            X-Request-Id:
+              $ref: '#/components/headers/RequestId'
+            Content-Disposition:
+              description: '`inline; filename="{id}.EXT"`, the registry''s extension.'
+              schema:
+                type: string
+            X-Waypoint-Tolerance-M:
+              $ref: '#/components/headers/WaypointToleranceM'
+            X-Waypoint-Max-Deviation-M:
+              $ref: '#/components/headers/WaypointMaxDeviationM'
+            X-Waypoint-Count:
+              $ref: '#/components/headers/WaypointCount'
+          content:
+            application/vnd.qgroundcontrol.plan+json:
+              schema:
+                $ref: '#/components/schemas/QgcPlan'
+        '304':
+          $ref: '#/components/responses/NotModified'
+        '400':
+          $ref: '#/components/responses/BadRequest'
+        '404':
+          $ref: '#/components/responses/NotFound'
+        '409':
+          $ref: '#/components/responses/Conflict'
+        '422':
+          $ref: '#/components/responses/Unprocessable'
+        '500':
+          $ref: '#/components/responses/Internal'
+        '503':
+          $ref: '#/components/responses/Unavailable'
+
+  /v1/jobs/{id}/result.mavlink-wpl:
+    parameters:
+      - $ref: '#/components/parameters/JobId'
+    get:
+      tags: [jobs]
+      operationId: getJobResultMavlinkWpl
+      summary: The plan as a MAVLink QGC WPL 110 mission
+      description: >-
+        The plan of a finished job as a MAVLink QGC WPL 110 mission (`?format=mavlink-wpl` on
+        `/result` redirects here). Needs geographic input: without an `origin` in the scenario
+        the answer is `422` naming `/origin`. See `/result` for how waypoints are chosen.
+      parameters:
+        - $ref: '#/components/parameters/ToleranceM'
+        - $ref: '#/components/parameters/SpeedStepMps'
+      responses:
+        '200':
+          description: The plan as a MAVLink QGC WPL 110 mission.
+          headers:
+            ETag:
+              $ref: '#/components/headers/ETag'
+            Cache-Control:
+              $ref: '#/components/headers/CacheControl'
+            X-Request-Id:
+              $ref: '#/components/headers/RequestId'
+            Content-Disposition:
+              description: '`inline; filename="{id}.EXT"`, the registry''s extension.'
+              schema:
+                type: string
+            X-Waypoint-Tolerance-M:
+              $ref: '#/components/headers/WaypointToleranceM'
+            X-Waypoint-Max-Deviation-M:
+              $ref: '#/components/headers/WaypointMaxDeviationM'
+            X-Waypoint-Count:
+              $ref: '#/components/headers/WaypointCount'
+          content:
+            text/plain:
+              schema:
+                type: string
+                description: A `QGC WPL 110` mission, tab-separated, home row first.
+        '304':
+          $ref: '#/components/responses/NotModified'
+        '400':
+          $ref: '#/components/responses/BadRequest'
+        '404':
+          $ref: '#/components/responses/NotFound'
+        '409':
+          $ref: '#/components/responses/Conflict'
+        '422':
+          $ref: '#/components/responses/Unprocessable'
+        '500':
+          $ref: '#/components/responses/Internal'
+        '503':
+          $ref: '#/components/responses/Unavailable'
+
+  /v1/jobs/{id}/result.kml:
+    parameters:
+      - $ref: '#/components/parameters/JobId'
+    get:
+      tags: [jobs]
+      operationId: getJobResultKml
+      summary: The plan as KML
+      description: >-
+        The plan of a finished job as KML (`?format=kml` on `/result` redirects here). Needs
+        geographic input: without an `origin` in the scenario the answer is `422` naming
+        `/origin`.
+      responses:
+        '200':
+          description: The plan as KML.
+          headers:
+            ETag:
+              $ref: '#/components/headers/ETag'
+            Cache-Control:
+              $ref: '#/components/headers/CacheControl'
+            X-Request-Id:
+              $ref: '#/components/headers/RequestId'
+            Content-Disposition:
+              description: '`inline; filename="{id}.EXT"`, the registry''s extension.'
+              schema:
+                type: string
+          content:
+            application/vnd.google-earth.kml+xml:
+              schema:
+                type: string
+                description: A KML 2.2 document; the path, the buoys, the plan's warnings.
+        '304':
+          $ref: '#/components/responses/NotModified'
+        '400':
+          $ref: '#/components/responses/BadRequest'
+        '404':
+          $ref: '#/components/responses/NotFound'
         '409':
           $ref: '#/components/responses/Conflict'
         '422':
@@ -327,13 +598,27 @@ paths:
         of a shared store without a gap or a repeat. A stream also ends after the server's
         `--sse-max-duration`, or when the server stops; an EventSource then reconnects by
         itself (`retry:` is sent). Open streams are capped: beyond the cap, `503`.
+        The `data` of every event is typed by `JobEvent`: a dashboard decodes `state` and
+        `done` as `Job`, `progress` as `Progress`.
+      parameters:
+        - name: Last-Event-ID
+          in: header
+          description: The `id` of the last event seen; the stream resumes after it.
+          schema:
+            type: string
       responses:
         '200':
           description: The event stream.
+          headers:
+            X-Request-Id:
+              $ref: '#/components/headers/RequestId'
           content:
             text/event-stream:
               schema:
                 type: string
+                description: 'Events `event: NAME`, `id: VERSION`, `data: JSON` (see JobEvent).'
+                contentSchema:
+                  $ref: '#/components/schemas/JobEvent'
         '404':
           $ref: '#/components/responses/NotFound'
         '500':
@@ -355,6 +640,9 @@ paths:
         that succeeded or failed is `409`. No body is needed.
       responses:
         '200':
+          headers:
+            X-Request-Id:
+              $ref: '#/components/headers/RequestId'
           description: The job, cancelled.
           content:
             application/json:
@@ -362,6 +650,11 @@ paths:
                 $ref: '#/components/schemas/Job'
         '202':
           description: The job, still running; it is being stopped.
+          headers:
+            X-Request-Id:
+              $ref: '#/components/headers/RequestId'
+            Retry-After:
+              $ref: '#/components/headers/PollAfter'
           content:
             application/json:
               schema:
@@ -399,6 +692,9 @@ paths:
               $ref: '#/components/schemas/EvaluateRequest'
       responses:
         '200':
+          headers:
+            X-Request-Id:
+              $ref: '#/components/headers/RequestId'
           description: The evaluation.
           content:
             application/json:
@@ -425,6 +721,9 @@ paths:
       security: []
       responses:
         '200':
+          headers:
+            X-Request-Id:
+              $ref: '#/components/headers/RequestId'
           description: The process serves HTTP.
           content:
             application/json:
@@ -446,6 +745,9 @@ paths:
       description: Ready when workers are available, the queue has room and the server is not shutting down.
       responses:
         '200':
+          headers:
+            X-Request-Id:
+              $ref: '#/components/headers/RequestId'
           description: Ready.
           content:
             application/json:
@@ -454,6 +756,9 @@ paths:
         '500':
           $ref: '#/components/responses/Internal'
         '503':
+          headers:
+            X-Request-Id:
+              $ref: '#/components/headers/RequestId'
           description: Not ready; `reasons` says why.
           content:
             application/json:
@@ -471,6 +776,9 @@ paths:
         `buoyplan_http_requests_total{route,code}` and more.
       responses:
         '200':
+          headers:
+            X-Request-Id:
+              $ref: '#/components/headers/RequestId'
           description: The metrics.
           content:
             text/plain:
@@ -488,6 +796,9 @@ paths:
       summary: This document, as the server was built with it
       responses:
         '200':
+          headers:
+            X-Request-Id:
+              $ref: '#/components/headers/RequestId'
           description: OpenAPI 3.1 YAML.
           content:
             application/yaml:
@@ -517,8 +828,59 @@ components:
         type: string
         minLength: 1
         maxLength: 257
+    ToleranceM:
+      name: tolerance_m
+      in: query
+      description: Waypoint formats; the largest distance of the planned track from the
+        waypoints' segments, metres (default 5).
+      schema:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 10000
+    SpeedStepMps:
+      name: speed_step_mps
+      in: query
+      description: Waypoint formats; the largest gap between the commanded and the
+        planned airspeed, m/s (default 1).
+      schema:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 100
 
   headers:
+    RequestId:
+      description: The request's id (the client's when it sent a short token), in the log too.
+      schema:
+        type: string
+    PollAfter:
+      description: Seconds after which polling the job again is worthwhile.
+      required: true
+      schema:
+        type: integer
+        minimum: 1
+    ETag:
+      description: The result's entity tag; send it back as `If-None-Match`.
+      required: true
+      schema:
+        type: string
+    CacheControl:
+      description: '`max-age=31536000, immutable`: a finished job''s result never changes.'
+      required: true
+      schema:
+        type: string
+    WaypointToleranceM:
+      description: The tolerance asked for, metres.
+      schema:
+        type: number
+    WaypointMaxDeviationM:
+      description: The largest distance measured between the planned track and the
+        waypoints' segments, metres.
+      schema:
+        type: number
+    WaypointCount:
+      description: The NAV_WAYPOINT items in the mission.
+      schema:
+        type: integer
     RetryAfter:
       description: Seconds after which a retry may succeed.
       required: true
@@ -527,7 +889,19 @@ components:
         minimum: 1
 
   responses:
+    NotModified:
+      description: '`If-None-Match` names the result''s `ETag`: the client''s copy is current.'
+      headers:
+        X-Request-Id:
+          $ref: '#/components/headers/RequestId'
+        ETag:
+          $ref: '#/components/headers/ETag'
+        Cache-Control:
+          $ref: '#/components/headers/CacheControl'
     BadRequest:
+      headers:
+        X-Request-Id:
+          $ref: '#/components/headers/RequestId'
       description: |
         `malformed-json`: the body is not JSON; `invalid-parameter`: a query parameter or
         header (`errors[].parameter` names it) is bad.
@@ -536,18 +910,27 @@ components:
           schema:
             $ref: '#/components/schemas/Problem'
     NotFound:
+      headers:
+        X-Request-Id:
+          $ref: '#/components/headers/RequestId'
       description: '`not-found`: no such job (or it expired).'
       content:
         application/problem+json:
           schema:
             $ref: '#/components/schemas/Problem'
     NotAcceptable:
+      headers:
+        X-Request-Id:
+          $ref: '#/components/headers/RequestId'
       description: '`not-acceptable`: no format of the result matches `Accept`.'
       content:
         application/problem+json:
           schema:
             $ref: '#/components/schemas/Problem'
     Conflict:
+      headers:
+        X-Request-Id:
+          $ref: '#/components/headers/RequestId'
       description: |
         `job-not-finished` (result of a queued or running job), `no-result` (the job ended
         without a plan), `job-finished` (cancel of a job that ended), `job-active` (delete
@@ -557,24 +940,36 @@ components:
           schema:
             $ref: '#/components/schemas/Problem'
     LengthRequired:
+      headers:
+        X-Request-Id:
+          $ref: '#/components/headers/RequestId'
       description: '`length-required`: a body needs `Content-Length`; `Transfer-Encoding` is refused.'
       content:
         application/problem+json:
           schema:
             $ref: '#/components/schemas/Problem'
     PayloadTooLarge:
+      headers:
+        X-Request-Id:
+          $ref: '#/components/headers/RequestId'
       description: '`payload-too-large`: the body exceeds the server''s `--max-body-bytes`.'
       content:
         application/problem+json:
           schema:
             $ref: '#/components/schemas/Problem'
     UnsupportedMediaType:
+      headers:
+        X-Request-Id:
+          $ref: '#/components/headers/RequestId'
       description: '`unsupported-media-type`: the body is not `application/json`, or it is compressed.'
       content:
         application/problem+json:
           schema:
             $ref: '#/components/schemas/Problem'
     Unprocessable:
+      headers:
+        X-Request-Id:
+          $ref: '#/components/headers/RequestId'
       description: |
         `validation-failed`: `errors` lists every bad field, each with its JSON pointer
         (`/buoys/2/position`) and a message; `idempotency-key-reused`;
@@ -588,6 +983,8 @@ components:
         `queue-full`, `shutting-down`, `too-many-streams` or `store-unavailable` (the shared
         job store cannot be reached); retry after `Retry-After` seconds.
       headers:
+        X-Request-Id:
+          $ref: '#/components/headers/RequestId'
         Retry-After:
           $ref: '#/components/headers/RetryAfter'
       content:
@@ -595,6 +992,9 @@ components:
           schema:
             $ref: '#/components/schemas/Problem'
     Internal:
+      headers:
+        X-Request-Id:
+          $ref: '#/components/headers/RequestId'
       description: '`internal`: a bug; `request_id` identifies it in the server log.'
       content:
         application/problem+json:
@@ -779,14 +1179,20 @@ components:
       properties:
         phase:
           type: string
-          description: benchmark, nlp, sca, duration_search, pattern, ...
+          enum: [benchmark, nlp, sca, patterns, tour]
+          description: |
+            `benchmark` (the straight line), `nlp` or `sca` (an iteration of the optimiser),
+            `patterns` (a cyclical search rating a pattern; `iteration` is the pattern),
+            `tour` (a tour's legs; `iteration` is the legs done).
         iteration:
           type: integer
         best_energy_J:
           type: [number, 'null']
-          description: The best exact energy of a feasible iterate so far.
+          description: The best exact energy of a feasible iterate so far, J; null until
+            one is known.
         elapsed_s:
           type: number
+          description: s since the solve began.
     JobList:
       type: object
       required: [jobs, next_cursor]
@@ -818,6 +1224,57 @@ components:
           description: null when the store cannot be reached.
         queue_capacity:
           type: integer
+
+    JobEvent:
+      description: One Server-Sent Event of `GET /v1/jobs/{id}/events`, by its `event`.
+      oneOf:
+        - type: object
+          required: [event, data]
+          properties:
+            event:
+              type: string
+              enum: [state, done]
+              description: '`state` on connect and on every change; `done` last.'
+            data:
+              $ref: '#/components/schemas/Job'
+        - type: object
+          required: [event, data]
+          properties:
+            event:
+              type: string
+              const: progress
+            data:
+              $ref: '#/components/schemas/Progress'
+        - type: object
+          required: [event, data]
+          properties:
+            event:
+              type: string
+              const: heartbeat
+            data:
+              type: object
+              maxProperties: 0
+    QgcPlan:
+      type: object
+      description: A QGroundControl plan file (fileType Plan, version 1); its top-level
+        `buoyplan` object holds the comments.
+      required: [fileType, version, groundStation, mission]
+      properties:
+        fileType:
+          const: Plan
+        version:
+          const: 1
+        groundStation:
+          type: string
+        mission:
+          type: object
+        geoFence:
+          type: object
+        rallyPoints:
+          type: object
+        buoyplan:
+          type: object
+          description: The comments; no autopilot reads them.
 
     # ----------------------------------------------------------------- scenario
     Vec2:
@@ -950,35 +1407,46 @@ components:
       properties:
         altitude_m:
           type: number
+          description: 'Flight altitude, m.'
           exclusiveMinimum: 0
         bandwidth_hz:
           type: number
+          description: 'Channel bandwidth B, Hz.'
           exclusiveMinimum: 0
         snr_ref_db:
           type: number
+          description: 'Reference SNR, dB.'
         v_max:
           type: number
+          description: 'Largest airspeed, m/s.'
           exclusiveMinimum: 0
         v_stall:
           type: number
+          description: 'Smallest airspeed (stall), m/s.'
           exclusiveMinimum: 0
         a_max:
           type: number
+          description: 'Largest acceleration, m/s².'
           exclusiveMinimum: 0
         A:
           type: number
+          description: 'Parasitic-power coefficient (A v³ is watts), kg/m.'
           exclusiveMinimum: 0
         C:
           type: number
+          description: 'Induced-power coefficient (C / v is watts), kg·m³/s⁴.'
           exclusiveMinimum: 0
         g:
           type: number
+          description: 'Gravity, m/s².'
           exclusiveMinimum: 0
         mass_kg:
           type: number
+          description: 'Mass, kg.'
           exclusiveMinimum: 0
         slot_s:
           type: number
+          description: 'Nominal slot length, s.'
           exclusiveMinimum: 0
     SolverOptions:
       type: object
@@ -1026,85 +1494,136 @@ components:
     # ----------------------------------------------------------------- plan
     NumberOrNull:
       type: [number, 'null']
-      description: null when not finite.
+      description: null when the figure does not exist (see where it is used).
     PlanStatus:
       type: string
       enum: [optimal, feasible, infeasible, time_limit, cancelled]
     TrajectoryPoint:
       type: object
-      required: [t, x, y, vx, vy]
+      description: Point n of a flight (or of one lap, or of one leg), at t = n * slot_s.
+      required: [t, x, y, vx, vy, ax, ay]
       properties:
         t:
-          $ref: '#/components/schemas/NumberOrNull'
+          type: number
+          description: Seconds from the start of the flight, lap or leg.
         x:
-          $ref: '#/components/schemas/NumberOrNull'
+          type: number
+          description: Metres east of the local frame's origin.
         y:
-          $ref: '#/components/schemas/NumberOrNull'
+          type: number
+          description: Metres north.
         vx:
-          $ref: '#/components/schemas/NumberOrNull'
+          type: number
+          description: Ground velocity east, m/s.
         vy:
-          $ref: '#/components/schemas/NumberOrNull'
+          type: number
+          description: Ground velocity north, m/s.
         ax:
-          $ref: '#/components/schemas/NumberOrNull'
+          type: number
+          description: Acceleration east over slot n, m/s²; 0 at the last point (it starts no slot).
         ay:
-          $ref: '#/components/schemas/NumberOrNull'
+          type: number
+          description: Acceleration north over slot n, m/s²; 0 at the last point.
+    Trajectory:
+      type: array
+      description: Points n = 0..N+1; finite numbers only; [] when there is no trajectory.
+      items:
+        $ref: '#/components/schemas/TrajectoryPoint'
     Schedule:
       type: array
-      description: One row per slot n = 0..N, one entry (seconds) per buoy.
+      description: |
+        One row per slot n = 0..N, one entry per buoy: the seconds of the slot given to that
+        buoy (TDMA). [] when there is no trajectory.
       items:
         type: array
         items:
-          $ref: '#/components/schemas/NumberOrNull'
+          type: number
     Violations:
       type: object
-      required: [worst_scaled, feasible]
+      description: The worst violation of every constraint, in the unit its name ends with.
+      required: [position_dynamics_m, velocity_dynamics_mps, min_airspeed_mps, max_airspeed_mps,
+                 max_acceleration_mps2, tdma_s, negative_tau_s, throughput_bits,
+                 throughput_relative, boundary_m, boundary_mps, worst_scaled, feasible]
       properties:
         position_dynamics_m:
-          $ref: '#/components/schemas/NumberOrNull'
+          type: number
         velocity_dynamics_mps:
-          $ref: '#/components/schemas/NumberOrNull'
+          type: number
         min_airspeed_mps:
-          $ref: '#/components/schemas/NumberOrNull'
+          type: number
         max_airspeed_mps:
-          $ref: '#/components/schemas/NumberOrNull'
+          type: number
         max_acceleration_mps2:
-          $ref: '#/components/schemas/NumberOrNull'
+          type: number
         tdma_s:
-          $ref: '#/components/schemas/NumberOrNull'
+          type: number
         negative_tau_s:
-          $ref: '#/components/schemas/NumberOrNull'
+          type: number
         throughput_bits:
-          $ref: '#/components/schemas/NumberOrNull'
+          type: number
         throughput_relative:
-          $ref: '#/components/schemas/NumberOrNull'
+          type: number
+          description: The data shortfall as a fraction of the buoy's data (no unit).
         boundary_m:
-          $ref: '#/components/schemas/NumberOrNull'
+          type: number
         boundary_mps:
-          $ref: '#/components/schemas/NumberOrNull'
+          type: number
         worst_scaled:
-          $ref: '#/components/schemas/NumberOrNull'
+          type: number
+          description: The largest violation divided by its tolerance; feasible when at most 1.
         feasible:
           type: boolean
+    LapFigures:
+      type: object
+      description: One lap's figures (the trajectory of a cyclical plan is one lap).
+      required: [energy_J, collected_bits, lower_bound_J, duration_s]
+      properties:
+        energy_J:
+          type: number
+          description: Exact energy of one lap, J.
+        collected_bits:
+          type: array
+          description: Bits collected in one lap, per buoy in the scenario's order.
+          items:
+            type: number
+        lower_bound_J:
+          type: number
+          description: The lower bound of one lap's energy, J.
+        duration_s:
+          type: number
+          description: One lap's duration (the period), s.
     Evaluation:
       type: object
-      description: The one evaluator's verdict on a trajectory and schedule.
+      description: |
+        The one evaluator's verdict on a trajectory and schedule. With `laps` > 1 (a cyclical
+        plan's trajectory is one lap), `energy_J`, `collected_bits`, `lower_bound_J` and
+        `duration_s` are the whole mission's (laps times the lap's) and `lap` holds one lap's.
       required: [energy_J, collected_bits, violations, lower_bound_J, duration_s, feasible]
       properties:
         energy_J:
-          $ref: '#/components/schemas/NumberOrNull'
+          type: number
+          description: Exact energy, J (sum over slots of |P| times the slot).
         collected_bits:
           type: array
-          description: Per buoy, in the scenario's order.
+          description: Bits collected per buoy, in the scenario's order.
           items:
-            $ref: '#/components/schemas/NumberOrNull'
+            type: number
         violations:
           $ref: '#/components/schemas/Violations'
         lower_bound_J:
-          $ref: '#/components/schemas/NumberOrNull'
+          type: number
+          description: P_min times the duration plus the kinetic-energy change, J.
         duration_s:
-          $ref: '#/components/schemas/NumberOrNull'
+          type: number
+          description: s.
         feasible:
           type: boolean
+        laps:
+          type: integer
+          minimum: 2
+          description: The laps of the mission, when more than one.
+        lap:
+          $ref: '#/components/schemas/LapFigures'
     PlanInput:
       type: object
       description: What the evaluator reads of a plan; other members are ignored.
@@ -1113,6 +1632,7 @@ components:
         slot_s:
           type: number
           exclusiveMinimum: 0
+          description: s.
         laps:
           type: integer
           minimum: 1
@@ -1127,24 +1647,32 @@ components:
             properties:
               t:
                 type: number
+                description: s.
               x:
                 type: number
+                description: m.
               y:
                 type: number
+                description: m.
               vx:
                 type: number
+                description: m/s.
               vy:
                 type: number
+                description: m/s.
               ax:
                 type: number
+                description: m/s².
               ay:
                 type: number
+                description: m/s².
         schedule:
           type: array
           items:
             type: array
             items:
               type: number
+              description: s.
     EvaluateRequest:
       type: object
       required: [scenario, plan]
@@ -1154,86 +1682,264 @@ components:
           $ref: '#/components/schemas/Scenario'
         plan:
           $ref: '#/components/schemas/PlanInput'
-    Plan:
+    PlanBuoy:
       type: object
-      description: |
-        The plan document (the solver core's contract, api/plan_json.cpp). Every number comes
-        from the one evaluator; a number that is not finite is null. Cyclical plans add
-        `laps`, `lap`, `pattern`, `loops`, `initial`, `sweep` and `entry`; tours add `legs`.
-      required: [status, message, energy_J, collected_bits, violations, lower_bound_J,
-                 duration_s, slot_s, trajectory, schedule, buoys, benchmark, solver, params,
-                 wind, mission, version]
+      required: [id, position, data_bits]
       properties:
-        status:
-          $ref: '#/components/schemas/PlanStatus'
-        message:
+        id:
           type: string
-          description: Why, for anything but optimal.
+        position:
+          $ref: '#/components/schemas/Vec2'
+        data_bits:
+          type: number
+          description: Bits to collect (per lap for a cyclical plan's lap), bits.
+    LapShape:
+      type: object
+      description: A lap pattern (Algorithm 2 of the paper).
+      required: [pattern, loops, radius_m, center]
+      properties:
+        pattern:
+          type: string
+          enum: [circle, eight, loops]
+        loops:
+          type: integer
+          minimum: 1
+          description: Circles per lap.
+        radius_m:
+          type: number
+          description: m.
+        center:
+          $ref: '#/components/schemas/Vec2'
+        orientation_deg:
+          type: number
+          description: An 8-shape's axis, degrees anticlockwise from east.
+    SweepRow:
+      type: object
+      description: One (laps, pattern) tried by the laps sweep.
+      required: [laps, pattern, loops, initial_energy_J, energy_J]
+      properties:
+        laps:
+          type: integer
+        pattern:
+          type: string
+          enum: [circle, eight, loops]
+        loops:
+          type: integer
+        initial_energy_J:
+          type: number
+          description: The mission's energy with the initial pattern lap, J.
         energy_J:
           $ref: '#/components/schemas/NumberOrNull'
-        collected_bits:
-          type: array
-          items:
-            $ref: '#/components/schemas/NumberOrNull'
-        violations:
-          $ref: '#/components/schemas/Violations'
-        lower_bound_J:
-          $ref: '#/components/schemas/NumberOrNull'
-        duration_s:
-          $ref: '#/components/schemas/NumberOrNull'
-        gap_to_lower_bound:
-          $ref: '#/components/schemas/NumberOrNull'
-        slot_s:
-          $ref: '#/components/schemas/NumberOrNull'
+          description: The mission's energy of the refined lap, J; null when not refined.
+    EntryLeg:
+      type: object
+      description: A cyclical plan's flight from the start to its lap.
+      required: [trajectory, slot_s, energy_J, duration_s, feasible]
+      properties:
         trajectory:
-          type: array
-          description: Points n = 0..N+1 at t = n * slot_s.
-          items:
-            $ref: '#/components/schemas/TrajectoryPoint'
+          $ref: '#/components/schemas/Trajectory'
+        slot_s:
+          type: number
+          description: s.
+        energy_J:
+          type: number
+          description: J.
+        duration_s:
+          type: number
+          description: s.
+        feasible:
+          type: boolean
+    TourLeg:
+      type: object
+      description: |
+        One leg of a tour, with its own trajectory, schedule (one column per buoy of the
+        leg's `buoys`) and evaluation. A loiter leg is one lap flown `laps` times: its
+        figures are one lap's, `total_energy_J` all of them.
+      required: [kind, laps, total_energy_J, slot_s, trajectory, schedule, power_W, buoys,
+                 energy_J, collected_bits, violations, lower_bound_J, duration_s, feasible]
+      properties:
+        kind:
+          type: string
+          enum: [transit, loiter]
+        laps:
+          type: integer
+          minimum: 1
+        total_energy_J:
+          type: number
+          description: laps times energy_J, J.
+        slot_s:
+          type: number
+          description: s.
+        trajectory:
+          $ref: '#/components/schemas/Trajectory'
         schedule:
           $ref: '#/components/schemas/Schedule'
         power_W:
           type: array
           description: The power of every slot, W.
           items:
-            $ref: '#/components/schemas/NumberOrNull'
+            type: number
         buoys:
           type: array
           items:
-            type: object
-            required: [id, position, data_bits]
-            properties:
-              id:
-                type: string
-              position:
-                type: array
-                items:
-                  $ref: '#/components/schemas/NumberOrNull'
-              data_bits:
-                $ref: '#/components/schemas/NumberOrNull'
+            $ref: '#/components/schemas/PlanBuoy'
+        shape:
+          $ref: '#/components/schemas/LapShape'
+        energy_J:
+          type: number
+          description: One flight of the leg (one lap of a loiter), J.
+        collected_bits:
+          type: array
+          items:
+            type: number
+        violations:
+          $ref: '#/components/schemas/Violations'
+        lower_bound_J:
+          type: number
+          description: J.
+        duration_s:
+          type: number
+          description: One flight of the leg (one lap of a loiter), s.
+        feasible:
+          type: boolean
+    SolverRecord:
+      type: object
+      description: One iteration of the solver.
+      required: [iteration, objective, infeasibility, energy_J, elapsed_s]
+      properties:
+        iteration:
+          type: integer
+        objective:
+          $ref: '#/components/schemas/NumberOrNull'
+          description: The method's own objective (J); null when it has none.
+        infeasibility:
+          $ref: '#/components/schemas/NumberOrNull'
+          description: Ipopt's primal infeasibility, or the SCA data shortfall (bits); null when unknown.
+        energy_J:
+          $ref: '#/components/schemas/NumberOrNull'
+          description: The iterate's exact energy, J; null when it was not evaluated.
+        elapsed_s:
+          type: number
+          description: s since the solve began.
+    FoundPlan:
+      description: A plan that meets every constraint.
+      allOf:
+        - $ref: '#/components/schemas/PlanDocument'
+        - type: object
+          required: [status, energy_J, duration_s, lower_bound_J]
+          properties:
+            status:
+              type: string
+              enum: [optimal, feasible]
+            energy_J:
+              type: number
+              description: The whole mission's exact energy, J.
+            duration_s:
+              type: number
+              description: The whole mission's duration, s.
+            lower_bound_J:
+              type: number
+              description: The whole mission's lower bound, J.
+    UnfoundPlan:
+      description: |
+        No plan met every constraint (`infeasible`), or the solver stopped early
+        (`time_limit`, `cancelled`) with its best iterate so far; `message` says why. The
+        energy, duration and lower bound are null when there is no trajectory at all.
+      allOf:
+        - $ref: '#/components/schemas/PlanDocument'
+        - type: object
+          required: [status, energy_J, duration_s, lower_bound_J]
+          properties:
+            status:
+              type: string
+              enum: [infeasible, time_limit, cancelled]
+            energy_J:
+              $ref: '#/components/schemas/NumberOrNull'
+              description: The whole mission's exact energy, J.
+            duration_s:
+              $ref: '#/components/schemas/NumberOrNull'
+              description: The whole mission's duration, s.
+            lower_bound_J:
+              $ref: '#/components/schemas/NumberOrNull'
+              description: The whole mission's lower bound, J.
+    Plan:
+      description: |
+        The plan document (the solver core's contract, api/plan_json.cpp), by status. Every
+        number comes from the one evaluator. `energy_J`, `duration_s`, `collected_bits` and
+        `lower_bound_J` are always the whole mission's; a cyclical plan's one lap is its
+        `trajectory`, `schedule` and `lap`.
+      oneOf:
+        - $ref: '#/components/schemas/FoundPlan'
+        - $ref: '#/components/schemas/UnfoundPlan'
+    PlanDocument:
+      type: object
+      description: What every plan has, whatever its status. Cyclical plans add `laps`,
+        `lap`, `pattern`, `loops`, `orientation_deg`, `initial`, `sweep` and `entry`; tours
+        add `legs`.
+      required: [message, collected_bits, violations, gap_to_lower_bound, slot_s, trajectory,
+                 schedule, power_W, buoys, benchmark, solver, params, warnings, wind, mission,
+                 version]
+      properties:
+        message:
+          type: string
+          description: Why, for anything but optimal.
+        collected_bits:
+          type: array
+          description: Bits collected in the whole mission, per buoy in the scenario's order.
+          items:
+            type: number
+        violations:
+          $ref: '#/components/schemas/Violations'
+        gap_to_lower_bound:
+          $ref: '#/components/schemas/NumberOrNull'
+          description: energy_J / lower_bound_J - 1 (no unit); null without a positive bound.
+        slot_s:
+          type: number
+          description: The slot of `trajectory`, s; 0 for a tour (its legs have their own).
+        trajectory:
+          $ref: '#/components/schemas/Trajectory'
+        schedule:
+          $ref: '#/components/schemas/Schedule'
+        power_W:
+          type: array
+          description: The power of every slot of `trajectory`, W.
+          items:
+            type: number
+        buoys:
+          type: array
+          items:
+            $ref: '#/components/schemas/PlanBuoy'
         benchmark:
           type: object
-          description: The paper's baseline, a straight line at the best constant airspeed.
-          required: [feasible, energy_J, message]
+          description: The paper's baseline, a straight line at the best constant airspeed (0s
+            when it cannot collect the data; `message` says why).
+          required: [feasible, energy_J, airspeed, ground_speed, duration_s, capacity_bits,
+                     message]
           properties:
             feasible:
               type: boolean
             energy_J:
-              $ref: '#/components/schemas/NumberOrNull'
+              type: number
+              description: J.
             airspeed:
-              $ref: '#/components/schemas/NumberOrNull'
+              type: number
+              description: m/s.
             ground_speed:
-              $ref: '#/components/schemas/NumberOrNull'
+              type: number
+              description: m/s.
             duration_s:
-              $ref: '#/components/schemas/NumberOrNull'
+              type: number
+              description: s.
             capacity_bits:
-              $ref: '#/components/schemas/NumberOrNull'
+              type: number
+              description: The most the straight line can collect, bits.
             message:
               type: string
         solver:
           type: object
           description: The run, with the raw Ipopt detail.
-          required: [method, termination, message, iterations]
+          required: [method, termination, message, raw_status, iterations, inner_iterations,
+                     ipopt_solves, wall_s, energy_history, records]
           properties:
             method:
               type: string
@@ -1252,28 +1958,35 @@ components:
             ipopt_solves:
               type: integer
             wall_s:
-              $ref: '#/components/schemas/NumberOrNull'
+              type: number
+              description: s.
             energy_history:
               type: array
+              description: The exact energy after each outer iteration, J (null when unknown).
               items:
                 $ref: '#/components/schemas/NumberOrNull'
             records:
               type: array
               items:
-                type: object
+                $ref: '#/components/schemas/SolverRecord'
         params:
           type: object
-          description: The effective parameters, defaults applied (same names as the input).
+          description: The effective parameters, defaults applied (same names and units as the
+            input's `Parameters`).
           additionalProperties:
-            $ref: '#/components/schemas/NumberOrNull'
+            type: number
+        warnings:
+          type: array
+          description: Parameters a real airframe cannot fly (stall below 8 m/s, limit above
+            50 m/s); the plan is made with them all the same.
+          items:
+            type: string
         wind:
           type: object
           required: [velocity]
           properties:
             velocity:
-              type: array
-              items:
-                $ref: '#/components/schemas/NumberOrNull'
+              $ref: '#/components/schemas/Vec2'
         mission:
           type: object
           description: The mission as solved, positions in metres.
@@ -1284,20 +1997,138 @@ components:
               enum: [transit, cyclical, tour]
         origin:
           $ref: '#/components/schemas/LatLon'
-        laps:
-          type: integer
-        legs:
-          type: array
-          items:
-            type: object
         version:
           type: string
-        warnings:
+        laps:
+          type: integer
+          minimum: 1
+          description: Cyclical; the laps flown (M).
+        lap:
+          $ref: '#/components/schemas/LapFigures'
+        pattern:
+          type: string
+          enum: [circle, eight, loops]
+          description: Cyclical; the pattern the lap was refined from.
+        loops:
+          type: integer
+          minimum: 1
+          description: Cyclical; circles per lap of that pattern.
+        orientation_deg:
+          type: number
+          description: Cyclical 8-shape; its axis, degrees anticlockwise from east.
+        initial:
+          type: object
+          description: Cyclical; the pattern lap before refinement (Algorithm 2).
+          required: [shape, period_s, energy_J, total_energy_J]
+          properties:
+            shape:
+              $ref: '#/components/schemas/LapShape'
+            period_s:
+              type: number
+              description: One initial lap, s.
+            energy_J:
+              type: number
+              description: One initial lap, J.
+            total_energy_J:
+              type: number
+              description: laps times one initial lap, J.
+        sweep:
           type: array
-          description: Parameters a real airframe cannot fly (stall below 8 m/s, limit above
-            50 m/s); the plan is made with them all the same.
+          description: Cyclical with `laps` searched; every (laps, pattern) tried.
           items:
-            type: string
+            $ref: '#/components/schemas/SweepRow'
+        entry:
+          $ref: '#/components/schemas/EntryLeg'
+        legs:
+          type: array
+          description: Tour; the legs in flight order.
+          items:
+            $ref: '#/components/schemas/TourLeg'
+    GeoJsonPosition:
+      type: array
+      description: '[longitude, latitude], WGS84 degrees.'
+      minItems: 2
+      maxItems: 2
+      items:
+        type: number
+    GeoJsonLegFeature:
+      type: object
+      description: A leg or lap as a LineString, with its own figures.
+      required: [type, geometry, properties]
+      properties:
+        type:
+          type: string
+          const: Feature
+        geometry:
+          type: object
+          required: [type, coordinates]
+          properties:
+            type:
+              type: string
+              const: LineString
+            coordinates:
+              type: array
+              items:
+                $ref: '#/components/schemas/GeoJsonPosition'
+        properties:
+          type: object
+          required: [status, kind, leg, laps, energy_J, duration_s, lap_energy_J,
+                     lap_duration_s]
+          properties:
+            status:
+              $ref: '#/components/schemas/PlanStatus'
+            kind:
+              type: string
+              description: flight, entry, lap, transit or loiter.
+            leg:
+              type: integer
+              description: Index in flight order.
+            laps:
+              type: integer
+            energy_J:
+              $ref: '#/components/schemas/NumberOrNull'
+              description: The leg's energy, all its laps, J.
+            duration_s:
+              $ref: '#/components/schemas/NumberOrNull'
+              description: The leg's duration, all its laps, s.
+            lap_energy_J:
+              $ref: '#/components/schemas/NumberOrNull'
+              description: One lap of the leg, J.
+            lap_duration_s:
+              $ref: '#/components/schemas/NumberOrNull'
+              description: One lap of the leg, s.
+    GeoJsonBuoyFeature:
+      type: object
+      description: A buoy as a Point.
+      required: [type, geometry, properties]
+      properties:
+        type:
+          type: string
+          const: Feature
+        geometry:
+          type: object
+          required: [type, coordinates]
+          properties:
+            type:
+              type: string
+              const: Point
+            coordinates:
+              $ref: '#/components/schemas/GeoJsonPosition'
+        properties:
+          type: object
+          required: [kind, id, data_bits, collected_bits]
+          properties:
+            kind:
+              type: string
+              const: buoy
+            id:
+              type: string
+            data_bits:
+              type: number
+              description: bits.
+            collected_bits:
+              type: number
+              description: bits (per lap for a cyclical plan).
     GeoJsonFeatureCollection:
       type: object
       description: RFC 7946, WGS84 lon/lat; a LineString per leg or lap, a Point per buoy.
@@ -1309,20 +2140,6 @@ components:
         features:
           type: array
           items:
-            type: object
-            required: [type, geometry, properties]
-            properties:
-              type:
-                type: string
-                const: Feature
-              geometry:
-                type: object
-                required: [type, coordinates]
-                properties:
-                  type:
-                    type: string
-                    enum: [Point, LineString]
-                  coordinates:
-                    type: array
-              properties:
-                type: [object, 'null']
+            oneOf:
+              - $ref: '#/components/schemas/GeoJsonLegFeature'
+              - $ref: '#/components/schemas/GeoJsonBuoyFeature'

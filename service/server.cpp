@@ -29,6 +29,8 @@ using httplib::Request;
 using httplib::Response;
 
 constexpr std::size_t kDefaultPageSize = 20, kMaxPageSize = 100;
+// Retry-After of a 202: a job is worth polling again after about a second.
+constexpr const char* kPollAfterSeconds = "1";
 
 // Every route: its template (the metrics label) and the methods it answers. Matched by
 // path segments (no std::regex: this runs twice per request).
@@ -39,6 +41,7 @@ struct Route {
 const Route kJobs{"/v1/jobs", {"GET", "POST"}};
 const Route kJob{"/v1/jobs/{id}", {"GET", "DELETE"}};
 const Route kJobResult{"/v1/jobs/{id}/result", {"GET"}};
+const Route kJobResultFormat{"/v1/jobs/{id}/result.{format}", {"GET"}};
 const Route kJobEvents{"/v1/jobs/{id}/events", {"GET"}};
 const Route kJobCancel{"/v1/jobs/{id}/cancel", {"POST"}};
 const Route kEvaluate{"/v1/evaluate", {"POST"}};
@@ -71,6 +74,7 @@ const Route* find_route(const std::string& path, std::string* job_id = nullptr) 
   if (job_id) *job_id = std::string(parts[2]);
   if (parts.size() == 3) return &kJob;
   if (parts[3] == "result") return &kJobResult;
+  if (parts[3].substr(0, 7) == "result.") return &kJobResultFormat;
   if (parts[3] == "events") return &kJobEvents;
   if (parts[3] == "cancel") return &kJobCancel;
   return nullptr;
@@ -330,7 +334,7 @@ struct HttpServer::Impl {
     res.set_header("Access-Control-Allow-Origin", listed ? origin : "*");
     if (listed) res.set_header("Vary", "Origin");
     res.set_header("Access-Control-Expose-Headers",
-                   "Location, Retry-After, X-Request-Id, Idempotent-Replayed, "
+                   "Location, Retry-After, X-Request-Id, Idempotent-Replayed, ETag, "
                    "X-Waypoint-Tolerance-M, X-Waypoint-Max-Deviation-M, X-Waypoint-Count");
   }
 
@@ -417,6 +421,14 @@ struct HttpServer::Impl {
     server.Get(job, handle([this](const Request& q, Response& r) { get_job(q, r); }));
     server.Delete(job, handle([this](const Request& q, Response& r) { remove(q, r); }));
     server.Get(job + "/result", handle([this](const Request& q, Response& r) { result(q, r); }));
+    server.Get(job + "/result\\.([a-z-]+)", handle([this](const Request& q, Response& r) {
+                 const std::optional<ResultFormat> format = format_from_name(q.matches[2].str());
+                 if (!format)
+                   throw ProblemError(ProblemCode::kNotFound,
+                                      "no format " + q.matches[2].str() +
+                                          "; formats: " + api::output_format_names());
+                 send_result(q, *format, r);
+               }));
     server.Get(job + "/events", handle([this](const Request& q, Response& r) {
                  serve_events(streams, q.matches[1], q.get_header_value("Last-Event-ID"), r);
                }));
@@ -469,6 +481,7 @@ struct HttpServer::Impl {
     const SubmitResult submitted = jobs.submit(request);
     res.set_header("Location", "/v1/jobs/" + submitted.job.id);
     if (submitted.kind == SubmitKind::kReplayed) res.set_header("Idempotent-Replayed", "true");
+    res.set_header("Retry-After", kPollAfterSeconds);
     // A worker may have taken it meanwhile: answer with the job as it is now.
     send_json(res, 202, job_json(jobs.status(submitted.job.id).value_or(submitted.job)));
   }
@@ -542,16 +555,40 @@ struct HttpServer::Impl {
   void cancel(const Request& req, Response& res) { cancel_job(req.matches[1], res); }
   void cancel_job(const std::string& id, Response& res) {
     const JobRecord job = jobs.cancel(id);
+    if (!is_terminal(job.state)) res.set_header("Retry-After", kPollAfterSeconds);
     send_json(res, is_terminal(job.state) ? 200 : 202, job_json(job));
   }
 
-  // GET /v1/jobs/{id}/result?format=NAME (or Accept): the formats of api/output_formats.h
+  // GET /v1/jobs/{id}/result: the plan document. One media type per operation, so typed
+  // clients read a Plan: another format asked for by ?format= or Accept is a 303 to its own
+  // operation, /result.NAME, with the same query.
   void result(const Request& req, Response& res) {
     std::optional<ResultFormat> format;
     if (req.has_param("format")) {
       format = format_from_name(req.get_param_value("format"));
       if (!format) throw bad_parameter("format", "must be " + api::output_format_names());
     }
+    if (!format) format = negotiate(req.get_header_value("Accept"));
+    if (!format)
+      throw ProblemError(ProblemCode::kNotAcceptable,
+                         "Accept offers none of " + offered_media_types());
+    res.set_header("Vary", "Accept");
+    if (!format->is_plan_document()) {
+      std::string query;
+      for (const auto& [name, value] : req.params)
+        if (name != "format")
+          query +=
+              (query.empty() ? "?" : "&") + name + "=" + httplib::detail::encode_query_param(value);
+      res.set_header("Location", req.path + "." + format->name() + query);
+      res.status = 303;
+      return;
+    }
+    send_result(req, *format, res);
+  }
+
+  // GET /v1/jobs/{id}/result.NAME: the formats of api/output_formats.h. A finished job's
+  // result never changes: it has an ETag, is immutable, and If-None-Match answers 304.
+  void send_result(const Request& req, const ResultFormat& format, Response& res) {
     const api::WaypointOptions waypoints = waypoint_parameters(req);
     const JobRecord job = find_job(req.matches[1], true);
     if (!is_terminal(job.state))
@@ -562,18 +599,37 @@ struct HttpServer::Impl {
       throw ProblemError(ProblemCode::kNoResult,
                          "job " + job.id + " " + to_string(job.state) + " without a plan" +
                              (job.error ? ": " + job.error->message : std::string()));
-    if (!format) format = negotiate(req.get_header_value("Accept"));
-    if (!format)
-      throw ProblemError(ProblemCode::kNotAcceptable,
-                         "Accept offers none of " + offered_media_types());
-    const RenderedResult rendered = render_result(*format, *job.result, waypoints);
+    const RenderedResult rendered = render_result(format, *job.result, waypoints);
+    char tag[24];
+    std::snprintf(tag, sizeof tag, "\"%016llx\"",
+                  static_cast<unsigned long long>(fingerprint(rendered.body)));
+    res.set_header("ETag", tag);
+    res.set_header("Cache-Control", "max-age=31536000, immutable");
     if (rendered.waypoints) set_waypoint_headers(res, *rendered.waypoints);
-    res.set_header("Vary", "Accept");
-    if (!format->is_plan_document())
+    if (etag_matches(req.get_header_value("If-None-Match"), tag)) {
+      res.status = 304;
+      return;
+    }
+    if (!format.is_plan_document())
       res.set_header("Content-Disposition",
-                     "inline; filename=\"" + job.id + "." + format->format().extension + "\"");
+                     "inline; filename=\"" + job.id + "." + format.format().extension + "\"");
     res.status = 200;
     res.set_content(rendered.body, rendered.media_type.c_str());
+  }
+
+  static bool etag_matches(const std::string& if_none_match, const std::string& tag) {
+    if (if_none_match.empty()) return false;
+    if (if_none_match == "*") return true;
+    for (std::size_t begin = 0; begin < if_none_match.size();) {
+      const std::size_t end = std::min(if_none_match.find(',', begin), if_none_match.size());
+      std::string item = if_none_match.substr(begin, end - begin);
+      item.erase(0, item.find_first_not_of(" \t"));
+      item.erase(item.find_last_not_of(" \t") + 1);
+      if (item.rfind("W/", 0) == 0) item = item.substr(2);  // weak comparison (RFC 9110)
+      if (item == tag) return true;
+      begin = end + 1;
+    }
+    return false;
   }
 
   // POST /v1/evaluate

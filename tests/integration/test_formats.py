@@ -22,12 +22,12 @@ try:
         check(done and done["state"] == "succeeded", "the job succeeds", done)
 
     for fmt in ("qgc-plan", "mavlink-wpl", "kml"):
-        r = direct.get("/v1/jobs/%s/result?format=%s" % (metres, fmt))
+        r = direct.get("/v1/jobs/%s/result.%s" % (metres, fmt))
         check(r.status == 422 and r.json()["code"] == "format-needs-input"
               and r.json()["errors"][0]["pointer"] == "/origin",
               "%s of a metres-only scenario is 422 naming /origin" % fmt, r)
 
-    r = api.get("/v1/jobs/%s/result?format=mavlink-wpl&tolerance_m=2" % geo)
+    r = api.get("/v1/jobs/%s/result.mavlink-wpl?tolerance_m=2" % geo)
     check(r.status == 200 and r.body.startswith(b"QGC WPL 110\n"), "WPL through Prism", r)
     check(r.header("X-Waypoint-Tolerance-M") == "2"
           and float(r.header("X-Waypoint-Max-Deviation-M")) <= 2
@@ -37,22 +37,21 @@ try:
     check(r.header("Content-Disposition") == 'inline; filename="%s.waypoints"' % geo,
           "the file is named by the registry's extension", r.headers)
 
-    r = direct.get("/v1/jobs/%s/result?format=qgc-plan" % geo)
+    r = direct.get("/v1/jobs/%s/result.qgc-plan" % geo)
     plan = r.json() if r.status == 200 else {}
     check(r.content_type.startswith("application/vnd.qgroundcontrol.plan+json")
           and plan.get("fileType") == "Plan"
           and plan["buoyplan"]["waypoints"] == int(r.header("X-Waypoint-Count"))
           and plan["buoyplan"]["tolerance_m"] == 5, "qgc-plan, default tolerance 5 m", r)
-    r = direct.get("/v1/jobs/%s/result" % geo,
-                   headers={"Accept": "application/vnd.google-earth.kml+xml"})
+    r = direct.get("/v1/jobs/%s/result.kml" % geo)
     check(r.status == 200 and xml.dom.minidom.parseString(r.body).documentElement.tagName
-          == "kml", "Accept picks KML, well-formed XML", r)
-    r = api.get("/v1/jobs/%s/result?format=csv" % geo)
+          == "kml", "KML, well-formed XML", r)
+    r = api.get("/v1/jobs/%s/result.csv" % geo)
     check(r.status == 200 and r.body.split(b"\r\n")[0].endswith(b",lat,lon"),
           "csv of a scenario with an origin has lat, lon", r)
 
     for bad in ("tolerance_m=0", "tolerance_m=abc", "speed_step_mps=-1"):
-        r = direct.get("/v1/jobs/%s/result?format=qgc-plan&%s" % (geo, bad))
+        r = direct.get("/v1/jobs/%s/result.qgc-plan?%s" % (geo, bad))
         check(r.status == 400 and r.json()["errors"][0]["parameter"] == bad.split("=")[0],
               "?%s is 400 naming the parameter" % bad, r)
 finally:

@@ -60,7 +60,7 @@ try:
 
     # Other formats: the renderers of api/ when this build has them, else 406.
     for fmt, media, header in (("csv", "text/csv", "csv"), ("svg", "image/svg+xml", "svg")):
-        r = api.get("/v1/jobs/%s/result?format=%s" % (job_id, fmt))
+        r = api.get("/v1/jobs/%s/result.%s" % (job_id, fmt))
         if renderer_exists(header):
             ok = r.status == 200 and r.content_type == media and len(r.body) > 100
             if fmt == "csv":
@@ -72,11 +72,24 @@ try:
         else:
             check(r.status == 406 and r.json()["code"] == "not-acceptable",
                   "?format=%s answers 406 until its renderer exists" % fmt, r)
-        r = api.get("/v1/jobs/%s/result" % job_id, headers={"Accept": media})
-        check(r.status == (200 if renderer_exists(header) else 406)
-              and (r.status != 200 or r.content_type == media),
-              "Accept: %s picks %s" % (media, fmt), r)
-    r = api.get("/v1/jobs/%s/result?format=geojson" % job_id)
+        # /result is the Plan's operation: another format is a 303 to its own, with the query.
+        # Directly: Prism's proxy follows redirects itself.
+        r = direct.get("/v1/jobs/%s/result" % job_id, headers={"Accept": media})
+        check(r.status == 303 and r.header("Location")
+              == "/v1/jobs/%s/result.%s" % (job_id, fmt),
+              "Accept: %s is a 303 to /result.%s" % (media, fmt), r)
+        r = direct.get("/v1/jobs/%s/result?format=%s&tolerance_m=3" % (job_id, fmt))
+        check(r.status == 303 and r.header("Location")
+              == "/v1/jobs/%s/result.%s?tolerance_m=3" % (job_id, fmt),
+              "?format=%s is a 303 to /result.%s, keeping the query" % (fmt, fmt), r)
+    r = api.get("/v1/jobs/%s/result" % job_id)
+    tag = r.header("ETag")
+    check(tag and r.header("Cache-Control") == "max-age=31536000, immutable",
+          "a finished result has an ETag and is immutable", r.headers)
+    r = api.get("/v1/jobs/%s/result" % job_id, headers={"If-None-Match": tag})
+    check(r.status == 304 and not r.body and r.header("ETag") == tag,
+          "If-None-Match with the ETag answers 304", r)
+    r = api.get("/v1/jobs/%s/result.geojson" % job_id)
     if renderer_exists("geojson"):
         check(r.status == 422 and r.json()["code"] == "format-needs-input"
               and any(e.get("pointer") == "/origin" for e in r.json().get("errors", [])),
@@ -93,7 +106,7 @@ try:
     # (prism-http validator/utils/wildcardMediaTypeMatch.js), so it would check GeoJSON
     # (application/geo+json) against the Plan schema of application/json. The test checks
     # the FeatureCollection itself.
-    r = direct.get("/v1/jobs/%s/result?format=geojson" % g["id"])
+    r = direct.get("/v1/jobs/%s/result.geojson" % g["id"])
     if renderer_exists("geojson") and "origin" in geo_plan:
         fc = r.json() if r.status == 200 else {}
         kinds = sorted({f["geometry"]["type"] for f in fc.get("features", [])})
@@ -103,9 +116,7 @@ try:
               and fc["type"] == "FeatureCollection" and kinds == ["LineString", "Point"]
               and lon_lat and abs(lon_lat[0][0] - 10.1) < 0.1 and abs(lon_lat[0][1] - 54.3) < 0.1,
               "GeoJSON of a scenario with an origin: a LineString, buoy Points at lon/lat", r)
-        r = direct.get("/v1/jobs/%s/result" % g["id"], headers={"Accept": "application/geo+json"})
-        check(r.status == 200 and r.content_type == "application/geo+json",
-              "Accept: application/geo+json picks GeoJSON", r)
+        check("properties" not in fc, "an RFC 7946 FeatureCollection has no properties", fc)
     elif renderer_exists("geojson"):
         # The worker's plan lacks the origin (the CLI does not pass it to plan_to_json yet).
         check(r.status == 422 and r.json()["code"] == "format-needs-input",
