@@ -1233,8 +1233,17 @@ components:
           properties:
             event:
               type: string
-              enum: [state, done]
-              description: '`state` on connect and on every change; `done` last.'
+              const: state
+              description: On connect and on every change of state.
+            data:
+              $ref: '#/components/schemas/Job'
+        - type: object
+          required: [event, data]
+          properties:
+            event:
+              type: string
+              const: done
+              description: The last event; the stream then ends.
             data:
               $ref: '#/components/schemas/Job'
         - type: object

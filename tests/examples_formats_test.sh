@@ -2,7 +2,10 @@
 # Every example of examples/, solved, exported as qgc-plan, mavlink-wpl and kml: the .plan
 # passes QGroundControl's structural checks (required keys, item ids in sequence, doJumpIds
 # that exist, MAVLink common commands only, DO_JUMP counts = laps - 1), the WPL file holds
-# the same items, the KML is well-formed XML. An example without an origin is given one.
+# the same items, the KML is well-formed XML, the GeoJSON is valid RFC 7946
+# (@placemarkio/check-geojson, from tests/integration/node_modules) with each leg's own
+# energy, and `buoyplan check` of the plan gives back its energy (a cyclical plan's: the
+# mission's, all laps). An example without an origin is given one.
 # Solves two at a time: about two minutes on two cores.
 #   BUOYPLAN=path/to/buoyplan bash tests/examples_formats_test.sh SOURCE_DIR
 set -u
@@ -37,10 +40,30 @@ json.load(open(sys.argv[1])).get('legs') else 1)" "$plan"; then
     continue
   fi
   ok=1
-  for fmt in qgc-plan mavlink-wpl kml; do
+  for fmt in qgc-plan mavlink-wpl kml geojson; do
     "$bin" render "$plan" --format $fmt -o "$work/$name.$fmt" 2>"$work/err" || {
       echo "FAIL $name: render $fmt"; cat "$work/err"; ok=0; }
   done
+  "$bin" check "$work/$name.json" "$plan" >"$work/$name.check.json" 2>/dev/null
+  python3 - "$plan" "$work/$name.check.json" <<'PY' || ok=0
+import json, sys
+plan, check = json.load(open(sys.argv[1])), json.load(open(sys.argv[2]))
+if plan.get("legs"):  # a tour's legs have slots of their own: one trajectory cannot hold them
+    sys.exit(0)
+e, c = plan["energy_J"], check["energy_J"]
+assert abs(e - c) <= 1e-6 * abs(e), "check says %s J, the plan %s J" % (c, e)
+assert check.get("laps", 1) == plan.get("laps", 1) and check["duration_s"] == plan["duration_s"]
+PY
+  python3 - "$plan" "$work/$name.geojson" <<'PY' || ok=0
+import json, sys
+plan, g = json.load(open(sys.argv[1])), json.load(open(sys.argv[2]))
+legs = [f["properties"] for f in g["features"] if f["geometry"]["type"] == "LineString"]
+total = sum(l["energy_J"] for l in legs)
+if plan.get("legs") or plan.get("entry") is None:  # the legs are the whole flight
+    assert abs(total - plan["energy_J"]) <= 1e-6 * plan["energy_J"], (total, plan["energy_J"])
+if len(legs) > 1:
+    assert len({l["energy_J"] for l in legs}) > 1, "every leg carries the same energy"
+PY
   python3 - "$plan" "$work/$name.qgc-plan" "$work/$name.mavlink-wpl" "$work/$name.kml" <<'PY' ||
 import json, sys, xml.dom.minidom
 plan, f = json.load(open(sys.argv[1])), json.load(open(sys.argv[2]))
@@ -80,5 +103,16 @@ PY
     ok=0
   [ $ok -eq 1 ] || { echo "FAIL $name"; failed=$((failed + 1)); }
 done < <(sort "$work/solved")
+# RFC 7946, by a checker of its own (it rejects, e.g., properties on a FeatureCollection).
+NODE_PATH="$src/tests/integration/node_modules" node -e '
+const { getIssues } = require("@placemarkio/check-geojson");
+const fs = require("fs");
+let bad = 0;
+for (const file of process.argv.slice(1)) {
+  const issues = getIssues(fs.readFileSync(file, "utf8"));
+  if (issues.length) { bad++; console.log("FAIL " + file + ": " + JSON.stringify(issues)); }
+}
+console.log("ok   " + (process.argv.length - 1 - bad) + " GeoJSON files valid RFC 7946");
+process.exit(bad ? 1 : 0);' "$work"/*.geojson || failed=$((failed + 1))
 echo "$(wc -l <"$work/solved") examples, $failed failed"
 [ "$failed" -eq 0 ]

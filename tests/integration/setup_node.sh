@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Installs the spec tools of the integration tests (Redocly CLI, Prism) into
+# Installs the node tools of the integration tests (Redocly CLI, Prism, openapi-typescript,
+# openapi-fetch, TypeScript, check-geojson) into
 # tests/integration/node_modules from the committed package-lock.json, when they are missing.
 # Needs node and npm on PATH: `make deps` installs Debian's nodejs and npm (deps.txt) unless the
 # machine has a Node.js of its own. The pinned versions run on Debian 12's Node.js 18.
@@ -13,14 +14,19 @@ if ! command -v npm >/dev/null 2>&1; then
   echo "error: npm is not on PATH: run 'make deps' (it installs Debian's npm)" >&2
   exit 1
 fi
-want_redocly=$(node -p "require('./package.json').devDependencies['@redocly/cli']")
-want_prism=$(node -p "require('./package.json').devDependencies['@stoplight/prism-cli']")
-have() { node -p "require('./node_modules/$1/package.json').version" 2>/dev/null || true; }
-if [ "$(have @redocly/cli)" = "$want_redocly" ] && [ "$(have @stoplight/prism-cli)" = "$want_prism" ] &&
-   [ -x node_modules/.bin/prism ] && [ -x node_modules/.bin/redocly ]; then
-  echo "node modules present: @redocly/cli@$want_redocly @stoplight/prism-cli@$want_prism"
+# Every devDependency at its pinned version, else npm ci.
+missing=$(node -e '
+const deps = require("./package.json").devDependencies;
+for (const [name, want] of Object.entries(deps)) {
+  let have = "";
+  try { have = require("./node_modules/" + name + "/package.json").version; } catch (e) {}
+  if (have !== want) console.log(name + "@" + want);
+}')
+if [ -z "$missing" ] && [ -x node_modules/.bin/prism ] && [ -x node_modules/.bin/redocly ] &&
+   [ -x node_modules/.bin/tsc ] && [ -x node_modules/.bin/openapi-typescript ]; then
+  echo "node modules present: $(node -p "Object.keys(require('./package.json').devDependencies).join(' ')")"
   exit 0
 fi
 echo "installing node modules (npm ci) into $(pwd)/node_modules"
 npm ci --no-audit --no-fund --loglevel=error
-echo "installed: @redocly/cli@$(have @redocly/cli) @stoplight/prism-cli@$(have @stoplight/prism-cli)"
+echo "installed: $missing"

@@ -14,6 +14,11 @@ add_test(NAME integration_openapi_lint COMMAND bash ${_it}/lint_openapi.sh)
 set_tests_properties(integration_openapi_lint PROPERTIES
   FIXTURES_REQUIRED buoyplan_node_modules TIMEOUT 120)
 
+# The typed-dashboard contract: flow.ts compiles strict from openapi.yaml's types, no cast.
+add_test(NAME integration_dashboard_types COMMAND bash ${_it}/check_types.sh)
+set_tests_properties(integration_dashboard_types PROPERTIES
+  FIXTURES_REQUIRED buoyplan_node_modules TIMEOUT 180)
+
 foreach(name lifecycle bad_inputs queue_full worker_killed concurrency shutdown readme_session
         formats redis_fleet redis_replicas redis_outage)
   add_test(NAME integration_${name}
