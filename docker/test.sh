@@ -178,7 +178,7 @@ smoke_test() {
   [ "$state" = succeeded ] && pass "job $id succeeded" || { fail "job $id: $state"; return; }
   http 200 GET "/v1/jobs/$id/result" | json_field "['energy_J']" >/dev/null \
     && pass "GET result (json)" || fail "GET result (json)"
-  http 200 GET "/v1/jobs/$id/result?format=svg" | grep -q '<svg' \
+  http 200 GET "/v1/jobs/$id/result.svg" | grep -q '<svg' \
     && pass "GET result (svg)" || fail "GET result (svg)"
 }
 

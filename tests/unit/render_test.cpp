@@ -415,6 +415,11 @@ TEST_CASE("render: openapi.yaml offers exactly the registry's formats") {
     names += (names.empty() ? "" : ", ") + std::string(format.name);
     const std::string media_type = essence_of(format.media_type);
     CHECK_MESSAGE(spec.find(media_type + ":") != std::string::npos, media_type);
+    // One media type per operation: every format but the plan document has its own path.
+    if (&format != &buoyplan::api::output_formats().front())
+      CHECK_MESSAGE(spec.find("  /v1/jobs/{id}/result." + std::string(format.name) + ":\n") !=
+                        std::string::npos,
+                    format.name);
   }
   CHECK(spec.find("enum: [" + names + "]") != std::string::npos);
 }
