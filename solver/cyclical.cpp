@@ -164,7 +164,13 @@ class CyclicalSearch {
   CyclicalSearch(const Scenario& sc, const IterationCallback& progress)
       : sc_(sc),
         progress_(progress),
-        limits_(limits_for(sc.solver, progress)),
+        with_best_([this](const IterationSummary& it) {
+          if (!progress_) return true;
+          IterationSummary reported = it;
+          if (std::isnan(reported.best_energy_J)) reported.best_energy_J = best_total_J_;
+          return progress_(reported);
+        }),
+        limits_(limits_for(sc.solver, with_best_)),
         laps_(sc.cyclical.laps ? std::vector<int>{*sc.cyclical.laps} : laps_to_try(sc.buoys)) {
     plan_.params = sc.params;
     plan_.summary.method = sc.solver.method;
@@ -178,19 +184,28 @@ class CyclicalSearch {
     search.params = sc_.params;
     search.center = sc_.cyclical.center.value_or(centroid(sc_.buoys));
     InitialLaps initial;
+    // Progress after every M, so a dashboard hears from the search from its first second.
+    const auto report = [&](Pattern pattern) {
+      if (with_best_(
+              IterationSummary::of_phase("patterns", static_cast<int>(pattern), kNaN, elapsed_s())))
+        return true;
+      stopped_ = Termination::kCancelled;
+      return false;
+    };
     for (Pattern pattern : patterns_of(sc_.cyclical.pattern)) {
-      if (progress_ && !progress_(IterationSummary::of_phase("patterns", static_cast<int>(pattern),
-                                                             kNaN, elapsed_s()))) {
-        stopped_ = Termination::kCancelled;
-        break;
-      }
+      if (!report(pattern)) break;
       if (internal::Clock::now() >= limits_.deadline) {
         stopped_ = Termination::kTimeLimit;
         break;
       }
       const auto shapes = search.rate_shapes(pattern);
-      for (int M : laps_)
-        if (auto c = search.best_lap(shapes, M)) initial[pattern].emplace_back(M, std::move(*c));
+      for (int M : laps_) {
+        if (auto c = search.best_lap(shapes, M)) {
+          keep_if_best(M * c->energy_J);
+          initial[pattern].emplace_back(M, std::move(*c));
+        }
+        if (!report(pattern)) return initial;
+      }
     }
     return initial;
   }
@@ -265,8 +280,15 @@ class CyclicalSearch {
     plan_.summary.inner_iterations += r.lap.summary.inner_iterations;
     if (!r.lap.evaluation.feasible) return kNaN;
     const double total = M * r.lap.evaluation.energy_J;
+    keep_if_best(total);
     if (!best_ || total < best_->laps * best_->lap.evaluation.energy_J) best_ = std::move(r);
     return total;
+  }
+
+  // The best mission energy of a lap the evaluator found feasible (a pattern lap or a
+  // refined one): every progress report carries it once there is one.
+  void keep_if_best(double total_J) {
+    if (std::isnan(best_total_J_) || total_J < best_total_J_) best_total_J_ = total_J;
   }
 
   Plan without_lap() {
@@ -283,6 +305,8 @@ class CyclicalSearch {
 
   const Scenario& sc_;
   const IterationCallback& progress_;
+  double best_total_J_ = kNaN;
+  const IterationCallback with_best_;
   const internal::RunLimits limits_;
   const std::vector<int> laps_;
   Plan plan_;
