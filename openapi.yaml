@@ -465,6 +465,10 @@ paths:
               $ref: '#/components/headers/WaypointMaxDeviationM'
             X-Waypoint-Count:
               $ref: '#/components/headers/WaypointCount'
+            X-Waypoint-Min-Spacing-M:
+              $ref: '#/components/headers/WaypointMinSpacingM'
+            X-Waypoint-Max-Speed-Departure-Mps:
+              $ref: '#/components/headers/WaypointMaxSpeedDepartureMps'
           content:
             application/vnd.qgroundcontrol.plan+json:
               schema:
@@ -518,6 +522,10 @@ paths:
               $ref: '#/components/headers/WaypointMaxDeviationM'
             X-Waypoint-Count:
               $ref: '#/components/headers/WaypointCount'
+            X-Waypoint-Min-Spacing-M:
+              $ref: '#/components/headers/WaypointMinSpacingM'
+            X-Waypoint-Max-Speed-Departure-Mps:
+              $ref: '#/components/headers/WaypointMaxSpeedDepartureMps'
           content:
             text/plain:
               schema:
@@ -881,6 +889,16 @@ components:
       description: The NAV_WAYPOINT items in the mission.
       schema:
         type: integer
+    WaypointMinSpacingM:
+      description: The shortest segment but a leg's last, metres (never below the chord that
+        a turn at a_max needs within the tolerance).
+      schema:
+        type: number
+    WaypointMaxSpeedDepartureMps:
+      description: The largest gap measured between a planned and the commanded airspeed,
+        m/s. Above the speed step only on speed ramps.
+      schema:
+        type: number
     RetryAfter:
       description: Seconds after which a retry may succeed.
       required: true
