@@ -174,7 +174,13 @@ class CyclicalSearch {
       : sc_(sc),
         mission_(std::get<CyclicalMission>(sc.mission)),
         progress_(progress),
-        limits_(limits_for(sc.solver, progress)),
+        with_best_([this](const IterationSummary& it) {
+          if (!progress_) return true;
+          IterationSummary reported = it;
+          if (std::isnan(reported.best_energy_J)) reported.best_energy_J = best_total_J_;
+          return progress_(reported);
+        }),
+        limits_(limits_for(sc.solver, with_best_)),
         laps_(mission_.laps ? std::vector<int>{*mission_.laps} : laps_to_try(sc.buoys)) {
     plan_.params = sc.params;
     plan_.summary.method = sc.solver.method;
@@ -191,19 +197,15 @@ class CyclicalSearch {
     search.keep_going = [this] { return still_searching(); };
     InitialLaps initial;
     for (Pattern pattern : patterns_of(mission_.pattern)) {
-      if (progress_ && !progress_(IterationSummary::of_phase("patterns", static_cast<int>(pattern),
-                                                             kNaN, elapsed_s()))) {
-        stopped_ = Termination::kCancelled;
-        break;
-      }
-      if (internal::Clock::now() >= limits_.deadline) {
-        stopped_ = Termination::kTimeLimit;
-        break;
-      }
+      if (!still_searching()) break;
       const auto shapes = search.rate_shapes(pattern, laps_.back());
-      for (int M : laps_)
-        if (auto c = search.best_lap(shapes, M)) initial[pattern].emplace_back(M, std::move(*c));
-      if (stopped_) break;
+      for (int M : laps_) {
+        if (auto c = search.best_lap(shapes, M)) {
+          keep_if_best(M * c->energy_J);
+          initial[pattern].emplace_back(M, std::move(*c));
+        }
+        if (!still_searching()) return initial;
+      }
     }
     return initial;
   }
@@ -315,8 +317,9 @@ class CyclicalSearch {
  private:
   double elapsed_s() const { return seconds_since(limits_.start); }
 
-  // The pattern search's poll, between laps: a progress report every kPatternReportS
-  // (which passes a cancel on) and the deadline.
+  // The pattern search's poll, between laps and between M: a progress report at once and
+  // then every kPatternReportS (which passes a cancel on, and the best total so far), and the
+  // deadline. So a dashboard hears from the search from its first second.
   bool still_searching() {
     constexpr double kPatternReportS = 0.5;
     if (stopped_) return false;
@@ -325,9 +328,9 @@ class CyclicalSearch {
       return false;
     }
     const double now = elapsed_s();
-    if (progress_ && now - last_report_s_ >= kPatternReportS) {
+    if (progress_ && (pattern_reports_ == 0 || now - last_report_s_ >= kPatternReportS)) {
       last_report_s_ = now;
-      if (!progress_(IterationSummary::of_phase("patterns", ++pattern_reports_, kNaN, now))) {
+      if (!with_best_(IterationSummary::of_phase("patterns", ++pattern_reports_, kNaN, now))) {
         stopped_ = Termination::kCancelled;
         return false;
       }
@@ -346,6 +349,7 @@ class CyclicalSearch {
     plan_.summary.inner_iterations += r.lap.summary.inner_iterations;
     if (!r.lap.evaluation.feasible) return kNaN;
     const double total = M * r.lap.evaluation.energy_J;
+    keep_if_best(total);
     if (!best_ || total < best_->laps * best_->lap.evaluation.energy_J) best_ = std::move(r);
     return total;
   }
@@ -388,6 +392,12 @@ class CyclicalSearch {
         row.energy_J = std::isnan(total) ? row.energy_J : total;
   }
 
+  // The best mission energy of a lap the evaluator found feasible (a pattern lap or a
+  // refined one): every progress report carries it once there is one.
+  void keep_if_best(double total_J) {
+    if (std::isnan(best_total_J_) || total_J < best_total_J_) best_total_J_ = total_J;
+  }
+
   Plan without_lap() {
     plan_.status = stopped_ ? status_of(*stopped_, false) : PlanStatus::kInfeasible;
     plan_.message = stopped_ ? "stopped before any lap was refined"
@@ -403,6 +413,8 @@ class CyclicalSearch {
   const Scenario& sc_;
   const CyclicalMission& mission_;
   const IterationCallback& progress_;
+  double best_total_J_ = kNaN;
+  const IterationCallback with_best_;
   const internal::RunLimits limits_;
   const std::vector<int> laps_;
   Plan plan_;
