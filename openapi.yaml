@@ -1265,10 +1265,12 @@ components:
       properties:
         code:
           type: string
-          enum: [infeasible, time_limit, worker_crashed, worker_lost, result_too_large,
-                 memory_limit, invalid_input, internal, cancelled, shutdown]
+          enum: [infeasible, no_plan_found, time_limit, worker_crashed, worker_lost,
+                 result_too_large, memory_limit, invalid_input, internal, cancelled, shutdown]
           description: |
-            `infeasible`: no plan meets every constraint (the plan says why);
+            `infeasible`: no plan can meet every constraint, proven by the plan's
+            `infeasibility` bound; `no_plan_found`: the solver found no feasible plan
+            (status `failed`), with nothing that proves there is none;
             `time_limit`: the server's per-job limit; `worker_crashed`: the solver process
             died (the reason names the signal); `worker_lost`: the workers that took the job
             went silent `max_attempts` times (a shared store); `result_too_large`: the plan

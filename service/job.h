@@ -34,7 +34,8 @@ struct JobError {
   std::string code;  // one of the kJobError* below
   std::string message;
 };
-inline constexpr const char* kJobErrorInfeasible = "infeasible";  // the plan says why
+inline constexpr const char* kJobErrorInfeasible = "infeasible";  // proven: the plan's bound
+inline constexpr const char* kJobErrorNoPlanFound = "no_plan_found";  // failed, not proven
 inline constexpr const char* kJobErrorTimeLimit = "time_limit";   // the server's limit
 inline constexpr const char* kJobErrorWorkerCrashed = "worker_crashed";
 inline constexpr const char* kJobErrorInvalidInput = "invalid_input";

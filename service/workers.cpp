@@ -123,7 +123,8 @@ Outcome interpret_child_exit(const ChildExit& exit, StopCause why, const std::st
       o.error = error(kJobErrorInternal, "the worker stopped without being asked");
       return o;
     }
-    o.error = error(kJobErrorInfeasible,
+    // Only a proof makes a job infeasible; a solver that found nothing says so (issue 15).
+    o.error = error(plan->status == "infeasible" ? kJobErrorInfeasible : kJobErrorNoPlanFound,
                     plan->message.empty() ? "no feasible plan was found" : plan->message);
     return o;
   }

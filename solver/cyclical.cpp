@@ -118,9 +118,8 @@ BadFields validate_cyclical(const Scenario& sc) {
   const CyclicalMission& m = std::get<CyclicalMission>(sc.mission);
   if (m.laps && (*m.laps < 1 || *m.laps > 10000))
     errors.push_back({{"mission", "laps"}, "must be an integer in [1, 10000]"});
-  if (m.center && !m.center->allFinite())
-    errors.push_back({{"mission", "center"}, "must be finite"});
-  if (m.start && !m.start->allFinite()) errors.push_back({{"mission", "start"}, "must be finite"});
+  if (m.center && !is_position(*m.center)) errors.push_back({{"mission", "center"}, kPositionRule});
+  if (m.start && !is_position(*m.start)) errors.push_back({{"mission", "start"}, kPositionRule});
   double total = 0;
   for (const Buoy& b : sc.buoys) total += b.data_bits;
   if (!sc.buoys.empty() && !(total > 0))
@@ -399,11 +398,11 @@ class CyclicalSearch {
   }
 
   Plan without_lap() {
-    plan_.status = stopped_ ? status_of(*stopped_, false) : PlanStatus::kInfeasible;
+    plan_.status = stopped_ ? status_of(*stopped_, false) : PlanStatus::kFailed;
     plan_.message = stopped_ ? "stopped before any lap was refined"
-                             : "no pattern lap collects the data within the speed and "
-                               "acceleration limits";
-    plan_.summary.termination = stopped_.value_or(Termination::kInfeasible);
+                             : "failed (not proven infeasible): no pattern lap collects the "
+                               "data within the speed and acceleration limits";
+    plan_.summary.termination = stopped_.value_or(Termination::kFailure);
     plan_.summary.message = plan_.message;
     result_.laps = laps_.front();
     plan_.cyclical = result_;

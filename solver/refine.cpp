@@ -134,7 +134,8 @@ double ranked_energy(const Evaluation& e) {
 PlanStatus status_of(Termination t, bool feasible) {
   if (t == Termination::kCancelled) return PlanStatus::kCancelled;
   if (t == Termination::kTimeLimit) return PlanStatus::kTimeLimit;
-  if (!feasible) return PlanStatus::kInfeasible;
+  // The solver's verdict is never a proof: only a bound makes a plan infeasible (issue 15).
+  if (!feasible) return PlanStatus::kFailed;
   return t == Termination::kConverged ? PlanStatus::kOptimal : PlanStatus::kFeasible;
 }
 

@@ -158,8 +158,8 @@ std::vector<Stop> stops_in_order(const Scenario& sc) {
 BadFields validate_tour(const Scenario& sc) {
   BadFields errors = validate_common(sc);
   const TourMission& m = std::get<TourMission>(sc.mission);
-  if (!m.start.allFinite()) errors.push_back({{"mission", "start"}, "must be finite"});
-  if (!m.end.allFinite()) errors.push_back({{"mission", "end"}, "must be finite"});
+  if (!is_position(m.start)) errors.push_back({{"mission", "start"}, kPositionRule});
+  if (!is_position(m.end)) errors.push_back({{"mission", "end"}, kPositionRule});
   if (!(std::isfinite(m.loiter_bits) && m.loiter_bits > 0))
     errors.push_back({{"mission", "loiter_bits"}, "must be a positive number"});
   if (!(std::isfinite(m.cluster_radius_m) && m.cluster_radius_m >= 0))
@@ -241,7 +241,7 @@ class TourFlight {
     const Plan lap = loiter_at(cluster, stop.position);
     if (stopped(lap.status)) return stop_with(lap);
     if (!lap.cyclical || lap.trajectory.a.empty()) {
-      plan_.status = PlanStatus::kInfeasible;
+      plan_.status = PlanStatus::kFailed;
       plan_.message =
           "no loiter lap for the cluster of buoy " + cluster.front().id + ": " + lap.message;
       no_lap_ = true;

@@ -32,9 +32,9 @@ BadFields validate_transit(const Scenario& sc) {
   BadFields errors = validate_common(sc);
   const bool limits_known = errors.empty();  // V* and v_max mean something
   const TransitMission& m = std::get<TransitMission>(sc.mission);
-  if (!m.start.allFinite()) errors.push_back({{"mission", "start"}, "must be finite"});
-  if (!m.end.allFinite())
-    errors.push_back({{"mission", "end"}, "must be finite"});
+  if (!is_position(m.start)) errors.push_back({{"mission", "start"}, kPositionRule});
+  if (!is_position(m.end))
+    errors.push_back({{"mission", "end"}, kPositionRule});
   else if ((m.end - m.start).norm() < 1e-6)
     errors.push_back({{"mission", "end"}, "must differ from mission.start"});
   if (m.duration_s && !(std::isfinite(*m.duration_s) && *m.duration_s > 0))
@@ -149,7 +149,7 @@ Plan solve_transit(const Scenario& sc, const IterationCallback& progress) {
   plan.summary.wall_s = seconds_since(limits.start);
   plan.energy_J = plan.evaluation.energy_J;
   plan.status = status_of(plan.summary.termination, plan.evaluation.feasible);
-  if (plan.status == PlanStatus::kInfeasible) {  // the solver's verdict, not a proof
+  if (plan.status == PlanStatus::kFailed) {
     const std::string why = describe_violation(sc.buoys, plan.evaluation);
     return failed(std::move(plan), why);
   }

@@ -402,6 +402,15 @@ TEST_CASE("a worker's exit becomes the job's end") {
     CHECK(o.error->message == "too much data");
     CHECK(o.result);
   }
+  SUBCASE("exit 3, failed without a proof: no_plan_found, not infeasible") {
+    exit.exited = true;
+    exit.exit_code = 3;
+    exit.output = "{\"status\": \"failed\", \"message\": \"failed (not proven infeasible)\"}";
+    const Outcome o = interpret_child_exit(exit, StopCause::kNone, "", 60);
+    CHECK(o.state == JobState::kFailed);
+    CHECK(o.error->code == kJobErrorNoPlanFound);
+    CHECK(o.result);
+  }
   SUBCASE("exit 3 after our SIGTERM: cancelled with the partial plan") {
     exit.exited = true;
     exit.exit_code = 3;
