@@ -23,7 +23,7 @@ struct Config {
   int max_connections = 512;
   int listen_backlog = 1024;     // connections the kernel holds before they are accepted
   double header_timeout_s = 10;  // to read a request's headers (slow clients are cut)
-  double body_timeout_s = 30;    // to read a request's body, after its headers
+  double body_timeout_s = 15;    // to read a request's body, after its headers
   // An idle keep-alive connection is closed after this. Longer than clients' own idle
   // timeout (Node: 5 s), or a client may reuse a connection as it closes; shutdown waits
   // up to this for idle connections.

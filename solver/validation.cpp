@@ -30,6 +30,11 @@ bool first_problem(const BadFields& problems, std::string* error) {
 InvalidScenario::InvalidScenario(BadFields errs)
     : std::invalid_argument(describe(errs)), errors(std::move(errs)) {}
 
+bool is_position(const Eigen::Vector2d& p) {
+  constexpr double kLargestCoordinateM = 2.0e7;
+  return p.allFinite() && p.cwiseAbs().maxCoeff() <= kLargestCoordinateM;
+}
+
 BadFields validate_common(const Scenario& sc) {
   BadFields errors = within({"params"}, sc.params.problems());
   const BadFields options = within({"solver"}, sc.solver.problems());
@@ -39,7 +44,7 @@ BadFields validate_common(const Scenario& sc) {
   for (std::size_t k = 0; k < sc.buoys.size(); ++k) {
     const Buoy& b = sc.buoys[k];
     const std::string at = std::to_string(k);
-    if (!b.position.allFinite()) errors.push_back({{"buoys", at, "position"}, "must be finite"});
+    if (!is_position(b.position)) errors.push_back({{"buoys", at, "position"}, kPositionRule});
     if (!(std::isfinite(b.data_bits) && b.data_bits >= 0))
       errors.push_back({{"buoys", at, "data_bits"}, "must be a finite number >= 0"});
   }

@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include <Eigen/Core>
+
 namespace buoyplan {
 
 struct Scenario;
@@ -22,6 +24,12 @@ using BadFields = std::vector<BadField>;
 
 // The fields of a section ("params", "solver", "buoys" / "2") named from the scenario.
 BadFields within(const FieldPath& section, BadFields errors);
+
+// A position in the local frame (m): finite and within half the Earth's circumference of
+// the frame's origin, so that no distance, grid or lap built from it overflows.
+bool is_position(const Eigen::Vector2d& p);
+inline constexpr const char* kPositionRule =
+    "must be finite and within 20000 km of the frame's origin";
 
 // "buoys.2.data_bits: must be ...; wind: ..." for people (logs, exception texts).
 std::string describe(const BadFields& errors);

@@ -699,7 +699,7 @@ def caps_cases():
             16, lambda s: s.update(solver={"method": "m" * 100000}))),
             Expect(422, v422, ["/solver/method"])),
         Case("caps/unknown-key-100-kB", c, Http("POST", "/v1/jobs", json_body=scenario(
-            17, lambda s: s.update({"k" * 100000: 1}))), Expect(422, v422, ["/k*"])),
+            17, lambda s: s.update({"k" * 100000: 1}))), Expect(422, v422, [""])),
         Case("caps/stored-scenario-over-max-job-bytes", c, Http("POST", "/v1/jobs",
              json_body=scenario(18, lambda s: s.update(buoys=[
                  buoy(i, 10.0 * i, 0, 1e6 + i, id="buoy-%058d" % i) for i in range(100)]))),

@@ -43,6 +43,18 @@ TEST_CASE("the solver names every bad field in its own terms, not only the first
   }
 }
 
+TEST_CASE("positions past half the Earth's circumference are refused, each at its field") {
+  Scenario s = testing::chain_flight(1e8, 0);
+  s.buoys.push_back({"far", Vec2(1e308, 1e308), 1e6});
+  std::get<TransitMission>(s.mission).end = Vec2(2.5e7, 0);
+  const BadFields errors = validate_scenario(s);
+  CHECK(names(errors, {"buoys", "1", "position"}));
+  CHECK(names(errors, {"mission", "end"}));
+  CHECK_FALSE(names(errors, {"buoys", "0", "position"}));
+  CHECK(is_position(Vec2(2e7, -2e7)));
+  CHECK_FALSE(is_position(Vec2(2.0001e7, 0)));
+}
+
 TEST_CASE("parameters list each bad field; IsValid still names the first") {
   Parameters p;
   p.a_max = 0;
