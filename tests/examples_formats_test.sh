@@ -50,9 +50,10 @@ json.load(open(sys.argv[1])).get('legs') else 1)" "$plan"; then
   "$bin" check "$work/$name.json" "$plan" >"$work/$name.check.json" 2>/dev/null
   python3 - "$plan" "$work/$name.check.json" <<'PY' || ok=0
 import json, sys
-plan, check = json.load(open(sys.argv[1])), json.load(open(sys.argv[2]))
+plan = json.load(open(sys.argv[1]))
 if plan.get("legs"):  # a tour's legs have slots of their own: one trajectory cannot hold them
     sys.exit(0)
+check = json.load(open(sys.argv[2]))
 e, c = plan["energy_J"], check["energy_J"]
 assert abs(e - c) <= 1e-6 * abs(e), "check says %s J, the plan %s J" % (c, e)
 assert check.get("laps", 1) == plan.get("laps", 1) and check["duration_s"] == plan["duration_s"]

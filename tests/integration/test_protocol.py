@@ -52,7 +52,8 @@ CASES = [
      JSON_POST + b"Content-Length: 2\r\nContent-Length: 7\r\n\r\n{}", False, 400, "bad-request"),
     ("a 100 KB header", b"GET /healthz HTTP/1.1\r\nHost: x\r\nX-Big: " + b"a" * 100000 +
      b"\r\n\r\n", False, 431, "headers-too-large"),
-    ("TRACE /", b"TRACE / HTTP/1.1\r\nHost: x\r\n\r\n", False, 501, "not-implemented"),
+    ("TRACE /nowhere", b"TRACE /nowhere HTTP/1.1\r\nHost: x\r\n\r\n", False, 501,
+     "not-implemented"),
     ("TRACE /v1/jobs", b"TRACE /v1/jobs HTTP/1.1\r\nHost: x\r\n\r\n", False,
      405, "method-not-allowed"),
     ("PUT /nowhere", b"PUT /nowhere HTTP/1.1\r\nHost: x\r\nContent-Length: 0\r\n\r\n", False,
