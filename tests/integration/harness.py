@@ -66,6 +66,31 @@ def free_port():
         return s.getsockname()[1]
 
 
+def read_response(sock):
+    """One HTTP response read off a raw socket (Content-Length framed): (status or None when
+    nothing came, head bytes, body bytes)."""
+    data = b""
+    while b"\r\n\r\n" not in data:
+        chunk = sock.recv(65536)
+        if not chunk:
+            break
+        data += chunk
+    head, _, body = data.partition(b"\r\n\r\n")
+    if not head:
+        return None, b"", b""
+    length = 0
+    for line in head.split(b"\r\n")[1:]:
+        name, _, value = line.partition(b":")
+        if name.strip().lower() == b"content-length":
+            length = int(value.strip())
+    while len(body) < length:
+        chunk = sock.recv(65536)
+        if not chunk:
+            break
+        body += chunk
+    return int(head.split()[1]), head, body
+
+
 def wait_for(predicate, timeout, interval=0.05):
     deadline = time.time() + timeout
     while time.time() < deadline:

@@ -68,25 +68,8 @@ def raw(request_bytes, timeout=5):
     t0 = time.time()
     with socket.create_connection((harness.HOST, svc.server.port), timeout=timeout) as s:
         s.sendall(request_bytes)
-        data = b""
-        while b"\r\n\r\n" not in data:
-            chunk = s.recv(65536)
-            if not chunk:
-                break
-            data += chunk
-        head, _, body = data.partition(b"\r\n\r\n")
-        length = 0
-        for line in head.split(b"\r\n")[1:]:
-            k, _, v = line.partition(b":")
-            if k.strip().lower() == b"content-length":
-                length = int(v.strip())
-        while len(body) < length:
-            chunk = s.recv(65536)
-            if not chunk:
-                break
-            body += chunk
-    status = int(head.split(b" ")[1]) if head else 0
-    return status, head.decode(), body, time.time() - t0
+        status, head, body = harness.read_response(s)
+    return status or 0, head.decode(), body, time.time() - t0
 
 
 try:

@@ -14,7 +14,8 @@ import socket
 import threading
 import time
 
-from harness import HOST, Checks, Server, slow_scenario, submit, Client, wait_for
+from harness import (HOST, Checks, Server, slow_scenario, submit, Client, wait_for,
+                     read_response)
 
 ATTACK_S = 20
 SLOW_CONNECTIONS = 200
@@ -26,28 +27,6 @@ def connect(port, timeout=5):
     return s
 
 
-def read_response(sock):
-    """Status and body of one response (Content-Length framed)."""
-    data = b""
-    while b"\r\n\r\n" not in data:
-        chunk = sock.recv(65536)
-        if not chunk:
-            break
-        data += chunk
-    head, _, body = data.partition(b"\r\n\r\n")
-    if not head:
-        return None, b""
-    length = 0
-    for line in head.split(b"\r\n")[1:]:
-        name, _, value = line.partition(b":")
-        if name.strip().lower() == b"content-length":
-            length = int(value)
-    while len(body) < length:
-        chunk = sock.recv(65536)
-        if not chunk:
-            break
-        body += chunk
-    return int(head.split()[1]), body
 
 
 def healthz_ms(port):
@@ -56,7 +35,7 @@ def healthz_ms(port):
     try:
         with connect(port, HEALTH_TIMEOUT_S) as s:
             s.sendall(b"GET /healthz HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n")
-            status, _ = read_response(s)
+            status, _, _ = read_response(s)
         return (time.time() - start) * 1000 if status == 200 else None
     except OSError:
         return None
@@ -178,7 +157,7 @@ def connection_cap(checks):
         time.sleep(0.5)
         with connect(server.port) as s:
             s.sendall(b"GET /healthz HTTP/1.1\r\nHost: x\r\n\r\n")
-            status, body = read_response(s)
+            status, _, body = read_response(s)
         checks.check(status == 503 and b"too-many-connections" in body,
                      "over the cap with no idle connection: 503 too-many-connections",
                      (status, body[:300]))
