@@ -27,8 +27,6 @@ def connect(port, timeout=5):
     return s
 
 
-
-
 def healthz_ms(port):
     """ms to answer GET /healthz on a new connection, or None when unanswered in time."""
     start = time.time()
