@@ -6,6 +6,7 @@ import json
 import os
 import signal
 import subprocess
+import tempfile
 import threading
 import time
 
@@ -28,6 +29,21 @@ class Job:
         self.plan = None      # the parsed plan of repeat 0
         self.check = None     # `buoyplan check` of repeat 0
         self.summary = None
+
+
+def wait_with_cpu_time(proc, timeout_s):
+    """Waits for `proc` to end, like Popen.wait, but reaps it with os.wait4: returns the CPU
+    time (user + system, seconds) the solve used, which the load of a shared machine hardly
+    changes, unlike its wall time. Raises subprocess.TimeoutExpired after `timeout_s`."""
+    deadline = None if timeout_s is None else time.monotonic() + timeout_s
+    while True:
+        pid, status, usage = os.wait4(proc.pid, os.WNOHANG if deadline else 0)
+        if pid:
+            proc.returncode = os.waitstatus_to_exitcode(status)
+            return usage.ru_utime + usage.ru_stime
+        if time.monotonic() > deadline:
+            raise subprocess.TimeoutExpired(proc.args, timeout_s)
+        time.sleep(0.01)
 
 
 class Runner:
@@ -103,21 +119,24 @@ class Runner:
         if plan.exists():
             plan.unlink()
         start = time.monotonic()
-        proc = subprocess.Popen([str(self.exe), "solve", str(scenario), "-o", str(plan)],
-                                stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
-                                start_new_session=True, text=True)
-        timed_out = False
-        try:
-            _, err = proc.communicate(timeout=job.timeout_s)
-        except subprocess.TimeoutExpired:
-            timed_out = True
-            os.killpg(proc.pid, signal.SIGTERM)  # buoyplan writes its best plan and stops
+        with tempfile.TemporaryFile("w+") as err_file:
+            proc = subprocess.Popen([str(self.exe), "solve", str(scenario), "-o", str(plan)],
+                                    stdout=subprocess.DEVNULL, stderr=err_file,
+                                    start_new_session=True, text=True)
+            timed_out = False
             try:
-                _, err = proc.communicate(timeout=20)
+                cpu = wait_with_cpu_time(proc, job.timeout_s)
             except subprocess.TimeoutExpired:
-                os.killpg(proc.pid, signal.SIGKILL)
-                _, err = proc.communicate()
-        wall = time.monotonic() - start
+                timed_out = True
+                os.killpg(proc.pid, signal.SIGTERM)  # buoyplan writes its best plan and stops
+                try:
+                    cpu = wait_with_cpu_time(proc, 20)
+                except subprocess.TimeoutExpired:
+                    os.killpg(proc.pid, signal.SIGKILL)
+                    cpu = wait_with_cpu_time(proc, None)
+            wall = time.monotonic() - start
+            err_file.seek(0)
+            err = err_file.read()
         rc = "timeout" if timed_out else proc.returncode
         if plan.exists() and self.reuse:
             try:
@@ -126,7 +145,7 @@ class Runner:
                 dump_json(plan, p)
             except (OSError, ValueError):
                 pass
-        return {"rc": rc, "wall_s": wall, "stderr": (err or "")[-400:]}
+        return {"rc": rc, "wall_s": wall, "cpu_s": cpu, "stderr": (err or "")[-400:]}
 
     def _check(self, job):
         """Re-evaluates repeat 0's plan with `buoyplan check` (the one evaluator)."""
@@ -174,6 +193,9 @@ def summarize(job):
     walls = [r.get("solver_wall_s") for r in job.runs]
     s["wall_runs_s"] = [w for w in walls if w is not None]
     s["wall_s"] = median(s["wall_runs_s"])
+    cpus = [r.get("cpu_s") for r in job.runs]
+    s["cpu_runs_s"] = [c for c in cpus if c is not None]
+    s["cpu_s"] = median(s["cpu_runs_s"])
     s["process_wall_s"] = median([r["wall_s"] for r in job.runs])
     s["repeats"] = len(s["wall_runs_s"])
     es = [r.get("energy_J") for r in job.runs if r.get("energy_J")]
@@ -190,7 +212,8 @@ def summarize(job):
         worst_scaled=v.get("worst_scaled"), lower_bound_J=p.get("lower_bound_J"),
         gap=p.get("gap_to_lower_bound"), termination=solver.get("termination"),
         iterations=solver.get("iterations"), inner_iterations=solver.get("inner_iterations"),
-        ipopt_solves=solver.get("ipopt_solves"), collected_bits=p.get("collected_bits"))
+        ipopt_solves=solver.get("ipopt_solves"), collected_bits=p.get("collected_bits"),
+        infeasibility=p.get("infeasibility"))
     b = p.get("benchmark") or {}
     s.update(bench_feasible=b.get("feasible"), bench_energy_J=b.get("energy_J"),
              bench_capacity_bits=b.get("capacity_bits"), bench_airspeed=b.get("airspeed"),
