@@ -19,15 +19,19 @@ TIMING_NOTE = ("medians of %d runs for solves under %.0f s, one run above (the `
 
 
 class Bench:
-    """What the sections share: the output directory, the --quick subset, the results."""
+    """What the sections share: the output directory, the --quick subset, the results. With
+    `only` (section keys), just those sections report, and only the runs they read are solved."""
 
-    def __init__(self, out, quick, results):
+    def __init__(self, out, quick, results, only=None):
         self.out, self.quick, self.results = out, quick, results
         self.on_page = []  # summaries of the runs the page shows, in the page's order
         self.timing_note = TIMING_NOTE
         self.sections = {key: cls(self) for key, cls in SECTIONS}
         for section in self.sections.values():
             section.add_jobs()
+        if only:
+            self.sections = {key: self.sections[key] for key in only}
+            results.keep_only({k for s in self.sections.values() for k in s.reads})
 
     def sample(self, xs):
         """The full list, or in --quick mode its first, middle and last values."""
@@ -83,8 +87,9 @@ def _clear_outputs(out, scenarios, work, reuse):
             f.unlink()
 
 
-def solve_and_report(exe, out, work, workers, quick, reuse):
-    """`make bench`: solves every run, then writes the page. Returns the exit code."""
+def solve_and_report(exe, out, work, workers, quick, reuse, only=None):
+    """`make bench`: solves every run (or those of the sections `only`), then writes the page.
+    Returns the exit code."""
     scenarios = out / "scenarios"
     _clear_outputs(out, scenarios, work, reuse)
     machine_start = machine_info()
@@ -92,7 +97,7 @@ def solve_and_report(exe, out, work, workers, quick, reuse):
         % (exe, machine_start["nproc"], machine_start["cpu_model"],
            " ".join(machine_start["loadavg_1_5_15"]), workers, ", QUICK subset" if quick else ""))
     runner = Runner(exe, work, scenarios, workers, reuse)
-    bench = Bench(out, quick, SolvedResults(runner, out))
+    bench = Bench(out, quick, SolvedResults(runner, out), only)
     t_solve = time.monotonic()
     runner.run_all()
     solve_wall = time.monotonic() - t_solve
@@ -100,9 +105,12 @@ def solve_and_report(exe, out, work, workers, quick, reuse):
     texts = bench.reports()
 
     def environment():
-        return dict(machine_start=machine_start, machine_end=machine_info(), git=git_state(),
-                    buoyplan=solver_version(exe), total_wall_s=time.monotonic() - START,
-                    solve_wall_s=solve_wall, workers=workers, quick=quick, reuse=reuse)
+        env = dict(machine_start=machine_start, machine_end=machine_info(), git=git_state(),
+                   buoyplan=solver_version(exe), total_wall_s=time.monotonic() - START,
+                   solve_wall_s=solve_wall, workers=workers, quick=quick, reuse=reuse)
+        if only:
+            env["only"] = only
+        return env
     date = datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M UTC")
     bench.write(texts, environment, date)
     total = time.monotonic() - START
@@ -119,11 +127,11 @@ def rerender(source, out):
     results = RecordedResults(source, out)
     results.copy_inputs()
     info = results.info
-    bench = Bench(out, info["quick"], results)
+    bench = Bench(out, info["quick"], results, info.get("only"))
     texts = bench.reports()
     keys = ("machine_start", "machine_end", "git", "buoyplan", "total_wall_s", "solve_wall_s",
-            "workers", "quick", "reuse")
-    bench.write(texts, lambda: {k: info[k] for k in keys}, info["date"])
+            "workers", "quick", "reuse", "only")
+    bench.write(texts, lambda: {k: info[k] for k in keys if k in info}, info["date"])
     log("page re-rendered from %s: %s" % (source, out.parent / "results.md"))
     _warn_failed(bench)
     return 0

@@ -7,6 +7,7 @@ from pathlib import Path
 
 from .bench import rerender, solve_and_report
 from .scenarios import ROOT
+from .sections import SECTIONS
 
 DESCRIPTION = """make bench: reproduce the paper's numerical results with buoyplan and benchmark
 the solver.
@@ -33,6 +34,10 @@ def parse_args(argv):
                     help="a small subset, for trying the driver out")
     ap.add_argument("--reuse", action="store_true",
                     help="reuse plans left in BUILD/bench from an earlier run (development only)")
+    ap.add_argument("--only", type=lambda text: text.split(","), default=None,
+                    metavar="KEY[,KEY]",
+                    help="solve and report only these sections (and the runs of other "
+                         "sections they read); keys: " + ", ".join(k for k, _ in SECTIONS))
     ap.add_argument("--rerender", action="store_true",
                     help="solve nothing: write the page again from the raw results (runs.json, "
                          "bench.json, plans/, the drawn plans) of an earlier run in --from")
@@ -40,6 +45,11 @@ def parse_args(argv):
                     help="with --rerender: the results directory to read (default: --out)")
     args = ap.parse_args(argv)
     args.jobs = max(1, min(args.jobs, 2))
+    unknown = set(args.only or []) - {k for k, _ in SECTIONS}
+    if unknown:
+        ap.error("--only: no section %s" % ", ".join(sorted(unknown)))
+    if args.only and args.rerender:
+        ap.error("--only solves a subset: --rerender writes a recorded run as it was")
     return args
 
 
@@ -52,4 +62,5 @@ def main(argv=None):
     exe = build / "buoyplan"
     if not exe.exists():
         sys.exit("no %s: run `make build` first" % exe)
-    return solve_and_report(exe, out, build / "bench", args.jobs, args.quick, args.reuse)
+    return solve_and_report(exe, out, build / "bench", args.jobs, args.quick, args.reuse,
+                            args.only)

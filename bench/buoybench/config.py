@@ -40,3 +40,38 @@ PAPER = {  # the paper's own figures (Zhang, Lyu & Fu), quoted, never computed
     "best_circle_kbit_per_J": 68.5,  # docs/model.md, "Reference figures" (from Zeng & Zhang)
     "complexity_exponent": 3.5,
 }
+
+# Issue 15's goals (sections/goals.py). The "before" column: the figures recorded on
+# 2026-12-14 (the issue's text and docs/results.md of that day, commit 01e6fcf), quoted, never
+# computed: there is no binary of that day to run again.
+ISSUE15_RECORDED_DATE = "2026-12-14"
+# Per QVE case (wind, Q in Mbit): (sca / nlp wall time, sca / nlp energy - 1), from that day's
+# docs/results/runs.json (sca: 4 duration evaluations, 40 s time limit).
+ISSUE15_RECORDED_SCA = {
+    ("calm", 100): (5.6, 0.0012), ("calm", 200): (6.2, 0.0012), ("calm", 600): (85.6, 0.0168),
+    ("calm", 1000): (30.6, 0.0483), ("calm", 1400): (31.2, 0.0490),
+    ("calm", 2200): (11.4, 0.0129), ("tailwind", 100): (7.3, 0.0013),
+    ("tailwind", 200): (25.6, 0.0573), ("tailwind", 600): (47.8, 0.0952),
+    ("tailwind", 1000): (34.5, 0.0051), ("headwind", 100): (3.7, 0.0010),
+    ("headwind", 200): (4.2, 0.0010), ("headwind", 600): (37.2, 0.0176),
+    ("headwind", 1000): (46.6, 0.0261)}
+ISSUE15_RECORDED = {
+    "refused_T1000": "infeasible (\"no constant airspeed in [3, 100] m/s flies this line in the "
+                     "given duration\")",
+    "loiter": "infeasible (the same straight-line message)",
+    "data_volume": "infeasible (the straight-line message, no bound)",
+    "reach": "infeasible (the straight-line message, no bound)",
+    "sca": "600 Mbit calm: nlp 0.4–0.9 s, sca 38–60 s",
+    "calm_auto_time": "5.5–7.6 s",
+    "calm_auto_energy": "87.6 kJ (M = 18 circle)",
+    "wind_auto_time": "5.2 s (one run)",
+    "wind_auto_energy": "85.4 kJ (M = 6) against 84.9 kJ (8-shape, M = 15)",
+    "multistart_calm": "circle 89.82, 8-shape 96.81, loops 109.38 kJ (22 % apart); auto "
+                       "89.82 kJ",
+    "multistart_wind10": "circle 86.33, 8-shape 84.90, loops 129.64 kJ (53 % apart; sca: 65 %); "
+                         "auto 84.90 kJ",
+    "flight_1400M": "1.4–1.7 s (71 iterations)",
+    "flight_6G_time": "13.5 s",
+    "flight_6G_energy": "90.00 kJ against the cyclical 87.57 kJ plus the legs",
+    "data_family": "297 iterations (1.9 s) at N = 100, 39 at N = 200",
+}

@@ -10,7 +10,7 @@ from .scenarios import ROOT
 from .text import fnum
 
 # The sections' keys in the page's order.
-ORDER = ["qve", "curve", "mve", "laps", "multi", "mb", "scaling", "quality"]
+ORDER = ["qve", "curve", "mve", "laps", "multi", "mb", "scaling", "quality", "goals"]
 
 
 def write_runs(path, jobs):
@@ -43,8 +43,9 @@ def run_info(environment, jobs, on_page, date):
 
 def write_page(path, info, texts, params, failed):
     """results.md: the head, every section's text in the page's order, the tail."""
-    body = ("\n".join(_head(info, params, failed)) + "\n" + "\n".join(texts[k] for k in ORDER) +
-            "\n" + "\n".join(_tail(info["total_wall_s"])))
+    sections = [texts[k] for k in ORDER if k in texts]  # --only reports some of them
+    body = ("\n".join(_head(info, params, failed)) + "\n" + "\n".join(sections) + "\n" +
+            "\n".join(_tail(info["total_wall_s"])))
     with open(path, "w") as f:
         f.write(reflow(body))
 
@@ -80,9 +81,12 @@ def _head(info, params, failed):
             "run; `scenarios/` every scenario solved; `plans/` the drawn plans)." %
             (info["date"], " from a tree with uncommitted changes" if git["dirty"] else "",
              " at commit %s" % git["commit"] if git["commit"] else ""), ""]
-    if info["quick"] or info["reuse"]:
-        head.append("**This page was made in %s mode: it is not a full run.**\n"
-                    % ("quick" if info["quick"] else "reuse"))
+    modes = ["%s mode" % m for m in ("quick", "reuse") if info[m]]
+    if info.get("only"):
+        modes.append("`--only %s`" % ",".join(info["only"]))
+    if modes:
+        head.append("**This page was made in %s: it is not a full run.**\n"
+                    % " and ".join(modes))
     head.append("## Set-up\n")
     head.append("- Machine: %s CPUs (`nproc`), %s; load average at start %s, at end %s (other "
                 "work shares this machine, so timings carry its noise). %s, %d solver processes "
@@ -135,7 +139,7 @@ def _service_table(text):
 
 
 def _tail(total_wall_s):
-    tail = ["## 9. Service throughput\n"]
+    tail = ["## 10. Service throughput\n"]
     service = ROOT / "docs" / "service.md"
     if service.exists():
         table = _service_table(service.read_text())

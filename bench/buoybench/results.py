@@ -22,6 +22,10 @@ class SolvedResults:
     def add(self, job):
         return self.runner.add(job)
 
+    def keep_only(self, keys):
+        """Solves only the runs with these keys (bench/run.py --only)."""
+        self.runner.jobs = {k: j for k, j in self.runner.jobs.items() if k in keys}
+
     def plan_of(self, job, kept_as):
         if kept_as not in self.kept:
             self._keep(job, kept_as)
@@ -61,6 +65,10 @@ class RecordedResults:
         if job.key in self.jobs:
             return self.jobs[job.key]
         record = self.records.get(job.key)
+        if record is None and self.info.get("only"):
+            job.summary = {}  # a run of a section that --only left out
+            self.jobs[job.key] = job
+            return job
         if record is None:
             raise SystemExit("%s has no run %s: a re-render needs the configuration that made "
                              "the results" % (self.source / "runs.json", job.key))
@@ -68,6 +76,10 @@ class RecordedResults:
         job.runs = [dict(process, repeat=i) for i, process in enumerate(record["process"])]
         self.jobs[job.key] = job
         return job
+
+    def keep_only(self, keys):
+        """The runs of a page made with --only: the others were not recorded."""
+        self.jobs = {k: j for k, j in self.jobs.items() if k in keys}
 
     def plan_of(self, job, kept_as):
         path = self.source / "plans" / (kept_as + ".json")

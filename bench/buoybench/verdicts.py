@@ -219,3 +219,85 @@ def start_matters(spreads):
 
 def auto_matches_best(auto_J, best_start_J):
     return auto_J <= best_start_J * (1 + AUTO_MATCHES_REL_TOL)
+
+
+# ---- issue 15's goals (sections/goals.py) -------------------------------------------------
+
+# Item 1: a feasible mission gets a plan that passes the evaluator; `infeasible` comes only with
+# the bound that proves it.
+def outcome_goal_met(status, passed, bound, expected_bound):
+    """`expected_bound` None: the goal is a plan that passed `buoyplan check`; otherwise the
+    status `infeasible` proven by that bound (`data_volume` or `reach`)."""
+    if expected_bound is None:
+        return bool(passed)
+    return status == "infeasible" and bound == expected_bound
+
+
+# Item 2: sca within 5x nlp's time, at an energy at most 1 % above nlp's (one-sided: a
+# cheaper sca plan meets the goal). A run stopped by its time limit did not finish: its time is
+# a cap (set in wall-clock seconds, so the load decides it), not a cost, and meets no goal.
+SCA_TIME_RATIO_GOAL = 5.0
+SCA_ENERGY_GAP_GOAL = 0.01
+
+
+def relative_excess(value, reference):
+    """How much `value` is above `reference`, as a fraction of it (negative: below)."""
+    return value / reference - 1
+
+
+def sca_goal_met(sca_s, nlp_s, sca_J, nlp_J, sca_capped=False):
+    """None (not measured) unless both times and energies are known."""
+    if sca_capped:
+        return False
+    if None in (sca_s, nlp_s, sca_J, nlp_J) or nlp_s <= 0:
+        return None
+    return (sca_s / nlp_s <= SCA_TIME_RATIO_GOAL
+            and relative_excess(sca_J, nlp_J) <= SCA_ENERGY_GAP_GOAL)
+
+
+# Items 3 and 4: solve times under a limit (CPU seconds of the solve process).
+CALM_AUTO_GOAL_S = 2.0
+WIND_AUTO_GOAL_S = 5.0
+FLIGHT_1400M_GOAL_S = 0.7
+FLIGHT_6G_GOAL_S = 5.0
+# Item 3: the calm automatic search's energy, recorded as 87.6 kJ; "the same" is read with
+# AUTO_MATCHES_REL_TOL, as is "at or below the best fixed-M lap" (auto_matches_best).
+CALM_AUTO_GOAL_J = 87.6e3
+
+
+def under(seconds, limit_s):
+    """None (not measured) when there is no time."""
+    return None if seconds is None else seconds < limit_s
+
+
+def at_or_below(energy_J, reference_J):
+    """auto_matches_best, None (not measured) when either energy is missing."""
+    if energy_J is None or reference_J is None:
+        return None
+    return auto_matches_best(energy_J, reference_J)
+
+
+# Item 4: the one 6 Gbit flight costs at most 1 % more than the cyclical plan plus the legs.
+ONE_FLIGHT_ENERGY_GAP_GOAL = 0.01
+
+
+def one_flight_energy_met(one_flight_J, cyclical_J, legs_J):
+    if None in (one_flight_J, cyclical_J, legs_J):
+        return None
+    return relative_excess(one_flight_J, cyclical_J + legs_J) <= ONE_FLIGHT_ENERGY_GAP_GOAL
+
+
+# Item 4: the data family's iterations do not jump at the smallest N (recorded: 297 at N = 100
+# against 39 at N = 200); "in line" is read as at most twice those of the next N.
+ITERATIONS_JUMP_FACTOR = 2.0
+
+
+def iterations_in_line(iterations_small_n, iterations_next_n):
+    if iterations_small_n is None or not iterations_next_n:
+        return None
+    return iterations_small_n <= ITERATIONS_JUMP_FACTOR * iterations_next_n
+
+
+def goal_verdict(met):
+    """The page's word for a goal: True, False or None (not measured)."""
+    return {True: "met", False: "**not met**", None: "not measured"}[met]

@@ -2,6 +2,7 @@
 (`add_jobs`) and, once they are done, writes its data, its figures and its text (`report`)."""
 
 from .curve import Curve
+from .goals import Issue15Goals
 from .lap_figures import LapFigures
 from .mb import FiveBuoys
 from .multi import ThreeBuoys
@@ -13,4 +14,4 @@ from .scaling import Scaling
 # The page's order; the keys are how sections find each other's runs.
 SECTIONS = [("qve", EnergyVersusData), ("curve", Curve), ("mve", EnergyVersusLaps),
             ("laps", LapFigures), ("multi", ThreeBuoys), ("mb", FiveBuoys),
-            ("scaling", Scaling), ("quality", Quality)]
+            ("scaling", Scaling), ("quality", Quality), ("goals", Issue15Goals)]

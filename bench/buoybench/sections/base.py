@@ -8,9 +8,16 @@ class Section:
 
     def __init__(self, bench):
         self.bench = bench
+        self.reads = {}  # key -> Job: the runs this section's report reads (for --only)
 
     def add_job(self, key, scenario, est_s=1.0, repeats=1, timeout_s=None):
-        return self.bench.results.add(Job(key, scenario, est_s, repeats, timeout_s))
+        return self.reuse(self.bench.results.add(Job(key, scenario, est_s, repeats, timeout_s)))
+
+    def reuse(self, job):
+        """Declares a run of another section as read by this one; returns it (None stays)."""
+        if job is not None:
+            self.reads[job.key] = job
+        return job
 
     def heading(self):
         return ["## " + self.title, ""]

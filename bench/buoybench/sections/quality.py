@@ -2,7 +2,8 @@
 the best circle of docs/model.md, and multi-start (other initial patterns, the M search)."""
 
 from .. import verdicts
-from ..config import MULTISTART_M, MVE_M, MVE_Q_BITS, MVE_SCA_M, MVE_WINDS, PAPER
+from ..config import (MULTISTART_M, MVE_M, MVE_Q_BITS, MVE_SCA_M, MVE_WINDS, PAPER,
+                      TIMING_REPEATS)
 from ..files import write_csv
 from ..scenarios import cyclical, cyclical_estimate_s, example
 from ..stats import median
@@ -35,7 +36,7 @@ class Quality(Section):
                     cyclical(MVE_Q_BITS, velocity, laps, start, "sca", {"time_limit_s": 90}),
                     cyclical_estimate_s(laps, velocity, "sca") * (3 if start == "auto" else 1))
         self.wind_search = self.add_job("ms_wind10_autoM_nlp", example("cyclical_6G_wind10_auto"),
-                                        12.0)
+                                        12.0, repeats=TIMING_REPEATS)
 
     def report(self):
         out = self.heading()

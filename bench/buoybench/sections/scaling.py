@@ -71,6 +71,14 @@ def jump_note(rows):
             "(one run each, on a shared machine)." % (a["N"], b["N"], got, trend))
 
 
+def _outcome(summary):
+    """A run's status, with its energy if its plan passed, else its exit code and message."""
+    if summary.get("passed"):
+        return "%s, %s kJ" % (summary.get("status"), kj(summary.get("energy_J")))
+    return "%s, exit %s, \"%s\"" % (summary.get("status"), summary.get("rc"),
+                                   summary.get("message"))
+
+
 class Scaling(Section):
     title = "7. Computational cost versus slots N"
 
@@ -118,9 +126,10 @@ class Scaling(Section):
                 self.jobs["data", method, n] = self.add_job(
                     "scal_data_N%d_%s" % (n, method), sc, est,
                     repeats=self.repeats(est) if method == "nlp" else 1, timeout_s=400)
-        # Beyond T = 400 s no straight line from (-600,0) to (600,0) flies slowly enough.
+        # Beyond T = 400 s no straight line from (-600,0) to (600,0) flies slowly enough: once
+        # refused, this flight now loiters (issue 15, item 1; its row in sections/goals.py).
         self.refused = self.add_job("scal_data_T1000_refused",
-                                    chain(6e9, [0, 0], "nlp", duration_s=1000.0), 0.1)
+                                    chain(6e9, [0, 0], "nlp", duration_s=1000.0), 12.0)
 
     def _add_lap_jobs(self):
         """One lap: laps = 1, circle, calm; N grows with the data per lap."""
@@ -245,11 +254,10 @@ class Scaling(Section):
             "- **flight**: %s — the same physical problem, only the grid changes (N = %s).\n"
             "- **data**: %s (the paper's sense: more data, more slots). The brief's family stops "
             "at N = 800: past T = 400 s no straight line from (−600, 0) to (600, 0) flies slowly "
-            "enough (V* = 3 m/s) and the solver refuses the fixed duration (`%s`: exit %s, "
-            "\"%s\").\n"
+            "enough (V* = 3 m/s), so the flight must loiter (`%s`, 6 Gbit in T = 1000 s: %s).\n"
             "- **lap**: %s (`laps` = 1, `pattern` circle, Q0 = %s Mbit).\n"
             % (FAMILIES["flight"], ", ".join(map(str, self.bench.smallest(SCALING_FLIGHT_N))),
-               FAMILIES["data"], self.refused.key, refused.get("rc"), refused.get("message"),
+               FAMILIES["data"], self.refused.key, _outcome(refused),
                FAMILIES["lap"], ", ".join(map(str, self.bench.smallest(SCALING_LAP_Q0_MBIT)))),
             "`sca` runs only up to N = %d (flight), %d (data), Q0 = %d Mbit (lap), with "
             "`time_limit_s` = %.0f: each SCA step solves convex subproblems by Ipopt, and a run "
