@@ -15,6 +15,10 @@ STARTS = PATTERNS + ("loops",)  # the initial patterns of the multi-start (secti
 CALM = [0.0, 0.0]
 
 
+def _times(ratio):
+    return "–" if ratio is None else "%s×" % fnum(ratio, 3)
+
+
 def _pattern_name(pattern):
     return "8-shape" if pattern == "eight" else pattern
 
@@ -71,9 +75,10 @@ class Issue15Goals(Section):
              "data_volume"),
             ("reach", "no data, 1200 m in T = 10 s",
              self.add_job("goal_1200m_T10_nlp", chain(0, CALM, duration_s=10.0), 0.1), "reach")]
-        # Item 2: every QVE case that sca solves, with the nlp run of the same case.
-        self.sca_cases = [(wind, q, self.reuse(job), self.reuse(qve.jobs.get((wind, q, "nlp"))))
-                          for (wind, q, method), job in qve.jobs.items() if method == "sca"]
+        # Item 2: every QVE case that both methods solve (--quick samples them apart).
+        self.sca_cases = [(wind, q, self.reuse(job), self.reuse(qve.jobs[wind, q, "nlp"]))
+                          for (wind, q, method), job in qve.jobs.items()
+                          if method == "sca" and (wind, q, "nlp") in qve.jobs]
         # Item 3: the two automatic searches, the fixed-M laps in wind, the starts at M = 15.
         self.calm_auto = self.reuse(scaling.cyclical_auto)
         self.wind_auto = self.reuse(quality.wind_search)
@@ -187,9 +192,9 @@ class Issue15Goals(Section):
                      for job in (sca, nlp)]
             wall_ratio = walls[0] / walls[1] if None not in walls and walls[1] else None
             cells = ["%s %d Mbit" % (wind, q),
-                     "%s×, %s" % (fnum(before[0], 3), pct(before[1], 2)) if before else "–",
+                     "%s, %s" % (_times(before[0]), pct(before[1], 2)) if before else "–",
                      secs(_cpu(nlp)), secs(_cpu(sca)), (sca.summary or {}).get("termination"),
-                     "%s×" % fnum(ratio, 3), "%s×" % fnum(wall_ratio, 3), pct(gap, 2),
+                     _times(ratio), _times(wall_ratio), pct(gap, 2),
                      verdicts.goal_verdict(met)]
             rows.append((cells, dict(wind=wind, Q_Mbit=q, nlp_cpu_s=_cpu(nlp),
                                      sca_cpu_s=_cpu(sca), time_ratio=ratio,
