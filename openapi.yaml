@@ -1294,8 +1294,11 @@ components:
           type: integer
         best_energy_J:
           type: [number, 'null']
-          description: The best exact energy of a feasible iterate so far, J; null until
-            one is known.
+          description: The least energy, J, that the evaluator found for a plan it found
+            feasible so far (an nlp iterate, looked at every 0.5 s once Ipopt is nearly
+            feasible; an sca step; a cyclical mission's lap), never an optimiser's
+            objective. It never rises from one event to the next. Null until one is
+            known, and during a tour, whose legs are not whole plans.
         elapsed_s:
           type: number
           description: s since the solve began.

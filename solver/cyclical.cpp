@@ -175,8 +175,9 @@ class CyclicalSearch {
         progress_(progress),
         with_best_([this](const IterationSummary& it) {
           if (!progress_) return true;
+          // A lap's refinement reports the lap's energy: the mission's is the best total.
           IterationSummary reported = it;
-          if (std::isnan(reported.best_energy_J)) reported.best_energy_J = best_total_J_;
+          reported.best_energy_J = best_total_J_;
           return progress_(reported);
         }),
         limits_(limits_for(sc.solver, with_best_)),

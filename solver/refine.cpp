@@ -68,8 +68,12 @@ OptimiserRun solve_nlp(const Flight& f, const Trajectory& initial, const RunLimi
   OptimiserRun run;
   Summary& sum = run.summary;
   sum.method = Method::kNlp;
-  const internal::IpoptOutcome out =
-      internal::run_ipopt(problem, internal::settings_for(limits, "nlp", &sum));
+  internal::IpoptSettings settings = internal::settings_for(limits, "nlp", &sum);
+  settings.probe_plan = [&](const std::vector<double>& x) {
+    const Evaluation e = evaluate_flight(f, problem.trajectory_of(x), problem.schedule_of(x));
+    return internal::ProbedPlan{e.energy_J, e.feasible};
+  };
+  const internal::IpoptOutcome out = internal::run_ipopt(problem, settings);
   sum.ipopt_solves = 1;
   sum.iterations = out.iterations;
   sum.raw_status = out.raw_status;

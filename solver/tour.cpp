@@ -319,7 +319,13 @@ class TourFlight {
 
 Plan solve_tour(const Scenario& sc, const IterationCallback& progress) {
   if (BadFields errors = validate_tour(sc); !errors.empty()) throw InvalidScenario(errors);
-  TourFlight tour(sc, progress);
+  // A leg's best energy, or the legs' so far, is not a tour's: no whole plan exists before
+  // the last leg, so a tour's reports carry no best energy.
+  const IterationCallback without_best = [&](IterationSummary it) {
+    it.best_energy_J = IterationSummary::kUnknown;
+    return !progress || progress(it);
+  };
+  TourFlight tour(sc, without_best);
   for (const Stop& stop : stops_in_order(sc)) {
     if (!stop.loiter) {
       tour.collect_on_the_way(stop);

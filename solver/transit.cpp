@@ -117,7 +117,15 @@ std::optional<Trajectory> initial_path(const Scenario& sc, const BenchmarkLine& 
 
 Plan solve_transit(const Scenario& sc, const IterationCallback& progress) {
   if (BadFields errors = validate_transit(sc); !errors.empty()) throw InvalidScenario(errors);
-  const RunLimits limits = limits_for(sc.solver, progress);
+  // Each optimiser run (a regrid, an SCA subproblem) reports its own best: the flight's is
+  // the least of them, so that it never rises from one report to the next.
+  double best_J = IterationSummary::kUnknown;
+  const IterationCallback with_best = [&](IterationSummary it) {
+    best_J = std::fmin(best_J, it.best_energy_J);
+    it.best_energy_J = best_J;
+    return !progress || progress(it);
+  };
+  const RunLimits limits = limits_for(sc.solver, with_best);
   Plan plan;
   plan.params = sc.params;
   if (progress)

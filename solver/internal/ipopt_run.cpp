@@ -37,6 +37,11 @@ class StringJournal : public Ipopt::Journal {
   std::string* out_;
 };
 
+// Ipopt's primal infeasibility (of the scaled rows, where 1 is 100 m or 10 m/s:
+// FlightSetup's scales) above which a position row is off by more than the evaluator's
+// 1e-3 m: no plan worth evaluating.
+constexpr double kNearlyFeasible = 1e-5;
+
 bool warm_start_fits(const SparseNlp& p, const Multipliers* warm) {
   const std::size_t n = p.num_variables(), m = p.num_constraints();
   return warm && warm->z_lower.size() == n && warm->z_upper.size() == n && warm->lambda.size() == m;
@@ -56,6 +61,24 @@ class Adapter : public Ipopt::TNLP {
   }
 
   bool stopped_by_deadline() const { return deadline_hit_; }
+
+  // Whether to evaluate the current iterate's plan now. The restoration phase is left out:
+  // its inf_pr is not the problem's. The objective check makes sure the kept x is the
+  // iterate Ipopt reports (obj is f there), whatever Ipopt's caches did.
+  bool probe_due(double obj, double inf_pr) const {
+    if (!s_.probe_plan || iterate_.empty() || inf_pr > kNearlyFeasible) return false;
+    if (probed_ && seconds_since(last_probe_) < s_.probe_interval_s) return false;
+    return std::abs(p_.objective(iterate_.data()) - obj) <= 1e-10 * std::max(1.0, std::abs(obj));
+  }
+
+  // The evaluated energy of the current iterate's plan; keeps the least feasible one.
+  double probe() {
+    probed_ = true;
+    last_probe_ = Clock::now();
+    const ProbedPlan plan = s_.probe_plan(iterate_);
+    if (plan.feasible) best_energy_J_ = std::fmin(best_energy_J_, plan.energy_J);
+    return plan.energy_J;
+  }
 
   bool get_nlp_info(Index& n, Index& m, Index& nnz_jac, Index& nnz_h,
                     IndexStyleEnum& style) override {
@@ -94,6 +117,10 @@ class Adapter : public Ipopt::TNLP {
     return std::isfinite(f);
   }
   bool eval_grad_f(Index, const Number* x, bool, Number* grad) override {
+    // Ipopt asks for the gradient at the current iterate before each intermediate_callback
+    // (trial points mostly get f and g only): keep x for the probe, which checks it is that
+    // iterate.
+    if (s_.probe_plan) iterate_.assign(x, x + n_);
     p_.gradient(x, grad);
     return true;
   }
@@ -123,9 +150,9 @@ class Adapter : public Ipopt::TNLP {
     }
     return true;
   }
-  bool intermediate_callback(Ipopt::AlgorithmMode, Index iter, Number obj, Number inf_pr, Number,
-                             Number, Number, Number, Number, Number, Index, const Ipopt::IpoptData*,
-                             Ipopt::IpoptCalculatedQuantities*) override {
+  bool intermediate_callback(Ipopt::AlgorithmMode mode, Index iter, Number obj, Number inf_pr,
+                             Number, Number, Number, Number, Number, Number, Index,
+                             const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
     out_.iterations = iter;
     if (Clock::now() > s_.deadline) {
       deadline_hit_ = true;
@@ -136,6 +163,8 @@ class Adapter : public Ipopt::TNLP {
     it.iteration = iter;
     it.objective = obj;
     it.infeasibility = inf_pr;
+    if (mode == Ipopt::RegularMode && probe_due(obj, inf_pr)) it.energy_J = probe();
+    it.best_energy_J = best_energy_J_;
     return s_.on_iteration(it);
   }
   void finalize_solution(Ipopt::SolverReturn, Index n, const Number* x, const Number* z_l,
@@ -156,6 +185,10 @@ class Adapter : public Ipopt::TNLP {
   int n_ = 0, m_ = 0;
   TripletSink jac_, hess_;
   bool deadline_hit_ = false;
+  std::vector<double> iterate_;  // x of the last gradient, when probing
+  bool probed_ = false;
+  Clock::time_point last_probe_;
+  double best_energy_J_ = IterationSummary::kUnknown;
 };
 
 std::string status_name(Ipopt::ApplicationReturnStatus status) {

@@ -17,6 +17,12 @@ struct Multipliers {
   std::vector<double> z_lower, z_upper, lambda;
 };
 
+// What the evaluator found of the plan an iterate stands for.
+struct ProbedPlan {
+  double energy_J = 0;
+  bool feasible = false;
+};
+
 struct IpoptSettings {
   int max_iterations = 3000;
   double tol = 1e-8;              // on the scaled problem
@@ -25,6 +31,13 @@ struct IpoptSettings {
   // Called every Ipopt iteration with its iteration, objective and primal infeasibility
   // filled in. Return false to stop (cancel).
   IterationCallback on_iteration;
+  // Evaluates the plan an iterate x stands for, by the one evaluator. When set, a report
+  // of a probed iterate carries its energy_J, and every report carries in best_energy_J the
+  // least energy of a probed plan the evaluator found feasible (NaN until one is). Called
+  // only at iterates Ipopt finds nearly feasible, at most every probe_interval_s after the
+  // first call.
+  std::function<ProbedPlan(const std::vector<double>& x)> probe_plan;
+  double probe_interval_s = 0.5;
   bool derivative_test = false;  // Ipopt's second-order derivative checker
   bool capture_output = false;   // keep Ipopt's printout (print_level 5) in the outcome
   // Warm start: the problem's starting point with these multipliers (a solve of a problem of

@@ -69,6 +69,7 @@ OptimiserRun run_sca(FlightSetup setup, const RunLimits& limits) {
   Trajectory current = setup.initial;
   double bound = std::numeric_limits<double>::infinity();  // of the accepted iterate
   Multipliers warm;  // of the last accepted subproblem, to warm-start the next one
+  double best_feasible_J = IterationSummary::kUnknown;  // what the reports call best
   sum.termination = Termination::kIterationLimit;
   for (int it = 1; it <= limits.max_iterations; ++it) {
     const ScheduleResult lp = schedule_lp(setup.buoys, setup.params, current);
@@ -115,6 +116,7 @@ OptimiserRun run_sca(FlightSetup setup, const RunLimits& limits) {
         evaluate(setup.buoys, setup.wind, setup.params, setup.boundary, current, schedule);
     const double gap = shortfall(setup.buoys, e);
     sum.energy_history.push_back(e.energy_J);
+    if (e.feasible) best_feasible_J = std::fmin(best_feasible_J, e.energy_J);
     if (better(e.energy_J, gap, run.best_energy_J, run.best_shortfall)) {
       run.trajectory = current;
       run.schedule = schedule;
@@ -122,7 +124,7 @@ OptimiserRun run_sca(FlightSetup setup, const RunLimits& limits) {
       run.best_shortfall = gap;
     }
     const IterationSummary step =
-        step_record(it, bound, sub.shortfall_of(out.x), e.energy_J, run.best_energy_J, limits);
+        step_record(it, bound, sub.shortfall_of(out.x), e.energy_J, best_feasible_J, limits);
     sum.records.push_back(step);
     if (!report(limits, step)) {
       sum.termination = Termination::kCancelled;
