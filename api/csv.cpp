@@ -37,6 +37,7 @@ std::vector<std::string> header(const PlanView& view, bool with_leg) {
     names.push_back(name);
   for (const PlanBuoy& buoy : view.buoys) names.push_back(csv_field("tau_" + buoy.id));
   if (view.origin) names.insert(names.end(), {"lat", "lon"});
+  if (view.start_time) names.push_back("time_utc");
   return names;
 }
 
@@ -46,6 +47,12 @@ void append_lat_lon(std::vector<std::string>& fields, const GeoFrame& frame, con
   const LatLon q = placed ? output_lat_lon(frame, Vec2(p.x, p.y)) : LatLon{NAN, NAN};
   fields.push_back(shortest_number(q.lat));
   fields.push_back(shortest_number(q.lon));
+}
+
+// The clock time of point n of leg l, in its first flight; empty when its t is null.
+std::string time_utc(UtcTime start, const PlanView& view, std::size_t l, std::size_t n) {
+  const double t = view.legs[l].points[n].t;
+  return std::isfinite(t) ? rfc3339(later(start, view.leg_start_s(l) + t)) : "";
 }
 
 std::vector<std::string> slot_row(const PlanLeg& leg, std::size_t n, std::size_t num_buoys) {
@@ -74,6 +81,7 @@ std::string render_csv(const nlohmann::json& plan) {
       if (with_leg)
         fields.insert(fields.begin(), {std::to_string(l), csv_field(view.legs[l].kind)});
       if (frame) append_lat_lon(fields, *frame, view.legs[l].points[n]);
+      if (view.start_time) fields.push_back(time_utc(*view.start_time, view, l, n));
       append_row(out, fields);
     }
   }

@@ -35,6 +35,11 @@ Json leg_feature(const GeoFrame& frame, const PlanView& view, std::size_t leg) {
                      {"duration_s", number_or_null(l.laps * l.duration_s)},
                      {"lap_energy_J", number_or_null(l.energy_J)},
                      {"lap_duration_s", number_or_null(l.duration_s)}};
+  if (view.start_time) {  // when the leg is flown, all its laps
+    const UtcTime start = later(*view.start_time, view.leg_start_s(leg));
+    properties["start_time"] = rfc3339(start);
+    properties["end_time"] = rfc3339(later(start, view.leg_flown_s(leg)));
+  }
   return feature({{"type", "LineString"}, {"coordinates", std::move(coordinates)}},
                  std::move(properties));
 }

@@ -1,9 +1,9 @@
 // A plan as GeoJSON (RFC 7946): a FeatureCollection in WGS84 longitude/latitude, mapped back
 // from the local frame at the plan's "origin" (geo.h). A LineString per leg or lap (points
 // n = 0..N+1) with its kind ("flight", "entry", "lap", "transit", "loiter"), its index leg and
-// laps, and the plan's status, energy_J and duration_s; a Point per buoy (kind "buoy") with
-// id, data_bits and collected_bits. The plan summary is also a foreign member "properties"
-// of the collection. No HTTP here.
+// laps, the plan's status, its own energy_J and duration_s, and, when the plan has a
+// start_time, the UTC start_time and end_time of the leg's flight (all its laps, RFC 3339);
+// a Point per buoy (kind "buoy") with id, data_bits and collected_bits. No HTTP here.
 #pragma once
 
 #include <string>

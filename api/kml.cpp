@@ -28,6 +28,14 @@ std::string leg_name(const PlanLeg& leg, std::size_t index) {
   return name;
 }
 
+// When the leg is flown, all its laps (KML 2.2, 9.16): empty without a start time.
+std::string time_span(const PlanView& view, std::size_t index) {
+  if (!view.start_time) return "";
+  const UtcTime start = later(*view.start_time, view.leg_start_s(index));
+  return "<TimeSpan>" + element("begin", rfc3339(start)) +
+         element("end", rfc3339(later(start, view.leg_flown_s(index)))) + "</TimeSpan>";
+}
+
 std::string leg_placemark(const GeoFrame& frame, const PlanView& view, std::size_t index) {
   const PlanLeg& leg = view.legs[index];
   std::string coordinates;
@@ -38,6 +46,7 @@ std::string leg_placemark(const GeoFrame& frame, const PlanView& view, std::size
   return "<Placemark>" + element("name", leg_name(leg, index)) +
          element("description", fixed_number(duration, 1) + " s per flight of the leg, " +
                                     std::to_string(leg.points.size()) + " points") +
+         time_span(view, index) +
          "<styleUrl>#path</styleUrl><LineString><tessellate>1</tessellate>"
          "<altitudeMode>relativeToGround</altitudeMode><coordinates>" +
          coordinates + "</coordinates></LineString></Placemark>\n";

@@ -1,7 +1,8 @@
 // A plan as a KML 2.2 document (Google Earth): the flight path as one LineString per leg,
 // relativeToGround at the plan's altitude H (a lap drawn once, its name giving how often it
 // is flown), the buoys as Placemarks with their data, and the plan's status, energy and
-// warnings in the document's description. Positions from the plan's origin (geo_output.h).
+// warnings in the document's description. Positions from the plan's origin (geo_output.h);
+// with the plan's start_time, each leg has a TimeSpan of its flight (all its laps, UTC).
 // No HTTP here.
 #pragma once
 

@@ -192,7 +192,8 @@ Json lap_json(const Evaluation& lap) {
 }
 
 Json plan_to_json(const Plan& plan, const Scenario& scenario,
-                  const std::optional<GeoOrigin>& origin) {
+                  const std::optional<GeoOrigin>& origin,
+                  const std::optional<UtcTime>& start_time) {
   Json out = evaluation_to_json(plan.evaluation);
   // A plan states feasibility once, under violations, beside the numbers it rests on.
   out.erase("feasible");
@@ -215,6 +216,7 @@ Json plan_to_json(const Plan& plan, const Scenario& scenario,
   out["energy_J"] = number_or_null(plan.energy_J);  // the whole mission
   mission.add_result(out, plan);
   if (origin) out["origin"] = origin_to_json(*origin);
+  if (start_time) out["start_time"] = rfc3339(*start_time);
   out["version"] = plan.version;
   return out;
 }

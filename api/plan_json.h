@@ -7,6 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "api/clock_time.h"
 #include "api/geo.h"
 #include "solver/plan.h"
 
@@ -14,10 +15,12 @@ namespace buoyplan::api {
 
 // The plan document: status, energy, trajectory, schedule, violations, benchmark, solver
 // summary, and an echo of the scenario (buoys, wind, mission, effective params), power_W per
-// slot, and the scenario's "origin" when it had one (parse_origin, geo.h): GeoJSON needs it.
+// slot, the scenario's "origin" when it had one (parse_origin, geo.h): GeoJSON needs it, and
+// its "start_time" when it had one (parse_start_time, clock_time.h): clock times need it.
 // parse_trajectory / parse_schedule (scenario_json.h) read it back.
 nlohmann::json plan_to_json(const Plan& plan, const Scenario& scenario,
-                            const std::optional<GeoOrigin>& origin = std::nullopt);
+                            const std::optional<GeoOrigin>& origin = std::nullopt,
+                            const std::optional<UtcTime>& start_time = std::nullopt);
 
 // energy_J, collected_bits, violations (every field of Violations, worst_scaled, feasible),
 // lower_bound_J, duration_s, feasible.

@@ -141,6 +141,18 @@ std::vector<PlanBuoy> read_buoys(JsonReader& r, const Field& figures, const Fiel
 
 double PlanPoint::airspeed() const { return std::hypot(vx, vy); }
 
+double PlanView::leg_flown_s(std::size_t i) const {
+  const PlanLeg& leg = legs[i];
+  const bool timed = !leg.points.empty() && std::isfinite(leg.points.back().t);
+  return timed ? leg.laps * leg.points.back().t : 0;
+}
+
+double PlanView::leg_start_s(std::size_t i) const {
+  double start = 0;
+  for (std::size_t l = 0; l < i && l < legs.size(); ++l) start += leg_flown_s(l);
+  return start;
+}
+
 PlanView read_plan_view(const Json& plan) {
   JsonReader r;
   PlanView view;
@@ -160,6 +172,7 @@ PlanView read_plan_view(const Json& plan) {
     view.buoys = read_buoys(r, lap.value ? lap : root, root);
     view.legs = read_legs(r, root, view.buoys);
     view.origin = read_lat_lon(r, member(root, "origin"));
+    view.start_time = read_utc_time(r, member(root, "start_time"));
   }
   r.throw_if_failed();
   return view;

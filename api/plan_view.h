@@ -11,6 +11,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "api/clock_time.h"
 #include "api/geo.h"
 #include "solver/model.h"
 
@@ -55,8 +56,15 @@ struct PlanView {
   // In flight order. A transit plan is one leg (its "trajectory", "schedule", "power_W");
   // a cyclical plan is its "entry" (when given) and its lap; a tour is its "legs".
   std::vector<PlanLeg> legs;
-  std::vector<PlanBuoy> buoys;      // collected_bits[k] belongs to buoys[k]
-  std::optional<GeoOrigin> origin;  // the scenario's, echoed by the plan
+  std::vector<PlanBuoy> buoys;        // collected_bits[k] belongs to buoys[k]
+  std::optional<GeoOrigin> origin;    // the scenario's, echoed by the plan
+  std::optional<UtcTime> start_time;  // likewise: the UTC time of the flight's t = 0
+
+  // The flight time at which leg i is first flown: the legs before it, each flown laps
+  // times (a leg without points takes no time).
+  double leg_start_s(std::size_t i) const;
+  // The time all its laps take (0 without points).
+  double leg_flown_s(std::size_t i) const;
 };
 
 PlanView read_plan_view(const nlohmann::json& plan);

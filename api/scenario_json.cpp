@@ -7,6 +7,7 @@
 #include <sstream>
 #include <utility>
 
+#include "api/clock_time.h"
 #include "api/geo.h"
 #include "api/mission_json.h"
 #include "solver/number_text.h"
@@ -343,12 +344,14 @@ ScenarioReading read_scenario(const Json& document, const SolverOptions& solver_
   // Positions given as {"lat", "lon"} become metres in the frame of "origin" (api/geo.h).
   const Json j = with_local_positions(r, document);
   const Field root{&j, Pointer()};
-  if (r.object(root, {"buoys", "wind", "mission", "params", "solver", "origin"}, kRequired)) {
+  if (r.object(root, {"buoys", "wind", "mission", "params", "solver", "origin", "start_time"},
+               kRequired)) {
     read_buoys(r, member(root, "buoys"), s.buoys);
     read_wind(r, member(root, "wind"), s.wind);
     read_mission(r, member(root, "mission"), s);
     read_params(r, member(root, "params"), s.params);
     read_solver(r, member(root, "solver"), s.solver);
+    read_utc_time(r, member(root, "start_time"));  // checked here, echoed by the plan only
     check_section(r, s.params, "params");
     check_section(r, s.solver, "solver");
   }

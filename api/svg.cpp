@@ -310,13 +310,51 @@ void frame(std::string& out, const Box& box) {
   rect(out, box, std::string("fill=\"none\" stroke=\"") + kInk + "\" stroke-width=\"1\"");
 }
 
-void vertical_grid(std::string& out, const Axes& a, double step, bool labelled) {
-  for (double v : ticks(a.x.data, step)) {
-    const double x = a.x(v);
+// Where the vertical grid lines of an axis go, and their labels (none: unlabelled).
+struct Ticks {
+  std::vector<double> at;
+  std::vector<std::string> labels;
+};
+
+Ticks numeric_ticks(const Range& r, double step) {
+  Ticks t;
+  t.at = ticks(r, step);
+  for (double v : t.at) t.labels.push_back(label(v, decimals_for(step)));
+  return t;
+}
+
+// Seconds that divide a clock's minutes and hours: 1, 2, 5, 10, 15, 30 s, 1, 2, 5, 10, 15,
+// 30 min, 1, 2, 3, 6, 12 h; the first giving at most about `count` intervals over span.
+double clock_step(double span, double count) {
+  for (double s : {1, 2, 5, 10, 15, 30, 60, 120, 300, 600, 900, 1800, 3600, 7200, 10800, 21600})
+    if (s * count >= span * 0.999) return s;
+  return 43200;
+}
+
+// The time axis of panels 2 and 3, in s of flight; with a start time, lines at whole clock
+// steps labelled HH:MM:SS (UTC).
+Ticks time_ticks(const Range& r, const std::optional<UtcTime>& start, bool labelled) {
+  Ticks t;
+  if (!start) {
+    t = numeric_ticks(r, nice_step(r.span(), 12));
+  } else {
+    const double step = clock_step(r.span(), 10);
+    for (double clock : ticks({start->unix_s + r.lo, start->unix_s + r.hi}, step)) {
+      t.at.push_back(clock - start->unix_s);
+      t.labels.push_back(clock_of_day({clock}));
+    }
+  }
+  if (!labelled) t.labels.clear();
+  return t;
+}
+
+void vertical_grid(std::string& out, const Axes& a, const Ticks& ticks) {
+  for (std::size_t i = 0; i < ticks.at.size(); ++i) {
+    const double x = a.x(ticks.at[i]);
     line(out, x, a.box.top, x, a.box.bottom(), std::string("stroke=\"") + kGrid + "\"");
-    if (!labelled) continue;
+    if (i >= ticks.labels.size()) continue;
     line(out, x, a.box.bottom(), x, a.box.bottom() + 5, std::string("stroke=\"") + kInk + "\"");
-    text(out, x, a.box.bottom() + 19, label(v, decimals_for(step)),
+    text(out, x, a.box.bottom() + 19, ticks.labels[i],
          std::string("font-size=\"12\" text-anchor=\"middle\" fill=\"") + kInk + "\"");
   }
 }
@@ -656,7 +694,7 @@ void draw_map(std::string& out, const Layout& layout, const PlanView& view, cons
                   (view.origin ? "; dashed: latitude and longitude, WGS84)" : ")"));
   // The same step both ways (equal axes), and at least a few lines across the short side.
   const double step = std::min(nice_step(a.x.data.span(), 10), nice_step(a.y.data.span(), 4));
-  vertical_grid(out, a, step, true);
+  vertical_grid(out, a, numeric_ticks(a.x.data, step));
   horizontal_grid(out, a, step);
   out += "<defs><clipPath id=\"map-clip\">";
   rect(out, a.box, "");
@@ -703,7 +741,7 @@ void draw_airspeed(std::string& out, const Box& box, const PlanView& view, const
   const double step = nice_step(e.airspeed.padded(0.1, 2).span(), 4);
   const Axes a = axes_for(box, e.time.padded(0, 1), snapped(e.airspeed.padded(0.1, 2), step));
   panel_title(out, box, "Airspeed over time");
-  vertical_grid(out, a, nice_step(a.x.data.span(), 12), false);
+  vertical_grid(out, a, time_ticks(a.x.data, view.start_time, false));
   horizontal_grid(out, a, step);
   for (std::size_t i = 0; i < view.legs.size(); ++i)
     for (int lap = 0; lap < shown_laps(view, view.legs[i]); ++lap) {
@@ -785,13 +823,21 @@ void draw_legend(std::string& out, double top, const std::vector<std::string>& e
   }
 }
 
+// "time (s)", or "UTC time of day, 2026-12-21T09:30:00.000Z at t = 0"; "..., first lap".
+std::string time_axis_title(const PlanView& view) {
+  std::string title = view.start_time
+                          ? "UTC time of day (" + rfc3339(*view.start_time) + " at the start)"
+                          : "time (s)";
+  return view.laps > 0 ? title + ", one lap" + (view.start_time ? " (the first)" : "") : title;
+}
+
 void draw_schedule(std::string& out, const Layout& layout, const PlanView& view, const Extent& e) {
   const Axes a = axes_for(layout.schedule, e.time.padded(0, 1), {0, 100});
   text(out, a.box.left, layout.legend_top - 22,
        "TDMA schedule: each slot's time given to each buoy, collected of required",
        std::string("font-size=\"14\" font-weight=\"bold\" fill=\"") + kInk + "\"");
   draw_legend(out, layout.legend_top, legend_entries(view));
-  vertical_grid(out, a, nice_step(a.x.data.span(), 12), true);
+  vertical_grid(out, a, time_ticks(a.x.data, view.start_time, true));
   horizontal_grid(out, a, 50, " %");
   for (std::size_t i = 0; i < view.legs.size(); ++i)
     for (int lap = 0; lap < shown_laps(view, view.legs[i]); ++lap)
@@ -799,7 +845,7 @@ void draw_schedule(std::string& out, const Layout& layout, const PlanView& view,
         draw_buoy_band(out, a, view.legs[i], e.leg_start_s[i] + lap * leg_end_s(view.legs[i]), k);
   draw_leg_bounds(out, a, view, e, false);
   frame(out, a.box);
-  x_axis_title(out, a.box, view.laps > 0 ? "time (s), one lap" : "time (s)");
+  x_axis_title(out, a.box, time_axis_title(view));
   vertical_text(out, a.box.left - 62, a.box.top + a.box.height / 2, "share of slot");
 }
 

@@ -181,24 +181,27 @@ SolveArgs parse_solve_args(const std::vector<std::string>& args) {
   return parsed;
 }
 
-// The scenario with its GPS origin, if any: the plan echoes the origin for GeoJSON.
+// The scenario with its GPS origin and start time, if any: the plan echoes them for the
+// map formats and the clock times.
 struct LoadedScenario {
   Scenario scenario;
   std::optional<api::GeoOrigin> origin;
+  std::optional<api::UtcTime> start_time;
 };
 
-LoadedScenario parse_with_origin(const Json& document) {
-  return {api::parse_scenario(document), api::parse_origin(document)};
+LoadedScenario parse_with_echoes(const Json& document) {
+  return {api::parse_scenario(document), api::parse_origin(document),
+          api::parse_start_time(document)};
 }
 
 int solve_command(const std::vector<std::string>& args, const Io& io) {
   const SolveArgs parsed = parse_solve_args(args);
-  const auto loaded = load(parsed.scenario_path, "", io, parse_with_origin);
+  const auto loaded = load(parsed.scenario_path, "", io, parse_with_echoes);
   if (!loaded) return kExitBadInput;
   Output output(parsed.output_path, io.out);
   const StopOnSigterm stop_on_sigterm;
   const Plan plan = solve(loaded->scenario, progress_callback(io.err, parsed.progress));
-  output.write(api::plan_to_json(plan, loaded->scenario, loaded->origin));
+  output.write(api::plan_to_json(plan, loaded->scenario, loaded->origin, loaded->start_time));
   return plan_found(plan.status) ? kExitOk : kExitInfeasible;
 }
 
