@@ -83,6 +83,20 @@ paths:
                     type: transit
                     start: [-600, 0]
                     end: [600, 0]
+              start_time:
+                summary: At sea off Kiel, starting at 09:30 UTC (clock times in every format)
+                value:
+                  origin: {lat: 54.5, lon: 10.4}
+                  start_time: '2026-12-21T09:30:00Z'
+                  buoys:
+                    - id: b1
+                      position: [0, 0]
+                      data_bits: 600000000
+                  wind: {velocity: [5, 0]}
+                  mission:
+                    type: transit
+                    start: [-600, 0]
+                    end: [600, 0]
       responses:
         '401':
           $ref: '#/components/responses/Unauthorized'
@@ -394,7 +408,7 @@ paths:
             text/csv:
               schema:
                 type: string
-                description: A header row (units in the names), then one row per slot n = 0..N; `lat`, `lon` columns with an origin.
+                description: A header row (units in the names), then one row per slot n = 0..N; `lat`, `lon` columns with an origin; a last `time_utc` column (RFC 3339, UTC; a leg flown several times, in its first flight) with a start time.
         '304':
           $ref: '#/components/responses/NotModified'
         '400':
@@ -1615,6 +1629,19 @@ components:
           $ref: '#/components/schemas/SolverOptions'
         origin:
           $ref: '#/components/schemas/LatLon'
+        start_time:
+          $ref: '#/components/schemas/StartTime'
+    StartTime:
+      type: string
+      format: date-time
+      pattern: '^\d{4}-\d{2}-\d{2}[Tt]\d{2}:\d{2}:\d{2}(\.\d{1,9})?[Zz]$'
+      description: >-
+        When the flight begins (its t = 0), RFC 3339 in UTC (ending in Z), to the
+        millisecond; a bad one is 422 at /start_time. The solver ignores it; the plan echoes
+        it (as 2026-12-21T09:30:00.000Z), and the formats give clock times with it: the
+        SVG's time axis in UTC, the CSV's `time_utc`, each GeoJSON leg's `start_time` and
+        `end_time`, each KML leg's `TimeSpan`.
+      examples: ['2026-12-21T09:30:00Z']
 
     # ----------------------------------------------------------------- plan
     NumberOrNull:
@@ -2146,6 +2173,8 @@ components:
               enum: [transit, cyclical, tour]
         origin:
           $ref: '#/components/schemas/LatLon'
+        start_time:
+          $ref: '#/components/schemas/StartTime'
         version:
           type: string
         laps:
@@ -2246,6 +2275,14 @@ components:
             lap_duration_s:
               $ref: '#/components/schemas/NumberOrNull'
               description: One lap of the leg, s.
+            start_time:
+              type: string
+              format: date-time
+              description: With the plan's `start_time`, when the leg begins (UTC, RFC 3339).
+            end_time:
+              type: string
+              format: date-time
+              description: With the plan's `start_time`, when its last lap ends (UTC).
     GeoJsonBuoyFeature:
       type: object
       description: A buoy as a Point.
