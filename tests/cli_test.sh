@@ -116,6 +116,16 @@ assert lines and all(set(l) == {'phase', 'iteration', 'best_energy_J', 'elapsed_
 else
   fail "--progress writes JSON lines"
 fi
+if python3 -c "import json, sys
+lines = [json.loads(l) for l in open(sys.argv[1]) if l.strip()]
+bests = [l['best_energy_J'] for l in lines if l['best_energy_J'] is not None]
+assert lines[-2]['best_energy_J'] is not None, 'no best energy before the last line'
+assert all(b <= a for a, b in zip(bests, bests[1:])), bests
+" "$work/progress.txt" 2>"$work/err"; then
+  pass "--progress gives a best energy before the end, never rising"
+else
+  fail "--progress gives a best energy before the end, never rising"
+fi
 
 run "$bin" check "$example" "$work/plan.json"
 expect "check of the solved plan exits 0" 0
