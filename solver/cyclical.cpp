@@ -27,6 +27,11 @@ constexpr std::size_t kRefinedPerPattern = 1;  // laps sweep: refine this many M
 // 84.9 kJ), so one worse probe must not end the search.
 constexpr double kProbeSlack = 0.05;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+// A search over M or the pattern refines its candidates on a grid of this many nominal slots
+// and only its best lap at the nominal slot: refining costs about N per Ipopt iteration, and
+// the coarse grid kept the order of the refined totals over M (wind, 8-shape, M = 6 … 18: at
+// most 0.1 % below the nominal slot's, in the same order), at a third of the time.
+constexpr double kRankingSlots = 2.0;
 
 std::vector<Pattern> patterns_of(Pattern requested) {
   if (requested == Pattern::kAuto) return {Pattern::kCircle, Pattern::kEight, Pattern::kLoops};
@@ -59,12 +64,13 @@ struct RefinedLap {
 };
 
 // Algorithm 1 for one M and one initial lap: refine, and never return worse than the start.
-RefinedLap refine_lap(const Scenario& sc, const PatternCandidate& start, int laps,
+RefinedLap refine_lap(const Scenario& sc, const PatternCandidate& start, int laps, double slot_s,
                       const internal::RunLimits& limits) {
   Flight flight;
   flight.buoys = per_lap(sc.buoys, laps);
   flight.wind = sc.wind;
   flight.params = sc.params;
+  flight.params.slot_s = slot_s;  // the grid a regrid rebuilds
   flight.boundary = closed_lap();
   flight.solver = sc.solver;
   flight.free_duration = true;
@@ -180,7 +186,8 @@ class CyclicalSearch {
           return progress_(reported);
         }),
         limits_(limits_for(sc.solver, with_best_)),
-        laps_(mission_.laps ? std::vector<int>{*mission_.laps} : laps_to_try(sc.buoys)) {
+        laps_(mission_.laps ? std::vector<int>{*mission_.laps} : laps_to_try(sc.buoys)),
+        slot_s_(sweeping() ? kRankingSlots * sc.params.slot_s : sc.params.slot_s) {
     plan_.params = sc.params;
     plan_.summary.method = sc.solver.method;
   }
@@ -224,7 +231,8 @@ class CyclicalSearch {
         if (!stopped_ && worth_refining(M, refined_laps)) {
           refined_laps.push_back(M);
           refined_.insert({pattern, M});
-          row.energy_J = refine(c, M);
+          const double total = refine_pattern(c, M);
+          if (at_nominal_slot()) row.energy_J = total;
         }
         result_.sweep.push_back(row);
       }
@@ -253,7 +261,7 @@ class CyclicalSearch {
         if (internal::Clock::now() >= limits_.deadline) stopped_ = Termination::kTimeLimit;
         if (stopped_ || refined_.count({pattern, last})) continue;
         refined_.insert({pattern, last});
-        const double total = refine(next->second, last);
+        const double total = refine_pattern(next->second, last);
         record(pattern, last, total);
         if (!(total <= (1 + kProbeSlack) * best_->laps * best_->lap.evaluation.energy_J)) break;
       }
@@ -282,11 +290,32 @@ class CyclicalSearch {
     }
   }
 
+  // The best lap of the search refined again at the nominal slot, from itself resampled and
+  // from its pattern lap (the start a fixed M and pattern refine, so the plan is never worse
+  // than that: calm, M = 18 circle, 87 566.6 J from the resampled lap, 87 565.0 J from the
+  // pattern's). The plan's lap is on the nominal grid unless a cancel or the deadline came
+  // first; then it is the coarse lap, which the evaluator has checked as it is.
+  void refine_at_nominal_slot(const InitialLaps& initial) {
+    if (at_nominal_slot() || !best_ || stopped_) return;
+    slot_s_ = sc_.params.slot_s;
+    RefinedLap coarse = std::move(*best_);
+    best_.reset();
+    const int M = coarse.laps;
+    const Pattern pattern = coarse.initial.shape.pattern;
+    const Trajectory& lap = coarse.lap.trajectory;
+    record(pattern, M,
+           refine(with_lap(coarse.initial, resample(lap, slots_for(lap.duration_s(), slot_s_)), M),
+                  M));
+    const PatternCandidate* pattern_start = pattern_lap_of(initial, pattern, M);
+    if (pattern_start && !stopped_) record(pattern, M, refine(*pattern_start, M));
+    if (!best_) best_ = std::move(coarse);
+    if (pattern_start) best_->initial = *pattern_start;  // report the pattern's lap
+  }
+
   // The plan of the best refined lap, with its entry leg; or why there is none.
   Plan finish() {
     plan_.summary.wall_s = elapsed_s();
-    const bool sweeping = laps_.size() > 1 || mission_.pattern == Pattern::kAuto;
-    if (!sweeping) result_.sweep.clear();
+    if (!sweeping()) result_.sweep.clear();
     if (!best_) return without_lap();
     result_.laps = best_->laps;
     result_.shape = best_->initial.shape;
@@ -315,6 +344,8 @@ class CyclicalSearch {
 
  private:
   double elapsed_s() const { return seconds_since(limits_.start); }
+  bool sweeping() const { return laps_.size() > 1 || mission_.pattern == Pattern::kAuto; }
+  bool at_nominal_slot() const { return slot_s_ == sc_.params.slot_s; }
 
   // The pattern search's poll, between laps and between M: a progress report at once and
   // then every kPatternReportS (which passes a cancel on, and the best total so far), and the
@@ -340,7 +371,7 @@ class CyclicalSearch {
   // Refines one initial lap for M laps; keeps it when it is the best total so far. Returns
   // its total energy, NaN when infeasible.
   double refine(const PatternCandidate& c, int M) {
-    RefinedLap r = refine_lap(sc_, c, M, limits_);
+    RefinedLap r = refine_lap(sc_, c, M, slot_s_, limits_);
     const Termination t = r.lap.summary.termination;
     if (t == Termination::kCancelled || t == Termination::kTimeLimit) stopped_ = t;
     plan_.summary.ipopt_solves += r.lap.summary.ipopt_solves;
@@ -353,14 +384,38 @@ class CyclicalSearch {
     return total;
   }
 
+  // Refines the pattern lap c for M laps; while searching, an 8-shape also from its axis
+  // turned by 90 degrees: the refined lap depends on the start (wind, M = 15, 8-shape on 1 s
+  // slots: 131.5 kJ from the axis at 0 degrees, 84.8 kJ from 45, 90 or 135 degrees). Returns
+  // the better total, NaN when neither is feasible.
+  double refine_pattern(const PatternCandidate& c, int M) {
+    const double total = refine(on_grid(c, M), M);
+    if (at_nominal_slot() || c.shape.pattern != Pattern::kEight) return total;
+    PatternCandidate turned = c;
+    turned.shape.orientation_deg = std::fmod(c.shape.orientation_deg + 90, 180);
+    return std::fmin(total, refine(on_grid(turned, M), M));
+  }
+
   // The refined lap for `from.laps` as the start for M laps: the same lap when it needs less
   // data (it stays feasible), stretched by from.laps / M when it needs more.
   PatternCandidate warm_start(const RefinedLap& from, int M) const {
-    PatternCandidate start = from.initial;
     const Trajectory& lap = from.lap.trajectory;
-    start.lap = M >= from.laps
-                    ? lap
-                    : retime(lap, lap.duration_s() * from.laps / M, sc_.wind, sc_.params.slot_s);
+    return with_lap(
+        from.initial,
+        M >= from.laps ? lap : retime(lap, lap.duration_s() * from.laps / M, sc_.wind, slot_s_), M);
+  }
+
+  // The pattern lap of c (same shape and period) on the grid being searched.
+  PatternCandidate on_grid(const PatternCandidate& c, int M) const {
+    if (at_nominal_slot()) return c;
+    return with_lap(c, pattern_lap(c.shape, c.period_s, sc_.wind, slot_s_), M);
+  }
+
+  // `from` with another lap for M laps: its TDMA schedule and exact energy (infinite when
+  // the evaluator rejects it).
+  PatternCandidate with_lap(const PatternCandidate& from, Trajectory lap, int M) const {
+    PatternCandidate start = from;
+    start.lap = std::move(lap);
     const std::vector<Buoy> buoys = per_lap(sc_.buoys, M);
     start.schedule = schedule_lp(buoys, sc_.params, start.lap).schedule;
     start.period_s = start.lap.duration_s();
@@ -368,6 +423,15 @@ class CyclicalSearch {
         evaluate(buoys, sc_.wind, sc_.params, closed_lap(), start.lap, start.schedule);
     start.energy_J = e.feasible ? e.energy_J : std::numeric_limits<double>::infinity();
     return start;
+  }
+
+  static const PatternCandidate* pattern_lap_of(const InitialLaps& initial, Pattern pattern,
+                                                int M) {
+    const auto found = initial.find(pattern);
+    if (found == initial.end()) return nullptr;
+    for (const auto& [laps, c] : found->second)
+      if (laps == M) return &c;
+    return nullptr;
   }
 
   // The candidate past `last` (in the direction of target) whose M is nearest target.
@@ -383,8 +447,10 @@ class CyclicalSearch {
     return best;
   }
 
-  // Keeps the better refined total of a (pattern, M) row of the sweep.
+  // Keeps the better refined total of a (pattern, M) row of the sweep: totals at the
+  // nominal slot only, those of the plan's grid.
   void record(Pattern pattern, int M, double total) {
+    if (!at_nominal_slot()) return;
     for (SweepEntry& row : result_.sweep)
       if (row.laps == M && row.shape.pattern == pattern &&
           !(row.energy_J <= total))  // NaN rows take any total
@@ -416,6 +482,7 @@ class CyclicalSearch {
   const IterationCallback with_best_;
   const internal::RunLimits limits_;
   const std::vector<int> laps_;
+  double slot_s_;  // the grid refined on: kRankingSlots nominal slots while searching
   Plan plan_;
   CyclicalResult result_;
   std::optional<RefinedLap> best_;
@@ -434,6 +501,7 @@ Plan solve_cyclical(const Scenario& sc, const IterationCallback& progress) {
   search.refine_most_promising(initial);
   search.probe_laps(initial);
   search.descend_over_laps();
+  search.refine_at_nominal_slot(initial);
   return search.finish();
 }
 

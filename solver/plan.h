@@ -164,6 +164,7 @@ struct SweepEntry {
   LapShape shape;
   double initial_energy_J = 0;  // M x the pattern lap's exact energy
   double energy_J = 0;          // M x the refined lap's exact energy; NaN if not refined
+                                // at the nominal slot (a search ranks on a coarser grid)
 };
 
 // A flight that belongs to a plan beside or instead of its main trajectory: the entry leg

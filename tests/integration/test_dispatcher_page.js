@@ -136,11 +136,12 @@ async function submitExample(page, base, label) {
   return id;
 }
 
-// A cyclical sweep runs for minutes: progress must move twice, then cancel ends it.
+// A cyclical sweep by sca in wind runs for half a minute or more (the calm nlp sweep takes
+// about a second, too short to cancel): progress must move twice, then cancel ends it.
 async function progressAndCancel(page, label) {
   const scenario = JSON.parse(fs.readFileSync(
-    path.join(SOURCE_DIR, 'examples', 'cyclical_6G_calm_auto.json'), 'utf8'));
-  scenario.solver = { ...(scenario.solver || {}), time_limit_s: 300 };
+    path.join(SOURCE_DIR, 'examples', 'cyclical_6G_wind10_auto.json'), 'utf8'));
+  scenario.solver = { ...(scenario.solver || {}), method: 'sca', time_limit_s: 300 };
   await page.fill('#scenario', JSON.stringify(scenario, null, 2));
   await page.evaluate(() => {
     window.seen = [];

@@ -181,8 +181,16 @@ TEST_CASE("laps searched: the sweep covers 100 Mbit to 1 Gbit per lap and the pl
 namespace {
 
 void check_auto_beats_fixed_laps(Vec2 wind) {
-  const Plan automatic = solve(one_buoy_laps(6e9, std::nullopt, Pattern::kAuto, wind));
-  check_closed_and_evaluated(one_buoy_laps(6e9, std::nullopt, Pattern::kAuto, wind), automatic);
+  const Scenario s = one_buoy_laps(6e9, std::nullopt, Pattern::kAuto, wind);
+  const Plan automatic = solve(s);
+  check_closed_and_evaluated(s, automatic);
+  // The search ranks on a coarser grid; the plan's lap is refined at the nominal slot, which
+  // a free duration stretches by at most 1.5 (solver/refine.cpp).
+  CHECK(automatic.trajectory.slot_s <= 1.5 * s.params.slot_s);
+  // Never worse than the fixed-M run at its own M and pattern either.
+  const Plan same =
+      solve(one_buoy_laps(6e9, automatic.cyclical->laps, automatic.cyclical->shape.pattern, wind));
+  CHECK(automatic.energy_J <= same.energy_J * (1 + 1e-6));
   for (Pattern pattern : {Pattern::kCircle, Pattern::kEight})
     for (int laps : {6, 10, 15, 20}) {
       const Plan fixed = solve(one_buoy_laps(6e9, laps, pattern, wind));
