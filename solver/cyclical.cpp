@@ -27,10 +27,12 @@ constexpr std::size_t kRefinedPerPattern = 1;  // laps sweep: refine this many M
 // 84.9 kJ), so one worse probe must not end the search.
 constexpr double kProbeSlack = 0.05;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-// A search over M or the pattern refines its candidates on a grid of this many nominal slots
-// and only its best lap at the nominal slot: refining costs about N per Ipopt iteration, and
-// the coarse grid kept the order of the refined totals over M (wind, 8-shape, M = 6 … 18: at
-// most 0.1 % below the nominal slot's, in the same order), at a third of the time.
+// A search over M refines its candidates on a grid of this many nominal slots and only its
+// best lap at the nominal slot: refining costs about N per Ipopt iteration, and the coarse
+// grid kept the order of the refined totals over M (wind, 8-shape, M = 6 … 18: at most 0.1 %
+// below the nominal slot's, in the same order), at a third of the time. With M given, the
+// few pattern laps are refined at the nominal slot at once (the second refinement of the
+// winner would cost more than the coarse grid saves).
 constexpr double kRankingSlots = 2.0;
 
 std::vector<Pattern> patterns_of(Pattern requested) {
@@ -187,7 +189,7 @@ class CyclicalSearch {
         }),
         limits_(limits_for(sc.solver, with_best_)),
         laps_(mission_.laps ? std::vector<int>{*mission_.laps} : laps_to_try(sc.buoys)),
-        slot_s_(sweeping() ? kRankingSlots * sc.params.slot_s : sc.params.slot_s) {
+        slot_s_(laps_.size() > 1 ? kRankingSlots * sc.params.slot_s : sc.params.slot_s) {
     plan_.params = sc.params;
     plan_.summary.method = sc.solver.method;
   }
@@ -384,7 +386,7 @@ class CyclicalSearch {
     return total;
   }
 
-  // Refines the pattern lap c for M laps; while searching, an 8-shape also from its axis
+  // Refines the pattern lap c for M laps; on the coarse grid, an 8-shape also from its axis
   // turned by 90 degrees: the refined lap depends on the start (wind, M = 15, 8-shape on 1 s
   // slots: 131.5 kJ from the axis at 0 degrees, 84.8 kJ from 45, 90 or 135 degrees). Returns
   // the better total, NaN when neither is feasible.
@@ -482,7 +484,7 @@ class CyclicalSearch {
   const IterationCallback with_best_;
   const internal::RunLimits limits_;
   const std::vector<int> laps_;
-  double slot_s_;  // the grid refined on: kRankingSlots nominal slots while searching
+  double slot_s_;  // the grid refined on: kRankingSlots nominal slots while searching M
   Plan plan_;
   CyclicalResult result_;
   std::optional<RefinedLap> best_;

@@ -1,7 +1,7 @@
 // The paper's cyclical framework: M laps of one closed lap, each collecting Q_k / M.
 // Algorithm 2 (patterns.h) finds the initial lap by LPs only; Algorithm 1 refines it by
-// sca or nlp and keeps the best exact energy. M and the pattern are searched when not given,
-// on a grid of twice the nominal slot, and the winner refined at the nominal slot
+// sca or nlp and keeps the best exact energy. M and the pattern are searched when not given;
+// M on a grid of twice the nominal slot, the winner then refined at the nominal slot
 // (docs/model.md, "Problem (P) and its two solvers").
 #pragma once
 
