@@ -1855,7 +1855,9 @@ components:
           description: The mission's energy with the initial pattern lap, J.
         energy_J:
           $ref: '#/components/schemas/NumberOrNull'
-          description: The mission's energy of the refined lap, J; null when not refined.
+          description: >-
+            The mission's energy of the refined lap, J; null when not refined at the nominal
+            slot (a search over M ranks its candidates on a grid of twice the slot).
     EntryLeg:
       type: object
       description: A cyclical plan's flight from the start to its lap.
