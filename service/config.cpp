@@ -131,7 +131,7 @@ const std::vector<Option>& options() {
       size_option("max-job-bytes", "largest stored scenario or plan of one job",
                   &Config::max_job_bytes),
       size_option("max-store-bytes",
-                  "bytes of scenarios and plans the memory store holds (finished jobs go first)",
+                  "bytes of scenarios and plans the store holds (finished jobs go first)",
                   &Config::max_store_bytes),
       size_option("max-body-bytes", "largest request body", &Config::max_body_bytes),
       int_option("max-buoys", "most buoys in a scenario", &Config::max_buoys),

@@ -19,6 +19,11 @@ std::optional<JobState> job_state_from_string(std::string_view name) {
   return std::nullopt;
 }
 
+std::size_t stored_bytes(const JobRecord& j) {
+  return j.id.size() + j.idempotency_key.size() + (j.scenario ? j.scenario->size() : 0) +
+         (j.result ? j.result->size() : 0);
+}
+
 std::uint64_t fingerprint(std::string_view text) {
   std::uint64_t h = 1469598103934665603ULL;
   for (unsigned char c : text) {

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <chrono>
+#include <cstddef>
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -34,9 +35,9 @@ struct JobError {
   std::string code;  // one of the kJobError* below
   std::string message;
 };
-inline constexpr const char* kJobErrorInfeasible = "infeasible";  // proven: the plan's bound
+inline constexpr const char* kJobErrorInfeasible = "infeasible";      // proven: the plan's bound
 inline constexpr const char* kJobErrorNoPlanFound = "no_plan_found";  // failed, not proven
-inline constexpr const char* kJobErrorTimeLimit = "time_limit";   // the server's limit
+inline constexpr const char* kJobErrorTimeLimit = "time_limit";       // the server's limit
 inline constexpr const char* kJobErrorWorkerCrashed = "worker_crashed";
 inline constexpr const char* kJobErrorInvalidInput = "invalid_input";
 inline constexpr const char* kJobErrorInternal = "internal";
@@ -69,6 +70,10 @@ struct JobRecord {
   std::string plan_status;                    // the plan's "status", with the result
   std::optional<double> energy_J;             // the plan's "energy_J", with the result
 };
+
+// The bytes a job's texts hold: what grows with a client's input or a plan (the measure of
+// --max-store-bytes in both stores).
+std::size_t stored_bytes(const JobRecord& job);
 
 // 64-bit FNV-1a: a fingerprint of canonical JSON text (never trusted alone: the cache
 // compares the full text on a hit).

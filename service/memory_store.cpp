@@ -10,16 +10,6 @@ std::size_t StateCounts::total() const {
   return n;
 }
 
-namespace {
-
-// The bytes a job's texts hold: what grows with a client's input or a plan.
-std::size_t stored_bytes(const JobRecord& j) {
-  return j.id.size() + j.idempotency_key.size() + (j.scenario ? j.scenario->size() : 0) +
-         (j.result ? j.result->size() : 0);
-}
-
-}  // namespace
-
 MemoryStore::MemoryStore(std::size_t capacity, std::chrono::milliseconds ttl,
                          std::size_t cache_entries, std::size_t max_bytes)
     : capacity_(capacity), ttl_(ttl), cache_entries_(cache_entries), max_bytes_(max_bytes) {}

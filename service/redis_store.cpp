@@ -31,7 +31,7 @@ std::string state_key(JobState s) { return std::string("bp:state:") + to_string(
 std::string idempotency_key(const std::string& k) { return "bp:key:" + k; }
 const std::string kJobs = "bp:jobs", kFinished = "bp:finished", kSequence = "bp:seq",
                   kCache = "bp:cache", kCacheOrder = "bp:cache_order", kQueue = "bp:queue",
-                  kQueued = "bp:queued";
+                  kQueued = "bp:queued", kSizes = "bp:sizes", kBytes = "bp:bytes";
 
 // A reply, copied out of hiredis's tree.
 struct Reply {
@@ -374,6 +374,17 @@ std::vector<Reply> transaction(Connection& c, std::vector<Args> commands) {
   return c.pipeline(commands);
 }
 
+// The commands that move a job's entry in the byte count by delta.
+std::vector<Args> count_bytes(const std::string& id, long long delta) {
+  if (delta == 0) return {};
+  const std::string d = std::to_string(delta);
+  return {{"HINCRBY", kSizes, id, d}, {"INCRBY", kBytes, d}};
+}
+
+void append(std::vector<Args>& to, const std::vector<Args>& more) {
+  to.insert(to.end(), more.begin(), more.end());
+}
+
 // A stream entry [id, [field, value, ...]] -> the value of `field`.
 std::string entry_field(const Reply& entry, const std::string& field) {
   const Reply& fields = entry[1];
@@ -417,14 +428,13 @@ JobStore::InsertResult RedisStore::insert(JobRecord job) {
       c.run({"SET", key, job.id});  // its job has expired or never got written: take it over
     }
   }
-  if (static_cast<std::size_t>(c.run({"ZCARD", kJobs}).integer) >= options_.capacity) {
-    const Reply oldest = c.run({"ZRANGE", kFinished, "0", "0"});
-    if (oldest.elements.empty()) {
-      if (!job.idempotency_key.empty()) c.run({"DEL", idempotency_key(job.idempotency_key)});
-      return {InsertStatus::kFull, job};
-    }
-    erase(oldest[0].str);
-  }
+  const auto refuse = [&](InsertStatus status) {
+    if (!job.idempotency_key.empty()) c.run({"DEL", idempotency_key(job.idempotency_key)});
+    return InsertResult{status, job};
+  };
+  if (static_cast<std::size_t>(c.run({"ZCARD", kJobs}).integer) >= options_.capacity &&
+      !evict_oldest_finished())
+    return refuse(InsertStatus::kFull);
   job.sequence = static_cast<std::uint64_t>(c.run({"INCR", kSequence}).integer);
   job.version = 1;
   std::vector<Args> commands = write_job(job, std::nullopt, options_.ttl);
@@ -432,9 +442,42 @@ JobStore::InsertResult RedisStore::insert(JobRecord job) {
     commands.push_back({"ZADD", kQueued, std::to_string(job.sequence), job.id});
     commands.push_back({"XADD", kQueue, "*", "id", job.id});
   }
+  const auto need = static_cast<long long>(stored_bytes(job));
+  append(commands, count_bytes(job.id, need));
   if (job.state == JobState::kQueued && !group_ready_) ensure_group();
-  transaction(c, commands);
-  return {InsertStatus::kInserted, job};
+  if (options_.max_bytes == 0) {
+    transaction(c, commands);
+    return {InsertStatus::kInserted, job};
+  }
+  // The count is read under WATCH: any replica's change of it before EXEC makes this try
+  // again, so the sum never passes max_bytes by an insert.
+  for (int attempt = 0; attempt < kUpdateRetries; ++attempt) {
+    c.run({"WATCH", kBytes});
+    const Reply held = c.run({"GET", kBytes});
+    if ((held.nil() ? 0 : std::stoll(held.str)) + need >
+        static_cast<long long>(options_.max_bytes)) {
+      c.run({"UNWATCH"});
+      if (!evict_oldest_finished()) return refuse(InsertStatus::kNoBytes);
+      continue;
+    }
+    if (!transaction(c, commands).back().nil()) return {InsertStatus::kInserted, job};
+  }
+  throw StoreUnavailable("redis: the store's byte count kept changing under this insert");
+}
+
+bool RedisStore::evict_oldest_finished() {
+  Connection c(*pool_);
+  const Reply oldest = c.run({"ZRANGE", kFinished, "0", "0"});
+  if (oldest.elements.empty()) return false;
+  forget_finished(oldest[0].str);
+  return true;
+}
+
+void RedisStore::forget_finished(const std::string& id) const {
+  Connection c(*pool_);
+  // Its keys may have expired already (PEXPIRE): then only the indexes are left.
+  const Reply meta = c.run({"HGET", job_key(id), "meta"});
+  forget(id, meta.nil() ? std::string() : record_from_meta(meta.str).idempotency_key);
 }
 
 std::optional<JobRecord> RedisStore::get(const std::string& id) const {
@@ -476,7 +519,10 @@ std::optional<JobRecord> RedisStore::update(const std::string& id,
     next.id = before->id;  // identity and order are the store's
     next.sequence = before->sequence;
     next.version = before->version + 1;
-    const std::vector<Reply> replies = transaction(c, write_job(next, before, options_.ttl));
+    std::vector<Args> commands = write_job(next, before, options_.ttl);
+    append(commands, count_bytes(id, static_cast<long long>(stored_bytes(next)) -
+                                         static_cast<long long>(stored_bytes(*before))));
+    const std::vector<Reply> replies = transaction(c, commands);
     if (!replies.back().nil()) return next;  // EXEC ran it; nil: another writer came first
   }
   throw StoreUnavailable("redis: job " + id + " kept changing under this update");
@@ -490,7 +536,16 @@ void RedisStore::forget(const std::string& id, const std::string& key) const {
                                 {"ZREM", kQueued, id}};
   for (JobState s : kAllJobStates) commands.push_back({"ZREM", state_key(s), id});
   if (!key.empty()) commands.push_back({"DEL", idempotency_key(key)});
-  transaction(c, commands);
+  // The job's size is read under WATCH: of two replicas forgetting it at once (janitors),
+  // one takes it off the count; the other's EXEC fails, and it finds no size left.
+  for (int attempt = 0; attempt < kUpdateRetries; ++attempt) {
+    c.run({"WATCH", kSizes});
+    const Reply size = c.run({"HGET", kSizes, id});
+    std::vector<Args> all = commands;
+    if (!size.nil()) append(all, {{"HDEL", kSizes, id}, {"DECRBY", kBytes, size.str}});
+    if (!transaction(c, all).back().nil()) return;
+  }
+  throw StoreUnavailable("redis: the store's sizes kept changing under forgetting job " + id);
 }
 
 std::optional<JobRecord> RedisStore::erase(const std::string& id) {
@@ -562,11 +617,7 @@ std::vector<std::string> RedisStore::expire(WallClock::time_point now) {
       c.run({"ZRANGEBYSCORE", kFinished, "-inf", std::to_string(to_ms(now)), "LIMIT", "0", "500"});
   std::vector<std::string> expired;
   for (const Reply& id : due.elements) {
-    // The keys may have expired already (PEXPIRE): then only the indexes are left.
-    const Reply meta = c.run({"HGET", job_key(id.str), "meta"});
-    std::string key;
-    if (!meta.nil()) key = record_from_meta(meta.str).idempotency_key;
-    forget(id.str, key);
+    forget_finished(id.str);
     expired.push_back(id.str);
   }
   return expired;

@@ -9,8 +9,11 @@
 //   queue         stream with consumer group "workers": delivery, leases (pending entries,
 //                 renewed by XCLAIM, taken over by XAUTOCLAIM), XACK at the end
 //   queued        sorted set of queued ids by sequence: positions and depth
+//   sizes, bytes  hash of id -> stored_bytes() of the job, and their sum (--max-store-bytes)
 // A change of a job is WATCH/MULTI/EXEC on job:{id}: the record, its indexes and its
-// snapshot change together. Finished jobs' keys get the TTL (PEXPIRE) as well.
+// snapshot change together. Finished jobs' keys get the TTL (PEXPIRE) as well. The byte
+// count changes in the same transactions; an insert WATCHes it, so that the sum of every
+// replica's jobs stays within max_bytes.
 #pragma once
 
 #include <atomic>
@@ -29,6 +32,7 @@ struct RedisOptions {
   std::size_t cache_entries = 256;
   std::chrono::milliseconds lease{10000};
   std::chrono::milliseconds timeout{2000};  // connect and command (blocking reads: more)
+  std::size_t max_bytes = 0;  // stored_bytes() of all jobs at most (finished go first); 0: any
 };
 
 class RedisStore final : public JobStore {
@@ -70,6 +74,8 @@ class RedisStore final : public JobStore {
  private:
   void ensure_group() const;
   void forget(const std::string& id, const std::string& idempotency_key) const;
+  void forget_finished(const std::string& id) const;
+  bool evict_oldest_finished();  // false when no job has finished
 
   const RedisOptions options_;
   const std::string consumer_;  // this process's name in the consumer group

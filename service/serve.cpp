@@ -81,6 +81,7 @@ std::unique_ptr<JobStore> make_store(const Config& config) {
   options.ttl = ttl;
   options.cache_entries = static_cast<std::size_t>(config.result_cache);
   options.lease = std::chrono::milliseconds(static_cast<long long>(config.lease_s * 1000));
+  options.max_bytes = config.max_store_bytes;
   return std::make_unique<RedisStore>(options);
 }
 
