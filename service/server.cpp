@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <random>
+#include <set>
 #include <string_view>
 
 #include "api/text.h"
@@ -461,16 +462,46 @@ struct HttpServer::Impl {
   }
 
   // Why httplib could not read a request (its 400). After pre-routing only the body is
-  // left: it ended early. Before, the request line or a header failed; httplib skips
-  // malformed header lines, so a client still connected sent one over its length limit.
+  // left: it ended early. Before, the request line or a header failed. httplib skips
+  // malformed header lines, so once the request line was accepted, a client still
+  // connected sent a header line over its length limit.
   static std::pair<ProblemCode, std::string> unreadable_request(const Request& req) {
     if (tl_request.routed)
       return {ProblemCode::kBadRequest, "the body ended before its Content-Length of " +
                                             req.get_header_value("Content-Length") + " bytes"};
-    if (!req.method.empty() && !req.version.empty() && connection::client_connected())
+    if (const std::string why = request_line_fault(req); !why.empty())
+      return {ProblemCode::kBadRequest, "the request line could not be read: " + why};
+    if (connection::client_connected())
       return {ProblemCode::kHeadersTooLarge,
               "a header line is over " + std::to_string(CPPHTTPLIB_HEADER_MAX_LENGTH) + " bytes"};
-    return {ProblemCode::kBadRequest, "the request line or headers could not be read"};
+    return {ProblemCode::kBadRequest, "the headers could not be read"};
+  }
+
+  // What httplib 0.11.4's parse_request_line refused, or "" if it accepted the line. It
+  // fills method, target and version from the first three words, then checks the method
+  // (case-sensitive) and the version, and sets path only after both passed; last it
+  // refuses a target of more than two '?'-separated parts (empty parts skipped).
+  static std::string request_line_fault(const Request& req) {
+    static const std::set<std::string> methods{"GET",     "HEAD",    "POST",  "PUT",   "DELETE",
+                                               "CONNECT", "OPTIONS", "TRACE", "PATCH", "PRI"};
+    if (req.version.empty()) return "it is not METHOD TARGET VERSION";
+    if (!methods.count(req.method))
+      return "unknown method \"" + req.method + "\" (methods are upper case)";
+    if (req.version != "HTTP/1.1" && req.version != "HTTP/1.0")
+      return "version " + req.version + " is not served; this server speaks HTTP/1.1";
+    if (req.path.empty()) return "it is not METHOD TARGET VERSION, with a path";
+    if (query_parts(req.target) > 2) return "the target has more than one '?'";
+    return "";
+  }
+
+  static int query_parts(const std::string& target) {
+    int parts = 0;
+    for (std::size_t begin = 0; begin <= target.size();) {
+      const std::size_t end = std::min(target.find('?', begin), target.size());
+      if (end > begin) ++parts;
+      begin = end + 1;
+    }
+    return parts;
   }
 
   // One log line and one metric per request.

@@ -795,9 +795,14 @@ def protocol_cases():
             b"GET /v1/jobs?" + b"a" * 100000 + b" HTTP/1.1\r\nHost: x\r\n\r\n"), Expect(414)),
         Case("protocol/binary-garbage", c, Raw(b"\x00\x01\x02\xff\r\n\r\n"), Expect(400)),
         Case("protocol/http-2-request-line", c, Raw(b"GET /healthz HTTP/2.0\r\nHost: x\r\n\r\n"),
-             Expect((400, 505))),
+             Expect(400, code="bad-request")),
         Case("protocol/lower-case-method", c, Raw(b"get /healthz HTTP/1.1\r\nHost: x\r\n\r\n"),
-             Expect((400, 405, 501))),
+             Expect(400, code="bad-request")),
+        # httplib refuses these request lines after reading method and version: not 431.
+        Case("protocol/four-word-request-line", c, Raw(
+            b"GET /healthz HTTP/1.1 extra\r\nHost: x\r\n\r\n"), Expect(400, code="bad-request")),
+        Case("protocol/target-with-two-queries", c, Raw(
+            b"GET /healthz?a=1?b=2 HTTP/1.1\r\nHost: x\r\n\r\n"), Expect(400, code="bad-request")),
         Case("protocol/http-1.0-without-host", c, Raw(b"GET /healthz HTTP/1.0\r\n\r\n"),
              Expect(200)),
         Case("protocol/header-without-colon", c, Raw(
