@@ -232,6 +232,7 @@ struct HttpServer::Impl {
 
   const ApiKeys keys;
   int listen_socket = -1;
+  std::atomic<const ConnectionGuard*> connection_guard{nullptr};
 
   Impl(const Config& c, JobManager& j, WorkerPool& w, Metrics& m, ApiKeys k)
       : config(c), jobs(j), workers(w), metrics(m), keys(std::move(k)) {
@@ -245,7 +246,13 @@ struct HttpServer::Impl {
     const ConnectionLimits connections{config.max_connections, config.header_timeout_s,
                                        config.body_timeout_s, double(config.keep_alive_s),
                                        config.retry_after_s};
-    server.new_task_queue = [connections] { return new ConnectionGuard(connections); };
+    // httplib owns the guard while it listens; /metrics reads it on a connection's
+    // thread, which the guard outlives (its shutdown waits for every connection).
+    server.new_task_queue = [this, connections] {
+      auto* created = new ConnectionGuard(connections);
+      connection_guard = created;
+      return created;
+    };
     server.set_payload_max_length(config.max_body_bytes);
     server.set_read_timeout(10, 0);  // one recv; ConnectionGuard bounds a whole request
     server.set_write_timeout(10, 0);
@@ -865,6 +872,15 @@ struct HttpServer::Impl {
     g.sse_streams = static_cast<std::size_t>(std::max(0, streams.open.load()));
     g.waiters = static_cast<std::size_t>(std::max(0, waiters.load()));
     g.shutting_down = !jobs.accepting();
+    g.connections_max = static_cast<std::size_t>(config.max_connections);
+    if (const ConnectionGuard* guard = connection_guard) {
+      const ConnectionCounts c = guard->counts();
+      g.connections_open = c.open;
+      g.connections_accepted = c.accepted;
+      g.connections_refused = c.refused;
+      g.connections_timed_out = c.timed_out;
+      g.connections_idle_closed = c.idle_closed;
+    }
     return g;
   }
 };

@@ -161,8 +161,28 @@ def connection_cap(checks):
                      (status, body[:300]))
         for s in busy:
             s.close()
+        connection_metrics(checks, server, cap)
     finally:
         server.stop()
+
+
+def connection_metrics(checks, server, cap):
+    """After connection_cap: /metrics counts the door (issue 12: connection counts)."""
+    client = Client(server.port, checks, through_prism=False)
+    held = [connect(server.port) for _ in range(3)]
+    opened = wait_for(lambda: (gauge(client, "buoyplan_connections_open") or 0) >= 4, 5)
+    checks.check(opened, "/metrics counts 3 held connections and its own as open",
+                 gauge(client, "buoyplan_connections_open"))
+    for s in held:
+        s.close()
+    checks.check(gauge(client, "buoyplan_connections_max") == cap,
+                 "/metrics gives the connection cap", gauge(client, "buoyplan_connections_max"))
+    checks.check((gauge(client, "buoyplan_connections_refused_total") or 0) >= 1,
+                 "/metrics counts the connection refused at the cap",
+                 gauge(client, "buoyplan_connections_refused_total"))
+    checks.check((gauge(client, "buoyplan_connections_idle_closed_total") or 0) >= 1,
+                 "/metrics counts the idle keep-alive closed to make room",
+                 gauge(client, "buoyplan_connections_idle_closed_total"))
 
 
 def gauge(client, name):
