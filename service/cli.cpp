@@ -15,6 +15,7 @@
 #include "api/geo.h"
 #include "api/plan_json.h"
 #include "api/scenario_json.h"
+#include "service/evaluate_child.h"
 #include "service/input_file.h"
 #include "service/render_command.h"
 #include "service/auth.h"
@@ -268,6 +269,8 @@ int dispatch(const std::vector<std::string>& args, const Io& io) {
   if (command == "check") return check_command(rest, io);
   if (command == "hash-key") return hash_key_command(rest, io);
   if (command == "render") return render_command(rest, io.in, io.out, io.err);
+  // Not in the usage: the server's child for POST /v1/evaluate (evaluate_child.h).
+  if (command == "evaluate-request") return evaluate_request_command(rest, io.in, io.out);
   throw UsageError("unknown command \"" + command + "\"");
 }
 

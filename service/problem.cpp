@@ -90,4 +90,17 @@ nlohmann::json problem_json(const ProblemError& problem, const std::string& inst
   return out;
 }
 
+std::optional<ProblemError> problem_from_json(const nlohmann::json& document) {
+  const std::string slug = document.value("code", "");
+  for (const ProblemInfo& info : problem_table()) {
+    if (slug != info.slug) continue;
+    ProblemError problem(info.code, document.value("detail", ""));
+    for (const nlohmann::json& e : document.value("errors", nlohmann::json::array()))
+      problem.errors.push_back(
+          {e.value("pointer", ""), e.value("parameter", ""), e.value("message", "")});
+    return problem;
+  }
+  return std::nullopt;
+}
+
 }  // namespace buoyplan::service

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <exception>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -84,5 +85,7 @@ std::string problem_type(ProblemCode code);
 // The problem document: type, title, status, detail, instance, code, request_id, errors.
 nlohmann::json problem_json(const ProblemError& problem, const std::string& instance,
                             const std::string& request_id);
+// The problem of a problem_json document (a child's answer), or nullopt for an unknown code.
+std::optional<ProblemError> problem_from_json(const nlohmann::json& document);
 
 }  // namespace buoyplan::service

@@ -16,7 +16,7 @@
 #include "api/text.h"
 #include "service/admission.h"
 #include "service/auth.h"
-#include "service/evaluate_request.h"
+#include "service/evaluate_child.h"
 #include "service/events.h"
 #include "service/formats.h"
 #include "service/http_limits.h"
@@ -832,7 +832,9 @@ struct HttpServer::Impl {
 
   // POST /v1/evaluate
   void evaluate(const Request& req, Response& res) {
-    send_json(res, 200, evaluate_request(parse_body(req.body), limits));
+    EvaluateChild child;
+    child.memory_limit_bytes = config.job_memory_limit_bytes;
+    send_json(res, 200, evaluate_in_child(req.body, limits, child));
   }
 
   // GET /readyz: the store answers, workers available, queue room, not shutting down.

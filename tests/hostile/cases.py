@@ -118,6 +118,7 @@ class Context:
         self.seen_request_ids = set()
         self.jobs_to_clean = []
         self.blocker_id = None
+        self.rss_before_kb = 0  # the server's RSS as a case starts (run.py)
         self.stopped_pids = []
         self.alice_job = None
 
@@ -442,6 +443,29 @@ def header_check(name, pattern):
     return check
 
 
+def memory_kb(pid, field):
+    with open("/proc/%d/status" % pid) as f:
+        for line in f:
+            if line.startswith(field + ":"):
+                return int(line.split()[1])
+    return 0
+
+
+def growth_below(mb):
+    """The server's peak RSS during the case (run.py resets VmHWM before it) exceeds its RSS
+    before by at most mb: issue 12 item 2, the server grows by no more than a few MB."""
+    def check(answer, ctx):
+        grown = (memory_kb(ctx.server.pid, "VmHWM") - ctx.rss_before_kb) / 1024
+        return [] if grown <= mb else ["the server grew by %.1f MB (at most %d)" % (grown, mb)]
+    return check
+
+
+def all_of(*checks):
+    def check(answer, ctx):
+        return [problem for c in checks for problem in c(answer, ctx)]
+    return check
+
+
 def body_check(predicate, what):
     def check(answer, ctx):
         return [] if predicate(answer.json()) else [what]
@@ -624,11 +648,55 @@ def admission_cases():
     ]
 
 
+MIB = 1 << 20
+GROWTH_MB = 8  # "a few MB": what one request may add to the server's RSS
+
+
+def compact(document):
+    return json.dumps(document, separators=(",", ":")).encode()
+
+
+def evaluate_filled(plan, member, item, scen=None):
+    """An evaluate body of as near 1 MiB (the default --max-body-bytes) as fits: `member`
+    of the plan is an array of copies of `item` (bytes of JSON)."""
+    head = compact(evaluate_body(dict(plan, **{member: []}), scen))
+    room = MIB - len(head)
+    array = b"[" + b",".join([item] * (room // (len(item) + 1))) + b"]"
+    return head.replace(b'"%s":[]' % member.encode(), b'"%s":' % member.encode() + array, 1)
+
+
+def evaluate_raw(body):
+    return Http("POST", "/v1/evaluate", body=body, headers={"Content-Type": "application/json"})
+
+
+def evaluate_memory_cases(c):
+    """The bodies that cost the most parsed: each took the server 16 to 28 MB when it
+    parsed evaluate bodies itself."""
+    ok = Expect(200, check=growth_below(GROWTH_MB))
+    v422 = "validation-failed"
+    zeros_row = b"[" + b",".join([b"0"] * 100) + b"]"  # max buoys of run.py's server
+    return [
+        Case("evaluate/1-MiB-of-empty-objects", c,
+             evaluate_raw(evaluate_filled(PLAN, "notes", b"{}")), ok),
+        Case("evaluate/1-MiB-of-empty-arrays", c,
+             evaluate_raw(evaluate_filled(PLAN, "notes", b"[]")), ok),
+        Case("evaluate/1-MiB-of-empty-strings", c,
+             evaluate_raw(evaluate_filled(PLAN, "notes", b'""')), ok),
+        Case("evaluate/schedule-of-500000-zeros", c,
+             evaluate_raw(evaluate_filled(PLAN, "schedule", zeros_row)),
+             Expect(422, v422, ["/plan/schedule*"], check=growth_below(GROWTH_MB))),
+        Case("evaluate/largest-plan-in-1-MiB", c,
+             evaluate_raw(compact(evaluate_body(long_plan(5001, 25), many_buoys(25)))),
+             Expect(200, check=all_of(body_check(lambda b: "energy_J" in b, "no energy_J"),
+                                      growth_below(GROWTH_MB)))),
+    ]
+
+
 def evaluate_cases():
     c = "evaluate-shapes"
     v422 = "validation-failed"
     bomb = plan_with(schedule=[[0] * 4000] + [[]] * 3999)
-    return [
+    return evaluate_memory_cases(c) + [
         # 4000 x 4000 doubles (128 MB) if the matrix is allocated before the rows are checked.
         Case("evaluate/schedule-first-row-bomb", c, Http("POST", "/v1/evaluate",
              json_body=evaluate_body(bomb)), Expect(422, v422, ["/plan/schedule*"])),

@@ -42,14 +42,6 @@ def read_awaiting():
     return names
 
 
-def memory_kb(pid, field):
-    with open("/proc/%d/status" % pid) as f:
-        for line in f:
-            if line.startswith(field + ":"):
-                return int(line.split()[1])
-    return 0
-
-
 def reset_peak(pid):
     """Writing 5 to clear_refs resets VmHWM to the current RSS (Linux >= 4.0)."""
     with open("/proc/%d/clear_refs" % pid, "w") as f:
@@ -94,6 +86,7 @@ class Suite:
         if self.start_error:
             return False, self.start_error
         pid = self.server.pid
+        self.context.rss_before_kb = cases.memory_kb(pid, "VmRSS")
         reset_peak(pid)
         try:
             answer = case.send(self.context)
@@ -106,7 +99,7 @@ class Suite:
             self.stop()
             self.start()  # the next cases get a server of their own
             return False, "; ".join(problems) + "\n" + log
-        peak = memory_kb(pid, "VmHWM")
+        peak = cases.memory_kb(pid, "VmHWM")
         self.peaks_kb[case.name] = peak
         if peak >= RSS_LIMIT_KB:
             problems.append("server RSS peaked at %.1f MB (limit 100 MB)" % (peak / 1024))

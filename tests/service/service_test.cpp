@@ -8,13 +8,17 @@
 #include <array>
 #include <chrono>
 #include <map>
+#include <optional>
 #include <set>
+#include <sstream>
 #include <thread>
 
 #include "service/admission.h"
 #include "service/auth.h"
 #include "service/child_process.h"
 #include "service/config.h"
+#include "service/evaluate_child.h"
+#include "service/evaluate_request.h"
 #include "service/formats.h"
 #include "service/job_json.h"
 #include "service/jobs.h"
@@ -535,6 +539,56 @@ TEST_CASE("problem documents come from one table of distinct codes") {
   CHECK(j["errors"][0]["pointer"] == "/buoys/0/position");
   CHECK(j["errors"][1]["parameter"] == "wait");
   CHECK(!j["errors"][1].contains("pointer"));
+}
+
+TEST_CASE("a problem document reads back as its problem; an unknown code does not") {
+  ProblemError e(ProblemCode::kValidationFailed, "2 problems",
+                 {{"/plan/schedule", "", "needs one row per slot"}, {"", "wait", "a number"}});
+  const std::optional<ProblemError> back = problem_from_json(problem_json(e, "/v1/evaluate", ""));
+  REQUIRE(back);
+  CHECK(back->code == ProblemCode::kValidationFailed);
+  CHECK(back->detail == "2 problems");
+  REQUIRE(back->errors.size() == 2);
+  CHECK(back->errors[0].pointer == "/plan/schedule");
+  CHECK(back->errors[1].parameter == "wait");
+  CHECK(back->errors[1].message == "a number");
+  CHECK(!problem_from_json(Json{{"code", "no-such-code"}}));
+}
+
+// ------------------------------------------------------------------------------ evaluate
+
+TEST_CASE("evaluate-request (the server's child) answers as the handler, limits included") {
+  AdmissionLimits limits;
+  limits.max_buoys = 7;
+  limits.max_slots = 1234;
+  limits.job_time_limit_s = 0.1 + 0.2;  // not a short decimal: must come back exactly
+  limits.max_memory_bytes = 3.5e9;
+  limits.max_string_chars = 20;
+  const AdmissionLimits back = limits_from_json(Json::parse(limits_json(limits).dump()));
+  CHECK(back.max_buoys == 7);
+  CHECK(back.max_slots == 1234);
+  CHECK(back.max_laps == limits.max_laps);
+  CHECK(back.job_time_limit_s == limits.job_time_limit_s);
+  CHECK(back.max_memory_bytes == limits.max_memory_bytes);
+  CHECK(back.max_string_chars == 20);
+
+  const std::string body = R"({"scenario": {"buoys": [{"id": "b1", "position": [0, 0],
+      "data_bits": 1e6}], "mission": {"type": "transit", "start": [-600, 0], "end": [600, 0]}},
+      "plan": {"slot_s": 0.5, "schedule": [[0.5], [0.5]], "trajectory": [
+        {"t": 0, "x": -600, "y": 0, "vx": 30, "vy": 0, "ax": 0, "ay": 0},
+        {"t": 0.5, "x": -585, "y": 0, "vx": 30, "vy": 0, "ax": 0, "ay": 0},
+        {"t": 1.0, "x": -570, "y": 0, "vx": 30, "vy": 0}]}})";
+  const auto answer = [&](const std::string& text) {
+    std::istringstream in(text);
+    std::ostringstream out;
+    CHECK(evaluate_request_command({limits_json(limits).dump()}, in, out) == 0);
+    return Json::parse(out.str());
+  };
+  CHECK(answer(body)["evaluation"] == evaluate_request(parse_body(body), limits));
+  const Json bad = answer(R"({"scenario": {"buoys": []}})");
+  CHECK(bad["problem"]["code"] == "validation-failed");
+  CHECK(problem_from_json(bad["problem"])->errors.size() >= 2);  // /scenario/buoys, /plan
+  CHECK(answer("{")["problem"]["code"] == "malformed-json");
 }
 
 TEST_CASE("admission estimates on the parsed scenario: far-apart buoys and GPS positions") {
