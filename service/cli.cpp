@@ -4,13 +4,19 @@
 
 #include <atomic>
 #include <cerrno>
+#include <chrono>
+#include <condition_variable>
+#include <cstdlib>
 #include <cstring>
+#include <functional>
 #include <fstream>
 #include <iostream>
+#include <mutex>
 #include <new>
 #include <optional>
 #include <sstream>
 #include <stdexcept>
+#include <thread>
 
 #include "api/geo.h"
 #include "api/plan_json.h"
@@ -140,15 +146,95 @@ class StopOnSigterm {
   struct sigaction previous_ {};
 };
 
-// Reports progress (when asked to) and cancels the solve once SIGTERM has arrived.
-IterationCallback progress_callback(std::ostream& err, bool print) {
-  return [&err, print](const IterationSummary& p) {
-    if (print)
-      err << api::progress_to_json(p).dump(-1, ' ', false, Json::error_handler_t::replace)
-          << std::endl;  // flushed: a watcher reads it line by line, live
-    return !g_stop_requested.load();
-  };
-}
+// A thread beside one solve, for the phases that report nothing for long: Ipopt's first
+// factorization, or one iteration of a fine grid, holds the solving thread for seconds
+// (3150 slots: 1-2 s of CPU before the first nlp iteration; 20000 slots: several times
+// that). Issue 12 asks every phase to report at least every 2 s and to honour SIGTERM
+// within 1 s:
+// - after kHeartbeatS without a report it repeats the last one, its elapsed_s brought up
+//   to date (the phase and iteration say where the solve is);
+// - kStopGraceS after SIGTERM, if the solve has not returned, it writes a cancelled plan
+//   without a trajectory and ends the process (kExitInfeasible: no plan), the solving
+//   thread still inside Ipopt. Most cancels return a best plan before then.
+class SolveWatch {
+ public:
+  static constexpr double kHeartbeatS = 1.0;
+  static constexpr double kStopGraceS = 0.6;
+
+  SolveWatch(std::ostream& err, bool print, std::function<void()> write_cancelled)
+      : err_(err),
+        print_(print),
+        write_cancelled_(std::move(write_cancelled)),
+        thread_([this] { watch(); }) {}
+  ~SolveWatch() {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      done_ = true;
+    }
+    wake_.notify_all();
+    thread_.join();
+  }
+  SolveWatch(const SolveWatch&) = delete;
+  SolveWatch& operator=(const SolveWatch&) = delete;
+
+  // The solve's callback: reports progress (when asked to), false once SIGTERM has arrived.
+  IterationCallback callback() {
+    return [this](const IterationSummary& p) {
+      std::lock_guard<std::mutex> lock(mutex_);
+      last_ = p;
+      last_at_ = Clock::now();
+      print(p);
+      return !g_stop_requested.load();
+    };
+  }
+  // The solve has returned: the caller writes its plan, and the watch writes nothing.
+  void solved() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    done_ = true;
+  }
+
+ private:
+  using Clock = std::chrono::steady_clock;
+
+  void print(const IterationSummary& p) {  // with mutex_ held
+    if (print_)
+      err_ << api::progress_to_json(p).dump(-1, ' ', false, Json::error_handler_t::replace)
+           << std::endl;  // flushed: a watcher reads it line by line, live
+  }
+
+  void watch() {
+    const Clock::time_point start = Clock::now();
+    std::optional<Clock::time_point> stop_seen;
+    std::unique_lock<std::mutex> lock(mutex_);
+    while (!done_) {
+      wake_.wait_for(lock, std::chrono::milliseconds(50));
+      if (done_) break;
+      const Clock::time_point now = Clock::now();
+      if (!stop_seen && g_stop_requested.load()) stop_seen = now;
+      if (stop_seen && seconds(now - *stop_seen) >= kStopGraceS) {
+        write_cancelled_();
+        std::_Exit(kExitInfeasible);
+      }
+      if (last_ && seconds(now - last_at_) >= kHeartbeatS) {
+        last_->elapsed_s = seconds(now - start);
+        last_at_ = now;
+        print(*last_);
+      }
+    }
+  }
+
+  static double seconds(Clock::duration d) { return std::chrono::duration<double>(d).count(); }
+
+  std::ostream& err_;
+  const bool print_;
+  const std::function<void()> write_cancelled_;
+  std::mutex mutex_;
+  std::condition_variable wake_;
+  bool done_ = false;
+  std::optional<IterationSummary> last_;
+  Clock::time_point last_at_{};
+  std::thread thread_;
+};
 
 bool plan_found(PlanStatus status) {
   return status == PlanStatus::kOptimal || status == PlanStatus::kFeasible ||
@@ -198,7 +284,16 @@ int solve_command(const std::vector<std::string>& args, const Io& io) {
   if (!loaded) return kExitBadInput;
   Output output(parsed.output_path, io.out);
   const StopOnSigterm stop_on_sigterm;
-  const Plan plan = solve(loaded->scenario, progress_callback(io.err, parsed.progress));
+  SolveWatch watch(io.err, parsed.progress, [&] {
+    Plan cancelled;
+    cancelled.params = loaded->scenario.params;
+    cancelled.status = PlanStatus::kCancelled;
+    cancelled.message = "cancelled inside a step of the solver, with no plan to keep yet";
+    cancelled.summary.termination = Termination::kCancelled;
+    output.write(api::plan_to_json(cancelled, loaded->scenario, loaded->origin));
+  });
+  const Plan plan = solve(loaded->scenario, watch.callback());
+  watch.solved();
   output.write(api::plan_to_json(plan, loaded->scenario, loaded->origin));
   return plan_found(plan.status) ? kExitOk : kExitInfeasible;
 }
