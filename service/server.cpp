@@ -10,12 +10,13 @@
 #include <cmath>
 #include <cstdlib>
 #include <random>
+#include <set>
 #include <string_view>
 
 #include "api/text.h"
 #include "service/admission.h"
 #include "service/auth.h"
-#include "service/evaluate_request.h"
+#include "service/evaluate_child.h"
 #include "service/events.h"
 #include "service/formats.h"
 #include "service/http_limits.h"
@@ -231,6 +232,7 @@ struct HttpServer::Impl {
 
   const ApiKeys keys;
   int listen_socket = -1;
+  std::atomic<const ConnectionGuard*> connection_guard{nullptr};
 
   Impl(const Config& c, JobManager& j, WorkerPool& w, Metrics& m, ApiKeys k)
       : config(c), jobs(j), workers(w), metrics(m), keys(std::move(k)) {
@@ -244,7 +246,13 @@ struct HttpServer::Impl {
     const ConnectionLimits connections{config.max_connections, config.header_timeout_s,
                                        config.body_timeout_s, double(config.keep_alive_s),
                                        config.retry_after_s};
-    server.new_task_queue = [connections] { return new ConnectionGuard(connections); };
+    // httplib owns the guard while it listens; /metrics reads it on a connection's
+    // thread, which the guard outlives (its shutdown waits for every connection).
+    server.new_task_queue = [this, connections] {
+      auto* created = new ConnectionGuard(connections);
+      connection_guard = created;
+      return created;
+    };
     server.set_payload_max_length(config.max_body_bytes);
     server.set_read_timeout(10, 0);  // one recv; ConnectionGuard bounds a whole request
     server.set_write_timeout(10, 0);
@@ -461,16 +469,46 @@ struct HttpServer::Impl {
   }
 
   // Why httplib could not read a request (its 400). After pre-routing only the body is
-  // left: it ended early. Before, the request line or a header failed; httplib skips
-  // malformed header lines, so a client still connected sent one over its length limit.
+  // left: it ended early. Before, the request line or a header failed. httplib skips
+  // malformed header lines, so once the request line was accepted, a client still
+  // connected sent a header line over its length limit.
   static std::pair<ProblemCode, std::string> unreadable_request(const Request& req) {
     if (tl_request.routed)
       return {ProblemCode::kBadRequest, "the body ended before its Content-Length of " +
                                             req.get_header_value("Content-Length") + " bytes"};
-    if (!req.method.empty() && !req.version.empty() && connection::client_connected())
+    if (const std::string why = request_line_fault(req); !why.empty())
+      return {ProblemCode::kBadRequest, "the request line could not be read: " + why};
+    if (connection::client_connected())
       return {ProblemCode::kHeadersTooLarge,
               "a header line is over " + std::to_string(CPPHTTPLIB_HEADER_MAX_LENGTH) + " bytes"};
-    return {ProblemCode::kBadRequest, "the request line or headers could not be read"};
+    return {ProblemCode::kBadRequest, "the headers could not be read"};
+  }
+
+  // What httplib 0.11.4's parse_request_line refused, or "" if it accepted the line. It
+  // fills method, target and version from the first three words, then checks the method
+  // (case-sensitive) and the version, and sets path only after both passed; last it
+  // refuses a target of more than two '?'-separated parts (empty parts skipped).
+  static std::string request_line_fault(const Request& req) {
+    static const std::set<std::string> methods{"GET",     "HEAD",    "POST",  "PUT",   "DELETE",
+                                               "CONNECT", "OPTIONS", "TRACE", "PATCH", "PRI"};
+    if (req.version.empty()) return "it is not METHOD TARGET VERSION";
+    if (!methods.count(req.method))
+      return "unknown method \"" + req.method + "\" (methods are upper case)";
+    if (req.version != "HTTP/1.1" && req.version != "HTTP/1.0")
+      return "version " + req.version + " is not served; this server speaks HTTP/1.1";
+    if (req.path.empty()) return "it is not METHOD TARGET VERSION, with a path";
+    if (query_parts(req.target) > 2) return "the target has more than one '?'";
+    return "";
+  }
+
+  static int query_parts(const std::string& target) {
+    int parts = 0;
+    for (std::size_t begin = 0; begin <= target.size();) {
+      const std::size_t end = std::min(target.find('?', begin), target.size());
+      if (end > begin) ++parts;
+      begin = end + 1;
+    }
+    return parts;
   }
 
   // One log line and one metric per request.
@@ -794,7 +832,9 @@ struct HttpServer::Impl {
 
   // POST /v1/evaluate
   void evaluate(const Request& req, Response& res) {
-    send_json(res, 200, evaluate_request(parse_body(req.body), limits));
+    EvaluateChild child;
+    child.memory_limit_bytes = config.job_memory_limit_bytes;
+    send_json(res, 200, evaluate_in_child(req.body, limits, child));
   }
 
   // GET /readyz: the store answers, workers available, queue room, not shutting down.
@@ -834,6 +874,15 @@ struct HttpServer::Impl {
     g.sse_streams = static_cast<std::size_t>(std::max(0, streams.open.load()));
     g.waiters = static_cast<std::size_t>(std::max(0, waiters.load()));
     g.shutting_down = !jobs.accepting();
+    g.connections_max = static_cast<std::size_t>(config.max_connections);
+    if (const ConnectionGuard* guard = connection_guard) {
+      const ConnectionCounts c = guard->counts();
+      g.connections_open = c.open;
+      g.connections_accepted = c.accepted;
+      g.connections_refused = c.refused;
+      g.connections_timed_out = c.timed_out;
+      g.connections_idle_closed = c.idle_closed;
+    }
     return g;
   }
 };
