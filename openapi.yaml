@@ -1581,9 +1581,6 @@ components:
         sca_tolerance:
           type: number
           exclusiveMinimum: 0
-        duration_search_evaluations:
-          type: integer
-          minimum: 1
         max_slots:
           type: integer
           minimum: 2

@@ -300,15 +300,12 @@ void read_method(JsonReader& r, const Field& f, Method& method) {
 
 // Only the bounds a field has on its own: SolverOptions::IsValid checks the upper limits.
 void read_solver(JsonReader& r, const Field& f, SolverOptions& solver) {
-  if (!r.object(f, {"method", "max_iterations", "time_limit_s", "sca_tolerance",
-                    "duration_search_evaluations", "max_slots"}))
+  if (!r.object(f, {"method", "max_iterations", "time_limit_s", "sca_tolerance", "max_slots"}))
     return;
   read_method(r, member(f, "method"), solver.method);
   assign_if(r.integer(member(f, "max_iterations"), kAtLeastOne), solver.max_iterations);
   assign_if(r.number(member(f, "time_limit_s"), kPositive), solver.time_limit_s);
   assign_if(r.number(member(f, "sca_tolerance"), kPositive), solver.sca_tolerance);
-  assign_if(r.integer(member(f, "duration_search_evaluations"), kAtLeastOne),
-            solver.duration_search_evaluations);
   assign_if(r.integer(member(f, "max_slots"), kAtLeastOne), solver.max_slots);
 }
 

@@ -63,8 +63,6 @@ BadFields SolverOptions::problems() const {
   if (!(std::isfinite(sca_tolerance) && sca_tolerance > 0 && sca_tolerance < 1))
     errors.push_back({{"sca_tolerance"}, "must be in (0, 1)"});
   if (max_slots < 2) errors.push_back({{"max_slots"}, "must be an integer >= 2"});
-  if (duration_search_evaluations < 1 || duration_search_evaluations > 50)
-    errors.push_back({{"duration_search_evaluations"}, "must be an integer in [1, 50]"});
   return errors;
 }
 

@@ -18,10 +18,9 @@ const char* to_string(Method method);
 
 struct SolverOptions {
   Method method = Method::kNlp;
-  int max_iterations = 200;             // SCA iterations, or Ipopt iterations for nlp
-  double time_limit_s = 60.0;           // wall clock, whole solve
-  double sca_tolerance = 1e-4;          // stop on relative energy change below this
-  int duration_search_evaluations = 8;  // unused since sca frees the slot in each subproblem
+  int max_iterations = 200;     // SCA iterations, or Ipopt iterations for nlp
+  double time_limit_s = 60.0;   // wall clock, whole solve
+  double sca_tolerance = 1e-4;  // stop on relative energy change below this
   // The longest time grid any phase builds (an initial pattern lap too): its memory and
   // time grow with it. A server makes its --max-slots explicit here.
   int max_slots = 20000;

@@ -6,12 +6,10 @@ WINDS = {  # chain-like flight: along the line (+x) is a tailwind
     "headwind": [-5.0, 0.0],
 }
 QVE_Q_MBIT = [100, 200, 400, 600, 1000, 1400, 1800, 2200, 2600, 3000]
-# sca is slow (tens of seconds per point from 600 Mbit with a free duration): a subset of Q,
-# 4 golden-section evaluations of the flight time instead of 8, and a wall-clock cap.
+# sca is slow (tens of seconds per point from 600 Mbit): a subset of Q and a wall-clock cap.
 QVE_SCA_Q_MBIT = {"calm": [100, 200, 600, 1000, 1400, 2200],
                   "tailwind": [100, 200, 600, 1000],
                   "headwind": [100, 200, 600, 1000]}
-SCA_DURATION_EVALUATIONS = 4
 SCA_TIME_LIMIT_S = 40.0
 CURVE_Q_MBIT = [1400, 2200]
 

@@ -3,7 +3,7 @@ solve time of each kind (for scheduling the longest first)."""
 
 from pathlib import Path
 
-from .config import SCA_DURATION_EVALUATIONS, SCA_TIME_LIMIT_S
+from .config import SCA_TIME_LIMIT_S
 from .files import load_json
 
 ROOT = Path(__file__).resolve().parent.parent.parent
@@ -45,11 +45,8 @@ def example(name, method="nlp", solver=None):
     return s
 
 
-def sca_opts(limit=SCA_TIME_LIMIT_S, free_duration=True):
-    opts = {"time_limit_s": limit}
-    if free_duration:
-        opts["duration_search_evaluations"] = SCA_DURATION_EVALUATIONS
-    return opts
+def sca_opts(limit=SCA_TIME_LIMIT_S):
+    return {"time_limit_s": limit}
 
 
 def chain_estimate_s(q_mbit, method):

@@ -115,9 +115,6 @@ try:
     post_scenario("max_iterations too many",
                   with_(lambda s: set_path(s, ["solver", "max_iterations"], 1000000)),
                   ["/solver/max_iterations"])
-    post_scenario("duration_search_evaluations too many",
-                  with_(lambda s: set_path(s, ["solver", "duration_search_evaluations"], 100)),
-                  ["/solver/duration_search_evaluations"])
     post_scenario("cyclical mission without data",
                   with_(lambda s: (s.update(mission={"type": "cyclical"}),
                                    set_path(s, ["buoys", 0, "data_bits"], 0))), ["/buoys"])

@@ -38,7 +38,7 @@ Json full_example() {
                "v_stall": 4, "a_max": 6, "A": 1e-3, "C": 2000, "g": 9.81, "mass_kg": 12,
                "slot_s": 0.25},
     "solver": {"method": "sca", "max_iterations": 50, "time_limit_s": 30,
-               "sca_tolerance": 1e-5, "duration_search_evaluations": 6}
+               "sca_tolerance": 1e-5}
   })");
 }
 
@@ -115,7 +115,6 @@ TEST_CASE("parse_scenario reads every field of the full example") {
   CHECK(s.solver.max_iterations == 50);
   CHECK(s.solver.time_limit_s == 30);
   CHECK(s.solver.sca_tolerance == 1e-5);
-  CHECK(s.solver.duration_search_evaluations == 6);
 }
 
 TEST_CASE("parse_scenario applies the defaults of Parameters and SolverOptions") {

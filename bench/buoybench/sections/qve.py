@@ -1,7 +1,7 @@
 """Fig. QVE: energy versus data volume on the chain-like flight, against the benchmark line."""
 
 from .. import svgplot, verdicts
-from ..config import QVE_Q_MBIT, QVE_SCA_Q_MBIT, SCA_DURATION_EVALUATIONS, SCA_TIME_LIMIT_S, WINDS
+from ..config import QVE_Q_MBIT, QVE_SCA_Q_MBIT, SCA_TIME_LIMIT_S, WINDS
 from ..files import write_csv
 from ..scenarios import chain, chain_estimate_s, sca_opts
 from ..text import kj, md_table
@@ -139,10 +139,9 @@ class EnergyVersusData(Section):
         out = self.heading()
         out.append("Scenario: `examples/chain_calm_600M.json` with `data_bits` = Q and wind "
                    "`velocity` (5, 0) (tailwind) or (−5, 0) (headwind); free flight time. "
-                   "`nlp` at every Q; `sca` with `duration_search_evaluations` = %d (instead of "
-                   "8) and `time_limit_s` = %.0f on the Q listed (a run stopped by the limit "
-                   "returns its best feasible plan, status `time_limit`, marked × in the "
-                   "figure).\n" % (SCA_DURATION_EVALUATIONS, SCA_TIME_LIMIT_S))
+                   "`nlp` at every Q; `sca` with `time_limit_s` = %.0f on the Q listed (a run "
+                   "stopped by the limit returns its best feasible plan, status `time_limit`, "
+                   "marked × in the figure).\n" % SCA_TIME_LIMIT_S)
         out.append("![Fig. QVE](%s)\n" % self.link("fig_qve.svg"))
         out.append("Energy in kJ (× = sca stopped by its time limit; – = not run):\n")
         out.append(self._energy_table())
