@@ -25,24 +25,24 @@ Jet5 power_bound_jet(const Parameters& p, const double* v, double y, const doubl
 
 double kinetic(const Parameters& p, const Vec2& v) { return 0.5 * p.mass_kg * v.squaredNorm(); }
 
-double least_power(const Parameters& p, const Vec2& wind) {
-  return min_level_flight_power(p, min_airspeed(p, wind), p.v_max);
-}
+// Level-flight power at airspeed s, A s^3 + C / s (convex in s), and its slope.
+double level_power(const Parameters& p, double s) { return p.A * s * s * s + p.C / s; }
+double level_power_slope(const Parameters& p, double s) { return 3 * p.A * s * s - p.C / (s * s); }
 
-// The braking excess at the tight point: max(0, -P_min T - (K[n+1] - K[n])).
-double braking(const Parameters& p, double p_min, double slot, const Vec2& v, const Vec2& v_next) {
-  return std::max(0.0, -p_min * slot + kinetic(p, v) - kinetic(p, v_next));
+// The braking excess at the tight point: max(0, -P T - (K[n+1] - K[n])), P the level-flight
+// power at v (a lower bound of the aerodynamic power, so the excess is an upper bound).
+double braking(const Parameters& p, double slot, const Vec2& v, const Vec2& v_next) {
+  return std::max(0.0, -level_power(p, v.norm()) * slot + kinetic(p, v) - kinetic(p, v_next));
 }
 
 }  // namespace
 
-double sca_energy_bound(const Parameters& p, const Vec2& wind, const Trajectory& t) {
-  const double p_min = least_power(p, wind);
+double sca_energy_bound(const Parameters& p, const Trajectory& t) {
   double sum = kinetic(p, t.v.back()) - kinetic(p, t.v.front());
   for (int n = 0; n < t.num_slots(); ++n) {
     const Vec2& v = t.v[n];
     sum += t.slot_s * power_bound(p, v.x(), v.y(), v.norm(), t.a[n].x(), t.a[n].y()) +
-           2 * braking(p, p_min, t.slot_s, v, t.v[n + 1]);
+           2 * braking(p, t.slot_s, v, t.v[n + 1]);
   }
   return sum;
 }
@@ -52,7 +52,6 @@ ScaSubproblem::ScaSubproblem(FlightSetup setup)
       S_(s_.slots()),
       K_(s_.num_buoys()),
       T_(s_.initial.slot_s),
-      p_min_(least_power(s_.params, s_.wind)),
       with_data_(buoys_with_data(s_.buoys)),
       closure_(s_.boundary, closure_row(), S_) {
   const Parameters& p = s_.params;
@@ -65,6 +64,18 @@ ScaSubproblem::ScaSubproblem(FlightSetup setup)
       beta_[n * K_ + k] = g0 / (std::log(2.0) * (h2 + d2) * (h2 + d2 + g0));
       r_ref_[n * K_ + k] = rate_at_squared_distance(p, d2) / p.bandwidth_hz;
     }
+  // A start below V* (a first path may be) gets the tangent at V*: still a lower bound.
+  const double v_min = min_airspeed(p, s_.wind);
+  power_tangents_.resize(S_);
+  for (int n = 0; n < S_; ++n) {
+    const Vec2& vj = s_.initial.v[n];
+    PowerTangent& l = power_tangents_[n];
+    const double speed = std::max(vj.norm(), v_min);
+    l.slope = level_power_slope(p, speed);
+    l.offset = level_power(p, speed) - l.slope * speed;
+    l.along_norm = l.slope < 0;
+    l.direction = vj.norm() > 0 ? Vec2(vj.normalized()) : Vec2::UnitX();
+  }
 }
 
 int ScaSubproblem::num_constraints() const { return closure_row() + closure_.count(); }
@@ -109,7 +120,7 @@ void ScaSubproblem::starting_point(double* x) const {
   }
   for (int n = 0; n < S_; ++n) {
     x[a(n)] = t.a[n].x(), x[a(n) + 1] = t.a[n].y();
-    x[r(n)] = braking(s_.params, p_min_, T_, t.v[n], t.v[n + 1]);
+    x[r(n)] = braking(s_.params, T_, t.v[n], t.v[n + 1]);
   }
   x[h_index()] = T_;
   double min_ratio = 1;
@@ -191,7 +202,8 @@ void ScaSubproblem::constraints(const double* x, double* g) const {
     }
     g[row(n, kAccelerationRow)] = an[0] * an[0] + an[1] * an[1];
     const Vec2 vn(x[v(n)], x[v(n) + 1]), vnext(x[v(n + 1)], x[v(n + 1) + 1]);
-    g[row(n, kBrakingRow)] = x[r(n)] + p_min_ * h - kinetic(p, vn) + kinetic_tangent(n + 1, vnext);
+    g[row(n, kBrakingRow)] =
+        x[r(n)] + power_tangent(n, vn) * h - kinetic(p, vn) + kinetic_tangent(n + 1, vnext);
   }
   for (int n = 0; n < points(); ++n) {
     const Vec2 vn(x[v(n)], x[v(n) + 1]), vj = s_.initial.v[n];
@@ -228,8 +240,10 @@ void ScaSubproblem::jacobian(const double* x, TripletSink& jac) const {
     const int ra = row(n, kAccelerationRow), rb = row(n, kBrakingRow);
     jac.add(ra, a(n), 2 * x[a(n)]), jac.add(ra, a(n) + 1, 2 * x[a(n) + 1]);
     const Vec2& vj_next = s_.initial.v[n + 1];
-    jac.add(rb, r(n), 1), jac.add(rb, hi, p_min_);
-    jac.add(rb, v(n), -m * x[v(n)]), jac.add(rb, v(n) + 1, -m * x[v(n) + 1]);
+    const Vec2 vn(x[v(n)], x[v(n) + 1]);
+    const Vec2 dl = h * power_tangent_gradient(n, vn);
+    jac.add(rb, r(n), 1), jac.add(rb, hi, power_tangent(n, vn));
+    jac.add(rb, v(n), dl.x() - m * vn.x()), jac.add(rb, v(n) + 1, dl.y() - m * vn.y());
     jac.add(rb, v(n + 1), m * vj_next.x()), jac.add(rb, v(n + 1) + 1, m * vj_next.y());
   }
   for (int n = 0; n < points(); ++n) {
@@ -279,9 +293,20 @@ void ScaSubproblem::hessian(const double* x, double sigma, const double* lambda,
       hess.add(hi, v(n) + i, -lq[i]);
       hh -= lq[i] * x[a(n) + i];
     }
+    const double lb = lambda[row(n, kBrakingRow)];
+    const Vec2 vn(x[v(n)], x[v(n) + 1]);
+    const Vec2 dl = lb * power_tangent_gradient(n, vn);  // the row's h L(v[n])
+    hess.add(hi, v(n), dl.x()), hess.add(hi, v(n) + 1, dl.y());
     for (int i = 0; i < 2; ++i) {
       hess.add(a(n) + i, a(n) + i, 2 * lambda[row(n, kAccelerationRow)]);
-      hess.add(v(n) + i, v(n) + i, -m * lambda[row(n, kBrakingRow)]);  // -K(v[n])
+      hess.add(v(n) + i, v(n) + i, -m * lb);  // -K(v[n])
+    }
+    if (power_tangents_[n].along_norm) {  // slope x |v|: slope (I - u u^T) / |v|
+      const double c = lb * h * power_tangents_[n].slope / vn.norm();
+      const Vec2 u = vn.normalized();
+      hess.add(v(n), v(n), c * (1 - u.x() * u.x()));
+      hess.add(v(n) + 1, v(n), -c * u.x() * u.y());
+      hess.add(v(n) + 1, v(n) + 1, c * (1 - u.y() * u.y()));
     }
   }
   hess.add(hi, hi, hh);
@@ -301,6 +326,16 @@ void ScaSubproblem::hessian(const double* x, double sigma, const double* lambda,
       hess.add(hi, q(n), c * (x[q(n)] - b.x())), hess.add(hi, q(n) + 1, c * (x[q(n) + 1] - b.y()));
     }
   }
+}
+
+double ScaSubproblem::power_tangent(int n, const Vec2& v) const {
+  const PowerTangent& l = power_tangents_[n];
+  return l.offset + l.slope * (l.along_norm ? v.norm() : l.direction.dot(v));
+}
+
+Vec2 ScaSubproblem::power_tangent_gradient(int n, const Vec2& v) const {
+  const PowerTangent& l = power_tangents_[n];
+  return l.slope * (l.along_norm ? Vec2(v.normalized()) : l.direction);
 }
 
 Trajectory ScaSubproblem::trajectory_of(const std::vector<double>& x) const {

@@ -20,8 +20,11 @@
 // hard (measured: 10.3 kJ bound, 16.4 kJ exact). So we add what |.| costs, using
 // |P| = P + 2 max(0, -P) and, per slot, the exact identity m a.v_mid T = K[n+1] - K[n]:
 //   minimise  sum_n (U[n] T + 2 r[n]) + K[N+1] - lin K[0]
-//   r[n] >= 0,  r[n] >= -P_min T + K[n] - lin K[n+1]   (>= max(0, -P[n] T); P_aero >= P_min)
-// where lin K is the tangent of K at v_j (K is convex, so -lin K >= -K). The braking rows
+//   r[n] >= 0,  r[n] >= -L(v[n]) T + K[n] - lin K[n+1]   (>= max(0, -P[n] T); P_aero >= L)
+// where lin K is the tangent of K at v_j (K is convex, so -lin K >= -K) and L is a concave
+// lower bound of the level-flight power A|v|^3 + C/|v| <= P_aero, tight in value and gradient
+// at v_j (PowerTangent below; docs/model-notes.md, decision 3: the constant P_min there left
+// SCA 1.4 % above nlp on the 600 Mbit chain flight, L 0.36 %). The braking rows
 // only bind where the UAV brakes harder than drag alone would slow it; elsewhere r = 0 and
 // the kinetic terms telescope as in the cited work. (A per-slot epigraph of |P| everywhere
 // would add m/2 |v - v_j|^2 to every slot: a proximal term that made SCA crawl.)
@@ -37,7 +40,7 @@
 namespace buoyplan::internal {
 
 // The SCA objective at a trajectory, with y = |v| (the bound's tight value), no penalty.
-double sca_energy_bound(const Parameters& p, const Vec2& wind, const Trajectory& t);
+double sca_energy_bound(const Parameters& p, const Trajectory& t);
 
 class ScaSubproblem final : public SparseNlp, private PointIndex {
  public:
@@ -75,7 +78,7 @@ class ScaSubproblem final : public SparseNlp, private PointIndex {
     kVelocityRow = 0,      // v[n+1] - v[n] - a[n] T = 0 (x, y)
     kPositionRow = 2,      // q[n+1] - q[n] - (v[n] + v_w) T - a[n] T^2 / 2 = 0 (x, y)
     kAccelerationRow = 4,  // |a[n]|^2 <= a_max^2
-    kBrakingRow = 5,       // r[n] + P_min T - K[n] + lin K[n+1] >= 0
+    kBrakingRow = 5,       // r[n] + L(v[n]) T - K[n] + lin K[n+1] >= 0
     kRowsPerSlot = 6,
   };
   int row(int n, SlotRow r) const { return kRowsPerSlot * n + r; }
@@ -85,13 +88,24 @@ class ScaSubproblem final : public SparseNlp, private PointIndex {
   int closure_row() const { return data_row(static_cast<int>(with_data_.size())); }
 
   double kinetic_tangent(int n, const Vec2& v) const;  // tangent of K at v_j[n]
+  double power_tangent(int n, const Vec2& v) const;    // L(v[n]) <= A|v|^3 + C/|v|
+  Vec2 power_tangent_gradient(int n, const Vec2& v) const;
   // The LP's share of slot n given to buoy k: tau is share x h, so it scales with the slot.
   double share(int n, int k) const { return s_.schedule.tau(n, k) / T_; }
 
   FlightSetup s_;
   int S_, K_;
   double T_;
-  double p_min_;  // least aerodynamic power over [V*, V_max]
+  // Per slot, a concave lower bound of the level-flight power A|v|^3 + C/|v| at v[n], tight
+  // (value and gradient) at v_j[n]: the tangent of the convex A s^3 + C/s at s_j = |v_j|,
+  // offset + slope x sigma(v), with sigma(v) = u_j.v (<= |v|) where the slope is >= 0 and
+  // sigma(v) = |v| where it is < 0 (slope x |v| is then concave).
+  struct PowerTangent {
+    double offset = 0, slope = 0;
+    bool along_norm = false;
+    Vec2 direction = Vec2::Zero();  // u_j = v_j / |v_j|
+  };
+  std::vector<PowerTangent> power_tangents_;
   std::vector<int> with_data_;
   ClosureRows closure_;
   std::vector<double> d2_ref_, beta_, r_ref_;  // per (n, k): d_j^2, beta_j, R(d_j^2) / B

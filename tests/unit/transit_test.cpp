@@ -81,7 +81,7 @@ TEST_CASE("the SCA bound with y = |v| is never below the exact energy, even when
   const Parameters p;
   const Schedule none{Eigen::MatrixXd::Zero(40, 0)};
   const double exact = evaluate({}, Vec2::Zero(), p, {}, t, none).energy_J;
-  CHECK(internal::sca_energy_bound(p, Vec2::Zero(), t) >= exact);
+  CHECK(internal::sca_energy_bound(p, t) >= exact);
 }
 
 TEST_CASE("halving the slot changes the optimum energy by well under 1 %") {
