@@ -231,9 +231,12 @@ IpoptOutcome run_ipopt(const SparseNlp& problem, const IpoptSettings& settings) 
     o.SetNumericValue("warm_start_bound_frac", 1e-9);
     o.SetNumericValue("warm_start_slack_bound_push", 1e-9);
     o.SetNumericValue("warm_start_slack_bound_frac", 1e-9);
-    o.SetNumericValue("warm_start_mult_bound_push", 1e-9);
+    // Measured on the 600 Mbit chain flight's SCA run (48 subproblems): mu_init 1e-6 and a
+    // multiplier push of 1e-9 took 713 Ipopt iterations in all, these 693 (mu_strategy
+    // adaptive took more, mehrotra_algorithm failed).
+    o.SetNumericValue("warm_start_mult_bound_push", 1e-6);
     o.SetStringValue("mu_strategy", "monotone");
-    o.SetNumericValue("mu_init", 1e-6);
+    o.SetNumericValue("mu_init", 1e-8);
   }
   if (settings.derivative_test) {
     o.SetStringValue("derivative_test", "second-order");

@@ -10,6 +10,12 @@
 namespace buoyplan::internal {
 namespace {
 
+// Ipopt's tolerance (scaled) on a subproblem, looser than nlp's 1e-8: a step only has to lower
+// the bound, and its end is feasible to constr_viol_tol whatever this is. Measured on the
+// 600 Mbit chain flight: 1e-8 and 1e-7 took 693 Ipopt iterations over the 48 steps, 1e-6 571
+// (1e-5 and 1e-4 as many), for the same plan.
+constexpr double kSubproblemTolerance = 1e-6;
+
 double shortfall(const std::vector<Buoy>& buoys, const Evaluation& e) {
   double worst = 0;
   for (std::size_t k = 0; k < buoys.size(); ++k)
@@ -79,6 +85,7 @@ OptimiserRun run_sca(FlightSetup setup, const RunLimits& limits) {
     inner.method = Method::kSca;
     IpoptSettings settings = settings_for(limits, "sca", &inner);
     settings.warm_start = &warm;
+    settings.tol = kSubproblemTolerance;
     const IpoptOutcome out = run_ipopt(sub, settings);
     sum.inner_iterations += inner.inner_iterations;
     sum.ipopt_solves += 2;  // the LP and the subproblem
