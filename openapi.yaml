@@ -1598,9 +1598,6 @@ components:
         sca_tolerance:
           type: number
           exclusiveMinimum: 0
-        duration_search_evaluations:
-          type: integer
-          minimum: 1
         max_slots:
           type: integer
           minimum: 2
