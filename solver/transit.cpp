@@ -1,5 +1,6 @@
 #include "solver/transit.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -8,6 +9,7 @@
 #include "solver/loiter.h"
 #include "solver/paths.h"
 #include "solver/refine.h"
+#include "solver/schedule_lp.h"
 
 namespace buoyplan {
 namespace {
@@ -103,14 +105,55 @@ Plan failed(Plan plan, const std::string& why) {
   return plan;
 }
 
-// The bent benchmark line; a loiter when no straight line flies the duration. Why not the
-// cheaper of the two whenever there is data: measured (issue 15), a loiter start cut the
-// Ipopt iterations of the 1.4 Gbit chain flight from 71 to 34 and of the data family at
-// N = 100 from 297 to 28, but led the 2.2 Gbit flight to a local optimum 10 % worse.
-std::optional<Trajectory> initial_path(const Scenario& sc, const BenchmarkLine& line) {
-  if (!line.trajectory.a.empty()) return bent(line.trajectory);
+bool holds_data(const std::vector<Buoy>& buoys) {
+  return std::any_of(buoys.begin(), buoys.end(), [](const Buoy& b) { return b.data_bits > 0; });
+}
+
+// The exact energy of a start path with its LP schedule, infeasible paths ranked last.
+double start_energy(const Scenario& sc, const Trajectory& t) {
+  const Boundary b = boundary_of(std::get<TransitMission>(sc.mission));
+  return ranked_energy(
+      evaluate(sc.buoys, sc.wind, sc.params, b, t, schedule_lp(sc.buoys, sc.params, t).schedule));
+}
+
+// The start paths to refine: the bent benchmark line, or a loiter when no straight line
+// flies the duration. nlp also refines a flight with data from a loiter that starts cheaper
+// than the line, and keeps the better plan: measured (issue 15), neither start reaches the
+// better local optimum on every flight. From the loiter, 1.4 Gbit calm ends at 20.58 kJ
+// (bent line: 20.84 kJ) and the data family's N = 200 at 10.37 kJ (10.46); from the bent
+// line, 2.2 Gbit ends at 33.0 kJ (loiter: 36.5 kJ) and N = 800 at 41.5 kJ (42.5). No rule
+// found on the flight alone tells in advance which start wins, so this costs a second solve.
+std::vector<Trajectory> initial_paths(const Scenario& sc, const BenchmarkLine& line) {
   const TransitMission& m = std::get<TransitMission>(sc.mission);
-  return loiter_path({m.start, m.end, sc.buoys, sc.wind, sc.params, boundary_of(m), m.duration_s});
+  std::optional<Trajectory> loiter;
+  const bool both = sc.solver.method == Method::kNlp && holds_data(sc.buoys);
+  if (line.trajectory.a.empty() || both)
+    loiter =
+        loiter_path({m.start, m.end, sc.buoys, sc.wind, sc.params, boundary_of(m), m.duration_s});
+  std::vector<Trajectory> paths;
+  if (!line.trajectory.a.empty()) paths.push_back(bent(line.trajectory));
+  if (loiter && (paths.empty() || start_energy(sc, *loiter) < start_energy(sc, paths.front())))
+    paths.push_back(std::move(*loiter));
+  return paths;
+}
+
+// The flight refined from each start path, the best by exact energy (feasible first); its
+// summary counts the iterations and solves of every refinement.
+Refined refine_from(const Flight& flight, const std::vector<Trajectory>& starts,
+                    const RunLimits& limits) {
+  std::optional<Refined> best;
+  int iterations = 0, inner_iterations = 0, solves = 0;
+  for (const Trajectory& start : starts) {
+    Refined r = refine(flight, start, limits);
+    iterations += r.summary.iterations;
+    inner_iterations += r.summary.inner_iterations;
+    solves += r.summary.ipopt_solves;
+    if (!best || ranked_energy(r.evaluation) < ranked_energy(best->evaluation)) best = std::move(r);
+  }
+  best->summary.iterations = iterations;
+  best->summary.inner_iterations = inner_iterations;
+  best->summary.ipopt_solves = solves;
+  return std::move(*best);
 }
 
 }  // namespace
@@ -126,8 +169,8 @@ Plan solve_transit(const Scenario& sc, const IterationCallback& progress) {
   plan.benchmark = benchmark(sc, &line);
   if (std::optional<InfeasibilityBound> bound = infeasibility_bound(sc))
     return proven_infeasible(std::move(plan), *bound, sc.solver.method);
-  std::optional<Trajectory> initial = initial_path(sc, line);
-  if (!initial) {
+  const std::vector<Trajectory> starts = initial_paths(sc, line);
+  if (starts.empty()) {
     plan.summary.method = sc.solver.method;
     plan.summary.termination = Termination::kFailure;
     const std::string why =
@@ -141,7 +184,7 @@ Plan solve_transit(const Scenario& sc, const IterationCallback& progress) {
   flight.boundary = boundary_of(std::get<TransitMission>(sc.mission));
   flight.solver = sc.solver;
   flight.free_duration = !std::get<TransitMission>(sc.mission).duration_s;
-  Refined r = refine(flight, *initial, limits);
+  Refined r = refine_from(flight, starts, limits);
   plan.trajectory = std::move(r.trajectory);
   plan.schedule = std::move(r.schedule);
   plan.evaluation = std::move(r.evaluation);

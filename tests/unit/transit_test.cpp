@@ -3,9 +3,12 @@
 
 #include <cmath>
 
+#include "solver/benchmark.h"
 #include "solver/evaluate.h"
 #include "solver/internal/sca_subproblem.h"
 #include "solver/loiter.h"
+#include "solver/paths.h"
+#include "solver/refine.h"
 #include "solver/schedule_lp.h"
 #include "solver/transit.h"
 #include "test_scenarios.h"
@@ -172,6 +175,24 @@ TEST_CASE("a fixed duration longer than the straight line can use is flown by lo
   for (std::size_t n = 0; n + 1 < p.trajectory.q.size(); ++n)
     flown += (p.trajectory.q[n + 1] - p.trajectory.q[n]).norm();
   CHECK(flown > 3 * 400);  // it circled
+}
+
+TEST_CASE(
+    "nlp refines a data flight from a loiter too when it starts cheaper, and keeps the "
+    "better plan") {
+  // The data family's N = 200 flight (T = 100 s, 6 Mbit/s): from the bent line alone nlp
+  // stops at a local optimum about 1 % above the one the loiter start leads to.
+  Scenario s = chain_flight(6e8, 0);
+  std::get<TransitMission>(s.mission).duration_s = 100;
+  const Plan p = solve_transit(s);
+  REQUIRE(p.status == PlanStatus::kOptimal);
+  CHECK(p.summary.ipopt_solves == 2);
+  BenchmarkLine line;
+  benchmark(s, &line);
+  Flight f{s.buoys, s.wind, s.params, boundary_of(std::get<TransitMission>(s.mission)), s.solver};
+  const Refined from_line = refine(f, bent(line.trajectory), limits_for(s.solver, {}));
+  REQUIRE(from_line.evaluation.feasible);
+  CHECK(p.evaluation.energy_J < 0.995 * from_line.evaluation.energy_J);
 }
 
 TEST_CASE("a loiter path fits the duration, the ends and the airspeed limits") {
