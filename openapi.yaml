@@ -719,9 +719,10 @@ paths:
       operationId: evaluatePlan
       summary: Evaluate a trajectory and schedule against a scenario
       description: |
-        Synchronous. The body holds a scenario and a plan (at least `slot_s`, `trajectory`
-        and `schedule`; a whole plan document from `GET /result`, edited by hand, will do:
-        its other members are ignored). The answer is the evaluator's verdict: the exact
+        Synchronous. The body holds a scenario and a plan (at least `trajectory` and
+        `schedule`, and `slot_s` when the slots are all alike; a whole plan document from
+        `GET /result`, a tour's included, edited by hand or not, will do: its other members
+        are ignored). The answer is the evaluator's verdict: the exact
         energy, the bits collected per buoy, every constraint's worst violation.
       requestBody:
         required: true
@@ -1625,12 +1626,14 @@ components:
         `failed`: the solver found no feasible plan, but nothing proves there is none.
     TrajectoryPoint:
       type: object
-      description: Point n of a flight (or of one lap, or of one leg), at t = n * slot_s.
+      description: |
+        Point n of a flight (or of one lap), at t = n * slot_s; in a tour, whose legs have
+        slots of their own, slot n lasts from this point's t to the next's.
       required: [t, x, y, vx, vy, ax, ay]
       properties:
         t:
           type: number
-          description: Seconds from the start of the flight, lap or leg.
+          description: Seconds from the start of the flight or lap.
         x:
           type: number
           description: Metres east of the local frame's origin.
@@ -1752,12 +1755,15 @@ components:
     PlanInput:
       type: object
       description: What the evaluator reads of a plan; other members are ignored.
-      required: [slot_s, trajectory, schedule]
+      required: [trajectory, schedule]
       properties:
         slot_s:
           type: number
           exclusiveMinimum: 0
-          description: s.
+          description: |
+            The length of every slot, s; point n must then be at t = n * slot_s. Without it
+            (a tour's plan) the slots vary: slot n lasts from point n's t to point n+1's,
+            and every t must exceed the one before.
         laps:
           type: integer
           minimum: 1
@@ -1877,10 +1883,13 @@ components:
     TourLeg:
       type: object
       description: |
-        One leg of a tour, with its own trajectory, schedule (one column per buoy of the
-        leg's `buoys`) and evaluation. A loiter leg is one lap flown `laps` times: its
-        figures are one lap's, `total_energy_J` all of them.
-      required: [kind, laps, total_energy_J, slot_s, trajectory, schedule, power_W, buoys,
+        One leg of a tour: the points `first_point` to `last_point` of the plan's
+        `trajectory` (its slots, and rows of `schedule` and `power_W`, are `first_point`
+        to `last_point` - 1; the last point is the next leg's first), and the leg's own
+        evaluation, of one flight of it (`collected_bits` per buoy of its `buoys`). A loiter
+        leg is one lap flown `laps` times, all of them in the trajectory: its figures are
+        one lap's, `total_energy_J` all of them.
+      required: [kind, laps, total_energy_J, slot_s, first_point, last_point, buoys,
                  energy_J, collected_bits, violations, lower_bound_J, duration_s, feasible]
       properties:
         kind:
@@ -1894,18 +1903,20 @@ components:
           description: laps times energy_J, J.
         slot_s:
           type: number
-          description: s.
-        trajectory:
-          $ref: '#/components/schemas/Trajectory'
-        schedule:
-          $ref: '#/components/schemas/Schedule'
-        power_W:
-          type: array
-          description: The power of every slot, W.
-          items:
-            type: number
+          description: The length of each of the leg's slots, s.
+        first_point:
+          type: integer
+          minimum: 0
+          description: The index in the plan's `trajectory` of the leg's first point.
+        last_point:
+          type: integer
+          minimum: 0
+          description: |
+            The index of its last point: first_point + laps times the slots of one flight
+            of the leg.
         buoys:
           type: array
+          description: What the leg collects, per flight of it (per lap of a loiter).
           items:
             $ref: '#/components/schemas/PlanBuoy'
         shape:
@@ -1993,7 +2004,8 @@ components:
         The plan document (the solver core's contract, api/plan_json.cpp), by status. Every
         number comes from the one evaluator. `energy_J`, `duration_s`, `collected_bits` and
         `lower_bound_J` are always the whole mission's; a cyclical plan's one lap is its
-        `trajectory`, `schedule` and `lap`.
+        `trajectory`, `schedule` and `lap`; a tour's `trajectory` and `schedule` are its
+        whole flight, every leg and every lap, and its `legs` say where each leg lies.
       oneOf:
         - $ref: '#/components/schemas/FoundPlan'
         - $ref: '#/components/schemas/UnfoundPlan'
@@ -2002,7 +2014,7 @@ components:
       description: What every plan has, whatever its status. Cyclical plans add `laps`,
         `lap`, `pattern`, `loops`, `orientation_deg`, `initial`, `sweep` and `entry`; tours
         add `legs`.
-      required: [message, collected_bits, violations, gap_to_lower_bound, slot_s, trajectory,
+      required: [message, collected_bits, violations, gap_to_lower_bound, trajectory,
                  schedule, power_W, buoys, benchmark, solver, params, warnings, wind, mission,
                  version]
       properties:
@@ -2041,7 +2053,9 @@ components:
               type: number
         slot_s:
           type: number
-          description: The slot of `trajectory`, s; 0 for a tour (its legs have their own).
+          description: |
+            The length of every slot of `trajectory`, s. Absent for a tour: its legs have
+            slots of their own (each leg's `slot_s`), and its points' `t` give every slot's.
         trajectory:
           $ref: '#/components/schemas/Trajectory'
         schedule:

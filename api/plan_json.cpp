@@ -1,5 +1,6 @@
 #include "api/plan_json.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 
@@ -99,7 +100,9 @@ Json gap_to_lower_bound(const Evaluation& e) {
 namespace {
 
 bool all_finite(const Trajectory& t) {
-  if (!std::isfinite(t.slot_s) || t.v.size() != t.q.size()) return false;
+  if (t.v.size() != t.q.size() || (!t.uniform() && t.t.size() != t.q.size())) return false;
+  if (!std::all_of(t.t.begin(), t.t.end(), [](double x) { return std::isfinite(x); })) return false;
+  if (t.uniform() && !std::isfinite(t.slot_s)) return false;
   for (const std::vector<Vec2>* vs : {&t.q, &t.v, &t.a})
     for (const Vec2& v : *vs)
       if (!v.allFinite()) return false;
@@ -117,7 +120,7 @@ Json trajectory_json(const Trajectory& t) {
   for (std::size_t n = 0; n < t.q.size(); ++n) {
     const Vec2 v = n < t.v.size() ? t.v[n] : Vec2(NAN, NAN);
     const Vec2 a = n < t.a.size() ? t.a[n] : Vec2::Zero();
-    points.push_back({{"t", number_or_null(static_cast<double>(n) * t.slot_s)},
+    points.push_back({{"t", number_or_null(t.time_at(n))},
                       {"x", number_or_null(t.q[n].x())},
                       {"y", number_or_null(t.q[n].y())},
                       {"vx", number_or_null(v.x())},
@@ -198,7 +201,8 @@ Json plan_to_json(const Plan& plan, const Scenario& scenario,
   out.erase("feasible");
   out["status"] = to_string(plan.status);
   out["message"] = plan.message;
-  out["slot_s"] = number_or_null(plan.trajectory.slot_s);
+  // Slots that vary (a tour's legs) have no one length: the points' t say it.
+  if (plan.trajectory.uniform()) out["slot_s"] = number_or_null(plan.trajectory.slot_s);
   out["trajectory"] = trajectory_json(plan.trajectory);
   out["schedule"] = schedule_json(plan.schedule);
   out["power_W"] = numbers_json(plan.evaluation.power_W);

@@ -79,8 +79,9 @@ std::vector<std::vector<double>> read_rows(JsonReader& r, const Field& leg,
   return rows;
 }
 
-PlanLeg read_leg(JsonReader& r, const Field& f, const std::vector<PlanBuoy>& buoys,
-                 const char* default_kind, double default_slot_s) {
+// What a leg says of itself: kind, laps, slot and the figures of one flight of it.
+PlanLeg read_leg_figures(JsonReader& r, const Field& f, const char* default_kind,
+                         double default_slot_s) {
   PlanLeg leg;
   leg.kind = default_kind;
   if (!r.object(f, kRequired)) return leg;
@@ -92,22 +93,60 @@ PlanLeg read_leg(JsonReader& r, const Field& f, const std::vector<PlanBuoy>& buo
   const Field figures = member(f, "lap").value ? member(f, "lap") : f;
   leg.energy_J = number_member(figures, "energy_J");
   leg.duration_s = number_member(figures, "duration_s");
+  return leg;
+}
+
+PlanLeg read_leg(JsonReader& r, const Field& f, const std::vector<PlanBuoy>& buoys,
+                 const char* default_kind, double default_slot_s) {
+  PlanLeg leg = read_leg_figures(r, f, default_kind, default_slot_s);
+  if (!f.value || !f.value->is_object()) return leg;
   leg.points = read_points(r, member(f, "trajectory"));
   leg.tau_s = read_rows(r, f, buoys);
   leg.power_W = numbers(r, member(f, "power_W"));
   return leg;
 }
 
-// A tour's "legs"; else a cyclical plan's "entry" and lap, or a transit's one flight.
+template <class T>
+std::vector<T> slice(const std::vector<T>& xs, std::size_t from, std::size_t to) {
+  if (to > xs.size()) return {};
+  return std::vector<T>(xs.begin() + from, xs.begin() + to);
+}
+
+// A tour's leg: its own figures, and one lap of its points [first_point, last_point] of the
+// whole flight, t counted from the leg's start (as every leg's). A flight with no
+// trajectory (a failed solve's) gives its legs no points.
+PlanLeg read_tour_leg(JsonReader& r, const Field& f, const PlanLeg& flight) {
+  PlanLeg leg = read_leg_figures(r, f, "leg", kNaN);
+  const auto first = r.integer(member(f, "first_point"), kNonNegative, kRequired);
+  const auto last = r.integer(member(f, "last_point"), kNonNegative, kRequired);
+  if (!first || !last || flight.points.empty()) return leg;
+  const auto from = static_cast<std::size_t>(*first), to = static_cast<std::size_t>(*last);
+  if (to < from || to >= flight.points.size()) {
+    r.fail(member(f, "last_point").at, "must be a point of the trajectory (< " +
+                                           std::to_string(flight.points.size()) +
+                                           "), at or after first_point");
+    return leg;
+  }
+  const std::size_t lap_end = from + (to - from) / static_cast<std::size_t>(leg.laps);
+  leg.points = slice(flight.points, from, lap_end + 1);
+  for (PlanPoint& p : leg.points) p.t -= flight.points[from].t;
+  leg.tau_s = slice(flight.tau_s, from, lap_end);
+  leg.power_W = slice(flight.power_W, from, lap_end);
+  return leg;
+}
+
+// A tour's "legs", parts of its one flight; else a cyclical plan's "entry" and lap, or a
+// transit's one flight.
 std::vector<PlanLeg> read_legs(JsonReader& r, const Field& plan,
                                const std::vector<PlanBuoy>& buoys) {
   const double slot_s = number_member(plan, "slot_s");
   const Field legs = member(plan, "legs"), entry = member(plan, "entry");
   std::vector<PlanLeg> out;
   if (legs.value) {
+    const PlanLeg flight = read_leg(r, plan, buoys, "flight", slot_s);
     if (r.array(legs))
       for (std::size_t i = 0; i < legs.value->size(); ++i)
-        out.push_back(read_leg(r, element(legs, i), buoys, "leg", slot_s));
+        out.push_back(read_tour_leg(r, element(legs, i), flight));
     return out;
   }
   if (entry.value) out.push_back(read_leg(r, entry, buoys, "entry", slot_s));

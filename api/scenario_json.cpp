@@ -392,9 +392,18 @@ std::optional<Vec2> read_pair(JsonReader& r, const Field& point, const char* x_k
 }
 
 // Point n sits at t = n * slot_s: a resampled or reordered file must not pass silently.
-void check_time(JsonReader& r, const Field& point, std::size_t n, std::optional<double> slot_s) {
+// Without a slot_s (a tour's legs have slots of their own) the times are the slots: each
+// must follow the one before.
+void read_time(JsonReader& r, const Field& point, std::size_t n, std::optional<double> slot_s,
+               Trajectory& trajectory) {
   const auto t = r.number(member(point, "t"), kFinite, kRequired);
-  if (!t || !slot_s) return;
+  if (!t) return;
+  if (!slot_s) {
+    if (n > 0 && !(*t > trajectory.t[n - 1]))
+      r.fail(member(point, "t").at, "must be greater than the previous point's t");
+    trajectory.t[n] = *t;
+    return;
+  }
   const double expected = static_cast<double>(n) * *slot_s;
   if (std::abs(*t - expected) > 1e-6 * std::max(1.0, std::abs(expected)))
     r.fail(member(point, "t").at, "must be n * slot_s = " + number_text(expected));
@@ -404,7 +413,7 @@ void check_time(JsonReader& r, const Field& point, std::size_t n, std::optional<
 void read_point(JsonReader& r, const Field& point, std::size_t n, std::optional<double> slot_s,
                 Trajectory& t) {
   if (!r.object(point, {"t", "x", "y", "vx", "vy", "ax", "ay"}, kRequired)) return;
-  check_time(r, point, n, slot_s);
+  read_time(r, point, n, slot_s, t);
   assign_if(read_pair(r, point, "x", "y", kRequired), t.q[n]);
   assign_if(read_pair(r, point, "vx", "vy", kRequired), t.v[n]);
   const bool last = n == t.a.size();
@@ -423,6 +432,7 @@ void read_points(JsonReader& r, const Field& f, std::optional<double> slot_s, Tr
   t.q.assign(count, Vec2::Zero());
   t.v.assign(count, Vec2::Zero());
   t.a.assign(count - 1, Vec2::Zero());
+  if (!slot_s) t.t.assign(count, 0.0);
   for (std::size_t n = 0; n < count; ++n) read_point(r, element(f, n), n, slot_s, t);
 }
 
@@ -455,8 +465,9 @@ void read_rows(JsonReader& r, const Field& f, Schedule& s) {
   }
 }
 
+// slot_s absent: the slots vary (a tour), and the points' t give them.
 void read_plan_trajectory(JsonReader& r, const Field& plan, Trajectory& t) {
-  const auto slot_s = r.number(member(plan, "slot_s"), kPositive, kRequired);
+  const auto slot_s = r.number(member(plan, "slot_s"), kPositive);
   read_points(r, member(plan, "trajectory"), slot_s, t);
 }
 

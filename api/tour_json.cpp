@@ -23,8 +23,10 @@ Json echo_tour(const Scenario& s) {
           {"cluster_radius_m", number_or_null(m.cluster_radius_m)}};
 }
 
-// The legs in order, each with its own trajectory, schedule and evaluation.
+// The legs in order: where each lies in the plan's trajectory and its own figures. A
+// tour has no one slot length (each leg has its own): the points' t give every slot's.
 void add_legs(Json& out, const Plan& plan) {
+  out.erase("slot_s");
   if (plan.legs.empty()) return;
   Json legs = Json::array();
   for (const Leg& leg : plan.legs) {
@@ -33,9 +35,8 @@ void add_legs(Json& out, const Plan& plan) {
     j["laps"] = leg.laps;
     j["total_energy_J"] = number_or_null(leg.laps * leg.evaluation.energy_J);
     j["slot_s"] = number_or_null(leg.trajectory.slot_s);
-    j["trajectory"] = trajectory_json(leg.trajectory);
-    j["schedule"] = schedule_json(leg.schedule);
-    j["power_W"] = numbers_json(leg.evaluation.power_W);
+    j["first_point"] = leg.first_point;
+    j["last_point"] = leg.first_point + leg.laps * leg.trajectory.num_slots();
     j["buoys"] = buoys_json(leg.buoys);
     if (leg.shape) j["shape"] = shape_json(*leg.shape);
     legs.push_back(std::move(j));

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <stdexcept>
 
 namespace buoyplan {
@@ -23,6 +24,12 @@ bool all_finite(const std::vector<Vec2>& xs) {
   return std::all_of(xs.begin(), xs.end(), [](const Vec2& x) { return x.allFinite(); });
 }
 
+// Strictly, and every one finite: each slot lasts a positive, finite time.
+bool increasing(const std::vector<double>& ts) {
+  if (!std::all_of(ts.begin(), ts.end(), [](double x) { return std::isfinite(x); })) return false;
+  return std::adjacent_find(ts.begin(), ts.end(), std::greater_equal<>()) == ts.end();
+}
+
 }  // namespace
 
 std::string check_shapes(const Trajectory& t, const Schedule& s, std::size_t num_buoys) {
@@ -30,7 +37,10 @@ std::string check_shapes(const Trajectory& t, const Schedule& s, std::size_t num
   if (slots < 1) return "trajectory needs at least one slot";
   if (t.q.size() != slots + 1 || t.v.size() != slots + 1)
     return "trajectory needs one more point than slots (q, v: N+2 points; a: N+1 slots)";
-  if (!(std::isfinite(t.slot_s) && t.slot_s > 0)) return "slot_s must be positive and finite";
+  if (t.uniform() && !(std::isfinite(t.slot_s) && t.slot_s > 0))
+    return "slot_s must be positive and finite";
+  if (!t.uniform() && t.t.size() != slots + 1) return "trajectory needs one time per point";
+  if (!t.uniform() && !increasing(t.t)) return "point times must increase, finite";
   if (static_cast<std::size_t>(s.tau.rows()) != slots ||
       static_cast<std::size_t>(s.tau.cols()) != num_buoys)
     return "schedule needs one row per slot and one column per buoy";
@@ -45,7 +55,6 @@ Evaluation evaluate(const std::vector<Buoy>& buoys, const Vec2& wind, const Para
   if (const std::string shape = check_shapes(t, s, buoys.size()); !shape.empty())
     throw std::invalid_argument(shape);
 
-  const double T = t.slot_s;
   const int slots = t.num_slots();
   const double v_min = min_airspeed(params, wind);
   Evaluation e;
@@ -55,6 +64,7 @@ Evaluation evaluate(const std::vector<Buoy>& buoys, const Vec2& wind, const Para
 
   e.power_W.resize(slots);
   for (int n = 0; n < slots; ++n) {
+    const double T = t.slot_length(n);
     e.power_W[n] = power(params, t.v[n], t.a[n], T);
     e.energy_J += e.power_W[n] * T;
     const Vec2 q_next = t.q[n] + (t.v[n] + wind) * T + 0.5 * t.a[n] * T * T;
@@ -88,46 +98,6 @@ Evaluation evaluate(const std::vector<Buoy>& buoys, const Vec2& wind, const Para
       min_level_flight_power(params, v_min, params.v_max) * e.duration_s + kinetic_change;
   e.feasible = worst_scaled_violation(x, tolerances) <= 1.0;
   return e;
-}
-
-Violations& Violations::operator+=(const Violations& o) {
-  raise(position_dynamics_m, o.position_dynamics_m);
-  raise(velocity_dynamics_mps, o.velocity_dynamics_mps);
-  raise(min_airspeed_mps, o.min_airspeed_mps);
-  raise(max_airspeed_mps, o.max_airspeed_mps);
-  raise(max_acceleration_mps2, o.max_acceleration_mps2);
-  raise(tdma_s, o.tdma_s);
-  raise(negative_tau_s, o.negative_tau_s);
-  raise(throughput_bits, o.throughput_bits);
-  raise(throughput_relative, o.throughput_relative);
-  raise(boundary_m, o.boundary_m);
-  raise(boundary_mps, o.boundary_mps);
-  return *this;
-}
-
-Evaluation evaluate_legs(const std::vector<Buoy>& buoys, const std::vector<Leg>& legs,
-                         const Tolerances& tolerances) {
-  Evaluation total;
-  total.collected_bits.assign(buoys.size(), 0.0);
-  total.feasible = true;
-  for (const Leg& leg : legs) {
-    const Evaluation& e = leg.evaluation;
-    total.energy_J += leg.laps * e.energy_J;
-    total.lower_bound_J += leg.laps * e.lower_bound_J;
-    total.duration_s += leg.laps * e.duration_s;
-    total.feasible = total.feasible && e.feasible;
-    for (std::size_t k = 0; k < leg.buoys.size(); ++k)
-      for (std::size_t j = 0; j < buoys.size(); ++j)
-        if (buoys[j].id == leg.buoys[k].id)
-          total.collected_bits[j] += leg.laps * e.collected_bits[k];
-    Violations flown = e.violations;
-    flown.throughput_bits = flown.throughput_relative = 0;  // measured on the whole mission
-    total.violations += flown;
-  }
-  raise_throughput(buoys, total.collected_bits, total.violations);
-  total.feasible =
-      total.feasible && total.violations.throughput_relative <= tolerances.throughput_relative;
-  return total;
 }
 
 double worst_scaled_violation(const Violations& v, const Tolerances& tol) {

@@ -11,24 +11,17 @@ namespace buoyplan {
 
 // Recomputes, from the trajectory and schedule alone, the exact energy (with the absolute
 // value), the bits collected per buoy, the worst violation of every constraint of (P), and
-// the lower bound P_min * duration + kinetic-energy change.
+// the lower bound P_min * duration + kinetic-energy change. Each slot n is judged with its
+// own length, trajectory.slot_length(n): slot_s, or t[n+1] - t[n] when the slots vary.
 // Throws std::invalid_argument when the shapes do not fit (see check_shapes).
 Evaluation evaluate(const std::vector<Buoy>& buoys, const Vec2& wind, const Parameters& params,
                     const Boundary& boundary, const Trajectory& trajectory,
                     const Schedule& schedule, const Tolerances& tolerances = {});
 
 // Empty when sizes agree (q, v: N+2 points; a: N+1 slots; tau: N+1 rows, one column per
-// buoy; slot > 0; every number finite); else what is wrong.
+// buoy; slot_s > 0, or N+2 increasing times t; every number finite); else what is wrong.
 std::string check_shapes(const Trajectory& trajectory, const Schedule& schedule,
                          std::size_t num_buoys);
-
-// The evaluation of a mission flown as several flights (a tour's legs), each evaluated by
-// evaluate() and flown leg.laps times: energy, lower bound and duration add up, the bits
-// collected add up per buoy of `buoys` (legs name theirs by id), every dynamics, speed and
-// boundary violation is the worst of the legs', and the data each buoy still lacks is
-// measured against the whole mission. Feasible when every leg is and no buoy lacks data.
-Evaluation evaluate_legs(const std::vector<Buoy>& buoys, const std::vector<Leg>& legs,
-                         const Tolerances& tolerances = {});
 
 // The worst violation, each scaled by its tolerance (<= 1 means within tolerance).
 double worst_scaled_violation(const Violations& v, const Tolerances& tol);

@@ -1,5 +1,5 @@
 // Plain data shared by every layer: what a user asks (Scenario) and what buoyplan answers
-// (Plan). No behaviour lives here but how violations combine (evaluate.cpp).
+// (Plan). No behaviour lives here but a trajectory's clock.
 #pragma once
 
 #include <Eigen/Core>
@@ -76,13 +76,19 @@ struct Scenario {
 
 // Points n = 0..N+1 at t = n * slot_s. q is the ground position, v the airspeed vector;
 // a[n] (n = 0..N) is the constant acceleration over slot n.
+// A flight of several legs, each with its own slot (a tour), holds its points' times in t
+// instead: slot n lasts t[n+1] - t[n], and slot_s is not used. t is empty otherwise.
 struct Trajectory {
   double slot_s = 0.0;
   std::vector<Vec2> q, v;
   std::vector<Vec2> a;
+  std::vector<double> t;  // s, one per point, when the slots vary
 
   int num_slots() const { return static_cast<int>(a.size()); }  // N + 1
-  double duration_s() const { return slot_s * num_slots(); }
+  bool uniform() const { return t.empty(); }
+  double slot_length(int n) const { return uniform() ? slot_s : t[n + 1] - t[n]; }
+  double time_at(std::size_t n) const { return uniform() ? static_cast<double>(n) * slot_s : t[n]; }
+  double duration_s() const { return uniform() ? slot_s * num_slots() : t.back() - t.front(); }
 };
 
 // tau(n, k): seconds of slot n given to buoy k (TDMA), n = 0..N.
@@ -115,9 +121,6 @@ struct Violations {
   double throughput_relative = 0;    // (Q_k - collected_k) / Q_k
   double boundary_m = 0;             // start/end position, or closure of q
   double boundary_mps = 0;           // start/end velocity, or closure of v
-
-  // The worst of each, as two flights of one mission meet them (VROOM's operator+=).
-  Violations& operator+=(const Violations& other);
 };
 
 // The one evaluator's verdict on a trajectory and schedule.
@@ -176,6 +179,9 @@ struct Leg {
   std::vector<Buoy> buoys;  // what the leg collects, per pass
   int laps = 1;
   std::optional<LapShape> shape;  // a loiter's initial pattern
+  // A tour's leg: its first point in the plan's trajectory, which holds all its laps
+  // (laps x its slots) from there.
+  int first_point = 0;
 };
 
 struct CyclicalResult {
@@ -206,7 +212,7 @@ struct Plan {
   BenchmarkResult benchmark;
   Summary summary;
   std::optional<CyclicalResult> cyclical;  // cyclical missions: trajectory/schedule hold one lap
-  std::vector<Leg> legs;                   // tours: the flights in order (trajectory is empty)
+  std::vector<Leg> legs;  // tours: the flights in order; trajectory and schedule are all of them
   std::optional<InfeasibilityBound> infeasibility;  // status kInfeasible: why, proven
   Parameters params;                                // effective, after defaults
   std::string version = BUOYPLAN_VERSION;

@@ -169,13 +169,17 @@ BadFields validate_tour(const Scenario& sc) {
 
 namespace {
 
-// A tour's plan given back is checked as one flight, from the tour's start to its end.
+// A tour's plan is checked as one flight, from the tour's start to its end. Its end
+// velocity is not tied to its start's, as a free transit's is: the legs tie them to the
+// first and the last loiter's, which differ.
 Requirements tour_requirements(const Scenario& sc, int laps) {
   const TourMission& m = std::get<TourMission>(sc.mission);
   Scenario flight = sc;
   TransitMission& transit = flight.mission.emplace<TransitMission>();
   transit.start = m.start, transit.end = m.end;
-  return flight_requirements(flight, laps);
+  Requirements need = flight_requirements(flight, laps);
+  need.boundary.same_end_velocity = false;
+  return need;
 }
 
 }  // namespace
@@ -264,11 +268,17 @@ class TourFlight {
     if (stopped(last.status)) plan_.summary.termination = last.summary.termination;
   }
 
-  // The plan, its evaluation added up from its legs' by the one evaluator (evaluate_legs).
+  // The plan: its legs joined into one flight, which the one evaluator judges whole.
   Plan finish() {
-    if (no_lap_) return std::move(plan_);
-    plan_.evaluation = evaluate_legs(sc_.buoys, plan_.legs);
+    join_legs(sc_.buoys, plan_.legs, plan_.trajectory, plan_.schedule);
+    const Requirements need = tour_requirements(sc_, 1);
+    if (check_shapes(plan_.trajectory, plan_.schedule, need.buoys.size()).empty()) {
+      plan_.evaluation = evaluate(need.buoys, sc_.wind, sc_.params, need.boundary, plan_.trajectory,
+                                  plan_.schedule);
+      plan_.energy_J = plan_.evaluation.energy_J;
+    }
     plan_.summary.wall_s = elapsed_s();
+    if (no_lap_) return std::move(plan_);
     plan_.status = status_of(plan_.summary.termination, plan_.evaluation.feasible);
     if (!plan_.evaluation.feasible) plan_.message = describe_violation(sc_.buoys, plan_.evaluation);
     return std::move(plan_);
@@ -316,6 +326,57 @@ class TourFlight {
 };
 
 }  // namespace
+
+namespace {
+
+// For each buoy of a leg, its column in the flight's schedule (-1: none, the stand-in of a
+// leg that collects nothing).
+std::vector<int> columns_of(const std::vector<Buoy>& buoys, const std::vector<Buoy>& leg_buoys) {
+  std::vector<int> columns;
+  for (const Buoy& b : leg_buoys) {
+    const auto same = [&](const Buoy& x) { return x.id == b.id; };
+    const auto found = std::find_if(buoys.begin(), buoys.end(), same);
+    columns.push_back(found == buoys.end() ? -1 : static_cast<int>(found - buoys.begin()));
+  }
+  return columns;
+}
+
+int flight_slots(const std::vector<Leg>& legs) {
+  int slots = 0;
+  for (const Leg& leg : legs) slots += leg.laps * leg.trajectory.num_slots();
+  return slots;
+}
+
+}  // namespace
+
+void join_legs(const std::vector<Buoy>& buoys, std::vector<Leg>& legs, Trajectory& flight,
+               Schedule& schedule) {
+  flight = Trajectory{};
+  schedule.tau = Eigen::MatrixXd::Zero(flight_slots(legs), static_cast<Eigen::Index>(buoys.size()));
+  double leg_start_s = 0;
+  const Leg* last = nullptr;
+  for (Leg& leg : legs) {
+    leg.first_point = flight.num_slots();
+    const Trajectory& t = leg.trajectory;
+    const std::vector<int> columns = columns_of(buoys, leg.buoys);
+    // A stopped solve's leg may lack its schedule: NaN then, which the evaluator refuses.
+    const bool scheduled = leg.schedule.tau.rows() == t.num_slots() &&
+                           leg.schedule.tau.cols() == static_cast<Eigen::Index>(columns.size());
+    for (int m = 0; m < leg.laps * t.num_slots(); ++m) {
+      const int n = m % t.num_slots(), row = flight.num_slots();
+      flight.t.push_back(leg_start_s + m * t.slot_s);
+      flight.q.push_back(t.q[n]), flight.v.push_back(t.v[n]), flight.a.push_back(t.a[n]);
+      for (std::size_t k = 0; k < columns.size(); ++k)
+        if (columns[k] >= 0)
+          schedule.tau(row, columns[k]) = scheduled ? leg.schedule.tau(n, k) : NAN;
+    }
+    leg_start_s += leg.laps * t.duration_s();
+    if (t.num_slots() > 0) last = &leg;
+  }
+  if (!last) return;
+  flight.t.push_back(leg_start_s);
+  flight.q.push_back(last->trajectory.q.back()), flight.v.push_back(last->trajectory.v.back());
+}
 
 Plan solve_tour(const Scenario& sc, const IterationCallback& progress) {
   if (BadFields errors = validate_tour(sc); !errors.empty()) throw InvalidScenario(errors);

@@ -18,9 +18,16 @@ BadFields validate_tour(const Scenario& scenario);
 // The longest leg between loiters (start and end included), or a loiter's lap.
 ResourceEstimate estimate_tour(const Scenario& scenario);
 
-// plan.legs holds the flights in order; plan.energy_J = sum of leg energy x laps;
-// plan.evaluation aggregates them (energy, bits per buoy over all legs, worst violations).
+// plan.legs holds the flights in order; plan.trajectory and plan.schedule are all of them
+// joined (join_legs), which plan.evaluation and plan.energy_J are the evaluation of.
 Plan solve_tour(const Scenario& scenario, const IterationCallback& progress = {});
+
+// The whole flight of `legs` as one trajectory and schedule (one column per buoy of `buoys`,
+// matched by id; a leg's other buoys are dropped): every leg in order, a loiter's lap
+// `laps` times, each leg's first point standing for the last point of the one before.
+// Leg slots differ, so the flight holds its points' times (t); sets each leg's first_point.
+void join_legs(const std::vector<Buoy>& buoys, std::vector<Leg>& legs, Trajectory& flight,
+               Schedule& schedule);
 
 // Buoys no farther than radius_m from some other buoy of the group (single linkage).
 std::vector<std::vector<int>> clusters_of(const std::vector<Buoy>& buoys, double radius_m);

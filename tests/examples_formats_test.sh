@@ -36,8 +36,8 @@ while read -r name code; do
     echo "FAIL $name: solve exited $code"; failed=$((failed + 1)); continue
   fi
   plan="$work/$name.plan.json"
-  if ! python3 -c "import json, sys; sys.exit(0 if json.load(open(sys.argv[1]))['trajectory'] or
-json.load(open(sys.argv[1])).get('legs') else 1)" "$plan"; then
+  if ! python3 -c "import json, sys; sys.exit(0 if json.load(open(sys.argv[1]))['trajectory'] else 1)" \
+    "$plan"; then
     echo "skip $name: its plan has no trajectory (exit $code, status $(python3 -c \
       "import json, sys; print(json.load(open(sys.argv[1]))['status'])" "$plan")): nothing to fly"
     continue
@@ -51,8 +51,6 @@ json.load(open(sys.argv[1])).get('legs') else 1)" "$plan"; then
   python3 - "$plan" "$work/$name.check.json" <<'PY' || ok=0
 import json, sys
 plan = json.load(open(sys.argv[1]))
-if plan.get("legs"):  # a tour's legs have slots of their own: one trajectory cannot hold them
-    sys.exit(0)
 check = json.load(open(sys.argv[2]))
 e, c = plan["energy_J"], check["energy_J"]
 assert abs(e - c) <= 1e-6 * abs(e), "check says %s J, the plan %s J" % (c, e)

@@ -107,7 +107,7 @@ const Api = (() => {
       laps: plan.laps ?? null, // cyclical plans only
       periodS: plan.lap ? plan.lap.period_s : null, // one lap, cyclical plans only
       pattern: plan.pattern ?? null, // circle, eight, loops (cyclical plans)
-      slotS: plan.slot_s,
+      slotS: plan.slot_s ?? null, // absent for a tour: each leg has a slot of its own
       missionType: plan.mission ? plan.mission.type : null,
       legs: Array.isArray(plan.legs) ? plan.legs.length : null, // tours only
       hasOrigin: Boolean(plan.origin),

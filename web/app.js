@@ -241,7 +241,7 @@ function summaryRows(plan) {
     rows.push(['flight time', `${fixed(plan.durationS, 1)} s`]);
   }
   if (plan.legs !== null) rows.push(['legs', String(plan.legs)]);
-  rows.push(['slot', `${fixed(plan.slotS, 2)} s`]);
+  rows.push(['slot', plan.slotS === null ? 'one per leg' : `${fixed(plan.slotS, 2)} s`]);
   return rows;
 }
 

@@ -43,4 +43,8 @@ refuse "a third coordinate of a position" TS2493 \
   'declare const b: components["schemas"]["PlanBuoy"]; export const z = b.position[2];'
 refuse "a phase the server never sends" TS2367 \
   'declare const p: components["schemas"]["Progress"]; export const q = p.phase === "pattern";'
+refuse "a plan's slot_s as always there (a tour has none)" TS2322 \
+  'declare const p: components["schemas"]["FoundPlan"]; export const s: number = p.slot_s;'
+refuse "a tour leg's own trajectory (the plan's holds it)" TS2339 \
+  'declare const l: components["schemas"]["TourLeg"]; export const t = l.trajectory;'
 rm -f "$gen/refuse.ts"

@@ -20,7 +20,7 @@ set_tests_properties(integration_dashboard_types PROPERTIES
   FIXTURES_REQUIRED buoyplan_node_modules TIMEOUT 180)
 
 foreach(name lifecycle bad_inputs queue_full worker_killed concurrency shutdown readme_session
-        formats redis_fleet redis_replicas redis_outage slow_clients api_keys protocol)
+        formats redis_fleet redis_replicas redis_outage slow_clients api_keys protocol tour_plan)
   add_test(NAME integration_${name}
     COMMAND ${CMAKE_COMMAND} -E env BUOYPLAN=$<TARGET_FILE:buoyplan> SOURCE_DIR=${CMAKE_SOURCE_DIR}
             ${BUOYPLAN_PYTHON3} ${_it}/test_${name}.py

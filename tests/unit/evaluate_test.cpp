@@ -202,3 +202,67 @@ TEST_CASE("shapes that do not fit are refused, not read out of bounds") {
   CHECK(check_shapes(straight_flight(), full_slots(79, 1), 1).find("schedule") !=
         std::string::npos);
 }
+
+// Three slots of 1, 2 and 0.5 s (legs of a tour have slots of their own), along x in calm
+// air from 20 m/s: a = 1, 1, -2 m/s^2 gives v = 20, 21, 23, 22 and q = 0, 20.5, 64.5, 75.75
+// exactly, each slot's dynamics with its own length. The last slot brakes: P < 0 there.
+TEST_CASE("slots of different lengths: each slot's energy, bits, TDMA and dynamics use its own") {
+  const Parameters p;
+  Trajectory t;
+  t.t = {0, 1, 3, 3.5};
+  for (double x : {0.0, 20.5, 64.5, 75.75}) t.q.emplace_back(x, 0);
+  for (double v : {20.0, 21.0, 23.0, 22.0}) t.v.emplace_back(v, 0);
+  for (double a : {1.0, 1.0, -2.0}) t.a.emplace_back(a, 0);
+  const std::vector<Buoy> buoys = {{"b1", Vec2(40, 30), 1e6}};
+  const Evaluation e =
+      evaluate(buoys, Vec2::Zero(), p, {}, t, Schedule{Eigen::MatrixXd::Ones(3, 1)});
+
+  // |P| T per slot, P = A s^3 + C / s + m (a s + T a^2 / 2) with a along v.
+  const double energy = 1.0 * (9.26e-4 * 8000 + 2250 / 20.0 + 10 * (20 + 0.5)) +
+                        2.0 * (9.26e-4 * 9261 + 2250 / 21.0 + 10 * (21 + 1)) +
+                        0.5 * -(9.26e-4 * 12167 + 2250 / 23.0 + 10 * (-46 + 1));
+  CHECK(e.energy_J == doctest::Approx(energy));
+  CHECK(e.power_W[2] == doctest::Approx(-(9.26e-4 * 12167 + 2250 / 23.0 - 450)));
+  // Every slot gives the buoy 1 s: all of slot 0, half of slot 1, 0.5 s more than slot 2.
+  double bits = 0;
+  for (double x : {0.0, 20.5, 64.5})
+    bits += 1e6 * std::log2(1 + 1e7 / (1e4 + (x - 40) * (x - 40) + 900));
+  CHECK(e.collected_bits[0] == doctest::Approx(bits));
+  CHECK(e.violations.tdma_s == doctest::Approx(0.5));
+  CHECK(e.violations.position_dynamics_m == doctest::Approx(0).scale(1));
+  CHECK(e.violations.velocity_dynamics_mps == doctest::Approx(0).scale(1));
+  CHECK(e.duration_s == 3.5);
+  const double v_best = std::pow(2250 / (3 * 9.26e-4), 0.25);
+  CHECK(e.lower_bound_J ==
+        doctest::Approx(3.5 * (9.26e-4 * std::pow(v_best, 3) + 2250 / v_best) + 5 * (484 - 400)));
+}
+
+TEST_CASE("a uniform trajectory given as times n * slot_s evaluates to the same numbers") {
+  const Trajectory uniform = straight_flight();
+  Trajectory timed = uniform;
+  for (std::size_t n = 0; n < uniform.q.size(); ++n) timed.t.push_back(0.5 * n);
+  timed.slot_s = 0;  // not used once the times are given
+  const std::vector<Buoy> buoys = {{"b1", Vec2(450, 40), 1e8}};
+  const Evaluation a = evaluate(buoys, Vec2::Zero(), Parameters{}, {}, uniform, full_slots(80, 1));
+  const Evaluation b = evaluate(buoys, Vec2::Zero(), Parameters{}, {}, timed, full_slots(80, 1));
+  CHECK(a.energy_J == b.energy_J);
+  CHECK(a.collected_bits == b.collected_bits);
+  CHECK(a.lower_bound_J == b.lower_bound_J);
+  CHECK(a.duration_s == b.duration_s);
+}
+
+TEST_CASE("point times must be one per point, finite and increasing") {
+  Trajectory t = straight_flight();
+  for (std::size_t n = 0; n < t.q.size(); ++n) t.t.push_back(0.5 * n);
+  CHECK(check_shapes(t, full_slots(80, 1), 1).empty());
+  Trajectory repeated = t;
+  repeated.t[5] = repeated.t[4];
+  CHECK(check_shapes(repeated, full_slots(80, 1), 1).find("increase") != std::string::npos);
+  Trajectory infinite = t;
+  infinite.t.back() = INFINITY;
+  CHECK_FALSE(check_shapes(infinite, full_slots(80, 1), 1).empty());
+  Trajectory short_of_one = t;
+  short_of_one.t.pop_back();
+  CHECK(check_shapes(short_of_one, full_slots(80, 1), 1).find("one time per point") !=
+        std::string::npos);
+}

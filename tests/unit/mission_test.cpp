@@ -16,6 +16,7 @@
 #include "api/geojson.h"
 #include "api/mavlink_wpl.h"
 #include "api/qgc_plan.h"
+#include "tour_document.h"
 
 using buoyplan::Vec2;
 using buoyplan::api::GeoFrame;
@@ -154,15 +155,12 @@ struct PlanPoint {
   double airspeed;
 };
 
-// The plan's points in the order flown: each leg, a lap as often as it is flown.
+// The plan's points in the order flown: each leg, a lap as often as it is flown (a tour's
+// trajectory is all of its flight already).
 std::vector<PlanPoint> flown_points(const Json& plan) {
   std::vector<std::pair<const Json*, int>> legs;
-  if (plan.contains("legs")) {
-    for (const Json& leg : plan["legs"]) legs.push_back({&leg, leg.value("laps", 1)});
-  } else {
-    if (plan.contains("entry")) legs.push_back({&plan["entry"], 1});
-    legs.push_back({&plan, plan.value("laps", 1)});
-  }
+  if (plan.contains("entry")) legs.push_back({&plan["entry"], 1});
+  legs.push_back({&plan, plan.value("laps", 1)});
   std::vector<PlanPoint> points;
   for (const auto& [leg, laps] : legs)
     for (int lap = 0; lap < laps; ++lap)
@@ -318,7 +316,7 @@ Json tour_plan() {
   plan["legs"] = {straight_leg(Vec2(-1500, -800), start, 60, 0.5, wind), std::move(loiter),
                   straight_leg(start, Vec2(1500, 900), 50, 0.5, wind)};
   plan.erase("laps");
-  return plan;
+  return buoyplan::testing::joined_tour(plan);
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 #include <doctest/doctest.h>
 
 #include "input_errors.h"
+#include "tour_document.h"
 
 #include <cmath>
 #include <cstddef>
@@ -307,8 +308,8 @@ TEST_CASE("render: csv of a plan with an origin ends each row with GeoJSON's lat
 }
 
 TEST_CASE("render: csv of a tour has a leg column and matches legs' buoys by id") {
-  const Json plan = Json::parse(R"({
-    "status": "optimal", "energy_J": 10, "duration_s": 2, "slot_s": 0, "trajectory": [],
+  const Json plan = buoyplan::testing::joined_tour(Json::parse(R"({
+    "status": "optimal", "energy_J": 10, "duration_s": 2,
     "buoys": [{"id": "near", "position": [0, 0], "data_bits": 1},
               {"id": "far", "position": [9, 0], "data_bits": 1}],
     "collected_bits": [1, 1],
@@ -320,7 +321,7 @@ TEST_CASE("render: csv of a tour has a leg column and matches legs' buoys by id"
        "energy_J": 7, "duration_s": 0.5,
        "trajectory": [{"t": 0, "x": 1, "y": 0, "vx": 1, "vy": 0},
                       {"t": 0.5, "x": 2, "y": 0, "vx": 1, "vy": 0}]}]
-  })");
+  })"));
   const std::vector<std::string> lines = split(buoyplan::api::render_csv(plan), "\r\n");
   REQUIRE(lines.size() == 4);
   CHECK(lines[0] == "leg,kind,t,x,y,vx,vy,speed,ax,ay,power_W,tau_near,tau_far");
@@ -418,13 +419,12 @@ Json tour_plan() {
                 {"schedule", schedule}, {"buoys", {{{"id", "far"}}}}};
   };
   Json plan = Json::parse(R"({
-    "status": "optimal", "energy_J": 49000, "duration_s": 205, "slot_s": 0, "trajectory": [],
-    "schedule": [], "buoys": [{"id": "far", "position": [2500, 0], "data_bits": 2e9}],
+    "status": "optimal", "energy_J": 49000, "duration_s": 205, "buoys": [{"id": "far", "position": [2500, 0], "data_bits": 2e9}],
     "collected_bits": [2e9], "wind": {"velocity": [0, -5]}
   })");
   plan["legs"] = {leg("transit", 1, 5, transit_in), leg("loiter", 3, 0.5, loiter),
                   leg("transit", 1, 5, transit_out)};
-  return plan;
+  return buoyplan::testing::joined_tour(plan);
 }
 
 TEST_CASE("render: svg's wind box is above the map, its words clear of its arrow") {

@@ -55,12 +55,30 @@ TEST_CASE("a tour loiters where the data is large and collects the rest on the w
     CHECK((p.legs[i - 1].trajectory.q.back() - p.legs[i].trajectory.q.front()).norm() < 1e-3);
     CHECK((p.legs[i - 1].trajectory.v.back() - p.legs[i].trajectory.v.front()).norm() < 1e-3);
   }
-  double energy = 0;
+  // The plan's trajectory is the whole flight: every leg from its first point, a loiter's
+  // lap as often as it is flown, and the plan's figures are that flight's evaluation.
+  double energy = 0, duration = 0;
+  int point = 0;
   for (const Leg& leg : p.legs) {
     CHECK(leg.evaluation.feasible);
+    CHECK(leg.first_point == point);
+    const Trajectory& own = leg.trajectory;
+    for (int lap = 0; lap < leg.laps; ++lap)
+      for (int n = 0; n < own.num_slots(); ++n, ++point) {
+        CHECK(p.trajectory.q[point] == own.q[n]);
+        CHECK(p.trajectory.slot_length(point) == doctest::Approx(own.slot_s));
+      }
     energy += leg.laps * leg.evaluation.energy_J;
+    duration += leg.laps * leg.evaluation.duration_s;
   }
+  CHECK(p.trajectory.num_slots() == point);
+  CHECK(p.schedule.tau.rows() == point);
+  CHECK(p.schedule.tau.cols() == static_cast<Eigen::Index>(s.buoys.size()));
+  CHECK(p.trajectory.q.back() == p.legs.back().trajectory.q.back());
+  CHECK(p.energy_J == p.evaluation.energy_J);
   CHECK(p.energy_J == doctest::Approx(energy));
+  CHECK(p.evaluation.duration_s == doctest::Approx(duration));
+  CHECK(p.evaluation.feasible);
   for (std::size_t k = 0; k < s.buoys.size(); ++k)
     CHECK(p.evaluation.collected_bits[k] >= s.buoys[k].data_bits * (1 - 1e-6));
 }

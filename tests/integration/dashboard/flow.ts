@@ -110,13 +110,13 @@ export function laps(plan: Plan): string | undefined {
          `${lap.energy_J.toFixed(0)} J per lap, ${lap.collected_bits.join("/")} bits per lap`;
 }
 
-// A tour: every leg with its own trajectory, schedule and figures.
+// A tour: where every leg lies in the one flight, and its own figures.
 export function legs(plan: Plan): string[] {
   return (plan.legs ?? []).map((leg, i) => {
-    const last = leg.trajectory[leg.trajectory.length - 1];
+    const last = plan.trajectory[leg.last_point];
     const end = last === undefined ? "" : ` to (${last.x.toFixed(0)}, ${last.y.toFixed(0)})`;
     return `${i} ${leg.kind} ×${leg.laps}: ${leg.total_energy_J.toFixed(0)} J, ` +
-           `${leg.schedule.length} slots of ${leg.slot_s} s${end}`;
+           `${leg.last_point - leg.first_point} slots of ${leg.slot_s} s${end}`;
   });
 }
 
