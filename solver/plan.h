@@ -125,7 +125,7 @@ struct Violations {
 
 // The one evaluator's verdict on a trajectory and schedule.
 struct Evaluation {
-  double energy_J = 0;  // exact: sum_n |P(v[n], a[n])| T
+  double energy_J = 0;  // exact: sum_n |P(v[n], a[n])| T_n (slot n's length)
   std::vector<double> collected_bits;
   std::vector<double> power_W;  // |P(v[n], a[n])| per slot: what renderers plot
   Violations violations;

@@ -57,6 +57,9 @@ TEST_CASE("a tour loiters where the data is large and collects the rest on the w
   }
   // The plan's trajectory is the whole flight: every leg from its first point, a loiter's
   // lap as often as it is flown, and the plan's figures are that flight's evaluation.
+  int slots = 0;
+  for (const Leg& leg : p.legs) slots += leg.laps * leg.trajectory.num_slots();
+  REQUIRE(p.trajectory.num_slots() == slots);
   double energy = 0, duration = 0;
   int point = 0;
   for (const Leg& leg : p.legs) {
@@ -71,7 +74,6 @@ TEST_CASE("a tour loiters where the data is large and collects the rest on the w
     energy += leg.laps * leg.evaluation.energy_J;
     duration += leg.laps * leg.evaluation.duration_s;
   }
-  CHECK(p.trajectory.num_slots() == point);
   CHECK(p.schedule.tau.rows() == point);
   CHECK(p.schedule.tau.cols() == static_cast<Eigen::Index>(s.buoys.size()));
   CHECK(p.trajectory.q.back() == p.legs.back().trajectory.q.back());
