@@ -272,7 +272,9 @@ class TourFlight {
   Plan finish() {
     join_legs(sc_.buoys, plan_.legs, plan_.trajectory, plan_.schedule);
     const Requirements need = tour_requirements(sc_, 1);
-    if (check_shapes(plan_.trajectory, plan_.schedule, need.buoys.size()).empty()) {
+    // Not evaluable (a stopped leg's numbers are not finite): no figures, and it says why.
+    const std::string unfit = check_shapes(plan_.trajectory, plan_.schedule, need.buoys.size());
+    if (unfit.empty()) {
       plan_.evaluation = evaluate(need.buoys, sc_.wind, sc_.params, need.boundary, plan_.trajectory,
                                   plan_.schedule);
       plan_.energy_J = plan_.evaluation.energy_J;
@@ -280,7 +282,10 @@ class TourFlight {
     plan_.summary.wall_s = elapsed_s();
     if (no_lap_) return std::move(plan_);
     plan_.status = status_of(plan_.summary.termination, plan_.evaluation.feasible);
-    if (!plan_.evaluation.feasible) plan_.message = describe_violation(sc_.buoys, plan_.evaluation);
+    if (!unfit.empty())
+      plan_.message = "the legs make no flight to evaluate: " + unfit;
+    else if (!plan_.evaluation.feasible)
+      plan_.message = describe_violation(sc_.buoys, plan_.evaluation);
     return std::move(plan_);
   }
 
