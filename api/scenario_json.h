@@ -144,7 +144,8 @@ Scenario parse_scenario(const Json& j);
 Json parse_json_text(const std::string& text);
 
 // A plan document (as plan_to_json writes it) given back to the evaluator: its "slot_s" and
-// "trajectory" fields. Errors name pointers such as /trajectory/3/vx.
+// "trajectory" fields; without a slot_s (a tour's), the points' t give each slot's length.
+// Errors name pointers such as /trajectory/3/vx.
 Trajectory parse_trajectory(const Json& plan);
 // A bare trajectory array, with the slot length given; pointers are relative to the array.
 Trajectory parse_trajectory(const Json& points, double slot_s);

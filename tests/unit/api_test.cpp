@@ -417,6 +417,26 @@ TEST_CASE("a bad plan file is reported at its pointers") {
   CHECK(contains(pointers_of(short_schedule, 2), "/schedule"));  // one row per slot
 }
 
+TEST_CASE("a plan without slot_s (a tour's) reads each slot's length from its points' t") {
+  Json j = buoyplan::api::plan_to_json(small_plan(), small_scenario());
+  j.erase("slot_s");
+  j["trajectory"][1]["t"] = 0.25;  // slots of 0.25 and 0.75 s
+  const buoyplan::api::PlanInput p = buoyplan::api::parse_plan(j, 2);
+  CHECK(p.trajectory.t == std::vector<double>{0, 0.25, 1.0});
+  CHECK(p.trajectory.slot_length(0) == 0.25);
+  CHECK(p.trajectory.slot_length(1) == 0.75);
+  CHECK(p.trajectory.duration_s() == 1.0);
+
+  j["trajectory"][2]["t"] = 0.25;  // no time to fly slot 1 in
+  try {
+    buoyplan::api::parse_plan(j, 2);
+    FAIL("a slot of no length was accepted");
+  } catch (const buoyplan::api::InvalidInput& e) {
+    REQUIRE(e.errors.size() == 1);
+    CHECK(e.errors[0].pointer == "/trajectory/2/t");
+  }
+}
+
 TEST_CASE("cyclical and tour missions parse, with their own fields checked") {
   Json j = Json::parse(R"({"buoys": [{"position": [0, 0], "data_bits": 6e9}],
                            "mission": {"type": "cyclical", "laps": 20, "pattern": "eight",
