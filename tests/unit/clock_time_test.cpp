@@ -3,6 +3,7 @@
 #include <doctest/doctest.h>
 
 #include "input_errors.h"
+#include "tour_document.h"
 
 #include <string>
 #include <vector>
@@ -56,7 +57,7 @@ Json tour_plan(const char* start_time) {
   })");
   plan["legs"] = {leg("transit", 1, 5, 0), leg("loiter", 3, 2, 200), leg("transit", 1, 5, 400)};
   if (start_time) plan["start_time"] = start_time;
-  return plan;
+  return buoyplan::testing::joined_tour(plan);
 }
 
 std::vector<std::string> lines_of(const std::string& text) {
