@@ -106,11 +106,18 @@ OptimiserRun refine_on_grids(const Flight& f, Trajectory initial, const RunLimit
     const double energy = ranked_energy(evaluate_flight(f, run.trajectory, run.schedule));
     const double stretch = run.trajectory.slot_s / initial.slot_s;
     const bool at_bound = stretch > 0.99 * kSlotStretch || stretch < 1.01 / kSlotStretch;
-    const Termination ended = run.summary.termination;
+    const bool regrid =
+        f.free_duration && run.summary.termination == Termination::kConverged && at_bound;
+    // The next grid continues from this run, not from the best so far: a run whose slot hit
+    // its bound may need a longer flight than any before it, and only its own end point
+    // moves on (from the best, a short infeasible first run was re-solved unchanged).
+    Trajectory next;
+    if (regrid)
+      next = resample(run.trajectory, slots_for(run.trajectory.duration_s(), f.params.slot_s));
     if (best.trajectory.a.empty() || energy < best_energy)
       best_energy = energy, best = std::move(run);
-    if (!f.free_duration || ended != Termination::kConverged || !at_bound) break;
-    initial = resample(best.trajectory, slots_for(best.trajectory.duration_s(), f.params.slot_s));
+    if (!regrid) break;
+    initial = std::move(next);
   }
   best.summary = total;
   return best;

@@ -87,6 +87,18 @@ TEST_CASE("the SCA bound with y = |v| is never below the exact energy, even when
   CHECK(internal::sca_energy_bound(p, t) >= exact);
 }
 
+TEST_CASE("a free flight time grows over regrids until the data fits (tailwind, 3 Gbit)") {
+  // The first grid's slot stretches to its bound short of the data; each regrid must start
+  // from the run before it. Regridding from the best run so far re-solved that short first
+  // run unchanged and returned it, failed (seen in make bench, tailwind 2.6 and 3 Gbit).
+  const Scenario s = chain_flight(3e9, 5);
+  const Plan p = solve_transit(s);
+  CHECK(p.status == PlanStatus::kOptimal);
+  CHECK(p.evaluation.feasible);
+  CHECK(p.summary.ipopt_solves >= 2);
+  CHECK(p.evaluation.collected_bits[0] >= 3e9 * (1 - 1e-6));
+}
+
 TEST_CASE("halving the slot changes the optimum energy by well under 1 %") {
   Scenario coarse = chain_flight(6e8, 0);
   Scenario fine = coarse;
