@@ -9,6 +9,7 @@
 
 #include "api/clock_time.h"
 #include "api/geo.h"
+#include "api/json_scan.h"
 #include "api/mission_json.h"
 #include "solver/number_text.h"
 #include "solver/solve.h"
@@ -373,11 +374,7 @@ Json parse_json_text(const std::string& text) {
     return Json::parse(text);
   } catch (const Json::exception& e) {
     // parse_error, or out_of_range for a number too large for a double (1e400).
-    // Drop nlohmann's "[json.exception.parse_error.101] " prefix: it means nothing to users.
-    std::string what = e.what();
-    if (const auto end = what.find("] "); what.rfind('[', 0) == 0 && end != std::string::npos)
-      what.erase(0, end + 2);
-    throw InvalidInput({{"", "malformed JSON: " + what}});
+    throw InvalidInput({{"", malformed_json_message(e)}});
   }
 }
 

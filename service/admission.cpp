@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <memory>
+#include <optional>
 
+#include "api/json_scan.h"
 #include "api/scenario_json.h"
 #include "service/job.h"
 #include "service/problem.h"
@@ -15,15 +17,18 @@ namespace {
 
 using Json = nlohmann::json;
 
+FieldError too_many_buoys(std::size_t buoys, const AdmissionLimits& limits) {
+  return {"/buoys", "",
+          "holds " + std::to_string(buoys) + " buoys; this server accepts at most " +
+              std::to_string(limits.max_buoys) + " (--max-buoys)"};
+}
+
 // Limits on what the scenario states itself: checked even when other fields are bad, so
 // that one reply lists everything to fix. A field that was itself bad keeps its default.
 void check_stated_limits(const Scenario& s, const AdmissionLimits& limits,
                          std::vector<FieldError>& errors) {
   if (s.buoys.size() > static_cast<std::size_t>(limits.max_buoys))
-    errors.push_back({"/buoys", "",
-                      "holds " + std::to_string(s.buoys.size()) +
-                          " buoys; this server accepts at most " +
-                          std::to_string(limits.max_buoys)});
+    errors.push_back(too_many_buoys(s.buoys.size(), limits));
   if (const std::optional<int> laps = stated_laps(s); laps && *laps > limits.max_laps)
     errors.push_back({"/mission/laps", "",
                       "must be <= " + std::to_string(limits.max_laps) + " (this server's limit)"});
@@ -136,17 +141,67 @@ void check_string_lengths(const Json& j, const api::Pointer& at, std::size_t lim
   throw ProblemError(ProblemCode::kValidationFailed, detail, std::move(errors));
 }
 
+// A valid scenario holds at most 11 values and keys per buoy (its object, 3 keys, an id, a
+// {lat, lon} position, data_bits) and 81 besides (every other field given, positions as
+// {lat, lon}); the default leaves room for fields to come. tests/service/service_test.cpp
+// checks the richest valid scenario against it.
+constexpr std::size_t kValuesPerBuoy = 16, kValuesBesideBuoys = 256;
+// Every array of a scenario but /buoys is a position or a velocity.
+constexpr std::size_t kLongestOtherArray = 2;
+
+[[noreturn]] void too_deep() {
+  throw ProblemError(ProblemCode::kMalformedJson,
+                     "the JSON is nested deeper than " + std::to_string(kMaxDepth) + " levels",
+                     {{"", "", "nested deeper than " + std::to_string(kMaxDepth) + " levels"}});
+}
+
+[[noreturn]] void malformed(const api::InvalidInput& e) {
+  throw ProblemError(ProblemCode::kMalformedJson, e.what(), field_errors(e.errors));
+}
+
+// The first limit of scan_json's that the body passed, as admission names it.
+std::optional<FieldError> shape_error(const api::JsonScan& scan, const AdmissionLimits& limits,
+                                      std::size_t max_items) {
+  if (scan.long_array && scan.long_array->pointer == "/buoys")
+    return too_many_buoys(scan.long_array->items, limits);
+  if (scan.long_array)
+    return FieldError{scan.long_array->pointer, "",
+                      "holds " + std::to_string(scan.long_array->items) +
+                          " entries; no array of a scenario on this server holds more than " +
+                          std::to_string(max_items) + " (--max-buoys)"};
+  if (scan.values_passed_at)
+    return FieldError{*scan.values_passed_at, "",
+                      "holds part of a body of " + std::to_string(scan.values) +
+                          " values and keys; this server accepts at most " +
+                          std::to_string(json_values_limit(limits)) + " (--max-json-values)"};
+  return std::nullopt;
+}
+
 }  // namespace
 
+std::size_t json_values_limit(const AdmissionLimits& limits) {
+  if (limits.max_json_values > 0) return limits.max_json_values;
+  return kValuesPerBuoy * static_cast<std::size_t>(std::max(limits.max_buoys, 0)) +
+         kValuesBesideBuoys;
+}
+
+Json parse_scenario_body(const std::string& text, const AdmissionLimits& limits) {
+  if (nesting_depth(text) > kMaxDepth) too_deep();  // scan_json holds a frame per level
+  const std::size_t max_items =
+      std::max(static_cast<std::size_t>(std::max(limits.max_buoys, 0)), kLongestOtherArray);
+  const api::JsonScan scan = api::scan_json(text, {json_values_limit(limits), max_items});
+  if (!scan.malformed.empty()) malformed(api::InvalidInput({{"", scan.malformed}}));
+  if (std::optional<FieldError> error = shape_error(scan, limits, max_items))
+    reject({std::move(*error)}, "");
+  return parse_body(text);
+}
+
 Json parse_body(const std::string& text) {
-  if (nesting_depth(text) > kMaxDepth)
-    throw ProblemError(ProblemCode::kMalformedJson,
-                       "the JSON is nested deeper than " + std::to_string(kMaxDepth) + " levels",
-                       {{"", "", "nested deeper than " + std::to_string(kMaxDepth) + " levels"}});
+  if (nesting_depth(text) > kMaxDepth) too_deep();
   try {
     return api::parse_json_text(text);
   } catch (const api::InvalidInput& e) {
-    throw ProblemError(ProblemCode::kMalformedJson, e.what(), field_errors(e.errors));
+    malformed(e);
   }
 }
 

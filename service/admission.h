@@ -25,7 +25,13 @@ struct AdmissionLimits {
   // Every string and key of the scenario (buoy ids): checked before anything else, so
   // that no error message repeats an overlong one.
   std::size_t max_string_chars = 64;
+  // Values and keys of a request body (--max-json-values); 0: json_values_limit's default.
+  std::size_t max_json_values = 0;
 };
+
+// The most values and keys a body may hold: max_json_values, or by default more than any
+// valid scenario of max_buoys buoys holds.
+std::size_t json_values_limit(const AdmissionLimits& limits);
 
 struct AdmittedScenario {
   std::string canonical;   // the scenario the worker gets: compact JSON, keys sorted
@@ -35,6 +41,12 @@ struct AdmittedScenario {
 
 // Parses a request body. Throws ProblemError malformed-json (pointer "").
 nlohmann::json parse_body(const std::string& text);
+
+// parse_body, after a streaming pass that refuses, without building the document, a body
+// holding more than json_values_limit values and keys or an array longer than any of a
+// valid scenario (/buoys: max_buoys): 422 validation-failed at that pointer. Malformed text
+// is still 400 malformed-json, whatever it holds.
+nlohmann::json parse_scenario_body(const std::string& text, const AdmissionLimits& limits);
 
 // One path: parse -> validate -> estimate the resources -> admit. Throws ProblemError
 // validation-failed listing every problem, each at its JSON pointer (prefix is put in front

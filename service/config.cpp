@@ -138,6 +138,10 @@ const std::vector<Option>& options() {
       int_option("max-slots", "most time slots of a flight", &Config::max_slots),
       size_option("max-string-chars", "longest string (a buoy id) or key of a scenario",
                   &Config::max_string_chars),
+      size_option("max-json-values",
+                  "most values and keys of a scenario body; 0 = 16 per max-buoys + 256, more "
+                  "than a valid scenario holds",
+                  &Config::max_json_values),
       int_option("max-laps", "most laps of a cyclical mission", &Config::max_laps),
       seconds_option("job-time-limit", "wall-clock seconds of one solve",
                      &Config::job_time_limit_s),

@@ -54,6 +54,9 @@ struct Config {
   // Address space of one solver process (RLIMIT_AS): past it the job fails memory_limit,
   // and admission refuses a scenario whose estimated memory exceeds it.
   std::size_t job_memory_limit_bytes = std::size_t{2} << 30;
+  // Values and keys of a POST /v1/jobs body, counted before it is parsed; 0: 16 per
+  // max_buoys + 256 (service/admission.h, json_values_limit).
+  std::size_t max_json_values = 0;
 
   // Waiting.
   double max_wait_s = 60;           // longest ?wait= of a long-poll

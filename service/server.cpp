@@ -228,7 +228,8 @@ struct HttpServer::Impl {
                          config.max_laps,
                          config.job_time_limit_s,
                          static_cast<double>(config.job_memory_limit_bytes),
-                         config.max_string_chars};
+                         config.max_string_chars,
+                         config.max_json_values};
 
   const ApiKeys keys;
   int listen_socket = -1;
@@ -626,7 +627,7 @@ struct HttpServer::Impl {
       if (!good)
         throw bad_parameter("Idempotency-Key", "must be 1 to 255 visible ASCII characters");
     }
-    const Json body = parse_body(req.body);
+    const Json body = parse_scenario_body(req.body, limits);
     const AdmittedScenario admitted = admit_scenario(body, limits);
     SubmitRequest request;
     request.scenario = admitted.canonical;

@@ -628,8 +628,6 @@ def admission_cases():
             3, lambda s: s["buoys"][0].update(data_bits=1e308))), Expect(422, v422, ["/buoys*"])),
         Case("admission/buoys-over-limit", c, Http("POST", "/v1/jobs", json_body=many_buoys(101)),
              Expect(422, v422, ["/buoys"])),
-        Case("admission/fourteen-thousand-buoys", c, Http("POST", "/v1/jobs",
-             json_body=many_buoys(14000)), Expect(422, v422, ["/buoys"])),
         Case("admission/slot-a-microsecond", c, Http("POST", "/v1/jobs", json_body=scenario(
             4, lambda s: s.update(params={"slot_s": 1e-6}))),
             Expect(422, v422, [("/params/slot_s", "/buoys", "/mission*")])),
@@ -659,7 +657,12 @@ def compact(document):
 def evaluate_filled(plan, member, item, scen=None):
     """An evaluate body of as near 1 MiB (the default --max-body-bytes) as fits: `member`
     of the plan is an array of copies of `item` (bytes of JSON)."""
-    head = compact(evaluate_body(dict(plan, **{member: []}), scen))
+    return fill_member(compact(evaluate_body(dict(plan, **{member: []}), scen)), member, item)
+
+
+def fill_member(head, member, item):
+    """head (compact JSON whose `member` is []) with that array filled up to 1 MiB with
+    copies of `item`."""
     room = MIB - len(head)
     array = b"[" + b",".join([item] * (room // (len(item) + 1))) + b"]"
     return head.replace(b'"%s":[]' % member.encode(), b'"%s":' % member.encode() + array, 1)
@@ -689,6 +692,59 @@ def evaluate_memory_cases(c):
              evaluate_raw(compact(evaluate_body(long_plan(5001, 25), many_buoys(25)))),
              Expect(200, check=all_of(body_check(lambda b: "energy_J" in b, "no energy_J"),
                                       growth_below(GROWTH_MB)))),
+    ]
+
+
+def jobs_filled(member, item):
+    """A POST /v1/jobs body of as near 1 MiB as fits: small_scenario with `member` an array
+    of copies of `item` (bytes of JSON); member "buoys" replaces its buoys."""
+    return fill_member(compact(dict(scenario(0), **{member: []})), member, item)
+
+
+def jobs_raw(body):
+    return Http("POST", "/v1/jobs", body=body, headers={"Content-Type": "application/json"})
+
+
+def many_keys_body():
+    """small_scenario with an object "notes" of as many short keys as fit in 1 MiB."""
+    head = compact(dict(scenario(0), notes={}))
+    room, pairs, n = MIB - len(head), [], 0
+    while room > 16:
+        pair = b'"k%d":0' % n
+        pairs.append(pair)
+        room -= len(pair) + 1
+        n += 1
+    return head.replace(b'"notes":{}', b'"notes":{' + b",".join(pairs) + b"}", 1)
+
+
+def jobs_memory_cases():
+    """The 1 MiB POST /v1/jobs bodies that cost the most parsed: the server refuses each
+    from a streaming pass (service/admission.cpp, scan_json) before it builds the document.
+    Parsed first, 14 000 buoys grew it by 29 MB."""
+    c = "admission"
+    v422 = "validation-failed"
+    small = growth_below(GROWTH_MB)
+    buoy_text = compact(buoy(7, 10.0, 0.0))
+    deep = b"[" + b",".join([b"[[],[]]"] * 8) + b"]"  # nested arrays of empties
+    return [
+        Case("admission/fourteen-thousand-buoys", c, Http("POST", "/v1/jobs",
+             json_body=many_buoys(14000)), Expect(422, v422, ["/buoys"], check=small)),
+        Case("admission/1-MiB-of-buoys", c, jobs_raw(jobs_filled("buoys", buoy_text)),
+             Expect(422, v422, ["/buoys"], check=small)),
+        Case("admission/1-MiB-of-empty-buoys", c, jobs_raw(jobs_filled("buoys", b"{}")),
+             Expect(422, v422, ["/buoys"], check=small)),
+        Case("admission/1-MiB-of-empty-objects", c, jobs_raw(jobs_filled("notes", b"{}")),
+             Expect(422, v422, ["/notes"], check=small)),
+        Case("admission/1-MiB-of-nested-empty-arrays", c, jobs_raw(jobs_filled("notes", deep)),
+             Expect(422, v422, ["/notes*"], check=small)),
+        Case("admission/1-MiB-of-keys", c, jobs_raw(many_keys_body()),
+             Expect(422, v422, ["/notes"], check=small)),
+        Case("admission/1-MiB-root-array-of-empty-objects", c,
+             jobs_raw(b"[" + b",".join([b"{}"] * (MIB // 3)) + b"]"),
+             Expect(422, v422, [""], check=small)),
+        Case("admission/1-MiB-of-empty-objects-then-malformed", c,
+             jobs_raw(jobs_filled("notes", b"{}")[:-1]),
+             Expect(400, "malformed-json", [""], check=small)),
     ]
 
 
@@ -1006,6 +1062,6 @@ def auth_cases():
 
 
 def all_cases():
-    return (admission_cases() + evaluate_cases() + caps_cases() + slow_client_cases()
+    return (admission_cases() + jobs_memory_cases() + evaluate_cases() + caps_cases() + slow_client_cases()
             + disconnect_cases() + id_cases() + protocol_cases() + malformed_cases()
             + auth_cases())

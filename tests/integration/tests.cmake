@@ -47,4 +47,5 @@ set_tests_properties(web_docs_current PROPERTIES FIXTURES_REQUIRED buoyplan_node
 # Unit tests of the service's parts that need no process or socket (tests/service/).
 add_executable(service_tests ${CMAKE_SOURCE_DIR}/tests/service/service_test.cpp)
 target_link_libraries(service_tests PRIVATE buoyplan_service doctest::doctest)
+target_compile_definitions(service_tests PRIVATE BUOYPLAN_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 doctest_discover_tests(service_tests TEST_PREFIX "service.")
