@@ -1074,7 +1074,10 @@ components:
       description: |
         `validation-failed`: `errors` lists every bad field, each with its JSON pointer
         (`/buoys/2/position`) and a message; `idempotency-key-reused`;
-        `format-needs-input` (a map or mission format without `/origin`).
+        `format-needs-input` (a map or mission format without `/origin`). A scenario body
+        is counted before it is parsed: an array longer than `--max-buoys` or more values
+        and keys than `--max-json-values` is the one error, at that array or where the
+        count passed the limit.
       content:
         application/problem+json:
           schema:
