@@ -169,6 +169,9 @@ def connection_cap(checks):
 def connection_metrics(checks, server, cap):
     """After connection_cap: /metrics counts the door (issue 12: connection counts)."""
     client = Client(server.port, checks, through_prism=False)
+    # The connections just closed must be gone first: while the server still counts them,
+    # the cap refuses the three below (seen under load as an open count of 1).
+    wait_for(lambda: (gauge(client, "buoyplan_connections_open") or 0) <= 1, 5)
     held = [connect(server.port) for _ in range(3)]
     opened = wait_for(lambda: (gauge(client, "buoyplan_connections_open") or 0) >= 4, 5)
     checks.check(opened, "/metrics counts 3 held connections and its own as open",

@@ -548,7 +548,6 @@ Json richest_scenario(int n) {
               {"max_iterations", solver.max_iterations},
               {"time_limit_s", 30},
               {"sca_tolerance", solver.sca_tolerance},
-              {"duration_search_evaluations", solver.duration_search_evaluations},
               {"max_slots", 5000}}}};
   for (int i = 0; i < n; ++i)
     s["buoys"].push_back({{"id", "buoy-" + std::to_string(i)},
