@@ -74,21 +74,21 @@ std::string Metrics::render(const Gauges& g) const {
   header(out, "buoyplan_shutting_down", "gauge", "1 while the server is shutting down.");
   out << "buoyplan_shutting_down " << (g.shutting_down ? 1 : 0) << "\n";
   header(out, "buoyplan_connections_open", "gauge", "Open client connections.");
-  out << "buoyplan_connections_open " << g.connections_open << "\n";
+  out << "buoyplan_connections_open " << g.connections.open << "\n";
   header(out, "buoyplan_connections_max", "gauge",
          "Most connections open at once (--max-connections).");
   out << "buoyplan_connections_max " << g.connections_max << "\n";
   header(out, "buoyplan_connections_accepted_total", "counter", "Connections accepted.");
-  out << "buoyplan_connections_accepted_total " << g.connections_accepted << "\n";
+  out << "buoyplan_connections_accepted_total " << g.connections.accepted << "\n";
   header(out, "buoyplan_connections_refused_total", "counter",
          "Connections refused at the cap with no idle one to close (503).");
-  out << "buoyplan_connections_refused_total " << g.connections_refused << "\n";
+  out << "buoyplan_connections_refused_total " << g.connections.refused << "\n";
   header(out, "buoyplan_connections_timed_out_total", "counter",
          "Connections cut by the header or body deadline.");
-  out << "buoyplan_connections_timed_out_total " << g.connections_timed_out << "\n";
+  out << "buoyplan_connections_timed_out_total " << g.connections.timed_out << "\n";
   header(out, "buoyplan_connections_idle_closed_total", "counter",
          "Idle keep-alive connections closed to make room at the cap.");
-  out << "buoyplan_connections_idle_closed_total " << g.connections_idle_closed << "\n";
+  out << "buoyplan_connections_idle_closed_total " << g.connections.idle_closed << "\n";
 
   std::lock_guard<std::mutex> lock(mutex_);
   header(out, "buoyplan_jobs_submitted_total", "counter", "Jobs accepted.");

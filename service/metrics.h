@@ -10,6 +10,7 @@
 #include <string>
 #include <utility>
 
+#include "service/http_limits.h"
 #include "service/job.h"
 #include "service/job_store.h"
 
@@ -24,13 +25,8 @@ struct Gauges {
   std::size_t sse_streams = 0;
   std::size_t waiters = 0;
   bool shutting_down = false;
-  // Of the connection guard (service/http_limits.h).
-  std::size_t connections_open = 0;
+  ConnectionCounts connections;  // of the connection guard
   std::size_t connections_max = 0;
-  std::uint64_t connections_accepted = 0;
-  std::uint64_t connections_refused = 0;
-  std::uint64_t connections_timed_out = 0;
-  std::uint64_t connections_idle_closed = 0;
 };
 
 class Metrics {

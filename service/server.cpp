@@ -876,14 +876,7 @@ struct HttpServer::Impl {
     g.waiters = static_cast<std::size_t>(std::max(0, waiters.load()));
     g.shutting_down = !jobs.accepting();
     g.connections_max = static_cast<std::size_t>(config.max_connections);
-    if (const ConnectionGuard* guard = connection_guard) {
-      const ConnectionCounts c = guard->counts();
-      g.connections_open = c.open;
-      g.connections_accepted = c.accepted;
-      g.connections_refused = c.refused;
-      g.connections_timed_out = c.timed_out;
-      g.connections_idle_closed = c.idle_closed;
-    }
+    if (const ConnectionGuard* guard = connection_guard) g.connections = guard->counts();
     return g;
   }
 };
