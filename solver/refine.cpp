@@ -62,6 +62,23 @@ void add_run(Summary& total, const Summary& run) {
                               run.energy_history.end());
 }
 
+// When (P) may stop short of Ipopt's tol. Measured (issue 15) on the data family's N = 100:
+// from the bent line Ipopt was at the optimum's 5185.4775 J by iteration 21, then wandered
+// for 276 iterations more (power rows off by up to 11 W and back, the objective unchanged),
+// never meeting tol and constr_viol_tol 1e-7 W for long. Three iterates in a row within
+// 1e-5 (in m, m/s, W and relative data: ten times inside the evaluator's tolerances) end it
+// at iteration 23: 325 Ipopt iterations over both starts -> 52, the same plan to 1e-6 J; no
+// other flight of the qve and data families changed its energy by more than 0.01 J.
+internal::AcceptableLevel nlp_acceptable_level() {
+  internal::AcceptableLevel a;
+  a.iterations = 3;
+  a.tol = 1e-5;
+  a.constr_viol_tol = 1e-5;
+  a.dual_inf_tol = 1e-4;
+  a.compl_inf_tol = 1e-6;
+  return a;
+}
+
 // nlp: one Ipopt solve of (P) on the grid of `initial`.
 OptimiserRun solve_nlp(const Flight& f, const Trajectory& initial, const RunLimits& limits) {
   const internal::NlpProblem problem(setup_for(f, initial, f.free_duration));
@@ -69,6 +86,7 @@ OptimiserRun solve_nlp(const Flight& f, const Trajectory& initial, const RunLimi
   Summary& sum = run.summary;
   sum.method = Method::kNlp;
   internal::IpoptSettings settings = internal::settings_for(limits, "nlp", &sum);
+  settings.acceptable = nlp_acceptable_level();
   settings.probe_plan = [&](const std::vector<double>& x) {
     const Evaluation e = evaluate_flight(f, problem.trajectory_of(x), problem.schedule_of(x));
     return internal::ProbedPlan{e.energy_J, e.feasible};

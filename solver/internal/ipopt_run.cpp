@@ -252,12 +252,15 @@ IpoptOutcome run_ipopt(const SparseNlp& problem, const IpoptSettings& settings) 
   o.SetIntegerValue("max_iter", settings.max_iterations);
   o.SetNumericValue("tol", settings.tol);
   o.SetNumericValue("constr_viol_tol", settings.constr_viol_tol);
-  o.SetNumericValue("acceptable_tol", 1e-6);
+  o.SetIntegerValue("acceptable_iter", settings.acceptable.iterations);
+  o.SetNumericValue("acceptable_tol", settings.acceptable.tol);
+  o.SetNumericValue("acceptable_constr_viol_tol", settings.acceptable.constr_viol_tol);
+  o.SetNumericValue("acceptable_dual_inf_tol", settings.acceptable.dual_inf_tol);
+  o.SetNumericValue("acceptable_compl_inf_tol", settings.acceptable.compl_inf_tol);
   // QAMD ordering: the data rows are dense (one per buoy, over every slot). MUMPS's automatic
   // choice (METIS on larger systems) never finished the first factorisation of a 3200-slot
   // two-buoy LP; QAMD detects quasi-dense rows and takes 0.8 s.
   o.SetIntegerValue("mumps_pivot_order", 6);
-  o.SetNumericValue("acceptable_constr_viol_tol", 10 * settings.constr_viol_tol);
   if (warm_start_fits(problem, settings.warm_start)) {
     o.SetStringValue("warm_start_init_point", "yes");
     o.SetNumericValue("warm_start_bound_push", 1e-9);

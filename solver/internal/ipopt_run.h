@@ -23,10 +23,21 @@ struct ProbedPlan {
   bool feasible = false;
 };
 
+// Ipopt's acceptable stop: a solve also ends, converged, once `iterations` consecutive
+// iterates meet these looser tolerances (the dual and complementarity ones unscaled).
+struct AcceptableLevel {
+  int iterations = 15;            // Ipopt's default
+  double tol = 1e-6;              // on the scaled problem
+  double constr_viol_tol = 1e-6;  // on the unscaled constraints
+  double dual_inf_tol = 1e10;     // Ipopt's default: no bound
+  double compl_inf_tol = 1e-2;    // Ipopt's default
+};
+
 struct IpoptSettings {
   int max_iterations = 3000;
   double tol = 1e-8;              // on the scaled problem
   double constr_viol_tol = 1e-7;  // on the unscaled constraints: keep them natural units
+  AcceptableLevel acceptable;
   Clock::time_point deadline = Clock::time_point::max();
   // Called every Ipopt iteration with its iteration, objective and primal infeasibility
   // filled in. Return false to stop (cancel).

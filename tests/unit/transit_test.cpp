@@ -207,6 +207,24 @@ TEST_CASE(
   CHECK(p.evaluation.energy_J < 0.995 * from_line.evaluation.energy_J);
 }
 
+TEST_CASE("from the bent line, the data family's N = 100 flight takes at most twice the Ipopt "
+          "iterations of N = 200") {
+  // Issue 15: N = 100 reached its optimum by iteration 21, then wandered for 276 more.
+  int iterations[2];
+  for (int i : {0, 1}) {
+    Scenario s = chain_flight(3e8 * (i + 1), 0);
+    std::get<TransitMission>(s.mission).duration_s = 50.0 * (i + 1);
+    BenchmarkLine line;
+    benchmark(s, &line);
+    Flight f{s.buoys, s.wind, s.params, boundary_of(std::get<TransitMission>(s.mission)), s.solver};
+    const Refined r = refine(f, bent(line.trajectory), limits_for(s.solver, {}));
+    REQUIRE(r.evaluation.feasible);
+    REQUIRE(r.summary.termination == Termination::kConverged);
+    iterations[i] = r.summary.iterations;
+  }
+  CHECK(iterations[0] <= 2 * iterations[1]);
+}
+
 TEST_CASE("a loiter path fits the duration, the ends and the airspeed limits") {
   const Scenario s = chain_flight(6e9, 5);
   const TransitMission& m = std::get<TransitMission>(s.mission);
