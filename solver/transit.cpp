@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 #include "solver/benchmark.h"
@@ -122,7 +123,8 @@ double start_energy(const Scenario& sc, const Trajectory& t) {
 // better local optimum on every flight. From the loiter, 1.4 Gbit calm ends at 20.58 kJ
 // (bent line: 20.84 kJ) and the data family's N = 200 at 10.37 kJ (10.46); from the bent
 // line, 2.2 Gbit ends at 33.0 kJ (loiter: 36.5 kJ) and N = 800 at 41.5 kJ (42.5). No rule
-// found on the flight alone tells in advance which start wins, so this costs a second solve.
+// found on the flight alone tells in advance which start wins (their start energies do
+// not), so refine_from screens both on a coarse grid.
 std::vector<Trajectory> initial_paths(const Scenario& sc, const BenchmarkLine& line) {
   const TransitMission& m = std::get<TransitMission>(sc.mission);
   std::optional<Trajectory> loiter;
@@ -137,23 +139,75 @@ std::vector<Trajectory> initial_paths(const Scenario& sc, const BenchmarkLine& l
   return paths;
 }
 
-// The flight refined from each start path, the best by exact energy (feasible first); its
-// summary counts the iterations and solves of every refinement.
+std::vector<Refined> refine_each(const Flight& flight, const std::vector<Trajectory>& starts,
+                                 const RunLimits& limits) {
+  std::vector<Refined> runs;
+  for (const Trajectory& start : starts) runs.push_back(refine(flight, start, limits));
+  return runs;
+}
+
+void add_counts(Summary& to, const Summary& from) {
+  to.iterations += from.iterations;
+  to.inner_iterations += from.inner_iterations;
+  to.ipopt_solves += from.ipopt_solves;
+}
+
+// The best run by exact energy (feasible first); its summary counts every run's iterations
+// and solves.
+Refined best_of(std::vector<Refined> runs) {
+  auto best = std::min_element(runs.begin(), runs.end(), [](const Refined& a, const Refined& b) {
+    return ranked_energy(a.evaluation) < ranked_energy(b.evaluation);
+  });
+  Summary counts;
+  for (const Refined& r : runs) add_counts(counts, r.summary);
+  Refined r = std::move(*best);
+  r.summary.iterations = counts.iterations;
+  r.summary.inner_iterations = counts.inner_iterations;
+  r.summary.ipopt_solves = counts.ipopt_solves;
+  return r;
+}
+
+// The screening grid has this many nominal slots to a slot; the nominal grid refines every
+// coarse flight within kScreeningMargin of the best.
+constexpr double kScreeningSlots = 4;
+constexpr double kScreeningMargin = 0.01;
+
+Trajectory on_grid(const Trajectory& t, double nominal_slot_s) {
+  return resample(t, slots_for(t.duration_s(), nominal_slot_s));
+}
+
+// With two starts, each is refined first on a coarse grid (kScreeningSlots nominal slots to
+// a slot: a quarter of the variables, and from a start far off the optimum about as many
+// Ipopt iterations as on the nominal grid), and only the coarse flights that are cheapest,
+// or within kScreeningMargin of it, are refined on the nominal grid, from their plans
+// resampled. Measured (issue 15) over the 16 two-start flights of the qve and data
+// families, the coarse grid's energies are 0.3-0.6 % below the nominal grid's; the coarse
+// ranking of the two starts came within 0.07 % on the 1.4 Gbit headwind flight (1 % on
+// the nominal grid), and at 3 s slots it ranked two flights wrongly. A coarse plan's
+// energy is not the flight's (it is another grid's), so its reports carry none.
 Refined refine_from(const Flight& flight, const std::vector<Trajectory>& starts,
                     const RunLimits& limits) {
-  std::optional<Refined> best;
-  int iterations = 0, inner_iterations = 0, solves = 0;
-  for (const Trajectory& start : starts) {
-    Refined r = refine(flight, start, limits);
-    iterations += r.summary.iterations;
-    inner_iterations += r.summary.inner_iterations;
-    solves += r.summary.ipopt_solves;
-    if (!best || ranked_energy(r.evaluation) < ranked_energy(best->evaluation)) best = std::move(r);
-  }
-  best->summary.iterations = iterations;
-  best->summary.inner_iterations = inner_iterations;
-  best->summary.ipopt_solves = solves;
-  return std::move(*best);
+  if (starts.size() == 1) return refine(flight, starts.front(), limits);
+  Flight coarse = flight;
+  coarse.params.slot_s *= kScreeningSlots;
+  std::vector<Trajectory> coarse_starts;
+  for (const Trajectory& t : starts) coarse_starts.push_back(on_grid(t, coarse.params.slot_s));
+  const IterationCallback without_energy = [&](IterationSummary it) {
+    it.energy_J = it.best_energy_J = IterationSummary::kUnknown;
+    return !limits.progress || !*limits.progress || (*limits.progress)(it);
+  };
+  RunLimits screening = limits;
+  screening.progress = &without_energy;
+  const std::vector<Refined> screened = refine_each(coarse, coarse_starts, screening);
+  double least = std::numeric_limits<double>::infinity();
+  for (const Refined& r : screened) least = std::fmin(least, ranked_energy(r.evaluation));
+  std::vector<Trajectory> finalists;
+  for (const Refined& r : screened)
+    if (ranked_energy(r.evaluation) <= (1 + kScreeningMargin) * least)
+      finalists.push_back(on_grid(r.trajectory, flight.params.slot_s));
+  Refined best = best_of(refine_each(flight, finalists, limits));
+  for (const Refined& r : screened) add_counts(best.summary, r.summary);
+  return best;
 }
 
 }  // namespace

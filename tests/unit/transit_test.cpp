@@ -198,13 +198,27 @@ TEST_CASE(
   std::get<TransitMission>(s.mission).duration_s = 100;
   const Plan p = solve_transit(s);
   REQUIRE(p.status == PlanStatus::kOptimal);
-  CHECK(p.summary.ipopt_solves == 2);
+  CHECK(p.summary.ipopt_solves >= 3);  // both starts on the coarse grid, then the finalists
   BenchmarkLine line;
   benchmark(s, &line);
   Flight f{s.buoys, s.wind, s.params, boundary_of(std::get<TransitMission>(s.mission)), s.solver};
   const Refined from_line = refine(f, bent(line.trajectory), limits_for(s.solver, {}));
   REQUIRE(from_line.evaluation.feasible);
   CHECK(p.evaluation.energy_J < 0.995 * from_line.evaluation.energy_J);
+}
+
+TEST_CASE("nlp screens both starts on a coarse grid and refines only the better on the nominal") {
+  Scenario s = chain_flight(6e8, 0);
+  std::get<TransitMission>(s.mission).duration_s = 100;
+  double least_reported = INFINITY;
+  const Plan p = solve_transit(s, [&](const IterationSummary& it) {
+    least_reported = std::fmin(least_reported, it.best_energy_J);
+    return true;
+  });
+  REQUIRE(p.status == PlanStatus::kOptimal);
+  CHECK(p.trajectory.num_slots() == 200);
+  // The coarse plans' energies are another grid's (lower here): never reported as the best.
+  CHECK(least_reported >= p.energy_J * (1 - 1e-9));
 }
 
 TEST_CASE("from the bent line, the data family's N = 100 flight takes at most twice the Ipopt "
