@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <utility>
 
 #include "solver/evaluate.h"
 #include "solver/paths.h"
@@ -47,46 +48,114 @@ double tangent_angle(const Vec2& c, double radius, const Vec2& p, bool entry) {
   return beta;
 }
 
+// A leg from p0 heading d0 to p1 heading d1 (unit vectors): a cubic Hermite curve, a
+// straight line when the headings agree with the chord. Curved legs let a loiter leave the
+// start and reach the end with the same velocity, as a transit without stated end
+// velocities requires (v[0] = v[N]): with straight tangent legs the loiter violated that
+// tie by 2 v sin(alpha), 15.4 m/s on the 6 Gbit flight, and no loiter passed the evaluator.
+class Leg {
+ public:
+  Leg() = default;
+  Leg(const Vec2& p0, const Vec2& d0, const Vec2& p1, const Vec2& d1)
+      : p0_(p0), p1_(p1), m0_((p1 - p0).norm() * d0), m1_((p1 - p0).norm() * d1) {
+    arc_.push_back(0);
+    Vec2 last = p0;
+    for (int i = 1; i <= kPieces; ++i) {
+      const Vec2 p = position(static_cast<double>(i) / kPieces);
+      arc_.push_back(arc_.back() + (p - last).norm());
+      last = p;
+    }
+  }
+  double length() const { return arc_.empty() ? 0.0 : arc_.back(); }
+
+  // Position and unit tangent at arc length s along the leg.
+  void at(double s, Vec2* position_out, Vec2* tangent) const {
+    const auto it = std::upper_bound(arc_.begin(), arc_.end(), s);
+    const int i = std::clamp(static_cast<int>(it - arc_.begin()) - 1, 0, kPieces - 1);
+    const double piece = arc_[i + 1] - arc_[i];
+    const double f = piece > 0 ? std::clamp((s - arc_[i]) / piece, 0.0, 1.0) : 0.0;
+    const double u = (i + f) / kPieces;
+    *position_out = position(u);
+    const Vec2 d = derivative(u);
+    *tangent = d.norm() > 0 ? Vec2(d.normalized()) : Vec2((p1_ - p0_).normalized());
+  }
+
+ private:
+  static constexpr int kPieces = 256;  // arc length to well below a slot's flight
+  Vec2 position(double u) const {
+    const double u2 = u * u, u3 = u2 * u;
+    return (2 * u3 - 3 * u2 + 1) * p0_ + (u3 - 2 * u2 + u) * m0_ + (3 * u2 - 2 * u3) * p1_ +
+           (u3 - u2) * m1_;
+  }
+  Vec2 derivative(double u) const {
+    const double u2 = u * u;
+    return (6 * u2 - 6 * u) * p0_ + (3 * u2 - 4 * u + 1) * m0_ + (6 * u - 6 * u2) * p1_ +
+           (3 * u2 - 2 * u) * m1_;
+  }
+  Vec2 p0_ = Vec2::Zero(), p1_ = Vec2::Zero(), m0_ = Vec2::Zero(), m1_ = Vec2::Zero();
+  std::vector<double> arc_;
+};
+
 // Start -> entry leg -> `turn` radians counter-clockwise on the circle -> exit leg -> end.
 struct Route {
-  Vec2 start, centre, end;
+  Vec2 centre;
   double radius = 0, phi_in = 0, turn = 0;
-  double leg_in = 0, leg_out = 0;  // m
+  Leg in, out;
 
-  double length() const { return leg_in + radius * turn + leg_out; }
+  double arc() const { return radius * turn; }
+  double length() const { return in.length() + arc() + out.length(); }
 
   // Position and unit tangent at arc length s from the start.
   void at(double s, Vec2* position, Vec2* tangent) const {
-    const Vec2 entry = centre + radius * unit(phi_in);
-    const double phi_out = phi_in + turn;
-    const Vec2 exit = centre + radius * unit(phi_out);
-    if (s < leg_in) {
-      *tangent = (entry - start).normalized();
-      *position = start + s * *tangent;
-    } else if (s < leg_in + radius * turn) {
-      const double phi = phi_in + (s - leg_in) / radius;
+    if (s < in.length()) return in.at(s, position, tangent);
+    if (s < in.length() + arc()) {
+      const double phi = phi_in + (s - in.length()) / radius;
       *position = centre + radius * unit(phi);
       *tangent = ccw_tangent(phi);
-    } else {
-      *tangent = leg_out > 0 ? Vec2((end - exit).normalized()) : ccw_tangent(phi_out);
-      *position = exit + std::min(s - leg_in - radius * turn, leg_out) * *tangent;
+      return;
     }
+    out.at(std::min(s - in.length() - arc(), out.length()), position, tangent);
   }
 };
 
+// The ground headings at the start and at the end: the stated end velocities', else one
+// heading for both ends (the tie v[0] = v[N]), the mean of the straight tangent legs'.
+std::pair<Vec2, Vec2> end_headings(const LoiterRequest& r, const Vec2& leg_in,
+                                   const Vec2& leg_out) {
+  const Boundary& b = r.boundary;
+  const auto ground = [&](const Vec2& air) { return Vec2((air + r.wind).normalized()); };
+  if (b.start_velocity && b.end_velocity)
+    return {ground(*b.start_velocity), ground(*b.end_velocity)};
+  if (b.start_velocity || b.end_velocity) {
+    const Vec2 d = ground(b.start_velocity ? *b.start_velocity : *b.end_velocity);
+    return {d, d};
+  }
+  const Vec2 mean = leg_in + leg_out;
+  const Vec2 d = mean.norm() > 1e-6 ? Vec2(mean.normalized()) : Vec2((r.end - r.start).normalized());
+  return {d, d};
+}
+
 // The route with `laps` whole turns beyond the least turn from the entry to the exit point.
 Route route_with_laps(const LoiterRequest& r, const Vec2& centre, double radius, int laps) {
-  Route route{r.start, centre, r.end, radius};
+  Route route{centre, radius};
   route.phi_in = tangent_angle(centre, radius, r.start, true);
   const double phi_out = tangent_angle(centre, radius, r.end, false);
   route.turn = std::fmod(phi_out - route.phi_in + 4 * M_PI, 2 * M_PI) + 2 * M_PI * laps;
-  route.leg_in = (centre + radius * unit(route.phi_in) - r.start).norm();
-  route.leg_out = (centre + radius * unit(phi_out) - r.end).norm();
+  const Vec2 entry = centre + radius * unit(route.phi_in), exit = centre + radius * unit(phi_out);
+  const Vec2 t_in = ccw_tangent(route.phi_in), t_out = ccw_tangent(phi_out);
+  const auto [d_start, d_end] = end_headings(r, t_in, t_out);
+  route.in = Leg(r.start, d_start, entry, t_in);
+  route.out = Leg(exit, t_out, r.end, d_end);
   return route;
 }
 
-// The route flown at one ground speed in `duration`, sampled on the nominal grid.
-Trajectory fly(const Route& route, double duration, const Vec2& wind, double nominal_slot_s) {
+// The route flown at one ground speed in `duration`, sampled on the nominal grid. The
+// positions integrate the velocities as the dynamics rows do (trapezoids), so the path
+// meets the evaluator's 1 mm tolerance, which positions sampled on the curve missed (by up
+// to 9 cm on the 6 Gbit flight); where the integration misses the end point, one constant
+// ground velocity added at every point closes the gap and keeps v[0] = v[N].
+Trajectory fly(const Route& route, const Vec2& end, double duration, const Vec2& wind,
+               double nominal_slot_s) {
   const int slots = slots_for(duration, nominal_slot_s);
   const double speed = route.length() / duration;
   Trajectory t;
@@ -94,10 +163,16 @@ Trajectory fly(const Route& route, double duration, const Vec2& wind, double nom
   Vec2 position, tangent;
   for (int n = 0; n <= slots; ++n) {
     route.at(route.length() * n / slots, &position, &tangent);
-    t.q.push_back(position);
+    if (n == 0) t.q.push_back(position);
     t.v.push_back(speed * tangent - wind);
   }
-  t.q.back() = route.end;
+  for (int n = 0; n < slots; ++n)
+    t.q.push_back(t.q[n] + 0.5 * t.slot_s * (t.v[n] + t.v[n + 1] + 2 * wind));
+  const Vec2 drift = (end - t.q.back()) / duration;
+  for (int n = 0; n <= slots; ++n) {
+    t.v[n] += drift;
+    t.q[n] += n * t.slot_s * drift;
+  }
   accelerations_from_airspeed(t);
   return t;
 }
@@ -127,7 +202,7 @@ std::optional<Trajectory> loiter_at(const LoiterRequest& r, const Vec2& centre, 
   } else {
     // One lap rated by the LP; the data collected grows about in proportion to the laps.
     const Route one = route_with_laps(r, centre, radius, 1);
-    const Trajectory t = fly(one, one.length() / speed, r.wind, r.params.slot_s);
+    const Trajectory t = fly(one, r.end, one.length() / speed, r.wind, r.params.slot_s);
     const double ratio = schedule_lp(r.buoys, r.params, t).min_ratio;
     if (!(ratio > 0)) return std::nullopt;
     const double needed = kDataMargin * t.duration_s() / ratio;
@@ -141,7 +216,7 @@ std::optional<Trajectory> loiter_at(const LoiterRequest& r, const Vec2& centre, 
   const bool airspeed_ok =
       flown >= min_airspeed(r.params, r.wind) + w - 1e-9 && flown <= r.params.v_max - w + 1e-9;
   if (!airspeed_ok || flown * flown > r.params.a_max * radius) return std::nullopt;
-  return fly(route, duration, r.wind, r.params.slot_s);
+  return fly(route, r.end, duration, r.wind, r.params.slot_s);
 }
 
 std::optional<Candidate> best_loiter(const LoiterRequest& r) {

@@ -22,10 +22,12 @@ struct LoiterRequest {
 };
 
 // The least-energy loiter over a few circle sizes (by the evaluator, with the LP schedule;
-// a flight collecting all the data ranks before any that does not). Start -> tangent to a
-// counter-clockwise circle about the data-weighted centre of the buoys -> whole laps ->
-// tangent exit -> end, at one ground speed, so the airspeed follows in the wind and a[n]
-// comes from the airspeeds. nullopt when no circle fits (the legs alone take longer than
+// a flight collecting all the data ranks before any that does not). Start -> a curved leg
+// onto a counter-clockwise circle about the data-weighted centre of the buoys -> whole
+// laps -> a curved leg off it -> end, at one ground speed, so the airspeed follows in the
+// wind and a[n] comes from the airspeeds. The legs leave and arrive with the stated end
+// velocities' headings, else with one heading at both ends (v[0] = v[N]), and the positions
+// integrate the velocities, so that the loiter passes the evaluator. nullopt when no circle fits (the legs alone take longer than
 // the duration, or no ground speed keeps the airspeed in [V*, V_max]).
 std::optional<Trajectory> loiter_path(const LoiterRequest& request);
 

@@ -229,6 +229,24 @@ TEST_CASE("a loiter path fits the duration, the ends and the airspeed limits") {
   CHECK(free->duration_s() < 1000);
 }
 
+TEST_CASE("a loiter start passes the evaluator, with the same velocity at both ends") {
+  // Straight tangent legs left the start and reached the end with headings 2 alpha apart
+  // (15.4 m/s of v[0] - v[N] on this flight), and sampling the circle missed the dynamics
+  // by up to 9 cm: no loiter passed, and a data flight started from a line far short of it.
+  for (const double wind_x : {0.0, 5.0, -5.0}) {
+    const Scenario s = chain_flight(6e9, wind_x);
+    const TransitMission& m = std::get<TransitMission>(s.mission);
+    const Boundary b = boundary_of(m);
+    const std::optional<Trajectory> t =
+        loiter_path({m.start, m.end, s.buoys, s.wind, s.params, b, std::nullopt});
+    REQUIRE(t);
+    CHECK((t->v.front() - t->v.back()).norm() < 1e-9);
+    const Evaluation e =
+        evaluate(s.buoys, s.wind, s.params, b, *t, schedule_lp(s.buoys, s.params, *t).schedule);
+    CHECK(e.feasible);
+  }
+}
+
 TEST_CASE("bad input is refused with the field's name") {
   Scenario s = chain_flight(1e8, 0);
   s.buoys[0].data_bits = -1;
