@@ -109,20 +109,37 @@ bool holds_data(const std::vector<Buoy>& buoys) {
   return std::any_of(buoys.begin(), buoys.end(), [](const Buoy& b) { return b.data_bits > 0; });
 }
 
+// The evaluator's verdict on a start path with its LP schedule.
+Evaluation start_evaluation(const Scenario& sc, const Trajectory& t) {
+  const Boundary b = boundary_of(std::get<TransitMission>(sc.mission));
+  return evaluate(sc.buoys, sc.wind, sc.params, b, t, schedule_lp(sc.buoys, sc.params, t).schedule);
+}
+
 // The exact energy of a start path with its LP schedule, infeasible paths ranked last.
 double start_energy(const Scenario& sc, const Trajectory& t) {
-  const Boundary b = boundary_of(std::get<TransitMission>(sc.mission));
-  return ranked_energy(
-      evaluate(sc.buoys, sc.wind, sc.params, b, t, schedule_lp(sc.buoys, sc.params, t).schedule));
+  return ranked_energy(start_evaluation(sc, t));
+}
+
+// With a free duration, a loiter that passes the evaluator where the bent line does not is
+// refined alone. Measured (issue 15) on the 30 QVE flights and the 6 Gbit flight, every
+// bent line short of the data: the loiter's refinement is within 0.007 % of the line's
+// (calm 400 Mbit: 6165.8 vs 6165.6 J) or below it (by up to 3.3 %, calm 3 Gbit: 43.81 vs
+// 45.30 kJ; 6 Gbit: 87.60 vs 90.00 kJ), in 13-31 Ipopt iterations where the line took
+// 14-390 (6 Gbit: 334). With a fixed duration the line still wins at times (N = 400:
+// 20.55 kJ, loiter 20.64 kJ), so both are refined.
+bool loiter_alone(const Scenario& sc, const Trajectory& loiter, const Trajectory& line) {
+  return !std::get<TransitMission>(sc.mission).duration_s &&
+         start_evaluation(sc, loiter).feasible && !start_evaluation(sc, line).feasible;
 }
 
 // The start paths to refine: the bent benchmark line, or a loiter when no straight line
 // flies the duration. nlp also refines a flight with data from a loiter that starts cheaper
-// than the line, and keeps the better plan: measured (issue 15), neither start reaches the
-// better local optimum on every flight. From the loiter, 1.4 Gbit calm ends at 20.58 kJ
-// (bent line: 20.84 kJ) and the data family's N = 200 at 10.37 kJ (10.46); from the bent
-// line, 2.2 Gbit ends at 33.0 kJ (loiter: 36.5 kJ) and N = 800 at 41.5 kJ (42.5). No rule
-// found on the flight alone tells in advance which start wins, so this costs a second solve.
+// than the line, and keeps the better plan: measured (issue 15), with a fixed duration
+// neither start reaches the better local optimum on every flight. From the loiter the data
+// family's N = 200 ends at 10.37 kJ (bent line: 10.46 kJ); from the bent line N = 400 ends
+// at 20.55 kJ (loiter: 20.64) and N = 800 at 41.52 kJ (42.52). No rule found on the flight
+// alone tells in advance which start wins, so this costs a second solve; with a free
+// duration the loiter alone does (loiter_alone).
 std::vector<Trajectory> initial_paths(const Scenario& sc, const BenchmarkLine& line) {
   const TransitMission& m = std::get<TransitMission>(sc.mission);
   std::optional<Trajectory> loiter;
@@ -132,8 +149,10 @@ std::vector<Trajectory> initial_paths(const Scenario& sc, const BenchmarkLine& l
         loiter_path({m.start, m.end, sc.buoys, sc.wind, sc.params, boundary_of(m), m.duration_s});
   std::vector<Trajectory> paths;
   if (!line.trajectory.a.empty()) paths.push_back(bent(line.trajectory));
-  if (loiter && (paths.empty() || start_energy(sc, *loiter) < start_energy(sc, paths.front())))
+  if (loiter && (paths.empty() || start_energy(sc, *loiter) < start_energy(sc, paths.front()))) {
+    if (!paths.empty() && loiter_alone(sc, *loiter, paths.front())) paths.clear();
     paths.push_back(std::move(*loiter));
+  }
   return paths;
 }
 

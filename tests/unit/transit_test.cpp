@@ -91,12 +91,18 @@ TEST_CASE("a free flight time grows over regrids until the data fits (tailwind, 
   // The first grid's slot stretches to its bound short of the data; each regrid must start
   // from the run before it. Regridding from the best run so far re-solved that short first
   // run unchanged and returned it, failed (seen in make bench, tailwind 2.6 and 3 Gbit).
+  // Refined from the bent line: solve_transit starts this flight from a loiter alone, whose
+  // slot no longer reaches its bound.
   const Scenario s = chain_flight(3e9, 5);
-  const Plan p = solve_transit(s);
-  CHECK(p.status == PlanStatus::kOptimal);
-  CHECK(p.evaluation.feasible);
-  CHECK(p.summary.ipopt_solves >= 2);
-  CHECK(p.evaluation.collected_bits[0] >= 3e9 * (1 - 1e-6));
+  BenchmarkLine line;
+  benchmark(s, &line);
+  Flight f{s.buoys, s.wind, s.params, boundary_of(std::get<TransitMission>(s.mission)), s.solver};
+  f.free_duration = true;
+  const Refined r = refine(f, bent(line.trajectory), limits_for(s.solver, {}));
+  CHECK(r.summary.termination == Termination::kConverged);
+  CHECK(r.evaluation.feasible);
+  CHECK(r.summary.ipopt_solves >= 2);
+  CHECK(r.evaluation.collected_bits[0] >= 3e9 * (1 - 1e-6));
 }
 
 TEST_CASE("halving the slot changes the optimum energy by well under 1 %") {
@@ -245,6 +251,22 @@ TEST_CASE("a loiter start passes the evaluator, with the same velocity at both e
         evaluate(s.buoys, s.wind, s.params, b, *t, schedule_lp(s.buoys, s.params, *t).schedule);
     CHECK(e.feasible);
   }
+}
+
+TEST_CASE("a free-duration data flight whose bent line falls short refines its loiter alone") {
+  // 1 Gbit in calm air: the line collects too little, the loiter all of it; from the loiter
+  // nlp reaches the line's optimum or better in one solve (measured: 14.63 vs 14.83 kJ).
+  const Scenario s = chain_flight(1e9, 0);
+  const Plan p = solve_transit(s);
+  REQUIRE(p.status == PlanStatus::kOptimal);
+  CHECK(p.summary.ipopt_solves == 1);
+  BenchmarkLine line;
+  benchmark(s, &line);
+  Flight f{s.buoys, s.wind, s.params, boundary_of(std::get<TransitMission>(s.mission)), s.solver};
+  f.free_duration = true;
+  const Refined from_line = refine(f, bent(line.trajectory), limits_for(s.solver, {}));
+  REQUIRE(from_line.evaluation.feasible);
+  CHECK(p.evaluation.energy_J <= 1.001 * from_line.evaluation.energy_J);
 }
 
 TEST_CASE("bad input is refused with the field's name") {
