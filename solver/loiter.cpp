@@ -131,7 +131,8 @@ std::pair<Vec2, Vec2> end_headings(const LoiterRequest& r, const Vec2& leg_in,
     return {d, d};
   }
   const Vec2 mean = leg_in + leg_out;
-  const Vec2 d = mean.norm() > 1e-6 ? Vec2(mean.normalized()) : Vec2((r.end - r.start).normalized());
+  const Vec2 d =
+      mean.norm() > 1e-6 ? Vec2(mean.normalized()) : Vec2((r.end - r.start).normalized());
   return {d, d};
 }
 

@@ -27,8 +27,9 @@ struct LoiterRequest {
 // laps -> a curved leg off it -> end, at one ground speed, so the airspeed follows in the
 // wind and a[n] comes from the airspeeds. The legs leave and arrive with the stated end
 // velocities' headings, else with one heading at both ends (v[0] = v[N]), and the positions
-// integrate the velocities, so that the loiter passes the evaluator. nullopt when no circle fits (the legs alone take longer than
-// the duration, or no ground speed keeps the airspeed in [V*, V_max]).
+// integrate the velocities, so that the loiter passes the evaluator. nullopt when no
+// circle fits (the legs alone take longer than the duration, or no ground speed keeps the
+// airspeed in [V*, V_max]).
 std::optional<Trajectory> loiter_path(const LoiterRequest& request);
 
 // The bounds that prove a fixed-duration transit infeasible, whatever the path: the data
