@@ -138,7 +138,9 @@ std::pair<Vec2, Vec2> end_headings(const LoiterRequest& r, const Vec2& leg_in,
 
 // The route with `laps` whole turns beyond the least turn from the entry to the exit point.
 Route route_with_laps(const LoiterRequest& r, const Vec2& centre, double radius, int laps) {
-  Route route{centre, radius};
+  Route route;
+  route.centre = centre;
+  route.radius = radius;
   route.phi_in = tangent_angle(centre, radius, r.start, true);
   const double phi_out = tangent_angle(centre, radius, r.end, false);
   route.turn = std::fmod(phi_out - route.phi_in + 4 * M_PI, 2 * M_PI) + 2 * M_PI * laps;
