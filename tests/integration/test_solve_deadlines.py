@@ -2,8 +2,9 @@
 1 s (issue 12, item 1), measured on the solver child exactly as the service runs it
 (`buoyplan solve - --progress`, scenario on stdin; a cancel is SIGTERM):
 
-- a long transit (6300 slots) stopped in its first phase, before Ipopt's first iteration
-  (benchmark, initial path, schedule LP, Ipopt's first factorization), and again later;
+- a long transit (about 16 000 slots) stopped in its first phase, before Ipopt's first
+  iteration (benchmark, initial path, schedule LP, Ipopt's first factorization), and a
+  6300-slot one stopped later;
 - a transit whose initial path is a loiter (a stated duration the straight line cannot fly);
 - a long tour, and a long transit with method sca.
 
@@ -104,7 +105,9 @@ def check_run(checks, name, scenario, stop_after):
 def main():
     checks = Checks("solve_deadlines")
     # The second line: a heartbeat of the first phase, before Ipopt's first iteration.
-    check_run(checks, "transit, first phase", long_transit(), lambda p, t: len(p) >= 2)
+    # 0.02 s slots: the first phase lasts 1.7 s here; at 0.05 s (6300 slots) it took 0.6 s
+    # once the loiter start was the only one, too short for a heartbeat.
+    check_run(checks, "transit, first phase", long_transit(0.02), lambda p, t: len(p) >= 2)
     check_run(checks, "transit, nlp", long_transit(), lambda p, t: "nlp" in p and t >= 8)
     check_run(checks, "transit from a loiter", loiter_transit(), lambda p, t: t >= 6)
     check_run(checks, "tour", long_tour(), lambda p, t: t >= 8)
