@@ -134,17 +134,20 @@ bool loiter_alone(const Scenario& sc, const Trajectory& loiter, const Trajectory
 }
 
 // The start paths to refine: the bent benchmark line, or a loiter when no straight line
-// flies the duration. nlp also refines a flight with data from a loiter that starts cheaper
-// than the line, and keeps the better plan: measured (issue 15), with a fixed duration
+// flies the duration. Either method also refines a flight with data from a loiter that
+// starts cheaper than the line, and keeps the better plan: measured (issue 15), with a fixed duration
 // neither start reaches the better local optimum on every flight. From the loiter the data
 // family's N = 200 ends at 10.37 kJ (bent line: 10.46 kJ); from the bent line N = 400 ends
 // at 20.55 kJ (loiter: 20.64) and N = 800 at 41.52 kJ (42.52). No rule found on the flight
 // alone tells in advance which start wins (their start energies do not), so refine_from
 // screens both on a coarse grid; with a free duration the loiter alone does (loiter_alone).
+// sca needs the loiter most: from the bent line alone it stalled in a path that weaves over
+// the buoy where nlp circles it, 3.9 % above nlp at 1 Gbit calm, 8.3 % at 600 Mbit tailwind;
+// from the loiter all 14 QVE flights end within 0.2 % of nlp, in 9-21 SCA steps, not 11-129.
 std::vector<Trajectory> initial_paths(const Scenario& sc, const BenchmarkLine& line) {
   const TransitMission& m = std::get<TransitMission>(sc.mission);
   std::optional<Trajectory> loiter;
-  const bool both = sc.solver.method == Method::kNlp && holds_data(sc.buoys);
+  const bool both = holds_data(sc.buoys);
   if (line.trajectory.a.empty() || both)
     loiter =
         loiter_path({m.start, m.end, sc.buoys, sc.wind, sc.params, boundary_of(m), m.duration_s});

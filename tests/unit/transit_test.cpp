@@ -59,7 +59,8 @@ TEST_CASE("sca beats the benchmark at 600 Mbit in all three winds, its bound nev
     REQUIRE(p.benchmark.energy_J > 0);
     const Plan free_line = solve_transit(chain_flight(6e8, wind));  // benchmark at its best speed
     CHECK(p.evaluation.energy_J < free_line.benchmark.energy_J);
-    REQUIRE(p.summary.records.size() >= 3);
+    // Two steps at least: the nominal grid's run starts from the coarse screening's plan.
+    REQUIRE(p.summary.records.size() >= 2);
     for (std::size_t i = 1; i < p.summary.records.size(); ++i) {
       CAPTURE(i);
       // The SCA objective (an upper bound on the exact energy) never rises...
