@@ -214,7 +214,7 @@ TEST_CASE(
   CHECK(p.evaluation.energy_J < 0.995 * from_line.evaluation.energy_J);
 }
 
-TEST_CASE("nlp screens both starts on a coarse grid and refines only the better on the nominal") {
+TEST_CASE("nlp screens both starts on a coarse grid, and reports no coarse plan's energy") {
   Scenario s = chain_flight(6e8, 0);
   std::get<TransitMission>(s.mission).duration_s = 100;
   double least_reported = INFINITY;
