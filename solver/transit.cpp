@@ -197,6 +197,24 @@ Trajectory on_grid(const Trajectory& t, double nominal_slot_s) {
   return resample(t, slots_for(t.duration_s(), nominal_slot_s));
 }
 
+// sca from one start runs first on the screening grid, then on the nominal grid from the
+// coarse plan resampled: its bound falls fast for about 6 steps, then by about 1e-4 a step,
+// and that slow tail costs a quarter as much per step on the coarse grid. Measured (issue
+// 15) on the 14 QVE sca flights: CPU 0.24-1.71 s, was 0.28-4.94 s (calm 2200 Mbit 4.94 ->
+// 1.71 s, tailwind 1000 Mbit 2.27 -> 0.92 s), in 10-20 SCA steps on both grids (was 9-21),
+// every energy equal or lower (by up to 0.04 %). 2 nominal slots to a slot saved half as
+// much; at 8 the tailwind 200 Mbit flight took 549 Ipopt iterations, not 130. The coarse
+// plan's energy is another grid's, so its reports carry none (`coarse_reports`).
+Refined refine_coarse_first(const Flight& flight, const Trajectory& start,
+                            const RunLimits& limits, const RunLimits& coarse_reports) {
+  Flight coarse = flight;
+  coarse.params.slot_s *= kScreeningSlots;
+  const Refined first = refine(coarse, on_grid(start, coarse.params.slot_s), coarse_reports);
+  Refined r = refine(flight, on_grid(first.trajectory, flight.params.slot_s), limits);
+  add_counts(r.summary, first.summary);
+  return r;
+}
+
 // With two starts, each is refined first on a coarse grid (kScreeningSlots nominal slots to
 // a slot: a quarter of the variables, and from a start far off the optimum about as many
 // Ipopt iterations as on the nominal grid), and only the coarse flights that are cheapest,
@@ -208,17 +226,19 @@ Trajectory on_grid(const Trajectory& t, double nominal_slot_s) {
 // energy is not the flight's (it is another grid's), so its reports carry none.
 Refined refine_from(const Flight& flight, const std::vector<Trajectory>& starts,
                     const RunLimits& limits) {
-  if (starts.size() == 1) return refine(flight, starts.front(), limits);
-  Flight coarse = flight;
-  coarse.params.slot_s *= kScreeningSlots;
-  std::vector<Trajectory> coarse_starts;
-  for (const Trajectory& t : starts) coarse_starts.push_back(on_grid(t, coarse.params.slot_s));
   const IterationCallback without_energy = [&](IterationSummary it) {
     it.energy_J = it.best_energy_J = IterationSummary::kUnknown;
     return !limits.progress || !*limits.progress || (*limits.progress)(it);
   };
   RunLimits screening = limits;
   screening.progress = &without_energy;
+  if (starts.size() == 1 && flight.solver.method == Method::kSca)
+    return refine_coarse_first(flight, starts.front(), limits, screening);
+  if (starts.size() == 1) return refine(flight, starts.front(), limits);
+  Flight coarse = flight;
+  coarse.params.slot_s *= kScreeningSlots;
+  std::vector<Trajectory> coarse_starts;
+  for (const Trajectory& t : starts) coarse_starts.push_back(on_grid(t, coarse.params.slot_s));
   const std::vector<Refined> screened = refine_each(coarse, coarse_starts, screening);
   double least = std::numeric_limits<double>::infinity();
   for (const Refined& r : screened) least = std::fmin(least, ranked_energy(r.evaluation));

@@ -228,6 +228,21 @@ TEST_CASE("nlp screens both starts on a coarse grid and refines only the better 
   CHECK(least_reported >= p.energy_J * (1 - 1e-9));
 }
 
+TEST_CASE("sca from one start steps first on a coarse grid, then ends within 1 % of nlp") {
+  const Scenario s = chain_flight(6e8, 5, Method::kSca);  // the loiter alone, duration free
+  const Plan p = solve_transit(s);
+  REQUIRE(p.status == PlanStatus::kOptimal);
+  CHECK(p.trajectory.slot_s < 2 * s.params.slot_s);  // on the nominal grid, not the coarse
+  // The nominal grid's steps start from the coarse plan: from the loiter itself the first
+  // step's bound was 9 % above the last (9676 vs 8870 J), now the coarse run took that fall.
+  REQUIRE(!p.summary.records.empty());
+  CHECK(p.summary.records.front().objective <= 1.01 * p.summary.records.back().objective);
+  CHECK(p.summary.iterations > static_cast<int>(p.summary.records.size()));  // coarse steps
+  const Plan nlp = solve_transit(chain_flight(6e8, 5));
+  REQUIRE(nlp.status == PlanStatus::kOptimal);
+  CHECK(p.energy_J <= 1.01 * nlp.energy_J);
+}
+
 TEST_CASE("from the bent line, the data family's N = 100 flight takes at most twice the Ipopt "
           "iterations of N = 200") {
   // Issue 15: N = 100 reached its optimum by iteration 21, then wandered for 276 more.
