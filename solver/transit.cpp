@@ -197,6 +197,13 @@ Trajectory on_grid(const Trajectory& t, double nominal_slot_s) {
   return resample(t, slots_for(t.duration_s(), nominal_slot_s));
 }
 
+// The flight on the screening grid: kScreeningSlots nominal slots to a slot.
+Flight on_screening_grid(const Flight& flight) {
+  Flight coarse = flight;
+  coarse.params.slot_s *= kScreeningSlots;
+  return coarse;
+}
+
 // sca from one start runs first on the screening grid, then on the nominal grid from the
 // coarse plan resampled: its bound falls fast for about 6 steps, then by about 1e-4 a step,
 // and that slow tail costs a quarter as much per step on the coarse grid. Measured (issue
@@ -207,8 +214,7 @@ Trajectory on_grid(const Trajectory& t, double nominal_slot_s) {
 // plan's energy is another grid's, so its reports carry none (`coarse_reports`).
 Refined refine_coarse_first(const Flight& flight, const Trajectory& start,
                             const RunLimits& limits, const RunLimits& coarse_reports) {
-  Flight coarse = flight;
-  coarse.params.slot_s *= kScreeningSlots;
+  const Flight coarse = on_screening_grid(flight);
   const Refined first = refine(coarse, on_grid(start, coarse.params.slot_s), coarse_reports);
   Refined r = refine(flight, on_grid(first.trajectory, flight.params.slot_s), limits);
   add_counts(r.summary, first.summary);
@@ -235,8 +241,7 @@ Refined refine_from(const Flight& flight, const std::vector<Trajectory>& starts,
   if (starts.size() == 1 && flight.solver.method == Method::kSca)
     return refine_coarse_first(flight, starts.front(), limits, screening);
   if (starts.size() == 1) return refine(flight, starts.front(), limits);
-  Flight coarse = flight;
-  coarse.params.slot_s *= kScreeningSlots;
+  const Flight coarse = on_screening_grid(flight);
   std::vector<Trajectory> coarse_starts;
   for (const Trajectory& t : starts) coarse_starts.push_back(on_grid(t, coarse.params.slot_s));
   const std::vector<Refined> screened = refine_each(coarse, coarse_starts, screening);
