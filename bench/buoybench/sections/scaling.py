@@ -331,14 +331,14 @@ class Scaling(Section):
                                            PAPER["complexity_exponent"])
         text = ("**%s** The paper expects about 1/M^3.5 = 1/%.0f at M = 20; measured 1/%.0f "
                 "(≈ 1/M^%.2f) for one refinement at fixed M, and 1/%.0f for the whole search "
-                "over M and patterns, which refines %d candidate laps. The gain is smaller "
+                "over M and patterns, which refines %d candidate lap%s. The gain is smaller "
                 "because one solve grows only about as N^%.2f here, not N^3.5. The cyclical plan "
-                "is also %.1f %% cheaper in energy (the one flight also flies the 1.2 km leg from "
-                "start to end; the cyclical scenario has no start). `sca` was not run on the one "
-                "6 Gbit flight (N = %d): by the fits above it would take far longer than the time "
-                "budget.\n"
+                "is also %.2f %% cheaper in energy (the one flight also flies the 1.2 km leg from "
+                "start to end; the cyclical scenario has no start). `sca` is not run on the one "
+                "6 Gbit flight (N = %d): the QVE and scaling sections compare the two methods.\n"
                 % (verdict, 1 / ratio["paper_claim_M20"], 1 / ratio["ratio_M20"],
                    ratio["implied_exponent_M20"], 1 / ratio["ratio_auto"], self.refined_count(),
+                   "" if self.refined_count() == 1 else "s",
                    self.fits["flight", "nlp"]["total_exponent"] or float("nan"),
                    100 * verdicts.saving(one["energy_J"], auto["energy_J"]), one["N"]))
         return ["### Cyclical versus one flight only, 6 Gbit, calm\n", table, text]
