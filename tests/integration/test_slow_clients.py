@@ -171,9 +171,13 @@ def connection_metrics(checks, server, cap):
     client = Client(server.port, checks, through_prism=False)
     # The connections just closed must be gone first: while the server still counts them,
     # the cap refuses the three below (seen under load as an open count of 1).
-    wait_for(lambda: (gauge(client, "buoyplan_connections_open") or 0) <= 1, 5)
+    # Under load (a sanitizer build beside ctest) the server took more than 5 s to see
+    # the twelve closes, and the held three were refused: the waits are 20 s, bounded.
+    drained = wait_for(lambda: (gauge(client, "buoyplan_connections_open") or 0) <= 1, 20)
+    checks.check(drained, "the connections closed above leave the open count",
+                 gauge(client, "buoyplan_connections_open"))
     held = [connect(server.port) for _ in range(3)]
-    opened = wait_for(lambda: (gauge(client, "buoyplan_connections_open") or 0) >= 4, 5)
+    opened = wait_for(lambda: (gauge(client, "buoyplan_connections_open") or 0) >= 4, 20)
     checks.check(opened, "/metrics counts 3 held connections and its own as open",
                  gauge(client, "buoyplan_connections_open"))
     for s in held:
