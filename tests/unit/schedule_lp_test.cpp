@@ -49,15 +49,18 @@ TEST_CASE("two buoys share the slots so that the worse-off one gets as much as p
   CHECK(r.schedule.tau(75, 1) > r.schedule.tau(75, 0));
 }
 
-// The data buoy needs 90 % of what the slots can carry: it must get nearly all of every
-// slot, so an idle buoy counted in the minimum (ratio 0 for it, whatever it is given) would
-// pin the LP's ratio at 0 and leave the schedule anywhere.
+// The two data buoys (at one place) need 90 % of what the slots can carry: they must get
+// nearly all of every slot, so an idle buoy counted in the minimum (ratio 0 for it, whatever
+// it is given) would pin the LP's ratio at 0 and leave the schedule anywhere. Two buoys with
+// data, since one alone is scheduled in closed form, without the LP.
 TEST_CASE("a buoy with no data gets no minimum and does not block feasibility") {
   const Parameters p;
   const auto points = line_points(10);
   double capacity = 0;
   for (const Vec2& q : points) capacity += 0.5 * rate(p, q, Vec2(0, 0));
-  const std::vector<Buoy> buoys = {{"idle", Vec2(0, 0), 0}, {"b", Vec2(0, 0), 0.9 * capacity}};
+  const std::vector<Buoy> buoys = {{"idle", Vec2(0, 0), 0},
+                                   {"b", Vec2(0, 0), 0.45 * capacity},
+                                   {"c", Vec2(0, 0), 0.45 * capacity}};
   const ScheduleResult r = schedule_lp(buoys, p, points, 0.5);
   CHECK(r.feasible);
   CHECK(r.min_ratio == doctest::Approx(1 / 0.9).epsilon(1e-6));
