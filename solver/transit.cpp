@@ -116,11 +116,6 @@ Evaluation start_evaluation(const Scenario& sc, const Trajectory& t) {
   return evaluate(sc.buoys, sc.wind, sc.params, b, t, schedule_lp(sc.buoys, sc.params, t).schedule);
 }
 
-// The exact energy of a start path with its LP schedule, infeasible paths ranked last.
-double start_energy(const Scenario& sc, const Trajectory& t) {
-  return ranked_energy(start_evaluation(sc, t));
-}
-
 // With a free duration, a loiter that passes the evaluator where the bent line does not is
 // refined alone. Measured (issue 15) on the 30 QVE flights and the 6 Gbit flight, every
 // bent line short of the data: the loiter's refinement is within 0.007 % of the line's
@@ -128,15 +123,15 @@ double start_energy(const Scenario& sc, const Trajectory& t) {
 // 45.30 kJ; 6 Gbit: 87.60 vs 90.00 kJ), in 13-31 Ipopt iterations where the line took
 // 14-390 (6 Gbit: 334). With a fixed duration the line still wins at times (N = 400:
 // 20.55 kJ, loiter 20.64 kJ), so both are refined.
-bool loiter_alone(const Scenario& sc, const Trajectory& loiter, const Trajectory& line) {
-  return !std::get<TransitMission>(sc.mission).duration_s &&
-         start_evaluation(sc, loiter).feasible && !start_evaluation(sc, line).feasible;
+bool loiter_alone(const Scenario& sc, const Evaluation& loiter, const Evaluation& line) {
+  return !std::get<TransitMission>(sc.mission).duration_s && loiter.feasible && !line.feasible;
 }
 
 // The start paths to refine: the bent benchmark line, or a loiter when no straight line
 // flies the duration. Either method also refines a flight with data from a loiter that
-// starts cheaper than the line, and keeps the better plan: measured (issue 15), with a fixed duration
-// neither start reaches the better local optimum on every flight. From the loiter the data
+// starts cheaper than the line (by exact energy, infeasible starts ranked last), and keeps
+// the better plan: measured (issue 15), with a fixed duration neither start reaches the
+// better local optimum on every flight. From the loiter the data
 // family's N = 200 ends at 10.37 kJ (bent line: 10.46 kJ); from the bent line N = 400 ends
 // at 20.55 kJ (loiter: 20.64) and N = 800 at 41.52 kJ (42.52). No rule found on the flight
 // alone tells in advance which start wins (their start energies do not), so refine_from
@@ -153,10 +148,13 @@ std::vector<Trajectory> initial_paths(const Scenario& sc, const BenchmarkLine& l
         loiter_path({m.start, m.end, sc.buoys, sc.wind, sc.params, boundary_of(m), m.duration_s});
   std::vector<Trajectory> paths;
   if (!line.trajectory.a.empty()) paths.push_back(bent(line.trajectory));
-  if (loiter && (paths.empty() || start_energy(sc, *loiter) < start_energy(sc, paths.front()))) {
-    if (!paths.empty() && loiter_alone(sc, *loiter, paths.front())) paths.clear();
-    paths.push_back(std::move(*loiter));
-  }
+  if (!loiter) return paths;
+  if (paths.empty()) return {std::move(*loiter)};
+  const Evaluation on_line = start_evaluation(sc, paths.front());
+  const Evaluation on_loiter = start_evaluation(sc, *loiter);
+  if (!(ranked_energy(on_loiter) < ranked_energy(on_line))) return paths;
+  if (loiter_alone(sc, on_loiter, on_line)) paths.clear();
+  paths.push_back(std::move(*loiter));
   return paths;
 }
 
@@ -179,13 +177,9 @@ Refined best_of(std::vector<Refined> runs) {
   auto best = std::min_element(runs.begin(), runs.end(), [](const Refined& a, const Refined& b) {
     return ranked_energy(a.evaluation) < ranked_energy(b.evaluation);
   });
-  Summary counts;
-  for (const Refined& r : runs) add_counts(counts, r.summary);
-  Refined r = std::move(*best);
-  r.summary.iterations = counts.iterations;
-  r.summary.inner_iterations = counts.inner_iterations;
-  r.summary.ipopt_solves = counts.ipopt_solves;
-  return r;
+  for (const Refined& r : runs)
+    if (&r != &*best) add_counts(best->summary, r.summary);
+  return std::move(*best);
 }
 
 // The screening grid has this many nominal slots to a slot; the nominal grid refines every
@@ -234,7 +228,7 @@ Refined refine_from(const Flight& flight, const std::vector<Trajectory>& starts,
                     const RunLimits& limits) {
   const IterationCallback without_energy = [&](IterationSummary it) {
     it.energy_J = it.best_energy_J = IterationSummary::kUnknown;
-    return !limits.progress || !*limits.progress || (*limits.progress)(it);
+    return internal::report(limits, it);
   };
   RunLimits screening = limits;
   screening.progress = &without_energy;
