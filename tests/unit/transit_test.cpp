@@ -31,6 +31,16 @@ Scenario sca_flight(double data_bits, double wind_x) {
   return s;
 }
 
+// The flight refined from its bent benchmark line alone (solve_transit may start elsewhere).
+Refined refined_from_line(const Scenario& s) {
+  BenchmarkLine line;
+  benchmark(s, &line);
+  const TransitMission& m = std::get<TransitMission>(s.mission);
+  Flight f{s.buoys, s.wind, s.params, boundary_of(m), s.solver};
+  f.free_duration = !m.duration_s;
+  return refine(f, bent(line.trajectory), limits_for(s.solver, {}));
+}
+
 }  // namespace
 
 TEST_CASE("nlp beats the benchmark at 600 Mbit in calm air, tailwind and headwind") {
@@ -95,11 +105,7 @@ TEST_CASE("a free flight time grows over regrids until the data fits (tailwind, 
   // Refined from the bent line: solve_transit starts this flight from a loiter alone, whose
   // slot no longer reaches its bound.
   const Scenario s = chain_flight(3e9, 5);
-  BenchmarkLine line;
-  benchmark(s, &line);
-  Flight f{s.buoys, s.wind, s.params, boundary_of(std::get<TransitMission>(s.mission)), s.solver};
-  f.free_duration = true;
-  const Refined r = refine(f, bent(line.trajectory), limits_for(s.solver, {}));
+  const Refined r = refined_from_line(s);
   CHECK(r.summary.termination == Termination::kConverged);
   CHECK(r.evaluation.feasible);
   CHECK(r.summary.ipopt_solves >= 2);
@@ -206,10 +212,7 @@ TEST_CASE(
   const Plan p = solve_transit(s);
   REQUIRE(p.status == PlanStatus::kOptimal);
   CHECK(p.summary.ipopt_solves >= 3);  // both starts on the coarse grid, then the finalists
-  BenchmarkLine line;
-  benchmark(s, &line);
-  Flight f{s.buoys, s.wind, s.params, boundary_of(std::get<TransitMission>(s.mission)), s.solver};
-  const Refined from_line = refine(f, bent(line.trajectory), limits_for(s.solver, {}));
+  const Refined from_line = refined_from_line(s);
   REQUIRE(from_line.evaluation.feasible);
   CHECK(p.evaluation.energy_J < 0.995 * from_line.evaluation.energy_J);
 }
@@ -250,10 +253,7 @@ TEST_CASE("from the bent line, the data family's N = 100 flight takes at most tw
   for (int i : {0, 1}) {
     Scenario s = chain_flight(3e8 * (i + 1), 0);
     std::get<TransitMission>(s.mission).duration_s = 50.0 * (i + 1);
-    BenchmarkLine line;
-    benchmark(s, &line);
-    Flight f{s.buoys, s.wind, s.params, boundary_of(std::get<TransitMission>(s.mission)), s.solver};
-    const Refined r = refine(f, bent(line.trajectory), limits_for(s.solver, {}));
+    const Refined r = refined_from_line(s);
     REQUIRE(r.evaluation.feasible);
     REQUIRE(r.summary.termination == Termination::kConverged);
     iterations[i] = r.summary.iterations;
@@ -308,11 +308,7 @@ TEST_CASE("a free-duration data flight whose bent line falls short refines its l
   const Plan p = solve_transit(s);
   REQUIRE(p.status == PlanStatus::kOptimal);
   CHECK(p.summary.ipopt_solves == 1);
-  BenchmarkLine line;
-  benchmark(s, &line);
-  Flight f{s.buoys, s.wind, s.params, boundary_of(std::get<TransitMission>(s.mission)), s.solver};
-  f.free_duration = true;
-  const Refined from_line = refine(f, bent(line.trajectory), limits_for(s.solver, {}));
+  const Refined from_line = refined_from_line(s);
   REQUIRE(from_line.evaluation.feasible);
   CHECK(p.evaluation.energy_J <= 1.001 * from_line.evaluation.energy_J);
 }
