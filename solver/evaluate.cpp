@@ -100,6 +100,34 @@ Evaluation evaluate(const std::vector<Buoy>& buoys, const Vec2& wind, const Para
   return e;
 }
 
+Evaluation sum_of_parts(const std::vector<Buoy>& buoys, const std::vector<FlownPart>& parts,
+                        const Tolerances& tolerances) {
+  Evaluation total;
+  total.collected_bits.assign(buoys.size(), 0.0);
+  Violations& x = total.violations;
+  for (const auto& [e, times] : parts) {
+    total.energy_J += times * e.energy_J;
+    total.duration_s += times * e.duration_s;
+    total.lower_bound_J += times * e.lower_bound_J;
+    for (std::size_t k = 0; k < buoys.size() && k < e.collected_bits.size(); ++k)
+      total.collected_bits[k] += times * e.collected_bits[k];
+    const Violations& v = e.violations;
+    raise(x.position_dynamics_m, v.position_dynamics_m);
+    raise(x.velocity_dynamics_mps, v.velocity_dynamics_mps);
+    raise(x.min_airspeed_mps, v.min_airspeed_mps);
+    raise(x.max_airspeed_mps, v.max_airspeed_mps);
+    raise(x.max_acceleration_mps2, v.max_acceleration_mps2);
+    raise(x.tdma_s, v.tdma_s);
+    raise(x.negative_tau_s, v.negative_tau_s);
+    raise(x.boundary_m, v.boundary_m);
+    raise(x.boundary_mps, v.boundary_mps);
+  }
+  // A part's own data shortfall is against its share; the mission's is against the whole.
+  raise_throughput(buoys, total.collected_bits, x);
+  total.feasible = worst_scaled_violation(x, tolerances) <= 1.0;
+  return total;
+}
+
 double worst_scaled_violation(const Violations& v, const Tolerances& tol) {
   const double scaled[] = {
       v.position_dynamics_m / tol.position_m,

@@ -18,6 +18,18 @@ Evaluation evaluate(const std::vector<Buoy>& buoys, const Vec2& wind, const Para
                     const Boundary& boundary, const Trajectory& trajectory,
                     const Schedule& schedule, const Tolerances& tolerances = {});
 
+// One part of a mission as it is flown: its evaluation, and how often (a lap's laps).
+struct FlownPart {
+  const Evaluation& evaluation;
+  int times = 1;
+};
+
+// The whole mission flown in parts (an entry leg, then a lap `laps` times), which together
+// must collect `buoys`' data: energy, bits, duration and lower bound add up; every other
+// violation is the worst of any part. power_W is left empty: each part has its own.
+Evaluation sum_of_parts(const std::vector<Buoy>& buoys, const std::vector<FlownPart>& parts,
+                        const Tolerances& tolerances = {});
+
 // Empty when sizes agree (q, v: N+2 points; a: N+1 slots; tau: N+1 rows, one column per
 // buoy; slot_s > 0, or N+2 increasing times t; every number finite); else what is wrong.
 std::string check_shapes(const Trajectory& trajectory, const Schedule& schedule,

@@ -27,6 +27,8 @@ struct MissionModule {
   Plan (*solve)(const Scenario&, const IterationCallback&);
   Requirements (*requirements)(const Scenario&, int laps);
   std::optional<int> (*stated_laps)(const Scenario&);  // the laps the mission fixes, if any
+  // What the entry leg to a plan's first lap must meet; nullopt when the mission has none.
+  std::optional<Requirements> (*entry_requirements)(const Scenario&, const Trajectory& lap);
 };
 
 // Every mission type, in the order the documentation lists them.
@@ -38,5 +40,20 @@ inline const MissionModule& mission_module(const MissionOptions& mission) {
 
 // For modules whose mission states no laps.
 inline std::optional<int> no_stated_laps(const Scenario&) { return std::nullopt; }
+
+// An entry leg is flown when the mission's start lies at least this far from the first lap's
+// first point; closer, the lap starts there.
+inline constexpr double kEntryFromM = 1.0;
+
+// Whether a plan whose requirements for an entry leg are `entry` must fly one before `lap`.
+inline bool needs_entry(const std::optional<Requirements>& entry, const Trajectory& lap) {
+  return entry && entry->boundary.start && !lap.q.empty() &&
+         (*entry->boundary.start - lap.q.front()).norm() >= kEntryFromM;
+}
+
+// For modules whose plans fly no entry leg before their trajectory.
+inline std::optional<Requirements> no_entry(const Scenario&, const Trajectory&) {
+  return std::nullopt;
+}
 
 }  // namespace buoyplan

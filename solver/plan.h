@@ -187,11 +187,31 @@ struct Leg {
 
 struct CyclicalResult {
   int laps = 0;
+  // The whole mission by the one evaluator (evaluate_mission): the entry, then laps x the
+  // lap. Its totals are the plan's; its violations the worst of either.
+  Evaluation mission;
   LapShape shape;  // of the initial pattern the returned lap was refined from
   double initial_lap_energy_J = 0;
   double initial_period_s = 0;
   std::vector<SweepEntry> sweep;  // when M or the pattern was searched
   std::optional<Leg> entry;       // start -> the lap's first point, when a start was given
+};
+
+// What a plan flies, as a check reads it back: its trajectory (one lap, flown `laps` times,
+// for a cyclical plan) and, before it, the entry leg from the mission's start, if any.
+struct FlownPlan {
+  Trajectory trajectory;
+  Schedule schedule;
+  int laps = 1;
+  std::optional<Trajectory> entry;
+  Schedule entry_schedule;  // one column per buoy of the scenario
+};
+
+// The one evaluator's verdict on a whole mission (solve.h, evaluate_mission).
+struct MissionEvaluation {
+  Evaluation total;                 // entry + laps x main: what the plan reports
+  Evaluation main;                  // the trajectory: the flight, or one lap
+  std::optional<Evaluation> entry;  // the entry leg, when the plan flies or needs one
 };
 
 // A bound every flight of the mission obeys, which the mission exceeds: the proof behind

@@ -3,6 +3,7 @@
 #include <stdexcept>
 
 #include "solver/cyclical.h"
+#include "solver/evaluate.h"
 #include "solver/tour.h"
 #include "solver/transit.h"
 
@@ -38,6 +39,37 @@ std::optional<int> stated_laps(const Scenario& scenario) {
 
 Requirements requirements(const Scenario& scenario, int laps) {
   return mission_module(scenario.mission).requirements(scenario, laps);
+}
+
+namespace {
+
+// The verdict on an entry leg the plan does not fly: it misses the start by the whole leg.
+Evaluation unflown_entry(const Requirements& need, const Trajectory& lap) {
+  Evaluation e;
+  e.collected_bits.assign(need.buoys.size(), 0.0);
+  e.violations.boundary_m = (*need.boundary.start - lap.q.front()).norm();
+  return e;
+}
+
+}  // namespace
+
+MissionEvaluation evaluate_mission(const Scenario& sc, const FlownPlan& plan) {
+  const Requirements need = requirements(sc, plan.laps);
+  MissionEvaluation out;
+  out.main =
+      evaluate(need.buoys, sc.wind, sc.params, need.boundary, plan.trajectory, plan.schedule);
+  const std::optional<Requirements> entry =
+      mission_module(sc.mission).entry_requirements(sc, plan.trajectory);
+  if (entry && plan.entry)
+    out.entry = evaluate(entry->buoys, sc.wind, sc.params, entry->boundary, *plan.entry,
+                         plan.entry_schedule);
+  else if (needs_entry(entry, plan.trajectory))
+    out.entry = unflown_entry(*entry, plan.trajectory);
+  std::vector<FlownPart> parts;
+  if (out.entry) parts.push_back({*out.entry, 1});
+  parts.push_back({out.main, plan.laps});
+  out.total = sum_of_parts(sc.buoys, parts);
+  return out;
 }
 
 }  // namespace buoyplan

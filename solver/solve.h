@@ -21,4 +21,10 @@ BadFields validate_scenario(const Scenario& scenario);
 // What a plan's trajectory and schedule must meet (mission.h).
 Requirements requirements(const Scenario& scenario, int laps = 1);
 
+// The one evaluator over all that a plan flies: its trajectory against requirements(), and
+// the entry leg before it when the mission has one (a plan that needs an entry and has none
+// is infeasible by the distance it does not fly). The totals add entry + laps x trajectory;
+// `buoyplan check`, /v1/evaluate and the solvers report these.
+MissionEvaluation evaluate_mission(const Scenario& scenario, const FlownPlan& plan);
+
 }  // namespace buoyplan

@@ -191,7 +191,8 @@ const MissionModule& tour_module() {
                                     estimate_tour,
                                     solve_tour,
                                     tour_requirements,
-                                    no_stated_laps};
+                                    no_stated_laps,
+                                    no_entry};
   return module;
 }
 

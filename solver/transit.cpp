@@ -68,7 +68,8 @@ const MissionModule& transit_module() {
                                     estimate_transit,
                                     solve_transit,
                                     flight_requirements,
-                                    no_stated_laps};
+                                    no_stated_laps,
+                                    no_entry};
   return module;
 }
 

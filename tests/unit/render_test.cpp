@@ -19,6 +19,7 @@
 #include "api/plan_json.h"
 #include "api/scenario_json.h"
 #include "api/svg.h"
+#include "solver/evaluate.h"
 
 using buoyplan::TransitMission;
 using buoyplan::Vec2;
@@ -608,7 +609,9 @@ TEST_CASE("plan json: a mission of laps totals its lap, with the lap's figures b
   lap.duration_s = 30;
   lap.lower_bound_J = 80;
   lap.collected_bits = {5e6};
-  const Json mission = buoyplan::api::mission_evaluation_to_json(lap, 15);
+  const std::vector<buoyplan::Buoy> buoys = {{"b1", buoyplan::Vec2::Zero(), 7.5e7}};
+  buoyplan::MissionEvaluation verdict{buoyplan::sum_of_parts(buoys, {{lap, 15}}), lap, {}};
+  const Json mission = buoyplan::api::mission_evaluation_to_json(verdict, 15);
   CHECK(mission["energy_J"] == 1500.0);
   CHECK(mission["duration_s"] == 450.0);
   CHECK(mission["lower_bound_J"] == 1200.0);
@@ -616,7 +619,10 @@ TEST_CASE("plan json: a mission of laps totals its lap, with the lap's figures b
   CHECK(mission["laps"] == 15);
   CHECK(mission["lap"]["energy_J"] == 100.0);
   CHECK(mission["lap"]["duration_s"] == 30.0);
-  CHECK(buoyplan::api::mission_evaluation_to_json(lap, 1) ==
+  CHECK_FALSE(mission.contains("entry"));
+  lap.feasible = true;
+  verdict.total = buoyplan::sum_of_parts({{"b1", buoyplan::Vec2::Zero(), 5e6}}, {{lap, 1}});
+  CHECK(buoyplan::api::mission_evaluation_to_json(verdict, 1) ==
         buoyplan::api::evaluation_to_json(lap));
 }
 
