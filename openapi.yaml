@@ -1753,9 +1753,11 @@ components:
     Evaluation:
       type: object
       description: |
-        The one evaluator's verdict on a trajectory and schedule. With `laps` > 1 (a cyclical
-        plan's trajectory is one lap), `energy_J`, `collected_bits`, `lower_bound_J` and
-        `duration_s` are the whole mission's (laps times the lap's) and `lap` holds one lap's.
+        The one evaluator's verdict on a plan. `energy_J`, `collected_bits`, `violations`,
+        `lower_bound_J`, `duration_s` and `feasible` are the whole mission's: a cyclical
+        plan's entry leg plus `laps` times its lap (its trajectory), each violation the worst
+        of either. With `laps` > 1, `lap` holds one lap's figures; with an entry leg, `entry`
+        holds its own verdict.
       required: [energy_J, collected_bits, violations, lower_bound_J, duration_s, feasible]
       properties:
         energy_J:
@@ -1782,9 +1784,38 @@ components:
           description: The laps of the mission, when more than one.
         lap:
           $ref: '#/components/schemas/LapFigures'
+        entry:
+          $ref: '#/components/schemas/EntryVerdict'
+    EntryVerdict:
+      type: object
+      description: The entry leg's own verdict, against its start, end and end velocity.
+      required: [energy_J, collected_bits, violations, lower_bound_J, duration_s, feasible]
+      properties:
+        energy_J:
+          type: number
+          description: J.
+        collected_bits:
+          type: array
+          description: Bits collected on the way, per buoy in the scenario's order.
+          items:
+            type: number
+        violations:
+          $ref: '#/components/schemas/Violations'
+        lower_bound_J:
+          type: number
+          description: J.
+        duration_s:
+          type: number
+          description: s.
+        feasible:
+          type: boolean
     PlanInput:
       type: object
-      description: What the evaluator reads of a plan; other members are ignored.
+      description: |
+        What the evaluator reads of a plan; other members are ignored. A cyclical plan's
+        `entry` is checked too: it must fly from the mission's `start` to the lap's first
+        point, arriving with its first velocity (a plan that needs one and has none misses
+        the start by the whole leg). The totals add the entry and `laps` times the lap.
       required: [trajectory, schedule]
       properties:
         slot_s:
@@ -1799,41 +1830,58 @@ components:
           minimum: 1
           description: A cyclical plan's trajectory is one lap of `laps`.
         trajectory:
-          type: array
-          minItems: 2
-          items:
-            type: object
-            required: [t, x, y, vx, vy]
-            additionalProperties: false
-            properties:
-              t:
-                type: number
-                description: s.
-              x:
-                type: number
-                description: m.
-              y:
-                type: number
-                description: m.
-              vx:
-                type: number
-                description: m/s.
-              vy:
-                type: number
-                description: m/s.
-              ax:
-                type: number
-                description: m/s².
-              ay:
-                type: number
-                description: m/s².
+          $ref: '#/components/schemas/PlanInputTrajectory'
         schedule:
-          type: array
-          items:
-            type: array
-            items:
+          $ref: '#/components/schemas/PlanInputSchedule'
+        entry:
+          type: object
+          description: A cyclical plan's entry leg, with a slot of its own.
+          required: [slot_s, trajectory, schedule]
+          properties:
+            slot_s:
               type: number
+              exclusiveMinimum: 0
               description: s.
+            trajectory:
+              $ref: '#/components/schemas/PlanInputTrajectory'
+            schedule:
+              $ref: '#/components/schemas/PlanInputSchedule'
+    PlanInputTrajectory:
+      type: array
+      minItems: 2
+      items:
+        type: object
+        required: [t, x, y, vx, vy]
+        additionalProperties: false
+        properties:
+          t:
+            type: number
+            description: s.
+          x:
+            type: number
+            description: m.
+          y:
+            type: number
+            description: m.
+          vx:
+            type: number
+            description: m/s.
+          vy:
+            type: number
+            description: m/s.
+          ax:
+            type: number
+            description: m/s².
+          ay:
+            type: number
+            description: m/s².
+    PlanInputSchedule:
+      type: array
+      items:
+        type: array
+        items:
+          type: number
+          description: s.
     EvaluateRequest:
       type: object
       required: [scenario, plan]
@@ -1896,15 +1944,42 @@ components:
             slot (a search over M ranks its candidates on a grid of twice the slot).
     EntryLeg:
       type: object
-      description: A cyclical plan's flight from the start to its lap.
-      required: [trajectory, slot_s, energy_J, duration_s, feasible]
+      description: |
+        A cyclical plan's flight from the mission's `start` to its lap's first point,
+        arriving with the lap's first velocity: problem (P), refined by the plan's method,
+        for energy alone (it owes no data), then scheduled to collect from the buoys on the
+        way. Its figures are its own; the plan's totals add them to the laps'.
+      required: [trajectory, slot_s, schedule, power_W, energy_J, collected_bits, violations,
+                 lower_bound_J, duration_s, feasible]
       properties:
         trajectory:
           $ref: '#/components/schemas/Trajectory'
         slot_s:
           type: number
           description: s.
+        schedule:
+          type: array
+          description: One row per slot of the entry, one entry (seconds) per buoy.
+          items:
+            type: array
+            items:
+              type: number
+        power_W:
+          type: array
+          description: The power of every slot of the entry's `trajectory`, W.
+          items:
+            type: number
         energy_J:
+          type: number
+          description: J.
+        collected_bits:
+          type: array
+          description: Bits collected on the way, per buoy in the scenario's order.
+          items:
+            type: number
+        violations:
+          $ref: '#/components/schemas/Violations'
+        lower_bound_J:
           type: number
           description: J.
         duration_s:

@@ -47,21 +47,26 @@ Json sweep_json(const std::vector<SweepEntry>& sweep) {
   return rows;
 }
 
+// The entry leg as flown: its points, schedule and power, and its own verdict.
 Json entry_json(const Leg& entry) {
-  return {{"trajectory", trajectory_json(entry.trajectory)},
-          {"slot_s", number_or_null(entry.trajectory.slot_s)},
-          {"energy_J", number_or_null(entry.evaluation.energy_J)},
-          {"duration_s", number_or_null(entry.evaluation.duration_s)},
-          {"feasible", entry.evaluation.feasible}};
+  Json out = evaluation_to_json(entry.evaluation);
+  out["trajectory"] = trajectory_json(entry.trajectory);
+  out["slot_s"] = number_or_null(entry.trajectory.slot_s);
+  out["schedule"] = schedule_json(entry.schedule);
+  out["power_W"] = numbers_json(entry.evaluation.power_W);
+  return out;
 }
 
 // The cyclical contract: laps, the lap, the pattern it was refined from, the sweep.
 void add_cyclical(Json& out, const Plan& plan) {
   if (!plan.cyclical) return;
   const CyclicalResult& c = *plan.cyclical;
-  // The mission's totals at the top, the one lap's (the trajectory's) under "lap".
-  const Json mission = mission_evaluation_to_json(plan.evaluation, c.laps);
-  for (const char* key : {"collected_bits", "lower_bound_J", "duration_s"}) out[key] = mission[key];
+  // The mission's totals at the top (entry + laps), the one lap's (the trajectory's) under
+  // "lap". energy_J is the plan's, which is the totals'.
+  const Json mission = evaluation_to_json(c.mission);
+  for (const char* key : {"collected_bits", "lower_bound_J", "duration_s", "violations"})
+    out[key] = mission[key];
+  out["gap_to_lower_bound"] = gap_to_lower_bound(c.mission);
   out["laps"] = c.laps;
   out["lap"] = lap_json(plan.evaluation);
   out["pattern"] = to_string(c.shape.pattern);

@@ -90,11 +90,6 @@ Json params_json(const Parameters& p) {
   return out;
 }
 
-Json gap_to_lower_bound(const Evaluation& e) {
-  if (!(e.lower_bound_J > 0)) return nullptr;
-  return number_or_null(e.energy_J / e.lower_bound_J - 1.0);
-}
-
 }  // namespace
 
 namespace {
@@ -173,18 +168,19 @@ Json evaluation_to_json(const Evaluation& e) {
           {"feasible", e.feasible}};
 }
 
-Json mission_evaluation_to_json(const Evaluation& lap, int laps) {
-  Json out = evaluation_to_json(lap);
-  if (laps <= 1) return out;
-  std::vector<double> mission_bits;
-  for (double bits : lap.collected_bits) mission_bits.push_back(laps * bits);
-  out["energy_J"] = number_or_null(laps * lap.energy_J);
-  out["collected_bits"] = numbers_json(mission_bits);
-  out["lower_bound_J"] = number_or_null(laps * lap.lower_bound_J);
-  out["duration_s"] = number_or_null(laps * lap.duration_s);
-  out["laps"] = laps;
-  out["lap"] = lap_json(lap);
+Json mission_evaluation_to_json(const MissionEvaluation& mission, int laps) {
+  Json out = evaluation_to_json(mission.total);
+  if (laps > 1) {
+    out["laps"] = laps;
+    out["lap"] = lap_json(mission.main);
+  }
+  if (mission.entry) out["entry"] = evaluation_to_json(*mission.entry);
   return out;
+}
+
+Json gap_to_lower_bound(const Evaluation& e) {
+  if (!(e.lower_bound_J > 0)) return nullptr;
+  return number_or_null(e.energy_J / e.lower_bound_J - 1.0);
 }
 
 Json lap_json(const Evaluation& lap) {

@@ -26,13 +26,17 @@ nlohmann::json plan_to_json(const Plan& plan, const Scenario& scenario,
 // lower_bound_J, duration_s, feasible.
 nlohmann::json evaluation_to_json(const Evaluation& evaluation);
 
-// The verdict on a mission of `laps` laps of one evaluated lap: energy_J, collected_bits,
-// lower_bound_J and duration_s are the mission's (laps times the lap's), violations are the
-// lap's (every lap is the same), and "lap" holds the one lap's figures beside them. With
-// laps = 1 it is evaluation_to_json. /v1/evaluate, `buoyplan check` and cyclical plans.
-nlohmann::json mission_evaluation_to_json(const Evaluation& lap, int laps);
+// The verdict on a whole mission (evaluate_mission, solve.h): energy_J, collected_bits,
+// violations, lower_bound_J, duration_s and feasible are its totals (entry + laps x the
+// trajectory); with laps > 1, "laps" and "lap" (the one lap's figures) beside them; with an
+// entry leg, "entry" (its own verdict). With one flight it is evaluation_to_json.
+// /v1/evaluate and `buoyplan check`.
+nlohmann::json mission_evaluation_to_json(const MissionEvaluation& mission, int laps);
 // One lap's energy_J, collected_bits, lower_bound_J and duration_s.
 nlohmann::json lap_json(const Evaluation& lap);
+
+// x / lower_bound_J - 1 for the energy x of the evaluation; null without a positive bound.
+nlohmann::json gap_to_lower_bound(const Evaluation& evaluation);
 
 // One progress line: phase, iteration, best_energy_J, elapsed_s.
 nlohmann::json progress_to_json(const IterationSummary& progress);

@@ -468,19 +468,28 @@ void read_plan_trajectory(JsonReader& r, const Field& plan, Trajectory& t) {
   read_points(r, member(plan, "trajectory"), slot_s, t);
 }
 
-void check_plan_shapes(JsonReader& r, const Field& plan, const PlanInput& p,
-                       std::size_t num_buoys) {
+void check_plan_shapes(JsonReader& r, const Field& plan, const Trajectory& trajectory,
+                       const Schedule& schedule_read, std::size_t num_buoys) {
   const Field schedule = member(plan, "schedule");
-  if (r.failed_under("/trajectory") || r.failed_under(schedule.at.to_string())) return;
-  const auto rows = static_cast<std::size_t>(p.schedule.tau.rows());
-  const auto cols = static_cast<std::size_t>(p.schedule.tau.cols());
-  if (rows != p.trajectory.a.size())
-    r.fail(schedule.at,
-           "needs one row per slot (points - 1 = " + std::to_string(p.trajectory.a.size()) +
-               "), got " + std::to_string(rows));
+  if (r.failed_under(member(plan, "trajectory").at.to_string()) ||
+      r.failed_under(schedule.at.to_string()))
+    return;
+  const auto rows = static_cast<std::size_t>(schedule_read.tau.rows());
+  const auto cols = static_cast<std::size_t>(schedule_read.tau.cols());
+  if (rows != trajectory.a.size())
+    r.fail(schedule.at, "needs one row per slot (points - 1 = " +
+                            std::to_string(trajectory.a.size()) + "), got " + std::to_string(rows));
   else if (cols != num_buoys)
     r.fail(schedule.at / std::size_t{0}, "needs one entry per buoy (" + std::to_string(num_buoys) +
                                              "), got " + std::to_string(cols));
+}
+
+// One flight of a plan document (the plan itself, or its entry): trajectory and schedule.
+void read_flight(JsonReader& r, const Field& f, std::size_t num_buoys, Trajectory& trajectory,
+                 Schedule& schedule) {
+  read_plan_trajectory(r, f, trajectory);
+  read_rows(r, member(f, "schedule"), schedule);
+  check_plan_shapes(r, f, trajectory, schedule, num_buoys);
 }
 
 }  // namespace
@@ -515,15 +524,16 @@ Schedule parse_schedule(const Json& plan_or_rows) {
   return s;
 }
 
-PlanInput parse_plan(const Json& plan, std::size_t num_buoys) {
+FlownPlan parse_plan(const Json& plan, std::size_t num_buoys) {
   JsonReader r;
-  PlanInput p;
+  FlownPlan p;
   const Field root{&plan, Pointer()};
   if (r.object(root, kRequired)) {
-    read_plan_trajectory(r, root, p.trajectory);
-    read_rows(r, member(root, "schedule"), p.schedule);
+    read_flight(r, root, num_buoys, p.trajectory, p.schedule);
     assign_if(r.integer(member(root, "laps"), kAtLeastOne), p.laps);
-    check_plan_shapes(r, root, p, num_buoys);
+    const Field entry = member(root, "entry");
+    if (entry.value && r.object(entry, kRequired))
+      read_flight(r, entry, num_buoys, p.entry.emplace(), p.entry_schedule);
   }
   r.throw_if_failed();
   return p;

@@ -153,13 +153,10 @@ Trajectory parse_trajectory(const Json& points, double slot_s);
 // one row per slot, one entry (seconds) per buoy.
 Schedule parse_schedule(const Json& plan_or_rows);
 
-struct PlanInput {
-  Trajectory trajectory;
-  Schedule schedule;
-  int laps = 1;  // a cyclical plan's "laps": its trajectory is one lap of that many
-};
-// Trajectory and schedule of a plan document together, with every error of both, and their
-// shapes checked against each other and the number of buoys (pointers, not check_shapes text).
-PlanInput parse_plan(const Json& plan, std::size_t num_buoys);
+// Trajectory and schedule of a plan document together, its "laps" (a cyclical plan's
+// trajectory is one lap of that many) and its "entry" leg's, with every error of all, and
+// each schedule's shape checked against its trajectory and the number of buoys (pointers,
+// not check_shapes text).
+FlownPlan parse_plan(const Json& plan, std::size_t num_buoys);
 
 }  // namespace buoyplan::api

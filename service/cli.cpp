@@ -315,11 +315,9 @@ int check_command(const std::vector<std::string>& args, const Io& io) {
   const auto plan = load(args[1], args[1], io,
                          [&](const Json& j) { return api::parse_plan(j, scenario->buoys.size()); });
   if (!plan) return kExitBadInput;
-  const Requirements need = requirements(*scenario, plan->laps);
-  const Evaluation evaluation = evaluate(need.buoys, scenario->wind, scenario->params,
-                                         need.boundary, plan->trajectory, plan->schedule);
-  Output(std::string(), io.out).write(api::mission_evaluation_to_json(evaluation, plan->laps));
-  return evaluation.feasible ? kExitOk : kExitInfeasible;
+  const MissionEvaluation verdict = evaluate_mission(*scenario, *plan);
+  Output(std::string(), io.out).write(api::mission_evaluation_to_json(verdict, plan->laps));
+  return verdict.total.feasible ? kExitOk : kExitInfeasible;
 }
 
 // The key is read from stdin, not from the command line (which other users can see).

@@ -64,7 +64,7 @@ Json evaluate_request(const Json& body, const AdmissionLimits& limits) {
       errors.insert(errors.end(), e.errors.begin(), e.errors.end());
     }
   }
-  std::optional<api::PlanInput> plan;
+  std::optional<FlownPlan> plan;
   if (body.contains("plan")) {
     const Json& p = body["plan"];
     const std::vector<FieldError> too_large = oversized_plan(p, limits);
@@ -89,10 +89,7 @@ Json evaluate_request(const Json& body, const AdmissionLimits& limits) {
 
   try {
     // As `buoyplan check` does: a cyclical plan's trajectory is one lap of plan.laps.
-    const Requirements need = requirements(*scenario, plan->laps);
-    const Evaluation evaluation = evaluate(need.buoys, scenario->wind, scenario->params,
-                                           need.boundary, plan->trajectory, plan->schedule);
-    return api::mission_evaluation_to_json(evaluation, plan->laps);
+    return api::mission_evaluation_to_json(evaluate_mission(*scenario, *plan), plan->laps);
   } catch (const std::invalid_argument& e) {  // shapes the parsers let through
     reject({{"/plan", "", e.what()}});
   }

@@ -11,6 +11,7 @@
 #include "solver/patterns.h"
 #include "solver/refine.h"
 #include "solver/schedule_lp.h"
+#include "solver/solve.h"
 #include "solver/transit.h"
 
 namespace buoyplan {
@@ -89,20 +90,42 @@ RefinedLap refine_lap(const Scenario& sc, const PatternCandidate& start, int lap
   return r;
 }
 
-// The entry leg: a transit from the mission's start to the lap's first point, arriving with
-// the lap's first airspeed. It collects nothing: every bit is collected on the laps.
-std::optional<Leg> entry_leg(const Scenario& sc, const Trajectory& lap, double time_limit_s) {
-  const std::optional<Vec2>& start = std::get<CyclicalMission>(sc.mission).start;
-  if (!start || (*start - lap.q.front()).norm() < 1.0) return std::nullopt;
+// An airspeed of `speed` whose ground velocity in `wind` points along `direction`: the entry
+// leaves its start heading for the lap, as fast as it will arrive, so that it is handed no
+// kinetic energy (transit.h) and need not turn about first. Straight into the direction when
+// the wind is too strong for that.
+Vec2 heading_along(const Vec2& direction, double speed, const Vec2& wind) {
+  const Vec2 d = direction.normalized();
+  const double along = d.dot(wind), across_sq = wind.squaredNorm() - along * along;
+  const double ground = along + std::sqrt(std::max(0.0, speed * speed - across_sq));
+  return ground > 0 ? Vec2(ground * d - wind) : Vec2(speed * d);
+}
+
+// The entry leg: problem (P) from the mission's start to the lap's first point, arriving with
+// the lap's first airspeed, refined by the transit solver. It owes no data (the laps collect
+// it all), so it is planned for energy alone; then the schedule LP gives its slots to the
+// buoys in range, and what it collects on the way counts in the mission's totals.
+std::optional<Leg> entry_leg(const Scenario& sc, const Trajectory& lap, double time_limit_s,
+                             const IterationCallback& progress) {
+  const std::optional<Requirements> need = cyclical_module().entry_requirements(sc, lap);
+  if (!needs_entry(need, lap)) return std::nullopt;
   Scenario leg = sc;
+  leg.buoys = need->buoys;
+  leg.solver.time_limit_s = time_limit_s;
   TransitMission& transit = leg.mission.emplace<TransitMission>();
-  transit.start = *start;
+  transit.start = *need->boundary.start;
   transit.end = lap.q.front();
   transit.end_velocity = lap.v.front();
-  for (Buoy& b : leg.buoys) b.data_bits = 0;
-  leg.solver.time_limit_s = time_limit_s;
-  const Plan p = solve_transit(leg);
-  return Leg{"entry", p.trajectory, p.schedule, p.evaluation, leg.buoys, 1, std::nullopt};
+  transit.start_velocity =
+      heading_along(transit.end - transit.start, lap.v.front().norm(), sc.wind);
+  Plan p = solve_transit(leg, progress);
+  if (check_shapes(p.trajectory, p.schedule, sc.buoys.size()).empty()) {
+    const ScheduleResult collected = schedule_lp(sc.buoys, sc.params, p.trajectory);
+    if (collected.schedule.tau.rows() == p.trajectory.num_slots()) p.schedule = collected.schedule;
+    p.evaluation =
+        evaluate(need->buoys, sc.wind, sc.params, need->boundary, p.trajectory, p.schedule);
+  }
+  return Leg{"entry", p.trajectory, p.schedule, p.evaluation, need->buoys, 1, std::nullopt};
 }
 
 }  // namespace
@@ -147,6 +170,19 @@ std::optional<int> cyclical_laps(const Scenario& sc) {
   return std::get<CyclicalMission>(sc.mission).laps;
 }
 
+// From the mission's start to the lap's first point, arriving with its first airspeed. The
+// leg owes no data; what it collects on the way counts toward the mission's.
+std::optional<Requirements> entry_requirements(const Scenario& sc, const Trajectory& lap) {
+  const std::optional<Vec2>& start = std::get<CyclicalMission>(sc.mission).start;
+  if (!start || lap.q.empty()) return std::nullopt;
+  Requirements r{sc.buoys, {}};
+  for (Buoy& b : r.buoys) b.data_bits = 0;
+  r.boundary.start = *start;
+  r.boundary.end = lap.q.front();
+  r.boundary.end_velocity = lap.v.front();
+  return r;
+}
+
 }  // namespace
 
 const MissionModule& cyclical_module() {
@@ -156,7 +192,8 @@ const MissionModule& cyclical_module() {
                                     estimate_cyclical,
                                     solve_cyclical,
                                     lap_requirements,
-                                    cyclical_laps};
+                                    cyclical_laps,
+                                    entry_requirements};
   return module;
 }
 
@@ -315,6 +352,14 @@ class CyclicalSearch {
     if (pattern_start) best_->initial = *pattern_start;  // report the pattern's lap
   }
 
+  // What the plan flies: its lap, after the entry leg.
+  FlownPlan flown() const {
+    FlownPlan f{plan_.trajectory, plan_.schedule, result_.laps, std::nullopt, {}};
+    if (result_.entry)
+      f.entry = result_.entry->trajectory, f.entry_schedule = result_.entry->schedule;
+    return f;
+  }
+
   // The plan of the best refined lap, with its entry leg; or why there is none.
   Plan finish() {
     plan_.summary.wall_s = elapsed_s();
@@ -327,19 +372,24 @@ class CyclicalSearch {
     plan_.trajectory = best_->lap.trajectory;
     plan_.schedule = best_->lap.schedule;
     plan_.evaluation = best_->lap.evaluation;
-    plan_.energy_J = best_->laps * plan_.evaluation.energy_J;
     const Summary& lap = best_->lap.summary;
     plan_.summary.termination = lap.termination;
     plan_.summary.raw_status = lap.raw_status;
     plan_.summary.records = lap.records;
     plan_.summary.energy_history = lap.energy_history;
     plan_.summary.message = lap.message;
-    plan_.status = status_of(stopped_.value_or(lap.termination), plan_.evaluation.feasible);
+    // A stopped search returns its best lap at once, without the entry leg: the plan then
+    // says it does not fly from the start.
+    if (!stopped_) result_.entry = entry_leg(sc_, plan_.trajectory, remaining_s(), progress_);
+    result_.mission = evaluate_mission(sc_, flown()).total;
+    plan_.energy_J = result_.mission.energy_J;
+    plan_.status = status_of(stopped_.value_or(lap.termination), result_.mission.feasible);
     if (stopped_)
       plan_.message = *stopped_ == Termination::kCancelled ? "cancelled; the best lap so far"
                                                            : "time limit; the best lap so far";
-    result_.entry =
-        entry_leg(sc_, plan_.trajectory, std::max(1e-3, sc_.solver.time_limit_s - elapsed_s()));
+    else if (result_.entry && !result_.entry->evaluation.feasible)
+      plan_.message = "the entry leg from mission.start " +
+                      describe_violation(sc_.buoys, result_.entry->evaluation);
     plan_.cyclical = result_;
     plan_.summary.wall_s = elapsed_s();
     return std::move(plan_);
@@ -347,6 +397,7 @@ class CyclicalSearch {
 
  private:
   double elapsed_s() const { return seconds_since(limits_.start); }
+  double remaining_s() const { return std::max(1e-3, sc_.solver.time_limit_s - elapsed_s()); }
   bool sweeping() const { return laps_.size() > 1 || mission_.pattern == Pattern::kAuto; }
   bool at_nominal_slot() const { return slot_s_ == sc_.params.slot_s; }
 

@@ -148,6 +148,39 @@ json.dump(p, open(sys.argv[2], 'w'))" "$work/plan.json" "$work/typed.json" 2>"$w
 run "$bin" check "$example" "$work/typed.json"
 expect "check of a broken plan names its pointer" 2 "/trajectory/3/vx"
 
+# --- a cyclical plan's entry leg: flown, counted and checked (issue 21) ----------------
+python3 -c "import json, sys
+s = json.load(open(sys.argv[1])); s['mission']['start'] = [-800, -300]
+json.dump(s, open(sys.argv[2], 'w'))" "$src/examples/cyclical_6G_wind10_M15_eight.json" \
+  "$work/entered.json" 2>"$work/err"
+run "$bin" solve "$work/entered.json" -o "$work/entered_plan.json"
+expect "solve of a cyclical mission with a start exits 0" 0
+run "$bin" check "$work/entered.json" "$work/entered_plan.json"
+expect "check of its plan exits 0" 0
+cp "$work/out" "$work/entered_check.json"
+py "its totals are the entry plus the laps, and check finds the same" '
+p, c = docs
+e, lap, M = p["entry"], p["lap"], p["laps"]
+assert e["violations"]["feasible"] and e["energy_J"] < 8000, e["energy_J"]
+near = lambda a, b: abs(a - b) <= 1e-9 * abs(b)
+assert near(p["energy_J"], e["energy_J"] + M * lap["energy_J"]), p["energy_J"]
+assert near(p["duration_s"], e["duration_s"] + M * lap["duration_s"])
+assert near(p["lower_bound_J"], e["lower_bound_J"] + M * lap["lower_bound_J"])
+assert near(p["collected_bits"][0], e["collected_bits"][0] + M * lap["collected_bits"][0])
+assert near(c["energy_J"], p["energy_J"]) and c["entry"]["feasible"], c
+' "$work/entered_plan.json" "$work/entered_check.json"
+python3 -c "import json, sys
+p = json.load(open(sys.argv[1])); point = p['entry']['trajectory'][5]
+point['vx'] *= 0.2; point['vy'] *= 0.2
+json.dump(p, open(sys.argv[2], 'w'))" "$work/entered_plan.json" "$work/slow_entry.json" 2>"$work/err"
+run "$bin" check "$work/entered.json" "$work/slow_entry.json"
+expect "check of a plan whose entry flies below V* exits 3" 3
+python3 -c "import json, sys
+p = json.load(open(sys.argv[1])); del p['entry']
+json.dump(p, open(sys.argv[2], 'w'))" "$work/entered_plan.json" "$work/no_entry.json" 2>"$work/err"
+run "$bin" check "$work/entered.json" "$work/no_entry.json"
+expect "check of a plan that does not fly from the start exits 3" 3
+
 # --- render: the formats of the registry ------------------------------------------------
 run "$bin" render "$work/plan.json" --format csv -o "$work/plan.csv"
 expect "render --format csv exits 0" 0

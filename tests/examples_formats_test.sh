@@ -61,8 +61,7 @@ import json, sys
 plan, g = json.load(open(sys.argv[1])), json.load(open(sys.argv[2]))
 legs = [f["properties"] for f in g["features"] if f["geometry"]["type"] == "LineString"]
 total = sum(l["energy_J"] for l in legs)
-if plan.get("legs") or plan.get("entry") is None:  # the legs are the whole flight
-    assert abs(total - plan["energy_J"]) <= 1e-6 * plan["energy_J"], (total, plan["energy_J"])
+assert abs(total - plan["energy_J"]) <= 1e-6 * plan["energy_J"], (total, plan["energy_J"])
 if len(legs) > 1:
     assert len({l["energy_J"] for l in legs}) > 1, "every leg carries the same energy"
 PY

@@ -36,7 +36,7 @@ std::size_t columns_of(const Json& plan) {
 void judge(const Json& plan) {
   const std::size_t columns = columns_of(plan);
   if (columns > 64) return;  // admission caps buoys far lower; not the evaluator's business
-  const api::PlanInput p = api::parse_plan(plan, columns);
+  const FlownPlan p = api::parse_plan(plan, columns);
   Boundary boundary;
   boundary.start = p.trajectory.q.front();
   boundary.end = p.trajectory.q.back();

@@ -1,7 +1,8 @@
 """A tour's whole plan (issue 13): GET /result of examples/tour_far_apart.json is one
 trajectory for the whole flight, its legs index ranges of it, and the plan as it comes passes
-POST /v1/evaluate and `buoyplan check` with the plan's own figures. Through Prism, so the
-plan and the evaluation match openapi.yaml too."""
+POST /v1/evaluate and `buoyplan check` with the plan's own figures. Likewise a cyclical plan
+with an entry leg (issue 21): its totals add the entry to the laps, and /v1/evaluate checks
+the entry too. Through Prism, so the plans and the evaluations match openapi.yaml too."""
 
 import json
 import os
@@ -65,6 +66,34 @@ try:
         check(run.returncode == 0 and out.get("feasible") is True
               and close(out["energy_J"], plan["energy_J"]),
               "buoyplan check passes the whole plan with its energy", run.stderr or run.stdout)
+
+    # A cyclical plan entered from a start: the entry is counted and checked.
+    scenario = example("cyclical_6G_wind10_M15_eight")
+    scenario["mission"]["start"] = [-800, -300]
+    job = submit(api, scenario).json()["id"]
+    done = wait_terminal(api, job, 170)
+    r = api.get("/v1/jobs/%s/result" % job)
+    plan = r.json() if r.status == 200 else {}
+    entry = plan.get("entry", {})
+    check(plan.get("status") == "optimal" and entry.get("feasible") is True,
+          "GET /result of a cyclical mission with a start: optimal, its entry feasible",
+          {k: plan.get(k) for k in ("status", "message")})
+    check(entry and close(plan["energy_J"],
+                          entry["energy_J"] + plan["laps"] * plan["lap"]["energy_J"]),
+          "its energy is the entry's plus laps times the lap's", plan.get("energy_J"))
+    r = api.post("/v1/evaluate", {"scenario": scenario, "plan": plan})
+    ev = r.json() if r.status == 200 else {}
+    check(r.status == 200 and ev.get("feasible") is True and close(ev["energy_J"], plan["energy_J"])
+          and ev.get("entry", {}).get("feasible") is True,
+          "POST /v1/evaluate of the entered plan agrees with it", ev)
+    if entry:
+        for point in entry["trajectory"][4:7]:
+            point["vx"], point["vy"] = 0.2 * point["vx"], 0.2 * point["vy"]
+    r = api.post("/v1/evaluate", {"scenario": scenario, "plan": plan})
+    ev = r.json() if r.status == 200 else {}
+    check(r.status == 200 and ev.get("feasible") is False
+          and ev.get("entry", {}).get("violations", {}).get("min_airspeed_mps", 0) > 1,
+          "an entry slowed below V* fails the plan, and the verdict says where", ev)
 finally:
     svc.close()
 checks.exit()

@@ -300,7 +300,7 @@ TEST_CASE("a plan's trajectory and schedule read back as written") {
   const buoyplan::Schedule s = buoyplan::api::parse_schedule(j);
   CHECK(s.tau == plan.schedule.tau);
 
-  const buoyplan::api::PlanInput both = buoyplan::api::parse_plan(j, 2);
+  const buoyplan::FlownPlan both = buoyplan::api::parse_plan(j, 2);
   CHECK(both.trajectory.q == plan.trajectory.q);
   CHECK(both.schedule.tau == plan.schedule.tau);
   CHECK(buoyplan::api::parse_trajectory(j["trajectory"], 0.5).a == plan.trajectory.a);
@@ -420,7 +420,7 @@ TEST_CASE("a plan without slot_s (a tour's) reads each slot's length from its po
   Json j = buoyplan::api::plan_to_json(small_plan(), small_scenario());
   j.erase("slot_s");
   j["trajectory"][1]["t"] = 0.25;  // slots of 0.25 and 0.75 s
-  const buoyplan::api::PlanInput p = buoyplan::api::parse_plan(j, 2);
+  const buoyplan::FlownPlan p = buoyplan::api::parse_plan(j, 2);
   CHECK(p.trajectory.t == std::vector<double>{0, 0.25, 1.0});
   CHECK(p.trajectory.slot_length(0) == 0.25);
   CHECK(p.trajectory.slot_length(1) == 0.75);

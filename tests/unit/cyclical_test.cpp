@@ -224,6 +224,102 @@ TEST_CASE("an entry leg from the mission's start joins the lap at its first poin
   CHECK(leg.evaluation.energy_J > 0);
 }
 
+namespace {
+
+FlownPlan flown(const Plan& p) {
+  FlownPlan f{p.trajectory, p.schedule, p.cyclical->laps, std::nullopt, {}};
+  if (p.cyclical->entry)
+    f.entry = p.cyclical->entry->trajectory, f.entry_schedule = p.cyclical->entry->schedule;
+  return f;
+}
+
+// Issue 21's reproducer: the 6 Gbit, 15-lap 8-shape in a 10 m/s wind from the south, entered
+// from (-800, -300). Its entry was the pattern's connector, at 3 to 66 m/s, 47.9 kJ uncounted.
+Scenario entered_eight() {
+  Scenario s = one_buoy_laps(6e9, 15, Pattern::kEight, Vec2(0, 10));
+  std::get<CyclicalMission>(s.mission).start = Vec2(-800, -300);
+  return s;
+}
+
+// Solved once for the tests below.
+const Plan& entered_eight_plan() {
+  static const Plan plan = solve(entered_eight());
+  return plan;
+}
+
+}  // namespace
+
+TEST_CASE("the entry leg is refined, flies within the envelope and costs a few kJ") {
+  const Scenario s = entered_eight();
+  const Plan& p = entered_eight_plan();
+  REQUIRE(p.cyclical);
+  REQUIRE(p.cyclical->entry);
+  const Leg& entry = *p.cyclical->entry;
+  CHECK(p.status == PlanStatus::kOptimal);
+  CHECK(entry.evaluation.feasible);
+  CHECK(entry.evaluation.violations.min_airspeed_mps == 0);
+  // About 850 m: the straight line at the best constant airspeed costs about 3 kJ in calm
+  // air (docs/model.md, "Reference figures"); the connector cost 47.9 kJ.
+  CHECK(entry.evaluation.energy_J < 8e3);
+  CHECK(entry.trajectory.q.front() == Vec2(-800, -300));
+  CHECK((entry.trajectory.q.back() - p.trajectory.q.front()).norm() < 1e-3);
+  CHECK((entry.trajectory.v.back() - p.trajectory.v.front()).norm() < 1e-3);
+  // It collects on the way: the buoy is within 900 m of its whole path.
+  CHECK(entry.evaluation.collected_bits[0] > 0);
+}
+
+TEST_CASE("a cyclical plan's totals are its entry plus laps times its lap, as check finds") {
+  const Scenario s = entered_eight();
+  const Plan& p = entered_eight_plan();
+  REQUIRE(p.cyclical);
+  REQUIRE(p.cyclical->entry);
+  const Evaluation& entry = p.cyclical->entry->evaluation;
+  const Evaluation& lap = p.evaluation;
+  const Evaluation& total = p.cyclical->mission;
+  const int M = p.cyclical->laps;
+  CHECK(M == 15);
+  CHECK(p.energy_J == doctest::Approx(entry.energy_J + M * lap.energy_J).epsilon(1e-12));
+  CHECK(total.energy_J == p.energy_J);
+  CHECK(total.duration_s == doctest::Approx(entry.duration_s + M * lap.duration_s).epsilon(1e-12));
+  CHECK(total.lower_bound_J ==
+        doctest::Approx(entry.lower_bound_J + M * lap.lower_bound_J).epsilon(1e-12));
+  CHECK(total.collected_bits[0] ==
+        doctest::Approx(entry.collected_bits[0] + M * lap.collected_bits[0]).epsilon(1e-12));
+  CHECK(total.feasible);
+
+  // The plan read back is judged the same way, entry included.
+  const MissionEvaluation again = evaluate_mission(s, flown(p));
+  REQUIRE(again.entry);
+  CHECK(again.total.energy_J == doctest::Approx(p.energy_J).epsilon(1e-12));
+  CHECK(again.total.feasible);
+}
+
+TEST_CASE("an entry leg that breaks the envelope, or none where one is needed, fails the plan") {
+  const Scenario s = entered_eight();
+  const Plan& p = entered_eight_plan();
+  REQUIRE(p.cyclical);
+  REQUIRE(p.cyclical->entry);
+
+  FlownPlan slow = flown(p);
+  const int n = slow.entry->num_slots() / 2;
+  slow.entry->v[n] *= 0.2;  // below V* (10 m/s in this wind) and off the dynamics
+  const MissionEvaluation broken = evaluate_mission(s, slow);
+  REQUIRE(broken.entry);
+  CHECK_FALSE(broken.entry->feasible);
+  CHECK(broken.entry->violations.min_airspeed_mps > 1.0);
+  CHECK(broken.main.feasible);
+  CHECK_FALSE(broken.total.feasible);
+  CHECK(broken.total.violations.min_airspeed_mps == broken.entry->violations.min_airspeed_mps);
+
+  FlownPlan without = flown(p);
+  without.entry.reset();
+  const MissionEvaluation missing = evaluate_mission(s, without);
+  REQUIRE(missing.entry);
+  CHECK_FALSE(missing.total.feasible);
+  CHECK(missing.total.violations.boundary_m ==
+        doctest::Approx((Vec2(-800, -300) - p.trajectory.q.front()).norm()));
+}
+
 TEST_CASE("sca refines a lap too, never rising, never worse than the pattern") {
   Scenario s = one_buoy_laps(6e9, 20, Pattern::kCircle);
   s.solver.method = Method::kSca;

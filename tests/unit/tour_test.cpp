@@ -60,7 +60,8 @@ TEST_CASE("a tour loiters where the data is large and collects the rest on the w
   int slots = 0;
   for (const Leg& leg : p.legs) slots += leg.laps * leg.trajectory.num_slots();
   REQUIRE(p.trajectory.num_slots() == slots);
-  double energy = 0, duration = 0;
+  double energy = 0, duration = 0, lower_bound = 0;
+  std::vector<double> bits(s.buoys.size(), 0.0);
   int point = 0;
   for (const Leg& leg : p.legs) {
     CHECK(leg.evaluation.feasible);
@@ -73,14 +74,23 @@ TEST_CASE("a tour loiters where the data is large and collects the rest on the w
       }
     energy += leg.laps * leg.evaluation.energy_J;
     duration += leg.laps * leg.evaluation.duration_s;
+    lower_bound += leg.laps * leg.evaluation.lower_bound_J;
+    for (std::size_t j = 0; j < leg.buoys.size(); ++j)
+      for (std::size_t k = 0; k < s.buoys.size(); ++k)
+        if (s.buoys[k].id == leg.buoys[j].id)
+          bits[k] += leg.laps * leg.evaluation.collected_bits[j];
   }
   CHECK(p.schedule.tau.rows() == point);
   CHECK(p.schedule.tau.cols() == static_cast<Eigen::Index>(s.buoys.size()));
   CHECK(p.trajectory.q.back() == p.legs.back().trajectory.q.back());
   CHECK(p.energy_J == p.evaluation.energy_J);
-  CHECK(p.energy_J == doctest::Approx(energy));
-  CHECK(p.evaluation.duration_s == doctest::Approx(duration));
+  // The whole flight's totals are its legs', each as often as it is flown.
+  CHECK(p.energy_J == doctest::Approx(energy).epsilon(1e-12));
+  CHECK(p.evaluation.duration_s == doctest::Approx(duration).epsilon(1e-12));
+  CHECK(p.evaluation.lower_bound_J == doctest::Approx(lower_bound).epsilon(1e-12));
   CHECK(p.evaluation.feasible);
-  for (std::size_t k = 0; k < s.buoys.size(); ++k)
+  for (std::size_t k = 0; k < s.buoys.size(); ++k) {
+    CHECK(p.evaluation.collected_bits[k] == doctest::Approx(bits[k]).epsilon(1e-12));
     CHECK(p.evaluation.collected_bits[k] >= s.buoys[k].data_bits * (1 - 1e-6));
+  }
 }
