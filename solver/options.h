@@ -43,9 +43,11 @@ struct Tolerances {
 // One report per iteration of any phase of a solve, as Ceres's IterationSummary is: what
 // the progress callback receives and what Summary::records keeps (an Ipopt iteration for
 // nlp, an SCA step for sca). A number not known in the phase is NaN.
+// solve() relays them as one job's (progress.h): iterations and time over the whole job, a
+// tour's legs named in the phase ("leg 2/3 nlp"), and a last report, phase "done".
 struct IterationSummary {
-  std::string phase;  // "benchmark", "patterns", "nlp", "sca", "tour"
-  int iteration = 0;
+  std::string phase;  // "benchmark", "patterns", "nlp", "sca", "tour", "done"
+  int iteration = 0;  // within its run: an Ipopt solve numbers its iterations from 0
   double objective = kUnknown;      // the method's own objective (upper bound for sca)
   double infeasibility = kUnknown;  // Ipopt's primal infeasibility, or the SCA data shortfall
   double energy_J = kUnknown;       // exact energy of this iterate

@@ -3,6 +3,7 @@
 #include <stdexcept>
 
 #include "solver/cyclical.h"
+#include "solver/progress.h"
 #include "solver/tour.h"
 #include "solver/transit.h"
 
@@ -21,7 +22,11 @@ const MissionModule& mission_module(std::size_t index) {
 }
 
 Plan solve(const Scenario& scenario, const IterationCallback& progress) {
-  return mission_module(scenario.mission).solve(scenario, progress);
+  ProgressRelay relay(progress);
+  const IterationCallback job = relay.callback();
+  Plan plan = mission_module(scenario.mission).solve(scenario, job);
+  relay.finish(plan);
+  return plan;
 }
 
 BadFields validate_scenario(const Scenario& scenario) {

@@ -7,6 +7,8 @@ namespace buoyplan {
 
 // Validates, plans by the mission's type, and returns a plan every number of which comes
 // from the one evaluator. Bad input throws InvalidScenario, naming every bad field.
+// Progress is reported as one job's (progress.h): iterations and time counted over the whole
+// solve, and a last report, phase "done", with the plan's energy.
 Plan solve(const Scenario& scenario, const IterationCallback& progress = {});
 
 // What the scenario will ask of the machine (resources.h), by its mission type.

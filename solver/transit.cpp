@@ -254,15 +254,9 @@ Refined refine_from(const Flight& flight, const std::vector<Trajectory>& starts,
 
 Plan solve_transit(const Scenario& sc, const IterationCallback& progress) {
   if (BadFields errors = validate_transit(sc); !errors.empty()) throw InvalidScenario(errors);
-  // Each optimiser run (a regrid, an SCA subproblem) reports its own best: the flight's is
-  // the least of them, so that it never rises from one report to the next.
-  double best_J = IterationSummary::kUnknown;
-  const IterationCallback with_best = [&](IterationSummary it) {
-    best_J = std::fmin(best_J, it.best_energy_J);
-    it.best_energy_J = best_J;
-    return !progress || progress(it);
-  };
-  const RunLimits limits = limits_for(sc.solver, with_best);
+  // Each optimiser run (a regrid, an SCA subproblem) reports its own best; the job's
+  // progress (ProgressRelay) keeps the least.
+  const RunLimits limits = limits_for(sc.solver, progress);
   Plan plan;
   plan.params = sc.params;
   if (progress)

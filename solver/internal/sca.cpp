@@ -133,7 +133,11 @@ OptimiserRun run_sca(FlightSetup setup, const RunLimits& limits) {
     const IterationSummary step =
         step_record(it, bound, sub.shortfall_of(out.x), e.energy_J, best_feasible_J, limits);
     sum.records.push_back(step);
-    if (!report(limits, step)) {
+    // Reported as the subproblem's last Ipopt iteration, which the job's count goes on
+    // from (ProgressRelay); the step's own number stays in the records.
+    IterationSummary reported = step;
+    reported.iteration = out.iterations;
+    if (!report(limits, reported)) {
       sum.termination = Termination::kCancelled;
       break;
     }
