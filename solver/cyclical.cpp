@@ -186,6 +186,8 @@ class CyclicalSearch {
           // A lap's refinement reports the lap's energy: the mission's is the best total.
           IterationSummary reported = it;
           reported.best_energy_J = best_total_J_;
+          if (at_nominal_slot())
+            reported.best_energy_J = std::fmin(best_total_J_, refining_laps_ * it.best_energy_J);
           return progress_(reported);
         }),
         limits_(limits_for(sc.solver, with_best_)),
@@ -361,9 +363,10 @@ class CyclicalSearch {
       return false;
     }
     const double now = elapsed_s();
-    if (progress_ && (pattern_reports_ == 0 || now - last_report_s_ >= kPatternReportS)) {
+    if (progress_ && (!patterns_reported_ || now - last_report_s_ >= kPatternReportS)) {
       last_report_s_ = now;
-      if (!with_best_(IterationSummary::of_phase("patterns", ++pattern_reports_, kNaN, now))) {
+      patterns_reported_ = true;
+      if (!with_best_(IterationSummary::of_phase("patterns", 0, kNaN, now))) {
         stopped_ = Termination::kCancelled;
         return false;
       }
@@ -374,6 +377,7 @@ class CyclicalSearch {
   // Refines one initial lap for M laps; keeps it when it is the best total so far. Returns
   // its total energy, NaN when infeasible.
   double refine(const PatternCandidate& c, int M) {
+    refining_laps_ = M;
     RefinedLap r = refine_lap(sc_, c, M, slot_s_, limits_);
     const Termination t = r.lap.summary.termination;
     if (t == Termination::kCancelled || t == Termination::kTimeLimit) stopped_ = t;
@@ -382,7 +386,7 @@ class CyclicalSearch {
     plan_.summary.inner_iterations += r.lap.summary.inner_iterations;
     if (!r.lap.evaluation.feasible) return kNaN;
     const double total = M * r.lap.evaluation.energy_J;
-    keep_if_best(total);
+    if (at_nominal_slot()) keep_if_best(total);
     if (!best_ || total < best_->laps * best_->lap.evaluation.energy_J) best_ = std::move(r);
     return total;
   }
@@ -461,7 +465,9 @@ class CyclicalSearch {
   }
 
   // The best mission energy of a lap the evaluator found feasible (a pattern lap or a
-  // refined one): every progress report carries it once there is one.
+  // refined one) on the plan's grid: every progress report carries it once there is one. A
+  // lap of the coarse grid the search ranks M on is another grid's (about 0.1 % below the
+  // nominal grid's), as a transit's screening plans are.
   void keep_if_best(double total_J) {
     if (std::isnan(best_total_J_) || total_J < best_total_J_) best_total_J_ = total_J;
   }
@@ -482,6 +488,7 @@ class CyclicalSearch {
   const CyclicalMission& mission_;
   const IterationCallback& progress_;
   double best_total_J_ = kNaN;
+  int refining_laps_ = 1;  // M of the lap being refined: a probed lap's mission is M laps
   const IterationCallback with_best_;
   const internal::RunLimits limits_;
   const std::vector<int> laps_;
@@ -492,7 +499,7 @@ class CyclicalSearch {
   std::optional<Termination> stopped_;         // set when a cancel or the deadline cut the search
   std::set<std::pair<Pattern, int>> refined_;  // (pattern, M) refined from the pattern's lap
   double last_report_s_ = 0;                   // elapsed_s() of the last "patterns" report
-  int pattern_reports_ = 0;
+  bool patterns_reported_ = false;
 };
 
 }  // namespace
