@@ -9,6 +9,7 @@
 #include "solver/cyclical.h"
 #include "solver/evaluate.h"
 #include "solver/patterns.h"
+#include "solver/progress.h"
 #include "solver/refine.h"
 #include "solver/transit.h"
 
@@ -50,6 +51,11 @@ struct Stop {
   Vec2 position;
   bool loiter = false;
 };
+
+// A transit leg to every loitered stop, its loiter, and the leg to the end.
+std::size_t legs_of(const std::vector<Stop>& stops) {
+  return 1 + 2 * std::count_if(stops.begin(), stops.end(), [](const Stop& s) { return s.loiter; });
+}
 
 bool stopped(PlanStatus s) { return s == PlanStatus::kCancelled || s == PlanStatus::kTimeLimit; }
 
@@ -216,10 +222,11 @@ namespace {
 // and how fast the transit legs join them.
 class TourFlight {
  public:
-  TourFlight(const Scenario& sc, const IterationCallback& progress)
+  TourFlight(const Scenario& sc, const IterationCallback& progress, std::size_t legs)
       : sc_(sc),
         mission_(std::get<TourMission>(sc.mission)),
         progress_(progress),
+        legs_(legs),
         start_clock_(internal::Clock::now()),
         at_(mission_.start) {
     plan_.params = sc.params;
@@ -235,14 +242,13 @@ class TourFlight {
   // The transit leg to the stop's loiter, then the loiter. False when the tour ends here:
   // cancelled, out of time, or no lap for the cluster (the plan then says so).
   bool visit(const Stop& stop) {
-    const int legs = static_cast<int>(plan_.legs.size());
-    if (progress_ &&
-        !progress_(IterationSummary::of_phase("tour", legs, plan_.energy_J, elapsed_s()))) {
+    if (progress_ && !progress_(IterationSummary::of_phase("tour", 0, IterationSummary::kUnknown,
+                                                           elapsed_s()))) {
       plan_.summary.termination = Termination::kCancelled;
       return false;
     }
     const std::vector<Buoy> cluster = pick(sc_.buoys, stop.buoys);
-    const Plan lap = loiter_at(cluster, stop.position);
+    const Plan lap = loiter_at(cluster, stop.position);  // the leg after the one to it
     if (stopped(lap.status)) return stop_with(lap);
     if (!lap.cyclical || lap.trajectory.a.empty()) {
       plan_.status = PlanStatus::kFailed;
@@ -299,14 +305,22 @@ class TourFlight {
     loiter.buoys = cluster;
     loiter.mission.emplace<CyclicalMission>().center = center;
     loiter.solver.time_limit_s = remaining_s();
-    return solve_cyclical(loiter, progress_);
+    return solve_cyclical(loiter, leg_progress(plan_.legs.size() + 2));
   }
 
   // A transit leg from where the tour is to b, collecting the buoys on the way.
   Plan transit_to(const Vec2& b, std::optional<Vec2> v_b) {
-    Plan leg = transit_leg(sc_, at_, b, v_at_, v_b, on_the_way_, progress_, remaining_s());
+    Plan leg = transit_leg(sc_, at_, b, v_at_, v_b, on_the_way_,
+                           leg_progress(plan_.legs.size() + 1), remaining_s());
     add_leg(leg.legs.front());
     return leg;
+  }
+
+  // The progress of the leg that will be plan.legs[number - 1], named after it ("leg 2/5").
+  // A leg's best energy, or the legs' so far, is not a tour's: no whole plan exists before
+  // the last leg, so the tour's reports carry no best energy.
+  IterationCallback leg_progress(std::size_t number) const {
+    return part_of(progress_, "leg " + std::to_string(number) + "/" + std::to_string(legs_));
   }
 
   bool stop_with(const Plan& part) {
@@ -322,6 +336,7 @@ class TourFlight {
   const Scenario& sc_;
   const TourMission& mission_;
   const IterationCallback& progress_;
+  const std::size_t legs_;  // that the tour flies, if every stop has its lap
   const internal::Clock::time_point start_clock_;
   Plan plan_;
   Vec2 at_;
@@ -385,14 +400,9 @@ void join_legs(const std::vector<Buoy>& buoys, std::vector<Leg>& legs, Trajector
 
 Plan solve_tour(const Scenario& sc, const IterationCallback& progress) {
   if (BadFields errors = validate_tour(sc); !errors.empty()) throw InvalidScenario(errors);
-  // A leg's best energy, or the legs' so far, is not a tour's: no whole plan exists before
-  // the last leg, so a tour's reports carry no best energy.
-  const IterationCallback without_best = [&](IterationSummary it) {
-    it.best_energy_J = IterationSummary::kUnknown;
-    return !progress || progress(it);
-  };
-  TourFlight tour(sc, without_best);
-  for (const Stop& stop : stops_in_order(sc)) {
+  const std::vector<Stop> stops = stops_in_order(sc);
+  TourFlight tour(sc, progress, legs_of(stops));
+  for (const Stop& stop : stops) {
     if (!stop.loiter) {
       tour.collect_on_the_way(stop);
     } else if (!tour.visit(stop)) {
