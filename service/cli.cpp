@@ -2,6 +2,7 @@
 
 #include <signal.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cerrno>
 #include <chrono>
@@ -152,7 +153,8 @@ class StopOnSigterm {
 // that). Issue 12 asks every phase to report at least every 2 s and to honour SIGTERM
 // within 1 s:
 // - after kHeartbeatS without a report it repeats the last one, its elapsed_s brought up
-//   to date (the phase and iteration say where the solve is);
+//   to date on the solve's clock (the phase and iteration say where the solve is); no line
+//   says less time than the one before it, whichever thread wrote it;
 // - kStopGraceS after SIGTERM, if the solve has not returned, it writes a cancelled plan
 //   without a trajectory and ends the process (kExitInfeasible: no plan), the solving
 //   thread still inside Ipopt. Most cancels return a best plan before then.
@@ -196,14 +198,15 @@ class SolveWatch {
  private:
   using Clock = std::chrono::steady_clock;
 
-  void print(const IterationSummary& p) {  // with mutex_ held
+  void print(IterationSummary p) {  // with mutex_ held
+    // A report timed just before a heartbeat may arrive just after it.
+    p.elapsed_s = printed_elapsed_s_ = std::max(p.elapsed_s, printed_elapsed_s_);
     if (print_)
       err_ << api::progress_to_json(p).dump(-1, ' ', false, Json::error_handler_t::replace)
            << std::endl;  // flushed: a watcher reads it line by line, live
   }
 
   void watch() {
-    const Clock::time_point start = Clock::now();
     std::optional<Clock::time_point> stop_seen;
     std::unique_lock<std::mutex> lock(mutex_);
     while (!done_) {
@@ -216,7 +219,7 @@ class SolveWatch {
         std::_Exit(kExitInfeasible);
       }
       if (last_ && seconds(now - last_at_) >= kHeartbeatS) {
-        last_->elapsed_s = seconds(now - start);
+        last_->elapsed_s += seconds(now - last_at_);
         last_at_ = now;
         print(*last_);
       }
@@ -233,6 +236,7 @@ class SolveWatch {
   bool done_ = false;
   std::optional<IterationSummary> last_;
   Clock::time_point last_at_{};
+  double printed_elapsed_s_ = 0;
   std::thread thread_;
 };
 

@@ -118,13 +118,17 @@ else
 fi
 if python3 -c "import json, sys
 lines = [json.loads(l) for l in open(sys.argv[1]) if l.strip()]
+plan = json.load(open(sys.argv[2]))
 bests = [l['best_energy_J'] for l in lines if l['best_energy_J'] is not None]
 assert lines[-2]['best_energy_J'] is not None, 'no best energy before the last line'
 assert all(b <= a for a, b in zip(bests, bests[1:])), bests
-" "$work/progress.txt" 2>"$work/err"; then
-  pass "--progress gives a best energy before the end, never rising"
+assert lines[-1]['phase'] == 'done' and lines[-1]['best_energy_J'] == plan['energy_J'], lines[-1]
+for key in ('iteration', 'elapsed_s'):
+    assert all(b[key] >= a[key] for a, b in zip(lines, lines[1:])), [l[key] for l in lines]
+" "$work/progress.txt" "$work/plan.json" 2>"$work/err"; then
+  pass "--progress gives a best energy before the end, never rising, ending at the plan's"
 else
-  fail "--progress gives a best energy before the end, never rising"
+  fail "--progress gives a best energy before the end, never rising, ending at the plan's"
 fi
 
 run "$bin" check "$example" "$work/plan.json"
