@@ -1303,23 +1303,29 @@ components:
       properties:
         phase:
           type: string
-          enum: [benchmark, nlp, sca, patterns, tour]
+          pattern: '^((leg [0-9]+/[0-9]+ )?(benchmark|nlp|sca|patterns)|tour|done)$'
           description: |
             `benchmark` (the straight line), `nlp` or `sca` (an iteration of the optimiser),
-            `patterns` (a cyclical search rating a pattern; `iteration` is the pattern),
-            `tour` (a tour's legs; `iteration` is the legs done).
+            `patterns` (a cyclical search rating its initial laps), `tour` (between a
+            tour's legs), `done` (the last event of a solve: the plan it returned). A
+            tour's leg is named first, as the leg it is in the plan (`leg 2/3 nlp`; a
+            loiter is solved before the leg to it).
         iteration:
           type: integer
+          description: The optimiser's iterations (Ipopt's, over every solve of the job, a
+            tour's legs included) so far. It never goes back from one event to the next.
         best_energy_J:
           type: [number, 'null']
-          description: The least energy, J, that the evaluator found for a plan it found
-            feasible so far (an nlp iterate, looked at every 0.5 s once Ipopt is nearly
-            feasible; an sca step; a cyclical mission's lap), never an optimiser's
-            objective. It never rises from one event to the next. Null until one is
-            known, and during a tour, whose legs are not whole plans.
+          description: The least energy, J, that the evaluator found for a whole plan it
+            found feasible so far (an nlp iterate, looked at every 0.5 s once Ipopt is
+            nearly feasible; an sca step; a cyclical mission's laps on the plan's grid),
+            never an optimiser's objective. It never rises from one event to the next;
+            `done` carries the plan's energy when the evaluator passed it. Null until one
+            is known, and during a tour until `done` (its legs are not whole plans).
         elapsed_s:
           type: number
-          description: s since the solve began.
+          description: s since the solve began, on one clock for the whole job (a tour's
+            legs included). It never goes back from one event to the next.
     JobList:
       type: object
       required: [jobs, next_cursor]

@@ -41,8 +41,10 @@ refuse "/result's data as anything but a Plan" TS2322 \
      if (data !== undefined) { const s: string = data; return s; } return ""; }'
 refuse "a third coordinate of a position" TS2493 \
   'declare const b: components["schemas"]["PlanBuoy"]; export const z = b.position[2];'
-refuse "a phase the server never sends" TS2367 \
-  'declare const p: components["schemas"]["Progress"]; export const q = p.phase === "pattern";'
+# A phase is a string of a pattern (a tour's leg names itself first: "leg 2/3 nlp"), which
+# the generated types hold as a string; Prism checks the pattern on every live response.
+refuse "a phase that is not a string" TS2367 \
+  'declare const p: components["schemas"]["Progress"]; export const q = p.phase === 3;'
 refuse "a plan's slot_s as always there (a tour has none)" TS2322 \
   'declare const p: components["schemas"]["FoundPlan"]; export const s: number = p.slot_s;'
 refuse "a tour leg's own trajectory (the plan's holds it)" TS2339 \

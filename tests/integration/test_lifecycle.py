@@ -48,6 +48,9 @@ try:
           "the job names its plan's status and energy", done)
     check(done["progress"] and done["progress"]["phase"] and done["progress"]["iteration"] >= 0,
           "the job carries the solver's progress", done)
+    check(done["progress"]["phase"] == "done"
+          and done["progress"]["best_energy_J"] == done["energy_J"],
+          "its last progress is the plan's: phase done, the plan's energy", done["progress"])
     r = api.get("/v1/jobs/%s/result" % job_id)
     check(r.status == 200 and r.content_type == "application/json", "result is JSON", r)
     plan = r.json()
