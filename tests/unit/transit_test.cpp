@@ -169,6 +169,33 @@ TEST_CASE("an end beyond reach in the given time is infeasible, with its bound")
   CHECK(p.infeasibility->limit == doctest::Approx(500).epsilon(1e-3));
 }
 
+// The reach bound by hand: the wind carries the start w T along the line in the duration T,
+// so the end is |end - start - w T| away in the air, against v_max T = 100 T m (and the
+// evaluator's tolerances: (100 + 1e-3) T + (slots + 2) 1e-3 m).
+TEST_CASE("the reach bound counts the wind: a headwind puts an end beyond reach, a tailwind "
+          "brings one within it") {
+  Scenario head = chain_flight(1e7, -10);  // 1200 m to fly, into 10 m/s
+  std::get<TransitMission>(head.mission).duration_s = 13;
+  const Plan p = solve_transit(head);
+  CHECK(p.status == PlanStatus::kInfeasible);
+  REQUIRE(p.infeasibility);
+  CHECK(p.infeasibility->bound == "reach");
+  CHECK(p.infeasibility->needed == doctest::Approx(1200 + 10 * 13));  // calm: 1200, in reach
+  CHECK(p.infeasibility->limit == doctest::Approx(1300).epsilon(1e-4));
+
+  Scenario tail = chain_flight(1e7, 10);
+  std::get<TransitMission>(tail.mission).duration_s = 11;  // 1100 m: short of 1200 in calm air
+  CHECK_FALSE(infeasibility_bound(tail));                  // 1200 - 10 x 11 = 1090 m
+  Scenario calm = tail;
+  calm.wind = Vec2::Zero();
+  const std::optional<InfeasibilityBound> beyond = infeasibility_bound(calm);
+  REQUIRE(beyond);
+  CHECK(beyond->needed == doctest::Approx(1200));
+  const Plan flown = solve_transit(tail);
+  CHECK(flown.status == PlanStatus::kOptimal);
+  CHECK(flown.evaluation.duration_s == doctest::Approx(11));
+}
+
 TEST_CASE("a plan the solver cannot make feasible without a proof is failed, not infeasible") {
   // Under the data bound (6.0e8 bit in 60 s) but far more than 1200 m of flight in 60 s
   // lets the solver collect: nothing proves it infeasible.
