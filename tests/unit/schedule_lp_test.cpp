@@ -1,5 +1,7 @@
 #include <doctest/doctest.h>
 
+#include "solver/evaluate.h"
+#include "solver/paths.h"
 #include "solver/schedule_lp.h"
 
 using namespace buoyplan;
@@ -65,4 +67,21 @@ TEST_CASE("a buoy with no data gets no minimum and does not block feasibility") 
   CHECK(r.feasible);
   CHECK(r.min_ratio == doctest::Approx(1 / 0.9).epsilon(1e-6));
   CHECK(r.schedule.tau.col(0).sum() < 1e-6);  // every second goes to the buoy with data
+}
+
+// The trajectory form schedules the slots q[0..N] start: not q[N+1], where this line ends
+// on top of the east buoy (the points form is tested above). The max-min ratio it reports
+// is the one the evaluator finds in the bits its schedule collects.
+TEST_CASE("over a trajectory, the LP's ratio is the evaluator's, the last point starting no slot") {
+  const Parameters p;
+  const Trajectory line = straight_line(Vec2(-600, 0), Vec2(300, 0), Vec2::Zero(), 30, 0.5);
+  REQUIRE(line.num_slots() == 60);
+  const std::vector<Buoy> buoys = {{"west", Vec2(-600, 40), 1e8}, {"east", Vec2(300, 40), 1e8}};
+  const ScheduleResult r = schedule_lp(buoys, p, line);
+  REQUIRE(r.schedule.tau.rows() == line.num_slots());
+  Boundary ends;
+  ends.start = line.q.front(), ends.end = line.q.back();
+  const Evaluation e = evaluate(buoys, Vec2::Zero(), p, ends, line, r.schedule);
+  const double least = std::min(e.collected_bits[0] / 1e8, e.collected_bits[1] / 1e8);
+  CHECK(r.min_ratio == doctest::Approx(least).epsilon(1e-6));
 }
