@@ -4,6 +4,7 @@
 
 #include "solver/cyclical.h"
 #include "solver/evaluate.h"
+#include "solver/progress.h"
 #include "solver/tour.h"
 #include "solver/transit.h"
 
@@ -22,7 +23,11 @@ const MissionModule& mission_module(std::size_t index) {
 }
 
 Plan solve(const Scenario& scenario, const IterationCallback& progress) {
-  return mission_module(scenario.mission).solve(scenario, progress);
+  ProgressRelay relay(progress);
+  const IterationCallback job = relay.callback();
+  Plan plan = mission_module(scenario.mission).solve(scenario, job);
+  relay.finish(plan);
+  return plan;
 }
 
 BadFields validate_scenario(const Scenario& scenario) {
