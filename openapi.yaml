@@ -1303,13 +1303,14 @@ components:
       properties:
         phase:
           type: string
-          pattern: '^((leg [0-9]+/[0-9]+ )?(benchmark|nlp|sca|patterns)|tour|done)$'
+          pattern: '^((leg [0-9]+/[0-9]+ |entry )?(benchmark|nlp|sca|patterns)|tour|done)$'
           description: |
             `benchmark` (the straight line), `nlp` or `sca` (an iteration of the optimiser),
             `patterns` (a cyclical search rating its initial laps), `tour` (between a
             tour's legs), `done` (the last event of a solve: the plan it returned). A
             tour's leg is named first, as the leg it is in the plan (`leg 2/3 nlp`; a
-            loiter is solved before the leg to it).
+            loiter is solved before the leg to it), and so is a cyclical plan's entry leg
+            (`entry nlp`), planned once the lap is.
         iteration:
           type: integer
           description: The optimiser's iterations (Ipopt's, over every solve of the job, a
@@ -1321,7 +1322,8 @@ components:
             nearly feasible; an sca step; a cyclical mission's laps on the plan's grid),
             never an optimiser's objective. It never rises from one event to the next;
             `done` carries the plan's energy when the evaluator passed it. Null until one
-            is known, and during a tour until `done` (its legs are not whole plans).
+            is known, and until `done` during a tour and a cyclical mission with a `start`
+            (their legs, and laps without their entry, are not whole plans).
         elapsed_s:
           type: number
           description: s since the solve began, on one clock for the whole job (a tour's

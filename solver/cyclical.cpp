@@ -9,6 +9,7 @@
 #include "solver/evaluate.h"
 #include "solver/paths.h"
 #include "solver/patterns.h"
+#include "solver/progress.h"
 #include "solver/refine.h"
 #include "solver/schedule_lp.h"
 #include "solver/solve.h"
@@ -221,10 +222,12 @@ class CyclicalSearch {
         with_best_([this](const IterationSummary& it) {
           if (!progress_) return true;
           // A lap's refinement reports the lap's energy: the mission's is the best total.
+          // With an entry leg still to plan, no whole plan exists yet.
           IterationSummary reported = it;
           reported.best_energy_J = best_total_J_;
           if (at_nominal_slot())
             reported.best_energy_J = std::fmin(best_total_J_, refining_laps_ * it.best_energy_J);
+          if (mission_.start) reported.best_energy_J = IterationSummary::kUnknown;
           return progress_(reported);
         }),
         limits_(limits_for(sc.solver, with_best_)),
@@ -382,7 +385,8 @@ class CyclicalSearch {
     plan_.summary.message = lap.message;
     // A stopped search returns its best lap at once, without the entry leg: the plan then
     // says it does not fly from the start.
-    if (!stopped_) result_.entry = entry_leg(sc_, plan_.trajectory, remaining_s(), progress_);
+    if (!stopped_)
+      result_.entry = entry_leg(sc_, plan_.trajectory, remaining_s(), part_of(progress_, "entry"));
     result_.mission = evaluate_mission(sc_, flown()).total;
     plan_.energy_J = result_.mission.energy_J;
     plan_.status = status_of(stopped_.value_or(lap.termination), result_.mission.feasible);

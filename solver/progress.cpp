@@ -22,7 +22,9 @@ bool ProgressRelay::relay(IterationSummary it) {
 }
 
 void ProgressRelay::finish(const Plan& plan) {
-  const double plan_J = plan.evaluation.feasible ? plan.energy_J : IterationSummary::kUnknown;
+  // A cyclical plan's verdict is its mission's, the entry leg included.
+  const bool feasible = plan.cyclical ? plan.cyclical->mission.feasible : plan.evaluation.feasible;
+  const double plan_J = feasible ? plan.energy_J : IterationSummary::kUnknown;
   relay(IterationSummary::of_phase("done", last_run_iteration_, plan_J, 0));
 }
 

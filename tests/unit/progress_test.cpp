@@ -260,3 +260,28 @@ TEST_CASE("a tour names each leg in the phase, counts over all of them, and has 
   CHECK(legs == std::set<std::string>{"leg 1/3", "leg 2/3", "leg 3/3"});
   check_ends_at_plan(reports, plan);
 }
+
+TEST_CASE("a cyclical mission with a start names its entry leg, and has no best energy before "
+          "its end") {
+  // Laps without their entry are not a whole plan: their total would end below the plan's.
+  Scenario sc = chain_flight(3e9, 0);
+  sc.mission = CyclicalMission{};
+  std::get<CyclicalMission>(sc.mission).laps = 10;
+  std::get<CyclicalMission>(sc.mission).pattern = Pattern::kCircle;
+  std::get<CyclicalMission>(sc.mission).start = Vec2(-900, 400);
+  Plan plan;
+  const std::vector<IterationSummary> reports = reports_of(sc, &plan);
+  REQUIRE(plan.status == PlanStatus::kOptimal);
+  REQUIRE(plan.cyclical);
+  REQUIRE(plan.cyclical->entry);
+  check_monotone(reports);
+  bool entry_named = false;
+  for (std::size_t i = 0; i + 1 < reports.size(); ++i) {
+    CAPTURE(reports[i].phase);
+    CHECK(std::isnan(reports[i].best_energy_J));
+    entry_named = entry_named || reports[i].phase.rfind("entry ", 0) == 0;
+  }
+  CHECK(entry_named);
+  check_ends_at_plan(reports, plan);
+  CHECK(plan.energy_J > plan.cyclical->laps * plan.evaluation.energy_J);  // the entry's too
+}
