@@ -41,7 +41,7 @@ void NlpProblem::bounds(double* xl, double* xu, double* gl, double* gu) const {
   point_bounds(*this, s_, xl, xu);
   for (int n = 0; n < S_; ++n) {
     set(s_plus(n), 0, kInf), set(s_minus(n), 0, kInf);
-    for (int k = 0; k < K_; ++k) set(tau(n, k), 0, s_.slot_hi);
+    for (int k = 0; k < K_; ++k) set(tau(n, k), 0, needs_data(k) ? s_.slot_hi : 0);
   }
   set(h_index(), s_.slot_lo, s_.slot_hi);
   set(e_index(), 0, 1);
@@ -49,7 +49,7 @@ void NlpProblem::bounds(double* xl, double* xu, double* gl, double* gu) const {
   const double v_min = min_airspeed(p, s_.wind);
   for (int r = 0; r < num_constraints(); ++r) gl[r] = gu[r] = 0;
   for (int n = 0; n < S_; ++n) {
-    gl[row(n, kTdmaRow)] = -kInf;
+    gl[row(n, kTdmaRow)] = fills_slots() ? 0 : -kInf;
     gl[row(n, kAccelerationRow)] = -kInf, gu[row(n, kAccelerationRow)] = p.a_max * p.a_max;
   }
   for (int n = 0; n < points(); ++n)
@@ -76,7 +76,7 @@ void NlpProblem::starting_point(double* x) const {
         signed_power(s_.params, t.v[n].x(), t.v[n].y(), t.a[n].x(), t.a[n].y(), t.slot_s);
     x[s_plus(n)] = std::max(p, 0.0);
     x[s_minus(n)] = std::max(-p, 0.0);
-    for (int k = 0; k < K_; ++k) x[tau(n, k)] = s_.schedule.tau(n, k);
+    for (int k = 0; k < K_; ++k) x[tau(n, k)] = needs_data(k) ? s_.schedule.tau(n, k) : 0;
   }
   x[h_index()] = t.slot_s;
   x[e_index()] = std::clamp(1.0 - min_ratio, 0.0, 1.0);

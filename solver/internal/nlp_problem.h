@@ -5,6 +5,20 @@
 //        sum_n tau_k[n] R_k(q[n]) / Q_k + e >= 1          (e: elastic data shortfall)
 // The slot length T is a variable: bounds slot_lo < slot_hi let Ipopt choose the flight
 // time (one extra variable, still one solve); equal bounds fix it.
+//
+// TDMA times cost no energy, so wherever no data row binds they are not determined: Ipopt's
+// only curvature in them is the barrier's mu / tau^2, and as mu -> 0 its KKT matrix turns
+// singular in each of them. So a buoy that needs no data gets no time, and with a fixed slot
+// every slot's time goes to the buoys (the TDMA row an equality: idle time collects nothing,
+// and the data rows are lower bounds), which fixes one buoy's tau at T. Measured (issue 21),
+// one buoy, 4.5 Gbit in a fixed 1500 s, rows as inequalities: the tau drifted inside (0, T),
+// and at mu = 1e-11 MUMPS delayed their pivots into the front of the dense data row; the
+// factor outgrew its workspace four times (INFO(1) = -9, refactored with twice the memory:
+// 0.8, 2.0, 5.5, 17.9, then 46 s CPU) and ended at 41.5 M doubles, where every other
+// factorisation needed at most 0.55 M: one Ipopt iteration of 72 s. As equalities: 28
+// iterations in 4.1 s. The equality alone, with a buoy without data beside (800 s): its tau
+// took up to 0.24 s of each 0.5 s slot and the solve stalled again. A free slot keeps the
+// inequality: as equalities the free 6 Gbit flight took 75 Ipopt iterations, not 31.
 #pragma once
 
 #include "solver/internal/flight_layout.h"
@@ -51,7 +65,7 @@ class NlpProblem final : public SparseNlp, private PointIndex {
     kVelocityRow = 0,      // v[n+1] - v[n] - a[n] T = 0 (x, y)
     kPositionRow = 2,      // q[n+1] - q[n] - (v[n] + v_w) T - a[n] T^2 / 2 = 0 (x, y)
     kPowerRow = 4,         // s+[n] - s-[n] - P(v[n], a[n]) = 0
-    kTdmaRow = 5,          // sum_k tau_k[n] - T <= 0
+    kTdmaRow = 5,          // sum_k tau_k[n] - T <= 0 (= 0 with a fixed slot)
     kAccelerationRow = 6,  // |a[n]|^2 <= a_max^2
     kRowsPerSlot = 7,
   };
@@ -59,6 +73,9 @@ class NlpProblem final : public SparseNlp, private PointIndex {
   int speed_row(int n) const { return kRowsPerSlot * S_ + n; }
   int data_row(int j) const { return kRowsPerSlot * S_ + points() + j; }
   int closure_row() const { return data_row(static_cast<int>(with_data_.size())); }
+  bool needs_data(int k) const { return s_.buoys[k].data_bits > 0; }
+  // Every slot's time goes to the buoys (see the head of this file).
+  bool fills_slots() const { return s_.slot_lo == s_.slot_hi && !with_data_.empty(); }
 
   FlightSetup s_;
   int S_, K_;
