@@ -344,3 +344,40 @@ TEST_CASE("two buoys beside the line share the slots, each getting its data") {
   CHECK(p.evaluation.violations.tdma_s < 1e-6);
   CHECK(p.evaluation.energy_J < p.benchmark.energy_J);
 }
+
+TEST_CASE("with a fixed duration every slot's time goes to the buoys, none to one without data") {
+  // Issue 21: TDMA times cost no energy, so where no data row binds Ipopt left them
+  // undetermined inside (0, T), and on long flights MUMPS's factorisation of that nearly
+  // singular system grew without end inside one iteration.
+  Scenario s = chain_flight(6e8, 0);
+  s.buoys.push_back({"idle", Vec2(300, 200), 0});
+  std::get<TransitMission>(s.mission).duration_s = 200;
+  const Plan p = solve_transit(s);
+  REQUIRE(p.status == PlanStatus::kOptimal);
+  CHECK(recheck(s, p).feasible);
+  const double slot = p.trajectory.slot_s;
+  for (int n = 0; n < p.trajectory.num_slots(); ++n) {
+    CAPTURE(n);
+    CHECK(p.schedule.tau(n, 0) == doctest::Approx(slot).epsilon(1e-9));
+    CHECK(p.schedule.tau(n, 1) == 0.0);
+  }
+}
+
+TEST_CASE("a long fixed-duration transit ends optimal, passes the evaluator, listens all along") {
+  // Issue 21's 2.4 Gbit in 800 s (N = 1600), which loiters and could collect 1.9 times its
+  // data: it ended time_limit after 60 s, one Ipopt iteration taking 16 s and the next not
+  // ending; it takes 29 iterations now.
+  Scenario s = chain_flight(2.4e9, 0);
+  std::get<TransitMission>(s.mission).duration_s = 800;
+  const Plan p = solve_transit(s);
+  CHECK(p.status == PlanStatus::kOptimal);
+  const Evaluation e = recheck(s, p);
+  CHECK(e.feasible);
+  CHECK(e.energy_J == doctest::Approx(p.evaluation.energy_J));
+  CHECK(e.duration_s == doctest::Approx(800));
+  CHECK(e.collected_bits[0] >= 2.4e9 * (1 - 1e-6));
+  int partial_slots = 0;
+  for (int n = 0; n < p.trajectory.num_slots(); ++n)
+    partial_slots += p.schedule.tau(n, 0) < p.trajectory.slot_s * (1 - 1e-9);
+  CHECK(partial_slots == 0);
+}
