@@ -30,6 +30,11 @@ SCALING_LAP_Q0_MBIT = [100, 200, 400, 800, 1600, 3200]
 SCALING_LAP_SCA_Q0_MBIT = [100, 200, 400, 800]
 SCALING_SCA_TIME_LIMIT_S = 60.0
 TIMING_REPEATS = 3
+# Issue 21, item 2 (sections/transits.py): fixed-duration transits of the chain-like flight,
+# calm, slot 0.5 s (N = 2 T), data in proportion to the duration as in the issue's cases
+# (4.5 Gbit in 1500 s, 2.4 Gbit in 800 s).
+LONG_TRANSIT_T_S = [100, 200, 400, 800, 1600]
+LONG_TRANSIT_BITS_PER_S = 3e6
 REPEAT_IF_FASTER_THAN_S = 20.0  # slower runs are timed once (stated on the page)
 
 PAPER = {  # the paper's own figures (Zhang, Lyu & Fu), quoted, never computed
@@ -73,3 +78,14 @@ ISSUE15_RECORDED = {
     "flight_6G_energy": "90.00 kJ against the cyclical 87.57 kJ plus the legs",
     "data_family": "297 iterations (1.9 s) at N = 100, 39 at N = 200",
 }
+
+# Issue 21, item 2: the family as it ran at commit 45f184e (2026-12-23, this machine, one run
+# each, default 60 s time limit), quoted, never computed. Per T in s: (status, CPU s, wall s,
+# Ipopt iterations, longest Ipopt iteration in s; for a time-limited run, the one the limit
+# ended, which its records leave out).
+ISSUE21_RECORDED_COMMIT = "45f184e"
+ISSUE21_RECORDED = {100: ("optimal", 0.78, 1.49, 66, 0.051),
+                    200: ("optimal", 1.06, 1.70, 82, 0.235),
+                    400: ("optimal", 2.23, 3.69, 170, 0.115),
+                    800: ("time_limit", 33.4, 62.1, 19, 16.4),
+                    1600: ("time_limit", 87.5, 136.9, 24, 130.0)}

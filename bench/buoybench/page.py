@@ -7,10 +7,8 @@ import textwrap
 
 from .files import dump_json
 from .scenarios import ROOT
+from .sections import SECTIONS
 from .text import fnum
-
-# The sections' keys in the page's order.
-ORDER = ["qve", "curve", "mve", "laps", "multi", "mb", "scaling", "quality", "goals"]
 
 
 def write_runs(path, jobs):
@@ -43,7 +41,7 @@ def run_info(environment, jobs, on_page, date):
 
 def write_page(path, info, texts, params, failed):
     """results.md: the head, every section's text in the page's order, the tail."""
-    sections = [texts[k] for k in ORDER if k in texts]  # --only reports some of them
+    sections = [texts[k] for k, _ in SECTIONS if k in texts]  # --only reports some of them
     body = ("\n".join(_head(info, params, failed)) + "\n" + "\n".join(sections) + "\n" +
             "\n".join(_tail(info["total_wall_s"])))
     with open(path, "w") as f:
@@ -139,7 +137,7 @@ def _service_table(text):
 
 
 def _tail(total_wall_s):
-    tail = ["## 10. Service throughput\n"]
+    tail = ["## 11. Service throughput\n"]
     service = ROOT / "docs" / "service.md"
     if service.exists():
         table = _service_table(service.read_text())

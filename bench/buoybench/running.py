@@ -186,6 +186,18 @@ class Runner:
             " (%s)" % p["status"] if p and p.get("status") not in ("optimal",) else ""))
 
 
+def longest_iteration_s(solver):
+    """The longest wall time from one iteration of an optimiser run to the next (its records:
+    nlp, Ipopt iterations; sca, SCA steps), and for a solve its time limit stopped also the
+    last one, from its last record to the end, which left no record. None without records."""
+    records = [r for r in solver.get("records") or [] if r.get("elapsed_s") is not None]
+    gaps = [b["elapsed_s"] - a["elapsed_s"] for a, b in zip(records, records[1:])
+            if b.get("iteration") == a.get("iteration") + 1]
+    if records and solver.get("termination") == "time_limit" and solver.get("wall_s"):
+        gaps.append(solver["wall_s"] - records[-1]["elapsed_s"])
+    return max(gaps, default=None)
+
+
 def summarize(job):
     """The numbers the page uses, from the plan, its re-check and the run times."""
     p, check = job.plan, job.check or {}
@@ -213,7 +225,7 @@ def summarize(job):
         gap=p.get("gap_to_lower_bound"), termination=solver.get("termination"),
         iterations=solver.get("iterations"), inner_iterations=solver.get("inner_iterations"),
         ipopt_solves=solver.get("ipopt_solves"), collected_bits=p.get("collected_bits"),
-        infeasibility=p.get("infeasibility"))
+        infeasibility=p.get("infeasibility"), longest_iteration_s=longest_iteration_s(solver))
     b = p.get("benchmark") or {}
     s.update(bench_feasible=b.get("feasible"), bench_energy_J=b.get("energy_J"),
              bench_capacity_bits=b.get("capacity_bits"), bench_airspeed=b.get("airspeed"),

@@ -298,6 +298,38 @@ def iterations_in_line(iterations_small_n, iterations_next_n):
     return iterations_small_n <= ITERATIONS_JUMP_FACTOR * iterations_next_n
 
 
+# ---- issue 21, item 2: long fixed-duration transits (sections/transits.py) ----------------
+
+# Every run of the family ends optimal, no Ipopt iteration of any takes longer than 1 s (wall),
+# and the solve's CPU time grows at most as N^1.3 over the family. The free 6 Gbit flight
+# stays optimal and takes no more Ipopt iterations than it did before the change (an
+# iteration count, unlike a time, does not depend on the load).
+LONG_TRANSIT_ITERATION_GOAL_S = 1.0
+LONG_TRANSIT_EXPONENT_GOAL = 1.3
+
+
+def all_optimal(statuses):
+    """None (not measured) without runs."""
+    return None if not statuses else all(s == "optimal" for s in statuses)
+
+
+def iterations_short(longest_s):
+    """The longest iteration of every run under the goal; None if a run has no records."""
+    if not longest_s or None in longest_s:
+        return None
+    return max(longest_s) <= LONG_TRANSIT_ITERATION_GOAL_S
+
+
+def exponent_within(exponent):
+    return None if exponent is None else exponent <= LONG_TRANSIT_EXPONENT_GOAL
+
+
+def still_optimal_not_slower(status, iterations, recorded_iterations):
+    if status is None or iterations is None:
+        return None
+    return status == "optimal" and iterations <= recorded_iterations
+
+
 def goal_verdict(met):
     """The page's word for a goal: True, False or None (not measured)."""
     return {True: "met", False: "**not met**", None: "not measured"}[met]

@@ -9,7 +9,7 @@ from pathlib import Path
 
 from buoybench.bench import Bench
 from buoybench.results import SolvedResults
-from buoybench.running import Runner, wait_with_cpu_time
+from buoybench.running import Runner, longest_iteration_s, wait_with_cpu_time
 
 
 def python(code):
@@ -31,6 +31,28 @@ class WaitWithCpuTime(unittest.TestCase):
         proc.kill()
         wait_with_cpu_time(proc, None)
         self.assertLess(proc.returncode, 0)  # ended by a signal
+
+
+def record(iteration, elapsed_s):
+    return {"iteration": iteration, "elapsed_s": elapsed_s}
+
+
+class LongestIteration(unittest.TestCase):
+    def test_between_records_of_one_run_only(self):
+        # Two Ipopt runs: the time from the first run's last record to the second run's
+        # iteration 0 is setup, not an iteration.
+        solver = {"termination": "converged", "wall_s": 9.0,
+                  "records": [record(0, 0.5), record(1, 0.9), record(2, 1.0), record(0, 4.0),
+                              record(1, 4.7)]}
+        self.assertAlmostEqual(longest_iteration_s(solver), 0.7)
+
+    def test_a_time_limited_solve_counts_its_unrecorded_last_iteration(self):
+        solver = {"termination": "time_limit", "wall_s": 62.0,
+                  "records": [record(0, 0.5), record(1, 1.0)]}
+        self.assertAlmostEqual(longest_iteration_s(solver), 61.0)
+
+    def test_no_records(self):
+        self.assertIsNone(longest_iteration_s({"termination": "converged", "records": []}))
 
 
 class OnlySomeSections(unittest.TestCase):

@@ -212,5 +212,28 @@ class SolutionQuality(unittest.TestCase):
         self.assertFalse(v.auto_matches_best(100.2, 100.0))
 
 
+class LongTransits(unittest.TestCase):
+    def test_all_optimal(self):
+        self.assertTrue(v.all_optimal(["optimal", "optimal"]))
+        self.assertFalse(v.all_optimal(["optimal", "time_limit"]))
+        self.assertIsNone(v.all_optimal([]))
+
+    def test_iterations_short_up_to_one_second(self):
+        self.assertTrue(v.iterations_short([0.3, 1.0]))
+        self.assertFalse(v.iterations_short([0.3, 1.01]))
+        self.assertIsNone(v.iterations_short([0.3, None]))
+
+    def test_exponent_within_one_point_three(self):
+        self.assertTrue(v.exponent_within(1.3))
+        self.assertFalse(v.exponent_within(1.31))
+        self.assertIsNone(v.exponent_within(None))
+
+    def test_free_flight_optimal_and_no_more_iterations(self):
+        self.assertTrue(v.still_optimal_not_slower("optimal", 31, 31))
+        self.assertFalse(v.still_optimal_not_slower("optimal", 32, 31))
+        self.assertFalse(v.still_optimal_not_slower("time_limit", 20, 31))
+        self.assertIsNone(v.still_optimal_not_slower(None, None, 31))
+
+
 if __name__ == "__main__":
     unittest.main()

@@ -10,8 +10,10 @@ from .mve import EnergyVersusLaps
 from .quality import Quality
 from .qve import EnergyVersusData
 from .scaling import Scaling
+from .transits import LongTransits
 
 # The page's order; the keys are how sections find each other's runs.
 SECTIONS = [("qve", EnergyVersusData), ("curve", Curve), ("mve", EnergyVersusLaps),
             ("laps", LapFigures), ("multi", ThreeBuoys), ("mb", FiveBuoys),
-            ("scaling", Scaling), ("quality", Quality), ("goals", Issue15Goals)]
+            ("scaling", Scaling), ("quality", Quality), ("goals", Issue15Goals),
+            ("transits", LongTransits)]
