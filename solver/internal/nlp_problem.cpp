@@ -23,12 +23,21 @@ Jet2d rate_jet(const Parameters& p, const double* q, const Vec2& b) {
 
 }  // namespace
 
+// The share term, kShareWeight kPower T sum_n sum_k (tau_k[n] / T)^2 (see the head of
+// nlp_problem.h): with a fixed slot sum_k tau_k^2 / T^2 lies within [1/K, 1] in every slot, so
+// the term can move the optimum's energy by at most kShareWeight times kPower times the
+// duration, the energy's own scale. Measured (two buoys of 2 Gbit, 1500 s): 1e-6 still
+// stalled (one Ipopt iteration of 23 s), 1e-5 did not (0.27 s); from 1e-9 to 1e-5 the energy
+// of two buoys of 533 Mbit in 400 s, whose data rows bind, moved by 0.013 J of 40.17 kJ.
+constexpr double kShareWeight = 1e-5;
+
 NlpProblem::NlpProblem(FlightSetup setup)
     : s_(std::move(setup)),
       S_(s_.slots()),
       K_(s_.num_buoys()),
       with_data_(buoys_with_data(s_.buoys)),
-      closure_(s_.boundary, closure_row(), S_) {}
+      closure_(s_.boundary, closure_row(), S_),
+      share_weight_(fills_slots() ? kShareWeight * FlightSetup::kPower / s_.slot_hi : 0) {}
 
 int NlpProblem::num_constraints() const { return closure_row() + closure_.count(); }
 
@@ -117,8 +126,12 @@ void NlpProblem::constraint_scaling(double* c) const {
 
 double NlpProblem::objective(const double* x) const {
   double sum = 0;
-  for (int n = 0; n < S_; ++n) sum += x[s_plus(n)] + x[s_minus(n)];
-  return x[h_index()] * sum + s_.penalty_J * x[e_index()];
+  double shares = 0;
+  for (int n = 0; n < S_; ++n) {
+    sum += x[s_plus(n)] + x[s_minus(n)];
+    for (int k : with_data_) shares += x[tau(n, k)] * x[tau(n, k)];
+  }
+  return x[h_index()] * sum + s_.penalty_J * x[e_index()] + share_weight_ * shares;
 }
 
 void NlpProblem::gradient(const double* x, double* g) const {
@@ -127,6 +140,7 @@ void NlpProblem::gradient(const double* x, double* g) const {
   for (int n = 0; n < S_; ++n) {
     g[s_plus(n)] = g[s_minus(n)] = x[h_index()];
     sum += x[s_plus(n)] + x[s_minus(n)];
+    for (int k : with_data_) g[tau(n, k)] = 2 * share_weight_ * x[tau(n, k)];
   }
   g[h_index()] = sum;
   g[e_index()] = s_.penalty_J;
@@ -224,6 +238,7 @@ void NlpProblem::hessian(const double* x, double sigma, const double* lambda,
     for (int c = 0; c < 4; ++c) hess.add(hi, vars[c], -l_power * p.h(4, c));
     hh -= l_power * p.h(4, 4);
     hess.add(a(n), a(n), 2 * l_acceleration), hess.add(a(n) + 1, a(n) + 1, 2 * l_acceleration);
+    for (int k : with_data_) hess.add(tau(n, k), tau(n, k), 2 * sigma * share_weight_);
   }
   hess.add(hi, hi, hh);
   for (int n = 0; n < points(); ++n) {

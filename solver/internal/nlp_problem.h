@@ -1,5 +1,5 @@
 // Problem (P) itself, exact and non-convex, for Ipopt: the `nlp` method.
-//   min  sum_n T (s+[n] + s-[n]) + penalty * e
+//   min  sum_n T (s+[n] + s-[n]) + penalty * e  (+ the share term, below, with a fixed slot)
 //   s.t. s+[n] - s-[n] = signed power P(v[n], a[n])      (|P| = s+ + s- at the optimum)
 //        the dynamics, airspeed and acceleration limits, TDMA, and
 //        sum_n tau_k[n] R_k(q[n]) / Q_k + e >= 1          (e: elastic data shortfall)
@@ -19,6 +19,14 @@
 // iterations in 4.1 s. The equality alone, with a buoy without data beside (800 s): its tau
 // took up to 0.24 s of each 0.5 s slot and the solve stalled again. A free slot keeps the
 // inequality: as equalities the free 6 Gbit flight took 75 Ipopt iterations, not 31.
+// Between two or more buoys with data the equality still leaves each slot's split free
+// wherever no data row binds (two buoys of 2 Gbit, 1500 s: one iteration of 79 s, then
+// time_limit). So with a fixed slot the objective also has a share term, a small strictly
+// convex w sum_n sum_k tau_k[n]^2 over the buoys with data: under sum_k tau_k = T it is least
+// at equal shares, so a split no data row binds is equal shares, and its curvature 2 w keeps
+// those pivots off zero. w is 1e-5 kPower / T (nlp_problem.cpp): the term can move the
+// optimum's energy by at most 1e-5 of kPower times the duration. That flight now: 28
+// iterations in 7.8 s, the longest 0.27 s; three buoys, 34 in 12.6 s; in a 5 m/s wind, 44.
 #pragma once
 
 #include "solver/internal/flight_layout.h"
@@ -81,6 +89,7 @@ class NlpProblem final : public SparseNlp, private PointIndex {
   int S_, K_;
   std::vector<int> with_data_;
   ClosureRows closure_;
+  double share_weight_;  // of sum_n sum_k tau_k[n]^2 in the objective; 0 with a free slot
 };
 
 }  // namespace buoyplan::internal

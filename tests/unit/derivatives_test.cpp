@@ -52,6 +52,12 @@ TEST_CASE("the exact NLP's first and second derivatives pass Ipopt's checker") {
   check_derivatives(NlpProblem(curved_setup()));
 }
 
+TEST_CASE("the exact NLP with a fixed slot passes the checker, its share term too") {
+  FlightSetup s = curved_setup();
+  s.slot_lo = s.slot_hi = s.initial.slot_s;
+  check_derivatives(NlpProblem(s));
+}
+
 TEST_CASE("the exact NLP of a closed lap passes the checker too") {
   FlightSetup s = curved_setup();
   s.boundary = Boundary{};

@@ -390,6 +390,28 @@ TEST_CASE("with a fixed duration every slot's time goes to the buoys, none to on
   }
 }
 
+TEST_CASE("with a fixed duration two buoys with data to spare share every slot equally") {
+  // Issue 21: between buoys whose data rows do not bind the split of a slot costs nothing,
+  // so it was undetermined (here it drifted as far as 0.05 s : 0.45 s of a 0.5 s slot), and
+  // on long flights MUMPS stalled on it inside one Ipopt iteration (two buoys of 2 Gbit in
+  // 1500 s: time_limit). nlp's share term makes equal shares the one split.
+  Scenario s = chain_flight(0, 0);
+  s.buoys = {{"north", Vec2(-150, 80), 1e8}, {"south", Vec2(200, -60), 1e8}};
+  std::get<TransitMission>(s.mission).duration_s = 200;
+  const Plan p = solve_transit(s);
+  REQUIRE(p.status == PlanStatus::kOptimal);
+  const Evaluation e = recheck(s, p);
+  CHECK(e.feasible);
+  REQUIRE(e.collected_bits[0] > 2e8);  // data to spare: neither data row binds
+  REQUIRE(e.collected_bits[1] > 2e8);
+  const double slot = p.trajectory.slot_s;
+  for (int n = 0; n < p.trajectory.num_slots(); ++n) {
+    CAPTURE(n);
+    CHECK(p.schedule.tau(n, 0) == doctest::Approx(slot / 2).epsilon(1e-3));
+    CHECK(p.schedule.tau(n, 1) == doctest::Approx(slot / 2).epsilon(1e-3));
+  }
+}
+
 TEST_CASE("a long fixed-duration transit ends optimal, passes the evaluator, listens all along") {
   // Issue 21's 2.4 Gbit in 800 s (N = 1600), which loiters and could collect 1.9 times its
   // data: it ended time_limit after 60 s, one Ipopt iteration taking 16 s and the next not
