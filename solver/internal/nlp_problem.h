@@ -26,7 +26,7 @@
 // at equal shares, so a split no data row binds is equal shares, and its curvature 2 w keeps
 // those pivots off zero. w is 1e-5 kPower / T (nlp_problem.cpp): the term can move the
 // optimum's energy by at most 1e-5 of kPower times the duration. That flight now: 28
-// iterations in 7.8 s, the longest 0.27 s; three buoys, 34 in 12.6 s; in a 5 m/s wind, 44.
+// iterations in 7.9 s, the longest 0.27 s; three buoys, 34 in 10.8 s; in a 5 m/s wind, 44.
 #pragma once
 
 #include "solver/internal/flight_layout.h"
