@@ -24,7 +24,8 @@ std::string join_errors(const std::vector<InputError>& errors) {
   std::string joined;
   for (const InputError& e : errors) {
     if (!joined.empty()) joined += "; ";
-    joined += e.pointer + ": " + e.message;
+    // The whole document ("") has no pointer to print: the message names it.
+    joined += e.pointer.empty() ? e.message : e.pointer + ": " + e.message;
   }
   return joined;
 }

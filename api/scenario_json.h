@@ -29,7 +29,8 @@ struct InputError {
 class InvalidInput : public std::exception {
  public:
   explicit InvalidInput(std::vector<InputError> errors);
-  // "pointer: message; pointer: message"
+  // "pointer: message; pointer: message" (a message about the whole document, pointer "",
+  // without one)
   const char* what() const noexcept override { return what_.c_str(); }
 
   std::vector<InputError> errors;

@@ -248,6 +248,19 @@ TEST_CASE("an error under a sibling key with a longer name does not hide a secti
   CHECK(contains(pointers, "/params/v_stall"));
 }
 
+// Issue 21: a malformed body's detail read "400: : malformed JSON ...".
+TEST_CASE("InvalidInput about the whole document prints no empty pointer before its reason") {
+  try {
+    buoyplan::api::parse_json_text("{\"buoys\": [");
+    FAIL("no exception");
+  } catch (const InvalidInput& e) {
+    REQUIRE(e.errors.size() == 1);
+    CHECK(e.errors[0].pointer == "");
+    CHECK(std::string(e.what()) == e.errors[0].message);
+    CHECK(std::string(e.what()).rfind("malformed JSON", 0) == 0);
+  }
+}
+
 TEST_CASE("InvalidInput names the pointer and the reason in what()") {
   Json j = full_example();
   j["buoys"][0]["position"] = {1, 2, 3};
