@@ -12,14 +12,11 @@ namespace buoyplan {
 namespace {
 
 // Ground speeds below these are not searched: a slower line hovers in a headwind, and its
-// LP would need more than kMaxSlots slots.
+// LP would need more than the solver's max_slots.
 constexpr double kMinGroundSpeed = 1.0;  // m/s
-constexpr int kMaxSlots = 20000;
 constexpr int kMaxSecantSteps = 12;
 
-ScheduleResult schedule_line(const Scenario& s, const Trajectory& t) {
-  return schedule_lp(s.buoys, s.params, t);
-}
+bool past(Deadline deadline) { return std::chrono::steady_clock::now() > deadline; }
 
 double line_energy(const Scenario& s, double ground_speed) {
   const TransitMission& m = std::get<TransitMission>(s.mission);
@@ -38,14 +35,15 @@ std::pair<double, double> straight_line_ground_speeds(const Scenario& s) {
   const double w_par = d.normalized().dot(s.wind);
   const double w_perp2 = std::max(0.0, s.wind.squaredNorm() - w_par * w_par);
   const double v_min = min_airspeed(s.params, s.wind);
-  const double floor = std::max(kMinGroundSpeed, d.norm() / (kMaxSlots * s.params.slot_s));
+  const double floor =
+      std::max(kMinGroundSpeed, d.norm() / (s.solver.max_slots * s.params.slot_s));
   const double reach = s.params.v_max * s.params.v_max - w_perp2;
   if (reach <= 0) return {1.0, 0.0};
   const double lo = w_par + std::sqrt(std::max(0.0, v_min * v_min - w_perp2));
   return {std::max(lo, floor), w_par + std::sqrt(reach)};
 }
 
-BenchmarkResult benchmark(const Scenario& s, BenchmarkLine* line) {
+BenchmarkResult benchmark(const Scenario& s, BenchmarkLine* line, Deadline deadline) {
   BenchmarkResult r;
   const TransitMission& mission = std::get<TransitMission>(s.mission);
   const Vec2 d = mission.end - mission.start;
@@ -58,6 +56,9 @@ BenchmarkResult benchmark(const Scenario& s, BenchmarkLine* line) {
   auto make = [&](double speed) {
     return straight_line(mission.start, mission.end, s.wind, speed, s.params.slot_s);
   };
+  auto schedule_line = [&](const Trajectory& t) {
+    return schedule_lp(s.buoys, s.params, t, deadline);
+  };
   const double v_min = min_airspeed(s.params, s.wind);
   const Vec2 air_at_lo = lo * d.normalized() - s.wind;
   if (lo > hi || air_at_lo.norm() > s.params.v_max + 1e-9 || air_at_lo.norm() < v_min - 1e-9) {
@@ -69,7 +70,7 @@ BenchmarkResult benchmark(const Scenario& s, BenchmarkLine* line) {
   }
 
   // Capacity: slower is more time over the buoys, so the slowest allowed speed collects most.
-  ScheduleResult slowest = schedule_line(s, make(lo));
+  ScheduleResult slowest = schedule_line(make(lo));
   double total_bits = 0;
   for (const Buoy& b : s.buoys) total_bits += b.data_bits;
   r.capacity_bits = std::isfinite(slowest.min_ratio) ? slowest.min_ratio * total_bits : 0.0;
@@ -81,11 +82,13 @@ BenchmarkResult benchmark(const Scenario& s, BenchmarkLine* line) {
     r.message = "the straight line cannot collect the data at any allowed airspeed";
     r.ground_speed_mps = lo;
   } else {
-    ScheduleResult at = schedule_line(s, make(hi));
-    for (int i = 0; i < kMaxSecantSteps && !(at.feasible && at.min_ratio < 1 + 1e-4); ++i) {
+    ScheduleResult at = schedule_line(make(hi));
+    for (int i = 0; i < kMaxSecantSteps && !(at.feasible && at.min_ratio < 1 + 1e-4) &&
+                    !past(deadline);
+         ++i) {
       // Aim just below the fixed point so that the last step lands on the feasible side.
       feasible_hi = std::clamp(feasible_hi * at.min_ratio * (1 - 1e-5), lo, hi);
-      at = schedule_line(s, make(feasible_hi));
+      at = schedule_line(make(feasible_hi));
     }
     if (!at.feasible) feasible_hi = lo;  // the secant did not settle: the slowest line is safe
   }
@@ -104,14 +107,18 @@ BenchmarkResult benchmark(const Scenario& s, BenchmarkLine* line) {
     best = 0.5 * (a + b);
   }
   const Trajectory t = make(best);
-  ScheduleResult sched = schedule_line(s, t);
+  ScheduleResult sched = schedule_line(t);
   const Evaluation e = evaluate(s.buoys, s.wind, s.params, boundary_of(mission), t, sched.schedule);
   r.feasible = slowest.feasible && sched.feasible;
   r.energy_J = e.energy_J;
   r.ground_speed_mps = best;
   r.airspeed_mps = t.v.front().norm();
   r.duration_s = t.duration_s();
-  if (!r.feasible && r.message.empty()) r.message = "the straight line cannot collect the data";
+  if (past(deadline))
+    r.message = "stopped at the time limit: the speed is the best found so far" +
+                (r.message.empty() ? std::string() : "; " + r.message);
+  else if (!r.feasible && r.message.empty())
+    r.message = "the straight line cannot collect the data";
   if (line) *line = {t, std::move(sched)};
   return r;
 }

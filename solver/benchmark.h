@@ -16,11 +16,14 @@ std::pair<double, double> straight_line_ground_speeds(const Scenario& scenario);
 // The benchmark: the least-energy feasible ground speed by a 1-D search (fixed by the
 // duration when the mission gives one), its energy from the evaluator, and the line's
 // capacity (at its slowest allowed speed, or at the fixed duration).
-// The line, its schedule and its evaluation are returned through *line when given.
+// The line, its schedule and its evaluation are returned through *line when given. At the
+// deadline the search stops (each of its LPs too) and the message says so: its speed is
+// then the best found so far.
 struct BenchmarkLine {
   Trajectory trajectory;
   ScheduleResult schedule;
 };
-BenchmarkResult benchmark(const Scenario& scenario, BenchmarkLine* line = nullptr);
+BenchmarkResult benchmark(const Scenario& scenario, BenchmarkLine* line = nullptr,
+                          Deadline deadline = kNoDeadline);
 
 }  // namespace buoyplan

@@ -186,9 +186,14 @@ struct Candidate {
 };
 
 Candidate rank(const LoiterRequest& r, Trajectory t) {
-  const ScheduleResult lp = schedule_lp(r.buoys, r.params, t);
+  const ScheduleResult lp = schedule_lp(r.buoys, r.params, t, r.deadline);
   const Evaluation e = evaluate(r.buoys, r.wind, r.params, r.boundary, t, lp.schedule);
   return {std::move(t), ranked_energy(e)};
+}
+
+// Whether a flight of that duration stays within the grid the solver allows.
+bool fits(const LoiterRequest& r, double duration_s) {
+  return duration_s / r.params.slot_s <= r.max_slots;
 }
 
 // The loiter at ground speed `speed` about a circle of `radius`: in the fixed duration
@@ -205,8 +210,9 @@ std::optional<Trajectory> loiter_at(const LoiterRequest& r, const Vec2& centre, 
   } else {
     // One lap rated by the LP; the data collected grows about in proportion to the laps.
     const Route one = route_with_laps(r, centre, radius, 1);
+    if (!fits(r, one.length() / speed)) return std::nullopt;
     const Trajectory t = fly(one, r.end, one.length() / speed, r.wind, r.params.slot_s);
-    const double ratio = schedule_lp(r.buoys, r.params, t).min_ratio;
+    const double ratio = schedule_lp(r.buoys, r.params, t, r.deadline).min_ratio;
     if (!(ratio > 0)) return std::nullopt;
     const double needed = kDataMargin * t.duration_s() / ratio;
     const double lap_s = 2 * M_PI * radius / speed;
@@ -218,7 +224,8 @@ std::optional<Trajectory> loiter_at(const LoiterRequest& r, const Vec2& centre, 
   const double w = r.wind.norm();
   const bool airspeed_ok =
       flown >= min_airspeed(r.params, r.wind) + w - 1e-9 && flown <= r.params.v_max - w + 1e-9;
-  if (!airspeed_ok || flown * flown > r.params.a_max * radius) return std::nullopt;
+  if (!airspeed_ok || flown * flown > r.params.a_max * radius || !fits(r, duration))
+    return std::nullopt;
   return fly(route, r.end, duration, r.wind, r.params.slot_s);
 }
 
@@ -233,7 +240,7 @@ std::optional<Candidate> best_loiter(const LoiterRequest& r) {
     if (b.data_bits > 0) spread = std::max(spread, (b.position - centre).norm());
   const double endurance = std::pow(p.C / (3 * p.A), 0.25);  // least A v^3 + C / v
   std::optional<Candidate> best;
-  for (int i = 0; i < kSpeeds; ++i) {
+  for (int i = 0; i < kSpeeds && std::chrono::steady_clock::now() <= r.deadline; ++i) {
     const double speed = std::clamp(endurance * std::pow(kSpeedStep, i), lo, hi);
     const double radius = std::max({kMinRadius, spread, speed * speed / (kTurnShare * p.a_max)});
     std::optional<Trajectory> t = loiter_at(r, centre, radius, speed);

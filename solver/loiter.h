@@ -7,11 +7,14 @@
 #include <vector>
 
 #include "solver/plan.h"
+#include "solver/schedule_lp.h"
 
 namespace buoyplan {
 
 // What a loiter is planned for. duration_s absent: the loiter lasts as long as its circle
-// needs to collect the data (with a small margin).
+// needs to collect the data (with a small margin). A loiter longer than max_slots slots is
+// not tried (a slow turn at a small a_max is a huge circle: 1e-6 m/s^2 asked for 9 GB), and
+// at the deadline no further circle is.
 struct LoiterRequest {
   Vec2 start = Vec2::Zero(), end = Vec2::Zero();
   std::vector<Buoy> buoys;
@@ -19,6 +22,8 @@ struct LoiterRequest {
   Parameters params;
   Boundary boundary;
   std::optional<double> duration_s;
+  int max_slots = SolverOptions{}.max_slots;
+  Deadline deadline = kNoDeadline;
 };
 
 // The least-energy loiter over a few circle sizes (by the evaluator, with the LP schedule;

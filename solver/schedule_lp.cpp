@@ -115,7 +115,8 @@ std::optional<int> only_buoy_with_data(const std::vector<Buoy>& buoys) {
 }  // namespace
 
 ScheduleResult schedule_lp(const std::vector<Buoy>& buoys, const Parameters& params,
-                           const std::vector<Vec2>& points, double slot_s) {
+                           const std::vector<Vec2>& points, double slot_s,
+                           Deadline deadline) {
   ScheduleResult result;
   const int slots = static_cast<int>(points.size());
   const int K = static_cast<int>(buoys.size());
@@ -129,6 +130,7 @@ ScheduleResult schedule_lp(const std::vector<Buoy>& buoys, const Parameters& par
     const ScheduleLp lp(buoys, params, points, slot_s);
     internal::IpoptSettings settings;
     settings.tol = 1e-9;
+    settings.deadline = deadline;
     const internal::IpoptOutcome out = internal::run_ipopt(lp, settings);
     result.raw_status = out.raw_status;
     if (out.x.empty()) return result;
@@ -153,9 +155,9 @@ ScheduleResult schedule_lp(const std::vector<Buoy>& buoys, const Parameters& par
 }
 
 ScheduleResult schedule_lp(const std::vector<Buoy>& buoys, const Parameters& params,
-                           const Trajectory& trajectory) {
+                           const Trajectory& trajectory, Deadline deadline) {
   const std::vector<Vec2> slot_points(trajectory.q.begin(), trajectory.q.end() - 1);
-  return schedule_lp(buoys, params, slot_points, trajectory.slot_s);
+  return schedule_lp(buoys, params, slot_points, trajectory.slot_s, deadline);
 }
 
 }  // namespace buoyplan

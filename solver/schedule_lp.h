@@ -1,6 +1,7 @@
 // TDMA time allocation for a fixed trajectory: the paper's "linear programming" step.
 #pragma once
 
+#include <chrono>
 #include <string>
 #include <vector>
 
@@ -17,13 +18,18 @@ struct ScheduleResult {
 
 // Finds tau_k[n] >= 0 with sum_k tau_k[n] <= slot_s that maximises the smallest ratio of
 // collected to required bits over the buoys (buoys needing no data are left out of the
-// minimum). points holds q[0..N], one per slot. One LP, solved by Ipopt, for any K.
+// minimum). points holds q[0..N], one per slot. One LP, solved by Ipopt, for any K; at the
+// deadline Ipopt stops and the schedule is its last iterate (feasible says what it reaches).
+// One LP of 20 000 slots and 20 buoys takes minutes: a solve's phases pass its deadline.
+using Deadline = std::chrono::steady_clock::time_point;
+inline constexpr Deadline kNoDeadline = Deadline::max();
 ScheduleResult schedule_lp(const std::vector<Buoy>& buoys, const Parameters& params,
-                           const std::vector<Vec2>& points, double slot_s);
+                           const std::vector<Vec2>& points, double slot_s,
+                           Deadline deadline = kNoDeadline);
 
 // The same LP over a trajectory's slots: the points q[0..N] (each slot starts at one; the
 // last point q[N+1] starts none) and its slot length.
 ScheduleResult schedule_lp(const std::vector<Buoy>& buoys, const Parameters& params,
-                           const Trajectory& trajectory);
+                           const Trajectory& trajectory, Deadline deadline = kNoDeadline);
 
 }  // namespace buoyplan

@@ -111,9 +111,10 @@ bool holds_data(const std::vector<Buoy>& buoys) {
 }
 
 // The evaluator's verdict on a start path with its LP schedule.
-Evaluation start_evaluation(const Scenario& sc, const Trajectory& t) {
+Evaluation start_evaluation(const Scenario& sc, const Trajectory& t, Deadline deadline) {
   const Boundary b = boundary_of(std::get<TransitMission>(sc.mission));
-  return evaluate(sc.buoys, sc.wind, sc.params, b, t, schedule_lp(sc.buoys, sc.params, t).schedule);
+  return evaluate(sc.buoys, sc.wind, sc.params, b, t,
+                  schedule_lp(sc.buoys, sc.params, t, deadline).schedule);
 }
 
 // With a free duration, a loiter that passes the evaluator where the bent line does not is
@@ -139,19 +140,20 @@ bool loiter_alone(const Scenario& sc, const Evaluation& loiter, const Evaluation
 // sca needs the loiter most: from the bent line alone it stalled in a path that weaves over
 // the buoy where nlp circles it, 3.9 % above nlp at 1 Gbit calm, 8.3 % at 600 Mbit tailwind;
 // from the loiter all 14 QVE flights end within 0.2 % of nlp, in 9-21 SCA steps, not 11-129.
-std::vector<Trajectory> initial_paths(const Scenario& sc, const BenchmarkLine& line) {
+std::vector<Trajectory> initial_paths(const Scenario& sc, const BenchmarkLine& line,
+                                      Deadline deadline) {
   const TransitMission& m = std::get<TransitMission>(sc.mission);
   std::optional<Trajectory> loiter;
   const bool both = holds_data(sc.buoys);
   if (line.trajectory.a.empty() || both)
-    loiter =
-        loiter_path({m.start, m.end, sc.buoys, sc.wind, sc.params, boundary_of(m), m.duration_s});
+    loiter = loiter_path({m.start, m.end, sc.buoys, sc.wind, sc.params, boundary_of(m),
+                          m.duration_s, sc.solver.max_slots, deadline});
   std::vector<Trajectory> paths;
   if (!line.trajectory.a.empty()) paths.push_back(bent(line.trajectory));
   if (!loiter) return paths;
   if (paths.empty()) return {std::move(*loiter)};
-  const Evaluation on_line = start_evaluation(sc, paths.front());
-  const Evaluation on_loiter = start_evaluation(sc, *loiter);
+  const Evaluation on_line = start_evaluation(sc, paths.front(), deadline);
+  const Evaluation on_loiter = start_evaluation(sc, *loiter, deadline);
   if (!(ranked_energy(on_loiter) < ranked_energy(on_line))) return paths;
   if (loiter_alone(sc, on_loiter, on_line)) paths.clear();
   paths.push_back(std::move(*loiter));
@@ -268,10 +270,10 @@ Plan solve_transit(const Scenario& sc, const IterationCallback& progress) {
   if (progress)
     progress(IterationSummary::of_phase("benchmark", 0, IterationSummary::kUnknown, 0.0));
   BenchmarkLine line;
-  plan.benchmark = benchmark(sc, &line);
+  plan.benchmark = benchmark(sc, &line, limits.deadline);
   if (std::optional<InfeasibilityBound> bound = infeasibility_bound(sc))
     return proven_infeasible(std::move(plan), *bound, sc.solver.method);
-  const std::vector<Trajectory> starts = initial_paths(sc, line);
+  const std::vector<Trajectory> starts = initial_paths(sc, line, limits.deadline);
   if (starts.empty()) {
     plan.summary.method = sc.solver.method;
     plan.summary.termination = Termination::kFailure;
