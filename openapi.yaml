@@ -1466,7 +1466,12 @@ components:
           minimum: 0
         from_deg:
           type: number
-          description: 0 = from the north, clockwise.
+          minimum: 0
+          maximum: 360
+          description: >-
+            Degrees clockwise from the north that the wind blows from, as weather reports
+            give it: 0 and 360 are both north. A direction outside [0, 360] is refused
+            (`422` at `/wind/from_deg`), not wrapped.
       oneOf:
         - required: [velocity]
         - required: [speed, from_deg]
@@ -1538,52 +1543,67 @@ components:
         - $ref: '#/components/schemas/TourMission'
     Parameters:
       type: object
-      description: The paper's parameters; each has a default.
+      description: |
+        The paper's parameters; each has a default (docs/model.md, "Defaults") and a range a
+        real aircraft and radio can have (docs/model.md, "Parameter ranges"): a value outside
+        it is `422` naming the field and the range, and so is `v_stall` not below `v_max`.
       additionalProperties: false
       properties:
         altitude_m:
           type: number
           description: 'Flight altitude, m.'
-          exclusiveMinimum: 0
+          minimum: 1
+          maximum: 20000
         bandwidth_hz:
           type: number
           description: 'Channel bandwidth B, Hz.'
-          exclusiveMinimum: 0
+          minimum: 1000
+          maximum: 10000000000
         snr_ref_db:
           type: number
-          description: 'Reference SNR, dB.'
+          description: 'Reference SNR (at 1 m), dB.'
+          minimum: -50
+          maximum: 150
         v_max:
           type: number
           description: 'Largest airspeed, m/s.'
-          exclusiveMinimum: 0
+          minimum: 5
+          maximum: 350
         v_stall:
           type: number
-          description: 'Smallest airspeed (stall), m/s.'
-          exclusiveMinimum: 0
+          description: 'Smallest airspeed (stall), m/s; below `v_max`.'
+          minimum: 1
+          maximum: 100
         a_max:
           type: number
           description: 'Largest acceleration, m/s².'
-          exclusiveMinimum: 0
+          minimum: 0.5
+          maximum: 100
         A:
           type: number
           description: 'Parasitic-power coefficient (A v³ is watts), kg/m.'
-          exclusiveMinimum: 0
+          minimum: 0.000001
+          maximum: 10
         C:
           type: number
           description: 'Induced-power coefficient (C / v is watts), kg·m³/s⁴.'
-          exclusiveMinimum: 0
+          minimum: 0.01
+          maximum: 10000000000
         g:
           type: number
-          description: 'Gravity, m/s².'
-          exclusiveMinimum: 0
+          description: 'Gravity, m/s² (the Earth''s).'
+          minimum: 9.7
+          maximum: 9.9
         mass_kg:
           type: number
           description: 'Mass, kg.'
-          exclusiveMinimum: 0
+          minimum: 0.1
+          maximum: 1000000
         slot_s:
           type: number
           description: 'Nominal slot length, s.'
-          exclusiveMinimum: 0
+          minimum: 0.01
+          maximum: 10
     SolverOptions:
       type: object
       additionalProperties: false

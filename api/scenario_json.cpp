@@ -18,7 +18,6 @@ namespace buoyplan::api {
 namespace {
 
 constexpr Presence kRequired = Presence::kRequired;
-constexpr double kInfinity = std::numeric_limits<double>::infinity();
 
 std::string join_errors(const std::vector<InputError>& errors) {
   std::string joined;
@@ -67,20 +66,6 @@ Field element(const Field& parent, std::size_t i) {
   return f;
 }
 
-bool NumberRange::contains(double x) const {
-  return std::isfinite(x) && (low_open ? x > low : x >= low) && x <= high;
-}
-
-std::string NumberRange::bounds() const {
-  const bool has_low = low > -kInfinity, has_high = high < kInfinity;
-  if (has_low && has_high)
-    return "in " + std::string(low_open ? "(" : "[") + number_text(low) + ", " + number_text(high) +
-           "]";
-  if (has_low) return (low_open ? "> " : ">= ") + number_text(low);
-  if (has_high) return "<= " + number_text(high);
-  return {};
-}
-
 // ---------------------------------------------------------------------------------------
 
 bool JsonReader::present(const Field& f, Presence presence) {
@@ -121,8 +106,7 @@ std::optional<double> JsonReader::number(const Field& f, const NumberRange& rang
   if (!present(f, presence)) return std::nullopt;
   const std::optional<double> x = finite_number(*f.value);
   if (x && range.contains(*x)) return x;
-  const std::string bounds = range.bounds();
-  fail(f.at, bounds.empty() ? "must be a finite number" : "must be a number " + bounds);
+  fail(f.at, range.rule());
   return std::nullopt;
 }
 
@@ -190,23 +174,6 @@ void JsonReader::throw_if_failed() const {
 // ---------------------------------------------------------------------------------------
 // Scenario.
 
-const std::vector<ParameterField>& parameter_fields() {
-  static const std::vector<ParameterField> fields = {
-      {"altitude_m", &Parameters::altitude_m, kPositive},
-      {"bandwidth_hz", &Parameters::bandwidth_hz, kPositive},
-      {"snr_ref_db", &Parameters::snr_ref_db, kFinite},  // dB: may be negative
-      {"v_max", &Parameters::v_max, kPositive},
-      {"v_stall", &Parameters::v_stall, kPositive},
-      {"a_max", &Parameters::a_max, kPositive},
-      {"A", &Parameters::A, kPositive},
-      {"C", &Parameters::C, kPositive},
-      {"g", &Parameters::g, kPositive},
-      {"mass_kg", &Parameters::mass_kg, kPositive},
-      {"slot_s", &Parameters::slot_s, kPositive},
-  };
-  return fields;
-}
-
 namespace {
 
 Buoy read_buoy(JsonReader& r, const Field& f, std::size_t index) {
@@ -240,6 +207,10 @@ void read_buoys(JsonReader& r, const Field& f, std::vector<Buoy>& buoys) {
   check_unique_ids(r, f, buoys);
 }
 
+// A compass direction as weather reports give it: 0 and 360 are both north. Anything else
+// (400, -90) is refused rather than wrapped: it is more likely a mistake than a direction.
+const NumberRange kCompassDegrees{0, 360, false, "degrees"};
+
 // Either the vector the air moves with, or speed plus the compass direction it blows from.
 void read_wind(JsonReader& r, const Field& f, Vec2& wind) {
   if (!r.object(f, {"velocity", "speed", "from_deg"})) return;
@@ -254,7 +225,7 @@ void read_wind(JsonReader& r, const Field& f, Vec2& wind) {
     r.fail(f.at, "needs velocity, or speed and from_deg");
   } else {
     const auto s = r.number(speed, kNonNegative, kRequired);
-    const auto d = r.number(from_deg, kFinite, kRequired);
+    const auto d = r.number(from_deg, kCompassDegrees, kRequired);
     if (s && d) wind = wind_from_direction(*s, *d);
   }
 }
@@ -283,10 +254,18 @@ std::vector<std::string_view> parameter_names() {
   return names;
 }
 
+// A value that is there is kept as given, even out of range, and a value that is no number
+// becomes NaN: never the default. Parameters::problems() (through validate_scenario) then
+// names the range of each bad one, and leaves it out of the relations (v_stall < v_max)
+// rather than judge the other field by a default the document never gave.
 void read_params(JsonReader& r, const Field& f, Parameters& params) {
   if (!r.object(f, parameter_names())) return;
-  for (const ParameterField& field : parameter_fields())
-    assign_if(r.number(member(f, field.name), field.range), params.*field.member);
+  for (const ParameterField& field : parameter_fields()) {
+    const Field value = member(f, field.name);
+    if (!value.value) continue;
+    params.*field.member =
+        finite_number(*value.value).value_or(std::numeric_limits<double>::quiet_NaN());
+  }
 }
 
 void read_method(JsonReader& r, const Field& f, Method& method) {
@@ -301,7 +280,8 @@ void read_method(JsonReader& r, const Field& f, Method& method) {
   r.fail(f.at, "must be \"nlp\" or \"sca\"");
 }
 
-// Only the bounds a field has on its own: SolverOptions::IsValid checks the upper limits.
+// Only the bounds a field has on its own: SolverOptions::problems() (through
+// validate_scenario) checks the upper limits.
 void read_solver(JsonReader& r, const Field& f, SolverOptions& solver) {
   if (!r.object(f, {"method", "max_iterations", "time_limit_s", "sca_tolerance", "max_slots"}))
     return;
@@ -312,19 +292,21 @@ void read_solver(JsonReader& r, const Field& f, SolverOptions& solver) {
   assign_if(r.integer(member(f, "max_slots"), kAtLeastOne), solver.max_slots);
 }
 
-void add_bad_fields(JsonReader& r, const BadFields& errors) {
-  for (const BadField& e : errors) {
-    InputError x = input_error(e);
-    r.fail(std::move(x.pointer), std::move(x.message));
-  }
+// Whether a problem the solver's checks find at `pointer` may only echo one the document
+// already has: at that field or under it (a buoy's bad data_bits under "/buoys: needs some
+// data"), or anywhere in the mission, whose fields the checks relate (end != start, with a
+// bad start left at its default).
+bool echoes_a_listed_error(const JsonReader& r, const std::string& pointer) {
+  if (r.failed_under(pointer)) return true;
+  const std::string mission = "/mission";
+  return pointer.compare(0, mission.size() + 1, mission + "/") == 0 && r.failed_under(mission);
 }
 
-// A section's own relations (v_stall < v_max, ...). Skipped when a field of the section was
-// already bad: the rest may then be defaults.
-template <class Section>
-void check_section(JsonReader& r, const Section& section, const char* name) {
-  if (!r.failed_under(Pointer("/" + std::string(name)).to_string()))
-    add_bad_fields(r, within({name}, section.problems()));
+void add_solver_checks(JsonReader& r, const BadFields& errors) {
+  for (const BadField& e : errors) {
+    InputError x = input_error(e);
+    if (!echoes_a_listed_error(r, x.pointer)) r.fail(std::move(x.pointer), std::move(x.message));
+  }
 }
 
 }  // namespace
@@ -351,12 +333,10 @@ ScenarioReading read_scenario(const Json& document, const SolverOptions& solver_
     read_params(r, member(root, "params"), s.params);
     read_solver(r, member(root, "solver"), s.solver);
     read_utc_time(r, member(root, "start_time"));  // checked here, echoed by the plan only
-    check_section(r, s.params, "params");
-    check_section(r, s.solver, "solver");
+    // The solver's own checks (ranges, relations, positions) on the scenario as far as the
+    // document gives it, so that one answer lists every problem.
+    add_solver_checks(r, validate_scenario(s));
   }
-  // The solver's own checks see the whole scenario; on a partly defaulted one they could
-  // report a consequence of an error already listed.
-  if (r.ok()) add_bad_fields(r, validate_scenario(s));
   reading.errors = r.errors();
   return reading;
 }

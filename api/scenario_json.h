@@ -5,7 +5,6 @@
 
 #include <cstddef>
 #include <exception>
-#include <limits>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -55,20 +54,6 @@ Field element(const Field& parent, std::size_t i);
 
 enum class Presence { kOptional, kRequired };
 
-// The numbers a number field accepts. Every number must also be finite.
-struct NumberRange {
-  double low = -std::numeric_limits<double>::infinity();
-  double high = std::numeric_limits<double>::infinity();
-  bool low_open = false;  // low itself is rejected
-
-  bool contains(double x) const;
-  std::string bounds() const;  // "" when unbounded, else "> 0", ">= 1", "in [1, 50]", ...
-};
-inline const NumberRange kFinite{};
-inline const NumberRange kPositive{0.0, std::numeric_limits<double>::infinity(), true};
-inline const NumberRange kNonNegative{0.0, std::numeric_limits<double>::infinity(), false};
-inline const NumberRange kAtLeastOne{1.0, std::numeric_limits<double>::infinity(), false};
-
 // Records what is wrong instead of throwing at once. Each getter returns nullopt (or false)
 // when the field is absent or bad; only bad fields, and absent required ones, are recorded.
 class JsonReader {
@@ -114,14 +99,6 @@ void assign_if(const std::optional<T>& value, T& target) {
 
 // ---------------------------------------------------------------------------------------
 // The contracts.
-
-// Every field of buoyplan::Parameters, by the name it has in JSON (input and output alike).
-struct ParameterField {
-  const char* name;
-  double Parameters::*member;
-  NumberRange range;  // what the field alone must satisfy; Parameters::problems() does the rest
-};
-const std::vector<ParameterField>& parameter_fields();
 
 // The one place a solver's field ({"buoys", "2", "data_bits"}) becomes a JSON pointer
 // ("/buoys/2/data_bits"): the solver names its fields as the scenario document does.

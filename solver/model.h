@@ -5,6 +5,7 @@
 #include <Eigen/Core>
 #include <cmath>
 #include <string>
+#include <vector>
 
 #include "solver/validation.h"
 
@@ -32,6 +33,17 @@ struct Parameters {
   // Ceres style: false with the first problem in *error ("v_max: must be ...").
   bool IsValid(std::string* error) const;
 };
+
+// Every field of Parameters, by the name the scenario document gives it, and the range of
+// values a real aircraft and radio can have (the table of docs/model.md, "Parameter
+// ranges"). The one table of them: Parameters::problems(), the JSON reader, the plan's echo
+// and openapi.yaml's minimum and maximum (a unit test compares the spec with it).
+struct ParameterField {
+  const char* name;
+  double Parameters::*member;
+  NumberRange range;
+};
+const std::vector<ParameterField>& parameter_fields();
 
 // V* = max(|v_w|, V_s): the paper's simplified minimum airspeed in wind.
 double min_airspeed(const Parameters& p, const Vec2& wind);

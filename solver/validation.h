@@ -3,6 +3,7 @@
 // field to a JSON pointer; nothing parses these messages.
 #pragma once
 
+#include <limits>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -21,6 +22,24 @@ struct BadField {
   std::string message;  // what is wrong, e.g. "must be a finite number >= 0"
 };
 using BadFields = std::vector<BadField>;
+
+// The numbers a field accepts: finite, and within [low, high] (low itself refused when
+// low_open), in `unit` (named in messages; "" for none).
+struct NumberRange {
+  double low = -std::numeric_limits<double>::infinity();
+  double high = std::numeric_limits<double>::infinity();
+  bool low_open = false;
+  const char* unit = "";
+
+  bool contains(double x) const;
+  std::string bounds() const;  // "" when unbounded, else "> 0", ">= 1", "in [1, 50] m/s", ...
+  // What a bad value is told: "must be a finite number", "must be a number in [1, 50] m/s".
+  std::string rule() const;
+};
+inline const NumberRange kFinite{};
+inline const NumberRange kPositive{0.0, std::numeric_limits<double>::infinity(), true};
+inline const NumberRange kNonNegative{0.0, std::numeric_limits<double>::infinity(), false};
+inline const NumberRange kAtLeastOne{1.0, std::numeric_limits<double>::infinity(), false};
 
 // The fields of a section ("params", "solver", "buoys" / "2") named from the scenario.
 BadFields within(const FieldPath& section, BadFields errors);
@@ -44,8 +63,9 @@ class InvalidScenario : public std::invalid_argument {
   BadFields errors;
 };
 
-// What every mission checks: parameters, solver options, buoys and wind. Parameters and
-// options come first: when they are bad, the other checks would only echo them.
+// What every mission checks: parameters, solver options, buoys and wind, every problem at
+// once. A check that relates a field to the parameters (the wind to v_max) is made only when
+// the parameters are good: otherwise it would only echo their problem.
 BadFields validate_common(const Scenario& scenario);
 
 }  // namespace buoyplan

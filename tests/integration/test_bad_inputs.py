@@ -80,10 +80,6 @@ try:
     post_scenario("v_stall above v_max",
                   with_(lambda s: s.update(params={"v_stall": 50, "v_max": 40})),
                   ["/params/v_stall"])
-    post_scenario("snr_ref_db out of range", with_(lambda s: s.update(params={"snr_ref_db": 500})),
-                  ["/params/snr_ref_db"])
-    post_scenario("slot_s above 10 s", with_(lambda s: s.update(params={"slot_s": 20})),
-                  ["/params/slot_s"])
     post_scenario("wind faster than v_max", with_(lambda s: s.update(wind={"velocity": [150, 0]})),
                   ["/wind"])
     post_scenario("mission end equals start",
@@ -211,6 +207,15 @@ try:
                     with_(lambda s: s.update(wind={"speed": 5})), ["/wind/from_deg"])
     direct_scenario("zero altitude", with_(lambda s: s.update(params={"altitude_m": 0})),
                     ["/params/altitude_m"])
+    direct_scenario("snr_ref_db out of range",
+                    with_(lambda s: s.update(params={"snr_ref_db": 500})), ["/params/snr_ref_db"])
+    direct_scenario("slot_s above 10 s", with_(lambda s: s.update(params={"slot_s": 20})),
+                    ["/params/slot_s"])
+    direct_scenario("a_max below a real aircraft's (issue 21)",
+                    with_(lambda s: s.update(params={"a_max": 1e-6})), ["/params/a_max"])
+    direct_scenario("wind from 400 degrees (issue 21)",
+                    with_(lambda s: s.update(wind={"speed": 5, "from_deg": 400})),
+                    ["/wind/from_deg"])
     direct_scenario("unknown solver method",
                     with_(lambda s: set_path(s, ["solver", "method"], "magic")), ["/solver/method"])
     direct_scenario("fractional max_iterations",

@@ -529,7 +529,7 @@ TEST_CASE("admission names the server's limits at their pointers, with other err
 // The richest valid scenario of n buoys: every field given, every position as {lat, lon}.
 Json richest_scenario(int n) {
   Json params = Json::object();
-  for (const buoyplan::api::ParameterField& f : buoyplan::api::parameter_fields())
+  for (const buoyplan::ParameterField& f : buoyplan::parameter_fields())
     params[f.name] = buoyplan::Parameters{}.*f.member;
   const buoyplan::SolverOptions solver;
   Json s = {{"origin", {{"lat", 54.0}, {"lon", 10.0}}},

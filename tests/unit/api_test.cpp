@@ -120,7 +120,7 @@ TEST_CASE("parse_scenario reads every field of the full example") {
 TEST_CASE("parse_scenario applies the defaults of Parameters and SolverOptions") {
   const Scenario s = buoyplan::api::parse_scenario(minimal_example());
   const Parameters defaults;
-  for (const auto& field : buoyplan::api::parameter_fields())
+  for (const auto& field : buoyplan::parameter_fields())
     CHECK_MESSAGE(s.params.*field.member == defaults.*field.member, field.name);
   const SolverOptions solver;
   CHECK(s.solver.method == solver.method);
@@ -336,7 +336,7 @@ TEST_CASE("plan_to_json writes the documented fields") {
   CHECK(j["violations"].size() == 13);  // 11 fields of Violations, worst_scaled, feasible
   CHECK(j["violations"].contains("throughput_relative"));
   CHECK(j["violations"].contains("worst_scaled"));
-  CHECK(j["params"].size() == buoyplan::api::parameter_fields().size());
+  CHECK(j["params"].size() == buoyplan::parameter_fields().size());
   CHECK(j["mission"]["type"] == "transit");
   CHECK_FALSE(j["mission"].contains("duration_s"));  // left out by the user: left out here
   for (const char* key : {"feasible", "energy_J", "airspeed", "ground_speed", "duration_s",

@@ -2,6 +2,13 @@
 // flights combine.
 #include <doctest/doctest.h>
 
+#include <cmath>
+#include <fstream>
+#include <iterator>
+#include <map>
+#include <sstream>
+#include <string>
+
 #include "api/scenario_json.h"
 #include "solver/evaluate.h"
 #include "solver/solve.h"
@@ -65,7 +72,54 @@ TEST_CASE("parameters list each bad field; IsValid still names the first") {
   CHECK(errors[1].field == FieldPath{"g"});
   std::string first;
   CHECK_FALSE(p.IsValid(&first));
-  CHECK(first == "a_max: must be a positive finite number");
+  CHECK(first == "a_max: must be a number in [0.5, 100] m/s^2");
+}
+
+TEST_CASE("every parameter outside its range is named with the range, alone") {
+  CHECK(Parameters{}.problems().empty());  // the paper's defaults are in range
+  for (const ParameterField& field : parameter_fields()) {
+    CAPTURE(std::string(field.name));
+    const NumberRange& range = field.range;
+    REQUIRE(std::isfinite(range.low));
+    REQUIRE(std::isfinite(range.high));
+    const double outside[] = {range.low - 1e-9 * std::max(1.0, std::abs(range.low)),
+                              range.high * (1 + 1e-9) + 1e-9, 0.0, 1e308, 5e-324, NAN};
+    for (double x : outside) {
+      if (range.contains(x)) continue;  // 0 is in snr_ref_db's range
+      CAPTURE(x);
+      Parameters p;
+      p.*field.member = x;
+      const BadFields errors = p.problems();
+      REQUIRE(errors.size() == 1);
+      CHECK(errors[0].field == FieldPath{field.name});
+      CHECK(errors[0].message == "must be a number " + range.bounds());
+      CHECK(errors[0].message.find(std::string(" ") + range.unit) != std::string::npos);
+    }
+    for (double x : {range.low, range.high}) {
+      Parameters p;
+      p.*field.member = x;
+      if (std::string(field.name) == "v_stall") p.v_max = 350;  // v_stall 100 < v_max
+      if (std::string(field.name) == "v_max") p.v_stall = 1;     // v_max 5 > v_stall
+      CHECK_MESSAGE(p.problems().empty(), x);
+    }
+  }
+}
+
+TEST_CASE("v_stall below v_max is checked only when both are in range") {
+  Parameters p;
+  p.v_stall = 90;
+  p.v_max = 80;
+  BadFields errors = p.problems();
+  REQUIRE(errors.size() == 1);
+  CHECK(errors[0].field == FieldPath{"v_stall"});
+  CHECK(errors[0].message == "must be below v_max (80 m/s)");
+  p.v_stall = 3;
+  for (double bad_v_max : {2.0, std::nan("")}) {  // judging v_stall by it would only echo its problem
+    p.v_max = bad_v_max;
+    errors = p.problems();
+    REQUIRE(errors.size() == 1);
+    CHECK(errors[0].field == FieldPath{"v_max"});
+  }
 }
 
 TEST_CASE("a tour may end where it starts; a cyclical mission has no start or end to check") {
@@ -90,9 +144,119 @@ TEST_CASE("api maps solver fields to JSON pointers, and parsing reports them") {
     "buoys": [{"position": [0, 0], "data_bits": 1e8}],
     "params": {"v_stall": 50, "v_max": 40},
     "mission": {"type": "transit", "start": [0, 0], "end": [0, 0]}})"));
-  REQUIRE(reading.errors.size() == 1);  // the mission's check waits for valid parameters
+  REQUIRE(reading.errors.size() == 2);  // the mission's own check does not wait for params
   CHECK(reading.errors[0].pointer == "/params/v_stall");
-  CHECK(reading.errors[0].message == "must be below v_max");
+  CHECK(reading.errors[0].message == "must be below v_max (40 m/s)");
+  CHECK(reading.errors[1].pointer == "/mission/end");
+}
+
+namespace {
+
+std::map<std::string, std::string> problems_of(const char* document) {
+  std::map<std::string, std::string> out;
+  for (const api::InputError& e : api::read_scenario(nlohmann::json::parse(document)).errors)
+    out[e.pointer] = e.message;
+  return out;
+}
+
+}  // namespace
+
+// Issue 21: the relation showed only once the ranges were fixed, and the mission's and the
+// wind's checks only once everything else was.
+TEST_CASE("one reading lists every problem: ranges, the relation, buoys, wind and mission") {
+  const auto problems = problems_of(R"({
+    "buoys": [{"position": [0, 0], "data_bits": -1}, {"position": [3e7, 0], "data_bits": 1}],
+    "wind": {"speed": 5, "from_deg": 400},
+    "params": {"v_stall": 90, "v_max": 80, "a_max": 1e-300, "mass_kg": 1e308,
+               "altitude_m": "high"},
+    "solver": {"max_iterations": 0},
+    "mission": {"type": "transit", "start": [0, 0], "end": [0, 0]}})");
+  CHECK(problems.size() == 9);
+  CHECK(problems.at("/params/v_stall") == "must be below v_max (80 m/s)");
+  CHECK(problems.at("/params/a_max") == "must be a number in [0.5, 100] m/s^2");
+  CHECK(problems.at("/params/mass_kg") == "must be a number in [0.1, 1e+06] kg");
+  CHECK(problems.at("/params/altitude_m") == "must be a number in [1, 20000] m");
+  CHECK(problems.at("/wind/from_deg") == "must be a number in [0, 360] degrees");
+  for (const char* pointer : {"/buoys/0/data_bits", "/buoys/1/position",
+                              "/solver/max_iterations", "/mission/end"})
+    CHECK_MESSAGE(problems.count(pointer) == 1, pointer);
+}
+
+TEST_CASE("a check that relates a bad field is left out, not judged by its default") {
+  // v_max 1e308 is bad: by the default v_max (100) v_stall 100 and a 150 m/s wind would both
+  // be told to be below it.
+  for (const char* v_max : {"1e308", "\"fast\""}) {
+    CAPTURE(v_max);
+    const auto problems = problems_of((R"({
+      "buoys": [{"position": [0, 0], "data_bits": 1e8}],
+      "wind": {"velocity": [150, 0]},
+      "params": {"v_stall": 100, "v_max": )" + std::string(v_max) + R"(},
+      "mission": {"type": "transit", "start": [0, 0], "end": [100, 0]}})").c_str());
+    REQUIRE(problems.size() == 1);
+    CHECK(problems.at("/params/v_max") == "must be a number in [5, 350] m/s");
+  }
+  // A mission whose start is bad stays at the default start: end != start says nothing.
+  const auto mission = problems_of(R"({
+    "buoys": [{"position": [0, 0], "data_bits": 1e8}],
+    "mission": {"type": "transit", "start": "here", "end": [0, 0]}})");
+  REQUIRE(mission.size() == 1);
+  CHECK(mission.count("/mission/start") == 1);
+}
+
+TEST_CASE("a wind direction outside [0, 360] is refused; 360 is north, as 0 is") {
+  const auto wind_from = [](const char* degrees) {
+    return std::string(R"({"buoys": [{"position": [0, 0], "data_bits": 1e8}],
+      "mission": {"type": "transit", "start": [0, 0], "end": [100, 0]},
+      "wind": {"speed": 10, "from_deg": )") + degrees + "}}";
+  };
+  for (const char* bad : {"400", "-90", "360.5"}) {
+    CAPTURE(bad);
+    const auto problems = problems_of(wind_from(bad).c_str());
+    REQUIRE(problems.size() == 1);
+    CHECK(problems.count("/wind/from_deg") == 1);
+  }
+  const Vec2 north = api::parse_scenario(nlohmann::json::parse(wind_from("0"))).wind;
+  const Vec2 also_north = api::parse_scenario(nlohmann::json::parse(wind_from("360"))).wind;
+  CHECK(north.y() == doctest::Approx(-10));
+  CHECK((also_north - north).norm() < 1e-9);
+}
+
+namespace {
+
+std::size_t indent(const std::string& line) { return line.find_first_not_of(' '); }
+
+// The number after `key: ` in openapi.yaml's schema `schema`, property `property`; NaN when
+// that property has no such line.
+double spec_bound(const std::string& spec, const std::string& schema, const std::string& property,
+                  const std::string& key) {
+  std::istringstream lines(spec);
+  std::string line;
+  bool in_schema = false, in_property = false;
+  while (std::getline(lines, line)) {
+    if (line.empty() || indent(line) == std::string::npos) continue;
+    if (indent(line) <= 4) in_schema = line == "    " + schema + ":";
+    if (!in_schema) continue;
+    if (indent(line) <= 8) in_property = line == "        " + property + ":";
+    const std::string prefix = std::string(10, ' ') + key + ": ";
+    if (in_property && line.compare(0, prefix.size(), prefix) == 0)
+      return std::stod(line.substr(prefix.size()));
+  }
+  return NAN;
+}
+
+}  // namespace
+
+TEST_CASE("openapi.yaml's minimum and maximum of every parameter are the validator's table") {
+  std::ifstream file(std::string(BUOYPLAN_SOURCE_DIR) + "/openapi.yaml");
+  const std::string spec{std::istreambuf_iterator<char>(file), std::istreambuf_iterator<char>()};
+  for (const ParameterField& field : parameter_fields()) {
+    CAPTURE(std::string(field.name));
+    CHECK(!field.range.low_open);  // else the spec would say exclusiveMinimum
+    CHECK(spec_bound(spec, "Parameters", field.name, "minimum") == field.range.low);
+    CHECK(spec_bound(spec, "Parameters", field.name, "maximum") == field.range.high);
+  }
+  CHECK(spec_bound(spec, "Wind", "from_deg", "minimum") == 0);
+  CHECK(spec_bound(spec, "Wind", "from_deg", "maximum") == 360);
 }
 
 TEST_CASE("the resource estimate sees a lap's length, not only the data") {
