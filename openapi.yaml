@@ -264,6 +264,9 @@ paths:
         GeoJSON, `qgc-plan`, `mavlink-wpl` and `kml` need geographic input: without an
         `origin` in the scenario the answer is `422` naming `/origin`; CSV gains `lat` and
         `lon` columns with one.
+        A plan with nothing to fly (`trajectory` is `[]`: a failed or cancelled solve's, whose
+        energy, duration and lower bound are null) is this operation's `200`, and every
+        other format's `422` `nothing-to-fly` naming `/trajectory`.
 
         `qgc-plan` and `mavlink-wpl` are waypoint missions for a fixed wing: waypoints at
         the plan's altitude chosen so that the straight segments between them stay within
@@ -1075,7 +1078,10 @@ components:
       description: |
         `validation-failed`: `errors` lists every bad field, each with its JSON pointer
         (`/buoys/2/position`) and a message; `idempotency-key-reused`;
-        `format-needs-input` (a map or mission format without `/origin`). A scenario body
+        `format-needs-input` (a map or mission format without `/origin`); `nothing-to-fly`
+        (any format but the plan document of a plan whose trajectory has no points, a
+        failed or cancelled solve's: the error at `/trajectory` gives its status and
+        message; `GET /result` still answers the plan document itself). A scenario body
         is counted before it is parsed: an array longer than `--max-buoys` or more values
         and keys than `--max-json-values` is the one error, at that array or where the
         count passed the limit.
@@ -1135,6 +1141,7 @@ components:
             - urn:buoyplan:problem:validation-failed
             - urn:buoyplan:problem:idempotency-key-reused
             - urn:buoyplan:problem:format-needs-input
+            - urn:buoyplan:problem:nothing-to-fly
             - urn:buoyplan:problem:headers-too-large
             - urn:buoyplan:problem:queue-full
             - urn:buoyplan:problem:shutting-down
@@ -1167,6 +1174,7 @@ components:
             - validation-failed
             - idempotency-key-reused
             - format-needs-input
+            - nothing-to-fly
             - headers-too-large
             - queue-full
             - shutting-down
@@ -1753,11 +1761,13 @@ components:
           type: boolean
     LapFigures:
       type: object
-      description: One lap's figures (the trajectory of a cyclical plan is one lap).
+      description: |
+        One lap's figures (the trajectory of a cyclical plan is one lap). Energy, lower
+        bound and duration are null when the plan has no trajectory (nothing to fly).
       required: [energy_J, collected_bits, lower_bound_J, duration_s]
       properties:
         energy_J:
-          type: number
+          $ref: '#/components/schemas/NumberOrNull'
           description: Exact energy of one lap, J.
         collected_bits:
           type: array
@@ -1765,10 +1775,10 @@ components:
           items:
             type: number
         lower_bound_J:
-          type: number
+          $ref: '#/components/schemas/NumberOrNull'
           description: The lower bound of one lap's energy, J.
         duration_s:
-          type: number
+          $ref: '#/components/schemas/NumberOrNull'
           description: One lap's duration (the period), s.
     Evaluation:
       type: object
@@ -2033,7 +2043,8 @@ components:
         No plan met every constraint: proven impossible (`infeasible`, with `infeasibility`),
         not found without a proof (`failed`), or the solver stopped early (`time_limit`,
         `cancelled`) with its best iterate so far; `message` says why. The
-        energy, duration and lower bound are null when there is no trajectory at all.
+        energy, duration and lower bound (the mission's and the lap's) are null, and `slot_s`
+        is absent, when there is no trajectory at all: nothing to fly.
       allOf:
         - $ref: '#/components/schemas/PlanDocument'
         - type: object

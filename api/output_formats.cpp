@@ -11,29 +11,50 @@
 
 namespace buoyplan::api {
 
+std::optional<std::string> nothing_to_fly(const nlohmann::json& plan) {
+  if (!plan.is_object()) return std::nullopt;
+  const auto trajectory = plan.find("trajectory");
+  if (trajectory == plan.end() || !trajectory->is_array() || !trajectory->empty())
+    return std::nullopt;
+  const auto text = [&](const char* key) {
+    const auto it = plan.find(key);
+    return it != plan.end() && it->is_string() ? it->get<std::string>() : std::string("?");
+  };
+  return "has no points: the " + text("status") + " plan has nothing to fly: " + text("message");
+}
+
 namespace {
+
+void require_flight(const nlohmann::json& plan) {
+  if (std::optional<std::string> why = nothing_to_fly(plan)) throw NothingToFly(*why);
+}
 
 // A format that reads no options and reports no waypoints.
 template <std::string (*render)(const nlohmann::json&)>
 Rendering text_only(const nlohmann::json& plan, const WaypointOptions&) {
+  require_flight(plan);
   return {render(plan), std::nullopt};
 }
 
 template <std::string (*render)(const nlohmann::json&, const WaypointOptions&, WaypointReport*)>
 Rendering with_waypoints(const nlohmann::json& plan, const WaypointOptions& options) {
+  require_flight(plan);
   WaypointReport report;
   std::string body = render(plan, options, &report);
   return {std::move(body), report};
 }
 
-// The plan document itself, indented as the CLI and the workers write it.
-std::string render_plan_json(const nlohmann::json& plan) { return plan.dump(2) + "\n"; }
+// The plan document itself, indented as the CLI and the workers write it: it says why a
+// plan has nothing to fly, so it renders one too.
+Rendering plan_document(const nlohmann::json& plan, const WaypointOptions&) {
+  return {plan.dump(2) + "\n", std::nullopt};
+}
 
 }  // namespace
 
 const std::vector<OutputFormat>& output_formats() {
   static const std::vector<OutputFormat> formats = {
-      {"json", "application/json", "json", false, text_only<render_plan_json>},
+      {"json", "application/json", "json", false, plan_document},
       {"geojson", "application/geo+json", "geojson", true, text_only<render_geojson>},
       {"csv", "text/csv; charset=utf-8", "csv", false, text_only<render_csv>},
       {"svg", "image/svg+xml", "svg", false, text_only<render_svg>},

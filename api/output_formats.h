@@ -5,6 +5,7 @@
 #pragma once
 
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -20,13 +21,30 @@ struct Rendering {
   std::optional<WaypointReport> waypoints;  // formats that decimate the trajectory
 };
 
+// Why a plan has nothing to show in any format but the plan document itself: its trajectory
+// has no points (a failed or cancelled solve's), so a map, a table, a drawing or a mission
+// of it would be empty or false ("flown 15 times", "nan Mbit"). The message, about
+// kNoFlightPointer, names the plan's status and message; nullopt when there is a flight
+// (or no trajectory array at all: that plan is malformed, and the renderer says where).
+inline constexpr const char* kNoFlightPointer = "/trajectory";
+std::optional<std::string> nothing_to_fly(const nlohmann::json& plan);
+
+// Thrown by every renderer of the registry but the plan document's for such a plan: a
+// result that is not a flight, not bad input (the service answers 422 nothing-to-fly, the
+// CLI exits 3). what() is nothing_to_fly's message.
+class NothingToFly : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 struct OutputFormat {
   const char* name;        // ?format=, --format
   const char* media_type;  // Content-Type; Accept matches its type/subtype
   const char* extension;   // of a file holding it, without the dot
   bool needs_origin;       // without the plan's "origin" the renderer throws at /origin
-  // Throws InvalidInput naming the field when the plan lacks what the format needs. Only
-  // the waypoint formats read the options.
+  // Throws InvalidInput naming the field when the plan lacks what the format needs, and
+  // NothingToFly (but the plan document's) when it has no trajectory. Only the waypoint
+  // formats read the options.
   Rendering (*render)(const nlohmann::json& plan, const WaypointOptions& options);
 };
 

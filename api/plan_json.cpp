@@ -90,6 +90,18 @@ Json params_json(const Parameters& p) {
   return out;
 }
 
+// A plan with nothing to fly has no energy, duration or lower bound, the mission's or a
+// lap's, and no slot length: the evaluator's 0 J of no trajectory would read as a free
+// flight (issue 21: a failed job showed energy_J 0.0).
+void without_figures(Json& plan) {
+  for (Json* figures : {&plan, plan.contains("lap") ? &plan["lap"] : nullptr}) {
+    if (!figures) continue;
+    for (const char* key : {"energy_J", "duration_s", "lower_bound_J"})
+      if (figures->contains(key)) (*figures)[key] = nullptr;
+  }
+  plan.erase("slot_s");
+}
+
 Json gap_to_lower_bound(const Evaluation& e) {
   if (!(e.lower_bound_J > 0)) return nullptr;
   return number_or_null(e.energy_J / e.lower_bound_J - 1.0);
@@ -219,6 +231,7 @@ Json plan_to_json(const Plan& plan, const Scenario& scenario,
   out["mission"] = mission.echo(scenario);
   out["energy_J"] = number_or_null(plan.energy_J);  // the whole mission
   mission.add_result(out, plan);
+  if (out["trajectory"].empty()) without_figures(out);
   if (origin) out["origin"] = origin_to_json(*origin);
   if (start_time) out["start_time"] = rfc3339(*start_time);
   out["version"] = plan.version;

@@ -58,7 +58,7 @@ exit codes:
   0  a plan was found (optimal, feasible, time_limit) / the plan is feasible
   1  internal error
   2  bad input: errors go to stderr as "error: [FILE: ]JSON-POINTER: message"
-  3  no plan was found / the plan is infeasible
+  3  no plan was found / the plan is infeasible / the plan has nothing to fly (render)
   4  out of memory (an allocation failed)
 )";
 

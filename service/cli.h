@@ -12,7 +12,8 @@ enum ExitCode : int {
   kExitOk = 0,             // a plan was found (optimal, feasible, time_limit); a plan checks out
   kExitInternalError = 1,  // a bug, or the machine ran out of something
   kExitBadInput = 2,       // bad command line, unreadable file, or invalid scenario / plan
-  kExitInfeasible = 3,     // solve found no plan; check found the plan infeasible
+  kExitInfeasible = 3,     // solve found no plan; check found the plan infeasible; render:
+                           // the plan has nothing to fly
   kExitOutOfMemory = 4,    // an allocation failed (past the service's --job-memory-limit)
 };
 

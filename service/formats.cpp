@@ -98,6 +98,11 @@ RenderedResult render_result(const ResultFormat& format, const std::string& plan
   try {
     api::Rendering rendering = format.format().render(Json::parse(plan), options);
     return {std::move(rendering.body), media_type, rendering.waypoints};
+  } catch (const api::NothingToFly& e) {
+    throw ProblemError(ProblemCode::kNothingToFly,
+                       std::string(format.name()) + " of a plan with nothing to fly: " +
+                           api::kNoFlightPointer + " " + e.what(),
+                       {{api::kNoFlightPointer, "", e.what()}});
   } catch (const api::InvalidInput& e) {
     throw ProblemError(ProblemCode::kFormatNeedsInput,
                        std::string(format.name()) + " needs: " + e.what(), field_errors(e.errors));

@@ -48,7 +48,9 @@ struct RenderedResult {
   std::optional<api::WaypointReport> waypoints;  // of qgc-plan and mavlink-wpl
 };
 // Renders the plan document (JSON text). Throws ProblemError format-needs-input when the
-// plan lacks what the format needs (e.g. GeoJSON without an origin: pointer /origin).
+// plan lacks what the format needs (e.g. GeoJSON without an origin: pointer /origin), and
+// nothing-to-fly (pointer /trajectory) for any format but json of a plan without a
+// trajectory.
 RenderedResult render_result(const ResultFormat& format, const std::string& plan,
                              const api::WaypointOptions& options = {});
 

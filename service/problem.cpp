@@ -32,6 +32,8 @@ const std::vector<ProblemInfo>& problem_table() {
        "The Idempotency-Key was used with a different body"},
       {C::kFormatNeedsInput, 422, "format-needs-input",
        "The requested format needs input the scenario does not give"},
+      {C::kNothingToFly, 422, "nothing-to-fly",
+       "The plan has no trajectory: no format but the plan document shows it"},
       {C::kHeadersTooLarge, 431, "headers-too-large", "A request header is too large"},
       {C::kQueueFull, 503, "queue-full", "The job queue is full"},
       {C::kShuttingDown, 503, "shutting-down", "The server is shutting down"},

@@ -36,6 +36,7 @@ enum class ProblemCode {
   kValidationFailed,      // 422 the document is JSON but wrong: errors lists every field
   kIdempotencyKeyReused,  // 422 an Idempotency-Key sent again with a different body
   kFormatNeedsInput,      // 422 the format needs input the scenario lacks (GeoJSON: /origin)
+  kNothingToFly,          // 422 a format of a plan without a trajectory (a failed solve's)
   kHeadersTooLarge,       // 431 a header line over the HTTP library's limit
   kQueueFull,             // 503 (Retry-After) every queue slot is taken
   kShuttingDown,          // 503 (Retry-After) the server is stopping

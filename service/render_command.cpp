@@ -7,6 +7,7 @@
 #include "api/output_formats.h"
 #include "api/scenario_json.h"
 #include "api/text.h"
+#include "service/cli.h"
 #include "service/input_file.h"
 
 namespace buoyplan::service {
@@ -80,7 +81,8 @@ std::string render_usage() {
          "      Draws or converts a plan with the service's renderers (default: " +
          kDefaultFormat +
          ").\n      Formats that need the scenario's origin {lat, lon}: " + needing_origin +
-         ".\n      Waypoint formats keep the track within M metres "
+         ".\n      A plan with nothing to fly (a failed solve's) renders as json only.\n"
+         "      Waypoint formats keep the track within M metres "
          "(default 5) and command a new\n      airspeed where the plan's departs by more than "
          "V m/s (default 1); stderr reports them.\n";
 }
@@ -101,14 +103,18 @@ int render_command(const std::vector<std::string>& args, std::istream& in, std::
       if (!(file << rendering.body)) throw std::runtime_error("cannot write " + a.output);
     }
     if (rendering.waypoints) report_waypoints(*rendering.waypoints, err);
-    return 0;
+    return kExitOk;
+  } catch (const api::NothingToFly& e) {
+    // Not bad input: the plan is the record of a solve that found nothing to fly.
+    err << "error: " << path << ": " << api::kNoFlightPointer << ": " << e.what() << "\n";
+    return kExitInfeasible;
   } catch (const api::InvalidInput& e) {
     for (const api::InputError& x : e.errors)
       err << "error: " << path << ": " << x.pointer << ": " << x.message << "\n";
   } catch (const std::exception& e) {
     err << "error: " << e.what() << "\n";
   }
-  return 2;
+  return kExitBadInput;
 }
 
 }  // namespace buoyplan::service

@@ -8,7 +8,8 @@
 
 namespace buoyplan::service {
 
-// Returns the exit code (0 rendered, 2 bad input). Throws nothing.
+// Returns the exit code: 0 rendered, 2 bad input, 3 a plan with nothing to fly (no
+// trajectory: every format but json refuses it). Throws nothing.
 int render_command(const std::vector<std::string>& args, std::istream& in, std::ostream& out,
                    std::ostream& err);
 

@@ -192,5 +192,28 @@ run "$bin" render "$work/geo_plan.json" --format csv
 head -1 "$work/out" | grep -q ",lat,lon" && pass "csv of a plan with an origin has lat, lon" ||
   fail "csv of a plan with an origin has lat, lon"
 
+# Issue 21: the small fixed wing in 10 m/s wind finds no lap; its plan has no trajectory, and
+# geojson and kml of it exited 0 (a LineString of no positions; "nan Mbit", "flown 15 times").
+python3 -c "import json, sys
+s = json.load(open(sys.argv[1])); s['wind']['speed'] = 10
+json.dump(s, open(sys.argv[2], 'w'))" "$src/examples/small_fixed_wing_6G_wind5_M15.json" \
+  "$work/stormy.json" 2>"$work/err"
+run "$bin" solve "$work/stormy.json" -o "$work/nothing.json"
+expect "a solve with nothing to fly exits 3" 3
+py "a plan with nothing to fly has no energy, duration or lower bound" '
+p = docs[0]
+assert p["status"] == "failed" and p["trajectory"] == [], p["status"]
+for figures in (p, p["lap"]):
+    assert [figures[k] for k in ("energy_J", "duration_s", "lower_bound_J")] == [None] * 3
+' "$work/nothing.json"
+for fmt in geojson csv svg qgc-plan mavlink-wpl kml; do
+  run "$bin" render "$work/nothing.json" --format $fmt -o "$work/nothing.$fmt"
+  expect "$fmt of a plan with nothing to fly exits 3, saying why" 3 \
+    "/trajectory: has no points: the failed plan has nothing to fly: failed (not proven"
+  [ -s "$work/nothing.$fmt" ] && fail "$fmt of a plan with nothing to fly writes nothing"
+done
+run "$bin" render "$work/nothing.json" --format json
+expect "json of a plan with nothing to fly is the plan itself" 0
+
 echo "$passed passed, $failed failed"
 [ "$failed" -eq 0 ]

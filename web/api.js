@@ -111,6 +111,8 @@ const Api = (() => {
       missionType: plan.mission ? plan.mission.type : null,
       legs: Array.isArray(plan.legs) ? plan.legs.length : null, // tours only
       hasOrigin: Boolean(plan.origin),
+      // [] for a failed or cancelled solve's plan: its figures are null, its formats 422.
+      hasFlight: Array.isArray(plan.trajectory) && plan.trajectory.length > 0,
       buoys: (plan.buoys || []).map((b, k) => ({
         id: b.id,
         requiredBits: b.data_bits,

@@ -20,9 +20,12 @@ const state = {
 function fixed(x, decimals) {
   return typeof x === 'number' && Number.isFinite(x) ? x.toFixed(decimals) : 'n/a';
 }
-const kJ = (joules) => `${fixed(joules / 1e3, 2)} kJ`;
-const Mbit = (bits) => `${fixed(bits / 1e6, 1)} Mbit`;
-const percent = (ratio) => `${fixed(ratio * 100, 1)} %`;
+// x / divisor, or null for a figure that does not exist (null / 1e3 is 0 in JavaScript: a
+// plan with nothing to fly would show 0.00 kJ).
+const per = (x, divisor) => (typeof x === 'number' ? x / divisor : null);
+const kJ = (joules) => `${fixed(per(joules, 1e3), 2)} kJ`;
+const Mbit = (bits) => `${fixed(per(bits, 1e6), 1)} Mbit`;
+const percent = (ratio) => `${fixed(per(ratio, 0.01), 1)} %`;
 
 function element(tag, attrs = {}, ...children) {
   const e = document.createElement(tag);
@@ -270,9 +273,11 @@ function showDownloads(id, plan) {
   const list = $('downloads');
   list.replaceChildren();
   for (const f of state.formats) {
-    if (f.needsOrigin && !plan.hasOrigin) {
-      list.append(element('li', {}, element('span', { class: 'off', title:
-        'needs an origin in the scenario' }, f.name)));
+    // Every format but the plan document (the first) is 422 for a plan with nothing to fly.
+    const why = !plan.hasFlight && f !== state.formats[0] ? 'the plan has nothing to fly'
+      : f.needsOrigin && !plan.hasOrigin ? 'needs an origin in the scenario' : null;
+    if (why) {
+      list.append(element('li', {}, element('span', { class: 'off', title: why }, f.name)));
       continue;
     }
     list.append(element('li', {}, element('a', { href: Api.resultUrl(id, f.name),
@@ -292,6 +297,10 @@ async function showPlan(id) {
   table($('plan-violations'), 'Worst violations', violationRows(plan));
   showDownloads(id, plan);
   $('plan-panel').hidden = false;
+  if (!plan.hasFlight) {
+    $('plan-svg').textContent = 'No trajectory: the plan has nothing to fly.';
+    return;
+  }
   // The service's own SVG (no scripts in it), inline so that it scales with the page.
   const svg = await Api.svg(id);
   if (state.jobId === id) $('plan-svg').innerHTML = svg.slice(svg.indexOf('<svg'));

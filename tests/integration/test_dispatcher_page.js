@@ -3,7 +3,7 @@
 // memory store and once with a real redis-server started here.
 // Steps: the page loads; a scenario with three bad fields shows each error beside its field;
 // an example is picked and submitted, its plan appears (tables, inline SVG) and one format is
-// downloaded and compared with GET /result; a long job's progress moves and it is cancelled;
+// downloaded and compared with GET /result; a plan with nothing to fly shows no figures; a long job's progress moves and it is cancelled;
 // the job list opens a job. /docs renders the operations and the example with no request to
 // any address but the server's.
 // Environment: BUOYPLAN (the binary), SOURCE_DIR; CHROMIUM (default /usr/bin/chromium).
@@ -136,6 +136,29 @@ async function submitExample(page, base, label) {
   return id;
 }
 
+// Issue 21: a failed plan with no trajectory (the small fixed wing in 10 m/s wind) showed
+// 0.00 kJ. Its figures are n/a, only its plan document is offered, and no drawing is fetched.
+async function nothingToFly(page, label) {
+  const scenario = JSON.parse(fs.readFileSync(
+    path.join(SOURCE_DIR, 'examples', 'small_fixed_wing_6G_wind5_M15.json'), 'utf8'));
+  scenario.wind.speed = 10;
+  await page.fill('#scenario', JSON.stringify(scenario, null, 2));
+  await page.click('#submit');
+  await page.waitForFunction(() => document.getElementById('job-state').textContent === 'failed'
+    && !document.getElementById('plan-panel').hidden
+    && /nothing to fly/.test(document.getElementById('plan-svg').textContent),
+  null, { timeout: STEP_TIMEOUT_MS });
+  const summary = await page.textContent('#plan-summary');
+  check(/energy \(mission\)\s*n\/a/.test(summary) && !/0\.00 kJ/.test(summary),
+        `${label}: a plan with nothing to fly shows no energy, not 0.00 kJ`, summary);
+  const links = await page.$$eval('#downloads a', (a) => a.map((l) => l.dataset.format));
+  const off = await page.$$eval('#downloads span.off', (s) => s.map((e) => e.title));
+  check(links.join(' ') === 'json' && off.length > 0
+        && off.every((title) => title === 'the plan has nothing to fly'),
+        `${label}: only its plan document is offered`, `${links} / ${off}`);
+  return page.textContent('#job-id');
+}
+
 // A cyclical sweep by sca in wind runs for half a minute or more (the calm nlp sweep takes
 // about a second, too short to cancel): progress must move twice, then cancel ends it.
 async function progressAndCancel(page, label) {
@@ -220,8 +243,9 @@ async function run(browser, store, label) {
     check((await page.$$('#example option')).length > 20, `${label}: the examples are offered`);
     await validationErrors(page);
     const succeeded = await submitExample(page, server.base, label);
+    const failedPlan = await nothingToFly(page, label);
     const cancelled = await progressAndCancel(page, label);
-    await jobList(page, [succeeded, cancelled], label);
+    await jobList(page, [succeeded, failedPlan, cancelled], label);
     check(errors.length === 0, `${label}: no script error`, errors.join(' '));
     if (store === 'memory') await docs(browser, server.base);
     await page.close();

@@ -1,11 +1,12 @@
 """The flyable formats over HTTP: qgc-plan, mavlink-wpl and kml of a job whose scenario has
-an origin, the X-Waypoint-* headers, ?tolerance_m=, and the 422 and 400 answers. WPL goes
+an origin, the X-Waypoint-* headers, ?tolerance_m=, and the 422 and 400 answers; every
+format of a failed plan with nothing to fly. WPL goes
 through Prism; the +json and +xml media types are fetched directly (Prism 5.16 drops a +suffix
 when it matches media types, see test_lifecycle.py)."""
 
 import xml.dom.minidom
 
-from harness import Checks, Service, small_scenario, submit, wait_terminal
+from harness import Checks, Service, example, small_scenario, submit, wait_terminal
 
 checks = Checks("formats")
 check = checks.check
@@ -17,9 +18,33 @@ try:
     scenario = small_scenario(8)
     scenario["origin"] = {"lat": 54.32, "lon": 10.14}
     geo = submit(api, scenario).json()["id"]
+    # Issue 21: in 10 m/s wind the small fixed wing finds no lap; its plan has no trajectory.
+    stormy = example("small_fixed_wing_6G_wind5_M15")
+    stormy["wind"]["speed"] = 10
+    nothing = submit(api, stormy).json()["id"]
     for job in (metres, geo):
         done = wait_terminal(api, job, 60)
         check(done and done["state"] == "succeeded", "the job succeeds", done)
+
+    done = wait_terminal(api, nothing, 60) or {}
+    check(done.get("state") == "failed" and (done.get("error") or {}).get("code")
+          == "no_plan_found" and done.get("energy_J") is None,
+          "a plan with nothing to fly: failed, no_plan_found, energy_J null (not 0.0)", done)
+    r = api.get("/v1/jobs/%s/result" % nothing)
+    plan = r.json() if r.status == 200 else {}
+    check(plan.get("trajectory") == [] and plan.get("energy_J", 0) is None
+          and plan.get("duration_s", 0) is None and plan.get("lower_bound_J", 0) is None
+          and plan.get("lap", {}).get("energy_J", 0) is None,
+          "its plan document is 200, its energy, duration and bound null", r)
+    for fmt in ("geojson", "csv", "svg", "qgc-plan", "mavlink-wpl", "kml"):
+        r = direct.get("/v1/jobs/%s/result.%s" % (nothing, fmt))
+        problem = r.json() if r.content_type.startswith("application/problem+json") else {}
+        check(r.status == 422 and problem.get("code") == "nothing-to-fly"
+              and [e.get("pointer") for e in problem.get("errors", [])] == ["/trajectory"]
+              and "no pattern lap" in problem.get("detail", ""),
+              "%s of a plan with nothing to fly is 422 nothing-to-fly saying why" % fmt, r)
+    r = api.get("/v1/jobs/%s/result.csv" % nothing)
+    check(r.status == 422, "the 422 passes Prism's check of the spec", r)
 
     for fmt in ("qgc-plan", "mavlink-wpl", "kml"):
         r = direct.get("/v1/jobs/%s/result.%s" % (metres, fmt))

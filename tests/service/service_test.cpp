@@ -493,6 +493,32 @@ TEST_CASE("Accept picks the best format offered, nothing acceptable is nullopt")
 
 // ------------------------------------------------------------------------------ admission
 
+// Issue 21: result.geojson of a plan with no trajectory was 200, a LineString of no positions.
+TEST_CASE("every format but json of a plan with nothing to fly is 422 nothing-to-fly") {
+  const std::string plan =
+      R"({"status": "failed", "message": "failed (not proven infeasible): no lap",
+          "energy_J": null, "trajectory": [], "schedule": [], "buoys": [],
+          "origin": {"lat": 54.3, "lon": 10.1}})";
+  for (const buoyplan::api::OutputFormat& f : buoyplan::api::output_formats()) {
+    CAPTURE(std::string(f.name));
+    const ResultFormat format(f);
+    if (format.is_plan_document()) {
+      CHECK(render_result(format, plan).body == plan);
+      continue;
+    }
+    try {
+      render_result(format, plan);
+      FAIL("rendered");
+    } catch (const ProblemError& e) {
+      CHECK(e.code == ProblemCode::kNothingToFly);
+      CHECK(problem_info(e.code).status == 422);
+      REQUIRE(e.errors.size() == 1);
+      CHECK(e.errors[0].pointer == "/trajectory");
+      CHECK(e.detail.find("no lap") != std::string::npos);
+    }
+  }
+}
+
 TEST_CASE("admission names the server's limits at their pointers, with other errors") {
   Json s = Json::parse(R"({"buoys": [{"position": [0, 0], "data_bits": 1e11}],
                            "mission": {"type": "transit", "start": [-600, 0], "end": [600, 0]}})");

@@ -548,6 +548,42 @@ TEST_CASE("render: a format that needs an origin refuses a plan without one at /
   }
 }
 
+// Issue 21 item 4: small_fixed_wing in 10 m/s wind ends failed without a trajectory; its
+// plan said energy_J 0.0, its GeoJSON was a LineString of no positions (RFC 7946 3.1.4
+// forbids it) and its KML "nan Mbit planned" and "flown 15 times".
+TEST_CASE("render: a failed plan without a trajectory has null figures and no format but json") {
+  buoyplan::Scenario scenario;
+  scenario.buoys = {{"b1", Vec2::Zero(), 6e9}};
+  scenario.mission = buoyplan::CyclicalMission{15};
+  buoyplan::Plan failed;
+  failed.status = buoyplan::PlanStatus::kFailed;
+  failed.message = "failed (not proven infeasible): no pattern lap collects the data";
+  failed.cyclical = buoyplan::CyclicalResult{};
+  failed.cyclical->laps = 15;
+  Json plan = buoyplan::api::plan_to_json(failed, scenario, buoyplan::api::GeoOrigin{54.32, 10.14});
+  REQUIRE(plan["trajectory"].empty());
+  for (const char* key : {"energy_J", "duration_s", "lower_bound_J"}) {
+    CAPTURE(key);
+    CHECK(plan[key].is_null());
+    CHECK(plan["lap"][key].is_null());
+  }
+  CHECK_FALSE(plan.contains("slot_s"));
+  for (const buoyplan::api::OutputFormat& format : buoyplan::api::output_formats()) {
+    CAPTURE(format.name);
+    if (&format == &buoyplan::api::output_formats().front()) {
+      CHECK(Json::parse(format.render(plan, {}).body) == plan);  // the record of why
+      continue;
+    }
+    try {
+      format.render(plan, {});
+      FAIL("rendered a plan with nothing to fly");
+    } catch (const buoyplan::api::NothingToFly& e) {
+      CHECK(std::string(e.what()) ==
+            "has no points: the failed plan has nothing to fly: " + failed.message);
+    }
+  }
+}
+
 TEST_CASE("render: openapi.yaml offers exactly the registry's formats") {
   std::ifstream file(std::string(BUOYPLAN_SOURCE_DIR) + "/openapi.yaml");
   const std::string spec{std::istreambuf_iterator<char>(file), std::istreambuf_iterator<char>()};

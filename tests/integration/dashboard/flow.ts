@@ -100,12 +100,14 @@ export function secondsPerBuoy(plan: Plan): Map<string, number> {
   return seconds;
 }
 
-// A cyclical plan: the mission's totals beside one lap's.
+// A cyclical plan: the mission's totals beside one lap's. A plan with nothing to fly (no
+// trajectory: a failed solve's) has no lap figures: they are null.
 export function laps(plan: Plan): string | undefined {
   if (plan.laps === undefined || plan.lap === undefined) return undefined;
   const lap = plan.lap;
   const shape = plan.pattern === "eight" && plan.orientation_deg !== undefined
       ? `eight at ${plan.orientation_deg.toFixed(0)}°` : plan.pattern ?? "lap";
+  if (lap.duration_s === null || lap.energy_J === null) return `${plan.laps} × ${shape}: no lap`;
   return `${plan.laps} × ${shape}: ${lap.duration_s.toFixed(1)} s and ` +
          `${lap.energy_J.toFixed(0)} J per lap, ${lap.collected_bits.join("/")} bits per lap`;
 }
