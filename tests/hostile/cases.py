@@ -5,7 +5,8 @@ client) and an expectation (status, problem code, pointers or parameter, extra c
 
 Classes: admission (resources the scenario's geometry would take), evaluate-shapes,
 caps (string lengths, stored bytes), slow-clients, disconnects, auth, ids, protocol,
-malformed (general bad input beyond tests/integration/test_bad_inputs.py).
+malformed (general bad input beyond tests/integration/test_bad_inputs.py), limits (the
+ranges of the parameters, every problem in one answer).
 """
 
 import copy
@@ -1013,6 +1014,82 @@ def malformed_cases():
     ]
 
 
+def message_at(pointer, pattern):
+    """The problem's error at pointer says what matches pattern (the range, the relation)."""
+    def check(answer, ctx):
+        messages = [e.get("message", "") for e in (answer.json() or {}).get("errors", [])
+                    if e.get("pointer") == pointer]
+        if any(re.search(pattern, m) for m in messages):
+            return []
+        return ["%s says %r, not /%s/" % (pointer, messages, pattern)]
+    return check
+
+
+def every_problem_listed(answer, ctx):
+    """The detail's count of problems is the number of errors listed."""
+    doc = answer.json() or {}
+    said = re.match(r"(\d+) problems? in the scenario", doc.get("detail", ""))
+    if said and int(said.group(1)) == len(doc.get("errors", [])):
+        return []
+    return ["detail %r, %d errors listed" % (doc.get("detail"), len(doc.get("errors", [])))]
+
+
+def limits_cases():
+    """Issue 21 item 5: absurd parameters are refused with their range, every problem of a
+    scenario in one answer; and a malformed body's detail starts with its reason."""
+    c = "limits"
+    v422 = "validation-failed"
+
+    def with_params(variant, **params):
+        return Http("POST", "/v1/jobs", json_body=scenario(
+            variant, lambda s: s.update(params=params)))
+
+    def refused(pointer, pattern):
+        return Expect(422, v422, [pointer], check=message_at(pointer, pattern))
+    a_range = r"in \[0\.5, 100\] m/s\^2"
+    return [
+        # 1e-300 and 5e-324 killed the solver child (SIGSEGV in MUMPS); 1e-6 failed
+        # memory_limit after 12.6 s.
+        Case("limits/a-max-1e-300", c, with_params(60, a_max=1e-300),
+             refused("/params/a_max", a_range)),
+        Case("limits/a-max-5e-324", c, with_params(61, a_max=5e-324),
+             refused("/params/a_max", a_range)),
+        Case("limits/a-max-1e-6", c, with_params(62, a_max=1e-6),
+             refused("/params/a_max", a_range)),
+        # An internal error about slot_s, a field not sent.
+        Case("limits/v-max-1e308", c, with_params(63, v_max=1e308),
+             refused("/params/v_max", r"in \[5, 350\] m/s")),
+        # "Succeeded" with 1.96e302 J.
+        Case("limits/mass-1e308", c, with_params(64, mass_kg=1e308),
+             refused("/params/mass_kg", r"in \[0\.1, 1e\+06\] kg")),
+        # Failed no_plan_found.
+        Case("limits/altitude-1e308", c, with_params(65, altitude_m=1e308),
+             refused("/params/altitude_m", r"in \[1, 20000\] m")),
+        Case("limits/wind-from-400-degrees", c, Http("POST", "/v1/jobs", json_body=scenario(
+            66, lambda s: s.update(wind={"speed": 5, "from_deg": 400}))),
+            refused("/wind/from_deg", r"in \[0, 360\] degrees")),
+        Case("limits/wind-from-minus-90-degrees", c, Http("POST", "/v1/jobs", json_body=scenario(
+            67, lambda s: s.update(wind={"speed": 5, "from_deg": -90}))),
+            refused("/wind/from_deg", r"in \[0, 360\] degrees")),
+        # The relation showed only once the ten other problems were fixed.
+        Case("limits/relation-beside-ten-ranges", c, with_params(
+            68, v_stall=90, v_max=80, altitude_m=0, bandwidth_hz=0, snr_ref_db=1e3, a_max=0,
+            A=0, C=0, g=0, mass_kg=0, slot_s=0),
+            Expect(422, v422, ["/params/v_stall", "/params/a_max", "/params/slot_s"],
+                   check=all_of(message_at("/params/v_stall", r"below v_max \(80 m/s\)"),
+                                every_problem_listed))),
+        Case("limits/mission-beside-bad-params", c, Http("POST", "/v1/jobs", json_body=scenario(
+            69, lambda s: (s.update(params={"a_max": 0}),
+                           s["mission"].update(end=s["mission"]["start"])))),
+            Expect(422, v422, ["/params/a_max", "/mission/end"], check=every_problem_listed)),
+        Case("limits/malformed-detail-starts-with-its-reason", c, Http(
+            "POST", "/v1/jobs", body=b'{"buoys": [', headers={"Content-Type": "application/json"}),
+            Expect(400, "malformed-json", [""], check=lambda a, ctx: [] if (
+                a.json() or {}).get("detail", "").startswith("malformed JSON") else [
+                "detail %r" % (a.json() or {}).get("detail")])),
+    ]
+
+
 def auth_cases():
     c = "auth"
 
@@ -1064,4 +1141,4 @@ def auth_cases():
 def all_cases():
     return (admission_cases() + jobs_memory_cases() + evaluate_cases() + caps_cases() + slow_client_cases()
             + disconnect_cases() + id_cases() + protocol_cases() + malformed_cases()
-            + auth_cases())
+            + limits_cases() + auth_cases())
