@@ -264,6 +264,9 @@ paths:
         GeoJSON, `qgc-plan`, `mavlink-wpl` and `kml` need geographic input: without an
         `origin` in the scenario the answer is `422` naming `/origin`; CSV gains `lat` and
         `lon` columns with one.
+        A plan with nothing to fly (`trajectory` is `[]`: a failed or cancelled solve's, whose
+        energy, duration and lower bound are null) is this operation's `200`, and every
+        other format's `422` `nothing-to-fly` naming `/trajectory`.
 
         `qgc-plan` and `mavlink-wpl` are waypoint missions for a fixed wing: waypoints at
         the plan's altitude chosen so that the straight segments between them stay within
@@ -1075,7 +1078,10 @@ components:
       description: |
         `validation-failed`: `errors` lists every bad field, each with its JSON pointer
         (`/buoys/2/position`) and a message; `idempotency-key-reused`;
-        `format-needs-input` (a map or mission format without `/origin`). A scenario body
+        `format-needs-input` (a map or mission format without `/origin`); `nothing-to-fly`
+        (any format but the plan document of a plan whose trajectory has no points, a
+        failed or cancelled solve's: the error at `/trajectory` gives its status and
+        message; `GET /result` still answers the plan document itself). A scenario body
         is counted before it is parsed: an array longer than `--max-buoys` or more values
         and keys than `--max-json-values` is the one error, at that array or where the
         count passed the limit.
@@ -1135,6 +1141,7 @@ components:
             - urn:buoyplan:problem:validation-failed
             - urn:buoyplan:problem:idempotency-key-reused
             - urn:buoyplan:problem:format-needs-input
+            - urn:buoyplan:problem:nothing-to-fly
             - urn:buoyplan:problem:headers-too-large
             - urn:buoyplan:problem:queue-full
             - urn:buoyplan:problem:shutting-down
@@ -1167,6 +1174,7 @@ components:
             - validation-failed
             - idempotency-key-reused
             - format-needs-input
+            - nothing-to-fly
             - headers-too-large
             - queue-full
             - shutting-down
@@ -1474,7 +1482,12 @@ components:
           minimum: 0
         from_deg:
           type: number
-          description: 0 = from the north, clockwise.
+          minimum: 0
+          maximum: 360
+          description: >-
+            Degrees clockwise from the north that the wind blows from, as weather reports
+            give it: 0 and 360 are both north. A direction outside [0, 360] is refused
+            (`422` at `/wind/from_deg`), not wrapped.
       oneOf:
         - required: [velocity]
         - required: [speed, from_deg]
@@ -1546,52 +1559,67 @@ components:
         - $ref: '#/components/schemas/TourMission'
     Parameters:
       type: object
-      description: The paper's parameters; each has a default.
+      description: |
+        The paper's parameters; each has a default (docs/model.md, "Defaults") and a range a
+        real aircraft and radio can have (docs/model.md, "Parameter ranges"): a value outside
+        it is `422` naming the field and the range, and so is `v_stall` not below `v_max`.
       additionalProperties: false
       properties:
         altitude_m:
           type: number
           description: 'Flight altitude, m.'
-          exclusiveMinimum: 0
+          minimum: 1
+          maximum: 20000
         bandwidth_hz:
           type: number
           description: 'Channel bandwidth B, Hz.'
-          exclusiveMinimum: 0
+          minimum: 1000
+          maximum: 10000000000
         snr_ref_db:
           type: number
-          description: 'Reference SNR, dB.'
+          description: 'Reference SNR (at 1 m), dB.'
+          minimum: -50
+          maximum: 150
         v_max:
           type: number
           description: 'Largest airspeed, m/s.'
-          exclusiveMinimum: 0
+          minimum: 5
+          maximum: 350
         v_stall:
           type: number
-          description: 'Smallest airspeed (stall), m/s.'
-          exclusiveMinimum: 0
+          description: 'Smallest airspeed (stall), m/s; below `v_max`.'
+          minimum: 1
+          maximum: 100
         a_max:
           type: number
           description: 'Largest acceleration, m/s².'
-          exclusiveMinimum: 0
+          minimum: 0.5
+          maximum: 100
         A:
           type: number
           description: 'Parasitic-power coefficient (A v³ is watts), kg/m.'
-          exclusiveMinimum: 0
+          minimum: 0.000001
+          maximum: 10
         C:
           type: number
           description: 'Induced-power coefficient (C / v is watts), kg·m³/s⁴.'
-          exclusiveMinimum: 0
+          minimum: 0.01
+          maximum: 10000000000
         g:
           type: number
-          description: 'Gravity, m/s².'
-          exclusiveMinimum: 0
+          description: 'Gravity, m/s² (the Earth''s).'
+          minimum: 9.7
+          maximum: 9.9
         mass_kg:
           type: number
           description: 'Mass, kg.'
-          exclusiveMinimum: 0
+          minimum: 0.1
+          maximum: 1000000
         slot_s:
           type: number
           description: 'Nominal slot length, s.'
-          exclusiveMinimum: 0
+          minimum: 0.01
+          maximum: 10
     SolverOptions:
       type: object
       additionalProperties: false
@@ -1741,11 +1769,13 @@ components:
           type: boolean
     LapFigures:
       type: object
-      description: One lap's figures (the trajectory of a cyclical plan is one lap).
+      description: |
+        One lap's figures (the trajectory of a cyclical plan is one lap). Energy, lower
+        bound and duration are null when the plan has no trajectory (nothing to fly).
       required: [energy_J, collected_bits, lower_bound_J, duration_s]
       properties:
         energy_J:
-          type: number
+          $ref: '#/components/schemas/NumberOrNull'
           description: Exact energy of one lap, J.
         collected_bits:
           type: array
@@ -1753,10 +1783,10 @@ components:
           items:
             type: number
         lower_bound_J:
-          type: number
+          $ref: '#/components/schemas/NumberOrNull'
           description: The lower bound of one lap's energy, J.
         duration_s:
-          type: number
+          $ref: '#/components/schemas/NumberOrNull'
           description: One lap's duration (the period), s.
     Evaluation:
       type: object
@@ -2096,7 +2126,8 @@ components:
         No plan met every constraint: proven impossible (`infeasible`, with `infeasibility`),
         not found without a proof (`failed`), or the solver stopped early (`time_limit`,
         `cancelled`) with its best iterate so far; `message` says why. The
-        energy, duration and lower bound are null when there is no trajectory at all.
+        energy, duration and lower bound (the mission's and the lap's) are null, and `slot_s`
+        is absent, when there is no trajectory at all: nothing to fly.
       allOf:
         - $ref: '#/components/schemas/PlanDocument'
         - type: object
