@@ -28,22 +28,24 @@ constexpr double kShortfallPenaltyW = 1e4;
 constexpr double kSlotStretch = 1.5;
 constexpr int kMaxRegrids = 3;
 
-Schedule schedule_for(const Flight& f, const Trajectory& t) {
-  return schedule_lp(f.buoys, f.params, t).schedule;
+// The LP stops at the solve's deadline too: on 20 buoys and 20 000 slots it takes minutes.
+Schedule schedule_for(const Flight& f, const Trajectory& t, const internal::RunLimits& limits) {
+  return schedule_lp(f.buoys, f.params, t, limits.deadline).schedule;
 }
 
 Evaluation evaluate_flight(const Flight& f, const Trajectory& t, const Schedule& s) {
   return evaluate(f.buoys, f.wind, f.params, f.boundary, t, s);
 }
 
-FlightSetup setup_for(const Flight& f, const Trajectory& initial, bool free_slot) {
+FlightSetup setup_for(const Flight& f, const Trajectory& initial, bool free_slot,
+                      const internal::RunLimits& limits) {
   FlightSetup s;
   s.buoys = f.buoys;
   s.wind = f.wind;
   s.params = f.params;
   s.boundary = f.boundary;
   s.initial = initial;
-  s.schedule = schedule_for(f, initial);
+  s.schedule = schedule_for(f, initial, limits);
   s.slot_lo = free_slot ? initial.slot_s / kSlotStretch : initial.slot_s;
   s.slot_hi = free_slot ? initial.slot_s * kSlotStretch : initial.slot_s;
   s.penalty_J = kShortfallPenaltyW * initial.duration_s();
@@ -81,7 +83,7 @@ internal::AcceptableLevel nlp_acceptable_level() {
 
 // nlp: one Ipopt solve of (P) on the grid of `initial`.
 OptimiserRun solve_nlp(const Flight& f, const Trajectory& initial, const RunLimits& limits) {
-  const internal::NlpProblem problem(setup_for(f, initial, f.free_duration));
+  const internal::NlpProblem problem(setup_for(f, initial, f.free_duration, limits));
   OptimiserRun run;
   Summary& sum = run.summary;
   sum.method = Method::kNlp;
@@ -99,7 +101,7 @@ OptimiserRun solve_nlp(const Flight& f, const Trajectory& initial, const RunLimi
   if (out.x.empty()) {
     sum.message = "Ipopt returned no point: " + out.raw_status;
     run.trajectory = initial;
-    run.schedule = schedule_for(f, initial);
+    run.schedule = schedule_for(f, initial, limits);
     return run;
   }
   run.trajectory = problem.trajectory_of(out.x);
@@ -117,9 +119,10 @@ OptimiserRun refine_on_grids(const Flight& f, Trajectory initial, const RunLimit
   OptimiserRun best;
   double best_energy = std::numeric_limits<double>::infinity();
   for (int round = 0; round <= kMaxRegrids; ++round) {
-    OptimiserRun run = f.solver.method == Method::kNlp
-                           ? solve_nlp(f, initial, limits)
-                           : internal::run_sca(setup_for(f, initial, f.free_duration), limits);
+    OptimiserRun run =
+        f.solver.method == Method::kNlp
+            ? solve_nlp(f, initial, limits)
+            : internal::run_sca(setup_for(f, initial, f.free_duration, limits), limits);
     add_run(total, run.summary);
     const double energy = ranked_energy(evaluate_flight(f, run.trajectory, run.schedule));
     const double stretch = run.trajectory.slot_s / initial.slot_s;

@@ -78,7 +78,7 @@ OptimiserRun run_sca(FlightSetup setup, const RunLimits& limits) {
   double best_feasible_J = IterationSummary::kUnknown;  // what the reports call best
   sum.termination = Termination::kIterationLimit;
   for (int it = 1; it <= limits.max_iterations; ++it) {
-    const ScheduleResult lp = schedule_lp(setup.buoys, setup.params, current);
+    const ScheduleResult lp = schedule_lp(setup.buoys, setup.params, current, limits.deadline);
     setup.initial = current;
     setup.schedule = lp.schedule;
     const ScaSubproblem sub(setup);
@@ -149,7 +149,7 @@ OptimiserRun run_sca(FlightSetup setup, const RunLimits& limits) {
   }
   if (run.trajectory.a.empty()) {  // no step succeeded: return the starting point
     run.trajectory = current;
-    run.schedule = schedule_lp(setup.buoys, setup.params, current).schedule;
+    run.schedule = schedule_lp(setup.buoys, setup.params, current, limits.deadline).schedule;
     run.best_energy_J = std::numeric_limits<double>::quiet_NaN();
   }
   return run;
