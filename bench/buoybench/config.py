@@ -20,10 +20,10 @@ MVE_SCA_M = [6, 15, 30]  # sca cross-check of the cyclical refinement
 LAP_FIG_M = 15  # Figs. Circular / 8-shape: Q0 = 400 Mbit, the paper's wind example
 MULTISTART_M = 15
 
-SCALING_FLIGHT_N = [100, 200, 400, 800, 1600, 3200, 6400, 10000]  # slot = 80 s / N
+SCALING_FLIGHT_N = [100, 200, 400, 800, 1600, 3200, 6400, 8000]  # slot = 80 s / N >= 0.01 s, the least slot_s
 SCALING_FLIGHT_SCA_N = [100, 200, 400, 800]
 # Measured seconds per nlp solve (for scheduling the longest first, and for the repeat rule).
-NLP_FLIGHT_EST_S = {100: 0.5, 200: 1, 400: 3, 800: 7, 1600: 14, 3200: 30, 6400: 40, 10000: 250}
+NLP_FLIGHT_EST_S = {100: 0.5, 200: 1, 400: 3, 800: 7, 1600: 14, 3200: 30, 6400: 40, 8000: 120}
 SCALING_DATA_N = [100, 200, 400, 800]  # T = N x 0.5 s, Q = 6 Mbit/s x T
 SCALING_DATA_SCA_N = [100, 200, 400]
 SCALING_LAP_Q0_MBIT = [100, 200, 400, 800, 1600, 3200]

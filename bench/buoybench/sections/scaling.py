@@ -244,7 +244,7 @@ class Scaling(Section):
         ns = [n0 * 2 ** (k / 2) for k in range(0, 7)]
         chart.series("∝ N^3.5 (paper's bound)", ns, [t0 * (n / n0) ** 3.5 for n in ns],
                      color="#999999", dash=True, marker=None, width=1.2)
-        chart.series("∝ N", [n0, 10000], [t0, t0 * 10000 / n0], color="#bbbbbb", dash=True,
+        chart.series("∝ N", [n0, 8000], [t0, t0 * 8000 / n0], color="#bbbbbb", dash=True,
                      marker=None, width=1.2)
 
     def _families_text(self):
