@@ -80,6 +80,15 @@ void check_ends_at_plan(const std::vector<IterationSummary>& reports, const Plan
   CHECK(reports.back().best_energy_J == plan.energy_J);
 }
 
+// The chain flight's buoy with data_bits, collected by 10 laps of a circle.
+Scenario ten_circles(double data_bits) {
+  Scenario sc = chain_flight(data_bits, 0);
+  sc.mission = CyclicalMission{};
+  std::get<CyclicalMission>(sc.mission).laps = 10;
+  std::get<CyclicalMission>(sc.mission).pattern = Pattern::kCircle;
+  return sc;
+}
+
 }  // namespace
 
 TEST_CASE("Ipopt's reports carry the least evaluated energy of a feasible probed iterate") {
@@ -199,10 +208,7 @@ TEST_CASE("an sca transit counts the Ipopt iterations of all its subproblems, ne
 
 TEST_CASE("a cyclical solve's best energy is a mission's, falls while its lap is refined, and "
           "ends at the plan's") {
-  Scenario sc = chain_flight(6e9, 0);
-  sc.mission = CyclicalMission{};
-  std::get<CyclicalMission>(sc.mission).laps = 10;
-  std::get<CyclicalMission>(sc.mission).pattern = Pattern::kCircle;
+  const Scenario sc = ten_circles(6e9);
   Plan plan;
   const std::vector<IterationSummary> reports = reports_of(sc, &plan);
   REQUIRE(plan.status == PlanStatus::kOptimal);
@@ -264,10 +270,7 @@ TEST_CASE("a tour names each leg in the phase, counts over all of them, and has 
 TEST_CASE("a cyclical mission with a start names its entry leg, and has no best energy before "
           "its end") {
   // Laps without their entry are not a whole plan: their total would end below the plan's.
-  Scenario sc = chain_flight(3e9, 0);
-  sc.mission = CyclicalMission{};
-  std::get<CyclicalMission>(sc.mission).laps = 10;
-  std::get<CyclicalMission>(sc.mission).pattern = Pattern::kCircle;
+  Scenario sc = ten_circles(3e9);
   std::get<CyclicalMission>(sc.mission).start = Vec2(-900, 400);
   Plan plan;
   const std::vector<IterationSummary> reports = reports_of(sc, &plan);
