@@ -198,12 +198,13 @@ void text(std::string& out, double x, double y, const std::string& content,
          "</text>\n";
 }
 
-// Text over a white outline, readable on top of the track and the grid.
+// Text over a white outline, readable on top of the track and the grid. attrs must not hold
+// a fill: the halo and the text each set their own (an attribute twice is not XML).
 void halo_text(std::string& out, double x, double y, const std::string& content,
-               const std::string& attrs) {
+               const std::string& attrs, const char* ink = kInk) {
   text(out, x, y, content,
        attrs + " fill=\"#ffffff\" stroke=\"#ffffff\" stroke-width=\"4\" stroke-linejoin=\"round\"");
-  text(out, x, y, content, attrs + " fill=\"" + kInk + "\"");
+  text(out, x, y, content, attrs + " fill=\"" + ink + "\"");
 }
 
 void vertical_text(std::string& out, double x, double y, const std::string& content) {
@@ -657,7 +658,8 @@ void draw_graticule(std::string& out, const Axes& a, const GeoOrigin& origin) {
     }
   const double lat_step = nice_step(lat.span(), 4), lon_step = nice_step(lon.span(), 6);
   const std::string style = "fill=\"none\" stroke=\"#7f9cc0\" stroke-dasharray=\"6,4\"";
-  const std::string font = "font-size=\"11\" fill=\"#3d5a80\"";
+  const std::string font = "font-size=\"11\"";
+  const char* const ink = "#3d5a80";
   constexpr int kSamples = 24;
   constexpr double kCornerPx = 80;
   for (double v : ticks(lon, lon_step)) {
@@ -670,7 +672,7 @@ void draw_graticule(std::string& out, const Axes& a, const GeoOrigin& origin) {
     const Vec2 top = frame.to_local({frame.to_geo(Vec2(a.x.data.mid(), a.y.data.hi)).lat, v});
     if (a.x(top.x()) < a.box.right() - kCornerPx)  // the corner is the parallels' labels'
       halo_text(out, a.x(top.x()) + 4, a.box.top + 14, degrees(v, decimals_for(lon_step), "E", "W"),
-                font);
+                font, ink);
   }
   for (double v : ticks(lat, lat_step)) {
     Points parallel;
@@ -682,7 +684,7 @@ void draw_graticule(std::string& out, const Axes& a, const GeoOrigin& origin) {
     const Vec2 right = frame.to_local({v, frame.to_geo(Vec2(a.x.data.hi, a.y.data.mid())).lon});
     if (a.y(right.y()) > a.box.top + 24)  // below the meridians' labels
       halo_text(out, a.box.right() - 6, a.y(right.y()) - 4,
-                degrees(v, decimals_for(lat_step), "N", "S"), font + " text-anchor=\"end\"");
+                degrees(v, decimals_for(lat_step), "N", "S"), font + " text-anchor=\"end\"", ink);
   }
 }
 

@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
-# Every example of examples/, solved, exported as qgc-plan, mavlink-wpl and kml: the .plan
-# passes QGroundControl's structural checks (required keys, item ids in sequence, doJumpIds
-# that exist, MAVLink common commands only, DO_JUMP counts = laps - 1), the WPL file holds
-# the same items, the KML is well-formed XML, the waypoints keep the track within the
-# tolerance, the GeoJSON is valid RFC 7946 (@placemarkio/check-geojson, from
+# Every example of examples/, solved, exported as qgc-plan, mavlink-wpl, kml and svg: the
+# .plan passes QGroundControl's structural checks (required keys, item ids in sequence,
+# doJumpIds that exist, MAVLink common commands only, DO_JUMP counts = laps - 1), the WPL file
+# holds the same items, the KML and the SVG are well-formed XML (parsed by expat), the
+# waypoints keep the track within the tolerance, the GeoJSON is valid RFC 7946 (@placemarkio/check-geojson, from
 # tests/integration/node_modules) with each leg's own energy, and `buoyplan check` of the plan
 # gives back its energy (a cyclical plan's: the mission's, all laps). An example without an
 # origin is given one, and every example runs with no wall clock limit, so that a loaded
@@ -43,7 +43,7 @@ while read -r name code; do
     continue
   fi
   ok=1
-  for fmt in qgc-plan mavlink-wpl kml geojson; do
+  for fmt in qgc-plan mavlink-wpl kml geojson svg; do
     "$bin" render "$plan" --format $fmt -o "$work/$name.$fmt" 2>"$work/err" || {
       echo "FAIL $name: render $fmt"; cat "$work/err"; ok=0; }
   done
@@ -97,6 +97,8 @@ for row, item in zip(rows[2:], items):
     fields = row.split("\t")
     assert len(fields) == 12 and int(fields[3]) == item["command"], row
 xml.dom.minidom.parse(sys.argv[4])
+svg = xml.dom.minidom.parse(sys.argv[4][: -len("kml")] + "svg").documentElement
+assert svg.tagName == "svg" and svg.namespaceURI == "http://www.w3.org/2000/svg", svg.tagName
 report = f["buoyplan"]
 assert report["max_deviation_m"] <= report["tolerance_m"], report["max_deviation_m"]
 print("ok   %s: %d items, %d waypoints, largest deviation %.2f m" % (

@@ -71,6 +71,9 @@ try:
     r = direct.get("/v1/jobs/%s/result.kml" % geo)
     check(r.status == 200 and xml.dom.minidom.parseString(r.body).documentElement.tagName
           == "kml", "KML, well-formed XML", r)
+    r = api.get("/v1/jobs/%s/result.svg" % geo)  # its graticule's labels, over a halo
+    check(r.status == 200 and xml.dom.minidom.parseString(r.body).documentElement.tagName
+          == "svg" and "\u00b0N</text>" in r.body.decode(), "SVG with a graticule, well-formed XML", r)
     r = api.get("/v1/jobs/%s/result.csv" % geo)
     check(r.status == 200 and r.body.split(b"\r\n")[0].endswith(b",lat,lon"),
           "csv of a scenario with an origin has lat, lon", r)

@@ -4,6 +4,7 @@ list, cache, Idempotency-Key, cancel, delete, evaluate; and the operations endpo
 import os
 import threading
 import time
+import xml.dom.minidom
 
 import harness
 from harness import Checks, Service, small_scenario, slow_scenario, submit, wait_terminal
@@ -70,7 +71,7 @@ try:
                 lines = r.body.decode().strip().splitlines()
                 ok = ok and lines[0].startswith("t,") and len(lines) == len(plan["schedule"]) + 1
             if fmt == "svg":
-                ok = ok and b"<svg" in r.body[:400]
+                ok = ok and xml.dom.minidom.parseString(r.body).documentElement.tagName == "svg"
             check(ok, "?format=%s renders %s" % (fmt, media), r)
         else:
             check(r.status == 406 and r.json()["code"] == "not-acceptable",

@@ -8,6 +8,7 @@
 #include <cstddef>
 #include <fstream>
 #include <iterator>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -85,12 +86,15 @@ std::string check_text(const std::string& s, std::size_t begin, std::size_t end)
 
 // Attributes of a start tag body ("name a=\"1\" b=\"2\""): each name="value".
 std::string check_attributes(const std::string& s, std::size_t begin, std::size_t end) {
+  std::set<std::string> names;
   std::size_t i = s.find_first_of(" \t\n", begin);
   while (i < end) {
     i = s.find_first_not_of(" \t\n", i);
     if (i >= end) break;
     const std::size_t eq = s.find('=', i);
     if (eq >= end || s[eq + 1] != '"') return "attribute without =\" at " + std::to_string(i);
+    if (!names.insert(s.substr(i, eq - i)).second)
+      return "attribute " + s.substr(i, eq - i) + " twice at " + std::to_string(i);
     const std::size_t close = s.find('"', eq + 2);
     if (close >= end) return "unterminated attribute at " + std::to_string(i);
     if (std::string problem = check_text(s, eq + 2, close); !problem.empty()) return problem;
@@ -350,6 +354,8 @@ TEST_CASE("render: the xml check finds what it is there to find") {
   CHECK_FALSE(xml_problem("<?xml version=\"1.0\"?><svg><text>a & b</text></svg>").empty());
   CHECK_FALSE(xml_problem("<?xml version=\"1.0\"?><svg x=1/>").empty());
   CHECK_FALSE(xml_problem("<?xml version=\"1.0\"?><svg/><svg/>").empty());
+  CHECK_FALSE(
+      xml_problem("<?xml version=\"1.0\"?><svg><text fill=\"a\" fill=\"b\"/></svg>").empty());
 }
 
 TEST_CASE("render: svg is well-formed SVG 1.1 with both panels and escaped ids") {
