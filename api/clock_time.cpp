@@ -83,6 +83,16 @@ std::optional<UtcTime> read_utc_time(JsonReader& r, const Field& f) {
   return t;
 }
 
+void require_end_writable(JsonReader& r, const Field& start_time, UtcTime start, double flight_s) {
+  static const double kLastWritable_s =
+      static_cast<double>(days_from_civil(9999, 12, 31)) * 86400 + 86399;
+  const UtcTime end = later(start, flight_s);
+  if (end.unix_s > kLastWritable_s)
+    r.fail(start_time.at, "the mission would end at " + rfc3339(end) +
+                              " (year 10000 or later), after 9999-12-31T23:59:59Z, the last time "
+                              "RFC 3339 can write: start it earlier");
+}
+
 std::optional<UtcTime> parse_start_time(const nlohmann::json& document) {
   JsonReader r;
   const std::optional<UtcTime> t =

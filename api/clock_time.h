@@ -22,6 +22,11 @@ struct UtcTime {
 // error recorded at f.
 std::optional<UtcTime> read_utc_time(JsonReader& r, const Field& f);
 
+// Records an error at start_time when a flight of flight_s seconds from start would end
+// after 9999-12-31T23:59:59Z: RFC 3339 writes four-digit years, and every format with clock
+// times would write the year 10000.
+void require_end_writable(JsonReader& r, const Field& start_time, UtcTime start, double flight_s);
+
 // The document's "start_time" (a scenario's or a plan's echo of it); nullopt when it has
 // none. Throws InvalidInput naming /start_time when it is bad.
 std::optional<UtcTime> parse_start_time(const nlohmann::json& document);

@@ -211,7 +211,12 @@ PlanView read_plan_view(const Json& plan) {
     view.buoys = read_buoys(r, lap.value ? lap : root, root);
     view.legs = read_legs(r, root, view.buoys);
     view.origin = read_lat_lon(r, member(root, "origin"));
-    view.start_time = read_utc_time(r, member(root, "start_time"));
+    const Field start_time = member(root, "start_time");
+    view.start_time = read_utc_time(r, start_time);
+    if (view.start_time && !view.legs.empty())
+      require_end_writable(
+          r, start_time, *view.start_time,
+          view.leg_start_s(view.legs.size() - 1) + view.leg_flown_s(view.legs.size() - 1));
   }
   r.throw_if_failed();
   return view;

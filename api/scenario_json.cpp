@@ -332,7 +332,13 @@ ScenarioReading read_scenario(const Json& document, const SolverOptions& solver_
     read_mission(r, member(root, "mission"), s);
     read_params(r, member(root, "params"), s.params);
     read_solver(r, member(root, "solver"), s.solver);
-    read_utc_time(r, member(root, "start_time"));  // checked here, echoed by the plan only
+    // Checked here, echoed by the plan only. Only a fixed-duration transit's end is known
+    // before it is planned; every export checks the plan's end again (api/plan_view.cpp).
+    const Field start_time = member(root, "start_time");
+    if (const std::optional<UtcTime> t = read_utc_time(r, start_time)) {
+      const auto* transit = std::get_if<TransitMission>(&s.mission);
+      require_end_writable(r, start_time, *t, transit ? transit->duration_s.value_or(0) : 0);
+    }
     // The solver's own checks (ranges, relations, positions) on the scenario as far as the
     // document gives it, so that one answer lists every problem.
     add_solver_checks(r, validate_scenario(s));

@@ -107,6 +107,32 @@ TEST_CASE("start_time: a bad one is named at /start_time, a good one is echoed b
   CHECK_FALSE(buoyplan::api::plan_to_json(plan, solved).contains("start_time"));
 }
 
+TEST_CASE("start_time: a mission that would end after year 9999 is refused at /start_time") {
+  Json scenario = transit_scenario();
+  scenario["start_time"] = "9999-12-31T23:59:30Z";
+  CHECK(error_pointers(scenario).empty());  // its end is known only once it is planned
+  scenario["mission"]["duration_s"] = 29;
+  CHECK(error_pointers(scenario).empty());  // ends 23:59:59, the last second RFC 3339 writes
+  scenario["mission"]["duration_s"] = 30;
+  CHECK(error_pointers(scenario) == std::vector<std::string>{"/start_time"});
+
+  // The plan of 32 s: every format with clock times checks its end.
+  using Render = std::string (*)(const Json&);
+  for (const Render render :
+       {Render{buoyplan::api::render_csv}, Render{buoyplan::api::render_geojson},
+        Render{buoyplan::api::render_kml}, Render{buoyplan::api::render_svg}}) {
+    CHECK_NOTHROW(render(tour_plan("9999-12-31T23:59:27Z")));  // ends 23:59:59
+    try {
+      render(tour_plan("9999-12-31T23:59:28Z"));
+      FAIL("a plan ending in the year 10000 was rendered");
+    } catch (const buoyplan::api::InvalidInput& e) {
+      REQUIRE(e.errors.size() == 1);
+      CHECK(e.errors[0].pointer == "/start_time");
+      CHECK(e.errors[0].message.find("10000-01-01T00:00:00.000Z") != std::string::npos);
+    }
+  }
+}
+
 TEST_CASE("start_time: csv's time_utc is each point's clock time, legs one after another") {
   const std::vector<std::string> lines =
       lines_of(buoyplan::api::render_csv(tour_plan("2026-12-21T09:30:00Z")));
