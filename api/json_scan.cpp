@@ -1,6 +1,7 @@
 #include "api/json_scan.h"
 
 #include <exception>
+#include <unordered_set>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -10,7 +11,8 @@ namespace {
 
 using Json = nlohmann::json;
 
-// nlohmann::json's SAX interface: every value and key counted, no value kept.
+// nlohmann::json's SAX interface: every value and key counted, no value kept (but each
+// object's keys, to find one given twice).
 class ShapeCounter {
  public:
   explicit ShapeCounter(const JsonScanLimits& limits) : limits_(limits) {}
@@ -32,7 +34,11 @@ class ShapeCounter {
     return close();
   }
   bool key(Json::string_t& name) {
-    path_.back().key = name;
+    Frame& object = path_.back();
+    object.key = name;
+    if (!object.keys.insert(name).second &&
+        scan_.duplicate_keys.size() < JsonScan::kMaxDuplicateKeys)
+      scan_.duplicate_keys.push_back((Json::json_pointer(pointer()) / name).to_string());
     count();
     return true;
   }
@@ -47,8 +53,9 @@ class ShapeCounter {
   struct Frame {
     std::string token;  // its name in its parent: a key or an index
     bool array = false;
-    std::size_t items = 0;  // entries so far (of an array)
-    std::string key;        // the key read last (of an object)
+    std::size_t items = 0;                 // entries so far (of an array)
+    std::string key;                       // the key read last (of an object)
+    std::unordered_set<std::string> keys;  // every key read so far (of an object)
   };
 
   // One more value or key, in the container at the end of the path.

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <climits>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <sstream>
 #include <utility>
@@ -354,11 +355,19 @@ Scenario parse_scenario(const Json& document) {
 }
 
 Json parse_json_text(const std::string& text) {
+  constexpr std::size_t kUnlimited = std::numeric_limits<std::size_t>::max();
+  const JsonScan scan = scan_json(text, {kUnlimited, kUnlimited});
+  if (!scan.malformed.empty()) throw MalformedJson({{"", scan.malformed}});
+  if (!scan.duplicate_keys.empty()) {
+    std::vector<InputError> errors;
+    for (const std::string& pointer : scan.duplicate_keys)
+      errors.push_back({pointer, "this key is given twice in one object: give it once"});
+    throw InvalidInput(std::move(errors));
+  }
   try {
     return Json::parse(text);
-  } catch (const Json::exception& e) {
-    // parse_error, or out_of_range for a number too large for a double (1e400).
-    throw InvalidInput({{"", malformed_json_message(e)}});
+  } catch (const Json::exception& e) {  // out_of_range: a number too large for a double
+    throw MalformedJson({{"", malformed_json_message(e)}});
   }
 }
 

@@ -38,6 +38,12 @@ class InvalidInput : public std::exception {
   std::string what_;
 };
 
+// The text is not JSON: nothing in it could be read (pointer "").
+class MalformedJson : public InvalidInput {
+ public:
+  using InvalidInput::InvalidInput;
+};
+
 // ---------------------------------------------------------------------------------------
 // Typed getters (VROOM style), shared by every parser of this layer.
 
@@ -118,7 +124,8 @@ ScenarioReading read_scenario(const Json& j, const SolverOptions& solver_default
 // read_scenario, throwing InvalidInput with every bad field unless the scenario is valid.
 Scenario parse_scenario(const Json& j);
 
-// Parses JSON text; malformed text throws InvalidInput with pointer "".
+// Parses JSON text. Malformed text throws MalformedJson; a key given twice in one object
+// throws InvalidInput at the repeated key (last-wins would take half of what was sent).
 Json parse_json_text(const std::string& text);
 
 // A plan document (as plan_to_json writes it) given back to the evaluator: its "slot_s" and

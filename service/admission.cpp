@@ -200,8 +200,10 @@ Json parse_body(const std::string& text) {
   if (nesting_depth(text) > kMaxDepth) too_deep();
   try {
     return api::parse_json_text(text);
-  } catch (const api::InvalidInput& e) {
+  } catch (const api::MalformedJson& e) {
     malformed(e);
+  } catch (const api::InvalidInput& e) {  // a key given twice: JSON, but meaning two things
+    reject(field_errors(e.errors), "");
   }
 }
 

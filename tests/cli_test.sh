@@ -90,6 +90,10 @@ grep -qF "/mission/duration_s" "$work/err" && grep -qF "/params/vmax" "$work/err
 printf '{"buoys": [' >"$work/malformed.json"
 run "$bin" solve "$work/malformed.json"
 expect "malformed JSON exits 2" 2 "malformed JSON"
+printf '{"buoys": [], "buoys": [{"id": "a", "position": [0, 0], "data_bits": 1e8}],
+  "mission": {"type": "cyclical"}}' >"$work/twice.json"
+run "$bin" solve "$work/twice.json"
+expect "a key given twice exits 2, naming it" 2 "/buoys: this key is given twice in one object"
 run "$bin" solve - <"$work/bad_position.json"
 expect "stdin scenario is read" 2 "/buoys/0/position"
 run "$bin" solve "$work/no_such_file.json"

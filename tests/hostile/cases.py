@@ -976,17 +976,22 @@ def malformed_cases():
             Expect(422, v422, ["/x"])),
         Case("malformed/top-level-number", c, post(b"42"), Expect(422, v422, [""])),
         Case("malformed/top-level-null", c, post(b"null"), Expect(422, v422, [""])),
+        # Last-wins would take a valid scenario from each: the key given again is refused.
         Case("malformed/duplicate-keys", c, post(
-            b'{"buoys": [{"id":"a","position":[0,0],"data_bits":1}], "buoys": [],'
+            b'{"buoys": [], "buoys": [{"id":"a","position":[0,0],"data_bits":1e8}],'
             b' "mission": {"type": "cyclical"}}'), Expect(422, v422, ["/buoys"])),
+        Case("malformed/duplicate-key-nested", c, post(
+            b'{"buoys": [{"id":"a","position":[0,0],"data_bits":-1,"data_bits":1e8}],'
+            b' "mission": {"type": "cyclical"}}'), Expect(422, v422, ["/buoys/0/data_bits"])),
         Case("malformed/position-three-numbers", c, Http("POST", "/v1/jobs", json_body=scenario(
             41, lambda s: s["buoys"][0].update(position=[0, 0, 0]))),
             Expect(422, v422, ["/buoys/0/position"])),
         Case("malformed/position-of-strings", c, Http("POST", "/v1/jobs", json_body=scenario(
             42, lambda s: s["buoys"][0].update(position=["0", "0"]))),
             Expect(422, v422, ["/buoys/0/position*"])),
-        Case("malformed/integer-beyond-64-bits", c, post(
-            SMALL_BODY[:-1] + b', "solver": {"max_iterations": 184467440737095516160}}'),
+        Case("malformed/integer-beyond-64-bits", c, post(json.dumps(scenario(
+            43, lambda s: s.pop("solver", None))).encode()[:-1]
+            + b', "solver": {"max_iterations": 184467440737095516160}}'),
             Expect((400, 422), pointers=[("", "/solver/max_iterations")])),
         Case("malformed/laps-negative-huge", c, Http("POST", "/v1/jobs", json_body={
             "buoys": [buoy(0, 0, 0, 1e9)], "mission": {"type": "cyclical", "laps": -2147483649}}),

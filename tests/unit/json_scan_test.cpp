@@ -2,6 +2,7 @@
 #include <doctest/doctest.h>
 
 #include <string>
+#include <vector>
 
 #include "api/json_scan.h"
 #include "api/scenario_json.h"
@@ -73,4 +74,29 @@ TEST_CASE("scan_json reports malformed text as parse_json_text does, past any li
       CHECK(e.errors[0].message == scan.malformed);
     }
   }
+}
+
+TEST_CASE("scan_json names each key given again in one object, by its pointer") {
+  CHECK(scan_json(R"({"a": 1, "b": {"a": 2}, "c": [{"a": 3}, {"a": 4}]})", kRoomy)
+            .duplicate_keys.empty());  // one key in different objects is no repeat
+  const JsonScan scan = scan_json(
+      R"({"a": 1, "b": {"x/y": 2, "x/y": 3}, "c": [{}, {"k": 1, "k": 2}], "a": 5})", kRoomy);
+  CHECK(scan.duplicate_keys == std::vector<std::string>{"/b/x~1y", "/c/1/k", "/a"});
+  const JsonScan many = scan_json("{" + repeated(R"("k": 0)", 30) + "}", kRoomy);
+  CHECK(many.duplicate_keys.size() == JsonScan::kMaxDuplicateKeys);
+}
+
+TEST_CASE("parse_json_text refuses a key given twice, and malformed text, as different errors") {
+  try {
+    buoyplan::api::parse_json_text(R"({"buoys": [{"id": "a", "id": "b"}]})");
+    FAIL("a key given twice was taken");
+  } catch (const buoyplan::api::MalformedJson&) {
+    FAIL("a key given twice is JSON, not malformed text");
+  } catch (const InvalidInput& e) {
+    REQUIRE(e.errors.size() == 1);
+    CHECK(e.errors[0].pointer == "/buoys/0/id");
+  }
+  CHECK_THROWS_AS(buoyplan::api::parse_json_text(R"({"a": })"), buoyplan::api::MalformedJson);
+  CHECK_THROWS_AS(buoyplan::api::parse_json_text("[1e400]"), buoyplan::api::MalformedJson);
+  CHECK(buoyplan::api::parse_json_text(R"({"a": {"a": 1}})")["a"]["a"] == 1);
 }
