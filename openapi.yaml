@@ -1077,7 +1077,8 @@ components:
           $ref: '#/components/headers/RequestId'
       description: |
         `validation-failed`: `errors` lists every bad field, each with its JSON pointer
-        (`/buoys/2/position`) and a message; `idempotency-key-reused`;
+        (`/buoys/2/position`) and a message, a key given twice in one object too (at the
+        repeated key: it is never last-wins); `idempotency-key-reused`;
         `format-needs-input` (a map or mission format without `/origin`); `nothing-to-fly`
         (any format but the plan document of a plan whose trajectory has no points, a
         failed or cancelled solve's: the error at `/trajectory` gives its status and
@@ -1677,7 +1678,10 @@ components:
         millisecond; a bad one is 422 at /start_time. The solver ignores it; the plan echoes
         it (as 2026-12-21T09:30:00.000Z), and the formats give clock times with it: the
         SVG's time axis in UTC, the CSV's `time_utc`, each GeoJSON leg's `start_time` and
-        `end_time`, each KML leg's `TimeSpan`.
+        `end_time`, each KML leg's `TimeSpan`. The mission must end by
+        9999-12-31T23:59:59Z, the last time RFC 3339 writes: a fixed-duration transit that
+        would end later is 422 at /start_time, and so is any format with clock times of a
+        plan that does.
       examples: ['2026-12-21T09:30:00Z']
 
     # ----------------------------------------------------------------- plan
