@@ -44,8 +44,10 @@ endif()
 add_test(NAME web_docs_current COMMAND bash ${CMAKE_SOURCE_DIR}/web/build_docs.sh --check)
 set_tests_properties(web_docs_current PROPERTIES FIXTURES_REQUIRED buoyplan_node_modules TIMEOUT 120)
 
-# Unit tests of the service's parts that need no process or socket (tests/service/).
-add_executable(service_tests ${CMAKE_SOURCE_DIR}/tests/service/service_test.cpp)
+# Unit tests of the service's parts that need no process or socket (tests/service/), and
+# the job stores' conformance suite (it starts its own redis-server).
+add_executable(service_tests ${CMAKE_SOURCE_DIR}/tests/service/service_test.cpp
+                             ${CMAKE_SOURCE_DIR}/tests/service/store_conformance_test.cpp)
 target_link_libraries(service_tests PRIVATE buoyplan_service doctest::doctest)
 target_compile_definitions(service_tests PRIVATE BUOYPLAN_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 doctest_discover_tests(service_tests TEST_PREFIX "service.")
