@@ -7,17 +7,38 @@ redis-server and no worker, so every job stays queued (unfinished):
 - a finished (cancelled) job is evicted to make room for a new one; DELETE and the eviction
   take a job's bytes off the count;
 - 32 concurrent submissions on both replicas, more than fit, never take the count past the
-  cap (the insert reads it under WATCH).
+  cap (the insert reads it under WATCH);
+- a job's record grows by its result (issue 22, item 4): after plans succeed, bp:bytes is the
+  sum of the texts Redis holds, results included; queued jobs arriving after them evict the
+  finished plans, never holding more than the cap, and are refused 507 once they fill it.
 """
 
 import socket
 import threading
 
-from harness import HOST, Checks, Client, RedisServer, Server, small_scenario, submit
+from harness import (HOST, Checks, Client, RedisServer, Server, small_scenario, submit,
+                     wait_terminal)
 
 MAX_JOB_BYTES = 2048
 MAX_STORE_BYTES = 2 * MAX_JOB_BYTES  # the least the server accepts: about 20 small jobs
 CONCURRENT = 32
+RESULT_JOB_BYTES = 32768  # room for a small plan (about 18 KB)
+RESULT_STORE_BYTES = 2 * RESULT_JOB_BYTES
+PLANS = 3  # their results hold about 55 KB of the 64 KB
+
+# The bytes of every stored job's texts (JobRecord's stored_bytes: id, scenario, result and
+# key), summed from what Redis holds, in one round trip.
+HELD_BYTES = """
+local total = 0
+for _, id in ipairs(redis.call('ZRANGE', 'bp:jobs', 0, -1)) do
+  local key = 'bp:job:' .. id
+  local meta = redis.call('HGET', key, 'meta')
+  local idempotency_key = meta and cjson.decode(meta).idempotency_key or ''
+  total = total + #id + #idempotency_key + redis.call('HSTRLEN', key, 'scenario')
+              + redis.call('HSTRLEN', key, 'result')
+end
+return total
+"""
 
 
 def redis_command(port, *args):
@@ -57,6 +78,10 @@ def stored(redis):
     flat = redis_command(redis.port, "HGETALL", "bp:sizes")
     sizes = {flat[i].decode(): int(flat[i + 1]) for i in range(0, len(flat), 2)}
     return total, sum(sizes.values()), sizes
+
+
+def held_bytes(redis):
+    return redis_command(redis.port, "EVAL", HELD_BYTES, 0)
 
 
 def fill(clients, variant):
@@ -142,7 +167,62 @@ def main():
         for s in servers:
             s.stop()
         redis.stop()
+    results_fill_the_store(checks)
     checks.exit()
+
+
+def results_fill_the_store(checks):
+    """Plans succeed on a replica with a worker; then, with no worker left, queued jobs come
+    to an API-only replica until the store is full."""
+    check = checks.check
+    redis = RedisServer()
+    common = ["--store", redis.url, "--max-job-bytes", RESULT_JOB_BYTES,
+              "--max-store-bytes", RESULT_STORE_BYTES]
+    solver = Server(*common, "--workers", "1")
+    api = None
+    try:
+        client = Client(solver.port, checks, through_prism=False)
+        plans = [submit(client, small_scenario(2000 + i)).json()["id"] for i in range(PLANS)]
+        done = [wait_terminal(client, job, 60) for job in plans]
+        check(all(d and d["state"] == "succeeded" for d in done), "%d plans succeed" % PLANS,
+              done)
+        total, summed, _ = stored(redis)
+        by_plans = held_bytes(redis)
+        check(total == by_plans and summed == by_plans and by_plans > PLANS * 10000,
+              "after they succeed, bp:bytes is the sum of the texts held, results included",
+              (total, summed, by_plans))
+        solver.stop()  # nothing runs the jobs that follow: they stay queued
+
+        api = Server(*common, "--workers", "0", "--queue-depth", 1000)
+        client = Client(api.port, checks, through_prism=False)
+        wrong, accepted, refusal = [], 0, None
+        for i in range(1000):
+            r = submit(client, small_scenario(3000 + i))
+            if r.status != 202:
+                refusal = r
+                break
+            accepted += 1
+            total, held = int(redis_command(redis.port, "GET", "bp:bytes")), held_bytes(redis)
+            if total != held or held > RESULT_STORE_BYTES:
+                wrong.append({"after": accepted, "bp:bytes": total, "held": held})
+        check(not wrong, "as queued jobs come, the count stays the sum held, within the cap",
+              wrong[:5])
+        check(refused_for_bytes(refusal),
+              "once they fill what the results held: 507 insufficient-storage", refusal)
+        check([client.get("/v1/jobs/" + job).status for job in plans] == [404] * PLANS,
+              "the finished plans were evicted for them, oldest first")
+        _, _, sizes = stored(redis)
+        finished = redis_command(redis.port, "ZCARD", "bp:finished")
+        check(finished == 0 and held_bytes(redis) + max(sizes.values()) > RESULT_STORE_BYTES,
+              "the 507 comes when unfinished jobs leave no room for one more",
+              (finished, held_bytes(redis), RESULT_STORE_BYTES))
+        print("redis_store_bytes: %d plans held %d bytes; %d queued jobs then filled %d"
+              % (PLANS, by_plans, accepted, RESULT_STORE_BYTES), flush=True)
+    finally:
+        solver.stop()
+        if api:
+            api.stop()
+        redis.close()
 
 
 if __name__ == "__main__":
