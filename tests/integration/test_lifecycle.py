@@ -1,12 +1,17 @@
 """A job's whole life through Prism: submit, poll, long-poll, SSE, result in every format,
-list, cache, Idempotency-Key, cancel, delete, evaluate; and the operations endpoints."""
+list, cache, Idempotency-Key, cancel, delete, evaluate; and the operations endpoints. Then,
+on servers of their own: the cache under non-default limits, and a result's TTL counted
+from the job's end, on the memory store and on a real redis-server."""
 
+import json
 import os
 import threading
 import time
+from datetime import datetime
 
 import harness
-from harness import Checks, Service, small_scenario, slow_scenario, submit, wait_terminal
+from harness import (Checks, Client, RedisServer, Server, Service, small_scenario, slow_scenario,
+                     submit, wait_running, wait_terminal)
 
 checks = Checks("lifecycle")
 check = checks.check
@@ -16,6 +21,76 @@ api, direct = svc.api, svc.direct
 
 def renderer_exists(name):
     return os.path.exists(os.path.join(harness.SOURCE_DIR, "api", name + ".h"))
+
+
+def seconds_of(stamp):
+    return datetime.fromisoformat(stamp.replace("Z", "+00:00")).timestamp()
+
+
+def cache_under_server_limits():
+    """The cache is keyed by the canonical scenario, which makes the server's time and grid
+    limits explicit: the body's own hash names the same scenario only under default limits.
+    Both repeats below are cache hits; a cache keyed by the body's hash misses one of them
+    (the first when only the lookup uses it, the second when the key is stored by it too)."""
+    time_limit, max_slots = 30.0, 5000
+    server = Server("--workers", "1", "--job-time-limit", time_limit, "--max-slots", max_slots)
+    client = Client(server.port, checks, through_prism=False)
+    try:
+        first = wait_terminal(client, submit(client, small_scenario(40)).json()["id"], 60)
+        check(first and first["state"] == "succeeded" and not first["cached"],
+              "under --job-time-limit 30 --max-slots 5000 a job is solved", first)
+        # The worker remembers the result just after the job shows succeeded, then logs it.
+        harness.wait_for(lambda: any(e.get("event") == "job" and e.get("job_id") == first["id"]
+                                     and e.get("state") == "succeeded"
+                                     for e in server.events()), 10)
+        plan = client.get("/v1/jobs/%s/result" % first["id"]).body
+        as_sent = small_scenario(40)
+        limits_spelled_out = small_scenario(40)
+        limits_spelled_out["solver"].update({"max_slots": max_slots, "time_limit_s": time_limit})
+        for name, repeat in (("the same body in another layout", as_sent),
+                             ("the body with the server's limits spelled out",
+                              limits_spelled_out)):
+            body = json.dumps(dict(reversed(list(repeat.items()))), indent=3)
+            r = client.post("/v1/jobs", body=body, headers={"Content-Type": "application/json"})
+            check(r.status == 202 and r.json()["cached"] and r.json()["state"] == "succeeded"
+                  and client.get("/v1/jobs/%s/result" % r.json()["id"]).body == plan,
+                  "%s is answered from the cache, with the first job's plan" % name, r)
+    finally:
+        server.stop()
+
+
+def expiry_from_finished_at(store_name, *store_args):
+    """A job that waited behind another for longer than --result-ttl is kept for the TTL after
+    it ended: readable until finished_at + TTL, gone after."""
+    ttl = 3
+    server = Server("--workers", "1", "--result-ttl", ttl, *store_args)
+    client = Client(server.port, checks, through_prism=False)
+    try:
+        blocker = submit(client, slow_scenario(41)).json()["id"]
+        wait_running(client, blocker)
+        waiting = submit(client, small_scenario(41)).json()["id"]
+        time.sleep(ttl + 2)  # it stays queued for longer than the TTL
+        client.post("/v1/jobs/%s/cancel" % blocker)
+        job = wait_terminal(client, waiting, 60)
+        check(job and job["state"] == "succeeded"
+              and seconds_of(job["finished_at"]) - seconds_of(job["created_at"]) > ttl,
+              "%s: a job created more than the TTL before it ended succeeds" % store_name, job)
+        if not job or not job["finished_at"]:
+            return
+        ends = seconds_of(job["finished_at"]) + ttl
+        answers, gone_at = [], None
+        while time.time() < ends + 20:
+            r = client.get("/v1/jobs/%s/result" % waiting)
+            answers.append(r.status)
+            if r.status == 404:
+                gone_at = time.time()
+                break
+            time.sleep(0.1)
+        check(answers and answers[0] == 200 and gone_at is not None and gone_at >= ends,
+              "%s: its result is readable until the TTL after finished_at, then gone"
+              % store_name, (answers[:3], answers[-3:], gone_at and gone_at - ends))
+    finally:
+        server.stop()
 
 
 try:
@@ -277,4 +352,12 @@ try:
           "one log line per job transition", transitions)
 finally:
     svc.close()
+
+cache_under_server_limits()
+expiry_from_finished_at("memory store")
+redis = RedisServer()
+try:
+    expiry_from_finished_at("redis store", "--store", redis.url)
+finally:
+    redis.close()
 checks.exit()
