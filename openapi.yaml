@@ -1137,6 +1137,7 @@ components:
             - urn:buoyplan:problem:length-required
             - urn:buoyplan:problem:payload-too-large
             - urn:buoyplan:problem:uri-too-long
+            - urn:buoyplan:problem:range-not-satisfiable
             - urn:buoyplan:problem:unsupported-media-type
             - urn:buoyplan:problem:validation-failed
             - urn:buoyplan:problem:idempotency-key-reused
@@ -1170,6 +1171,7 @@ components:
             - length-required
             - payload-too-large
             - uri-too-long
+            - range-not-satisfiable
             - unsupported-media-type
             - validation-failed
             - idempotency-key-reused

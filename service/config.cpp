@@ -331,12 +331,18 @@ ConfigResult parse_config(const std::vector<std::string>& args,
   return result;
 }
 
-std::string config_help() {
+std::string config_help(bool worker) {
   std::ostringstream out;
-  out << "usage: buoyplan serve [OPTIONS]\n"
-         "  The HTTP/JSON planning service. Every option can also be given by its\n"
-         "  environment variable; a flag overrides the variable. SIGTERM or SIGINT stops\n"
-         "  the service gracefully (exit 0).\n\noptions (variable, default):\n";
+  if (worker)
+    out << "usage: buoyplan worker --store redis://HOST:PORT [OPTIONS]\n"
+           "  Solves jobs of a shared store's queue, with no HTTP. It takes the options of\n"
+           "  serve (those of HTTP are unused). SIGTERM or SIGINT stops it gracefully (exit 0).\n";
+  else
+    out << "usage: buoyplan serve [OPTIONS]\n"
+           "  The HTTP/JSON planning service. SIGTERM or SIGINT stops the service gracefully\n"
+           "  (exit 0); SIGHUP reads --api-keys again (a key removed is refused at once).\n";
+  out << "  Every option can also be given by its environment variable; a flag overrides\n"
+         "  the variable.\n\noptions (variable, default):\n";
   const Config defaults;
   for (const Option& o : options()) {
     out << "  --" << o.name << " VALUE\n      " << o.help << "\n      " << env_name(o.name)

@@ -97,7 +97,8 @@ struct ConfigResult {
 ConfigResult parse_config(const std::vector<std::string>& args,
                           const std::function<const char*(const char*)>& getenv);
 
-// The text of `buoyplan serve --help`: every flag, its variable and its default.
-std::string config_help();
+// The text of `buoyplan serve --help` (worker: `buoyplan worker --help`): its usage line,
+// then every flag, its variable and its default (the two commands share the options).
+std::string config_help(bool worker = false);
 
 }  // namespace buoyplan::service

@@ -15,9 +15,19 @@ namespace {
 
 using Json = nlohmann::json;
 
-std::string event(const char* name, std::uint64_t id, const Json& data) {
-  return std::string("event: ") + name + "\nid: " + std::to_string(id) +
-         "\ndata: " + data.dump(-1, ' ', false, Json::error_handler_t::replace) + "\n\n";
+// An event's id: the job's version, and for `done` the version and "-done", so that the
+// final `state` and `done` (of one version) have ids of their own and a resume tells them
+// apart (events.h).
+constexpr const char* kDoneSuffix = "-done";
+struct EventId {
+  std::uint64_t version = 0;
+  bool done = false;
+};
+
+std::string event(const char* name, const EventId& id, const Json& data) {
+  return std::string("event: ") + name + "\nid: " + std::to_string(id.version) +
+         (id.done ? kDoneSuffix : "") + "\ndata: " +
+         data.dump(-1, ' ', false, Json::error_handler_t::replace) + "\n\n";
 }
 
 // One open stream: what it has sent so far.
@@ -39,13 +49,16 @@ struct Stream {
   // The events of one snapshot, after the one remembered; true when it is the end.
   bool describe(const JobRecord& job, std::string& out) {
     if (!state || job.state != *state)
-      out += event("state", job.version, job_json(job));
+      out += event("state", {job.version}, job_json(job));
     else if (job.progress && !same_progress(*job.progress))
-      out += event("progress", job.version, progress_to_json(*job.progress));
+      out += event("progress", {job.version}, progress_to_json(*job.progress));
     remember(job);
     if (!is_terminal(job.state)) return false;
-    out += event("done", job.version, job_json(job));
+    out += done(job);
     return true;
+  }
+  std::string done(const JobRecord& job) const {
+    return event("done", {job.version, true}, job_json(job));
   }
 
   // The first write: the job as it is, or on a resume every snapshot after Last-Event-ID
@@ -57,8 +70,11 @@ struct Stream {
           owner.jobs.changes(job_id, *resume_after - 1, SteadyClock::now());
       std::size_t first = 0;
       if (!seen.empty() && seen[0].version == *resume_after) {
-        remember(seen[0]);  // the last event the client has
-        if (is_terminal(seen[0].state)) return true;
+        remember(seen[0]);  // the last event the client has: the final state, then done is due
+        if (is_terminal(seen[0].state)) {
+          out += done(seen[0]);
+          return true;
+        }
         first = 1;
       }
       for (std::size_t i = first; i < seen.size(); ++i)
@@ -142,11 +158,18 @@ struct Stream {
   }
 };
 
-std::optional<std::uint64_t> parse_event_id(const std::string& text) {
+std::optional<EventId> parse_event_id(std::string text) {
+  EventId id;
+  const std::size_t suffix = std::string(kDoneSuffix).size();
+  if (text.size() > suffix && text.compare(text.size() - suffix, suffix, kDoneSuffix) == 0) {
+    id.done = true;
+    text.resize(text.size() - suffix);
+  }
   if (text.empty() || text.size() > 19) return std::nullopt;
   for (char c : text)
     if (c < '0' || c > '9') return std::nullopt;
-  return std::stoull(text);
+  id.version = std::stoull(text);
+  return id;
 }
 
 }  // namespace
@@ -154,6 +177,11 @@ std::optional<std::uint64_t> parse_event_id(const std::string& text) {
 void serve_events(EventStreams& streams, const std::string& job_id,
                   const std::string& last_event_id, httplib::Response& res) {
   if (!streams.jobs.status(job_id)) throw ProblemError(ProblemCode::kNotFound, "no job " + job_id);
+  const std::optional<EventId> resume = parse_event_id(last_event_id);
+  if (resume && resume->done) {  // the client saw the end: 204 tells an EventSource to stop
+    res.status = 204;
+    return;
+  }
   if (++streams.open > streams.config.max_sse_streams) {
     --streams.open;
     ProblemError e(ProblemCode::kTooManyStreams,
@@ -166,7 +194,8 @@ void serve_events(EventStreams& streams, const std::string& job_id,
       streams, job_id,
       SteadyClock::now() + std::chrono::duration_cast<SteadyClock::duration>(
                                std::chrono::duration<double>(streams.config.sse_max_duration_s)),
-      parse_event_id(last_event_id), false, 0, std::nullopt, std::nullopt});
+      resume ? std::optional(resume->version) : std::nullopt, false, 0, std::nullopt,
+      std::nullopt});
   res.set_header("Cache-Control", "no-cache");
   res.set_header("X-Accel-Buffering", "no");
   res.set_chunked_content_provider(

@@ -25,9 +25,11 @@ struct EventStreams {
   std::atomic<int> open{0};
 };
 
-// Answers the request with an event stream for the job; a Last-Event-ID (an event's id is
-// the job's version) resumes after that event. Throws ProblemError not-found,
-// too-many-streams.
+// Answers the request with an event stream for the job; a Last-Event-ID resumes after that
+// event. An event's id is the job's version, and the version then "-done" for `done` (the
+// final `state` has the same version): a resume after the final state gets `done`, and one
+// after `done` is answered 204, which tells an EventSource not to reconnect (the SSE
+// standard). Throws ProblemError not-found, too-many-streams.
 void serve_events(EventStreams& streams, const std::string& job_id,
                   const std::string& last_event_id, httplib::Response& res);
 

@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <string_view>
 #include <system_error>
 
 #include "service/log.h"
@@ -42,6 +43,40 @@ extern "C" int accept(int listening, sockaddr* __restrict address, socklen_t* __
   buoyplan::service::tl_accepted_socket = socket;
   return socket;
 }
+
+// httplib 0.11.4 percent-decodes every header value (parse_header calls decode_url), so that
+// `X-Request-Id: my%2Did` read as my-id and the Idempotency-Keys k%41 and kA as one key. This
+// is its read_headers with the value kept as sent: the library calls it through its PLT, so
+// the dynamic linker binds that call here, as for accept(). Header values are opaque bytes.
+namespace httplib::detail {
+bool read_headers(Stream& strm, Headers& headers) {
+  char buffer[2048];
+  stream_line_reader line_reader(strm, buffer, sizeof buffer);
+  for (;;) {
+    if (!line_reader.getline()) return false;
+    if (!line_reader.end_with_crlf()) continue;  // as httplib: a line without CRLF is skipped
+    if (line_reader.size() == 2) return true;    // the blank line ends the headers
+    if (line_reader.size() > CPPHTTPLIB_HEADER_MAX_LENGTH) return false;
+    const std::string_view line(line_reader.ptr(), line_reader.size() - 2);
+    const std::size_t colon = line.find(':');
+    if (colon == std::string_view::npos) continue;
+    const std::size_t begin = line.find_first_not_of(" \t", colon + 1);
+    const std::size_t end = line.find_last_not_of(" \t");
+    if (begin == std::string_view::npos) continue;  // as httplib: an empty value is dropped
+    headers.emplace(std::string(line.substr(0, colon)),
+                    std::string(line.substr(begin, end + 1 - begin)));
+  }
+}
+
+// httplib 0.11.4 parses Range before any handler sees the request, answers 416 to any Range
+// it cannot parse (a unit other than bytes too), and then cuts every answer to the ranges,
+// JSON routes too, building every part of a multipart answer in memory. Ranges are the
+// server's to answer (byte_range.h) where they help; httplib is told there are none.
+bool parse_range_header(const std::string&, Ranges& ranges) {
+  ranges.clear();
+  return true;
+}
+}  // namespace httplib::detail
 
 namespace buoyplan::service {
 

@@ -10,6 +10,10 @@
 // a dup() of each socket, so that a watchdog can shutdown() one whose deadline passed (the
 // dup's number is never reused while the guard holds it).
 //
+// Two more of httplib's functions are replaced the same way (http_limits.cpp): read_headers
+// keeps header values as sent (0.11.4 percent-decodes them), and parse_range_header reports
+// no ranges (the server answers Range itself, byte_range.h).
+//
 // This translation unit includes httplib.h: never include an Eigen or solver header with it.
 #pragma once
 

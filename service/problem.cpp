@@ -25,6 +25,8 @@ const std::vector<ProblemInfo>& problem_table() {
       {C::kLengthRequired, 411, "length-required", "Content-Length is required"},
       {C::kPayloadTooLarge, 413, "payload-too-large", "The body is too large"},
       {C::kUriTooLong, 414, "uri-too-long", "The request line is too long"},
+      {C::kRangeNotSatisfiable, 416, "range-not-satisfiable",
+       "The range starts past the end of the representation"},
       {C::kUnsupportedMediaType, 415, "unsupported-media-type",
        "The body must be uncompressed application/json"},
       {C::kValidationFailed, 422, "validation-failed", "The request document is invalid"},

@@ -32,6 +32,7 @@ enum class ProblemCode {
   kLengthRequired,        // 411 a body without Content-Length
   kPayloadTooLarge,       // 413 a body over the configured limit
   kUriTooLong,            // 414 a request line over the HTTP library's limit
+  kRangeNotSatisfiable,   // 416 (Content-Range: bytes */LENGTH) a Range past the end
   kUnsupportedMediaType,  // 415 a body that is not application/json (or is compressed)
   kValidationFailed,      // 422 the document is JSON but wrong: errors lists every field
   kIdempotencyKeyReused,  // 422 an Idempotency-Key sent again with a different body

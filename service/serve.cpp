@@ -24,19 +24,21 @@
 namespace buoyplan::service {
 namespace {
 
-// SIGTERM and SIGINT are blocked in every thread and taken by sigwait in the main thread:
-// no async-signal-safety concerns, and the children get them unblocked (workers.cpp).
-sigset_t stop_signals() {
+// SIGTERM and SIGINT (stop) and SIGHUP (reload --api-keys) are blocked in every thread and
+// taken by sigwait in the main thread: no async-signal-safety concerns, and the children get
+// them unblocked (child_process.cpp).
+sigset_t handled_signals() {
   sigset_t set;
   sigemptyset(&set);
   sigaddset(&set, SIGTERM);
   sigaddset(&set, SIGINT);
+  sigaddset(&set, SIGHUP);
   return set;
 }
 
-// Waits up to timeout for SIGTERM or SIGINT; returns the signal, or 0.
+// Waits up to timeout for a signal of handled_signals(); returns it, or 0.
 int wait_for_signal(std::chrono::milliseconds timeout) {
-  const sigset_t set = stop_signals();
+  const sigset_t set = handled_signals();
   timespec ts{static_cast<time_t>(timeout.count() / 1000),
               static_cast<long>((timeout.count() % 1000) * 1000000)};
   const int sig = sigtimedwait(&set, nullptr, &ts);
@@ -56,7 +58,8 @@ void shut_down(const Config& config, JobManager& jobs, WorkerPool& pool, int sig
       SteadyClock::now() + std::chrono::duration_cast<SteadyClock::duration>(
                                std::chrono::duration<double>(config.shutdown_grace_s));
   while (jobs.running() > 0 && SteadyClock::now() < deadline) {
-    if (const int again = wait_for_signal(std::chrono::milliseconds(50))) {
+    if (const int again = wait_for_signal(std::chrono::milliseconds(50));
+        again && again != SIGHUP) {
       log::warn("shutdown_hurried", {{"signal", again}});
       break;
     }
@@ -67,6 +70,22 @@ void shut_down(const Config& config, JobManager& jobs, WorkerPool& pool, int sig
   }
   jobs.close();  // workers end after their current child; waits and streams return
   pool.join();
+}
+
+// SIGHUP: --api-keys read again. A file that does not load keeps the keys in force (a
+// typo must not open the API or lock everyone out); without --api-keys there is nothing
+// to reload.
+void reload_api_keys(const Config& config, HttpServer* http) {
+  if (!http || config.api_keys_file.empty()) {
+    log::info("reload_skipped", {{"reason", http ? "no --api-keys" : "a worker has no keys"}});
+    return;
+  }
+  try {
+    http->replace_api_keys(ApiKeys::load(config.api_keys_file));
+    log::info("api_keys_reloaded", {{"file", config.api_keys_file}});
+  } catch (const std::runtime_error& e) {
+    log::error("api_keys_reload_failed", {{"file", config.api_keys_file}, {"reason", e.what()}});
+  }
 }
 
 std::unique_ptr<JobStore> make_store(const Config& config) {
@@ -93,7 +112,7 @@ int run_role(Role role, const std::vector<std::string>& args, std::ostream& out,
   const char* name = role == Role::kServe ? "serve" : "worker";
   const ConfigResult parsed = parse_config(args, [](const char* n) { return std::getenv(n); });
   if (parsed.help) {
-    out << config_help();
+    out << config_help(role == Role::kWorker);
     return 0;
   }
   std::string problem = parsed.error;
@@ -126,7 +145,7 @@ int run_role(Role role, const std::vector<std::string>& args, std::ostream& out,
   log::setup(config.log_format, config.log_level);
 
   // Before any thread exists, so that every thread inherits the mask.
-  const sigset_t signals = stop_signals();
+  const sigset_t signals = handled_signals();
   pthread_sigmask(SIG_BLOCK, &signals, nullptr);
   ::signal(SIGPIPE, SIG_IGN);  // a client that hangs up must not kill the server
 
@@ -181,7 +200,10 @@ int run_role(Role role, const std::vector<std::string>& args, std::ostream& out,
     log::warn("store_unavailable", {{"reason", health}});
 
   int sig = 0;
-  while (sig == 0) sig = wait_for_signal(std::chrono::milliseconds(1000));
+  while (sig == 0 || sig == SIGHUP) {
+    if (sig == SIGHUP) reload_api_keys(config, http ? &*http : nullptr);
+    sig = wait_for_signal(std::chrono::milliseconds(1000));
+  }
   shut_down(config, jobs, pool, sig);
   stopping = true;
   if (http) {

@@ -9,6 +9,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
+#include <mutex>
 #include <random>
 #include <set>
 #include <string_view>
@@ -16,6 +17,7 @@
 #include "api/text.h"
 #include "service/admission.h"
 #include "service/auth.h"
+#include "service/byte_range.h"
 #include "service/evaluate_child.h"
 #include "service/events.h"
 #include "service/formats.h"
@@ -37,27 +39,29 @@ constexpr std::size_t kDefaultPageSize = 20, kMaxPageSize = 100;
 // Retry-After of a 202: a job is worth polling again after about a second.
 constexpr const char* kPollAfterSeconds = "1";
 
-// Every route: its template (the metrics label) and the methods it answers. Matched by
-// path segments (no std::regex: this runs twice per request).
+// Every route: its template (the metrics label) and the methods it answers (and HEAD
+// wherever GET, RFC 9110 9.3.2). Matched by path segments (no std::regex: this runs twice
+// per request).
 struct Route {
   const char* name;
   std::vector<std::string> methods;
+  bool ranged = false;  // answers Range (send_ranged); every other route ignores it
 };
 const Route kJobs{"/v1/jobs", {"GET", "POST"}};
 const Route kJob{"/v1/jobs/{id}", {"GET", "DELETE"}};
-const Route kJobResult{"/v1/jobs/{id}/result", {"GET"}};
-const Route kJobResultFormat{"/v1/jobs/{id}/result.{format}", {"GET"}};
+const Route kJobResult{"/v1/jobs/{id}/result", {"GET"}, true};
+const Route kJobResultFormat{"/v1/jobs/{id}/result.{format}", {"GET"}, true};
 const Route kJobEvents{"/v1/jobs/{id}/events", {"GET"}};
 const Route kJobCancel{"/v1/jobs/{id}/cancel", {"POST"}};
 const Route kEvaluate{"/v1/evaluate", {"POST"}};
 const Route kHealth{"/healthz", {"GET"}};
 const Route kReady{"/readyz", {"GET"}};
 const Route kMetrics{"/metrics", {"GET"}};
-const Route kOpenApi{"/openapi.yaml", {"GET"}};
+const Route kOpenApi{"/openapi.yaml", {"GET"}, true};
 // The dispatcher page, the API reference and their files (service/web_assets.h).
-const Route kPage{"/", {"GET"}};
-const Route kDocs{"/docs", {"GET"}};
-const Route kUiFile{"/ui/{file}", {"GET"}};
+const Route kPage{"/", {"GET"}, true};
+const Route kDocs{"/docs", {"GET"}, true};
+const Route kUiFile{"/ui/{file}", {"GET"}, true};
 
 // The route of a path, and the job id in it (when it has one).
 const Route* find_route(const std::string& path, std::string* job_id = nullptr) {
@@ -90,9 +94,16 @@ const Route* find_route(const std::string& path, std::string* job_id = nullptr) 
   if (parts[3] == "cancel") return &kJobCancel;
   return nullptr;
 }
+bool route_serves(const Route& r, const std::string& method) {
+  const auto has = [&r](const char* m) {
+    return std::find(r.methods.begin(), r.methods.end(), m) != r.methods.end();
+  };
+  return has(method.c_str()) || (method == "HEAD" && has("GET"));
+}
 std::string allow_header(const Route& r) {
   std::string out;
-  for (const std::string& m : r.methods) out += (out.empty() ? "" : ", ") + m;
+  for (const std::string& m : r.methods)
+    out += (out.empty() ? "" : ", ") + m + (m == "GET" ? ", HEAD" : "");
   return out + ", OPTIONS";
 }
 // What a request on a route does with jobs (the API key's role must allow it).
@@ -137,11 +148,12 @@ std::string new_request_id() {
   return buffer;
 }
 
-// A client's X-Request-Id is kept when it is a short token.
+// A client's X-Request-Id is kept, byte for byte, when it is a short token (RFC 9110 5.6.2).
 bool good_request_id(const std::string& id) {
   if (id.empty() || id.size() > 64) return false;
   for (char c : id)
-    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' || c == '.'))
+    if (!std::isalnum(static_cast<unsigned char>(c)) &&
+        std::string_view("!#$%&'*+-.^_`|~").find(c) == std::string_view::npos)
       return false;
   return true;
 }
@@ -231,12 +243,14 @@ struct HttpServer::Impl {
                          config.max_string_chars,
                          config.max_json_values};
 
-  const ApiKeys keys;
+  // --api-keys: replaced whole by replace_api_keys (SIGHUP); a request reads one set.
+  std::shared_ptr<const ApiKeys> keys;
+  mutable std::mutex keys_mutex;
   int listen_socket = -1;
   std::atomic<const ConnectionGuard*> connection_guard{nullptr};
 
   Impl(const Config& c, JobManager& j, WorkerPool& w, Metrics& m, ApiKeys k)
-      : config(c), jobs(j), workers(w), metrics(m), keys(std::move(k)) {
+      : config(c), jobs(j), workers(w), metrics(m), keys(std::make_shared<const ApiKeys>(std::move(k))) {
     configure();
     add_routes();
   }
@@ -309,13 +323,14 @@ struct HttpServer::Impl {
       if (!route && !served_method(req.method))
         throw ProblemError(ProblemCode::kNotImplemented,
                            req.method + " is served on no route of this server");
-      if (route && std::find(route->methods.begin(), route->methods.end(), req.method) ==
-                       route->methods.end()) {
+      if (route && !route_serves(*route, req.method)) {
         res.set_header("Allow", allow_header(*route));
         throw ProblemError(ProblemCode::kMethodNotAllowed,
                            req.method + " is not allowed on " + route->name +
                                "; allowed: " + allow_header(*route));
       }
+      // httplib 0.11.4 answers every HEAD with Accept-Ranges: bytes unless told otherwise.
+      if (route && !route->ranged && req.method == "HEAD") res.set_header("Accept-Ranges", "none");
       authenticate(req, res, route);
       check_body_framing(req);
       // A POST with neither Content-Length nor Transfer-Encoding has no body (RFC 9112
@@ -352,9 +367,10 @@ struct HttpServer::Impl {
   // With --api-keys, every /v1 request names its key: 401 without a known one, 403 when
   // its role does not allow the route's action.
   void authenticate(const Request& req, Response& res, const Route* route) const {
-    if (!keys.enabled() || req.path.rfind("/v1/", 0) != 0) return;
+    const std::shared_ptr<const ApiKeys> keys_now = current_keys();
+    if (!keys_now->enabled() || req.path.rfind("/v1/", 0) != 0) return;
     const std::string token = bearer_token(req.get_header_value("Authorization"));
-    const std::optional<Client> client = token.empty() ? std::nullopt : keys.find(token);
+    const std::optional<Client> client = token.empty() ? std::nullopt : keys_now->find(token);
     if (!client) {
       res.set_header("WWW-Authenticate",
                      token.empty() ? "Bearer realm=\"buoyplan\""
@@ -368,6 +384,11 @@ struct HttpServer::Impl {
       throw ProblemError(ProblemCode::kForbidden, "the key " + client->name + " has the role " +
                                                       to_string(client->role) + ", which may not " +
                                                       req.method + " " + route->name);
+  }
+
+  std::shared_ptr<const ApiKeys> current_keys() const {
+    std::lock_guard<std::mutex> lock(keys_mutex);
+    return keys;
   }
 
   // httplib 0.11.4 bounds a body only when it has a Content-Length: every other body is
@@ -585,10 +606,9 @@ struct HttpServer::Impl {
                  r.set_content(metrics.render(gauges()),
                                "text/plain; version=0.0.4; charset=utf-8");
                }));
-    server.Get("/openapi.yaml", [](const Request&, Response& r) {
-      const std::string_view spec = openapi_yaml();
-      r.set_content(spec.data(), spec.size(), "application/yaml");
-    });
+    server.Get("/openapi.yaml", handle([](const Request& q, Response& r) {
+                 send_ranged(q, r, openapi_yaml(), nullptr, "application/yaml");
+               }));
     for (const char* pattern : {"/", "/docs", "/ui/.+"})
       server.Get(pattern, handle([](const Request& q, Response& r) { web_asset(q, r); }));
   }
@@ -599,7 +619,38 @@ struct HttpServer::Impl {
     const WebAsset asset = find_web_asset(req.path);
     if (!asset.media_type) throw ProblemError(ProblemCode::kNotFound, "no file " + req.path);
     res.set_header("Cache-Control", "no-cache");
-    res.set_content(asset.body.data(), asset.body.size(), asset.media_type);
+    send_ranged(req, res, asset.body, nullptr, asset.media_type);
+  }
+
+  // The whole body (200), or the one range the request asks for (206), or 416 with
+  // Content-Range: bytes */LENGTH (byte_range.h). A part goes through a content provider,
+  // which httplib neither copies nor compresses (a compressed part would not be the bytes
+  // Content-Range names). owner keeps a body that is not static alive until it is sent.
+  static void send_ranged(const Request& req, Response& res, std::string_view body,
+                          std::shared_ptr<const std::string> owner, const char* media_type,
+                          const std::string& etag = "") {
+    res.set_header("Accept-Ranges", "bytes");
+    const RangeAnswer range = answer_range(
+        {req.get_header_value("Range"), req.get_header_value("If-Range"), etag}, body.size());
+    if (range.kind == RangeAnswer::kWhole) {
+      res.status = 200;
+      res.set_content(body.data(), body.size(), media_type);
+      return;
+    }
+    res.set_header("Content-Range", content_range(range, body.size()));
+    if (range.kind == RangeAnswer::kUnsatisfiable) {
+      res.headers.erase("Cache-Control");  // the error is not the representation
+      throw ProblemError(ProblemCode::kRangeNotSatisfiable,
+                         "Range " + req.get_header_value("Range") + " starts past the end of the " +
+                             std::to_string(body.size()) + " bytes");
+    }
+    res.status = 206;
+    const std::string_view part = body.substr(range.first, range.length);
+    res.set_content_provider(part.size(), media_type,
+                             [part, owner](std::size_t offset, std::size_t length,
+                                           httplib::DataSink& sink) {
+                               return sink.write(part.data() + offset, length);
+                             });
   }
 
   Json job_json(const JobRecord& job) const {
@@ -776,8 +827,8 @@ struct HttpServer::Impl {
       std::string query;
       for (const auto& [name, value] : req.params)
         if (name != "format")
-          query +=
-              (query.empty() ? "?" : "&") + name + "=" + httplib::detail::encode_query_param(value);
+          query += (query.empty() ? "?" : "&") + httplib::detail::encode_query_param(name) + "=" +
+                   httplib::detail::encode_query_param(value);
       res.set_header("Location", req.path + "." + format->name() + query);
       res.status = 303;
       return;
@@ -798,7 +849,7 @@ struct HttpServer::Impl {
       throw ProblemError(ProblemCode::kNoResult,
                          "job " + job.id + " " + to_string(job.state) + " without a plan" +
                              (job.error ? ": " + job.error->message : std::string()));
-    const RenderedResult rendered = render_result(format, *job.result, waypoints);
+    RenderedResult rendered = render_result(format, *job.result, waypoints);
     char tag[24];
     std::snprintf(tag, sizeof tag, "\"%016llx\"",
                   static_cast<unsigned long long>(fingerprint(rendered.body)));
@@ -812,8 +863,8 @@ struct HttpServer::Impl {
     if (!format.is_plan_document())
       res.set_header("Content-Disposition",
                      "inline; filename=\"" + job.id + "." + format.format().extension + "\"");
-    res.status = 200;
-    res.set_content(rendered.body, rendered.media_type.c_str());
+    auto body = std::make_shared<const std::string>(std::move(rendered.body));
+    send_ranged(req, res, *body, body, rendered.media_type.c_str(), tag);
   }
 
   static bool etag_matches(const std::string& if_none_match, const std::string& tag) {
@@ -897,6 +948,12 @@ int HttpServer::bind() {
 }
 
 bool HttpServer::run() { return impl_->server.listen_after_bind(); }
+
+void HttpServer::replace_api_keys(ApiKeys keys) {
+  auto replacement = std::make_shared<const ApiKeys>(std::move(keys));
+  std::lock_guard<std::mutex> lock(impl_->keys_mutex);
+  impl_->keys = std::move(replacement);
+}
 
 void HttpServer::stop() { impl_->server.stop(); }
 

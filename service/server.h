@@ -27,6 +27,10 @@ class HttpServer {
   bool run();
   // Stops accepting connections and returns once the server threads have ended.
   void stop();
+  // The keys every request from now on is checked against (SIGHUP reloads --api-keys): a
+  // key no longer in the set is refused at once. A request already past its check (an open
+  // event stream, a long-poll) runs to its end.
+  void replace_api_keys(ApiKeys keys);
 
  private:
   struct Impl;

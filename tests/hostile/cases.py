@@ -444,19 +444,11 @@ def header_check(name, pattern):
     return check
 
 
-def memory_kb(pid, field):
-    with open("/proc/%d/status" % pid) as f:
-        for line in f:
-            if line.startswith(field + ":"):
-                return int(line.split()[1])
-    return 0
-
-
 def growth_below(mb):
     """The server's peak RSS during the case (run.py resets VmHWM before it) exceeds its RSS
     before by at most mb: issue 12 item 2, the server grows by no more than a few MB."""
     def check(answer, ctx):
-        grown = (memory_kb(ctx.server.pid, "VmHWM") - ctx.rss_before_kb) / 1024
+        grown = (harness.memory_kb(ctx.server.pid, "VmHWM") - ctx.rss_before_kb) / 1024
         return [] if grown <= mb else ["the server grew by %.1f MB (at most %d)" % (grown, mb)]
     return check
 
@@ -942,7 +934,7 @@ def protocol_cases():
             b"/v1/jobs", b"0\r\n\r\n", extra_headers=b"Transfer-Encoding: chunked\r\n")),
             Expect((400, 411))),
         Case("protocol/head-on-jobs", c, Raw(b"HEAD /v1/jobs HTTP/1.1\r\nHost: x\r\n\r\n",
-                                              head_only=True), Expect((200, 405), problem=False)),
+                                              head_only=True), Expect(200)),
         Case("protocol/path-traversal", c, Http("GET", "/v1/jobs/../../etc/passwd"),
              Expect(404, "not-found")),
         Case("protocol/percent-encoded-nul", c, Http("GET", "/v1/jobs/%00"),

@@ -42,12 +42,6 @@ def read_awaiting():
     return names
 
 
-def reset_peak(pid):
-    """Writing 5 to clear_refs resets VmHWM to the current RSS (Linux >= 4.0)."""
-    with open("/proc/%d/clear_refs" % pid, "w") as f:
-        f.write("5")
-
-
 class Suite:
     def __init__(self, auth):
         self.auth = auth
@@ -86,8 +80,8 @@ class Suite:
         if self.start_error:
             return False, self.start_error
         pid = self.server.pid
-        self.context.rss_before_kb = cases.memory_kb(pid, "VmRSS")
-        reset_peak(pid)
+        self.context.rss_before_kb = harness.memory_kb(pid, "VmRSS")
+        harness.reset_peak(pid)
         try:
             answer = case.send(self.context)
             problems = case.expect.problems(answer, self.context)
@@ -99,7 +93,7 @@ class Suite:
             self.stop()
             self.start()  # the next cases get a server of their own
             return False, "; ".join(problems) + "\n" + log
-        peak = cases.memory_kb(pid, "VmHWM")
+        peak = harness.memory_kb(pid, "VmHWM")
         self.peaks_kb[case.name] = peak
         if peak >= RSS_LIMIT_KB:
             problems.append("server RSS peaked at %.1f MB (limit 100 MB)" % (peak / 1024))

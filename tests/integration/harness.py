@@ -91,6 +91,21 @@ def read_response(sock):
     return int(head.split()[1]), head, body
 
 
+def memory_kb(pid, field):
+    """A size of /proc/PID/status in kB: VmRSS (now) or VmHWM (the peak since reset_peak)."""
+    with open("/proc/%d/status" % pid) as f:
+        for line in f:
+            if line.startswith(field + ":"):
+                return int(line.split()[1])
+    return 0
+
+
+def reset_peak(pid):
+    """Writing 5 to clear_refs resets VmHWM to the current RSS (Linux >= 4.0)."""
+    with open("/proc/%d/clear_refs" % pid, "w") as f:
+        f.write("5")
+
+
 def wait_for(predicate, timeout, interval=0.05):
     deadline = time.time() + timeout
     while time.time() < deadline:

@@ -38,7 +38,7 @@ def read_events(port, job_id, last_event_id=None, stop_after=None):
                           if ": " in line)
             if fields.get("event") in (None, "heartbeat"):
                 continue
-            events.append((fields["event"], int(fields["id"])))
+            events.append((fields["event"], fields["id"]))  # done's is "VERSION-done"
             if fields["event"] == "done" or (stop_after and len(events) >= stop_after):
                 conn.close()  # the cut: the client goes away mid-stream
                 return events
@@ -98,7 +98,7 @@ try:
     check(resumed == reference,
           "A's events then B's are the whole stream: none missing, none repeated (%d events)"
           % len(resumed), {"a": on_a, "b": on_b[:6], "reference": reference[:10]})
-    ids = [i for name, i in resumed if name != "done"]
+    ids = [int(i) for name, i in resumed if name != "done"]
     check(ids == sorted(set(ids)), "event ids only grow", ids[:20])
 
     # --- a restart of replica A loses nothing ------------------------------------------
