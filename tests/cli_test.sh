@@ -54,6 +54,12 @@ expect "solve without a file exits 2" 2
 run "$bin" serve --help
 expect "serve --help exits 0" 0
 grep -q "BUOYPLAN_PORT" "$work/out" && pass "serve --help lists the variables" || fail "serve --help lists the variables"
+head -1 "$work/out" | grep -q "^usage: buoyplan serve " && pass "serve --help has serve's usage line" \
+  || fail "serve --help has serve's usage line"
+run "$bin" worker --help
+expect "worker --help exits 0" 0
+head -1 "$work/out" | grep -q "^usage: buoyplan worker --store " && pass "worker --help has the worker's usage line" \
+  || fail "worker --help has the worker's usage line"
 run "$bin" serve --no-such-option
 expect "serve with an unknown option exits 2" 2 "unknown option --no-such-option"
 run "$bin" serve --port 99999

@@ -5,10 +5,12 @@ the memory store and against a real redis-server (ownership is stored with the j
 
 import json
 import os
+import signal
 import subprocess
 import tempfile
 
-from harness import BUOYPLAN, Checks, RedisServer, Service, small_scenario, wait_terminal
+from harness import (BUOYPLAN, Checks, RedisServer, Service, small_scenario, wait_for,
+                     wait_terminal)
 
 KEYS = {"alice": ("submit", "alice-key-0123456789"), "bob": ("submit", "bob-key-0123456789ab"),
         "reader": ("read", "reader-key-0123456789"), "root": ("admin", "root-key-0123456789ab")}
@@ -100,6 +102,8 @@ def run(checks, label, *args):
         r = api.delete("/v1/jobs/" + job, headers=auth("alice"))
         checks.check(r.status == 204, label + ": alice deletes her own job", r)
 
+        check_revocation(checks, label, service, keys_file)
+
         log = service.server.log_text()
         requests = [json.loads(l) for l in log.splitlines() if '"request"' in l]
         checks.check(any(e.get("client") == "alice" for e in requests),
@@ -108,6 +112,39 @@ def run(checks, label, *args):
     finally:
         service.close()
         os.unlink(keys_file)
+
+
+def check_revocation(checks, label, service, keys_file):
+    """SIGHUP reads --api-keys again: a key taken out of the file is refused at once, and a
+    file that does not load keeps the keys in force (SIGHUP used to kill serve)."""
+    with open(keys_file) as f:
+        lines = f.read().splitlines()
+
+    def reload(text, outcome):
+        with open(keys_file, "w") as f:
+            f.write(text)
+        before = sum(e.get("event") == outcome for e in service.server.events())
+        service.server.signal(signal.SIGHUP)
+        return wait_for(lambda: sum(e.get("event") == outcome
+                                    for e in service.server.events()) > before, 10)
+
+    api = service.direct
+    checks.check(api.get("/v1/jobs", headers=auth("bob")).status == 200,
+                 label + ": bob's key works before it is revoked")
+    reloaded = reload("\n".join(l for l in lines if not l.startswith("bob ")) + "\n",
+                      "api_keys_reloaded")
+    r = api.get("/v1/jobs", headers=auth("bob"))
+    checks.check(reloaded and r.status == 401 and service.server.proc.poll() is None,
+                 label + ": after SIGHUP a key removed from the file is refused (401)", r)
+    checks.check(api.get("/v1/jobs", headers=auth("alice")).status == 200,
+                 label + ": the keys left in the file still work")
+    failed = reload("alice admin not-a-hash\n", "api_keys_reload_failed")
+    r = api.get("/v1/jobs", headers=auth("alice"))
+    checks.check(failed and r.status == 200 and api.get("/v1/jobs", headers=auth("bob")).status
+                 == 401, label + ": a file that does not load keeps the keys in force", r)
+    reload("\n".join(lines) + "\n", "api_keys_reloaded")
+    checks.check(api.get("/v1/jobs", headers=auth("bob")).status == 200,
+                 label + ": a key put back works again")
 
 
 class api_as:
