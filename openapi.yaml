@@ -38,7 +38,10 @@ info:
 servers:
   - url: http://127.0.0.1:8080
     description: "`make run` on this machine"
-# Open unless the server runs with --api-keys: then every /v1 operation needs a key.
+# Open unless the server runs with --api-keys ({}): then every /v1 operation needs a key, of
+# one of the roles its own `security` lists (OpenAPI 3.1: role names for a non-OAuth scheme);
+# an operation with `security: []` stays open. tests/integration/test_roles.py holds the
+# server to these lists.
 security:
   - {}
   - bearerAuth: []
@@ -55,6 +58,9 @@ paths:
     post:
       tags: [jobs]
       operationId: submitJob
+      security:
+        - {}
+        - bearerAuth: [submit, admin]
       summary: Submit a scenario for planning
       description: |
         Validates the scenario fully (every bad field is reported) and against this server's
@@ -140,6 +146,9 @@ paths:
     get:
       tags: [jobs]
       operationId: listJobs
+      security:
+        - {}
+        - bearerAuth: [read, submit, admin]
       summary: List jobs, newest first
       parameters:
         - name: limit
@@ -187,6 +196,9 @@ paths:
     get:
       tags: [jobs]
       operationId: getJob
+      security:
+        - {}
+        - bearerAuth: [read, submit, admin]
       summary: A job's state and progress
       description: |
         With `?wait=S`, long-polls: answers as soon as the job reaches a terminal state, or
@@ -224,6 +236,9 @@ paths:
     delete:
       tags: [jobs]
       operationId: deleteJob
+      security:
+        - {}
+        - bearerAuth: [submit, admin]
       summary: Forget a finished job
       responses:
         '401':
@@ -250,6 +265,9 @@ paths:
     get:
       tags: [jobs]
       operationId: getJobResult
+      security:
+        - {}
+        - bearerAuth: [read, submit, admin]
       summary: The plan document (JSON)
       description: |
         The plan document of a finished job (a failed or cancelled job has one when the
@@ -346,6 +364,9 @@ paths:
     get:
       tags: [jobs]
       operationId: getJobResultGeoJson
+      security:
+        - {}
+        - bearerAuth: [read, submit, admin]
       summary: The plan as GeoJSON (RFC 7946)
       description: >-
         The plan of a finished job as GeoJSON (RFC 7946) (`?format=geojson` on `/result`
@@ -390,6 +411,9 @@ paths:
     get:
       tags: [jobs]
       operationId: getJobResultCsv
+      security:
+        - {}
+        - bearerAuth: [read, submit, admin]
       summary: The plan as CSV
       description: >-
         The plan of a finished job as CSV (`?format=csv` on `/result` redirects here).
@@ -433,6 +457,9 @@ paths:
     get:
       tags: [jobs]
       operationId: getJobResultSvg
+      security:
+        - {}
+        - bearerAuth: [read, submit, admin]
       summary: The plan as an SVG picture
       description: >-
         The plan of a finished job as an SVG picture (`?format=svg` on `/result` redirects
@@ -477,6 +504,9 @@ paths:
     get:
       tags: [jobs]
       operationId: getJobResultQgcPlan
+      security:
+        - {}
+        - bearerAuth: [read, submit, admin]
       summary: The plan as a QGroundControl .plan
       description: >-
         The plan of a finished job as a QGroundControl .plan (`?format=qgc-plan` on `/result`
@@ -534,6 +564,9 @@ paths:
     get:
       tags: [jobs]
       operationId: getJobResultMavlinkWpl
+      security:
+        - {}
+        - bearerAuth: [read, submit, admin]
       summary: The plan as a MAVLink QGC WPL 110 mission
       description: >-
         The plan of a finished job as a MAVLink QGC WPL 110 mission (`?format=mavlink-wpl` on
@@ -592,6 +625,9 @@ paths:
     get:
       tags: [jobs]
       operationId: getJobResultKml
+      security:
+        - {}
+        - bearerAuth: [read, submit, admin]
       summary: The plan as KML
       description: >-
         The plan of a finished job as KML (`?format=kml` on `/result` redirects here). Needs
@@ -637,6 +673,9 @@ paths:
     get:
       tags: [jobs]
       operationId: streamJobEvents
+      security:
+        - {}
+        - bearerAuth: [read, submit, admin]
       summary: Server-Sent Events of a job
       description: |
         `text/event-stream`. Events: `state` (data: the Job; on connect and on every change
@@ -684,6 +723,9 @@ paths:
     post:
       tags: [jobs]
       operationId: cancelJob
+      security:
+        - {}
+        - bearerAuth: [submit, admin]
       summary: Cancel a job
       description: |
         A queued job ends `cancelled` at once (`200`). A running job's solver is signalled
@@ -734,6 +776,9 @@ paths:
     post:
       tags: [evaluation]
       operationId: evaluatePlan
+      security:
+        - {}
+        - bearerAuth: [submit, admin]
       summary: Evaluate a trajectory and schedule against a scenario
       description: |
         Synchronous. The body holds a scenario and a plan (at least `trajectory` and
