@@ -19,16 +19,25 @@ info:
     Limits (body size, buoys, slots, laps, time limit, queue depth, event streams) are the
     server's configuration: see `buoyplan serve --help`.
 
-    Every response carries `X-Request-Id` (the client's, when it sent a short token; else a
-    new one), also in the server's log line.
+    Every response carries `X-Request-Id` (the client's, byte for byte, when it sent a token
+    of at most 64 characters; else a new one), also in the server's log line. Header values
+    are opaque: `X-Request-Id` and `Idempotency-Key` are compared byte for byte (`k%41` is
+    not `kA`).
+
+    Every `GET` operation also answers `HEAD` (the same status and headers, no body).
+    `Range` (one byte range) is answered by the results (`/result`, `/result.{format}`),
+    this document and the files of the page (`/`, `/docs`, `/ui/...`): `206` with
+    `Content-Range`, or `416` with `Content-Range: bytes */LENGTH`; several ranges get the
+    whole body. Every other operation ignores `Range` (`200`, the whole body).
 
     CORS: off by default (a same-origin page needs none). With `--cors-origin ORIGIN`
     (repeatable, or `*`), a request from a listed `Origin` gets
     `Access-Control-Allow-Origin` (the origin, with `Vary: Origin`; or `*`) and
     `Access-Control-Expose-Headers: Location, Retry-After, X-Request-Id,
-    Idempotent-Replayed, ETag, X-Waypoint-*`; a preflight `OPTIONS` is answered `204` with
-    `Access-Control-Allow-Methods` (the route's), `Access-Control-Allow-Headers:
-    Content-Type, Accept, Idempotency-Key, Last-Event-ID, X-Request-Id` and
+    Idempotent-Replayed, ETag, X-Waypoint-*, Content-Range, Accept-Ranges`; a preflight
+    `OPTIONS` is answered `204` with `Access-Control-Allow-Methods` (the route's),
+    `Access-Control-Allow-Headers: Content-Type, Accept, Idempotency-Key, Last-Event-ID,
+    X-Request-Id, Range, If-Range` and
     `Access-Control-Max-Age: 600`. An `Origin` not listed gets no CORS header.
   license:
     name: Proprietary
@@ -297,6 +306,8 @@ paths:
         A finished job's result never changes: it has an `ETag` and
         `Cache-Control: max-age=31536000, immutable`, and `If-None-Match` answers `304`.
       parameters:
+        - $ref: '#/components/parameters/Range'
+        - $ref: '#/components/parameters/IfRange'
         - name: format
           in: query
           description: '`json`, or another format: then a `303` to `/result.{format}`.'
@@ -306,6 +317,8 @@ paths:
         - $ref: '#/components/parameters/ToleranceM'
         - $ref: '#/components/parameters/SpeedStepMps'
       responses:
+        '416':
+          $ref: '#/components/responses/RangeNotSatisfiable'
         '401':
           $ref: '#/components/responses/Unauthorized'
         '403':
@@ -313,6 +326,8 @@ paths:
         '200':
           description: The plan.
           headers:
+            Accept-Ranges:
+              $ref: '#/components/headers/AcceptRanges'
             ETag:
               $ref: '#/components/headers/ETag'
             Cache-Control:
@@ -372,10 +387,17 @@ paths:
         The plan of a finished job as GeoJSON (RFC 7946) (`?format=geojson` on `/result`
         redirects here). Needs geographic input: without an `origin` in the scenario the answer
         is `422` naming `/origin`.
+      parameters:
+        - $ref: '#/components/parameters/Range'
+        - $ref: '#/components/parameters/IfRange'
       responses:
+        '416':
+          $ref: '#/components/responses/RangeNotSatisfiable'
         '200':
           description: The plan as GeoJSON (RFC 7946).
           headers:
+            Accept-Ranges:
+              $ref: '#/components/headers/AcceptRanges'
             ETag:
               $ref: '#/components/headers/ETag'
             Cache-Control:
@@ -417,10 +439,17 @@ paths:
       summary: The plan as CSV
       description: >-
         The plan of a finished job as CSV (`?format=csv` on `/result` redirects here).
+      parameters:
+        - $ref: '#/components/parameters/Range'
+        - $ref: '#/components/parameters/IfRange'
       responses:
+        '416':
+          $ref: '#/components/responses/RangeNotSatisfiable'
         '200':
           description: The plan as CSV.
           headers:
+            Accept-Ranges:
+              $ref: '#/components/headers/AcceptRanges'
             ETag:
               $ref: '#/components/headers/ETag'
             Cache-Control:
@@ -464,10 +493,17 @@ paths:
       description: >-
         The plan of a finished job as an SVG picture (`?format=svg` on `/result` redirects
         here).
+      parameters:
+        - $ref: '#/components/parameters/Range'
+        - $ref: '#/components/parameters/IfRange'
       responses:
+        '416':
+          $ref: '#/components/responses/RangeNotSatisfiable'
         '200':
           description: The plan as an SVG picture.
           headers:
+            Accept-Ranges:
+              $ref: '#/components/headers/AcceptRanges'
             ETag:
               $ref: '#/components/headers/ETag'
             Cache-Control:
@@ -513,12 +549,18 @@ paths:
         redirects here). Needs geographic input: without an `origin` in the scenario the answer
         is `422` naming `/origin`. See `/result` for how waypoints are chosen.
       parameters:
+        - $ref: '#/components/parameters/Range'
+        - $ref: '#/components/parameters/IfRange'
         - $ref: '#/components/parameters/ToleranceM'
         - $ref: '#/components/parameters/SpeedStepMps'
       responses:
+        '416':
+          $ref: '#/components/responses/RangeNotSatisfiable'
         '200':
           description: The plan as a QGroundControl .plan.
           headers:
+            Accept-Ranges:
+              $ref: '#/components/headers/AcceptRanges'
             ETag:
               $ref: '#/components/headers/ETag'
             Cache-Control:
@@ -573,12 +615,18 @@ paths:
         `/result` redirects here). Needs geographic input: without an `origin` in the scenario
         the answer is `422` naming `/origin`. See `/result` for how waypoints are chosen.
       parameters:
+        - $ref: '#/components/parameters/Range'
+        - $ref: '#/components/parameters/IfRange'
         - $ref: '#/components/parameters/ToleranceM'
         - $ref: '#/components/parameters/SpeedStepMps'
       responses:
+        '416':
+          $ref: '#/components/responses/RangeNotSatisfiable'
         '200':
           description: The plan as a MAVLink QGC WPL 110 mission.
           headers:
+            Accept-Ranges:
+              $ref: '#/components/headers/AcceptRanges'
             ETag:
               $ref: '#/components/headers/ETag'
             Cache-Control:
@@ -633,10 +681,17 @@ paths:
         The plan of a finished job as KML (`?format=kml` on `/result` redirects here). Needs
         geographic input: without an `origin` in the scenario the answer is `422` naming
         `/origin`.
+      parameters:
+        - $ref: '#/components/parameters/Range'
+        - $ref: '#/components/parameters/IfRange'
       responses:
+        '416':
+          $ref: '#/components/responses/RangeNotSatisfiable'
         '200':
           description: The plan as KML.
           headers:
+            Accept-Ranges:
+              $ref: '#/components/headers/AcceptRanges'
             ETag:
               $ref: '#/components/headers/ETag'
             Cache-Control:
@@ -681,8 +736,10 @@ paths:
         `text/event-stream`. Events: `state` (data: the Job; on connect and on every change
         of state), `progress` (data: Progress; while running), `done` (data: the final Job;
         the stream then ends) and `heartbeat` (data: `{}`; on a quiet stream). Each event has
-        an `id` (the job's version); `Last-Event-ID` resumes after that event, on any replica
-        of a shared store without a gap or a repeat. A stream also ends after the server's
+        an `id` of its own: the job's version, and for `done` the version then `-done`
+        (`7-done` after the final `state` `7`). `Last-Event-ID` resumes after that event, on
+        any replica of a shared store without a gap or a repeat: after the final `state`
+        the stream sends `done`; after `done` it answers `204`, which stops an EventSource. A stream also ends after the server's
         `--sse-max-duration`, or when the server stops; an EventSource then reconnects by
         itself (`retry:` is sent). Open streams are capped: beyond the cap, `503`.
         The `data` of every event is typed by `JobEvent`: a dashboard decodes `state` and
@@ -698,6 +755,12 @@ paths:
           $ref: '#/components/responses/Unauthorized'
         '403':
           $ref: '#/components/responses/Forbidden'
+        '204':
+          description: '`Last-Event-ID` names the `done` event: the stream has ended (an
+            EventSource stops reconnecting).'
+          headers:
+            X-Request-Id:
+              $ref: '#/components/headers/RequestId'
         '200':
           description: The event stream.
           headers:
@@ -707,7 +770,7 @@ paths:
             text/event-stream:
               schema:
                 type: string
-                description: 'Events `event: NAME`, `id: VERSION`, `data: JSON` (see JobEvent).'
+                description: 'Events `event: NAME`, `id: VERSION` (`VERSION-done` for done), `data: JSON` (see JobEvent).'
                 contentSchema:
                   $ref: '#/components/schemas/JobEvent'
         '404':
@@ -903,9 +966,18 @@ paths:
       tags: [operations]
       operationId: getOpenApi
       summary: This document, as the server was built with it
+      parameters:
+        - $ref: '#/components/parameters/Range'
+        - $ref: '#/components/parameters/IfRange'
       responses:
+        '206':
+          $ref: '#/components/responses/PartialContent'
+        '416':
+          $ref: '#/components/responses/RangeNotSatisfiable'
         '200':
           headers:
+            Accept-Ranges:
+              $ref: '#/components/headers/AcceptRanges'
             X-Request-Id:
               $ref: '#/components/headers/RequestId'
           description: OpenAPI 3.1 YAML.
@@ -924,8 +996,10 @@ components:
       description: |
         With `buoyplan serve --api-keys FILE`, every `/v1` request sends `Authorization:
         Bearer KEY`. A key's role is `submit` (create jobs; read, cancel and delete its own),
-        `read` (read any job) or `admin` (everything). Another client's job is `404`.
-        `/healthz`, `/readyz`, `/metrics` and `/openapi.yaml` stay open.
+        `read` (read any job) or `admin` (everything); each operation's `security` lists the
+        roles it lets through, any other is `403`. Another client's job is `404`.
+        `/healthz`, `/readyz`, `/metrics` and `/openapi.yaml` stay open. SIGHUP makes the
+        server read the file again: a key taken out of it is refused (`401`) from then on.
   parameters:
     JobId:
       name: id
@@ -946,6 +1020,29 @@ components:
         type: string
         minLength: 1
         maxLength: 257
+    Range:
+      name: Range
+      in: header
+      required: false
+      description: |
+        One byte range (RFC 9110 14.1.2): `bytes=FIRST-LAST`, `bytes=FIRST-` or `bytes=-SUFFIX`,
+        answered `206` with `Content-Range: bytes FIRST-LAST/LENGTH` and those bytes of the
+        representation, uncompressed; one that starts past the end is `416`. Several
+        ranges, a unit other than `bytes` or a malformed range are ignored: `200` with the
+        whole body. The results' operations do not list their `206` among their responses:
+        a part of a plan is no plan, and a typed client, which asks for no range, reads one
+        type per operation (as for the `303` of `/result`).
+      schema:
+        type: string
+    IfRange:
+      name: If-Range
+      in: header
+      required: false
+      description: >-
+        The representation's `ETag`: `Range` is answered only while it is current;
+        another tag (or a date) gets the whole body.
+      schema:
+        type: string
     ToleranceM:
       name: tolerance_m
       in: query
@@ -1009,6 +1106,11 @@ components:
         m/s. Above the speed step only on speed ramps.
       schema:
         type: number
+    AcceptRanges:
+      description: '`bytes`: this representation answers `Range` (HEAD of an operation that
+        ignores `Range` says `none`).'
+      schema:
+        type: string
     RetryAfter:
       description: Seconds after which a retry may succeed.
       required: true
@@ -1017,6 +1119,35 @@ components:
         minimum: 1
 
   responses:
+    PartialContent:
+      description: >-
+        The bytes of the one range `Range` asked for, in the representation's own media type
+        (never compressed). Its content is not described here: a part of a document is not
+        the document, and a typed client asks for no range.
+      headers:
+        Content-Range:
+          description: '`bytes FIRST-LAST/LENGTH`.'
+          required: true
+          schema:
+            type: string
+        Accept-Ranges:
+          $ref: '#/components/headers/AcceptRanges'
+        X-Request-Id:
+          $ref: '#/components/headers/RequestId'
+    RangeNotSatisfiable:
+      description: '`range-not-satisfiable`: the range starts past the end (or is `bytes=-0`).'
+      headers:
+        Content-Range:
+          description: '`bytes */LENGTH`: the length of the whole representation.'
+          required: true
+          schema:
+            type: string
+        X-Request-Id:
+          $ref: '#/components/headers/RequestId'
+      content:
+        application/problem+json:
+          schema:
+            $ref: '#/components/schemas/Problem'
     Unauthorized:
       description: '`unauthorized`: no API key, or one the server does not know.'
       headers:

@@ -314,7 +314,8 @@ struct HttpServer::Impl {
       if (route && !res.get_header_value("Access-Control-Allow-Origin").empty()) {
         res.set_header("Access-Control-Allow-Methods", allow_header(*route));
         res.set_header("Access-Control-Allow-Headers",
-                       "Content-Type, Accept, Idempotency-Key, Last-Event-ID, X-Request-Id");
+                       "Content-Type, Accept, Idempotency-Key, Last-Event-ID, X-Request-Id, "
+                       "Range, If-Range");
         res.set_header("Access-Control-Max-Age", "600");
       }
       return httplib::Server::HandlerResponse::Handled;
@@ -439,7 +440,8 @@ struct HttpServer::Impl {
     if (listed) res.set_header("Vary", "Origin");
     res.set_header("Access-Control-Expose-Headers",
                    "Location, Retry-After, X-Request-Id, Idempotent-Replayed, ETag, "
-                   "X-Waypoint-Tolerance-M, X-Waypoint-Max-Deviation-M, X-Waypoint-Count");
+                   "X-Waypoint-Tolerance-M, X-Waypoint-Max-Deviation-M, X-Waypoint-Count, "
+                   "Content-Range, Accept-Ranges");
   }
 
   // Fills in a problem for errors httplib answers itself (no route, bad request, 413). A

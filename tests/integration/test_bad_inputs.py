@@ -280,7 +280,7 @@ try:
     expect("a compressed body", r, 415, code="unsupported-media-type")
     r = direct.request("PUT", "/v1/jobs", body=b"{}", headers={"Content-Type": "application/json"})
     expect("PUT on /v1/jobs", r, 405, code="method-not-allowed")
-    check(r.header("Allow") == "GET, POST, OPTIONS", "405 names the allowed methods", r.headers)
+    check(r.header("Allow") == "GET, HEAD, POST, OPTIONS", "405 names the allowed methods", r.headers)
     r = direct.get("/v2/nothing")
     expect("an unknown route", r, 404, code="not-found")
 

@@ -13,7 +13,8 @@ import tempfile
 import yaml
 
 from harness import SPEC, Checks, Client, Server, example, wait_terminal
-from test_api_keys import KEYS, hash_key_lines
+from test_api_keys import api_as, hash_key_lines
+from test_api_keys import auth as key_auth
 
 ROLES = ("none", "read", "submit", "admin")
 KEY_OF_ROLE = {"read": "reader", "submit": "alice", "admin": "root"}
@@ -92,7 +93,7 @@ class Fixture:
     def new_job(self):
         r = self.client.post("/v1/jobs", self.scenario, headers=auth("submit"))
         job = r.json()["id"]
-        wait_terminal(AsRole(self.client, "submit"), job)
+        wait_terminal(api_as(self.client, KEY_OF_ROLE["submit"]), job)
         return job
 
     def request(self, method, path, sends):
@@ -103,17 +104,7 @@ class Fixture:
 
 
 def auth(role):
-    if role == "none":
-        return {}
-    return {"Authorization": "Bearer " + KEYS[KEY_OF_ROLE[role]][1]}
-
-
-class AsRole:
-    def __init__(self, client, role):
-        self.client, self.role = client, role
-
-    def get(self, path, **kw):
-        return self.client.get(path, headers=auth(self.role), **kw)
+    return {} if role == "none" else key_auth(KEY_OF_ROLE[role])
 
 
 def main():
