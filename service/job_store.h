@@ -7,7 +7,10 @@
 // when the store is full the oldest finished job makes room. Queued and running jobs are
 // never evicted. It owns the queue too (positions are the store's answer), with leases: a
 // worker takes a job, renews its lease while it solves, acknowledges it at the end; a job
-// whose lease ran out is taken again by another worker. Waiting for a change of a job
+// whose lease ran out is taken again by another worker. Every write of one attempt of a
+// job (its progress, its end, its lease renewal) is fenced with the attempt's number, the
+// job's `attempts` when that attempt started it: a write of an attempt the job has moved
+// past is refused inside the store's atomic step, never applied. Waiting for a change of a job
 // (long-polls, event streams) is the store's as well: a condition variable in memory, a
 // per-job stream of snapshots in Redis (which also lets an event stream resume elsewhere).
 //
@@ -48,6 +51,17 @@ struct Lease {
   std::string job_id;
   std::string token;         // the store's handle of the delivery (a stream entry id)
   bool redelivered = false;  // an earlier worker took it and went silent
+  // The fencing token: the job's attempts once this delivery started it (the taker sets
+  // it, JobManager::start; 0 until then). renew() and update_attempt() check it.
+  int attempt = 0;
+};
+
+// What update_attempt() did.
+enum class AttemptWrite {
+  kWritten,    // the change was applied
+  kUnchanged,  // the job runs as this attempt, and change returned false
+  kStale,      // refused: the job no longer runs as this attempt (taken again, or ended)
+  kNoJob,      // there is no such job
 };
 
 class JobStore {
@@ -85,6 +99,14 @@ class JobStore {
   // Returns the job as it is afterwards, or nullopt when there is no such job.
   virtual std::optional<JobRecord> update(const std::string& id,
                                           const std::function<bool(JobRecord&)>& change) = 0;
+  // update() fenced with an attempt (Lease::attempt): change is applied only while the job
+  // is running with attempts == attempt, in the same atomic step. An older attempt's write
+  // (its worker lost the lease: the job was taken again, or ended by the re-take as
+  // worker_lost or cancelled) is kStale and leaves the job as it was. `after`, when given,
+  // gets the job as it is afterwards.
+  AttemptWrite update_attempt(const std::string& id, int attempt,
+                              const std::function<bool(JobRecord&)>& change,
+                              std::optional<JobRecord>* after = nullptr);
 
   // Forgets a job (and its Idempotency-Key). Returns what was removed.
   virtual std::optional<JobRecord> erase(const std::string& id) = 0;
@@ -119,7 +141,11 @@ class JobStore {
   // The next job for this worker, or a job whose worker's lease ran out; waits until
   // deadline for one (nullopt: none).
   virtual std::optional<Lease> take(Deadline deadline) = 0;
-  virtual void renew(const Lease& lease) = 0;  // the worker still runs it
+  // The worker still runs it: renews the lease and returns true while it is this
+  // worker's. false when the lease is lost, for good: its delivery was taken over by
+  // another worker, or sat idle for a whole lease (anyone may take it over now), or the
+  // job no longer runs as lease.attempt. The worker must then stop and write nothing more.
+  virtual bool renew(const Lease& lease) = 0;
   virtual void ack(const Lease& lease) = 0;    // the job has ended: never deliver it again
   virtual std::optional<std::size_t> queue_position(const std::string& id) const = 0;
   virtual std::size_t queue_depth() const = 0;

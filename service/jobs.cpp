@@ -219,8 +219,10 @@ JobRecord JobManager::cancel(const std::string& id) {
     log_transition(*after, "cancel");
   } else if (after->state == JobState::kRunning) {
     std::lock_guard<std::mutex> lock(mutex_);
-    if (const auto it = running_.find(id); it != running_.end())
-      it->second.stop->store(static_cast<int>(StopReason::kCancel));
+    if (const auto it = running_.find(id); it != running_.end()) {
+      int expected = static_cast<int>(StopReason::kNone);  // a lost lease stays lost
+      it->second.stop->compare_exchange_strong(expected, static_cast<int>(StopReason::kCancel));
+    }
     log::info("job_cancel_requested", {{"job_id", id}});
   }
   return *after;
@@ -286,10 +288,16 @@ std::optional<Assignment> JobManager::take() {
       store_.ack(*lease);
       continue;
     }
+    Lease held = *lease;
+    held.attempt = job->attempts;
     auto stop = std::make_shared<std::atomic<int>>(static_cast<int>(StopReason::kNone));
     {
       std::lock_guard<std::mutex> lock(mutex_);
-      running_[job->id] = Running{stop, *lease, SteadyClock::now()};
+      // This process may hold an older attempt of the job still (its lease ran out during
+      // a Redis outage, and one of its own slots took the job again): that one is lost.
+      if (const auto it = running_.find(job->id); it != running_.end())
+        lose_lease(job->id, it->second, "taken again by this process");
+      running_[job->id] = Running{stop, held, SteadyClock::now()};
     }
     if (!store_.shared()) {
       // submit() inserts and logs "queued" under this lock; waiting for it keeps the job's
@@ -297,20 +305,56 @@ std::optional<Assignment> JobManager::take() {
       std::lock_guard<std::mutex> submitted(submit_mutex_);
     }
     log_transition(*job, lease->redelivered ? "worker, again" : "worker");
-    return Assignment{job->id, job->scenario, stop};
+    return Assignment{job->id, held.attempt, job->scenario, stop};
   }
   return std::nullopt;
 }
 
-void JobManager::report_progress(const std::string& id, const JobProgress& progress) {
-  store_.update(id, [&](JobRecord& j) {
-    if (j.state != JobState::kRunning) return false;
+void JobManager::lose_lease(const std::string& id, const Running& job, const char* how) {
+  if (job.stop->exchange(static_cast<int>(StopReason::kLeaseLost)) ==
+      static_cast<int>(StopReason::kLeaseLost))
+    return;
+  log::warn("lease_lost", {{"job_id", id}, {"attempt", job.lease.attempt}, {"via", how}});
+}
+
+std::optional<Lease> JobManager::forget_running(const Assignment& job) {
+  std::optional<Lease> lease;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (const auto it = running_.find(job.id);
+        it != running_.end() && it->second.lease.attempt == job.attempt) {
+      lease = it->second.lease;
+      running_.erase(it);
+    }
+  }
+  idle_cv_.notify_all();
+  return lease;
+}
+
+namespace {
+void log_stale_write(const Assignment& job, const char* what) {
+  log::warn("stale_attempt_write_refused",
+            {{"job_id", job.id},
+             {"attempt", job.attempt},
+             {"write", what},
+             {"reason", "the job no longer runs as this attempt: its lease was lost"}});
+}
+}  // namespace
+
+void JobManager::report_progress(const Assignment& job, const JobProgress& progress) {
+  const AttemptWrite written = store_.update_attempt(job.id, job.attempt, [&](JobRecord& j) {
     j.progress = progress;
     return true;
   });
+  if (written != AttemptWrite::kStale) return;
+  log_stale_write(job, "progress");
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (const auto it = running_.find(job.id);
+      it != running_.end() && it->second.lease.attempt == job.attempt)
+    lose_lease(job.id, it->second, "refused progress");
 }
 
-void JobManager::report_finished(const std::string& id, const Outcome& given) {
+void JobManager::report_finished(const Assignment& assigned, const Outcome& given) {
   Outcome outcome = given;
   if (outcome.result && outcome.result->size() > limits_.max_job_bytes) {
     outcome.state = JobState::kFailed;
@@ -320,49 +364,46 @@ void JobManager::report_finished(const std::string& id, const Outcome& given) {
                                         std::to_string(limits_.max_job_bytes) + " per job"};
     outcome.result.reset();
   }
-  bool written = false;
-  const auto job = store_.update(id, [&](JobRecord& j) {
-    written = false;  // a shared store may apply the change more than once (a retry)
-    if (is_terminal(j.state)) return false;  // another attempt ended it: a result is final
-    j.state = outcome.state;
-    j.error = outcome.error;
-    j.finished_at = WallClock::now();
-    if (outcome.result) {
-      j.result = outcome.result;
-      j.plan_status = outcome.plan_status;
-      j.energy_J = outcome.energy_J;
-    }
-    written = true;
-    return true;
-  });
-  std::optional<Lease> lease;
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    if (const auto it = running_.find(id); it != running_.end()) {
-      lease = it->second.lease;
-      running_.erase(it);
-    }
+  std::optional<JobRecord> job;
+  const AttemptWrite written = store_.update_attempt(
+      assigned.id, assigned.attempt,
+      [&](JobRecord& j) {
+        j.state = outcome.state;
+        j.error = outcome.error;
+        j.finished_at = WallClock::now();
+        if (outcome.result) {
+          j.result = outcome.result;
+          j.plan_status = outcome.plan_status;
+          j.energy_J = outcome.energy_J;
+        }
+        return true;
+      },
+      &job);
+  const std::optional<Lease> lease = forget_running(assigned);
+  if (written == AttemptWrite::kStale) {
+    // The delivery is the newer attempt's now (the same queue entry): no ack.
+    log_stale_write(assigned, "end");
+    return;
   }
   if (lease) store_.ack(*lease);
-  idle_cv_.notify_all();
-  metrics_.count_finished(outcome.state, outcome.solve_seconds, true);
-  if (!written) {
-    log::warn("job_end_discarded", {{"job_id", id},
+  if (written == AttemptWrite::kNoJob) {
+    log::warn("job_end_discarded", {{"job_id", assigned.id},
                                     {"state", to_string(outcome.state)},
-                                    {"reason", "the job had already ended"}});
-  } else if (job) {
-    if (job->state == JobState::kSucceeded && job->result) store_.remember_result(*job);
-    log_transition(*job, "");
+                                    {"reason", "the job is gone"}});
+    return;
   }
+  metrics_.count_finished(outcome.state, outcome.solve_seconds, true);
+  if (job->state == JobState::kSucceeded && job->result) store_.remember_result(*job);
+  log_transition(*job, "");
 }
 
-void JobManager::release(const std::string& id) {
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    running_.erase(id);
-  }
-  idle_cv_.notify_all();
-  log::info("job_released", {{"job_id", id}, {"reason", "this worker stopped"}});
+void JobManager::release(const Assignment& job) {
+  forget_running(job);
+  const bool lost = job.stop->load() == static_cast<int>(StopReason::kLeaseLost);
+  log::info("job_released",
+            {{"job_id", job.id},
+             {"attempt", job.attempt},
+             {"reason", lost ? "its lease was lost: another attempt runs it" : "this worker stopped"}});
 }
 
 void JobManager::stop_accepting() {
@@ -460,10 +501,16 @@ void JobManager::keep_leases() {
     for (auto& [id, job] : mine) {
       try {
         if (SteadyClock::now() - job.renewed >= renew_every) {
-          store_.renew(job.lease);
+          const bool held = store_.renew(job.lease);
           std::lock_guard<std::mutex> guard(mutex_);
-          if (const auto it = running_.find(id); it != running_.end())
-            it->second.renewed = SteadyClock::now();
+          const auto it = running_.find(id);
+          if (it == running_.end() || it->second.lease.attempt != job.lease.attempt)
+            continue;  // it ended meanwhile
+          if (!held) {
+            lose_lease(id, job, "renewal");
+            continue;
+          }
+          it->second.renewed = SteadyClock::now();
         }
         const std::optional<JobRecord> now = store_.get_status(id);
         int expected = static_cast<int>(StopReason::kNone);

@@ -7,6 +7,12 @@
 //   queued ──take──▶ running ──report_finished──▶ succeeded | failed | cancelled
 //     │                 └──lease ran out──▶ taken again (attempts + 1), or failed worker_lost
 //     └───────────cancel / shutdown───────────────▶ cancelled
+//
+// Each take of a job is one attempt, numbered by the job's `attempts` (the fencing token):
+// the worker's progress and end are written only while the job still runs as its attempt
+// (JobStore::update_attempt), and a worker whose lease is lost is told to stop at once
+// (StopReason::kLeaseLost) and writes nothing more. So the attempt that holds the lease
+// is the one whose progress, end and plan the job shows.
 #pragma once
 
 #include <atomic>
@@ -54,14 +60,16 @@ struct SubmitResult {
   JobRecord job;
 };
 
-// Why a worker should stop its child.
-enum class StopReason : int { kNone = 0, kCancel = 1, kShutdown = 2 };
+// Why a worker should stop its child. kLeaseLost: another attempt owns the job now; the
+// child is killed, and nothing of it is written.
+enum class StopReason : int { kNone = 0, kCancel = 1, kShutdown = 2, kLeaseLost = 3 };
 
-// A job handed to a worker.
+// A job handed to a worker: one attempt of it.
 struct Assignment {
   std::string id;
+  int attempt = 0;  // the job's attempts when this worker took it (its writes' fence)
   std::shared_ptr<const std::string> scenario;
-  std::shared_ptr<std::atomic<int>> stop;  // a StopReason, set by cancel or shutdown
+  std::shared_ptr<std::atomic<int>> stop;  // a StopReason, set by cancel, shutdown, lease loss
 };
 
 // What a worker reports when its child is done.
@@ -112,12 +120,14 @@ class JobManager {
   // A job whose lease ran out is taken again, or ends failed worker_lost after
   // max_attempts.
   std::optional<Assignment> take();
-  void report_progress(const std::string& id, const JobProgress& progress);
-  // Writes the end once: a job another attempt has ended already keeps its end.
-  void report_finished(const std::string& id, const Outcome& outcome);
+  // Both are fenced with the assignment's attempt: an attempt whose lease is lost (the job
+  // was taken again) writes nothing; its write is refused, logged, and its stop set.
+  void report_progress(const Assignment& job, const JobProgress& progress);
+  void report_finished(const Assignment& job, const Outcome& outcome);
   // This process stops running the job without ending it: with a shared store its lease
-  // runs out and another worker runs it again (a worker shutting down).
-  void release(const std::string& id);
+  // runs out and another worker runs it again (a worker shutting down, or one whose lease
+  // was lost: then another attempt runs it already).
+  void release(const Assignment& job);
 
   // --- lifecycle ---
   void stop_accepting();  // submit answers shutting-down from now on
@@ -154,6 +164,10 @@ class JobManager {
   };
   // What take() makes of a delivered job: it runs now, or it ended (lost, or already over).
   std::optional<JobRecord> start(const Lease& lease);
+  // Tells the worker of this attempt to stop at once (its lease is lost); logs it once.
+  void lose_lease(const std::string& id, const Running& job, const char* how);
+  // Forgets this process's Running entry of the attempt (not a newer attempt's); its lease.
+  std::optional<Lease> forget_running(const Assignment& job);
   void log_transition(const JobRecord& job, const char* how) const;
   void janitor();
   void keep_leases();  // renews leases, and passes a cancel from another replica on

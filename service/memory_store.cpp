@@ -204,6 +204,13 @@ std::optional<Lease> MemoryStore::take(Deadline deadline) {
   return lease;
 }
 
+bool MemoryStore::renew(const Lease& lease) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  const auto it = jobs_.find(lease.job_id);
+  return it != jobs_.end() && it->second.state == JobState::kRunning &&
+         it->second.attempts == lease.attempt;
+}
+
 std::optional<std::size_t> MemoryStore::queue_position(const std::string& id) const {
   std::lock_guard<std::mutex> lock(mutex_);
   for (std::size_t i = 0; i < queue_.size(); ++i)

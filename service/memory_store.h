@@ -1,5 +1,6 @@
 // The embedded job store: everything in this process's memory, behind one mutex; the
-// queue is a deque, leases are implicit (a worker of this process cannot go silent alone).
+// queue is a deque, leases are implicit (a worker of this process cannot go silent alone:
+// a lease is lost only when its job no longer runs as the lease's attempt).
 #pragma once
 
 #include <chrono>
@@ -43,7 +44,7 @@ class MemoryStore final : public JobStore {
                                  Deadline deadline) const override;
   void dequeue(const std::string& id) override;
   std::optional<Lease> take(Deadline deadline) override;
-  void renew(const Lease&) override {}
+  bool renew(const Lease& lease) override;
   void ack(const Lease&) override {}
   std::optional<std::size_t> queue_position(const std::string& id) const override;
   std::size_t queue_depth() const override;

@@ -710,20 +710,27 @@ std::optional<Lease> RedisStore::take(Deadline deadline) {
   return std::nullopt;
 }
 
-void RedisStore::renew(const Lease& lease) {
-  // XCLAIM of our own entry resets its idle time; only while it is still ours (another
-  // worker may have taken it over after a pause longer than the lease).
+bool RedisStore::renew(const Lease& lease) {
+  // XCLAIM of our own entry resets its idle time; only while the lease holds, checked in
+  // one atomic step: the entry is still this consumer's (another worker takes it over
+  // after a pause or an outage longer than the lease), it has not sat idle for a whole
+  // lease (XAUTOCLAIM may take it any moment: the holder gives it up rather than race),
+  // and the job still runs as the lease's attempt (this very process may have taken it
+  // again after an outage: same consumer, next attempt).
   static const std::string script = R"(
     local p = redis.call('XPENDING', KEYS[1], ARGV[1], ARGV[3], ARGV[3], 1)
-    if #p == 1 and p[1][2] == ARGV[2] then
-      redis.call('XCLAIM', KEYS[1], ARGV[1], ARGV[2], 0, ARGV[3], 'JUSTID')
-      return 1
-    end
-    return 0)";
+    if #p ~= 1 or p[1][2] ~= ARGV[2] or p[1][3] >= tonumber(ARGV[4]) then return 0 end
+    local meta = redis.call('HGET', KEYS[2], 'meta')
+    if not meta then return 0 end
+    local job = cjson.decode(meta)
+    if job.state ~= 'running' or job.attempts ~= tonumber(ARGV[5]) then return 0 end
+    redis.call('XCLAIM', KEYS[1], ARGV[1], ARGV[2], 0, ARGV[3], 'JUSTID')
+    return 1)";
   Connection c(*pool_);
-  const Reply r = c.run({"EVAL", script, "1", kQueue, kGroup, consumer_, lease.token});
-  if (r.integer == 0)
-    throw StoreUnavailable("the lease of job " + lease.job_id + " was taken over");
+  const Reply r = c.run({"EVAL", script, "2", kQueue, job_key(lease.job_id), kGroup, consumer_,
+                         lease.token, std::to_string(options_.lease.count()),
+                         std::to_string(lease.attempt)});
+  return r.integer == 1;
 }
 
 void RedisStore::ack(const Lease& lease) {

@@ -7,7 +7,8 @@
 //   finished      sorted set of ids by expiry time: the janitor's TTL
 //   key:{k}       Idempotency-Key -> id;  cache, cache_order: the result cache
 //   queue         stream with consumer group "workers": delivery, leases (pending entries,
-//                 renewed by XCLAIM, taken over by XAUTOCLAIM), XACK at the end
+//                 renewed by XCLAIM, taken over by XAUTOCLAIM), XACK at the end; a lease
+//                 idle for a whole lease is lost: renewable no more, claimable by any
 //   queued        sorted set of queued ids by sequence: positions and depth
 //   sizes, bytes  hash of id -> stored_bytes() of the job, and their sum (--max-store-bytes)
 // A change of a job is WATCH/MULTI/EXEC on job:{id}: the record, its indexes and its
@@ -63,7 +64,7 @@ class RedisStore final : public JobStore {
                                  Deadline deadline) const override;
   void dequeue(const std::string& id) override;
   std::optional<Lease> take(Deadline deadline) override;
-  void renew(const Lease& lease) override;
+  bool renew(const Lease& lease) override;
   void ack(const Lease& lease) override;
   std::optional<std::size_t> queue_position(const std::string& id) const override;
   std::size_t queue_depth() const override;

@@ -182,23 +182,23 @@ void WorkerPool::loop() {
 // The end of a job is kept until the store takes it: a store that is down for a while
 // loses nothing a worker has finished (unless this process stops meanwhile; then the job's
 // lease runs out and another worker runs it again).
-void WorkerPool::finish(const std::string& id, const Outcome& outcome) {
+void WorkerPool::finish(const Assignment& job, const Outcome& outcome) {
   for (int attempt = 0;; ++attempt) {
     try {
-      jobs_.report_finished(id, outcome);
+      jobs_.report_finished(job, outcome);
       return;
     } catch (const StoreUnavailable& e) {
       if (attempt % 10 == 0)
-        log::warn("job_end_waiting_for_store", {{"job_id", id}, {"reason", e.what()}});
+        log::warn("job_end_waiting_for_store", {{"job_id", job.id}, {"reason", e.what()}});
       if (jobs_.closed()) return;
       std::this_thread::sleep_for(std::chrono::milliseconds(500));
     }
   }
 }
 
-void WorkerPool::progress(const std::string& id, const JobProgress& progress) {
+void WorkerPool::progress(const Assignment& job, const JobProgress& progress) {
   try {
-    jobs_.report_progress(id, progress);
+    jobs_.report_progress(job, progress);
   } catch (const StoreUnavailable&) {
     // Progress is a hint: the next line replaces it.
   }
@@ -217,12 +217,19 @@ void WorkerPool::run(const Assignment& job) {
                          std::chrono::duration<double>(options_.job_time_limit_s));
   const auto interval = std::chrono::duration<double>(options_.progress_interval_s);
   StopCause why = StopCause::kNone;
+  pid_t child = -1;
   std::string tail;  // stderr that is not progress: the child's last words
   std::optional<JobProgress> pending;
   Clock::time_point last_report{};
+  // Another attempt runs the job now: this one writes nothing more (kLeaseLost stays).
+  const auto lease_lost = [&] {
+    return job.stop->load() == static_cast<int>(StopReason::kLeaseLost);
+  };
+  bool killed = false;
 
   ChildHooks hooks;
   hooks.started = [&](pid_t pid) {
+    child = pid;
     log::event(log::Level::kDebug, "worker_started", {{"job_id", job.id}, {"pid", pid}});
   };
   hooks.stderr_line = [&](std::string_view line) {
@@ -234,9 +241,22 @@ void WorkerPool::run(const Assignment& job) {
     }
   };
   hooks.should_stop = [&] {
+    // A lost lease kills the child at once: its plan would be refused, and the attempt
+    // that holds the job now is solving it already (no SIGTERM and grace for a best plan).
+    if (lease_lost()) {
+      if (!killed && child > 0) {
+        kill(child, SIGKILL);
+        killed = true;
+        log::warn("worker_stopping", {{"job_id", job.id},
+                                      {"attempt", job.attempt},
+                                      {"pid", child},
+                                      {"reason", "lease_lost"}});
+      }
+      return true;
+    }
     // Progress is passed on here, at most every interval, not on every line.
     if (pending && Clock::now() - last_report >= interval) {
-      progress(job.id, *pending);
+      progress(job, *pending);
       pending.reset();
       last_report = Clock::now();
     }
@@ -255,15 +275,19 @@ void WorkerPool::run(const Assignment& job) {
   };
 
   const ChildExit exit = run_child(spec, hooks);
-  if (pending) progress(job.id, *pending);
+  if (lease_lost()) {  // also when lost while the child was ending: nothing is written
+    jobs_.release(job);
+    return;
+  }
+  if (pending) progress(job, *pending);
   if (exit.signaled && why == StopCause::kNone)
     log::warn("worker_crashed", {{"job_id", job.id}, {"pid", exit.pid}, {"signal", exit.signal}});
   if (why == StopCause::kShutdown && jobs_.shared_store()) {
-    jobs_.release(job.id);  // another worker runs it again; nothing is lost
+    jobs_.release(job);  // another worker runs it again; nothing is lost
     return;
   }
-  finish(job.id, interpret_child_exit(exit, why, tail, options_.job_time_limit_s,
-                                      options_.memory_limit_bytes));
+  finish(job, interpret_child_exit(exit, why, tail, options_.job_time_limit_s,
+                                   options_.memory_limit_bytes));
 }
 
 }  // namespace buoyplan::service

@@ -47,8 +47,8 @@ class WorkerPool {
  private:
   void loop();
   void run(const Assignment& job);
-  void finish(const std::string& id, const Outcome& outcome);
-  void progress(const std::string& id, const JobProgress& progress);
+  void finish(const Assignment& job, const Outcome& outcome);
+  void progress(const Assignment& job, const JobProgress& progress);
 
   JobManager& jobs_;
   const WorkerOptions options_;

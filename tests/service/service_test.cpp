@@ -265,7 +265,7 @@ TEST_CASE("the job manager queues, refuses a full queue, and hands jobs to worke
   Outcome o;
   o.state = JobState::kCancelled;
   o.error = JobError{kJobErrorCancelled, "cancelled by request"};
-  jobs.report_finished(a.job.id, o);
+  jobs.report_finished(*taken, o);
   CHECK(jobs.get(a.job.id)->state == JobState::kCancelled);
   CHECK(jobs.running() == 0);
   CHECK(code_of([&] { jobs.remove("nope"); }) == ProblemCode::kNotFound);
@@ -307,7 +307,7 @@ TEST_CASE("a success is remembered: the same scenario is answered from the cache
   o.state = JobState::kSucceeded;
   o.result = std::make_shared<const std::string>("{\"status\":\"optimal\"}");
   o.plan_status = "optimal";
-  jobs.report_finished(taken->id, o);
+  jobs.report_finished(*taken, o);
   const auto second = jobs.submit(request("{\"x\":1}"));
   CHECK(second.kind == SubmitKind::kCached);
   CHECK(second.job.state == JobState::kSucceeded);
@@ -344,7 +344,7 @@ TEST_CASE("queued jobs cancel at once, a long-poll returns when the job ends") {
     Outcome o;
     o.state = JobState::kFailed;
     o.error = JobError{kJobErrorInfeasible, "no"};
-    jobs.report_finished(t->id, o);
+    jobs.report_finished(*t, o);
   });
   const auto t0 = SteadyClock::now();
   const auto done = jobs.wait(b.job.id, t0 + std::chrono::seconds(10));
