@@ -61,6 +61,11 @@ const char* stop_cause_name(StopCause why) {
   return "none";
 }
 
+// Another attempt runs the job now: this one writes nothing more (kLeaseLost stays).
+bool lease_lost(const Assignment& job) {
+  return job.stop->load() == static_cast<int>(StopReason::kLeaseLost);
+}
+
 std::string last_words(const std::string& tail) {
   return tail.empty() ? std::string() : ": " + tail;
 }
@@ -180,8 +185,8 @@ void WorkerPool::loop() {
 }
 
 // The end of a job is kept until the store takes it: a store that is down for a while
-// loses nothing a worker has finished (unless this process stops meanwhile; then the job's
-// lease runs out and another worker runs it again).
+// loses nothing a worker has finished (unless this process stops meanwhile, or its lease
+// is found lost when the store is back; then another worker runs the job again).
 void WorkerPool::finish(const Assignment& job, const Outcome& outcome) {
   for (int attempt = 0;; ++attempt) {
     try {
@@ -192,6 +197,10 @@ void WorkerPool::finish(const Assignment& job, const Outcome& outcome) {
         log::warn("job_end_waiting_for_store", {{"job_id", job.id}, {"reason", e.what()}});
       if (jobs_.closed()) return;
       std::this_thread::sleep_for(std::chrono::milliseconds(500));
+      if (lease_lost(job)) {
+        jobs_.release(job);
+        return;
+      }
     }
   }
 }
@@ -221,11 +230,7 @@ void WorkerPool::run(const Assignment& job) {
   std::string tail;  // stderr that is not progress: the child's last words
   std::optional<JobProgress> pending;
   Clock::time_point last_report{};
-  // Another attempt runs the job now: this one writes nothing more (kLeaseLost stays).
-  const auto lease_lost = [&] {
-    return job.stop->load() == static_cast<int>(StopReason::kLeaseLost);
-  };
-  bool killed = false;
+  bool killed = false;  // the child, for a lost lease
 
   ChildHooks hooks;
   hooks.started = [&](pid_t pid) {
@@ -243,7 +248,7 @@ void WorkerPool::run(const Assignment& job) {
   hooks.should_stop = [&] {
     // A lost lease kills the child at once: its plan would be refused, and the attempt
     // that holds the job now is solving it already (no SIGTERM and grace for a best plan).
-    if (lease_lost()) {
+    if (lease_lost(job)) {
       if (!killed && child > 0) {
         kill(child, SIGKILL);
         killed = true;
@@ -275,7 +280,7 @@ void WorkerPool::run(const Assignment& job) {
   };
 
   const ChildExit exit = run_child(spec, hooks);
-  if (lease_lost()) {  // also when lost while the child was ending: nothing is written
+  if (lease_lost(job)) {  // also when lost while the child was ending: nothing is written
     jobs_.release(job);
     return;
   }

@@ -5,7 +5,8 @@
   keeps its best plan;
 - a restart of replica A loses nothing: jobs, results and Idempotency-Keys are all there;
 - a worker paused (SIGSTOP) past its lease loses its job to a second worker, which ends it;
-  resumed, the first worker's end is discarded: a result is written once."""
+  resumed, the first worker finds its lease lost and writes nothing: a result is written
+  once (test_redis_fencing has the whole race)."""
 
 import http.client
 import os
@@ -133,10 +134,10 @@ try:
         end = wait_terminal(b, paused["id"], 120)
         plan = b.get("/v1/jobs/%s/result" % paused["id"]).body
         os.kill(worker.pid, signal.SIGCONT)
-        discarded = wait_for(lambda: any(
-            e.get("event") == "job_end_discarded" and e.get("job_id") == paused["id"]
-            for e in worker.events()), 120, 0.2)
-        check(discarded, "the resumed worker's end of the job is discarded (logged)")
+        lost = wait_for(lambda: [
+            e for e in worker.events() if e.get("job_id") == paused["id"] and e.get("event")
+            in ("lease_lost", "stale_attempt_write_refused")], 120, 0.2)
+        check(lost, "the resumed worker finds its lease lost and writes nothing (logged)")
         now = b.get("/v1/jobs/" + paused["id"]).json()
         check(end and end["state"] == "succeeded" and now == end
               and b.get("/v1/jobs/%s/result" % paused["id"]).body == plan,
