@@ -1,26 +1,34 @@
-"""Fenced attempts on a real redis-server (issue 22): a worker that lost its lease writes
-nothing more, and the attempt that won is the one the job shows.
+"""Attempts and their leases on a real redis-server (issue 22).
 
+A worker that lost its lease writes nothing more, and the attempt that won is the one the
+job shows:
 - paused: the worker running a job is stopped (SIGSTOP) past its lease, a second worker
   takes the job again, then the first is resumed (SIGCONT);
 - outage: redis-server is stopped for longer than the lease while a job runs, then started
   again.
-
-Either way: the job ends with attempts = 2, written by the winning attempt's worker (its
+Either way the job ends with attempts = 2, written by the winning attempt's worker (its
 log has the end and the run_s the job shows); the losing attempt's worker logs its lost
 lease (or its refused write), ends its solver and writes no end; and every snapshot of the
 job's event stream (bp:ev:{id}, what /events replays) belongs to its attempt: attempts
 never go back, each attempt keeps one started_at, and the job's started_at, progress and
-end are the winning attempt's."""
+end are the winning attempt's.
 
+And the takings are counted right (bug classes of the outside audit):
+- live: a job that runs for more than two leases on a worker that keeps renewing, beside
+  an idle worker polling for lost leases (XAUTOCLAIM), ends with attempts = 1, never run
+  by the idle worker;
+- max: with --max-attempts 2, the job's worker killed (SIGKILL) twice, the next worker
+  ends it failed worker_lost with attempts = 2, and runs no solver for it."""
+
+import json
 import os
 import signal
 import socket
 import time
 from datetime import datetime
 
-from harness import (HOST, Checks, Client, RedisServer, Server, slow_scenario, submit,
-                     wait_for, wait_running, wait_terminal)
+from harness import (HOST, Checks, Client, RedisServer, Server, kill_tree, slow_scenario,
+                     submit, wait_for, wait_running, wait_terminal)
 
 checks = Checks("redis_fencing")
 check = checks.check
@@ -68,13 +76,23 @@ def redis_command(port, *args):
 
 def snapshots(redis, job_id):
     """Every snapshot of the job in its event stream, oldest first (record_to_meta)."""
-    import json
     entries = redis_command(redis.port, "XRANGE", "bp:ev:" + job_id, "-", "+")
     out = []
     for _, fields in entries:
         values = dict(zip(fields[::2], fields[1::2]))
         out.append(json.loads(values["job"]))
     return out
+
+
+def second_attempt_running(redis, job_id):
+    """Waits for a snapshot of the job's second attempt with progress."""
+    return wait_for(lambda: [s for s in snapshots(redis, job_id)
+                             if s["attempts"] == 2 and s.get("progress")], 60, 0.1)
+
+
+def ran(server, job_id):
+    """The takings of the job this worker logged (it started running it)."""
+    return [e for e in logged(server, "job", job_id) if e.get("state") == "running"]
 
 
 def wall(ts):
@@ -137,14 +155,12 @@ def check_the_winner(what, redis, job_id, end, winner, loser, losing_pid):
           what + ": the job ends with its winner's plan", end)
 
 
-redis = RedisServer()
-common = ["--store", redis.url, "--lease", str(LEASE)]
-api = Server(*common, "--workers", "0")
-client = Client(api.port, checks, through_prism=False, timeout=60)
-servers = [api]
-try:
-    # --- paused past the lease --------------------------------------------------------
-    first = Server(*common, "--workers", "1", role="worker")
+def worker(*extra):
+    return Server(*common, "--workers", "1", *extra, role="worker")
+
+
+def paused():
+    first = worker()
     servers.append(first)
     job = submit(client, holding(1)).json()
     check(wait_running(client, job["id"], 60) is not None, "paused: the job runs on the worker")
@@ -152,11 +168,10 @@ try:
     check(len(solvers) == 1, "paused: one solver", solvers)
     stopped_at = time.time()
     os.kill(first.pid, signal.SIGSTOP)  # its solver runs on; the worker renews no lease
-    second = Server(*common, "--workers", "1", role="worker")
+    second = worker()
     servers.append(second)
-    retaken = wait_for(lambda: [s for s in snapshots(redis, job["id"])
-                                if s["attempts"] == 2 and s.get("progress")], 60, 0.1)
-    check(retaken, "paused: the second worker runs the job again (attempts = 2, progress)")
+    check(second_attempt_running(redis, job["id"]),
+          "paused: the second worker runs the job again (attempts = 2, progress)")
     held = wait_for(second.children, 10)
     check(len(held) == 1, "paused: the second worker has its solver", held)
     for pid in held:
@@ -191,22 +206,21 @@ try:
           "paused: the first worker killed its solver, or its end was refused")
     for s in (first, second):
         s.stop()
-    servers = [api]
 
-    # --- Redis down for longer than the lease ----------------------------------------
-    worker = Server(*common, "--workers", "1", role="worker")
-    servers.append(worker)
+
+def outage():
+    only = worker()
+    servers.append(only)
     job = submit(client, slow_scenario(2)).json()
     check(wait_running(client, job["id"], 60) is not None, "outage: the job runs")
-    solvers = wait_for(worker.children, 10)
+    solvers = wait_for(only.children, 10)
     check(len(solvers) == 1, "outage: one solver", solvers)
     redis.stop()
     time.sleep(2 * LEASE + 1)  # the lease runs out while nobody can reach Redis
-    check(solvers[0] in worker.children(), "outage: the solver ran through the outage")
+    check(solvers[0] in only.children(), "outage: the solver ran through the outage")
     redis.start()
-    retaken = wait_for(lambda: [s for s in snapshots(redis, job["id"])
-                                if s["attempts"] == 2 and s.get("progress")], 60, 0.1)
-    check(retaken, "outage: after it the job runs again (attempts = 2, progress)",
+    check(second_attempt_running(redis, job["id"]),
+          "outage: after it the job runs again (attempts = 2, progress)",
           [s["attempts"] for s in snapshots(redis, job["id"])][-3:])
     # The second attempt's end, fast: a cancel keeps its best plan.
     check(client.post("/v1/jobs/%s/cancel" % job["id"]).status == 202,
@@ -215,11 +229,64 @@ try:
     print("     outage: end %s, attempts %s, run_s %.2f" % (
         end and end["state"], end and end["attempts"],
         wall(end["finished_at"]) - wall(end["started_at"])), flush=True)
-    check_the_winner("outage", redis, job["id"], end, worker, worker, solvers[0])
-    check(logged(worker, "lease_lost", job["id"], attempt=1, via="renewal"),
+    check_the_winner("outage", redis, job["id"], end, only, only, solvers[0])
+    check(logged(only, "lease_lost", job["id"], attempt=1, via="renewal"),
           "outage: back, the worker's renewal reports the lease lost")
+    only.stop()
+
+
+def live_lease():
+    busy = worker()
+    servers.append(busy)
+    job = submit(client, slow_scenario(3)).json()
+    check(wait_running(client, job["id"], 60) is not None, "live: the job runs")
+    idle = worker()  # polls XAUTOCLAIM every second
+    servers.append(idle)
+    lasted = wait_for(lambda: (client.get("/v1/jobs/" + job["id"]).json()["progress"] or {})
+                      .get("elapsed_s", 0) > 2 * LEASE + 1, 120, 0.2)
+    check(lasted, "live: the job has run for more than two leases")
+    check(client.post("/v1/jobs/%s/cancel" % job["id"]).status == 202, "live: it is cancelled")
+    end = wait_terminal(client, job["id"], 60)
+    check(end and end["state"] == "cancelled" and end["attempts"] == 1,
+          "live: it ends with attempts = 1 (its lease was never taken over)", end)
+    check(not ran(idle, job["id"]), "live: the idle worker never ran it", ran(idle, job["id"]))
+    for s in (busy, idle):
+        s.stop()
+
+
+def max_attempts():
+    job = submit(client, slow_scenario(4)).json()
+    for taking in (1, 2):
+        victim = worker("--max-attempts", "2")
+        servers.append(victim)
+        check(wait_for(lambda: client.get("/v1/jobs/" + job["id"]).json()["attempts"] == taking
+                       and victim.children(), 60, 0.1),
+              "max: taking %d runs a solver (attempts = %d)" % (taking, taking))
+        kill_tree(victim)
+    last = worker("--max-attempts", "2")
+    servers.append(last)
+    end = wait_terminal(client, job["id"], 60)
+    check(end and end["state"] == "failed" and end["error"]["code"] == "worker_lost"
+          and end["attempts"] == 2,
+          "max: after two lost workers the job fails worker_lost with attempts = 2", end)
+    check(not ran(last, job["id"]) and not last.children(),
+          "max: the third worker ran no third attempt", ran(last, job["id"]))
+    last.stop()
+
+
+redis = RedisServer()
+common = ["--store", redis.url, "--lease", str(LEASE)]
+api = Server(*common, "--workers", "0")
+client = Client(api.port, checks, through_prism=False, timeout=60)
+servers = [api]
+try:
+    paused()
+    outage()
+    live_lease()
+    max_attempts()
 finally:
     for s in servers:
-        s.stop()
+        if s.proc.poll() is None:
+            s.stop()
     redis.close()
 checks.exit()

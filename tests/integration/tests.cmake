@@ -21,7 +21,7 @@ set_tests_properties(integration_dashboard_types PROPERTIES
 
 foreach(name lifecycle bad_inputs queue_full worker_killed concurrency shutdown readme_session
         formats redis_fleet redis_replicas redis_outage redis_store_bytes slow_clients api_keys
-        protocol solve_deadlines tour_plan redis_fencing redis_attempts)
+        protocol solve_deadlines tour_plan redis_fencing)
   add_test(NAME integration_${name}
     COMMAND ${CMAKE_COMMAND} -E env BUOYPLAN=$<TARGET_FILE:buoyplan> SOURCE_DIR=${CMAKE_SOURCE_DIR}
             ${BUOYPLAN_PYTHON3} ${_it}/test_${name}.py
