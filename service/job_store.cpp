@@ -8,7 +8,7 @@ AttemptWrite JobStore::update_attempt(const std::string& id, int attempt,
   AttemptWrite result = AttemptWrite::kNoJob;
   std::optional<JobRecord> job = update(id, [&](JobRecord& j) {
     // Decided afresh on each call: a shared store may apply the change again (a retry).
-    if (j.state != JobState::kRunning || j.attempts != attempt) {
+    if (!runs_as_attempt(j, attempt)) {
       result = AttemptWrite::kStale;
       return false;
     }

@@ -10,9 +10,10 @@
 // whose lease ran out is taken again by another worker. Every write of one attempt of a
 // job (its progress, its end, its lease renewal) is fenced with the attempt's number, the
 // job's `attempts` when that attempt started it: a write of an attempt the job has moved
-// past is refused inside the store's atomic step, never applied. Waiting for a change of a job
-// (long-polls, event streams) is the store's as well: a condition variable in memory, a
-// per-job stream of snapshots in Redis (which also lets an event stream resume elsewhere).
+// past is refused inside the store's atomic step, never applied. Waiting for a change of
+// a job (long-polls, event streams) is the store's as well: a condition variable in
+// memory, a per-job stream of snapshots in Redis (which also lets an event stream resume
+// elsewhere).
 //
 // A shared store that cannot be reached throws StoreUnavailable from any operation.
 #pragma once
@@ -55,6 +56,11 @@ struct Lease {
   // it, JobManager::start; 0 until then). renew() and update_attempt() check it.
   int attempt = 0;
 };
+
+// The fence: a write of this attempt may change the job (it is running as that attempt).
+inline bool runs_as_attempt(const JobRecord& job, int attempt) {
+  return job.state == JobState::kRunning && job.attempts == attempt;
+}
 
 // What update_attempt() did.
 enum class AttemptWrite {
@@ -146,7 +152,7 @@ class JobStore {
   // another worker, or sat idle for a whole lease (anyone may take it over now), or the
   // job no longer runs as lease.attempt. The worker must then stop and write nothing more.
   virtual bool renew(const Lease& lease) = 0;
-  virtual void ack(const Lease& lease) = 0;    // the job has ended: never deliver it again
+  virtual void ack(const Lease& lease) = 0;  // the job has ended: never deliver it again
   virtual std::optional<std::size_t> queue_position(const std::string& id) const = 0;
   virtual std::size_t queue_depth() const = 0;
   // take() returns at once from now on (this process is stopping).

@@ -400,10 +400,10 @@ void JobManager::report_finished(const Assignment& assigned, const Outcome& give
 void JobManager::release(const Assignment& job) {
   forget_running(job);
   const bool lost = job.stop->load() == static_cast<int>(StopReason::kLeaseLost);
-  log::info("job_released",
-            {{"job_id", job.id},
-             {"attempt", job.attempt},
-             {"reason", lost ? "its lease was lost: another attempt runs it" : "this worker stopped"}});
+  log::info("job_released", {{"job_id", job.id},
+                             {"attempt", job.attempt},
+                             {"reason", lost ? "its lease was lost: another attempt runs it"
+                                             : "this worker stopped"}});
 }
 
 void JobManager::stop_accepting() {

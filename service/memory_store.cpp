@@ -207,8 +207,7 @@ std::optional<Lease> MemoryStore::take(Deadline deadline) {
 bool MemoryStore::renew(const Lease& lease) {
   std::lock_guard<std::mutex> lock(mutex_);
   const auto it = jobs_.find(lease.job_id);
-  return it != jobs_.end() && it->second.state == JobState::kRunning &&
-         it->second.attempts == lease.attempt;
+  return it != jobs_.end() && runs_as_attempt(it->second, lease.attempt);
 }
 
 std::optional<std::size_t> MemoryStore::queue_position(const std::string& id) const {

@@ -727,9 +727,9 @@ bool RedisStore::renew(const Lease& lease) {
     redis.call('XCLAIM', KEYS[1], ARGV[1], ARGV[2], 0, ARGV[3], 'JUSTID')
     return 1)";
   Connection c(*pool_);
-  const Reply r = c.run({"EVAL", script, "2", kQueue, job_key(lease.job_id), kGroup, consumer_,
-                         lease.token, std::to_string(options_.lease.count()),
-                         std::to_string(lease.attempt)});
+  const Reply r =
+      c.run({"EVAL", script, "2", kQueue, job_key(lease.job_id), kGroup, consumer_, lease.token,
+             std::to_string(options_.lease.count()), std::to_string(lease.attempt)});
   return r.integer == 1;
 }
 
