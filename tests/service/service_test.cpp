@@ -843,51 +843,6 @@ TEST_CASE("the memory store holds at most its bytes: finished jobs go first, the
 
 // -------------------------------------------------------------------- fenced attempts
 
-TEST_CASE("a write of an attempt the job has moved past is refused, and its lease is lost") {
-  MemoryStore store(10, std::chrono::hours(1), 0);
-  REQUIRE(store.insert(record("j1")).status == JobStore::InsertStatus::kInserted);
-  auto run_as = [&](int attempt) {
-    store.update("j1", [&](JobRecord& j) {
-      j.state = JobState::kRunning;
-      j.attempts = attempt;
-      return true;
-    });
-  };
-  auto set_progress = [](double s) {
-    return [s](JobRecord& j) {
-      j.progress = JobProgress{"nlp", 1, std::nullopt, s};
-      return true;
-    };
-  };
-  run_as(1);
-  const Lease first{"j1", "", false, 1};
-  CHECK(store.renew(first));
-  CHECK(store.update_attempt("j1", 1, set_progress(1)) == AttemptWrite::kWritten);
-  CHECK(store.update_attempt("j1", 1, [](JobRecord&) { return false; }) ==
-        AttemptWrite::kUnchanged);
-
-  run_as(2);  // another worker took the job again
-  const std::uint64_t version = store.get("j1")->version;
-  std::optional<JobRecord> after;
-  CHECK(store.update_attempt("j1", 1, set_progress(9), &after) == AttemptWrite::kStale);
-  REQUIRE(after);
-  CHECK(after->version == version);
-  CHECK(after->progress->elapsed_s == 1);
-  CHECK(!store.renew(first));
-  const Lease second{"j1", "", true, 2};
-  CHECK(store.renew(second));
-  CHECK(store.update_attempt("j1", 2, set_progress(2)) == AttemptWrite::kWritten);
-
-  // Ended (by its attempt, or as worker_lost by a re-take): no attempt writes any more.
-  store.update("j1", [](JobRecord& j) {
-    j.state = JobState::kFailed;
-    return true;
-  });
-  CHECK(store.update_attempt("j1", 2, set_progress(3)) == AttemptWrite::kStale);
-  CHECK(!store.renew(second));
-  CHECK(store.update_attempt("nope", 1, set_progress(3)) == AttemptWrite::kNoJob);
-}
-
 TEST_CASE("a worker whose job was taken again is told to stop and writes no progress, no end") {
   MemoryStore store(100, std::chrono::hours(1), 0);
   Metrics metrics;

@@ -221,6 +221,15 @@ std::optional<JobRecord> start(JobStore& store, const std::string& id) {
   });
 }
 
+// A delivery started as the job's next attempt, as JobManager::take does: its lease then
+// carries that attempt (the fence of its writes and renewals).
+Lease started(JobStore& store, Lease lease) {
+  const std::optional<JobRecord> job = start(store, lease.job_id);
+  REQUIRE(job);
+  lease.attempt = job->attempts;
+  return lease;
+}
+
 std::optional<JobRecord> succeed(JobStore& store, const std::string& id, const std::string& plan,
                                  WallClock::time_point finished_at = now_ms()) {
   return store.update(id, [&](JobRecord& j) {
@@ -426,12 +435,13 @@ TEST_CASE_TEMPLATE("store conformance: a renewed lease is not taken by another w
   const std::optional<Lease> lease = store.take(in(1000ms));
   REQUIRE(lease);
   CHECK(lease->job_id == "a");
+  const Lease held = started(store, *lease);
   // Renewed every 100 ms for more than three leases: no other take may get the job.
   for (int i = 0; i < 20; ++i) {
-    CHECK_NOTHROW(store.renew(*lease));
+    CHECK(store.renew(held));
     CHECK(!other_worker.take(in(100ms)));
   }
-  store.ack(*lease);
+  store.ack(held);
   std::this_thread::sleep_for(limits.lease + 200ms);
   CHECK(!other_worker.take(in(100ms)));  // acknowledged: never delivered again
 }
@@ -446,19 +456,83 @@ TEST_CASE_TEMPLATE("store conformance: a lost lease is taken again by another wo
   // A store that is not shared has no lease to lose: its workers live and die with it.
   if (!store.shared()) return;
   store.insert(new_job("a"));
-  const std::optional<Lease> lost = store.take(in(1000ms));
-  REQUIRE(lost);
+  const std::optional<Lease> taken = store.take(in(1000ms));
+  REQUIRE(taken);
+  const Lease lost = started(store, *taken);
   std::this_thread::sleep_for(limits.lease + 200ms);  // silent for longer than its lease
 
   const std::optional<Lease> again = other_worker.take(in(2000ms));
   REQUIRE(again);
   CHECK(again->job_id == "a");
   CHECK(again->redelivered);
-  CHECK_THROWS(store.renew(*lost));  // the first worker learns that it lost the job
-  CHECK_NOTHROW(other_worker.renew(*again));
-  other_worker.ack(*again);
+  const Lease second = started(other_worker, *again);
+  CHECK(second.attempt == 2);
+  CHECK(!store.renew(lost));  // the first worker learns that it lost the job
+  CHECK(other_worker.renew(second));
+  other_worker.ack(second);
   std::this_thread::sleep_for(limits.lease + 200ms);
   CHECK(!store.take(in(100ms)));
+}
+
+TEST_CASE_TEMPLATE("store conformance: a lease idle for a whole lease is lost, even to no one",
+                   Backend, STORE_BACKENDS) {
+  StoreLimits limits;
+  limits.lease = 300ms;
+  Backend backend(limits);
+  JobStore& store = backend.store();
+  if (!store.shared()) return;  // as above: no lease to lose
+  store.insert(new_job("a"));
+  const std::optional<Lease> taken = store.take(in(1000ms));
+  REQUIRE(taken);
+  const Lease first = started(store, *taken);
+  // A Redis outage (or a pause) longer than the lease: when the worker comes back, any
+  // worker may take the job over at once, so its holder may not renew it and race them.
+  std::this_thread::sleep_for(limits.lease + 200ms);
+  CHECK(!store.renew(first));
+  // The same process may be the one that takes it again (one consumer, two attempts): the
+  // old attempt's lease stays lost, the new one holds.
+  const std::optional<Lease> again = store.take(in(2000ms));
+  REQUIRE(again);
+  const Lease second = started(store, *again);
+  CHECK(store.renew(second));
+  CHECK(!store.renew(first));
+}
+
+TEST_CASE_TEMPLATE("store conformance: a write of an attempt the job has moved past is refused",
+                   Backend, STORE_BACKENDS) {
+  Backend backend(StoreLimits{});
+  JobStore& store = backend.store();
+  JobStore& other_worker = backend.replica();
+  store.insert(new_job("a"));
+  const std::optional<Lease> taken = store.take(in(1000ms));
+  REQUIRE(taken);
+  const Lease first = started(store, *taken);
+  auto progress_at = [](double elapsed_s) {
+    return [elapsed_s](JobRecord& j) {
+      j.progress = JobProgress{"nlp", 1, std::nullopt, elapsed_s};
+      return true;
+    };
+  };
+  CHECK(store.update_attempt("a", first.attempt, progress_at(1)) == AttemptWrite::kWritten);
+  CHECK(store.update_attempt("a", first.attempt, [](JobRecord&) { return false; }) ==
+        AttemptWrite::kUnchanged);
+
+  start(other_worker, "a");  // another worker took the job again: attempt 2
+  const std::uint64_t version = store.get("a")->version;
+  std::optional<JobRecord> after;
+  CHECK(store.update_attempt("a", first.attempt, progress_at(9), &after) == AttemptWrite::kStale);
+  REQUIRE(after);
+  CHECK(after->version == version);  // refused, not applied
+  CHECK(after->progress->elapsed_s == 1);
+  CHECK(!store.renew(first));
+  CHECK(other_worker.update_attempt("a", 2, progress_at(2)) == AttemptWrite::kWritten);
+  CHECK(store.get("a")->progress->elapsed_s == 2);
+
+  // An ended job (by its attempt, or as worker_lost by a re-take) takes no attempt's write.
+  succeed(other_worker, "a", "{\"plan\":2}");
+  CHECK(store.update_attempt("a", 2, progress_at(3)) == AttemptWrite::kStale);
+  CHECK(store.get("a")->progress->elapsed_s == 2);
+  CHECK(store.update_attempt("nobody", 1, progress_at(3)) == AttemptWrite::kNoJob);
 }
 
 TEST_CASE_TEMPLATE("store conformance: a cancel on one replica is seen on the other", Backend,
