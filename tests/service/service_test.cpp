@@ -266,7 +266,7 @@ TEST_CASE("the job manager queues, refuses a full queue, and hands jobs to worke
   Outcome o;
   o.state = JobState::kCancelled;
   o.error = JobError{kJobErrorCancelled, "cancelled by request"};
-  jobs.report_finished(a.job.id, o);
+  jobs.report_finished(*taken, o);
   CHECK(jobs.get(a.job.id)->state == JobState::kCancelled);
   CHECK(jobs.running() == 0);
   CHECK(code_of([&] { jobs.remove("nope"); }) == ProblemCode::kNotFound);
@@ -308,7 +308,7 @@ TEST_CASE("a success is remembered: the same scenario is answered from the cache
   o.state = JobState::kSucceeded;
   o.result = std::make_shared<const std::string>("{\"status\":\"optimal\"}");
   o.plan_status = "optimal";
-  jobs.report_finished(taken->id, o);
+  jobs.report_finished(*taken, o);
   const auto second = jobs.submit(request("{\"x\":1}"));
   CHECK(second.kind == SubmitKind::kCached);
   CHECK(second.job.state == JobState::kSucceeded);
@@ -345,7 +345,7 @@ TEST_CASE("queued jobs cancel at once, a long-poll returns when the job ends") {
     Outcome o;
     o.state = JobState::kFailed;
     o.error = JobError{kJobErrorInfeasible, "no"};
-    jobs.report_finished(t->id, o);
+    jobs.report_finished(*t, o);
   });
   const auto t0 = SteadyClock::now();
   const auto done = jobs.wait(b.job.id, t0 + std::chrono::seconds(10));
@@ -869,4 +869,39 @@ TEST_CASE("the memory store holds at most its bytes: finished jobs go first, the
   CHECK(jobs.submit(request("[3" + big + "]")).kind == SubmitKind::kCreated);
   CHECK(!jobs.status(first.job.id));
   CHECK(store.bytes() <= 10000);
+}
+
+// -------------------------------------------------------------------- fenced attempts
+
+TEST_CASE("a worker whose job was taken again is told to stop and writes no progress, no end") {
+  MemoryStore store(100, std::chrono::hours(1), 0);
+  Metrics metrics;
+  JobManager jobs(store, metrics, 8, 1);
+  const auto a = jobs.submit(request("{\"x\":1}"));
+  const auto taken = jobs.take();
+  REQUIRE(taken);
+  CHECK(taken->attempt == 1);
+  jobs.report_progress(*taken, JobProgress{"nlp", 1, std::nullopt, 0.5});
+  CHECK(jobs.get(a.job.id)->progress->elapsed_s == 0.5);
+  CHECK(taken->stop->load() == static_cast<int>(StopReason::kNone));
+
+  store.update(a.job.id, [](JobRecord& j) {  // as a worker elsewhere that took it again
+    j.attempts = 2;
+    j.progress.reset();
+    return true;
+  });
+  jobs.report_progress(*taken, JobProgress{"nlp", 9, std::nullopt, 9});
+  CHECK(!jobs.get(a.job.id)->progress);
+  CHECK(taken->stop->load() == static_cast<int>(StopReason::kLeaseLost));
+  jobs.cancel(a.job.id);  // a cancel does not make a lost lease a cancel
+  CHECK(taken->stop->load() == static_cast<int>(StopReason::kLeaseLost));
+  Outcome o;
+  o.state = JobState::kSucceeded;
+  o.result = std::make_shared<const std::string>("{\"status\":\"optimal\"}");
+  jobs.report_finished(*taken, o);
+  const auto job = jobs.get(a.job.id);
+  CHECK(job->state == JobState::kRunning);
+  CHECK(job->attempts == 2);
+  CHECK(!job->result);
+  CHECK(jobs.running() == 0);
 }
