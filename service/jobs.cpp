@@ -305,7 +305,7 @@ std::optional<Assignment> JobManager::take() {
       std::lock_guard<std::mutex> submitted(submit_mutex_);
     }
     log_transition(*job, lease->redelivered ? "worker, again" : "worker");
-    return Assignment{job->id, held.attempt, job->scenario, stop};
+    return Assignment{job->id, held.attempt, job->scenario, stop, job->scenario_hash};
   }
   return std::nullopt;
 }
@@ -364,6 +364,15 @@ void JobManager::report_finished(const Assignment& assigned, const Outcome& give
                                         std::to_string(limits_.max_job_bytes) + " per job"};
     outcome.result.reset();
   }
+  // The cache learns of a plan before anyone can see its job succeed, so that a client who
+  // resubmits the moment it does is answered from it. find_result serves only a succeeded
+  // job with the same scenario: an end refused below leaves an entry that finds nothing.
+  if (outcome.state == JobState::kSucceeded && outcome.result) {
+    JobRecord succeeded;
+    succeeded.id = assigned.id;
+    succeeded.scenario_hash = assigned.scenario_hash;
+    store_.remember_result(succeeded);
+  }
   std::optional<JobRecord> job;
   const AttemptWrite written = store_.update_attempt(
       assigned.id, assigned.attempt,
@@ -393,7 +402,6 @@ void JobManager::report_finished(const Assignment& assigned, const Outcome& give
     return;
   }
   metrics_.count_finished(outcome.state, outcome.solve_seconds, true);
-  if (job->state == JobState::kSucceeded && job->result) store_.remember_result(*job);
   log_transition(*job, "");
 }
 

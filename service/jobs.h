@@ -70,6 +70,7 @@ struct Assignment {
   int attempt = 0;  // the job's attempts when this worker took it (its writes' fence)
   std::shared_ptr<const std::string> scenario;
   std::shared_ptr<std::atomic<int>> stop;  // a StopReason, set by cancel, shutdown, lease loss
+  std::uint64_t scenario_hash = 0;         // the result cache's key of its plan
 };
 
 // What a worker reports when its child is done.

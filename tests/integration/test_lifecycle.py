@@ -40,10 +40,7 @@ def cache_under_server_limits():
         first = wait_terminal(client, submit(client, small_scenario(40)).json()["id"], 60)
         check(first and first["state"] == "succeeded" and not first["cached"],
               "under --job-time-limit 30 --max-slots 5000 a job is solved", first)
-        # The worker remembers the result just after the job shows succeeded, then logs it.
-        harness.wait_for(lambda: any(e.get("event") == "job" and e.get("job_id") == first["id"]
-                                     and e.get("state") == "succeeded"
-                                     for e in server.events()), 10)
+        # No wait: the cache knows the plan before the job is seen to succeed.
         plan = client.get("/v1/jobs/%s/result" % first["id"]).body
         as_sent = small_scenario(40)
         limits_spelled_out = small_scenario(40)
