@@ -3,7 +3,7 @@ BUILD ?= build
 JOBS  ?= $(shell nproc)
 
 .PHONY: deps deps-fuzz build run test test-sanitize test-tsan fuzz bench bench-service docker-test \
-        mutate docs-html clean
+        mutate mutate-sample docs-html clean
 
 # apt-get only when a package of the list is missing (see deps.txt's header for
 # `unless-command`): deps.txt for building and testing, deps-fuzz.txt for `make fuzz` alone.
@@ -65,6 +65,14 @@ bench-service: build
 # MUTANTS="evaluate jobs-04" runs only the mutants whose names contain one of the words.
 mutate: deps
 	python3 tests/mutation/run.py --jobs $(JOBS) $(MUTANTS)
+
+# Sampled mutation: COUNT mutants at SEED's random sites of solver/, api/ and service/,
+# standard operators, each against the suites of its file; prints killed, survived and the
+# surviving diffs (tests/mutation/sample.py, docs/testing.md). One mutant at a time.
+SEED  ?= $(error give SEED=N, chosen before the run, e.g. SEED=20261223)
+COUNT ?= 60
+mutate-sample: deps
+	python3 tests/mutation/sample.py --jobs $(JOBS) --seed $(SEED) --count $(COUNT)
 
 # The service image (docker/Dockerfile) built and smoke-tested with a dockerd of its own.
 docker-test:

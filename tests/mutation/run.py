@@ -43,6 +43,10 @@ class Mutant:
     catch: list = field(default_factory=list)  # (suite, doctest -tc filter)
     equivalent: str = ""  # why no test can tell it apart; "" for a mutant to be killed
     files: list = field(default_factory=list)
+    patch_text: str = ""  # the patch itself, for a mutant made in memory (sample.py)
+    suites: list = field(default_factory=lambda: list(SUITES))  # whole suites to run
+    targets: list = field(default_factory=lambda: list(SUITES))  # what to build
+    ctest: tuple = None  # (regex, exclude regex) of ctest tests to run after the suites
 
 
 def read_mutant(path):
@@ -144,11 +148,6 @@ def configure(src_root, build_dir, env):
         sys.exit("cmake failed in the scratch tree")
 
 
-def build(build_dir, jobs, env, timeout):
-    return run(["cmake", "--build", build_dir, "-j", str(jobs), "--target", *SUITES],
-               build_dir, timeout, env)
-
-
 # ------------------------------------------------------------------------- running tests
 
 def test_cases_run(output):
@@ -166,6 +165,15 @@ def run_suite(build_dir, suite, filters, timeout):
     return verdict, test_cases_run(out), out
 
 
+def run_ctest(build_dir, selection, timeout):
+    """The ctest tests matching selection = (regex, exclude regex), one at a time, stopping
+    at the first failure: 'pass', 'fail' or 'timeout', and the output."""
+    include, exclude = selection
+    cmd = ["ctest", "-R", include, "-E", exclude, "--stop-on-failure", "--output-on-failure"]
+    code, out, _ = run(cmd, build_dir, timeout)
+    return ("timeout" if code is None else "pass" if code == 0 else "fail"), out
+
+
 def first_failure(output):
     """The first failing test case and its first failed check, from doctest's report."""
     case, check = "", ""
@@ -177,20 +185,136 @@ def first_failure(output):
     return f"{case} [{check}]" if check else case
 
 
-def try_to_kill(m, build_dir, timeout):
-    """('killed' | 'survived', how)."""
-    for suite, filters in m.catch:
-        verdict, count, out = run_suite(build_dir, suite, filters, timeout)
-        if count == 0:
-            log(f"      note: '{filters}' matches no test case of {suite}")
-        if verdict != "pass":
-            return "killed", f"{suite} '{filters}': {verdict} {first_failure(out)}".rstrip()
-    for suite in SUITES:
-        verdict, _, out = run_suite(build_dir, suite, "", timeout)
-        if verdict != "pass":
-            note = "" if m.equivalent else " (not by its listed tests: list this one)"
-            return "killed", f"{suite} (whole suite): {verdict} {first_failure(out)}{note}"
-    return "survived", "every test passed"
+def first_ctest_failure(output):
+    failed = re.findall(r"\d+ - (\S+) \((Failed|Timeout|SEGFAULT|Subprocess aborted)", output)
+    return ", ".join(f"{name} ({why})" for name, why in failed)
+
+
+# ------------------------------------------------------------------------- the runner
+
+class Runner:
+    """The scratch tree, its one build directory, and the runs of one mutant after another.
+    run.py feeds it the committed mutants; sample.py, mutants sampled in memory."""
+
+    def __init__(self, scratch, jobs, timeout, tests_at=None):
+        tag = hashlib.sha1(REPO.encode()).hexdigest()[:8]
+        scratch = scratch or os.path.join(tempfile.gettempdir(), f"buoyplan-mutate-{tag}")
+        self.src_root = os.path.join(scratch, "src")
+        self.build_dir = os.path.join(self.src_root, "build")
+        self.env = dict(os.environ, CCACHE_BASEDIR=self.src_root)  # shares objects with worktrees
+        self.jobs, self.timeout, self.tests_at = jobs, timeout, tests_at
+        self.timeout_factor = None  # when set: a run longer than this x its unmutated time hangs
+        self.unmutated_s = {}  # suite (or "ctest") -> seconds on the unmutated tree
+
+    def time_limit(self, suite):
+        if self.timeout_factor and suite in self.unmutated_s:
+            return max(60, self.timeout_factor * self.unmutated_s[suite])
+        return self.timeout
+
+    def build(self, targets):
+        return run(["cmake", "--build", self.build_dir, "-j", str(self.jobs), "--target",
+                    *targets], self.build_dir, self.timeout, self.env)
+
+    def prepare(self, baseline=True, targets=SUITES, ctest=None):
+        """Mirrors the tree, builds it unmutated and (baseline) checks that its suites, and
+        the ctest selection if given, pass there, timing each."""
+        log(f"scratch tree {self.src_root}")
+        os.makedirs(self.src_root, exist_ok=True)
+        inside = run(["git", "-C", self.src_root, "rev-parse", "--is-inside-work-tree"],
+                     self.src_root, 60)
+        if inside[0] == 0:  # git apply would then take paths from that repository's top
+            sys.exit(f"the scratch directory {self.src_root} must not be inside a git work tree")
+        sync_tree(self.src_root)
+        if self.tests_at:
+            use_tests_from(self.src_root, self.tests_at)
+            log(f"test suites as at {self.tests_at}")
+        if ctest:
+            link_node_modules(self.src_root)
+        configure(self.src_root, self.build_dir, self.env)
+        t0 = time.monotonic()
+        code, out, secs = self.build(targets)
+        if code != 0:
+            log(out[-5000:])
+            sys.exit("the unmutated tree does not build")
+        log(f"unmutated build: {secs:.0f} s")
+        if not baseline:
+            return
+        for suite in SUITES:
+            start = time.monotonic()
+            verdict, _, out = run_suite(self.build_dir, suite, "", self.timeout)
+            if verdict != "pass":
+                log(out[-5000:])
+                sys.exit(f"the unmutated tree fails {suite}: fix that before mutating")
+            self.unmutated_s[suite] = time.monotonic() - start
+            log(f"unmutated {suite}: {self.unmutated_s[suite]:.0f} s")
+        if ctest:
+            start = time.monotonic()
+            verdict, out = run_ctest(self.build_dir, ctest, self.timeout)
+            if verdict != "pass":
+                log(out[-5000:])
+                sys.exit("the unmutated tree fails its ctest tests: fix that before mutating")
+            self.unmutated_s["ctest"] = time.monotonic() - start
+            log(f"unmutated ctest {ctest[0]}: {self.unmutated_s['ctest']:.0f} s")
+        log(f"unmutated suites pass ({time.monotonic() - t0:.0f} s with the build)")
+
+    def try_to_kill(self, m):
+        """('killed' | 'survived', how)."""
+        for suite, filters in m.catch:
+            verdict, count, out = run_suite(self.build_dir, suite, filters, self.time_limit(suite))
+            if count == 0:
+                log(f"      note: '{filters}' matches no test case of {suite}")
+            if verdict != "pass":
+                return "killed", f"{suite} '{filters}': {verdict} {first_failure(out)}".rstrip()
+        for suite in m.suites:
+            verdict, _, out = run_suite(self.build_dir, suite, "", self.time_limit(suite))
+            if verdict != "pass":
+                note = "" if m.equivalent or not m.catch else " (not by its listed tests: list this one)"
+                return "killed", f"{suite} (whole suite): {verdict} {first_failure(out)}{note}"
+        if m.ctest:
+            verdict, out = run_ctest(self.build_dir, m.ctest, self.time_limit("ctest"))
+            if verdict != "pass":
+                return "killed", f"ctest: {verdict} {first_ctest_failure(out)}"
+        return "survived", "every test passed"
+
+    def mutate_one(self, m):
+        if m.patch_text:  # a mutant made in memory: its patch written beside the tree
+            patch_file = os.path.join(os.path.dirname(self.src_root), "mutant.patch")
+            with open(patch_file, "w", encoding="utf-8") as f:
+                f.write(m.patch_text)
+        else:  # the scratch tree's own copy of the patch: the repo may change while this runs
+            patch_file = os.path.join(self.src_root, os.path.relpath(m.path, REPO))
+        patch = ["git", "apply", "--whitespace=nowarn"]
+        code, out, _ = run(patch + ["--check", patch_file], self.src_root, 60)
+        if code != 0:
+            return "does not apply", out.strip().replace("\n", " | ")
+        originals = {}
+        for rel in m.files:
+            with open(os.path.join(self.src_root, rel), "rb") as f:
+                originals[rel] = f.read()
+        run(patch + [patch_file], self.src_root, 60)
+        try:
+            code, out, _ = self.build(m.targets)
+            if code != 0:
+                errors = [l for l in out.splitlines() if "error" in l][:3]
+                return "does not build", " | ".join(errors) or "build timed out"
+            status, how = self.try_to_kill(m)
+            if m.equivalent:
+                status = "equivalent, killed" if status == "killed" else "equivalent"
+                how = how if status == "equivalent, killed" else m.equivalent
+            return status, how
+        finally:
+            for rel, text in originals.items():  # rewritten: a fresh mtime, so it is rebuilt
+                with open(os.path.join(self.src_root, rel), "wb") as f:
+                    f.write(text)
+
+
+def link_node_modules(src_root):
+    """The integration tests' node tools: the repo's own when it has them (a symlink, which
+    sync_tree leaves alone), else the ctest fixture installs them in the scratch tree."""
+    here = os.path.join(REPO, "tests", "integration", "node_modules")
+    there = os.path.join(src_root, "tests", "integration", "node_modules")
+    if os.path.isdir(here) and not os.path.lexists(there):
+        os.symlink(os.path.realpath(here), there)
 
 
 # ------------------------------------------------------------------------- main
@@ -219,72 +343,18 @@ def main():
     if not mutants:
         sys.exit("no mutant selected")
 
-    tag = hashlib.sha1(REPO.encode()).hexdigest()[:8]
-    scratch = args.scratch or os.path.join(tempfile.gettempdir(), f"buoyplan-mutate-{tag}")
-    src_root = os.path.join(scratch, "src")
-    build_dir = os.path.join(src_root, "build")
-    env = dict(os.environ, CCACHE_BASEDIR=src_root)  # shares objects with other trees' builds
-    log(f"scratch tree {src_root}; {len(mutants)} mutants")
-
-    os.makedirs(src_root, exist_ok=True)
-    inside = run(["git", "-C", src_root, "rev-parse", "--is-inside-work-tree"], src_root, 60)
-    if inside[0] == 0:  # git apply would then take paths from that repository's top
-        sys.exit(f"the scratch directory {scratch} must not be inside a git work tree")
-    sync_tree(src_root)
-    if args.tests_at:
-        use_tests_from(src_root, args.tests_at)
-        log(f"test suites as at {args.tests_at}")
-    configure(src_root, build_dir, env)
+    runner = Runner(args.scratch, args.jobs, args.timeout, args.tests_at)
+    log(f"{len(mutants)} mutants")
     t0 = time.monotonic()
-    code, out, secs = build(build_dir, args.jobs, env, args.timeout)
-    if code != 0:
-        log(out[-5000:])
-        sys.exit("the unmutated tree does not build")
-    log(f"unmutated build: {secs:.0f} s")
-    if not args.no_baseline:
-        for suite in SUITES:
-            verdict, _, out = run_suite(build_dir, suite, "", args.timeout)
-            if verdict != "pass":
-                log(out[-5000:])
-                sys.exit(f"the unmutated tree fails {suite}: fix that before mutating")
-        log(f"unmutated suites pass ({time.monotonic() - t0:.0f} s with the build)")
-
+    runner.prepare(baseline=not args.no_baseline)
     results = []
     for i, m in enumerate(mutants, 1):
         start = time.monotonic()
         log(f"[{i}/{len(mutants)}] {m.name}: {m.summary}")
-        status, how = mutate_one(m, src_root, build_dir, args, env)
+        status, how = runner.mutate_one(m)
         results.append((m, status))
         log(f"      {status.upper()}: {how} ({time.monotonic() - start:.0f} s)")
     return report(results, time.monotonic() - t0)
-
-
-def mutate_one(m, src_root, build_dir, args, env):
-    # The scratch tree's own copy of the patch: the repo may change while this runs.
-    patch_file = os.path.join(src_root, os.path.relpath(m.path, REPO))
-    patch = ["git", "apply", "--whitespace=nowarn"]
-    code, out, _ = run(patch + ["--check", patch_file], src_root, 60)
-    if code != 0:
-        return "does not apply", out.strip().replace("\n", " | ")
-    originals = {}
-    for rel in m.files:
-        with open(os.path.join(src_root, rel), "rb") as f:
-            originals[rel] = f.read()
-    run(patch + [patch_file], src_root, 60)
-    try:
-        code, out, _ = build(build_dir, args.jobs, env, args.timeout)
-        if code != 0:
-            errors = [l for l in out.splitlines() if "error" in l][:3]
-            return "does not build", " | ".join(errors) or "build timed out"
-        status, how = try_to_kill(m, build_dir, args.timeout)
-        if m.equivalent:
-            status = "equivalent, killed" if status == "killed" else "equivalent"
-            how = how if status == "equivalent, killed" else m.equivalent
-        return status, how
-    finally:
-        for rel, text in originals.items():  # rewritten: a fresh mtime, so it is rebuilt
-            with open(os.path.join(src_root, rel), "wb") as f:
-                f.write(text)
 
 
 def report(results, seconds):
@@ -315,6 +385,10 @@ def stop(signum, _frame):
     sys.exit(128 + signum)
 
 
-if __name__ == "__main__":
+def install_signal_handler():
     signal.signal(signal.SIGTERM, stop)
+
+
+if __name__ == "__main__":
+    install_signal_handler()
     sys.exit(main())
