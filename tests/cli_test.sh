@@ -195,6 +195,8 @@ expect "render of an unknown format lists the registry's" 2 \
   "--format must be json, geojson, csv, svg, qgc-plan, mavlink-wpl or kml"
 run "$bin" render "$work/plan.json" --format geojson
 expect "geojson of a plan without origin names /origin" 2 "/origin"
+run "$bin" render --format csv
+expect "render without a plan says it needs one" 2 "render needs a PLAN file"
 run "$bin" --help
 grep -qF -- "--format json|geojson|csv|svg|qgc-plan|mavlink-wpl|kml" "$work/out" &&
   pass "--help lists every format" || fail "--help lists every format"
