@@ -443,6 +443,25 @@ TEST_CASE("render: svg's wind box is above the map, its words clear of its arrow
   CHECK(words_top - arrow_bottom >= 8);
 }
 
+// The band's height is the slot's share in per cent: tau / slot_s, not any scaling of it.
+TEST_CASE("render: svg's schedule band of a buoy is its share of each slot on the % axis") {
+  // small_plan gives the first buoy 0.5, 0.25 and 0 s of its 0.5 s slots: 100, 50 and 0 %.
+  const std::string svg = buoyplan::api::render_svg(small_plan());
+  const std::size_t panel = svg.find("TDMA schedule");
+  REQUIRE(panel != std::string::npos);
+  const auto level = [&](const std::string& label) {  // a tick label sits 4 px below its line
+    const std::size_t at = svg.find(">" + label + "<", panel);
+    REQUIRE(at != std::string::npos);
+    return attribute(svg, svg.rfind("<text", at), "y") - 4;
+  };
+  const double full = level("100 %"), empty = level("0 %");
+  const auto band = points_of(svg, svg.find("<polygon", panel));
+  REQUIRE(band.size() == 12);  // the top, two points a slot, then the bottom back
+  CHECK(band[0].second == doctest::Approx(full).epsilon(1e-3));
+  CHECK(band[2].second == doctest::Approx((full + empty) / 2).epsilon(1e-3));
+  CHECK(band[4].second == doctest::Approx(empty).epsilon(1e-3));
+}
+
 TEST_CASE("render: svg's legend gives a cyclical plan's bits with their unit, per lap and all") {
   Json plan = small_plan();
   plan["laps"] = 15;
