@@ -38,9 +38,11 @@ Json transit_scenario() {
   })");
 }
 
-// A transit leg of 10 s (2 slots), a loiter of 4 s flown 3 times, a last leg of 10 s.
-Json tour_plan(const char* start_time) {
-  const auto leg = [](const char* kind, int laps, double slot_s, double x0) {
+// A transit leg of 10 s (2 slots), a loiter of 4 s flown 3 times, a last leg of 10 s; each
+// slot `stretch` times as long.
+Json tour_plan(const char* start_time, double stretch = 1) {
+  const auto leg = [stretch](const char* kind, int laps, double slot, double x0) {
+    const double slot_s = slot * stretch;
     Json trajectory = Json::array(), schedule = Json::array();
     for (int n = 0; n <= 2; ++n)
       trajectory.push_back(
@@ -51,11 +53,12 @@ Json tour_plan(const char* start_time) {
                 {"schedule", schedule}, {"buoys", {{{"id", "far"}}}}};
   };
   Json plan = Json::parse(R"({
-    "status": "optimal", "energy_J": 1000, "duration_s": 32, "slot_s": 0, "trajectory": [],
+    "status": "optimal", "energy_J": 1000, "slot_s": 0, "trajectory": [],
     "schedule": [], "buoys": [{"id": "far", "position": [300, 0], "data_bits": 1e6}],
     "collected_bits": [1e6], "wind": {"velocity": [0, 0]}, "origin": {"lat": 54.5, "lon": 10.4}
   })");
   plan["legs"] = {leg("transit", 1, 5, 0), leg("loiter", 3, 2, 200), leg("transit", 1, 5, 400)};
+  plan["duration_s"] = 32 * stretch;
   if (start_time) plan["start_time"] = start_time;
   return buoyplan::testing::joined_tour(plan);
 }
@@ -152,4 +155,14 @@ TEST_CASE("start_time: the svg's time axis gives clock times at whole clock step
   const std::string without = buoyplan::api::render_svg(tour_plan(nullptr));
   CHECK(without.find("time (s)") != std::string::npos);
   CHECK(without.find("UTC") == std::string::npos);
+}
+
+TEST_CASE("start_time: a flight of 13 hours gets its clock ticks every 2 hours") {
+  // 32 x 1500 s = 13.3 h from 09:29:58: at most about 10 steps, so 2 h, the clock's next.
+  const std::string svg = buoyplan::api::render_svg(tour_plan("2026-12-21T09:29:58Z", 1500));
+  for (const char* label : {">10:00:00</text>", ">12:00:00</text>", ">22:00:00</text>"}) {
+    CAPTURE(label);
+    CHECK(svg.find(label) != std::string::npos);
+  }
+  CHECK(svg.find(">11:00:00</text>") == std::string::npos);
 }
