@@ -443,6 +443,20 @@ TEST_CASE("render: svg's wind box is above the map, its words clear of its arrow
   CHECK(words_top - arrow_bottom >= 8);
 }
 
+TEST_CASE("render: svg's wind arrowhead is 12 px wide, square across its shaft, at its tip") {
+  Json plan = small_plan();
+  plan["wind"]["velocity"] = {3, 4};  // oblique, so that no term of either corner vanishes
+  const std::string svg = buoyplan::api::render_svg(plan);
+  const auto head = points_of(svg, svg.find("<polygon", svg.find("<g id=\"wind\">")));
+  REQUIRE(head.size() == 3);
+  const auto [tip_x, tip_y] = head[0];
+  const double ux = 0.6, uy = -0.8;  // the wind's direction on screen, y pointing down
+  CHECK((head[1].first + head[2].first) / 2 == doctest::Approx(tip_x - 12 * ux).epsilon(1e-3));
+  CHECK((head[1].second + head[2].second) / 2 == doctest::Approx(tip_y - 12 * uy).epsilon(1e-3));
+  CHECK(std::hypot(head[1].first - head[2].first, head[1].second - head[2].second) ==
+        doctest::Approx(12).epsilon(1e-2));
+}
+
 // The band's height is the slot's share in per cent: tau / slot_s, not any scaling of it.
 TEST_CASE("render: svg's schedule band of a buoy is its share of each slot on the % axis") {
   // small_plan gives the first buoy 0.5, 0.25 and 0 s of its 0.5 s slots: 100, 50 and 0 %.
