@@ -457,6 +457,23 @@ TEST_CASE("render: svg's wind arrowhead is 12 px wide, square across its shaft, 
         doctest::Approx(12).epsilon(1e-2));
 }
 
+TEST_CASE("render: svg's vertical axis titles stand left of their panels, top to bottom") {
+  const std::string svg = buoyplan::api::render_svg(small_plan());
+  std::vector<std::pair<double, double>> at;  // translate(x,y) of each title
+  for (const char* title : {">y north (m)<", ">airspeed (m/s)<", ">share of slot<"}) {
+    CAPTURE(title);
+    const std::size_t end = svg.rfind(title);  // the map's colour bar has one first
+    REQUIRE(end != std::string::npos);
+    const std::size_t open = svg.find("translate(", svg.rfind("<text", end)) + 10;
+    const std::size_t comma = svg.find(',', open);
+    at.emplace_back(std::stod(svg.substr(open, comma - open)), std::stod(svg.substr(comma + 1)));
+  }
+  for (const auto& [x, y] : at) CHECK(x == doctest::Approx(at[0].first));
+  CHECK(at[0].first < 100);
+  CHECK(at[0].second < at[1].second);
+  CHECK(at[1].second < at[2].second);
+}
+
 // The band's height is the slot's share in per cent: tau / slot_s, not any scaling of it.
 TEST_CASE("render: svg's schedule band of a buoy is its share of each slot on the % axis") {
   // small_plan gives the first buoy 0.5, 0.25 and 0 s of its 0.5 s slots: 100, 50 and 0 %.
