@@ -407,6 +407,11 @@ TEST_CASE("mission: on a speed ramp waypoints stay a turn's spacing apart") {
   CHECK(warned);
 }
 
+TEST_CASE("mission: a flight at one airspeed departs from its commanded airspeed by nothing") {
+  const Exported e = export_both(ramp_plan(25, 0, 20, 0.5), WaypointOptions{});
+  CHECK(e.report.max_speed_departure_mps < 1e-6);
+}
+
 TEST_CASE("mission: warnings for an unrealistic airframe are in the file, not the items") {
   Json plan = load_plan("lap_circle_wind_M15.json");
   const Json paper = Json::parse(buoyplan::api::render_qgc_plan(plan, WaypointOptions{}));
