@@ -474,6 +474,44 @@ TEST_CASE("render: svg's vertical axis titles stand left of their panels, top to
   CHECK(at[1].second < at[2].second);
 }
 
+// A track segment's colour is the colour bar's at its airspeed: on the bar's path from one
+// stop to the next, not on a chord that skips a stop.
+TEST_CASE("render: svg colours each track segment between two neighbouring colour-bar stops") {
+  const std::string svg = buoyplan::api::render_svg(small_plan());
+  using Rgb = std::array<double, 3>;
+  const auto rgb = [&](std::size_t at) {
+    return Rgb{double(std::stoi(svg.substr(at + 1, 2), nullptr, 16)),
+               double(std::stoi(svg.substr(at + 3, 2), nullptr, 16)),
+               double(std::stoi(svg.substr(at + 5, 2), nullptr, 16))};
+  };
+  std::vector<Rgb> stops;
+  for (std::size_t at = svg.find("stop-color=\""); at != std::string::npos;
+       at = svg.find("stop-color=\"", at + 1))
+    stops.push_back(rgb(at + 12));
+  REQUIRE(stops.size() == 9);
+  const auto off_the_bar = [&](const Rgb& c) {  // RGB distance to the nearest bar segment
+    double best = 1e9;
+    for (std::size_t i = 0; i + 1 < stops.size(); ++i) {
+      Rgb d{}, e{};
+      double dd = 0, de = 0;
+      for (int j = 0; j < 3; ++j) d[j] = stops[i + 1][j] - stops[i][j], e[j] = c[j] - stops[i][j];
+      for (int j = 0; j < 3; ++j) dd += d[j] * d[j], de += d[j] * e[j];
+      const double w = std::clamp(de / dd, 0.0, 1.0);
+      double off = 0;
+      for (int j = 0; j < 3; ++j) off += std::pow(e[j] - w * d[j], 2);
+      best = std::min(best, std::sqrt(off));
+    }
+    return best;
+  };
+  int segments = 0;
+  const std::string track = "\" stroke-width=\"3.5\"";
+  for (std::size_t at = svg.find(track); at != std::string::npos; at = svg.find(track, at + 1)) {
+    ++segments;
+    CHECK(off_the_bar(rgb(at - 7)) < 1.5);  // hex rounds each channel by up to 0.5
+  }
+  CHECK(segments == 3);
+}
+
 // The band's height is the slot's share in per cent: tau / slot_s, not any scaling of it.
 TEST_CASE("render: svg's schedule band of a buoy is its share of each slot on the % axis") {
   // small_plan gives the first buoy 0.5, 0.25 and 0 s of its 0.5 s slots: 100, 50 and 0 %.
