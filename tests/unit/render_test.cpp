@@ -4,6 +4,8 @@
 #include "input_errors.h"
 #include "tour_document.h"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstddef>
 #include <fstream>
