@@ -18,6 +18,7 @@ Not part of CI: every mutant costs a build. docs/testing.md has the last score.
 """
 import argparse
 import hashlib
+import json
 import os
 import re
 import shutil
@@ -31,8 +32,10 @@ from dataclasses import dataclass, field
 REPO = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 MUTANTS_DIR = os.path.join(REPO, "tests", "mutation", "mutants")
 SUITES = ("unit_tests", "service_tests")
-# Directories the scratch copy keeps between runs rather than mirroring the repo.
+# Directories the scratch copy keeps between runs rather than mirroring the repo: the build
+# at its top, the integration tests' node tools (installed once by their ctest fixture).
 SCRATCH_ONLY = ("build",)
+SCRATCH_ONLY_ANYWHERE = ("node_modules",)
 
 
 @dataclass
@@ -123,6 +126,7 @@ def sync_tree(src_root):
         rel_top = os.path.relpath(top, src_root)
         if rel_top == ".":
             dirs[:] = [d for d in dirs if d not in SCRATCH_ONLY]
+        dirs[:] = [d for d in dirs if d not in SCRATCH_ONLY_ANYWHERE]
         for name in files:
             rel = os.path.normpath(os.path.join(rel_top, name))
             if rel not in wanted:
@@ -237,7 +241,11 @@ class Runner:
             log(out[-5000:])
             sys.exit("the unmutated tree does not build")
         log(f"unmutated build: {secs:.0f} s")
-        if not baseline:
+        times_file = os.path.join(os.path.dirname(self.src_root), "unmutated-times.json")
+        if not baseline:  # the last baseline's times, if any, still bound a hang
+            if os.path.isfile(times_file):
+                with open(times_file, encoding="utf-8") as f:
+                    self.unmutated_s = json.load(f)
             return
         for suite in SUITES:
             start = time.monotonic()
@@ -255,6 +263,8 @@ class Runner:
                 sys.exit("the unmutated tree fails its ctest tests: fix that before mutating")
             self.unmutated_s["ctest"] = time.monotonic() - start
             log(f"unmutated ctest {ctest[0]}: {self.unmutated_s['ctest']:.0f} s")
+        with open(times_file, "w", encoding="utf-8") as f:
+            json.dump(self.unmutated_s, f)
         log(f"unmutated suites pass ({time.monotonic() - t0:.0f} s with the build)")
 
     def try_to_kill(self, m):
@@ -309,8 +319,8 @@ class Runner:
 
 
 def link_node_modules(src_root):
-    """The integration tests' node tools: the repo's own when it has them (a symlink, which
-    sync_tree leaves alone), else the ctest fixture installs them in the scratch tree."""
+    """The integration tests' node tools: the repo's own when it has them (a symlink), else
+    the ctest fixture installs them in the scratch tree once (sync_tree leaves both alone)."""
     here = os.path.join(REPO, "tests", "integration", "node_modules")
     there = os.path.join(src_root, "tests", "integration", "node_modules")
     if os.path.isdir(here) and not os.path.lexists(there):

@@ -309,6 +309,9 @@ def main():
     parser.add_argument("--count", type=int, default=60)
     parser.add_argument("--only", nargs="*", metavar="FILE:LINE",
                         help="run only these sites of the sample (e.g. survivors, after a fix)")
+    parser.add_argument("--start", type=int, default=0, metavar="POSITION",
+                        help="begin at this position of the seeded order (a second runner, "
+                             "with its own --scratch, can take the sample's later part)")
     parser.add_argument("--list", action="store_true",
                         help="print the sample's mutants and their diffs, run nothing")
     parser.add_argument("--scratch", default=os.environ.get("MUTATE_DIR"))
@@ -335,23 +338,23 @@ def main():
             ", ".join(f"{l} {n}" for l, n in per_layer.items()) + "; " +
             ", ".join(f"{o} {n}" for o, n in per_operator.items()))
     run.log(f"seed {args.seed}, count {args.count}")
-    mutants = (as_mutant(s, args.seed, root) for s in order)
+    mutants = ((i, as_mutant(s, args.seed, root)) for i, s in enumerate(order) if i >= args.start)
     if args.only:
         wanted = set(args.only)
-        mutants = (m for m in mutants if m.name.split(" ")[0] in wanted)
+        mutants = ((i, m) for i, m in mutants if m.name.split(" ")[0] in wanted)
     if args.list:
-        for i, m in zip(range(args.count), mutants):
-            run.log(f"[{i + 1}] {m.name}: {m.summary}\n{m.one_line}")
+        for _, (i, m) in zip(range(args.count), mutants):
+            run.log(f"[#{i}] {m.name}: {m.summary}\n{m.one_line}")
         return 0
 
     results, not_built = [], []
     count = len(args.only) if args.only else args.count
     t0 = time.monotonic()
-    for m in mutants:
+    for position, m in mutants:
         if len(results) == count:
             break
         start = time.monotonic()
-        run.log(f"[{len(results) + 1}/{count}] {m.name}: {m.summary}\n{m.one_line}")
+        run.log(f"[{len(results) + 1}/{count}] #{position} {m.name}: {m.summary}\n{m.one_line}")
         status, how = runner.mutate_one(m)
         run.log(f"      {status.upper()}: {how} ({time.monotonic() - start:.0f} s)")
         done = len(results) + (status != "does not build")
