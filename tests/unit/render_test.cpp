@@ -514,6 +514,21 @@ TEST_CASE("render: svg colours each track segment between two neighbouring colou
   CHECK(segments == 3);
 }
 
+// Labels sit 19 px below an axis (and 8 px left of one): a longer mark would cross them.
+TEST_CASE("render: svg's tick marks are short, clear of their labels") {
+  const std::string svg = buoyplan::api::render_svg(small_plan());
+  int ticks = 0;
+  for (std::size_t at = svg.find("<line "); at != std::string::npos; at = svg.find("<line ", at + 1)) {
+    const std::size_t end = svg.find("/>", at);
+    if (svg.substr(at, end - at).find("stroke=\"#222222\"") == std::string::npos) continue;
+    const double dx = attribute(svg, at, "x2") - attribute(svg, at, "x1");
+    const double dy = attribute(svg, at, "y2") - attribute(svg, at, "y1");
+    ++ticks;
+    CHECK(std::hypot(dx, dy) <= 5);
+  }
+  CHECK(ticks > 10);
+}
+
 // The band's height is the slot's share in per cent: tau / slot_s, not any scaling of it.
 TEST_CASE("render: svg's schedule band of a buoy is its share of each slot on the % axis") {
   // small_plan gives the first buoy 0.5, 0.25 and 0 s of its 0.5 s slots: 100, 50 and 0 %.
