@@ -79,6 +79,20 @@ TEST_CASE("the default configuration is valid and listens on loopback only") {
   CHECK(r.config.effective_workers() >= 1);
 }
 
+// The limits a server without flags applies are the ones `serve --help` states as defaults:
+// changing one changes what every deployment accepts, so it must be on purpose.
+TEST_CASE("the default request limits: 1 MiB bodies, 100 buoys, 20000 slots, 50 laps") {
+  const Config c = parse({}).config;
+  CHECK(c.max_body_bytes == 1u << 20);
+  CHECK(c.max_buoys == 100);
+  CHECK(c.max_slots == 20000);
+  CHECK(c.max_laps == 50);
+  CHECK(c.max_string_chars == 64u);
+  CHECK(c.job_time_limit_s == 600);
+  CHECK(c.max_attempts == 3);
+  CHECK(c.queue_depth == 64);
+}
+
 TEST_CASE("a flag overrides its environment variable, which overrides the default") {
   const ConfigResult r = parse({"--queue-depth", "7", "--port=0"},
                                {{"BUOYPLAN_QUEUE_DEPTH", "3"}, {"BUOYPLAN_MAX_BUOYS", "9"}});
@@ -235,6 +249,19 @@ TEST_CASE("the result cache answers only the identical scenario of an existing s
   CHECK(!store.find_result(ok.scenario_hash, "{\"a\":1}"));
 }
 
+// ------------------------------------------------------------------------------ metrics
+
+TEST_CASE("metrics: the solve histogram sums the seconds of the solves that ran, only those") {
+  Metrics metrics;
+  metrics.count_finished(JobState::kSucceeded, 2.5, true);
+  metrics.count_finished(JobState::kFailed, 0.25, true);
+  metrics.count_finished(JobState::kSucceeded, 0, false);  // a cached answer: no solve ran
+  const std::string text = metrics.render(Gauges{});
+  CHECK(text.find("\nbuoyplan_solve_duration_seconds_sum 2.75\n") != std::string::npos);
+  CHECK(text.find("\nbuoyplan_solve_duration_seconds_count 2\n") != std::string::npos);
+  CHECK(text.find("\nbuoyplan_jobs_finished_total{state=\"succeeded\"} 2\n") != std::string::npos);
+}
+
 // ------------------------------------------------------------------------------ manager
 
 TEST_CASE("the job manager queues, refuses a full queue, and hands jobs to workers") {
@@ -313,6 +340,9 @@ TEST_CASE("a success is remembered: the same scenario is answered from the cache
   CHECK(second.job.state == JobState::kSucceeded);
   CHECK(second.job.id != first.job.id);
   CHECK(*second.job.result == *o.result);
+  const std::string text = metrics.render(Gauges{});  // two successes, one solve that ran
+  CHECK(text.find("\nbuoyplan_jobs_finished_total{state=\"succeeded\"} 2\n") != std::string::npos);
+  CHECK(text.find("\nbuoyplan_solve_duration_seconds_count 1\n") != std::string::npos);
   CHECK(code_of([&] { jobs.remove(first.job.id), jobs.remove(first.job.id); }) ==
         ProblemCode::kNotFound);
 }
