@@ -307,8 +307,9 @@ def main():
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--seed", type=int, required=True)
     parser.add_argument("--count", type=int, default=60)
-    parser.add_argument("--only", nargs="*", metavar="FILE:LINE",
-                        help="run only these sites of the sample (e.g. survivors, after a fix)")
+    parser.add_argument("--only", nargs="*", metavar="FILE:LINE|#POSITION",
+                        help="run only these sites (every one on a FILE:LINE) or positions of "
+                             "the seeded order: survivors after a fix, or the rest of a sample")
     parser.add_argument("--start", type=int, default=0, metavar="POSITION",
                         help="begin at this position of the seeded order (a second runner, "
                              "with its own --scratch, can take the sample's later part)")
@@ -318,6 +319,9 @@ def main():
     parser.add_argument("--jobs", type=int, default=int(os.environ.get("JOBS", 1)))
     parser.add_argument("--no-baseline", action="store_true",
                         help="skip running the suites on the unmutated tree first")
+    parser.add_argument("--tests-at", metavar="COMMIT",
+                        help="run the unit and service suites as they were at COMMIT (a first "
+                             "run's score, after tests were added)")
     parser.add_argument("--timeout-factor", type=float, default=3.0,
                         help="a suite run longer than this times its unmutated time is a hang "
                              "(killed)")
@@ -325,7 +329,7 @@ def main():
 
     runner = None
     if not args.list:  # the sites of the scratch copy: the worktree may change during the run
-        runner = run.Runner(args.scratch, args.jobs, timeout=1800)
+        runner = run.Runner(args.scratch, args.jobs, timeout=1800, tests_at=args.tests_at)
         runner.prepare(baseline=not args.no_baseline, targets=(*run.SUITES, "buoyplan"),
                        ctest=(SERVICE_CTEST, SERVICE_CTEST_EXCLUDE))
         runner.timeout_factor = args.timeout_factor
@@ -341,7 +345,8 @@ def main():
     mutants = ((i, as_mutant(s, args.seed, root)) for i, s in enumerate(order) if i >= args.start)
     if args.only:
         wanted = set(args.only)
-        mutants = ((i, m) for i, m in mutants if m.name.split(" ")[0] in wanted)
+        mutants = ((i, m) for i, m in mutants
+                   if m.name.split(" ")[0] in wanted or f"#{i}" in wanted)
     if args.list:
         for _, (i, m) in zip(range(args.count), mutants):
             run.log(f"[#{i}] {m.name}: {m.summary}\n{m.one_line}")
