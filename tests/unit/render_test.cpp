@@ -4,6 +4,8 @@
 #include "input_errors.h"
 #include "tour_document.h"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstddef>
 #include <fstream>
@@ -447,6 +449,109 @@ TEST_CASE("render: svg's wind box is above the map, its words clear of its arrow
     arrow_bottom = std::max(arrow_bottom, y);
   const double words_top = attribute(svg, svg.find("<text", wind), "y") - 9;  // 12 px caps
   CHECK(words_top - arrow_bottom >= 8);
+}
+
+TEST_CASE("render: svg's wind arrowhead is 12 px wide, square across its shaft, at its tip") {
+  Json plan = small_plan();
+  plan["wind"]["velocity"] = {3, 4};  // oblique, so that no term of either corner vanishes
+  const std::string svg = buoyplan::api::render_svg(plan);
+  const auto head = points_of(svg, svg.find("<polygon", svg.find("<g id=\"wind\">")));
+  REQUIRE(head.size() == 3);
+  const auto [tip_x, tip_y] = head[0];
+  const double ux = 0.6, uy = -0.8;  // the wind's direction on screen, y pointing down
+  CHECK((head[1].first + head[2].first) / 2 == doctest::Approx(tip_x - 12 * ux).epsilon(1e-3));
+  CHECK((head[1].second + head[2].second) / 2 == doctest::Approx(tip_y - 12 * uy).epsilon(1e-3));
+  CHECK(std::hypot(head[1].first - head[2].first, head[1].second - head[2].second) ==
+        doctest::Approx(12).epsilon(1e-2));
+}
+
+TEST_CASE("render: svg's vertical axis titles stand left of their panels, top to bottom") {
+  const std::string svg = buoyplan::api::render_svg(small_plan());
+  std::vector<std::pair<double, double>> at;  // translate(x,y) of each title
+  for (const char* title : {">y north (m)<", ">airspeed (m/s)<", ">share of slot<"}) {
+    CAPTURE(title);
+    const std::size_t end = svg.rfind(title);  // the map's colour bar has one first
+    REQUIRE(end != std::string::npos);
+    const std::size_t open = svg.find("translate(", svg.rfind("<text", end)) + 10;
+    const std::size_t comma = svg.find(',', open);
+    at.emplace_back(std::stod(svg.substr(open, comma - open)), std::stod(svg.substr(comma + 1)));
+  }
+  for (const auto& [x, y] : at) CHECK(x == doctest::Approx(at[0].first));
+  CHECK(at[0].first < 100);
+  CHECK(at[0].second < at[1].second);
+  CHECK(at[1].second < at[2].second);
+}
+
+// A track segment's colour is the colour bar's at its airspeed: on the bar's path from one
+// stop to the next, not on a chord that skips a stop.
+TEST_CASE("render: svg colours each track segment between two neighbouring colour-bar stops") {
+  const std::string svg = buoyplan::api::render_svg(small_plan());
+  using Rgb = std::array<double, 3>;
+  const auto rgb = [&](std::size_t at) {
+    return Rgb{double(std::stoi(svg.substr(at + 1, 2), nullptr, 16)),
+               double(std::stoi(svg.substr(at + 3, 2), nullptr, 16)),
+               double(std::stoi(svg.substr(at + 5, 2), nullptr, 16))};
+  };
+  std::vector<Rgb> stops;
+  for (std::size_t at = svg.find("stop-color=\""); at != std::string::npos;
+       at = svg.find("stop-color=\"", at + 1))
+    stops.push_back(rgb(at + 12));
+  REQUIRE(stops.size() == 9);
+  const auto off_the_bar = [&](const Rgb& c) {  // RGB distance to the nearest bar segment
+    double best = 1e9;
+    for (std::size_t i = 0; i + 1 < stops.size(); ++i) {
+      Rgb d{}, e{};
+      double dd = 0, de = 0;
+      for (int j = 0; j < 3; ++j) d[j] = stops[i + 1][j] - stops[i][j], e[j] = c[j] - stops[i][j];
+      for (int j = 0; j < 3; ++j) dd += d[j] * d[j], de += d[j] * e[j];
+      const double w = std::clamp(de / dd, 0.0, 1.0);
+      double off = 0;
+      for (int j = 0; j < 3; ++j) off += std::pow(e[j] - w * d[j], 2);
+      best = std::min(best, std::sqrt(off));
+    }
+    return best;
+  };
+  int segments = 0;
+  const std::string track = "\" stroke-width=\"3.5\"";
+  for (std::size_t at = svg.find(track); at != std::string::npos; at = svg.find(track, at + 1)) {
+    ++segments;
+    CHECK(off_the_bar(rgb(at - 7)) < 1.5);  // hex rounds each channel by up to 0.5
+  }
+  CHECK(segments == 3);
+}
+
+// Labels sit 19 px below an axis (and 8 px left of one): a longer mark would cross them.
+TEST_CASE("render: svg's tick marks are short, clear of their labels") {
+  const std::string svg = buoyplan::api::render_svg(small_plan());
+  int ticks = 0;
+  for (std::size_t at = svg.find("<line "); at != std::string::npos; at = svg.find("<line ", at + 1)) {
+    const std::size_t end = svg.find("/>", at);
+    if (svg.substr(at, end - at).find("stroke=\"#222222\"") == std::string::npos) continue;
+    const double dx = attribute(svg, at, "x2") - attribute(svg, at, "x1");
+    const double dy = attribute(svg, at, "y2") - attribute(svg, at, "y1");
+    ++ticks;
+    CHECK(std::hypot(dx, dy) <= 5);
+  }
+  CHECK(ticks > 10);
+}
+
+// The band's height is the slot's share in per cent: tau / slot_s, not any scaling of it.
+TEST_CASE("render: svg's schedule band of a buoy is its share of each slot on the % axis") {
+  // small_plan gives the first buoy 0.5, 0.25 and 0 s of its 0.5 s slots: 100, 50 and 0 %.
+  const std::string svg = buoyplan::api::render_svg(small_plan());
+  const std::size_t panel = svg.find("TDMA schedule");
+  REQUIRE(panel != std::string::npos);
+  const auto level = [&](const std::string& label) {  // a tick label sits 4 px below its line
+    const std::size_t at = svg.find(">" + label + "<", panel);
+    REQUIRE(at != std::string::npos);
+    return attribute(svg, svg.rfind("<text", at), "y") - 4;
+  };
+  const double full = level("100 %"), empty = level("0 %");
+  const auto band = points_of(svg, svg.find("<polygon", panel));
+  REQUIRE(band.size() == 12);  // the top, two points a slot, then the bottom back
+  CHECK(band[0].second == doctest::Approx(full).epsilon(1e-3));
+  CHECK(band[2].second == doctest::Approx((full + empty) / 2).epsilon(1e-3));
+  CHECK(band[4].second == doctest::Approx(empty).epsilon(1e-3));
 }
 
 TEST_CASE("render: svg's legend gives a cyclical plan's bits with their unit, per lap and all") {
