@@ -263,7 +263,8 @@ def max_attempts():
                        and victim.children(), 60, 0.1),
               "max: taking %d runs a solver (attempts = %d)" % (taking, taking))
         kill_tree(victim)
-    last = worker("--max-attempts", "2")
+    # The third taker is a replica with a worker of its own: its /metrics can be read.
+    last = Server(*common, "--workers", "1", "--max-attempts", "2")
     servers.append(last)
     end = wait_terminal(client, job["id"], 60)
     check(end and end["state"] == "failed" and end["error"]["code"] == "worker_lost"
@@ -271,6 +272,10 @@ def max_attempts():
           "max: after two lost workers the job fails worker_lost with attempts = 2", end)
     check(not ran(last, job["id"]) and not last.children(),
           "max: the third worker ran no third attempt", ran(last, job["id"]))
+    metrics = Client(last.port, checks, through_prism=False).get("/metrics").body.decode()
+    check('buoyplan_jobs_finished_total{state="failed"} 1' in metrics
+          and "buoyplan_solve_duration_seconds_count 0" in metrics,
+          "max: the replica that ended it counts one failed job and no solve", metrics[-1500:])
     last.stop()
 
 
