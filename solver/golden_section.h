@@ -2,7 +2,6 @@
 #pragma once
 
 #include <cmath>
-#include <functional>
 #include <utility>
 
 namespace buoyplan {
@@ -11,17 +10,14 @@ inline const double kGoldenRatioConjugate = 0.5 * (std::sqrt(5.0) - 1.0);  // 1 
 
 // Each step compares f at the interval's two golden points, computed afresh from its ends
 // (so no round-off drifts between steps), and drops the part beyond the worse one. Stops
-// after max_steps, once the interval is no wider than min_relative_width times its upper
-// end, or when keep_going() says no before any step but the first. Returns the final
-// interval. f is asked for both points every step, one of them the point the last step kept,
-// recomputed: an f too costly to evaluate twice answers it from memory (refine.cpp's
-// duration search, where one evaluation is a whole SCA run).
+// after max_steps, or once the interval is no wider than min_relative_width times its upper
+// end. Returns the final interval. f is asked for both points every step, one of them the
+// point the last step kept, recomputed: an f too costly to evaluate twice must answer it
+// from memory.
 template <class F>
 std::pair<double, double> golden_section(F f, double a, double b, int max_steps,
-                                         double min_relative_width = 0,
-                                         const std::function<bool()>& keep_going = {}) {
+                                         double min_relative_width = 0) {
   for (int i = 0; i < max_steps && b - a > min_relative_width * b; ++i) {
-    if (i > 0 && keep_going && !keep_going()) break;
     const double x1 = b - kGoldenRatioConjugate * (b - a);
     const double x2 = a + kGoldenRatioConjugate * (b - a);
     if (f(x1) < f(x2))
