@@ -6,6 +6,7 @@
 #include <cmath>
 #include <fstream>
 #include <iterator>
+#include <limits>
 #include <map>
 #include <set>
 #include <sstream>
@@ -410,6 +411,18 @@ TEST_CASE("mission: on a speed ramp waypoints stay a turn's spacing apart") {
 TEST_CASE("mission: a flight at one airspeed departs from its commanded airspeed by nothing") {
   const Exported e = export_both(ramp_plan(25, 0, 20, 0.5), WaypointOptions{});
   CHECK(e.report.max_speed_departure_mps < 1e-6);
+}
+
+TEST_CASE("mission: the shortest spacing reported is the shortest segment, under 1 m too") {
+  // A ramp of 0.01 m/s steps with a 1 mm tolerance: waypoints about a metre apart.
+  const Exported e = export_both(ramp_plan(20, 2, 200, 0.01), WaypointOptions{0.001, 0.01});
+  REQUIRE(e.qgc.path.size() >= 4);
+  double shortest = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i + 2 < e.qgc.path.size(); ++i)  // every segment but the last
+    shortest = std::min(shortest, (e.qgc.path[i + 1] - e.qgc.path[i]).norm());
+  CAPTURE(shortest);
+  CHECK(shortest < 1.0);
+  CHECK(e.report.min_spacing_m == doctest::Approx(shortest).epsilon(1e-3));
 }
 
 TEST_CASE("mission: warnings for an unrealistic airframe are in the file, not the items") {
