@@ -36,7 +36,9 @@ class ShapeCounter {
   bool key(Json::string_t& name) {
     Frame& object = path_.back();
     object.key = name;
-    if (!object.keys.insert(name).second &&
+    // Keys are kept only while the count is within its limit: a body past it is refused
+    // anyway, and the gate's memory stays bounded by the limit, not by the body.
+    if (!scan_.values_passed_at && !object.keys.insert(name).second &&
         scan_.duplicate_keys.size() < JsonScan::kMaxDuplicateKeys)
       scan_.duplicate_keys.push_back((Json::json_pointer(pointer()) / name).to_string());
     count();

@@ -28,8 +28,9 @@ struct JsonScan {
   std::optional<LongArray> long_array;
   // The container in which the count passed max_values, when it did.
   std::optional<std::string> values_passed_at;
-  // Pointers to keys given again in the same object (the first kMaxDuplicateKeys): parsers
-  // disagree on which one counts, so a document holding one means two things.
+  // Pointers to keys given again in the same object (the first kMaxDuplicateKeys, looked
+  // for until the count passes max_values): parsers disagree on which one counts, so a
+  // document holding one means two things.
   std::vector<std::string> duplicate_keys;
   static constexpr std::size_t kMaxDuplicateKeys = 10;
 };

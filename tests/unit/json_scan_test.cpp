@@ -84,6 +84,9 @@ TEST_CASE("scan_json names each key given again in one object, by its pointer") 
   CHECK(scan.duplicate_keys == std::vector<std::string>{"/b/x~1y", "/c/1/k", "/a"});
   const JsonScan many = scan_json("{" + repeated(R"("k": 0)", 30) + "}", kRoomy);
   CHECK(many.duplicate_keys.size() == JsonScan::kMaxDuplicateKeys);
+  // Past its limit the body is refused anyway: the gate keeps no more keys.
+  CHECK(scan_json(R"({"a": 1, "b": 2, "a": 3})", {3, 1000}).duplicate_keys.empty());
+  CHECK(scan_json(R"({"a": 1, "b": 2, "a": 3})", {7, 1000}).duplicate_keys.size() == 1);
 }
 
 TEST_CASE("parse_json_text refuses a key given twice, and malformed text, as different errors") {
