@@ -72,7 +72,8 @@ mutate: deps
 SEED  ?= $(error give SEED=N, chosen before the run, e.g. SEED=20261223)
 COUNT ?= 60
 mutate-sample: deps
-	python3 tests/mutation/sample.py --jobs $(JOBS) --seed $(SEED) --count $(COUNT)
+	python3 tests/mutation/sample.py --jobs $(JOBS) --seed $(SEED) --count $(COUNT) \
+	  $(if $(SINCE),--changed-since $(SINCE))
 
 # The service image (docker/Dockerfile) built and smoke-tested with a dockerd of its own.
 docker-test:

@@ -30,6 +30,7 @@ import difflib
 import os
 import random
 import re
+import subprocess
 import sys
 import time
 
@@ -270,6 +271,20 @@ def all_sites(root):
     return sorted(sites, key=Site.key)
 
 
+def changed_lines(since):
+    """(path, line) of every line of the layers that `git diff SINCE` adds or changes."""
+    diff = subprocess.run(["git", "diff", "-U0", since, "--", *LAYERS], cwd=run.REPO,
+                          check=True, capture_output=True, text=True).stdout
+    lines, path = set(), None
+    for row in diff.splitlines():
+        if row.startswith("+++ "):
+            path = row[len("+++ b/"):] if row.startswith("+++ b/") else None  # None: deleted
+        elif row.startswith("@@") and path:
+            start, _, count = row.split(" ")[2][1:].partition(",")  # "+START[,COUNT]"
+            lines.update((path, int(start) + k) for k in range(int(count or 1)))
+    return lines
+
+
 def seeded_order(sites, seed):
     order = list(sites)
     random.Random(seed).shuffle(order)
@@ -313,6 +328,9 @@ def main():
     parser.add_argument("--start", type=int, default=0, metavar="POSITION",
                         help="begin at this position of the seeded order (a second runner, "
                              "with its own --scratch, can take the sample's later part)")
+    parser.add_argument("--changed-since", metavar="REV",
+                        help="sample only the lines that `git diff REV` adds or changes (what a "
+                             "change put in, before it lands)")
     parser.add_argument("--list", action="store_true",
                         help="print the sample's mutants and their diffs, run nothing")
     parser.add_argument("--scratch", default=os.environ.get("MUTATE_DIR"))
@@ -335,6 +353,9 @@ def main():
         runner.timeout_factor = args.timeout_factor
     root = runner.src_root if runner else run.REPO
     sites = all_sites(root)
+    if args.changed_since:
+        changed = changed_lines(args.changed_since)
+        sites = [s for s in sites if (s.path, s.line) in changed]
     order = seeded_order(sites, args.seed)
     per_layer = {l: sum(1 for s in sites if s.path.startswith(l + "/")) for l in LAYERS}
     per_operator = {o: sum(1 for s in sites if s.operator == o) for o in OPERATORS}
