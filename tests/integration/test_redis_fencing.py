@@ -252,6 +252,10 @@ def live_lease():
     check(not ran(idle, job["id"]), "live: the idle worker never ran it", ran(idle, job["id"]))
     for s in (busy, idle):
         s.stop()
+    # Its end acknowledged the delivery: nothing is left for a worker to take again (the
+    # workers stop at once, before a lease passes and one could take and drop the entry).
+    pending = redis_command(redis.port, "XPENDING", "bp:queue", "workers")
+    check(pending[0] == 0, "live: its end acknowledged its delivery (no pending entry)", pending)
 
 
 def max_attempts():
