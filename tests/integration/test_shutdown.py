@@ -1,13 +1,14 @@
 """Graceful shutdown under load: SIGTERM stops new jobs (503 shutting-down), cancels the
 queued ones, lets running ones finish within the grace period, cancels the rest, and the
-server exits 0 leaving no worker behind."""
+server exits 0 leaving no worker behind. A second SIGTERM cuts the grace short; a SIGHUP
+(reload the keys) does not."""
 
 import os
 import signal
 import time
 
-from harness import (Checks, Service, medium_scenario, slow_scenario, small_scenario, submit,
-                     wait_running)
+from harness import (Checks, Client, Server, Service, medium_scenario, slow_scenario,
+                     small_scenario, submit, wait_running)
 
 
 checks = Checks("shutdown")
@@ -61,4 +62,31 @@ try:
     check(not alive, "no worker process is left", alive)
 finally:
     svc.close()
+
+
+def second_signal():
+    """A grace of 120 s: SIGHUP during it changes nothing, a second SIGTERM ends it."""
+    server = Server("--workers", "1", "--shutdown-grace", 120, "--kill-grace", "2")
+    try:
+        client = Client(server.port, checks, through_prism=False)
+        job = submit(client, slow_scenario(7)).json()
+        wait_running(client, job["id"], 20)
+        server.signal(signal.SIGTERM)
+        time.sleep(0.5)
+        server.signal(signal.SIGHUP)
+        time.sleep(1.0)
+        hurried = [e for e in server.events() if e.get("event") == "shutdown_hurried"]
+        check(server.proc.poll() is None and not hurried,
+              "SIGHUP during the grace period does not cut it short", hurried)
+        server.signal(signal.SIGTERM)
+        code = server.wait(60)
+        hurried = [e for e in server.events() if e.get("event") == "shutdown_hurried"]
+        check(code == 0 and hurried and hurried[0].get("signal") == signal.SIGTERM,
+              "a second SIGTERM cuts the 120 s grace short, and the server exits 0", hurried)
+    finally:
+        if server.proc.poll() is None:
+            server.stop()
+
+
+second_signal()
 checks.exit()
