@@ -60,8 +60,9 @@ target_link_libraries(buoyplan_api PUBLIC buoyplan_solver nlohmann_json::nlohman
                       ${GeographicLib_LIBRARIES})
 
 # service/: HTTP, jobs, workers, config, logs, metrics; httplib lives only here. A library of
-# every source but main.cpp, so that tests link the service's parts by target.
-file(GLOB SERVICE_SOURCES CONFIGURE_DEPENDS service/*.cpp)
+# every source of its rooms (cli/ app/ http/ jobs/ store/ exec/) but main.cpp, so that tests
+# link the service's parts by target.
+file(GLOB_RECURSE SERVICE_SOURCES CONFIGURE_DEPENDS service/*.cpp)
 list(REMOVE_ITEM SERVICE_SOURCES ${CMAKE_SOURCE_DIR}/service/main.cpp)
 include(${CMAKE_SOURCE_DIR}/web/embed.cmake)  # the page at / and /docs: BUOYPLAN_WEB_ASSETS_SOURCE
 add_library(buoyplan_service STATIC ${SERVICE_SOURCES} ${BUOYPLAN_WEB_ASSETS_SOURCE})
@@ -70,7 +71,7 @@ target_link_libraries(buoyplan_service PUBLIC buoyplan_api spdlog::spdlog PkgCon
 target_compile_definitions(buoyplan_service PRIVATE BUOYPLAN_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 # openapi_spec.cpp embeds openapi.yaml with .incbin, which the compiler's dependency scan cannot
 # see: without this, an edit of the spec would not rebuild the binary's copy.
-set_source_files_properties(service/openapi_spec.cpp PROPERTIES
+set_source_files_properties(service/http/openapi_spec.cpp PROPERTIES
   OBJECT_DEPENDS ${CMAKE_SOURCE_DIR}/openapi.yaml)
 
 # The buoyplan binary: CLI, worker and HTTP service.
@@ -96,6 +97,9 @@ add_test(NAME examples_formats
 # Its GeoJSON check needs tests/integration/node_modules (@placemarkio/check-geojson).
 set_tests_properties(examples_formats PROPERTIES TIMEOUT 900
   FIXTURES_REQUIRED buoyplan_node_modules)
+
+# --- the service's unit tests: owned by tests/service/ ---
+include(${CMAKE_SOURCE_DIR}/tests/service/tests.cmake)
 
 # --- integration tests (service): owned by tests/integration/ ---
 if(EXISTS ${CMAKE_SOURCE_DIR}/tests/integration/tests.cmake)

@@ -1,6 +1,6 @@
 // What a scenario will ask of the machine, estimated from the parsed scenario before any
 // solve, from its data and its geometry. The service checks its limits against this
-// (service/admission.cpp); each mission type estimates its own (estimate_resources, solve.h).
+// (service/jobs/admission.cpp); each mission type estimates its own (estimate_resources, solve.h).
 #pragma once
 
 #include <optional>

@@ -6,8 +6,8 @@ set(_fuzz ${CMAKE_SOURCE_DIR}/tests/fuzz)
 # The pure parts of service/ that the request handlers use (no HTTP, logs or store): the
 # admission of a scenario and POST /v1/evaluate's handler.
 add_library(buoyplan_fuzz_handlers STATIC
-  ${CMAKE_SOURCE_DIR}/service/admission.cpp ${CMAKE_SOURCE_DIR}/service/evaluate_request.cpp
-  ${CMAKE_SOURCE_DIR}/service/problem.cpp ${CMAKE_SOURCE_DIR}/service/job.cpp)
+  ${CMAKE_SOURCE_DIR}/service/jobs/admission.cpp ${CMAKE_SOURCE_DIR}/service/exec/evaluate_request.cpp
+  ${CMAKE_SOURCE_DIR}/service/http/problem.cpp ${CMAKE_SOURCE_DIR}/service/jobs/job.cpp)
 target_link_libraries(buoyplan_fuzz_handlers PUBLIC buoyplan_api)
 
 foreach(name scenario plan evaluate)

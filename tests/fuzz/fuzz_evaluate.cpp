@@ -5,9 +5,9 @@
 #include <cstdint>
 #include <string>
 
-#include "service/admission.h"
-#include "service/evaluate_request.h"
-#include "service/problem.h"
+#include "service/jobs/admission.h"
+#include "service/exec/evaluate_request.h"
+#include "service/http/problem.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace buoyplan::service;

@@ -5,8 +5,8 @@
 #include <cstdint>
 #include <string>
 
-#include "service/admission.h"
-#include "service/problem.h"
+#include "service/jobs/admission.h"
+#include "service/http/problem.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace buoyplan::service;

@@ -543,7 +543,7 @@ def id_bits(job_id):
 
 
 def unmix(x):
-    """The inverse of service/jobs.cpp's splitmix64 finaliser of today's ids."""
+    """The inverse of service/jobs/job_manager.cpp's splitmix64 finaliser of today's ids."""
     mask = (1 << 64) - 1
 
     def unshift(value, shift):
@@ -712,7 +712,7 @@ def many_keys_body():
 
 def jobs_memory_cases():
     """The 1 MiB POST /v1/jobs bodies that cost the most parsed: the server refuses each
-    from a streaming pass (service/admission.cpp, scan_json) before it builds the document.
+    from a streaming pass (service/jobs/admission.cpp, scan_json) before it builds the document.
     Parsed first, 14 000 buoys grew it by 29 MB."""
     c = "admission"
     v422 = "validation-failed"

@@ -1,0 +1,125 @@
+#include "service/app/metrics.h"
+
+#include <sstream>
+
+#include "solver/number_text.h"
+
+namespace buoyplan::service {
+namespace {
+
+// Label values are ours (route templates, states), but escape them as the format requires.
+std::string label(const std::string& value) {
+  std::string out;
+  for (char c : value) {
+    if (c == '\\' || c == '"') out += '\\';
+    if (c == '\n') {
+      out += "\\n";
+      continue;
+    }
+    out += c;
+  }
+  return out;
+}
+
+void header(std::ostringstream& out, const char* name, const char* type, const char* help) {
+  out << "# HELP " << name << " " << help << "\n# TYPE " << name << " " << type << "\n";
+}
+
+}  // namespace
+
+void Metrics::count_request(const std::string& route, int status) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  ++requests_[{route, status}];
+}
+
+void Metrics::count_submitted(bool from_cache) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  ++submitted_;
+  if (from_cache) ++cache_hits_;
+}
+
+void Metrics::count_finished(JobState state, double solve_seconds, bool ran) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  ++finished_[to_string(state)];
+  if (!ran) return;
+  ++solve_count_;
+  solve_sum_ += solve_seconds;
+  for (std::size_t i = 0; i < kSolveBuckets.size(); ++i)
+    if (solve_seconds <= kSolveBuckets[i]) ++solve_buckets_[i];
+}
+
+void Metrics::count_rejected(const std::string& reason) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  ++rejected_[reason];
+}
+
+std::string Metrics::render(const Gauges& g) const {
+  std::ostringstream out;
+  out.precision(17);
+  header(out, "buoyplan_jobs", "gauge", "Jobs in the store by state.");
+  for (JobState s : kAllJobStates)
+    out << "buoyplan_jobs{state=\"" << to_string(s) << "\"} " << g.jobs.of(s) << "\n";
+  header(out, "buoyplan_queue_depth", "gauge", "Jobs waiting for a worker.");
+  out << "buoyplan_queue_depth " << g.queue_depth << "\n";
+  header(out, "buoyplan_queue_capacity", "gauge", "Most jobs that may wait for a worker.");
+  out << "buoyplan_queue_capacity " << g.queue_capacity << "\n";
+  header(out, "buoyplan_workers", "gauge", "Worker slots (solver processes at once).");
+  out << "buoyplan_workers " << g.workers << "\n";
+  header(out, "buoyplan_workers_busy", "gauge", "Workers running a solve now.");
+  out << "buoyplan_workers_busy " << g.busy_workers << "\n";
+  header(out, "buoyplan_sse_streams", "gauge", "Open event streams.");
+  out << "buoyplan_sse_streams " << g.sse_streams << "\n";
+  header(out, "buoyplan_long_polls", "gauge", "Long-polls waiting now.");
+  out << "buoyplan_long_polls " << g.waiters << "\n";
+  header(out, "buoyplan_shutting_down", "gauge", "1 while the server is shutting down.");
+  out << "buoyplan_shutting_down " << (g.shutting_down ? 1 : 0) << "\n";
+  header(out, "buoyplan_connections_open", "gauge", "Open client connections.");
+  out << "buoyplan_connections_open " << g.connections.open << "\n";
+  header(out, "buoyplan_connections_max", "gauge",
+         "Most connections open at once (--max-connections).");
+  out << "buoyplan_connections_max " << g.connections_max << "\n";
+  header(out, "buoyplan_connections_accepted_total", "counter", "Connections accepted.");
+  out << "buoyplan_connections_accepted_total " << g.connections.accepted << "\n";
+  header(out, "buoyplan_connections_refused_total", "counter",
+         "Connections refused at the cap with no idle one to close (503).");
+  out << "buoyplan_connections_refused_total " << g.connections.refused << "\n";
+  header(out, "buoyplan_connections_timed_out_total", "counter",
+         "Connections cut by the header or body deadline.");
+  out << "buoyplan_connections_timed_out_total " << g.connections.timed_out << "\n";
+  header(out, "buoyplan_connections_idle_closed_total", "counter",
+         "Idle keep-alive connections closed to make room at the cap.");
+  out << "buoyplan_connections_idle_closed_total " << g.connections.idle_closed << "\n";
+
+  std::lock_guard<std::mutex> lock(mutex_);
+  header(out, "buoyplan_jobs_submitted_total", "counter", "Jobs accepted.");
+  out << "buoyplan_jobs_submitted_total " << submitted_ << "\n";
+  header(out, "buoyplan_jobs_cache_hits_total", "counter", "Jobs answered from the result cache.");
+  out << "buoyplan_jobs_cache_hits_total " << cache_hits_ << "\n";
+  header(out, "buoyplan_jobs_finished_total", "counter", "Jobs that reached a terminal state.");
+  for (JobState s : kAllJobStates) {
+    if (!is_terminal(s)) continue;
+    const auto it = finished_.find(to_string(s));
+    out << "buoyplan_jobs_finished_total{state=\"" << to_string(s) << "\"} "
+        << (it == finished_.end() ? 0 : it->second) << "\n";
+  }
+  header(out, "buoyplan_jobs_rejected_total", "counter", "Job submissions refused, by reason.");
+  for (const auto& [reason, n] : rejected_)
+    out << "buoyplan_jobs_rejected_total{reason=\"" << label(reason) << "\"} " << n << "\n";
+
+  header(out, "buoyplan_solve_duration_seconds", "histogram",
+         "Wall-clock seconds of worker processes, from start to exit.");
+  for (std::size_t i = 0; i < kSolveBuckets.size(); ++i)
+    out << "buoyplan_solve_duration_seconds_bucket{le=\"" << number_text(kSolveBuckets[i]) << "\"} "
+        << solve_buckets_[i] << "\n";
+  out << "buoyplan_solve_duration_seconds_bucket{le=\"+Inf\"} " << solve_count_ << "\n";
+  out << "buoyplan_solve_duration_seconds_sum " << solve_sum_ << "\n";
+  out << "buoyplan_solve_duration_seconds_count " << solve_count_ << "\n";
+
+  header(out, "buoyplan_http_requests_total", "counter", "HTTP requests by route and status.");
+  for (const auto& [key, n] : requests_)
+    out << "buoyplan_http_requests_total{route=\"" << label(key.first) << "\",code=\"" << key.second
+        << "\"} " << n << "\n";
+  return out.str();
+}
+
+}  // namespace buoyplan::service

@@ -1,0 +1,72 @@
+#include "service/jobs/job_json.h"
+
+#include <cmath>
+
+#include "service/app/log.h"
+
+namespace buoyplan::service {
+namespace {
+
+using Json = nlohmann::json;
+
+Json time_or_null(const std::optional<WallClock::time_point>& t) {
+  return t ? Json(log::timestamp(*t)) : Json(nullptr);
+}
+
+Json finite_or_null(std::optional<double> x) {
+  return x && std::isfinite(*x) ? Json(*x) : Json(nullptr);
+}
+
+}  // namespace
+
+Json progress_to_json(const JobProgress& p) {
+  return {{"phase", p.phase},
+          {"iteration", p.iteration},
+          {"best_energy_J", finite_or_null(p.best_energy_J)},
+          {"elapsed_s", std::isfinite(p.elapsed_s) ? p.elapsed_s : 0.0}};
+}
+
+Json job_to_json(const JobRecord& job, std::optional<std::size_t> queue_position) {
+  const std::string self = "/v1/jobs/" + job.id;
+  Json out = {
+      {"id", job.id},
+      {"state", to_string(job.state)},
+      {"created_at", log::timestamp(job.created_at)},
+      {"started_at", time_or_null(job.started_at)},
+      {"finished_at", time_or_null(job.finished_at)},
+      {"progress", job.progress ? progress_to_json(*job.progress) : Json(nullptr)},
+      {"error", job.error ? Json{{"code", job.error->code}, {"message", job.error->message}}
+                          : Json(nullptr)},
+      {"cancel_requested", job.cancel_requested},
+      {"cached", job.cached},
+      {"attempts", job.attempts},
+      {"result_available", static_cast<bool>(job.result)},
+      {"plan_status", job.result ? Json(job.plan_status) : Json(nullptr)},
+      {"energy_J", job.result ? finite_or_null(job.energy_J) : Json(nullptr)},
+      {"links",
+       {{"self", self},
+        {"result", self + "/result"},
+        {"events", self + "/events"},
+        {"cancel", self + "/cancel"}}},
+  };
+  out["queue_position"] =
+      job.state == JobState::kQueued && queue_position ? Json(*queue_position) : Json(nullptr);
+  return out;
+}
+
+std::optional<JobProgress> parse_progress_line(std::string_view line) {
+  if (line.empty() || line.front() != '{') return std::nullopt;
+  const Json j = Json::parse(line.begin(), line.end(), nullptr, false);
+  if (!j.is_object() || !j.contains("phase") || !j["phase"].is_string()) return std::nullopt;
+  JobProgress p;
+  p.phase = j["phase"].get<std::string>();
+  if (j.contains("iteration") && j["iteration"].is_number_integer())
+    p.iteration = j["iteration"].get<int>();
+  if (j.contains("best_energy_J") && j["best_energy_J"].is_number())
+    p.best_energy_J = j["best_energy_J"].get<double>();
+  if (j.contains("elapsed_s") && j["elapsed_s"].is_number())
+    p.elapsed_s = j["elapsed_s"].get<double>();
+  return p;
+}
+
+}  // namespace buoyplan::service

@@ -1,0 +1,24 @@
+#include "service/store/job_store.h"
+
+namespace buoyplan::service {
+
+AttemptWrite JobStore::update_attempt(const std::string& id, int attempt,
+                                      const std::function<bool(JobRecord&)>& change,
+                                      std::optional<JobRecord>* after) {
+  AttemptWrite result = AttemptWrite::kNoJob;
+  std::optional<JobRecord> job = update(id, [&](JobRecord& j) {
+    // Decided afresh on each call: a shared store may apply the change again (a retry).
+    if (!runs_as_attempt(j, attempt)) {
+      result = AttemptWrite::kStale;
+      return false;
+    }
+    const bool changed = change(j);
+    result = changed ? AttemptWrite::kWritten : AttemptWrite::kUnchanged;
+    return changed;
+  });
+  if (!job) result = AttemptWrite::kNoJob;
+  if (after) *after = std::move(job);
+  return result;
+}
+
+}  // namespace buoyplan::service

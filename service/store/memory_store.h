@@ -1,0 +1,80 @@
+// The embedded job store: everything in this process's memory, behind one mutex; the
+// queue is a deque, leases are implicit (a worker of this process cannot go silent alone:
+// a lease is lost only when its job no longer runs as the lease's attempt).
+#pragma once
+
+#include <chrono>
+#include <condition_variable>
+#include <deque>
+#include <list>
+#include <map>
+#include <mutex>
+#include <unordered_map>
+
+#include "service/store/job_store.h"
+
+namespace buoyplan::service {
+
+class MemoryStore final : public JobStore {
+ public:
+  // capacity: jobs kept at most; ttl: how long a finished job is kept;
+  // cache_entries: results remembered for identical scenarios (0 = no cache);
+  // max_bytes: texts held at most (scenarios, plans, ids, keys), 0 = no limit.
+  MemoryStore(std::size_t capacity, std::chrono::milliseconds ttl, std::size_t cache_entries,
+              std::size_t max_bytes = 0);
+
+  InsertResult insert(JobRecord job) override;
+  std::optional<JobRecord> get(const std::string& id) const override;
+  std::optional<JobRecord> get_status(const std::string& id) const override { return get(id); }
+  std::optional<JobRecord> find_by_idempotency_key(const std::string& key) const override;
+  std::optional<JobRecord> update(const std::string& id,
+                                  const std::function<bool(JobRecord&)>& change) override;
+  std::optional<JobRecord> erase(const std::string& id) override;
+  JobPage list(std::size_t limit, std::optional<std::uint64_t> before,
+               std::optional<JobState> state) const override;
+  void remember_result(const JobRecord& succeeded) override;
+  std::optional<JobRecord> find_result(std::uint64_t scenario_hash,
+                                       const std::string& scenario) const override;
+  std::vector<std::string> expire(WallClock::time_point now) override;
+  StateCounts counts() const override;
+
+  bool shared() const override { return false; }
+  std::string check_health() override { return {}; }
+  std::vector<JobRecord> changes(const std::string& id, std::uint64_t after_version,
+                                 Deadline deadline) const override;
+  void dequeue(const std::string& id) override;
+  std::optional<Lease> take(Deadline deadline) override;
+  bool renew(const Lease& lease) override;
+  void ack(const Lease&) override {}
+  std::optional<std::size_t> queue_position(const std::string& id) const override;
+  std::size_t queue_depth() const override;
+  void close() override;
+
+  std::size_t bytes() const;  // what the stored texts take now
+
+ private:
+  bool evict_one_finished();  // the oldest finished job; false when there is none
+  void erase_locked(const std::string& id);
+
+  const std::size_t capacity_;
+  const std::chrono::milliseconds ttl_;
+  const std::size_t cache_entries_;
+  const std::size_t max_bytes_;
+  std::size_t bytes_ = 0;  // stored_bytes() of every job
+
+  mutable std::mutex mutex_;
+  mutable std::condition_variable changed_;  // a job changed, or the store closed
+  std::condition_variable queued_;           // a job was queued, or the store closed
+  bool closed_ = false;
+  std::deque<std::string> queue_;
+  std::uint64_t next_sequence_ = 1;
+  std::unordered_map<std::string, JobRecord> jobs_;
+  std::map<std::uint64_t, std::string> by_sequence_;     // oldest first
+  std::unordered_map<std::string, std::string> by_key_;  // Idempotency-Key -> id
+  // Result cache, least recently remembered first.
+  std::list<std::pair<std::uint64_t, std::string>> cache_order_;
+  std::unordered_map<std::uint64_t, std::list<std::pair<std::uint64_t, std::string>>::iterator>
+      cache_;
+};
+
+}  // namespace buoyplan::service

@@ -1,0 +1,92 @@
+// The shared job store: Redis 7 through hiredis, for any number of API replicas and
+// workers. Every replica answers from here alone. Keys (prefix bp:):
+//   job:{id}      hash: meta (the record as JSON), scenario, result
+//   ev:{id}       stream of the job's snapshots, entry id 0-{version}: long-polls and event
+//                 streams block on it (XREAD), Last-Event-ID resumes from it on any replica
+//   jobs, state:{s}  sorted sets of ids by sequence: listing and paging, counts
+//   finished      sorted set of ids by expiry time: the janitor's TTL
+//   key:{k}       Idempotency-Key -> id;  cache, cache_order: the result cache
+//   queue         stream with consumer group "workers": delivery, leases (pending entries,
+//                 renewed by XCLAIM, taken over by XAUTOCLAIM), XACK at the end; a lease
+//                 idle for a whole lease is lost: renewable no more, claimable by any
+//   queued        sorted set of queued ids by sequence: positions and depth
+//   sizes, bytes  hash of id -> stored_bytes() of the job, and their sum (--max-store-bytes)
+// A change of a job is WATCH/MULTI/EXEC on job:{id}: the record, its indexes and its
+// snapshot change together. Finished jobs' keys get the TTL (PEXPIRE) as well. The byte
+// count changes in the same transactions; an insert WATCHes it, so that the sum of every
+// replica's jobs stays within max_bytes.
+#pragma once
+
+#include <atomic>
+#include <chrono>
+#include <memory>
+#include <string>
+
+#include "service/store/job_store.h"
+
+namespace buoyplan::service {
+
+struct RedisOptions {
+  std::string url;  // redis://HOST:PORT[/DB] or unix:///PATH[?db=DB]
+  std::size_t capacity = 10000;
+  std::chrono::milliseconds ttl{3600 * 1000};
+  std::size_t cache_entries = 256;
+  std::chrono::milliseconds lease{10000};
+  std::chrono::milliseconds timeout{2000};  // connect and command (blocking reads: more)
+  std::size_t max_bytes = 0;  // stored_bytes() of all jobs at most (finished go first); 0: any
+};
+
+class RedisStore final : public JobStore {
+ public:
+  // Throws std::invalid_argument for a bad URL. Does not connect yet: a store that is down
+  // at start is a store that is down (503), not a process that will not start.
+  explicit RedisStore(RedisOptions options);
+  ~RedisStore() override;
+
+  InsertResult insert(JobRecord job) override;
+  std::optional<JobRecord> get(const std::string& id) const override;
+  std::optional<JobRecord> get_status(const std::string& id) const override;
+  std::optional<JobRecord> find_by_idempotency_key(const std::string& key) const override;
+  std::optional<JobRecord> update(const std::string& id,
+                                  const std::function<bool(JobRecord&)>& change) override;
+  std::optional<JobRecord> erase(const std::string& id) override;
+  JobPage list(std::size_t limit, std::optional<std::uint64_t> before,
+               std::optional<JobState> state) const override;
+  void remember_result(const JobRecord& succeeded) override;
+  std::optional<JobRecord> find_result(std::uint64_t scenario_hash,
+                                       const std::string& scenario) const override;
+  std::vector<std::string> expire(WallClock::time_point now) override;
+  StateCounts counts() const override;
+
+  bool shared() const override { return true; }
+  std::string check_health() override;
+  std::vector<JobRecord> changes(const std::string& id, std::uint64_t after_version,
+                                 Deadline deadline) const override;
+  void dequeue(const std::string& id) override;
+  std::optional<Lease> take(Deadline deadline) override;
+  bool renew(const Lease& lease) override;
+  void ack(const Lease& lease) override;
+  std::optional<std::size_t> queue_position(const std::string& id) const override;
+  std::size_t queue_depth() const override;
+  void close() override { closed_ = true; }
+
+  struct Pool;  // connections (redis_store.cpp)
+
+ private:
+  void ensure_group() const;
+  void forget(const std::string& id, const std::string& idempotency_key) const;
+  void forget_finished(const std::string& id) const;
+  bool evict_oldest_finished();  // false when no job has finished
+
+  const RedisOptions options_;
+  const std::string consumer_;  // this process's name in the consumer group
+  std::unique_ptr<Pool> pool_;
+  std::atomic<bool> closed_{false};
+  mutable std::atomic<bool> group_ready_{false};  // the consumer group exists (as far as known)
+};
+
+// The job record as the store keeps it (without scenario and result), and back.
+std::string record_to_meta(const JobRecord& job);
+JobRecord record_from_meta(const std::string& meta);
+
+}  // namespace buoyplan::service
