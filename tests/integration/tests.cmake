@@ -19,9 +19,11 @@ add_test(NAME integration_dashboard_types COMMAND bash ${_it}/check_types.sh)
 set_tests_properties(integration_dashboard_types PROPERTIES
   FIXTURES_REQUIRED buoyplan_node_modules TIMEOUT 180)
 
-foreach(name lifecycle bad_inputs queue_full worker_killed concurrency shutdown readme_session
-        formats redis_fleet redis_replicas redis_outage redis_store_bytes slow_clients api_keys
-        protocol solve_deadlines tour_plan roles redis_fencing)
+# Every test_*.py here is a test: a new file runs without an edit of this list.
+file(GLOB _it_scripts CONFIGURE_DEPENDS ${_it}/test_*.py)
+foreach(script ${_it_scripts})
+  get_filename_component(name ${script} NAME_WE)
+  string(REGEX REPLACE "^test_" "" name ${name})
   add_test(NAME integration_${name}
     COMMAND ${CMAKE_COMMAND} -E env BUOYPLAN=$<TARGET_FILE:buoyplan> SOURCE_DIR=${CMAKE_SOURCE_DIR}
             ${BUOYPLAN_PYTHON3} ${_it}/test_${name}.py
@@ -43,11 +45,3 @@ if(BUOYPLAN_NODE)
 endif()
 add_test(NAME web_docs_current COMMAND bash ${CMAKE_SOURCE_DIR}/web/build_docs.sh --check)
 set_tests_properties(web_docs_current PROPERTIES FIXTURES_REQUIRED buoyplan_node_modules TIMEOUT 120)
-
-# Unit tests of the service's parts that need no process or socket (tests/service/), and
-# the job stores' conformance suite (it starts its own redis-server).
-add_executable(service_tests ${CMAKE_SOURCE_DIR}/tests/service/service_test.cpp
-                             ${CMAKE_SOURCE_DIR}/tests/service/store_conformance_test.cpp)
-target_link_libraries(service_tests PRIVATE buoyplan_service doctest::doctest)
-target_compile_definitions(service_tests PRIVATE BUOYPLAN_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-doctest_discover_tests(service_tests TEST_PREFIX "service.")

@@ -1,6 +1,6 @@
 // One conformance suite for job stores: every case runs against the memory store and against
 // a real redis-server (started here, on a free loopback port, in its own temporary folder,
-// killed at the end). The cases assert the contract of service/job_store.h, not what one
+// killed at the end). The cases assert the contract of service/store/job_store.h, not what one
 // store happens to do: a new backend is added to StoreBackends and passes every case, or it
 // is not done.
 #include <doctest/doctest.h>
@@ -22,9 +22,9 @@
 #include <thread>
 #include <vector>
 
-#include "service/job_store.h"
-#include "service/memory_store.h"
-#include "service/redis_store.h"
+#include "service/store/job_store.h"
+#include "service/store/memory_store.h"
+#include "service/store/redis_store.h"
 
 using namespace buoyplan::service;
 using namespace std::chrono_literals;
@@ -94,8 +94,8 @@ class RedisServerProcess {
     pid_ = fork();
     if (pid_ == 0) {
       prctl(PR_SET_PDEATHSIG, SIGKILL);
-      execlp("redis-server", "redis-server", "--bind", "127.0.0.1", "--port", port.c_str(),
-             "--dir", dir_.c_str(), "--logfile", log.c_str(), "--appendonly", "no", "--save", "",
+      execlp("redis-server", "redis-server", "--bind", "127.0.0.1", "--port", port.c_str(), "--dir",
+             dir_.c_str(), "--logfile", log.c_str(), "--appendonly", "no", "--save", "",
              "--protected-mode", "yes", "--databases", databases.c_str(),
              static_cast<char*>(nullptr));
       _exit(127);
@@ -105,8 +105,10 @@ class RedisServerProcess {
     while (!probe.check_health().empty()) {
       if (waitpid(pid_, nullptr, WNOHANG) == pid_ || SteadyClock::now() > deadline) {
         pid_ = -1;
-        throw std::runtime_error("redis-server did not start (is Debian's redis-server "
-                                 "installed? see deps.txt); its log: " + log);
+        throw std::runtime_error(
+            "redis-server did not start (is Debian's redis-server "
+            "installed? see deps.txt); its log: " +
+            log);
       }
       std::this_thread::sleep_for(20ms);
     }
@@ -184,9 +186,7 @@ TYPE_TO_STRING_AS("redis", RedisBackend);
 namespace {
 
 // Times as every store keeps them: whole milliseconds.
-WallClock::time_point now_ms() {
-  return std::chrono::time_point_cast<Millis>(WallClock::now());
-}
+WallClock::time_point now_ms() { return std::chrono::time_point_cast<Millis>(WallClock::now()); }
 
 std::shared_ptr<const std::string> text(const std::string& s) {
   return std::make_shared<const std::string>(s);
@@ -332,9 +332,10 @@ TEST_CASE_TEMPLATE("store conformance: insert assigns order, keeps the record an
   CHECK(store.counts().of(JobState::kRunning) == 1);
 }
 
-TEST_CASE_TEMPLATE("store conformance: a full store evicts the oldest finished job, never an "
-                   "active one",
-                   Backend, STORE_BACKENDS) {
+TEST_CASE_TEMPLATE(
+    "store conformance: a full store evicts the oldest finished job, never an "
+    "active one",
+    Backend, STORE_BACKENDS) {
   StoreLimits limits;
   limits.capacity = 3;
   Backend backend(limits);
@@ -351,8 +352,8 @@ TEST_CASE_TEMPLATE("store conformance: a full store evicts the oldest finished j
   CHECK(store.get("running"));
 }
 
-TEST_CASE_TEMPLATE("store conformance: an Idempotency-Key claims one job and replays it",
-                   Backend, STORE_BACKENDS) {
+TEST_CASE_TEMPLATE("store conformance: an Idempotency-Key claims one job and replays it", Backend,
+                   STORE_BACKENDS) {
   Backend backend(StoreLimits{});
   JobStore& store = backend.store();
   JobStore& replica = backend.replica();
@@ -424,8 +425,8 @@ TEST_CASE_TEMPLATE("store conformance: the result cache answers the identical sc
   CHECK(!store.find_result(c.scenario_hash, *c.scenario));
 }
 
-TEST_CASE_TEMPLATE("store conformance: a renewed lease is not taken by another worker",
-                   Backend, STORE_BACKENDS) {
+TEST_CASE_TEMPLATE("store conformance: a renewed lease is not taken by another worker", Backend,
+                   STORE_BACKENDS) {
   StoreLimits limits;
   limits.lease = 600ms;
   Backend backend(limits);
@@ -578,8 +579,7 @@ TEST_CASE_TEMPLATE("store conformance: results count in the bytes; past them ins
   limits.max_bytes = 1000;
   Backend backend(limits);
   JobStore& store = backend.store();
-  auto job_of = [](const std::string& id, std::size_t scenario_bytes,
-                   const std::string& key = "") {
+  auto job_of = [](const std::string& id, std::size_t scenario_bytes, const std::string& key = "") {
     JobRecord j = new_job(id, JobState::kQueued, key);
     j.scenario = text(std::string(scenario_bytes, 's'));
     j.scenario_hash = fingerprint(*j.scenario);
@@ -613,9 +613,10 @@ TEST_CASE_TEMPLATE("store conformance: results count in the bytes; past them ins
   counted_right();
 }
 
-TEST_CASE_TEMPLATE("store conformance: a finished job expires its TTL after it finished, not "
-                   "after it was created",
-                   Backend, STORE_BACKENDS) {
+TEST_CASE_TEMPLATE(
+    "store conformance: a finished job expires its TTL after it finished, not "
+    "after it was created",
+    Backend, STORE_BACKENDS) {
   StoreLimits limits;
   limits.ttl = std::chrono::hours(1);
   Backend backend(limits);
@@ -651,8 +652,8 @@ TEST_CASE_TEMPLATE("store conformance: a finished job expires its TTL after it f
   CHECK(store.counts().total() == 1);
 }
 
-TEST_CASE_TEMPLATE("store conformance: list pages newest first, by state, from a cursor",
-                   Backend, STORE_BACKENDS) {
+TEST_CASE_TEMPLATE("store conformance: list pages newest first, by state, from a cursor", Backend,
+                   STORE_BACKENDS) {
   Backend backend(StoreLimits{});
   JobStore& store = backend.store();
   for (const char* id : {"j1", "j2", "j3", "j4", "j5", "j6"}) store.insert(new_job(id));
@@ -682,9 +683,10 @@ TEST_CASE_TEMPLATE("store conformance: list pages newest first, by state, from a
   CHECK(!store.list(10, std::nullopt, JobState::kRunning).next);
 }
 
-TEST_CASE_TEMPLATE("store conformance: changes() gives newer snapshots, or waits until its "
-                   "deadline",
-                   Backend, STORE_BACKENDS) {
+TEST_CASE_TEMPLATE(
+    "store conformance: changes() gives newer snapshots, or waits until its "
+    "deadline",
+    Backend, STORE_BACKENDS) {
   Backend backend(StoreLimits{});
   JobStore& store = backend.store();
   store.insert(new_job("a"));

@@ -1,0 +1,79 @@
+// Unit tests of service/app/config: configuration: defaults, flags over variables, named bad
+// options, --help.
+#include "tests/service/helpers.h"
+
+TEST_CASE("the default configuration is valid and listens on loopback only") {
+  const ConfigResult r = parse({});
+  CHECK(r.error.empty());
+  CHECK(r.config.host == "127.0.0.1");
+  CHECK(r.config.port == 8080);
+  CHECK(r.config.effective_workers() >= 1);
+}
+
+// The limits a server without flags applies are the ones `serve --help` states as defaults:
+// changing one changes what every deployment accepts, so it must be on purpose.
+TEST_CASE("the default request limits: 1 MiB bodies, 100 buoys, 20000 slots, 50 laps") {
+  const Config c = parse({}).config;
+  CHECK(c.max_body_bytes == 1u << 20);
+  CHECK(c.max_buoys == 100);
+  CHECK(c.max_slots == 20000);
+  CHECK(c.max_laps == 50);
+  CHECK(c.max_string_chars == 64u);
+  CHECK(c.job_time_limit_s == 600);
+  CHECK(c.max_attempts == 3);
+  CHECK(c.queue_depth == 64);
+}
+
+TEST_CASE("a flag overrides its environment variable, which overrides the default") {
+  const ConfigResult r = parse({"--queue-depth", "7", "--port=0"},
+                               {{"BUOYPLAN_QUEUE_DEPTH", "3"}, {"BUOYPLAN_MAX_BUOYS", "9"}});
+  REQUIRE(r.error.empty());
+  CHECK(r.config.queue_depth == 7);
+  CHECK(r.config.max_buoys == 9);
+  CHECK(r.config.port == 0);
+}
+
+TEST_CASE("bad options are named, not ignored") {
+  CHECK(parse({"--no-such"}).error.find("--no-such") != std::string::npos);
+  CHECK(parse({"--port", "http"}).error.find("--port") != std::string::npos);
+  CHECK(parse({"--port"}).error.find("needs a value") != std::string::npos);
+  CHECK(parse({}, {{"BUOYPLAN_LOG_FORMAT", "xml"}}).error.find("BUOYPLAN_LOG_FORMAT") == 0);
+  CHECK(parse({"--cors-origins", "dashboard.test"}).error.find("cors-origins") !=
+        std::string::npos);
+  CHECK(parse({"--max-sse-streams", "1000"}).error.find("max-connections") != std::string::npos);
+  CHECK(parse({"--workers", "2", "--queue-depth", "9000"}).error.find("store-capacity") !=
+        std::string::npos);
+  CHECK(parse({"--help"}).help);
+}
+
+TEST_CASE("the store is memory or a Redis URL; API-only needs a shared store") {
+  CHECK(parse({}).config.store == "memory");
+  const ConfigResult redis =
+      parse({"--workers", "0"}, {{"BUOYPLAN_STORE", "redis://10.0.0.5:6380/2"}});
+  CHECK(redis.error.empty());
+  CHECK(redis.config.store == "redis://10.0.0.5:6380/2");
+  CHECK(redis.config.effective_workers() == 0);
+  CHECK(parse({"--store", "unix:///run/redis.sock"}).error.empty());
+  CHECK(parse({"--store", "postgres://x"}).error.find("store") != std::string::npos);
+  CHECK(parse({"--workers", "0"}).error.find("shared store") != std::string::npos);
+  CHECK(parse({"--store", "redis://h:1", "--lease", "0.5"}).error.find("lease") !=
+        std::string::npos);
+  CHECK(parse({}).config.lease_s <= 15);
+  CHECK(parse({"--max-attempts", "0"}).error.find("max-attempts") != std::string::npos);
+  CHECK_THROWS_AS(RedisStore({"redis://:6379"}), std::invalid_argument);
+  CHECK_THROWS_AS(RedisStore({"redis://h:port"}), std::invalid_argument);
+  CHECK_THROWS_AS(RedisStore({"unix://relative.sock"}), std::invalid_argument);
+  CHECK_NOTHROW(RedisStore({"redis://127.0.0.1:6379/3"}));  // connects only when used
+}
+
+TEST_CASE("--help lists every option with its variable") {
+  const std::string help = config_help();
+  for (const char* v :
+       {"BUOYPLAN_HOST", "BUOYPLAN_PORT", "BUOYPLAN_WORKERS", "BUOYPLAN_QUEUE_DEPTH",
+        "BUOYPLAN_MAX_BODY_BYTES", "BUOYPLAN_MAX_BUOYS", "BUOYPLAN_MAX_SLOTS", "BUOYPLAN_MAX_LAPS",
+        "BUOYPLAN_JOB_TIME_LIMIT", "BUOYPLAN_RESULT_TTL", "BUOYPLAN_STORE_CAPACITY",
+        "BUOYPLAN_MAX_SSE_STREAMS", "BUOYPLAN_CORS_ORIGINS", "BUOYPLAN_LOG_FORMAT",
+        "BUOYPLAN_SHUTDOWN_GRACE", "BUOYPLAN_STORE", "BUOYPLAN_LEASE", "BUOYPLAN_MAX_ATTEMPTS",
+        "BUOYPLAN_MAX_JOB_BYTES"})
+    CHECK_MESSAGE(help.find(v) != std::string::npos, v);
+}

@@ -1,0 +1,47 @@
+// Unit tests of service/store/redis_store: the Redis store's record codec.
+#include "tests/service/helpers.h"
+
+TEST_CASE("a job record survives the trip to the store and back") {
+  JobRecord j = record("j1", JobState::kSucceeded);
+  j.sequence = 7;
+  j.version = 12;
+  j.started_at = j.created_at;
+  j.progress = JobProgress{"nlp", 26, 9216.5, 0.3};
+  j.error = JobError{kJobErrorWorkerLost, "gone"};
+  j.cancel_requested = true;
+  j.attempts = 2;
+  j.idempotency_key = "key-1";
+  j.body_hash = 0xffffffffffffffffULL;
+  j.scenario_hash = 42;
+  j.result = std::make_shared<const std::string>("{}");
+  j.plan_status = "optimal";
+  j.energy_J = 9216.5;
+  const JobRecord back = record_from_meta(record_to_meta(j));
+  CHECK(back.id == j.id);
+  CHECK(back.sequence == 7);
+  CHECK(back.version == 12);
+  CHECK(back.state == JobState::kSucceeded);
+  // Milliseconds: what the API shows.
+  CHECK(std::chrono::duration_cast<std::chrono::milliseconds>(back.created_at - j.created_at)
+            .count() == 0);
+  CHECK(back.finished_at.has_value());
+  CHECK(back.progress->iteration == 26);
+  CHECK(back.progress->best_energy_J == 9216.5);
+  CHECK(back.error->code == kJobErrorWorkerLost);
+  CHECK(back.cancel_requested);
+  CHECK(back.attempts == 2);
+  CHECK(back.idempotency_key == "key-1");
+  CHECK(back.body_hash == j.body_hash);
+  CHECK(back.scenario_hash == 42);
+  CHECK(back.result);  // the text itself is a field of its own
+  CHECK(back.plan_status == "optimal");
+  CHECK(back.energy_J == 9216.5);
+  CHECK(!record_from_meta(record_to_meta(record("j2"))).result);
+}
+
+TEST_CASE("a job's owner survives the Redis record") {
+  JobRecord job;
+  job.id = "j1";
+  job.owner = "alice";
+  CHECK(record_from_meta(record_to_meta(job)).owner == "alice");
+}
