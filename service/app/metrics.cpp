@@ -59,42 +59,42 @@ std::string Metrics::render(const Gauges& g) const {
   header(out, "buoyplan_jobs", "gauge", "Jobs in the store by state.");
   for (JobState s : kAllJobStates)
     out << "buoyplan_jobs{state=\"" << to_string(s) << "\"} " << g.jobs.of(s) << "\n";
-  header(out, "buoyplan_queue_depth", "gauge", "Jobs waiting for a worker.");
-  out << "buoyplan_queue_depth " << g.queue_depth << "\n";
-  header(out, "buoyplan_queue_capacity", "gauge", "Most jobs that may wait for a worker.");
-  out << "buoyplan_queue_capacity " << g.queue_capacity << "\n";
-  header(out, "buoyplan_workers", "gauge", "Worker slots (solver processes at once).");
-  out << "buoyplan_workers " << g.workers << "\n";
-  header(out, "buoyplan_workers_busy", "gauge", "Workers running a solve now.");
-  out << "buoyplan_workers_busy " << g.busy_workers << "\n";
-  header(out, "buoyplan_sse_streams", "gauge", "Open event streams.");
-  out << "buoyplan_sse_streams " << g.sse_streams << "\n";
-  header(out, "buoyplan_long_polls", "gauge", "Long-polls waiting now.");
-  out << "buoyplan_long_polls " << g.waiters << "\n";
-  header(out, "buoyplan_shutting_down", "gauge", "1 while the server is shutting down.");
-  out << "buoyplan_shutting_down " << (g.shutting_down ? 1 : 0) << "\n";
-  header(out, "buoyplan_connections_open", "gauge", "Open client connections.");
-  out << "buoyplan_connections_open " << g.connections.open << "\n";
-  header(out, "buoyplan_connections_max", "gauge",
-         "Most connections open at once (--max-connections).");
-  out << "buoyplan_connections_max " << g.connections_max << "\n";
-  header(out, "buoyplan_connections_accepted_total", "counter", "Connections accepted.");
-  out << "buoyplan_connections_accepted_total " << g.connections.accepted << "\n";
-  header(out, "buoyplan_connections_refused_total", "counter",
-         "Connections refused at the cap with no idle one to close (503).");
-  out << "buoyplan_connections_refused_total " << g.connections.refused << "\n";
-  header(out, "buoyplan_connections_timed_out_total", "counter",
-         "Connections cut by the header or body deadline.");
-  out << "buoyplan_connections_timed_out_total " << g.connections.timed_out << "\n";
-  header(out, "buoyplan_connections_idle_closed_total", "counter",
-         "Idle keep-alive connections closed to make room at the cap.");
-  out << "buoyplan_connections_idle_closed_total " << g.connections.idle_closed << "\n";
-
   std::lock_guard<std::mutex> lock(mutex_);
-  header(out, "buoyplan_jobs_submitted_total", "counter", "Jobs accepted.");
-  out << "buoyplan_jobs_submitted_total " << submitted_ << "\n";
-  header(out, "buoyplan_jobs_cache_hits_total", "counter", "Jobs answered from the result cache.");
-  out << "buoyplan_jobs_cache_hits_total " << cache_hits_ << "\n";
+  // One number each, no labels: written by one loop so that each is one row here.
+  const struct {
+    const char* name;
+    const char* type;
+    const char* help;
+    std::uint64_t value;
+  } singles[] = {
+      {"buoyplan_queue_depth", "gauge", "Jobs waiting for a worker.", g.queue_depth},
+      {"buoyplan_queue_capacity", "gauge", "Most jobs that may wait for a worker.",
+       g.queue_capacity},
+      {"buoyplan_workers", "gauge", "Worker slots (solver processes at once).", g.workers},
+      {"buoyplan_workers_busy", "gauge", "Workers running a solve now.", g.busy_workers},
+      {"buoyplan_sse_streams", "gauge", "Open event streams.", g.sse_streams},
+      {"buoyplan_long_polls", "gauge", "Long-polls waiting now.", g.waiters},
+      {"buoyplan_shutting_down", "gauge", "1 while the server is shutting down.",
+       g.shutting_down ? 1u : 0u},
+      {"buoyplan_connections_open", "gauge", "Open client connections.", g.connections.open},
+      {"buoyplan_connections_max", "gauge", "Most connections open at once (--max-connections).",
+       g.connections_max},
+      {"buoyplan_connections_accepted_total", "counter", "Connections accepted.",
+       g.connections.accepted},
+      {"buoyplan_connections_refused_total", "counter",
+       "Connections refused at the cap with no idle one to close (503).", g.connections.refused},
+      {"buoyplan_connections_timed_out_total", "counter",
+       "Connections cut by the header or body deadline.", g.connections.timed_out},
+      {"buoyplan_connections_idle_closed_total", "counter",
+       "Idle keep-alive connections closed to make room at the cap.", g.connections.idle_closed},
+      {"buoyplan_jobs_submitted_total", "counter", "Jobs accepted.", submitted_},
+      {"buoyplan_jobs_cache_hits_total", "counter", "Jobs answered from the result cache.",
+       cache_hits_},
+  };
+  for (const auto& single : singles) {
+    header(out, single.name, single.type, single.help);
+    out << single.name << " " << single.value << "\n";
+  }
   header(out, "buoyplan_jobs_finished_total", "counter", "Jobs that reached a terminal state.");
   for (JobState s : kAllJobStates) {
     if (!is_terminal(s)) continue;
