@@ -22,12 +22,14 @@
 #include "api/geo.h"
 #include "api/plan_json.h"
 #include "api/scenario_json.h"
+#include "service/exec/child_side.h"
 #include "service/exec/evaluate_child.h"
 #include "service/cli/input_file.h"
 #include "service/cli/render_command.h"
 #include "service/http/auth.h"
 #include "service/app/serve.h"
 #include "solver/evaluate.h"
+#include "solver/number_text.h"
 #include "solver/solve.h"
 
 namespace buoyplan::service {
@@ -121,125 +123,6 @@ class Output {
   std::ofstream file_;
 };
 
-// SIGTERM asks a solve to stop: the progress callback then returns false, and the solver
-// returns its best plan so far with status "cancelled" within about one iteration. This is
-// how the service cancels a worker process (service/exec/worker_pool.cpp).
-std::atomic<bool> g_stop_requested{false};
-static_assert(std::atomic<bool>::is_always_lock_free, "set from a signal handler");
-
-extern "C" void request_stop(int) { g_stop_requested.store(true); }
-
-// Installs the handler for the lifetime of one solve and restores the old one after.
-class StopOnSigterm {
- public:
-  StopOnSigterm() {
-    g_stop_requested.store(false);
-    struct sigaction action {};
-    action.sa_handler = request_stop;
-    sigemptyset(&action.sa_mask);
-    sigaction(SIGTERM, &action, &previous_);
-  }
-  ~StopOnSigterm() { sigaction(SIGTERM, &previous_, nullptr); }
-  StopOnSigterm(const StopOnSigterm&) = delete;
-  StopOnSigterm& operator=(const StopOnSigterm&) = delete;
-
- private:
-  struct sigaction previous_ {};
-};
-
-// A thread beside one solve, for the phases that report nothing for long: Ipopt's first
-// factorization, or one iteration of a fine grid, holds the solving thread for seconds
-// (3150 slots: 1-2 s of CPU before the first nlp iteration; 20000 slots: several times
-// that). Issue 12 asks every phase to report at least every 2 s and to honour SIGTERM
-// within 1 s:
-// - after kHeartbeatS without a report it repeats the last one, its elapsed_s brought up
-//   to date on the solve's clock (the phase and iteration say where the solve is); no line
-//   says less time than the one before it, whichever thread wrote it;
-// - kStopGraceS after SIGTERM, if the solve has not returned, it writes a cancelled plan
-//   without a trajectory and ends the process (kExitInfeasible: no plan), the solving
-//   thread still inside Ipopt. Most cancels return a best plan before then.
-class SolveWatch {
- public:
-  static constexpr double kHeartbeatS = 1.0;
-  static constexpr double kStopGraceS = 0.6;
-
-  SolveWatch(std::ostream& err, bool print, std::function<void()> write_cancelled)
-      : err_(err),
-        print_(print),
-        write_cancelled_(std::move(write_cancelled)),
-        thread_([this] { watch(); }) {}
-  ~SolveWatch() {
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      done_ = true;
-    }
-    wake_.notify_all();
-    thread_.join();
-  }
-  SolveWatch(const SolveWatch&) = delete;
-  SolveWatch& operator=(const SolveWatch&) = delete;
-
-  // The solve's callback: reports progress (when asked to), false once SIGTERM has arrived.
-  IterationCallback callback() {
-    return [this](const IterationSummary& p) {
-      std::lock_guard<std::mutex> lock(mutex_);
-      last_ = p;
-      last_at_ = Clock::now();
-      print(p);
-      return !g_stop_requested.load();
-    };
-  }
-  // The solve has returned: the caller writes its plan, and the watch writes nothing.
-  void solved() {
-    std::lock_guard<std::mutex> lock(mutex_);
-    done_ = true;
-  }
-
- private:
-  using Clock = std::chrono::steady_clock;
-
-  void print(IterationSummary p) {  // with mutex_ held
-    // A report timed just before a heartbeat may arrive just after it.
-    p.elapsed_s = printed_elapsed_s_ = std::max(p.elapsed_s, printed_elapsed_s_);
-    if (print_)
-      err_ << api::progress_to_json(p).dump(-1, ' ', false, Json::error_handler_t::replace)
-           << std::endl;  // flushed: a watcher reads it line by line, live
-  }
-
-  void watch() {
-    std::optional<Clock::time_point> stop_seen;
-    std::unique_lock<std::mutex> lock(mutex_);
-    while (!done_) {
-      wake_.wait_for(lock, std::chrono::milliseconds(50));
-      if (done_) break;
-      const Clock::time_point now = Clock::now();
-      if (!stop_seen && g_stop_requested.load()) stop_seen = now;
-      if (stop_seen && seconds(now - *stop_seen) >= kStopGraceS) {
-        write_cancelled_();
-        std::_Exit(kExitInfeasible);
-      }
-      if (last_ && seconds(now - last_at_) >= kHeartbeatS) {
-        last_->elapsed_s += seconds(now - last_at_);
-        last_at_ = now;
-        print(*last_);
-      }
-    }
-  }
-
-  static double seconds(Clock::duration d) { return std::chrono::duration<double>(d).count(); }
-
-  std::ostream& err_;
-  const bool print_;
-  const std::function<void()> write_cancelled_;
-  std::mutex mutex_;
-  std::condition_variable wake_;
-  bool done_ = false;
-  std::optional<IterationSummary> last_;
-  Clock::time_point last_at_{};
-  double printed_elapsed_s_ = 0;
-  std::thread thread_;
-};
-
 bool plan_found(PlanStatus status) {
   return status == PlanStatus::kOptimal || status == PlanStatus::kFeasible ||
          status == PlanStatus::kTimeLimit;
@@ -290,13 +173,14 @@ int solve_command(const std::vector<std::string>& args, const Io& io) {
   const auto loaded = load(parsed.scenario_path, "", io, parse_with_echoes);
   if (!loaded) return kExitBadInput;
   Output output(parsed.output_path, io.out);
-  const StopOnSigterm stop_on_sigterm;
+  const StopOnSignal stop_on_signal;
   SolveWatch watch(io.err, parsed.progress, [&] {
     Plan cancelled;
     cancelled.params = loaded->scenario.params;
     cancelled.status = PlanStatus::kCancelled;
     cancelled.message =
-        "cancelled inside a solver step that did not return within 0.6 s; no plan is kept";
+        "cancelled inside a solver step that did not return within " +
+        number_text(kChildStopGraceS) + " s; no plan is kept";
     cancelled.summary.termination = Termination::kCancelled;
     output.write(
         api::plan_to_json(cancelled, loaded->scenario, loaded->origin, loaded->start_time));

@@ -6,16 +6,9 @@
 #include <string>
 #include <vector>
 
-namespace buoyplan::service {
+#include "service/exec/child_protocol.h"  // ExitCode: the CLI's exit codes are the children's
 
-enum ExitCode : int {
-  kExitOk = 0,             // a plan was found (optimal, feasible, time_limit); a plan checks out
-  kExitInternalError = 1,  // a bug, or the machine ran out of something
-  kExitBadInput = 2,       // bad command line, unreadable file, or invalid scenario / plan
-  kExitInfeasible = 3,     // solve found no plan; check found the plan infeasible; render:
-                           // the plan has nothing to fly
-  kExitOutOfMemory = 4,    // an allocation failed (past the service's --job-memory-limit)
-};
+namespace buoyplan::service {
 
 // Runs `buoyplan ARGS...` (args exclude the program name). Never throws.
 int run_cli(const std::vector<std::string>& args, std::istream& in, std::ostream& out,

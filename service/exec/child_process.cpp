@@ -14,6 +14,8 @@
 #include <cstring>
 #include <thread>
 
+#include "service/exec/child_protocol.h"
+
 extern char** environ;
 
 namespace buoyplan::service {
@@ -132,7 +134,7 @@ ChildExit run_child(const ChildSpec& spec, const ChildHooks& hooks) {
   // Asks the child to stop when the caller wants it, and insists after the grace period.
   auto enforce_stop = [&] {
     if (!result.terminated && hooks.should_stop && hooks.should_stop()) {
-      kill(pid, SIGTERM);
+      kill(pid, kStopSignal);
       result.terminated = true;
       terminated_at = Clock::now();
     }

@@ -20,7 +20,8 @@ struct ChildSpec {
   std::size_t max_output_bytes = 256u << 20;  // more stdout is read and dropped
   double kill_grace_s = 2;                    // SIGTERM, then SIGKILL this much later
   // The child's address space (RLIMIT_AS), set before it runs a line of its own; 0 = none.
-  // Past it allocations fail: `buoyplan solve` then exits kExitOutOfMemory (cli.h).
+  // Past it allocations fail: `buoyplan solve` then exits kExitOutOfMemory
+  // (child_protocol.h).
   std::size_t memory_limit_bytes = 0;
 };
 

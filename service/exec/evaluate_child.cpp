@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "service/exec/child_process.h"
+#include "service/exec/child_protocol.h"
 #include "service/exec/evaluate_request.h"
 #include "service/app/log.h"
 #include "service/http/problem.h"
@@ -15,29 +16,10 @@ namespace buoyplan::service {
 
 using Json = nlohmann::json;
 
-Json limits_json(const AdmissionLimits& l) {
-  return {{"max_buoys", l.max_buoys},
-          {"max_slots", l.max_slots},
-          {"max_laps", l.max_laps},
-          {"job_time_limit_s", l.job_time_limit_s},
-          {"max_memory_bytes", l.max_memory_bytes},
-          {"max_string_chars", l.max_string_chars}};
-}
-
-AdmissionLimits limits_from_json(const Json& j) {
-  AdmissionLimits l;
-  l.max_buoys = j.at("max_buoys").get<int>();
-  l.max_slots = j.at("max_slots").get<int>();
-  l.max_laps = j.at("max_laps").get<int>();
-  l.job_time_limit_s = j.at("job_time_limit_s").get<double>();
-  l.max_memory_bytes = j.at("max_memory_bytes").get<double>();
-  l.max_string_chars = j.at("max_string_chars").get<std::size_t>();
-  return l;
-}
-
 int evaluate_request_command(const std::vector<std::string>& args, std::istream& in,
                              std::ostream& out) {
-  if (args.size() != 1) throw std::invalid_argument("evaluate-request needs LIMITS-JSON");
+  if (args.size() != 1)
+    throw std::invalid_argument(std::string(kEvaluateRequestCommand) + " needs LIMITS-JSON");
   const AdmissionLimits limits = limits_from_json(Json::parse(args[0]));
   const std::string body{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
   Json answer;
@@ -66,7 +48,7 @@ Json evaluate_in_child(const std::string& body, const AdmissionLimits& limits,
                        const EvaluateChild& child) {
   ChildSpec spec;
   spec.path = child.executable;
-  spec.argv = {"buoyplan", "evaluate-request", limits_json(limits).dump()};
+  spec.argv = evaluate_child_argv(limits);
   spec.input = body;
   spec.max_output_bytes = 1 << 20;  // an evaluation, or at most 100 errors
   spec.memory_limit_bytes = child.memory_limit_bytes;

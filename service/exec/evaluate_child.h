@@ -26,13 +26,10 @@ struct EvaluateChild {
 nlohmann::json evaluate_in_child(const std::string& body, const AdmissionLimits& limits,
                                  const EvaluateChild& child);
 
-// The child: `buoyplan evaluate-request LIMITS-JSON` reads the body from stdin and writes
-// {"evaluation": ...} or {"problem": problem document} to stdout. Returns the exit code.
+// The child: `buoyplan evaluate-request LIMITS-JSON` (child_protocol.h) reads the body from
+// stdin and writes {"evaluation": ...} or {"problem": problem document} to stdout. Returns
+// the exit code.
 int evaluate_request_command(const std::vector<std::string>& args, std::istream& in,
                              std::ostream& out);
-
-// AdmissionLimits as the child's argument, and back (throws nlohmann::json::exception).
-nlohmann::json limits_json(const AdmissionLimits& limits);
-AdmissionLimits limits_from_json(const nlohmann::json& limits);
 
 }  // namespace buoyplan::service

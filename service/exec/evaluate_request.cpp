@@ -44,6 +44,19 @@ std::vector<FieldError> oversized_plan(const Json& plan, const AdmissionLimits& 
   return errors;
 }
 
+// The scenario against the size rules of a POST /v1/jobs body (--max-buoys, --max-json-values),
+// so that both refuse the same scenarios, with the same one error.
+std::vector<FieldError> oversized_scenario(const Json& scenario, const AdmissionLimits& limits) {
+  try {
+    parse_scenario_body(scenario.dump(), limits);
+  } catch (const ProblemError& e) {
+    std::vector<FieldError> errors = e.errors;
+    for (FieldError& error : errors) error.pointer = "/scenario" + error.pointer;
+    return errors;
+  }
+  return {};
+}
+
 }  // namespace
 
 Json evaluate_request(const Json& body, const AdmissionLimits& limits) {
@@ -58,10 +71,15 @@ Json evaluate_request(const Json& body, const AdmissionLimits& limits) {
 
   std::optional<Scenario> scenario;
   if (body.contains("scenario")) {
-    try {
-      scenario = *admit_scenario(body["scenario"], limits, "/scenario").scenario;
-    } catch (const ProblemError& e) {
-      errors.insert(errors.end(), e.errors.begin(), e.errors.end());
+    const std::vector<FieldError> too_large = oversized_scenario(body["scenario"], limits);
+    if (!too_large.empty()) {
+      errors.insert(errors.end(), too_large.begin(), too_large.end());
+    } else {
+      try {
+        scenario = *admit_scenario(body["scenario"], limits, "/scenario").scenario;
+      } catch (const ProblemError& e) {
+        errors.insert(errors.end(), e.errors.begin(), e.errors.end());
+      }
     }
   }
   std::optional<FlownPlan> plan;

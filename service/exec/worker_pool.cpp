@@ -9,18 +9,14 @@
 
 #include <nlohmann/json.hpp>
 
-#include "service/jobs/job_json.h"
 #include "service/app/log.h"
+#include "service/exec/child_protocol.h"
 #include "solver/number_text.h"
 
 namespace buoyplan::service {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-// Exit codes of `buoyplan solve` (service/cli/cli.h).
-constexpr int kSolveFound = 0, kSolveInternal = 1, kSolveBadInput = 2, kSolveNoPlan = 3,
-              kSolveOutOfMemory = 4;
 
 std::string signal_text(int sig) {
   const char* name = strsignal(sig);
@@ -51,16 +47,6 @@ std::optional<ParsedPlan> parse_plan_output(const std::string& output) {
   return p;
 }
 
-const char* stop_cause_name(StopCause why) {
-  switch (why) {
-    case StopCause::kCancel: return "cancel";
-    case StopCause::kShutdown: return "shutdown";
-    case StopCause::kTimeLimit: return "time_limit";
-    case StopCause::kNone: break;
-  }
-  return "none";
-}
-
 // Another attempt runs the job now: this one writes nothing more (kLeaseLost stays).
 bool lease_lost(const Assignment& job) {
   return job.stop->load() == static_cast<int>(StopReason::kLeaseLost);
@@ -72,7 +58,7 @@ std::string last_words(const std::string& tail) {
 
 }  // namespace
 
-Outcome interpret_child_exit(const ChildExit& exit, StopCause why, const std::string& tail,
+Outcome interpret_child_exit(const ChildExit& exit, StopReason why, const std::string& tail,
                              double job_time_limit_s, std::size_t memory_limit_bytes) {
   Outcome o;
   o.solve_seconds = exit.wall_s;
@@ -83,12 +69,12 @@ Outcome interpret_child_exit(const ChildExit& exit, StopCause why, const std::st
   const JobError shutdown = error(kJobErrorShutdown, "cancelled: the server shut down");
   // What a stop we asked for becomes; the plan the child wrote, if any, is kept with it.
   auto stopped = [&]() -> Outcome& {
-    if (why == StopCause::kTimeLimit) {
+    if (why == StopReason::kTimeLimit) {
       o.state = JobState::kFailed;
       o.error = time_limit;
     } else {
       o.state = JobState::kCancelled;
-      o.error = why == StopCause::kShutdown ? shutdown : cancelled;
+      o.error = why == StopReason::kShutdown ? shutdown : cancelled;
     }
     return o;
   };
@@ -98,7 +84,7 @@ Outcome interpret_child_exit(const ChildExit& exit, StopCause why, const std::st
     return o;
   }
   if (exit.signaled) {
-    if (why != StopCause::kNone) {
+    if (why != StopReason::kNone) {
       stopped();
       if (exit.killed) o.error->message += " (the worker was killed after the grace period)";
       return o;
@@ -107,7 +93,7 @@ Outcome interpret_child_exit(const ChildExit& exit, StopCause why, const std::st
                     "the worker process died of " + signal_text(exit.signal) + last_words(tail));
     return o;
   }
-  if (exit.exit_code == kSolveFound || exit.exit_code == kSolveNoPlan) {
+  if (exit.exit_code == kExitOk || exit.exit_code == kExitInfeasible) {
     const std::optional<ParsedPlan> plan =
         exit.output_truncated ? std::nullopt : parse_plan_output(exit.output);
     if (!plan) {
@@ -119,11 +105,11 @@ Outcome interpret_child_exit(const ChildExit& exit, StopCause why, const std::st
     o.result = plan->text;
     o.plan_status = plan->status;
     o.energy_J = plan->energy_J;
-    if (exit.exit_code == kSolveFound) {
+    if (exit.exit_code == kExitOk) {
       o.state = JobState::kSucceeded;
       return o;
     }
-    if (why != StopCause::kNone) return stopped();
+    if (why != StopReason::kNone) return stopped();
     if (plan->status == "cancelled") {  // nobody asked: a signal from outside
       o.error = error(kJobErrorInternal, "the worker stopped without being asked");
       return o;
@@ -133,7 +119,7 @@ Outcome interpret_child_exit(const ChildExit& exit, StopCause why, const std::st
                     plan->message.empty() ? "no feasible plan was found" : plan->message);
     return o;
   }
-  if (exit.exit_code == kSolveOutOfMemory) {
+  if (exit.exit_code == kExitOutOfMemory) {
     o.error = error(
         kJobErrorMemoryLimit,
         "the solve ran out of memory" +
@@ -142,11 +128,10 @@ Outcome interpret_child_exit(const ChildExit& exit, StopCause why, const std::st
                                     : std::string()));
     return o;
   }
-  if (exit.exit_code == kSolveBadInput) {
+  if (exit.exit_code == kExitBadInput) {
     o.error = error(kJobErrorInvalidInput, "the worker rejected the scenario" + last_words(tail));
     return o;
   }
-  (void)kSolveInternal;
   o.error = error(kJobErrorInternal, "the worker exited with code " +
                                          std::to_string(exit.exit_code) + last_words(tail));
   return o;
@@ -216,7 +201,7 @@ void WorkerPool::progress(const Assignment& job, const JobProgress& progress) {
 void WorkerPool::run(const Assignment& job) {
   ChildSpec spec;
   spec.path = options_.executable;
-  spec.argv = {"buoyplan", "solve", "-", "--progress"};
+  spec.argv = solve_child_argv();
   spec.input = *job.scenario;
   spec.kill_grace_s = options_.kill_grace_s;
   spec.memory_limit_bytes = options_.memory_limit_bytes;
@@ -225,7 +210,7 @@ void WorkerPool::run(const Assignment& job) {
       Clock::now() + std::chrono::duration_cast<Clock::duration>(
                          std::chrono::duration<double>(options_.job_time_limit_s));
   const auto interval = std::chrono::duration<double>(options_.progress_interval_s);
-  StopCause why = StopCause::kNone;
+  StopReason why = StopReason::kNone;
   pid_t child = -1;
   std::string tail;  // stderr that is not progress: the child's last words
   std::optional<JobProgress> pending;
@@ -250,12 +235,12 @@ void WorkerPool::run(const Assignment& job) {
     // that holds the job now is solving it already (no SIGTERM and grace for a best plan).
     if (lease_lost(job)) {
       if (!killed && child > 0) {
-        kill(child, SIGKILL);
+        kill(child, stop_signal(StopReason::kLeaseLost));
         killed = true;
         log::warn("worker_stopping", {{"job_id", job.id},
                                       {"attempt", job.attempt},
                                       {"pid", child},
-                                      {"reason", "lease_lost"}});
+                                      {"reason", to_string(StopReason::kLeaseLost)}});
       }
       return true;
     }
@@ -265,18 +250,16 @@ void WorkerPool::run(const Assignment& job) {
       pending.reset();
       last_report = Clock::now();
     }
-    if (why == StopCause::kNone) {
-      const auto reason = static_cast<StopReason>(job.stop->load());
-      if (reason == StopReason::kCancel)
-        why = StopCause::kCancel;
-      else if (reason == StopReason::kShutdown)
-        why = StopCause::kShutdown;
+    if (why == StopReason::kNone) {
+      const auto asked = static_cast<StopReason>(job.stop->load());
+      if (asked == StopReason::kCancel || asked == StopReason::kShutdown)
+        why = asked;
       else if (Clock::now() >= deadline)
-        why = StopCause::kTimeLimit;
-      if (why != StopCause::kNone)
-        log::info("worker_stopping", {{"job_id", job.id}, {"reason", stop_cause_name(why)}});
+        why = StopReason::kTimeLimit;
+      if (why != StopReason::kNone)
+        log::info("worker_stopping", {{"job_id", job.id}, {"reason", to_string(why)}});
     }
-    return why != StopCause::kNone;
+    return why != StopReason::kNone;
   };
 
   const ChildExit exit = run_child(spec, hooks);
@@ -285,9 +268,9 @@ void WorkerPool::run(const Assignment& job) {
     return;
   }
   if (pending) progress(job, *pending);
-  if (exit.signaled && why == StopCause::kNone)
+  if (exit.signaled && why == StopReason::kNone)
     log::warn("worker_crashed", {{"job_id", job.id}, {"pid", exit.pid}, {"signal", exit.signal}});
-  if (why == StopCause::kShutdown && jobs_.shared_store()) {
+  if (why == StopReason::kShutdown && jobs_.shared_store()) {
     jobs_.release(job);  // another worker runs it again; nothing is lost
     return;
   }

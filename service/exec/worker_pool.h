@@ -1,5 +1,5 @@
 // The worker pool: a thread per slot, each taking jobs from the JobManager and running every
-// one in a child process of this binary (`buoyplan solve - --progress`): Debian's
+// one in a child process of this binary (the solve child of child_protocol.h): Debian's
 // Ipopt/MUMPS must never run two solves in one process, a crash then fails only its job,
 // and cancel is a signal. The HTTP threads never solve.
 #pragma once
@@ -24,9 +24,9 @@ struct WorkerOptions {
 };
 
 // Turns what a child did into the job's end. Pure: unit-testable without processes.
-// why_stopped: what made us signal the child (kNone when we did not).
-enum class StopCause { kNone, kCancel, kShutdown, kTimeLimit };
-Outcome interpret_child_exit(const ChildExit& exit, StopCause why_stopped,
+// why_stopped: what made us signal the child (kNone when we did not; never kLeaseLost,
+// whose child's end is not written).
+Outcome interpret_child_exit(const ChildExit& exit, StopReason why_stopped,
                              const std::string& stderr_tail, double job_time_limit_s,
                              std::size_t memory_limit_bytes = 0);
 

@@ -54,19 +54,4 @@ Json job_to_json(const JobRecord& job, std::optional<std::size_t> queue_position
   return out;
 }
 
-std::optional<JobProgress> parse_progress_line(std::string_view line) {
-  if (line.empty() || line.front() != '{') return std::nullopt;
-  const Json j = Json::parse(line.begin(), line.end(), nullptr, false);
-  if (!j.is_object() || !j.contains("phase") || !j["phase"].is_string()) return std::nullopt;
-  JobProgress p;
-  p.phase = j["phase"].get<std::string>();
-  if (j.contains("iteration") && j["iteration"].is_number_integer())
-    p.iteration = j["iteration"].get<int>();
-  if (j.contains("best_energy_J") && j["best_energy_J"].is_number())
-    p.best_energy_J = j["best_energy_J"].get<double>();
-  if (j.contains("elapsed_s") && j["elapsed_s"].is_number())
-    p.elapsed_s = j["elapsed_s"].get<double>();
-  return p;
-}
-
 }  // namespace buoyplan::service

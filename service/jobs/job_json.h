@@ -1,10 +1,9 @@
-// Jobs as the API shows them (openapi.yaml: Job, Progress), and the worker's progress lines
-// read back. No HTTP here.
+// Jobs as the API shows them (openapi.yaml: Job, Progress). No HTTP here. (The worker's
+// progress lines are read by service/exec/child_protocol.h.)
 #pragma once
 
 #include <cstddef>
 #include <optional>
-#include <string_view>
 
 #include <nlohmann/json.hpp>
 
@@ -17,9 +16,5 @@ namespace buoyplan::service {
 nlohmann::json job_to_json(const JobRecord& job, std::optional<std::size_t> queue_position);
 
 nlohmann::json progress_to_json(const JobProgress& progress);
-
-// One line of `buoyplan solve --progress` stderr: {"phase","iteration","best_energy_J",
-// "elapsed_s"}. nullopt for anything else (an error message, say).
-std::optional<JobProgress> parse_progress_line(std::string_view line);
 
 }  // namespace buoyplan::service

@@ -60,10 +60,6 @@ struct SubmitResult {
   JobRecord job;
 };
 
-// Why a worker should stop its child. kLeaseLost: another attempt owns the job now; the
-// child is killed, and nothing of it is written.
-enum class StopReason : int { kNone = 0, kCancel = 1, kShutdown = 2, kLeaseLost = 3 };
-
 // A job handed to a worker: one attempt of it.
 struct Assignment {
   std::string id;

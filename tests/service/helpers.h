@@ -21,6 +21,7 @@
 #include "service/http/auth.h"
 #include "service/http/byte_range.h"
 #include "service/exec/child_process.h"
+#include "service/exec/child_protocol.h"
 #include "service/app/config.h"
 #include "service/exec/evaluate_child.h"
 #include "service/exec/evaluate_request.h"

@@ -10,7 +10,7 @@ TEST_CASE("a worker's exit becomes the job's end") {
     exit.exited = true;
     exit.exit_code = 0;
     exit.output = "{\"status\": \"optimal\", \"energy_J\": 12.5}";
-    const Outcome o = interpret_child_exit(exit, StopCause::kNone, "", 60);
+    const Outcome o = interpret_child_exit(exit, StopReason::kNone, "", 60);
     CHECK(o.state == JobState::kSucceeded);
     CHECK(o.plan_status == "optimal");
     CHECK(o.energy_J == 12.5);
@@ -20,7 +20,7 @@ TEST_CASE("a worker's exit becomes the job's end") {
     exit.exited = true;
     exit.exit_code = 3;
     exit.output = "{\"status\": \"infeasible\", \"message\": \"too much data\"}";
-    const Outcome o = interpret_child_exit(exit, StopCause::kNone, "", 60);
+    const Outcome o = interpret_child_exit(exit, StopReason::kNone, "", 60);
     CHECK(o.state == JobState::kFailed);
     CHECK(o.error->code == kJobErrorInfeasible);
     CHECK(o.error->message == "too much data");
@@ -30,7 +30,7 @@ TEST_CASE("a worker's exit becomes the job's end") {
     exit.exited = true;
     exit.exit_code = 3;
     exit.output = "{\"status\": \"failed\", \"message\": \"failed (not proven infeasible)\"}";
-    const Outcome o = interpret_child_exit(exit, StopCause::kNone, "", 60);
+    const Outcome o = interpret_child_exit(exit, StopReason::kNone, "", 60);
     CHECK(o.state == JobState::kFailed);
     CHECK(o.error->code == kJobErrorNoPlanFound);
     CHECK(o.result);
@@ -40,18 +40,18 @@ TEST_CASE("a worker's exit becomes the job's end") {
     exit.exit_code = 3;
     exit.terminated = true;
     exit.output = "{\"status\": \"cancelled\"}";
-    const Outcome o = interpret_child_exit(exit, StopCause::kCancel, "", 60);
+    const Outcome o = interpret_child_exit(exit, StopReason::kCancel, "", 60);
     CHECK(o.state == JobState::kCancelled);
     CHECK(o.result);
-    CHECK(interpret_child_exit(exit, StopCause::kTimeLimit, "", 60).error->code ==
+    CHECK(interpret_child_exit(exit, StopReason::kTimeLimit, "", 60).error->code ==
           kJobErrorTimeLimit);
-    CHECK(interpret_child_exit(exit, StopCause::kShutdown, "", 60).error->code ==
+    CHECK(interpret_child_exit(exit, StopReason::kShutdown, "", 60).error->code ==
           kJobErrorShutdown);
   }
   SUBCASE("a signal nobody sent: failed, worker_crashed, naming the signal") {
     exit.signaled = true;
     exit.signal = 11;
-    const Outcome o = interpret_child_exit(exit, StopCause::kNone, "double free", 60);
+    const Outcome o = interpret_child_exit(exit, StopReason::kNone, "double free", 60);
     CHECK(o.state == JobState::kFailed);
     CHECK(o.error->code == kJobErrorWorkerCrashed);
     CHECK(o.error->message.find("signal 11") != std::string::npos);
@@ -61,12 +61,12 @@ TEST_CASE("a worker's exit becomes the job's end") {
     exit.signaled = true;
     exit.signal = 9;
     exit.killed = true;
-    CHECK(interpret_child_exit(exit, StopCause::kCancel, "", 60).state == JobState::kCancelled);
+    CHECK(interpret_child_exit(exit, StopReason::kCancel, "", 60).state == JobState::kCancelled);
   }
   SUBCASE("out of memory (exit 4, past RLIMIT_AS): failed, memory_limit, naming the limit") {
     exit.exited = true;
     exit.exit_code = 4;
-    const Outcome o = interpret_child_exit(exit, StopCause::kNone, "", 60, std::size_t{1} << 30);
+    const Outcome o = interpret_child_exit(exit, StopReason::kNone, "", 60, std::size_t{1} << 30);
     CHECK(o.state == JobState::kFailed);
     CHECK(o.error->code == kJobErrorMemoryLimit);
     CHECK(o.error->message.find("1024 MiB") != std::string::npos);
@@ -75,10 +75,10 @@ TEST_CASE("a worker's exit becomes the job's end") {
     exit.exited = true;
     exit.exit_code = 0;
     exit.output = "not json";
-    CHECK(interpret_child_exit(exit, StopCause::kNone, "", 60).error->code == kJobErrorInternal);
+    CHECK(interpret_child_exit(exit, StopReason::kNone, "", 60).error->code == kJobErrorInternal);
     ChildExit never;
     never.spawn_error = "posix_spawn: No such file";
-    CHECK(interpret_child_exit(never, StopCause::kNone, "", 60).error->code == kJobErrorInternal);
+    CHECK(interpret_child_exit(never, StopReason::kNone, "", 60).error->code == kJobErrorInternal);
   }
 }
 
