@@ -5,6 +5,7 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
+#include <limits>
 #include <sstream>
 #include <thread>
 
@@ -17,10 +18,44 @@ namespace {
 struct Option {
   const char* name;
   const char* help;
+  std::function<void(Config&)> reset;  // to the default
   // Parses text into the config; returns "" or what is wrong.
   std::function<std::string(Config&, const std::string&)> set;
   std::function<std::string(const Config&)> show;
+  // The value against the option's range, once every option is read; "" or what is wrong.
+  std::function<std::string(const Config&)> check;
 };
+
+// The values a number option may take; checked after every flag and variable is read (a
+// flag may mend a bad variable).
+struct Range {
+  double min = -std::numeric_limits<double>::infinity();
+  double max = std::numeric_limits<double>::infinity();
+  bool min_excluded = false;
+  bool zero_is_none = false;  // 0 turns the limit off, whatever min is
+  const char* note = "";      // after the bound: " (256 MiB)", " seconds"
+
+  bool holds(double x) const {
+    if (zero_is_none && x == 0) return true;
+    return (min_excluded ? x > min : x >= min) && x <= max;
+  }
+  std::string text() const {
+    std::string out = zero_is_none ? "0 (none) or " : "";
+    if (std::isfinite(max))
+      out += "in [" + bound(min) + ", " + bound(max) + "]";
+    else if (std::isfinite(min))
+      out += (min_excluded ? "> " : ">= ") + bound(min);
+    return out + note;
+  }
+  static std::string bound(double x) {
+    return x == std::floor(x) ? std::to_string(static_cast<long long>(x)) : number_text(x);
+  }
+};
+
+Range any() { return {}; }
+Range at_least(double min, const char* note = "") { return {min, Range().max, false, false, note}; }
+Range above(double min) { return {min, Range().max, true}; }
+Range between(double min, double max, const char* note = "") { return {min, max, false, false, note}; }
 
 std::string env_name(const char* name) {
   std::string out = "BUOYPLAN_";
@@ -57,116 +92,142 @@ bool parse_double(const std::string& text, double* out) {
   return true;
 }
 
-Option int_option(const char* name, const char* help, int Config::*member) {
-  return {name, help,
-          [member](Config& c, const std::string& text) -> std::string {
-            long long x = 0;
-            if (!parse_long(text, &x) || x < -2147483647LL || x > 2147483647LL)
-              return "must be an integer";
-            c.*member = static_cast<int>(x);
-            return {};
-          },
-          [member](const Config& c) { return std::to_string(c.*member); }};
+// What a text must be to become a T, and its parse.
+std::string parse_into(const std::string& text, int* out) {
+  long long x = 0;
+  if (!parse_long(text, &x) || x < -2147483647LL || x > 2147483647LL) return "must be an integer";
+  *out = static_cast<int>(x);
+  return {};
+}
+std::string parse_into(const std::string& text, std::size_t* out) {
+  long long x = 0;
+  if (!parse_long(text, &x) || x < 0) return "must be an integer >= 0";
+  *out = static_cast<std::size_t>(x);
+  return {};
+}
+std::string parse_into(const std::string& text, double* out) {
+  return parse_double(text, out) ? std::string() : "must be a number of seconds";
 }
 
-Option size_option(const char* name, const char* help, std::size_t Config::*member) {
-  return {name, help,
-          [member](Config& c, const std::string& text) -> std::string {
-            long long x = 0;
-            if (!parse_long(text, &x) || x < 0) return "must be an integer >= 0";
-            c.*member = static_cast<std::size_t>(x);
-            return {};
-          },
-          [member](const Config& c) { return std::to_string(c.*member); }};
+std::string shown(int x) { return std::to_string(x); }
+std::string shown(std::size_t x) { return std::to_string(x); }
+std::string shown(double x) { return number_text(x); }
+
+// A number option: an int, a size (bytes, counts) or a double (seconds).
+template <class T>
+Option number(const char* name, T Config::*member, T fallback, Range range, const char* help) {
+  return {name, help, [member, fallback](Config& c) { c.*member = fallback; },
+          [member](Config& c, const std::string& text) { return parse_into(text, &(c.*member)); },
+          [member](const Config& c) { return shown(c.*member); },
+          [name, member, range](const Config& c) -> std::string {
+            if (range.holds(static_cast<double>(c.*member))) return {};
+            return std::string(name) + " must be " + range.text();
+          }};
 }
 
-Option seconds_option(const char* name, const char* help, double Config::*member) {
-  return {name, help,
-          [member](Config& c, const std::string& text) -> std::string {
-            double x = 0;
-            if (!parse_double(text, &x)) return "must be a number of seconds";
-            c.*member = x;
-            return {};
+// A text option, trimmed; check: "" or what is wrong with it.
+Option text(const char* name, std::string Config::*member, const char* fallback,
+            std::function<std::string(const std::string&)> check, const char* help,
+            const char* shown_when_empty = "") {
+  return {name, help, [member, fallback](Config& c) { c.*member = fallback; },
+          [member](Config& c, const std::string& v) {
+            c.*member = trim(v);
+            return std::string();
           },
-          [member](const Config& c) { return number_text(c.*member); }};
+          [member, shown_when_empty](const Config& c) {
+            return (c.*member).empty() ? std::string(shown_when_empty) : c.*member;
+          },
+          [member, check](const Config& c) { return check(c.*member); }};
 }
+
+std::string anything(const std::string&) { return {}; }
 
 const std::vector<Option>& options() {
   static const std::vector<Option> table = {
-      {"host", "address to listen on (127.0.0.1 = this machine only; 0.0.0.0 = all)",
-       [](Config& c, const std::string& v) -> std::string {
-         c.host = trim(v);
-         return {};
-       },
-       [](const Config& c) { return c.host; }},
-      int_option("port", "TCP port; 0 picks a free one", &Config::port),
-      int_option("workers", "solver processes at once; -1 = number of cores; 0 = none (API only)",
-                 &Config::workers),
-      int_option("max-connections",
-                 "connections open at once (at the cap idle keep-alives are closed, then 503)",
-                 &Config::max_connections),
-      int_option("listen-backlog", "connections waiting to be accepted", &Config::listen_backlog),
-      seconds_option("header-timeout", "seconds to read a request's headers",
-                     &Config::header_timeout_s),
-      seconds_option("body-timeout", "seconds to read a request's body after its headers",
-                     &Config::body_timeout_s),
-      int_option("keep-alive", "seconds an idle keep-alive connection stays open",
-                 &Config::keep_alive_s),
-      int_option("queue-depth", "jobs waiting for a worker; beyond it POST answers 503",
-                 &Config::queue_depth),
-      int_option("store-capacity", "jobs remembered at most", &Config::store_capacity),
-      int_option("result-cache", "identical scenarios answered from a finished job (0 = off)",
-                 &Config::result_cache),
-      seconds_option("result-ttl", "seconds a finished job is kept", &Config::result_ttl_s),
-      {"store", "memory, redis://HOST:PORT[/DB] or unix:///PATH[?db=DB] (shared by replicas)",
-       [](Config& c, const std::string& v) -> std::string {
-         c.store = trim(v);
-         return {};
-       },
-       [](const Config& c) { return c.store; }},
-      seconds_option("lease", "seconds a silent worker keeps its job (shared store)",
-                     &Config::lease_s),
-      int_option("max-attempts", "takes of one job before it fails worker_lost",
-                 &Config::max_attempts),
-      size_option("max-job-bytes", "largest stored scenario or plan of one job",
-                  &Config::max_job_bytes),
-      size_option("max-store-bytes",
-                  "bytes of scenarios and plans the store holds (finished jobs go first)",
-                  &Config::max_store_bytes),
-      size_option("max-body-bytes", "largest request body", &Config::max_body_bytes),
-      int_option("max-buoys", "most buoys in a scenario", &Config::max_buoys),
-      int_option("max-slots", "most time slots of a flight", &Config::max_slots),
-      size_option("max-string-chars", "longest string (a buoy id) or key of a scenario",
-                  &Config::max_string_chars),
-      size_option("max-json-values",
-                  "most values and keys of a scenario body; 0 = 16 per max-buoys + 256, more "
-                  "than a valid scenario holds",
-                  &Config::max_json_values),
-      int_option("max-laps", "most laps of a cyclical mission", &Config::max_laps),
-      seconds_option("job-time-limit", "wall-clock seconds of one solve",
-                     &Config::job_time_limit_s),
-      size_option("job-memory-limit",
-                  "bytes of address space of one solver process (RLIMIT_AS); 0 = none",
-                  &Config::job_memory_limit_bytes),
-      seconds_option("kill-grace", "seconds between SIGTERM and SIGKILL of a worker",
-                     &Config::kill_grace_s),
-      seconds_option("max-wait", "longest long-poll (?wait=)", &Config::max_wait_s),
-      int_option("max-waiters", "long-polls at once; more are answered at once",
-                 &Config::max_waiters),
-      int_option("max-sse-streams", "open event streams; more are answered 503",
-                 &Config::max_sse_streams),
-      seconds_option("sse-heartbeat", "seconds between heartbeats of a quiet event stream",
-                     &Config::sse_heartbeat_s),
-      seconds_option("sse-max-duration", "seconds an event stream stays open",
-                     &Config::sse_max_duration_s),
-      int_option("retry-after", "seconds in Retry-After of 503 answers", &Config::retry_after_s),
-      {"api-keys", "file of API keys (NAME ROLE SHA256HEX lines); empty = /v1 is open",
-       [](Config& c, const std::string& v) -> std::string {
-         c.api_keys_file = trim(v);
-         return {};
-       },
-       [](const Config& c) { return c.api_keys_file.empty() ? "(none)" : c.api_keys_file; }},
+      // Loopback only by default; a container sets 0.0.0.0.
+      text("host", &Config::host, "127.0.0.1",
+           [](const std::string& v) { return v.empty() ? "host must not be empty" : ""; },
+           "address to listen on (127.0.0.1 = this machine only; 0.0.0.0 = all)"),
+      number("port", &Config::port, 8080, between(0, 65535), "TCP port; 0 picks a free one"),
+      number("workers", &Config::workers, -1, between(-1, 1024),
+             "solver processes at once; -1 = number of cores; 0 = none (API only)"),
+      // Each connection is served by its own thread (long-polls and streams hold one each).
+      number("max-connections", &Config::max_connections, 512, any(),
+             "connections open at once (at the cap idle keep-alives are closed, then 503)"),
+      number("listen-backlog", &Config::listen_backlog, 1024, at_least(1),
+             "connections waiting to be accepted"),
+      number("header-timeout", &Config::header_timeout_s, 10.0, above(0),
+             "seconds to read a request's headers"),
+      number("body-timeout", &Config::body_timeout_s, 15.0, above(0),
+             "seconds to read a request's body after its headers"),
+      // Longer than clients' own idle timeout (Node: 5 s), or a client may reuse a
+      // connection as it closes; shutdown waits up to this for idle connections.
+      number("keep-alive", &Config::keep_alive_s, 10, between(1, 300),
+             "seconds an idle keep-alive connection stays open"),
+      number("queue-depth", &Config::queue_depth, 64, at_least(1),
+             "jobs waiting for a worker; beyond it POST answers 503"),
+      // Finished jobs are evicted oldest first.
+      number("store-capacity", &Config::store_capacity, 10000, any(), "jobs remembered at most"),
+      number("result-cache", &Config::result_cache, 256, at_least(0),
+             "identical scenarios answered from a finished job (0 = off)"),
+      number("result-ttl", &Config::result_ttl_s, 3600.0, above(0),
+             "seconds a finished job is kept"),
+      text("store", &Config::store, "memory",
+           [](const std::string& v) {
+             return v == "memory" || v.rfind("redis://", 0) == 0 || v.rfind("unix://", 0) == 0
+                        ? ""
+                        : "store must be memory, redis://HOST:PORT[/DB] or unix:///PATH";
+           },
+           "memory, redis://HOST:PORT[/DB] or unix:///PATH[?db=DB] (shared by replicas)"),
+      number("lease", &Config::lease_s, 10.0, between(1, 300, " seconds"),
+             "seconds a silent worker keeps its job (shared store)"),
+      number("max-attempts", &Config::max_attempts, 3, at_least(1),
+             "takes of one job before it fails worker_lost"),
+      // The scenario is refused 413; a larger result fails its job.
+      number("max-job-bytes", &Config::max_job_bytes, std::size_t{4} << 20, at_least(1024),
+             "largest stored scenario or plan of one job"),
+      // Past it, with unfinished jobs alone, POST answers 507.
+      number("max-store-bytes", &Config::max_store_bytes, std::size_t{64} << 20, any(),
+             "bytes of scenarios and plans the store holds (finished jobs go first)"),
+      number("max-body-bytes", &Config::max_body_bytes, std::size_t{1} << 20, at_least(1024),
+             "largest request body"),
+      number("max-buoys", &Config::max_buoys, 100, at_least(1), "most buoys in a scenario"),
+      number("max-slots", &Config::max_slots, 20000, at_least(2),
+             "most time slots of a flight"),
+      number("max-string-chars", &Config::max_string_chars, std::size_t{64}, at_least(16),
+             "longest string (a buoy id) or key of a scenario"),
+      // Counted before the body is parsed (service/jobs/admission.h, json_values_limit).
+      number("max-json-values", &Config::max_json_values, std::size_t{0}, any(),
+             "most values and keys of a scenario body; 0 = 16 per max-buoys + 256, more "
+             "than a valid scenario holds"),
+      number("max-laps", &Config::max_laps, 50, at_least(1), "most laps of a cyclical mission"),
+      number("job-time-limit", &Config::job_time_limit_s, 600.0, above(0),
+             "wall-clock seconds of one solve"),
+      // Past it the job fails memory_limit, and admission refuses a scenario whose estimated
+      // memory exceeds it. A solver process maps some 100 MB before it allocates anything
+      // (Ipopt, MUMPS, libc): hence the least limit.
+      number("job-memory-limit", &Config::job_memory_limit_bytes, std::size_t{2} << 30,
+             Range{268435456, Range().max, false, true, " (256 MiB)"},
+             "bytes of address space of one solver process (RLIMIT_AS); 0 = none"),
+      number("kill-grace", &Config::kill_grace_s, 2.0, above(0),
+             "seconds between SIGTERM and SIGKILL of a worker"),
+      number("max-wait", &Config::max_wait_s, 60.0, at_least(0), "longest long-poll (?wait=)"),
+      number("max-waiters", &Config::max_waiters, 16, at_least(0),
+             "long-polls at once; more are answered at once"),
+      number("max-sse-streams", &Config::max_sse_streams, 16, at_least(0),
+             "open event streams; more are answered 503"),
+      number("sse-heartbeat", &Config::sse_heartbeat_s, 15.0, above(0),
+             "seconds between heartbeats of a quiet event stream"),
+      // Clients reconnect.
+      number("sse-max-duration", &Config::sse_max_duration_s, 600.0, above(0),
+             "seconds an event stream stays open"),
+      number("retry-after", &Config::retry_after_s, 2, at_least(1),
+             "seconds in Retry-After of 503 answers"),
+      // Empty: /v1 is open (fine on 127.0.0.1; anything wider needs keys).
+      text("api-keys", &Config::api_keys_file, "", anything,
+           "file of API keys (NAME ROLE SHA256HEX lines); empty = /v1 is open", "(none)"),
       {"cors-origins", "comma-separated origins allowed by CORS (* = any); empty = none",
+       [](Config& c) { c.cors_origins.clear(); },
        [](Config& c, const std::string& v) -> std::string {
          c.cors_origins.clear();
          std::istringstream in(v);
@@ -178,8 +239,16 @@ const std::vector<Option>& options() {
          std::string out;
          for (const std::string& o : c.cors_origins) out += (out.empty() ? "" : ",") + o;
          return out.empty() ? std::string("(none)") : out;
+       },
+       [](const Config& c) -> std::string {
+         for (const std::string& origin : c.cors_origins)
+           if (origin != "*" && origin.rfind("http://", 0) != 0 &&
+               origin.rfind("https://", 0) != 0)
+             return "cors-origins: \"" + origin + "\" must be * or start with http:// or https://";
+         return {};
        }},
       {"log-format", "plain or json (one JSON object per line)",
+       [](Config& c) { c.log_format = LogFormat::kPlain; },
        [](Config& c, const std::string& v) -> std::string {
          if (trim(v) == "plain")
            c.log_format = LogFormat::kPlain;
@@ -191,8 +260,9 @@ const std::vector<Option>& options() {
        },
        [](const Config& c) {
          return std::string(c.log_format == LogFormat::kJson ? "json" : "plain");
-       }},
-      {"log-level", "debug, info, warn or error",
+       },
+       [](const Config&) { return std::string(); }},
+      {"log-level", "debug, info, warn or error", [](Config& c) { c.log_level = "info"; },
        [](Config& c, const std::string& v) -> std::string {
          const std::string level = trim(v);
          if (level != "debug" && level != "info" && level != "warn" && level != "error")
@@ -200,9 +270,10 @@ const std::vector<Option>& options() {
          c.log_level = level;
          return {};
        },
-       [](const Config& c) { return c.log_level; }},
-      seconds_option("shutdown-grace", "seconds running jobs may take to finish on SIGTERM",
-                     &Config::shutdown_grace_s),
+       [](const Config& c) { return c.log_level; }, [](const Config&) { return std::string(); }},
+      // Running jobs may finish within this, then they are cancelled.
+      number("shutdown-grace", &Config::shutdown_grace_s, 30.0, at_least(0),
+             "seconds running jobs may take to finish on SIGTERM"),
   };
   return table;
 }
@@ -215,6 +286,10 @@ const Option* find_option(const std::string& name) {
 
 }  // namespace
 
+Config::Config() {
+  for (const Option& o : options()) o.reset(*this);
+}
+
 int Config::effective_workers() const {
   if (workers >= 0) return workers;
   const unsigned cores = std::thread::hardware_concurrency();
@@ -226,45 +301,15 @@ bool Config::IsValid(std::string* error) const {
     if (error) *error = message;
     return false;
   };
-  if (host.empty()) return fail("host must not be empty");
-  if (port < 0 || port > 65535) return fail("port must be in [0, 65535]");
-  if (workers < -1 || workers > 1024) return fail("workers must be in [-1, 1024]");
-  const bool memory = store == "memory";
-  if (!memory && store.rfind("redis://", 0) != 0 && store.rfind("unix://", 0) != 0)
-    return fail("store must be memory, redis://HOST:PORT[/DB] or unix:///PATH");
-  if (memory && workers == 0)
+  for (const Option& o : options())
+    if (const std::string problem = o.check(*this); !problem.empty()) return fail(problem);
+  // The rules between options.
+  if (store == "memory" && workers == 0)
     return fail("workers 0 (API only) needs a shared store: --store redis://HOST:PORT");
-  if (!(lease_s >= 1 && lease_s <= 300)) return fail("lease must be in [1, 300] seconds");
-  if (max_attempts < 1) return fail("max-attempts must be >= 1");
-  if (max_job_bytes < 1024) return fail("max-job-bytes must be >= 1024");
   if (max_store_bytes < 2 * max_job_bytes)
     return fail("max-store-bytes must be >= 2 * max-job-bytes (" +
                 std::to_string(2 * max_job_bytes) + ")");
-  if (queue_depth < 1) return fail("queue-depth must be >= 1");
-  if (keep_alive_s < 1 || keep_alive_s > 300) return fail("keep-alive must be in [1, 300]");
-  if (max_body_bytes < 1024) return fail("max-body-bytes must be >= 1024");
-  if (max_buoys < 1) return fail("max-buoys must be >= 1");
-  if (max_slots < 2) return fail("max-slots must be >= 2");
-  if (max_laps < 1) return fail("max-laps must be >= 1");
-  if (max_string_chars < 16) return fail("max-string-chars must be >= 16");
-  if (!(job_time_limit_s > 0)) return fail("job-time-limit must be > 0");
-  if (!(kill_grace_s > 0)) return fail("kill-grace must be > 0");
-  // A solver process maps some 100 MB before it allocates anything (Ipopt, MUMPS, libc).
-  if (job_memory_limit_bytes != 0 && job_memory_limit_bytes < (std::size_t{256} << 20))
-    return fail("job-memory-limit must be 0 (none) or >= 268435456 (256 MiB)");
-  if (!(result_ttl_s > 0)) return fail("result-ttl must be > 0");
-  if (result_cache < 0) return fail("result-cache must be >= 0");
-  if (max_wait_s < 0) return fail("max-wait must be >= 0");
-  if (max_waiters < 0) return fail("max-waiters must be >= 0");
-  if (max_sse_streams < 0) return fail("max-sse-streams must be >= 0");
-  if (!(sse_heartbeat_s > 0)) return fail("sse-heartbeat must be > 0");
-  if (!(sse_max_duration_s > 0)) return fail("sse-max-duration must be > 0");
-  if (retry_after_s < 1) return fail("retry-after must be >= 1");
-  if (shutdown_grace_s < 0) return fail("shutdown-grace must be >= 0");
   // Long-polls and event streams each hold a thread: keep some for everything else.
-  if (listen_backlog < 1) return fail("listen-backlog must be >= 1");
-  if (!(header_timeout_s > 0)) return fail("header-timeout must be > 0");
-  if (!(body_timeout_s > 0)) return fail("body-timeout must be > 0");
   if (max_connections < max_waiters + max_sse_streams + 4)
     return fail("max-connections must be >= max-waiters + max-sse-streams + 4 (" +
                 std::to_string(max_waiters + max_sse_streams + 4) + ")");
@@ -272,12 +317,8 @@ bool Config::IsValid(std::string* error) const {
   if (store_capacity < 2 * (queue_depth + effective_workers()))
     return fail("store-capacity must be >= 2 * (queue-depth + workers) (" +
                 std::to_string(2 * (queue_depth + effective_workers())) + ")");
-  for (const std::string& origin : cors_origins)
-    if (origin != "*" && origin.rfind("http://", 0) != 0 && origin.rfind("https://", 0) != 0)
-      return fail("cors-origins: \"" + origin + "\" must be * or start with http:// or https://");
   return true;
 }
-
 ConfigResult parse_config(const std::vector<std::string>& args,
                           const std::function<const char*(const char*)>& getenv) {
   ConfigResult result;

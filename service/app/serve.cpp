@@ -18,6 +18,7 @@
 #include "service/store/memory_store.h"
 #include "service/store/redis_store.h"
 #include "service/app/metrics.h"
+#include "service/app/wiring.h"
 #include "service/http/server.h"
 #include "service/exec/worker_pool.h"
 
@@ -150,18 +151,10 @@ int run_role(Role role, const std::vector<std::string>& args, std::ostream& out,
   ::signal(SIGPIPE, SIG_IGN);  // a client that hangs up must not kill the server
 
   Metrics metrics;
-  JobLimits limits;
-  limits.lease_s = config.lease_s;
-  limits.max_attempts = config.max_attempts;
-  limits.max_job_bytes = config.max_job_bytes;
-  JobManager jobs(*store, metrics, static_cast<std::size_t>(config.queue_depth),
-                  config.retry_after_s, limits);
-  WorkerOptions worker_options;
-  worker_options.count = config.effective_workers();
-  worker_options.job_time_limit_s = config.job_time_limit_s;
-  worker_options.kill_grace_s = config.kill_grace_s;
-  worker_options.memory_limit_bytes = config.job_memory_limit_bytes;
-  WorkerPool pool(jobs, worker_options);
+  const JobManagerOptions job_options = job_manager_options(config);
+  JobManager jobs(*store, metrics, job_options.queue_capacity, job_options.retry_after_s,
+                  job_options.limits);
+  WorkerPool pool(jobs, worker_options(config));
   std::optional<HttpServer> http;
   int port = 0;
   if (role == Role::kServe) {

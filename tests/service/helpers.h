@@ -23,6 +23,7 @@
 #include "service/exec/child_process.h"
 #include "service/exec/child_protocol.h"
 #include "service/app/config.h"
+#include "service/app/wiring.h"
 #include "service/exec/evaluate_child.h"
 #include "service/exec/evaluate_request.h"
 #include "service/http/formats.h"

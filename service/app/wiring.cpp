@@ -1,0 +1,44 @@
+#include "service/app/wiring.h"
+
+namespace buoyplan::service {
+
+AdmissionLimits admission_limits(const Config& config) {
+  AdmissionLimits limits;
+  limits.max_buoys = config.max_buoys;
+  limits.max_slots = config.max_slots;
+  limits.max_laps = config.max_laps;
+  limits.job_time_limit_s = config.job_time_limit_s;
+  // A double: the solver's estimate it is compared with is one (resources.h).
+  limits.max_memory_bytes = static_cast<double>(config.job_memory_limit_bytes);
+  limits.max_string_chars = config.max_string_chars;
+  limits.max_json_values = config.max_json_values;
+  return limits;
+}
+
+JobManagerOptions job_manager_options(const Config& config) {
+  JobManagerOptions options;
+  options.queue_capacity = static_cast<std::size_t>(config.queue_depth);
+  options.retry_after_s = config.retry_after_s;
+  options.limits.lease_s = config.lease_s;
+  options.limits.max_attempts = config.max_attempts;
+  options.limits.max_job_bytes = config.max_job_bytes;
+  return options;
+}
+
+WorkerOptions worker_options(const Config& config) {
+  WorkerOptions options;
+  options.count = config.effective_workers();
+  options.job_time_limit_s = config.job_time_limit_s;
+  options.kill_grace_s = config.kill_grace_s;
+  options.memory_limit_bytes = config.job_memory_limit_bytes;
+  return options;
+}
+
+// The evaluate child runs under the memory limit of a job.
+EvaluateChild evaluate_child(const Config& config) {
+  EvaluateChild child;
+  child.memory_limit_bytes = config.job_memory_limit_bytes;
+  return child;
+}
+
+}  // namespace buoyplan::service
