@@ -1,0 +1,27 @@
+// `buoyplan check SCENARIO.json PLAN.json`: the plan judged by the one evaluator.
+#include "api/plan_json.h"
+#include "service/cli/command.h"
+#include "solver/solve.h"  // evaluate_mission: the one evaluator, over every lap
+
+namespace buoyplan::service {
+
+// Both files are labelled in error lines: a pointer alone would not say which file it is in.
+int check_command(const std::vector<std::string>& args, const Io& io) {
+  for (const std::string& arg : args)
+    if (is_option(arg)) throw UsageError("unknown option " + arg + " for check");
+  if (args.size() != 2) throw UsageError("check needs SCENARIO and PLAN files");
+  if (args[0] == kStandardInput && args[1] == kStandardInput)
+    throw UsageError("only one file can be read from stdin");
+
+  const auto scenario = load(args[0], args[0], io, api::parse_scenario);
+  if (!scenario) return kExitBadInput;
+  const auto plan = load(args[1], args[1], io, [&](const api::Json& j) {
+    return api::parse_plan(j, scenario->buoys.size());
+  });
+  if (!plan) return kExitBadInput;
+  const MissionEvaluation verdict = evaluate_mission(*scenario, *plan);
+  Output(std::string(), io.out).write(api::mission_evaluation_to_json(verdict, plan->laps));
+  return verdict.total.feasible ? kExitOk : kExitInfeasible;
+}
+
+}  // namespace buoyplan::service
