@@ -55,7 +55,9 @@ struct Range {
 Range any() { return {}; }
 Range at_least(double min, const char* note = "") { return {min, Range().max, false, false, note}; }
 Range above(double min) { return {min, Range().max, true}; }
-Range between(double min, double max, const char* note = "") { return {min, max, false, false, note}; }
+Range between(double min, double max, const char* note = "") {
+  return {min, max, false, false, note};
+}
 
 std::string env_name(const char* name) {
   std::string out = "BUOYPLAN_";
@@ -116,7 +118,9 @@ std::string shown(double x) { return number_text(x); }
 // A number option: an int, a size (bytes, counts) or a double (seconds).
 template <class T>
 Option number(const char* name, T Config::*member, T fallback, Range range, const char* help) {
-  return {name, help, [member, fallback](Config& c) { c.*member = fallback; },
+  return {name,
+          help,
+          [member, fallback](Config& c) { c.*member = fallback; },
           [member](Config& c, const std::string& text) { return parse_into(text, &(c.*member)); },
           [member](const Config& c) { return shown(c.*member); },
           [name, member, range](const Config& c) -> std::string {
@@ -129,7 +133,9 @@ Option number(const char* name, T Config::*member, T fallback, Range range, cons
 Option text(const char* name, std::string Config::*member, const char* fallback,
             std::function<std::string(const std::string&)> check, const char* help,
             const char* shown_when_empty = "") {
-  return {name, help, [member, fallback](Config& c) { c.*member = fallback; },
+  return {name,
+          help,
+          [member, fallback](Config& c) { c.*member = fallback; },
           [member](Config& c, const std::string& v) {
             c.*member = trim(v);
             return std::string();
@@ -145,9 +151,10 @@ std::string anything(const std::string&) { return {}; }
 const std::vector<Option>& options() {
   static const std::vector<Option> table = {
       // Loopback only by default; a container sets 0.0.0.0.
-      text("host", &Config::host, "127.0.0.1",
-           [](const std::string& v) { return v.empty() ? "host must not be empty" : ""; },
-           "address to listen on (127.0.0.1 = this machine only; 0.0.0.0 = all)"),
+      text(
+          "host", &Config::host, "127.0.0.1",
+          [](const std::string& v) { return v.empty() ? "host must not be empty" : ""; },
+          "address to listen on (127.0.0.1 = this machine only; 0.0.0.0 = all)"),
       number("port", &Config::port, 8080, between(0, 65535), "TCP port; 0 picks a free one"),
       number("workers", &Config::workers, -1, between(-1, 1024),
              "solver processes at once; -1 = number of cores; 0 = none (API only)"),
@@ -172,13 +179,14 @@ const std::vector<Option>& options() {
              "identical scenarios answered from a finished job (0 = off)"),
       number("result-ttl", &Config::result_ttl_s, 3600.0, above(0),
              "seconds a finished job is kept"),
-      text("store", &Config::store, "memory",
-           [](const std::string& v) {
-             return v == "memory" || v.rfind("redis://", 0) == 0 || v.rfind("unix://", 0) == 0
-                        ? ""
-                        : "store must be memory, redis://HOST:PORT[/DB] or unix:///PATH";
-           },
-           "memory, redis://HOST:PORT[/DB] or unix:///PATH[?db=DB] (shared by replicas)"),
+      text(
+          "store", &Config::store, "memory",
+          [](const std::string& v) {
+            return v == "memory" || v.rfind("redis://", 0) == 0 || v.rfind("unix://", 0) == 0
+                       ? ""
+                       : "store must be memory, redis://HOST:PORT[/DB] or unix:///PATH";
+          },
+          "memory, redis://HOST:PORT[/DB] or unix:///PATH[?db=DB] (shared by replicas)"),
       number("lease", &Config::lease_s, 10.0, between(1, 300, " seconds"),
              "seconds a silent worker keeps its job (shared store)"),
       number("max-attempts", &Config::max_attempts, 3, at_least(1),
@@ -192,8 +200,7 @@ const std::vector<Option>& options() {
       number("max-body-bytes", &Config::max_body_bytes, std::size_t{1} << 20, at_least(1024),
              "largest request body"),
       number("max-buoys", &Config::max_buoys, 100, at_least(1), "most buoys in a scenario"),
-      number("max-slots", &Config::max_slots, 20000, at_least(2),
-             "most time slots of a flight"),
+      number("max-slots", &Config::max_slots, 20000, at_least(2), "most time slots of a flight"),
       number("max-string-chars", &Config::max_string_chars, std::size_t{64}, at_least(16),
              "longest string (a buoy id) or key of a scenario"),
       // Counted before the body is parsed (service/jobs/admission.h, json_values_limit).
@@ -242,8 +249,7 @@ const std::vector<Option>& options() {
        },
        [](const Config& c) -> std::string {
          for (const std::string& origin : c.cors_origins)
-           if (origin != "*" && origin.rfind("http://", 0) != 0 &&
-               origin.rfind("https://", 0) != 0)
+           if (origin != "*" && origin.rfind("http://", 0) != 0 && origin.rfind("https://", 0) != 0)
              return "cors-origins: \"" + origin + "\" must be * or start with http:// or https://";
          return {};
        }},

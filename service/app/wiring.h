@@ -1,6 +1,6 @@
 // Config -> the options of every part of the service: the one place a configuration value
-// is copied into a part (a new option: its row in config.cpp, then one line here). The
-// parts take plain structs and know nothing of Config.
+// is copied into a part (a new option: its row in config.cpp, then one line here). exec/,
+// jobs/ and store/ take plain structs and know nothing of Config.
 #pragma once
 
 #include <cstddef>

@@ -13,6 +13,27 @@ namespace {
 
 using Args = std::vector<std::string>;
 
+// The commands' lines of `buoyplan --help` (render's lists the registry's formats:
+// render_usage).
+constexpr const char* kSolveUsage = R"(  buoyplan solve SCENARIO.json [-o PLAN.json] [--progress]
+      Plans the flight; prints the plan (JSON) to stdout, or writes it to PLAN.json.
+      --progress writes one JSON line per solver progress report to stderr.
+)";
+constexpr const char* kCheckUsage = R"(  buoyplan check SCENARIO.json PLAN.json
+      Re-evaluates the plan's trajectory and schedule against the scenario; prints the
+      evaluation (energy, bits, violations) as JSON.
+)";
+constexpr const char* kServeUsage = R"(  buoyplan serve [OPTIONS]
+      The HTTP/JSON planning service; 'buoyplan serve --help' lists its options.
+)";
+constexpr const char* kWorkerUsage = R"(  buoyplan worker --store redis://HOST:PORT [--workers N]
+      Solves jobs of a shared store's queue, with no HTTP (the options of serve).
+)";
+constexpr const char* kHashKeyUsage = R"(  buoyplan hash-key NAME submit|read|admin [--generate]
+      Prints the --api-keys line of the key read from stdin; --generate makes a random
+      key instead and prints it to stderr.
+)";
+
 // One command: its name, its lines of `buoyplan --help` (none: not listed), its handler.
 struct Command {
   const char* name;
@@ -24,49 +45,20 @@ struct Command {
 // In the order of `buoyplan --help`.
 const std::vector<Command>& commands() {
   static const std::vector<Command> table = {
-      {kSolveCommand,
-       [] {
-         return std::string(
-             "  buoyplan solve SCENARIO.json [-o PLAN.json] [--progress]\n"
-             "      Plans the flight; prints the plan (JSON) to stdout, or writes it to PLAN.json.\n"
-             "      --progress writes one JSON line per solver progress report to stderr.\n");
-       },
-       solve_command},
-      {"check",
-       [] {
-         return std::string(
-             "  buoyplan check SCENARIO.json PLAN.json\n"
-             "      Re-evaluates the plan's trajectory and schedule against the scenario; prints "
-             "the\n      evaluation (energy, bits, violations) as JSON.\n");
-       },
-       check_command},
+      {kSolveCommand, [] { return std::string(kSolveUsage); }, solve_command},
+      {"check", [] { return std::string(kCheckUsage); }, check_command},
       {"render", render_usage,
        [](const Args& args, const Io& io) { return render_command(args, io.in, io.out, io.err); }},
-      {"serve",
-       [] {
-         return std::string(
-             "  buoyplan serve [OPTIONS]\n"
-             "      The HTTP/JSON planning service; 'buoyplan serve --help' lists its options.\n");
-       },
+      {"serve", [] { return std::string(kServeUsage); },
        [](const Args& args, const Io& io) { return run_serve(args, io.out, io.err); }, true},
-      {"worker",
-       [] {
-         return std::string(
-             "  buoyplan worker --store redis://HOST:PORT [--workers N]\n"
-             "      Solves jobs of a shared store's queue, with no HTTP (the options of serve).\n");
-       },
+      {"worker", [] { return std::string(kWorkerUsage); },
        [](const Args& args, const Io& io) { return run_worker(args, io.out, io.err); }, true},
-      {"hash-key",
-       [] {
-         return std::string(
-             "  buoyplan hash-key NAME submit|read|admin [--generate]\n"
-             "      Prints the --api-keys line of the key read from stdin; --generate makes a "
-             "random\n      key instead and prints it to stderr.\n");
-       },
-       hash_key_command},
+      {"hash-key", [] { return std::string(kHashKeyUsage); }, hash_key_command},
       // The server's child for POST /v1/evaluate (evaluate_child.h).
       {kEvaluateRequestCommand, nullptr,
-       [](const Args& args, const Io& io) { return evaluate_request_command(args, io.in, io.out); }},
+       [](const Args& args, const Io& io) {
+         return evaluate_request_command(args, io.in, io.out);
+       }},
   };
   return table;
 }

@@ -33,7 +33,13 @@ struct JobProgress {
 // Why a worker stops its child (what each does to it: service/exec/child_protocol.h). The
 // job manager sets kCancel, kShutdown and kLeaseLost (another attempt owns the job now:
 // nothing of this one is written) in Assignment::stop; the worker adds kTimeLimit.
-enum class StopReason : int { kNone = 0, kCancel = 1, kShutdown = 2, kLeaseLost = 3, kTimeLimit = 4 };
+enum class StopReason : int {
+  kNone = 0,
+  kCancel = 1,
+  kShutdown = 2,
+  kLeaseLost = 3,
+  kTimeLimit = 4
+};
 
 // Why a job failed or was cancelled: a fixed code and a sentence.
 struct JobError {

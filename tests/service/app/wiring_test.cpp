@@ -2,12 +2,12 @@
 #include "tests/service/helpers.h"
 
 TEST_CASE("each option set by a flag reaches its part's options") {
-  const ConfigResult r = parse({"--max-buoys", "9", "--max-slots", "300", "--max-laps", "4",
-                                "--job-time-limit", "12.5", "--job-memory-limit", "536870912",
-                                "--max-string-chars", "20", "--max-json-values", "777",
-                                "--queue-depth", "5", "--retry-after", "7", "--lease", "3",
-                                "--max-attempts", "2", "--max-job-bytes", "2048",
-                                "--workers", "3", "--kill-grace", "0.5"});
+  const ConfigResult r = parse(
+      {"--max-buoys",       "9",    "--max-slots",        "300",       "--max-laps",         "4",
+       "--job-time-limit",  "12.5", "--job-memory-limit", "536870912", "--max-string-chars", "20",
+       "--max-json-values", "777",  "--queue-depth",      "5",         "--retry-after",      "7",
+       "--lease",           "3",    "--max-attempts",     "2",         "--max-job-bytes",    "2048",
+       "--workers",         "3",    "--kill-grace",       "0.5"});
   REQUIRE(r.error.empty());
   const AdmissionLimits admission = admission_limits(r.config);
   CHECK(admission.max_buoys == 9);

@@ -31,8 +31,8 @@ TEST_CASE("the evaluate child refuses a scenario over the server's --max-json-va
   CHECK(problem["code"] == "validation-failed");
   bool named = false;
   for (const Json& error : problem["errors"])
-    named = named || (error["pointer"].get<std::string>().rfind("/scenario", 0) == 0 &&
-                      error["message"].get<std::string>().find("--max-json-values") !=
-                          std::string::npos);
+    named = named ||
+            (error["pointer"].get<std::string>().rfind("/scenario", 0) == 0 &&
+             error["message"].get<std::string>().find("--max-json-values") != std::string::npos);
   CHECK_MESSAGE(named, problem.dump());
 }
