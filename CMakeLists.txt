@@ -94,7 +94,7 @@ add_test(NAME cli_end_to_end
 add_test(NAME examples_formats
   COMMAND ${CMAKE_COMMAND} -E env BUOYPLAN=$<TARGET_FILE:buoyplan>
           bash ${CMAKE_SOURCE_DIR}/tests/examples_formats_test.sh ${CMAKE_SOURCE_DIR})
-# Its GeoJSON check needs tests/integration/node_modules (@placemarkio/check-geojson).
+# Its GeoJSON check needs node_modules/ (@placemarkio/check-geojson).
 set_tests_properties(examples_formats PROPERTIES TIMEOUT 900
   FIXTURES_REQUIRED buoyplan_node_modules)
 

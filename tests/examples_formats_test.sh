@@ -4,7 +4,7 @@
 # doJumpIds that exist, MAVLink common commands only, DO_JUMP counts = laps - 1), the WPL file
 # holds the same items, the KML and the SVG are well-formed XML (parsed by expat), the
 # waypoints keep the track within the tolerance, the GeoJSON is valid RFC 7946 (@placemarkio/check-geojson, from
-# tests/integration/node_modules) with each leg's own energy, and `buoyplan check` of the plan
+# node_modules/) with each leg's own energy, and `buoyplan check` of the plan
 # gives back its energy (a cyclical plan's: the mission's, all laps). An example without an
 # origin is given one, and every example runs with no wall clock limit, so that a loaded
 # machine cannot stop a solve early with a partial iterate.
@@ -109,7 +109,7 @@ PY
   [ $ok -eq 1 ] || { echo "FAIL $name"; failed=$((failed + 1)); }
 done < <(sort "$work/solved")
 # RFC 7946, by a checker of its own (it rejects, e.g., properties on a FeatureCollection).
-NODE_PATH="$src/tests/integration/node_modules" node -e '
+NODE_PATH="$src/node_modules" node -e '
 const { getIssues } = require("@placemarkio/check-geojson");
 const fs = require("fs");
 let bad = 0;

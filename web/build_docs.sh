@@ -2,7 +2,7 @@
 # Generates the API reference served at /docs from openapi.yaml, ahead of time (the binary
 # serves the committed files; nothing is fetched at run time): web/docs.html by Redocly's
 # build-docs, and web/redoc.standalone.js, the Redoc bundle that page loads, copied from
-# node_modules (pinned by tests/integration/package-lock.json). The page would load that bundle
+# node_modules (pinned by the top-level package-lock.json). The page would load that bundle
 # from Redocly's CDN and its fonts from Google: the fonts are off, the bundle is served at
 # /ui/redoc.standalone.js, less its one CDN image.
 #   web/build_docs.sh           regenerate both files (`make docs-html`)
@@ -10,8 +10,8 @@
 #                               gives (the ctest web_docs_current)
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
-modules="$root/tests/integration/node_modules"
-[ -x "$modules/.bin/redocly" ] || bash "$root/tests/integration/setup_node.sh"
+modules="$root/node_modules"
+[ -x "$modules/.bin/redocly" ] || bash "$root/setup_node.sh"
 export REDOCLY_TELEMETRY=off REDOCLY_SUPPRESS_NOTIFICATIONS=true
 out="$(mktemp -d)"
 trap 'rm -rf "$out"' EXIT

@@ -7,8 +7,8 @@
 
 const fs = require('node:fs');
 const path = require('node:path');
-const { chromium } = require(path.join(__dirname, '..', '..', 'tests', 'integration',
-                                       'node_modules', 'playwright-core'));
+const { chromium } = require(path.join(__dirname, '..', '..', 'node_modules',
+                                       'playwright-core'));
 
 const here = (name) => path.join(__dirname, name);
 

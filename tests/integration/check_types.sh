@@ -7,7 +7,7 @@
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
 cd "$here"
-bin=node_modules/.bin
+bin=../../node_modules/.bin
 gen=dashboard/generated
 mkdir -p "$gen"
 "$bin/openapi-typescript" ../../openapi.yaml --array-length -o "$gen/api.d.ts" >/dev/null

@@ -23,7 +23,7 @@ SOURCE_DIR = os.environ.get("SOURCE_DIR") or os.path.abspath(
     os.path.join(os.path.dirname(__file__), "..", ".."))
 BUOYPLAN = os.environ.get("BUOYPLAN") or os.path.join(SOURCE_DIR, "build", "buoyplan")
 NODE_DIR = os.path.join(SOURCE_DIR, "tests", "integration")
-PRISM = os.path.join(NODE_DIR, "node_modules", ".bin", "prism")
+PRISM = os.path.join(SOURCE_DIR, "node_modules", ".bin", "prism")
 SPEC = os.path.join(SOURCE_DIR, "openapi.yaml")
 HOST = "127.0.0.1"
 
@@ -269,7 +269,7 @@ class Prism:
 
     def __init__(self, upstream_port):
         if not os.path.exists(PRISM):
-            raise RuntimeError("Prism is not installed: run tests/integration/setup_node.sh")
+            raise RuntimeError("Prism is not installed: run setup_node.sh at the top of the tree")
         self.port = free_port()
         self.log_path = tempfile.mktemp(prefix="prism-", suffix=".log")
         self.log = open(self.log_path, "w")

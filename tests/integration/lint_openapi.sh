@@ -6,7 +6,7 @@ set -uo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
 spec="${1:-$here/../../openapi.yaml}"
 export REDOCLY_TELEMETRY=off REDOCLY_SUPPRESS_NOTIFICATIONS=true
-out=$("$here/node_modules/.bin/redocly" lint --config "$here/../../redocly.yaml" "$spec" 2>&1)
+out=$("$here/../../node_modules/.bin/redocly" lint --config "$here/../../redocly.yaml" "$spec" 2>&1)
 code=$?
 echo "$out"
 if [ $code -ne 0 ]; then echo "FAIL redocly lint exited $code"; exit 1; fi

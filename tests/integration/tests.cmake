@@ -5,8 +5,8 @@
 find_program(BUOYPLAN_PYTHON3 python3 REQUIRED)
 set(_it ${CMAKE_SOURCE_DIR}/tests/integration)
 
-# Installs Redocly CLI and Prism from package-lock.json when they are missing.
-add_test(NAME integration_node_modules COMMAND bash ${_it}/setup_node.sh)
+# Installs the Node tools (top-level package-lock.json) when they are missing.
+add_test(NAME integration_node_modules COMMAND bash ${CMAKE_SOURCE_DIR}/setup_node.sh)
 set_tests_properties(integration_node_modules PROPERTIES
   FIXTURES_SETUP buoyplan_node_modules TIMEOUT 300)
 

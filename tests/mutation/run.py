@@ -321,8 +321,8 @@ class Runner:
 def link_node_modules(src_root):
     """The integration tests' node tools: the repo's own when it has them (a symlink), else
     the ctest fixture installs them in the scratch tree once (sync_tree leaves both alone)."""
-    here = os.path.join(REPO, "tests", "integration", "node_modules")
-    there = os.path.join(src_root, "tests", "integration", "node_modules")
+    here = os.path.join(REPO, "node_modules")
+    there = os.path.join(src_root, "node_modules")
     if os.path.isdir(here) and not os.path.lexists(there):
         os.symlink(os.path.realpath(here), there)
 

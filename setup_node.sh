@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
-# Installs the node tools of the integration tests (Redocly CLI, Prism, openapi-typescript,
-# openapi-fetch, TypeScript, check-geojson, playwright-core) into
-# tests/integration/node_modules from the committed package-lock.json, when they are missing.
+# Installs the Node tools of the tests and of the generated /docs (Redocly CLI, Prism,
+# openapi-typescript, openapi-fetch, TypeScript, check-geojson, playwright-core) into
+# node_modules/ at the top of the tree, from the committed package-lock.json, when they are
+# missing. Every script below the top finds them there by Node's upward module lookup.
 # Needs node and npm on PATH: `make deps` installs Debian's nodejs and npm (deps.txt) unless the
 # machine has a Node.js of its own. The pinned versions run on Debian 12's Node.js 18.
 set -euo pipefail
