@@ -143,7 +143,7 @@ void check_string_lengths(const Json& j, const api::Pointer& at, std::size_t lim
 
 // A valid scenario holds at most 11 values and keys per buoy (its object, 3 keys, an id, a
 // {lat, lon} position, data_bits) and 81 besides (every other field given, positions as
-// {lat, lon}); the default leaves room for fields to come. tests/service/service_test.cpp
+// {lat, lon}); the default leaves room for fields to come. tests/service/jobs/admission_test.cpp
 // checks the richest valid scenario against it.
 constexpr std::size_t kValuesPerBuoy = 16, kValuesBesideBuoys = 256;
 // Every array of a scenario but /buoys is a position or a velocity.
