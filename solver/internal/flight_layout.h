@@ -1,5 +1,6 @@
-// What the two trajectory optimisers (NlpProblem, ScaSubproblem) share in their layout of
-// variables and rows: the closure rows of a lap and reading a trajectory back from x.
+// The layout of variables and rows the two trajectory optimisers share (FlightNlp, their
+// base): where the points are in x, their bounds, the closure rows of a lap and reading a
+// trajectory back from x.
 #pragma once
 
 #include <vector>
@@ -13,12 +14,14 @@ namespace buoyplan::internal {
 inline constexpr double kInf = 2e19;
 
 // Where a problem keeps point n's position and airspeed and slot n's acceleration in x
-// (each the index of the x component; y follows it).
+// (each the index of the x component; y follows it). x holds, per point, q, v and then the
+// problem's own variables (per_point in all), then, per slot, a and its own (per_slot).
 struct PointIndex {
-  virtual ~PointIndex() = default;
-  virtual int q(int n) const = 0;
-  virtual int v(int n) const = 0;
-  virtual int a(int n) const = 0;
+  int per_point, per_slot, slots;
+
+  int q(int n) const { return per_point * n; }
+  int v(int n) const { return per_point * n + 2; }
+  int a(int n) const { return per_point * (slots + 1) + per_slot * n; }
 };
 
 // The indices of the buoys that need data: only they get a data row.

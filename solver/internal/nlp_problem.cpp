@@ -32,96 +32,60 @@ Jet2d rate_jet(const Parameters& p, const double* q, const Vec2& b) {
 constexpr double kShareWeight = 1e-5;
 
 NlpProblem::NlpProblem(FlightSetup setup)
-    : s_(std::move(setup)),
-      S_(s_.slots()),
-      K_(s_.num_buoys()),
-      with_data_(buoys_with_data(s_.buoys)),
-      closure_(s_.boundary, closure_row(), S_),
+    : FlightNlp(std::move(setup), FlightShape{/*point_variables=*/4, /*slot_variables=*/4,
+                                              /*slot_variables_per_buoy=*/1, kRowsPerSlot,
+                                              kAccelerationRow, /*point_rows=*/1}),
       share_weight_(fills_slots() ? kShareWeight * FlightSetup::kPower / s_.slot_hi : 0) {}
 
-int NlpProblem::num_constraints() const { return closure_row() + closure_.count(); }
-
-void NlpProblem::bounds(double* xl, double* xu, double* gl, double* gu) const {
+void NlpProblem::own_bounds(double* xl, double* xu, double* gl, double* gu) const {
   const Parameters& p = s_.params;
   auto set = [&](int i, double lo, double hi) {
     xl[i] = lo;
     xu[i] = hi;
   };
-  point_bounds(*this, s_, xl, xu);
   for (int n = 0; n < S_; ++n) {
     set(s_plus(n), 0, kInf), set(s_minus(n), 0, kInf);
     for (int k = 0; k < K_; ++k) set(tau(n, k), 0, needs_data(k) ? s_.slot_hi : 0);
   }
-  set(h_index(), s_.slot_lo, s_.slot_hi);
-  set(e_index(), 0, 1);
-
   const double v_min = min_airspeed(p, s_.wind);
-  for (int r = 0; r < num_constraints(); ++r) gl[r] = gu[r] = 0;
-  for (int n = 0; n < S_; ++n) {
-    gl[row(n, kTdmaRow)] = fills_slots() ? 0 : -kInf;
-    gl[row(n, kAccelerationRow)] = -kInf, gu[row(n, kAccelerationRow)] = p.a_max * p.a_max;
-  }
+  for (int n = 0; n < S_; ++n) gl[row(n, kTdmaRow)] = fills_slots() ? 0 : -kInf;
   for (int n = 0; n < points(); ++n)
     gl[speed_row(n)] = v_min * v_min, gu[speed_row(n)] = p.v_max * p.v_max;
-  for (std::size_t j = 0; j < with_data_.size(); ++j) gl[data_row(j)] = 1, gu[data_row(j)] = kInf;
 }
 
-void NlpProblem::starting_point(double* x) const {
+double NlpProblem::starting_bits(int k) const {
+  double bits = 0;
+  for (int n = 0; n < S_; ++n)
+    bits += s_.schedule.tau(n, k) * rate(s_.params, s_.initial.q[n], s_.buoys[k].position);
+  return bits;
+}
+
+void NlpProblem::own_starting_point(double* x) const {
   const Trajectory& t = s_.initial;
-  for (int n = 0; n < points(); ++n) {
-    x[q(n)] = t.q[n].x(), x[q(n) + 1] = t.q[n].y();
-    x[v(n)] = t.v[n].x(), x[v(n) + 1] = t.v[n].y();
-  }
-  double min_ratio = 1;
-  for (int j : with_data_) {
-    double bits = 0;
-    for (int n = 0; n < S_; ++n)
-      bits += s_.schedule.tau(n, j) * rate(s_.params, t.q[n], s_.buoys[j].position);
-    min_ratio = std::min(min_ratio, bits / s_.buoys[j].data_bits);
-  }
   for (int n = 0; n < S_; ++n) {
-    x[a(n)] = t.a[n].x(), x[a(n) + 1] = t.a[n].y();
     const double p =
         signed_power(s_.params, t.v[n].x(), t.v[n].y(), t.a[n].x(), t.a[n].y(), t.slot_s);
     x[s_plus(n)] = std::max(p, 0.0);
     x[s_minus(n)] = std::max(-p, 0.0);
     for (int k = 0; k < K_; ++k) x[tau(n, k)] = needs_data(k) ? s_.schedule.tau(n, k) : 0;
   }
-  x[h_index()] = t.slot_s;
-  x[e_index()] = std::clamp(1.0 - min_ratio, 0.0, 1.0);
 }
 
-void NlpProblem::variable_scaling(double* sc) const {
+void NlpProblem::own_variable_scaling(double* sc) const {
   const double slot = s_.initial.slot_s;
-  for (int n = 0; n < points(); ++n) {
-    sc[q(n)] = sc[q(n) + 1] = 1 / FlightSetup::kPosition;
-    sc[v(n)] = sc[v(n) + 1] = 1 / FlightSetup::kSpeed;
-  }
   for (int n = 0; n < S_; ++n) {
-    sc[a(n)] = sc[a(n) + 1] = 1;
     sc[s_plus(n)] = sc[s_minus(n)] = 1 / FlightSetup::kPower;
     for (int k = 0; k < K_; ++k) sc[tau(n, k)] = 1 / slot;
   }
-  sc[h_index()] = 1 / slot;
-  sc[e_index()] = 1;
 }
 
-double NlpProblem::objective_scaling() const {
-  return 1 / (FlightSetup::kPower * s_.initial.duration_s());
-}
-
-void NlpProblem::constraint_scaling(double* c) const {
+void NlpProblem::own_constraint_scaling(double* c) const {
   const double slot = s_.initial.slot_s;
   for (int n = 0; n < S_; ++n) {
-    c[row(n, kVelocityRow)] = c[row(n, kVelocityRow) + 1] = 1 / FlightSetup::kSpeed;
-    c[row(n, kPositionRow)] = c[row(n, kPositionRow) + 1] = 1 / FlightSetup::kPosition;
     c[row(n, kPowerRow)] = 1 / FlightSetup::kPower;
     c[row(n, kTdmaRow)] = 1 / slot;
-    c[row(n, kAccelerationRow)] = 1 / (s_.params.a_max * s_.params.a_max);
   }
   for (int n = 0; n < points(); ++n) c[speed_row(n)] = 1e-3;
-  for (std::size_t j = 0; j < with_data_.size(); ++j) c[data_row(j)] = 1;
-  closure_.scaling(c);
 }
 
 double NlpProblem::objective(const double* x) const {
@@ -146,22 +110,15 @@ void NlpProblem::gradient(const double* x, double* g) const {
   g[e_index()] = s_.penalty_J;
 }
 
-void NlpProblem::constraints(const double* x, double* g) const {
+void NlpProblem::own_constraints(const double* x, double* g) const {
   const double h = x[h_index()];
-  const Vec2& w = s_.wind;
   for (int n = 0; n < S_; ++n) {
     const double* an = x + a(n);
-    for (int i = 0; i < 2; ++i) {
-      g[row(n, kVelocityRow) + i] = x[v(n + 1) + i] - x[v(n) + i] - an[i] * h;
-      g[row(n, kPositionRow) + i] =
-          x[q(n + 1) + i] - x[q(n) + i] - (x[v(n) + i] + w[i]) * h - 0.5 * an[i] * h * h;
-    }
     g[row(n, kPowerRow)] = x[s_plus(n)] - x[s_minus(n)] -
                            signed_power(s_.params, x[v(n)], x[v(n) + 1], an[0], an[1], h);
     double used = -h;
     for (int k = 0; k < K_; ++k) used += x[tau(n, k)];
     g[row(n, kTdmaRow)] = used;
-    g[row(n, kAccelerationRow)] = an[0] * an[0] + an[1] * an[1];
   }
   for (int n = 0; n < points(); ++n)
     g[speed_row(n)] = x[v(n)] * x[v(n)] + x[v(n) + 1] * x[v(n) + 1];
@@ -172,31 +129,22 @@ void NlpProblem::constraints(const double* x, double* g) const {
       bits += x[tau(n, k)] * rate(s_.params, Vec2(x[q(n)], x[q(n) + 1]), s_.buoys[k].position);
     g[data_row(j)] = bits / s_.buoys[k].data_bits + x[e_index()];
   }
-  closure_.values(x, *this, g);
 }
 
 void NlpProblem::jacobian(const double* x, TripletSink& jac) const {
   const double h = x[h_index()];
-  const Vec2& w = s_.wind;
   for (int n = 0; n < S_; ++n) {
     const double* an = x + a(n);
-    for (int i = 0; i < 2; ++i) {
-      const int rv = row(n, kVelocityRow) + i, rq = row(n, kPositionRow) + i;
-      jac.add(rv, v(n + 1) + i, 1), jac.add(rv, v(n) + i, -1);
-      jac.add(rv, a(n) + i, -h), jac.add(rv, h_index(), -an[i]);
-      jac.add(rq, q(n + 1) + i, 1), jac.add(rq, q(n) + i, -1), jac.add(rq, v(n) + i, -h);
-      jac.add(rq, a(n) + i, -0.5 * h * h);
-      jac.add(rq, h_index(), -(x[v(n) + i] + w[i]) - an[i] * h);
-    }
+    dynamics_jacobian(x, n, jac);
     const Jet5 p = power_jet(s_.params, x + v(n), an, h);
     const int rp = row(n, kPowerRow);
     jac.add(rp, s_plus(n), 1), jac.add(rp, s_minus(n), -1);
     jac.add(rp, v(n), -p.g[0]), jac.add(rp, v(n) + 1, -p.g[1]);
     jac.add(rp, a(n), -p.g[2]), jac.add(rp, a(n) + 1, -p.g[3]), jac.add(rp, h_index(), -p.g[4]);
-    const int rt = row(n, kTdmaRow), ra = row(n, kAccelerationRow);
+    const int rt = row(n, kTdmaRow);
     for (int k = 0; k < K_; ++k) jac.add(rt, tau(n, k), 1);
     jac.add(rt, h_index(), -1);
-    jac.add(ra, a(n), 2 * an[0]), jac.add(ra, a(n) + 1, 2 * an[1]);
+    acceleration_jacobian(x, n, jac);
   }
   for (int n = 0; n < points(); ++n)
     jac.add(speed_row(n), v(n), 2 * x[v(n)]), jac.add(speed_row(n), v(n) + 1, 2 * x[v(n) + 1]);
@@ -211,7 +159,7 @@ void NlpProblem::jacobian(const double* x, TripletSink& jac) const {
     }
     jac.add(data_row(j), e_index(), 1);
   }
-  closure_.jacobian(*this, jac);
+  closure_jacobian(jac);
 }
 
 void NlpProblem::hessian(const double* x, double sigma, const double* lambda,
@@ -221,16 +169,10 @@ void NlpProblem::hessian(const double* x, double sigma, const double* lambda,
   double hh = 0;  // the (T, T) entry gathers terms from every slot
   for (int n = 0; n < S_; ++n) {
     const double* an = x + a(n);
-    const double* lv = lambda + row(n, kVelocityRow);
-    const double* lq = lambda + row(n, kPositionRow);
     const double l_power = lambda[row(n, kPowerRow)];
     const double l_acceleration = lambda[row(n, kAccelerationRow)];
     hess.add(hi, s_plus(n), sigma), hess.add(hi, s_minus(n), sigma);
-    for (int i = 0; i < 2; ++i) {
-      hess.add(hi, a(n) + i, -lv[i] - lq[i] * h);  // velocity and position dynamics
-      hess.add(hi, v(n) + i, -lq[i]);
-      hh -= lq[i] * an[i];
-    }
+    dynamics_hessian(x, n, lambda, hess, hh);
     const Jet5 p = power_jet(s_.params, x + v(n), an, h);
     const int vars[5] = {v(n), v(n) + 1, a(n), a(n) + 1, hi};
     for (int r = 0; r < 4; ++r)
@@ -258,10 +200,6 @@ void NlpProblem::hessian(const double* x, double sigma, const double* lambda,
       hess.add(tau(n, k), q(n) + 1, scale * r.g[1]);
     }
   }
-}
-
-Trajectory NlpProblem::trajectory_of(const std::vector<double>& x) const {
-  return trajectory_in(x, *this, S_, x[h_index()]);
 }
 
 Schedule NlpProblem::schedule_of(const std::vector<double>& x) const {

@@ -29,66 +29,46 @@
 // iterations in 7.9 s, the longest 0.27 s; three buoys, 34 in 10.8 s; in a 5 m/s wind, 44.
 #pragma once
 
-#include "solver/internal/flight_layout.h"
-#include "solver/internal/flight_setup.h"
-#include "solver/internal/sparse_nlp.h"
+#include "solver/internal/flight_nlp.h"
 
 namespace buoyplan::internal {
 
-class NlpProblem final : public SparseNlp, private PointIndex {
+class NlpProblem final : public FlightNlp {
  public:
   explicit NlpProblem(FlightSetup setup);
 
-  int num_variables() const override { return e_index() + 1; }
-  int num_constraints() const override;
-  void bounds(double* xl, double* xu, double* gl, double* gu) const override;
-  void starting_point(double* x) const override;
-  void variable_scaling(double* s) const override;
-  double objective_scaling() const override;
-  void constraint_scaling(double* c) const override;
   double objective(const double* x) const override;
   void gradient(const double* x, double* g) const override;
-  void constraints(const double* x, double* g) const override;
   void jacobian(const double* x, TripletSink& jac) const override;
   void hessian(const double* x, double sigma, const double* lambda,
                TripletSink& hess) const override;
 
-  Trajectory trajectory_of(const std::vector<double>& x) const;
   Schedule schedule_of(const std::vector<double>& x) const;
 
  private:
-  int points() const { return S_ + 1; }
-  int q(int n) const override { return 4 * n; }
-  int v(int n) const override { return 4 * n + 2; }
-  int slot_base(int n) const { return 4 * points() + n * (4 + K_); }
-  int a(int n) const override { return slot_base(n); }
-  int s_plus(int n) const { return slot_base(n) + 2; }
-  int s_minus(int n) const { return slot_base(n) + 3; }
-  int tau(int n, int k) const { return slot_base(n) + 4 + k; }
-  int h_index() const { return slot_base(S_); }
-  int e_index() const { return h_index() + 1; }
-  // Rows: kRowsPerSlot per slot, one airspeed row per point, one data row per buoy with
-  // data, then the closure rows.
+  // Per slot after a: s+, s-, then one tau per buoy.
+  int s_plus(int n) const { return a(n) + 2; }
+  int s_minus(int n) const { return a(n) + 3; }
+  int tau(int n, int k) const { return a(n) + 4 + k; }
+  // Each slot's own rows after its dynamics; per point, the airspeed row.
   enum SlotRow {
-    kVelocityRow = 0,      // v[n+1] - v[n] - a[n] T = 0 (x, y)
-    kPositionRow = 2,      // q[n+1] - q[n] - (v[n] + v_w) T - a[n] T^2 / 2 = 0 (x, y)
     kPowerRow = 4,         // s+[n] - s-[n] - P(v[n], a[n]) = 0
     kTdmaRow = 5,          // sum_k tau_k[n] - T <= 0 (= 0 with a fixed slot)
     kAccelerationRow = 6,  // |a[n]|^2 <= a_max^2
     kRowsPerSlot = 7,
   };
-  int row(int n, SlotRow r) const { return kRowsPerSlot * n + r; }
-  int speed_row(int n) const { return kRowsPerSlot * S_ + n; }
-  int data_row(int j) const { return kRowsPerSlot * S_ + points() + j; }
-  int closure_row() const { return data_row(static_cast<int>(with_data_.size())); }
+  int speed_row(int n) const { return point_row(n); }  // V*^2 <= |v[n]|^2 <= v_max^2
   bool needs_data(int k) const { return s_.buoys[k].data_bits > 0; }
   // Every slot's time goes to the buoys (see the head of this file).
   bool fills_slots() const { return s_.slot_lo == s_.slot_hi && !with_data_.empty(); }
 
-  FlightSetup s_;
-  int S_, K_;
-  std::vector<int> with_data_;
-  ClosureRows closure_;
+  void own_bounds(double* xl, double* xu, double* gl, double* gu) const override;
+  void own_starting_point(double* x) const override;
+  double starting_bits(int k) const override;
+  void own_variable_scaling(double* s) const override;
+  void own_constraint_scaling(double* c) const override;
+  void own_constraints(const double* x, double* g) const override;
+
   double share_weight_;  // of sum_n sum_k tau_k[n]^2 in the objective; 0 with a free slot
 };
 

@@ -48,12 +48,10 @@ double sca_energy_bound(const Parameters& p, const Trajectory& t) {
 }
 
 ScaSubproblem::ScaSubproblem(FlightSetup setup)
-    : s_(std::move(setup)),
-      S_(s_.slots()),
-      K_(s_.num_buoys()),
-      T_(s_.initial.slot_s),
-      with_data_(buoys_with_data(s_.buoys)),
-      closure_(s_.boundary, closure_row(), S_) {
+    : FlightNlp(std::move(setup), FlightShape{/*point_variables=*/5, /*slot_variables=*/3,
+                                              /*slot_variables_per_buoy=*/0, kRowsPerSlot,
+                                              kAccelerationRow, /*point_rows=*/2}),
+      T_(s_.initial.slot_s) {
   const Parameters& p = s_.params;
   const double h2 = p.altitude_m * p.altitude_m, g0 = p.snr_ref_linear();
   d2_ref_.resize(S_ * K_), beta_.resize(S_ * K_), r_ref_.resize(S_ * K_);
@@ -78,88 +76,49 @@ ScaSubproblem::ScaSubproblem(FlightSetup setup)
   }
 }
 
-int ScaSubproblem::num_constraints() const { return closure_row() + closure_.count(); }
-
 double ScaSubproblem::kinetic_tangent(int n, const Vec2& v) const {
   const Vec2& vj = s_.initial.v[n];
   return 0.5 * s_.params.mass_kg * (vj.squaredNorm() + 2 * vj.dot(v - vj));
 }
 
-void ScaSubproblem::bounds(double* xl, double* xu, double* gl, double* gu) const {
+void ScaSubproblem::own_bounds(double* xl, double* xu, double* gl, double* gu) const {
   const Parameters& p = s_.params;
   const double v_min = min_airspeed(p, s_.wind);
   auto set = [&](int i, double lo, double hi) {
     xl[i] = lo;
     xu[i] = hi;
   };
-  point_bounds(*this, s_, xl, xu);
   for (int n = 0; n < points(); ++n) set(y(n), v_min, p.v_max);
   for (int n = 0; n < S_; ++n) set(r(n), 0, kInf);
-  set(h_index(), s_.slot_lo, s_.slot_hi);
-  set(e_index(), 0, 1);
-
-  for (int row = 0; row < num_constraints(); ++row) gl[row] = gu[row] = 0;
-  for (int n = 0; n < S_; ++n) {
-    gl[row(n, kAccelerationRow)] = -kInf, gu[row(n, kAccelerationRow)] = p.a_max * p.a_max;
-    gu[row(n, kBrakingRow)] = kInf;
-  }
+  for (int n = 0; n < S_; ++n) gu[row(n, kBrakingRow)] = kInf;
   for (int n = 0; n < points(); ++n) {
     gl[slack_row(n)] = -kInf;
     gl[max_speed_row(n)] = -kInf, gu[max_speed_row(n)] = p.v_max * p.v_max;
   }
-  for (std::size_t j = 0; j < with_data_.size(); ++j) gl[data_row(j)] = 1, gu[data_row(j)] = kInf;
 }
 
-void ScaSubproblem::starting_point(double* x) const {
+double ScaSubproblem::starting_bits(int k) const {
+  double bits = 0;
+  for (int n = 0; n < S_; ++n)
+    bits += share(n, k) * T_ * r_ref_[n * K_ + k] * s_.params.bandwidth_hz;
+  return bits;
+}
+
+void ScaSubproblem::own_starting_point(double* x) const {
   const Trajectory& t = s_.initial;
   const double v_min = min_airspeed(s_.params, s_.wind);
-  for (int n = 0; n < points(); ++n) {
-    x[q(n)] = t.q[n].x(), x[q(n) + 1] = t.q[n].y();
-    x[v(n)] = t.v[n].x(), x[v(n) + 1] = t.v[n].y();
-    x[y(n)] = std::clamp(t.v[n].norm(), v_min, s_.params.v_max);
-  }
-  for (int n = 0; n < S_; ++n) {
-    x[a(n)] = t.a[n].x(), x[a(n) + 1] = t.a[n].y();
-    x[r(n)] = braking(s_.params, T_, t.v[n], t.v[n + 1]);
-  }
-  x[h_index()] = T_;
-  double min_ratio = 1;
-  for (int k : with_data_) {
-    double bits = 0;
-    for (int n = 0; n < S_; ++n)
-      bits += share(n, k) * T_ * r_ref_[n * K_ + k] * s_.params.bandwidth_hz;
-    min_ratio = std::min(min_ratio, bits / s_.buoys[k].data_bits);
-  }
-  x[e_index()] = std::clamp(1.0 - min_ratio, 0.0, 1.0);
+  for (int n = 0; n < points(); ++n) x[y(n)] = std::clamp(t.v[n].norm(), v_min, s_.params.v_max);
+  for (int n = 0; n < S_; ++n) x[r(n)] = braking(s_.params, T_, t.v[n], t.v[n + 1]);
 }
 
-void ScaSubproblem::variable_scaling(double* sc) const {
-  for (int n = 0; n < points(); ++n) {
-    sc[q(n)] = sc[q(n) + 1] = 1 / FlightSetup::kPosition;
-    sc[v(n)] = sc[v(n) + 1] = sc[y(n)] = 1 / FlightSetup::kSpeed;
-  }
-  for (int n = 0; n < S_; ++n) {
-    sc[a(n)] = sc[a(n) + 1] = 1;
-    sc[r(n)] = 1 / (FlightSetup::kPower * T_);
-  }
-  sc[h_index()] = 1 / T_;
-  sc[e_index()] = 1;
+void ScaSubproblem::own_variable_scaling(double* sc) const {
+  for (int n = 0; n < points(); ++n) sc[y(n)] = 1 / FlightSetup::kSpeed;
+  for (int n = 0; n < S_; ++n) sc[r(n)] = 1 / (FlightSetup::kPower * T_);
 }
 
-double ScaSubproblem::objective_scaling() const {
-  return 1 / (FlightSetup::kPower * s_.initial.duration_s());
-}
-
-void ScaSubproblem::constraint_scaling(double* c) const {
-  for (int n = 0; n < S_; ++n) {
-    c[row(n, kVelocityRow)] = c[row(n, kVelocityRow) + 1] = 1 / FlightSetup::kSpeed;
-    c[row(n, kPositionRow)] = c[row(n, kPositionRow) + 1] = 1 / FlightSetup::kPosition;
-    c[row(n, kAccelerationRow)] = 1 / (s_.params.a_max * s_.params.a_max);
-    c[row(n, kBrakingRow)] = 1 / (FlightSetup::kPower * T_);
-  }
+void ScaSubproblem::own_constraint_scaling(double* c) const {
+  for (int n = 0; n < S_; ++n) c[row(n, kBrakingRow)] = 1 / (FlightSetup::kPower * T_);
   for (int n = 0; n < points(); ++n) c[slack_row(n)] = c[max_speed_row(n)] = 1e-3;
-  for (std::size_t j = 0; j < with_data_.size(); ++j) c[data_row(j)] = 1;
-  closure_.scaling(c);
 }
 
 double ScaSubproblem::objective(const double* x) const {
@@ -189,18 +148,10 @@ void ScaSubproblem::gradient(const double* x, double* g) const {
   g[e_index()] = s_.penalty_J;
 }
 
-void ScaSubproblem::constraints(const double* x, double* g) const {
-  const Vec2& w = s_.wind;
+void ScaSubproblem::own_constraints(const double* x, double* g) const {
   const Parameters& p = s_.params;
   const double h = x[h_index()];
   for (int n = 0; n < S_; ++n) {
-    const double* an = x + a(n);
-    for (int i = 0; i < 2; ++i) {
-      g[row(n, kVelocityRow) + i] = x[v(n + 1) + i] - x[v(n) + i] - an[i] * h;
-      g[row(n, kPositionRow) + i] =
-          x[q(n + 1) + i] - x[q(n) + i] - (x[v(n) + i] + w[i]) * h - 0.5 * an[i] * h * h;
-    }
-    g[row(n, kAccelerationRow)] = an[0] * an[0] + an[1] * an[1];
     const Vec2 vn(x[v(n)], x[v(n) + 1]), vnext(x[v(n + 1)], x[v(n + 1) + 1]);
     g[row(n, kBrakingRow)] =
         x[r(n)] + power_tangent(n, vn) * h - kinetic(p, vn) + kinetic_tangent(n + 1, vnext);
@@ -220,7 +171,6 @@ void ScaSubproblem::constraints(const double* x, double* g) const {
     }
     g[data_row(j)] = h * ratio * p.bandwidth_hz / s_.buoys[k].data_bits + x[e_index()];
   }
-  closure_.values(x, *this, g);
 }
 
 void ScaSubproblem::jacobian(const double* x, TripletSink& jac) const {
@@ -228,17 +178,9 @@ void ScaSubproblem::jacobian(const double* x, TripletSink& jac) const {
   const double h = x[h_index()];
   const int hi = h_index();
   for (int n = 0; n < S_; ++n) {
-    for (int i = 0; i < 2; ++i) {
-      const int rv = row(n, kVelocityRow) + i, rq = row(n, kPositionRow) + i;
-      const double an = x[a(n) + i];
-      jac.add(rv, v(n + 1) + i, 1), jac.add(rv, v(n) + i, -1), jac.add(rv, a(n) + i, -h);
-      jac.add(rv, hi, -an);
-      jac.add(rq, q(n + 1) + i, 1), jac.add(rq, q(n) + i, -1), jac.add(rq, v(n) + i, -h);
-      jac.add(rq, a(n) + i, -0.5 * h * h);
-      jac.add(rq, hi, -(x[v(n) + i] + s_.wind[i]) - an * h);
-    }
-    const int ra = row(n, kAccelerationRow), rb = row(n, kBrakingRow);
-    jac.add(ra, a(n), 2 * x[a(n)]), jac.add(ra, a(n) + 1, 2 * x[a(n) + 1]);
+    dynamics_jacobian(x, n, jac);
+    acceleration_jacobian(x, n, jac);
+    const int rb = row(n, kBrakingRow);
     const Vec2& vj_next = s_.initial.v[n + 1];
     const Vec2 vn(x[v(n)], x[v(n) + 1]);
     const Vec2 dl = h * power_tangent_gradient(n, vn);
@@ -269,7 +211,7 @@ void ScaSubproblem::jacobian(const double* x, TripletSink& jac) const {
     jac.add(data_row(j), hi, scale * ratio);
     jac.add(data_row(j), e_index(), 1);
   }
-  closure_.jacobian(*this, jac);
+  closure_jacobian(jac);
 }
 
 void ScaSubproblem::hessian(const double* x, double sigma, const double* lambda,
@@ -286,13 +228,7 @@ void ScaSubproblem::hessian(const double* x, double sigma, const double* lambda,
         hess.add(vars[row], vars[col], sigma * h * f.h(row, col));
       hess.add(hi, vars[row], sigma * f.g[row]);
     }
-    const double* lv = lambda + row(n, kVelocityRow);
-    const double* lq = lambda + row(n, kPositionRow);
-    for (int i = 0; i < 2; ++i) {
-      hess.add(hi, a(n) + i, -lv[i] - lq[i] * h);  // velocity and position dynamics
-      hess.add(hi, v(n) + i, -lq[i]);
-      hh -= lq[i] * x[a(n) + i];
-    }
+    dynamics_hessian(x, n, lambda, hess, hh);
     const double lb = lambda[row(n, kBrakingRow)];
     const Vec2 vn(x[v(n)], x[v(n) + 1]);
     const Vec2 dl = lb * power_tangent_gradient(n, vn);  // the row's h L(v[n])
@@ -336,10 +272,6 @@ double ScaSubproblem::power_tangent(int n, const Vec2& v) const {
 Vec2 ScaSubproblem::power_tangent_gradient(int n, const Vec2& v) const {
   const PowerTangent& l = power_tangents_[n];
   return l.slope * (l.along_norm ? Vec2(v.normalized()) : l.direction);
-}
-
-Trajectory ScaSubproblem::trajectory_of(const std::vector<double>& x) const {
-  return trajectory_in(x, *this, S_, x[h_index()]);
 }
 
 }  // namespace buoyplan::internal

@@ -33,59 +33,43 @@
 // R >= B [log2(1 + g0/(H^2 + d_j^2)) - beta_j (|q-b|^2 - d_j^2)].
 #pragma once
 
-#include "solver/internal/flight_layout.h"
-#include "solver/internal/flight_setup.h"
-#include "solver/internal/sparse_nlp.h"
+#include "solver/internal/flight_nlp.h"
 
 namespace buoyplan::internal {
 
 // The SCA objective at a trajectory, with y = |v| (the bound's tight value), no penalty.
 double sca_energy_bound(const Parameters& p, const Trajectory& t);
 
-class ScaSubproblem final : public SparseNlp, private PointIndex {
+class ScaSubproblem final : public FlightNlp {
  public:
   explicit ScaSubproblem(FlightSetup setup);
 
-  int num_variables() const override { return e_index() + 1; }
-  int num_constraints() const override;
-  void bounds(double* xl, double* xu, double* gl, double* gu) const override;
-  void starting_point(double* x) const override;
-  void variable_scaling(double* s) const override;
-  double objective_scaling() const override;
-  void constraint_scaling(double* c) const override;
   double objective(const double* x) const override;
   void gradient(const double* x, double* g) const override;
-  void constraints(const double* x, double* g) const override;
   void jacobian(const double* x, TripletSink& jac) const override;
   void hessian(const double* x, double sigma, const double* lambda,
                TripletSink& hess) const override;
 
-  Trajectory trajectory_of(const std::vector<double>& x) const;
   double shortfall_of(const std::vector<double>& x) const { return x[e_index()]; }
 
  private:
-  int points() const { return S_ + 1; }
-  int q(int n) const override { return 5 * n; }
-  int v(int n) const override { return 5 * n + 2; }
-  int y(int n) const { return 5 * n + 4; }
-  int a(int n) const override { return 5 * points() + 3 * n; }
-  int r(int n) const { return a(n) + 2; }
-  int h_index() const { return a(S_); }  // the slot length
-  int e_index() const { return h_index() + 1; }
-  // Rows: kRowsPerSlot per slot, 2 per point (speed slack, V_max), one data row per buoy
-  // with data, then the closure rows.
+  int y(int n) const { return q(n) + 4; }  // per point after q, v: the speed slack
+  int r(int n) const { return a(n) + 2; }  // per slot after a: the braking excess
+  // Each slot's own rows after its dynamics; per point, the speed slack's and V_max's rows.
   enum SlotRow {
-    kVelocityRow = 0,      // v[n+1] - v[n] - a[n] T = 0 (x, y)
-    kPositionRow = 2,      // q[n+1] - q[n] - (v[n] + v_w) T - a[n] T^2 / 2 = 0 (x, y)
     kAccelerationRow = 4,  // |a[n]|^2 <= a_max^2
     kBrakingRow = 5,       // r[n] + L(v[n]) T - K[n] + lin K[n+1] >= 0
     kRowsPerSlot = 6,
   };
-  int row(int n, SlotRow r) const { return kRowsPerSlot * n + r; }
-  int slack_row(int n) const { return kRowsPerSlot * S_ + 2 * n; }  // y^2 <= lin |v|^2
-  int max_speed_row(int n) const { return slack_row(n) + 1; }       // |v|^2 <= V_max^2
-  int data_row(int j) const { return kRowsPerSlot * S_ + 2 * points() + j; }
-  int closure_row() const { return data_row(static_cast<int>(with_data_.size())); }
+  int slack_row(int n) const { return point_row(n); }         // y^2 <= lin |v|^2
+  int max_speed_row(int n) const { return slack_row(n) + 1; }  // |v|^2 <= V_max^2
+
+  void own_bounds(double* xl, double* xu, double* gl, double* gu) const override;
+  void own_starting_point(double* x) const override;
+  double starting_bits(int k) const override;
+  void own_variable_scaling(double* s) const override;
+  void own_constraint_scaling(double* c) const override;
+  void own_constraints(const double* x, double* g) const override;
 
   double kinetic_tangent(int n, const Vec2& v) const;  // tangent of K at v_j[n]
   double power_tangent(int n, const Vec2& v) const;    // L(v[n]) <= A|v|^3 + C/|v|
@@ -93,8 +77,6 @@ class ScaSubproblem final : public SparseNlp, private PointIndex {
   // The LP's share of slot n given to buoy k: tau is share x h, so it scales with the slot.
   double share(int n, int k) const { return s_.schedule.tau(n, k) / T_; }
 
-  FlightSetup s_;
-  int S_, K_;
   double T_;
   // Per slot, a concave lower bound of the level-flight power A|v|^3 + C/|v| at v[n], tight
   // (value and gradient) at v_j[n]: the tangent of the convex A s^3 + C/s at s_j = |v_j|,
@@ -106,8 +88,6 @@ class ScaSubproblem final : public SparseNlp, private PointIndex {
     Vec2 direction = Vec2::Zero();  // u_j = v_j / |v_j|
   };
   std::vector<PowerTangent> power_tangents_;
-  std::vector<int> with_data_;
-  ClosureRows closure_;
   std::vector<double> d2_ref_, beta_, r_ref_;  // per (n, k): d_j^2, beta_j, R(d_j^2) / B
 };
 
