@@ -43,7 +43,8 @@ void FlightNlp::starting_point(double* x) const {
   for (int n = 0; n < S_; ++n) x[a(n)] = t.a[n].x(), x[a(n) + 1] = t.a[n].y();
   x[h_index()] = t.slot_s;
   double min_ratio = 1;
-  for (int k : with_data_) min_ratio = std::min(min_ratio, starting_bits(k) / s_.buoys[k].data_bits);
+  for (int k : with_data_)
+    min_ratio = std::min(min_ratio, starting_bits(k) / s_.buoys[k].data_bits);
   x[e_index()] = std::clamp(1.0 - min_ratio, 0.0, 1.0);
   own_starting_point(x);
 }
@@ -107,8 +108,8 @@ void FlightNlp::dynamics_jacobian(const double* x, int n, TripletSink& jac) cons
   }
 }
 
-void FlightNlp::dynamics_hessian(const double* x, int n, const double* lambda,
-                                 TripletSink& hess, double& hh) const {
+void FlightNlp::dynamics_hessian(const double* x, int n, const double* lambda, TripletSink& hess,
+                                 double& hh) const {
   const double h = x[h_index()];
   const double* lv = lambda + row(n, kVelocityRow);
   const double* lq = lambda + row(n, kPositionRow);

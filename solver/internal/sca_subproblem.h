@@ -61,7 +61,7 @@ class ScaSubproblem final : public FlightNlp {
     kBrakingRow = 5,       // r[n] + L(v[n]) T - K[n] + lin K[n+1] >= 0
     kRowsPerSlot = 6,
   };
-  int slack_row(int n) const { return point_row(n); }         // y^2 <= lin |v|^2
+  int slack_row(int n) const { return point_row(n); }          // y^2 <= lin |v|^2
   int max_speed_row(int n) const { return slack_row(n) + 1; }  // |v|^2 <= V_max^2
 
   void own_bounds(double* xl, double* xu, double* gl, double* gu) const override;
