@@ -28,6 +28,8 @@
 #include <string>
 #include <thread>
 
+#include "service/app/connection_counts.h"
+
 namespace buoyplan::service {
 
 struct ConnectionLimits {
@@ -36,14 +38,6 @@ struct ConnectionLimits {
   double body_timeout_s = 30;    // from the headers to the end of the body
   double keep_alive_s = 10;      // httplib's own idle limit, before the next request's headers
   int retry_after_s = 2;         // of the 503 to a connection over the cap
-};
-
-struct ConnectionCounts {
-  std::uint64_t accepted = 0;
-  std::uint64_t refused = 0;      // over the cap with no idle connection to close: 503
-  std::uint64_t timed_out = 0;    // cut by the header or body deadline
-  std::uint64_t idle_closed = 0;  // idle keep-alives closed to make room
-  std::size_t open = 0;
 };
 
 // httplib's task queue (Server::new_task_queue): one thread per connection.
