@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "service/app/log.h"
+#include "service/jobs/job_manager.h"
 
 namespace buoyplan::service {
 namespace {
@@ -52,6 +53,11 @@ Json job_to_json(const JobRecord& job, std::optional<std::size_t> queue_position
   out["queue_position"] =
       job.state == JobState::kQueued && queue_position ? Json(*queue_position) : Json(nullptr);
   return out;
+}
+
+Json job_to_json(const JobRecord& job, const JobManager& jobs) {
+  return job_to_json(job,
+                     job.state == JobState::kQueued ? jobs.queue_position(job.id) : std::nullopt);
 }
 
 std::optional<JobProgress> parse_progress_line(std::string_view line) {

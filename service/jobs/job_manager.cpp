@@ -178,15 +178,17 @@ std::vector<JobRecord> JobManager::changes(const std::string& id, std::uint64_t 
 }
 
 std::optional<JobRecord> JobManager::wait(const std::string& id, SteadyClock::time_point deadline,
-                                          std::optional<std::uint64_t> since_version) {
-  // In slices, so that close() is seen soon whatever the store's way of waiting.
+                                          std::optional<std::uint64_t> since_version,
+                                          const StillWanted& still_wanted) {
+  // In slices, so that close(), a deleted job and a client that hung up are seen soon,
+  // whatever the store's way of waiting.
   constexpr auto kSlice = std::chrono::milliseconds(250);
   for (;;) {
     std::optional<JobRecord> job = store_.get_status(id);
     if (!job || is_terminal(job->state) || closed()) return job;
     if (since_version && job->version != *since_version) return job;
     const auto now = SteadyClock::now();
-    if (now >= deadline) return job;
+    if (now >= deadline || (still_wanted && !still_wanted())) return job;
     store_.changes(id, job->version, std::min(deadline, now + kSlice));
   }
 }

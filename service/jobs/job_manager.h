@@ -19,6 +19,7 @@
 #include <chrono>
 #include <condition_variable>
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -101,10 +102,16 @@ class JobManager {
   // 0 = next to run; nullopt when the job is not queued.
   std::optional<std::size_t> queue_position(const std::string& id) const;
 
+  // Whether a waiter still wants its answer (its client is still connected): asked once a
+  // slice of a wait. Empty: always.
+  using StillWanted = std::function<bool()>;
+
   // Blocks until the job is terminal (or, when since_version is given, differs from that
-  // version), the deadline passes, or the manager closes. nullopt when there is no such job.
+  // version), the deadline passes, the manager closes, or still_wanted() is false. nullopt
+  // when there is no such job. The one polling loop of every wait (?wait=, event streams).
   std::optional<JobRecord> wait(const std::string& id, SteadyClock::time_point deadline,
-                                std::optional<std::uint64_t> since_version = std::nullopt);
+                                std::optional<std::uint64_t> since_version = std::nullopt,
+                                const StillWanted& still_wanted = {});
 
   // A queued job ends cancelled at once; a running one is asked to stop (its worker gets
   // SIGTERM) and ends cancelled shortly. A cancelled job is returned as it is. Throws
