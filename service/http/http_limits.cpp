@@ -8,13 +8,11 @@
 #include <system_error>
 
 #include "service/app/log.h"
+#include "service/http/httplib_compat.h"
 #include "service/http/problem.h"
 
 namespace buoyplan::service {
 namespace {
-
-// The socket the last accept() on this thread returned (httplib's accept loop).
-thread_local int tl_accepted_socket = -1;
 
 // The connection this thread serves, and its guard's limits.
 thread_local ConnectionGuard::Connection* tl_connection = nullptr;
@@ -34,51 +32,6 @@ void send_now(int socket, const std::string& text) {
 }
 
 }  // namespace
-}  // namespace buoyplan::service
-
-// httplib's accept loop calls accept(); this one remembers the socket for the enqueue that
-// follows on the same thread (see http_limits.h). It is the only accept() in the process.
-extern "C" int accept(int listening, sockaddr* __restrict address, socklen_t* __restrict length) {
-  const int socket = ::accept4(listening, address, length, 0);
-  buoyplan::service::tl_accepted_socket = socket;
-  return socket;
-}
-
-// httplib 0.11.4 percent-decodes every header value (parse_header calls decode_url), so that
-// `X-Request-Id: my%2Did` read as my-id and the Idempotency-Keys k%41 and kA as one key. This
-// is its read_headers with the value kept as sent: the library calls it through its PLT, so
-// the dynamic linker binds that call here, as for accept(). Header values are opaque bytes.
-namespace httplib::detail {
-bool read_headers(Stream& strm, Headers& headers) {
-  char buffer[2048];
-  stream_line_reader line_reader(strm, buffer, sizeof buffer);
-  for (;;) {
-    if (!line_reader.getline()) return false;
-    if (!line_reader.end_with_crlf()) continue;  // as httplib: a line without CRLF is skipped
-    if (line_reader.size() == 2) return true;    // the blank line ends the headers
-    if (line_reader.size() > CPPHTTPLIB_HEADER_MAX_LENGTH) return false;
-    const std::string_view line(line_reader.ptr(), line_reader.size() - 2);
-    const std::size_t colon = line.find(':');
-    if (colon == std::string_view::npos) continue;
-    const std::size_t begin = line.find_first_not_of(" \t", colon + 1);
-    const std::size_t end = line.find_last_not_of(" \t");
-    if (begin == std::string_view::npos) continue;  // as httplib: an empty value is dropped
-    headers.emplace(std::string(line.substr(0, colon)),
-                    std::string(line.substr(begin, end + 1 - begin)));
-  }
-}
-
-// httplib 0.11.4 parses Range before any handler sees the request, answers 416 to any Range
-// it cannot parse (a unit other than bytes too), and then cuts every answer to the ranges,
-// JSON routes too, building every part of a multipart answer in memory. Ranges are the
-// server's to answer (byte_range.h) where they help; httplib is told there are none.
-bool parse_range_header(const std::string&, Ranges& ranges) {
-  ranges.clear();
-  return true;
-}
-}  // namespace httplib::detail
-
-namespace buoyplan::service {
 
 ConnectionGuard::ConnectionGuard(const ConnectionLimits& limits)
     : limits_(limits), watchdog_([this] { watch(); }) {}
@@ -86,7 +39,7 @@ ConnectionGuard::ConnectionGuard(const ConnectionLimits& limits)
 ConnectionGuard::~ConnectionGuard() { shutdown(); }
 
 void ConnectionGuard::enqueue(std::function<void()> serve) {
-  const int socket = std::exchange(tl_accepted_socket, -1);
+  const int socket = take_accepted_socket();
   std::unique_lock<std::mutex> lock(mutex_);
   ++counts_.accepted;
   if (socket >= 0 && static_cast<int>(open_.size()) >= limits_.max_connections &&
@@ -224,9 +177,5 @@ bool send_past_httplib(const std::string& text) {
 }
 
 }  // namespace connection
-
-bool set_listen_backlog(int listening_socket, int backlog) {
-  return ::listen(listening_socket, backlog) == 0;
-}
 
 }  // namespace buoyplan::service

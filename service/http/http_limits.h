@@ -4,15 +4,11 @@
 // Why not httplib's ThreadPool: its threads are fixed and each connection holds one for as
 // long as it lives, so 64 slow or idle connections starve every other client, and
 // set_read_timeout bounds one recv, not a request (a header line every 5 s never trips a
-// 10 s timeout). httplib 0.11.4 hands a task queue no socket, so this file also defines
-// accept(): the dynamic linker binds httplib's call to it, and it hands the accepted socket
-// to ConnectionGuard::enqueue, which httplib calls next on the same thread. The guard keeps
-// a dup() of each socket, so that a watchdog can shutdown() one whose deadline passed (the
-// dup's number is never reused while the guard holds it).
-//
-// Two more of httplib's functions are replaced the same way (http_limits.cpp): read_headers
-// keeps header values as sent (0.11.4 percent-decodes them), and parse_range_header reports
-// no ranges (the server answers Range itself, byte_range.h).
+// 10 s timeout). httplib 0.11.4 hands a task queue no socket: the accept() of
+// httplib_compat.cpp remembers it for ConnectionGuard::enqueue, which httplib calls next on
+// the same thread.
+// The guard keeps a dup() of each socket, so that a watchdog can shutdown() one whose
+// deadline passed (the dup's number is never reused while the guard holds it).
 //
 // This translation unit includes httplib.h: never include an Eigen or solver header with it.
 #pragma once
@@ -88,8 +84,5 @@ bool client_connected();
 // half-closed (its is_writable() peeks for the FIN); false when it could not.
 bool send_past_httplib(const std::string& text);
 }  // namespace connection
-
-// The backlog of a listening socket (httplib 0.11.4 listens with 5).
-bool set_listen_backlog(int listening_socket, int backlog);
 
 }  // namespace buoyplan::service

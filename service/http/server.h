@@ -1,5 +1,5 @@
 // The HTTP/JSON API (openapi.yaml): routes only, each parse -> validate -> call -> render.
-// cpp-httplib stays behind this header (it breaks Eigen), in server.cpp and events.cpp.
+// cpp-httplib stays behind this header (it breaks Eigen): only service/http/*.cpp include it.
 #pragma once
 
 #include <memory>

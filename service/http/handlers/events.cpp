@@ -1,3 +1,4 @@
+// GET /v1/jobs/{id}/events: the handler, and the event streams it opens (events.h).
 #include "service/http/events.h"
 
 #include <httplib.h>
@@ -5,7 +6,9 @@
 #include <chrono>
 #include <memory>
 
+#include "service/http/handlers/handlers.h"
 #include "service/http/http_limits.h"
+#include "service/http/params.h"
 #include "service/jobs/job_json.h"
 #include "service/app/log.h"
 #include "service/http/problem.h"
@@ -41,15 +44,10 @@ struct Stream {
   std::optional<JobState> state;  // of the last snapshot sent (or seen before a resume)
   std::optional<JobProgress> progress;
 
-  Json job_json(const JobRecord& job) const {
-    return job_to_json(
-        job, job.state == JobState::kQueued ? owner.jobs.queue_position(job.id) : std::nullopt);
-  }
-
   // The events of one snapshot, after the one remembered; true when it is the end.
   bool describe(const JobRecord& job, std::string& out) {
     if (!state || job.state != *state)
-      out += event("state", {job.version}, job_json(job));
+      out += event("state", {job.version}, job_to_json(job, owner.jobs));
     else if (job.progress && !same_progress(*job.progress))
       out += event("progress", {job.version}, progress_to_json(*job.progress));
     remember(job);
@@ -58,7 +56,7 @@ struct Stream {
     return true;
   }
   std::string done(const JobRecord& job) const {
-    return event("done", {job.version, true}, job_json(job));
+    return event("done", {job.version, true}, job_to_json(job, owner.jobs));
   }
 
   // The first write: the job as it is, or on a resume every snapshot after Last-Event-ID
@@ -137,14 +135,13 @@ struct Stream {
     return true;
   }
 
-  // Store changes in slices: a client that hangs up is noticed within one.
+  // The snapshots after the last one sent, once there are any (JobManager::wait polls in
+  // slices: a client that hangs up is noticed within one, and its stream's slot freed).
   std::vector<JobRecord> wait_for_changes(SteadyClock::time_point deadline) const {
-    constexpr auto kSlice = std::chrono::milliseconds(250);
-    std::vector<JobRecord> changed;
-    while (changed.empty() && SteadyClock::now() < deadline && connection::client_connected())
-      changed =
-          owner.jobs.changes(job_id, version, std::min(deadline, SteadyClock::now() + kSlice));
-    return changed;
+    const std::optional<JobRecord> job =
+        owner.jobs.wait(job_id, deadline, version, connection::client_connected);
+    if (!job || job->version == version) return {};
+    return owner.jobs.changes(job_id, version, SteadyClock::now());
   }
 
   void remember(const JobRecord& job) {
@@ -165,10 +162,10 @@ std::optional<EventId> parse_event_id(std::string text) {
     id.done = true;
     text.resize(text.size() - suffix);
   }
-  if (text.empty() || text.size() > 19) return std::nullopt;
-  for (char c : text)
-    if (c < '0' || c > '9') return std::nullopt;
-  id.version = std::stoull(text);
+  const std::optional<std::uint64_t> version =
+      text.size() > 19 ? std::nullopt : parse_digits(text);
+  if (!version) return std::nullopt;
+  id.version = *version;
   return id;
 }
 
@@ -202,6 +199,12 @@ void serve_events(EventStreams& streams, const std::string& job_id,
       "text/event-stream",
       [stream](std::size_t, httplib::DataSink& sink) { return stream->step(sink); },
       [&streams](bool) { --streams.open; });
+}
+
+void stream_job_events(HandlerContext& context, const httplib::Request& req,
+                       httplib::Response& res, const PathParams& params) {
+  find_job(context, params["id"], JobAction::kRead);
+  serve_events(context.streams, params["id"], req.get_header_value("Last-Event-ID"), res);
 }
 
 }  // namespace buoyplan::service

@@ -1,0 +1,17 @@
+// POST /v1/evaluate: the evaluator, in a child process of its own (evaluate_child.h).
+#include <httplib.h>
+
+#include "service/exec/evaluate_child.h"
+#include "service/http/handlers/handlers.h"
+#include "service/http/respond.h"
+
+namespace buoyplan::service {
+
+void evaluate(HandlerContext& context, const httplib::Request& req, httplib::Response& res,
+              const PathParams&) {
+  EvaluateChild child;
+  child.memory_limit_bytes = context.config.job_memory_limit_bytes;
+  send_json(res, 200, evaluate_in_child(req.body, context.limits, child));
+}
+
+}  // namespace buoyplan::service

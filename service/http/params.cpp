@@ -1,0 +1,88 @@
+#include "service/http/params.h"
+
+#include <httplib.h>
+
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+
+namespace buoyplan::service {
+
+std::optional<double> parse_number(const std::string& text) {
+  char* end = nullptr;
+  const double x = std::strtod(text.c_str(), &end);
+  if (text.empty() || *end != '\0') return std::nullopt;
+  return x;
+}
+
+std::optional<long long> parse_integer(const std::string& text) {
+  char* end = nullptr;
+  errno = 0;
+  const long long n = std::strtoll(text.c_str(), &end, 10);
+  if (text.empty() || *end != '\0' || errno == ERANGE) return std::nullopt;
+  return n;
+}
+
+std::optional<std::uint64_t> parse_digits(const std::string& text) {
+  // strtoull takes "-1" (as 2^64 - 1) and saturates past 2^64 - 1: digits first, then range.
+  if (text.empty() || text.find_first_not_of("0123456789") != std::string::npos)
+    return std::nullopt;
+  errno = 0;
+  const unsigned long long n = std::strtoull(text.c_str(), nullptr, 10);
+  if (errno == ERANGE) return std::nullopt;
+  return n;
+}
+
+ProblemError bad_parameter(const std::string& name, const std::string& message) {
+  return ProblemError(ProblemCode::kInvalidParameter, name + " " + message, {{"", name, message}});
+}
+
+JobListQuery job_list_query(const httplib::Request& req) {
+  JobListQuery query;
+  if (req.has_param("limit")) {
+    const std::optional<long long> n = parse_integer(req.get_param_value("limit"));
+    if (!n || *n < 1 || *n > static_cast<long long>(JobListQuery::kMaxLimit))
+      throw bad_parameter("limit", "must be an integer in [1, " +
+                                       std::to_string(JobListQuery::kMaxLimit) + "]");
+    query.limit = static_cast<std::size_t>(*n);
+  }
+  if (req.has_param("cursor")) {
+    query.before = parse_digits(req.get_param_value("cursor"));
+    if (!query.before || *query.before == 0)
+      throw bad_parameter("cursor", "must be a next_cursor of an earlier page");
+  }
+  if (req.has_param("state")) {
+    query.state = job_state_from_string(req.get_param_value("state"));
+    if (!query.state)
+      throw bad_parameter("state", "must be queued, running, succeeded, failed or cancelled");
+  }
+  return query;
+}
+
+std::optional<double> wait_query(const httplib::Request& req) {
+  if (!req.has_param("wait")) return std::nullopt;
+  const std::optional<double> s = parse_number(req.get_param_value("wait"));
+  if (!s || !std::isfinite(*s) || *s < 0)
+    throw bad_parameter("wait", "must be a number of seconds >= 0");
+  return s;
+}
+
+api::WaypointOptions waypoint_query(const httplib::Request& req) {
+  api::WaypointOptions options;
+  for (auto [name, value] : {std::pair{"tolerance_m", &options.tolerance_m},
+                             std::pair{"speed_step_mps", &options.speed_step_mps}})
+    if (req.has_param(name))  // not a number: NaN, which IsValid names
+      *value = parse_number(req.get_param_value(name)).value_or(std::nan(""));
+  if (std::string field, message; !options.IsValid(&field, &message))
+    throw bad_parameter(field, message);
+  return options;
+}
+
+std::optional<ResultFormat> format_query(const httplib::Request& req) {
+  if (!req.has_param("format")) return std::nullopt;
+  std::optional<ResultFormat> format = format_from_name(req.get_param_value("format"));
+  if (!format) throw bad_parameter("format", "must be " + api::output_format_names());
+  return format;
+}
+
+}  // namespace buoyplan::service
