@@ -10,12 +10,8 @@
 #include <string>
 
 #include "service/app/config.h"
+#include "service/http/httplib_fwd.h"
 #include "service/jobs/job_manager.h"
-
-namespace httplib {
-struct Request;
-struct Response;
-}  // namespace httplib
 
 namespace buoyplan::service {
 

@@ -158,12 +158,13 @@ HandlerResponse Middleware::before_routing(const Request& req, Response& res) {
     if (path && !route) {
       const std::string allowed = allowed_methods(path->path_template);
       res.set_header("Allow", allowed);
-      throw ProblemError(ProblemCode::kMethodNotAllowed,
-                         req.method + " is not allowed on " + std::string(path->path_template) +
-                             "; allowed: " + allowed);
+      throw ProblemError(ProblemCode::kMethodNotAllowed, req.method + " is not allowed on " +
+                                                             std::string(path->path_template) +
+                                                             "; allowed: " + allowed);
     }
     // httplib 0.11.4 answers every HEAD with Accept-Ranges: bytes unless told otherwise.
-    if (route && !route->ranged && req.method == "HEAD") res.set_header("Accept-Ranges", "none");
+    if (route && route->ranges == AcceptRanges::kNone && req.method == "HEAD")
+      res.set_header("Accept-Ranges", "none");
     authenticate(req, res, route);
     check_body_framing(req, route);
     // A POST with neither Content-Length nor Transfer-Encoding has no body (RFC 9112
@@ -196,9 +197,9 @@ void Middleware::authenticate(const Request& req, Response& res, const Route* ro
   const std::string token = bearer_token(req.get_header_value("Authorization"));
   const std::optional<Client> client = token.empty() ? std::nullopt : keys->find(token);
   if (!client) {
-    res.set_header("WWW-Authenticate",
-                   token.empty() ? "Bearer realm=\"buoyplan\""
-                                 : "Bearer realm=\"buoyplan\", error=\"invalid_token\"");
+    res.set_header("WWW-Authenticate", token.empty()
+                                           ? "Bearer realm=\"buoyplan\""
+                                           : "Bearer realm=\"buoyplan\", error=\"invalid_token\"");
     throw ProblemError(ProblemCode::kUnauthorized,
                        token.empty() ? "send the API key as Authorization: Bearer KEY"
                                      : "the API key is not known");
@@ -308,8 +309,7 @@ HandlerResponse Middleware::on_error(const Request& req, Response& res) const {
 // One log line and one metric per request.
 void Middleware::after(const Request& req, const Response& res) {
   const std::optional<PathMatch> path = match_path(req.path);
-  context_.metrics.count_request(path ? std::string(path->path_template) : "unmatched",
-                                 res.status);
+  context_.metrics.count_request(path ? std::string(path->path_template) : "unmatched", res.status);
   RequestContext& request = current_request();
   Json fields = {{"method", req.method}, {"path", req.path}, {"status", res.status}};
   if (request.armed) {

@@ -26,8 +26,7 @@ class Middleware {
  private:
   httplib::Server::HandlerResponse before_routing(const httplib::Request& req,
                                                   httplib::Response& res);
-  void authenticate(const httplib::Request& req, httplib::Response& res,
-                    const Route* route) const;
+  void authenticate(const httplib::Request& req, httplib::Response& res, const Route* route) const;
   void check_body_framing(const httplib::Request& req, const Route* route) const;
   void add_cors(const httplib::Request& req, httplib::Response& res) const;
   httplib::Server::HandlerResponse on_error(const httplib::Request& req,

@@ -42,8 +42,8 @@ JobListQuery job_list_query(const httplib::Request& req) {
   if (req.has_param("limit")) {
     const std::optional<long long> n = parse_integer(req.get_param_value("limit"));
     if (!n || *n < 1 || *n > static_cast<long long>(JobListQuery::kMaxLimit))
-      throw bad_parameter("limit", "must be an integer in [1, " +
-                                       std::to_string(JobListQuery::kMaxLimit) + "]");
+      throw bad_parameter(
+          "limit", "must be an integer in [1, " + std::to_string(JobListQuery::kMaxLimit) + "]");
     query.limit = static_cast<std::size_t>(*n);
   }
   if (req.has_param("cursor")) {

@@ -10,12 +10,9 @@
 
 #include "api/waypoint_options.h"
 #include "service/http/formats.h"
+#include "service/http/httplib_fwd.h"
 #include "service/http/problem.h"
 #include "service/jobs/job.h"
-
-namespace httplib {
-struct Request;
-}  // namespace httplib
 
 namespace buoyplan::service {
 

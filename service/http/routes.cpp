@@ -7,26 +7,27 @@ namespace {
 
 constexpr auto kRead = JobAction::kRead, kChange = JobAction::kChange;
 constexpr std::nullopt_t kOpen = std::nullopt;
+constexpr auto kNoRanges = AcceptRanges::kNone, kBytes = AcceptRanges::kBytes;
 
 // The rows of one path are adjacent, GET first: Allow lists them in this order.
 const std::vector<Route> kRoutes = {
-    {"GET", "/v1/jobs", kRead, Body::kNone, false, list_jobs},
-    {"POST", "/v1/jobs", JobAction::kCreate, Body::kJson, false, submit_job},
-    {"GET", "/v1/jobs/{id}", kRead, Body::kNone, false, get_job},
-    {"DELETE", "/v1/jobs/{id}", kChange, Body::kNone, false, delete_job},
-    {"GET", "/v1/jobs/{id}/result", kRead, Body::kNone, true, get_result},
-    {"GET", "/v1/jobs/{id}/result.{format}", kRead, Body::kNone, true, get_result_in_format},
-    {"GET", "/v1/jobs/{id}/events", kRead, Body::kNone, false, stream_job_events},
-    {"POST", "/v1/jobs/{id}/cancel", kChange, Body::kNone, false, cancel_job},
-    {"POST", "/v1/evaluate", JobAction::kEvaluate, Body::kJson, false, evaluate},
-    {"GET", "/healthz", kOpen, Body::kNone, false, get_health},
-    {"GET", "/readyz", kOpen, Body::kNone, false, get_readiness},
-    {"GET", "/metrics", kOpen, Body::kNone, false, get_metrics},
-    {"GET", "/openapi.yaml", kOpen, Body::kNone, true, get_openapi},
+    {"GET", "/v1/jobs", kRead, Body::kNone, kNoRanges, list_jobs},
+    {"POST", "/v1/jobs", JobAction::kCreate, Body::kJson, kNoRanges, submit_job},
+    {"GET", "/v1/jobs/{id}", kRead, Body::kNone, kNoRanges, get_job},
+    {"DELETE", "/v1/jobs/{id}", kChange, Body::kNone, kNoRanges, delete_job},
+    {"GET", "/v1/jobs/{id}/result", kRead, Body::kNone, kBytes, get_result},
+    {"GET", "/v1/jobs/{id}/result.{format}", kRead, Body::kNone, kBytes, get_result_in_format},
+    {"GET", "/v1/jobs/{id}/events", kRead, Body::kNone, kNoRanges, stream_job_events},
+    {"POST", "/v1/jobs/{id}/cancel", kChange, Body::kNone, kNoRanges, cancel_job},
+    {"POST", "/v1/evaluate", JobAction::kEvaluate, Body::kJson, kNoRanges, evaluate},
+    {"GET", "/healthz", kOpen, Body::kNone, kNoRanges, get_health},
+    {"GET", "/readyz", kOpen, Body::kNone, kNoRanges, get_readiness},
+    {"GET", "/metrics", kOpen, Body::kNone, kNoRanges, get_metrics},
+    {"GET", "/openapi.yaml", kOpen, Body::kNone, kBytes, get_openapi},
     // The dispatcher page, the API reference and their files (web_assets.h): not in the spec.
-    {"GET", "/", kOpen, Body::kNone, true, get_web_asset},
-    {"GET", "/docs", kOpen, Body::kNone, true, get_web_asset},
-    {"GET", "/ui/{+file}", kOpen, Body::kNone, true, get_web_asset},
+    {"GET", "/", kOpen, Body::kNone, kBytes, get_web_asset},
+    {"GET", "/docs", kOpen, Body::kNone, kBytes, get_web_asset},
+    {"GET", "/ui/{+file}", kOpen, Body::kNone, kBytes, get_web_asset},
 };
 
 // One parameter of a template: the text between the braces, and where it ends.

@@ -16,11 +16,7 @@
 #include <vector>
 
 #include "service/http/auth.h"
-
-namespace httplib {
-struct Request;
-struct Response;
-}  // namespace httplib
+#include "service/http/httplib_fwd.h"
 
 namespace buoyplan::service {
 
@@ -45,13 +41,19 @@ enum class Body {
   kJson,  // a JSON body, with a Content-Length (middleware.h checks it before it is read)
 };
 
+// What the route's Accept-Ranges says.
+enum class AcceptRanges {
+  kNone,   // it ignores Range
+  kBytes,  // it answers Range (send_ranged, byte_range.h)
+};
+
 struct Route {
   const char* method;  // GET also answers HEAD (RFC 9110 9.3.2)
   const char* path;    // the template; also the route's metrics label
   // What the request does with jobs: an API key's role must allow it (auth.h); nullopt: open.
   std::optional<JobAction> action;
   Body body;
-  bool ranged;  // answers Range (send_ranged); every other route says Accept-Ranges: none
+  AcceptRanges ranges;
   Handler handler;
 };
 

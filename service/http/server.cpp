@@ -96,7 +96,9 @@ int HttpServer::bind() {
 
 bool HttpServer::run() { return impl_->server.listen_after_bind(); }
 
-void HttpServer::replace_api_keys(ApiKeys keys) { impl_->middleware.replace_api_keys(std::move(keys)); }
+void HttpServer::replace_api_keys(ApiKeys keys) {
+  impl_->middleware.replace_api_keys(std::move(keys));
+}
 
 void HttpServer::stop() { impl_->server.stop(); }
 

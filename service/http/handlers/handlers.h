@@ -62,11 +62,9 @@ void stream_job_events(HandlerContext&, const httplib::Request&, httplib::Respon
 void evaluate(HandlerContext&, const httplib::Request&, httplib::Response&, const PathParams&);
 // handlers/ops.cpp
 void get_health(HandlerContext&, const httplib::Request&, httplib::Response&, const PathParams&);
-void get_readiness(HandlerContext&, const httplib::Request&, httplib::Response&,
-                   const PathParams&);
+void get_readiness(HandlerContext&, const httplib::Request&, httplib::Response&, const PathParams&);
 void get_metrics(HandlerContext&, const httplib::Request&, httplib::Response&, const PathParams&);
 void get_openapi(HandlerContext&, const httplib::Request&, httplib::Response&, const PathParams&);
-void get_web_asset(HandlerContext&, const httplib::Request&, httplib::Response&,
-                   const PathParams&);
+void get_web_asset(HandlerContext&, const httplib::Request&, httplib::Response&, const PathParams&);
 
 }  // namespace buoyplan::service

@@ -79,9 +79,9 @@ void submit_job(HandlerContext& context, const httplib::Request& req, httplib::R
   if (submitted.kind == SubmitKind::kReplayed) res.set_header("Idempotent-Replayed", "true");
   res.set_header("Retry-After", kPollAfterSeconds);
   // A worker may have taken it meanwhile: answer with the job as it is now.
-  send_json(res, 202,
-            job_to_json(context.jobs.status(submitted.job.id).value_or(submitted.job),
-                        context.jobs));
+  send_json(
+      res, 202,
+      job_to_json(context.jobs.status(submitted.job.id).value_or(submitted.job), context.jobs));
 }
 
 void list_jobs(HandlerContext& context, const httplib::Request& req, httplib::Response& res,

@@ -38,8 +38,8 @@ bool etag_matches(const std::string& if_none_match, const std::string& tag) {
 
 // A finished job's result never changes: it has an ETag, is immutable, and If-None-Match
 // answers 304.
-void send_result(const HandlerContext& context, const httplib::Request& req,
-                 const std::string& id, const ResultFormat& format, httplib::Response& res) {
+void send_result(const HandlerContext& context, const httplib::Request& req, const std::string& id,
+                 const ResultFormat& format, httplib::Response& res) {
   const api::WaypointOptions waypoints = waypoint_query(req);
   const JobRecord job = find_job(context, id, JobAction::kRead, true);
   if (!is_terminal(job.state))
@@ -99,8 +99,8 @@ void get_result_in_format(HandlerContext& context, const httplib::Request& req,
                           httplib::Response& res, const PathParams& params) {
   const std::optional<ResultFormat> format = format_from_name(params["format"]);
   if (!format)
-    throw ProblemError(ProblemCode::kNotFound,
-                       "no format " + params["format"] + "; formats: " + api::output_format_names());
+    throw ProblemError(ProblemCode::kNotFound, "no format " + params["format"] +
+                                                   "; formats: " + api::output_format_names());
   send_result(context, req, params["id"], *format, res);
 }
 

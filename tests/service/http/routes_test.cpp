@@ -22,9 +22,7 @@ std::string trimmed(const std::string& s) {
   const std::size_t begin = s.find_first_not_of(' ');
   return begin == std::string::npos ? "" : s.substr(begin);
 }
-int indent_of(const std::string& line) {
-  return static_cast<int>(line.find_first_not_of(' '));
-}
+int indent_of(const std::string& line) { return static_cast<int>(line.find_first_not_of(' ')); }
 
 // The roles of one `security` list item: "- bearerAuth: [a, b]" (an empty list: every
 // role); "- {}" (no key when --api-keys is off) adds none.
@@ -128,8 +126,8 @@ std::string describe(const Operations& operations) {
 }  // namespace
 
 TEST_CASE("Routes: the table is openapi.yaml's paths, methods and security roles") {
-  const Operations spec = spec_operations(read_text(std::string(BUOYPLAN_SOURCE_DIR) +
-                                                    "/openapi.yaml"));
+  const Operations spec =
+      spec_operations(read_text(std::string(BUOYPLAN_SOURCE_DIR) + "/openapi.yaml"));
   REQUIRE(spec.size() > 10);  // the reader found the operations
   Operations table = table_operations();
   // Served, not in the spec: the dispatcher page, the reference and their files.
@@ -142,10 +140,9 @@ TEST_CASE("Routes: the table is openapi.yaml's paths, methods and security roles
 
 TEST_CASE("Routes: the middleware's matcher and httplib's regexes agree on every path") {
   const std::vector<std::string> paths = {
-      "/", "/docs", "/healthz", "/readyz", "/metrics", "/openapi.yaml", "/v1/jobs",
-      "/v1/evaluate", "/v1/jobs/j1", "/v1/jobs/j1/result", "/v1/jobs/j1/result.csv",
-      "/v1/jobs/j1/result.FOO", "/v1/jobs/j1/events", "/v1/jobs/j1/cancel", "/ui/app.js",
-      "/ui/examples/a.json",
+      "/", "/docs", "/healthz", "/readyz", "/metrics", "/openapi.yaml", "/v1/jobs", "/v1/evaluate",
+      "/v1/jobs/j1", "/v1/jobs/j1/result", "/v1/jobs/j1/result.csv", "/v1/jobs/j1/result.FOO",
+      "/v1/jobs/j1/events", "/v1/jobs/j1/cancel", "/ui/app.js", "/ui/examples/a.json",
       // none of these is a route
       "", "//", "/v1", "/v1/", "/v1/jobs/", "/v1/jobs//result", "/v1/jobs/j1/result.",
       "/v1/jobs/j1/nothing", "/v1/jobs/j1/result/x", "/ui/", "/ui//a", "/ui/a/", "/docs/",
