@@ -1,6 +1,6 @@
 // Range requests (RFC 9110 14): which part of a representation a GET asks for. No HTTP
-// library here: server.cpp answers what this decides, for the representations that are
-// worth fetching in parts (the static files, /openapi.yaml, job results).
+// library here: send_ranged (respond.h) answers what this decides, for the representations
+// that are worth fetching in parts (the static files, /openapi.yaml, job results).
 //
 // One range at most. A Range of several ranges is answered with the whole representation
 // (RFC 9110 14.2 lets a server ignore Range), so that an answer is never larger than the

@@ -1,6 +1,7 @@
 // The dispatcher page and the API reference, served by `buoyplan serve` from the binary (no
 // source tree, no network at run time): the files of web/ and examples/*.json, embedded at
-// build time by web/embed.cmake. No HTTP here: server.cpp maps URL paths to these.
+// build time by web/embed.cmake. No HTTP here: the route table (routes.cpp) maps URL paths
+// to these.
 #pragma once
 
 #include <string>
