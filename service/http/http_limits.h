@@ -4,15 +4,11 @@
 // Why not httplib's ThreadPool: its threads are fixed and each connection holds one for as
 // long as it lives, so 64 slow or idle connections starve every other client, and
 // set_read_timeout bounds one recv, not a request (a header line every 5 s never trips a
-// 10 s timeout). httplib 0.11.4 hands a task queue no socket, so this file also defines
-// accept(): the dynamic linker binds httplib's call to it, and it hands the accepted socket
-// to ConnectionGuard::enqueue, which httplib calls next on the same thread. The guard keeps
-// a dup() of each socket, so that a watchdog can shutdown() one whose deadline passed (the
-// dup's number is never reused while the guard holds it).
-//
-// Two more of httplib's functions are replaced the same way (http_limits.cpp): read_headers
-// keeps header values as sent (0.11.4 percent-decodes them), and parse_range_header reports
-// no ranges (the server answers Range itself, byte_range.h).
+// 10 s timeout). httplib 0.11.4 hands a task queue no socket: the accept() of
+// httplib_compat.cpp remembers it for ConnectionGuard::enqueue, which httplib calls next on
+// the same thread.
+// The guard keeps a dup() of each socket, so that a watchdog can shutdown() one whose
+// deadline passed (the dup's number is never reused while the guard holds it).
 //
 // This translation unit includes httplib.h: never include an Eigen or solver header with it.
 #pragma once
@@ -28,6 +24,8 @@
 #include <string>
 #include <thread>
 
+#include "service/app/connection_counts.h"
+
 namespace buoyplan::service {
 
 struct ConnectionLimits {
@@ -36,14 +34,6 @@ struct ConnectionLimits {
   double body_timeout_s = 30;    // from the headers to the end of the body
   double keep_alive_s = 10;      // httplib's own idle limit, before the next request's headers
   int retry_after_s = 2;         // of the 503 to a connection over the cap
-};
-
-struct ConnectionCounts {
-  std::uint64_t accepted = 0;
-  std::uint64_t refused = 0;      // over the cap with no idle connection to close: 503
-  std::uint64_t timed_out = 0;    // cut by the header or body deadline
-  std::uint64_t idle_closed = 0;  // idle keep-alives closed to make room
-  std::size_t open = 0;
 };
 
 // httplib's task queue (Server::new_task_queue): one thread per connection.
@@ -94,8 +84,5 @@ bool client_connected();
 // half-closed (its is_writable() peeks for the FIN); false when it could not.
 bool send_past_httplib(const std::string& text);
 }  // namespace connection
-
-// The backlog of a listening socket (httplib 0.11.4 listens with 5).
-bool set_listen_backlog(int listening_socket, int backlog);
 
 }  // namespace buoyplan::service
