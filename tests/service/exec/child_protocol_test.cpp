@@ -1,5 +1,6 @@
 // Unit tests of service/exec/child_protocol: what the parent and its children tell each other.
 #include "tests/service/helpers.h"
+#include "solver/options.h"
 
 TEST_CASE("progress lines are read back, anything else is not progress") {
   const auto p =
@@ -10,6 +11,22 @@ TEST_CASE("progress lines are read back, anything else is not progress") {
   CHECK(!p->best_energy_J);
   CHECK(!parse_progress_line("error: internal: boom"));
   CHECK(!parse_progress_line("{\"iteration\": 1}"));
+}
+
+// The child writes what the parent reads: one function each, both in child_protocol.
+TEST_CASE("a progress line the child writes is read back whole by the parent") {
+  const auto read = parse_progress_line(
+      progress_line(buoyplan::IterationSummary::of_phase("leg 2/3 nlp", 17, 1234.5, 0.25)));
+  REQUIRE(read);
+  CHECK(read->phase == "leg 2/3 nlp");
+  CHECK(read->iteration == 17);
+  CHECK(read->best_energy_J == 1234.5);
+  CHECK(read->elapsed_s == 0.25);
+  // No best yet (NaN): the line says null, and the parent keeps none.
+  const auto early = parse_progress_line(progress_line(buoyplan::IterationSummary::of_phase(
+      "benchmark", 0, buoyplan::IterationSummary::kUnknown, 0)));
+  REQUIRE(early);
+  CHECK(!early->best_energy_J);
 }
 
 // Without max_json_values in its argument the child applied the default count (16 per
