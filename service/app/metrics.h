@@ -10,7 +10,7 @@
 #include <string>
 #include <utility>
 
-#include "service/app/connection_counts.h"
+#include "service/http/connections.h"
 #include "service/jobs/job.h"
 #include "service/store/job_store.h"
 

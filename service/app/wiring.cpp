@@ -41,4 +41,14 @@ EvaluateChild evaluate_child(const Config& config) {
   return child;
 }
 
+ConnectionLimits connection_limits(const Config& config) {
+  ConnectionLimits limits;
+  limits.max_connections = config.max_connections;
+  limits.header_timeout_s = config.header_timeout_s;
+  limits.body_timeout_s = config.body_timeout_s;
+  limits.keep_alive_s = config.keep_alive_s;
+  limits.retry_after_s = config.retry_after_s;
+  return limits;
+}
+
 }  // namespace buoyplan::service

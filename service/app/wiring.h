@@ -8,6 +8,7 @@
 #include "service/app/config.h"
 #include "service/exec/evaluate_child.h"
 #include "service/exec/worker_pool.h"
+#include "service/http/connections.h"
 #include "service/jobs/admission.h"
 #include "service/jobs/job_manager.h"
 
@@ -25,5 +26,6 @@ AdmissionLimits admission_limits(const Config& config);
 JobManagerOptions job_manager_options(const Config& config);
 WorkerOptions worker_options(const Config& config);
 EvaluateChild evaluate_child(const Config& config);
+ConnectionLimits connection_limits(const Config& config);
 
 }  // namespace buoyplan::service

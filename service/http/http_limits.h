@@ -24,17 +24,9 @@
 #include <string>
 #include <thread>
 
-#include "service/app/connection_counts.h"
+#include "service/http/connections.h"
 
 namespace buoyplan::service {
-
-struct ConnectionLimits {
-  int max_connections = 512;     // open at once; beyond, idle keep-alives are closed, then 503
-  double header_timeout_s = 10;  // from accept (or the end of the last answer) to the headers
-  double body_timeout_s = 30;    // from the headers to the end of the body
-  double keep_alive_s = 10;      // httplib's own idle limit, before the next request's headers
-  int retry_after_s = 2;         // of the 503 to a connection over the cap
-};
 
 // httplib's task queue (Server::new_task_queue): one thread per connection.
 class ConnectionGuard : public httplib::TaskQueue {

@@ -31,9 +31,7 @@ struct HttpServer::Impl {
 
   void configure() {
     const Config& config = context.config;
-    const ConnectionLimits connections{config.max_connections, config.header_timeout_s,
-                                       config.body_timeout_s, double(config.keep_alive_s),
-                                       config.retry_after_s};
+    const ConnectionLimits connections = connection_limits(config);
     // httplib owns the guard while it listens; /metrics reads it on a connection's
     // thread, which the guard outlives (its shutdown waits for every connection).
     server.new_task_queue = [this, connections] {

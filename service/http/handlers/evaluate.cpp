@@ -9,9 +9,7 @@ namespace buoyplan::service {
 
 void evaluate(HandlerContext& context, const httplib::Request& req, httplib::Response& res,
               const PathParams&) {
-  EvaluateChild child;
-  child.memory_limit_bytes = context.config.job_memory_limit_bytes;
-  send_json(res, 200, evaluate_in_child(req.body, context.limits, child));
+  send_json(res, 200, evaluate_in_child(req.body, context.limits, evaluate_child(context.config)));
 }
 
 }  // namespace buoyplan::service

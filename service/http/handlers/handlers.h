@@ -9,6 +9,7 @@
 
 #include "service/app/config.h"
 #include "service/app/metrics.h"
+#include "service/app/wiring.h"
 #include "service/exec/worker_pool.h"
 #include "service/http/events.h"
 #include "service/http/routes.h"
@@ -29,13 +30,7 @@ struct HandlerContext {
   Metrics& metrics;
   EventStreams streams{config, jobs};
   std::atomic<int> waiters{0};  // long-polls (GET /v1/jobs/{id}?wait=) now
-  AdmissionLimits limits{config.max_buoys,
-                         config.max_slots,
-                         config.max_laps,
-                         config.job_time_limit_s,
-                         static_cast<double>(config.job_memory_limit_bytes),
-                         config.max_string_chars,
-                         config.max_json_values};
+  const AdmissionLimits limits = admission_limits(config);
   // Set when httplib makes its task queue; /metrics reads its counts.
   std::atomic<const ConnectionGuard*> connection_guard{nullptr};
 };
