@@ -15,8 +15,7 @@
 #include "service/app/config.h"
 #include "service/jobs/job_manager.h"
 #include "service/app/log.h"
-#include "service/store/memory_store.h"
-#include "service/store/redis_store.h"
+#include "service/store/store_registry.h"
 #include "service/app/metrics.h"
 #include "service/http/server.h"
 #include "service/exec/worker_pool.h"
@@ -88,20 +87,18 @@ void reload_api_keys(const Config& config, HttpServer* http) {
   }
 }
 
-std::unique_ptr<JobStore> make_store(const Config& config) {
-  const auto ttl = std::chrono::milliseconds(static_cast<long long>(config.result_ttl_s * 1000));
-  if (config.store == "memory")
-    return std::make_unique<MemoryStore>(static_cast<std::size_t>(config.store_capacity), ttl,
-                                         static_cast<std::size_t>(config.result_cache),
-                                         config.max_store_bytes);
-  RedisOptions options;
-  options.url = config.store;
+StoreOptions store_options(const Config& config) {
+  StoreOptions options;
   options.capacity = static_cast<std::size_t>(config.store_capacity);
-  options.ttl = ttl;
+  options.ttl = std::chrono::milliseconds(static_cast<long long>(config.result_ttl_s * 1000));
   options.cache_entries = static_cast<std::size_t>(config.result_cache);
   options.lease = std::chrono::milliseconds(static_cast<long long>(config.lease_s * 1000));
   options.max_bytes = config.max_store_bytes;
-  return std::make_unique<RedisStore>(options);
+  // A connection for each thread that may use the store at once (every HTTP connection,
+  // every worker, JobManager's janitor and lease keeper): no caller waits for one.
+  options.max_connections = static_cast<std::size_t>(config.max_connections) +
+                            static_cast<std::size_t>(config.effective_workers()) + 2;
+  return options;
 }
 
 // serve: HTTP (and workers, unless --workers 0); worker: workers of a shared store only.
@@ -131,7 +128,7 @@ int run_role(Role role, const std::vector<std::string>& args, std::ostream& out,
   std::unique_ptr<JobStore> store;
   if (problem.empty()) {
     try {
-      store = make_store(parsed.config);
+      store = make_store(parsed.config.store, store_options(parsed.config));
     } catch (const std::invalid_argument& e) {
       problem = e.what();
     }

@@ -2,9 +2,15 @@
 
 namespace buoyplan::service {
 
-AttemptWrite JobStore::update_attempt(const std::string& id, int attempt,
-                                      const std::function<bool(JobRecord&)>& change,
-                                      std::optional<JobRecord>* after) {
+std::size_t StateCounts::total() const {
+  std::size_t n = 0;
+  for (std::size_t x : by_state) n += x;
+  return n;
+}
+
+AttemptWrite JobRecords::update_attempt(const std::string& id, int attempt,
+                                        const std::function<bool(JobRecord&)>& change,
+                                        std::optional<JobRecord>* after) {
   AttemptWrite result = AttemptWrite::kNoJob;
   std::optional<JobRecord> job = update(id, [&](JobRecord& j) {
     // Decided afresh on each call: a shared store may apply the change again (a retry).

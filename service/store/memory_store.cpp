@@ -4,15 +4,7 @@
 
 namespace buoyplan::service {
 
-std::size_t StateCounts::total() const {
-  std::size_t n = 0;
-  for (std::size_t x : by_state) n += x;
-  return n;
-}
-
-MemoryStore::MemoryStore(std::size_t capacity, std::chrono::milliseconds ttl,
-                         std::size_t cache_entries, std::size_t max_bytes)
-    : capacity_(capacity), ttl_(ttl), cache_entries_(cache_entries), max_bytes_(max_bytes) {}
+MemoryStore::MemoryStore(const StoreOptions& options) : options_(options) {}
 
 std::size_t MemoryStore::bytes() const {
   std::lock_guard<std::mutex> lock(mutex_);
@@ -25,12 +17,10 @@ JobStore::InsertResult MemoryStore::insert(JobRecord job) {
     const auto it = by_key_.find(job.idempotency_key);
     if (it != by_key_.end()) return {InsertStatus::kKeyExists, jobs_.at(it->second)};
   }
-  if (jobs_.size() >= capacity_ && !evict_one_finished()) return {InsertStatus::kFull, job};
   const std::size_t need = stored_bytes(job);
-  auto over = [&] { return max_bytes_ > 0 && bytes_ + need > max_bytes_; };
-  while (over() && evict_one_finished()) {
-  }
-  if (over()) return {InsertStatus::kNoBytes, job};
+  const auto usage = [&] { return StoreUsage{jobs_.size(), bytes_}; };
+  const InsertStatus room = make_room(options_, need, usage, [&] { return evict_one_finished(); });
+  if (room != InsertStatus::kInserted) return {room, job};
   bytes_ += need;
   job.sequence = next_sequence_++;
   job.version = 1;
@@ -65,14 +55,10 @@ std::optional<JobRecord> MemoryStore::update(const std::string& id,
   std::lock_guard<std::mutex> lock(mutex_);
   const auto it = jobs_.find(id);
   if (it == jobs_.end()) return std::nullopt;
-  JobRecord next = it->second;
-  if (change(next)) {
-    next.id = it->second.id;  // identity and order are the store's
-    next.sequence = it->second.sequence;
-    next.version = it->second.version + 1;
-    bytes_ += stored_bytes(next);
+  if (std::optional<JobRecord> next = apply_change(it->second, change)) {
+    bytes_ += stored_bytes(*next);
     bytes_ -= stored_bytes(it->second);
-    it->second = std::move(next);
+    it->second = std::move(*next);
     changed_.notify_all();
   }
   return it->second;
@@ -111,23 +97,15 @@ bool MemoryStore::evict_one_finished() {
 JobPage MemoryStore::list(std::size_t limit, std::optional<std::uint64_t> before,
                           std::optional<JobState> state) const {
   std::lock_guard<std::mutex> lock(mutex_);
-  JobPage page;
+  PageBuilder page(limit, state);
   auto it = before ? by_sequence_.lower_bound(*before) : by_sequence_.end();
-  while (it != by_sequence_.begin()) {
-    --it;
-    const JobRecord& job = jobs_.at(it->second);
-    if (state && job.state != *state) continue;
-    if (page.jobs.size() >= limit) {
-      if (!page.jobs.empty()) page.next = page.jobs.back().sequence;
-      break;
-    }
-    page.jobs.push_back(job);
-  }
-  return page;
+  while (it != by_sequence_.begin())
+    if (!page.offer(jobs_.at((--it)->second))) break;
+  return page.take();
 }
 
 void MemoryStore::remember_result(const JobRecord& succeeded) {
-  if (cache_entries_ == 0) return;
+  if (!caches_results(options_)) return;
   std::lock_guard<std::mutex> lock(mutex_);
   const auto found = cache_.find(succeeded.scenario_hash);
   if (found != cache_.end()) {
@@ -136,7 +114,7 @@ void MemoryStore::remember_result(const JobRecord& succeeded) {
   }
   cache_order_.emplace_back(succeeded.scenario_hash, succeeded.id);
   cache_.emplace(succeeded.scenario_hash, std::prev(cache_order_.end()));
-  while (cache_.size() > cache_entries_) {
+  for (std::size_t over = cache_entries_over(options_, cache_.size()); over > 0; --over) {
     cache_.erase(cache_order_.front().first);
     cache_order_.pop_front();
   }
@@ -148,18 +126,17 @@ std::optional<JobRecord> MemoryStore::find_result(std::uint64_t scenario_hash,
   const auto found = cache_.find(scenario_hash);
   if (found == cache_.end()) return std::nullopt;
   const auto job = jobs_.find(found->second->second);
-  if (job == jobs_.end() || job->second.state != JobState::kSucceeded || !job->second.result ||
-      !job->second.scenario || *job->second.scenario != scenario)
-    return std::nullopt;
-  return job->second;
+  std::optional<JobRecord> remembered;
+  if (job != jobs_.end()) remembered = job->second;
+  if (!answers_from_cache(remembered, scenario)) return std::nullopt;
+  return remembered;
 }
 
 std::vector<std::string> MemoryStore::expire(WallClock::time_point now) {
   std::lock_guard<std::mutex> lock(mutex_);
   std::vector<std::string> expired;
   for (const auto& [id, job] : jobs_)
-    if (is_terminal(job.state) && job.finished_at && *job.finished_at + ttl_ <= now)
-      expired.push_back(id);
+    if (has_expired(job, options_.ttl, now)) expired.push_back(id);
   for (const std::string& id : expired) erase_locked(id);
   return expired;
 }

@@ -12,16 +12,15 @@
 #include <unordered_map>
 
 #include "service/store/job_store.h"
+#include "service/store/store_policy.h"
 
 namespace buoyplan::service {
 
 class MemoryStore final : public JobStore {
  public:
-  // capacity: jobs kept at most; ttl: how long a finished job is kept;
-  // cache_entries: results remembered for identical scenarios (0 = no cache);
-  // max_bytes: texts held at most (scenarios, plans, ids, keys), 0 = no limit.
-  MemoryStore(std::size_t capacity, std::chrono::milliseconds ttl, std::size_t cache_entries,
-              std::size_t max_bytes = 0);
+  // Of the options: capacity, ttl, cache_entries and max_bytes (no lease: a worker of
+  // this process cannot go silent alone; no connections).
+  explicit MemoryStore(const StoreOptions& options);
 
   InsertResult insert(JobRecord job) override;
   std::optional<JobRecord> get(const std::string& id) const override;
@@ -56,10 +55,7 @@ class MemoryStore final : public JobStore {
   bool evict_one_finished();  // the oldest finished job; false when there is none
   void erase_locked(const std::string& id);
 
-  const std::size_t capacity_;
-  const std::chrono::milliseconds ttl_;
-  const std::size_t cache_entries_;
-  const std::size_t max_bytes_;
+  const StoreOptions options_;
   std::size_t bytes_ = 0;  // stored_bytes() of every job
 
   mutable std::mutex mutex_;

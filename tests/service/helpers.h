@@ -30,7 +30,8 @@
 #include "service/store/memory_store.h"
 #include "service/app/metrics.h"
 #include "service/http/problem.h"
-#include "service/store/redis_store.h"
+#include "service/store/redis/codec.h"
+#include "service/store/store_registry.h"
 #include "service/exec/worker_pool.h"
 
 using namespace buoyplan::service;

@@ -60,10 +60,10 @@ TEST_CASE("the store is memory or a Redis URL; API-only needs a shared store") {
         std::string::npos);
   CHECK(parse({}).config.lease_s <= 15);
   CHECK(parse({"--max-attempts", "0"}).error.find("max-attempts") != std::string::npos);
-  CHECK_THROWS_AS(RedisStore({"redis://:6379"}), std::invalid_argument);
-  CHECK_THROWS_AS(RedisStore({"redis://h:port"}), std::invalid_argument);
-  CHECK_THROWS_AS(RedisStore({"unix://relative.sock"}), std::invalid_argument);
-  CHECK_NOTHROW(RedisStore({"redis://127.0.0.1:6379/3"}));  // connects only when used
+  CHECK_THROWS_AS(make_store("redis://:6379", StoreOptions{}), std::invalid_argument);
+  CHECK_THROWS_AS(make_store("redis://h:port", StoreOptions{}), std::invalid_argument);
+  CHECK_THROWS_AS(make_store("unix://relative.sock", StoreOptions{}), std::invalid_argument);
+  CHECK_NOTHROW(make_store("redis://127.0.0.1:6379/3", StoreOptions{}));  // connects only when used
 }
 
 TEST_CASE("--help lists every option with its variable") {

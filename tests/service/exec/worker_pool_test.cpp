@@ -83,7 +83,7 @@ TEST_CASE("a worker's exit becomes the job's end") {
 }
 
 TEST_CASE("a worker whose job was taken again is told to stop and writes no progress, no end") {
-  MemoryStore store(100, std::chrono::hours(1), 0);
+  MemoryStore store({100, std::chrono::hours(1), 0});
   Metrics metrics;
   JobManager jobs(store, metrics, 8, 1);
   const auto a = jobs.submit(request("{\"x\":1}"));

@@ -3,7 +3,7 @@
 #include "tests/service/helpers.h"
 
 TEST_CASE("the job manager queues, refuses a full queue, and hands jobs to workers") {
-  MemoryStore store(100, std::chrono::hours(1), 10);
+  MemoryStore store({100, std::chrono::hours(1), 10});
   Metrics metrics;
   JobManager jobs(store, metrics, 2, 4);
   const auto a = jobs.submit(request("{\"a\":1}"));
@@ -37,7 +37,7 @@ TEST_CASE("the job manager queues, refuses a full queue, and hands jobs to worke
 }
 
 TEST_CASE("job ids are 128 random bits: distinct, and no id tells the next") {
-  MemoryStore store(1000, std::chrono::hours(1), 0);
+  MemoryStore store({1000, std::chrono::hours(1), 0});
   Metrics metrics;
   JobManager jobs(store, metrics, 500, 1);
   std::set<std::string> ids;
@@ -63,7 +63,7 @@ TEST_CASE("job ids are 128 random bits: distinct, and no id tells the next") {
 }
 
 TEST_CASE("a success is remembered: the same scenario is answered from the cache") {
-  MemoryStore store(100, std::chrono::hours(1), 10);
+  MemoryStore store({100, std::chrono::hours(1), 10});
   Metrics metrics;
   JobManager jobs(store, metrics, 8, 1);
   const auto first = jobs.submit(request("{\"x\":1}"));
@@ -86,7 +86,7 @@ TEST_CASE("a success is remembered: the same scenario is answered from the cache
 }
 
 TEST_CASE("an Idempotency-Key replays its job, and refuses another body") {
-  MemoryStore store(100, std::chrono::hours(1), 0);
+  MemoryStore store({100, std::chrono::hours(1), 0});
   Metrics metrics;
   JobManager jobs(store, metrics, 8, 1);
   const auto a = jobs.submit(request("{\"x\":1}", "key"));
@@ -98,7 +98,7 @@ TEST_CASE("an Idempotency-Key replays its job, and refuses another body") {
 }
 
 TEST_CASE("queued jobs cancel at once, a long-poll returns when the job ends") {
-  MemoryStore store(100, std::chrono::hours(1), 0);
+  MemoryStore store({100, std::chrono::hours(1), 0});
   Metrics metrics;
   JobManager jobs(store, metrics, 8, 1);
   const auto a = jobs.submit(request("{\"x\":1}"));
@@ -124,7 +124,7 @@ TEST_CASE("queued jobs cancel at once, a long-poll returns when the job ends") {
 }
 
 TEST_CASE("a cancelled queued job frees its queue slot") {
-  MemoryStore store(100, std::chrono::hours(1), 0);
+  MemoryStore store({100, std::chrono::hours(1), 0});
   Metrics metrics;
   JobManager jobs(store, metrics, 1, 1);
   const auto a = jobs.submit(request("{\"x\":1}"));
@@ -139,7 +139,7 @@ TEST_CASE("a cancelled queued job frees its queue slot") {
 }
 
 TEST_CASE("shutdown: no new jobs, queued ones cancelled, workers released") {
-  MemoryStore store(100, std::chrono::hours(1), 0);
+  MemoryStore store({100, std::chrono::hours(1), 0});
   Metrics metrics;
   JobManager jobs(store, metrics, 8, 1);
   const auto a = jobs.submit(request("{\"x\":1}"));

@@ -3,7 +3,7 @@
 #include "tests/service/helpers.h"
 
 TEST_CASE("the store orders jobs, claims Idempotency-Keys and pages newest first") {
-  MemoryStore store(100, std::chrono::hours(1), 10);
+  MemoryStore store({100, std::chrono::hours(1), 10});
   for (int i = 0; i < 5; ++i)
     CHECK(store.insert(record("j" + std::to_string(i))).status ==
           JobStore::InsertStatus::kInserted);
@@ -31,7 +31,7 @@ TEST_CASE("the store orders jobs, claims Idempotency-Keys and pages newest first
 }
 
 TEST_CASE("a full store evicts the oldest finished job, never an active one") {
-  MemoryStore store(3, std::chrono::hours(1), 0);
+  MemoryStore store({3, std::chrono::hours(1), 0});
   store.insert(record("a", JobState::kQueued));
   store.insert(record("b", JobState::kSucceeded));
   store.insert(record("c", JobState::kRunning));
@@ -41,7 +41,7 @@ TEST_CASE("a full store evicts the oldest finished job, never an active one") {
 }
 
 TEST_CASE("finished jobs expire after the TTL, active ones do not") {
-  MemoryStore store(10, std::chrono::milliseconds(1000), 0);
+  MemoryStore store({10, std::chrono::milliseconds(1000), 0});
   store.insert(record("done", JobState::kFailed));
   store.insert(record("busy", JobState::kRunning));
   CHECK(store.expire(WallClock::now()).empty());
@@ -51,7 +51,7 @@ TEST_CASE("finished jobs expire after the TTL, active ones do not") {
 }
 
 TEST_CASE("the result cache answers only the identical scenario of an existing success") {
-  MemoryStore store(10, std::chrono::hours(1), 2);
+  MemoryStore store({10, std::chrono::hours(1), 2});
   JobRecord ok = record("s", JobState::kSucceeded);
   ok.scenario = std::make_shared<const std::string>("{\"a\":1}");
   ok.scenario_hash = fingerprint(*ok.scenario);
@@ -65,7 +65,7 @@ TEST_CASE("the result cache answers only the identical scenario of an existing s
 }
 
 TEST_CASE("the memory store holds at most its bytes: finished jobs go first, then 507") {
-  MemoryStore store(100, std::chrono::hours(1), 0, 10000);
+  MemoryStore store({100, std::chrono::hours(1), 0, 10000});
   Metrics metrics;
   JobManager jobs(store, metrics, 50, 1);
   const std::string big(4000, ' ');

@@ -5,12 +5,6 @@
 // is not done.
 #include <doctest/doctest.h>
 #include <hiredis.h>
-#include <netinet/in.h>
-#include <signal.h>
-#include <sys/prctl.h>
-#include <sys/socket.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <chrono>
 #include <cstdlib>
@@ -24,126 +18,40 @@
 
 #include "service/store/job_store.h"
 #include "service/store/memory_store.h"
-#include "service/store/redis_store.h"
+#include "service/store/store_registry.h"
+#include "tests/service/store/redis_server.h"
 
 using namespace buoyplan::service;
+using buoyplan::service::testing::RedisServerProcess;
 using namespace std::chrono_literals;
 using Millis = std::chrono::milliseconds;
 using SteadyClock = std::chrono::steady_clock;
 
 namespace {
 
-// What a case configures of the store it gets.
-struct StoreLimits {
-  std::size_t capacity = 100;
-  Millis ttl = std::chrono::hours(1);
-  std::size_t cache_entries = 16;
-  std::size_t max_bytes = 0;
-  Millis lease = 10s;  // a shared store's; the memory store has no lease to lose
-};
-
-// ---------------------------------------------------------------------- the Redis server
-
-int free_loopback_port() {
-  const int s = socket(AF_INET, SOCK_STREAM, 0);
-  sockaddr_in address{};
-  address.sin_family = AF_INET;
-  address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  socklen_t length = sizeof address;
-  if (s < 0 || bind(s, reinterpret_cast<sockaddr*>(&address), sizeof address) != 0 ||
-      getsockname(s, reinterpret_cast<sockaddr*>(&address), &length) != 0)
-    throw std::runtime_error("no free loopback port");
-  close(s);
-  return ntohs(address.sin_port);
-}
-
-// Debian's redis-server, started on first use and stopped when the test binary exits (or
-// killed with it: PR_SET_PDEATHSIG). No persistence; each backend gets a database of its own.
-class RedisServerProcess {
- public:
-  static RedisServerProcess& instance() {
-    static RedisServerProcess server;
-    return server;
-  }
-
-  std::string url_of_new_database() {
-    if (next_database_ >= kDatabases) throw std::runtime_error("out of Redis databases");
-    return base_url() + "/" + std::to_string(next_database_++);
-  }
-  int port() const { return port_; }
-
-  ~RedisServerProcess() {
-    if (pid_ > 0) {
-      kill(pid_, SIGTERM);
-      waitpid(pid_, nullptr, 0);
-    }
-    std::error_code ignored;
-    std::filesystem::remove_all(dir_, ignored);
-  }
-
- private:
-  static constexpr int kDatabases = 1000;
-
-  RedisServerProcess() {
-    char folder[] = "/tmp/buoyplan-conformance-redis-XXXXXX";
-    if (!mkdtemp(folder)) throw std::runtime_error("mkdtemp failed");
-    dir_ = folder;
-    port_ = free_loopback_port();
-    const std::string port = std::to_string(port_), databases = std::to_string(kDatabases),
-                      log = dir_ + "/redis.log";
-    pid_ = fork();
-    if (pid_ == 0) {
-      prctl(PR_SET_PDEATHSIG, SIGKILL);
-      execlp("redis-server", "redis-server", "--bind", "127.0.0.1", "--port", port.c_str(), "--dir",
-             dir_.c_str(), "--logfile", log.c_str(), "--appendonly", "no", "--save", "",
-             "--protected-mode", "yes", "--databases", databases.c_str(),
-             static_cast<char*>(nullptr));
-      _exit(127);
-    }
-    RedisStore probe(RedisOptions{base_url()});
-    const auto deadline = SteadyClock::now() + 20s;
-    while (!probe.check_health().empty()) {
-      if (waitpid(pid_, nullptr, WNOHANG) == pid_ || SteadyClock::now() > deadline) {
-        pid_ = -1;
-        throw std::runtime_error(
-            "redis-server did not start (is Debian's redis-server "
-            "installed? see deps.txt); its log: " +
-            log);
-      }
-      std::this_thread::sleep_for(20ms);
-    }
-  }
-
-  std::string base_url() const { return "redis://127.0.0.1:" + std::to_string(port_); }
-
-  std::string dir_;
-  int port_ = 0;
-  pid_t pid_ = -1;
-  int next_database_ = 1;
-};
-
 // ---------------------------------------------------------------------- the backends
 
 // The memory store: one process, so every "replica" is the same instance.
 class MemoryBackend {
  public:
-  explicit MemoryBackend(const StoreLimits& l)
-      : store_(l.capacity, l.ttl, l.cache_entries, l.max_bytes) {}
-  JobStore& store() { return store_; }
-  JobStore& replica() { return store_; }
-  std::size_t byte_count() const { return store_.bytes(); }
+  explicit MemoryBackend(const StoreOptions& options) : store_(make_store("memory", options)) {}
+  JobStore& store() { return *store_; }
+  JobStore& replica() { return *store_; }
+  std::size_t byte_count() const { return dynamic_cast<const MemoryStore&>(*store_).bytes(); }
 
  private:
-  MemoryStore store_;
+  const std::unique_ptr<JobStore> store_;
 };
 
-// Two RedisStore instances on one fresh database of the real server: two replicas.
+// Two Redis stores on one fresh database of the real server: two replicas.
 class RedisBackend {
  public:
-  explicit RedisBackend(const StoreLimits& l)
-      : options_(options(l)), store_(options_), replica_(options_) {}
-  JobStore& store() { return store_; }
-  JobStore& replica() { return replica_; }
+  explicit RedisBackend(const StoreOptions& options)
+      : url_(RedisServerProcess::instance().url_of_new_database()),
+        store_(make_store(url_, options)),
+        replica_(make_store(url_, options)) {}
+  JobStore& store() { return *store_; }
+  JobStore& replica() { return *replica_; }
 
   // The count that --max-store-bytes is checked against (bp:bytes), read from Redis itself.
   std::size_t byte_count() const {
@@ -151,7 +59,7 @@ class RedisBackend {
     redisContext* c =
         redisConnectWithTimeout("127.0.0.1", RedisServerProcess::instance().port(), timeout);
     REQUIRE((c && !c->err));
-    const std::string database = options_.url.substr(options_.url.rfind('/') + 1);
+    const std::string database = url_.substr(url_.rfind('/') + 1);
     freeReplyObject(redisCommand(c, "SELECT %s", database.c_str()));
     auto* reply = static_cast<redisReply*>(redisCommand(c, "GET bp:bytes"));
     REQUIRE(reply);
@@ -162,19 +70,8 @@ class RedisBackend {
   }
 
  private:
-  static RedisOptions options(const StoreLimits& l) {
-    RedisOptions o;
-    o.url = RedisServerProcess::instance().url_of_new_database();
-    o.capacity = l.capacity;
-    o.ttl = l.ttl;
-    o.cache_entries = l.cache_entries;
-    o.lease = l.lease;
-    o.max_bytes = l.max_bytes;
-    return o;
-  }
-
-  const RedisOptions options_;
-  RedisStore store_, replica_;
+  const std::string url_;
+  const std::unique_ptr<JobStore> store_, replica_;
 };
 
 }  // namespace
@@ -272,7 +169,7 @@ SteadyClock::time_point in(Millis m) { return SteadyClock::now() + m; }
 
 TEST_CASE_TEMPLATE("store conformance: insert assigns order, keeps the record and queues it",
                    Backend, STORE_BACKENDS) {
-  Backend backend(StoreLimits{});
+  Backend backend(StoreOptions{});
   JobStore& store = backend.store();
   JobRecord a = new_job("a"), b = new_job("b"), done = new_job("done", JobState::kSucceeded);
   a.owner = "team-a";
@@ -336,7 +233,7 @@ TEST_CASE_TEMPLATE(
     "store conformance: a full store evicts the oldest finished job, never an "
     "active one",
     Backend, STORE_BACKENDS) {
-  StoreLimits limits;
+  StoreOptions limits;
   limits.capacity = 3;
   Backend backend(limits);
   JobStore& store = backend.store();
@@ -354,7 +251,7 @@ TEST_CASE_TEMPLATE(
 
 TEST_CASE_TEMPLATE("store conformance: an Idempotency-Key claims one job and replays it", Backend,
                    STORE_BACKENDS) {
-  Backend backend(StoreLimits{});
+  Backend backend(StoreOptions{});
   JobStore& store = backend.store();
   JobStore& replica = backend.replica();
   const JobRecord first = new_job("first", JobState::kQueued, "key-1");
@@ -391,7 +288,7 @@ TEST_CASE_TEMPLATE("store conformance: an Idempotency-Key claims one job and rep
 
 TEST_CASE_TEMPLATE("store conformance: the result cache answers the identical scenario only",
                    Backend, STORE_BACKENDS) {
-  StoreLimits limits;
+  StoreOptions limits;
   limits.cache_entries = 2;
   Backend backend(limits);
   JobStore& store = backend.store();
@@ -427,7 +324,7 @@ TEST_CASE_TEMPLATE("store conformance: the result cache answers the identical sc
 
 TEST_CASE_TEMPLATE("store conformance: a renewed lease is not taken by another worker", Backend,
                    STORE_BACKENDS) {
-  StoreLimits limits;
+  StoreOptions limits;
   limits.lease = 600ms;
   Backend backend(limits);
   JobStore& store = backend.store();
@@ -449,7 +346,7 @@ TEST_CASE_TEMPLATE("store conformance: a renewed lease is not taken by another w
 
 TEST_CASE_TEMPLATE("store conformance: a lost lease is taken again by another worker", Backend,
                    STORE_BACKENDS) {
-  StoreLimits limits;
+  StoreOptions limits;
   limits.lease = 300ms;
   Backend backend(limits);
   JobStore& store = backend.store();
@@ -477,7 +374,7 @@ TEST_CASE_TEMPLATE("store conformance: a lost lease is taken again by another wo
 
 TEST_CASE_TEMPLATE("store conformance: a lease idle for a whole lease is lost, even to no one",
                    Backend, STORE_BACKENDS) {
-  StoreLimits limits;
+  StoreOptions limits;
   limits.lease = 300ms;
   Backend backend(limits);
   JobStore& store = backend.store();
@@ -501,7 +398,7 @@ TEST_CASE_TEMPLATE("store conformance: a lease idle for a whole lease is lost, e
 
 TEST_CASE_TEMPLATE("store conformance: a write of an attempt the job has moved past is refused",
                    Backend, STORE_BACKENDS) {
-  Backend backend(StoreLimits{});
+  Backend backend(StoreOptions{});
   JobStore& store = backend.store();
   JobStore& other_worker = backend.replica();
   store.insert(new_job("a"));
@@ -538,7 +435,7 @@ TEST_CASE_TEMPLATE("store conformance: a write of an attempt the job has moved p
 
 TEST_CASE_TEMPLATE("store conformance: a cancel on one replica is seen on the other", Backend,
                    STORE_BACKENDS) {
-  Backend backend(StoreLimits{});
+  Backend backend(StoreOptions{});
   JobStore& store = backend.store();
   JobStore& replica = backend.replica();
 
@@ -575,7 +472,7 @@ TEST_CASE_TEMPLATE("store conformance: a cancel on one replica is seen on the ot
 
 TEST_CASE_TEMPLATE("store conformance: results count in the bytes; past them insert is refused",
                    Backend, STORE_BACKENDS) {
-  StoreLimits limits;
+  StoreOptions limits;
   limits.max_bytes = 1000;
   Backend backend(limits);
   JobStore& store = backend.store();
@@ -617,7 +514,7 @@ TEST_CASE_TEMPLATE(
     "store conformance: a finished job expires its TTL after it finished, not "
     "after it was created",
     Backend, STORE_BACKENDS) {
-  StoreLimits limits;
+  StoreOptions limits;
   limits.ttl = std::chrono::hours(1);
   Backend backend(limits);
   JobStore& store = backend.store();
@@ -654,7 +551,7 @@ TEST_CASE_TEMPLATE(
 
 TEST_CASE_TEMPLATE("store conformance: list pages newest first, by state, from a cursor", Backend,
                    STORE_BACKENDS) {
-  Backend backend(StoreLimits{});
+  Backend backend(StoreOptions{});
   JobStore& store = backend.store();
   for (const char* id : {"j1", "j2", "j3", "j4", "j5", "j6"}) store.insert(new_job(id));
   for (const char* id : {"j2", "j4", "j5"}) succeed(store, id, "{}");
@@ -687,7 +584,7 @@ TEST_CASE_TEMPLATE(
     "store conformance: changes() gives newer snapshots, or waits until its "
     "deadline",
     Backend, STORE_BACKENDS) {
-  Backend backend(StoreLimits{});
+  Backend backend(StoreOptions{});
   JobStore& store = backend.store();
   store.insert(new_job("a"));
 
@@ -721,4 +618,42 @@ TEST_CASE_TEMPLATE(
 
   store.erase("a");
   CHECK(store.changes("a", 0, in(200ms)).empty());
+}
+
+TEST_CASE_TEMPLATE("store conformance: every operation works with one connection to the store",
+                   Backend, STORE_BACKENDS) {
+  // A store with a bounded pool, where one step waited for a second connection while it
+  // held the first, would wait for itself: each operation holds one at a time.
+  StoreOptions options;
+  options.capacity = 2;
+  options.max_bytes = 100000;
+  options.cache_entries = 4;
+  options.max_connections = 1;
+  Backend backend(options);
+  JobStore& store = backend.store();
+  CHECK(insert(store, new_job("old", JobState::kSucceeded, "key-old")) ==
+        JobStore::InsertStatus::kInserted);
+  CHECK(insert(store, new_job("a", JobState::kQueued, "key-a")) ==
+        JobStore::InsertStatus::kInserted);
+  // Full: the finished job makes room, within the insert.
+  CHECK(insert(store, new_job("b", JobState::kQueued, "key-b")) ==
+        JobStore::InsertStatus::kInserted);
+  CHECK(!store.get("old"));
+  CHECK(store.insert(new_job("retry", JobState::kQueued, "key-a")).job.id == "a");
+  REQUIRE(store.find_by_idempotency_key("key-b"));
+  CHECK(store.find_by_idempotency_key("key-b")->id == "b");
+
+  const std::optional<Lease> lease = store.take(in(1000ms));
+  REQUIRE(lease);
+  CHECK(lease->job_id == "a");
+  const Lease held = started(store, *lease);
+  CHECK(store.renew(held));
+  const std::optional<JobRecord> done = succeed(store, "a", "{\"plan\":1}");
+  REQUIRE(done);
+  store.ack(held);
+  store.remember_result(*store.get("a"));
+  CHECK(store.find_result(done->scenario_hash, *store.get("a")->scenario));
+  CHECK(store.erase("b"));
+  CHECK(store.expire(now_ms() + std::chrono::hours(2)) == std::vector<std::string>{"a"});
+  CHECK(store.counts().total() == 0);
 }

@@ -1,6 +1,6 @@
 // The shared job store: Redis 7 through hiredis, for any number of API replicas and
 // workers. Every replica answers from here alone. Keys (prefix bp:):
-//   job:{id}      hash: meta (the record as JSON), scenario, result
+//   job:{id}      hash: meta (the record as JSON, redis/codec.h), scenario, result
 //   ev:{id}       stream of the job's snapshots, entry id 0-{version}: long-polls and event
 //                 streams block on it (XREAD), Last-Event-ID resumes from it on any replica
 //   jobs, state:{s}  sorted sets of ids by sequence: listing and paging, counts
@@ -14,34 +14,25 @@
 // A change of a job is WATCH/MULTI/EXEC on job:{id}: the record, its indexes and its
 // snapshot change together. Finished jobs' keys get the TTL (PEXPIRE) as well. The byte
 // count changes in the same transactions; an insert WATCHes it, so that the sum of every
-// replica's jobs stays within max_bytes.
+// replica's jobs stays within max_bytes. Each operation holds one pooled connection.
 #pragma once
 
 #include <atomic>
-#include <chrono>
 #include <memory>
 #include <string>
 
 #include "service/store/job_store.h"
+#include "service/store/redis/client.h"
+#include "service/store/store_policy.h"
 
 namespace buoyplan::service {
 
-struct RedisOptions {
-  std::string url;  // redis://HOST:PORT[/DB] or unix:///PATH[?db=DB]
-  std::size_t capacity = 10000;
-  std::chrono::milliseconds ttl{3600 * 1000};
-  std::size_t cache_entries = 256;
-  std::chrono::milliseconds lease{10000};
-  std::chrono::milliseconds timeout{2000};  // connect and command (blocking reads: more)
-  std::size_t max_bytes = 0;  // stored_bytes() of all jobs at most (finished go first); 0: any
-};
-
 class RedisStore final : public JobStore {
  public:
-  // Throws std::invalid_argument for a bad URL. Does not connect yet: a store that is down
-  // at start is a store that is down (503), not a process that will not start.
-  explicit RedisStore(RedisOptions options);
-  ~RedisStore() override;
+  // url: redis://HOST:PORT[/DB] or unix:///PATH[?db=DB]. Throws std::invalid_argument for a
+  // bad URL. Does not connect yet: a store that is down at start is a store that is down
+  // (503), not a process that will not start.
+  RedisStore(const std::string& url, const StoreOptions& options);
 
   InsertResult insert(JobRecord job) override;
   std::optional<JobRecord> get(const std::string& id) const override;
@@ -70,23 +61,22 @@ class RedisStore final : public JobStore {
   std::size_t queue_depth() const override;
   void close() override { closed_ = true; }
 
-  struct Pool;  // connections (redis_store.cpp)
-
  private:
-  void ensure_group() const;
-  void forget(const std::string& id, const std::string& idempotency_key) const;
-  void forget_finished(const std::string& id) const;
-  bool evict_oldest_finished();  // false when no job has finished
+  using Connection = redis::Connection;
 
-  const RedisOptions options_;
+  // Steps of the operations above, on the connection the operation holds.
+  std::optional<JobRecord> claim_key(Connection& c, const JobRecord& job) const;
+  std::optional<JobRecord> read_job(Connection& c, const std::string& id) const;
+  void ensure_group(Connection& c) const;
+  void forget(Connection& c, const std::string& id, const std::string& idempotency_key) const;
+  void forget_finished(Connection& c, const std::string& id) const;
+  bool evict_oldest_finished(Connection& c) const;  // false when no job has finished
+
+  const StoreOptions options_;
   const std::string consumer_;  // this process's name in the consumer group
-  std::unique_ptr<Pool> pool_;
+  mutable redis::Pool pool_;
   std::atomic<bool> closed_{false};
   mutable std::atomic<bool> group_ready_{false};  // the consumer group exists (as far as known)
 };
-
-// The job record as the store keeps it (without scenario and result), and back.
-std::string record_to_meta(const JobRecord& job);
-JobRecord record_from_meta(const std::string& meta);
 
 }  // namespace buoyplan::service
