@@ -22,34 +22,40 @@ class MemoryStore final : public JobStore {
   // this process cannot go silent alone; no connections).
   explicit MemoryStore(const StoreOptions& options);
 
+  // Records: written under the mutex, the indexes and the byte count with them.
   InsertResult insert(JobRecord job) override;
-  std::optional<JobRecord> get(const std::string& id) const override;
-  std::optional<JobRecord> get_status(const std::string& id) const override { return get(id); }
-  std::optional<JobRecord> find_by_idempotency_key(const std::string& key) const override;
   std::optional<JobRecord> update(const std::string& id,
                                   const std::function<bool(JobRecord&)>& change) override;
   std::optional<JobRecord> erase(const std::string& id) override;
+  // Records: copied out under the mutex; a status is the whole job (it costs no more).
+  std::optional<JobRecord> get(const std::string& id) const override;
+  std::optional<JobRecord> get_status(const std::string& id) const override { return get(id); }
+  std::optional<JobRecord> find_by_idempotency_key(const std::string& key) const override;
   JobPage list(std::size_t limit, std::optional<std::uint64_t> before,
                std::optional<JobState> state) const override;
-  void remember_result(const JobRecord& succeeded) override;
-  std::optional<JobRecord> find_result(std::uint64_t scenario_hash,
-                                       const std::string& scenario) const override;
-  std::vector<std::string> expire(WallClock::time_point now) override;
   StateCounts counts() const override;
+  std::size_t bytes() const;  // what the stored texts take now
 
-  bool shared() const override { return false; }
-  std::string check_health() override { return {}; }
-  std::vector<JobRecord> changes(const std::string& id, std::uint64_t after_version,
-                                 Deadline deadline) const override;
-  void dequeue(const std::string& id) override;
+  // The queue: a deque; a lease is held while its job runs as the lease's attempt.
   std::optional<Lease> take(Deadline deadline) override;
   bool renew(const Lease& lease) override;
   void ack(const Lease&) override {}
+  void dequeue(const std::string& id) override;
   std::optional<std::size_t> queue_position(const std::string& id) const override;
   std::size_t queue_depth() const override;
   void close() override;
 
-  std::size_t bytes() const;  // what the stored texts take now
+  // The change feed: a condition variable, and the latest snapshot only.
+  std::vector<JobRecord> changes(const std::string& id, std::uint64_t after_version,
+                                 Deadline deadline) const override;
+  // Upkeep: expire() looks at every job (insert() makes room: store_policy.h); always up.
+  std::vector<std::string> expire(WallClock::time_point now) override;
+  std::string check_health() override { return {}; }
+  // The result cache: least recently remembered first, by fingerprint.
+  void remember_result(const JobRecord& succeeded) override;
+  std::optional<JobRecord> find_result(std::uint64_t scenario_hash,
+                                       const std::string& scenario) const override;
+  bool shared() const override { return false; }
 
  private:
   bool evict_one_finished();  // the oldest finished job; false when there is none

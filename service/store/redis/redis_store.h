@@ -34,32 +34,39 @@ class RedisStore final : public JobStore {
   // (503), not a process that will not start.
   RedisStore(const std::string& url, const StoreOptions& options);
 
+  // Records: each write one WATCH/MULTI/EXEC on job:{id}, retried on a concurrent write.
   InsertResult insert(JobRecord job) override;
-  std::optional<JobRecord> get(const std::string& id) const override;
-  std::optional<JobRecord> get_status(const std::string& id) const override;
-  std::optional<JobRecord> find_by_idempotency_key(const std::string& key) const override;
   std::optional<JobRecord> update(const std::string& id,
                                   const std::function<bool(JobRecord&)>& change) override;
   std::optional<JobRecord> erase(const std::string& id) override;
+  // Records: read from job:{id}; a status leaves the scenario and result texts there.
+  std::optional<JobRecord> get(const std::string& id) const override;
+  std::optional<JobRecord> get_status(const std::string& id) const override;
+  std::optional<JobRecord> find_by_idempotency_key(const std::string& key) const override;
   JobPage list(std::size_t limit, std::optional<std::uint64_t> before,
                std::optional<JobState> state) const override;
-  void remember_result(const JobRecord& succeeded) override;
-  std::optional<JobRecord> find_result(std::uint64_t scenario_hash,
-                                       const std::string& scenario) const override;
-  std::vector<std::string> expire(WallClock::time_point now) override;
-  StateCounts counts() const override;
+  StateCounts counts() const override;  // ZCARDs of the state indexes
 
-  bool shared() const override { return true; }
-  std::string check_health() override;
-  std::vector<JobRecord> changes(const std::string& id, std::uint64_t after_version,
-                                 Deadline deadline) const override;
-  void dequeue(const std::string& id) override;
+  // The queue: a stream read by a consumer group; a lease is a pending entry.
   std::optional<Lease> take(Deadline deadline) override;
   bool renew(const Lease& lease) override;
   void ack(const Lease& lease) override;
+  void dequeue(const std::string& id) override;
   std::optional<std::size_t> queue_position(const std::string& id) const override;
   std::size_t queue_depth() const override;
   void close() override { closed_ = true; }
+
+  // The change feed: XREAD on ev:{id}, every snapshot since after_version.
+  std::vector<JobRecord> changes(const std::string& id, std::uint64_t after_version,
+                                 Deadline deadline) const override;
+  // Upkeep: expire() reads the finished index (keys PEXPIRE too); health is a PING.
+  std::vector<std::string> expire(WallClock::time_point now) override;
+  std::string check_health() override;
+  // The result cache: cache (fingerprint -> id), cache_order (by the time remembered).
+  void remember_result(const JobRecord& succeeded) override;
+  std::optional<JobRecord> find_result(std::uint64_t scenario_hash,
+                                       const std::string& scenario) const override;
+  bool shared() const override { return true; }
 
  private:
   using Connection = redis::Connection;
