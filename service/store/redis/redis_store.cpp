@@ -81,6 +81,18 @@ void append(std::vector<Args>& to, const std::vector<Args>& more) {
   to.insert(to.end(), more.begin(), more.end());
 }
 
+// The commands that store a new job: its record, its place in the queue when queued, its
+// bytes.
+std::vector<Args> new_job_commands(const JobRecord& job, Millis ttl) {
+  std::vector<Args> commands = write_job(job, std::nullopt, ttl);
+  if (job.state == JobState::kQueued) {
+    commands.push_back({"ZADD", kQueued, std::to_string(job.sequence), job.id});
+    commands.push_back({"XADD", kQueue, "*", "id", job.id});
+  }
+  append(commands, count_bytes(job.id, static_cast<long long>(stored_bytes(job))));
+  return commands;
+}
+
 redis::Pool make_pool(const std::string& url, const StoreOptions& options) {
   if (options.max_connections == 0)
     throw std::invalid_argument("a Redis store needs at least one connection");
@@ -156,12 +168,7 @@ JobStore::InsertResult RedisStore::insert(JobRecord job) {
     if (commands.empty()) {
       job.sequence = static_cast<std::uint64_t>(c.run({"INCR", kSequence}).integer);
       job.version = 1;
-      commands = write_job(job, std::nullopt, options_.ttl);
-      if (job.state == JobState::kQueued) {
-        commands.push_back({"ZADD", kQueued, std::to_string(job.sequence), job.id});
-        commands.push_back({"XADD", kQueue, "*", "id", job.id});
-      }
-      append(commands, count_bytes(job.id, static_cast<long long>(need)));
+      commands = new_job_commands(job, options_.ttl);
     }
     if (!c.transaction(commands).back().nil()) return {InsertStatus::kInserted, job};
   }
