@@ -4,7 +4,7 @@
 
 namespace buoyplan::service {
 
-MemoryStore::MemoryStore(const StoreOptions& options) : options_(options) {}
+MemoryStore::MemoryStore(const StoreOptions& options) : StoreBackend(options) {}
 
 std::size_t MemoryStore::bytes() const {
   std::lock_guard<std::mutex> lock(mutex_);
@@ -50,15 +50,14 @@ std::optional<JobRecord> MemoryStore::find_by_idempotency_key(const std::string&
   return jobs_.at(it->second);
 }
 
-std::optional<JobRecord> MemoryStore::update(const std::string& id,
-                                             const std::function<bool(JobRecord&)>& change) {
+std::optional<JobRecord> MemoryStore::replace(const std::string& id, const NextRecord& next) {
   std::lock_guard<std::mutex> lock(mutex_);
   const auto it = jobs_.find(id);
   if (it == jobs_.end()) return std::nullopt;
-  if (std::optional<JobRecord> next = apply_change(it->second, change)) {
-    bytes_ += stored_bytes(*next);
+  if (std::optional<JobRecord> replaced = next(it->second)) {
+    bytes_ += stored_bytes(*replaced);
     bytes_ -= stored_bytes(it->second);
-    it->second = std::move(*next);
+    it->second = std::move(*replaced);
     changed_.notify_all();
   }
   return it->second;
@@ -94,18 +93,16 @@ bool MemoryStore::evict_one_finished() {
   return false;
 }
 
-JobPage MemoryStore::list(std::size_t limit, std::optional<std::uint64_t> before,
-                          std::optional<JobState> state) const {
+void MemoryStore::scan_newest_first(std::optional<std::uint64_t> before, std::optional<JobState>,
+                                    std::size_t,
+                                    const std::function<bool(const JobRecord&)>& visit) const {
   std::lock_guard<std::mutex> lock(mutex_);
-  PageBuilder page(limit, state);
   auto it = before ? by_sequence_.lower_bound(*before) : by_sequence_.end();
   while (it != by_sequence_.begin())
-    if (!page.offer(jobs_.at((--it)->second))) break;
-  return page.take();
+    if (!visit(jobs_.at((--it)->second))) return;
 }
 
-void MemoryStore::remember_result(const JobRecord& succeeded) {
-  if (!caches_results(options_)) return;
+std::size_t MemoryStore::remember(const JobRecord& succeeded) {
   std::lock_guard<std::mutex> lock(mutex_);
   const auto found = cache_.find(succeeded.scenario_hash);
   if (found != cache_.end()) {
@@ -114,22 +111,24 @@ void MemoryStore::remember_result(const JobRecord& succeeded) {
   }
   cache_order_.emplace_back(succeeded.scenario_hash, succeeded.id);
   cache_.emplace(succeeded.scenario_hash, std::prev(cache_order_.end()));
-  for (std::size_t over = cache_entries_over(options_, cache_.size()); over > 0; --over) {
+  return cache_.size();
+}
+
+void MemoryStore::forget_oldest_results(std::size_t count) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  for (; count > 0 && !cache_order_.empty(); --count) {
     cache_.erase(cache_order_.front().first);
     cache_order_.pop_front();
   }
 }
 
-std::optional<JobRecord> MemoryStore::find_result(std::uint64_t scenario_hash,
-                                                  const std::string& scenario) const {
+std::optional<JobRecord> MemoryStore::remembered(std::uint64_t scenario_hash) const {
   std::lock_guard<std::mutex> lock(mutex_);
   const auto found = cache_.find(scenario_hash);
   if (found == cache_.end()) return std::nullopt;
   const auto job = jobs_.find(found->second->second);
-  std::optional<JobRecord> remembered;
-  if (job != jobs_.end()) remembered = job->second;
-  if (!answers_from_cache(remembered, scenario)) return std::nullopt;
-  return remembered;
+  if (job == jobs_.end()) return std::nullopt;
+  return job->second;
 }
 
 std::vector<std::string> MemoryStore::expire(WallClock::time_point now) {

@@ -11,12 +11,11 @@
 #include <mutex>
 #include <unordered_map>
 
-#include "service/store/job_store.h"
-#include "service/store/store_policy.h"
+#include "service/store/store_backend.h"
 
 namespace buoyplan::service {
 
-class MemoryStore final : public JobStore {
+class MemoryStore final : public StoreBackend {
  public:
   // Of the options: capacity, ttl, cache_entries and max_bytes (no lease: a worker of
   // this process cannot go silent alone; no connections).
@@ -24,15 +23,11 @@ class MemoryStore final : public JobStore {
 
   // Records: written under the mutex, the indexes and the byte count with them.
   InsertResult insert(JobRecord job) override;
-  std::optional<JobRecord> update(const std::string& id,
-                                  const std::function<bool(JobRecord&)>& change) override;
   std::optional<JobRecord> erase(const std::string& id) override;
   // Records: copied out under the mutex; a status is the whole job (it costs no more).
   std::optional<JobRecord> get(const std::string& id) const override;
   std::optional<JobRecord> get_status(const std::string& id) const override { return get(id); }
   std::optional<JobRecord> find_by_idempotency_key(const std::string& key) const override;
-  JobPage list(std::size_t limit, std::optional<std::uint64_t> before,
-               std::optional<JobState> state) const override;
   StateCounts counts() const override;
   std::size_t bytes() const;  // what the stored texts take now
 
@@ -51,17 +46,22 @@ class MemoryStore final : public JobStore {
   // Upkeep: expire() looks at every job (insert() makes room: store_policy.h); always up.
   std::vector<std::string> expire(WallClock::time_point now) override;
   std::string check_health() override { return {}; }
-  // The result cache: least recently remembered first, by fingerprint.
-  void remember_result(const JobRecord& succeeded) override;
-  std::optional<JobRecord> find_result(std::uint64_t scenario_hash,
-                                       const std::string& scenario) const override;
   bool shared() const override { return false; }
 
  private:
+  // StoreBackend's primitives: a job replaced and the jobs scanned under the mutex; the
+  // result cache a list, least recently remembered first.
+  std::optional<JobRecord> replace(const std::string& id, const NextRecord& next) override;
+  // Every job is at hand: no index of a state, no batches.
+  void scan_newest_first(std::optional<std::uint64_t> before, std::optional<JobState>, std::size_t,
+                         const std::function<bool(const JobRecord&)>& visit) const override;
+  std::size_t remember(const JobRecord& succeeded) override;
+  void forget_oldest_results(std::size_t count) override;
+  std::optional<JobRecord> remembered(std::uint64_t scenario_hash) const override;
+
   bool evict_one_finished();  // the oldest finished job; false when there is none
   void erase_locked(const std::string& id);
 
-  const StoreOptions options_;
   std::size_t bytes_ = 0;  // stored_bytes() of every job
 
   mutable std::mutex mutex_;

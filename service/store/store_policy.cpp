@@ -14,13 +14,13 @@ std::optional<JobRecord> apply_change(const JobRecord& before,
   return next;
 }
 
-bool PageBuilder::offer(JobRecord job) {
+bool PageBuilder::offer(const JobRecord& job) {
   if (state_ && job.state != *state_) return true;
   if (page_.jobs.size() >= limit_) {
     if (!page_.jobs.empty()) page_.next = page_.jobs.back().sequence;
     return false;
   }
-  page_.jobs.push_back(std::move(job));
+  page_.jobs.push_back(job);
   return true;
 }
 

@@ -1,6 +1,7 @@
 // The rules every job store follows, written once: a backend keeps the data and makes each
-// step atomic its own way (a mutex, a Redis transaction), and asks these functions what
-// the step must do. Adding a backend adds no rule.
+// step atomic its own way (a mutex, a Redis transaction); StoreBackend (store_backend.h)
+// and the backends' insert() and expire() ask these functions what the step must do.
+// Adding a backend adds no rule.
 #pragma once
 
 #include <chrono>
@@ -38,10 +39,7 @@ class PageBuilder {
  public:
   PageBuilder(std::size_t limit, std::optional<JobState> state) : limit_(limit), state_(state) {}
   // false: the page is complete (stop reading); `job` showed there is a next page.
-  bool offer(JobRecord job);
-  // How many more jobs to read for a complete page: one more than fit, to learn whether
-  // there is a next page (a backend reading in batches asks for this many).
-  std::size_t still_wanted() const { return limit_ + 1 - page_.jobs.size(); }
+  bool offer(const JobRecord& job);
   JobPage take() { return std::move(page_); }
 
  private:

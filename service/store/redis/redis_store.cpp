@@ -102,7 +102,7 @@ redis::Pool make_pool(const std::string& url, const StoreOptions& options) {
 }  // namespace
 
 RedisStore::RedisStore(const std::string& url, const StoreOptions& options)
-    : options_(options), consumer_(consumer_name()), pool_(make_pool(url, options)) {}
+    : StoreBackend(options), consumer_(consumer_name()), pool_(make_pool(url, options)) {}
 
 std::string RedisStore::check_health() {
   try {
@@ -207,8 +207,7 @@ std::optional<JobRecord> RedisStore::find_by_idempotency_key(const std::string& 
   return read_job(c, id.str);
 }
 
-std::optional<JobRecord> RedisStore::update(const std::string& id,
-                                            const std::function<bool(JobRecord&)>& change) {
+std::optional<JobRecord> RedisStore::replace(const std::string& id, const NextRecord& next_of) {
   Connection c(pool_);
   const std::string key = job_key(id);
   for (int attempt = 0; attempt < kUpdateRetries; ++attempt) {
@@ -218,7 +217,7 @@ std::optional<JobRecord> RedisStore::update(const std::string& id,
       c.run({"UNWATCH"});
       return std::nullopt;
     }
-    const std::optional<JobRecord> next = apply_change(*before, change);
+    const std::optional<JobRecord> next = next_of(*before);
     if (!next) {
       c.run({"UNWATCH"});
       return before;
@@ -258,26 +257,25 @@ std::optional<JobRecord> RedisStore::erase(const std::string& id) {
   return job;
 }
 
-JobPage RedisStore::list(std::size_t limit, std::optional<std::uint64_t> before,
-                         std::optional<JobState> state) const {
+void RedisStore::scan_newest_first(std::optional<std::uint64_t> before,
+                                   std::optional<JobState> state, std::size_t batch,
+                                   const std::function<bool(const JobRecord&)>& visit) const {
   Connection c(pool_);
   const std::string index = state ? state_key(*state) : kJobs;
   std::string from = before ? "(" + std::to_string(*before) : "+inf";
-  PageBuilder page(limit, state);
   // Ids whose job has expired but which the janitor has not removed yet are skipped, and
   // more are read in their place.
   for (;;) {
-    const std::size_t want = page.still_wanted();
     const Reply ids = c.run({"ZREVRANGEBYSCORE", index, from, "-inf", "WITHSCORES", "LIMIT", "0",
-                             std::to_string(want)});
+                             std::to_string(batch)});
     std::vector<Args> reads;
     for (std::size_t i = 0; i < ids.elements.size(); i += 2)
       reads.push_back({"HMGET", job_key(ids[i].str), "meta"});
-    if (reads.empty()) return page.take();
+    if (reads.empty()) return;
     for (const Reply& m : c.pipeline(reads))
-      if (std::optional<JobRecord> job = redis::decode_job(m))
-        if (!page.offer(std::move(*job))) return page.take();
-    if (reads.size() < want) return page.take();  // the index has no more
+      if (const std::optional<JobRecord> job = redis::decode_job(m))
+        if (!visit(*job)) return;
+    if (reads.size() < batch) return;  // the index has no more
     from = "(" + ids.elements.back().str;
   }
 }
@@ -295,29 +293,30 @@ StateCounts RedisStore::counts() const {
 
 // --- the result cache -------------------------------------------------------------------
 
-void RedisStore::remember_result(const JobRecord& succeeded) {
-  if (!caches_results(options_)) return;
+std::size_t RedisStore::remember(const JobRecord& succeeded) {
   Connection c(pool_);
   const std::string hash = std::to_string(succeeded.scenario_hash);
-  c.pipeline({{"HSET", kCache, hash, succeeded.id},
-              {"ZADD", kCacheOrder, std::to_string(to_ms(WallClock::now())), hash}});
-  const std::size_t over =
-      cache_entries_over(options_, static_cast<std::size_t>(c.run({"ZCARD", kCacheOrder}).integer));
-  if (over == 0) return;
-  const Reply oldest = c.run({"ZPOPMIN", kCacheOrder, std::to_string(over)});
-  for (std::size_t i = 0; i < oldest.elements.size(); i += 2)
-    c.run({"HDEL", kCache, oldest[i].str});
+  const std::vector<Reply> replies =
+      c.pipeline({{"HSET", kCache, hash, succeeded.id},
+                  {"ZADD", kCacheOrder, std::to_string(to_ms(WallClock::now())), hash},
+                  {"ZCARD", kCacheOrder}});
+  return static_cast<std::size_t>(replies.back().integer);
 }
 
-std::optional<JobRecord> RedisStore::find_result(std::uint64_t scenario_hash,
-                                                 const std::string& scenario) const {
-  if (!caches_results(options_)) return std::nullopt;
+void RedisStore::forget_oldest_results(std::size_t count) {
+  Connection c(pool_);
+  const Reply oldest = c.run({"ZPOPMIN", kCacheOrder, std::to_string(count)});
+  std::vector<Args> forget;
+  for (std::size_t i = 0; i < oldest.elements.size(); i += 2)
+    forget.push_back({"HDEL", kCache, oldest[i].str});
+  if (!forget.empty()) c.pipeline(forget);
+}
+
+std::optional<JobRecord> RedisStore::remembered(std::uint64_t scenario_hash) const {
   Connection c(pool_);
   const Reply id = c.run({"HGET", kCache, std::to_string(scenario_hash)});
   if (id.nil()) return std::nullopt;
-  std::optional<JobRecord> job = read_job(c, id.str);
-  if (!answers_from_cache(job, scenario)) return std::nullopt;
-  return job;
+  return read_job(c, id.str);
 }
 
 // --- caps and eviction ------------------------------------------------------------------

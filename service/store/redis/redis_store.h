@@ -21,13 +21,12 @@
 #include <memory>
 #include <string>
 
-#include "service/store/job_store.h"
 #include "service/store/redis/client.h"
-#include "service/store/store_policy.h"
+#include "service/store/store_backend.h"
 
 namespace buoyplan::service {
 
-class RedisStore final : public JobStore {
+class RedisStore final : public StoreBackend {
  public:
   // url: redis://HOST:PORT[/DB] or unix:///PATH[?db=DB]. Throws std::invalid_argument for a
   // bad URL. Does not connect yet: a store that is down at start is a store that is down
@@ -36,15 +35,11 @@ class RedisStore final : public JobStore {
 
   // Records: each write one WATCH/MULTI/EXEC on job:{id}, retried on a concurrent write.
   InsertResult insert(JobRecord job) override;
-  std::optional<JobRecord> update(const std::string& id,
-                                  const std::function<bool(JobRecord&)>& change) override;
   std::optional<JobRecord> erase(const std::string& id) override;
   // Records: read from job:{id}; a status leaves the scenario and result texts there.
   std::optional<JobRecord> get(const std::string& id) const override;
   std::optional<JobRecord> get_status(const std::string& id) const override;
   std::optional<JobRecord> find_by_idempotency_key(const std::string& key) const override;
-  JobPage list(std::size_t limit, std::optional<std::uint64_t> before,
-               std::optional<JobState> state) const override;
   StateCounts counts() const override;  // ZCARDs of the state indexes
 
   // The queue: a stream read by a consumer group; a lease is a pending entry.
@@ -62,14 +57,21 @@ class RedisStore final : public JobStore {
   // Upkeep: expire() reads the finished index (keys PEXPIRE too); health is a PING.
   std::vector<std::string> expire(WallClock::time_point now) override;
   std::string check_health() override;
-  // The result cache: cache (fingerprint -> id), cache_order (by the time remembered).
-  void remember_result(const JobRecord& succeeded) override;
-  std::optional<JobRecord> find_result(std::uint64_t scenario_hash,
-                                       const std::string& scenario) const override;
   bool shared() const override { return true; }
 
  private:
   using Connection = redis::Connection;
+
+  // StoreBackend's primitives: a job replaced by WATCH/MULTI/EXEC, jobs scanned from the
+  // jobs or state:{s} index in batches; the result cache is cache (fingerprint -> id) and
+  // cache_order (fingerprints by the time remembered).
+  std::optional<JobRecord> replace(const std::string& id, const NextRecord& next) override;
+  void scan_newest_first(std::optional<std::uint64_t> before, std::optional<JobState> state,
+                         std::size_t batch,
+                         const std::function<bool(const JobRecord&)>& visit) const override;
+  std::size_t remember(const JobRecord& succeeded) override;
+  void forget_oldest_results(std::size_t count) override;
+  std::optional<JobRecord> remembered(std::uint64_t scenario_hash) const override;
 
   // Steps of the operations above, on the connection the operation holds.
   std::optional<JobRecord> claim_key(Connection& c, const JobRecord& job) const;
@@ -79,7 +81,6 @@ class RedisStore final : public JobStore {
   void forget_finished(Connection& c, const std::string& id) const;
   bool evict_oldest_finished(Connection& c) const;  // false when no job has finished
 
-  const StoreOptions options_;
   const std::string consumer_;  // this process's name in the consumer group
   mutable redis::Pool pool_;
   std::atomic<bool> closed_{false};
