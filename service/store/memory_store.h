@@ -11,55 +11,57 @@
 #include <mutex>
 #include <unordered_map>
 
-#include "service/store/job_store.h"
+#include "service/store/store_backend.h"
 
 namespace buoyplan::service {
 
-class MemoryStore final : public JobStore {
+class MemoryStore final : public StoreBackend {
  public:
-  // capacity: jobs kept at most; ttl: how long a finished job is kept;
-  // cache_entries: results remembered for identical scenarios (0 = no cache);
-  // max_bytes: texts held at most (scenarios, plans, ids, keys), 0 = no limit.
-  MemoryStore(std::size_t capacity, std::chrono::milliseconds ttl, std::size_t cache_entries,
-              std::size_t max_bytes = 0);
+  // Of the options: capacity, ttl, cache_entries and max_bytes (no lease: a worker of
+  // this process cannot go silent alone; no connections).
+  explicit MemoryStore(const StoreOptions& options);
 
+  // Records: written under the mutex, the indexes and the byte count with them.
   InsertResult insert(JobRecord job) override;
+  std::optional<JobRecord> erase(const std::string& id) override;
+  // Records: copied out under the mutex; a status is the whole job (it costs no more).
   std::optional<JobRecord> get(const std::string& id) const override;
   std::optional<JobRecord> get_status(const std::string& id) const override { return get(id); }
   std::optional<JobRecord> find_by_idempotency_key(const std::string& key) const override;
-  std::optional<JobRecord> update(const std::string& id,
-                                  const std::function<bool(JobRecord&)>& change) override;
-  std::optional<JobRecord> erase(const std::string& id) override;
-  JobPage list(std::size_t limit, std::optional<std::uint64_t> before,
-               std::optional<JobState> state) const override;
-  void remember_result(const JobRecord& succeeded) override;
-  std::optional<JobRecord> find_result(std::uint64_t scenario_hash,
-                                       const std::string& scenario) const override;
-  std::vector<std::string> expire(WallClock::time_point now) override;
   StateCounts counts() const override;
+  std::size_t bytes() const;  // what the stored texts take now
 
-  bool shared() const override { return false; }
-  std::string check_health() override { return {}; }
-  std::vector<JobRecord> changes(const std::string& id, std::uint64_t after_version,
-                                 Deadline deadline) const override;
-  void dequeue(const std::string& id) override;
+  // The queue: a deque; a lease is held while its job runs as the lease's attempt.
   std::optional<Lease> take(Deadline deadline) override;
   bool renew(const Lease& lease) override;
   void ack(const Lease&) override {}
+  void dequeue(const std::string& id) override;
   std::optional<std::size_t> queue_position(const std::string& id) const override;
   std::size_t queue_depth() const override;
   void close() override;
 
-  std::size_t bytes() const;  // what the stored texts take now
+  // The change feed: a condition variable, and the latest snapshot only.
+  std::vector<JobRecord> changes(const std::string& id, std::uint64_t after_version,
+                                 Deadline deadline) const override;
+  // Upkeep: expire() looks at every job (insert() makes room: store_policy.h); always up.
+  std::vector<std::string> expire(WallClock::time_point now) override;
+  std::string check_health() override { return {}; }
+  bool shared() const override { return false; }
 
  private:
+  // StoreBackend's primitives: a job replaced and the jobs scanned under the mutex; the
+  // result cache a list, least recently remembered first.
+  std::optional<JobRecord> replace(const std::string& id, const NextRecord& next) override;
+  // Every job is at hand: no index of a state, no batches.
+  void scan_newest_first(std::optional<std::uint64_t> before, std::optional<JobState>, std::size_t,
+                         const std::function<bool(const JobRecord&)>& visit) const override;
+  std::size_t remember(const JobRecord& succeeded) override;
+  void forget_oldest_results(std::size_t count) override;
+  std::optional<JobRecord> remembered(std::uint64_t scenario_hash) const override;
+
   bool evict_one_finished();  // the oldest finished job; false when there is none
   void erase_locked(const std::string& id);
 
-  const std::size_t capacity_;
-  const std::chrono::milliseconds ttl_;
-  const std::size_t cache_entries_;
-  const std::size_t max_bytes_;
   std::size_t bytes_ = 0;  // stored_bytes() of every job
 
   mutable std::mutex mutex_;
