@@ -88,20 +88,6 @@ void reload_api_keys(const Config& config, HttpServer* http) {
   }
 }
 
-StoreOptions store_options(const Config& config) {
-  StoreOptions options;
-  options.capacity = static_cast<std::size_t>(config.store_capacity);
-  options.ttl = std::chrono::milliseconds(static_cast<long long>(config.result_ttl_s * 1000));
-  options.cache_entries = static_cast<std::size_t>(config.result_cache);
-  options.lease = std::chrono::milliseconds(static_cast<long long>(config.lease_s * 1000));
-  options.max_bytes = config.max_store_bytes;
-  // A connection for each thread that may use the store at once (every HTTP connection,
-  // every worker, JobManager's janitor and lease keeper): no caller waits for one.
-  options.max_connections = static_cast<std::size_t>(config.max_connections) +
-                            static_cast<std::size_t>(config.effective_workers()) + 2;
-  return options;
-}
-
 // serve: HTTP (and workers, unless --workers 0); worker: workers of a shared store only.
 enum class Role { kServe, kWorker };
 

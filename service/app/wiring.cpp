@@ -1,5 +1,7 @@
 #include "service/app/wiring.h"
 
+#include <chrono>
+
 namespace buoyplan::service {
 
 AdmissionLimits admission_limits(const Config& config) {
@@ -39,6 +41,20 @@ EvaluateChild evaluate_child(const Config& config) {
   EvaluateChild child;
   child.memory_limit_bytes = config.job_memory_limit_bytes;
   return child;
+}
+
+StoreOptions store_options(const Config& config) {
+  StoreOptions options;
+  options.capacity = static_cast<std::size_t>(config.store_capacity);
+  options.ttl = std::chrono::milliseconds(static_cast<long long>(config.result_ttl_s * 1000));
+  options.cache_entries = static_cast<std::size_t>(config.result_cache);
+  options.lease = std::chrono::milliseconds(static_cast<long long>(config.lease_s * 1000));
+  options.max_bytes = config.max_store_bytes;
+  // A connection for each thread that may use the store at once (every HTTP connection,
+  // every worker, JobManager's janitor and lease keeper): no caller waits for one.
+  options.max_connections = static_cast<std::size_t>(config.max_connections) +
+                            static_cast<std::size_t>(config.effective_workers()) + 2;
+  return options;
 }
 
 ConnectionLimits connection_limits(const Config& config) {

@@ -11,6 +11,7 @@
 #include "service/http/connections.h"
 #include "service/jobs/admission.h"
 #include "service/jobs/job_manager.h"
+#include "service/store/store_policy.h"
 
 namespace buoyplan::service {
 
@@ -27,5 +28,6 @@ JobManagerOptions job_manager_options(const Config& config);
 WorkerOptions worker_options(const Config& config);
 EvaluateChild evaluate_child(const Config& config);
 ConnectionLimits connection_limits(const Config& config);
+StoreOptions store_options(const Config& config);
 
 }  // namespace buoyplan::service
