@@ -9,6 +9,7 @@
 #include <sstream>
 #include <thread>
 
+#include "service/store/store_registry.h"
 #include "solver/number_text.h"
 
 namespace buoyplan::service {
@@ -148,6 +149,12 @@ Option text(const char* name, std::string Config::*member, const char* fallback,
 
 std::string anything(const std::string&) { return {}; }
 
+// The forms of --store come from the store registry: a new backend is one row there.
+const char* store_help() {
+  static const std::string help = store_url_forms() + " (shared by replicas)";
+  return help.c_str();
+}
+
 const std::vector<Option>& options() {
   static const std::vector<Option> table = {
       // Loopback only by default; a container sets 0.0.0.0.
@@ -182,11 +189,9 @@ const std::vector<Option>& options() {
       text(
           "store", &Config::store, "memory",
           [](const std::string& v) {
-            return v == "memory" || v.rfind("redis://", 0) == 0 || v.rfind("unix://", 0) == 0
-                       ? ""
-                       : "store must be memory, redis://HOST:PORT[/DB] or unix:///PATH";
+            return takes_store_url(v) ? "" : "store must be " + store_url_forms();
           },
-          "memory, redis://HOST:PORT[/DB] or unix:///PATH[?db=DB] (shared by replicas)"),
+          store_help()),
       number("lease", &Config::lease_s, 10.0, between(1, 300, " seconds"),
              "seconds a silent worker keeps its job (shared store)"),
       number("max-attempts", &Config::max_attempts, 3, at_least(1),

@@ -14,4 +14,9 @@ namespace buoyplan::service {
 // Throws std::invalid_argument for a URL no backend takes, or one its backend refuses.
 std::unique_ptr<JobStore> make_store(const std::string& url, const StoreOptions& options);
 
+// Whether a backend takes the URL (the configuration checks --store with it), and the URL forms
+// of every backend ("memory, redis://HOST:PORT[/DB] or unix:///PATH[?db=DB]"), for messages.
+bool takes_store_url(const std::string& url);
+const std::string& store_url_forms();
+
 }  // namespace buoyplan::service
