@@ -24,6 +24,20 @@ TEST_CASE("the default request limits: 1 MiB bodies, 100 buoys, 20000 slots, 50 
   CHECK(c.queue_depth == 64);
 }
 
+// The store's defaults, as `serve --help` states them (sampled mutant: the result cache's 256
+// became 255 and no test saw it).
+TEST_CASE(
+    "the default store limits: 10000 jobs, 256 cached results, an hour, 64 MiB, 4 MiB a job") {
+  const Config c = parse({}).config;
+  CHECK(c.store == "memory");
+  CHECK(c.store_capacity == 10000);
+  CHECK(c.result_cache == 256);
+  CHECK(c.result_ttl_s == 3600);
+  CHECK(c.max_store_bytes == std::size_t{64} << 20);
+  CHECK(c.max_job_bytes == std::size_t{4} << 20);
+  CHECK(c.lease_s == 10);
+}
+
 TEST_CASE("a flag overrides its environment variable, which overrides the default") {
   const ConfigResult r = parse({"--queue-depth", "7", "--port=0"},
                                {{"BUOYPLAN_QUEUE_DEPTH", "3"}, {"BUOYPLAN_MAX_BUOYS", "9"}});
