@@ -2,9 +2,7 @@
 
 #include <algorithm>
 #include <cctype>
-#include <cerrno>
 #include <cmath>
-#include <cstdlib>
 #include <limits>
 #include <sstream>
 #include <thread>
@@ -74,24 +72,15 @@ std::string trim(const std::string& s) {
 }
 
 bool parse_long(const std::string& text, long long* out) {
-  const std::string t = trim(text);
-  if (t.empty()) return false;
-  errno = 0;
-  char* end = nullptr;
-  const long long x = std::strtoll(t.c_str(), &end, 10);
-  if (errno != 0 || *end != '\0') return false;
-  *out = x;
-  return true;
+  const std::optional<long long> x = integer_from_text(trim(text));
+  if (x) *out = *x;
+  return x.has_value();
 }
 
 bool parse_double(const std::string& text, double* out) {
-  const std::string t = trim(text);
-  if (t.empty()) return false;
-  errno = 0;
-  char* end = nullptr;
-  const double x = std::strtod(t.c_str(), &end);
-  if (errno != 0 || *end != '\0' || !std::isfinite(x)) return false;
-  *out = x;
+  const std::optional<double> x = number_from_text(trim(text));
+  if (!x || !std::isfinite(*x)) return false;
+  *out = *x;
   return true;
 }
 

@@ -1,6 +1,5 @@
 #include "service/cli/render_command.h"
 
-#include <cstdlib>
 #include <fstream>
 #include <iostream>
 
@@ -9,6 +8,7 @@
 #include "api/text.h"
 #include "service/cli/cli.h"
 #include "service/cli/input_file.h"
+#include "solver/number_text.h"
 
 namespace buoyplan::service {
 namespace {
@@ -26,10 +26,9 @@ const api::OutputFormat& format_named(const std::string& name) {
 }
 
 double number_argument(const std::string& option, const std::string& text) {
-  char* end = nullptr;
-  const double x = std::strtod(text.c_str(), &end);
-  if (text.empty() || *end != '\0') throw std::invalid_argument(option + " must be a number");
-  return x;
+  const std::optional<double> x = number_from_text(text);
+  if (!x) throw std::invalid_argument(option + " must be a number");
+  return *x;
 }
 
 // Throws std::invalid_argument for a command line that makes no sense.

@@ -1,5 +1,7 @@
 #include "service/http/params.h"
 
+#include "solver/number_text.h"
+
 #include <httplib.h>
 
 #include <cerrno>
@@ -7,21 +9,6 @@
 #include <cstdlib>
 
 namespace buoyplan::service {
-
-std::optional<double> parse_number(const std::string& text) {
-  char* end = nullptr;
-  const double x = std::strtod(text.c_str(), &end);
-  if (text.empty() || *end != '\0') return std::nullopt;
-  return x;
-}
-
-std::optional<long long> parse_integer(const std::string& text) {
-  char* end = nullptr;
-  errno = 0;
-  const long long n = std::strtoll(text.c_str(), &end, 10);
-  if (text.empty() || *end != '\0' || errno == ERANGE) return std::nullopt;
-  return n;
-}
 
 std::optional<std::uint64_t> parse_digits(const std::string& text) {
   // strtoull takes "-1" (as 2^64 - 1) and saturates past 2^64 - 1: digits first, then range.
@@ -40,7 +27,7 @@ ProblemError bad_parameter(const std::string& name, const std::string& message) 
 JobListQuery job_list_query(const httplib::Request& req) {
   JobListQuery query;
   if (req.has_param("limit")) {
-    const std::optional<long long> n = parse_integer(req.get_param_value("limit"));
+    const std::optional<long long> n = integer_from_text(req.get_param_value("limit"));
     if (!n || *n < 1 || *n > static_cast<long long>(JobListQuery::kMaxLimit))
       throw bad_parameter(
           "limit", "must be an integer in [1, " + std::to_string(JobListQuery::kMaxLimit) + "]");
@@ -61,7 +48,7 @@ JobListQuery job_list_query(const httplib::Request& req) {
 
 std::optional<double> wait_query(const httplib::Request& req) {
   if (!req.has_param("wait")) return std::nullopt;
-  const std::optional<double> s = parse_number(req.get_param_value("wait"));
+  const std::optional<double> s = number_from_text(req.get_param_value("wait"));
   if (!s || !std::isfinite(*s) || *s < 0)
     throw bad_parameter("wait", "must be a number of seconds >= 0");
   return s;
@@ -72,7 +59,7 @@ api::WaypointOptions waypoint_query(const httplib::Request& req) {
   for (auto [name, value] : {std::pair{"tolerance_m", &options.tolerance_m},
                              std::pair{"speed_step_mps", &options.speed_step_mps}})
     if (req.has_param(name))  // not a number: NaN, which IsValid names
-      *value = parse_number(req.get_param_value(name)).value_or(std::nan(""));
+      *value = number_from_text(req.get_param_value(name)).value_or(std::nan(""));
   if (std::string field, message; !options.IsValid(&field, &message))
     throw bad_parameter(field, message);
   return options;

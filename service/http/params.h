@@ -1,6 +1,7 @@
 // Typed query parameters: each route's query is read into a struct, and checked, before its
 // handler runs (a bad value is a 400 invalid-parameter naming it). The number parsing of the
-// HTTP layer is here, once: the query, Content-Length, Last-Event-ID.
+// HTTP layer is here, once: the query, Content-Length, Last-Event-ID (over
+// solver/number_text.h, every layer's reading of a number).
 #pragma once
 
 #include <cstddef>
@@ -16,10 +17,6 @@
 
 namespace buoyplan::service {
 
-// The whole text as a number (strtod: "1e3" and " 5" too), or nullopt.
-std::optional<double> parse_number(const std::string& text);
-// The whole text as an integer (strtoll, base 10, with a sign), or nullopt (also out of range).
-std::optional<long long> parse_integer(const std::string& text);
 // Digits only, as a count that fits 64 bits, or nullopt: "-1", "+1" and " 1" are not counts.
 std::optional<std::uint64_t> parse_digits(const std::string& text);
 

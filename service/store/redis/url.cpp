@@ -1,17 +1,17 @@
 #include "service/store/redis/url.h"
 
-#include <cstdlib>
+#include "solver/number_text.h"
+
 #include <stdexcept>
 
 namespace buoyplan::service::redis {
 namespace {
 
 int parse_int(const std::string& text, const std::string& what) {
-  char* end = nullptr;
-  const long x = std::strtol(text.c_str(), &end, 10);
-  if (text.empty() || *end != '\0' || x < 0 || x > 65535)
+  const std::optional<long long> x = integer_from_text(text);
+  if (!x || *x < 0 || *x > 65535)
     throw std::invalid_argument("store URL: bad " + what + " \"" + text + "\"");
-  return static_cast<int>(x);
+  return static_cast<int>(*x);
 }
 
 Endpoint parse_unix_url(const std::string& url) {
