@@ -1,0 +1,87 @@
+// The flown simulator (issue 24): what the aircraft really does with a mission in a wind
+// other than the planned one. It tracks a ground path, holds each segment's commanded
+// airspeed, flies the lap `laps` times (as DO_JUMP does) and lets the buoys transmit by the
+// plan's TDMA shares mapped to path position, so the bits follow the time actually spent at
+// each place. Energy and bits go through the one evaluator's functions (model.h: power,
+// rate), never a second formula.
+#pragma once
+
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "solver/plan.h"
+
+namespace buoyplan {
+
+// One piece of ground path, from its point to the next: a straight line, or the parabola of
+// a plan's constant-acceleration slot (a quadratic Bezier curve through `control`). The
+// airspeed held along it is |air_start + (air_end - air_start) u| at the curve's parameter u
+// in [0, 1]: a DO_CHANGE_SPEED segment holds one airspeed (air_start = air_end), a plan's
+// slot its own air velocities v[n] to v[n+1].
+struct PathSegment {
+  std::optional<Vec2> control;  // straight when absent
+  Vec2 air_start = Vec2::Zero(), air_end = Vec2::Zero();
+  std::vector<double> shares;  // fraction of the time on it given to each buoy (TDMA)
+  double step_s = 0.5;         // the simulator's clock while on it: the plan's slot here
+
+  // A straight segment flown at one commanded airspeed.
+  static PathSegment straight(double airspeed_mps, std::vector<double> shares, double step_s);
+};
+
+// Ground points and the segments between them (segments.size() == points.size() - 1).
+struct PathPart {
+  std::vector<Vec2> points;
+  std::vector<PathSegment> segments;
+};
+
+// A flight as exported: an entry part flown once (may be empty), then the lap part flown
+// `laps` times. A lap's last point is its first (a closed lap).
+struct FlyablePath {
+  PathPart entry;
+  PathPart lap;
+  int laps = 1;
+};
+
+// The air over the sea at time t (s from the start): constant, or gusts about a mean.
+using WindField = std::function<Vec2(double t)>;
+WindField constant_wind(const Vec2& wind);
+
+// The path a plan flies when it is followed point by point (the undecimated track): its
+// trajectory's points, each slot's ground curve in the planned wind and its air velocities,
+// and the schedule's shares of that slot.
+FlyablePath track_path(const FlownPlan& plan, const Vec2& planned_wind);
+
+enum class BreachKind { kBelowStall, kAboveMaxAirspeed, kAboveMaxAcceleration, kCannotHoldPath };
+const char* to_string(BreachKind kind);
+
+// Every step that leaves the envelope, by kind: how many, and the worst one, where and when.
+// `excess` is in the limit's unit (m/s below v_stall or above v_max, m/s^2 above a_max); for
+// kCannotHoldPath, the crosswind beyond the commanded airspeed.
+struct Breach {
+  BreachKind kind;
+  int steps = 0;
+  double worst_excess = 0;
+  double time_s = 0;
+  Vec2 position = Vec2::Zero();
+};
+
+struct FlightResult {
+  // The flown trajectory: points at the step boundaries (t holds their times), the air
+  // velocity v at each point, a[n] = (v[n+1] - v[n]) / (t[n+1] - t[n]) over step n: the form
+  // the evaluator judges.
+  Trajectory trajectory;
+  std::vector<double> collected_bits;  // per buoy, in FlyablePath shares' order
+  double energy_J = 0;
+  double duration_s = 0;
+  std::vector<Breach> breaches;  // one per kind that occurred
+  bool completed = true;         // false: the wind made the path impossible to hold
+};
+
+// Flies `path` in `wind` with the airframe `params`, collecting from `buoys`. A breach is
+// reported when beyond `tolerances` (the evaluator's own slack for a plan on its limits).
+FlightResult fly(const FlyablePath& path, const std::vector<Buoy>& buoys, const WindField& wind,
+                 const Parameters& params, const Tolerances& tolerances = {});
+
+}  // namespace buoyplan
