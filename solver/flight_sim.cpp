@@ -53,7 +53,7 @@ std::optional<double> ground_speed(const Vec2& d, double airspeed, const Vec2& w
   const double root2 = airspeed * airspeed - cross * cross;
   if (root2 < 0) return std::nullopt;
   const double g = d.dot(w) + std::sqrt(root2);
-  if (g <= 0) return std::nullopt;
+  if (!(g > 0)) return std::nullopt;  // a NaN wind too: never a flight that cannot end
   return g;
 }
 
