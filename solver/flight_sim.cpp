@@ -1,6 +1,8 @@
 #include "solver/flight_sim.h"
 
 #include <cmath>
+#include <limits>
+#include <stdexcept>
 
 namespace buoyplan {
 namespace {
@@ -31,17 +33,42 @@ PathPart track_part(const Trajectory& t, const Schedule& s, const Vec2& planned_
   return part;
 }
 
-// The whole flight as one part: the entry, then the lap `laps` times, each lap joined at its
-// first point (the last of the part before).
-PathPart unrolled(const FlyablePath& path) {
-  PathPart route = path.entry;
-  for (int lap = 0; lap < path.laps; ++lap) {
-    const bool joins = !route.points.empty();
-    route.points.insert(route.points.end(), path.lap.points.begin() + (joins ? 1 : 0),
-                        path.lap.points.end());
-    route.segments.insert(route.segments.end(), path.lap.segments.begin(),
-                          path.lap.segments.end());
+// Empty when every part has one segment between each two points, each with a positive,
+// finite clock; else what is wrong. A step of no time would never end the flight.
+std::string check_path(const FlyablePath& path) {
+  for (const PathPart* part : {&path.entry, &path.lap}) {
+    if (!part->points.empty() && part->segments.size() + 1 != part->points.size())
+      return "a path part needs one segment between each two points";
+    for (const PathSegment& segment : part->segments)
+      if (!(std::isfinite(segment.step_s) && segment.step_s > 0))
+        return "step_s must be positive and finite";
   }
+  if (path.laps < 0) return "laps must not be negative";
+  return {};
+}
+
+// Two points in one place with no curve between them: nothing to fly.
+bool stands_still(const PathPart& part, std::size_t i) {
+  const PathSegment& segment = part.segments[i];
+  return part.points[i] == part.points[i + 1] &&
+         (!segment.control || *segment.control == part.points[i]);
+}
+
+// The whole flight as one part: the entry, then the lap `laps` times, each lap joined at its
+// first point (the last of the part before), without segments that stand still.
+PathPart unrolled(const FlyablePath& path) {
+  PathPart route;
+  auto append = [&route](const PathPart& part) {
+    if (part.points.empty()) return;
+    if (route.points.empty()) route.points.push_back(part.points.front());
+    for (std::size_t i = 0; i < part.segments.size(); ++i) {
+      if (stands_still(part, i)) continue;
+      route.points.push_back(part.points[i + 1]);
+      route.segments.push_back(part.segments[i]);
+    }
+  };
+  append(path.entry);
+  for (int lap = 0; lap < path.laps; ++lap) append(path.lap);
   return route;
 }
 
@@ -110,7 +137,8 @@ class Flight {
   std::optional<double> parameter_rate(double u, const Vec2& w) const {
     const CurvePoint p = on_segment(route_, index_, u);
     const double tangent_norm = p.tangent.norm();
-    if (tangent_norm == 0) return 1e300;  // a point, not a segment: passed in no time
+    // Where a curve stands still (a cusp): passed in no time.
+    if (tangent_norm == 0) return std::numeric_limits<double>::infinity();
     const std::optional<double> g = ground_speed(p.tangent / tangent_norm, p.airspeed, w);
     if (!g) return std::nullopt;
     return *g / tangent_norm;
@@ -246,9 +274,10 @@ const char* to_string(BreachKind kind) {
 
 FlightResult fly(const FlyablePath& path, const std::vector<Buoy>& buoys, const WindField& wind,
                  const Parameters& params, const Tolerances& tolerances) {
+  if (const std::string problem = check_path(path); !problem.empty())
+    throw std::invalid_argument(problem);
   const PathPart route = unrolled(path);
-  FlightResult empty;
-  if (route.points.size() < 2) return empty;
+  if (route.segments.empty()) return {};
   Flight flight(route, buoys, wind, params);
   flight.fly();
   FlightResult& r = flight.result();

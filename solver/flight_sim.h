@@ -81,6 +81,8 @@ struct FlightResult {
 
 // Flies `path` in `wind` with the airframe `params`, collecting from `buoys`. A breach is
 // reported when beyond `tolerances` (the evaluator's own slack for a plan on its limits).
+// Throws std::invalid_argument when the path's shapes do not fit or a step_s is not
+// positive and finite.
 FlightResult fly(const FlyablePath& path, const std::vector<Buoy>& buoys, const WindField& wind,
                  const Parameters& params, const Tolerances& tolerances = {});
 

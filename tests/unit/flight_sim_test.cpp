@@ -3,6 +3,7 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
+#include <stdexcept>
 
 #include "solver/flight_sim.h"
 #include "solver/solve.h"
@@ -166,4 +167,20 @@ TEST_CASE("a square corner between two waypoint legs breaches a_max at the corne
   CHECK(f.breaches[0].steps == 1);
   CHECK((f.breaches[0].position - Vec2(500, 0)).norm() < 20 * 0.5);
   CHECK(f.breaches[0].worst_excess > 20 * std::sqrt(2.0) / 0.5 - p.a_max - 1e-9);
+}
+
+TEST_CASE("a path with a point repeated flies through it; one with a clock of 0 s is refused") {
+  const Parameters p;
+  FlyablePath path;
+  path.lap.points = {Vec2(0, 0), Vec2(300, 0), Vec2(300, 0), Vec2(600, 0)};
+  path.lap.segments.assign(3, PathSegment::straight(20, {}, 0.5));
+  const FlightResult f = fly(path, {}, constant_wind(Vec2::Zero()), p);
+  CHECK(f.completed);
+  CHECK(f.duration_s == doctest::Approx(30));
+  CHECK(f.breaches.empty());
+
+  path.lap.segments[1].step_s = 0;
+  CHECK_THROWS_AS(fly(path, {}, constant_wind(Vec2::Zero()), p), std::invalid_argument);
+  path.lap.segments.pop_back();
+  CHECK_THROWS_AS(fly(path, {}, constant_wind(Vec2::Zero()), p), std::invalid_argument);
 }
