@@ -52,6 +52,8 @@ BadFields Parameters::problems() const {
   };
   if (!listed("v_stall") && !listed("v_max") && !(v_stall < v_max))
     errors.push_back({{"v_stall"}, "must be below v_max (" + number_text(v_max) + " m/s)"});
+  if (battery_J && !kPositive.contains(*battery_J))
+    errors.push_back({{"battery_J"}, kPositive.rule()});
   return errors;
 }
 

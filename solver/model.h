@@ -4,6 +4,7 @@
 
 #include <Eigen/Core>
 #include <cmath>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -26,6 +27,9 @@ struct Parameters {
   double g = 9.8;             // m/s^2
   double mass_kg = 10.0;      // an assumption: neither paper gives it
   double slot_s = 0.5;        // T_t, nominal slot length: an assumption
+  // Usable propulsion energy (J), when known: a flight that needs more fails (issue 24).
+  // Optional, so outside parameter_fields()' table of numbers every plan has.
+  std::optional<double> battery_J;
 
   double snr_ref_linear() const { return std::pow(10.0, snr_ref_db / 10.0); }
   // Every bad field, named as here ("v_max"); empty when the parameters make sense.

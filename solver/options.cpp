@@ -63,6 +63,17 @@ BadFields SolverOptions::problems() const {
   if (!(std::isfinite(sca_tolerance) && sca_tolerance > 0 && sca_tolerance < 1))
     errors.push_back({{"sca_tolerance"}, "must be in (0, 1)"});
   if (max_slots < 2) errors.push_back({{"max_slots"}, "must be an integer >= 2"});
+  for (BadField& e : within({"risk"}, risk.problems())) errors.push_back(std::move(e));
+  return errors;
+}
+
+BadFields RiskOptions::problems() const {
+  BadFields errors;
+  if (samples < 1 || samples > 1000000)
+    errors.push_back({{"samples"}, "must be an integer in [1, 1000000]"});
+  if (max_probability && !(std::isfinite(*max_probability) && *max_probability > 0 &&
+                           *max_probability < 1))
+    errors.push_back({{"max_probability"}, "must be in (0, 1)"});
   return errors;
 }
 

@@ -1,8 +1,10 @@
 // How the solver runs (SolverOptions) and what it reports of a run (Summary).
 #pragma once
 
+#include <cstdint>
 #include <functional>
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -16,6 +18,19 @@ enum class Method {
 };
 const char* to_string(Method method);
 
+// How a plan's risk is measured (issue 24): seeded draws of the wind, each flown by the
+// flown simulator (flight_sim.h). The default seed is fixed, so the same plan gets the same
+// risk every time.
+struct RiskOptions {
+  int samples = 1000;
+  std::uint64_t seed = 1;
+  // epsilon: when set, the solver returns the plan of least expected energy whose
+  // probability of any failure is at most this.
+  std::optional<double> max_probability;
+
+  BadFields problems() const;  // fields named as here ("samples")
+};
+
 struct SolverOptions {
   Method method = Method::kNlp;
   int max_iterations = 200;     // SCA iterations, or Ipopt iterations for nlp
@@ -24,6 +39,7 @@ struct SolverOptions {
   // The longest time grid any phase builds (an initial pattern lap too): its memory and
   // time grow with it. A server makes its --max-slots explicit here.
   int max_slots = 20000;
+  RiskOptions risk;
 
   // Every bad option, named as here; empty when the options make sense.
   BadFields problems() const;

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <type_traits>
@@ -66,9 +67,22 @@ constexpr std::size_t mission_index() {
     return mission_index<M, I + 1>();
 }
 
+// The wind as users know it (issue 24): Scenario::wind is the forecast mean; the wind
+// flown in is that plus an error drawn once per flight (from std_mps, or one of an
+// ensemble's members), plus gusts: a first-order Gauss-Markov process per axis.
+struct WindUncertainty {
+  Vec2 std_mps = Vec2::Zero();  // 1 sigma of the mean's error, east and north
+  std::vector<Vec2> samples;    // ensemble members (wind vectors), instead of std_mps
+  double gust_std_mps = 0;      // per axis
+  double gust_time_s = 5;       // correlation time of the gusts
+
+  bool ensemble() const { return !samples.empty(); }
+};
+
 struct Scenario {
   std::vector<Buoy> buoys;
   Vec2 wind = Vec2::Zero();  // velocity of the air over the sea, m/s
+  std::optional<WindUncertainty> wind_uncertainty;
   MissionOptions mission;    // a transit unless set
   Parameters params;
   SolverOptions solver;
@@ -223,6 +237,30 @@ struct InfeasibilityBound {
   double limit = 0;   // T x the rate directly over a buoy, or V_max T
 };
 
+// A probability measured by n independent draws, with its 95 % Wilson score interval.
+struct Probability {
+  double value = 0;
+  double ci95_low = 0, ci95_high = 1;
+};
+
+// A number's distribution over the draws.
+struct Spread {
+  double mean = 0, p50 = 0, p95 = 0, max = 0;
+};
+
+// The risk that a plan fails as flown (issue 24), from `samples` seeded draws of the wind,
+// each flown by the flown simulator. "Any" is a data shortfall (some buoy short by more
+// than 1e-4 of its data), an envelope breach, or a flat battery.
+struct Risk {
+  int samples = 0;
+  std::uint64_t seed = 0;
+  bool out_of_sample = false;  // drawn with a seed the solver did not plan with
+  Probability any, data_shortfall, envelope;
+  std::optional<Probability> battery;  // only with params.battery_J
+  Spread energy_J, duration_s;
+  double worst_fraction_p5 = 0, worst_fraction_min = 0;  // the worst buoy's collected share
+};
+
 struct Plan {
   PlanStatus status = PlanStatus::kInfeasible;
   std::string message;  // why, for anything but optimal
@@ -236,6 +274,7 @@ struct Plan {
   std::vector<Leg> legs;  // tours: the flights in order; trajectory and schedule are all of them
   std::optional<InfeasibilityBound> infeasibility;  // status kInfeasible: why, proven
   Parameters params;                                // effective, after defaults
+  std::optional<Risk> risk;  // scenarios with wind uncertainty
   std::string version = BUOYPLAN_VERSION;
 };
 
