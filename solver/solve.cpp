@@ -5,6 +5,7 @@
 #include "solver/cyclical.h"
 #include "solver/evaluate.h"
 #include "solver/progress.h"
+#include "solver/risk_bounded.h"
 #include "solver/tour.h"
 #include "solver/transit.h"
 
@@ -25,7 +26,10 @@ const MissionModule& mission_module(std::size_t index) {
 Plan solve(const Scenario& scenario, const IterationCallback& progress) {
   ProgressRelay relay(progress);
   const IterationCallback job = relay.callback();
-  Plan plan = mission_module(scenario.mission).solve(scenario, job);
+  const MissionModule& module = mission_module(scenario.mission);
+  Plan plan = scenario.solver.risk.max_probability
+                  ? solve_risk_bounded(scenario, job, module.solve)
+                  : module.solve(scenario, job);
   relay.finish(plan);
   return plan;
 }
@@ -75,6 +79,15 @@ MissionEvaluation evaluate_mission(const Scenario& sc, const FlownPlan& plan) {
   parts.push_back({out.main, plan.laps});
   out.total = sum_of_parts(sc.buoys, parts);
   return out;
+}
+
+FlownPlan flown_plan(const Plan& plan) {
+  FlownPlan f{plan.trajectory, plan.schedule, 1, std::nullopt, {}};
+  if (!plan.cyclical) return f;
+  f.laps = plan.cyclical->laps;
+  if (plan.cyclical->entry)
+    f.entry = plan.cyclical->entry->trajectory, f.entry_schedule = plan.cyclical->entry->schedule;
+  return f;
 }
 
 }  // namespace buoyplan

@@ -29,4 +29,7 @@ Requirements requirements(const Scenario& scenario, int laps = 1);
 // `buoyplan check`, /v1/evaluate and the solvers report these.
 MissionEvaluation evaluate_mission(const Scenario& scenario, const FlownPlan& plan);
 
+// What a plan flies (its entry leg and laps, or its trajectory), as a check would read it.
+FlownPlan flown_plan(const Plan& plan);
+
 }  // namespace buoyplan
