@@ -62,7 +62,7 @@ struct Tolerances {
 // solve() relays them as one job's (progress.h): iterations and time over the whole job, a
 // tour's legs named in the phase ("leg 2/3 nlp"), and a last report, phase "done".
 struct IterationSummary {
-  std::string phase;  // "benchmark", "patterns", "nlp", "sca", "tour", "done"
+  std::string phase;  // "benchmark", "patterns", "nlp", "sca", "tour", "risk", "done"
   int iteration = 0;  // within its run: an Ipopt solve numbers its iterations from 0
   double objective = kUnknown;      // the method's own objective (upper bound for sca)
   double infeasibility = kUnknown;  // Ipopt's primal infeasibility, or the SCA data shortfall

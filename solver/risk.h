@@ -39,8 +39,9 @@ WindField draw_wind(const Vec2& forecast, const WindUncertainty& u, std::uint64_
 Vec2 draw_mean_wind(const Vec2& forecast, const WindUncertainty& u, std::uint64_t seed,
                     int draw);
 
-// One flight's verdict. worst_fraction is the least over buoys of collected / needed, not
-// capped (a buoy with spare data counts above 1); a buoy that needs nothing counts 1.
+// One flight's verdict. worst_fraction is the least over the buoys that need data of
+// collected / needed, not capped: above 1 when every buoy got more than it needs (1 when
+// none needs any).
 struct FlightOutcome {
   double energy_J = 0;
   double duration_s = 0;
@@ -62,6 +63,10 @@ Probability wilson(int hits, int n);
 // is set only when `battery_known`. samples = outcomes.size(); seed and out_of_sample as given.
 Risk summarise_risk(const std::vector<FlightOutcome>& outcomes, std::uint64_t seed,
                     bool out_of_sample, bool battery_known);
+
+// What a solved plan flies: its trajectory (a cyclical plan's lap, flown laps times, after
+// its entry leg; a tour's legs, all in its trajectory).
+FlownPlan flown_plan(const Plan& plan);
 
 // The plan's risk in the scenario's wind uncertainty (none: a single draw of the forecast
 // without error or gusts is still flown `opt.samples` times, so every probability is 0 or 1):

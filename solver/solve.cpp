@@ -5,6 +5,7 @@
 #include "solver/cyclical.h"
 #include "solver/evaluate.h"
 #include "solver/progress.h"
+#include "solver/risk.h"
 #include "solver/tour.h"
 #include "solver/transit.h"
 
@@ -22,10 +23,35 @@ const MissionModule& mission_module(std::size_t index) {
   throw std::logic_error("no module for a mission type");
 }
 
+namespace {
+
+// Draws between two progress reports of the risk phase: each report is a line a server's
+// child prints, so not one per draw; a cancel is heard at the next report.
+constexpr int kRiskDrawsPerReport = 100;
+
+// A plan of a scenario with wind uncertainty carries its risk as flown, when it has a
+// trajectory to fly and was not cancelled. A cancel heard while the draws are flown leaves
+// the plan without risk, cancelled.
+void attach_risk(const Scenario& sc, Plan& plan, const IterationCallback& job) {
+  if (!sc.wind_uncertainty || plan.trajectory.q.empty() || plan.status == PlanStatus::kCancelled)
+    return;
+  const auto keep_going = [&job](int done) {
+    return done % kRiskDrawsPerReport != 0 ||
+           job(IterationSummary::of_phase("risk", done, IterationSummary::kUnknown, 0));
+  };
+  plan.risk = measure_risk(sc, flown_plan(plan), sc.solver.risk, false, keep_going);
+  if (plan.risk) return;
+  plan.status = PlanStatus::kCancelled;
+  plan.message = "cancelled while its risk was measured";
+}
+
+}  // namespace
+
 Plan solve(const Scenario& scenario, const IterationCallback& progress) {
   ProgressRelay relay(progress);
   const IterationCallback job = relay.callback();
   Plan plan = mission_module(scenario.mission).solve(scenario, job);
+  attach_risk(scenario, plan, job);
   relay.finish(plan);
   return plan;
 }
