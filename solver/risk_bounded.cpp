@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <cstdio>
+#include <cstdlib>
 
 #include "solver/flight_sim.h"
 #include "solver/internal/clock.h"
@@ -225,6 +227,7 @@ class RiskBoundedSolve {
           flown.needs, data_bits(), min_airspeed(sc_.params, sc_.wind), discard);
       if (!next || (best_ && same(*next, margins)) || !time_for_a_round()) break;
       margins = *next;
+      if (std::getenv("BP_DEBUG")) std::fprintf(stderr, "round %d fails %d discard %d draws %d -> data %g air %g acc %g\n", round, flown.failures, discard, draws_, margins.data_factor[0], margins.airspeed_mps, margins.acceleration_scale);
       plan = solve_with(margins, "margins " + std::to_string(round));
       if (!flyable(plan)) break;
     }

@@ -5,6 +5,7 @@
 #include "solver/cyclical.h"
 #include "solver/evaluate.h"
 #include "solver/progress.h"
+#include "solver/risk.h"
 #include "solver/risk_bounded.h"
 #include "solver/tour.h"
 #include "solver/transit.h"
@@ -23,6 +24,30 @@ const MissionModule& mission_module(std::size_t index) {
   throw std::logic_error("no module for a mission type");
 }
 
+namespace {
+
+// Draws between two progress reports of the risk phase: each report is a line a server's
+// child prints, so not one per draw; a cancel is heard at the next report.
+constexpr int kRiskDrawsPerReport = 100;
+
+// A plan of a scenario with wind uncertainty carries its risk as flown, when it has a
+// trajectory to fly and was not cancelled. A cancel heard while the draws are flown leaves
+// the plan without risk, cancelled.
+void attach_risk(const Scenario& sc, Plan& plan, const IterationCallback& job) {
+  if (!sc.wind_uncertainty || plan.trajectory.q.empty() || plan.status == PlanStatus::kCancelled)
+    return;
+  const auto keep_going = [&job](int done) {
+    return done % kRiskDrawsPerReport != 0 ||
+           job(IterationSummary::of_phase("risk", done, IterationSummary::kUnknown, 0));
+  };
+  plan.risk = measure_risk(sc, flown_plan(plan), sc.solver.risk, false, keep_going);
+  if (plan.risk) return;
+  plan.status = PlanStatus::kCancelled;
+  plan.message = "cancelled while its risk was measured";
+}
+
+}  // namespace
+
 Plan solve(const Scenario& scenario, const IterationCallback& progress) {
   ProgressRelay relay(progress);
   const IterationCallback job = relay.callback();
@@ -30,6 +55,7 @@ Plan solve(const Scenario& scenario, const IterationCallback& progress) {
   Plan plan = scenario.solver.risk.max_probability
                   ? solve_risk_bounded(scenario, job, module.solve)
                   : module.solve(scenario, job);
+  if (!plan.risk) attach_risk(scenario, plan, job);
   relay.finish(plan);
   return plan;
 }
@@ -79,15 +105,6 @@ MissionEvaluation evaluate_mission(const Scenario& sc, const FlownPlan& plan) {
   parts.push_back({out.main, plan.laps});
   out.total = sum_of_parts(sc.buoys, parts);
   return out;
-}
-
-FlownPlan flown_plan(const Plan& plan) {
-  FlownPlan f{plan.trajectory, plan.schedule, 1, std::nullopt, {}};
-  if (!plan.cyclical) return f;
-  f.laps = plan.cyclical->laps;
-  if (plan.cyclical->entry)
-    f.entry = plan.cyclical->entry->trajectory, f.entry_schedule = plan.cyclical->entry->schedule;
-  return f;
 }
 
 }  // namespace buoyplan
