@@ -176,6 +176,22 @@ std::vector<PlanBuoy> read_buoys(JsonReader& r, const Field& figures, const Fiel
   return out;
 }
 
+std::optional<PlanRisk> read_risk(JsonReader& r, const Field& plan) {
+  const Field risk = member(plan, "risk");
+  if (!r.object(risk)) return std::nullopt;
+  const Field any = member(member(risk, "probability"), "any");
+  PlanRisk out;
+  out.any = number_member(any, "value");
+  const std::vector<double> ci95 = numbers(r, member(any, "ci95"));
+  out.any_low = ci95.size() == 2 ? ci95[0] : kNaN;
+  out.any_high = ci95.size() == 2 ? ci95[1] : kNaN;
+  out.energy_p95_J = number_member(member(risk, "energy_J"), "p95");
+  assign_if(r.integer(member(risk, "samples"), kAtLeastOne), out.samples);
+  const Json* fresh = member(risk, "out_of_sample").value;
+  out.out_of_sample = fresh && fresh->is_boolean() && fresh->get<bool>();
+  return out;
+}
+
 }  // namespace
 
 double PlanPoint::airspeed() const { return std::hypot(vx, vy); }
@@ -213,6 +229,7 @@ PlanView read_plan_view(const Json& plan) {
     view.origin = read_lat_lon(r, member(root, "origin"));
     const Field start_time = member(root, "start_time");
     view.start_time = read_utc_time(r, start_time);
+    view.risk = read_risk(r, root);
     if (view.start_time && !view.legs.empty())
       require_end_writable(
           r, start_time, *view.start_time,
@@ -220,6 +237,20 @@ PlanView read_plan_view(const Json& plan) {
   }
   r.throw_if_failed();
   return view;
+}
+
+PlanLeg read_flown_leg(const Json& flight) {
+  JsonReader r;
+  PlanLeg leg;
+  leg.kind = "flown";
+  const Field root{&flight, Pointer()};
+  if (r.object(root, kRequired)) {
+    leg.points = read_points(r, member(root, "trajectory"));
+    leg.energy_J = number_member(root, "energy_J");
+    leg.duration_s = number_member(root, "duration_s");
+  }
+  r.throw_if_failed();
+  return leg;
 }
 
 }  // namespace buoyplan::api

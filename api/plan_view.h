@@ -45,6 +45,14 @@ struct PlanLeg {
   std::size_t num_slots() const { return points.empty() ? 0 : points.size() - 1; }
 };
 
+// A plan's "risk" (risk_to_json, plan_json.h) as the SVG prints it.
+struct PlanRisk {
+  double any = 0, any_low = 0, any_high = 0;  // probability.any and its ci95
+  double energy_p95_J = 0;
+  int samples = 0;
+  bool out_of_sample = false;
+};
+
 struct PlanView {
   std::string status;
   double energy_J = 0;    // the whole mission
@@ -59,6 +67,7 @@ struct PlanView {
   std::vector<PlanBuoy> buoys;        // collected_bits[k] belongs to buoys[k]
   std::optional<GeoOrigin> origin;    // the scenario's, echoed by the plan
   std::optional<UtcTime> start_time;  // likewise: the UTC time of the flight's t = 0
+  std::optional<PlanRisk> risk;       // a plan of a scenario with wind uncertainty
 
   // The flight time at which leg i is first flown: the legs before it, each flown laps
   // times (a leg without points takes no time).
@@ -68,5 +77,9 @@ struct PlanView {
 };
 
 PlanView read_plan_view(const nlohmann::json& plan);
+
+// The flown flight of `buoyplan simulate` (flight_to_json, flight_json.h) as one leg, kind
+// "flown": its trajectory's points, no schedule. Throws InvalidInput like read_plan_view.
+PlanLeg read_flown_leg(const nlohmann::json& flight);
 
 }  // namespace buoyplan::api

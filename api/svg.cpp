@@ -97,6 +97,10 @@ struct Range {
     lo = std::min(lo, v);
     hi = std::max(hi, v);
   }
+  void include(const Range& other) {
+    include(other.lo);
+    include(other.hi);
+  }
   bool empty() const { return !(lo <= hi); }
   double span() const { return hi - lo; }
   double mid() const { return 0.5 * (lo + hi); }
@@ -379,7 +383,7 @@ void x_axis_title(std::string& out, const Box& box, const std::string& title) {
 // Title.
 
 const char* status_colour(const std::string& status) {
-  if (status == "optimal") return "#2e7d32";
+  if (status == "optimal" || status == "met") return "#2e7d32";
   if (status == "feasible" || status == "time_limit") return "#b26a00";
   return "#c62828";
 }
@@ -407,8 +411,15 @@ std::string subtitle(const PlanView& view) {
   return s;
 }
 
-void draw_title(std::string& out, const PlanView& view) {
-  const std::string title = "Energy " + label(view.energy_J / 1e3, 2) + " kJ";
+// "P(any) 48.2 % [45.1, 51.3] · energy p95 9.85 kJ · 1000 draws": the plan's risk as flown.
+std::string risk_words(const PlanRisk& r) {
+  return "P(any) " + label(100 * r.any, 1) + " % [" + label(100 * r.any_low, 1) + ", " +
+         label(100 * r.any_high, 1) + "] \u00b7 energy p95 " + label(r.energy_p95_J / 1e3, 2) +
+         " kJ \u00b7 " + std::to_string(r.samples) + (r.out_of_sample ? " fresh draws" : " draws");
+}
+
+void draw_title(std::string& out, const PlanView& view, const std::string& title,
+                const std::string& subtitle) {
   text(out, kPlotLeft, 40, title,
        std::string("font-size=\"22\" font-weight=\"bold\" fill=\"") + kInk + "\"");
   const double pill_left = kPlotLeft + 14.5 * static_cast<double>(title.size()) + 16;
@@ -417,7 +428,10 @@ void draw_title(std::string& out, const PlanView& view) {
        std::string("rx=\"12\" fill=\"") + status_colour(view.status) + "\"");
   text(out, pill_left + pill_width / 2, 39, view.status,
        "font-size=\"13\" font-weight=\"bold\" text-anchor=\"middle\" fill=\"#ffffff\"");
-  text(out, kPlotLeft, 64, subtitle(view), std::string("font-size=\"13\" fill=\"") + kMuted + "\"");
+  if (view.risk)
+    text(out, pill_left + pill_width + 14, 39, risk_words(*view.risk),
+         std::string("id=\"risk\" font-size=\"13\" font-weight=\"bold\" fill=\"") + kInk + "\"");
+  text(out, kPlotLeft, 64, subtitle, std::string("font-size=\"13\" fill=\"") + kMuted + "\"");
 }
 
 // ---------------------------------------------------------------------------------------
@@ -688,11 +702,25 @@ void draw_graticule(std::string& out, const Axes& a, const GeoOrigin& origin) {
   }
 }
 
+// The planned track under a flown one: thin, grey, dashed.
+void draw_planned_track(std::string& out, const Axes& a, const std::vector<PlanLeg>& legs) {
+  for (const PlanLeg& leg : legs) {
+    Points points;
+    for (const PlanPoint& p : leg.points)
+      if (std::isfinite(p.x) && std::isfinite(p.y)) points.emplace_back(a.x(p.x), a.y(p.y));
+    polyline(out, "polyline", points,
+             std::string("class=\"planned\" fill=\"none\" stroke=\"") + kMuted +
+                 "\" stroke-width=\"2\" stroke-dasharray=\"6,4\"");
+  }
+}
+
+// `planned`: legs drawn under the view's own, when the view is a flight of them.
 void draw_map(std::string& out, const Layout& layout, const PlanView& view, const Extent& e,
-              const Range& speeds) {
+              const Range& speeds, const std::vector<PlanLeg>& planned = {}) {
   const Axes a = map_axes(layout.map, e);
+  const std::string what = planned.empty() ? "Ground track" : "Flown track over the planned one (grey)";
   panel_title(out, a.box,
-              std::string("Ground track, coloured by airspeed (equal scale, x east, y north") +
+              what + ", coloured by airspeed (equal scale, x east, y north" +
                   (view.origin ? "; dashed: latitude and longitude, WGS84)" : ")"));
   // The same step both ways (equal axes), and at least a few lines across the short side.
   const double step = std::min(nice_step(a.x.data.span(), 10), nice_step(a.y.data.span(), 4));
@@ -703,6 +731,7 @@ void draw_map(std::string& out, const Layout& layout, const PlanView& view, cons
   out += "</clipPath></defs>\n<g clip-path=\"url(#map-clip)\">\n";
   if (view.origin) draw_graticule(out, a, *view.origin);
   draw_scale_bar(out, a);  // under the track and its labels, which stay readable on it
+  draw_planned_track(out, a, planned);
   draw_track(out, a, view, speeds);
   draw_buoys(out, a, view);
   draw_start_end(out, a, view);
@@ -851,6 +880,61 @@ void draw_schedule(std::string& out, const Layout& layout, const PlanView& view,
   vertical_text(out, a.box.left - 62, a.box.top + a.box.height / 2, "share of slot");
 }
 
+// The document's start: its size, its title, a white page.
+std::string svg_head(double height, const std::string& title) {
+  std::string out = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
+  out += "<svg xmlns=\"http://www.w3.org/2000/svg\" version=\"1.1\" width=\"" + px(kWidth) +
+         "\" height=\"" + px(height) + "\" viewBox=\"0 0 " + px(kWidth) + " " + px(height) +
+         "\" font-family=\"sans-serif\">\n";
+  out += "<title>" + escape_xml(title) + "</title>\n";
+  rect(out, {0, 0, kWidth, height}, "fill=\"#ffffff\"");
+  return out;
+}
+
+// ---------------------------------------------------------------------------------------
+// A flown flight (buoyplan simulate) over its plan.
+
+// The plan's view with the flight in its place: one leg, the flight's wind, bits and verdict.
+PlanView flown_view(const PlanView& planned, const nlohmann::json& flight) {
+  PlanView flown = planned;
+  flown.legs = {read_flown_leg(flight)};
+  flown.laps = 0;  // the whole flight, every lap flown
+  flown.risk.reset();
+  flown.energy_J = flown.legs.front().energy_J;
+  flown.duration_s = flown.legs.front().duration_s;
+  flown.benchmark_energy_J = 0;
+  const nlohmann::json* mean = flight.contains("wind") ? &flight["wind"] : nullptr;
+  if (mean && mean->contains("mean") && (*mean)["mean"].is_array() && (*mean)["mean"].size() == 2 &&
+      (*mean)["mean"][0].is_number() && (*mean)["mean"][1].is_number())
+    flown.wind = Vec2((*mean)["mean"][0].get<double>(), (*mean)["mean"][1].get<double>());
+  const nlohmann::json* buoys = flight.contains("buoys") ? &flight["buoys"] : nullptr;
+  for (std::size_t k = 0; k < flown.buoys.size(); ++k) {
+    const bool given = buoys && buoys->is_array() && k < buoys->size() &&
+                       (*buoys)[k].contains("collected_bits") &&
+                       (*buoys)[k]["collected_bits"].is_number();
+    flown.buoys[k].collected_bits = given ? (*buoys)[k]["collected_bits"].get<double>() : NAN;
+  }
+  const bool failed = !flight.contains("outcome") || !flight["outcome"].is_object() ||
+                      flight["outcome"].value("data_shortfall", true) ||
+                      flight["outcome"].value("envelope", true) ||
+                      flight["outcome"].value("battery", true);
+  flown.status = failed ? "failed" : "met";
+  return flown;
+}
+
+// "flight 812.3 s · wind 10.0 m/s from 180° (drawn) · below_stall 12 steps"
+std::string flight_subtitle(const PlanView& flown, const nlohmann::json& flight) {
+  std::string s = subtitle(flown);
+  if (flight.contains("wind") && flight["wind"].is_object())
+    s += " (" + flight["wind"].value("source", std::string("?")) + ")";
+  if (flight.contains("breaches") && flight["breaches"].is_array())
+    for (const nlohmann::json& b : flight["breaches"])
+      if (b.is_object())
+        s += " \u00b7 " + b.value("kind", std::string("breach")) + " " +
+             std::to_string(b.value("steps", 0)) + " steps";
+  return s;
+}
+
 }  // namespace
 
 std::string render_svg(const nlohmann::json& plan) {
@@ -858,19 +942,38 @@ std::string render_svg(const nlohmann::json& plan) {
   const Extent e = extent_of(view);
   const Range speeds = e.airspeed.padded(0, 1, 30);
   const Layout layout = layout_for(map_height_for(e), legend_rows(legend_entries(view)));
-  std::string out = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
-  out += "<svg xmlns=\"http://www.w3.org/2000/svg\" version=\"1.1\" width=\"" + px(kWidth) +
-         "\" height=\"" + px(layout.height) + "\" viewBox=\"0 0 " + px(kWidth) + " " +
-         px(layout.height) + "\" font-family=\"sans-serif\">\n";
-  out +=
-      "<title>" +
-      escape_xml("buoyplan plan: " + view.status + ", " + label(view.energy_J / 1e3, 2) + " kJ") +
-      "</title>\n";
-  rect(out, {0, 0, kWidth, layout.height}, "fill=\"#ffffff\"");
-  draw_title(out, view);
+  std::string out = svg_head(layout.height, "buoyplan plan: " + view.status + ", " +
+                                                label(view.energy_J / 1e3, 2) + " kJ");
+  draw_title(out, view, "Energy " + label(view.energy_J / 1e3, 2) + " kJ", subtitle(view));
   draw_map(out, layout, view, e, speeds);
   draw_airspeed(out, layout.speed, view, e);
   draw_schedule(out, layout, view, e);
+  return out + "</svg>\n";
+}
+
+std::string render_flight_svg(const nlohmann::json& plan, const nlohmann::json& flight) {
+  const PlanView planned = read_plan_view(plan);
+  const PlanView flown = flown_view(planned, flight);
+  // The map holds both tracks; time and airspeed are the flight's.
+  Extent e = extent_of(flown);
+  const Extent plan_extent = extent_of(planned);
+  e.x.include(plan_extent.x);
+  e.y.include(plan_extent.y);
+  const Range speeds = e.airspeed.padded(0, 1, 30);
+  const std::vector<std::string> legend = legend_entries(flown);
+  const Layout layout = layout_for(map_height_for(e), legend_rows(legend));
+  const double height = layout.legend_top + kLegendRow * static_cast<double>(legend_rows(legend)) + 20;
+  std::string out = svg_head(height, "buoyplan flight: " + flown.status + ", " +
+                                         label(flown.energy_J / 1e3, 2) + " kJ");
+  draw_title(out, flown,
+             "Flown " + label(flown.energy_J / 1e3, 2) + " kJ (planned " +
+                 label(planned.energy_J / 1e3, 2) + ")",
+             flight_subtitle(flown, flight));
+  draw_map(out, layout, flown, e, speeds, planned.legs);
+  draw_airspeed(out, layout.speed, flown, e);
+  text(out, kPlotLeft, layout.legend_top - 22, "Data collected of required",
+       std::string("font-size=\"14\" font-weight=\"bold\" fill=\"") + kInk + "\"");
+  draw_legend(out, layout.legend_top, legend);
   return out + "</svg>\n";
 }
 

@@ -15,7 +15,14 @@
 
 namespace buoyplan::api {
 
-// Throws InvalidInput when the plan document has the wrong shape.
+// Throws InvalidInput when the plan document has the wrong shape. A plan with a "risk"
+// prints its figures beside its status: P(any) with its 95 % interval, energy p95, draws.
 std::string render_svg(const nlohmann::json& plan);
+
+// One flight of the plan (`buoyplan simulate`, flight_to_json): the flown track coloured by
+// airspeed over the planned one (dashed), the flight's airspeed over time, and each buoy's
+// data collected of required; the title the flown energy against the plan's, and "met" or
+// "failed". Throws InvalidInput when either document has the wrong shape.
+std::string render_flight_svg(const nlohmann::json& plan, const nlohmann::json& flight);
 
 }  // namespace buoyplan::api

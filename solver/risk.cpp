@@ -203,4 +203,14 @@ std::optional<Risk> measure_risk(const Scenario& sc, const FlownPlan& plan,
   return summarise_risk(outcomes, opt.seed, out_of_sample, sc.params.battery_J.has_value());
 }
 
+bool carries_risk(const Scenario& sc, const FlownPlan& plan) {
+  return sc.wind_uncertainty && !plan.trajectory.q.empty();
+}
+
+std::optional<Risk> risk_as_flown(const Scenario& sc, const FlownPlan& plan,
+                                  const std::function<bool(int)>& keep_going) {
+  if (!carries_risk(sc, plan)) return std::nullopt;
+  return measure_risk(sc, plan, sc.solver.risk, false, keep_going);
+}
+
 }  // namespace buoyplan

@@ -77,4 +77,12 @@ std::optional<Risk> measure_risk(const Scenario& sc, const FlownPlan& plan,
                                  const RiskOptions& opt, bool out_of_sample = false,
                                  const std::function<bool(int)>& keep_going = {});
 
+// Whether a plan reports a risk beside its evaluation: when the scenario has wind
+// uncertainty and the plan a trajectory to fly.
+bool carries_risk(const Scenario& sc, const FlownPlan& plan);
+// The risk solve(), `buoyplan check` and POST /v1/evaluate report: measure_risk by the
+// scenario's solver.risk when carries_risk, else nothing; nothing too when stopped.
+std::optional<Risk> risk_as_flown(const Scenario& sc, const FlownPlan& plan,
+                                  const std::function<bool(int)>& keep_going = {});
+
 }  // namespace buoyplan

@@ -33,13 +33,13 @@ constexpr int kRiskDrawsPerReport = 100;
 // trajectory to fly and was not cancelled. A cancel heard while the draws are flown leaves
 // the plan without risk, cancelled.
 void attach_risk(const Scenario& sc, Plan& plan, const IterationCallback& job) {
-  if (!sc.wind_uncertainty || plan.trajectory.q.empty() || plan.status == PlanStatus::kCancelled)
-    return;
+  const FlownPlan flown = flown_plan(plan);
+  if (!carries_risk(sc, flown) || plan.status == PlanStatus::kCancelled) return;
   const auto keep_going = [&job](int done) {
     return done % kRiskDrawsPerReport != 0 ||
            job(IterationSummary::of_phase("risk", done, IterationSummary::kUnknown, 0));
   };
-  plan.risk = measure_risk(sc, flown_plan(plan), sc.solver.risk, false, keep_going);
+  plan.risk = risk_as_flown(sc, flown, keep_going);
   if (plan.risk) return;
   plan.status = PlanStatus::kCancelled;
   plan.message = "cancelled while its risk was measured";

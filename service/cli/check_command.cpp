@@ -1,6 +1,7 @@
 // `buoyplan check SCENARIO.json PLAN.json`: the plan judged by the one evaluator.
 #include "api/plan_json.h"
 #include "service/cli/command.h"
+#include "solver/risk.h"   // risk_as_flown: the same risk as POST /v1/evaluate's
 #include "solver/solve.h"  // evaluate_mission: the one evaluator, over every lap
 
 namespace buoyplan::service {
@@ -20,7 +21,10 @@ int check_command(const std::vector<std::string>& args, const Io& io) {
   });
   if (!plan) return kExitBadInput;
   const MissionEvaluation verdict = evaluate_mission(*scenario, *plan);
-  Output(std::string(), io.out).write(api::mission_evaluation_to_json(verdict, plan->laps));
+  api::Json out = api::mission_evaluation_to_json(verdict, plan->laps);
+  if (const std::optional<Risk> risk = risk_as_flown(*scenario, *plan))
+    out["risk"] = api::risk_to_json(*risk);
+  Output(std::string(), io.out).write(out);
   return verdict.total.feasible ? kExitOk : kExitInfeasible;
 }
 

@@ -21,7 +21,15 @@ constexpr const char* kSolveUsage = R"(  buoyplan solve SCENARIO.json [-o PLAN.j
 )";
 constexpr const char* kCheckUsage = R"(  buoyplan check SCENARIO.json PLAN.json
       Re-evaluates the plan's trajectory and schedule against the scenario; prints the
-      evaluation (energy, bits, violations) as JSON.
+      evaluation (energy, bits, violations) as JSON, and its risk as flown when the
+      scenario has wind.uncertainty (solver.risk's samples and seed).
+)";
+constexpr const char* kSimulateUsage =
+    R"(  buoyplan simulate SCENARIO.json PLAN.json [--wind E,N | --seed S] [--format json|svg]
+      Flies the plan's track once in the planned wind, in a constant wind E,N (m/s), or in
+      one draw of the scenario's wind.uncertainty by seed S; prints the flight (trajectory,
+      bits per buoy, energy, duration, breaches) as JSON, or as an SVG of the flown track
+      over the planned one. Exits 3 when the flight fails the plan's requirements.
 )";
 constexpr const char* kServeUsage = R"(  buoyplan serve [OPTIONS]
       The HTTP/JSON planning service; 'buoyplan serve --help' lists its options.
@@ -47,6 +55,7 @@ const std::vector<Command>& commands() {
   static const std::vector<Command> table = {
       {kSolveCommand, [] { return std::string(kSolveUsage); }, solve_command},
       {"check", [] { return std::string(kCheckUsage); }, check_command},
+      {"simulate", [] { return std::string(kSimulateUsage); }, simulate_command},
       {"render", render_usage,
        [](const Args& args, const Io& io) { return render_command(args, io.in, io.out, io.err); }},
       {"serve", [] { return std::string(kServeUsage); },
@@ -71,7 +80,8 @@ exit codes:
   0  a plan was found (optimal, feasible, time_limit) / the plan is feasible
   1  internal error
   2  bad input: errors go to stderr as "error: [FILE: ]JSON-POINTER: message"
-  3  no plan was found / the plan is infeasible / the plan has nothing to fly (render)
+  3  no plan was found / the plan is infeasible / the plan has nothing to fly (render,
+     simulate) / the flight fails the plan's requirements (simulate)
   4  out of memory (an allocation failed)
 )";
 

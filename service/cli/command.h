@@ -60,6 +60,9 @@ class Output {
 // The commands of cli.cpp's table (render: render_command.h; serve, worker: serve.h).
 int solve_command(const std::vector<std::string>& args, const Io& io);
 int check_command(const std::vector<std::string>& args, const Io& io);
+// 0: the flight met every requirement; 3: it did not (short of data, out of the envelope,
+// or past the battery); 2: bad arguments or files.
+int simulate_command(const std::vector<std::string>& args, const Io& io);
 int hash_key_command(const std::vector<std::string>& args, const Io& io);
 
 }  // namespace buoyplan::service

@@ -6,6 +6,7 @@
 #include "api/scenario_json.h"
 #include "service/http/problem.h"
 #include "solver/evaluate.h"
+#include "solver/risk.h"
 #include "solver/solve.h"
 
 namespace buoyplan::service {
@@ -107,7 +108,10 @@ Json evaluate_request(const Json& body, const AdmissionLimits& limits) {
 
   try {
     // As `buoyplan check` does: a cyclical plan's trajectory is one lap of plan.laps.
-    return api::mission_evaluation_to_json(evaluate_mission(*scenario, *plan), plan->laps);
+    Json out = api::mission_evaluation_to_json(evaluate_mission(*scenario, *plan), plan->laps);
+    if (const std::optional<Risk> risk = risk_as_flown(*scenario, *plan))
+      out["risk"] = api::risk_to_json(*risk);
+    return out;
   } catch (const std::invalid_argument& e) {  // shapes the parsers let through
     reject({{"/plan", "", e.what()}});
   }
