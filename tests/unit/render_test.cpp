@@ -783,3 +783,72 @@ TEST_CASE("plan json: a trajectory with a number that is not finite is written a
   t.v[1].y() = NAN;
   CHECK(buoyplan::api::trajectory_json(t).empty());
 }
+
+// ---------------------------------------------------------------------------------------
+// Issue 24: a plan's risk on its SVG, and a flown flight over its plan.
+
+namespace {
+
+bool has(const std::string& text, const std::string& part) {
+  return text.find(part) != std::string::npos;
+}
+
+Json with_risk(Json plan, bool out_of_sample) {
+  plan["risk"] = Json::parse(R"({
+    "samples": 1000, "seed": 1,
+    "probability": {"any": {"value": 0.482, "ci95": [0.451, 0.513]},
+                    "data_shortfall": {"value": 0.48, "ci95": [0.449, 0.511]},
+                    "envelope": {"value": 0.01, "ci95": [0.005, 0.018]}, "battery": null},
+    "energy_J": {"mean": 9000, "p50": 8990, "p95": 9851, "max": 10400},
+    "duration_s": {"mean": 80, "p50": 80, "p95": 84, "max": 90},
+    "worst_buoy_fraction": {"p5": 0.97, "min": 0.95}})");
+  plan["risk"]["out_of_sample"] = out_of_sample;
+  return plan;
+}
+
+// small_plan()'s flight flown slower and off its line, short of the first buoy's data.
+Json small_flight() {
+  return Json::parse(R"({
+    "wind": {"mean": [-2, 1], "source": "given"}, "completed": true,
+    "energy_J": 1500, "duration_s": 2.0,
+    "buoys": [{"id": "a", "data_bits": 5e6, "collected_bits": 4e6, "fraction": 0.8},
+              {"id": "b", "data_bits": 7e6, "collected_bits": 7e6, "fraction": 1}],
+    "outcome": {"data_shortfall": true, "envelope": false, "battery": false, "worst_fraction": 0.8},
+    "breaches": [{"kind": "below_stall", "steps": 2, "worst_excess": 0.5, "time_s": 1, "x": 9, "y": 1}],
+    "trajectory": [
+      {"t": 0.0, "x": 0,   "y": 0,  "vx": 28, "vy": 0, "ax": 0, "ay": 0},
+      {"t": 1.0, "x": 20,  "y": 10, "vx": 25, "vy": 0, "ax": 0, "ay": 0},
+      {"t": 2.0, "x": 1000, "y": 0, "vx": 22, "vy": 0, "ax": 0, "ay": 0}]})");
+}
+
+}  // namespace
+
+TEST_CASE("render: svg of a plan with risk prints P(any) with its interval and energy p95") {
+  const std::string svg = buoyplan::api::render_svg(with_risk(small_plan(), false));
+  CHECK(xml_problem(svg) == "");
+  CHECK(has(svg, "P(any) 48.2 % [45.1, 51.3]"));
+  CHECK(has(svg, "energy p95 9.85 kJ"));
+  CHECK(has(svg, "1000 draws"));
+  CHECK(has(buoyplan::api::render_svg(with_risk(small_plan(), true)), "1000 fresh draws"));
+  CHECK_FALSE(has(buoyplan::api::render_svg(small_plan()), "P(any)"));
+}
+
+TEST_CASE("render: a flight's svg draws the flown track over the planned, its energy against the plan's") {
+  const std::string svg = buoyplan::api::render_flight_svg(small_plan(), small_flight());
+  CHECK(xml_problem(svg) == "");
+  CHECK(has(svg, "Flown 1.50 kJ (planned 1.23)"));
+  CHECK(has(svg, ">failed<"));
+  CHECK(has(svg, "(given)"));
+  CHECK(has(svg, "below_stall 2 steps"));
+  CHECK(has(svg, "class=\"planned\""));
+  CHECK(has(svg, "airspeed-gradient"));
+  // The flight's bits, not the plan's: 4 of 5 Mbit.
+  CHECK(has(svg, "4 Mbit of 5 Mbit"));
+  CHECK_FALSE(has(svg, "TDMA schedule"));
+  Json met = small_flight();
+  met["outcome"]["data_shortfall"] = false;
+  CHECK(has(buoyplan::api::render_flight_svg(small_plan(), met), ">met<"));
+  Json broken = small_flight();
+  broken["trajectory"][1] = 3;
+  CHECK_THROWS_AS(buoyplan::api::render_flight_svg(small_plan(), broken), InvalidInput);
+}
