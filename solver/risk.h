@@ -20,8 +20,10 @@ namespace buoyplan {
 
 // A buoy counts as short when it collects less than this share of its data below its need.
 inline constexpr double kShortfallRelative = 1e-4;
-// The gusts are drawn at this interval and interpolated linearly between.
-inline constexpr double kGustGridStep_s = 0.1;
+// The gusts are drawn at this interval and interpolated linearly between: finer than a
+// plan's slot (0.4-0.5 s), at which the simulator reads the wind. Between two grid points
+// the variance dips, by (1 - phi) / 2 of sigma^2 midway (2.4 % for gust_time_s = 5).
+inline constexpr double kGustGridStep_s = 0.25;
 
 // The seed of draw `draw` of `seed` (counter-based: no draw depends on another).
 std::uint64_t draw_seed(std::uint64_t seed, int draw);
