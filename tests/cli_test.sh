@@ -264,5 +264,43 @@ done
 run "$bin" render "$work/nothing.json" --format json
 expect "json of a plan with nothing to fly is the plan itself" 0
 
+# --- simulate: one flight of a plan's track (issue 24) ------------------------------------
+run "$bin" simulate "$example" "$work/plan.json"
+expect "simulate in the planned wind exits 0" 0
+cp "$work/out" "$work/flown.json"
+py "the planned wind flies the plan: its energy and bits, no breach" '
+p, f = docs
+assert f["wind"] == {"mean": p["wind"]["velocity"], "source": "planned"}, f["wind"]
+assert f["completed"] is True and f["breaches"] == [], f["breaches"]
+assert abs(f["energy_J"] - p["energy_J"]) <= 1e-6 * p["energy_J"], (f["energy_J"], p["energy_J"])
+for b, planned in zip(f["buoys"], p["collected_bits"]):
+    assert abs(b["collected_bits"] - planned) <= 1e-6 * planned, (b, planned)
+assert f["trajectory"][0]["t"] == 0 and len(f["trajectory"]) >= len(p["trajectory"])
+' "$work/plan.json" "$work/flown.json"
+run "$bin" simulate "$example" "$work/plan.json" --wind 6,0
+expect "a tailwind the plan did not expect leaves data short: exit 3" 3
+py "the faster flight is shorter and short of data" '
+p, f = docs
+assert f["wind"] == {"mean": [6, 0], "source": "given"}, f["wind"]
+assert f["duration_s"] < p["duration_s"] and f["outcome"]["data_shortfall"] is True
+assert f["buoys"][0]["fraction"] < 1 - 1e-4
+' "$work/plan.json" "$work/out"
+run "$bin" simulate "$example" "$work/plan.json" --wind 6,0 --format svg
+grep -q "Flown track over the planned one" "$work/out" && grep -q "</svg>" "$work/out" &&
+  pass "simulate --format svg draws the flown track over the planned" ||
+  fail "simulate --format svg draws the flown track over the planned"
+run "$bin" simulate "$example" "$work/plan.json" --wind 6
+expect "simulate --wind needs E,N" 2 "--wind must be E,N"
+run "$bin" simulate "$example" "$work/plan.json" --seed 4
+expect "simulate --seed needs the scenario's uncertainty" 2 "wind.uncertainty"
+run "$bin" simulate "$example" "$work/plan.json" --seed 4 --wind 1,1
+expect "simulate takes one wind" 2 "--wind and --seed"
+run "$bin" simulate "$example" "$work/plan.json" --format kml
+expect "simulate --format is json or svg" 2 "--format must be json or svg"
+run "$bin" simulate "$example"
+expect "simulate needs both files" 2 "simulate needs SCENARIO and PLAN"
+run "$bin" simulate "$example" "$work/typed.json"
+expect "simulate of a broken plan names its pointer" 2 "/trajectory/3/vx"
+
 echo "$passed passed, $failed failed"
 [ "$failed" -eq 0 ]
