@@ -302,5 +302,28 @@ expect "simulate needs both files" 2 "simulate needs SCENARIO and PLAN"
 run "$bin" simulate "$example" "$work/typed.json"
 expect "simulate of a broken plan names its pointer" 2 "/trajectory/3/vx"
 
+# --- risk: a scenario with wind uncertainty (issue 24) ------------------------------------
+python3 -c "import json, sys
+s = json.load(open(sys.argv[1]))
+s.setdefault('wind', {'velocity': [0, 0]})['uncertainty'] = {'std_mps': 2, 'gust_std_mps': 1, 'gust_time_s': 5}
+s['solver'] = dict(s.get('solver', {}), risk={'samples': 50, 'seed': 3})
+json.dump(s, open(sys.argv[2], 'w'))" "$example" "$work/uncertain.json" 2>"$work/err"
+run "$bin" solve "$work/uncertain.json" -o "$work/uncertain_plan.json"
+expect "solve of a scenario with wind uncertainty exits 0" 0
+run "$bin" check "$work/uncertain.json" "$work/uncertain_plan.json"
+cp "$work/out" "$work/uncertain_check.json"
+py "check gives the plan's risk, the same draws" '
+p, c = docs
+assert p["risk"]["samples"] == 50 and p["risk"]["seed"] == 3, p["risk"]
+assert c["risk"] == p["risk"], (c["risk"], p["risk"])
+' "$work/uncertain_plan.json" "$work/uncertain_check.json"
+run "$bin" simulate "$work/uncertain.json" "$work/uncertain_plan.json" --seed 9
+cp "$work/out" "$work/drawn.json"
+run "$bin" simulate "$work/uncertain.json" "$work/uncertain_plan.json" --seed 9
+py "simulate --seed flies one draw of the uncertainty, the same each time" '
+a, b = docs
+assert a["wind"]["source"] == "drawn" and a == b
+' "$work/drawn.json" "$work/out"
+
 echo "$passed passed, $failed failed"
 [ "$failed" -eq 0 ]
