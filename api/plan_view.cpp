@@ -239,18 +239,41 @@ PlanView read_plan_view(const Json& plan) {
   return view;
 }
 
-PlanLeg read_flown_leg(const Json& flight) {
+FlightView read_flight_view(const Json& flight) {
   JsonReader r;
-  PlanLeg leg;
-  leg.kind = "flown";
+  FlightView view;
+  view.leg.kind = "flown";
   const Field root{&flight, Pointer()};
   if (r.object(root, kRequired)) {
-    leg.points = read_points(r, member(root, "trajectory"));
-    leg.energy_J = number_member(root, "energy_J");
-    leg.duration_s = number_member(root, "duration_s");
+    view.leg.points = read_points(r, member(root, "trajectory"));
+    view.leg.energy_J = number_member(root, "energy_J");
+    view.leg.duration_s = number_member(root, "duration_s");
+    const Field wind = member(root, "wind");
+    view.wind = r.vec2(member(wind, "mean")).value_or(Vec2::Zero());
+    view.wind_source = r.string(member(wind, "source")).value_or("unknown");
+    const Field buoys = member(root, "buoys");
+    if (r.array(buoys))
+      for (std::size_t k = 0; k < buoys.value->size(); ++k)
+        view.collected_bits.push_back(number_member(element(buoys, k), "collected_bits"));
+    const Field outcome = member(root, "outcome");
+    if (r.object(outcome)) {
+      view.failed = false;
+      for (const char* failure : {"data_shortfall", "envelope", "battery"}) {
+        const Json* hit = member(outcome, failure).value;
+        view.failed = view.failed || !hit || !hit->is_boolean() || hit->get<bool>();
+      }
+    }
+    const Field breaches = member(root, "breaches");
+    if (r.array(breaches))
+      for (std::size_t i = 0; i < breaches.value->size(); ++i) {
+        const Field b = element(breaches, i);
+        const std::optional<int> steps = r.integer(member(b, "steps"));
+        view.breaches.push_back(r.string(member(b, "kind")).value_or("breach") + " " +
+                                std::to_string(steps.value_or(0)) + " steps");
+      }
   }
   r.throw_if_failed();
-  return leg;
+  return view;
 }
 
 }  // namespace buoyplan::api

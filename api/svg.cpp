@@ -895,43 +895,25 @@ std::string svg_head(double height, const std::string& title) {
 // A flown flight (buoyplan simulate) over its plan.
 
 // The plan's view with the flight in its place: one leg, the flight's wind, bits and verdict.
-PlanView flown_view(const PlanView& planned, const nlohmann::json& flight) {
+PlanView flown_view(const PlanView& planned, const FlightView& flight) {
   PlanView flown = planned;
-  flown.legs = {read_flown_leg(flight)};
+  flown.legs = {flight.leg};
   flown.laps = 0;  // the whole flight, every lap flown
   flown.risk.reset();
-  flown.energy_J = flown.legs.front().energy_J;
-  flown.duration_s = flown.legs.front().duration_s;
+  flown.energy_J = flight.leg.energy_J;
+  flown.duration_s = flight.leg.duration_s;
   flown.benchmark_energy_J = 0;
-  const nlohmann::json* mean = flight.contains("wind") ? &flight["wind"] : nullptr;
-  if (mean && mean->contains("mean") && (*mean)["mean"].is_array() && (*mean)["mean"].size() == 2 &&
-      (*mean)["mean"][0].is_number() && (*mean)["mean"][1].is_number())
-    flown.wind = Vec2((*mean)["mean"][0].get<double>(), (*mean)["mean"][1].get<double>());
-  const nlohmann::json* buoys = flight.contains("buoys") ? &flight["buoys"] : nullptr;
-  for (std::size_t k = 0; k < flown.buoys.size(); ++k) {
-    const bool given = buoys && buoys->is_array() && k < buoys->size() &&
-                       (*buoys)[k].contains("collected_bits") &&
-                       (*buoys)[k]["collected_bits"].is_number();
-    flown.buoys[k].collected_bits = given ? (*buoys)[k]["collected_bits"].get<double>() : NAN;
-  }
-  const bool failed = !flight.contains("outcome") || !flight["outcome"].is_object() ||
-                      flight["outcome"].value("data_shortfall", true) ||
-                      flight["outcome"].value("envelope", true) ||
-                      flight["outcome"].value("battery", true);
-  flown.status = failed ? "failed" : "met";
+  flown.wind = flight.wind;
+  for (std::size_t k = 0; k < flown.buoys.size(); ++k)
+    flown.buoys[k].collected_bits = k < flight.collected_bits.size() ? flight.collected_bits[k] : NAN;
+  flown.status = flight.failed ? "failed" : "met";
   return flown;
 }
 
 // "flight 812.3 s · wind 10.0 m/s from 180° (drawn) · below_stall 12 steps"
-std::string flight_subtitle(const PlanView& flown, const nlohmann::json& flight) {
-  std::string s = subtitle(flown);
-  if (flight.contains("wind") && flight["wind"].is_object())
-    s += " (" + flight["wind"].value("source", std::string("?")) + ")";
-  if (flight.contains("breaches") && flight["breaches"].is_array())
-    for (const nlohmann::json& b : flight["breaches"])
-      if (b.is_object())
-        s += " \u00b7 " + b.value("kind", std::string("breach")) + " " +
-             std::to_string(b.value("steps", 0)) + " steps";
+std::string flight_subtitle(const PlanView& flown, const FlightView& flight) {
+  std::string s = subtitle(flown) + " (" + flight.wind_source + ")";
+  for (const std::string& breach : flight.breaches) s += " \u00b7 " + breach;
   return s;
 }
 
@@ -953,7 +935,8 @@ std::string render_svg(const nlohmann::json& plan) {
 
 std::string render_flight_svg(const nlohmann::json& plan, const nlohmann::json& flight) {
   const PlanView planned = read_plan_view(plan);
-  const PlanView flown = flown_view(planned, flight);
+  const FlightView flight_view = read_flight_view(flight);
+  const PlanView flown = flown_view(planned, flight_view);
   // The map holds both tracks; time and airspeed are the flight's.
   Extent e = extent_of(flown);
   const Extent plan_extent = extent_of(planned);
@@ -968,7 +951,7 @@ std::string render_flight_svg(const nlohmann::json& plan, const nlohmann::json& 
   draw_title(out, flown,
              "Flown " + label(flown.energy_J / 1e3, 2) + " kJ (planned " +
                  label(planned.energy_J / 1e3, 2) + ")",
-             flight_subtitle(flown, flight));
+             flight_subtitle(flown, flight_view));
   draw_map(out, layout, flown, e, speeds, planned.legs);
   draw_airspeed(out, layout.speed, flown, e);
   text(out, kPlotLeft, layout.legend_top - 22, "Data collected of required",
