@@ -70,10 +70,12 @@ Risk summarise_risk(const std::vector<FlightOutcome>& outcomes, std::uint64_t se
 // its entry leg; a tour's legs, all in its trajectory).
 FlownPlan flown_plan(const Plan& plan);
 
-// The plan's risk in the scenario's wind uncertainty (none: a single draw of the forecast
-// without error or gusts is still flown `opt.samples` times, so every probability is 0 or 1):
-// opt.samples draws of opt.seed, each flown along track_path(plan, sc.wind). `keep_going`
-// is asked before each draw with the number done; false stops and returns nothing.
+// The plan's risk in the scenario's wind uncertainty: opt.samples draws of opt.seed, each
+// flown along track_path(plan, sc.wind) and judged against sc.buoys' data, sc.params'
+// envelope and battery. Without an uncertainty every draw is the forecast itself, so every
+// probability is 0 or 1. A flight the wind cuts short (the path cannot be held) fails the
+// envelope, and its energy and duration count as far as it flew. `keep_going` is asked
+// before each draw with the number done; false stops and returns nothing.
 // Throws std::invalid_argument for a plan with no trajectory to fly.
 std::optional<Risk> measure_risk(const Scenario& sc, const FlownPlan& plan,
                                  const RiskOptions& opt, bool out_of_sample = false,

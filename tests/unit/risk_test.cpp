@@ -324,3 +324,28 @@ TEST_CASE("solve: a cancel heard while the risk is measured returns the plan can
   CHECK_FALSE(p.risk);
   CHECK(p.message.find("risk") != std::string::npos);
 }
+
+TEST_CASE("flown_plan: a cyclical plan's entry, then its lap flown laps times, as the evaluator counts") {
+  Scenario s;
+  s.mission = CyclicalMission{3, Pattern::kCircle, std::nullopt, Vec2(-600, -200)};
+  s.buoys = {{"b1", Vec2(0, 0), 6e8}};
+  s.wind = Vec2(0, 5);
+  s.solver.time_limit_s = buoyplan::testing::kNoWallClockLimit_s;
+  const Plan p = solve(s);
+  REQUIRE(p.status == PlanStatus::kOptimal);
+  REQUIRE(p.cyclical);
+  REQUIRE(p.cyclical->entry);
+  const FlownPlan f = flown_plan(p);
+  CHECK(f.laps == 3);
+  REQUIRE(f.entry);
+  CHECK(f.entry->q.size() == p.cyclical->entry->trajectory.q.size());
+  s.wind_uncertainty = WindUncertainty{};
+  RiskOptions opt;
+  opt.samples = 2;
+  const std::optional<Risk> r = measure_risk(s, f, opt);
+  REQUIRE(r);
+  // The whole mission, entry and every lap: the plan's own energy and time.
+  CHECK(r->energy_J.mean == doctest::Approx(p.energy_J).epsilon(1e-6));
+  CHECK(r->duration_s.mean == doctest::Approx(p.cyclical->mission.duration_s).epsilon(1e-6));
+  CHECK(r->any.value == 0);
+}
