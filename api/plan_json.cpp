@@ -82,12 +82,32 @@ Json summary_json(const Summary& s) {
           {"records", std::move(records)}};
 }
 
-// Same names as the scenario's "params" input, so the echo can be fed back as it is.
+// Same names as the scenario's "params" input, so the echo can be fed back as it is; an
+// unknown battery stays out, as the input leaves it out.
 Json params_json(const Parameters& p) {
   Json out = Json::object();
   for (const ParameterField& field : parameter_fields())
     out[field.name] = number_or_null(p.*field.member);
+  if (p.battery_J) out["battery_J"] = number_or_null(*p.battery_J);
   return out;
+}
+
+Json wind_json(const Scenario& scenario) {
+  Json wind = {{"velocity", vec2_json(scenario.wind)}};
+  if (scenario.wind_uncertainty) wind["uncertainty"] = wind_uncertainty_json(*scenario.wind_uncertainty);
+  return wind;
+}
+
+Json probability_json(const Probability& p) {
+  return {{"value", number_or_null(p.value)},
+          {"ci95", Json::array({number_or_null(p.ci95_low), number_or_null(p.ci95_high)})}};
+}
+
+Json spread_json(const Spread& s) {
+  return {{"mean", number_or_null(s.mean)},
+          {"p50", number_or_null(s.p50)},
+          {"p95", number_or_null(s.p95)},
+          {"max", number_or_null(s.max)}};
 }
 
 // A plan with nothing to fly has no energy, duration or lower bound, the mission's or a
@@ -190,6 +210,35 @@ Json mission_evaluation_to_json(const MissionEvaluation& mission, int laps) {
   return out;
 }
 
+Json risk_to_json(const Risk& risk) {
+  const Json battery = risk.battery ? probability_json(*risk.battery) : Json(nullptr);
+  return {{"samples", risk.samples},
+          {"seed", risk.seed},
+          {"out_of_sample", risk.out_of_sample},
+          {"probability",
+           {{"any", probability_json(risk.any)},
+            {"data_shortfall", probability_json(risk.data_shortfall)},
+            {"envelope", probability_json(risk.envelope)},
+            {"battery", battery}}},
+          {"energy_J", spread_json(risk.energy_J)},
+          {"duration_s", spread_json(risk.duration_s)},
+          {"worst_buoy_fraction",
+           {{"p5", number_or_null(risk.worst_fraction_p5)},
+            {"min", number_or_null(risk.worst_fraction_min)}}}};
+}
+
+Json wind_uncertainty_json(const WindUncertainty& u) {
+  Json out = {{"gust_std_mps", number_or_null(u.gust_std_mps)},
+              {"gust_time_s", number_or_null(u.gust_time_s)}};
+  if (u.ensemble()) {
+    out["samples"] = Json::array();
+    for (const Vec2& member : u.samples) out["samples"].push_back(vec2_json(member));
+  } else {
+    out["std_mps"] = vec2_json(u.std_mps);
+  }
+  return out;
+}
+
 Json gap_to_lower_bound(const Evaluation& e) {
   if (!(e.lower_bound_J > 0)) return nullptr;
   return number_or_null(e.energy_J / e.lower_bound_J - 1.0);
@@ -222,11 +271,12 @@ Json plan_to_json(const Plan& plan, const Scenario& scenario,
   out["solver"] = summary_json(plan.summary);
   out["params"] = params_json(plan.params);
   out["warnings"] = airframe_warnings(plan.params);
-  out["wind"] = {{"velocity", vec2_json(scenario.wind)}};
+  out["wind"] = wind_json(scenario);
   const MissionJson& mission = mission_json(scenario.mission);
   out["mission"] = mission.echo(scenario);
   out["energy_J"] = number_or_null(plan.energy_J);  // the whole mission
   mission.add_result(out, plan);
+  if (plan.risk) out["risk"] = risk_to_json(*plan.risk);
   if (out["trajectory"].empty()) without_figures(out);
   if (origin) out["origin"] = origin_to_json(*origin);
   if (start_time) out["start_time"] = rfc3339(*start_time);

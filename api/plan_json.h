@@ -35,6 +35,16 @@ nlohmann::json mission_evaluation_to_json(const MissionEvaluation& mission, int 
 // One lap's energy_J, collected_bits, lower_bound_J and duration_s.
 nlohmann::json lap_json(const Evaluation& lap);
 
+// A plan's risk as flown (issue 24): samples, seed, out_of_sample, probability {any,
+// data_shortfall, envelope, battery (null without a battery)} each {value, ci95: [low,
+// high]}, energy_J and duration_s {mean, p50, p95, max}, worst_buoy_fraction {p5, min}.
+// The plan document's "risk", and /v1/evaluate's and `buoyplan check`'s.
+nlohmann::json risk_to_json(const Risk& risk);
+
+// The scenario's wind uncertainty as its input reads it (std_mps as [east, north], or
+// samples), so that a plan's echo parses back the same.
+nlohmann::json wind_uncertainty_json(const WindUncertainty& uncertainty);
+
 // x / lower_bound_J - 1 for the energy x of the evaluation; null without a positive bound.
 nlohmann::json gap_to_lower_bound(const Evaluation& evaluation);
 

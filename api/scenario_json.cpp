@@ -129,6 +129,22 @@ std::optional<std::string> JsonReader::string(const Field& f, Presence presence)
   return std::nullopt;
 }
 
+std::optional<std::uint64_t> JsonReader::exact_unsigned(const Field& f, Presence presence) {
+  if (!present(f, presence)) return std::nullopt;
+  const Json& v = *f.value;
+  // Read as the integer it is: through a double, 2^53 + 1 would pass as 2^53.
+  const bool whole =
+      v.is_number_unsigned() || (v.is_number_integer() && v.get<std::int64_t>() >= 0);
+  if (whole && v.get<std::uint64_t>() <= kLargestExactInteger) return v.get<std::uint64_t>();
+  const std::optional<double> x = finite_number(v);
+  if (v.is_number_float() && x && std::floor(*x) == *x && *x >= 0 &&
+      *x <= static_cast<double>(kLargestExactInteger))
+    return static_cast<std::uint64_t>(*x);
+  fail(f.at, "must be an integer in [0, " + std::to_string(kLargestExactInteger) +
+                 "] (2^53 - 1: the largest every JSON reader holds exactly)");
+  return std::nullopt;
+}
+
 std::optional<Vec2> JsonReader::vec2(const Field& f, Presence presence) {
   if (!present(f, presence)) return std::nullopt;
   const Json& v = *f.value;
@@ -212,9 +228,51 @@ void read_buoys(JsonReader& r, const Field& f, std::vector<Buoy>& buoys) {
 // (400, -90) is refused rather than wrapped: it is more likely a mistake than a direction.
 const NumberRange kCompassDegrees{0, 360, false, "degrees"};
 
-// Either the vector the air moves with, or speed plus the compass direction it blows from.
-void read_wind(JsonReader& r, const Field& f, Vec2& wind) {
-  if (!r.object(f, {"velocity", "speed", "from_deg"})) return;
+// The forecast's error, 1 sigma: one number for both axes, or [east, north]. Kept as given
+// (a negative one too): the ranges are the solver's (wind_uncertainty_problems).
+std::optional<Vec2> read_std_mps(JsonReader& r, const Field& f) {
+  if (!f.value) return std::nullopt;
+  if (f.value->is_array()) return r.vec2(f);
+  if (const std::optional<double> both = finite_number(*f.value)) return Vec2(*both, *both);
+  r.fail(f.at, "must be a number (both axes) or an array of 2 numbers [east, north]");
+  return std::nullopt;
+}
+
+// An ensemble forecast's members, each the wind vector of one. A bad member is kept as NaN,
+// so the solver counts the members sent; an empty list is refused here, since to the solver
+// it is no ensemble at all.
+void read_ensemble(JsonReader& r, const Field& f, std::vector<Vec2>& members) {
+  if (!r.array(f)) return;
+  if (f.value->empty()) r.fail(f.at, ensemble_size_rule());
+  const Vec2 unknown = Vec2::Constant(std::numeric_limits<double>::quiet_NaN());
+  for (std::size_t i = 0; i < f.value->size(); ++i)
+    members.push_back(r.vec2(element(f, i), kRequired).value_or(unknown));
+}
+
+// The wind flown in is the forecast plus an error (from std_mps, or one of the ensemble's
+// members in place of the forecast) plus gusts.
+void read_wind_uncertainty(JsonReader& r, const Field& f,
+                           std::optional<WindUncertainty>& uncertainty) {
+  if (!r.object(f, {"std_mps", "samples", "gust_std_mps", "gust_time_s"})) return;
+  WindUncertainty& u = uncertainty.emplace();
+  const Field std_mps = member(f, "std_mps"), samples = member(f, "samples");
+  if (std_mps.value && samples.value)
+    r.fail(samples.at, "give either std_mps or samples (an ensemble's members), not both");
+  else if (!std_mps.value && !samples.value)
+    r.fail(f.at, "needs std_mps (the forecast's error, 1 sigma) or samples (an ensemble's "
+                 "members)");
+  assign_if(read_std_mps(r, std_mps), u.std_mps);
+  read_ensemble(r, samples, u.samples);
+  assign_if(r.number(member(f, "gust_std_mps")), u.gust_std_mps);
+  assign_if(r.number(member(f, "gust_time_s")), u.gust_time_s);
+}
+
+// Either the vector the air moves with, or speed plus the compass direction it blows from;
+// and how well it is known.
+void read_wind(JsonReader& r, const Field& f, Scenario& s) {
+  if (!r.object(f, {"velocity", "speed", "from_deg", "uncertainty"})) return;
+  read_wind_uncertainty(r, member(f, "uncertainty"), s.wind_uncertainty);
+  Vec2& wind = s.wind;
   const Field velocity = member(f, "velocity"), speed = member(f, "speed"),
               from_deg = member(f, "from_deg");
   const bool meteorological = speed.value || from_deg.value;
@@ -249,10 +307,16 @@ void read_mission(JsonReader& r, const Field& f, Scenario& s) {
          "unsupported mission type \"" + *type + "\" (supported: " + supported + ")");
 }
 
+// The table's numbers, and battery_J: optional, so outside the table (model.h).
 std::vector<std::string_view> parameter_names() {
   std::vector<std::string_view> names;
   for (const ParameterField& field : parameter_fields()) names.push_back(field.name);
+  names.push_back("battery_J");
   return names;
+}
+
+double number_or_nan(const Json& value) {
+  return finite_number(value).value_or(std::numeric_limits<double>::quiet_NaN());
 }
 
 // A value that is there is kept as given, even out of range, and a value that is no number
@@ -264,9 +328,10 @@ void read_params(JsonReader& r, const Field& f, Parameters& params) {
   for (const ParameterField& field : parameter_fields()) {
     const Field value = member(f, field.name);
     if (!value.value) continue;
-    params.*field.member =
-        finite_number(*value.value).value_or(std::numeric_limits<double>::quiet_NaN());
+    params.*field.member = number_or_nan(*value.value);
   }
+  if (const Field battery = member(f, "battery_J"); battery.value)
+    params.battery_J = number_or_nan(*battery.value);
 }
 
 void read_method(JsonReader& r, const Field& f, Method& method) {
@@ -281,11 +346,22 @@ void read_method(JsonReader& r, const Field& f, Method& method) {
   r.fail(f.at, "must be \"nlp\" or \"sca\"");
 }
 
+// Types only: RiskOptions::problems() (through validate_scenario) names every range.
+void read_risk(JsonReader& r, const Field& f, RiskOptions& risk) {
+  if (!r.object(f, {"samples", "seed", "max_probability"})) return;
+  assign_if(r.integer(member(f, "samples")), risk.samples);
+  assign_if(r.exact_unsigned(member(f, "seed")), risk.seed);
+  if (const std::optional<double> epsilon = r.number(member(f, "max_probability")))
+    risk.max_probability = *epsilon;
+}
+
 // Only the bounds a field has on its own: SolverOptions::problems() (through
 // validate_scenario) checks the upper limits.
 void read_solver(JsonReader& r, const Field& f, SolverOptions& solver) {
-  if (!r.object(f, {"method", "max_iterations", "time_limit_s", "sca_tolerance", "max_slots"}))
+  if (!r.object(f, {"method", "max_iterations", "time_limit_s", "sca_tolerance", "max_slots",
+                    "risk"}))
     return;
+  read_risk(r, member(f, "risk"), solver.risk);
   read_method(r, member(f, "method"), solver.method);
   assign_if(r.integer(member(f, "max_iterations"), kAtLeastOne), solver.max_iterations);
   assign_if(r.number(member(f, "time_limit_s"), kPositive), solver.time_limit_s);
@@ -329,7 +405,7 @@ ScenarioReading read_scenario(const Json& document, const SolverOptions& solver_
   if (r.object(root, {"buoys", "wind", "mission", "params", "solver", "origin", "start_time"},
                kRequired)) {
     read_buoys(r, member(root, "buoys"), s.buoys);
-    read_wind(r, member(root, "wind"), s.wind);
+    read_wind(r, member(root, "wind"), s);
     read_mission(r, member(root, "mission"), s);
     read_params(r, member(root, "params"), s.params);
     read_solver(r, member(root, "solver"), s.solver);

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <exception>
 #include <optional>
 #include <string>
@@ -74,6 +75,9 @@ class JsonReader {
   std::optional<int> integer(const Field& f, const NumberRange& range = kFinite,
                              Presence presence = Presence::kOptional);
   std::optional<std::string> string(const Field& f, Presence presence = Presence::kOptional);
+  // An integer in [0, kLargestExactInteger], as a seed is: exactly the one sent.
+  std::optional<std::uint64_t> exact_unsigned(const Field& f,
+                                              Presence presence = Presence::kOptional);
   // A 2-element array of finite numbers: a position or a velocity.
   std::optional<Vec2> vec2(const Field& f, Presence presence = Presence::kOptional);
 
@@ -96,6 +100,10 @@ class JsonReader {
   std::vector<InputError> errors_;
   std::size_t dropped_ = 0;  // errors beyond kMaxErrors
 };
+
+// The largest integer every JSON reader holds exactly (a double's 53-bit mantissa): above
+// it, 2^53 + 1 reads as 2^53, so a seed sent there may not be the seed used.
+inline constexpr std::uint64_t kLargestExactInteger = (std::uint64_t{1} << 53) - 1;
 
 // Overwrites target only with a value that was present and good: defaults survive otherwise.
 template <class T>

@@ -59,6 +59,53 @@ bool is_position(const Eigen::Vector2d& p) {
   return p.allFinite() && p.cwiseAbs().maxCoeff() <= kLargestCoordinateM;
 }
 
+std::string ensemble_size_rule() {
+  return "must hold at least 2 wind vectors (an ensemble's members) and at most " +
+         std::to_string(kMaxEnsembleMembers);
+}
+
+namespace {
+
+const NumberRange kUncertainWindSpeed{0, kLargestUncertainWindMps, false, "m/s"};
+
+bool within_uncertain_speed(const Vec2& w) {
+  return w.allFinite() && w.norm() <= kLargestUncertainWindMps;
+}
+
+// A bound on the risk needs a risk: without an uncertain wind every flight is the plan's.
+BadFields risk_problems(const Scenario& sc) {
+  BadFields errors;
+  if (sc.wind_uncertainty) errors = wind_uncertainty_problems(*sc.wind_uncertainty);
+  if (sc.solver.risk.max_probability && !sc.wind_uncertainty)
+    errors.push_back({{"solver", "risk", "max_probability"},
+                      "needs wind.uncertainty: without it no flight differs from the plan, "
+                      "and there is no risk to bound"});
+  return errors;
+}
+
+}  // namespace
+
+BadFields wind_uncertainty_problems(const WindUncertainty& u) {
+  BadFields errors;
+  const auto at = [](std::string name) {
+    return FieldPath{"wind", "uncertainty", std::move(name)};
+  };
+  if (!kUncertainWindSpeed.contains(u.std_mps.x()) || !kUncertainWindSpeed.contains(u.std_mps.y()))
+    errors.push_back({at("std_mps"), "each axis " + kUncertainWindSpeed.rule()});
+  if (!kUncertainWindSpeed.contains(u.gust_std_mps))
+    errors.push_back({at("gust_std_mps"), kUncertainWindSpeed.rule()});
+  if (!kPositive.contains(u.gust_time_s)) errors.push_back({at("gust_time_s"), kPositive.rule()});
+  // One member is no spread: an ensemble of one would report a certain wind as a risk.
+  if (u.samples.size() == 1 || u.samples.size() > kMaxEnsembleMembers)
+    errors.push_back({at("samples"), ensemble_size_rule()});
+  for (std::size_t i = 0; i < u.samples.size(); ++i)
+    if (!within_uncertain_speed(u.samples[i]))
+      errors.push_back({{"wind", "uncertainty", "samples", std::to_string(i)},
+                        "must be a finite wind of at most " +
+                            number_text(kLargestUncertainWindMps) + " m/s"});
+  return errors;
+}
+
 BadFields validate_common(const Scenario& sc) {
   BadFields errors = within({"params"}, sc.params.problems());
   const bool limits_known = errors.empty();  // v_max means something
@@ -78,6 +125,8 @@ BadFields validate_common(const Scenario& sc) {
     errors.push_back({{"wind"}, "its speed (" + number_text(sc.wind.norm()) +
                                     " m/s) must be below params.v_max (" +
                                     number_text(sc.params.v_max) + " m/s)"});
+  const BadFields risk = risk_problems(sc);
+  errors.insert(errors.end(), risk.begin(), risk.end());
   return errors;
 }
 

@@ -3,6 +3,7 @@
 // field to a JSON pointer; nothing parses these messages.
 #pragma once
 
+#include <cstddef>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -13,6 +14,7 @@
 namespace buoyplan {
 
 struct Scenario;
+struct WindUncertainty;
 
 // A field of the scenario: member names and indices, outermost first.
 using FieldPath = std::vector<std::string>;
@@ -49,6 +51,20 @@ BadFields within(const FieldPath& section, BadFields errors);
 bool is_position(const Eigen::Vector2d& p);
 inline constexpr const char* kPositionRule =
     "must be finite and within 20000 km of the frame's origin";
+
+// The most members of a wind ensemble (WindUncertainty::samples): an ensemble forecast has
+// some 20 to 50; a climatology of hourly winds a month.
+inline constexpr std::size_t kMaxEnsembleMembers = 1000;
+// What an ensemble of the wrong size is told.
+std::string ensemble_size_rule();
+// The fastest wind any part of an uncertainty may give (m/s): beyond any forecast, and
+// far from overflowing what is built from it.
+inline constexpr double kLargestUncertainWindMps = 100;
+
+// The fields of a scenario's wind uncertainty (issue 24), named from the scenario
+// ({"wind", "uncertainty", "std_mps"}); empty when it makes sense. Members faster than
+// v_max are valid: flying in them is a failure the risk counts, not bad input.
+BadFields wind_uncertainty_problems(const WindUncertainty& uncertainty);
 
 // "buoys.2.data_bits: must be ...; wind: ..." for people (logs, exception texts).
 std::string describe(const BadFields& errors);
