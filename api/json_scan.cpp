@@ -29,8 +29,10 @@ class ShapeCounter {
   bool end_object() { return close(); }
   bool end_array() {
     const Frame& array = path_.back();
-    if (array.items > limits_.max_items && !scan_.long_array)
-      scan_.long_array = LongArray{pointer(), array.items};
+    if (array.items > limits_.max_items && !scan_.long_array) {
+      std::string at = pointer();
+      if (array.items > most_items_at(at)) scan_.long_array = LongArray{std::move(at), array.items};
+    }
     return close();
   }
   bool key(Json::string_t& name) {
@@ -59,6 +61,12 @@ class ShapeCounter {
     std::string key;                       // the key read last (of an object)
     std::unordered_set<std::string> keys;  // every key read so far (of an object)
   };
+
+  std::size_t most_items_at(const std::string& pointer) const {
+    for (const LongArray& allowed : limits_.longer_arrays)
+      if (allowed.pointer == pointer) return allowed.items;
+    return limits_.max_items;
+  }
 
   // One more value or key, in the container at the end of the path.
   void count() {

@@ -11,14 +11,16 @@
 
 namespace buoyplan::api {
 
-struct JsonScanLimits {
-  std::size_t max_values = 0;  // values and keys of the whole document
-  std::size_t max_items = 0;   // entries of any one array
-};
-
 struct LongArray {
   std::string pointer;  // JSON pointer to the array
   std::size_t items = 0;
+};
+
+struct JsonScanLimits {
+  std::size_t max_values = 0;  // values and keys of the whole document
+  std::size_t max_items = 0;   // entries of any one array, but those below
+  // Arrays allowed more entries than max_items: each at its pointer, its most entries.
+  std::vector<LongArray> longer_arrays;
 };
 
 struct JsonScan {

@@ -199,9 +199,12 @@ const std::vector<Option>& options() {
              "longest string (a buoy id) or key of a scenario"),
       // Counted before the body is parsed (service/jobs/admission.h, json_values_limit).
       number("max-json-values", &Config::max_json_values, std::size_t{0}, any(),
-             "most values and keys of a scenario body; 0 = 16 per max-buoys + 256, more "
+             "most values and keys of a scenario body; 0 = 16 per max-buoys + 3256, more "
              "than a valid scenario holds"),
       number("max-laps", &Config::max_laps, 50, at_least(1), "most laps of a cyclical mission"),
+      // Each draw flies the whole plan once: about 1 ms for a 6 Gbit 8-shape.
+      number("max-risk-samples", &Config::max_risk_samples, 100000, between(1, 1000000),
+             "most draws of a plan's risk (solver.risk.samples)"),
       number("job-time-limit", &Config::job_time_limit_s, 600.0, above(0),
              "wall-clock seconds of one solve"),
       // Past it the job fails memory_limit, and admission refuses a scenario whose estimated

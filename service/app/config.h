@@ -44,6 +44,7 @@ struct Config {
   int max_buoys;
   int max_slots;
   int max_laps;
+  int max_risk_samples;
   std::size_t max_string_chars;
   double job_time_limit_s;
   double kill_grace_s;

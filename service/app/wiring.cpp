@@ -9,6 +9,7 @@ AdmissionLimits admission_limits(const Config& config) {
   limits.max_buoys = config.max_buoys;
   limits.max_slots = config.max_slots;
   limits.max_laps = config.max_laps;
+  limits.max_risk_samples = config.max_risk_samples;
   limits.job_time_limit_s = config.job_time_limit_s;
   // A double: the solver's estimate it is compared with is one (resources.h).
   limits.max_memory_bytes = static_cast<double>(config.job_memory_limit_bytes);

@@ -19,6 +19,7 @@ Json limits_json(const AdmissionLimits& l) {
   return {{"max_buoys", l.max_buoys},
           {"max_slots", l.max_slots},
           {"max_laps", l.max_laps},
+          {"max_risk_samples", l.max_risk_samples},
           {"job_time_limit_s", l.job_time_limit_s},
           {"max_memory_bytes", l.max_memory_bytes},
           {"max_string_chars", l.max_string_chars},
@@ -30,6 +31,7 @@ AdmissionLimits limits_from_json(const Json& j) {
   l.max_buoys = j.at("max_buoys").get<int>();
   l.max_slots = j.at("max_slots").get<int>();
   l.max_laps = j.at("max_laps").get<int>();
+  l.max_risk_samples = j.at("max_risk_samples").get<int>();
   l.job_time_limit_s = j.at("job_time_limit_s").get<double>();
   l.max_memory_bytes = j.at("max_memory_bytes").get<double>();
   l.max_string_chars = j.at("max_string_chars").get<std::size_t>();

@@ -36,6 +36,10 @@ void check_stated_limits(const Scenario& s, const AdmissionLimits& limits,
     errors.push_back(
         {"/solver/max_slots", "",
          "must be <= " + std::to_string(limits.max_slots) + " (this server's --max-slots)"});
+  if (s.solver.risk.samples > limits.max_risk_samples)
+    errors.push_back({"/solver/risk/samples", "",
+                      "must be <= " + std::to_string(limits.max_risk_samples) +
+                          " (this server's --max-risk-samples)"});
   if (s.solver.time_limit_s > limits.job_time_limit_s)
     errors.push_back({"/solver/time_limit_s", "",
                       "must be <= " + number_text(limits.job_time_limit_s) +
@@ -142,12 +146,15 @@ void check_string_lengths(const Json& j, const api::Pointer& at, std::size_t lim
 }
 
 // A valid scenario holds at most 11 values and keys per buoy (its object, 3 keys, an id, a
-// {lat, lon} position, data_bits) and 81 besides (every other field given, positions as
-// {lat, lon}); the default leaves room for fields to come. tests/service/jobs/admission_test.cpp
-// checks the richest valid scenario against it.
-constexpr std::size_t kValuesPerBuoy = 16, kValuesBesideBuoys = 256;
-// Every array of a scenario but /buoys is a position or a velocity.
+// {lat, lon} position, data_bits), 3 per member of a wind ensemble (an array of 2) and some
+// 100 besides (every other field given, positions as {lat, lon}); the default leaves room
+// for fields to come. tests/service/jobs/admission_test.cpp checks the richest valid
+// scenario against it.
+constexpr std::size_t kValuesPerBuoy = 16, kValuesBesideBuoys = 256 + 3 * kMaxEnsembleMembers;
+// Every array of a scenario but /buoys and a wind ensemble's members is a position or a
+// velocity.
 constexpr std::size_t kLongestOtherArray = 2;
+constexpr const char* kEnsemblePointer = "/wind/uncertainty/samples";
 
 [[noreturn]] void too_deep() {
   throw ProblemError(ProblemCode::kMalformedJson,
@@ -164,6 +171,8 @@ std::optional<FieldError> shape_error(const api::JsonScan& scan, const Admission
                                       std::size_t max_items) {
   if (scan.long_array && scan.long_array->pointer == "/buoys")
     return too_many_buoys(scan.long_array->items, limits);
+  if (scan.long_array && scan.long_array->pointer == kEnsemblePointer)
+    return FieldError{kEnsemblePointer, "", ensemble_size_rule()};
   if (scan.long_array)
     return FieldError{scan.long_array->pointer, "",
                       "holds " + std::to_string(scan.long_array->items) +
@@ -189,7 +198,8 @@ Json parse_scenario_body(const std::string& text, const AdmissionLimits& limits)
   if (nesting_depth(text) > kMaxDepth) too_deep();  // scan_json holds a frame per level
   const std::size_t max_items =
       std::max(static_cast<std::size_t>(std::max(limits.max_buoys, 0)), kLongestOtherArray);
-  const api::JsonScan scan = api::scan_json(text, {json_values_limit(limits), max_items});
+  const api::JsonScan scan = api::scan_json(
+      text, {json_values_limit(limits), max_items, {{kEnsemblePointer, kMaxEnsembleMembers}}});
   if (!scan.malformed.empty()) malformed(api::InvalidInput({{"", scan.malformed}}));
   if (std::optional<FieldError> error = shape_error(scan, limits, max_items))
     reject({std::move(*error)}, "");
@@ -218,6 +228,7 @@ AdmittedScenario admit_scenario(const Json& doc, const AdmissionLimits& limits,
   SolverOptions defaults;
   defaults.time_limit_s = std::min(defaults.time_limit_s, limits.job_time_limit_s);
   defaults.max_slots = limits.max_slots;
+  defaults.risk.samples = std::min(defaults.risk.samples, limits.max_risk_samples);
   api::ScenarioReading reading = api::read_scenario(doc, defaults);
   const Scenario& scenario = reading.scenario;
   std::vector<FieldError> errors = field_errors(reading.errors);
@@ -225,13 +236,15 @@ AdmittedScenario admit_scenario(const Json& doc, const AdmissionLimits& limits,
   if (errors.empty()) check_demand(scenario, limits, errors);
   if (!errors.empty()) reject(std::move(errors), prefix);
 
-  // The worker gets the scenario as sent, with the job's time limit and the server's grid
-  // limit made explicit where they differ from the solver's defaults.
+  // The worker gets the scenario as sent, with the job's time limit, the server's grid limit
+  // and its most risk draws made explicit where they differ from the solver's defaults.
   Json canonical = doc;
   if (scenario.solver.time_limit_s != SolverOptions{}.time_limit_s)
     canonical["solver"]["time_limit_s"] = scenario.solver.time_limit_s;
   if (scenario.solver.max_slots != SolverOptions{}.max_slots)
     canonical["solver"]["max_slots"] = scenario.solver.max_slots;
+  if (scenario.solver.risk.samples != RiskOptions{}.samples)
+    canonical["solver"]["risk"]["samples"] = scenario.solver.risk.samples;
   AdmittedScenario admitted;
   admitted.scenario = std::make_shared<const Scenario>(std::move(reading.scenario));
   admitted.canonical = canonical.dump(-1, ' ', false, Json::error_handler_t::replace);

@@ -20,6 +20,9 @@ struct AdmissionLimits {
   int max_slots = 20000;
   int max_laps = 50;
   double job_time_limit_s = 600;
+  // The most seeded draws of a plan's risk (solver.risk.samples): each flies the whole plan
+  // once, about 1 ms for a 6 Gbit 8-shape, more for longer plans.
+  int max_risk_samples = 100000;
   // The solver's memory estimate of one optimisation (resources.h); 0: not checked.
   double max_memory_bytes = 0;
   // Every string and key of the scenario (buoy ids): checked before anything else, so

@@ -47,6 +47,21 @@ TEST_CASE("scan_json names the first long array, with all its entries, at its po
   CHECK(scan_json("[" + repeated("1", 9) + "]", {1000, 4}).long_array->pointer.empty());
 }
 
+TEST_CASE("scan_json lets an array it names hold more, up to its own limit, and no other") {
+  const JsonScanLimits limits{1000, 2, {{"/wind/samples", 5}}};
+  const auto at = [](const std::string& text, const JsonScanLimits& l) {
+    return scan_json(text, l).long_array;
+  };
+  CHECK(!at(R"({"wind": {"samples": [1, 2, 3, 4, 5]}})", limits));
+  const auto six = at(R"({"wind": {"samples": [1, 2, 3, 4, 5, 6]}})", limits);
+  REQUIRE(six);
+  CHECK(six->pointer == "/wind/samples");
+  CHECK(six->items == 6);
+  // The same length elsewhere, even under the named array, is held to max_items.
+  CHECK(at(R"({"wind": {"others": [1, 2, 3]}})", limits)->pointer == "/wind/others");
+  CHECK(at(R"({"wind": {"samples": [[1, 2, 3]]}})", limits)->pointer == "/wind/samples/0");
+}
+
 TEST_CASE("scan_json says where the count passed its limit, and counts on to the end") {
   const std::string text = R"({"buoys": [], "notes": {"a": 1, "b": [)" + repeated("{}", 50) + "]}}";
   const JsonScan scan = scan_json(text, {10, 1000});

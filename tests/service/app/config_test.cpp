@@ -12,12 +12,14 @@ TEST_CASE("the default configuration is valid and listens on loopback only") {
 
 // The limits a server without flags applies are the ones `serve --help` states as defaults:
 // changing one changes what every deployment accepts, so it must be on purpose.
-TEST_CASE("the default request limits: 1 MiB bodies, 100 buoys, 20000 slots, 50 laps") {
+TEST_CASE(
+    "the default request limits: 1 MiB bodies, 100 buoys, 20000 slots, 50 laps, 100000 draws") {
   const Config c = parse({}).config;
   CHECK(c.max_body_bytes == 1u << 20);
   CHECK(c.max_buoys == 100);
   CHECK(c.max_slots == 20000);
   CHECK(c.max_laps == 50);
+  CHECK(c.max_risk_samples == 100000);
   CHECK(c.max_string_chars == 64u);
   CHECK(c.job_time_limit_s == 600);
   CHECK(c.max_attempts == 3);

@@ -7,12 +7,13 @@ TEST_CASE("each option set by a flag reaches its part's options") {
        "--job-time-limit",  "12.5", "--job-memory-limit", "536870912", "--max-string-chars", "20",
        "--max-json-values", "777",  "--queue-depth",      "5",         "--retry-after",      "7",
        "--lease",           "3",    "--max-attempts",     "2",         "--max-job-bytes",    "2048",
-       "--workers",         "3",    "--kill-grace",       "0.5"});
+       "--workers",         "3",    "--kill-grace",       "0.5",       "--max-risk-samples", "250"});
   REQUIRE(r.error.empty());
   const AdmissionLimits admission = admission_limits(r.config);
   CHECK(admission.max_buoys == 9);
   CHECK(admission.max_slots == 300);
   CHECK(admission.max_laps == 4);
+  CHECK(admission.max_risk_samples == 250);
   CHECK(admission.job_time_limit_s == 12.5);
   CHECK(admission.max_memory_bytes == 536870912.0);
   CHECK(admission.max_string_chars == 20u);

@@ -8,6 +8,7 @@ TEST_CASE("evaluate-request (the server's child) answers as the handler, limits 
   limits.job_time_limit_s = 0.1 + 0.2;  // not a short decimal: must come back exactly
   limits.max_memory_bytes = 3.5e9;
   limits.max_string_chars = 20;
+  limits.max_risk_samples = 321;
   const AdmissionLimits back = limits_from_json(Json::parse(limits_json(limits).dump()));
   CHECK(back.max_buoys == 7);
   CHECK(back.max_slots == 1234);
@@ -15,6 +16,7 @@ TEST_CASE("evaluate-request (the server's child) answers as the handler, limits 
   CHECK(back.job_time_limit_s == limits.job_time_limit_s);
   CHECK(back.max_memory_bytes == limits.max_memory_bytes);
   CHECK(back.max_string_chars == 20);
+  CHECK(back.max_risk_samples == 321);
 
   const std::string body = R"({"scenario": {"buoys": [{"id": "b1", "position": [0, 0],
       "data_bits": 1e6}], "mission": {"type": "transit", "start": [-600, 0], "end": [600, 0]}},

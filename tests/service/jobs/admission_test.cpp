@@ -35,15 +35,21 @@ TEST_CASE("admission names the server's limits at their pointers, with other err
   CHECK(ok.hash == fingerprint(ok.canonical));
 }
 
-// The richest valid scenario of n buoys: every field given, every position as {lat, lon}.
+// The richest valid scenario of n buoys: every field given, every position as {lat, lon},
+// the wind's uncertainty an ensemble of the most members.
 Json richest_scenario(int n) {
   Json params = Json::object();
   for (const buoyplan::ParameterField& f : buoyplan::parameter_fields())
     params[f.name] = buoyplan::Parameters{}.*f.member;
+  params["battery_J"] = 5e5;
   const buoyplan::SolverOptions solver;
+  const Json ensemble(buoyplan::kMaxEnsembleMembers, Json::array({1.5, -0.5}));
   Json s = {{"origin", {{"lat", 54.0}, {"lon", 10.0}}},
             {"start_time", "2026-12-21T12:00:00Z"},
-            {"wind", {{"velocity", {1, 0}}}},
+            {"wind",
+             {{"velocity", {1, 0}},
+              {"uncertainty",
+               {{"samples", ensemble}, {"gust_std_mps", 1}, {"gust_time_s", 5}}}}},
             {"mission",
              {{"type", "transit"},
               {"start", {{"lat", 54.0}, {"lon", 9.99}}},
@@ -57,7 +63,8 @@ Json richest_scenario(int n) {
               {"max_iterations", solver.max_iterations},
               {"time_limit_s", 30},
               {"sca_tolerance", solver.sca_tolerance},
-              {"max_slots", 5000}}}};
+              {"max_slots", 5000},
+              {"risk", {{"samples", 1000}, {"seed", 7}, {"max_probability", 0.01}}}}}};
   for (int i = 0; i < n; ++i)
     s["buoys"].push_back({{"id", "buoy-" + std::to_string(i)},
                           {"position", {{"lat", 54.0}, {"lon", 10.0 + 1e-5 * i}}},
@@ -108,6 +115,16 @@ TEST_CASE("the streaming pass refuses long arrays and too many values at their p
   const auto long_position = refusal(R"({"buoys": [{"position": [0, 0, 0, 0]}]})");
   REQUIRE(long_position);
   CHECK(long_position->errors[0].pointer == "/buoys/0/position");
+  // A wind ensemble has room for its most members whatever --max-buoys, and no more.
+  const auto with_ensemble = [](std::size_t members) {
+    const Json samples(members, Json::array({1, 0}));
+    return R"({"buoys": [], "wind": {"uncertainty": {"samples": )" + samples.dump() + "}}}";
+  };
+  CHECK_NOTHROW(parse_scenario_body(with_ensemble(buoyplan::kMaxEnsembleMembers), limits));
+  const auto long_ensemble = refusal(with_ensemble(buoyplan::kMaxEnsembleMembers + 1));
+  REQUIRE(long_ensemble);
+  CHECK(long_ensemble->errors[0].pointer == "/wind/uncertainty/samples");
+  CHECK(long_ensemble->errors[0].message == buoyplan::ensemble_size_rule());
   // A position of 2 numbers passes with max_buoys 1: arrays of 2 are always allowed.
   limits.max_buoys = 1;
   CHECK_NOTHROW(parse_scenario_body(R"({"buoys": [{"position": [0, 0]}]})", limits));
@@ -130,7 +147,7 @@ TEST_CASE("the streaming pass refuses long arrays and too many values at their p
     CHECK(e.errors[0].message == malformed->errors[0].message);
   }
   limits.max_json_values = 0;
-  CHECK(json_values_limit(limits) == 16 + 256);
+  CHECK(json_values_limit(limits) == 16 + 256 + 3 * buoyplan::kMaxEnsembleMembers);
 }
 
 TEST_CASE("admission estimates on the parsed scenario: far-apart buoys and GPS positions") {
@@ -178,5 +195,68 @@ TEST_CASE("strings of a scenario are capped, and named at their pointers") {
     CHECK(pointers.count("/buoys/0/id"));
     CHECK(pointers.count(""));
     CHECK(longest < 200);  // no error repeats the 100 000-character key
+  }
+}
+
+TEST_CASE(
+    "admission refuses more risk draws than --max-risk-samples, and defaults to it when lower") {
+  Json s = Json::parse(R"({"buoys": [{"position": [0, 0], "data_bits": 1e6}],
+      "wind": {"velocity": [3, 0], "uncertainty": {"std_mps": 2}},
+      "mission": {"type": "transit", "start": [-600, 0], "end": [600, 0]},
+      "solver": {"risk": {"samples": 5000}}})");
+  AdmissionLimits limits;
+  limits.max_risk_samples = 5000;
+  CHECK(admit_scenario(s, limits).scenario->solver.risk.samples == 5000);
+  s["solver"]["risk"]["samples"] = 5001;
+  s["params"]["battery_J"] = -1;  // named in the same answer
+  try {
+    admit_scenario(s, limits);
+    FAIL("5001 draws admitted");
+  } catch (const ProblemError& e) {
+    CHECK(e.code == ProblemCode::kValidationFailed);
+    REQUIRE(e.errors.size() == 2);
+    CHECK(e.errors[0].pointer == "/params/battery_J");
+    CHECK(e.errors[1].pointer == "/solver/risk/samples");
+    CHECK(e.errors[1].message == "must be <= 5000 (this server's --max-risk-samples)");
+  }
+  // Below the solver's default of 1000, the server's most is the default, made explicit for
+  // the worker: a scenario that states no draws is not refused for the default's.
+  limits.max_risk_samples = 300;
+  s["solver"].erase("risk");
+  s["params"].erase("battery_J");
+  const AdmittedScenario admitted = admit_scenario(s, limits);
+  CHECK(admitted.scenario->solver.risk.samples == 300);
+  CHECK(Json::parse(admitted.canonical)["solver"]["risk"]["samples"] == 300);
+}
+
+// The result cache and Idempotency-Keys are keyed by the canonical scenario: two scenarios
+// that differ only in how the wind is known, the battery or the risk's draws must not share
+// a plan (each plan's risk is measured for its own).
+TEST_CASE("the canonical scenario holds issue 24's fields: no two differing in them share a key") {
+  const Json base = Json::parse(R"({"buoys": [{"position": [0, 0], "data_bits": 1e6}],
+      "wind": {"velocity": [3, 0], "uncertainty": {"std_mps": 2}},
+      "mission": {"type": "transit", "start": [-600, 0], "end": [600, 0]}})");
+  const std::vector<std::function<void(Json&)>> changes = {
+      [](Json& s) { s["wind"]["uncertainty"]["std_mps"] = 2.5; },
+      [](Json& s) { s["wind"]["uncertainty"]["std_mps"] = {2, 1}; },
+      [](Json& s) { s["wind"]["uncertainty"]["gust_std_mps"] = 1; },
+      [](Json& s) { s["wind"]["uncertainty"]["gust_time_s"] = 8; },
+      [](Json& s) { s["wind"]["uncertainty"] = {{"samples", {{3, 0}, {4, 1}}}}; },
+      [](Json& s) { s["wind"]["uncertainty"] = {{"samples", {{4, 1}, {3, 0}}}}; },
+      [](Json& s) { s["wind"].erase("uncertainty"); },
+      [](Json& s) { s["params"]["battery_J"] = 2e5; },
+      [](Json& s) { s["solver"]["risk"]["samples"] = 500; },
+      [](Json& s) { s["solver"]["risk"]["seed"] = 2; },
+      [](Json& s) { s["solver"]["risk"]["max_probability"] = 0.01; },
+  };
+  std::set<std::string> canonical{admit_scenario(base, {}).canonical};
+  std::set<std::uint64_t> hashes{admit_scenario(base, {}).hash};
+  for (std::size_t i = 0; i < changes.size(); ++i) {
+    CAPTURE(i);
+    Json changed = base;
+    changes[i](changed);
+    const AdmittedScenario admitted = admit_scenario(changed, {});
+    CHECK(canonical.insert(admitted.canonical).second);
+    CHECK(hashes.insert(admitted.hash).second);
   }
 }
