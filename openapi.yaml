@@ -112,6 +112,23 @@ paths:
                     type: transit
                     start: [-600, 0]
                     end: [600, 0]
+              risk:
+                summary: The wind known to 2 m/s with 1 m/s gusts, on a 500 kJ battery
+                value:
+                  buoys:
+                    - id: b1
+                      position: [0, 0]
+                      data_bits: 200000000
+                  wind:
+                    velocity: [5, 0]
+                    uncertainty: {std_mps: 2, gust_std_mps: 1, gust_time_s: 5}
+                  params: {battery_J: 500000}
+                  solver:
+                    risk: {samples: 1000, seed: 1}
+                  mission:
+                    type: transit
+                    start: [-600, 0]
+                    end: [600, 0]
       responses:
         '401':
           $ref: '#/components/responses/Unauthorized'
@@ -1667,9 +1684,65 @@ components:
             Degrees clockwise from the north that the wind blows from, as weather reports
             give it: 0 and 360 are both north. A direction outside [0, 360] is refused
             (`422` at `/wind/from_deg`), not wrapped.
+        uncertainty:
+          $ref: '#/components/schemas/WindUncertainty'
       oneOf:
         - required: [velocity]
         - required: [speed, from_deg]
+    WindUncertainty:
+      type: object
+      description: |
+        How well the wind is known (issue 24). The plan is made for the wind above (the
+        forecast's mean); each flight of its `risk` is flown in that wind plus an error drawn
+        once per flight (normal, `std_mps` per axis; or, with `samples`, one of the
+        ensemble's members in place of the mean), plus gusts: a first-order Gauss-Markov
+        process per axis of `gust_std_mps` and correlation time `gust_time_s`. Every plan of
+        a scenario with an uncertainty carries `risk`. Give `std_mps` or `samples`, not both
+        (`422` at `/wind/uncertainty/samples`); a wind beyond any forecast (above 100 m/s)
+        is `422` at its field. A member faster than `v_max` is valid: a flight in it fails,
+        and the risk counts it.
+      additionalProperties: false
+      properties:
+        std_mps:
+          description: >-
+            1 sigma of the forecast mean's error, m/s: one number for both axes, or
+            [east, north]; each in [0, 100].
+          oneOf:
+            - type: number
+              minimum: 0
+              maximum: 100
+            - type: array
+              items:
+                type: number
+                minimum: 0
+                maximum: 100
+              minItems: 2
+              maxItems: 2
+          examples: [2, [2, 1]]
+        samples:
+          type: array
+          description: >-
+            An ensemble forecast's members, each a wind vector [east, north] m/s of norm at
+            most 100, used in place of the mean (drawn with equal weight). At most 1000.
+          minItems: 2
+          maxItems: 1000
+          items:
+            $ref: '#/components/schemas/Vec2'
+          examples: [[[4, -1], [5.5, 0.5], [6, 1]]]
+        gust_std_mps:
+          type: number
+          minimum: 0
+          maximum: 100
+          default: 0
+          description: 1 sigma of the gusts about the flight's mean wind, per axis, m/s.
+        gust_time_s:
+          type: number
+          exclusiveMinimum: 0
+          default: 5
+          description: Correlation time of the gusts, s.
+      oneOf:
+        - required: [std_mps]
+        - required: [samples]
     TransitMission:
       type: object
       description: One flight from start to end (problem (P) of the paper).
@@ -1799,6 +1872,14 @@ components:
           description: 'Nominal slot length, s.'
           minimum: 0.01
           maximum: 10
+        battery_J:
+          type: number
+          description: >-
+            Usable propulsion energy, J; no default (unknown when absent). With it, a flight
+            of the plan's `risk` that needs more fails, counted in `probability.battery`.
+            Echoed in the plan's `params` only when given.
+          exclusiveMinimum: 0
+          examples: [500000]
     SolverOptions:
       type: object
       additionalProperties: false
@@ -1824,6 +1905,40 @@ components:
           description: >-
             The longest time grid any phase of the solve builds (initial pattern laps
             included). At most the server's --max-slots, which the server makes explicit.
+        risk:
+          $ref: '#/components/schemas/RiskOptions'
+    RiskOptions:
+      type: object
+      description: How a plan's risk is measured, with `wind.uncertainty` (issue 24).
+      additionalProperties: false
+      properties:
+        samples:
+          type: integer
+          minimum: 1
+          maximum: 1000000
+          default: 1000
+          description: >-
+            Seeded draws of the wind, each one flight of the plan. At most the server's
+            --max-risk-samples (100 000 by default; a server whose limit is below 1000 makes
+            its limit the default, explicit in the scenario).
+        seed:
+          type: integer
+          minimum: 0
+          maximum: 9007199254740991
+          default: 1
+          description: >-
+            Of the draws: the same seed gives the same risk every time. At most 2^53 - 1,
+            the largest integer every JSON reader holds exactly; a larger one is `422`, not
+            rounded to another seed.
+        max_probability:
+          type: number
+          exclusiveMinimum: 0
+          exclusiveMaximum: 1
+          description: >-
+            epsilon: the solver returns the plan of least expected energy whose
+            `risk.probability.any` is at most this. Needs `wind.uncertainty` (else `422`
+            here: there is no risk to bound).
+          examples: [0.01]
     Scenario:
       type: object
       required: [buoys, mission]
@@ -1866,6 +1981,103 @@ components:
     NumberOrNull:
       type: [number, 'null']
       description: null when the figure does not exist (see where it is used).
+    Probability:
+      type: object
+      description: A probability measured by the draws, with its 95 % Wilson score interval.
+      required: [value, ci95]
+      properties:
+        value:
+          type: number
+          minimum: 0
+          maximum: 1
+        ci95:
+          type: array
+          description: '[low, high].'
+          items:
+            type: number
+            minimum: 0
+            maximum: 1
+          minItems: 2
+          maxItems: 2
+    Spread:
+      type: object
+      description: A figure's distribution over the draws.
+      required: [mean, p50, p95, max]
+      properties:
+        mean:
+          $ref: '#/components/schemas/NumberOrNull'
+        p50:
+          $ref: '#/components/schemas/NumberOrNull'
+        p95:
+          $ref: '#/components/schemas/NumberOrNull'
+        max:
+          $ref: '#/components/schemas/NumberOrNull'
+    Risk:
+      type: object
+      description: |
+        The risk that the plan fails as flown (issue 24), from `samples` seeded draws of
+        `wind.uncertainty`, each flown by the flown simulator. A flight fails by a data
+        shortfall (some buoy short by more than 1e-4 of its data), an envelope breach
+        (airspeed below `v_stall` or above `v_max`, acceleration above `a_max`, or a path
+        the wind does not let it hold) or a flat battery (only with `params.battery_J`);
+        `any` is either. Present on every plan of a scenario with `wind.uncertainty`.
+      required: [samples, seed, out_of_sample, probability, energy_J, duration_s,
+                 worst_buoy_fraction]
+      properties:
+        samples:
+          type: integer
+          minimum: 1
+        seed:
+          type: integer
+          minimum: 0
+          description: The seed of these draws.
+        out_of_sample:
+          type: boolean
+          description: >-
+            True when the draws use a seed the solver did not plan with (a risk-bounded
+            plan's reported risk always does).
+        probability:
+          type: object
+          required: [any, data_shortfall, envelope, battery]
+          properties:
+            any:
+              $ref: '#/components/schemas/Probability'
+            data_shortfall:
+              $ref: '#/components/schemas/Probability'
+            envelope:
+              $ref: '#/components/schemas/Probability'
+            battery:
+              description: null without `params.battery_J`.
+              oneOf:
+                - $ref: '#/components/schemas/Probability'
+                - type: 'null'
+        energy_J:
+          $ref: '#/components/schemas/Spread'
+          description: The mission's energy as flown, J.
+        duration_s:
+          $ref: '#/components/schemas/Spread'
+          description: The mission's duration as flown, s.
+        worst_buoy_fraction:
+          type: object
+          description: The worst-served buoy's collected share of its data, per flight.
+          required: [p5, min]
+          properties:
+            p5:
+              $ref: '#/components/schemas/NumberOrNull'
+            min:
+              $ref: '#/components/schemas/NumberOrNull'
+      examples:
+        - samples: 1000
+          seed: 1
+          out_of_sample: false
+          probability:
+            any: {value: 0.412, ci95: [0.382, 0.443]}
+            data_shortfall: {value: 0.405, ci95: [0.375, 0.436]}
+            envelope: {value: 0.021, ci95: [0.014, 0.032]}
+            battery: null
+          energy_J: {mean: 85120.4, p50: 84990.1, p95: 87702.9, max: 90311.0}
+          duration_s: {mean: 614.2, p50: 613.8, p95: 626.5, max: 641.0}
+          worst_buoy_fraction: {p5: 0.962, min: 0.931}
     PlanStatus:
       type: string
       enum: [optimal, feasible, infeasible, time_limit, cancelled, failed]
@@ -2006,6 +2218,8 @@ components:
           $ref: '#/components/schemas/LapFigures'
         entry:
           $ref: '#/components/schemas/EntryVerdict'
+        risk:
+          $ref: '#/components/schemas/Risk'
     EntryVerdict:
       type: object
       description: The entry leg's own verdict, against its start, end and end velocity.
@@ -2471,10 +2685,16 @@ components:
             type: string
         wind:
           type: object
+          description: The scenario's wind; its uncertainty as the input gives it (`std_mps`
+            as [east, north], or `samples`), so that it reads back the same.
           required: [velocity]
           properties:
             velocity:
               $ref: '#/components/schemas/Vec2'
+            uncertainty:
+              $ref: '#/components/schemas/WindUncertainty'
+        risk:
+          $ref: '#/components/schemas/Risk'
         mission:
           type: object
           description: The mission as solved, positions in metres.

@@ -50,6 +50,38 @@ TEST_CASE("the solver names every bad field in its own terms, not only the first
   }
 }
 
+// One check for every mission type (validate_common): a cyclical or tour scenario's bad
+// uncertainty is no less bad than a transit's.
+TEST_CASE("the wind's uncertainty and the risk's bound are checked for every mission type") {
+  const std::vector<MissionOptions> missions = {TransitMission{Vec2(-600, 0), Vec2(600, 0)},
+                                                CyclicalMission{}, TourMission{}};
+  for (const MissionOptions& mission : missions) {
+    CAPTURE(mission.index());
+    Scenario s = testing::chain_flight(1e8, 0);
+    s.mission = mission;
+    WindUncertainty& u = s.wind_uncertainty.emplace();
+    u.std_mps = Vec2(2, -0.5);
+    u.gust_time_s = 0;
+    u.gust_std_mps = NAN;
+    BadFields errors = validate_scenario(s);
+    CHECK(names(errors, {"wind", "uncertainty", "std_mps"}));
+    CHECK(names(errors, {"wind", "uncertainty", "gust_time_s"}));
+    CHECK(names(errors, {"wind", "uncertainty", "gust_std_mps"}));
+    u = WindUncertainty{};
+    u.samples = {Vec2(3, 1), Vec2(NAN, 0), Vec2(0, 100.5)};
+    errors = validate_scenario(s);
+    CHECK_FALSE(names(errors, {"wind", "uncertainty", "samples", "0"}));
+    CHECK(names(errors, {"wind", "uncertainty", "samples", "1"}));
+    CHECK(names(errors, {"wind", "uncertainty", "samples", "2"}));
+    u.samples = {Vec2(3, 1), Vec2(0, 100)};  // at the bound: valid
+    s.solver.risk.max_probability = 0.05;
+    CHECK_FALSE(names(validate_scenario(s), {"wind", "uncertainty", "samples", "1"}));
+    CHECK_FALSE(names(validate_scenario(s), {"solver", "risk", "max_probability"}));
+    s.wind_uncertainty.reset();
+    CHECK(names(validate_scenario(s), {"solver", "risk", "max_probability"}));
+  }
+}
+
 TEST_CASE("positions past half the Earth's circumference are refused, each at its field") {
   Scenario s = testing::chain_flight(1e8, 0);
   s.buoys.push_back({"far", Vec2(1e308, 1e308), 1e6});
@@ -257,6 +289,42 @@ TEST_CASE("openapi.yaml's minimum and maximum of every parameter are the validat
   }
   CHECK(spec_bound(spec, "Wind", "from_deg", "minimum") == 0);
   CHECK(spec_bound(spec, "Wind", "from_deg", "maximum") == 360);
+  // battery_J is optional, so outside the table: its own rule, > 0 and no upper bound.
+  CHECK(spec_bound(spec, "Parameters", "battery_J", "exclusiveMinimum") == 0);
+  CHECK(std::isnan(spec_bound(spec, "Parameters", "battery_J", "maximum")));
+  Parameters battery;
+  battery.battery_J = 0;
+  CHECK(!battery.problems().empty());
+  battery.battery_J = 1e-9;
+  CHECK(battery.problems().empty());
+}
+
+// Issue 24's bounds, as the spec states them, are the ones the checks keep.
+TEST_CASE("openapi.yaml's bounds of wind.uncertainty and solver.risk are the validator's") {
+  std::ifstream file(std::string(BUOYPLAN_SOURCE_DIR) + "/openapi.yaml");
+  const std::string spec{std::istreambuf_iterator<char>(file), std::istreambuf_iterator<char>()};
+  const auto accepted = [](int samples) {
+    RiskOptions risk;
+    risk.samples = samples;
+    return risk.problems().empty();
+  };
+  const double most_samples = spec_bound(spec, "RiskOptions", "samples", "maximum");
+  CHECK(spec_bound(spec, "RiskOptions", "samples", "minimum") == 1);
+  CHECK(!accepted(0));
+  CHECK(accepted(1));
+  CHECK(accepted(static_cast<int>(most_samples)));
+  CHECK(!accepted(static_cast<int>(most_samples) + 1));
+  CHECK(spec_bound(spec, "RiskOptions", "samples", "default") == RiskOptions{}.samples);
+  CHECK(spec_bound(spec, "RiskOptions", "seed", "default") == RiskOptions{}.seed);
+  CHECK(spec_bound(spec, "RiskOptions", "seed", "maximum") ==
+        static_cast<double>(api::kLargestExactInteger));
+  CHECK(spec_bound(spec, "WindUncertainty", "samples", "maxItems") == kMaxEnsembleMembers);
+  CHECK(spec_bound(spec, "WindUncertainty", "gust_std_mps", "maximum") ==
+        kLargestUncertainWindMps);
+  CHECK(spec_bound(spec, "WindUncertainty", "gust_std_mps", "default") ==
+        WindUncertainty{}.gust_std_mps);
+  CHECK(spec_bound(spec, "WindUncertainty", "gust_time_s", "default") ==
+        WindUncertainty{}.gust_time_s);
 }
 
 TEST_CASE("the resource estimate sees a lap's length, not only the data") {
