@@ -16,7 +16,8 @@ from harness import Checks, Service, small_scenario
 checks = Checks("bad_inputs")
 check = checks.check
 svc = Service(checks, "--workers", "1", "--max-buoys", "5", "--max-slots", "2000",
-              "--max-laps", "20", "--job-time-limit", "120", "--max-body-bytes", "65536")
+              "--max-laps", "20", "--job-time-limit", "120", "--max-body-bytes", "65536",
+              "--max-risk-samples", "500")
 api, direct = svc.api, svc.direct
 cases = 0
 
@@ -98,6 +99,14 @@ try:
     post_scenario("laps above the server's limit",
                   with_(lambda s: s.update(mission={"type": "cyclical", "laps": 50})),
                   ["/mission/laps"])
+    post_scenario("risk draws above the server's --max-risk-samples (issue 24)",
+                  with_(lambda s: (s.update(wind={"velocity": [3, 0],
+                                                  "uncertainty": {"std_mps": 2}}),
+                                   s.update(solver={"risk": {"samples": 600}}))),
+                  ["/solver/risk/samples"])
+    post_scenario("a risk bound without an uncertain wind (issue 24)",
+                  with_(lambda s: s.update(solver={"risk": {"max_probability": 0.01}})),
+                  ["/solver/risk/max_probability"])
     post_scenario("start velocity above v_max",
                   with_(lambda s: set_path(s, ["mission", "start_velocity"], [200, 0])),
                   ["/mission/start_velocity"])
@@ -216,6 +225,10 @@ try:
     direct_scenario("wind from 400 degrees (issue 21)",
                     with_(lambda s: s.update(wind={"speed": 5, "from_deg": 400})),
                     ["/wind/from_deg"])
+    direct_scenario("wind uncertainty given as std_mps and samples both (issue 24)",
+                    with_(lambda s: s.update(wind={"velocity": [3, 0], "uncertainty": {
+                        "std_mps": 2, "samples": [[3, 0], [4, 1]]}})),
+                    ["/wind/uncertainty/samples"])
     direct_scenario("unknown solver method",
                     with_(lambda s: set_path(s, ["solver", "method"], "magic")), ["/solver/method"])
     direct_scenario("fractional max_iterations",
