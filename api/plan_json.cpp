@@ -94,7 +94,8 @@ Json params_json(const Parameters& p) {
 
 Json wind_json(const Scenario& scenario) {
   Json wind = {{"velocity", vec2_json(scenario.wind)}};
-  if (scenario.wind_uncertainty) wind["uncertainty"] = wind_uncertainty_json(*scenario.wind_uncertainty);
+  if (scenario.wind_uncertainty)
+    wind["uncertainty"] = wind_uncertainty_json(*scenario.wind_uncertainty);
   return wind;
 }
 

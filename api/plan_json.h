@@ -16,7 +16,9 @@ namespace buoyplan::api {
 // The plan document: status, energy, trajectory, schedule, violations, benchmark, solver
 // summary, and an echo of the scenario (buoys, wind, mission, effective params), power_W per
 // slot, the scenario's "origin" when it had one (parse_origin, geo.h): GeoJSON needs it, and
-// its "start_time" when it had one (parse_start_time, clock_time.h): clock times need it.
+// its "start_time" when it had one (parse_start_time, clock_time.h): clock times need it;
+// its "risk" when it has one (risk_to_json), and the wind's uncertainty and the battery in
+// its "wind" and "params" echo when the scenario gave them.
 // parse_trajectory / parse_schedule (scenario_json.h) read it back.
 nlohmann::json plan_to_json(const Plan& plan, const Scenario& scenario,
                             const std::optional<GeoOrigin>& origin = std::nullopt,

@@ -259,8 +259,9 @@ void read_wind_uncertainty(JsonReader& r, const Field& f,
   if (std_mps.value && samples.value)
     r.fail(samples.at, "give either std_mps or samples (an ensemble's members), not both");
   else if (!std_mps.value && !samples.value)
-    r.fail(f.at, "needs std_mps (the forecast's error, 1 sigma) or samples (an ensemble's "
-                 "members)");
+    r.fail(f.at,
+           "needs std_mps (the forecast's error, 1 sigma) or samples (an ensemble's "
+           "members)");
   assign_if(read_std_mps(r, std_mps), u.std_mps);
   read_ensemble(r, samples, u.samples);
   assign_if(r.number(member(f, "gust_std_mps")), u.gust_std_mps);
@@ -358,15 +359,15 @@ void read_risk(JsonReader& r, const Field& f, RiskOptions& risk) {
 // Only the bounds a field has on its own: SolverOptions::problems() (through
 // validate_scenario) checks the upper limits.
 void read_solver(JsonReader& r, const Field& f, SolverOptions& solver) {
-  if (!r.object(f, {"method", "max_iterations", "time_limit_s", "sca_tolerance", "max_slots",
-                    "risk"}))
+  if (!r.object(f,
+                {"method", "max_iterations", "time_limit_s", "sca_tolerance", "max_slots", "risk"}))
     return;
-  read_risk(r, member(f, "risk"), solver.risk);
   read_method(r, member(f, "method"), solver.method);
   assign_if(r.integer(member(f, "max_iterations"), kAtLeastOne), solver.max_iterations);
   assign_if(r.number(member(f, "time_limit_s"), kPositive), solver.time_limit_s);
   assign_if(r.number(member(f, "sca_tolerance"), kPositive), solver.sca_tolerance);
   assign_if(r.integer(member(f, "max_slots"), kAtLeastOne), solver.max_slots);
+  read_risk(r, member(f, "risk"), solver.risk);
 }
 
 // Whether a problem the solver's checks find at `pointer` may only echo one the document

@@ -67,8 +67,8 @@ TEST_CASE("wind.uncertainty: std_mps as one number or [east, north], gusts defau
   CHECK(one.wind_uncertainty->gust_time_s == 5);
   CHECK_FALSE(one.wind_uncertainty->ensemble());
 
-  const Scenario axes = buoyplan::api::parse_scenario(scenario_with(uncertain_wind(
-      {{"std_mps", {1.5, 0.5}}, {"gust_std_mps", 1}, {"gust_time_s", 7.5}})));
+  const Scenario axes = buoyplan::api::parse_scenario(scenario_with(
+      uncertain_wind({{"std_mps", {1.5, 0.5}}, {"gust_std_mps", 1}, {"gust_time_s", 7.5}})));
   REQUIRE(axes.wind_uncertainty);
   CHECK(axes.wind_uncertainty->std_mps == Vec2(1.5, 0.5));
   CHECK(axes.wind_uncertainty->gust_std_mps == 1);
@@ -83,8 +83,7 @@ TEST_CASE("wind.uncertainty: samples are an ensemble's members, in order") {
       scenario_with(uncertain_wind({{"samples", {{4, -1}, {2.5, 0.5}, {3, -2}}}})));
   REQUIRE(s.wind_uncertainty);
   CHECK(s.wind_uncertainty->ensemble());
-  CHECK(s.wind_uncertainty->samples ==
-        std::vector<Vec2>{Vec2(4, -1), Vec2(2.5, 0.5), Vec2(3, -2)});
+  CHECK(s.wind_uncertainty->samples == std::vector<Vec2>{Vec2(4, -1), Vec2(2.5, 0.5), Vec2(3, -2)});
   CHECK(s.wind_uncertainty->std_mps == Vec2::Zero());
 }
 
@@ -123,8 +122,8 @@ TEST_CASE("each bad field of issue 24 is reported at its own pointer") {
        "/wind/uncertainty/samples"},
       {"neither std_mps nor samples", scenario_with(uncertain_wind({{"gust_std_mps", 1}})),
        "/wind/uncertainty"},
-      {"uncertainty without a mean wind",
-       scenario_with({{"uncertainty", {{"std_mps", 1}}}}), "/wind"},
+      {"uncertainty without a mean wind", scenario_with({{"uncertainty", {{"std_mps", 1}}}}),
+       "/wind"},
       {"uncertainty not an object", scenario_with(uncertain_wind(2)), "/wind/uncertainty"},
       {"unknown uncertainty key", scenario_with(uncertain_wind({{"std_mps", 1}, {"sigma", 1}})),
        "/wind/uncertainty/sigma"},
@@ -190,15 +189,16 @@ TEST_CASE("solver.risk.seed: integers up to 2^53 - 1, read exactly") {
   const auto seed_of = [](const std::string& seed_text) {
     const Json j = Json::parse(R"({"buoys": [{"position": [0, 0], "data_bits": 2e8}],
         "mission": {"type": "transit", "start": [-600, 0], "end": [600, 0]},
-        "solver": {"risk": {"seed": )" + seed_text + "}}}");
+        "solver": {"risk": {"seed": )" +
+                               seed_text + "}}}");
     return buoyplan::api::read_scenario(j);
   };
   CHECK(seed_of("9007199254740991").scenario.solver.risk.seed == 9007199254740991u);
   CHECK(seed_of("0").scenario.solver.risk.seed == 0u);
   CHECK(seed_of("12.0").scenario.solver.risk.seed == 12u);
   CHECK(seed_of("9007199254740991").errors.empty());
-  for (const char* refused : {"9007199254740992", "9007199254740993", "18446744073709551615",
-                              "1e300", "-3"}) {
+  for (const char* refused :
+       {"9007199254740992", "9007199254740993", "18446744073709551615", "1e300", "-3"}) {
     CAPTURE(refused);
     const auto reading = seed_of(refused);
     REQUIRE(reading.errors.size() == 1);
@@ -235,9 +235,9 @@ TEST_CASE("risk_to_json writes every figure of a hand-built Risk in its place") 
 }
 
 TEST_CASE("a plan carries risk only when it has one, and echoes the uncertainty and battery") {
-  const Json input = scenario_with(
-      uncertain_wind({{"std_mps", {2, 1}}, {"gust_std_mps", 1}, {"gust_time_s", 5}}),
-      {{"battery_J", 300000}});
+  const Json input =
+      scenario_with(uncertain_wind({{"std_mps", {2, 1}}, {"gust_std_mps", 1}, {"gust_time_s", 5}}),
+                    {{"battery_J", 300000}});
   const Scenario s = buoyplan::api::parse_scenario(input);
   Plan plan;
   plan.params = s.params;

@@ -48,8 +48,7 @@ Json richest_scenario(int n) {
             {"start_time", "2026-12-21T12:00:00Z"},
             {"wind",
              {{"velocity", {1, 0}},
-              {"uncertainty",
-               {{"samples", ensemble}, {"gust_std_mps", 1}, {"gust_time_s", 5}}}}},
+              {"uncertainty", {{"samples", ensemble}, {"gust_std_mps", 1}, {"gust_time_s", 5}}}}},
             {"mission",
              {{"type", "transit"},
               {"start", {{"lat", 54.0}, {"lon", 9.99}}},
@@ -238,11 +237,17 @@ TEST_CASE("the canonical scenario holds issue 24's fields: no two differing in t
       "mission": {"type": "transit", "start": [-600, 0], "end": [600, 0]}})");
   const std::vector<std::function<void(Json&)>> changes = {
       [](Json& s) { s["wind"]["uncertainty"]["std_mps"] = 2.5; },
-      [](Json& s) { s["wind"]["uncertainty"]["std_mps"] = {2, 1}; },
+      [](Json& s) {
+        s["wind"]["uncertainty"]["std_mps"] = {2, 1};
+      },
       [](Json& s) { s["wind"]["uncertainty"]["gust_std_mps"] = 1; },
       [](Json& s) { s["wind"]["uncertainty"]["gust_time_s"] = 8; },
-      [](Json& s) { s["wind"]["uncertainty"] = {{"samples", {{3, 0}, {4, 1}}}}; },
-      [](Json& s) { s["wind"]["uncertainty"] = {{"samples", {{4, 1}, {3, 0}}}}; },
+      [](Json& s) {
+        s["wind"]["uncertainty"] = {{"samples", {{3, 0}, {4, 1}}}};
+      },
+      [](Json& s) {
+        s["wind"]["uncertainty"] = {{"samples", {{4, 1}, {3, 0}}}};
+      },
       [](Json& s) { s["wind"].erase("uncertainty"); },
       [](Json& s) { s["params"]["battery_J"] = 2e5; },
       [](Json& s) { s["solver"]["risk"]["samples"] = 500; },
