@@ -81,11 +81,11 @@ PlanView read_plan_view(const nlohmann::json& plan);
 // A flight of `buoyplan simulate` (flight_to_json, flight_json.h), for its SVG.
 struct FlightView {
   PlanLeg leg;  // kind "flown": the trajectory's points, no schedule; its energy and duration
-  Vec2 wind = Vec2::Zero();  // the mean flown in
-  std::string wind_source;   // "planned", "given", "drawn"
+  Vec2 wind = Vec2::Zero();            // the mean flown in
+  std::string wind_source;             // "planned", "given", "drawn"
   std::vector<double> collected_bits;  // per buoy, as its "buoys" list them; NaN when absent
-  bool failed = true;  // any outcome (data short, envelope, battery), or none given
-  std::vector<std::string> breaches;  // "below_stall 12 steps"
+  bool failed = true;                  // any outcome (data short, envelope, battery), or none given
+  std::vector<std::string> breaches;   // "below_stall 12 steps"
 };
 
 // Throws InvalidInput like read_plan_view.

@@ -718,7 +718,8 @@ void draw_planned_track(std::string& out, const Axes& a, const std::vector<PlanL
 void draw_map(std::string& out, const Layout& layout, const PlanView& view, const Extent& e,
               const Range& speeds, const std::vector<PlanLeg>& planned = {}) {
   const Axes a = map_axes(layout.map, e);
-  const std::string what = planned.empty() ? "Ground track" : "Flown track over the planned one (grey)";
+  const std::string what =
+      planned.empty() ? "Ground track" : "Flown track over the planned one (grey)";
   panel_title(out, a.box,
               what + ", coloured by airspeed (equal scale, x east, y north" +
                   (view.origin ? "; dashed: latitude and longitude, WGS84)" : ")"));
@@ -905,7 +906,8 @@ PlanView flown_view(const PlanView& planned, const FlightView& flight) {
   flown.benchmark_energy_J = 0;
   flown.wind = flight.wind;
   for (std::size_t k = 0; k < flown.buoys.size(); ++k)
-    flown.buoys[k].collected_bits = k < flight.collected_bits.size() ? flight.collected_bits[k] : NAN;
+    flown.buoys[k].collected_bits =
+        k < flight.collected_bits.size() ? flight.collected_bits[k] : NAN;
   flown.status = flight.failed ? "failed" : "met";
   return flown;
 }
@@ -945,9 +947,10 @@ std::string render_flight_svg(const nlohmann::json& plan, const nlohmann::json& 
   const Range speeds = e.airspeed.padded(0, 1, 30);
   const std::vector<std::string> legend = legend_entries(flown);
   const Layout layout = layout_for(map_height_for(e), legend_rows(legend));
-  const double height = layout.legend_top + kLegendRow * static_cast<double>(legend_rows(legend)) + 20;
-  std::string out = svg_head(height, "buoyplan flight: " + flown.status + ", " +
-                                         label(flown.energy_J / 1e3, 2) + " kJ");
+  const double height =
+      layout.legend_top + kLegendRow * static_cast<double>(legend_rows(legend)) + 20;
+  std::string out = svg_head(
+      height, "buoyplan flight: " + flown.status + ", " + label(flown.energy_J / 1e3, 2) + " kJ");
   draw_title(out, flown,
              "Flown " + label(flown.energy_J / 1e3, 2) + " kJ (planned " +
                  label(planned.energy_J / 1e3, 2) + ")",

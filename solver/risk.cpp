@@ -36,15 +36,13 @@ Vec2 mean_wind(const Vec2& forecast, const WindUncertainty& u, std::mt19937_64& 
 class GustField {
  public:
   GustField(const Vec2& mean, double sigma, double tau_s, std::mt19937_64 rng)
-      : mean_(mean),
-        sigma_(sigma),
-        phi_(std::exp(-kGustGridStep_s / tau_s)),
-        rng_(std::move(rng)) {
+      : mean_(mean), sigma_(sigma), phi_(std::exp(-kGustGridStep_s / tau_s)), rng_(std::move(rng)) {
     grid_.push_back(sigma_ * Vec2(normal_(rng_), normal_(rng_)));  // stationary start
   }
 
   Vec2 at(double t) {
-    if (!std::isfinite(t)) throw std::invalid_argument("the wind is read at a time that is not finite");
+    if (!std::isfinite(t))
+      throw std::invalid_argument("the wind is read at a time that is not finite");
     const double k = std::max(t, 0.0) / kGustGridStep_s;
     const auto below = static_cast<std::size_t>(k);
     while (grid_.size() < below + 2) extend();
@@ -101,14 +99,12 @@ std::uint64_t draw_seed(std::uint64_t seed, int draw) {
   return splitmix64(splitmix64(seed) ^ static_cast<std::uint64_t>(draw));
 }
 
-Vec2 draw_mean_wind(const Vec2& forecast, const WindUncertainty& u, std::uint64_t seed,
-                    int draw) {
+Vec2 draw_mean_wind(const Vec2& forecast, const WindUncertainty& u, std::uint64_t seed, int draw) {
   std::mt19937_64 rng(draw_seed(seed, draw));
   return mean_wind(forecast, u, rng);
 }
 
-WindField draw_wind(const Vec2& forecast, const WindUncertainty& u, std::uint64_t seed,
-                    int draw) {
+WindField draw_wind(const Vec2& forecast, const WindUncertainty& u, std::uint64_t seed, int draw) {
   std::mt19937_64 rng(draw_seed(seed, draw));
   const Vec2 mean = mean_wind(forecast, u, rng);
   if (u.gust_std_mps == 0) return constant_wind(mean);
@@ -125,8 +121,7 @@ FlightOutcome judge_flight(const FlightResult& flight, const std::vector<Buoy>& 
   o.duration_s = flight.duration_s;
   double least = std::numeric_limits<double>::infinity();
   for (std::size_t k = 0; k < buoys.size(); ++k)
-    if (buoys[k].data_bits > 0)
-      least = std::min(least, collected(flight, k) / buoys[k].data_bits);
+    if (buoys[k].data_bits > 0) least = std::min(least, collected(flight, k) / buoys[k].data_bits);
   o.worst_fraction = std::isfinite(least) ? least : 1.0;
   o.data_shortfall = o.worst_fraction < 1 - kShortfallRelative;
   o.envelope = !flight.breaches.empty() || !flight.completed;
@@ -135,7 +130,8 @@ FlightOutcome judge_flight(const FlightResult& flight, const std::vector<Buoy>& 
 }
 
 Probability wilson(int hits, int n) {
-  if (n < 1 || hits < 0 || hits > n) throw std::invalid_argument("wilson needs 0 <= hits <= n, n >= 1");
+  if (n < 1 || hits < 0 || hits > n)
+    throw std::invalid_argument("wilson needs 0 <= hits <= n, n >= 1");
   const double p = static_cast<double>(hits) / n;
   const double z2n = kZ95 * kZ95 / n;
   const double center = (p + z2n / 2) / (1 + z2n);
@@ -186,9 +182,8 @@ FlownPlan flown_plan(const Plan& plan) {
   return f;
 }
 
-std::optional<Risk> measure_risk(const Scenario& sc, const FlownPlan& plan,
-                                 const RiskOptions& opt, bool out_of_sample,
-                                 const std::function<bool(int)>& keep_going) {
+std::optional<Risk> measure_risk(const Scenario& sc, const FlownPlan& plan, const RiskOptions& opt,
+                                 bool out_of_sample, const std::function<bool(int)>& keep_going) {
   if (plan.trajectory.q.empty()) throw std::invalid_argument("the plan has no trajectory to fly");
   const FlyablePath path = track_path(plan, sc.wind);
   const WindUncertainty certain;  // no error, no gusts: the forecast itself
@@ -197,7 +192,8 @@ std::optional<Risk> measure_risk(const Scenario& sc, const FlownPlan& plan,
   outcomes.reserve(static_cast<std::size_t>(opt.samples));
   for (int draw = 0; draw < opt.samples; ++draw) {
     if (keep_going && !keep_going(draw)) return std::nullopt;
-    const FlightResult flight = fly(path, sc.buoys, draw_wind(sc.wind, u, opt.seed, draw), sc.params);
+    const FlightResult flight =
+        fly(path, sc.buoys, draw_wind(sc.wind, u, opt.seed, draw), sc.params);
     outcomes.push_back(judge_flight(flight, sc.buoys, sc.params));
   }
   return summarise_risk(outcomes, opt.seed, out_of_sample, sc.params.battery_J.has_value());

@@ -35,11 +35,9 @@ std::uint64_t draw_seed(std::uint64_t seed, int draw);
 // started from the stationary distribution. The field is defined for every t >= 0 (t < 0
 // reads t = 0) and is generated as far as it is read, in order, so reading it out of order
 // gives the same wind.
-WindField draw_wind(const Vec2& forecast, const WindUncertainty& u, std::uint64_t seed,
-                    int draw);
+WindField draw_wind(const Vec2& forecast, const WindUncertainty& u, std::uint64_t seed, int draw);
 // Its mean alone (what the flight meets with the gusts left out).
-Vec2 draw_mean_wind(const Vec2& forecast, const WindUncertainty& u, std::uint64_t seed,
-                    int draw);
+Vec2 draw_mean_wind(const Vec2& forecast, const WindUncertainty& u, std::uint64_t seed, int draw);
 
 // One flight's verdict. worst_fraction is the least over the buoys that need data of
 // collected / needed, not capped: above 1 when every buoy got more than it needs (1 when
@@ -77,8 +75,8 @@ FlownPlan flown_plan(const Plan& plan);
 // envelope, and its energy and duration count as far as it flew. `keep_going` is asked
 // before each draw with the number done; false stops and returns nothing.
 // Throws std::invalid_argument for a plan with no trajectory to fly.
-std::optional<Risk> measure_risk(const Scenario& sc, const FlownPlan& plan,
-                                 const RiskOptions& opt, bool out_of_sample = false,
+std::optional<Risk> measure_risk(const Scenario& sc, const FlownPlan& plan, const RiskOptions& opt,
+                                 bool out_of_sample = false,
                                  const std::function<bool(int)>& keep_going = {});
 
 // Whether a plan reports a risk beside its evaluation: when the scenario has wind

@@ -833,7 +833,7 @@ TEST_CASE("render: svg of a plan with risk prints P(any) with its interval and e
   CHECK_FALSE(has(buoyplan::api::render_svg(small_plan()), "P(any)"));
 }
 
-TEST_CASE("render: a flight's svg draws the flown track over the planned, its energy against the plan's") {
+TEST_CASE("render: a flight's svg draws the flown track over the plan's, energy beside energy") {
   const std::string svg = buoyplan::api::render_flight_svg(small_plan(), small_flight());
   CHECK(xml_problem(svg) == "");
   CHECK(has(svg, "Flown 1.50 kJ (planned 1.23)"));

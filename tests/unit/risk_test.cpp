@@ -105,14 +105,15 @@ TEST_CASE("wilson: the 95 % score interval, exact at 0 and n") {
   CHECK_THROWS_AS(wilson(3, 2), std::invalid_argument);
 }
 
-TEST_CASE("summarise_risk: nearest-rank quantiles, the union of failures, battery only when known") {
+TEST_CASE(
+    "summarise_risk: nearest-rank quantiles, the union of failures, battery only when known") {
   std::vector<FlightOutcome> outcomes;
   // Energies 20, 19, ..., 1 J (out of order on purpose); worst fractions 1.019 ... 1.000.
   for (int i = 20; i >= 1; --i) outcomes.push_back(outcome(i, 0.999 + i * 0.001));
-  outcomes[0].data_shortfall = true;                             // energy 20
-  outcomes[1].envelope = true;                                   // 19
-  outcomes[2].data_shortfall = outcomes[2].envelope = true;      // 18: one failure, not two
-  outcomes[3].battery = true;                                    // 17
+  outcomes[0].data_shortfall = true;                         // energy 20
+  outcomes[1].envelope = true;                               // 19
+  outcomes[2].data_shortfall = outcomes[2].envelope = true;  // 18: one failure, not two
+  outcomes[3].battery = true;                                // 17
   const Risk r = summarise_risk(outcomes, 42, true, true);
   CHECK(r.samples == 20);
   CHECK(r.seed == 42);
@@ -133,7 +134,8 @@ TEST_CASE("summarise_risk: nearest-rank quantiles, the union of failures, batter
   CHECK_FALSE(summarise_risk(outcomes, 42, false, false).battery);
 }
 
-TEST_CASE("judge_flight: short beyond 1e-4 of a buoy's data, the worst buoy uncapped, the battery") {
+TEST_CASE(
+    "judge_flight: short beyond 1e-4 of a buoy's data, the worst buoy uncapped, the battery") {
   const std::vector<Buoy> buoys = {{"a", Vec2(0, 0), 1e6}, {"b", Vec2(1, 0), 2e6}};
   Parameters params;
   // b short by 0.5e-4 of its data: within the tolerance of a plan on its limit.
@@ -158,7 +160,8 @@ TEST_CASE("judge_flight: short beyond 1e-4 of a buoy's data, the worst buoy unca
   CHECK(judge_flight(cut_short, buoys, Parameters{}).envelope);
 }
 
-TEST_CASE("the mean wind's error: N(0, std_mps) per axis about the forecast, or an ensemble member") {
+TEST_CASE(
+    "the mean wind's error: N(0, std_mps) per axis about the forecast, or an ensemble member") {
   WindUncertainty u;
   u.std_mps = Vec2(2.0, 0.5);
   std::vector<Vec2> drawn;
@@ -289,7 +292,8 @@ TEST_CASE("measure_risk asks before each draw and stops when told, with nothing"
   CHECK_THROWS_AS(measure_risk(s, FlownPlan{}, opt), std::invalid_argument);
 }
 
-TEST_CASE("solve: a plan of a scenario with wind uncertainty carries its risk, reported as a phase") {
+TEST_CASE(
+    "solve: a plan of a scenario with wind uncertainty carries its risk, reported as a phase") {
   Scenario s = transit();
   WindUncertainty u;
   u.std_mps = Vec2(1, 1);
@@ -315,7 +319,8 @@ TEST_CASE("solve: a plan of a scenario with wind uncertainty carries its risk, r
   CHECK_FALSE(solve(transit()).risk);
 }
 
-TEST_CASE("solve: a cancel heard while the risk is measured returns the plan cancelled, without risk") {
+TEST_CASE(
+    "solve: a cancel heard while the risk is measured returns the plan cancelled, without risk") {
   Scenario s = transit();
   s.wind_uncertainty = gusts(1, 5);
   s.solver.risk.samples = 300;
@@ -325,7 +330,8 @@ TEST_CASE("solve: a cancel heard while the risk is measured returns the plan can
   CHECK(p.message.find("risk") != std::string::npos);
 }
 
-TEST_CASE("flown_plan: a cyclical plan's entry, then its lap flown laps times, as the evaluator counts") {
+TEST_CASE(
+    "flown_plan: a cyclical plan's entry, then its lap flown laps times, as the evaluator counts") {
   Scenario s;
   s.mission = CyclicalMission{3, Pattern::kCircle, std::nullopt, Vec2(-600, -200)};
   s.buoys = {{"b1", Vec2(0, 0), 6e8}};

@@ -27,14 +27,15 @@ TEST_CASE("evaluate: a scenario with wind uncertainty gets the plan's risk, as a
   const buoyplan::Plan solved = buoyplan::solve(scenario);
   REQUIRE(solved.risk);
   const Json plan = buoyplan::api::plan_to_json(solved, scenario);
-  const Json answer = evaluate_request({{"scenario", scenario_json}, {"plan", plan}}, AdmissionLimits{});
+  const Json answer =
+      evaluate_request({{"scenario", scenario_json}, {"plan", plan}}, AdmissionLimits{});
   REQUIRE(answer.contains("risk"));
   CHECK(answer["risk"] == buoyplan::api::risk_to_json(*solved.risk));
   CHECK(answer["risk"]["samples"] == 40);
   CHECK(answer["risk"]["seed"] == 11);
   // The same plan without the uncertainty: the evaluation alone.
-  const Json certain = evaluate_request({{"scenario", chain_scenario(false)}, {"plan", plan}},
-                                        AdmissionLimits{});
+  const Json certain =
+      evaluate_request({{"scenario", chain_scenario(false)}, {"plan", plan}}, AdmissionLimits{});
   CHECK_FALSE(certain.contains("risk"));
   CHECK(certain["energy_J"] == answer["energy_J"]);
 }
