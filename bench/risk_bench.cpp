@@ -17,19 +17,14 @@
 using namespace buoyplan;
 
 int main(int argc, char** argv) {
-  const std::string path = BUOYPLAN_SOURCE_DIR "/examples/cyclical_6G_wind10_M15_eight.json";
+  const std::string path = BUOYPLAN_SOURCE_DIR "/examples/cyclical_6G_wind10_M15_eight_risk.json";
   const int samples = argc > 1 ? std::stoi(argv[1]) : 1000;
   std::ifstream file(path);
   std::stringstream text;
   text << file.rdbuf();
-  Scenario sc = api::parse_scenario(api::parse_json_text(text.str()));
+  const Scenario sc = api::parse_scenario(api::parse_json_text(text.str()));
   const Plan plan = solve(sc);
-  WindUncertainty u;
-  u.std_mps = Vec2(2, 2);
-  u.gust_std_mps = argc > 2 ? std::stod(argv[2]) : 1;
-  u.gust_time_s = 5;
-  sc.wind_uncertainty = u;
-  RiskOptions opt;
+  RiskOptions opt = sc.solver.risk;
   opt.samples = samples;
   const std::clock_t cpu_start = std::clock();
   const auto start = std::chrono::steady_clock::now();
@@ -39,7 +34,6 @@ int main(int argc, char** argv) {
   // On a shared machine the wall time counts the other processes' turns too.
   const double cpu_seconds = static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;
   std::cout << nlohmann::json{{"scenario", path},
-                              {"gust_std_mps", u.gust_std_mps},
                               {"plan_status", to_string(plan.status)},
                               {"draws", samples},
                               {"seconds", seconds},
