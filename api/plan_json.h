@@ -16,7 +16,9 @@ namespace buoyplan::api {
 // The plan document: status, energy, trajectory, schedule, violations, benchmark, solver
 // summary, and an echo of the scenario (buoys, wind, mission, effective params), power_W per
 // slot, the scenario's "origin" when it had one (parse_origin, geo.h): GeoJSON needs it, and
-// its "start_time" when it had one (parse_start_time, clock_time.h): clock times need it.
+// its "start_time" when it had one (parse_start_time, clock_time.h): clock times need it;
+// its "risk" when it has one (risk_to_json), and the wind's uncertainty and the battery in
+// its "wind" and "params" echo when the scenario gave them.
 // parse_trajectory / parse_schedule (scenario_json.h) read it back.
 nlohmann::json plan_to_json(const Plan& plan, const Scenario& scenario,
                             const std::optional<GeoOrigin>& origin = std::nullopt,
@@ -40,6 +42,10 @@ nlohmann::json lap_json(const Evaluation& lap);
 // high]}, energy_J and duration_s {mean, p50, p95, max}, worst_buoy_fraction {p5, min}.
 // The plan document's "risk", and /v1/evaluate's and `buoyplan check`'s.
 nlohmann::json risk_to_json(const Risk& risk);
+
+// The scenario's wind uncertainty as its input reads it (std_mps as [east, north], or
+// samples), so that a plan's echo parses back the same.
+nlohmann::json wind_uncertainty_json(const WindUncertainty& uncertainty);
 
 // x / lower_bound_J - 1 for the energy x of the evaluation; null without a positive bound.
 nlohmann::json gap_to_lower_bound(const Evaluation& evaluation);

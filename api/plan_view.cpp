@@ -176,6 +176,22 @@ std::vector<PlanBuoy> read_buoys(JsonReader& r, const Field& figures, const Fiel
   return out;
 }
 
+std::optional<PlanRisk> read_risk(JsonReader& r, const Field& plan) {
+  const Field risk = member(plan, "risk");
+  if (!r.object(risk)) return std::nullopt;
+  const Field any = member(member(risk, "probability"), "any");
+  PlanRisk out;
+  out.any = number_member(any, "value");
+  const std::vector<double> ci95 = numbers(r, member(any, "ci95"));
+  out.any_low = ci95.size() == 2 ? ci95[0] : kNaN;
+  out.any_high = ci95.size() == 2 ? ci95[1] : kNaN;
+  out.energy_p95_J = number_member(member(risk, "energy_J"), "p95");
+  assign_if(r.integer(member(risk, "samples"), kAtLeastOne), out.samples);
+  const Json* fresh = member(risk, "out_of_sample").value;
+  out.out_of_sample = fresh && fresh->is_boolean() && fresh->get<bool>();
+  return out;
+}
+
 }  // namespace
 
 double PlanPoint::airspeed() const { return std::hypot(vx, vy); }
@@ -213,10 +229,48 @@ PlanView read_plan_view(const Json& plan) {
     view.origin = read_lat_lon(r, member(root, "origin"));
     const Field start_time = member(root, "start_time");
     view.start_time = read_utc_time(r, start_time);
+    view.risk = read_risk(r, root);
     if (view.start_time && !view.legs.empty())
       require_end_writable(
           r, start_time, *view.start_time,
           view.leg_start_s(view.legs.size() - 1) + view.leg_flown_s(view.legs.size() - 1));
+  }
+  r.throw_if_failed();
+  return view;
+}
+
+FlightView read_flight_view(const Json& flight) {
+  JsonReader r;
+  FlightView view;
+  view.leg.kind = "flown";
+  const Field root{&flight, Pointer()};
+  if (r.object(root, kRequired)) {
+    view.leg.points = read_points(r, member(root, "trajectory"));
+    view.leg.energy_J = number_member(root, "energy_J");
+    view.leg.duration_s = number_member(root, "duration_s");
+    const Field wind = member(root, "wind");
+    view.wind = r.vec2(member(wind, "mean")).value_or(Vec2::Zero());
+    view.wind_source = r.string(member(wind, "source")).value_or("unknown");
+    const Field buoys = member(root, "buoys");
+    if (r.array(buoys))
+      for (std::size_t k = 0; k < buoys.value->size(); ++k)
+        view.collected_bits.push_back(number_member(element(buoys, k), "collected_bits"));
+    const Field outcome = member(root, "outcome");
+    if (r.object(outcome)) {
+      view.failed = false;
+      for (const char* failure : {"data_shortfall", "envelope", "battery"}) {
+        const Json* hit = member(outcome, failure).value;
+        view.failed = view.failed || !hit || !hit->is_boolean() || hit->get<bool>();
+      }
+    }
+    const Field breaches = member(root, "breaches");
+    if (r.array(breaches))
+      for (std::size_t i = 0; i < breaches.value->size(); ++i) {
+        const Field b = element(breaches, i);
+        const std::optional<int> steps = r.integer(member(b, "steps"));
+        view.breaches.push_back(r.string(member(b, "kind")).value_or("breach") + " " +
+                                std::to_string(steps.value_or(0)) + " steps");
+      }
   }
   r.throw_if_failed();
   return view;

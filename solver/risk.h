@@ -20,8 +20,10 @@ namespace buoyplan {
 
 // A buoy counts as short when it collects less than this share of its data below its need.
 inline constexpr double kShortfallRelative = 1e-4;
-// The gusts are drawn at this interval and interpolated linearly between.
-inline constexpr double kGustGridStep_s = 0.1;
+// The gusts are drawn at this interval and interpolated linearly between: finer than a
+// plan's slot (0.4-0.5 s), at which the simulator reads the wind. Between two grid points
+// the variance dips, by (1 - phi) / 2 of sigma^2 midway (2.4 % for gust_time_s = 5).
+inline constexpr double kGustGridStep_s = 0.25;
 
 // The seed of draw `draw` of `seed` (counter-based: no draw depends on another).
 std::uint64_t draw_seed(std::uint64_t seed, int draw);
@@ -33,11 +35,9 @@ std::uint64_t draw_seed(std::uint64_t seed, int draw);
 // started from the stationary distribution. The field is defined for every t >= 0 (t < 0
 // reads t = 0) and is generated as far as it is read, in order, so reading it out of order
 // gives the same wind.
-WindField draw_wind(const Vec2& forecast, const WindUncertainty& u, std::uint64_t seed,
-                    int draw);
+WindField draw_wind(const Vec2& forecast, const WindUncertainty& u, std::uint64_t seed, int draw);
 // Its mean alone (what the flight meets with the gusts left out).
-Vec2 draw_mean_wind(const Vec2& forecast, const WindUncertainty& u, std::uint64_t seed,
-                    int draw);
+Vec2 draw_mean_wind(const Vec2& forecast, const WindUncertainty& u, std::uint64_t seed, int draw);
 
 // One flight's verdict. worst_fraction is the least over the buoys that need data of
 // collected / needed, not capped: above 1 when every buoy got more than it needs (1 when
@@ -68,13 +68,23 @@ Risk summarise_risk(const std::vector<FlightOutcome>& outcomes, std::uint64_t se
 // its entry leg; a tour's legs, all in its trajectory).
 FlownPlan flown_plan(const Plan& plan);
 
-// The plan's risk in the scenario's wind uncertainty (none: a single draw of the forecast
-// without error or gusts is still flown `opt.samples` times, so every probability is 0 or 1):
-// opt.samples draws of opt.seed, each flown along track_path(plan, sc.wind). `keep_going`
-// is asked before each draw with the number done; false stops and returns nothing.
+// The plan's risk in the scenario's wind uncertainty: opt.samples draws of opt.seed, each
+// flown along track_path(plan, sc.wind) and judged against sc.buoys' data, sc.params'
+// envelope and battery. Without an uncertainty every draw is the forecast itself, so every
+// probability is 0 or 1. A flight the wind cuts short (the path cannot be held) fails the
+// envelope, and its energy and duration count as far as it flew. `keep_going` is asked
+// before each draw with the number done; false stops and returns nothing.
 // Throws std::invalid_argument for a plan with no trajectory to fly.
-std::optional<Risk> measure_risk(const Scenario& sc, const FlownPlan& plan,
-                                 const RiskOptions& opt, bool out_of_sample = false,
+std::optional<Risk> measure_risk(const Scenario& sc, const FlownPlan& plan, const RiskOptions& opt,
+                                 bool out_of_sample = false,
                                  const std::function<bool(int)>& keep_going = {});
+
+// Whether a plan reports a risk beside its evaluation: when the scenario has wind
+// uncertainty and the plan a trajectory to fly.
+bool carries_risk(const Scenario& sc, const FlownPlan& plan);
+// The risk solve(), `buoyplan check` and POST /v1/evaluate report: measure_risk by the
+// scenario's solver.risk when carries_risk, else nothing; nothing too when stopped.
+std::optional<Risk> risk_as_flown(const Scenario& sc, const FlownPlan& plan,
+                                  const std::function<bool(int)>& keep_going = {});
 
 }  // namespace buoyplan
