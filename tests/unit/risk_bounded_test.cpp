@@ -1,7 +1,10 @@
 // Plans that bound their risk (issue 24): margins chosen by sampling and discarding.
 #include <doctest/doctest.h>
 
+#include "solver/risk.h"
 #include "solver/risk_bounded.h"
+#include "solver/solve.h"
+#include "test_scenarios.h"
 
 using namespace buoyplan;
 
@@ -165,4 +168,61 @@ TEST_CASE("need_of: what one flight asks of the next margins") {
 
 TEST_CASE("out_of_sample_seed is never the planning seed") {
   for (std::uint64_t s : {0ULL, 1ULL, 42ULL, ~0ULL}) CHECK(out_of_sample_seed(s) != s);
+}
+
+namespace {
+
+// 300 Mbit over 1200 m into a 5 m/s headwind, its forecast off by 1 m/s (1 sigma per axis).
+Scenario uncertain_transit(double epsilon) {
+  Scenario sc = buoyplan::testing::chain_flight(3e8, -5);
+  WindUncertainty u;
+  u.std_mps = Vec2(1, 1);
+  sc.wind_uncertainty = u;
+  sc.solver.risk.samples = 400;
+  sc.solver.risk.max_probability = epsilon;
+  return sc;
+}
+
+}  // namespace
+
+TEST_CASE("solve: a risk-bounded transit meets epsilon on fresh draws, judged against the user's scenario") {
+  const Scenario sc = uncertain_transit(0.05);
+  Scenario nominal_sc = sc;
+  nominal_sc.solver.risk.max_probability.reset();
+  const Plan nominal = solve(nominal_sc);
+  REQUIRE(nominal.risk);
+  REQUIRE(nominal.risk->any.value > 0.3);  // on its limits: short about half the time
+
+  const Plan bounded = solve(sc);
+  REQUIRE(bounded.risk);
+  CHECK(bounded.status == PlanStatus::kFeasible);
+  CHECK(bounded.risk->out_of_sample);
+  CHECK(bounded.risk->seed == out_of_sample_seed(sc.solver.risk.seed));
+  CHECK(bounded.risk->samples == sc.solver.risk.samples);
+  CHECK(bounded.risk->any.value <= 0.05);
+  CHECK(bounded.risk->energy_J.mean > nominal.risk->energy_J.mean);
+  // Its numbers are the one evaluator's on the user's scenario: the same as a check's.
+  const MissionEvaluation check = evaluate_mission(sc, flown_plan(bounded));
+  CHECK(bounded.energy_J == doctest::Approx(check.total.energy_J).epsilon(1e-12));
+  CHECK(bounded.evaluation.collected_bits[0] == doctest::Approx(check.total.collected_bits[0]));
+  CHECK(bounded.evaluation.feasible);
+  CHECK(bounded.params.v_stall == sc.params.v_stall);
+  CHECK(bounded.params.a_max == sc.params.a_max);
+  CHECK(bounded.message.find("margins") != std::string::npos);
+  // Fresh draws of the same plan with the planning seed would be in sample: not reported.
+  const std::optional<Risk> again = risk_as_flown(sc, flown_plan(bounded), {});
+  REQUIRE(again);
+  CHECK(again->seed != bounded.risk->seed);
+}
+
+TEST_CASE("solve: no plan meets epsilon when a battery too small fails every flight; it says so") {
+  Scenario sc = uncertain_transit(0.05);
+  sc.params.battery_J = 100;  // far below any flight's energy
+  const Plan plan = solve(sc);
+  CHECK(plan.status == PlanStatus::kFailed);
+  REQUIRE(plan.risk);
+  CHECK(plan.risk->battery);
+  CHECK(plan.risk->any.value == 1.0);
+  CHECK(plan.message.find("solver.risk.max_probability") != std::string::npos);
+  CHECK(plan.message.find("fresh draws") != std::string::npos);
 }
