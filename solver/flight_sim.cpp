@@ -1,5 +1,6 @@
 #include "solver/flight_sim.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -98,54 +99,207 @@ void record(std::vector<Breach>& breaches, BreachKind kind, double excess, doubl
   }
 }
 
-// Segment `index` of the route at its parameter u: where it is, its ground tangent dB/du and
-// the airspeed held there.
+// A circular arc: its points are center + radius (cos a, sin a), a from `from_angle` through
+// `sweep` (radians, counter-clockwise positive).
+struct Arc {
+  Vec2 center;
+  double radius, from_angle, sweep;
+};
+
+// One piece of the flown route: a segment of the path, or a part of one (a straight segment
+// trimmed where the arcs of its corners take over), or half of a corner's arc (the half
+// before the corner belongs to the segment that ends there, the other to the next).
+struct Piece {
+  Vec2 start, end;
+  std::optional<Vec2> control;  // a plan's parabola
+  std::optional<Arc> arc;
+  Vec2 air_start, air_end;
+  const std::vector<double>* shares;
+  double step_s;
+  // A waypoint segment's: the autopilot moves the airspeed toward the one asked at its
+  // rate. A plan's own slot is flown at its airspeeds exactly.
+  bool commanded;
+};
+
+using Route = std::vector<Piece>;
+
+Route pieces(const PathPart& part) {
+  Route route;
+  for (std::size_t i = 0; i < part.segments.size(); ++i) {
+    const PathSegment& s = part.segments[i];
+    route.push_back({part.points[i], part.points[i + 1], s.control, std::nullopt, s.air_start,
+                     s.air_end, &s.shares, s.step_s, !s.control});
+  }
+  return route;
+}
+
+bool is_line(const Piece& piece) { return !piece.control && !piece.arc; }
+
+double cross(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
+
+Vec2 rotated(const Vec2& d, double angle) {
+  return Vec2(d.x() * std::cos(angle) - d.y() * std::sin(angle),
+              d.x() * std::sin(angle) + d.y() * std::cos(angle));
+}
+
+// The fastest ground speed at `airspeed` in wind w over the headings from d0 turning through
+// `turn`: at either end, or where the heading is downwind, if the turn passes it.
+double fastest_ground_speed(const Vec2& d0, double turn, double airspeed, const Vec2& w) {
+  double fastest = 0;
+  for (const Vec2& d : {d0, rotated(d0, turn)})
+    fastest = std::max(fastest, ground_speed(d, airspeed, w).value_or(0.0));
+  const double downwind = std::atan2(cross(d0, w), d0.dot(w));  // from d0, in (-pi, pi]
+  if (w.norm() > 0 && downwind * turn >= 0 && std::abs(downwind) <= std::abs(turn))
+    fastest = std::max(fastest, airspeed + w.norm());
+  return fastest;
+}
+
+// The arc that flies the corner between lines `in` and `out` (in.end == out.start), or none
+// where they are in line. Lengths are the lines' untrimmed ones.
+std::optional<Arc> corner_arc(const Piece& in, const Piece& out, double in_length,
+                              double out_length, const Vec2& wind, double turn_acceleration) {
+  const Vec2 d0 = (in.end - in.start) / in_length, d1 = (out.end - out.start) / out_length;
+  const double turn = std::atan2(cross(d0, d1), d0.dot(d1));
+  if (std::abs(turn) < 1e-9) return std::nullopt;
+  const double airspeed = std::max({in.air_start.norm(), in.air_end.norm(),
+                                    out.air_start.norm(), out.air_end.norm()});
+  const double g = fastest_ground_speed(d0, turn, airspeed, wind);
+  const double half_turn_tan = std::tan(std::abs(turn) / 2);
+  // From the corner to where the arc meets each line.
+  const double reach =
+      std::min(g * g / turn_acceleration * half_turn_tan, std::min(in_length, out_length) / 2);
+  const double radius = reach / half_turn_tan;
+  const Vec2 meets_in = in.end - reach * d0;
+  const Vec2 to_center = turn > 0 ? Vec2(-d0.y(), d0.x()) : Vec2(d0.y(), -d0.x());
+  const Vec2 center = meets_in + radius * to_center;
+  const Vec2 from = meets_in - center;
+  return Arc{center, radius, std::atan2(from.y(), from.x()), turn};
+}
+
+Vec2 arc_point(const Arc& arc, double u) {
+  const double angle = arc.from_angle + arc.sweep * u;
+  return arc.center + arc.radius * Vec2(std::cos(angle), std::sin(angle));
+}
+
+// The route with every corner between two straight segments flown as an arc, split at its
+// middle between the two segments; lines the arcs leave nothing of are dropped.
+Route with_corner_arcs(const Route& lines, const Vec2& wind, double turn_acceleration) {
+  std::vector<double> length;
+  for (const Piece& p : lines) length.push_back((p.end - p.start).norm());
+  std::vector<std::optional<Arc>> arcs(lines.size());  // arcs[i]: the corner at lines[i].end
+  for (std::size_t i = 0; i + 1 < lines.size(); ++i)
+    if (is_line(lines[i]) && is_line(lines[i + 1]) && length[i] > 0 && length[i + 1] > 0)
+      arcs[i] = corner_arc(lines[i], lines[i + 1], length[i], length[i + 1], wind,
+                           turn_acceleration);
+  Route route;
+  for (std::size_t i = 0; i < lines.size(); ++i) {
+    Piece line = lines[i];
+    if (i > 0 && arcs[i - 1]) {
+      Piece second_half = line;
+      second_half.arc = Arc{arcs[i - 1]->center, arcs[i - 1]->radius,
+                            arcs[i - 1]->from_angle + arcs[i - 1]->sweep / 2,
+                            arcs[i - 1]->sweep / 2};
+      second_half.start = arc_point(*second_half.arc, 0);
+      second_half.end = arc_point(*second_half.arc, 1);
+      second_half.air_end = line.air_start;
+      route.push_back(second_half);
+      line.start = second_half.end;
+    }
+    std::optional<Piece> first_half;
+    if (arcs[i]) {
+      first_half = line;
+      first_half->arc = Arc{arcs[i]->center, arcs[i]->radius, arcs[i]->from_angle,
+                            arcs[i]->sweep / 2};
+      first_half->start = arc_point(*first_half->arc, 0);
+      first_half->end = arc_point(*first_half->arc, 1);
+      first_half->air_start = line.air_end;
+      line.end = first_half->start;
+    }
+    if (!is_line(line) || line.start != line.end) route.push_back(line);
+    if (first_half) route.push_back(*first_half);
+  }
+  return route;
+}
+
+// Piece `index` of the route at its parameter u: where it is, its ground tangent dB/du and
+// the airspeed asked there.
 struct CurvePoint {
   Vec2 position, tangent;
   double airspeed;
 };
 
-CurvePoint on_segment(const PathPart& route, std::size_t index, double u) {
-  const Vec2& p0 = route.points[index];
-  const Vec2& p1 = route.points[index + 1];
-  const PathSegment& segment = route.segments[index];
-  const Vec2 c = segment.control.value_or((p0 + p1) / 2);
+CurvePoint on_piece(const Piece& piece, double u) {
+  const double airspeed = (piece.air_start + (piece.air_end - piece.air_start) * u).norm();
+  if (piece.arc) {
+    const Arc& arc = *piece.arc;
+    const double angle = arc.from_angle + arc.sweep * u;
+    const Vec2 radial(std::cos(angle), std::sin(angle));
+    return {arc.center + arc.radius * radial,
+            arc.radius * arc.sweep * Vec2(-radial.y(), radial.x()), airspeed};
+  }
+  const Vec2& p0 = piece.start;
+  const Vec2& p1 = piece.end;
+  const Vec2 c = piece.control.value_or((p0 + p1) / 2);
   const Vec2 position = (1 - u) * (1 - u) * p0 + 2 * u * (1 - u) * c + u * u * p1;
   const Vec2 tangent = 2 * (1 - u) * (c - p0) + 2 * u * (p1 - c);
-  const double airspeed = (segment.air_start + (segment.air_end - segment.air_start) * u).norm();
   return {position, tangent, airspeed};
+}
+
+// The airspeed after `dt` of moving from `airspeed` toward `asked` at `rate`.
+double approach(double airspeed, double asked, double rate, double dt) {
+  const double most = rate * dt;
+  return airspeed + std::clamp(asked - airspeed, -most, most);
 }
 
 class Flight {
  public:
-  Flight(const PathPart& route, const std::vector<Buoy>& buoys, const WindField& wind,
-         const Parameters& params)
-      : route_(route), buoys_(buoys), wind_(wind), params_(params) {
+  Flight(const Route& route, const std::vector<Buoy>& buoys, const WindField& wind,
+         const Parameters& params, const FlightOptions& options)
+      : route_(route), buoys_(buoys), wind_(wind), params_(params), options_(options),
+        airspeed_(on_piece(route.front(), 0).airspeed) {
     result_.collected_bits.assign(buoys.size(), 0.0);
   }
 
-  // Steps until the route's end, or until the wind makes the path impossible to hold.
+  // Steps until the route's end, until the wind makes the path impossible to hold, or until
+  // the step cap.
   void fly() {
     bool flying = record_point(0.0);
-    while (flying && index_ < route_.segments.size()) flying = step();
+    for (long steps = 0; flying && index_ < route_.size(); ++steps) {
+      if (steps == options_.max_steps) {
+        const Vec2 w = wind_(result_.trajectory.t.back());
+        const CurvePoint p = on_piece(route_[index_], u_);
+        cannot_hold(result_.trajectory.t.back(), p.position, p.tangent.normalized(),
+                    flown_airspeed(p), w);
+        return;
+      }
+      flying = step();
+    }
   }
 
   FlightResult& result() { return result_; }
 
  private:
-  // du/dt at (index_, u) in wind w: the ground speed that holds the airspeed, over |dB/du|.
-  std::optional<double> parameter_rate(double u, const Vec2& w) const {
-    const CurvePoint p = on_segment(route_, index_, u);
+  // On a waypoint segment, the airspeed the autopilot has reached; else the plan's.
+  double flown_airspeed(const CurvePoint& p) const {
+    return route_[std::min(index_, route_.size() - 1)].commanded ? airspeed_ : p.airspeed;
+  }
+
+  // du/dt at (index_, u) in wind w: the ground speed that holds the airspeed (the flown one
+  // of a waypoint segment when given), over |dB/du|.
+  std::optional<double> parameter_rate(double u, const Vec2& w, double commanded_airspeed) const {
+    const Piece& piece = route_[index_];
+    const CurvePoint p = on_piece(piece, u);
     const double tangent_norm = p.tangent.norm();
     // Where a curve stands still (a cusp): passed in no time.
     if (tangent_norm == 0) return std::numeric_limits<double>::infinity();
-    const std::optional<double> g = ground_speed(p.tangent / tangent_norm, p.airspeed, w);
+    const double airspeed = piece.commanded ? commanded_airspeed : p.airspeed;
+    const std::optional<double> g = ground_speed(p.tangent / tangent_norm, airspeed, w);
     if (!g) return std::nullopt;
     return *g / tangent_norm;
   }
 
-  void skip_finished_segments() {
-    while (index_ < route_.segments.size() && u_ >= 1 - kAtEnd) {
+  void skip_finished_pieces() {
+    while (index_ < route_.size() && u_ >= 1 - kAtEnd) {
       u_ = 0;
       ++index_;
     }
@@ -154,11 +308,12 @@ class Flight {
   // The flown point at time t: where the aircraft is and its air velocity there.
   bool record_point(double t) {
     const Vec2 w = wind_(t);
-    const bool at_end = index_ == route_.segments.size();
-    const CurvePoint p = on_segment(route_, at_end ? index_ - 1 : index_, at_end ? 1.0 : u_);
+    const bool at_end = index_ == route_.size();
+    const CurvePoint p = on_piece(route_[at_end ? index_ - 1 : index_], at_end ? 1.0 : u_);
     const Vec2 d = p.tangent.normalized();
-    const std::optional<double> g = ground_speed(d, p.airspeed, w);
-    if (!g) return cannot_hold(t, p.position, d, p.airspeed, w);
+    const double airspeed = flown_airspeed(p);
+    const std::optional<double> g = ground_speed(d, airspeed, w);
+    if (!g) return cannot_hold(t, p.position, d, airspeed, w);
     result_.trajectory.q.push_back(p.position);
     result_.trajectory.v.push_back(*g * d - w);
     result_.trajectory.t.push_back(t);
@@ -173,8 +328,8 @@ class Flight {
     return false;
   }
 
-  // One step of the clock of the segment it starts on: the buoys transmit by the shares of
-  // each segment it passes, at the rate of the step's first point (as the evaluator takes
+  // One step of the clock of the piece it starts on: the buoys transmit by the shares of
+  // each piece it passes, at the rate of the step's first point (as the evaluator takes
   // slot n's rate at q[n]). The wind is the step's first instant's. False when the path
   // cannot be held.
   bool step() {
@@ -184,36 +339,44 @@ class Flight {
     std::vector<double> rates;
     for (const Buoy& b : buoys_) rates.push_back(rate(params_, q0, b.position));
 
-    const double step_s = route_.segments[index_].step_s;
+    const double step_s = route_[index_].step_s;
     const double substep_s = step_s / kSubsteps;
+    const double ramp = options_.airspeed_rate_mps2;
     double remaining = step_s;
-    while (remaining > 0 && index_ < route_.segments.size()) {
+    while (remaining > 0 && index_ < route_.size()) {
+      const Piece& piece = route_[index_];
       const double dt = std::min(substep_s, remaining);
-      const std::optional<double> start_rate = parameter_rate(u_, w);
+      const double asked = on_piece(piece, u_).airspeed;
+      const std::optional<double> start_rate = parameter_rate(u_, w, airspeed_);
       const std::optional<double> mid_rate =
-          start_rate ? parameter_rate(std::min(u_ + *start_rate * dt / 2, 1.0), w) : start_rate;
+          start_rate ? parameter_rate(std::min(u_ + *start_rate * dt / 2, 1.0), w,
+                                      approach(airspeed_, asked, ramp, dt / 2))
+                     : start_rate;
       if (!mid_rate) {
-        const CurvePoint p = on_segment(route_, index_, u_);
-        return cannot_hold(t0, p.position, p.tangent.normalized(), p.airspeed, w);
+        const CurvePoint p = on_piece(piece, u_);
+        return cannot_hold(t0, p.position, p.tangent.normalized(), flown_airspeed(p), w);
       }
       const bool reaches_end = u_ + *mid_rate * dt >= 1 - kAtEnd;
       const double time = reaches_end ? std::min(dt, (1 - u_) / *mid_rate) : dt;
-      const std::vector<double>& shares = route_.segments[index_].shares;
-      for (std::size_t k = 0; k < buoys_.size() && k < shares.size(); ++k)
-        result_.collected_bits[k] += time * shares[k] * rates[k];
+      for (std::size_t k = 0; k < buoys_.size() && k < piece.shares->size(); ++k)
+        result_.collected_bits[k] += time * (*piece.shares)[k] * rates[k];
       remaining -= time;
       u_ = reaches_end ? 1.0 : u_ + *mid_rate * dt;
-      skip_finished_segments();
+      airspeed_ = piece.commanded ? approach(airspeed_, asked, ramp, time)
+                                  : on_piece(piece, u_).airspeed;
+      skip_finished_pieces();
     }
     return record_point(t0 + step_s - std::max(remaining, 0.0));
   }
 
-  const PathPart& route_;
+  const Route& route_;
   const std::vector<Buoy>& buoys_;
   const WindField& wind_;
   const Parameters& params_;
-  std::size_t index_ = 0;  // the segment the aircraft is on
+  const FlightOptions& options_;
+  std::size_t index_ = 0;  // the piece the aircraft is on
   double u_ = 0;           // and its curve parameter there
+  double airspeed_;        // flown: on a waypoint segment, where the ramp has got to
   FlightResult result_;
 };
 
@@ -273,12 +436,15 @@ const char* to_string(BreachKind kind) {
 }
 
 FlightResult fly(const FlyablePath& path, const std::vector<Buoy>& buoys, const WindField& wind,
-                 const Parameters& params, const Tolerances& tolerances) {
+                 const Parameters& params, const Tolerances& tolerances,
+                 const FlightOptions& options) {
   if (const std::string problem = check_path(path); !problem.empty())
     throw std::invalid_argument(problem);
-  const PathPart route = unrolled(path);
-  if (route.segments.empty()) return {};
-  Flight flight(route, buoys, wind, params);
+  const PathPart part = unrolled(path);
+  if (part.segments.empty()) return {};
+  const Route route =
+      with_corner_arcs(pieces(part), wind(0), options.turn_share_of_a_max * params.a_max);
+  Flight flight(route, buoys, wind, params, options);
   flight.fly();
   FlightResult& r = flight.result();
   judge(r, params, tolerances);

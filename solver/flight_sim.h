@@ -17,9 +17,10 @@ namespace buoyplan {
 
 // One piece of ground path, from its point to the next: a straight line, or the parabola of
 // a plan's constant-acceleration slot (a quadratic Bezier curve through `control`). The
-// airspeed held along it is |air_start + (air_end - air_start) u| at the curve's parameter u
-// in [0, 1]: a DO_CHANGE_SPEED segment holds one airspeed (air_start = air_end), a plan's
-// slot its own air velocities v[n] to v[n+1].
+// airspeed asked along it is |air_start + (air_end - air_start) u| at the curve's parameter u
+// in [0, 1]: a DO_CHANGE_SPEED segment commands one airspeed (air_start = air_end), which
+// the autopilot reaches at its rate (FlightOptions); a plan's slot holds its own air
+// velocities v[n] to v[n+1] exactly.
 struct PathSegment {
   std::optional<Vec2> control;  // straight when absent
   Vec2 air_start = Vec2::Zero(), air_end = Vec2::Zero();
@@ -79,11 +80,31 @@ struct FlightResult {
   bool completed = true;         // false: the wind made the path impossible to hold
 };
 
+// How the autopilot flies a waypoint mission: its straight segments (a plan's own curves, the
+// undecimated track, are flown as planned, so none of this changes them).
+struct FlightOptions {
+  // The airspeed moves toward a straight segment's commanded airspeed at this rate, m/s^2
+  // (ArduPilot's and PX4's speed-change limits are of this order); a step would be an
+  // infinite acceleration.
+  double airspeed_rate_mps2 = 1.0;
+  // A corner between two straight segments is flown as a circular arc tangent to both, of the
+  // radius at which the turn's centripetal acceleration at its fastest ground speed (for the
+  // wind at the start of the flight) is this share of a_max: the rest is left for the
+  // tangential acceleration that the wind's change along the turn and the airspeed ramp add.
+  // The arc starts no earlier than halfway along either segment: between close waypoints
+  // the turn is tighter, and the breach shows it.
+  double turn_share_of_a_max = 0.9;
+  // A flight that has not reached its end after this many steps (a ground speed crawling
+  // toward 0 in a headwind) ends there: not completed, reported as a path it cannot hold.
+  long max_steps = 10'000'000;
+};
+
 // Flies `path` in `wind` with the airframe `params`, collecting from `buoys`. A breach is
 // reported when beyond `tolerances` (the evaluator's own slack for a plan on its limits).
 // Throws std::invalid_argument when the path's shapes do not fit or a step_s is not
 // positive and finite.
 FlightResult fly(const FlyablePath& path, const std::vector<Buoy>& buoys, const WindField& wind,
-                 const Parameters& params, const Tolerances& tolerances = {});
+                 const Parameters& params, const Tolerances& tolerances = {},
+                 const FlightOptions& options = {});
 
 }  // namespace buoyplan

@@ -2,6 +2,7 @@
 // figures for a plan's own track; in another wind it flies the same path differently.
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -150,23 +151,85 @@ TEST_CASE("a straight waypoint leg in a crosswind: ground speed, energy and bits
   CHECK(f.breaches.empty());
 }
 
-// A waypoint mission's corner is a kink in the path: the step across it turns the airspeed
-// vector through 90 degrees at once, far beyond a_max (step 3 of issue 24 flies corners as
-// arcs). The same two legs in line do not.
-TEST_CASE("a square corner between two waypoint legs breaches a_max at the corner") {
+namespace {
+
+double largest_acceleration(const FlightResult& f) {
+  double largest = 0;
+  for (const Vec2& a : f.trajectory.a) largest = std::max(largest, a.norm());
+  return largest;
+}
+
+}  // namespace
+
+// A waypoint mission's corner is a kink in the path: flown through, the step across it would
+// turn the airspeed vector through 90 degrees at once. The autopilot turns on an arc whose
+// radius its ground speed and a_max allow, tangent to both legs: the acceleration stays
+// within a_max, and the corner is cut. Two legs in line have no arc.
+TEST_CASE("a square corner between two waypoint legs is flown as an arc within a_max") {
   const Parameters p;
   FlyablePath path;
   path.lap.segments = {PathSegment::straight(20, {}, 0.5), PathSegment::straight(20, {}, 0.5)};
   path.lap.points = {Vec2(0, 0), Vec2(500, 0), Vec2(1000, 0)};
-  CHECK(fly(path, {}, constant_wind(Vec2::Zero()), p).breaches.empty());
+  const FlightResult in_line = fly(path, {}, constant_wind(Vec2::Zero()), p);
+  CHECK(in_line.breaches.empty());
+  CHECK(in_line.duration_s == doctest::Approx(50));
 
   path.lap.points = {Vec2(0, 0), Vec2(500, 0), Vec2(500, 500)};
   const FlightResult f = fly(path, {}, constant_wind(Vec2::Zero()), p);
+  CHECK(f.breaches.empty());
+  CHECK(largest_acceleration(f) <= p.a_max);
+  // Radius R = 20^2 / (0.9 a_max): the quarter circle saves (2 - pi / 2) R of the 1000 m.
+  const double radius = 400 / (0.9 * p.a_max);
+  CHECK(f.duration_s == doctest::Approx((1000 - (2 - M_PI / 2) * radius) / 20).epsilon(1e-4));
+  double closest_to_corner = 1e9;
+  for (const Vec2& q : f.trajectory.q)
+    closest_to_corner = std::min(closest_to_corner, (q - Vec2(500, 0)).norm());
+  CHECK(closest_to_corner == doctest::Approx((std::sqrt(2.0) - 1) * radius).epsilon(0.02));
+}
+
+// Waypoints 10 m apart leave no room for the arc the speed needs: the turn is as tight as
+// halfway along each leg allows, and the breach says where.
+TEST_CASE("a corner between waypoints too close for a turn at a_max breaches it there") {
+  const Parameters p;
+  FlyablePath path;
+  path.lap.segments = {PathSegment::straight(20, {}, 0.5), PathSegment::straight(20, {}, 0.5)};
+  path.lap.points = {Vec2(0, 0), Vec2(10, 0), Vec2(10, 10)};
+  const FlightResult f = fly(path, {}, constant_wind(Vec2::Zero()), p);
   REQUIRE(f.breaches.size() == 1);
   CHECK(f.breaches[0].kind == BreachKind::kAboveMaxAcceleration);
-  CHECK(f.breaches[0].steps == 1);
-  CHECK((f.breaches[0].position - Vec2(500, 0)).norm() < 20 * 0.5);
-  CHECK(f.breaches[0].worst_excess > 20 * std::sqrt(2.0) / 0.5 - p.a_max - 1e-9);
+  CHECK((f.breaches[0].position - Vec2(10, 0)).norm() <= 20 * 0.5 + 1e-9);  // a step from it
+  CHECK(f.breaches[0].worst_excess > p.a_max);
+}
+
+// A DO_CHANGE_SPEED from 20 to 25 m/s at a waypoint: the autopilot accelerates at its rate,
+// 1 m/s^2, for 5 s, not in one step.
+TEST_CASE("a new commanded airspeed is reached at the autopilot's rate, not in a step") {
+  const Parameters p;
+  FlyablePath path;
+  path.lap.segments = {PathSegment::straight(20, {}, 0.5), PathSegment::straight(25, {}, 0.5)};
+  path.lap.points = {Vec2(0, 0), Vec2(400, 0), Vec2(1000, 0)};
+  const FlightResult f = fly(path, {}, constant_wind(Vec2::Zero()), p);
+  CHECK(f.breaches.empty());
+  CHECK(largest_acceleration(f) == doctest::Approx(1.0));
+  // 20 s to the waypoint; 5 s of ramp over 112.5 m; the rest at 25 m/s.
+  CHECK(f.duration_s == doctest::Approx(20 + 5 + (600 - 112.5) / 25).epsilon(1e-6));
+  CHECK(f.trajectory.v.back().norm() == doctest::Approx(25));
+}
+
+// A headwind a hair below the airspeed: the aircraft crawls over the ground, and the flight
+// stops at the step cap instead of running for ever.
+TEST_CASE("a ground speed crawling toward 0 ends the flight at the step cap, not held") {
+  const Parameters p;
+  FlyablePath path;
+  path.lap.segments = {PathSegment::straight(20, {}, 0.5)};
+  path.lap.points = {Vec2(0, 0), Vec2(1000, 0)};
+  FlightOptions options;
+  options.max_steps = 1000;
+  const FlightResult f = fly(path, {}, constant_wind(Vec2(-20 + 1e-6, 0)), p, {}, options);
+  CHECK_FALSE(f.completed);
+  REQUIRE(f.breaches.size() == 1);
+  CHECK(f.breaches[0].kind == BreachKind::kCannotHoldPath);
+  CHECK(f.trajectory.t.size() == 1001);
 }
 
 TEST_CASE("a path with a point repeated flies through it; one with a clock of 0 s is refused") {
