@@ -16,19 +16,28 @@ constexpr double kSamePlaceM = 0.01;  // a leg that starts where the last one en
 
 Vec2 position(const PlanLeg& leg, std::size_t n) { return Vec2(leg.points[n].x, leg.points[n].y); }
 
-// "TDMA b1 40%, b2 60%" over slots [from, to): each buoy's share of the time.
-std::string tdma_shares(const PlanView& view, const PlanLeg& leg, std::size_t from,
-                        std::size_t to) {
-  std::string out;
+// Each buoy's share of the time over slots [from, to) of the leg (time-weighted: the TDMA
+// seconds it is served over the time those slots take).
+std::vector<double> served_shares(const PlanView& view, const PlanLeg& leg, std::size_t from,
+                                  std::size_t to) {
+  std::vector<double> shares(view.buoys.size(), 0.0);
   const double time = static_cast<double>(to - from) * leg.slot_s;
   for (std::size_t k = 0; k < view.buoys.size() && time > 0; ++k) {
     double served = 0;
     for (std::size_t n = from; n < to && n < leg.tau_s.size(); ++n)
       if (k < leg.tau_s[n].size() && std::isfinite(leg.tau_s[n][k])) served += leg.tau_s[n][k];
-    if (served / time >= 0.005)
-      out += (out.empty() ? "TDMA " : ", ") + view.buoys[k].id + " " +
-             fixed_number(100 * served / time, 0) + "%";
+    shares[k] = served / time;
   }
+  return shares;
+}
+
+// "TDMA b1 40%, b2 60%": the shares of the buoys served at least 0.5 % of the time.
+std::string tdma_text(const PlanView& view, const std::vector<double>& shares) {
+  std::string out;
+  for (std::size_t k = 0; k < shares.size(); ++k)
+    if (shares[k] >= 0.005)
+      out += (out.empty() ? "TDMA " : ", ") + view.buoys[k].id + " " +
+             fixed_number(100 * shares[k], 0) + "%";
   return out.empty() ? "no TDMA slot" : out;
 }
 
@@ -51,7 +60,7 @@ class MissionBuilder {
     if (!held_speed_) command_speed(w.speed_mps.empty() ? 0 : w.speed_mps.front());
     const Vec2 start = position(leg, 0);
     if (!last_position_ || (start - *last_position_).norm() > kSamePlaceM)
-      add_waypoint(leg, index, 0, w.points.size() > 1 ? w.points[1] : 0);
+      add_waypoint(leg, index, std::nullopt, 0, w.points.size() > 1 ? w.points[1] : 0);
     const int body = static_cast<int>(mission_.items.size()) + 1;
     int speed_changes = 0;
     for (std::size_t s = 0; s + 1 < w.points.size(); ++s) {
@@ -60,7 +69,7 @@ class MissionBuilder {
         ++speed_changes;
       }
       const std::size_t next = s + 2 < w.points.size() ? w.points[s + 2] : w.points[s + 1];
-      add_waypoint(leg, index, w.points[s + 1], next);
+      add_waypoint(leg, index, w.points[s], w.points[s + 1], next);
     }
     if (looped) add_jump(body, leg.laps - 1);
     last_position_ = position(leg, leg.points.size() - 1);
@@ -104,13 +113,20 @@ class MissionBuilder {
     held_speed_ = speed;
   }
 
-  // Waypoint at point n of the leg; its note tells the TDMA shares up to point `next`.
-  void add_waypoint(const PlanLeg& leg, std::size_t index, std::size_t n, std::size_t next) {
+  // Waypoint at point n of the leg, flown to from point `from` of it (none: from outside the
+  // leg); its note tells the TDMA shares up to point `next`.
+  void add_waypoint(const PlanLeg& leg, std::size_t index, std::optional<std::size_t> from,
+                    std::size_t n, std::size_t next) {
     const LatLon p = output_lat_lon(frame_, position(leg, n));
     MissionItem item;
     item.params = {0, 0, 0, 0, p.lat, p.lon, view_.params.altitude_m};
     item.note = leg.kind + " " + std::to_string(index) + " t=" + fixed_number(leg.points[n].t, 1) +
-                " s" + (next > n ? ", then " + tdma_shares(view_, leg, n, next) : std::string());
+                " s" +
+                (next > n ? ", then " + tdma_text(view_, served_shares(view_, leg, n, next))
+                          : std::string());
+    item.position_m = position(leg, n);
+    if (from) item.shares = served_shares(view_, leg, *from, n);
+    item.slot_s = leg.slot_s;
     if (mission_.report.waypoints == 0) mission_.home = {p.lat, p.lon};
     mission_.items.push_back(item);
     ++mission_.report.waypoints;

@@ -33,6 +33,13 @@ struct MissionItem {
   int frame = kMavFrameGlobalRelativeAlt;
   std::array<double, 7> params{};  // a waypoint's: 0, 0, 0, 0, lat, lon, altitude
   std::string note;                // for comments only
+  // A waypoint's, for flying the mission (mission_path.h), never written to the files: where
+  // it is in the plan's frame (m east, north), each buoy's share of the time flying to it
+  // from the waypoint before (of the plan's slots that stretch spans, time-weighted; empty
+  // where the plan has no such stretch), and the plan's slot there.
+  Vec2 position_m = Vec2::Zero();
+  std::vector<double> shares;
+  double slot_s = 0;
 };
 
 struct Mission {
