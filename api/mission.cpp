@@ -60,7 +60,7 @@ class MissionBuilder {
     if (!held_speed_) command_speed(w.speed_mps.empty() ? 0 : w.speed_mps.front());
     const Vec2 start = position(leg, 0);
     if (!last_position_ || (start - *last_position_).norm() > kSamePlaceM)
-      add_waypoint(leg, index, std::nullopt, 0, w.points.size() > 1 ? w.points[1] : 0);
+      add_waypoint(leg, index, std::nullopt, 0, w.positions[0], w.points.size() > 1 ? w.points[1] : 0);
     const int body = static_cast<int>(mission_.items.size()) + 1;
     int speed_changes = 0;
     for (std::size_t s = 0; s + 1 < w.points.size(); ++s) {
@@ -69,7 +69,7 @@ class MissionBuilder {
         ++speed_changes;
       }
       const std::size_t next = s + 2 < w.points.size() ? w.points[s + 2] : w.points[s + 1];
-      add_waypoint(leg, index, w.points[s], w.points[s + 1], next);
+      add_waypoint(leg, index, w.points[s], w.points[s + 1], w.positions[s + 1], next);
     }
     if (looped) add_jump(body, leg.laps - 1);
     last_position_ = position(leg, leg.points.size() - 1);
@@ -116,15 +116,15 @@ class MissionBuilder {
   // Waypoint at point n of the leg, flown to from point `from` of it (none: from outside the
   // leg); its note tells the TDMA shares up to point `next`.
   void add_waypoint(const PlanLeg& leg, std::size_t index, std::optional<std::size_t> from,
-                    std::size_t n, std::size_t next) {
-    const LatLon p = output_lat_lon(frame_, position(leg, n));
+                    std::size_t n, const Vec2& at, std::size_t next) {
+    const LatLon p = output_lat_lon(frame_, at);
     MissionItem item;
     item.params = {0, 0, 0, 0, p.lat, p.lon, view_.params.altitude_m};
     item.note = leg.kind + " " + std::to_string(index) + " t=" + fixed_number(leg.points[n].t, 1) +
                 " s" +
                 (next > n ? ", then " + tdma_text(view_, served_shares(view_, leg, n, next))
                           : std::string());
-    item.position_m = position(leg, n);
+    item.position_m = at;
     if (from) item.shares = served_shares(view_, leg, *from, n);
     item.slot_s = leg.slot_s;
     if (mission_.report.waypoints == 0) mission_.home = {p.lat, p.lon};

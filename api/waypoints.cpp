@@ -87,47 +87,47 @@ double spacing_bound(const PlanLeg& leg, std::size_t from, std::size_t to, const
   return 2 * std::sqrt(std::max(0.0, 2 * radius * sagitta - sagitta * sagitta));
 }
 
-struct Segment {
+// From point `from`, the farthest next point that keeps the straight segment between them
+// within the tolerance of the planned track: the next bend.
+std::size_t next_bend(const std::vector<Sample>& s, std::size_t from, std::size_t last,
+                      double tolerance) {
+  std::size_t bend = from + 1;
+  for (std::size_t to = from + 2; to <= last; ++to) {
+    if (deviation(s, from * kSamplesPerSlot, to * kSamplesPerSlot) > tolerance) break;
+    bend = to;
+  }
+  return bend;
+}
+
+// Where point p is seen from the segment a-b: its projection onto it.
+Vec2 projected(const Vec2& p, const Vec2& a, const Vec2& b) {
+  const Vec2 ab = b - a;
+  const double length2 = ab.squaredNorm();
+  return length2 > 0 ? Vec2(a + std::clamp((p - a).dot(ab) / length2, 0.0, 1.0) * ab) : a;
+}
+
+struct SpeedSegment {
   std::size_t end;
   double speed;
   double speed_departure;  // the largest |planned - commanded| airspeed along it
 };
 
-// What the greedy search of one leg reads.
-struct LegTrack {
-  const PlanLeg& leg;
-  const std::vector<Sample>& samples;
-  const Vec2& wind;
-  double a_max;
-  const WaypointOptions& options;
-};
-
-// From point `from`, the farthest next waypoint that keeps the tolerance and one speed. A
-// speed change ends a segment only once it is as long as the spacing bound: on a ramp the
-// segment then holds the middle of the ramp's airspeeds (the autopilot accelerates at its
-// own rate), so that waypoints never crowd closer than a turn needs.
-Segment longest_segment(const LegTrack& track, std::size_t from, std::size_t last,
-                        std::optional<double> held) {
-  const std::vector<Sample>& s = track.samples;
-  const WaypointOptions& o = track.options;
+// From point `from`, the farthest next point up to `bend` over which one commanded airspeed
+// stays within the step of every planned one (at least one slot).
+SpeedSegment longest_at_one_speed(const std::vector<Sample>& s, std::size_t from,
+                                  std::size_t bend, std::optional<double> held, double step) {
   const std::size_t k = kSamplesPerSlot;
   double lowest = s[from * k].airspeed, highest = lowest;
-  Segment best{from + 1, 0, 0};
-  for (std::size_t to = from + 1; to <= last; ++to) {
+  SpeedSegment best{from + 1, 0, 0};
+  for (std::size_t to = from + 1; to <= bend; ++to) {
     for (std::size_t i = (to - 1) * k + 1; i <= to * k; ++i) {
       lowest = std::min(lowest, s[i].airspeed);
       highest = std::max(highest, s[i].airspeed);
     }
-    if (to > from + 1) {
-      if (deviation(s, from * k, to * k) > o.tolerance_m) break;
-      const double length = (s[best.end * k].q - s[from * k].q).norm();
-      const bool spaced = length >= spacing_bound(track.leg, from, best.end, track.wind,
-                                                  track.a_max, o.tolerance_m);
-      if (spaced && !commanded_speed(lowest, highest, held, o.speed_step_mps)) break;
-    }
-    const double speed =
-        commanded_speed(lowest, highest, held, o.speed_step_mps).value_or(0.5 * (lowest + highest));
-    best = {to, speed, std::max(highest - speed, speed - lowest)};
+    const std::optional<double> speed = commanded_speed(lowest, highest, held, step);
+    if (!speed && to > from + 1) break;
+    const double commanded = speed.value_or(0.5 * (lowest + highest));
+    best = {to, commanded, std::max(highest - commanded, commanded - lowest)};
   }
   return best;
 }
@@ -153,29 +153,35 @@ LegWaypoints leg_waypoints(const PlanLeg& leg, const Vec2& wind, double a_max,
   LegWaypoints out;
   if (leg.points.empty()) return out;
   const std::vector<Sample> s = track_samples(leg, wind);
-  const LegTrack track{leg, s, wind, a_max, options};
   const std::size_t last = leg.points.size() - 1, k = kSamplesPerSlot;
   out.points.push_back(0);
+  out.positions.push_back(s[0].q);
   out.min_spacing_m = std::numeric_limits<double>::infinity();
   std::optional<double> held = speed_in_force;
   for (std::size_t from = 0; from < last;) {
-    const Segment segment = longest_segment(track, from, last, held);
-    const double length = (s[segment.end * k].q - s[from * k].q).norm();
-    if (segment.end < last) {
+    const std::size_t bend = next_bend(s, from, last, options.tolerance_m);
+    const Vec2 &a = s[from * k].q, &b = s[bend * k].q;
+    const double length = (b - a).norm();
+    if (bend < last) {
       out.min_spacing_m = std::min(out.min_spacing_m, length);
-      // Waypoints are slot points: a segment may fall short of the bound by one slot.
-      const double next_slot = (s[(segment.end + 1) * k].q - s[segment.end * k].q).norm();
-      if (length + next_slot <
-          spacing_bound(leg, from, segment.end, wind, a_max, options.tolerance_m))
+      // Bends are slot points: a segment may fall short of the bound by one slot.
+      const double next_slot = (s[(bend + 1) * k].q - b).norm();
+      if (length + next_slot < spacing_bound(leg, from, bend, wind, a_max, options.tolerance_m))
         ++out.too_close;
     }
-    out.max_deviation_m = std::max(out.max_deviation_m, deviation(s, from * k, segment.end * k));
-    out.max_speed_departure_mps = std::max(out.max_speed_departure_mps, segment.speed_departure);
-    out.ramps += segment.speed_departure > options.speed_step_mps + 1e-9;
-    out.points.push_back(segment.end);
-    out.speed_mps.push_back(segment.speed);
-    held = segment.speed;
-    from = segment.end;
+    out.max_deviation_m = std::max(out.max_deviation_m, deviation(s, from * k, bend * k));
+    // Where the airspeed changes, a waypoint on the segment, so the path stays straight.
+    for (std::size_t at = from; at < bend;) {
+      const SpeedSegment segment = longest_at_one_speed(s, at, bend, held, options.speed_step_mps);
+      out.max_speed_departure_mps = std::max(out.max_speed_departure_mps, segment.speed_departure);
+      out.ramps += segment.speed_departure > options.speed_step_mps + 1e-9;
+      out.points.push_back(segment.end);
+      out.positions.push_back(segment.end == bend ? b : projected(s[segment.end * k].q, a, b));
+      out.speed_mps.push_back(segment.speed);
+      held = segment.speed;
+      at = segment.end;
+    }
+    from = bend;
   }
   if (!std::isfinite(out.min_spacing_m)) out.min_spacing_m = 0;
   return out;

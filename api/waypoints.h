@@ -30,6 +30,7 @@ namespace buoyplan::api {
 
 struct LegWaypoints {
   std::vector<std::size_t> points;     // indices into the leg's points, ascending
+  std::vector<Vec2> positions;         // each waypoint's: its point, or on the segment (below)
   std::vector<double> speed_mps;       // commanded airspeed of segment s: points[s] -> [s + 1]
   double max_deviation_m = 0;          // measured, over every segment
   double min_spacing_m = 0;            // the shortest segment but a leg's last one

@@ -154,22 +154,54 @@ double fastest_ground_speed(const Vec2& d0, double turn, double airspeed, const 
   return fastest;
 }
 
-// The arc that flies the corner between lines `in` and `out` (in.end == out.start), or none
-// where they are in line. Lengths are the lines' untrimmed ones.
-std::optional<Arc> corner_arc(const Piece& in, const Piece& out, double in_length,
-                              double out_length, const Vec2& wind, double turn_acceleration) {
-  const Vec2 d0 = (in.end - in.start) / in_length, d1 = (out.end - out.start) / out_length;
+// Straight pieces in line, one after the other: one straight stretch of the flown path
+// (the waypoints between them change the airspeed or the TDMA shares, not the heading).
+// A piece that is not straight is a run of its own.
+struct Run {
+  std::size_t first, end;    // pieces [first, end)
+  std::vector<double> from;  // where each piece starts along the run, m; from[end - first]: its length
+  bool straight;
+};
+
+std::vector<Run> runs(const Route& route) {
+  std::vector<Run> out;
+  for (std::size_t i = 0; i < route.size(); ++i) {
+    const Piece& p = route[i];
+    const double length = (p.end - p.start).norm();
+    Run* run = out.empty() ? nullptr : &out.back();
+    const bool continues = run && run->straight && is_line(p) && [&] {
+      const Piece& before = route[i - 1];
+      const Vec2 d0 = (before.end - before.start).normalized(), d1 = (p.end - p.start) / length;
+      return std::abs(cross(d0, d1)) < 1e-9 && d0.dot(d1) > 0;
+    }();
+    if (!continues) run = &out.emplace_back(Run{i, i, {0.0}, is_line(p)});
+    run->end = i + 1;
+    run->from.push_back(run->from.back() + length);
+  }
+  return out;
+}
+
+// The arc that flies the corner between straight runs `in` and `out` (in's end is out's
+// start), or none where they are in line; `reach` is set to how far before and after the
+// corner it meets them.
+std::optional<Arc> corner_arc(const Route& route, const Run& in, const Run& out,
+                              const Vec2& wind, double turn_acceleration, double& reach) {
+  const Piece &last_in = route[in.end - 1], &first_out = route[out.first];
+  const Vec2 d0 = (last_in.end - last_in.start).normalized();
+  const Vec2 d1 = (first_out.end - first_out.start).normalized();
   const double turn = std::atan2(cross(d0, d1), d0.dot(d1));
+  reach = 0;
   if (std::abs(turn) < 1e-9) return std::nullopt;
-  const double airspeed = std::max({in.air_start.norm(), in.air_end.norm(),
-                                    out.air_start.norm(), out.air_end.norm()});
+  double airspeed = 0;
+  for (const Run* run : {&in, &out})
+    for (std::size_t i = run->first; i < run->end; ++i)
+      airspeed = std::max({airspeed, route[i].air_start.norm(), route[i].air_end.norm()});
   const double g = fastest_ground_speed(d0, turn, airspeed, wind);
   const double half_turn_tan = std::tan(std::abs(turn) / 2);
-  // From the corner to where the arc meets each line.
-  const double reach =
-      std::min(g * g / turn_acceleration * half_turn_tan, std::min(in_length, out_length) / 2);
+  reach = std::min(g * g / turn_acceleration * half_turn_tan,
+                   std::min(in.from.back(), out.from.back()) / 2);
   const double radius = reach / half_turn_tan;
-  const Vec2 meets_in = in.end - reach * d0;
+  const Vec2 meets_in = last_in.end - reach * d0;
   const Vec2 to_center = turn > 0 ? Vec2(-d0.y(), d0.x()) : Vec2(d0.y(), -d0.x());
   const Vec2 center = meets_in + radius * to_center;
   const Vec2 from = meets_in - center;
@@ -181,42 +213,72 @@ Vec2 arc_point(const Arc& arc, double u) {
   return arc.center + arc.radius * Vec2(std::cos(angle), std::sin(angle));
 }
 
-// The route with every corner between two straight segments flown as an arc, split at its
-// middle between the two segments; lines the arcs leave nothing of are dropped.
+// Part [u0, u1] of an arc.
+Arc sub_arc(const Arc& arc, double u0, double u1) {
+  return {arc.center, arc.radius, arc.from_angle + arc.sweep * u0, arc.sweep * (u1 - u0)};
+}
+
+// A straight run flown between the arcs of its corners: along it, [0, reach_in] is the
+// second half of the arc into it, [length - reach_out, length] the first half of the arc
+// out of it, the rest its line.
+struct FlownRun {
+  const Run& run;
+  Vec2 start, direction;
+  std::optional<Arc> arc_in, arc_out;  // the halves
+  double reach_in, reach_out;
+};
+
+// Piece `i` of a straight run, over the flown run: a piece for each part of it that lies on
+// the arc in, the line, the arc out; each keeps the piece's command and shares.
+void add_flown(const Route& route, std::size_t i, const FlownRun& f, Route& out) {
+  const Piece& piece = route[i];
+  const double s0 = f.run.from[i - f.run.first], s1 = f.run.from[i - f.run.first + 1];
+  const double length = f.run.from.back();
+  const auto air_at = [&](double s) {
+    return Vec2(piece.air_start + (piece.air_end - piece.air_start) * ((s - s0) / (s1 - s0)));
+  };
+  const auto add = [&](double from, double to, const std::optional<Arc>& arc, double arc_from,
+                       double arc_length) {
+    from = std::max(from, s0), to = std::min(to, s1);
+    if (!(to > from)) return;
+    Piece part = piece;
+    part.air_start = air_at(from), part.air_end = air_at(to);
+    if (arc) {
+      part.arc = sub_arc(*arc, (from - arc_from) / arc_length, (to - arc_from) / arc_length);
+      part.start = arc_point(*part.arc, 0), part.end = arc_point(*part.arc, 1);
+    } else {
+      part.start = f.start + from * f.direction, part.end = f.start + to * f.direction;
+    }
+    out.push_back(part);
+  };
+  if (f.arc_in) add(0, f.reach_in, f.arc_in, 0, f.reach_in);
+  add(f.reach_in, length - f.reach_out, std::nullopt, 0, 0);
+  if (f.arc_out) add(length - f.reach_out, length, f.arc_out, length - f.reach_out, f.reach_out);
+}
+
+// The route with every corner between two straight runs flown as an arc, the half before
+// the corner on the run into it, the other on the run out; straight pieces in line keep
+// their own commands and shares along the arcs and lines that fly them.
 Route with_corner_arcs(const Route& lines, const Vec2& wind, double turn_acceleration) {
-  std::vector<double> length;
-  for (const Piece& p : lines) length.push_back((p.end - p.start).norm());
-  std::vector<std::optional<Arc>> arcs(lines.size());  // arcs[i]: the corner at lines[i].end
-  for (std::size_t i = 0; i + 1 < lines.size(); ++i)
-    if (is_line(lines[i]) && is_line(lines[i + 1]) && length[i] > 0 && length[i + 1] > 0)
-      arcs[i] = corner_arc(lines[i], lines[i + 1], length[i], length[i + 1], wind,
-                           turn_acceleration);
+  const std::vector<Run> rs = runs(lines);
+  std::vector<std::optional<Arc>> arcs(rs.size());  // arcs[r]: the corner at the end of run r
+  std::vector<double> reach(rs.size(), 0.0);
+  for (std::size_t r = 0; r + 1 < rs.size(); ++r)
+    if (rs[r].straight && rs[r + 1].straight)
+      arcs[r] = corner_arc(lines, rs[r], rs[r + 1], wind, turn_acceleration, reach[r]);
   Route route;
-  for (std::size_t i = 0; i < lines.size(); ++i) {
-    Piece line = lines[i];
-    if (i > 0 && arcs[i - 1]) {
-      Piece second_half = line;
-      second_half.arc = Arc{arcs[i - 1]->center, arcs[i - 1]->radius,
-                            arcs[i - 1]->from_angle + arcs[i - 1]->sweep / 2,
-                            arcs[i - 1]->sweep / 2};
-      second_half.start = arc_point(*second_half.arc, 0);
-      second_half.end = arc_point(*second_half.arc, 1);
-      second_half.air_end = line.air_start;
-      route.push_back(second_half);
-      line.start = second_half.end;
+  for (std::size_t r = 0; r < rs.size(); ++r) {
+    const Run& run = rs[r];
+    if (!run.straight) {
+      route.push_back(lines[run.first]);
+      continue;
     }
-    std::optional<Piece> first_half;
-    if (arcs[i]) {
-      first_half = line;
-      first_half->arc = Arc{arcs[i]->center, arcs[i]->radius, arcs[i]->from_angle,
-                            arcs[i]->sweep / 2};
-      first_half->start = arc_point(*first_half->arc, 0);
-      first_half->end = arc_point(*first_half->arc, 1);
-      first_half->air_start = line.air_end;
-      line.end = first_half->start;
-    }
-    if (!is_line(line) || line.start != line.end) route.push_back(line);
-    if (first_half) route.push_back(*first_half);
+    const Piece& first = lines[run.first];
+    FlownRun f{run, first.start, (first.end - first.start).normalized(), std::nullopt,
+               std::nullopt, 0, reach[r]};
+    if (r > 0 && arcs[r - 1]) f.arc_in = sub_arc(*arcs[r - 1], 0.5, 1), f.reach_in = reach[r - 1];
+    if (arcs[r]) f.arc_out = sub_arc(*arcs[r], 0, 0.5);
+    for (std::size_t i = run.first; i < run.end; ++i) add_flown(lines, i, f, route);
   }
   return route;
 }
