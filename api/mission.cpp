@@ -8,6 +8,7 @@
 #include "api/geo_output.h"
 #include "api/plan_view.h"
 #include "api/text.h"
+#include "solver/flight_sim.h"
 
 namespace buoyplan::api {
 namespace {
@@ -94,10 +95,11 @@ class MissionBuilder {
           "within the tolerance (the ground track turns harder): the autopilot may cut them");
     if (ramps_ > 0)
       mission_.warnings.push_back(
-          std::to_string(ramps_) + " segments hold one airspeed over a speed ramp, up to " +
+          std::to_string(ramps_) + " segments of one slot hold one airspeed where the plan " +
+          "changes it faster than an autopilot's " +
+          shortest_number(FlightOptions{}.airspeed_rate_mps2) + " m/s^2, up to " +
           fixed_number(r.max_speed_departure_mps, 1) + " m/s from the plan (more than the " +
-          "step of " + shortest_number(r.speed_step_mps) + " m/s), so that waypoints stay a " +
-          "turn's spacing apart: the autopilot ramps at its own rate");
+          "step of " + shortest_number(r.speed_step_mps) + " m/s): the autopilot lags");
     return std::move(mission_);
   }
 

@@ -8,7 +8,12 @@ namespace buoyplan::api {
 
 struct WaypointOptions {
   double tolerance_m = 5.0;     // largest distance of the planned track from the segments
-  double speed_step_mps = 1.0;  // gap between commanded and planned airspeed, but on ramps
+  // Gap between commanded and planned airspeed, but within a slot of faster change. Small,
+  // because the autopilot reaches each command at its own rate (about 1 m/s^2) and holds it:
+  // a coarse staircase of commands flies braking and coasting steps the plan does not, which
+  // |P| charges in full (at 1 m/s the chain_headwind_600M mission cost 41 % more energy
+  // than its plan; at 0.05 m/s, 0.9 %).
+  double speed_step_mps = 0.05;
   // The first bad field (named as the query parameter) in *field, what it must be in
   // *message ("must be ...").
   bool IsValid(std::string* field, std::string* message) const;

@@ -5,11 +5,18 @@
 #include <limits>
 
 #include "api/scenario_json.h"
+#include "solver/flight_sim.h"
 
 namespace buoyplan::api {
 namespace {
 
 constexpr std::size_t kSamplesPerSlot = 4;
+// The most the planned track may turn between two bends. A corner is flown on one radius,
+// while in wind the track's radius changes with the heading (a turn at a_max is tighter
+// into the wind than across it): over more than this, one radius is too tight at one end
+// of the turn (measured with the flown simulator: 8-shape in 10 m/s, up to 8.3 m/s^2
+// against a_max 5 without this bound, 6.0 with it).
+constexpr double kMostTurnPerBendRad = 15.0 * M_PI / 180.0;
 constexpr double kLargestToleranceM = 10000.0, kLargestSpeedStepMps = 100.0;
 
 struct Sample {
@@ -56,12 +63,18 @@ double distance_to_segment(const Vec2& p, const Vec2& a, const Vec2& b) {
   return (p - (a + f * ab)).norm();
 }
 
+// The largest distance of samples [from, to] from the segment a-b.
+double deviation(const std::vector<Sample>& s, std::size_t from, std::size_t to, const Vec2& a,
+                 const Vec2& b) {
+  double worst = 0;
+  for (std::size_t i = from; i <= to; ++i)
+    worst = std::max(worst, distance_to_segment(s[i].q, a, b));
+  return worst;
+}
+
 // The largest distance of samples [from, to] from the segment between the two.
 double deviation(const std::vector<Sample>& s, std::size_t from, std::size_t to) {
-  double worst = 0;
-  for (std::size_t i = from + 1; i < to; ++i)
-    worst = std::max(worst, distance_to_segment(s[i].q, s[from].q, s[to].q));
-  return worst;
+  return deviation(s, from, to, s[from].q, s[to].q);
 }
 
 // The airspeed that one segment is flown at: the one in force while every planned airspeed
@@ -74,7 +87,8 @@ std::optional<double> commanded_speed(double lowest, double highest, std::option
 }
 
 // Shortest spacing for a segment over points [from, to]: the chord that the tightest turn
-// within the tolerance needs, at the slowest ground speed on the way (the tightest turn).
+// needs within the tolerance, or over kMostTurnPerBendRad, at the slowest ground speed on
+// the way (the tightest turn).
 double spacing_bound(const PlanLeg& leg, std::size_t from, std::size_t to, const Vec2& wind,
                      double a_max, double tolerance) {
   double ground_speed = std::numeric_limits<double>::infinity();
@@ -84,32 +98,104 @@ double spacing_bound(const PlanLeg& leg, std::size_t from, std::size_t to, const
   }
   const double radius = ground_speed * ground_speed / a_max;
   const double sagitta = std::min(tolerance, radius);
-  return 2 * std::sqrt(std::max(0.0, 2 * radius * sagitta - sagitta * sagitta));
+  return std::min(2 * std::sqrt(std::max(0.0, 2 * radius * sagitta - sagitta * sagitta)),
+                  2 * radius * std::sin(kMostTurnPerBendRad / 2));
+}
+
+double cross(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
+
+// How far the planned track turns from its heading at sample i to its heading at sample j.
+double track_turn(const std::vector<Sample>& s, std::size_t i, std::size_t j) {
+  const Vec2 d0 = s[i + 1].q - s[i].q, d1 = s[j].q - s[j - 1].q;
+  return std::abs(std::atan2(cross(d0, d1), d0.dot(d1)));
 }
 
 // From point `from`, the farthest next point that keeps the straight segment between them
-// within the tolerance of the planned track: the next bend.
+// within the tolerance of the planned track, over a turn of at most kMostTurnPerBendRad:
+// the next bend.
 std::size_t next_bend(const std::vector<Sample>& s, std::size_t from, std::size_t last,
                       double tolerance) {
   std::size_t bend = from + 1;
   for (std::size_t to = from + 2; to <= last; ++to) {
-    if (deviation(s, from * kSamplesPerSlot, to * kSamplesPerSlot) > tolerance) break;
+    const std::size_t i = from * kSamplesPerSlot, j = to * kSamplesPerSlot;
+    if (deviation(s, i, j) > tolerance || track_turn(s, i, j) > kMostTurnPerBendRad) break;
     bend = to;
   }
   return bend;
 }
 
-// Where point p is seen from the segment a-b: its projection onto it.
-Vec2 projected(const Vec2& p, const Vec2& a, const Vec2& b) {
+// How far along the segment a-b point p is seen: its projection's fraction of it.
+double fraction_along(const Vec2& p, const Vec2& a, const Vec2& b) {
   const Vec2 ab = b - a;
   const double length2 = ab.squaredNorm();
-  return length2 > 0 ? Vec2(a + std::clamp((p - a).dot(ab) / length2, 0.0, 1.0) * ab) : a;
+  return length2 > 0 ? std::clamp((p - a).dot(ab) / length2, 0.0, 1.0) : 0.0;
+}
+
+// A segment's line moved sideways to touch the planned track at the segment's middle sample.
+struct Line {
+  Vec2 through, direction;
+};
+
+Line touching_line(const std::vector<Sample>& s, std::size_t from, std::size_t to) {
+  const std::size_t k = kSamplesPerSlot;
+  const Vec2 &a = s[from * k].q, &b = s[to * k].q, &middle = s[(from + to) * k / 2].q;
+  const Vec2 d = (b - a).normalized(), normal(-d.y(), d.x());
+  return {a + normal * normal.dot(middle - a), d};
+}
+
+// The part of p - line.through across the line.
+Vec2 across(const Line& line, const Vec2& p) {
+  const Vec2 offset = p - line.through;
+  return offset - line.direction * line.direction.dot(offset);
+}
+
+// Where two lines meet; lines nearly in line meet far away, so beside `bend` (within twice
+// the tolerance of it) or else halfway between the lines there.
+Vec2 meeting_point(const Line& l0, const Line& l1, const Vec2& bend, double tolerance) {
+  const double sine = cross(l0.direction, l1.direction);
+  if (sine != 0) {
+    const Vec2 meet =
+        l0.through + l0.direction * (cross(l1.through - l0.through, l1.direction) / sine);
+    if ((meet - bend).norm() <= 2 * tolerance) return meet;
+  }
+  return bend - 0.5 * (across(l0, bend) + across(l1, bend));
+}
+
+// The waypoints at the bends (slot points): the corners where the segments' lines meet once
+// each is moved to touch the planned track at its middle. An autopilot turns inside its
+// corners, on an arc tangent to both segments; between corners so placed, the arc runs along
+// the planned track instead of inside it by up to the tolerance, which would shorten the
+// path and the time spent near the buoys (the 8-shape in 10 m/s: 3.4 % less time, 2.7 %
+// fewer bits). A leg's first and last point stay (it joins the next leg there), and a
+// segment that its moved ends would take beyond the tolerance keeps its bends.
+std::vector<Vec2> tangent_corners(const std::vector<Sample>& s,
+                                  const std::vector<std::size_t>& bends, double tolerance) {
+  const std::size_t k = kSamplesPerSlot;
+  std::vector<Vec2> on_track;
+  for (std::size_t b : bends) on_track.push_back(s[b * k].q);
+  std::vector<Line> lines;
+  for (std::size_t j = 0; j + 1 < bends.size(); ++j)
+    lines.push_back(touching_line(s, bends[j], bends[j + 1]));
+  std::vector<Vec2> corners = on_track;
+  for (std::size_t j = 1; j + 1 < bends.size(); ++j)
+    corners[j] = meeting_point(lines[j - 1], lines[j], on_track[j], tolerance);
+  for (bool moved = true; moved;) {
+    moved = false;
+    for (std::size_t j = 0; j + 1 < bends.size(); ++j)
+      if (deviation(s, bends[j] * k, bends[j + 1] * k, corners[j], corners[j + 1]) > tolerance &&
+          (corners[j] != on_track[j] || corners[j + 1] != on_track[j + 1])) {
+        corners[j] = on_track[j], corners[j + 1] = on_track[j + 1];
+        moved = true;
+      }
+  }
+  return corners;
 }
 
 struct SpeedSegment {
   std::size_t end;
   double speed;
   double speed_departure;  // the largest |planned - commanded| airspeed along it
+  double speed_range;      // the largest planned airspeed less the least
 };
 
 // From point `from`, the farthest next point up to `bend` over which one commanded airspeed
@@ -118,7 +204,7 @@ SpeedSegment longest_at_one_speed(const std::vector<Sample>& s, std::size_t from
                                   std::size_t bend, std::optional<double> held, double step) {
   const std::size_t k = kSamplesPerSlot;
   double lowest = s[from * k].airspeed, highest = lowest;
-  SpeedSegment best{from + 1, 0, 0};
+  SpeedSegment best{from + 1, 0, 0, 0};
   for (std::size_t to = from + 1; to <= bend; ++to) {
     for (std::size_t i = (to - 1) * k + 1; i <= to * k; ++i) {
       lowest = std::min(lowest, s[i].airspeed);
@@ -127,7 +213,7 @@ SpeedSegment longest_at_one_speed(const std::vector<Sample>& s, std::size_t from
     const std::optional<double> speed = commanded_speed(lowest, highest, held, step);
     if (!speed && to > from + 1) break;
     const double commanded = speed.value_or(0.5 * (lowest + highest));
-    best = {to, commanded, std::max(highest - commanded, commanded - lowest)};
+    best = {to, commanded, std::max(highest - commanded, commanded - lowest), highest - lowest};
   }
   return best;
 }
@@ -154,35 +240,43 @@ LegWaypoints leg_waypoints(const PlanLeg& leg, const Vec2& wind, double a_max,
   if (leg.points.empty()) return out;
   const std::vector<Sample> s = track_samples(leg, wind);
   const std::size_t last = leg.points.size() - 1, k = kSamplesPerSlot;
+  std::vector<std::size_t> bends = {0};
+  while (bends.back() < last) bends.push_back(next_bend(s, bends.back(), last, options.tolerance_m));
+  const std::vector<Vec2> corners = tangent_corners(s, bends, options.tolerance_m);
+
   out.points.push_back(0);
-  out.positions.push_back(s[0].q);
-  out.min_spacing_m = std::numeric_limits<double>::infinity();
+  out.positions.push_back(corners[0]);
   std::optional<double> held = speed_in_force;
-  for (std::size_t from = 0; from < last;) {
-    const std::size_t bend = next_bend(s, from, last, options.tolerance_m);
-    const Vec2 &a = s[from * k].q, &b = s[bend * k].q;
-    const double length = (b - a).norm();
+  for (std::size_t j = 0; j + 1 < bends.size(); ++j) {
+    const std::size_t from = bends[j], bend = bends[j + 1];
+    const Vec2 &a = corners[j], &b = corners[j + 1];
     if (bend < last) {
-      out.min_spacing_m = std::min(out.min_spacing_m, length);
       // Bends are slot points: a segment may fall short of the bound by one slot.
-      const double next_slot = (s[(bend + 1) * k].q - b).norm();
+      const double length = (b - a).norm(), next_slot = (s[(bend + 1) * k].q - s[bend * k].q).norm();
       if (length + next_slot < spacing_bound(leg, from, bend, wind, a_max, options.tolerance_m))
         ++out.too_close;
     }
-    out.max_deviation_m = std::max(out.max_deviation_m, deviation(s, from * k, bend * k));
+    out.max_deviation_m = std::max(out.max_deviation_m, deviation(s, from * k, bend * k, a, b));
     // Where the airspeed changes, a waypoint on the segment, so the path stays straight.
     for (std::size_t at = from; at < bend;) {
       const SpeedSegment segment = longest_at_one_speed(s, at, bend, held, options.speed_step_mps);
       out.max_speed_departure_mps = std::max(out.max_speed_departure_mps, segment.speed_departure);
-      out.ramps += segment.speed_departure > options.speed_step_mps + 1e-9;
+      // Beyond the step where the plan changes speed faster than the autopilot can.
+      const double duration = static_cast<double>(segment.end - at) * leg.slot_s;
+      out.ramps += segment.speed_departure > options.speed_step_mps + 1e-9 &&
+                   segment.speed_range > FlightOptions{}.airspeed_rate_mps2 * duration;
       out.points.push_back(segment.end);
-      out.positions.push_back(segment.end == bend ? b : projected(s[segment.end * k].q, a, b));
+      // As far along the segment as the plan's point is along the bends it joins.
+      const double f = fraction_along(s[segment.end * k].q, s[from * k].q, s[bend * k].q);
+      out.positions.push_back(segment.end == bend ? b : Vec2(a + f * (b - a)));
       out.speed_mps.push_back(segment.speed);
       held = segment.speed;
       at = segment.end;
     }
-    from = bend;
   }
+  out.min_spacing_m = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i + 2 < out.positions.size(); ++i)  // every segment but the last
+    out.min_spacing_m = std::min(out.min_spacing_m, (out.positions[i + 1] - out.positions[i]).norm());
   if (!std::isfinite(out.min_spacing_m)) out.min_spacing_m = 0;
   return out;
 }

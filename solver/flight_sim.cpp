@@ -137,23 +137,6 @@ bool is_line(const Piece& piece) { return !piece.control && !piece.arc; }
 
 double cross(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
 
-Vec2 rotated(const Vec2& d, double angle) {
-  return Vec2(d.x() * std::cos(angle) - d.y() * std::sin(angle),
-              d.x() * std::sin(angle) + d.y() * std::cos(angle));
-}
-
-// The fastest ground speed at `airspeed` in wind w over the headings from d0 turning through
-// `turn`: at either end, or where the heading is downwind, if the turn passes it.
-double fastest_ground_speed(const Vec2& d0, double turn, double airspeed, const Vec2& w) {
-  double fastest = 0;
-  for (const Vec2& d : {d0, rotated(d0, turn)})
-    fastest = std::max(fastest, ground_speed(d, airspeed, w).value_or(0.0));
-  const double downwind = std::atan2(cross(d0, w), d0.dot(w));  // from d0, in (-pi, pi]
-  if (w.norm() > 0 && downwind * turn >= 0 && std::abs(downwind) <= std::abs(turn))
-    fastest = std::max(fastest, airspeed + w.norm());
-  return fastest;
-}
-
 // Straight pieces in line, one after the other: one straight stretch of the flown path
 // (the waypoints between them change the airspeed or the TDMA shares, not the heading).
 // A piece that is not straight is a run of its own.
@@ -181,31 +164,49 @@ std::vector<Run> runs(const Route& route) {
   return out;
 }
 
-// The arc that flies the corner between straight runs `in` and `out` (in's end is out's
-// start), or none where they are in line; `reach` is set to how far before and after the
-// corner it meets them.
-std::optional<Arc> corner_arc(const Route& route, const Run& in, const Run& out,
-                              const Vec2& wind, double turn_acceleration, double& reach) {
+// The corner between straight runs `in` and `out` (in's end is out's start): the heading
+// into it, the turn there and how far before and after the corner its arc meets the runs
+// (0 where they are in line).
+struct Corner {
+  Vec2 at, d0;
+  double turn = 0;
+  double reach = 0;
+};
+
+Corner corner(const Route& route, const Run& in, const Run& out) {
   const Piece &last_in = route[in.end - 1], &first_out = route[out.first];
   const Vec2 d0 = (last_in.end - last_in.start).normalized();
   const Vec2 d1 = (first_out.end - first_out.start).normalized();
-  const double turn = std::atan2(cross(d0, d1), d0.dot(d1));
-  reach = 0;
-  if (std::abs(turn) < 1e-9) return std::nullopt;
-  double airspeed = 0;
-  for (const Run* run : {&in, &out})
-    for (std::size_t i = run->first; i < run->end; ++i)
-      airspeed = std::max({airspeed, route[i].air_start.norm(), route[i].air_end.norm()});
-  const double g = fastest_ground_speed(d0, turn, airspeed, wind);
-  const double half_turn_tan = std::tan(std::abs(turn) / 2);
-  reach = std::min(g * g / turn_acceleration * half_turn_tan,
-                   std::min(in.from.back(), out.from.back()) / 2);
-  const double radius = reach / half_turn_tan;
-  const Vec2 meets_in = last_in.end - reach * d0;
-  const Vec2 to_center = turn > 0 ? Vec2(-d0.y(), d0.x()) : Vec2(d0.y(), -d0.x());
+  return {last_in.end, d0, std::atan2(cross(d0, d1), d0.dot(d1))};
+}
+
+// The autopilot turns on the widest arc the waypoints leave room for: a run between two
+// corners is shared between their arcs in proportion to tan(turn / 2), so both turn on the
+// same radius where they meet (waypoints along a curve are flown along it); of a first or
+// last run, its corner has half. How tight that is, the breaches tell.
+void share_runs(const std::vector<Run>& rs, std::vector<Corner>& corners) {
+  std::vector<double> wants;  // tan(turn / 2), short of a reversal's infinity
+  for (Corner& c : corners) {
+    wants.push_back(std::tan(std::min(std::abs(c.turn) / 2, M_PI / 2 - 1e-6)));
+    c.reach = wants.back() > 0 ? std::numeric_limits<double>::infinity() : 0.0;
+  }
+  for (std::size_t r = 0; r < rs.size(); ++r) {
+    const double before = r > 0 ? wants[r - 1] : 0.0, after = r < wants.size() ? wants[r] : 0.0;
+    // At the route's ends, as if a corner like this one were there.
+    const double length = rs[r].from.back() / (r == 0 || r + 1 == rs.size() ? 2 : 1);
+    if (before > 0)
+      corners[r - 1].reach = std::min(corners[r - 1].reach, length * before / (before + after));
+    if (after > 0) corners[r].reach = std::min(corners[r].reach, length * after / (before + after));
+  }
+}
+
+Arc corner_arc(const Corner& c) {
+  const double radius = c.reach / std::tan(std::min(std::abs(c.turn) / 2, M_PI / 2 - 1e-6));
+  const Vec2 meets_in = c.at - c.reach * c.d0;
+  const Vec2 to_center = c.turn > 0 ? Vec2(-c.d0.y(), c.d0.x()) : Vec2(c.d0.y(), -c.d0.x());
   const Vec2 center = meets_in + radius * to_center;
   const Vec2 from = meets_in - center;
-  return Arc{center, radius, std::atan2(from.y(), from.x()), turn};
+  return Arc{center, radius, std::atan2(from.y(), from.x()), c.turn};
 }
 
 Vec2 arc_point(const Arc& arc, double u) {
@@ -259,13 +260,17 @@ void add_flown(const Route& route, std::size_t i, const FlownRun& f, Route& out)
 // The route with every corner between two straight runs flown as an arc, the half before
 // the corner on the run into it, the other on the run out; straight pieces in line keep
 // their own commands and shares along the arcs and lines that fly them.
-Route with_corner_arcs(const Route& lines, const Vec2& wind, double turn_acceleration) {
+Route with_corner_arcs(const Route& lines) {
   const std::vector<Run> rs = runs(lines);
-  std::vector<std::optional<Arc>> arcs(rs.size());  // arcs[r]: the corner at the end of run r
-  std::vector<double> reach(rs.size(), 0.0);
+  std::vector<Corner> corners(rs.empty() ? 0 : rs.size() - 1);  // [r]: at the end of run r
   for (std::size_t r = 0; r + 1 < rs.size(); ++r)
     if (rs[r].straight && rs[r + 1].straight)
-      arcs[r] = corner_arc(lines, rs[r], rs[r + 1], wind, turn_acceleration, reach[r]);
+      corners[r] = corner(lines, rs[r], rs[r + 1]);
+  share_runs(rs, corners);
+  std::vector<std::optional<Arc>> arcs(rs.size());
+  std::vector<double> reach(rs.size(), 0.0);
+  for (std::size_t r = 0; r < corners.size(); ++r)
+    if (corners[r].reach > 0) arcs[r] = corner_arc(corners[r]), reach[r] = corners[r].reach;
   Route route;
   for (std::size_t r = 0; r < rs.size(); ++r) {
     const Run& run = rs[r];
@@ -504,8 +509,7 @@ FlightResult fly(const FlyablePath& path, const std::vector<Buoy>& buoys, const 
     throw std::invalid_argument(problem);
   const PathPart part = unrolled(path);
   if (part.segments.empty()) return {};
-  const Route route =
-      with_corner_arcs(pieces(part), wind(0), options.turn_share_of_a_max * params.a_max);
+  const Route route = with_corner_arcs(pieces(part));
   Flight flight(route, buoys, wind, params, options);
   flight.fly();
   FlightResult& r = flight.result();

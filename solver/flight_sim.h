@@ -81,19 +81,16 @@ struct FlightResult {
 };
 
 // How the autopilot flies a waypoint mission: its straight segments (a plan's own curves, the
-// undecimated track, are flown as planned, so none of this changes them).
+// undecimated track, are flown as planned, so none of this changes them). A corner between
+// two straight segments is flown on a circular arc tangent to both, the widest the
+// waypoints leave room for (flight_sim.cpp, share_runs): waypoints along a curve are flown
+// along it, and an arc tighter than a_max allows shows as a breach. Waypoints in line
+// (where only the airspeed or the TDMA shares change) do not bend the path.
 struct FlightOptions {
   // The airspeed moves toward a straight segment's commanded airspeed at this rate, m/s^2
   // (ArduPilot's and PX4's speed-change limits are of this order); a step would be an
   // infinite acceleration.
   double airspeed_rate_mps2 = 1.0;
-  // A corner between two straight segments is flown as a circular arc tangent to both, of the
-  // radius at which the turn's centripetal acceleration at its fastest ground speed (for the
-  // wind at the start of the flight) is this share of a_max: the rest is left for the
-  // tangential acceleration that the wind's change along the turn and the airspeed ramp add.
-  // The arc starts no earlier than halfway along either segment: between close waypoints
-  // the turn is tighter, and the breach shows it.
-  double turn_share_of_a_max = 0.9;
   // A flight that has not reached its end after this many steps (a ground speed crawling
   // toward 0 in a headwind) ends there: not completed, reported as a path it cannot hold.
   long max_steps = 10'000'000;

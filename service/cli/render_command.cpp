@@ -83,7 +83,7 @@ std::string render_usage() {
          ".\n      A plan with nothing to fly (a failed solve's) renders as json only.\n"
          "      Waypoint formats keep the track within M metres "
          "(default 5) and command a new\n      airspeed where the plan's departs by more than "
-         "V m/s (default 1); stderr reports them.\n";
+         "V m/s (default 0.05); stderr reports them.\n";
 }
 
 int render_command(const std::vector<std::string>& args, std::istream& in, std::ostream& out,

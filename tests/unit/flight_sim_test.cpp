@@ -162,8 +162,8 @@ double largest_acceleration(const FlightResult& f) {
 }  // namespace
 
 // A waypoint mission's corner is a kink in the path: flown through, the step across it would
-// turn the airspeed vector through 90 degrees at once. The autopilot turns on an arc whose
-// radius its ground speed and a_max allow, tangent to both legs: the acceleration stays
+// turn the airspeed vector through 90 degrees at once. The autopilot turns on an arc tangent
+// to both legs, the widest they leave room for (half of each, here): the acceleration stays
 // within a_max, and the corner is cut. Two legs in line have no arc.
 TEST_CASE("a square corner between two waypoint legs is flown as an arc within a_max") {
   const Parameters p;
@@ -177,14 +177,13 @@ TEST_CASE("a square corner between two waypoint legs is flown as an arc within a
   path.lap.points = {Vec2(0, 0), Vec2(500, 0), Vec2(500, 500)};
   const FlightResult f = fly(path, {}, constant_wind(Vec2::Zero()), p);
   CHECK(f.breaches.empty());
-  CHECK(largest_acceleration(f) <= p.a_max);
-  // Radius R = 20^2 / (0.9 a_max): the quarter circle saves (2 - pi / 2) R of the 1000 m.
-  const double radius = 400 / (0.9 * p.a_max);
+  const double radius = 250;  // a quarter circle from (250, 0) to (500, 250)
+  CHECK(largest_acceleration(f) == doctest::Approx(20 * 20 / radius).epsilon(0.01));
   CHECK(f.duration_s == doctest::Approx((1000 - (2 - M_PI / 2) * radius) / 20).epsilon(1e-4));
   double closest_to_corner = 1e9;
   for (const Vec2& q : f.trajectory.q)
     closest_to_corner = std::min(closest_to_corner, (q - Vec2(500, 0)).norm());
-  CHECK(closest_to_corner == doctest::Approx((std::sqrt(2.0) - 1) * radius).epsilon(0.02));
+  CHECK(closest_to_corner == doctest::Approx((std::sqrt(2.0) - 1) * radius).epsilon(0.01));
 }
 
 // Waypoints 10 m apart leave no room for the arc the speed needs: the turn is as tight as

@@ -213,15 +213,27 @@ void check_laps(const Json& plan, const Flight& flight) {
   for (const auto& [start, end] : flight.lap_ends) CHECK((start - end).norm() < kDegreeRounding);
 }
 
-// Every waypoint is a point of GeoJSON's LineStrings, to the last digit written.
-void check_against_geojson(const Json& plan, const Flight& flight) {
-  std::set<std::pair<double, double>> geojson;
+// Every waypoint lies on GeoJSON's LineStrings, within twice the tolerance: a bend is moved
+// out to where the segments that touch the planned track meet, a speed point lies on its
+// segment.
+void check_against_geojson(const Json& plan, const Flight& flight, const WaypointOptions& o) {
+  const GeoFrame frame(kOrigin);
+  std::vector<std::vector<Vec2>> lines;
   const Json g = Json::parse(buoyplan::api::render_geojson(plan));
   for (const Json& f : g["features"])
-    if (f["geometry"]["type"] == "LineString")
+    if (f["geometry"]["type"] == "LineString") {
+      std::vector<Vec2>& line = lines.emplace_back();
       for (const Json& c : f["geometry"]["coordinates"])
-        geojson.insert({c[1].get<double>(), c[0].get<double>()});
-  for (const auto& lat_lon : flight.lat_lons) CHECK(geojson.count(lat_lon) == 1);
+        line.push_back(frame.to_local({c[1].get<double>(), c[0].get<double>()}));
+    }
+  for (const auto& [lat, lon] : flight.lat_lons) {
+    const Vec2 p = frame.to_local({lat, lon});
+    double nearest = std::numeric_limits<double>::infinity();
+    for (const std::vector<Vec2>& line : lines)
+      for (std::size_t i = 0; i + 1 < line.size(); ++i)
+        nearest = std::min(nearest, distance_to_segment(p, line[i], line[i + 1]));
+    CHECK(nearest <= 2 * o.tolerance_m + kDegreeRounding);
+  }
 }
 
 void check_qgc_structure(const Json& file) {
@@ -268,7 +280,7 @@ void check_everything(const Json& plan, const WaypointOptions& options) {
   for (const Flight* flight : {&e.qgc, &e.wpl}) {
     check_round_trip(plan, *flight, options, speed_allowance);
     check_laps(plan, *flight);
-    check_against_geojson(plan, *flight);
+    check_against_geojson(plan, *flight, options);
   }
   CHECK(e.qgc.path == e.wpl.path);
   CHECK(e.report.max_deviation_m <= options.tolerance_m);
@@ -345,9 +357,10 @@ TEST_CASE("mission: a tour is its legs in order, a loiter's laps by DO_JUMP") {
   CHECK(e.qgc.jump_repeats == std::vector<int>{2});
 }
 
+// At a coarse speed step, the waypoints are mostly bends.
 TEST_CASE("mission: a lap has 10 to 30 waypoints; a finer tolerance needs more") {
   const Json plan = load_plan("lap_circle_wind_M15.json");
-  const int coarse = export_both(plan, WaypointOptions{}).report.waypoints;
+  const int coarse = export_both(plan, WaypointOptions{5.0, 1.0}).report.waypoints;
   CHECK(coarse >= 10);
   CHECK(coarse <= 30);
   CHECK(export_both(plan, WaypointOptions{1.0, 1.0}).report.waypoints > coarse);
@@ -387,24 +400,22 @@ Json ramp_plan(double v0, double acceleration, int n, double slot_s) {
   return plan;
 }
 
-TEST_CASE("mission: on a speed ramp waypoints stay a turn's spacing apart") {
-  // 20 -> 30 m/s at 2 m/s^2: a 1 m/s step alone would ask for a waypoint every 12 m.
+// 20 -> 30 m/s at 2 m/s^2 along a straight line: a speed point at every slot, all in line
+// (a speed change needs no turn), each commanding the middle of its slot's airspeeds; the
+// plan outpaces an autopilot's 1 m/s^2, which the warnings say.
+TEST_CASE("mission: on a speed ramp the speed points lie on the straight line, one a slot") {
   const Json plan = ramp_plan(20, 2, 20, 0.5);
   const WaypointOptions options{};
-  const double a_max = plan["params"]["a_max"].get<double>(), tol = options.tolerance_m;
-  const double radius = 20.0 * 20.0 / a_max;  // the slowest ground speed: the tightest turn
-  const double chord = 2 * std::sqrt(2 * radius * tol - tol * tol);
   check_everything(plan, options);
   const Exported e = export_both(plan, options);
-  REQUIRE(e.qgc.path.size() >= 3);
-  for (std::size_t i = 0; i + 2 < e.qgc.path.size(); ++i)  // every segment but the last
-    CHECK((e.qgc.path[i + 1] - e.qgc.path[i]).norm() >= chord);
-  CHECK(e.report.min_spacing_m >= chord);
-  CHECK(e.report.max_speed_departure_mps > options.speed_step_mps);  // the ramp, reported
-  CHECK(e.report.max_speed_departure_mps < 5.0);                     // half the ramp, at most
+  REQUIRE(e.qgc.path.size() == 21);
+  for (const Vec2& p : e.qgc.path) CHECK(std::abs(p.y()) < kDegreeRounding);
+  for (std::size_t s = 0; s < e.qgc.segment_speed.size(); ++s)
+    CHECK(e.qgc.segment_speed[s] == doctest::Approx(20.5 + s).epsilon(1e-9));
+  CHECK(e.report.max_speed_departure_mps == doctest::Approx(0.5));
   bool warned = false;
   for (const Json& w : e.qgc_file["buoyplan"]["warnings"])
-    warned |= w.get<std::string>().find("speed ramp") != std::string::npos;
+    warned |= w.get<std::string>().find("the autopilot lags") != std::string::npos;
   CHECK(warned);
 }
 
@@ -414,7 +425,7 @@ TEST_CASE("mission: a flight at one airspeed departs from its commanded airspeed
 }
 
 TEST_CASE("mission: the shortest spacing reported is the shortest segment, under 1 m too") {
-  // A ramp of 0.01 m/s steps with a 1 mm tolerance: waypoints about a metre apart.
+  // A ramp of 0.02 m/s a slot with a 0.01 m/s step: a speed point every 0.2 m.
   const Exported e = export_both(ramp_plan(20, 2, 200, 0.01), WaypointOptions{0.001, 0.01});
   REQUIRE(e.qgc.path.size() >= 4);
   double shortest = std::numeric_limits<double>::infinity();
@@ -422,7 +433,7 @@ TEST_CASE("mission: the shortest spacing reported is the shortest segment, under
     shortest = std::min(shortest, (e.qgc.path[i + 1] - e.qgc.path[i]).norm());
   CAPTURE(shortest);
   CHECK(shortest < 1.0);
-  CHECK(e.report.min_spacing_m == doctest::Approx(shortest).epsilon(1e-3));
+  CHECK(std::abs(e.report.min_spacing_m - shortest) <= 2 * kDegreeRounding);  // as written
 }
 
 TEST_CASE("mission: warnings for an unrealistic airframe are in the file, not the items") {
