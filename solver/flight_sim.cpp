@@ -1,5 +1,6 @@
 #include "solver/flight_sim.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -98,54 +99,274 @@ void record(std::vector<Breach>& breaches, BreachKind kind, double excess, doubl
   }
 }
 
-// Segment `index` of the route at its parameter u: where it is, its ground tangent dB/du and
-// the airspeed held there.
+// A circular arc: its points are center + radius (cos a, sin a), a from `from_angle` through
+// `sweep` (radians, counter-clockwise positive).
+struct Arc {
+  Vec2 center;
+  double radius, from_angle, sweep;
+};
+
+// One piece of the flown route: a segment of the path, or a part of one (a straight segment
+// trimmed where the arcs of its corners take over), or half of a corner's arc (the half
+// before the corner belongs to the segment that ends there, the other to the next).
+struct Piece {
+  Vec2 start, end;
+  std::optional<Vec2> control;  // a plan's parabola
+  std::optional<Arc> arc;
+  Vec2 air_start, air_end;
+  const std::vector<double>* shares;
+  double step_s;
+  // A waypoint segment's: the autopilot moves the airspeed toward the one asked at its
+  // rate. A plan's own slot is flown at its airspeeds exactly.
+  bool commanded;
+};
+
+using Route = std::vector<Piece>;
+
+Route pieces(const PathPart& part) {
+  Route route;
+  for (std::size_t i = 0; i < part.segments.size(); ++i) {
+    const PathSegment& s = part.segments[i];
+    route.push_back({part.points[i], part.points[i + 1], s.control, std::nullopt, s.air_start,
+                     s.air_end, &s.shares, s.step_s, !s.control});
+  }
+  return route;
+}
+
+bool is_line(const Piece& piece) { return !piece.control && !piece.arc; }
+
+double cross(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
+
+// Straight pieces in line, one after the other: one straight stretch of the flown path
+// (the waypoints between them change the airspeed or the TDMA shares, not the heading).
+// A piece that is not straight is a run of its own.
+struct Run {
+  std::size_t first, end;    // pieces [first, end)
+  std::vector<double> from;  // where each piece starts along the run, m; from[end - first]: its length
+  bool straight;
+};
+
+std::vector<Run> runs(const Route& route) {
+  std::vector<Run> out;
+  for (std::size_t i = 0; i < route.size(); ++i) {
+    const Piece& p = route[i];
+    const double length = (p.end - p.start).norm();
+    Run* run = out.empty() ? nullptr : &out.back();
+    const bool continues = run && run->straight && is_line(p) && [&] {
+      const Piece& before = route[i - 1];
+      const Vec2 d0 = (before.end - before.start).normalized(), d1 = (p.end - p.start) / length;
+      return std::abs(cross(d0, d1)) < 1e-9 && d0.dot(d1) > 0;
+    }();
+    if (!continues) run = &out.emplace_back(Run{i, i, {0.0}, is_line(p)});
+    run->end = i + 1;
+    run->from.push_back(run->from.back() + length);
+  }
+  return out;
+}
+
+// The corner between straight runs `in` and `out` (in's end is out's start): the heading
+// into it, the turn there and how far before and after the corner its arc meets the runs
+// (0 where they are in line).
+struct Corner {
+  Vec2 at, d0;
+  double turn = 0;
+  double reach = 0;
+};
+
+Corner corner(const Route& route, const Run& in, const Run& out) {
+  const Piece &last_in = route[in.end - 1], &first_out = route[out.first];
+  const Vec2 d0 = (last_in.end - last_in.start).normalized();
+  const Vec2 d1 = (first_out.end - first_out.start).normalized();
+  return {last_in.end, d0, std::atan2(cross(d0, d1), d0.dot(d1))};
+}
+
+// The autopilot turns on the widest arc the waypoints leave room for: a run between two
+// corners is shared between their arcs in proportion to tan(turn / 2), so both turn on the
+// same radius where they meet (waypoints along a curve are flown along it); of a first or
+// last run, its corner has half. How tight that is, the breaches tell.
+void share_runs(const std::vector<Run>& rs, std::vector<Corner>& corners) {
+  std::vector<double> wants;  // tan(turn / 2), short of a reversal's infinity
+  for (Corner& c : corners) {
+    wants.push_back(std::tan(std::min(std::abs(c.turn) / 2, M_PI / 2 - 1e-6)));
+    c.reach = wants.back() > 0 ? std::numeric_limits<double>::infinity() : 0.0;
+  }
+  for (std::size_t r = 0; r < rs.size(); ++r) {
+    const double before = r > 0 ? wants[r - 1] : 0.0, after = r < wants.size() ? wants[r] : 0.0;
+    // At the route's ends, as if a corner like this one were there.
+    const double length = rs[r].from.back() / (r == 0 || r + 1 == rs.size() ? 2 : 1);
+    if (before > 0)
+      corners[r - 1].reach = std::min(corners[r - 1].reach, length * before / (before + after));
+    if (after > 0) corners[r].reach = std::min(corners[r].reach, length * after / (before + after));
+  }
+}
+
+Arc corner_arc(const Corner& c) {
+  const double radius = c.reach / std::tan(std::min(std::abs(c.turn) / 2, M_PI / 2 - 1e-6));
+  const Vec2 meets_in = c.at - c.reach * c.d0;
+  const Vec2 to_center = c.turn > 0 ? Vec2(-c.d0.y(), c.d0.x()) : Vec2(c.d0.y(), -c.d0.x());
+  const Vec2 center = meets_in + radius * to_center;
+  const Vec2 from = meets_in - center;
+  return Arc{center, radius, std::atan2(from.y(), from.x()), c.turn};
+}
+
+Vec2 arc_point(const Arc& arc, double u) {
+  const double angle = arc.from_angle + arc.sweep * u;
+  return arc.center + arc.radius * Vec2(std::cos(angle), std::sin(angle));
+}
+
+// Part [u0, u1] of an arc.
+Arc sub_arc(const Arc& arc, double u0, double u1) {
+  return {arc.center, arc.radius, arc.from_angle + arc.sweep * u0, arc.sweep * (u1 - u0)};
+}
+
+// A straight run flown between the arcs of its corners: along it, [0, reach_in] is the
+// second half of the arc into it, [length - reach_out, length] the first half of the arc
+// out of it, the rest its line.
+struct FlownRun {
+  const Run& run;
+  Vec2 start, direction;
+  std::optional<Arc> arc_in, arc_out;  // the halves
+  double reach_in, reach_out;
+};
+
+// Piece `i` of a straight run, over the flown run: a piece for each part of it that lies on
+// the arc in, the line, the arc out; each keeps the piece's command and shares.
+void add_flown(const Route& route, std::size_t i, const FlownRun& f, Route& out) {
+  const Piece& piece = route[i];
+  const double s0 = f.run.from[i - f.run.first], s1 = f.run.from[i - f.run.first + 1];
+  const double length = f.run.from.back();
+  const auto air_at = [&](double s) {
+    return Vec2(piece.air_start + (piece.air_end - piece.air_start) * ((s - s0) / (s1 - s0)));
+  };
+  const auto add = [&](double from, double to, const std::optional<Arc>& arc, double arc_from,
+                       double arc_length) {
+    from = std::max(from, s0), to = std::min(to, s1);
+    if (!(to > from)) return;
+    Piece part = piece;
+    part.air_start = air_at(from), part.air_end = air_at(to);
+    if (arc) {
+      part.arc = sub_arc(*arc, (from - arc_from) / arc_length, (to - arc_from) / arc_length);
+      part.start = arc_point(*part.arc, 0), part.end = arc_point(*part.arc, 1);
+    } else {
+      part.start = f.start + from * f.direction, part.end = f.start + to * f.direction;
+    }
+    out.push_back(part);
+  };
+  if (f.arc_in) add(0, f.reach_in, f.arc_in, 0, f.reach_in);
+  add(f.reach_in, length - f.reach_out, std::nullopt, 0, 0);
+  if (f.arc_out) add(length - f.reach_out, length, f.arc_out, length - f.reach_out, f.reach_out);
+}
+
+// The route with every corner between two straight runs flown as an arc, the half before
+// the corner on the run into it, the other on the run out; straight pieces in line keep
+// their own commands and shares along the arcs and lines that fly them.
+Route with_corner_arcs(const Route& lines) {
+  const std::vector<Run> rs = runs(lines);
+  std::vector<Corner> corners(rs.empty() ? 0 : rs.size() - 1);  // [r]: at the end of run r
+  for (std::size_t r = 0; r + 1 < rs.size(); ++r)
+    if (rs[r].straight && rs[r + 1].straight)
+      corners[r] = corner(lines, rs[r], rs[r + 1]);
+  share_runs(rs, corners);
+  std::vector<std::optional<Arc>> arcs(rs.size());
+  std::vector<double> reach(rs.size(), 0.0);
+  for (std::size_t r = 0; r < corners.size(); ++r)
+    if (corners[r].reach > 0) arcs[r] = corner_arc(corners[r]), reach[r] = corners[r].reach;
+  Route route;
+  for (std::size_t r = 0; r < rs.size(); ++r) {
+    const Run& run = rs[r];
+    if (!run.straight) {
+      route.push_back(lines[run.first]);
+      continue;
+    }
+    const Piece& first = lines[run.first];
+    FlownRun f{run, first.start, (first.end - first.start).normalized(), std::nullopt,
+               std::nullopt, 0, reach[r]};
+    if (r > 0 && arcs[r - 1]) f.arc_in = sub_arc(*arcs[r - 1], 0.5, 1), f.reach_in = reach[r - 1];
+    if (arcs[r]) f.arc_out = sub_arc(*arcs[r], 0, 0.5);
+    for (std::size_t i = run.first; i < run.end; ++i) add_flown(lines, i, f, route);
+  }
+  return route;
+}
+
+// Piece `index` of the route at its parameter u: where it is, its ground tangent dB/du and
+// the airspeed asked there.
 struct CurvePoint {
   Vec2 position, tangent;
   double airspeed;
 };
 
-CurvePoint on_segment(const PathPart& route, std::size_t index, double u) {
-  const Vec2& p0 = route.points[index];
-  const Vec2& p1 = route.points[index + 1];
-  const PathSegment& segment = route.segments[index];
-  const Vec2 c = segment.control.value_or((p0 + p1) / 2);
+CurvePoint on_piece(const Piece& piece, double u) {
+  const double airspeed = (piece.air_start + (piece.air_end - piece.air_start) * u).norm();
+  if (piece.arc) {
+    const Arc& arc = *piece.arc;
+    const double angle = arc.from_angle + arc.sweep * u;
+    const Vec2 radial(std::cos(angle), std::sin(angle));
+    return {arc.center + arc.radius * radial,
+            arc.radius * arc.sweep * Vec2(-radial.y(), radial.x()), airspeed};
+  }
+  const Vec2& p0 = piece.start;
+  const Vec2& p1 = piece.end;
+  const Vec2 c = piece.control.value_or((p0 + p1) / 2);
   const Vec2 position = (1 - u) * (1 - u) * p0 + 2 * u * (1 - u) * c + u * u * p1;
   const Vec2 tangent = 2 * (1 - u) * (c - p0) + 2 * u * (p1 - c);
-  const double airspeed = (segment.air_start + (segment.air_end - segment.air_start) * u).norm();
   return {position, tangent, airspeed};
+}
+
+// The airspeed after `dt` of moving from `airspeed` toward `asked` at `rate`.
+double approach(double airspeed, double asked, double rate, double dt) {
+  const double most = rate * dt;
+  return airspeed + std::clamp(asked - airspeed, -most, most);
 }
 
 class Flight {
  public:
-  Flight(const PathPart& route, const std::vector<Buoy>& buoys, const WindField& wind,
-         const Parameters& params)
-      : route_(route), buoys_(buoys), wind_(wind), params_(params) {
+  Flight(const Route& route, const std::vector<Buoy>& buoys, const WindField& wind,
+         const Parameters& params, const FlightOptions& options)
+      : route_(route), buoys_(buoys), wind_(wind), params_(params), options_(options),
+        airspeed_(on_piece(route.front(), 0).airspeed) {
     result_.collected_bits.assign(buoys.size(), 0.0);
   }
 
-  // Steps until the route's end, or until the wind makes the path impossible to hold.
+  // Steps until the route's end, until the wind makes the path impossible to hold, or until
+  // the step cap.
   void fly() {
     bool flying = record_point(0.0);
-    while (flying && index_ < route_.segments.size()) flying = step();
+    for (long steps = 0; flying && index_ < route_.size(); ++steps) {
+      if (steps == options_.max_steps) {
+        const Vec2 w = wind_(result_.trajectory.t.back());
+        const CurvePoint p = on_piece(route_[index_], u_);
+        cannot_hold(result_.trajectory.t.back(), p.position, p.tangent.normalized(),
+                    flown_airspeed(p), w);
+        return;
+      }
+      flying = step();
+    }
   }
 
   FlightResult& result() { return result_; }
 
  private:
-  // du/dt at (index_, u) in wind w: the ground speed that holds the airspeed, over |dB/du|.
-  std::optional<double> parameter_rate(double u, const Vec2& w) const {
-    const CurvePoint p = on_segment(route_, index_, u);
+  // On a waypoint segment, the airspeed the autopilot has reached; else the plan's.
+  double flown_airspeed(const CurvePoint& p) const {
+    return route_[std::min(index_, route_.size() - 1)].commanded ? airspeed_ : p.airspeed;
+  }
+
+  // du/dt at (index_, u) in wind w: the ground speed that holds the airspeed (the flown one
+  // of a waypoint segment when given), over |dB/du|.
+  std::optional<double> parameter_rate(double u, const Vec2& w, double commanded_airspeed) const {
+    const Piece& piece = route_[index_];
+    const CurvePoint p = on_piece(piece, u);
     const double tangent_norm = p.tangent.norm();
     // Where a curve stands still (a cusp): passed in no time.
     if (tangent_norm == 0) return std::numeric_limits<double>::infinity();
-    const std::optional<double> g = ground_speed(p.tangent / tangent_norm, p.airspeed, w);
+    const double airspeed = piece.commanded ? commanded_airspeed : p.airspeed;
+    const std::optional<double> g = ground_speed(p.tangent / tangent_norm, airspeed, w);
     if (!g) return std::nullopt;
     return *g / tangent_norm;
   }
 
-  void skip_finished_segments() {
-    while (index_ < route_.segments.size() && u_ >= 1 - kAtEnd) {
+  void skip_finished_pieces() {
+    while (index_ < route_.size() && u_ >= 1 - kAtEnd) {
       u_ = 0;
       ++index_;
     }
@@ -154,11 +375,12 @@ class Flight {
   // The flown point at time t: where the aircraft is and its air velocity there.
   bool record_point(double t) {
     const Vec2 w = wind_(t);
-    const bool at_end = index_ == route_.segments.size();
-    const CurvePoint p = on_segment(route_, at_end ? index_ - 1 : index_, at_end ? 1.0 : u_);
+    const bool at_end = index_ == route_.size();
+    const CurvePoint p = on_piece(route_[at_end ? index_ - 1 : index_], at_end ? 1.0 : u_);
     const Vec2 d = p.tangent.normalized();
-    const std::optional<double> g = ground_speed(d, p.airspeed, w);
-    if (!g) return cannot_hold(t, p.position, d, p.airspeed, w);
+    const double airspeed = flown_airspeed(p);
+    const std::optional<double> g = ground_speed(d, airspeed, w);
+    if (!g) return cannot_hold(t, p.position, d, airspeed, w);
     result_.trajectory.q.push_back(p.position);
     result_.trajectory.v.push_back(*g * d - w);
     result_.trajectory.t.push_back(t);
@@ -173,8 +395,8 @@ class Flight {
     return false;
   }
 
-  // One step of the clock of the segment it starts on: the buoys transmit by the shares of
-  // each segment it passes, at the rate of the step's first point (as the evaluator takes
+  // One step of the clock of the piece it starts on: the buoys transmit by the shares of
+  // each piece it passes, at the rate of the step's first point (as the evaluator takes
   // slot n's rate at q[n]). The wind is the step's first instant's. False when the path
   // cannot be held.
   bool step() {
@@ -184,36 +406,44 @@ class Flight {
     std::vector<double> rates;
     for (const Buoy& b : buoys_) rates.push_back(rate(params_, q0, b.position));
 
-    const double step_s = route_.segments[index_].step_s;
+    const double step_s = route_[index_].step_s;
     const double substep_s = step_s / kSubsteps;
+    const double ramp = options_.airspeed_rate_mps2;
     double remaining = step_s;
-    while (remaining > 0 && index_ < route_.segments.size()) {
+    while (remaining > 0 && index_ < route_.size()) {
+      const Piece& piece = route_[index_];
       const double dt = std::min(substep_s, remaining);
-      const std::optional<double> start_rate = parameter_rate(u_, w);
+      const double asked = on_piece(piece, u_).airspeed;
+      const std::optional<double> start_rate = parameter_rate(u_, w, airspeed_);
       const std::optional<double> mid_rate =
-          start_rate ? parameter_rate(std::min(u_ + *start_rate * dt / 2, 1.0), w) : start_rate;
+          start_rate ? parameter_rate(std::min(u_ + *start_rate * dt / 2, 1.0), w,
+                                      approach(airspeed_, asked, ramp, dt / 2))
+                     : start_rate;
       if (!mid_rate) {
-        const CurvePoint p = on_segment(route_, index_, u_);
-        return cannot_hold(t0, p.position, p.tangent.normalized(), p.airspeed, w);
+        const CurvePoint p = on_piece(piece, u_);
+        return cannot_hold(t0, p.position, p.tangent.normalized(), flown_airspeed(p), w);
       }
       const bool reaches_end = u_ + *mid_rate * dt >= 1 - kAtEnd;
       const double time = reaches_end ? std::min(dt, (1 - u_) / *mid_rate) : dt;
-      const std::vector<double>& shares = route_.segments[index_].shares;
-      for (std::size_t k = 0; k < buoys_.size() && k < shares.size(); ++k)
-        result_.collected_bits[k] += time * shares[k] * rates[k];
+      for (std::size_t k = 0; k < buoys_.size() && k < piece.shares->size(); ++k)
+        result_.collected_bits[k] += time * (*piece.shares)[k] * rates[k];
       remaining -= time;
       u_ = reaches_end ? 1.0 : u_ + *mid_rate * dt;
-      skip_finished_segments();
+      airspeed_ = piece.commanded ? approach(airspeed_, asked, ramp, time)
+                                  : on_piece(piece, u_).airspeed;
+      skip_finished_pieces();
     }
     return record_point(t0 + step_s - std::max(remaining, 0.0));
   }
 
-  const PathPart& route_;
+  const Route& route_;
   const std::vector<Buoy>& buoys_;
   const WindField& wind_;
   const Parameters& params_;
-  std::size_t index_ = 0;  // the segment the aircraft is on
+  const FlightOptions& options_;
+  std::size_t index_ = 0;  // the piece the aircraft is on
   double u_ = 0;           // and its curve parameter there
+  double airspeed_;        // flown: on a waypoint segment, where the ramp has got to
   FlightResult result_;
 };
 
@@ -273,12 +503,14 @@ const char* to_string(BreachKind kind) {
 }
 
 FlightResult fly(const FlyablePath& path, const std::vector<Buoy>& buoys, const WindField& wind,
-                 const Parameters& params, const Tolerances& tolerances) {
+                 const Parameters& params, const Tolerances& tolerances,
+                 const FlightOptions& options) {
   if (const std::string problem = check_path(path); !problem.empty())
     throw std::invalid_argument(problem);
-  const PathPart route = unrolled(path);
-  if (route.segments.empty()) return {};
-  Flight flight(route, buoys, wind, params);
+  const PathPart part = unrolled(path);
+  if (part.segments.empty()) return {};
+  const Route route = with_corner_arcs(pieces(part));
+  Flight flight(route, buoys, wind, params, options);
   flight.fly();
   FlightResult& r = flight.result();
   judge(r, params, tolerances);
