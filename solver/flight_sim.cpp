@@ -333,10 +333,9 @@ class Flight {
     bool flying = record_point(0.0);
     for (long steps = 0; flying && index_ < route_.size(); ++steps) {
       if (steps == options_.max_steps) {
-        const Vec2 w = wind_(result_.trajectory.t.back());
         const CurvePoint p = on_piece(route_[index_], u_);
         cannot_hold(result_.trajectory.t.back(), p.position, p.tangent.normalized(),
-                    flown_airspeed(p), w);
+                    flown_airspeed(p), sensed_);
         return;
       }
       flying = step();
@@ -373,18 +372,34 @@ class Flight {
   }
 
   // The flown point at time t: where the aircraft is and its air velocity there.
+  // The ground speed holds the airspeed against the wind the autopilot senses (sensed_);
+  // the air velocity is against the wind that blows.
   bool record_point(double t) {
     const Vec2 w = wind_(t);
+    sense_wind(t, w);
     const bool at_end = index_ == route_.size();
     const CurvePoint p = on_piece(route_[at_end ? index_ - 1 : index_], at_end ? 1.0 : u_);
     const Vec2 d = p.tangent.normalized();
     const double airspeed = flown_airspeed(p);
-    const std::optional<double> g = ground_speed(d, airspeed, w);
-    if (!g) return cannot_hold(t, p.position, d, airspeed, w);
+    const std::optional<double> g = ground_speed(d, airspeed, sensed_);
+    if (!g) return cannot_hold(t, p.position, d, airspeed, sensed_);
     result_.trajectory.q.push_back(p.position);
     result_.trajectory.v.push_back(*g * d - w);
     result_.trajectory.t.push_back(t);
+    result_.wind.push_back(w);
     return true;
+  }
+
+  // The autopilot's airspeed loop follows the wind with a first-order lag: gusts faster than
+  // it move the airspeed, not the aircraft. In a constant wind the sensed wind is the wind.
+  void sense_wind(double t, const Vec2& w) {
+    if (result_.trajectory.t.empty()) {
+      sensed_ = w;
+      return;
+    }
+    const double dt = t - result_.trajectory.t.back();
+    const double tau = options_.gust_response_s;
+    sensed_ += (w - sensed_) * (tau > 0 ? -std::expm1(-dt / tau) : 1.0);
   }
 
   bool cannot_hold(double t, const Vec2& where, const Vec2& d, double airspeed, const Vec2& w) {
@@ -397,12 +412,12 @@ class Flight {
 
   // One step of the clock of the piece it starts on: the buoys transmit by the shares of
   // each piece it passes, at the rate of the step's first point (as the evaluator takes
-  // slot n's rate at q[n]). The wind is the step's first instant's. False when the path
-  // cannot be held.
+  // slot n's rate at q[n]). The ground speed follows the wind sensed at the step's first
+  // instant. False when the path cannot be held.
   bool step() {
     const double t0 = result_.trajectory.t.back();
     const Vec2 q0 = result_.trajectory.q.back();
-    const Vec2 w = wind_(t0);
+    const Vec2 w = sensed_;
     std::vector<double> rates;
     for (const Buoy& b : buoys_) rates.push_back(rate(params_, q0, b.position));
 
@@ -444,16 +459,18 @@ class Flight {
   std::size_t index_ = 0;  // the piece the aircraft is on
   double u_ = 0;           // and its curve parameter there
   double airspeed_;        // flown: on a waypoint segment, where the ramp has got to
+  Vec2 sensed_ = Vec2::Zero();  // the wind the airspeed is held against (sense_wind)
   FlightResult result_;
 };
 
 // Accelerations, energy and breaches of the flown points, by model.h's power (the
-// evaluator's |P|) on each step.
+// evaluator's |P|) on each step. The acceleration is the aircraft's: the change of its
+// ground velocity (of its air velocity in a constant wind, as the evaluator has it).
 void judge(FlightResult& r, const Parameters& params, const Tolerances& tolerances) {
   Trajectory& t = r.trajectory;
   for (std::size_t n = 0; n + 1 < t.q.size(); ++n) {
     const double h = t.t[n + 1] - t.t[n];
-    t.a.push_back((t.v[n + 1] - t.v[n]) / h);
+    t.a.push_back((t.v[n + 1] + r.wind[n + 1] - t.v[n] - r.wind[n]) / h);
     r.energy_J += power(params, t.v[n], t.a[n], h) * h;
     const double excess = t.a[n].norm() - params.a_max;
     if (excess > tolerances.acceleration_mps2)

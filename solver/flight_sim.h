@@ -70,9 +70,11 @@ struct Breach {
 
 struct FlightResult {
   // The flown trajectory: points at the step boundaries (t holds their times), the air
-  // velocity v at each point, a[n] = (v[n+1] - v[n]) / (t[n+1] - t[n]) over step n: the form
-  // the evaluator judges.
+  // velocity v at each point, and over step n the aircraft's acceleration a[n], the change of
+  // its ground velocity v + wind: in a constant wind (v[n+1] - v[n]) / (t[n+1] - t[n]), the
+  // form the evaluator judges.
   Trajectory trajectory;
+  std::vector<Vec2> wind;  // the wind that blew at each point
   std::vector<double> collected_bits;  // per buoy, in FlyablePath shares' order
   double energy_J = 0;
   double duration_s = 0;
@@ -91,6 +93,10 @@ struct FlightOptions {
   // (ArduPilot's and PX4's speed-change limits are of this order); a step would be an
   // infinite acceleration.
   double airspeed_rate_mps2 = 1.0;
+  // The autopilot holds the airspeed against the wind lagged by this time constant, s (an
+  // airspeed loop's, e.g. TECS's, is a few seconds): gusts faster than it change the
+  // airspeed, not the aircraft's ground speed. 0: against the wind of the instant.
+  double gust_response_s = 2.0;
   // A flight that has not reached its end after this many steps (a ground speed crawling
   // toward 0 in a headwind) ends there: not completed, reported as a path it cannot hold.
   long max_steps = 10'000'000;

@@ -170,6 +170,34 @@ TEST_CASE("a new commanded airspeed is reached at the autopilot's rate, not in a
   CHECK(f.trajectory.v.back().norm() == doctest::Approx(25));
 }
 
+// A 5 m/s tailwind gust arrives at t = 10 s on a straight leg at 20 m/s. The autopilot senses
+// it through its 2 s lag: the airspeed drops by most of the gust at once and comes back as
+// the aircraft speeds up over the ground, at about 5 / 2 m/s^2 at first. With no lag the ground speed would
+// jump: 5 m/s in one 0.5 s step, 10 m/s^2.
+TEST_CASE("a gust moves the airspeed at once and the aircraft only through the autopilot's lag") {
+  const Parameters p;
+  FlyablePath path;
+  path.lap.segments = {PathSegment::straight(20, {}, 0.5)};
+  path.lap.points = {Vec2(0, 0), Vec2(2000, 0)};
+  const WindField gust = [](double t) { return t < 10 ? Vec2::Zero() : Vec2(5, 0); };
+  const FlightResult lagged = fly(path, {}, gust, p);
+  // The first step after the gust senses 1 - exp(-0.5 / 2) of it.
+  const double sensed = 5 * -std::expm1(-0.25);
+  CHECK(largest_acceleration(lagged) == doctest::Approx(sensed / 0.5).epsilon(1e-9));
+  double slowest = 1e9;
+  for (const Vec2& v : lagged.trajectory.v) slowest = std::min(slowest, v.norm());
+  CHECK(slowest == doctest::Approx(20 - 5 + sensed).epsilon(1e-9));
+  CHECK(lagged.trajectory.v.back().norm() == doctest::Approx(20).epsilon(1e-3));
+  REQUIRE(lagged.wind.size() == lagged.trajectory.q.size());
+  CHECK(lagged.wind.back() == Vec2(5, 0));
+
+  FlightOptions instant;
+  instant.gust_response_s = 0;
+  const FlightResult held = fly(path, {}, gust, p, {}, instant);
+  CHECK(largest_acceleration(held) == doctest::Approx(10).epsilon(1e-9));
+  for (const Vec2& v : held.trajectory.v) CHECK(v.norm() == doctest::Approx(20));
+}
+
 // A headwind a hair below the airspeed: the aircraft crawls over the ground, and the flight
 // stops at the step cap instead of running for ever.
 TEST_CASE("a ground speed crawling toward 0 ends the flight at the step cap, not held") {
