@@ -3,8 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
-#include <cstdio>
-#include <cstdlib>
 
 #include "solver/flight_sim.h"
 #include "solver/internal/clock.h"
@@ -51,6 +49,12 @@ constexpr std::size_t kAirspeed = 0, kAcceleration = 1, kFirstBuoy = 2;
 
 // What a flight the wind stopped asks beyond the crosswind that stopped it (m/s).
 constexpr double kAirspeedStepMps = 0.5;
+// A buoy's data does not scale exactly with its factor (the plan changes with it): this much
+// more than the proportional need keeps the draws on the edge from failing by a hair.
+constexpr double kDataSpare = 2e-3;
+// A buoy a flight collected nothing from: no factor helps, and this one is never chosen
+// while another draw may be discarded instead.
+constexpr double kNoDataFactor = 1e9;
 
 double coordinate(const Margins& m, std::size_t j) {
   if (j == kAirspeed) return m.airspeed_mps;
@@ -150,7 +154,8 @@ DrawNeed need_of(const FlightResult& flight, const WindField& wind, const Scenar
   for (std::size_t k = 0; k < sc.buoys.size(); ++k) {
     const double q = sc.buoys[k].data_bits;
     const double f = q > 0 ? flight.collected_bits[k] / q : 1.0;
-    need.margins.data_factor[k] = f > 0 ? std::max(1.0, margins.data_factor[k] / f) : 1e9;
+    need.margins.data_factor[k] =
+        f > 0 ? std::max(1.0, margins.data_factor[k] / f * (1 + kDataSpare)) : kNoDataFactor;
   }
   const Trajectory& t = flight.trajectory;
   double largest_a = 0;
@@ -223,23 +228,30 @@ class RiskBoundedSolve {
       ++rounds_;
       const int discard = draws_to_discard(draws_, active_margins(margins), epsilon_);
       consider(plan, margins, flown, discard);
-      const std::optional<Margins> next = margins_meeting(
-          flown.needs, data_bits(), min_airspeed(sc_.params, sc_.wind), discard);
-      if (!next || (best_ && same(*next, margins)) || !time_for_a_round()) break;
+      std::optional<Margins> next = margins_meeting(flown.needs, data_bits(),
+                                                    min_airspeed(sc_.params, sc_.wind), discard);
+      // A margin changes the plan, and what the draws need with it; when that made things
+      // worse, go back half way toward the best margins so far.
+      if (next && flown.failures > best_failures_) next = halfway(best_margins_, margins);
+      if (!next || same(*next, margins) || !time_for_a_round()) break;
       margins = *next;
-      if (std::getenv("BP_DEBUG")) std::fprintf(stderr, "round %d fails %d discard %d draws %d -> data %g air %g acc %g\n", round, flown.failures, discard, draws_, margins.data_factor[0], margins.airspeed_mps, margins.acceleration_scale);
       plan = solve_with(margins, "margins " + std::to_string(round));
       if (!flyable(plan)) break;
     }
+    if (!best_) return cancelled(std::move(plan));
     return finish();
   }
 
  private:
   static constexpr int kMostRounds = 6;
 
+  // The nominal solve has the scenario's time limit; a margined one what is left of it and of
+  // the 10 x budget, keeping back a round's worth for the fresh draws.
   Plan solve_with(const Margins& margins, const std::string& name) {
     Scenario s = with_margins(sc_, margins);
-    s.solver.time_limit_s = std::max(1e-3, sc_.solver.time_limit_s - elapsed_s());
+    double left = sc_.solver.time_limit_s - elapsed_s();
+    if (nominal_s_ > 0) left = std::min(left, budget_s() - elapsed_s() - draws_s_);
+    s.solver.time_limit_s = std::max(1e-3, left);
     const IterationCallback part = part_of(progress_, name);
     Plan plan = solve_mission_(s, [&](const IterationSummary& it) {
       if (part && !part(it)) stopped_ = true;
@@ -257,6 +269,7 @@ class RiskBoundedSolve {
     const int d = active_margins(margins) + 1;  // room for one more margin to come in
     draws_ = in_sample_draws(sc_.solver.risk.samples, std::max(d, 3), epsilon_);
     const FlyablePath path = track_path(flown_plan(plan), sc_.wind);
+    const double started_s = elapsed_s();
     InSample out;
     for (int draw = 0; draw < draws_; ++draw) {
       if (draw % kReportEvery == 0 && !report("risk", draw)) return out;
@@ -266,6 +279,8 @@ class RiskBoundedSolve {
       out.failures += judge_flight(flight, sc_.buoys, sc_.params).any();
       out.mean_energy_J += flight.energy_J / draws_;
     }
+    // The fresh draws are as many or fewer, of a plan like this one.
+    draws_s_ = (elapsed_s() - started_s) * sc_.solver.risk.samples / draws_;
     return out;
   }
 
@@ -284,8 +299,15 @@ class RiskBoundedSolve {
     best_energy_J_ = flown.mean_energy_J, best_failures_ = flown.failures;
   }
 
+  // Stopped before any plan was flown: the one solved, as far as it got.
+  static Plan cancelled(Plan plan) {
+    plan.status = PlanStatus::kCancelled;
+    plan.message = "cancelled before the plan's risk was measured";
+    return plan;
+  }
+
   Plan finish() {
-    Plan plan = best_ ? std::move(*best_) : Plan{};
+    Plan plan = std::move(*best_);
     RiskOptions fresh = sc_.solver.risk;
     fresh.seed = out_of_sample_seed(sc_.solver.risk.seed);
     plan.risk = measure_risk(sc_, flown_plan(plan), fresh, true, [&](int done) {
@@ -343,9 +365,18 @@ class RiskBoundedSolve {
   // One more round fits when the rounds so far leave room for another of the same length
   // and the fresh draws within 10 x the nominal solve.
   bool time_for_a_round() const {
-    const double spent = elapsed_s();
-    const double per_round = (spent - nominal_s_) / std::max(rounds_, 1);
-    return spent + 1.5 * per_round < kTimesNominal * nominal_s_;
+    const double per_round = (elapsed_s() - nominal_s_) / std::max(rounds_, 1);
+    return elapsed_s() + per_round + draws_s_ < budget_s();
+  }
+  double budget_s() const { return kTimesNominal * nominal_s_; }
+
+  static Margins halfway(const Margins& a, const Margins& b) {
+    Margins m = a;
+    for (std::size_t k = 0; k < m.data_factor.size(); ++k)
+      m.data_factor[k] = (a.data_factor[k] + b.data_factor[k]) / 2;
+    m.airspeed_mps = (a.airspeed_mps + b.airspeed_mps) / 2;
+    m.acceleration_scale = (a.acceleration_scale + b.acceleration_scale) / 2;
+    return m;
   }
   double elapsed_s() const { return internal::seconds_since(start_); }
 
@@ -359,7 +390,8 @@ class RiskBoundedSolve {
   const internal::Clock::time_point start_;
   double nominal_s_ = 0;
   int draws_ = 0;
-  int rounds_ = 0;  // in-sample flights done
+  int rounds_ = 0;       // in-sample flights done
+  double draws_s_ = 0;   // what the fresh draws will take, by the last in-sample ones
   bool stopped_ = false;
   std::optional<Plan> best_;
   Margins best_margins_;

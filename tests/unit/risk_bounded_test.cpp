@@ -137,8 +137,9 @@ TEST_CASE("need_of: what one flight asks of the next margins") {
   const WindField wind = [&](double) { return sc.wind; };
   const DrawNeed n = need_of(f, wind, sc, m);
   CHECK(n.fixable);
-  CHECK(n.margins.data_factor[0] == doctest::Approx(1.1 / 1.05));  // less than planned
-  CHECK(n.margins.data_factor[1] == doctest::Approx(2.0));
+  // In proportion, and 0.2 % spare (the plan does not scale exactly with its data).
+  CHECK(n.margins.data_factor[0] == doctest::Approx(1.1 / 1.05 * 1.002));  // less than planned
+  CHECK(n.margins.data_factor[1] == doctest::Approx(2.0 * 1.002));
   CHECK(n.margins.acceleration_scale == doctest::Approx(0.9 * 5 / 6));
   // Ground velocity (12, 10): the crosswind across it is 120 / |(12, 10)| = 7.68 m/s, so
   // the 12 m/s airspeed had 4.3 m/s of room and needs no margin.
@@ -225,4 +226,17 @@ TEST_CASE("solve: no plan meets epsilon when a battery too small fails every fli
   CHECK(plan.risk->any.value == 1.0);
   CHECK(plan.message.find("solver.risk.max_probability") != std::string::npos);
   CHECK(plan.message.find("fresh draws") != std::string::npos);
+}
+
+TEST_CASE("solve: a cancel while the risk-bounded solve flies its draws returns a cancelled plan") {
+  const Scenario sc = uncertain_transit(0.05);
+  for (const char* phase : {"risk", "margins 1"}) {
+    CAPTURE(phase);
+    const std::string stop_at = phase;
+    const Plan plan = solve(sc, [&](const IterationSummary& it) {
+      return it.phase.rfind(stop_at, 0) != 0;
+    });
+    CHECK(plan.status == PlanStatus::kCancelled);
+    CHECK_FALSE(plan.risk);
+  }
 }
