@@ -1940,7 +1940,13 @@ components:
           description: >-
             epsilon: the solver returns the plan of least expected energy whose
             `risk.probability.any` is at most this. Needs `wind.uncertainty` (else `422`
-            here: there is no risk to bound).
+            here: there is no risk to bound). The plan is made with margins (each buoy's data
+            by its own factor, the least airspeed, a_max), chosen on in-sample draws of
+            `seed` by sampling and discarding; its `message` names them. Its `risk` comes
+            from `samples` fresh draws of another seed (`out_of_sample: true`). Status
+            `feasible` when that risk is at most epsilon; `failed` when no plan met it
+            within 10 times the nominal solve's time, with the best risk found. See
+            docs/model.md.
           examples: [0.01]
     Scenario:
       type: object
