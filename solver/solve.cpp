@@ -6,6 +6,7 @@
 #include "solver/evaluate.h"
 #include "solver/progress.h"
 #include "solver/risk.h"
+#include "solver/risk_bounded.h"
 #include "solver/tour.h"
 #include "solver/transit.h"
 
@@ -50,8 +51,11 @@ void attach_risk(const Scenario& sc, Plan& plan, const IterationCallback& job) {
 Plan solve(const Scenario& scenario, const IterationCallback& progress) {
   ProgressRelay relay(progress);
   const IterationCallback job = relay.callback();
-  Plan plan = mission_module(scenario.mission).solve(scenario, job);
-  attach_risk(scenario, plan, job);
+  const MissionModule& module = mission_module(scenario.mission);
+  Plan plan = scenario.solver.risk.max_probability
+                  ? solve_risk_bounded(scenario, job, module.solve)
+                  : module.solve(scenario, job);
+  if (!plan.risk) attach_risk(scenario, plan, job);
   relay.finish(plan);
   return plan;
 }
