@@ -121,7 +121,21 @@ const Api = (() => {
       violations: plan.violations || {}, // {name: worst value, worst_scaled, feasible}
       feasible: plan.violations ? plan.violations.feasible : null,
       warnings: plan.warnings || [],
+      risk: plan.risk ? Api.riskView(plan.risk) : null, // with wind.uncertainty only
     }),
+    // A plan's risk as flown (schema Risk): probabilities {value, low, high}; spreads as sent.
+    riskView: (r) => ({
+      samples: r.samples,
+      seed: r.seed,
+      outOfSample: r.out_of_sample, // fresh draws: a seed the solver did not plan with
+      any: Api.probabilityView(r.probability.any),
+      dataShortfall: Api.probabilityView(r.probability.data_shortfall),
+      envelope: Api.probabilityView(r.probability.envelope),
+      battery: r.probability.battery ? Api.probabilityView(r.probability.battery) : null,
+      energyJ: r.energy_J, // {mean, p50, p95, max}, null figures for no flight
+      worstBuoyFraction: r.worst_buoy_fraction, // {p5, min}
+    }),
+    probabilityView: (p) => ({ value: p.value, low: p.ci95[0], high: p.ci95[1] }),
     // The scenario's own time limit, for the progress bar (null: the server's).
     timeLimitS: (scenario) =>
       (scenario && scenario.solver && scenario.solver.time_limit_s) || null,

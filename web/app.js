@@ -25,7 +25,7 @@ function fixed(x, decimals) {
 const per = (x, divisor) => (typeof x === 'number' ? x / divisor : null);
 const kJ = (joules) => `${fixed(per(joules, 1e3), 2)} kJ`;
 const Mbit = (bits) => `${fixed(per(bits, 1e6), 1)} Mbit`;
-const percent = (ratio) => `${fixed(per(ratio, 0.01), 1)} %`;
+const percent = (ratio, decimals = 1) => `${fixed(per(ratio, 0.01), decimals)} %`;
 
 function element(tag, attrs = {}, ...children) {
   const e = document.createElement(tag);
@@ -269,6 +269,34 @@ function violationRows(plan) {
   return rows;
 }
 
+// "41.2 % (95 %: 38.2–44.3 %)".
+const probability = (p) =>
+  `${percent(p.value)} (95 %: ${fixed(per(p.low, 0.01), 1)}–${percent(p.high)})`;
+
+function riskCaption(risk) {
+  const fresh = risk.outOfSample ? ', fresh draws' : '';
+  return `risk (${risk.samples} draws, seed ${risk.seed}${fresh})`;
+}
+
+// A buoy is short beyond 1e-4 of its data: two decimals of a percent show it.
+function riskRows(risk) {
+  const { energyJ: energy, worstBuoyFraction: worst } = risk;
+  return [['P(any failure)', probability(risk.any)],
+          ['P(data shortfall)', probability(risk.dataShortfall)],
+          ['P(envelope breach)', probability(risk.envelope)],
+          ['P(battery flat)', risk.battery ? probability(risk.battery) : 'no battery given'],
+          ['energy mean / p95', `${fixed(per(energy.mean, 1e3), 2)} / ${kJ(energy.p95)}`],
+          ['worst buoy\'s share p5 / min', `${percent(worst.p5, 2)} / ${percent(worst.min, 2)}`]];
+}
+
+// Only a plan of a scenario with wind.uncertainty has a risk; no empty table for the others.
+function showRisk(risk) {
+  const target = $('plan-risk');
+  target.hidden = risk === null;
+  if (risk) table(target, riskCaption(risk), riskRows(risk));
+  else target.replaceChildren();
+}
+
 function showDownloads(id, plan) {
   const list = $('downloads');
   list.replaceChildren();
@@ -295,6 +323,7 @@ async function showPlan(id) {
   table($('plan-summary'), 'Plan', summaryRows(plan));
   table($('plan-buoys'), 'Bits per buoy', buoyRows(plan));
   table($('plan-violations'), 'Worst violations', violationRows(plan));
+  showRisk(plan.risk);
   showDownloads(id, plan);
   $('plan-panel').hidden = false;
   if (!plan.hasFlight) {

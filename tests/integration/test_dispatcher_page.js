@@ -2,8 +2,10 @@
 // driven by playwright-core, against the real `buoyplan serve` on 127.0.0.1, once with the
 // memory store and once with a real redis-server started here.
 // Steps: the page loads; a scenario with three bad fields shows each error beside its field;
-// an example is picked and submitted, its plan appears (tables, inline SVG) and one format is
-// downloaded and compared with GET /result; a plan with nothing to fly shows no figures; a long job's progress moves and it is cancelled;
+// the risk example's plan, and a risk-bounded one's, show each risk figure of the plan document;
+// an example is picked and submitted, its plan appears (tables, inline SVG; no risk: it has no
+// uncertainty) and one format is downloaded and compared with GET /result; a plan with nothing
+// to fly shows no figures; a long job's progress moves and it is cancelled;
 // the job list opens a job. /docs renders the operations and the example with no request to
 // any address but the server's.
 // Environment: BUOYPLAN (the binary), SOURCE_DIR; CHROMIUM (default /usr/bin/chromium).
@@ -122,6 +124,9 @@ async function submitExample(page, base, label) {
         `${label}: bits per buoy are shown`);
   check(/feasible/.test(await page.textContent('#plan-violations')),
         `${label}: violations are shown`);
+  check(!(await page.isVisible('#plan-risk')) &&
+        (await page.$$('#plan-risk tr')).length === 0,
+        `${label}: a plan without wind.uncertainty shows no risk`);
   const formats = await page.$$eval('#downloads a', (links) => links.map((a) => a.dataset.format));
   const registry = await (await fetch(`${base}/ui/formats.json`)).json();
   check(registry.every((f) => formats.includes(f.name)),
@@ -134,6 +139,73 @@ async function submitExample(page, base, label) {
   check(download.suggestedFilename() === `${id}.csv` && file === direct && file.includes(','),
         `${label}: the csv download is GET /result?format=csv`, download.suggestedFilename());
   return id;
+}
+
+// Issue 24: a plan of a scenario with wind.uncertainty shows its risk. Each figure is the plan
+// document's, at the page's rounding, written out here again (not borrowed from app.js).
+const pct = (x, decimals = 1) => `${(x * 100).toFixed(decimals)} %`;
+const withInterval = (p) =>
+  `${pct(p.value)} (95 %: ${(p.ci95[0] * 100).toFixed(1)}–${pct(p.ci95[1])})`;
+function riskShown(risk) {
+  const fresh = risk.out_of_sample ? ', fresh draws' : '';
+  const { probability: p, energy_J: energy, worst_buoy_fraction: worst } = risk;
+  return {
+    caption: `risk (${risk.samples} draws, seed ${risk.seed}${fresh})`,
+    'P(any failure)': withInterval(p.any),
+    'P(data shortfall)': withInterval(p.data_shortfall),
+    'P(envelope breach)': withInterval(p.envelope),
+    'P(battery flat)': p.battery ? withInterval(p.battery) : 'no battery given',
+    'energy mean / p95': `${(energy.mean / 1e3).toFixed(2)} / ${(energy.p95 / 1e3).toFixed(2)} kJ`,
+    "worst buoy's share p5 / min": `${pct(worst.p5, 2)} / ${pct(worst.min, 2)}`,
+  };
+}
+
+async function riskTable(page) {
+  return page.$eval('#plan-risk', (table) => ({
+    caption: table.caption ? table.caption.textContent : null,
+    ...Object.fromEntries([...table.rows].map((tr) => [tr.cells[0].textContent,
+                                                       tr.cells[1].textContent])),
+  }));
+}
+
+// Submits the textarea's scenario and waits for the new job's plan.
+async function submitForPlan(page) {
+  const before = await page.textContent('#job-id');
+  await page.click('#submit');
+  await page.waitForFunction((old) => document.getElementById('job-id').textContent !== old
+    && ['succeeded', 'failed'].includes(document.getElementById('job-state').textContent)
+    && !document.getElementById('plan-panel').hidden, before, { timeout: STEP_TIMEOUT_MS });
+  return page.textContent('#job-id');
+}
+
+async function checkRiskShown(page, base, what) {
+  const id = await submitForPlan(page);
+  const plan = await (await fetch(`${base}/v1/jobs/${id}/result?format=json`)).json();
+  const shown = await riskTable(page);
+  const expected = plan.risk ? riskShown(plan.risk) : null;
+  check(expected !== null && await page.isVisible('#plan-risk') &&
+        JSON.stringify(shown) === JSON.stringify(expected),
+        `${what}: every risk figure shown is the plan's`,
+        `${JSON.stringify(shown)}\n     expected ${JSON.stringify(expected)}`);
+  return plan;
+}
+
+// The risk example as offered (1 000 draws, no battery); then a risk-bounded plan of it with a
+// battery, whose risk comes from fresh draws. The second's fresh seed is above 2^53, so the page
+// (a JSON reader of doubles) and this test both hold it rounded.
+async function riskPlans(page, base, label) {
+  await page.selectOption('#example', 'cyclical_6G_wind10_M15_eight_risk.json');
+  await page.waitForFunction(() => document.getElementById('scenario').value.includes('uncertainty'));
+  const nominal = await checkRiskShown(page, base, `${label}: the risk example`);
+  check(nominal.risk && !nominal.risk.out_of_sample && nominal.risk.probability.battery === null,
+        `${label}: the risk example's plan is in-sample, without a battery`);
+  const scenario = JSON.parse(await page.inputValue('#scenario'));
+  scenario.params = { ...(scenario.params || {}), battery_J: 90000 };
+  scenario.solver = { risk: { samples: 200, max_probability: 0.05 } };
+  await page.fill('#scenario', JSON.stringify(scenario, null, 2));
+  const bounded = await checkRiskShown(page, base, `${label}: a risk-bounded plan`);
+  check(bounded.risk && bounded.risk.out_of_sample && bounded.risk.probability.battery !== null,
+        `${label}: the risk-bounded plan's risk is out of sample, with a battery`);
 }
 
 // Issue 21: a failed plan with no trajectory (the small fixed wing in 10 m/s wind) showed
@@ -242,6 +314,7 @@ async function run(browser, store, label) {
     await page.waitForSelector('body[data-ready=true]', { timeout: STEP_TIMEOUT_MS });
     check((await page.$$('#example option')).length > 20, `${label}: the examples are offered`);
     await validationErrors(page);
+    await riskPlans(page, server.base, label);
     const succeeded = await submitExample(page, server.base, label);
     const failedPlan = await nothingToFly(page, label);
     const cancelled = await progressAndCancel(page, label);
