@@ -325,6 +325,7 @@ async function showPlan(id) {
   table($('plan-violations'), 'Worst violations', violationRows(plan));
   showRisk(plan.risk);
   showDownloads(id, plan);
+  $('plan-svg').replaceChildren(); // not the previous plan's drawing beside this plan's figures
   $('plan-panel').hidden = false;
   if (!plan.hasFlight) {
     $('plan-svg').textContent = 'No trajectory: the plan has nothing to fly.';

@@ -111,10 +111,22 @@ async function validationErrors(page) {
 async function submitExample(page, base, label) {
   await page.selectOption('#example', 'chain_calm_600M.json');
   await page.waitForFunction(() => document.getElementById('scenario').value.includes('"buoys"'));
-  await page.click('#submit');
+  // The risk plans were shown before: wait for this job's plan, not theirs. Its drawing is held
+  // back until the page shows its figures, which must not sit beside the last plan's drawing.
+  const isSvg = (url) => url.searchParams.get('format') === 'svg';
+  let release;
+  const held = new Promise((resolve) => { release = resolve; });
+  await page.route(isSvg, async (route) => {
+    await held;
+    await route.continue();
+  });
+  const id = await submitForPlan(page);
+  check((await page.$('#plan-svg svg')) === null,
+        `${label}: the previous plan's drawing is gone before this plan's arrives`);
+  release();
   await page.waitForSelector('#plan-panel:not([hidden]) #plan-svg svg',
                              { timeout: STEP_TIMEOUT_MS });
-  const id = await page.textContent('#job-id');
+  await page.unroute(isSvg);
   check(/^j/.test(id), `${label}: the job ${id} is shown`);
   check((await page.textContent('#job-state')) === 'succeeded', `${label}: the job succeeded`);
   const summary = await page.textContent('#plan-summary');
