@@ -207,7 +207,8 @@ async function checkRiskShown(page, base, what) {
 // (a JSON reader of doubles) and this test both hold it rounded.
 async function riskPlans(page, base, label) {
   await page.selectOption('#example', 'cyclical_6G_wind10_M15_eight_risk.json');
-  await page.waitForFunction(() => document.getElementById('scenario').value.includes('uncertainty'));
+  await page.waitForFunction(
+    () => document.getElementById('scenario').value.includes('uncertainty'));
   const nominal = await checkRiskShown(page, base, `${label}: the risk example`);
   check(nominal.risk && !nominal.risk.out_of_sample && nominal.risk.probability.battery === null,
         `${label}: the risk example's plan is in-sample, without a battery`);
