@@ -30,15 +30,32 @@ Scenario with_margins(const Scenario& sc, const Margins& margins) {
   return out;
 }
 
+namespace {
+
+// P(X <= m) for X ~ Binomial(n, p), summed in logarithms (0.95^20000 underflows).
+double binomial_cdf(int m, int n, double p) {
+  double sum = 0;
+  for (int i = 0; i <= std::min(m, n); ++i)
+    sum += std::exp(std::lgamma(n + 1.0) - std::lgamma(i + 1.0) - std::lgamma(n - i + 1.0) +
+                    i * std::log(p) + (n - i) * std::log1p(-p));
+  return sum;
+}
+
+}  // namespace
+
 int draws_to_discard(int n, int d, double epsilon) {
-  return static_cast<int>(std::floor(kSafeShare * epsilon * (n + 1) - d));
+  int k = -1;
+  while (k + 1 <= n && binomial_cdf(k + d, n, epsilon) <= kConfidenceMiss) ++k;
+  return k;
 }
 
 int in_sample_draws(int samples, int d, double epsilon) {
   constexpr int kMostDraws = 20000;
   constexpr int kFewestDiscarded = 2;
-  const int enough = static_cast<int>(std::ceil((kFewestDiscarded + d) / (kSafeShare * epsilon)));
-  return std::clamp(std::max(samples, enough), 1, kMostDraws);
+  int n = std::clamp(samples, 1, kMostDraws);
+  while (n < kMostDraws && draws_to_discard(n, d, epsilon) < kFewestDiscarded)
+    n = std::min(kMostDraws, n + std::max(1, n / 50));
+  return n;
 }
 
 namespace {
@@ -178,7 +195,10 @@ DrawNeed need_of(const FlightResult& flight, const WindField& wind, const Scenar
 }
 
 std::uint64_t out_of_sample_seed(std::uint64_t planning_seed) {
-  return planning_seed + 0x9E3779B97F4A7C15ULL;  // the golden-ratio increment of splitmix64
+  // splitmix64's golden-ratio increment, modulo 2^53: a seed a JSON reader holds exactly
+  // (solver.risk.seed's range), so the plan's risk can be drawn again from its document.
+  constexpr std::uint64_t kSeeds = 1ULL << 53;
+  return (planning_seed % kSeeds + (0x9E3779B97F4A7C15ULL % kSeeds)) % kSeeds;
 }
 
 namespace {

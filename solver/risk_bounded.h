@@ -22,9 +22,8 @@
 
 namespace buoyplan {
 
-// The share of epsilon the scenario approach's expected violation may take; the rest is room
-// for the fresh draws' spread about it.
-inline constexpr double kSafeShare = 0.8;
+// How often the margins may fail epsilon out of sample (1 - the confidence they meet it).
+inline constexpr double kConfidenceMiss = 0.05;
 // No margin lowers a_max below this share of it.
 inline constexpr double kLeastAccelerationScale = 0.2;
 
@@ -59,11 +58,13 @@ std::optional<Margins> margins_meeting(const std::vector<DrawNeed>& needs,
                                        const std::vector<double>& data_bits, double v_star,
                                        int discard);
 
-// The draws the method discards of n in-sample draws with d margins at epsilon: the most
-// k with (k + d) / (n + 1) <= kSafeShare x epsilon; negative when even none is too many.
+// The draws the method discards of n in-sample draws with d margins at epsilon: the most k
+// with P(Binomial(n, epsilon) <= k + d - 1) <= kConfidenceMiss, the scenario approach's
+// bound (without its combinatorial factor): with that confidence a plan that fails at most
+// k of the draws fails at most epsilon out of sample. Negative when even none is too many.
 int draws_to_discard(int n, int d, double epsilon);
 
-// In-sample draws to take at epsilon with d margins: enough that at least a few may be
+// In-sample draws to take at epsilon with d margins: enough that at least two may be
 // discarded, at least `samples`, and at most 20 000.
 int in_sample_draws(int samples, int d, double epsilon);
 
@@ -72,7 +73,8 @@ int in_sample_draws(int samples, int d, double epsilon);
 DrawNeed need_of(const FlightResult& flight, const WindField& wind, const Scenario& sc,
                  const Margins& margins);
 
-// The seed of the fresh draws that measure a risk-bounded plan: never the planning seed.
+// The seed of the fresh draws that measure a risk-bounded plan: never the planning seed, and
+// below 2^53 as every seed a scenario may state.
 std::uint64_t out_of_sample_seed(std::uint64_t planning_seed);
 
 // Plans `sc` (sc.solver.risk.max_probability set, sc.wind_uncertainty set) with

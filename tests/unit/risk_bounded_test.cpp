@@ -35,20 +35,22 @@ Scenario two_buoys() {
 
 }  // namespace
 
-TEST_CASE("draws_to_discard: the scenario approach's (k + d) / (n + 1) within the safe share of epsilon") {
-  // 0.8 x 0.01 x 1001 = 8.008: k + 3 <= 8.008.
-  CHECK(draws_to_discard(1000, 3, 0.01) == 5);
-  CHECK(draws_to_discard(1000, 8, 0.01) == 0);
-  CHECK(draws_to_discard(1000, 9, 0.01) < 0);
-  CHECK(draws_to_discard(10000, 3, 0.01) == 77);
+TEST_CASE("draws_to_discard: the most k with P(Binomial(n, eps) <= k + d - 1) <= 5 %") {
+  // Binomial(1000, 0.01): P(X <= 4) = 0.029, P(X <= 5) = 0.066, so k + 2 <= 4.
+  CHECK(draws_to_discard(1000, 3, 0.01) == 2);
+  CHECK(draws_to_discard(1000, 1, 0.01) == 4);
+  CHECK(draws_to_discard(1000, 8, 0.01) < 0);  // P(X <= 7) = 0.22: not even none
+  CHECK(draws_to_discard(10000, 3, 0.01) == 81);
+  CHECK(draws_to_discard(400, 1, 0.05) == 12);
 }
 
 TEST_CASE("in_sample_draws: enough that two may be discarded, never fewer than asked, at most 20 000") {
-  CHECK(in_sample_draws(1000, 3, 0.01) == 1000);  // 625 would do
-  CHECK(in_sample_draws(100, 3, 0.01) == 625);    // (2 + 3) / (0.8 x 0.01)
+  CHECK(in_sample_draws(1000, 3, 0.01) == 1000);
+  const int n = in_sample_draws(100, 3, 0.01);
+  CHECK(draws_to_discard(n, 3, 0.01) >= 2);
+  CHECK(n >= 913);  // the fewest that allow two
+  CHECK(n < 1000);
   CHECK(in_sample_draws(1000, 3, 1e-5) == 20000);
-  const int n = in_sample_draws(10, 4, 0.05);
-  CHECK(draws_to_discard(n, 4, 0.05) >= 2);
 }
 
 TEST_CASE("margins_meeting: every kept need is met, the largest ones discarded") {
@@ -167,8 +169,13 @@ TEST_CASE("need_of: what one flight asks of the next margins") {
   }
 }
 
-TEST_CASE("out_of_sample_seed is never the planning seed") {
-  for (std::uint64_t s : {0ULL, 1ULL, 42ULL, ~0ULL}) CHECK(out_of_sample_seed(s) != s);
+TEST_CASE("out_of_sample_seed is never the planning seed, and one a scenario could state") {
+  constexpr std::uint64_t kLargestSeed = (1ULL << 53) - 1;  // solver.risk.seed's maximum
+  for (std::uint64_t s : std::initializer_list<std::uint64_t>{0, 1, 42, kLargestSeed}) {
+    CAPTURE(s);
+    CHECK(out_of_sample_seed(s) != s);
+    CHECK(out_of_sample_seed(s) <= kLargestSeed);
+  }
 }
 
 namespace {
@@ -179,7 +186,7 @@ Scenario uncertain_transit(double epsilon) {
   WindUncertainty u;
   u.std_mps = Vec2(1, 1);
   sc.wind_uncertainty = u;
-  sc.solver.risk.samples = 400;
+  sc.solver.risk.samples = 1000;
   sc.solver.risk.max_probability = epsilon;
   return sc;
 }
@@ -210,6 +217,13 @@ TEST_CASE("solve: a risk-bounded transit meets epsilon on fresh draws, judged ag
   CHECK(bounded.params.v_stall == sc.params.v_stall);
   CHECK(bounded.params.a_max == sc.params.a_max);
   CHECK(bounded.message.find("margins") != std::string::npos);
+  // On 10 000 more draws of yet another seed, within epsilon too.
+  RiskOptions many = sc.solver.risk;
+  many.samples = 10000;
+  many.seed = 987654321;
+  const std::optional<Risk> wide = measure_risk(sc, flown_plan(bounded), many, true);
+  REQUIRE(wide);
+  CHECK(wide->any.value <= 0.05);
   // Fresh draws of the same plan with the planning seed would be in sample: not reported.
   const std::optional<Risk> again = risk_as_flown(sc, flown_plan(bounded), {});
   REQUIRE(again);
