@@ -5,7 +5,7 @@ solving). Both keep, under plans/, every plan the page measures, so that a re-re
 import json
 import shutil
 
-from .files import load_json
+from .files import dump_json, load_json
 
 
 class SolvedResults:
@@ -33,6 +33,16 @@ class SolvedResults:
 
     def draw(self, job, svg):
         return self.runner.render(job, svg)
+
+    def measured(self, name, measure):
+        """What a section measures after the solves with processes of its own (`buoyplan
+        check` on fresh draws, searches of solves): MEASURE(runner) now, kept as
+        plans/NAME.json for a re-render."""
+        data = measure(self.runner)
+        plans = self.out / "plans"
+        plans.mkdir(exist_ok=True)
+        dump_json(plans / (name + ".json"), data)
+        return data
 
     def _keep(self, job, name):
         """Copies the plan and its scenario to plans/NAME.json (`buoyplan check` takes both)."""
@@ -86,6 +96,11 @@ class RecordedResults:
         if job.plan is None and path.exists():
             job.plan = load_json(path)
         return job.plan
+
+    def measured(self, name, measure):
+        """A section's own measurements, as the earlier bench kept them (None if it did not)."""
+        path = self.source / "plans" / (name + ".json")
+        return load_json(path) if path.exists() else None
 
     def draw(self, job, svg):
         recorded = self.source / svg.name

@@ -1,6 +1,7 @@
 """The scenarios the bench solves, each derived from a file in examples/, and the expected
 solve time of each kind (for scheduling the longest first)."""
 
+import json
 from pathlib import Path
 
 from .config import SCA_TIME_LIMIT_S
@@ -60,3 +61,42 @@ def cyclical_estimate_s(laps, wind, method="nlp"):
     if method == "sca":
         base *= 6
     return base * (1.0 + 20.0 / laps)
+
+
+# ---- issue 24: wind known only roughly ----------------------------------------------------
+
+ISSUE24_GUSTS = {"gust_std_mps": 1.0, "gust_time_s": 5.0}
+
+
+def risk_eight():
+    """The M = 15 8-shape, 10 m/s from the south known to 2 m/s, 1 m/s gusts (5 s)."""
+    return load_json(EXAMPLES / "cyclical_6G_wind10_M15_eight_risk.json")
+
+
+def risk_cluster():
+    """Three of the five spread buoys, their positions scaled by 0.75 (at most 293 m apart),
+    500 Mbit each in 5 laps, 5 m/s from the south known to 2 m/s, gusts as the 8-shape's."""
+    s = load_json(EXAMPLES / "five_buoys_spread_Q0_100M.json")
+    s["buoys"] = s["buoys"][:3]
+    for buoy in s["buoys"]:
+        buoy["position"] = [0.75 * x for x in buoy["position"]]
+    s["wind"] = {"speed": 5, "from_deg": 180,
+                 "uncertainty": {"std_mps": 2.0, **ISSUE24_GUSTS}}
+    return s
+
+
+def risk_transit():
+    """The chain-like flight in the 5 m/s headwind, its one buoy holding 1 Gbit, the wind
+    known to 2 m/s (no gusts)."""
+    s = load_json(EXAMPLES / "chain_headwind_600M.json")
+    s["buoys"][0]["data_bits"] = 1e9
+    s["wind"]["uncertainty"] = {"std_mps": 2.0}
+    return s
+
+
+def with_draws(scenario, samples, seed, **risk):
+    """The scenario with solver.risk = {samples, seed, **risk}: how many seeded flights its
+    plans' risk is measured on (by `solve` and `check`), and any other risk option."""
+    s = json.loads(json.dumps(scenario))
+    s["solver"] = {**s.get("solver", {}), "risk": {"samples": samples, "seed": seed, **risk}}
+    return s

@@ -333,3 +333,57 @@ def still_optimal_not_slower(status, iterations, recorded_iterations):
 def goal_verdict(met):
     """The page's word for a goal: True, False or None (not measured)."""
     return {True: "met", False: "**not met**", None: "not measured"}[met]
+
+
+# ---- Issue 24: plans that bound the risk --------------------------------------------------
+
+# The issue's goals for the risk-bounded plan at eps = 1 %, on fresh draws: P(any) at most eps
+# and its Wilson upper 95 % bound at most 1.5 %; its mean energy below the naive baseline's
+# and at most 5 % above the nominal plan's; its solve at most 10x the nominal solve's time.
+# The 1000-draw risk of the 6 Gbit 8-shape within 1 s on one core.
+RISK_EPS = 0.01
+RISK_UPPER_BOUND_MAX = 0.015
+RISK_PREMIUM_MAX = 0.05
+RISK_SOLVE_TIME_FACTOR = 10.0
+RISK_TIMING_DRAWS, RISK_TIMING_BUDGET_S = 1000, 1.0
+
+
+def ratio(value, reference):
+    """value / reference, None when either is missing or the reference is 0."""
+    if value is None or not reference:
+        return None
+    return value / reference
+
+
+def premium(energy_J, nominal_J):
+    """The expected energy over the nominal plan's, minus 1."""
+    r = ratio(energy_J, nominal_J)
+    return None if r is None else r - 1.0
+
+
+def risk_within_bound(p_any, upper95, eps=RISK_EPS, upper_max=RISK_UPPER_BOUND_MAX):
+    if p_any is None or upper95 is None:
+        return None
+    return p_any <= eps and upper95 <= upper_max
+
+
+def cheaper_than_baseline(energy_J, baseline_J):
+    """None when there is no baseline to compare with (the search found none)."""
+    if energy_J is None or baseline_J is None:
+        return None
+    return energy_J < baseline_J
+
+
+def premium_within(prem, limit=RISK_PREMIUM_MAX):
+    return None if prem is None else prem <= limit
+
+
+def solve_time_within(time_ratio, factor=RISK_SOLVE_TIME_FACTOR):
+    return None if time_ratio is None else time_ratio <= factor
+
+
+def risk_timing_within(cpu_s, draws):
+    """The measured CPU time, scaled to the budget's draw count, within the budget."""
+    if cpu_s is None or not draws:
+        return None
+    return cpu_s * RISK_TIMING_DRAWS / draws <= RISK_TIMING_BUDGET_S

@@ -8,6 +8,7 @@ from .mb import FiveBuoys
 from .multi import ThreeBuoys
 from .mve import EnergyVersusLaps
 from .quality import Quality
+from .risk import WindRisk
 from .qve import EnergyVersusData
 from .scaling import Scaling
 from .transits import LongTransits
@@ -16,4 +17,4 @@ from .transits import LongTransits
 SECTIONS = [("qve", EnergyVersusData), ("curve", Curve), ("mve", EnergyVersusLaps),
             ("laps", LapFigures), ("multi", ThreeBuoys), ("mb", FiveBuoys),
             ("scaling", Scaling), ("quality", Quality), ("goals", Issue15Goals),
-            ("transits", LongTransits)]
+            ("transits", LongTransits), ("risk", WindRisk)]
