@@ -93,15 +93,16 @@ ISSUE21_RECORDED = {100: ("optimal", 0.78, 1.49, 66, 0.051),
 # Issue 24 (sections/risk.py): the risk of plans flown in a wind known only roughly.
 RISK_FRESH_DRAWS = (10000, 1000003)  # (samples, seed): the page's measurement, a seed no
                                   # planning uses (solver default 1, the naive search's 7)
-RISK_IN_SAMPLE_DRAWS = (2000, 7)  # the naive search judges its candidates on these
+RISK_IN_SAMPLE_DRAWS = (1000, 7)  # the naive search judges its candidates on these,
+RISK_SCREEN_DRAWS = 200           # after these first: a candidate clearly beyond eps stops there
 RISK_STD_SWEEP_MPS = [0.0, 0.5, 1.0, 1.5, 2.0, 2.5, 3.0]
-RISK_STD_SWEEP_DRAWS = 2000
+RISK_STD_SWEEP_DRAWS = 1000
 RISK_BREACH_DRAWS = 40            # single flights of each nominal plan, to name its breaches
 # The naive baseline: data scale s bisected in NAIVE_SCALE_RANGE for every airspeed margin m
 # (m/s above max(|wind|, v_stall)) and a_max scale c; bounded by solves and wall time.
-NAIVE_MARGINS_MPS = [0.0, 1.0, 2.0]
-NAIVE_AMAX_SCALES = [1.0, 0.8, 0.6]
+NAIVE_MARGINS_MPS = [0.0, 2.0]
+NAIVE_AMAX_SCALES = [1.0, 0.8, 0.6, 0.4]
 NAIVE_SCALE_RANGE = (1.0, 1.5)
 NAIVE_BISECTION_STEPS = 3
-NAIVE_MAX_SOLVES = 24             # per scenario
-NAIVE_MAX_WALL_S = 150.0          # per scenario, from its first candidate
+NAIVE_MAX_SOLVES = 18             # per scenario
+NAIVE_MAX_WALL_S = 100.0          # per scenario, from its first candidate

@@ -137,7 +137,7 @@ def _service_table(text):
 
 
 def _tail(total_wall_s):
-    tail = ["## 11. Service throughput\n"]
+    tail = ["## 12. Service throughput\n"]
     service = ROOT / "docs" / "service.md"
     if service.exists():
         table = _service_table(service.read_text())

@@ -66,6 +66,12 @@ def cheapest_meeting(candidates, eps):
     return min(meeting, key=lambda c: c["energy_mean_J"], default=None)
 
 
+def clearly_beyond(row, eps):
+    """A risk whose 95 % interval lies wholly above eps: more draws would not bring it under."""
+    ci = row.get("p_any_ci95")
+    return ci is not None and ci[0] > eps
+
+
 def naive_candidate(scenario, plan_params, wind_speed, scale, margin, amax_scale):
     """The scenario with every buoy's data x scale, v_stall raised to max(|wind|, v_stall) +
     margin and a_max x amax_scale (the nominal plan's parameters as the base)."""
@@ -181,14 +187,25 @@ class NaiveSearch:
                    status=plan.get("status") if plan else "no plan",
                    plan_energy_J=plan.get("energy_J") if plan else None, plan=str(plan_path))
         if plan and plan.get("status") in ("optimal", "feasible"):
-            risk = risk_on_draws(self.exe, self.scenario, plan_path, self.config["draws"],
-                                 self.work / (name + ".check.json"))
-            row.update(risk_row(risk))
+            row.update(self._judge(plan_path, name))
         with self.lock:
             self.tried.append(row)
         log("risk naive %s m=%g c=%g s=%.4f: %s, P(any) %s" % (
             self.key, margin, amax_scale, scale, row["status"], row.get("p_any")))
         return row.get("p_any") is not None and row["p_any"] <= self.config["eps"]
+
+    def _judge(self, plan_path, name):
+        """The candidate's in-sample risk against the original scenario: the screening draws
+        first, all the in-sample draws only if those leave it in question."""
+        samples, seed = self.config["draws"]
+        for n in (self.config["screen_draws"], samples):
+            start = time.monotonic()
+            row = risk_row(risk_on_draws(self.exe, self.scenario, plan_path, (n, seed),
+                                         self.work / (name + ".check.json")))
+            row["check_s"] = time.monotonic() - start
+            if not row.get("p_any_ci95") or clearly_beyond(row, self.config["eps"]):
+                break
+        return row
 
 
 def risk_row(risk):

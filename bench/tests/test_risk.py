@@ -4,8 +4,8 @@
 import unittest
 
 from buoybench import verdicts as v
-from buoybench.risk_measure import (SearchBudget, cheapest_meeting, least_meeting_scale,
-                                    naive_candidate, wind_speed)
+from buoybench.risk_measure import (SearchBudget, cheapest_meeting, clearly_beyond,
+                                    least_meeting_scale, naive_candidate, wind_speed)
 
 
 class RiskBoundedVerdicts(unittest.TestCase):
@@ -67,6 +67,13 @@ class Bisection(unittest.TestCase):
     def test_a_spent_budget_keeps_the_least_found(self):
         answers = iter([True, True, None])  # 1.5 met, 1.25 met, then no more solves
         self.assertEqual(least_meeting_scale(lambda s: next(answers), 1.0, 1.5, 4), 1.25)
+
+
+class Screening(unittest.TestCase):
+    def test_only_an_interval_wholly_above_eps_stops_a_candidate(self):
+        self.assertTrue(clearly_beyond({"p_any_ci95": [0.0101, 0.05]}, 0.01))
+        self.assertFalse(clearly_beyond({"p_any_ci95": [0.01, 0.05]}, 0.01))
+        self.assertFalse(clearly_beyond({}, 0.01))
 
 
 class Budget(unittest.TestCase):

@@ -9,8 +9,8 @@ import shutil
 from .. import svgplot, verdicts
 from ..config import (NAIVE_AMAX_SCALES, NAIVE_BISECTION_STEPS, NAIVE_MARGINS_MPS,
                       NAIVE_MAX_SOLVES, NAIVE_MAX_WALL_S, NAIVE_SCALE_RANGE, RISK_BREACH_DRAWS,
-                      RISK_FRESH_DRAWS, RISK_IN_SAMPLE_DRAWS, RISK_STD_SWEEP_DRAWS,
-                      RISK_STD_SWEEP_MPS)
+                      RISK_FRESH_DRAWS, RISK_IN_SAMPLE_DRAWS, RISK_SCREEN_DRAWS,
+                      RISK_STD_SWEEP_DRAWS, RISK_STD_SWEEP_MPS)
 from ..files import write_csv
 from ..risk_measure import (NaiveSearch, breach_kinds, cheapest_meeting, risk_bench_timing,
                             risk_on_draws, risk_row)
@@ -27,7 +27,8 @@ POLICIES = [("nominal", "nominal"), ("naive", "naive baseline"), ("bounded", "ri
 NAIVE_CONFIG = dict(margins_mps=NAIVE_MARGINS_MPS, amax_scales=NAIVE_AMAX_SCALES,
                     scale_range=NAIVE_SCALE_RANGE, steps=NAIVE_BISECTION_STEPS,
                     max_solves=NAIVE_MAX_SOLVES, max_wall_s=NAIVE_MAX_WALL_S,
-                    draws=RISK_IN_SAMPLE_DRAWS, eps=RISK_EPS)
+                    draws=RISK_IN_SAMPLE_DRAWS, screen_draws=RISK_SCREEN_DRAWS,
+                    eps=RISK_EPS)
 
 
 def _bounded(scenario):
@@ -37,10 +38,10 @@ def _bounded(scenario):
 
 
 def _interval(row):
-    ci = row.get("p_any_ci95")
     if row.get("p_any") is None:
         return MISSING
-    return "%s [%s, %s]" % (pct(row["p_any"], 2), pct(ci[0], 2), pct(ci[1], 2))
+    return "%s [%s, %s]" % (pct(row["p_any"], 2), pct(row["p_any_lo"], 2),
+                            pct(row["p_any_hi"], 2))
 
 
 class WindRisk(Section):
@@ -62,6 +63,9 @@ class WindRisk(Section):
                                      job.plan["params"], NAIVE_CONFIG)
                     for key, job in self.nominal.items() if job.plan}
         with concurrent.futures.ThreadPoolExecutor(max_workers=runner.workers) as pool:
+            # The searches first: each is a chain of solves, the longest work.
+            tasks = [pool.submit(search.search, m, c)
+                     for search in searches.values() for m, c in search.combos()]
             fresh = {(key, policy): pool.submit(self._fresh, runner, job, work)
                      for policy, jobs in (("nominal", self.nominal), ("bounded", self.bounded))
                      for key, job in jobs.items()}
@@ -69,8 +73,6 @@ class WindRisk(Section):
                      for std in RISK_STD_SWEEP_MPS]
             breaches = {key: pool.submit(self._breaches, runner, job, work)
                         for key, job in self.nominal.items()}
-            tasks = [pool.submit(search.search, m, c)
-                     for search in searches.values() for m, c in search.combos()]
             for task in tasks:
                 task.result()
             naive = {key: pool.submit(self._naive_fresh, runner, search, work)
@@ -130,7 +132,8 @@ class WindRisk(Section):
     def report(self):
         for job in list(self.nominal.values()) + list(self.bounded.values()):
             self.plan(job, job.key)
-        self.show_on_page(*self.nominal.values(), *self.bounded.values())
+        jobs = list(self.nominal.values()) + list(self.bounded.values())
+        self.show_on_page(*[j for j in jobs if (j.summary or {}).get("passed")])
         m = self.bench.results.measured("risk", self._measure)
         out = self.heading()
         if not m:
@@ -172,8 +175,12 @@ class WindRisk(Section):
     def _solve_figures(self, key, policy, data):
         if policy == "naive":
             tried = data.get("naive_tried") or []
-            return dict(solve_s=sum(t["solve_s"] for t in tried), cpu_s=None,
-                        solves=len(tried))
+            choice = data.get("naive_choice")
+            return dict(solve_s=sum(t["solve_s"] + t.get("check_s", 0) for t in tried),
+                        cpu_s=None, solves=len(tried),
+                        status="s = %s, m = %s, c = %s" % (
+                            fnum(choice["scale"], 4), fnum(choice["margin_mps"]),
+                            fnum(choice["amax_scale"])) if choice else "none met ε")
         job = (self.nominal if policy == "nominal" else self.bounded)[key]
         s = job.summary or {}
         return dict(solve_s=s.get("wall_s"), cpu_s=s.get("cpu_s"), solves=1,
@@ -181,13 +188,13 @@ class WindRisk(Section):
 
     @staticmethod
     def _policy_table(rows):
-        table = [[r["policy"], _interval(r), pct(r["p_shortfall"], 2), pct(r["p_envelope"], 2),
+        table = [[r["policy"], r["status"], _interval(r), pct(r["p_shortfall"], 2), pct(r["p_envelope"], 2),
                   "%s / %s" % (kj(r["energy_mean_J"]), kj(r["energy_p95_J"])),
                   pct(r["premium"], 1),
                   ("%s (%d solves)" % (secs(r["solve_s"]), r["solves"]) if r["solves"] > 1
                    else secs(r["solve_s"]))]
                  for r in rows]
-        return md_table(["policy", "P(any) [ci95]", "data shortfall", "envelope",
+        return md_table(["policy", "plan", "P(any) [ci95]", "data shortfall", "envelope",
                          "energy mean / p95 (kJ)", "premium over nominal", "solve time (s)"],
                         table)
 
@@ -201,17 +208,19 @@ class WindRisk(Section):
             "plan of a search over a uniform data scale s (bisected in [%s, %s], %d steps), an "
             "airspeed margin m (v_stall raised to max(|wind|, v_stall) + m, m ∈ {%s} m/s) and "
             "an a_max scale c ∈ {%s}, each candidate solved and judged by `check` against the "
-            "original scenario on %d in-sample draws (seed %d), the cheapest by in-sample "
+            "original scenario on %d in-sample draws (seed %d; a candidate whose 95 %% interval "
+            "on the first %d lies above ε stops there), the cheapest by in-sample "
             "mean energy with P(any) ≤ %s; the **risk-bounded** plan (solver.risk."
             "max_probability = %s). Premium: mean energy over the nominal plan's mean energy "
             "(both on the fresh draws) − 1. Solve time: the solver's wall seconds (the naive "
-            "baseline: its whole search). Data: [risk.csv](%s), every naive candidate: "
+            "baseline: its whole search, solves and checks). Data: [risk.csv](%s), every naive candidate: "
             "[risk_naive.csv](%s).\n"
             % (fresh[0], fresh[0], fresh[1], fnum(NAIVE_SCALE_RANGE[0]),
                fnum(NAIVE_SCALE_RANGE[1]), NAIVE_BISECTION_STEPS,
                ", ".join(fnum(x) for x in NAIVE_MARGINS_MPS),
-               ", ".join(fnum(x) for x in NAIVE_AMAX_SCALES), ins[0], ins[1], pct(m["eps"], 0),
-               pct(m["eps"], 0), self.link("risk.csv"), self.link("risk_naive.csv")))
+               ", ".join(fnum(x) for x in NAIVE_AMAX_SCALES), ins[0], ins[1],
+               m["naive_config"]["screen_draws"], pct(m["eps"], 0), pct(m["eps"], 0),
+               self.link("risk.csv"), self.link("risk_naive.csv")))
 
     @staticmethod
     def _naive_text(key, data):
@@ -262,7 +271,8 @@ class WindRisk(Section):
                                                 naive["energy_mean_J"])),
                 ("premium over nominal ≤ %s" % pct(verdicts.RISK_PREMIUM_MAX, 0),
                  pct(bounded["premium"], 1), verdicts.premium_within(bounded["premium"])),
-                ("solve time ≤ %s× the nominal's (CPU s)" % fnum(verdicts.RISK_SOLVE_TIME_FACTOR),
+                ("solve time ≤ %s× the nominal's (CPU s)"
+                 % fnum(verdicts.RISK_SOLVE_TIME_FACTOR),
                  "%s against %s s (%s×)" % (secs(bounded["cpu_s"]), secs(nominal["cpu_s"]),
                                             fnum(ratio, 2)),
                  verdicts.solve_time_within(ratio))]
