@@ -78,7 +78,7 @@ set_source_files_properties(service/http/openapi_spec.cpp PROPERTIES
 add_executable(buoyplan service/main.cpp)
 target_link_libraries(buoyplan PRIVATE buoyplan_service)
 
-# The time of a plan's risk: `make bench` prints it (bench/risk_bench.cpp).
+# The time of a plan's risk: the bench's risk section runs it (bench/risk_bench.cpp).
 add_executable(risk_bench bench/risk_bench.cpp)
 target_link_libraries(risk_bench PRIVATE buoyplan_api)
 target_compile_definitions(risk_bench PRIVATE BUOYPLAN_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

@@ -55,7 +55,6 @@ fuzz: deps-fuzz
 	bash tests/fuzz/run.sh $(BUILD)-fuzz $(FUZZ_SECONDS)
 
 bench: build
-	$(BUILD)/risk_bench
 	python3 bench/run.py --build $(BUILD)
 
 # Service throughput with wrk on 127.0.0.1 (numbers in docs/service.md).
