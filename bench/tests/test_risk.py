@@ -4,6 +4,7 @@
 import unittest
 
 from buoybench import verdicts as v
+from buoybench.sections.risk import _why
 from buoybench.risk_measure import (SearchBudget, cheapest_meeting, clearly_beyond,
                                     least_meeting_scale, naive_candidate, wind_speed)
 
@@ -39,6 +40,24 @@ class RiskBoundedVerdicts(unittest.TestCase):
         self.assertTrue(v.risk_timing_within(1.0, 1000))
         self.assertFalse(v.risk_timing_within(1.1, 1000))
         self.assertTrue(v.risk_timing_within(1.9, 2000))
+
+
+class WhyMissed(unittest.TestCase):
+    BOUNDED = dict(p_any=0.6, p_envelope=0.6, p_shortfall=0.4, energy_mean_J=103.0)
+
+    def test_the_failures_of_a_missed_bound(self):
+        self.assertEqual(_why(0, self.BOUNDED, {}),
+                         "envelope breaches in 60.0 % of flights, data shortfalls in 40.0 %")
+
+    def test_a_cheaper_baseline_by_how_much(self):
+        naive = dict(energy_mean_J=100.0, p_any=0.005, premium=0.02)
+        self.assertEqual(_why(1, self.BOUNDED, naive),
+                         "the naive baseline's plan is 2.9 % cheaper, at P(any) 0.50 %")
+        self.assertEqual(_why(2, self.BOUNDED, naive), "the naive baseline's premium: 2.0 %")
+
+    def test_no_baseline(self):
+        self.assertIn("no naive candidate", _why(1, self.BOUNDED, {}))
+        self.assertEqual(_why(2, self.BOUNDED, {}), "")
 
 
 class Bisection(unittest.TestCase):

@@ -44,6 +44,25 @@ def _interval(row):
                             pct(row["p_any_hi"], 2))
 
 
+def _why(goal, bounded, naive):
+    """What the numbers say about a goal the risk-bounded plan missed (GOAL: its index in
+    the verdict table: risk, against the baseline, premium, solve time)."""
+    if bounded.get("p_any") is None:
+        return "no risk-bounded plan measured"
+    if goal == 0:
+        return "envelope breaches in %s of flights, data shortfalls in %s" % (
+            pct(bounded["p_envelope"], 1), pct(bounded["p_shortfall"], 1))
+    if goal == 1 and naive.get("energy_mean_J") is None:
+        return "no naive candidate met ε within the search's grid and budget"
+    if goal == 1:
+        return "the naive baseline's plan is %s cheaper, at P(any) %s" % (
+            pct(-verdicts.premium(naive["energy_mean_J"], bounded["energy_mean_J"]), 1),
+            pct(naive["p_any"], 2))
+    if goal == 2 and naive.get("premium") is not None:
+        return "the naive baseline's premium: %s" % pct(naive["premium"], 1)
+    return ""
+
+
 class WindRisk(Section):
     title = "11. Issue 24: the risk of plans flown in a wind known only roughly"
 
@@ -78,8 +97,8 @@ class WindRisk(Section):
             naive = {key: pool.submit(self._naive_fresh, runner, search, work)
                      for key, search in searches.items()}
             return dict(
-                fresh_draws=RISK_FRESH_DRAWS, in_sample_draws=RISK_IN_SAMPLE_DRAWS, eps=RISK_EPS,
-                naive_config=NAIVE_CONFIG, timing=timing,
+                fresh_draws=RISK_FRESH_DRAWS, in_sample_draws=RISK_IN_SAMPLE_DRAWS,
+                eps=RISK_EPS, naive_config=NAIVE_CONFIG, timing=timing,
                 sweep=[f.result() for f in sweep],
                 scenarios={key: dict(
                     nominal=fresh[(key, "nominal")].result(),
@@ -188,7 +207,8 @@ class WindRisk(Section):
 
     @staticmethod
     def _policy_table(rows):
-        table = [[r["policy"], r["status"], _interval(r), pct(r["p_shortfall"], 2), pct(r["p_envelope"], 2),
+        table = [[r["policy"], r["status"], _interval(r), pct(r["p_shortfall"], 2),
+                  pct(r["p_envelope"], 2),
                   "%s / %s" % (kj(r["energy_mean_J"]), kj(r["energy_p95_J"])),
                   pct(r["premium"], 1),
                   ("%s (%d solves)" % (secs(r["solve_s"]), r["solves"]) if r["solves"] > 1
@@ -199,7 +219,7 @@ class WindRisk(Section):
                         table)
 
     def _intro(self, m):
-        fresh, ins = m["fresh_draws"], m["in_sample_draws"]
+        fresh, ins, naive = m["fresh_draws"], m["in_sample_draws"], m["naive_config"]
         return (
             "Each plan flown by the simulator in %d fresh draws (`buoyplan check` against its "
             "scenario with solver.risk {samples: %d, seed: %d}, a seed no planning used) of "
@@ -213,13 +233,13 @@ class WindRisk(Section):
             "mean energy with P(any) ≤ %s; the **risk-bounded** plan (solver.risk."
             "max_probability = %s). Premium: mean energy over the nominal plan's mean energy "
             "(both on the fresh draws) − 1. Solve time: the solver's wall seconds (the naive "
-            "baseline: its whole search, solves and checks). Data: [risk.csv](%s), every naive candidate: "
-            "[risk_naive.csv](%s).\n"
-            % (fresh[0], fresh[0], fresh[1], fnum(NAIVE_SCALE_RANGE[0]),
-               fnum(NAIVE_SCALE_RANGE[1]), NAIVE_BISECTION_STEPS,
-               ", ".join(fnum(x) for x in NAIVE_MARGINS_MPS),
-               ", ".join(fnum(x) for x in NAIVE_AMAX_SCALES), ins[0], ins[1],
-               m["naive_config"]["screen_draws"], pct(m["eps"], 0), pct(m["eps"], 0),
+            "baseline: its whole search, solves and checks). Data: [risk.csv](%s), every naive "
+            "candidate: [risk_naive.csv](%s).\n"
+            % (fresh[0], fresh[0], fresh[1], fnum(naive["scale_range"][0]),
+               fnum(naive["scale_range"][1]), naive["steps"],
+               ", ".join(fnum(x) for x in naive["margins_mps"]),
+               ", ".join(fnum(x) for x in naive["amax_scales"]), ins[0], ins[1],
+               naive["screen_draws"], pct(m["eps"], 0), pct(m["eps"], 0),
                self.link("risk.csv"), self.link("risk_naive.csv")))
 
     @staticmethod
@@ -242,6 +262,12 @@ class WindRisk(Section):
             text.append("None met it; the least in-sample P(any) was %s (s = %s, m = %s, "
                         "c = %s)." % (pct(best["p_any"], 1), fnum(best["scale"], 4),
                                       fnum(best["margin_mps"]), fnum(best["amax_scale"])))
+        reported = data.get("bounded_reported") or {}
+        if reported.get("p_any") is not None:
+            text.append("The risk-bounded plan reports P(any) %s on %d draws (seed %s, out of "
+                        "sample: %s)." % (pct(reported["p_any"], 2), reported["samples"],
+                                          reported["seed"],
+                                          "yes" if reported.get("out_of_sample") else "no"))
         breaches = data.get("breaches") or {}
         if breaches:
             text.append("The nominal plan's failures, in %d single drawn flights: %s." % (
@@ -276,11 +302,13 @@ class WindRisk(Section):
                  "%s against %s s (%s×)" % (secs(bounded["cpu_s"]), secs(nominal["cpu_s"]),
                                             fnum(ratio, 2)),
                  verdicts.solve_time_within(ratio))]
-            table += [[name.split(".")[0], g, measured, verdicts.goal_verdict(met)]
-                      for g, measured, met in goals]
+            table += [[name.split(".")[0], g, measured, verdicts.goal_verdict(met),
+                       _why(i, bounded, naive) if met is not True else ""]
+                      for i, (g, measured, met) in enumerate(goals)]
         return ("The issue's goals for the risk-bounded plan (the premium goal is stated for "
                 "scenario a, at std_mps 2; all three scenarios have std_mps 2):\n\n"
-                + md_table(["scenario", "goal", "measured", "verdict"], table))
+                + md_table(["scenario", "goal", "measured", "verdict", "why, from the numbers"],
+                           table))
 
     def _energy_figure(self, m, rows):
         charts = []
@@ -317,7 +345,8 @@ class WindRisk(Section):
                   pct(p.get("p_envelope"), 1), kj(p.get("energy_mean_J"))] for p in m["sweep"]]
         return ("The nominal plan of scenario a checked against its scenario with each std_mps "
                 "(gusts as in a), %d draws each ([risk_std.csv](%s)):\n\n"
-                % (RISK_STD_SWEEP_DRAWS, self.link("risk_std.csv"))
+                % (next((p["samples"] for p in m["sweep"] if p.get("samples")), 0),
+                   self.link("risk_std.csv"))
                 + md_table(["std_mps", "P(any)", "data shortfall", "envelope",
                             "mean energy (kJ)"], table)
                 + "\n![risk against std_mps](%s)\n" % self.link("fig_risk_std.svg"))
