@@ -93,10 +93,11 @@ struct FlightOptions {
   // (ArduPilot's and PX4's speed-change limits are of this order); a step would be an
   // infinite acceleration.
   double airspeed_rate_mps2 = 1.0;
-  // The autopilot holds the airspeed against the wind lagged by this time constant, s (an
-  // airspeed loop's, e.g. TECS's, is a few seconds): gusts faster than it change the
-  // airspeed, not the aircraft's ground speed. 0: against the wind of the instant.
-  double gust_response_s = 2.0;
+  // The autopilot holds the airspeed against the wind lagged by this time constant, s:
+  // ArduPlane's airspeed and height loop, TECS, defaults to TECS_TIME_CONST = 5 s. Gusts
+  // faster than it change the airspeed, not the aircraft's ground speed. 0: against the
+  // wind of the instant.
+  double gust_response_s = 5.0;
   // A flight that has not reached its end after this many steps (a ground speed crawling
   // toward 0 in a headwind) ends there: not completed, reported as a path it cannot hold.
   long max_steps = 10'000'000;

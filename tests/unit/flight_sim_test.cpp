@@ -171,9 +171,9 @@ TEST_CASE("a new commanded airspeed is reached at the autopilot's rate, not in a
 }
 
 // A 5 m/s tailwind gust arrives at t = 10 s on a straight leg at 20 m/s. The autopilot senses
-// it through its 2 s lag: the airspeed drops by most of the gust at once and comes back as
-// the aircraft speeds up over the ground, at about 5 / 2 m/s^2 at first. With no lag the ground speed would
-// jump: 5 m/s in one 0.5 s step, 10 m/s^2.
+// it through its lag (5 s, TECS_TIME_CONST's default): the airspeed drops by most of the gust
+// at once and comes back as the aircraft speeds up over the ground, at about 5 / 5 m/s^2 at
+// first. With no lag the ground speed would jump: 5 m/s in one 0.5 s step, 10 m/s^2.
 TEST_CASE("a gust moves the airspeed at once and the aircraft only through the autopilot's lag") {
   const Parameters p;
   FlyablePath path;
@@ -181,8 +181,8 @@ TEST_CASE("a gust moves the airspeed at once and the aircraft only through the a
   path.lap.points = {Vec2(0, 0), Vec2(2000, 0)};
   const WindField gust = [](double t) { return t < 10 ? Vec2::Zero() : Vec2(5, 0); };
   const FlightResult lagged = fly(path, {}, gust, p);
-  // The first step after the gust senses 1 - exp(-0.5 / 2) of it.
-  const double sensed = 5 * -std::expm1(-0.25);
+  // The first step after the gust senses 1 - exp(-0.5 / tau) of it.
+  const double sensed = 5 * -std::expm1(-0.5 / FlightOptions{}.gust_response_s);
   CHECK(largest_acceleration(lagged) == doctest::Approx(sensed / 0.5).epsilon(1e-9));
   double slowest = 1e9;
   for (const Vec2& v : lagged.trajectory.v) slowest = std::min(slowest, v.norm());
