@@ -333,9 +333,11 @@ class RiskBoundedSolve {
     plan.risk = measure_risk(sc_, flown_plan(plan), fresh, true, [&](int done) {
       return done % kReportEvery != 0 || report("risk (fresh draws)", done);
     });
+    // The fresh draws are the verdict: the in-sample ones chose the plan, and say no more.
     if (!plan.risk) plan.status = PlanStatus::kCancelled, plan.message = "cancelled";
-    else if (plan.risk->any.value > epsilon_ || !best_meets_)
-      plan.status = PlanStatus::kFailed, plan.message = no_plan_message(*plan.risk);
+    else if (plan.risk->any.value > epsilon_)
+      plan.status = PlanStatus::kFailed,
+      plan.message = no_plan_message(*plan.risk) + "; " + margins_message();
     else
       plan.status = PlanStatus::kFeasible, plan.message = margins_message();
     plan.summary.wall_s = elapsed_s();
