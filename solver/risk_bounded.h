@@ -33,7 +33,6 @@ struct Margins {
   double acceleration_scale = 1;    // plan within a_max x this, in (0, 1]
 
   static Margins none(std::size_t num_buoys);
-  int count() const { return static_cast<int>(data_factor.size()) + 2; }  // d
 };
 
 // The scenario a plan with `margins` is solved for: the same, with the margins applied.
