@@ -143,6 +143,26 @@ TEST_CASE("a square corner between two waypoint legs is flown as an arc within a
 
 // Waypoints 10 m apart leave no room for the arc the speed needs: the turn is as tight as
 // halfway along each leg allows, and the breach says where.
+// A waypoint leg that runs into a curved piece of a plan's own track meets no corner of two
+// straight runs: no arc is flown there, and the flight ends where the path does.
+TEST_CASE("a straight waypoint leg joined to a curved track piece is flown as it is, no arc") {
+  const Parameters p;
+  FlyablePath path;
+  PathSegment curve;
+  curve.control = Vec2(500, 0);
+  curve.air_start = curve.air_end = Vec2(20, 0);
+  curve.step_s = 0.5;
+  path.lap.segments = {PathSegment::straight(20, {}, 0.5), curve};
+  path.lap.points = {Vec2(0, 0), Vec2(400, 0), Vec2(600, 0)};
+  const FlightResult f = fly(path, {}, constant_wind(Vec2::Zero()), p);
+  CHECK(f.completed);
+  CHECK(f.breaches.empty());
+  REQUIRE_FALSE(f.trajectory.q.empty());
+  CHECK((f.trajectory.q.back() - Vec2(600, 0)).norm() < 1e-6);
+  CHECK(f.duration_s == doctest::Approx(600 / 20.0).epsilon(1e-6));
+  for (const Vec2& q : f.trajectory.q) CHECK(std::isfinite(q.x()));
+}
+
 TEST_CASE("a corner between waypoints too close for a turn at a_max breaches it there") {
   const Parameters p;
   FlyablePath path;

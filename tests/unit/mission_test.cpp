@@ -459,3 +459,19 @@ TEST_CASE("mission: a bad option names itself; a plan without points is an input
   CHECK_THROWS_AS(buoyplan::api::render_qgc_plan(plan, WaypointOptions{}),
                   buoyplan::api::InvalidInput);
 }
+
+// The files' notes say which buoy the radio serves on the way to each waypoint: a lap of one
+// buoy serves it all the time, the first buoy of a plan as much as any other.
+TEST_CASE("mission: each waypoint's note names the buoys served on the way to it, the first too") {
+  const Json plan = load_plan("lap_circle_wind_M15.json");
+  const std::string first = plan.at("buoys").at(0).at("id").get<std::string>();
+  const Json file = Json::parse(buoyplan::api::render_qgc_plan(plan, WaypointOptions{}));
+  int serving_first = 0, with_tdma = 0;
+  for (const Json& n : file.at("buoyplan").at("notes")) {
+    const std::string note = n.at("note").get<std::string>();
+    if (note.find("TDMA ") != std::string::npos) ++with_tdma;
+    if (note.find("TDMA " + first + " ") != std::string::npos) ++serving_first;
+  }
+  CHECK(with_tdma > 0);
+  CHECK(serving_first == with_tdma);  // one buoy: every stretch serves it
+}
