@@ -27,6 +27,21 @@ void header(std::ostringstream& out, const char* name, const char* type, const c
 
 }  // namespace
 
+void Histogram::observe(double seconds) {
+  ++count_;
+  sum_ += seconds;
+  for (std::size_t i = 0; i < bounds_.size(); ++i)
+    if (seconds <= bounds_[i]) ++counts_[i];
+}
+
+void Histogram::render(std::ostream& out, const char* name) const {
+  for (std::size_t i = 0; i < bounds_.size(); ++i)
+    out << name << "_bucket{le=\"" << number_text(bounds_[i]) << "\"} " << counts_[i] << "\n";
+  out << name << "_bucket{le=\"+Inf\"} " << count_ << "\n";
+  out << name << "_sum " << sum_ << "\n";
+  out << name << "_count " << count_ << "\n";
+}
+
 void Metrics::count_request(const std::string& route, int status) {
   std::lock_guard<std::mutex> lock(mutex_);
   ++requests_[{route, status}];
@@ -41,11 +56,17 @@ void Metrics::count_submitted(bool from_cache) {
 void Metrics::count_finished(JobState state, double solve_seconds, bool ran) {
   std::lock_guard<std::mutex> lock(mutex_);
   ++finished_[to_string(state)];
-  if (!ran) return;
-  ++solve_count_;
-  solve_sum_ += solve_seconds;
-  for (std::size_t i = 0; i < kSolveBuckets.size(); ++i)
-    if (solve_seconds <= kSolveBuckets[i]) ++solve_buckets_[i];
+  if (ran) solve_seconds_.observe(solve_seconds);
+}
+
+void Metrics::count_replan(double seconds) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  replan_seconds_.observe(seconds);
+}
+
+void Metrics::count_replan_refused() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  ++replans_refused_;
 }
 
 void Metrics::count_rejected(const std::string& reason) {
@@ -90,6 +111,8 @@ std::string Metrics::render(const Gauges& g) const {
       {"buoyplan_jobs_submitted_total", "counter", "Jobs accepted.", submitted_},
       {"buoyplan_jobs_cache_hits_total", "counter", "Jobs answered from the result cache.",
        cache_hits_},
+      {"buoyplan_replans_refused_total", "counter",
+       "Replans refused 503 replan-busy (--max-replans were running).", replans_refused_},
   };
   for (const auto& single : singles) {
     header(out, single.name, single.type, single.help);
@@ -108,12 +131,10 @@ std::string Metrics::render(const Gauges& g) const {
 
   header(out, "buoyplan_solve_duration_seconds", "histogram",
          "Wall-clock seconds of worker processes, from start to exit.");
-  for (std::size_t i = 0; i < kSolveBuckets.size(); ++i)
-    out << "buoyplan_solve_duration_seconds_bucket{le=\"" << number_text(kSolveBuckets[i]) << "\"} "
-        << solve_buckets_[i] << "\n";
-  out << "buoyplan_solve_duration_seconds_bucket{le=\"+Inf\"} " << solve_count_ << "\n";
-  out << "buoyplan_solve_duration_seconds_sum " << solve_sum_ << "\n";
-  out << "buoyplan_solve_duration_seconds_count " << solve_count_ << "\n";
+  solve_seconds_.render(out, "buoyplan_solve_duration_seconds");
+  header(out, "buoyplan_replan_duration_seconds", "histogram",
+         "Seconds of answered replans, from the request's arrival to the answer.");
+  replan_seconds_.render(out, "buoyplan_replan_duration_seconds");
 
   header(out, "buoyplan_http_requests_total", "counter", "HTTP requests by route and status.");
   for (const auto& [key, n] : requests_)
