@@ -31,6 +31,13 @@ constexpr const char* kSimulateUsage =
       bits per buoy, energy, duration, breaches) as JSON, or as an SVG of the flown track
       over the planned one. Exits 3 when the flight fails the plan's requirements.
 )";
+constexpr const char* kReplanUsage =
+    R"(  buoyplan replan SCENARIO.json PLAN.json STATE.json [--format FORMAT]
+      Re-plans the rest of a cyclical mission from the aircraft's state and the measured
+      wind in STATE.json ({state, wind, deadline_ms}: the body of POST /v1/jobs/{id}/replan);
+      prints the rest's plan document, or it in any format of render. The deadline counts
+      from the command's start. Exits 3 when no rest could be planned.
+)";
 constexpr const char* kServeUsage = R"(  buoyplan serve [OPTIONS]
       The HTTP/JSON planning service; 'buoyplan serve --help' lists its options.
 )";
@@ -56,6 +63,7 @@ const std::vector<Command>& commands() {
       {kSolveCommand, [] { return std::string(kSolveUsage); }, solve_command},
       {"check", [] { return std::string(kCheckUsage); }, check_command},
       {"simulate", [] { return std::string(kSimulateUsage); }, simulate_command},
+      {"replan", [] { return std::string(kReplanUsage); }, replan_command},
       {"render", render_usage,
        [](const Args& args, const Io& io) { return render_command(args, io.in, io.out, io.err); }},
       {"serve", [] { return std::string(kServeUsage); },

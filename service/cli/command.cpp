@@ -8,6 +8,11 @@ namespace buoyplan::service {
 
 bool is_option(const std::string& arg) { return arg.size() > 1 && arg[0] == '-'; }
 
+bool plan_found(PlanStatus status) {
+  return status == PlanStatus::kOptimal || status == PlanStatus::kFeasible ||
+         status == PlanStatus::kTimeLimit;
+}
+
 void print_input_errors(std::ostream& err, const api::InvalidInput& e, const std::string& label) {
   for (const api::InputError& x : e.errors) {
     err << "error: ";

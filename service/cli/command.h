@@ -28,6 +28,9 @@ struct UsageError : std::runtime_error {
 
 bool is_option(const std::string& arg);
 
+// The statuses that exit 0 (solve, replan): a plan to fly was found.
+bool plan_found(PlanStatus status);
+
 // "error: [LABEL: ][POINTER: ]MESSAGE", one line per problem.
 void print_input_errors(std::ostream& err, const api::InvalidInput& e, const std::string& label);
 
@@ -63,6 +66,8 @@ int check_command(const std::vector<std::string>& args, const Io& io);
 // 0: the flight met every requirement; 3: it did not (short of data, out of the envelope,
 // or past the battery); 2: bad arguments or files.
 int simulate_command(const std::vector<std::string>& args, const Io& io);
+// 0: a rest to fly was found; 3: none was (the plan says why); 2: bad arguments or files.
+int replan_command(const std::vector<std::string>& args, const Io& io);
 int hash_key_command(const std::vector<std::string>& args, const Io& io);
 
 }  // namespace buoyplan::service

@@ -12,11 +12,6 @@
 namespace buoyplan::service {
 namespace {
 
-bool plan_found(PlanStatus status) {
-  return status == PlanStatus::kOptimal || status == PlanStatus::kFeasible ||
-         status == PlanStatus::kTimeLimit;
-}
-
 struct SolveArgs {
   std::string scenario_path;
   std::string output_path;
