@@ -1349,6 +1349,7 @@ components:
             - urn:buoyplan:problem:internal
             - urn:buoyplan:problem:not-implemented
             - urn:buoyplan:problem:too-many-connections
+            - urn:buoyplan:problem:replan-busy
         code:
           type: string
           description: The last part of `type`.
@@ -1383,6 +1384,7 @@ components:
             - internal
             - not-implemented
             - too-many-connections
+            - replan-busy
         title:
           type: string
         status:

@@ -218,6 +218,9 @@ const std::vector<Option>& options() {
       number("max-wait", &Config::max_wait_s, 60.0, at_least(0), "longest long-poll (?wait=)"),
       number("max-waiters", &Config::max_waiters, 16, at_least(0),
              "long-polls at once; more are answered at once"),
+      // Each runs on its HTTP thread (a replan re-times the plan: no Ipopt), one core each.
+      number("max-replans", &Config::max_replans, 2, at_least(0),
+             "replans (POST /v1/jobs/{id}/replan) at once; more are answered 503"),
       number("max-sse-streams", &Config::max_sse_streams, 16, at_least(0),
              "open event streams; more are answered 503"),
       number("sse-heartbeat", &Config::sse_heartbeat_s, 15.0, above(0),

@@ -55,6 +55,7 @@ struct Config {
   double max_wait_s;
   int max_waiters;
   int max_sse_streams;
+  int max_replans;
   double sse_heartbeat_s;
   double sse_max_duration_s;
   int retry_after_s;

@@ -45,6 +45,7 @@ const std::vector<ProblemInfo>& problem_table() {
       {C::kInternal, 500, "internal", "Internal server error"},
       {C::kNotImplemented, 501, "not-implemented", "The method is not implemented"},
       {C::kTooManyConnections, 503, "too-many-connections", "Too many open connections"},
+      {C::kReplanBusy, 503, "replan-busy", "Every replan slot is taken"},
   };
   return table;
 }

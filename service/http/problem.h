@@ -47,6 +47,7 @@ enum class ProblemCode {
   kInternal,              // 500 a bug
   kNotImplemented,        // 501 a method this server serves on no route (TRACE, PUT, ...)
   kTooManyConnections,    // 503 (Retry-After) every connection slot is taken
+  kReplanBusy,            // 503 (Retry-After) --max-replans replans are running
 };
 
 struct ProblemInfo {

@@ -19,6 +19,10 @@ const std::vector<Route> kRoutes = {
     {"GET", "/v1/jobs/{id}/result.{format}", kRead, Body::kNone, kBytes, get_result_in_format},
     {"GET", "/v1/jobs/{id}/events", kRead, Body::kNone, kNoRanges, stream_job_events},
     {"POST", "/v1/jobs/{id}/cancel", kChange, Body::kNone, kNoRanges, cancel_job},
+    // A replan acts on the job as a cancel does: its owner (role submit) or an admin.
+    {"POST", "/v1/jobs/{id}/replan", kChange, Body::kJson, kNoRanges, replan_job},
+    {"POST", "/v1/jobs/{id}/replan.{format}", kChange, Body::kJson, kNoRanges,
+     replan_job_in_format},
     {"POST", "/v1/evaluate", JobAction::kEvaluate, Body::kJson, kNoRanges, evaluate},
     {"GET", "/healthz", kOpen, Body::kNone, kNoRanges, get_health},
     {"GET", "/readyz", kOpen, Body::kNone, kNoRanges, get_readiness},

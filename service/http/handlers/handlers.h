@@ -30,6 +30,7 @@ struct HandlerContext {
   Metrics& metrics;
   EventStreams streams{config, jobs};
   std::atomic<int> waiters{0};  // long-polls (GET /v1/jobs/{id}?wait=) now
+  std::atomic<int> replans{0};  // POST /v1/jobs/{id}/replan running now
   const AdmissionLimits limits = admission_limits(config);
   // Set when httplib makes its task queue; /metrics reads its counts.
   std::atomic<const ConnectionGuard*> connection_guard{nullptr};
@@ -49,6 +50,10 @@ void cancel_job(HandlerContext&, const httplib::Request&, httplib::Response&, co
 // handlers/results.cpp
 void get_result(HandlerContext&, const httplib::Request&, httplib::Response&, const PathParams&);
 void get_result_in_format(HandlerContext&, const httplib::Request&, httplib::Response&,
+                          const PathParams&);
+// handlers/replan.cpp
+void replan_job(HandlerContext&, const httplib::Request&, httplib::Response&, const PathParams&);
+void replan_job_in_format(HandlerContext&, const httplib::Request&, httplib::Response&,
                           const PathParams&);
 // handlers/events.cpp
 void stream_job_events(HandlerContext&, const httplib::Request&, httplib::Response&,
