@@ -852,6 +852,399 @@ paths:
         '503':
           $ref: '#/components/responses/Unavailable'
 
+  /v1/jobs/{id}/replan:
+    parameters:
+      - $ref: '#/components/parameters/JobId'
+    post:
+      tags: [jobs]
+      operationId: replanJob
+      security:
+        - {}
+        - bearerAuth: [submit, admin]
+      summary: Re-plan the rest of a cyclical mission in flight
+      description: |
+        Synchronous, answered within `deadline_ms` of the request's arrival (default 100).
+        The job must have succeeded with a cyclical plan (`404` no such job, `409` no plan
+        yet or none to fly, `422` naming `mission.type` for a transit or a tour). The body
+        gives the aircraft's state (where it is, its ground velocity, the time, the lap, the
+        bits each buoy has sent) and the wind it measures; the answer is a plan document of
+        the rest of the mission from the aircraft's position (its t = 0 is the aircraft's
+        now: `start_time` moves on by the state's time), re-timed for the measured wind, and
+        `replan` saying what was done. The answer's figures come from the one evaluator, as
+        a job's do. It runs in the HTTP process: the re-timing calls no Ipopt. At most
+        `--max-replans` (default 2) run at once; one more is refused at once with `503`
+        `replan-busy` and `Retry-After: 1` rather than answered late.
+
+        The wind may be given as the autopilot sends it:
+        - ArduPilot's `WIND` (ardupilotmega.xml, id 168): `direction_deg` is where the wind
+          comes FROM, compass degrees (ArduPlane's GCS_Mavlink.cpp sends
+          `degrees(atan2f(-wind.y, -wind.x))`, in (-180, 180]), `speed` m/s: east =
+          -speed sin(direction), north = -speed cos(direction). 270 deg at 5 m/s is
+          [5, 0].
+        - PX4's `WIND_COV` (common.xml, id 231): `wind_x` north and `wind_y` east (NED), the
+          velocity of the air (where it blows TO). `var_horiz` is, as PX4 fills it
+          (src/modules/mavlink/streams/WIND_COV.hpp: `variance_north + variance_east` of
+          msg/Wind.msg), the sum of the north and east variances in (m/s)^2, not the "RMS"
+          the message's text says: the measurement's standard deviation per axis is
+          sqrt(var_horiz / 2), taken as the wind's uncertainty (`std_mps`, with the
+          scenario's gusts). (0, 5) is [5, 0].
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema:
+              $ref: '#/components/schemas/ReplanRequest'
+      responses:
+        '200':
+          headers:
+            X-Request-Id:
+              $ref: '#/components/headers/RequestId'
+          description: The rest of the mission.
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/ReplanAnswer'
+        '400':
+          $ref: '#/components/responses/BadRequest'
+        '401':
+          $ref: '#/components/responses/Unauthorized'
+        '403':
+          $ref: '#/components/responses/Forbidden'
+        '404':
+          $ref: '#/components/responses/NotFound'
+        '409':
+          $ref: '#/components/responses/Conflict'
+        '411':
+          $ref: '#/components/responses/LengthRequired'
+        '413':
+          $ref: '#/components/responses/PayloadTooLarge'
+        '415':
+          $ref: '#/components/responses/UnsupportedMediaType'
+        '422':
+          $ref: '#/components/responses/Unprocessable'
+        '500':
+          $ref: '#/components/responses/Internal'
+        '503':
+          $ref: '#/components/responses/ReplanUnavailable'
+
+  /v1/jobs/{id}/replan.geojson:
+    parameters:
+      - $ref: '#/components/parameters/JobId'
+    post:
+      tags: [jobs]
+      operationId: replanJobGeoJson
+      security:
+        - {}
+        - bearerAuth: [submit, admin]
+      summary: The rest of the mission as GeoJSON (RFC 7946)
+      description: >-
+        `/replan`, answered as GeoJSON (RFC 7946): the rest, from the aircraft's position, as
+        `/result.geojson` renders a plan.
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema:
+              $ref: '#/components/schemas/ReplanRequest'
+      responses:
+        '200':
+          headers:
+            X-Request-Id:
+              $ref: '#/components/headers/RequestId'
+          description: The rest of the mission as GeoJSON (RFC 7946).
+          content:
+            application/geo+json:
+              schema:
+                $ref: '#/components/schemas/GeoJsonFeatureCollection'
+        '400':
+          $ref: '#/components/responses/BadRequest'
+        '401':
+          $ref: '#/components/responses/Unauthorized'
+        '403':
+          $ref: '#/components/responses/Forbidden'
+        '404':
+          $ref: '#/components/responses/NotFound'
+        '409':
+          $ref: '#/components/responses/Conflict'
+        '411':
+          $ref: '#/components/responses/LengthRequired'
+        '413':
+          $ref: '#/components/responses/PayloadTooLarge'
+        '415':
+          $ref: '#/components/responses/UnsupportedMediaType'
+        '422':
+          $ref: '#/components/responses/Unprocessable'
+        '500':
+          $ref: '#/components/responses/Internal'
+        '503':
+          $ref: '#/components/responses/ReplanUnavailable'
+
+  /v1/jobs/{id}/replan.csv:
+    parameters:
+      - $ref: '#/components/parameters/JobId'
+    post:
+      tags: [jobs]
+      operationId: replanJobCsv
+      security:
+        - {}
+        - bearerAuth: [submit, admin]
+      summary: The rest of the mission as CSV
+      description: >-
+        `/replan`, answered as CSV: the rest, from the aircraft's position, as
+        `/result.csv` renders a plan.
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema:
+              $ref: '#/components/schemas/ReplanRequest'
+      responses:
+        '200':
+          headers:
+            X-Request-Id:
+              $ref: '#/components/headers/RequestId'
+          description: The rest of the mission as CSV.
+          content:
+            text/csv:
+              schema:
+                type: string
+        '400':
+          $ref: '#/components/responses/BadRequest'
+        '401':
+          $ref: '#/components/responses/Unauthorized'
+        '403':
+          $ref: '#/components/responses/Forbidden'
+        '404':
+          $ref: '#/components/responses/NotFound'
+        '409':
+          $ref: '#/components/responses/Conflict'
+        '411':
+          $ref: '#/components/responses/LengthRequired'
+        '413':
+          $ref: '#/components/responses/PayloadTooLarge'
+        '415':
+          $ref: '#/components/responses/UnsupportedMediaType'
+        '422':
+          $ref: '#/components/responses/Unprocessable'
+        '500':
+          $ref: '#/components/responses/Internal'
+        '503':
+          $ref: '#/components/responses/ReplanUnavailable'
+
+  /v1/jobs/{id}/replan.svg:
+    parameters:
+      - $ref: '#/components/parameters/JobId'
+    post:
+      tags: [jobs]
+      operationId: replanJobSvg
+      security:
+        - {}
+        - bearerAuth: [submit, admin]
+      summary: The rest of the mission as SVG
+      description: >-
+        `/replan`, answered as SVG: the rest, from the aircraft's position, as
+        `/result.svg` renders a plan.
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema:
+              $ref: '#/components/schemas/ReplanRequest'
+      responses:
+        '200':
+          headers:
+            X-Request-Id:
+              $ref: '#/components/headers/RequestId'
+          description: The rest of the mission as SVG.
+          content:
+            image/svg+xml:
+              schema:
+                type: string
+        '400':
+          $ref: '#/components/responses/BadRequest'
+        '401':
+          $ref: '#/components/responses/Unauthorized'
+        '403':
+          $ref: '#/components/responses/Forbidden'
+        '404':
+          $ref: '#/components/responses/NotFound'
+        '409':
+          $ref: '#/components/responses/Conflict'
+        '411':
+          $ref: '#/components/responses/LengthRequired'
+        '413':
+          $ref: '#/components/responses/PayloadTooLarge'
+        '415':
+          $ref: '#/components/responses/UnsupportedMediaType'
+        '422':
+          $ref: '#/components/responses/Unprocessable'
+        '500':
+          $ref: '#/components/responses/Internal'
+        '503':
+          $ref: '#/components/responses/ReplanUnavailable'
+
+  /v1/jobs/{id}/replan.qgc-plan:
+    parameters:
+      - $ref: '#/components/parameters/JobId'
+    post:
+      tags: [jobs]
+      operationId: replanJobQgcPlan
+      security:
+        - {}
+        - bearerAuth: [submit, admin]
+      summary: The rest of the mission as a QGroundControl .plan
+      description: >-
+        `/replan`, answered as a QGroundControl .plan: the rest, from the aircraft's position, as
+        `/result.qgc-plan` renders a plan.
+      parameters:
+        - $ref: '#/components/parameters/ToleranceM'
+        - $ref: '#/components/parameters/SpeedStepMps'
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema:
+              $ref: '#/components/schemas/ReplanRequest'
+      responses:
+        '200':
+          headers:
+            X-Request-Id:
+              $ref: '#/components/headers/RequestId'
+          description: The rest of the mission as a QGroundControl .plan.
+          content:
+            application/vnd.qgroundcontrol.plan+json:
+              schema:
+                $ref: '#/components/schemas/QgcPlan'
+        '400':
+          $ref: '#/components/responses/BadRequest'
+        '401':
+          $ref: '#/components/responses/Unauthorized'
+        '403':
+          $ref: '#/components/responses/Forbidden'
+        '404':
+          $ref: '#/components/responses/NotFound'
+        '409':
+          $ref: '#/components/responses/Conflict'
+        '411':
+          $ref: '#/components/responses/LengthRequired'
+        '413':
+          $ref: '#/components/responses/PayloadTooLarge'
+        '415':
+          $ref: '#/components/responses/UnsupportedMediaType'
+        '422':
+          $ref: '#/components/responses/Unprocessable'
+        '500':
+          $ref: '#/components/responses/Internal'
+        '503':
+          $ref: '#/components/responses/ReplanUnavailable'
+
+  /v1/jobs/{id}/replan.mavlink-wpl:
+    parameters:
+      - $ref: '#/components/parameters/JobId'
+    post:
+      tags: [jobs]
+      operationId: replanJobMavlinkWpl
+      security:
+        - {}
+        - bearerAuth: [submit, admin]
+      summary: The rest of the mission as a MAVLink waypoint list (QGC WPL 110)
+      description: >-
+        `/replan`, answered as a MAVLink waypoint list (QGC WPL 110): the rest, from the aircraft's position, as
+        `/result.mavlink-wpl` renders a plan.
+      parameters:
+        - $ref: '#/components/parameters/ToleranceM'
+        - $ref: '#/components/parameters/SpeedStepMps'
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema:
+              $ref: '#/components/schemas/ReplanRequest'
+      responses:
+        '200':
+          headers:
+            X-Request-Id:
+              $ref: '#/components/headers/RequestId'
+          description: The rest of the mission as a MAVLink waypoint list (QGC WPL 110).
+          content:
+            text/plain:
+              schema:
+                type: string
+        '400':
+          $ref: '#/components/responses/BadRequest'
+        '401':
+          $ref: '#/components/responses/Unauthorized'
+        '403':
+          $ref: '#/components/responses/Forbidden'
+        '404':
+          $ref: '#/components/responses/NotFound'
+        '409':
+          $ref: '#/components/responses/Conflict'
+        '411':
+          $ref: '#/components/responses/LengthRequired'
+        '413':
+          $ref: '#/components/responses/PayloadTooLarge'
+        '415':
+          $ref: '#/components/responses/UnsupportedMediaType'
+        '422':
+          $ref: '#/components/responses/Unprocessable'
+        '500':
+          $ref: '#/components/responses/Internal'
+        '503':
+          $ref: '#/components/responses/ReplanUnavailable'
+
+  /v1/jobs/{id}/replan.kml:
+    parameters:
+      - $ref: '#/components/parameters/JobId'
+    post:
+      tags: [jobs]
+      operationId: replanJobKml
+      security:
+        - {}
+        - bearerAuth: [submit, admin]
+      summary: The rest of the mission as KML
+      description: >-
+        `/replan`, answered as KML: the rest, from the aircraft's position, as
+        `/result.kml` renders a plan.
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema:
+              $ref: '#/components/schemas/ReplanRequest'
+      responses:
+        '200':
+          headers:
+            X-Request-Id:
+              $ref: '#/components/headers/RequestId'
+          description: The rest of the mission as KML.
+          content:
+            application/vnd.google-earth.kml+xml:
+              schema:
+                type: string
+        '400':
+          $ref: '#/components/responses/BadRequest'
+        '401':
+          $ref: '#/components/responses/Unauthorized'
+        '403':
+          $ref: '#/components/responses/Forbidden'
+        '404':
+          $ref: '#/components/responses/NotFound'
+        '409':
+          $ref: '#/components/responses/Conflict'
+        '411':
+          $ref: '#/components/responses/LengthRequired'
+        '413':
+          $ref: '#/components/responses/PayloadTooLarge'
+        '415':
+          $ref: '#/components/responses/UnsupportedMediaType'
+        '422':
+          $ref: '#/components/responses/Unprocessable'
+        '500':
+          $ref: '#/components/responses/Internal'
+        '503':
+          $ref: '#/components/responses/ReplanUnavailable'
+
   /v1/evaluate:
     post:
       tags: [evaluation]
@@ -1290,6 +1683,19 @@ components:
       description: >-
         `queue-full`, `shutting-down`, `too-many-streams` or `store-unavailable` (the shared
         job store cannot be reached); retry after `Retry-After` seconds.
+      headers:
+        X-Request-Id:
+          $ref: '#/components/headers/RequestId'
+        Retry-After:
+          $ref: '#/components/headers/RetryAfter'
+      content:
+        application/problem+json:
+          schema:
+            $ref: '#/components/schemas/Problem'
+    ReplanUnavailable:
+      description: >-
+        `replan-busy` (`--max-replans` replans are running), retry after `Retry-After`
+        (1) seconds; or `store-unavailable` / `shutting-down`, as for every route.
       headers:
         X-Request-Id:
           $ref: '#/components/headers/RequestId'
@@ -1987,6 +2393,126 @@ components:
         would end later is 422 at /start_time, and so is any format with clock times of a
         plan that does.
       examples: ['2026-12-21T09:30:00Z']
+
+    # ----------------------------------------------------------------- replan
+    ReplanRequest:
+      type: object
+      description: The aircraft's state and the measured wind (api/replan_json.h).
+      required: [state, wind]
+      additionalProperties: false
+      properties:
+        state:
+          $ref: '#/components/schemas/AircraftState'
+        wind:
+          $ref: '#/components/schemas/MeasuredWind'
+        deadline_ms:
+          type: number
+          exclusiveMinimum: 0
+          maximum: 60000
+          default: 100
+          description: The answer comes within this many ms of the request's arrival; past
+            it, the best plan so far, with `replan.deadline_reached`.
+    AircraftState:
+      type: object
+      required: [position, velocity, lap, collected_bits]
+      additionalProperties: false
+      description: Give `time_s` or `time`, not both.
+      properties:
+        position:
+          $ref: '#/components/schemas/Position'
+        velocity:
+          $ref: '#/components/schemas/Vec2'
+        time_s:
+          type: number
+          minimum: 0
+          description: Seconds since the mission began (the plan's t = 0).
+        time:
+          $ref: '#/components/schemas/StartTime'
+        lap:
+          type: integer
+          minimum: 0
+          description: The lap being flown, 1..laps (0 the entry leg).
+        collected_bits:
+          type: array
+          description: The bits each buoy has sent so far, one per buoy, in the scenario's order.
+          items:
+            type: number
+            minimum: 0
+    MeasuredWind:
+      description: The wind measured in flight (see the operation for the MAVLink conventions).
+      oneOf:
+        - type: object
+          required: [velocity]
+          additionalProperties: false
+          properties:
+            velocity:
+              $ref: '#/components/schemas/Vec2'
+        - type: object
+          description: ArduPilot's WIND (ardupilotmega.xml, 168).
+          required: [mavlink, direction_deg, speed]
+          additionalProperties: false
+          properties:
+            mavlink:
+              const: WIND
+            direction_deg:
+              type: number
+              minimum: -180
+              maximum: 360
+              description: Where the wind comes from, degrees clockwise from north.
+            speed:
+              type: number
+              minimum: 0
+        - type: object
+          description: PX4's WIND_COV (common.xml, 231).
+          required: [mavlink, wind_x, wind_y]
+          additionalProperties: false
+          properties:
+            mavlink:
+              const: WIND_COV
+            wind_x:
+              type: number
+              description: North, m/s, where the air moves to.
+            wind_y:
+              type: number
+              description: East, m/s.
+            var_horiz:
+              type: number
+              minimum: 0
+              description: variance_north + variance_east, (m/s)^2, as PX4 fills it.
+    ReplanAnswer:
+      description: A plan document of the rest of the mission, and what the replan did.
+      allOf:
+        - $ref: '#/components/schemas/Plan'
+        - type: object
+          required: [replan]
+          properties:
+            replan:
+              $ref: '#/components/schemas/ReplanRecord'
+    ReplanRecord:
+      type: object
+      required: [from_time_s, lap, laps_left, time_scale, wind, deadline_ms, elapsed_ms,
+        deadline_reached]
+      properties:
+        from_time_s:
+          type: number
+          description: The state's time since the mission began; the rest's t = 0.
+        lap:
+          type: integer
+        laps_left:
+          type: integer
+          description: Whole laps after the rest of the current one.
+        time_scale:
+          $ref: '#/components/schemas/NumberOrNull'
+          description: Every slot of the rest's laps is this times the plan's.
+        wind:
+          $ref: '#/components/schemas/Vec2'
+        deadline_ms:
+          type: number
+        elapsed_ms:
+          $ref: '#/components/schemas/NumberOrNull'
+        deadline_reached:
+          type: boolean
+          description: The risk of the rest was cut short or left out by the deadline.
 
     # ----------------------------------------------------------------- plan
     NumberOrNull:
