@@ -39,7 +39,7 @@ std::optional<double> read_time_s(JsonReader& r, const Field& state, const Json&
     r.fail(time.at, "give either time_s or time, not both");
     return std::nullopt;
   }
-  if (time_s.value) return r.number(time_s, kNonNegative);
+  if (time_s.value) return r.number(time_s);
   if (!time.value) {
     r.fail(state.at, "needs time_s (since the mission began) or time (RFC 3339, UTC)");
     return std::nullopt;
@@ -58,21 +58,16 @@ std::optional<double> read_time_s(JsonReader& r, const Field& state, const Json&
   return at->unix_s - start->unix_s;
 }
 
-// One number per buoy of the scenario: what each has sent so far.
-void read_collected_bits(JsonReader& r, const Field& f, std::size_t num_buoys,
-                         std::vector<double>& collected) {
+// What each buoy has sent so far; how many there must be, and their range, are the solver's
+// (replan_problems).
+void read_collected_bits(JsonReader& r, const Field& f, std::vector<double>& collected) {
   if (!r.array(f, kRequired)) return;
-  if (f.value->size() != num_buoys) {
-    r.fail(f.at, "must hold one number per buoy (" + std::to_string(num_buoys) + "), not " +
-                     std::to_string(f.value->size()));
-    return;
-  }
-  for (std::size_t i = 0; i < num_buoys; ++i)
-    collected.push_back(r.number(element(f, i), kNonNegative, kRequired).value_or(0));
+  for (std::size_t i = 0; i < f.value->size(); ++i)
+    collected.push_back(r.number(element(f, i), kFinite, kRequired).value_or(0));
 }
 
-void read_state(JsonReader& r, const Field& f, const Scenario& scenario,
-                const Json& plan_document, AircraftState& state) {
+void read_state(JsonReader& r, const Field& f, const Json& plan_document,
+                AircraftState& state) {
   if (!r.object(f, {"position", "velocity", "time_s", "time", "lap", "collected_bits"},
                 kRequired))
     return;
@@ -81,9 +76,8 @@ void read_state(JsonReader& r, const Field& f, const Scenario& scenario,
   assign_if(read_position(r, member(f, "position"), origin), state.position);
   assign_if(r.vec2(member(f, "velocity"), kRequired), state.velocity);
   assign_if(read_time_s(r, f, plan_document), state.time_s);
-  assign_if(r.integer(member(f, "lap"), kNonNegative, kRequired), state.lap);
-  read_collected_bits(r, member(f, "collected_bits"), scenario.buoys.size(),
-                      state.collected_bits);
+  assign_if(r.integer(member(f, "lap"), kFinite, kRequired), state.lap);
+  read_collected_bits(r, member(f, "collected_bits"), state.collected_bits);
 }
 
 // ArduPilot's WIND (ardupilotmega.xml): the direction the wind comes from, compass degrees,
@@ -142,10 +136,17 @@ ReplanInput parse_replan_request(const nlohmann::json& body, const Scenario& sce
   ReplanInput input;
   const Field root{&body, Pointer()};
   if (r.object(root, {"state", "wind", "deadline_ms"}, kRequired)) {
-    read_state(r, member(root, "state"), scenario, plan_document, input.request.state);
+    read_state(r, member(root, "state"), plan_document, input.request.state);
     read_wind(r, member(root, "wind"), scenario, input.request);
     assign_if(r.number(member(root, "deadline_ms"), kDeadlineMs), input.deadline_ms);
   }
+  // What the request means against the scenario (the buoys' count, the wind against
+  // v_max, ...) is the solver's to say, once the JSON could be read.
+  if (r.ok())
+    for (const BadField& problem : replan_problems(scenario, input.request)) {
+      const InputError error = input_error(problem);
+      r.fail(error.pointer, error.message);
+    }
   r.throw_if_failed();
   return input;
 }

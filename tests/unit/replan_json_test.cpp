@@ -25,6 +25,7 @@ namespace {
 Scenario two_buoys() {
   Scenario s;
   s.buoys = {{"a", Vec2(0, 0), 1e6}, {"b", Vec2(500, 0), 2e6}};
+  s.mission = buoyplan::CyclicalMission{};
   return s;
 }
 
@@ -44,10 +45,11 @@ ReplanInput parse(const Json& body, const Json& plan_document = Json::object(),
 }
 
 std::vector<std::string> error_pointers(const Json& body,
-                                        const Json& plan_document = Json::object()) {
+                                        const Json& plan_document = Json::object(),
+                                        const Scenario& scenario = two_buoys()) {
   std::vector<std::string> pointers;
   try {
-    parse(body, plan_document);
+    parse(body, plan_document, scenario);
   } catch (const InvalidInput& e) {
     for (const auto& error : e.errors) pointers.push_back(error.pointer);
   }
@@ -158,6 +160,15 @@ TEST_CASE("replan request: every bad field is named") {
   clock_without_start["state"].erase("time_s");
   clock_without_start["state"]["time"] = "2026-12-21T09:31:00Z";
   CHECK(contains(error_pointers(clock_without_start), "/state/time"));
+
+  Json negative_bits = body_with_wind(wind);
+  negative_bits["state"]["collected_bits"] = {1e5, -1};
+  CHECK(contains(error_pointers(negative_bits), "/state/collected_bits/1"));
+  CHECK(contains(error_pointers(body_with_wind({{"velocity", {1e3, 0}}})), "/wind"));
+
+  Scenario transit = two_buoys();
+  transit.mission = buoyplan::TransitMission{};
+  CHECK(contains(error_pointers(body_with_wind(wind), Json::object(), transit), "/mission/type"));
 
   Json misspelt = body_with_wind(wind);
   misspelt["state"].erase("collected_bits");

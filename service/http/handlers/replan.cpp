@@ -9,7 +9,6 @@
 // Eigen before httplib.h, whose <resolv.h> breaks it (TOOLCHAIN.md).
 #include "api/replan_json.h"
 #include "api/scenario_json.h"
-#include "solver/mission.h"
 #include "solver/replan.h"
 
 #include <httplib.h>
@@ -47,7 +46,8 @@ class ReplanSlot {
   HandlerContext& context_;
 };
 
-// The job's scenario and plan document, when it has a plan to fly.
+// The job's scenario and plan document, when it has a plan to fly. That it is cyclical is the
+// replan's to say (replan_problems: 422 at /mission/type), with the request's other problems.
 struct FlownJob {
   Scenario scenario;
   api::Json plan_document;
@@ -68,11 +68,6 @@ FlownJob flown_job(const HandlerContext& context, const std::string& id) {
   // Both were written by this service: a failure to read them back is a bug (500).
   FlownJob flown{api::parse_scenario(api::Json::parse(*job.scenario)),
                  api::Json::parse(*job.result), {}};
-  if (!std::holds_alternative<CyclicalMission>(flown.scenario.mission))
-    throw ProblemError(ProblemCode::kValidationFailed,
-                       "job " + job.id + "'s mission.type is " +
-                           mission_module(flown.scenario.mission).name +
-                           ": only a cyclical mission's laps can be re-planned");
   flown.plan = api::parse_plan(flown.plan_document, flown.scenario.buoys.size());
   if (flown.plan.trajectory.q.empty())
     throw ProblemError(ProblemCode::kNoResult, "job " + job.id + "'s plan is " +
