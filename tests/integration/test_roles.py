@@ -38,6 +38,12 @@ TABLE = [
     ("GET", "/v1/jobs/{id}/events", None, READ),
     # The job has ended: job-finished, once the role is let through.
     ("POST", "/v1/jobs/{id}/cancel", None, {"none": 401, "read": 403, "submit": 409, "admin": 409}),
+] + [
+    # The fixture's jobs are transits: a replan let through is 422 at /mission/type.
+    ("POST", "/v1/jobs/{id}/replan" + suffix, "replan",
+     {"none": 401, "read": 403, "submit": 422, "admin": 422})
+    for suffix in ("", ".geojson", ".csv", ".svg", ".qgc-plan", ".mavlink-wpl", ".kml")
+] + [
     ("POST", "/v1/evaluate", "evaluation", {"none": 401, "read": 403, "submit": 200, "admin": 200}),
     ("GET", "/healthz", None, OPEN),
     ("GET", "/readyz", None, OPEN),
@@ -48,6 +54,9 @@ TABLE = [
 NOT_IN_SPEC = [("GET", "/", None, OPEN), ("GET", "/docs", None, OPEN),
                ("GET", "/ui/app.js", None, OPEN)]
 CHANGES_THE_JOB = {"DELETE", "POST"}
+REPLAN_BODY = {"state": {"position": [0, 0], "velocity": [20, 0], "time_s": 10, "lap": 1,
+                         "collected_bits": [0]},
+               "wind": {"velocity": [0, 0]}}
 
 
 def spec_roles(spec, operation):
@@ -99,7 +108,8 @@ class Fixture:
     def request(self, method, path, sends):
         job = self.new_job() if method in CHANGES_THE_JOB and "{id}" in path else self.job
         body = {"scenario": self.scenario, "plan": self.plan} if sends == "evaluation" else (
-            self.scenario if sends == "scenario" else None)
+            self.scenario if sends == "scenario" else (
+                REPLAN_BODY if sends == "replan" else None))
         return path.replace("{id}", job), body
 
 
