@@ -325,5 +325,42 @@ a, b = docs
 assert a["wind"]["source"] == "drawn" and a == b
 ' "$work/drawn.json" "$work/out"
 
+# --- replan: the rest of a cyclical mission from a state on its track (issue 25) ---------
+eight="$src/examples/cyclical_6G_wind10_M15_eight.json"
+run "$bin" solve "$eight" -o "$work/eight.json"
+expect "solve of the 8-shape exits 0" 0
+python3 -c "import json, sys
+p = json.load(open(sys.argv[1]))
+points, wind = p['trajectory'], p['wind']['velocity']
+point = points[len(points) // 2]
+state = {'position': [point['x'], point['y']], 'lap': 8,
+         'velocity': [point['vx'] + wind[0], point['vy'] + wind[1]],
+         'time_s': 7 * points[-1]['t'] + point['t'],
+         'collected_bits': [b['data_bits'] / 2 for b in p['buoys']]}
+json.dump({'state': state, 'wind': {'mavlink': 'WIND', 'direction_deg': 180, 'speed': 10.5}},
+          open(sys.argv[2], 'w'))" "$work/eight.json" "$work/state.json" 2>"$work/err"
+run "$bin" replan "$eight" "$work/eight.json" "$work/state.json"
+expect "replan of a mid-lap state exits 0" 0
+py "replan answers the rest from the state, in the measured wind" '
+s, r = docs
+assert r["replan"]["from_time_s"] == s["state"]["time_s"] and r["replan"]["lap"] == 8
+assert abs(r["replan"]["wind"][1] - 10.5) < 1e-12, r["replan"]
+assert r["entry"]["trajectory"][0]["x"] == s["state"]["position"][0]
+assert s["state"]["collected_bits"][0] + r["collected_bits"][0] >= (1 - 1e-4) * 6e9
+' "$work/state.json" "$work/out"
+run "$bin" replan "$eight" "$work/eight.json" "$work/state.json" --format qgc-plan
+py "replan --format qgc-plan is a QGroundControl plan" '
+assert docs[0]["fileType"] == "Plan" and docs[0]["mission"]["items"]
+' "$work/out"
+python3 -c "import json, sys
+r = json.load(open(sys.argv[1])); r['state']['collected_bits'] = [1, 2]
+json.dump(r, open(sys.argv[2], 'w'))" "$work/state.json" "$work/bad_state.json" 2>"$work/err"
+run "$bin" replan "$eight" "$work/eight.json" "$work/bad_state.json"
+expect "replan names a bad field of the state" 2 "bad_state.json: /state/collected_bits:"
+run "$bin" replan "$eight" "$work/eight.json" "$work/state.json" --format nope
+expect "replan --format is one of render's" 2 "--format must be"
+run "$bin" replan "$eight" "$work/eight.json"
+expect "replan needs three files" 2 "replan needs SCENARIO, PLAN and STATE"
+
 echo "$passed passed, $failed failed"
 [ "$failed" -eq 0 ]
