@@ -176,3 +176,29 @@ TEST_CASE("replan request: every bad field is named") {
   CHECK(contains(error_pointers(misspelt), "/state/colected_bits"));
   CHECK(contains(error_pointers(misspelt), "/state/collected_bits"));
 }
+
+TEST_CASE("replan answer: the plan document of the rest, its clock moved on to the state's now") {
+  buoyplan::Replan rest;
+  rest.rest = two_buoys();
+  rest.rest.mission = buoyplan::TransitMission{};
+  rest.laps_left = 3;
+  rest.time_scale = 1.05;
+  rest.elapsed_s = 0.004;
+  Json request = body_with_wind({{"velocity", {1, 2}}});
+  request["state"]["time_s"] = 75.5;
+  const Json plan_document = {{"origin", {{"lat", 54.0}, {"lon", 10.0}}},
+                              {"start_time", "2026-12-21T09:30:00Z"}};
+  const ReplanInput input = parse(request, plan_document);
+  const Json answer = buoyplan::api::replan_to_json(rest, input, plan_document);
+  CHECK(answer["start_time"] == "2026-12-21T09:31:15.500Z");
+  CHECK(answer["origin"] == plan_document["origin"]);
+  const Json& replan = answer["replan"];
+  CHECK(replan["from_time_s"] == 75.5);
+  CHECK(replan["lap"] == 1);
+  CHECK(replan["laps_left"] == 3);
+  CHECK(replan["time_scale"] == 1.05);
+  CHECK(replan["wind"] == Json::array({1.0, 2.0}));
+  CHECK(replan["deadline_ms"] == 100.0);
+  CHECK(replan["elapsed_ms"] == doctest::Approx(4.0));
+  CHECK(replan["deadline_reached"] == false);
+}
