@@ -157,6 +157,11 @@ nlohmann::json replan_to_json(const Replan& replan, const ReplanInput& input,
   std::optional<UtcTime> start = parse_start_time(plan_document);
   if (start) start = later(*start, from_time_s);
   Json document = plan_to_json(replan.plan, replan.rest, parse_origin(plan_document), start);
+  // The rest flies the job's lap re-timed: the lap's shape, and the pattern it was refined
+  // from, are the job plan's (the solver's replan sees only the flown trajectory).
+  if (replan.plan.cyclical)
+    for (const char* key : {"pattern", "loops", "orientation_deg", "initial"})
+      if (plan_document.contains(key)) document[key] = plan_document[key];
   document["replan"] = {{"from_time_s", from_time_s},
                         {"lap", input.request.state.lap},
                         {"laps_left", replan.laps_left},

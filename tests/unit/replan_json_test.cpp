@@ -10,7 +10,9 @@
 #include <vector>
 
 #include "api/geo.h"
+#include "api/plan_json.h"
 #include "api/replan_json.h"
+#include "flight_scenarios.h"
 
 using buoyplan::Scenario;
 using buoyplan::Vec2;
@@ -201,4 +203,28 @@ TEST_CASE("replan answer: the plan document of the rest, its clock moved on to t
   CHECK(replan["deadline_ms"] == 100.0);
   CHECK(replan["elapsed_ms"] == doctest::Approx(4.0));
   CHECK(replan["deadline_reached"] == false);
+}
+
+TEST_CASE("replan answer: the rest of an 8-shape flies the job's 8-shape, and says so") {
+  const Scenario& sc = buoyplan::testing::cyclical();
+  const buoyplan::Plan& plan = buoyplan::testing::solved(sc);
+  const Json plan_document = buoyplan::api::plan_to_json(plan, sc);
+  REQUIRE(plan_document["pattern"] == "eight");
+  const int n = plan.trajectory.num_slots() / 2;
+  Json request = {{"state",
+                   {{"position", buoyplan::api::vec2_json(plan.trajectory.q[n])},
+                    {"velocity", buoyplan::api::vec2_json(plan.trajectory.v[n] + sc.wind)},
+                    {"time_s", 100},
+                    {"lap", 2},
+                    {"collected_bits", {0.3 * sc.buoys[0].data_bits}}}},
+                  {"wind", {{"velocity", buoyplan::api::vec2_json(sc.wind)}}}};
+  const ReplanInput input = parse_replan_request(request, sc, plan_document);
+  const buoyplan::Replan rest = buoyplan::replan(
+      sc, buoyplan::testing::flown(plan), input.request, buoyplan::Deadline::max());
+  REQUIRE(rest.plan.cyclical);
+  const Json answer = buoyplan::api::replan_to_json(rest, input, plan_document);
+  CHECK(answer["pattern"] == "eight");
+  CHECK(answer["orientation_deg"] == plan_document["orientation_deg"]);
+  CHECK(answer["initial"] == plan_document["initial"]);
+  CHECK(answer["laps"] == rest.laps_left);
 }
