@@ -325,6 +325,7 @@ class Flight {
       : route_(route), buoys_(buoys), wind_(wind), params_(params), options_(options),
         airspeed_(on_piece(route.front(), 0).airspeed) {
     result_.collected_bits.assign(buoys.size(), 0.0);
+    rates_.resize(buoys.size());
   }
 
   // Steps until the route's end, until the wind makes the path impossible to hold, or until
@@ -350,11 +351,10 @@ class Flight {
     return route_[std::min(index_, route_.size() - 1)].commanded ? airspeed_ : p.airspeed;
   }
 
-  // du/dt at (index_, u) in wind w: the ground speed that holds the airspeed (the flown one
-  // of a waypoint segment when given), over |dB/du|.
-  std::optional<double> parameter_rate(double u, const Vec2& w, double commanded_airspeed) const {
-    const Piece& piece = route_[index_];
-    const CurvePoint p = on_piece(piece, u);
+  // du/dt at point p of `piece` in wind w: the ground speed that holds the airspeed (the
+  // flown one of a waypoint segment when given), over |dB/du|.
+  static std::optional<double> parameter_rate(const Piece& piece, const CurvePoint& p,
+                                              const Vec2& w, double commanded_airspeed) {
     const double tangent_norm = p.tangent.norm();
     // Where a curve stands still (a cusp): passed in no time.
     if (tangent_norm == 0) return std::numeric_limits<double>::infinity();
@@ -418,8 +418,8 @@ class Flight {
     const double t0 = result_.trajectory.t.back();
     const Vec2 q0 = result_.trajectory.q.back();
     const Vec2 w = sensed_;
-    std::vector<double> rates;
-    for (const Buoy& b : buoys_) rates.push_back(rate(params_, q0, b.position));
+    for (std::size_t k = 0; k < buoys_.size(); ++k)
+      rates_[k] = rate(params_, q0, buoys_[k].position);
 
     const double step_s = route_[index_].step_s;
     const double substep_s = step_s / kSubsteps;
@@ -428,20 +428,20 @@ class Flight {
     while (remaining > 0 && index_ < route_.size()) {
       const Piece& piece = route_[index_];
       const double dt = std::min(substep_s, remaining);
-      const double asked = on_piece(piece, u_).airspeed;
-      const std::optional<double> start_rate = parameter_rate(u_, w, airspeed_);
-      const std::optional<double> mid_rate =
-          start_rate ? parameter_rate(std::min(u_ + *start_rate * dt / 2, 1.0), w,
-                                      approach(airspeed_, asked, ramp, dt / 2))
-                     : start_rate;
-      if (!mid_rate) {
-        const CurvePoint p = on_piece(piece, u_);
-        return cannot_hold(t0, p.position, p.tangent.normalized(), flown_airspeed(p), w);
+      const CurvePoint here = on_piece(piece, u_);
+      const double asked = here.airspeed;
+      const std::optional<double> start_rate = parameter_rate(piece, here, w, airspeed_);
+      std::optional<double> mid_rate;
+      if (start_rate) {
+        const CurvePoint mid = on_piece(piece, std::min(u_ + *start_rate * dt / 2, 1.0));
+        mid_rate = parameter_rate(piece, mid, w, approach(airspeed_, asked, ramp, dt / 2));
       }
+      if (!mid_rate)
+        return cannot_hold(t0, here.position, here.tangent.normalized(), flown_airspeed(here), w);
       const bool reaches_end = u_ + *mid_rate * dt >= 1 - kAtEnd;
       const double time = reaches_end ? std::min(dt, (1 - u_) / *mid_rate) : dt;
       for (std::size_t k = 0; k < buoys_.size() && k < piece.shares->size(); ++k)
-        result_.collected_bits[k] += time * (*piece.shares)[k] * rates[k];
+        result_.collected_bits[k] += time * (*piece.shares)[k] * rates_[k];
       remaining -= time;
       u_ = reaches_end ? 1.0 : u_ + *mid_rate * dt;
       airspeed_ = piece.commanded ? approach(airspeed_, asked, ramp, time)
@@ -460,6 +460,7 @@ class Flight {
   double u_ = 0;           // and its curve parameter there
   double airspeed_;        // flown: on a waypoint segment, where the ramp has got to
   Vec2 sensed_ = Vec2::Zero();  // the wind the airspeed is held against (sense_wind)
+  std::vector<double> rates_;   // step()'s rate to each buoy, kept to spare an allocation a step
   FlightResult result_;
 };
 
