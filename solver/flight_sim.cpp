@@ -520,14 +520,32 @@ const char* to_string(BreachKind kind) {
   return "unknown";
 }
 
+// The unrolled path and the pieces flown along it (a piece's shares point into its segment).
+struct FlightRoute::Pieces {
+  PathPart part;
+  Route route;
+};
+
+FlightRoute::FlightRoute(const FlyablePath& path) {
+  if (const std::string problem = check_path(path); !problem.empty())
+    throw std::invalid_argument(problem);
+  auto flown = std::make_shared<Pieces>();
+  flown->part = unrolled(path);
+  if (!flown->part.segments.empty()) flown->route = with_corner_arcs(pieces(flown->part));
+  pieces_ = std::move(flown);
+}
+
 FlightResult fly(const FlyablePath& path, const std::vector<Buoy>& buoys, const WindField& wind,
                  const Parameters& params, const Tolerances& tolerances,
                  const FlightOptions& options) {
-  if (const std::string problem = check_path(path); !problem.empty())
-    throw std::invalid_argument(problem);
-  const PathPart part = unrolled(path);
-  if (part.segments.empty()) return {};
-  const Route route = with_corner_arcs(pieces(part));
+  return fly(FlightRoute(path), buoys, wind, params, tolerances, options);
+}
+
+FlightResult fly(const FlightRoute& flight_route, const std::vector<Buoy>& buoys,
+                 const WindField& wind, const Parameters& params, const Tolerances& tolerances,
+                 const FlightOptions& options) {
+  const Route& route = flight_route.flown_pieces().route;
+  if (route.empty()) return {};
   Flight flight(route, buoys, wind, params, options);
   flight.fly();
   FlightResult& r = flight.result();

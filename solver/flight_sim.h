@@ -7,6 +7,7 @@
 #pragma once
 
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -103,10 +104,29 @@ struct FlightOptions {
   long max_steps = 10'000'000;
 };
 
-// Flies `path` in `wind` with the airframe `params`, collecting from `buoys`. A breach is
+// A FlyablePath as the autopilot flies it, worked out once: the whole flight as one route
+// (the entry, then the lap `laps` times), each corner between straight segments rounded to
+// its arc (FlightOptions). It depends on the path alone, not on the wind, so the many draws
+// of a risk fly one route instead of building it again for each (a third of a draw's time).
+// Copies share it. Throws std::invalid_argument when the path's shapes do not fit or a
+// step_s is not positive and finite.
+class FlightRoute {
+ public:
+  explicit FlightRoute(const FlyablePath& path);
+
+  struct Pieces;  // flight_sim.cpp's
+  const Pieces& flown_pieces() const { return *pieces_; }
+
+ private:
+  std::shared_ptr<const Pieces> pieces_;
+};
+
+// Flies `route` in `wind` with the airframe `params`, collecting from `buoys`. A breach is
 // reported when beyond `tolerances` (the evaluator's own slack for a plan on its limits).
-// Throws std::invalid_argument when the path's shapes do not fit or a step_s is not
-// positive and finite.
+FlightResult fly(const FlightRoute& route, const std::vector<Buoy>& buoys, const WindField& wind,
+                 const Parameters& params, const Tolerances& tolerances = {},
+                 const FlightOptions& options = {});
+// The same for a path flown once: fly(FlightRoute(path), ...), throwing as FlightRoute does.
 FlightResult fly(const FlyablePath& path, const std::vector<Buoy>& buoys, const WindField& wind,
                  const Parameters& params, const Tolerances& tolerances = {},
                  const FlightOptions& options = {});

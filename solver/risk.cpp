@@ -185,7 +185,7 @@ FlownPlan flown_plan(const Plan& plan) {
 std::optional<Risk> measure_risk(const Scenario& sc, const FlownPlan& plan, const RiskOptions& opt,
                                  bool out_of_sample, const std::function<bool(int)>& keep_going) {
   if (plan.trajectory.q.empty()) throw std::invalid_argument("the plan has no trajectory to fly");
-  const FlyablePath path = track_path(plan, sc.wind);
+  const FlightRoute route(track_path(plan, sc.wind));
   const WindUncertainty certain;  // no error, no gusts: the forecast itself
   const WindUncertainty& u = sc.wind_uncertainty ? *sc.wind_uncertainty : certain;
   std::vector<FlightOutcome> outcomes;
@@ -193,7 +193,7 @@ std::optional<Risk> measure_risk(const Scenario& sc, const FlownPlan& plan, cons
   for (int draw = 0; draw < opt.samples; ++draw) {
     if (keep_going && !keep_going(draw)) return std::nullopt;
     const FlightResult flight =
-        fly(path, sc.buoys, draw_wind(sc.wind, u, opt.seed, draw), sc.params);
+        fly(route, sc.buoys, draw_wind(sc.wind, u, opt.seed, draw), sc.params);
     outcomes.push_back(judge_flight(flight, sc.buoys, sc.params));
   }
   return summarise_risk(outcomes, opt.seed, out_of_sample, sc.params.battery_J.has_value());
