@@ -323,7 +323,7 @@ class Flight {
   Flight(const Route& route, const std::vector<Buoy>& buoys, const WindField& wind,
          const Parameters& params, const FlightOptions& options)
       : route_(route), buoys_(buoys), wind_(wind), params_(params), options_(options),
-        airspeed_(on_piece(route.front(), 0).airspeed) {
+        here_(on_piece(route.front(), 0)), airspeed_(here_.airspeed) {
     result_.collected_bits.assign(buoys.size(), 0.0);
     rates_.resize(buoys.size());
   }
@@ -334,9 +334,8 @@ class Flight {
     bool flying = record_point(0.0);
     for (long steps = 0; flying && index_ < route_.size(); ++steps) {
       if (steps == options_.max_steps) {
-        const CurvePoint p = on_piece(route_[index_], u_);
-        cannot_hold(result_.trajectory.t.back(), p.position, p.tangent.normalized(),
-                    flown_airspeed(p), sensed_);
+        cannot_hold(result_.trajectory.t.back(), here_.position, here_.tangent.normalized(),
+                    flown_airspeed(here_), sensed_);
         return;
       }
       flying = step();
@@ -365,10 +364,12 @@ class Flight {
   }
 
   void skip_finished_pieces() {
+    const std::size_t was_on = index_;
     while (index_ < route_.size() && u_ >= 1 - kAtEnd) {
       u_ = 0;
       ++index_;
     }
+    if (index_ != was_on && index_ < route_.size()) here_ = on_piece(route_[index_], 0);
   }
 
   // The flown point at time t: where the aircraft is and its air velocity there.
@@ -378,7 +379,7 @@ class Flight {
     const Vec2 w = wind_(t);
     sense_wind(t, w);
     const bool at_end = index_ == route_.size();
-    const CurvePoint p = on_piece(route_[at_end ? index_ - 1 : index_], at_end ? 1.0 : u_);
+    const CurvePoint p = at_end ? on_piece(route_[index_ - 1], 1.0) : here_;
     const Vec2 d = p.tangent.normalized();
     const double airspeed = flown_airspeed(p);
     const std::optional<double> g = ground_speed(d, airspeed, sensed_);
@@ -428,7 +429,7 @@ class Flight {
     while (remaining > 0 && index_ < route_.size()) {
       const Piece& piece = route_[index_];
       const double dt = std::min(substep_s, remaining);
-      const CurvePoint here = on_piece(piece, u_);
+      const CurvePoint here = here_;
       const double asked = here.airspeed;
       const std::optional<double> start_rate = parameter_rate(piece, here, w, airspeed_);
       std::optional<double> mid_rate;
@@ -444,8 +445,8 @@ class Flight {
         result_.collected_bits[k] += time * (*piece.shares)[k] * rates_[k];
       remaining -= time;
       u_ = reaches_end ? 1.0 : u_ + *mid_rate * dt;
-      airspeed_ = piece.commanded ? approach(airspeed_, asked, ramp, time)
-                                  : on_piece(piece, u_).airspeed;
+      here_ = on_piece(piece, u_);
+      airspeed_ = piece.commanded ? approach(airspeed_, asked, ramp, time) : here_.airspeed;
       skip_finished_pieces();
     }
     return record_point(t0 + step_s - std::max(remaining, 0.0));
@@ -458,6 +459,7 @@ class Flight {
   const FlightOptions& options_;
   std::size_t index_ = 0;  // the piece the aircraft is on
   double u_ = 0;           // and its curve parameter there
+  CurvePoint here_;        // on_piece there, worked out once per place the aircraft reaches
   double airspeed_;        // flown: on a waypoint segment, where the ramp has got to
   Vec2 sensed_ = Vec2::Zero();  // the wind the airspeed is held against (sense_wind)
   std::vector<double> rates_;   // step()'s rate to each buoy, kept to spare an allocation a step
