@@ -73,14 +73,19 @@ PathPart unrolled(const FlyablePath& path) {
   return route;
 }
 
-// The ground speed along direction d that keeps the airspeed at `airspeed` in wind w:
-// |g d - w| = airspeed, the positive root. nullopt when the crosswind alone exceeds the
-// airspeed or the headwind stops the aircraft: the path cannot be held.
-std::optional<double> ground_speed(const Vec2& d, double airspeed, const Vec2& w) {
-  const double cross = d.x() * w.y() - d.y() * w.x();
-  const double root2 = airspeed * airspeed - cross * cross;
+// The ground speed g along direction t that keeps the airspeed at `airspeed` in wind w, times
+// |t|, given length2 = |t|^2 (1 for a unit t: g itself): |g t / |t| - w| = airspeed, the
+// positive root g |t| = t.w + sqrt(airspeed^2 |t|^2 - (t x w)^2). Scaled so that the rate
+// along a curve, g / |t| = g |t| / |t|^2, takes no |t|: each substep waits on two such rates
+// in a row, and a square root and a division fewer each is a sixth of a flight's time.
+// nullopt when the crosswind alone exceeds the airspeed or the headwind stops the aircraft:
+// the path cannot be held.
+std::optional<double> ground_speed_times_length(const Vec2& t, double length2, double airspeed,
+                                                const Vec2& w) {
+  const double cross = t.x() * w.y() - t.y() * w.x();
+  const double root2 = airspeed * airspeed * length2 - cross * cross;
   if (root2 < 0) return std::nullopt;
-  const double g = d.dot(w) + std::sqrt(root2);
+  const double g = t.dot(w) + std::sqrt(root2);
   if (!(g > 0)) return std::nullopt;  // a NaN wind too: never a flight that cannot end
   return g;
 }
@@ -354,13 +359,13 @@ class Flight {
   // flown one of a waypoint segment when given), over |dB/du|.
   static std::optional<double> parameter_rate(const Piece& piece, const CurvePoint& p,
                                               const Vec2& w, double commanded_airspeed) {
-    const double tangent_norm = p.tangent.norm();
+    const double length2 = p.tangent.squaredNorm();
     // Where a curve stands still (a cusp): passed in no time.
-    if (tangent_norm == 0) return std::numeric_limits<double>::infinity();
+    if (length2 == 0) return std::numeric_limits<double>::infinity();
     const double airspeed = piece.commanded ? commanded_airspeed : p.airspeed;
-    const std::optional<double> g = ground_speed(p.tangent / tangent_norm, airspeed, w);
+    const std::optional<double> g = ground_speed_times_length(p.tangent, length2, airspeed, w);
     if (!g) return std::nullopt;
-    return *g / tangent_norm;
+    return *g / length2;
   }
 
   void skip_finished_pieces() {
@@ -382,7 +387,7 @@ class Flight {
     const CurvePoint p = at_end ? on_piece(route_[index_ - 1], 1.0) : here_;
     const Vec2 d = p.tangent.normalized();
     const double airspeed = flown_airspeed(p);
-    const std::optional<double> g = ground_speed(d, airspeed, sensed_);
+    const std::optional<double> g = ground_speed_times_length(d, 1.0, airspeed, sensed_);
     if (!g) return cannot_hold(t, p.position, d, airspeed, sensed_);
     result_.trajectory.q.push_back(p.position);
     result_.trajectory.v.push_back(*g * d - w);
