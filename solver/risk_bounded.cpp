@@ -288,13 +288,13 @@ class RiskBoundedSolve {
   InSample fly_in_sample(const Plan& plan, const Margins& margins) {
     const int d = active_margins(margins) + 1;  // room for one more margin to come in
     draws_ = in_sample_draws(sc_.solver.risk.samples, std::max(d, 3), epsilon_);
-    const FlyablePath path = track_path(flown_plan(plan), sc_.wind);
+    const FlightRoute route(track_path(flown_plan(plan), sc_.wind));
     const double started_s = elapsed_s();
     InSample out;
     for (int draw = 0; draw < draws_; ++draw) {
       if (draw % kReportEvery == 0 && !report("risk", draw)) return out;
       const WindField wind = draw_wind(sc_.wind, *sc_.wind_uncertainty, sc_.solver.risk.seed, draw);
-      const FlightResult flight = fly(path, sc_.buoys, wind, sc_.params);
+      const FlightResult flight = fly(route, sc_.buoys, wind, sc_.params);
       out.needs.push_back(need_of(flight, wind, sc_, margins));
       out.failures += judge_flight(flight, sc_.buoys, sc_.params).any();
       out.mean_energy_J += flight.energy_J / draws_;
