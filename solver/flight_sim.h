@@ -107,7 +107,7 @@ struct FlightOptions {
 // A FlyablePath as the autopilot flies it, worked out once: the whole flight as one route
 // (the entry, then the lap `laps` times), each corner between straight segments rounded to
 // its arc (FlightOptions). It depends on the path alone, not on the wind, so the many draws
-// of a risk fly one route instead of building it again for each (a third of a draw's time).
+// of a risk fly one route instead of building it again for each (a fifth of a draw's time).
 // Copies share it. Throws std::invalid_argument when the path's shapes do not fit or a
 // step_s is not positive and finite.
 class FlightRoute {
