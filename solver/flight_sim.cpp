@@ -73,14 +73,19 @@ PathPart unrolled(const FlyablePath& path) {
   return route;
 }
 
-// The ground speed along direction d that keeps the airspeed at `airspeed` in wind w:
-// |g d - w| = airspeed, the positive root. nullopt when the crosswind alone exceeds the
-// airspeed or the headwind stops the aircraft: the path cannot be held.
-std::optional<double> ground_speed(const Vec2& d, double airspeed, const Vec2& w) {
-  const double cross = d.x() * w.y() - d.y() * w.x();
-  const double root2 = airspeed * airspeed - cross * cross;
+// The ground speed g along direction t that keeps the airspeed at `airspeed` in wind w, times
+// |t|, given length2 = |t|^2 (1 for a unit t: g itself): |g t / |t| - w| = airspeed, the
+// positive root g |t| = t.w + sqrt(airspeed^2 |t|^2 - (t x w)^2). Scaled so that the rate
+// along a curve, g / |t| = g |t| / |t|^2, takes no |t|: each substep waits on two such rates
+// in a row, and a square root and a division fewer each is a sixth of a flight's time.
+// nullopt when the crosswind alone exceeds the airspeed or the headwind stops the aircraft:
+// the path cannot be held.
+std::optional<double> ground_speed_times_length(const Vec2& t, double length2, double airspeed,
+                                                const Vec2& w) {
+  const double cross = t.x() * w.y() - t.y() * w.x();
+  const double root2 = airspeed * airspeed * length2 - cross * cross;
   if (root2 < 0) return std::nullopt;
-  const double g = d.dot(w) + std::sqrt(root2);
+  const double g = t.dot(w) + std::sqrt(root2);
   if (!(g > 0)) return std::nullopt;  // a NaN wind too: never a flight that cannot end
   return g;
 }
@@ -323,8 +328,9 @@ class Flight {
   Flight(const Route& route, const std::vector<Buoy>& buoys, const WindField& wind,
          const Parameters& params, const FlightOptions& options)
       : route_(route), buoys_(buoys), wind_(wind), params_(params), options_(options),
-        airspeed_(on_piece(route.front(), 0).airspeed) {
+        here_(on_piece(route.front(), 0)), airspeed_(here_.airspeed) {
     result_.collected_bits.assign(buoys.size(), 0.0);
+    rates_.resize(buoys.size());
   }
 
   // Steps until the route's end, until the wind makes the path impossible to hold, or until
@@ -333,9 +339,8 @@ class Flight {
     bool flying = record_point(0.0);
     for (long steps = 0; flying && index_ < route_.size(); ++steps) {
       if (steps == options_.max_steps) {
-        const CurvePoint p = on_piece(route_[index_], u_);
-        cannot_hold(result_.trajectory.t.back(), p.position, p.tangent.normalized(),
-                    flown_airspeed(p), sensed_);
+        cannot_hold(result_.trajectory.t.back(), here_.position, here_.tangent.normalized(),
+                    flown_airspeed(here_), sensed_);
         return;
       }
       flying = step();
@@ -350,25 +355,26 @@ class Flight {
     return route_[std::min(index_, route_.size() - 1)].commanded ? airspeed_ : p.airspeed;
   }
 
-  // du/dt at (index_, u) in wind w: the ground speed that holds the airspeed (the flown one
-  // of a waypoint segment when given), over |dB/du|.
-  std::optional<double> parameter_rate(double u, const Vec2& w, double commanded_airspeed) const {
-    const Piece& piece = route_[index_];
-    const CurvePoint p = on_piece(piece, u);
-    const double tangent_norm = p.tangent.norm();
+  // du/dt at point p of `piece` in wind w: the ground speed that holds the airspeed (the
+  // flown one of a waypoint segment when given), over |dB/du|.
+  static std::optional<double> parameter_rate(const Piece& piece, const CurvePoint& p,
+                                              const Vec2& w, double commanded_airspeed) {
+    const double length2 = p.tangent.squaredNorm();
     // Where a curve stands still (a cusp): passed in no time.
-    if (tangent_norm == 0) return std::numeric_limits<double>::infinity();
+    if (length2 == 0) return std::numeric_limits<double>::infinity();
     const double airspeed = piece.commanded ? commanded_airspeed : p.airspeed;
-    const std::optional<double> g = ground_speed(p.tangent / tangent_norm, airspeed, w);
+    const std::optional<double> g = ground_speed_times_length(p.tangent, length2, airspeed, w);
     if (!g) return std::nullopt;
-    return *g / tangent_norm;
+    return *g / length2;
   }
 
   void skip_finished_pieces() {
+    const std::size_t was_on = index_;
     while (index_ < route_.size() && u_ >= 1 - kAtEnd) {
       u_ = 0;
       ++index_;
     }
+    if (index_ != was_on && index_ < route_.size()) here_ = on_piece(route_[index_], 0);
   }
 
   // The flown point at time t: where the aircraft is and its air velocity there.
@@ -378,10 +384,10 @@ class Flight {
     const Vec2 w = wind_(t);
     sense_wind(t, w);
     const bool at_end = index_ == route_.size();
-    const CurvePoint p = on_piece(route_[at_end ? index_ - 1 : index_], at_end ? 1.0 : u_);
+    const CurvePoint p = at_end ? on_piece(route_[index_ - 1], 1.0) : here_;
     const Vec2 d = p.tangent.normalized();
     const double airspeed = flown_airspeed(p);
-    const std::optional<double> g = ground_speed(d, airspeed, sensed_);
+    const std::optional<double> g = ground_speed_times_length(d, 1.0, airspeed, sensed_);
     if (!g) return cannot_hold(t, p.position, d, airspeed, sensed_);
     result_.trajectory.q.push_back(p.position);
     result_.trajectory.v.push_back(*g * d - w);
@@ -418,8 +424,8 @@ class Flight {
     const double t0 = result_.trajectory.t.back();
     const Vec2 q0 = result_.trajectory.q.back();
     const Vec2 w = sensed_;
-    std::vector<double> rates;
-    for (const Buoy& b : buoys_) rates.push_back(rate(params_, q0, b.position));
+    for (std::size_t k = 0; k < buoys_.size(); ++k)
+      rates_[k] = rate(params_, q0, buoys_[k].position);
 
     const double step_s = route_[index_].step_s;
     const double substep_s = step_s / kSubsteps;
@@ -428,24 +434,24 @@ class Flight {
     while (remaining > 0 && index_ < route_.size()) {
       const Piece& piece = route_[index_];
       const double dt = std::min(substep_s, remaining);
-      const double asked = on_piece(piece, u_).airspeed;
-      const std::optional<double> start_rate = parameter_rate(u_, w, airspeed_);
-      const std::optional<double> mid_rate =
-          start_rate ? parameter_rate(std::min(u_ + *start_rate * dt / 2, 1.0), w,
-                                      approach(airspeed_, asked, ramp, dt / 2))
-                     : start_rate;
-      if (!mid_rate) {
-        const CurvePoint p = on_piece(piece, u_);
-        return cannot_hold(t0, p.position, p.tangent.normalized(), flown_airspeed(p), w);
+      const CurvePoint here = here_;
+      const double asked = here.airspeed;
+      const std::optional<double> start_rate = parameter_rate(piece, here, w, airspeed_);
+      std::optional<double> mid_rate;
+      if (start_rate) {
+        const CurvePoint mid = on_piece(piece, std::min(u_ + *start_rate * dt / 2, 1.0));
+        mid_rate = parameter_rate(piece, mid, w, approach(airspeed_, asked, ramp, dt / 2));
       }
+      if (!mid_rate)
+        return cannot_hold(t0, here.position, here.tangent.normalized(), flown_airspeed(here), w);
       const bool reaches_end = u_ + *mid_rate * dt >= 1 - kAtEnd;
       const double time = reaches_end ? std::min(dt, (1 - u_) / *mid_rate) : dt;
       for (std::size_t k = 0; k < buoys_.size() && k < piece.shares->size(); ++k)
-        result_.collected_bits[k] += time * (*piece.shares)[k] * rates[k];
+        result_.collected_bits[k] += time * (*piece.shares)[k] * rates_[k];
       remaining -= time;
       u_ = reaches_end ? 1.0 : u_ + *mid_rate * dt;
-      airspeed_ = piece.commanded ? approach(airspeed_, asked, ramp, time)
-                                  : on_piece(piece, u_).airspeed;
+      here_ = on_piece(piece, u_);
+      airspeed_ = piece.commanded ? approach(airspeed_, asked, ramp, time) : here_.airspeed;
       skip_finished_pieces();
     }
     return record_point(t0 + step_s - std::max(remaining, 0.0));
@@ -458,8 +464,10 @@ class Flight {
   const FlightOptions& options_;
   std::size_t index_ = 0;  // the piece the aircraft is on
   double u_ = 0;           // and its curve parameter there
+  CurvePoint here_;        // on_piece there, worked out once per place the aircraft reaches
   double airspeed_;        // flown: on a waypoint segment, where the ramp has got to
   Vec2 sensed_ = Vec2::Zero();  // the wind the airspeed is held against (sense_wind)
+  std::vector<double> rates_;   // step()'s rate to each buoy, kept to spare an allocation a step
   FlightResult result_;
 };
 
@@ -519,14 +527,32 @@ const char* to_string(BreachKind kind) {
   return "unknown";
 }
 
+// The unrolled path and the pieces flown along it (a piece's shares point into its segment).
+struct FlightRoute::Pieces {
+  PathPart part;
+  Route route;
+};
+
+FlightRoute::FlightRoute(const FlyablePath& path) {
+  if (const std::string problem = check_path(path); !problem.empty())
+    throw std::invalid_argument(problem);
+  auto flown = std::make_shared<Pieces>();
+  flown->part = unrolled(path);
+  if (!flown->part.segments.empty()) flown->route = with_corner_arcs(pieces(flown->part));
+  pieces_ = std::move(flown);
+}
+
 FlightResult fly(const FlyablePath& path, const std::vector<Buoy>& buoys, const WindField& wind,
                  const Parameters& params, const Tolerances& tolerances,
                  const FlightOptions& options) {
-  if (const std::string problem = check_path(path); !problem.empty())
-    throw std::invalid_argument(problem);
-  const PathPart part = unrolled(path);
-  if (part.segments.empty()) return {};
-  const Route route = with_corner_arcs(pieces(part));
+  return fly(FlightRoute(path), buoys, wind, params, tolerances, options);
+}
+
+FlightResult fly(const FlightRoute& flight_route, const std::vector<Buoy>& buoys,
+                 const WindField& wind, const Parameters& params, const Tolerances& tolerances,
+                 const FlightOptions& options) {
+  const Route& route = flight_route.flown_pieces().route;
+  if (route.empty()) return {};
   Flight flight(route, buoys, wind, params, options);
   flight.fly();
   FlightResult& r = flight.result();
