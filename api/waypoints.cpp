@@ -13,10 +13,17 @@ namespace {
 constexpr std::size_t kSamplesPerSlot = 4;
 // The most the planned track may turn between two bends. A corner is flown on one radius,
 // while in wind the track's radius changes with the heading (a turn at a_max is tighter
-// into the wind than across it): over more than this, one radius is too tight at one end
-// of the turn (measured with the flown simulator: 8-shape in 10 m/s, up to 8.3 m/s^2
-// against a_max 5 without this bound, 6.0 with it).
-constexpr double kMostTurnPerBendRad = 15.0 * M_PI / 180.0;
+// into the wind than across it): over a wide turn, one radius is too tight at one end and too
+// wide at the other. Where the plan glides (|P| = 0: slowing down pays for the drag) that
+// costs in full, whichever way the induced power departs; short arcs follow the plan's
+// curvature (measured with the flown simulator, the M = 15 8-shape in 10 m/s: at 15 degrees
+// 0.9 % more energy, 0.5 % fewer bits than planned and up to 6.7 m/s^2 against a_max 5; at
+// 3, -0.1 %, -0.1 % and 5.1 m/s^2, 98 waypoints against 88). The autopilot's arcs then cut
+// inside the track by little (where the tolerance and not the turn bounds a segment, the
+// track is all but straight), so the bends stay on it: moved out to where the neighbouring
+// segments' lines meet, lines a few degrees apart would slide them metres along the track,
+// and the airspeed commands with them (chain_headwind_600M: +1.2 % energy).
+constexpr double kMostTurnPerBendRad = 3.0 * M_PI / 180.0;
 constexpr double kLargestToleranceM = 10000.0, kLargestSpeedStepMps = 100.0;
 
 struct Sample {
@@ -131,66 +138,6 @@ double fraction_along(const Vec2& p, const Vec2& a, const Vec2& b) {
   return length2 > 0 ? std::clamp((p - a).dot(ab) / length2, 0.0, 1.0) : 0.0;
 }
 
-// A segment's line moved sideways to touch the planned track at the segment's middle sample.
-struct Line {
-  Vec2 through, direction;
-};
-
-Line touching_line(const std::vector<Sample>& s, std::size_t from, std::size_t to) {
-  const std::size_t k = kSamplesPerSlot;
-  const Vec2 &a = s[from * k].q, &b = s[to * k].q, &middle = s[(from + to) * k / 2].q;
-  const Vec2 d = (b - a).normalized(), normal(-d.y(), d.x());
-  return {a + normal * normal.dot(middle - a), d};
-}
-
-// The part of p - line.through across the line.
-Vec2 across(const Line& line, const Vec2& p) {
-  const Vec2 offset = p - line.through;
-  return offset - line.direction * line.direction.dot(offset);
-}
-
-// Where two lines meet; lines nearly in line meet far away, so beside `bend` (within twice
-// the tolerance of it) or else halfway between the lines there.
-Vec2 meeting_point(const Line& l0, const Line& l1, const Vec2& bend, double tolerance) {
-  const double sine = cross(l0.direction, l1.direction);
-  if (sine != 0) {
-    const Vec2 meet =
-        l0.through + l0.direction * (cross(l1.through - l0.through, l1.direction) / sine);
-    if ((meet - bend).norm() <= 2 * tolerance) return meet;
-  }
-  return bend - 0.5 * (across(l0, bend) + across(l1, bend));
-}
-
-// The waypoints at the bends (slot points): the corners where the segments' lines meet once
-// each is moved to touch the planned track at its middle. An autopilot turns inside its
-// corners, on an arc tangent to both segments; between corners so placed, the arc runs along
-// the planned track instead of inside it by up to the tolerance, which would shorten the
-// path and the time spent near the buoys (the 8-shape in 10 m/s: 3.4 % less time, 2.7 %
-// fewer bits). A leg's first and last point stay (it joins the next leg there), and a
-// segment that its moved ends would take beyond the tolerance keeps its bends.
-std::vector<Vec2> tangent_corners(const std::vector<Sample>& s,
-                                  const std::vector<std::size_t>& bends, double tolerance) {
-  const std::size_t k = kSamplesPerSlot;
-  std::vector<Vec2> on_track;
-  for (std::size_t b : bends) on_track.push_back(s[b * k].q);
-  std::vector<Line> lines;
-  for (std::size_t j = 0; j + 1 < bends.size(); ++j)
-    lines.push_back(touching_line(s, bends[j], bends[j + 1]));
-  std::vector<Vec2> corners = on_track;
-  for (std::size_t j = 1; j + 1 < bends.size(); ++j)
-    corners[j] = meeting_point(lines[j - 1], lines[j], on_track[j], tolerance);
-  for (bool moved = true; moved;) {
-    moved = false;
-    for (std::size_t j = 0; j + 1 < bends.size(); ++j)
-      if (deviation(s, bends[j] * k, bends[j + 1] * k, corners[j], corners[j + 1]) > tolerance &&
-          (corners[j] != on_track[j] || corners[j + 1] != on_track[j + 1])) {
-        corners[j] = on_track[j], corners[j + 1] = on_track[j + 1];
-        moved = true;
-      }
-  }
-  return corners;
-}
-
 struct SpeedSegment {
   std::size_t end;
   double speed;
@@ -242,14 +189,13 @@ LegWaypoints leg_waypoints(const PlanLeg& leg, const Vec2& wind, double a_max,
   const std::size_t last = leg.points.size() - 1, k = kSamplesPerSlot;
   std::vector<std::size_t> bends = {0};
   while (bends.back() < last) bends.push_back(next_bend(s, bends.back(), last, options.tolerance_m));
-  const std::vector<Vec2> corners = tangent_corners(s, bends, options.tolerance_m);
 
   out.points.push_back(0);
-  out.positions.push_back(corners[0]);
+  out.positions.push_back(s[0].q);
   std::optional<double> held = speed_in_force;
   for (std::size_t j = 0; j + 1 < bends.size(); ++j) {
     const std::size_t from = bends[j], bend = bends[j + 1];
-    const Vec2 &a = corners[j], &b = corners[j + 1];
+    const Vec2 &a = s[from * k].q, &b = s[bend * k].q;
     if (bend < last) {
       // Bends are slot points: a segment may fall short of the bound by one slot.
       const double length = (b - a).norm(), next_slot = (s[(bend + 1) * k].q - s[bend * k].q).norm();
@@ -266,8 +212,8 @@ LegWaypoints leg_waypoints(const PlanLeg& leg, const Vec2& wind, double a_max,
       out.ramps += segment.speed_departure > options.speed_step_mps + 1e-9 &&
                    segment.speed_range > FlightOptions{}.airspeed_rate_mps2 * duration;
       out.points.push_back(segment.end);
-      // As far along the segment as the plan's point is along the bends it joins.
-      const double f = fraction_along(s[segment.end * k].q, s[from * k].q, s[bend * k].q);
+      // Where the plan's point is seen on the segment.
+      const double f = fraction_along(s[segment.end * k].q, a, b);
       out.positions.push_back(segment.end == bend ? b : Vec2(a + f * (b - a)));
       out.speed_mps.push_back(segment.speed);
       held = segment.speed;

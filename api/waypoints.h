@@ -4,22 +4,19 @@
 // - bends: the fewest slot points of a leg (first and last kept) such that the straight
 //   segments between them stay within a tolerance of the planned track (the plan's own
 //   motion, q + (v + w) t + a t^2 / 2, sampled every slot / 4; distance is to the segment)
-//   and the track turns by at most 15 degrees between two (waypoints.cpp says why);
-// - each bend is then moved to where the neighbouring segments' lines meet once each is
-//   moved to touch the planned track at its middle, so the autopilot's arc inside the
-//   corner runs along the track rather than cutting inside it (where that would break the
-//   tolerance, a segment keeps its slot points);
+//   and the track turns by at most 3 degrees between two (waypoints.cpp says why): the
+//   autopilot's arc at each, tangent to both segments, follows the track's own curvature;
 // - speed points: on each segment, a waypoint in line with it wherever one commanded
 //   airspeed can no longer stay within the speed step of every planned airspeed (a new
-//   command there, at least one slot apart), as far along the segment as the plan's point
-//   is along its bends. In line, they change the airspeed without bending the path, so a
+//   command there, at least one slot apart), where the plan's point is seen on the
+//   segment. In line, they change the airspeed without bending the path, so a
 //   speed change needs no turn's spacing. Where the plan changes speed by more than twice
 //   the step within one slot, the departure is measured and reported, and where that is
 //   faster than the autopilot's rate (flight_sim.h), counted as a ramp.
 // The spacing bound is a check: no two bends should be closer than the chord that a turn at
-// the airframe's limit needs to stay within the tolerance or to turn 15 degrees, R = v_g^2 /
+// the airframe's limit needs to stay within the tolerance or to turn 3 degrees, R = v_g^2 /
 // a_max at the slowest planned ground speed v_g of the segment, chord min(2 sqrt(2 R tol -
-// tol^2), 2 R sin(7.5 deg)). The plan never turns tighter than a_max, so a shorter segment
+// tol^2), 2 R sin(1.5 deg)). The plan never turns tighter than a_max, so a shorter segment
 // (the ground track turns harder) is counted, and the formats warn. No HTTP here.
 #pragma once
 
@@ -34,7 +31,7 @@ namespace buoyplan::api {
 
 struct LegWaypoints {
   std::vector<std::size_t> points;     // indices into the leg's points, ascending
-  std::vector<Vec2> positions;         // where each waypoint is: a moved bend or a speed point
+  std::vector<Vec2> positions;         // where each waypoint is: a bend or a speed point
   std::vector<double> speed_mps;       // commanded airspeed of segment s: points[s] -> [s + 1]
   double max_deviation_m = 0;          // measured, over every segment
   double min_spacing_m = 0;            // the shortest segment but a leg's last one

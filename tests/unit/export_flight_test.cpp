@@ -52,7 +52,7 @@ void check_flies_as_planned(const FlightResult& flight, const Evaluation& planne
   }
 }
 
-void check_exports_fly_as_planned(const Scenario& s, double energy_close = 0.01) {
+void check_exports_fly_as_planned(const Scenario& s) {
   const Plan& p = solved(s);
   REQUIRE(p.status == PlanStatus::kOptimal);
   const Evaluation planned = evaluate_mission(s, flown(p)).total;
@@ -67,7 +67,13 @@ void check_exports_fly_as_planned(const Scenario& s, double energy_close = 0.01)
   INFO("waypoints ", mission.report.waypoints, ": energy ",
        100 * (flight.energy_J / planned.energy_J - 1), " %, bits ",
        100 * (total(flight.collected_bits) / total(planned.collected_bits) - 1), " %");
-  check_flies_as_planned(flight, planned, s.buoys, energy_close, 0.005);
+  check_flies_as_planned(flight, planned, s.buoys, 0.01, 0.005);
+}
+
+// A scenario of examples/.
+Scenario example(const std::string& name) {
+  return api::parse_scenario(nlohmann::json::parse(
+      std::ifstream(std::string(BUOYPLAN_SOURCE_DIR) + "/examples/" + name + ".json")));
 }
 
 }  // namespace
@@ -76,16 +82,23 @@ TEST_CASE("a transit's waypoint mission flies its plan's energy and bits") {
   check_exports_fly_as_planned(transit());
 }
 
-// The 8-shape: 6 Gbit, 15 laps in a 10 m/s wind. Its energy is 1.5 % above the
-// plan's, not within the goal's 1 %: the autopilot flies each corner on one radius where
-// the plan's turn into and across the wind tightens and widens (the acceleration reaches
-// 5.95 m/s^2 against a_max 5). A tighter 8-shape (tests/unit/flight_scenarios.h, 1.5 Gbit)
-// changes its airspeed at up to 4.7 m/s^2, faster than the autopilot's 1 m/s^2 can follow:
-// its mission flies 1.5 % longer and costs 3.9 % more.
-TEST_CASE("a cyclical plan's waypoint mission, laps by DO_JUMP, flies its plan's bits") {
-  static const Scenario s = api::parse_scenario(nlohmann::json::parse(std::ifstream(
-      std::string(BUOYPLAN_SOURCE_DIR) + "/examples/cyclical_6G_wind10_M15_eight.json")));
-  check_exports_fly_as_planned(s, 0.02);
+// The 8-shape: 6 Gbit, 15 laps in a 10 m/s wind. Its turns tighten into the wind and
+// widen across it, and a third of each turn glides (|P| = 0), where any departure of the
+// induced power costs: each corner's one radius must follow the plan's curvature, so the
+// bends are a few degrees apart (15 degrees apart: +1.5 % energy, up to 5.95 m/s^2 against
+// a_max 5).
+TEST_CASE("a cyclical plan's waypoint mission, laps by DO_JUMP, flies its plan's energy and bits") {
+  static const Scenario s = example("cyclical_6G_wind10_M15_eight");
+  check_exports_fly_as_planned(s);
+}
+
+// A transit that glides for most of its way, where any departure from the plan's airspeed
+// or turn costs: its airspeed commands change at the bends, which stay at the plan's slot
+// points (moved out to where two segments' lines 3 degrees apart meet, they slid metres
+// along the track: +1.2 % energy).
+TEST_CASE("an example transit's waypoint mission flies its plan's energy and bits") {
+  static const Scenario s = example("chain_headwind_600M");
+  check_exports_fly_as_planned(s);
 }
 
 TEST_CASE("a tour's waypoint mission, leg by leg, flies its plan's energy and bits") {

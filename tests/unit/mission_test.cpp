@@ -180,12 +180,17 @@ void check_round_trip(const Json& plan, const Flight& flight, const WaypointOpti
   const std::vector<PlanPoint> points = flown_points(plan);
   std::size_t segment = 0, unmatched = 0;
   for (const PlanPoint& p : points) {
+    // The nearest of the next segments that fits: waypoints a slot apart lie well within a
+    // coarse tolerance of the segment before, which the first fitting one would stay on.
     bool matched = false;
-    for (std::size_t k = segment; k < segment + 3 && k + 1 < flight.path.size() && !matched; ++k) {
+    double nearest = std::numeric_limits<double>::infinity();
+    const std::size_t from = segment;
+    for (std::size_t k = from; k < from + 3 && k + 1 < flight.path.size(); ++k) {
       const double d = distance_to_segment(p.q, flight.path[k], flight.path[k + 1]);
-      if (d <= o.tolerance_m + kDegreeRounding &&
+      if (d <= o.tolerance_m + kDegreeRounding && d < nearest &&
           std::abs(p.airspeed - flight.segment_speed[k]) <= speed_allowance + 1e-9) {
         segment = k;
+        nearest = d;
         matched = true;
       }
     }
@@ -213,9 +218,8 @@ void check_laps(const Json& plan, const Flight& flight) {
   for (const auto& [start, end] : flight.lap_ends) CHECK((start - end).norm() < kDegreeRounding);
 }
 
-// Every waypoint lies on GeoJSON's LineStrings, within twice the tolerance: a bend is moved
-// out to where the segments that touch the planned track meet, a speed point lies on its
-// segment.
+// Every waypoint lies on GeoJSON's LineStrings, within twice the tolerance: a bend is a
+// slot point, a speed point lies on its segment.
 void check_against_geojson(const Json& plan, const Flight& flight, const WaypointOptions& o) {
   const GeoFrame frame(kOrigin);
   std::vector<std::vector<Vec2>> lines;
@@ -357,13 +361,16 @@ TEST_CASE("mission: a tour is its legs in order, a loiter's laps by DO_JUMP") {
   CHECK(e.qgc.jump_repeats == std::vector<int>{2});
 }
 
-// At a coarse speed step, the waypoints are mostly bends.
-TEST_CASE("mission: a lap has 10 to 30 waypoints; a finer tolerance needs more") {
+// At a coarse speed step, the waypoints are mostly bends: slot points, a few degrees of turn
+// apart, so on this lap's tight circle most slot points but never more than all of them (and
+// the start's again at the lap's end); a tolerance below a slot's sagitta needs them all.
+TEST_CASE("mission: a lap has a waypoint per slot at most; a finer tolerance needs more") {
   const Json plan = load_plan("lap_circle_wind_M15.json");
+  const int slot_points = static_cast<int>(plan["trajectory"].size());
   const int coarse = export_both(plan, WaypointOptions{5.0, 1.0}).report.waypoints;
-  CHECK(coarse >= 10);
-  CHECK(coarse <= 30);
-  CHECK(export_both(plan, WaypointOptions{1.0, 1.0}).report.waypoints > coarse);
+  CHECK(coarse >= slot_points / 2);
+  CHECK(coarse <= slot_points + 1);
+  CHECK(export_both(plan, WaypointOptions{0.05, 1.0}).report.waypoints > coarse);
 }
 
 TEST_CASE("mission: airspeed commands follow the plan; a smaller step needs more of them") {
