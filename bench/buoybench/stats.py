@@ -1,4 +1,4 @@
-"""The two statistics the page uses: medians of repeats and power-law fits."""
+"""The statistics the page uses: medians of repeats, percentiles, power-law fits."""
 
 import math
 import statistics
@@ -8,6 +8,15 @@ def median(xs):
     """The median of the values that are not None, or None."""
     xs = [x for x in xs if x is not None]
     return statistics.median(xs) if xs else None
+
+
+def percentile(xs, p):
+    """The nearest-rank P-th percentile of the values that are not None (the least value with
+    at least P % of them at or below it), or None: always one of the values measured."""
+    xs = sorted(x for x in xs if x is not None)
+    if not xs:
+        return None
+    return xs[max(0, math.ceil(p / 100.0 * len(xs)) - 1)]
 
 
 def loglog_fit(ns, ts):

@@ -387,3 +387,36 @@ def risk_timing_within(cpu_s, draws):
     if cpu_s is None or not draws:
         return None
     return cpu_s * RISK_TIMING_DRAWS / draws <= RISK_TIMING_BUDGET_S
+
+
+# ---- Issue 25: the replan's latency through HTTP --------------------------------------------
+
+# The issue's goals, client-side round trips of one caller: p95 at most 100 ms, p99 at most
+# 250 ms. An answer passes the one evaluator when /v1/evaluate gives its energy to 1e-9
+# (relative: the same computation, one JSON round trip) and its feasibility, and (a flown
+# answer) what was collected + the rest's bits reach every buoy's data to 1e-4 of it (the
+# evaluator's own data tolerance).
+REPLAN_P95_GOAL_MS = 100.0
+REPLAN_P99_GOAL_MS = 250.0
+REPLAN_ENERGY_REL_TOL = 1e-9
+REPLAN_DATA_REL_TOL = 1e-4
+
+
+def latency_within(latency_ms, goal_ms):
+    return None if latency_ms is None else latency_ms <= goal_ms
+
+
+def replan_energy_agrees(evaluated_J, answered_J):
+    return energies_agree(evaluated_J, answered_J, REPLAN_ENERGY_REL_TOL)
+
+
+def replan_data_in(collected_before, rest_bits, data_bits):
+    """Every buoy's data in: what it sent before the state + what the rest collects."""
+    if not rest_bits or len(rest_bits) != len(data_bits):
+        return False
+    return all(before + rest >= (1 - REPLAN_DATA_REL_TOL) * data
+               for before, rest, data in zip(collected_before, rest_bits, data_bits))
+
+
+def all_passed(passed, calls):
+    return None if not calls else passed == calls
