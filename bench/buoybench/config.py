@@ -106,3 +106,9 @@ NAIVE_SCALE_RANGE = (1.0, 1.5)
 NAIVE_BISECTION_STEPS = 3
 NAIVE_MAX_SOLVES = 18             # per scenario
 NAIVE_MAX_WALL_S = 100.0          # per scenario, from its first candidate
+
+# Issue 25 (sections/replan.py): the replan's latency through HTTP, one caller.
+REPLAN_CALLS = 200
+REPLAN_SEED = 25
+REPLAN_WIND_STD_MPS = 2.0         # the measured wind around the planned one, per axis
+                                  # (issue 24's std_mps)
