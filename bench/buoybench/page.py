@@ -96,15 +96,8 @@ def _head(info, params, failed):
                 "solving (%d solves of %d scenarios), measured by `bench/run.py` (the `make "
                 "build` before it is not counted)."
                 % (total, total / 60, info["solve_wall_s"], info["solves"], info["scenarios"]))
-    head.append("- Parameters (the paper's; docs/model.md, \"Defaults\"): H = %g m, "
-                "B = %g MHz, γ0 = %g dB, "
-                "V_max = %g m/s, V_s = %g m/s, a_max = %g m/s², A = %g, C = %g, g = %g m/s². "
-                "**Assumptions** (neither paper gives them): mass m = %g kg, slot T_t = %g s "
-                "(nominal; with a free flight time the slot length is a variable within 1.5× of "
-                "it)."
-                % (params["altitude_m"], params["bandwidth_hz"] / 1e6, params["snr_ref_db"],
-                   params["v_max"], params["v_stall"], params["a_max"], params["A"], params["C"],
-                   params["g"], params["mass_kg"], params["slot_s"]))
+    if params:  # a page of sections that solve nothing themselves (--only replan) has none
+        head.append(_parameters(params))
     head.append("- Methods: `nlp` (Ipopt on the exact problem (P), buoyplan's default) and `sca` "
                 "(the paper's successive convex approximation); see `docs/model-notes.md` for "
                 "the three modelling decisions beyond the paper.")
@@ -122,6 +115,18 @@ def _head(info, params, failed):
     return head
 
 
+def _parameters(params):
+    return ("- Parameters (the paper's; docs/model.md, \"Defaults\"): H = %g m, "
+            "B = %g MHz, γ0 = %g dB, "
+            "V_max = %g m/s, V_s = %g m/s, a_max = %g m/s², A = %g, C = %g, g = %g m/s². "
+            "**Assumptions** (neither paper gives them): mass m = %g kg, slot T_t = %g s "
+            "(nominal; with a free flight time the slot length is a variable within 1.5× of "
+            "it)."
+            % (params["altitude_m"], params["bandwidth_hz"] / 1e6, params["snr_ref_db"],
+               params["v_max"], params["v_stall"], params["a_max"], params["A"], params["C"],
+               params["g"], params["mass_kg"], params["slot_s"]))
+
+
 def _service_table(text):
     """The first Markdown table of docs/service.md with request rates in it, or None."""
     table, started = [], False
@@ -137,7 +142,7 @@ def _service_table(text):
 
 
 def _tail(total_wall_s):
-    tail = ["## 12. Service throughput\n"]
+    tail = ["## 13. Service throughput\n"]
     service = ROOT / "docs" / "service.md"
     if service.exists():
         table = _service_table(service.read_text())

@@ -8,6 +8,7 @@ from .mb import FiveBuoys
 from .multi import ThreeBuoys
 from .mve import EnergyVersusLaps
 from .quality import Quality
+from .replan import ReplanLatency
 from .risk import WindRisk
 from .qve import EnergyVersusData
 from .scaling import Scaling
@@ -17,4 +18,5 @@ from .transits import LongTransits
 SECTIONS = [("qve", EnergyVersusData), ("curve", Curve), ("mve", EnergyVersusLaps),
             ("laps", LapFigures), ("multi", ThreeBuoys), ("mb", FiveBuoys),
             ("scaling", Scaling), ("quality", Quality), ("goals", Issue15Goals),
-            ("transits", LongTransits), ("risk", WindRisk)]
+            ("transits", LongTransits), ("risk", WindRisk),
+            ("replan", ReplanLatency)]
