@@ -22,9 +22,6 @@ using Clock = std::chrono::steady_clock;
 // The time scales tried: the lap flown from 4x as fast to 4x as slow, 1 % apart.
 constexpr double kLeastScale = 0.25, kMostScale = 4.0;
 constexpr int kScalesTried = 280;
-// The replan's risk takes at most this many of solver.risk.samples: about 0.5 ms each for
-// the rest of a 6 Gbit 8-shape, so that they fit a 100 ms deadline with the replan.
-constexpr int kMostRiskSamples = 200;
 // The share of the time left before the deadline the risk's draws may take: the answer
 // must still be rendered and sent.
 constexpr double kRiskShareOfTimeLeft = 0.5;
@@ -77,6 +74,42 @@ Join join_of(const Trajectory& lap, const Vec2& planned_wind, const AircraftStat
   return j;
 }
 
+// What the wind may add to a planned point as it is flown, kept in reserve when a re-timing
+// is chosen (never in the evaluator's verdict): a wind g m/s off the one planned for changes
+// the airspeed by about g (a gust is faster than the autopilot's airspeed loop) and the
+// ground speed by up to g, so the acceleration a turn needs by the factor
+// (1 + g / ground speed)^2.
+struct WindReserve {
+  double wind_mps = 0;
+
+  double airspeed_mps() const { return wind_mps; }
+  double acceleration_factor(double ground_speed) const {
+    return ground_speed > 0 ? std::pow(1 + wind_mps / ground_speed, 2) : 1.0;
+  }
+};
+
+// How many sigmas the reserve holds: a point's wind beyond it about once in 80.
+constexpr double kReserveSigmas = 2.5;
+
+// The 1-sigma wind error of the wind planned for, per axis at most: the mean's error (or the
+// ensemble's spread) and the gusts together.
+double wind_sigma(const WindUncertainty& u) {
+  Vec2 spread = u.std_mps;
+  if (u.ensemble()) {
+    Vec2 mean = Vec2::Zero();
+    for (const Vec2& m : u.samples) mean += m;
+    mean /= static_cast<double>(u.samples.size());
+    Vec2 var = Vec2::Zero();
+    for (const Vec2& m : u.samples) var += (m - mean).cwiseAbs2();
+    spread = (var / static_cast<double>(u.samples.size())).cwiseSqrt();
+  }
+  return std::hypot(spread.maxCoeff(), u.gust_std_mps);
+}
+
+WindReserve reserve_for(const std::optional<WindUncertainty>& u) {
+  return {u ? kReserveSigmas * wind_sigma(*u) : 0.0};
+}
+
 // The joining slots tried, fewest first: a change of ground speed or an aircraft off the
 // lap may need more than two to stay within a_max.
 constexpr int kJoinSlots[] = {2, 3, 4, 6, 8, 12, 16, 24, 32, 48, 64};
@@ -117,7 +150,7 @@ std::vector<Vec2> joining_accelerations(const std::vector<Vec2>& base, const Vec
 // lap's point k past the nearest (wrapping into the next lap), then that lap's points to its
 // end. The joining slots last, together, the plan's time to that point at the mean of the
 // aircraft's timing and the new one; the first k with every acceleration within a_max is
-// taken, else the one of least excess. Each slot is shared among the buoys as the plan's
+// taken (with the wind's reserve), else the one of least excess. Each slot is shared among the buoys as the plan's
 // slot there is.
 struct RestOfLap {
   Trajectory trajectory;
@@ -128,7 +161,7 @@ struct RestOfLap {
 
 RestOfLap rest_of_lap(const Trajectory& lap, const Schedule& sched, const Trajectory& retimed_lap,
                       const Vec2& wind, const Parameters& params, const AircraftState& state,
-                      const Join& j, double s) {
+                      const Join& j, double s, const WindReserve& reserve) {
   const int last = static_cast<int>(lap.q.size()) - 1;  // N + 1, the first point again
   auto wrap = [&](int n) { return n % last; };          // a point or slot of the lap
   const double tol = Tolerances{}.acceleration_mps2;
@@ -145,7 +178,10 @@ RestOfLap rest_of_lap(const Trajectory& lap, const Schedule& sched, const Trajec
         joining_accelerations(base, state.position, v0, retimed_lap.q[target],
                               retimed_lap.v[target], wind, h, params.a_max);
     double excess = 0;
-    for (const Vec2& x : a) excess = std::max(excess, x.norm() - params.a_max);
+    for (int i = 0; i < k; ++i) {
+      const double ground = (retimed_lap.v[wrap(j.nearest + i)] + wind).norm();
+      excess = std::max(excess, a[i].norm() * reserve.acceleration_factor(ground) - params.a_max);
+    }
     if (excess >= best_excess) continue;
     best_excess = excess;
     RestOfLap r;
@@ -199,17 +235,21 @@ double energy_of(const Parameters& p, const Trajectory& t) {
   return e;
 }
 
-// Whether the points from `first` on keep airspeed and acceleration in the envelope.
+// Whether the points from `first` on keep airspeed and acceleration in the envelope, with
+// the wind's reserve.
 bool in_envelope(const Parameters& p, const Vec2& wind, const Trajectory& t, int first,
-                 const Tolerances& tol) {
-  const double least = min_airspeed(p, wind) - tol.velocity_mps;
-  const double most = p.v_max + tol.velocity_mps;
+                 const WindReserve& reserve) {
+  const Tolerances tol{};
+  const double least = min_airspeed(p, wind) + reserve.airspeed_mps() - tol.velocity_mps;
+  const double most = p.v_max - reserve.airspeed_mps() + tol.velocity_mps;
   for (std::size_t n = first; n < t.v.size(); ++n) {
     const double speed = t.v[n].norm();
     if (speed < least || speed > most) return false;
   }
-  for (std::size_t n = first; n < t.a.size(); ++n)
-    if (t.a[n].norm() > p.a_max + tol.acceleration_mps2) return false;
+  for (std::size_t n = first; n < t.a.size(); ++n) {
+    const double factor = reserve.acceleration_factor((t.v[n] + wind).norm());
+    if (t.a[n].norm() * factor > p.a_max + tol.acceleration_mps2) return false;
+  }
   return true;
 }
 
@@ -257,7 +297,8 @@ struct Choice {
 class Replanner {
  public:
   Replanner(const Scenario& sc, const FlownPlan& plan, const ReplanRequest& req)
-      : sc_(sc), plan_(plan), req_(req), lap_(plan.trajectory) {
+      : sc_(sc), plan_(plan), req_(req), lap_(plan.trajectory),
+        full_reserve_(reserve_for(req.wind_uncertainty ? req.wind_uncertainty : sc.wind_uncertainty)) {
     for (std::size_t k = 0; k < sc.buoys.size(); ++k)
       owed_.push_back(std::max(0.0, sc.buoys[k].data_bits - req.state.collected_bits[k]));
   }
@@ -274,7 +315,8 @@ class Replanner {
       if (distance > kMaxJoinDistanceM) {
         out.plan = too_far(distance);
       } else {
-        const Choice c = choose();
+        const Choice c = choose_with_reserve();
+        out.wind_reserve_mps = reserve_.wind_mps;
         out.time_scale = c.found() ? c.s : 1.0;
         out.laps_left = c.found() ? c.laps : planned_laps_left();
         out.plan = plan_of(out.rest, out.time_scale, out.laps_left, c.found());
@@ -311,9 +353,8 @@ class Replanner {
     f.s = s;
     const Trajectory lap = retimed(lap_, sc_.wind, req_.wind, s);
     const RestOfLap entry = rest_of(lap, s);
-    const Tolerances tol{};
-    f.flyable = in_envelope(sc_.params, req_.wind, lap, 0, tol) &&
-                in_envelope(sc_.params, req_.wind, entry.trajectory, entry.joining_slots, tol);
+    f.flyable = in_envelope(sc_.params, req_.wind, lap, 0, reserve_) &&
+                in_envelope(sc_.params, req_.wind, entry.trajectory, entry.joining_slots, reserve_);
     f.join_ok = entry.join_in_envelope;
     f.lap_J = energy_of(sc_.params, lap);
     f.entry_J = energy_of(sc_.params, entry.trajectory);
@@ -324,7 +365,7 @@ class Replanner {
 
   RestOfLap rest_of(const Trajectory& retimed_lap, double s) const {
     return rest_of_lap(lap_, plan_.schedule, retimed_lap, req_.wind, sc_.params, req_.state,
-                       join_, s);
+                       join_, s, reserve_);
   }
 
   // The figures at the least scale that collects what is owed with `laps` laps: a few
@@ -360,6 +401,18 @@ class Replanner {
       if (const auto f = least_collecting(grid.front(), laps)) consider(*f);
     }
     return best;
+  }
+
+  // The choice with the whole reserve, or failing that with half of it, a quarter, none:
+  // a wind too uncertain for any re-timing to leave room for still gets a plan.
+  Choice choose_with_reserve() {
+    Choice c;
+    for (double share : {1.0, 0.5, 0.25, 0.0}) {
+      reserve_ = {full_reserve_.wind_mps * share};
+      c = choose();
+      if (c.found() || full_reserve_.wind_mps == 0) break;
+    }
+    return c;
   }
 
   // Laps after the current one worth trying: up to twice what the plan had left, and two
@@ -471,13 +524,14 @@ class Replanner {
     return p;
   }
 
-  // The rest's risk in the rest's uncertainty, from as many draws (up to kMostRiskSamples)
+  // The rest's risk in the rest's uncertainty, from as many draws (up to most_risk_samples)
   // as the deadline leaves time for, timed by a pilot. False when it was cut short.
   bool attach_risk(Replan& out, Deadline deadline) const {
     const FlownPlan flown = flown_plan(out.plan);
     if (!carries_risk(out.rest, flown)) return true;
     RiskOptions opt = out.rest.solver.risk;
-    const int wanted = std::min(opt.samples, kMostRiskSamples);
+    const int wanted = std::min(opt.samples, req_.most_risk_samples);
+    if (wanted == 0) return true;
     opt.samples = std::min(wanted, kPilotSamples);
     const auto pilot_start = Clock::now();
     if (pilot_start >= deadline) return false;
@@ -500,6 +554,8 @@ class Replanner {
   const ReplanRequest& req_;
   const Trajectory& lap_;
   std::vector<double> owed_;
+  const WindReserve full_reserve_;
+  WindReserve reserve_;  // the one choose() keeps
   Join join_;
 };
 

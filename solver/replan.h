@@ -31,8 +31,13 @@ struct AircraftState {
 struct ReplanRequest {
   AircraftState state;
   Vec2 wind = Vec2::Zero();  // measured, the velocity of the air
-  // The measurement's uncertainty (PX4's WIND_COV); the scenario's when absent.
+  // The measurement's uncertainty (PX4's WIND_COV); the scenario's when absent. It is kept
+  // in reserve: the re-timing leaves each point room for a wind 2.5 sigma off the measured
+  // (its error and gusts together), or as much of that as some re-timing can.
   std::optional<WindUncertainty> wind_uncertainty;
+  // The most draws of the rest's risk (of solver.risk.samples): about 0.5 ms each for the
+  // rest of a 6 Gbit 8-shape, so that 200 fit a 100 ms deadline with the replan. 0: none.
+  int most_risk_samples = 200;
 };
 
 // The most a replan lets the aircraft be from the plan's lap: it joins the lap in two slots.
@@ -45,6 +50,8 @@ struct Replan {
   Plan plan;                      // the rest: its entry is the rest of the current lap
   double time_scale = 1;          // s: the rest's slots are s x the plan's
   int laps_left = 0;              // whole laps after the current one
+  double wind_reserve_mps = 0;    // the room left for the wind's error: 2.5 sigma, or less
+                                  // (half, a quarter, none) when no re-timing leaves it
   bool deadline_reached = false;  // the risk of the rest was cut short or left out
   double elapsed_s = 0;
 };
