@@ -51,4 +51,31 @@ Json flight_to_json(const FlightResult& flight, const FlightOutcome& outcome,
           {"trajectory", trajectory_json(flight.trajectory)}};
 }
 
+Json episodes_to_json(Policy policy, std::uint64_t seed, const std::vector<Episode>& episodes,
+                      const Risk& summary) {
+  Json rows = Json::array();
+  for (const Episode& e : episodes)
+    rows.push_back({{"draw", e.draw},
+                    {"mean_wind", vec2_json(e.mean_wind)},
+                    {"replans", e.replans},
+                    {"energy_J", number_or_null(e.outcome.energy_J)},
+                    {"duration_s", number_or_null(e.outcome.duration_s)},
+                    {"worst_fraction", number_or_null(e.outcome.worst_fraction)},
+                    {"data_in", !e.outcome.data_shortfall},
+                    {"envelope", e.outcome.envelope},
+                    {"battery", e.outcome.battery},
+                    {"breaches", breaches_json(e.breaches)}});
+  Json out_summary = risk_to_json(summary);
+  // The complement of a shortfall, its interval mirrored.
+  const Probability& short_of = summary.data_shortfall;
+  out_summary["data_in"] = {
+      {"value", number_or_null(1 - short_of.value)},
+      {"ci95", Json::array({number_or_null(1 - short_of.ci95_high),
+                            number_or_null(1 - short_of.ci95_low)})}};
+  return {{"policy", to_string(policy)},
+          {"seed", seed},
+          {"episodes", rows},
+          {"summary", out_summary}};
+}
+
 }  // namespace buoyplan::api

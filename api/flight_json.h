@@ -4,6 +4,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "solver/closed_loop.h"
 #include "solver/flight_sim.h"
 #include "solver/risk.h"
 
@@ -17,5 +18,12 @@ namespace buoyplan::api {
 nlohmann::json flight_to_json(const FlightResult& flight, const FlightOutcome& outcome,
                               const std::vector<Buoy>& buoys, const Vec2& mean_wind,
                               const std::string& wind_source);
+
+// The closed loop's episodes (`buoyplan simulate --episodes`): policy, seed, episodes
+// [{draw, mean_wind, replans, energy_J, duration_s, worst_fraction, data_in, envelope,
+// battery, breaches (as flight_to_json's, times from the mission's start)}] and summary: risk_to_json of the episodes (probabilities with their 95 %
+// intervals, spreads), with the share of episodes that brought every buoy's data in.
+nlohmann::json episodes_to_json(Policy policy, std::uint64_t seed,
+                                const std::vector<Episode>& episodes, const Risk& summary);
 
 }  // namespace buoyplan::api

@@ -919,6 +919,69 @@ std::string flight_subtitle(const PlanView& flown, const FlightView& flight) {
   return s;
 }
 
+// ---------------------------------------------------------------------------------------
+// The closed loop's episodes (buoyplan simulate --episodes).
+
+// One outcome's share of the episodes as a bar with its 95 % interval as a whisker.
+void share_bar(std::string& out, const Axes& a, double row, const std::string& name,
+               const nlohmann::json& probability, const char* colour) {
+  const double value = probability.value("value", 0.0);
+  const double y = a.y(row);
+  rect(out, {a.box.left, y - 11, a.x(value) - a.box.left, 22},
+       std::string("fill=\"") + colour + "\" fill-opacity=\"0.8\"");
+  const nlohmann::json& ci = probability["ci95"];
+  if (ci.is_array() && ci.size() == 2 && ci[0].is_number() && ci[1].is_number()) {
+    const double lo = a.x(ci[0].get<double>()), hi = a.x(ci[1].get<double>());
+    const std::string ink = std::string("stroke=\"") + kInk + "\" stroke-width=\"1.5\"";
+    line(out, lo, y, hi, y, ink);
+    line(out, lo, y - 6, lo, y + 6, ink);
+    line(out, hi, y - 6, hi, y + 6, ink);
+  }
+  text(out, a.box.left - 10, y + 5, name,
+       std::string("font-size=\"13\" text-anchor=\"end\" fill=\"") + kInk + "\"");
+  text(out, a.box.right() + 10, y + 5, label(100 * value, 1) + " %",
+       std::string("font-size=\"13\" fill=\"") + kInk + "\"");
+}
+
+// How many of `values` fall in each of `bins` equal bins over r.
+std::vector<int> histogram(const std::vector<double>& values, const Range& r, int bins) {
+  std::vector<int> counts(bins, 0);
+  for (double v : values) {
+    const int i = static_cast<int>((v - r.lo) / r.span() * bins);
+    ++counts[std::clamp(i, 0, bins - 1)];
+  }
+  return counts;
+}
+
+void energy_histogram(std::string& out, const Box& box, const std::vector<double>& energy_kJ,
+                      const nlohmann::json& spread) {
+  constexpr int kBins = 30;
+  Range r;
+  for (double e : energy_kJ) r.include(e);
+  r = r.padded(0.02, 1e-3);
+  const std::vector<int> counts = histogram(energy_kJ, r, kBins);
+  Range y{0, static_cast<double>(*std::max_element(counts.begin(), counts.end()))};
+  y = {0, std::max(1.0, y.hi * 1.1)};
+  const Axes a = axes_for(box, r, y);
+  frame(out, box);
+  vertical_grid(out, a, numeric_ticks(r, nice_step(r.span(), 8)));
+  horizontal_grid(out, a, std::max(1.0, nice_step(y.span(), 5)));
+  for (int i = 0; i < kBins; ++i) {
+    const double lo = r.lo + r.span() * i / kBins, hi = r.lo + r.span() * (i + 1) / kBins;
+    rect(out, {a.x(lo), a.y(counts[i]), a.x(hi) - a.x(lo), a.y(0) - a.y(counts[i])},
+         "fill=\"#3b6ea8\" fill-opacity=\"0.8\"");
+  }
+  for (const auto& [key, name] : {std::pair{"mean", "mean"}, std::pair{"p95", "p95"}}) {
+    if (!spread.contains(key) || !spread[key].is_number()) continue;
+    const double x = a.x(spread[key].get<double>() / 1e3);
+    line(out, x, box.top, x, box.bottom(),
+         std::string("stroke=\"") + kInk + "\" stroke-dasharray=\"5,4\"");
+    text(out, x + 4, box.top + 16, name, std::string("font-size=\"12\" fill=\"") + kInk + "\"");
+  }
+  panel_title(out, box, "Energy of each episode");
+  x_axis_title(out, box, "energy (kJ)");
+}
+
 }  // namespace
 
 std::string render_svg(const nlohmann::json& plan) {
@@ -960,6 +1023,33 @@ std::string render_flight_svg(const nlohmann::json& plan, const nlohmann::json& 
   text(out, kPlotLeft, layout.legend_top - 22, "Data collected of required",
        std::string("font-size=\"14\" font-weight=\"bold\" fill=\"") + kInk + "\"");
   draw_legend(out, layout.legend_top, legend);
+  return out + "</svg>\n";
+}
+
+std::string render_episodes_svg(const nlohmann::json& episodes) {
+  const nlohmann::json& summary = episodes.at("summary");
+  const nlohmann::json& probability = summary.at("probability");
+  std::vector<double> energy_kJ;
+  for (const nlohmann::json& e : episodes.at("episodes"))
+    if (e["energy_J"].is_number()) energy_kJ.push_back(e["energy_J"].get<double>() / 1e3);
+  const std::string policy = episodes.value("policy", "open");
+  const std::string title = "buoyplan closed loop: " + std::to_string(energy_kJ.size()) +
+                            " episodes, policy " + policy;
+  constexpr double kSharesTop = 90, kSharesHeight = 130, kHistogramHeight = 300;
+  const Box shares{kPlotLeft + 110, kSharesTop, kPlotWidth - 200, kSharesHeight};
+  const Box energy{kPlotLeft, shares.bottom() + 70, kPlotWidth, kHistogramHeight};
+  std::string out = svg_head(energy.bottom() + 70, title);
+  text(out, kPlotLeft, 40, title,
+       std::string("font-size=\"20\" font-weight=\"bold\" fill=\"") + kInk + "\"");
+  text(out, kPlotLeft, 64,
+       "Share of episodes, with 95 % intervals; seed " + episodes.value("seed", nlohmann::json(0)).dump(),
+       std::string("font-size=\"13\" fill=\"") + kMuted + "\"");
+  const Axes a = axes_for(shares, {0, 1}, {0, 4});
+  share_bar(out, a, 3.4, "every buoy's data in", summary.at("data_in"), "#2e8b57");
+  share_bar(out, a, 2.2, "an envelope breach", probability.at("envelope"), "#c0392b");
+  if (probability.at("battery").is_object())
+    share_bar(out, a, 1.0, "a battery breach", probability.at("battery"), "#d68910");
+  if (!energy_kJ.empty()) energy_histogram(out, energy, energy_kJ, summary.at("energy_J"));
   return out + "</svg>\n";
 }
 

@@ -25,4 +25,9 @@ std::string render_svg(const nlohmann::json& plan);
 // "failed". Throws InvalidInput when either document has the wrong shape.
 std::string render_flight_svg(const nlohmann::json& plan, const nlohmann::json& flight);
 
+// The closed loop's episodes (`buoyplan simulate --episodes`, episodes_to_json): the shares
+// of episodes with every buoy's data in, with an envelope breach and with a battery breach
+// (95 % intervals as whiskers), and a histogram of the episodes' energy with its mean and p95.
+std::string render_episodes_svg(const nlohmann::json& episodes);
+
 }  // namespace buoyplan::api

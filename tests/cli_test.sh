@@ -362,5 +362,38 @@ expect "replan --format is one of render's" 2 "--format must be"
 run "$bin" replan "$eight" "$work/eight.json"
 expect "replan needs three files" 2 "replan needs SCENARIO, PLAN and STATE"
 
+# --- simulate --episodes: the closed loop, open and online (issue 25) ---------------------
+python3 -c "import json, sys
+s = json.load(open(sys.argv[1]))
+s['wind']['uncertainty'] = {'std_mps': 2, 'gust_std_mps': 1, 'gust_time_s': 5}
+json.dump(s, open(sys.argv[2], 'w'))" "$eight" "$work/eight_uncertain.json" 2>"$work/err"
+run "$bin" simulate "$work/eight_uncertain.json" "$work/eight.json" --episodes 6 --seed 5
+expect "simulate --episodes flies the episodes open loop by default" 0
+cp "$work/out" "$work/open_episodes.json"
+run "$bin" simulate "$work/eight_uncertain.json" "$work/eight.json" --episodes 6 --seed 5 \
+  --policy online
+expect "simulate --policy online flies the episodes re-planned" 0
+cp "$work/out" "$work/online_episodes.json"
+py "the online episodes meet the open ones' winds, re-plan, and bring the data in" '
+o, n = docs
+assert o["policy"] == "open" and n["policy"] == "online" and o["seed"] == n["seed"] == 5
+assert [e["mean_wind"] for e in o["episodes"]] == [e["mean_wind"] for e in n["episodes"]]
+assert all(e["replans"] == 0 for e in o["episodes"])
+assert all(e["replans"] >= 1 and e["data_in"] for e in n["episodes"]), n["episodes"]
+assert n["summary"]["samples"] == 6 and n["summary"]["data_in"]["value"] == 1
+' "$work/open_episodes.json" "$work/online_episodes.json"
+run "$bin" simulate "$work/eight_uncertain.json" "$work/eight.json" --episodes 3 --format svg
+grep -q "Energy of each episode" "$work/out" && grep -q "</svg>" "$work/out" &&
+  pass "simulate --episodes --format svg draws the distributions" ||
+  fail "simulate --episodes --format svg draws the distributions"
+run "$bin" simulate "$work/eight_uncertain.json" "$work/eight.json" --episodes 0
+expect "simulate --episodes is at least 1" 2 "--episodes must be an integer in [1, 100000]"
+run "$bin" simulate "$work/eight_uncertain.json" "$work/eight.json" --policy sometimes
+expect "simulate --policy is open or online" 2 "--policy must be open or online"
+run "$bin" simulate "$work/eight_uncertain.json" "$work/eight.json" --episodes 2 --wind 1,1
+expect "episodes draw their own winds" 2 "--wind and --episodes"
+run "$bin" simulate "$work/uncertain.json" "$work/uncertain_plan.json" --policy online
+expect "the online policy needs a cyclical plan" 2 "not cyclical"
+
 echo "$passed passed, $failed failed"
 [ "$failed" -eq 0 ]

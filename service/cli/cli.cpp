@@ -30,6 +30,12 @@ constexpr const char* kSimulateUsage =
       one draw of the scenario's wind.uncertainty by seed S; prints the flight (trajectory,
       bits per buoy, energy, duration, breaches) as JSON, or as an SVG of the flown track
       over the planned one. Exits 3 when the flight fails the plan's requirements.
+  buoyplan simulate SCENARIO.json PLAN.json --episodes N [--policy open|online] [--seed S]
+                    [--format json|svg]
+      The closed loop: N episodes, each a draw of wind.uncertainty (seed S, default
+      solver.risk.seed), flown open loop (the plan as it is) or online (re-planned once per
+      lap from the wind measured over the lap before, lapping until every buoy's data is
+      in); prints each episode and a summary (JSON), or their distributions (SVG).
 )";
 constexpr const char* kReplanUsage =
     R"(  buoyplan replan SCENARIO.json PLAN.json STATE.json [--format FORMAT]

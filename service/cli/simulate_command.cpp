@@ -1,11 +1,14 @@
 // `buoyplan simulate SCENARIO.json PLAN.json [--wind E,N] [--seed S] [--format json|svg]`:
 // one flight of the plan's track by the flown simulator (solver/flight_sim.h), in the
 // planned wind, a given constant wind, or one draw of the scenario's wind uncertainty.
+// With `--episodes N [--policy open|online]`: the closed loop (solver/closed_loop.h), N
+// drawn episodes flown open loop or re-planned once per lap.
 #include <optional>
 
 #include "api/flight_json.h"
 #include "api/plan_json.h"
 #include "api/svg.h"
+#include "solver/closed_loop.h"
 #include "service/cli/command.h"
 #include "solver/number_text.h"
 #include "solver/risk.h"
@@ -18,7 +21,27 @@ struct SimulateArgs {
   std::optional<Vec2> wind;
   std::optional<std::uint64_t> seed;
   std::string format = "json";
+  std::optional<int> episodes;  // the closed loop, when given
+  Policy policy = Policy::kOpen;
 };
+
+// The most episodes one command flies: each is a whole mission (an online one re-plans
+// every lap), about 0.1 s for the 6 Gbit 8-shape.
+constexpr long long kMostEpisodes = 100000;
+
+int episodes_argument(const std::string& text) {
+  const std::optional<long long> n = integer_from_text(text);
+  if (!n || *n < 1 || *n > kMostEpisodes)
+    throw UsageError("--episodes must be an integer in [1, " + std::to_string(kMostEpisodes) +
+                     "]");
+  return static_cast<int>(*n);
+}
+
+Policy policy_argument(const std::string& text) {
+  if (text == "open") return Policy::kOpen;
+  if (text == "online") return Policy::kOnline;
+  throw UsageError("--policy must be open or online");
+}
 
 Vec2 wind_argument(const std::string& text) {
   const std::size_t comma = text.find(',');
@@ -47,6 +70,11 @@ SimulateArgs parse_args(const std::vector<std::string>& args) {
       out.wind = wind_argument(args[++i]);
     } else if (a == "--seed" && has_value) {
       out.seed = seed_argument(args[++i]);
+    } else if (a == "--episodes" && has_value) {
+      out.episodes = episodes_argument(args[++i]);
+    } else if (a == "--policy" && has_value) {
+      out.policy = policy_argument(args[++i]);
+      if (!out.episodes) out.episodes = 1;
     } else if (a == "--format" && has_value) {
       out.format = args[++i];
       if (out.format != "json" && out.format != "svg")
@@ -59,6 +87,8 @@ SimulateArgs parse_args(const std::vector<std::string>& args) {
   }
   if (files.size() != 2) throw UsageError("simulate needs SCENARIO and PLAN files");
   if (out.wind && out.seed) throw UsageError("--wind and --seed: give one wind, not both");
+  if (out.wind && out.episodes)
+    throw UsageError("--wind and --episodes: episodes draw their winds from wind.uncertainty");
   if (files[0] == kStandardInput && files[1] == kStandardInput)
     throw UsageError("only one file can be read from stdin");
   out.scenario = files[0], out.plan = files[1];
@@ -82,6 +112,25 @@ ChosenWind chosen_wind(const SimulateArgs& args, const Scenario& sc) {
           draw_mean_wind(sc.wind, *sc.wind_uncertainty, *args.seed, 0), "drawn"};
 }
 
+// The closed loop: the episodes' JSON, or their distributions drawn.
+int simulate_episodes(const SimulateArgs& args, const Scenario& sc, const FlownPlan& flown,
+                      const Io& io) {
+  ClosedLoopOptions opt;
+  opt.policy = args.policy;
+  opt.episodes = *args.episodes;
+  opt.seed = args.seed.value_or(sc.solver.risk.seed);
+  if (opt.policy == Policy::kOnline && !std::holds_alternative<CyclicalMission>(sc.mission))
+    throw UsageError("--policy online re-plans a cyclical plan's laps: this mission is not cyclical");
+  const std::vector<Episode> episodes = fly_episodes(sc, flown, opt);
+  const api::Json out =
+      api::episodes_to_json(opt.policy, opt.seed, episodes, summarise_episodes(sc, episodes, opt.seed));
+  if (args.format == "svg")
+    io.out << api::render_episodes_svg(out);
+  else
+    Output(std::string(), io.out).write(out);
+  return kExitOk;
+}
+
 }  // namespace
 
 int simulate_command(const std::vector<std::string>& arg_list, const Io& io) {
@@ -97,6 +146,7 @@ int simulate_command(const std::vector<std::string>& arg_list, const Io& io) {
     io.err << "error: " << args.plan << ": the plan has no trajectory to fly\n";
     return kExitInfeasible;
   }
+  if (args.episodes) return simulate_episodes(args, *scenario, flown, io);
   const ChosenWind wind = chosen_wind(args, *scenario);
   const FlightResult flight =
       fly(track_path(flown, scenario->wind), scenario->buoys, wind.field, scenario->params);
