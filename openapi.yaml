@@ -2490,8 +2490,8 @@ components:
               $ref: '#/components/schemas/ReplanRecord'
     ReplanRecord:
       type: object
-      required: [from_time_s, lap, laps_left, time_scale, wind, deadline_ms, elapsed_ms,
-        deadline_reached]
+      required: [from_time_s, lap, laps_left, time_scale, wind_reserve_mps, wind, deadline_ms,
+        elapsed_ms, deadline_reached]
       properties:
         from_time_s:
           type: number
@@ -2504,6 +2504,13 @@ components:
         time_scale:
           $ref: '#/components/schemas/NumberOrNull'
           description: Every slot of the rest's laps is this times the plan's.
+        wind_reserve_mps:
+          type: number
+          description: |
+            The room the re-timing left for the wind's error, m/s: 2.5 sigma of the
+            measurement's error and gusts together (`wind.mavlink` WIND_COV's var_horiz, else
+            the scenario's `wind.uncertainty`), or half, a quarter or none of it when no
+            re-timing leaves that much; 0 without an uncertainty (docs/model.md).
         wind:
           $ref: '#/components/schemas/Vec2'
         deadline_ms:
@@ -2806,13 +2813,16 @@ components:
           $ref: '#/components/schemas/PlanInputSchedule'
         entry:
           type: object
-          description: A cyclical plan's entry leg, with a slot of its own.
-          required: [slot_s, trajectory, schedule]
+          description: |
+            A cyclical plan's entry leg, with a slot of its own; without `slot_s` its slots
+            vary and its points' `t` give them (a replan's rest of the current lap joins the
+            lap in slots of their own).
+          required: [trajectory, schedule]
           properties:
             slot_s:
               type: number
               exclusiveMinimum: 0
-              description: s.
+              description: s, when the entry's slots are all alike.
             trajectory:
               $ref: '#/components/schemas/PlanInputTrajectory'
             schedule:
@@ -2920,14 +2930,17 @@ components:
         arriving with the lap's first velocity: problem (P), refined by the plan's method,
         for energy alone (it owes no data), then scheduled to collect from the buoys on the
         way. Its figures are its own; the plan's totals add them to the laps'.
-      required: [trajectory, slot_s, schedule, power_W, energy_J, collected_bits, violations,
+      required: [trajectory, schedule, power_W, energy_J, collected_bits, violations,
                  lower_bound_J, duration_s, feasible]
       properties:
         trajectory:
           $ref: '#/components/schemas/Trajectory'
         slot_s:
           type: number
-          description: s.
+          description: |
+            s, when the entry's slots are all alike. A replan's entry (the rest of the
+            current lap) joins the lap in slots of their own and has none: its points' `t`
+            give every slot's length.
         schedule:
           type: array
           description: One row per slot of the entry, one entry (seconds) per buoy.

@@ -51,7 +51,7 @@ Json sweep_json(const std::vector<SweepEntry>& sweep) {
 Json entry_json(const Leg& entry) {
   Json out = evaluation_to_json(entry.evaluation);
   out["trajectory"] = trajectory_json(entry.trajectory);
-  out["slot_s"] = number_or_null(entry.trajectory.slot_s);
+  if (entry.trajectory.uniform()) out["slot_s"] = number_or_null(entry.trajectory.slot_s);
   out["schedule"] = schedule_json(entry.schedule);
   out["power_W"] = numbers_json(entry.evaluation.power_W);
   return out;

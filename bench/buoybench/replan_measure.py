@@ -4,7 +4,6 @@ asks it, one call after another, for the rest of the mission from seeded mid-lap
 plan's own track with winds drawn around the planned one, times each round trip, and then has
 every answer judged by the one evaluator (`POST /v1/evaluate`) from the state onward."""
 
-import copy
 import http.client
 import json
 import math
@@ -83,18 +82,6 @@ def rest_scenario(answer):
     """The scenario the answer is the plan of, from its echo: the buoys with what they still
     owe, the measured wind, the mission with its start at the aircraft, the parameters."""
     return {key: answer[key] for key in ("buoys", "wind", "mission", "params")}
-
-
-def evaluator_plan(answer):
-    """The answer as /v1/evaluate reads it. The rest's entry joins the lap in two slots of
-    their own, so its slots vary and its slot_s is written as 0, which the evaluator refuses
-    (the spec: > 0); without it the points' t give every slot. True when it was dropped."""
-    entry = answer.get("entry")
-    if not entry or (entry.get("slot_s") or 0) > 0:
-        return answer, False
-    plan = copy.copy(answer)
-    plan["entry"] = {k: v for k, v in entry.items() if k != "slot_s"}
-    return plan, True
 
 
 def judge(answer, evaluation, collected_before, data_bits):
@@ -232,14 +219,13 @@ def _row(i, body, http_status, answer, latency_ms):
 
 def _evaluate(client, row, body, answer, data_bits):
     """The evaluator's verdict on one answer, into ROW."""
-    row.update(evaluate_status=None, evaluated_energy_J=None, entry_slot_s_dropped=None,
+    row.update(evaluate_status=None, evaluated_energy_J=None,
                energy_agrees=False, feasibility_agrees=False, data_in=None, passed=False)
     if row["http_status"] != 200 or not answer:
         return
-    plan, dropped = evaluator_plan(answer)
     status, evaluation = client.request("POST", "/v1/evaluate",
-                                        {"scenario": rest_scenario(answer), "plan": plan})
-    row.update(evaluate_status=status, entry_slot_s_dropped=dropped)
+                                        {"scenario": rest_scenario(answer), "plan": answer})
+    row["evaluate_status"] = status
     if status != 200:
         return
     row["evaluated_energy_J"] = evaluation.get("energy_J")

@@ -6,7 +6,7 @@ import math
 import unittest
 
 from buoybench import verdicts as v
-from buoybench.replan_measure import (bits_before, channel_rate, draw_calls, evaluator_plan,
+from buoybench.replan_measure import (bits_before, channel_rate, draw_calls,
                                       judge, lap_state, rest_scenario)
 from buoybench.sections.replan import histogram, latency_figures
 from buoybench.stats import percentile
@@ -105,20 +105,11 @@ class JudgingAnAnswer(unittest.TestCase):
     ANSWER = {"status": "feasible", "energy_J": 5e4, "collected_bits": [4e9],
               "violations": {"feasible": True}, "buoys": [{"data_bits": 4e9}],
               "wind": {"velocity": [1, 11]}, "mission": {"type": "cyclical", "start": [1, 2]},
-              "params": PARAMS, "replan": {}, "entry": {"slot_s": 0.0, "trajectory": []}}
+              "params": PARAMS, "replan": {}, "entry": {"trajectory": []}}
 
     def test_the_rest_scenario_is_the_echo(self):
         self.assertEqual(rest_scenario(self.ANSWER),
                          {k: self.ANSWER[k] for k in ("buoys", "wind", "mission", "params")})
-
-    def test_a_zero_entry_slot_is_left_to_the_points(self):
-        plan, dropped = evaluator_plan(self.ANSWER)
-        self.assertTrue(dropped)
-        self.assertNotIn("slot_s", plan["entry"])
-        self.assertEqual(self.ANSWER["entry"]["slot_s"], 0.0)  # the answer itself is kept
-        kept, dropped = evaluator_plan(dict(self.ANSWER, entry={"slot_s": 0.4}))
-        self.assertFalse(dropped)
-        self.assertEqual(kept["entry"]["slot_s"], 0.4)
 
     def test_passes_with_the_evaluators_numbers(self):
         verdict = judge(self.ANSWER, {"energy_J": 5e4 * (1 + 1e-10), "feasible": True},

@@ -12,6 +12,7 @@
 #include "api/geo.h"
 #include "api/plan_json.h"
 #include "api/replan_json.h"
+#include "api/scenario_json.h"
 #include "flight_scenarios.h"
 
 using buoyplan::Scenario;
@@ -199,6 +200,7 @@ TEST_CASE("replan answer: the plan document of the rest, its clock moved on to t
   CHECK(replan["lap"] == 1);
   CHECK(replan["laps_left"] == 3);
   CHECK(replan["time_scale"] == 1.05);
+  CHECK(replan["wind_reserve_mps"] == 0.0);
   CHECK(replan["wind"] == Json::array({1.0, 2.0}));
   CHECK(replan["deadline_ms"] == 100.0);
   CHECK(replan["elapsed_ms"] == doctest::Approx(4.0));
@@ -227,4 +229,11 @@ TEST_CASE("replan answer: the rest of an 8-shape flies the job's 8-shape, and sa
   CHECK(answer["orientation_deg"] == plan_document["orientation_deg"]);
   CHECK(answer["initial"] == plan_document["initial"]);
   CHECK(answer["laps"] == rest.laps_left);
+  // The answer reads back as a plan the one evaluator gives the same figures (its entry's
+  // slots vary: their lengths come from the points' t).
+  CHECK(!answer["entry"].contains("slot_s"));
+  const buoyplan::FlownPlan read_back = buoyplan::api::parse_plan(answer, sc.buoys.size());
+  const buoyplan::MissionEvaluation again = buoyplan::evaluate_mission(rest.rest, read_back);
+  CHECK(again.total.energy_J == doctest::Approx(answer["energy_J"].get<double>()).epsilon(1e-12));
+  CHECK(again.total.feasible == rest.plan.cyclical->mission.feasible);
 }

@@ -229,3 +229,23 @@ TEST_CASE("replan: the rest's risk takes the draws its deadline leaves time for"
   CHECK(late.deadline_reached);
   CHECK(late.plan.energy_J == unhurried.plan.energy_J);  // the plan itself never waits
 }
+
+TEST_CASE("replan: an uncertain wind is kept in reserve, slowing the lap so its turns have room") {
+  Scenario sc = cyclical();
+  const Plan& p = solved(cyclical());
+  ReplanRequest req = on_plan(sc, p, 2, 5);
+  req.most_risk_samples = 0;
+  const Replan exact = replan(sc, flown(p), req, far_deadline());
+  WindUncertainty u;
+  u.gust_std_mps = 0.4;
+  req.wind_uncertainty = u;
+  const Replan reserved = replan(sc, flown(p), req, far_deadline());
+  CHECK(exact.wind_reserve_mps == 0);
+  CHECK(reserved.wind_reserve_mps == doctest::Approx(2.5 * 0.4));
+  CHECK(reserved.plan.status == PlanStatus::kFeasible);
+  // The plan sits on a_max in its turns: room for a gust there means a slower lap.
+  CHECK(reserved.time_scale > exact.time_scale);
+  double largest = 0;
+  for (const Vec2& a : reserved.plan.trajectory.a) largest = std::max(largest, a.norm());
+  CHECK(largest < sc.params.a_max * 0.95);
+}

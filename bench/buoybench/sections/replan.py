@@ -104,16 +104,10 @@ class ReplanLatency(Section):
     def _answers_text(rows):
         statuses = collections.Counter(str(r["status"]) for r in rows)
         http = collections.Counter(r["http_status"] for r in rows)
-        dropped = sum(1 for r in rows if r.get("entry_slot_s_dropped"))
         text = ["Answers: %s (HTTP %s); `deadline_reached` in %d." % (
             ", ".join("%s %d" % kv for kv in sorted(statuses.items())),
             ", ".join("%s: %d" % kv for kv in sorted(http.items())),
             sum(1 for r in rows if r["deadline_reached"]))]
-        if dropped:
-            text.append("%d answers carry `entry.slot_s` 0 (the entry joins the lap in two "
-                        "slots of their own, so its slots vary), which `/v1/evaluate` refuses "
-                        "(422 at `/plan/entry/slot_s`: the spec asks > 0); they were evaluated "
-                        "without it, the slots then given by the points' `t`." % dropped)
         return " ".join(text) + "\n"
 
     @staticmethod
