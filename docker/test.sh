@@ -265,6 +265,35 @@ print(json.dumps(s))" | http 202 POST /v1/jobs -H 'Content-Type: application/jso
     [ "$state" = succeeded ] && pass "job $id succeeded (read through api-2)" \
       || fail "job $id: $state"
   done
+  replan_test "$BUOYPLAN_API1_PORT" "$api2"
+}
+
+# An 8-shape planned through one replica is re-planned in flight through the other: the
+# replan needs no worker, only the store (issue 25).
+replan_test() {
+  local id state=queued
+  PORT=$1
+  id=$(http 202 POST /v1/jobs -H 'Content-Type: application/json' \
+         --data-binary @examples/cyclical_6G_wind10_M15_eight.json | json_field "['id']") \
+    || { fail "POST the 8-shape"; return; }
+  for _ in $(seq 1 30); do
+    state=$(http 200 GET "/v1/jobs/$id?wait=10" | json_field "['state']") || break
+    case $state in succeeded | failed | cancelled) break ;; esac
+  done
+  [ "$state" = succeeded ] || { fail "8-shape job $id: $state"; return; }
+  PORT=$2
+  http 200 GET "/v1/jobs/$id/result" | python3 -c "import json, sys
+p = json.load(sys.stdin)
+point, wind = p['trajectory'][len(p['trajectory']) // 2], p['wind']['velocity']
+state = {'position': [point['x'], point['y']], 'lap': 3, 'time_s': 100,
+         'velocity': [point['vx'] + wind[0], point['vy'] + wind[1]],
+         'collected_bits': [b['data_bits'] / 4 for b in p['buoys']]}
+print(json.dumps({'state': state, 'wind': {'mavlink': 'WIND', 'direction_deg': 185, 'speed': 11}}))" \
+    >"$RUN_DIR/replan.json" || { fail "GET the 8-shape's plan"; return; }
+  http 200 POST "/v1/jobs/$id/replan" -H 'Content-Type: application/json' \
+      --data-binary @"$RUN_DIR/replan.json" | json_field "['replan']['laps_left']" >/dev/null \
+    && pass "job $id re-planned in flight through the other replica" \
+    || fail "POST /v1/jobs/$id/replan through the other replica"
 }
 
 step "compose: redis, two API replicas, two workers (network host, loopback)"
