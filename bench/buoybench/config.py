@@ -112,3 +112,12 @@ REPLAN_CALLS = 200
 REPLAN_SEED = 25
 REPLAN_WIND_STD_MPS = 2.0         # the measured wind around the planned one, per axis
                                   # (issue 24's std_mps)
+
+# Issue 25 (sections/policies.py): four policies in closed loop, every cell (scenario,
+# std_mps) flown in the same seeded episodes by every policy.
+POLICIES_STD_MPS = [1.0, 2.0, 3.0]
+POLICIES_EPISODES = 500
+POLICIES_SEED = 2025              # one seed for every policy and cell
+POLICIES_BATTERY_FACTOR = 1.3     # params.battery_J = this x the nominal plan's energy
+POLICIES_CLAIRVOYANT_K = {"eight": 40, "cluster": 20}  # clairvoyant solves per cell (the
+                                  # first K episodes), as the section's ~15 min allow

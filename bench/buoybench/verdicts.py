@@ -420,3 +420,41 @@ def replan_data_in(collected_before, rest_bits, data_bits):
 
 def all_passed(passed, calls):
     return None if not calls else passed == calls
+
+
+# ---- Issue 25: the four policies in closed loop ----------------------------------------------
+
+# The issue's goals for the risk-bounded plan re-planned online, in every cell (scenario,
+# std_mps): every buoy's data in, in at least 99 % of the episodes, and no envelope breach in
+# at least 99 %; its median energy at most 3 % above the clairvoyant plan's (the median of the
+# per-episode ratios on the paired episodes); its median below those of the nominal and the
+# risk-bounded plans flown open loop.
+POLICY_DATA_IN_GOAL = 0.99
+POLICY_NO_ENVELOPE_GOAL = 0.99
+POLICY_CLAIRVOYANT_GAP_MAX = 0.03
+
+
+def share_at_least(share, goal):
+    return None if share is None else share >= goal
+
+
+def clairvoyant_gap_within(median_ratio, gap_max=POLICY_CLAIRVOYANT_GAP_MAX):
+    return None if median_ratio is None else median_ratio <= 1.0 + gap_max
+
+
+def below_every(value, others):
+    """VALUE strictly below each of OTHERS (None when any of them is missing)."""
+    if value is None or not others or any(o is None for o in others):
+        return None
+    return all(value < o for o in others)
+
+
+def every_cell(verdicts):
+    """A goal over several cells: not met if one cell misses it, not measured if one was not
+    (and none missed), met if every cell meets it."""
+    verdicts = list(verdicts)
+    if not verdicts:
+        return None
+    if any(v is False for v in verdicts):
+        return False
+    return None if any(v is None for v in verdicts) else True

@@ -7,6 +7,7 @@ from .lap_figures import LapFigures
 from .mb import FiveBuoys
 from .multi import ThreeBuoys
 from .mve import EnergyVersusLaps
+from .policies import Policies
 from .quality import Quality
 from .replan import ReplanLatency
 from .risk import WindRisk
@@ -19,4 +20,4 @@ SECTIONS = [("qve", EnergyVersusData), ("curve", Curve), ("mve", EnergyVersusLap
             ("laps", LapFigures), ("multi", ThreeBuoys), ("mb", FiveBuoys),
             ("scaling", Scaling), ("quality", Quality), ("goals", Issue15Goals),
             ("transits", LongTransits), ("risk", WindRisk),
-            ("replan", ReplanLatency)]
+            ("replan", ReplanLatency), ("policies", Policies)]
