@@ -253,9 +253,9 @@ class Policies(Section):
             "e of the forecast error, N(0, std_mps) per axis, and gusts of %s m/s, %s s, on "
             "top). The scenarios have no battery: each cell's has `params.battery_J` = %s × "
             "the nominal plan's energy. Policies: **(a)** the nominal plan (section 11's: "
-            "`solve` for the forecast, the same in every cell of a scenario), flown open loop; **(b)** the "
-            "risk-bounded plan (`solver.risk.max_probability` = %s, solved for the cell's "
-            "scenario; its best plan when its status is `failed`), open loop; **(c)** (b) "
+            "`solve` for the forecast, the same in every cell of a scenario), flown open "
+            "loop; **(b)** the risk-bounded plan (`solver.risk.max_probability` = %s, "
+            "solved for the cell's scenario; its best plan when its status is `failed`), open loop; **(c)** (b) "
             "flown online (re-planned at the start, at every lap's end and when the measured "
             "wind moves by more than 1 m/s, lapping until the data is in); **(d)** "
             "clairvoyant: a plan solved for the episode's true mean wind (the `mean_wind` of "
@@ -321,11 +321,12 @@ class Policies(Section):
                 for i, v in enumerate(online_verdicts(of["online"], of["nominal"],
                                                       of["bounded"])):
                     per_goal[i].append((cell, of, v))
+            planned_J = m["nominal"][key]["energy_J"]
             for i, goal in enumerate(GOALS):
                 measured = ", ".join("σ %s: %s" % (fnum(c["std_mps"]), self._measured(i, v[0]))
                                      for c, _, v in per_goal[i])
                 met = verdicts.every_cell(v[1] for _, _, v in per_goal[i])
-                why = "; ".join("σ %s: %s" % (fnum(c["std_mps"]), _why(i, c, of))
+                why = "; ".join("σ %s: %s" % (fnum(c["std_mps"]), _why(i, c, of, planned_J))
                                 for c, of, v in per_goal[i] if v[1] is False)
                 table.append([name.split(",")[0], goal, measured, verdicts.goal_verdict(met),
                               why])
@@ -354,7 +355,7 @@ class Policies(Section):
             for field, title in (("data_in", "all data in"), ("envelope", "envelope breach"),
                                  ("battery", "battery breach")):
                 chart = svgplot.Chart("%s: %s" % (name.split(",")[0], title), "std_mps (m/s)",
-                                      "share of episodes", ylim=(0, 1), width=420)
+                                      "share of episodes", ylim=(0, 1), width=560)
                 for i, (_, label, _, _) in enumerate(FLOWN):
                     points = [r for r in mine if r["label"] == label]
                     chart.series(label, [r["std_mps"] for r in points],
@@ -366,9 +367,10 @@ class Policies(Section):
                           title="Shares of episodes per policy (the table has their intervals)")
 
 
-def _why(goal, cell, of):
+def _why(goal, cell, of, nominal_planned_J):
     """What the numbers say about a goal (c) missed in a cell: its breaches by kind and by lap
-    (the laps by the nominal plan's period), or what the others' medians were."""
+    (the laps by the nominal plan's period), what (a)'s flights cost over its plan (a
+    clairvoyant plan flown would pay it too), or what the others' medians were."""
     online = cell.get("online") or {}
     breaches = online.get("breaches") or {}
     kinds = ", ".join("%s in %d" % kv for kv in breaches.get("kinds", {}).items())
@@ -381,9 +383,12 @@ def _why(goal, cell, of):
     if goal == 1:
         return "breaches: %s episodes; most at %s" % (kinds or "none", where or MISSING)
     if goal == 2:
-        return "(c)'s paired median %s kJ against (d)'s %s kJ" % (
-            kj(of["online"].get("paired_online_median_J")),
-            kj(of["online"].get("paired_clairvoyant_median_J")))
+        return ("(c)'s paired median %s kJ against (d)'s %s kJ, planned: flown in the gusts, "
+                "(a)'s plan costs %s more than planned (median)" % (
+                    kj(of["online"].get("paired_online_median_J")),
+                    kj(of["online"].get("paired_clairvoyant_median_J")),
+                    pct(verdicts.premium(of["nominal"].get("energy_median_J"),
+                                         nominal_planned_J), 1)))
     return "(a) %s kJ with all data in %s; (b) %s kJ with %s" % (
         kj(of["nominal"].get("energy_median_J")), pct(of["nominal"].get("data_in"), 1),
         kj(of["bounded"].get("energy_median_J")), pct(of["bounded"].get("data_in"), 1))
