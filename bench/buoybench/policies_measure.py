@@ -30,6 +30,19 @@ def clairvoyant_scenario(forecast, mean_wind):
     return s
 
 
+def gusts_only(scenario, gusts):
+    """SCENARIO with its wind known exactly but for GUSTS: what a clairvoyant plan still meets."""
+    s = json.loads(json.dumps(scenario))
+    s["wind"] = {**s["wind"], "uncertainty": {"std_mps": 0, **gusts}}
+    return s
+
+
+def floor_energy(clairvoyant):
+    """A clairvoyant plan's energy as the floor: flown in gusts when it was, else planned."""
+    flown = clairvoyant.get("flown_energy_J")
+    return flown if flown is not None else clairvoyant.get("energy_J")
+
+
 def lap_of(time_s, entry_s, lap_s):
     """The lap (1, 2, ...; 0 on the entry leg) a flight is in at TIME_S, by the nominal plan's
     lap period: re-timed online laps make this approximate."""
@@ -71,8 +84,8 @@ def plan_lap_timing(plan):
 def paired(online_rows, clairvoyant):
     """The episodes the online policy and the clairvoyant plan share (by draw; a clairvoyant
     solve that gave no usable plan is left out): (online energies, clairvoyant energies)."""
-    by_draw = {c["draw"]: c["energy_J"] for c in clairvoyant
-               if c.get("energy_J") and c.get("status") in ("optimal", "feasible")}
+    by_draw = {c["draw"]: floor_energy(c) for c in clairvoyant
+               if floor_energy(c) and c.get("status") in ("optimal", "feasible")}
     pairs = [(r["energy_J"], by_draw[r["draw"]]) for r in online_rows
              if r["draw"] in by_draw and r.get("energy_J")]
     return [p[0] for p in pairs], [p[1] for p in pairs]

@@ -5,8 +5,8 @@ import unittest
 
 from buoybench import verdicts as v
 from buoybench.policies_measure import (breach_counts, cell_scenario, clairvoyant_scenario,
-                                        episode_rows, lap_of, paired, paired_figures,
-                                        plan_lap_timing)
+                                        episode_rows, gusts_only, lap_of, paired,
+                                        paired_figures, plan_lap_timing)
 from buoybench.sections.policies import online_verdicts
 
 FORECAST = {"buoys": [{"data_bits": 6e9}], "wind": {"speed": 10, "from_deg": 180},
@@ -26,6 +26,12 @@ class CellScenarios(unittest.TestCase):
             "std_mps": 2.0, "gust_std_mps": 1.0, "gust_time_s": 5.0}})
         self.assertEqual(s["params"], {"a_max": 5, "battery_J": 1.3e5})
         self.assertNotIn("uncertainty", FORECAST["wind"])  # the forecast is not changed
+
+    def test_the_clairvoyant_flies_in_gusts_alone(self):
+        s = gusts_only(clairvoyant_scenario(FORECAST, [1.5, 9.0]),
+                       {"gust_std_mps": 1.0, "gust_time_s": 5.0})
+        self.assertEqual(s["wind"], {"velocity": [1.5, 9.0], "uncertainty": {
+            "std_mps": 0, "gust_std_mps": 1.0, "gust_time_s": 5.0}})
 
     def test_the_clairvoyant_knows_the_true_mean_exactly(self):
         s = clairvoyant_scenario(cell_scenario(FORECAST, 2.0, {}, 1.0), [1.5, 9.0])
@@ -75,6 +81,12 @@ class Pairing(unittest.TestCase):
         self.assertAlmostEqual(f["median_ratio"], 103.0 / 90.0)  # of 1.10, 1.144, 1.50,
         self.assertEqual(f["online_median_J"], 110.0)  # not 110 / 90, the medians' ratio
         self.assertEqual(f["clairvoyant_median_J"], 90.0)
+
+    def test_the_floor_is_the_clairvoyant_plan_flown_in_gusts_when_it_was(self):
+        flown = [dict(c, flown_energy_J=c["energy_J"] * 1.1) for c in self.CLAIRVOYANT]
+        flown[0]["flown_energy_J"] = None  # not flown: its planned energy stands
+        for got, want in zip(paired(self.ONLINE, flown)[1], [110.0, 90.0, 88.0]):
+            self.assertAlmostEqual(got, want)
 
     def test_no_pairs_no_figures(self):
         f = paired_figures(self.ONLINE, [])

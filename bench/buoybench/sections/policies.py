@@ -10,8 +10,8 @@ from ..config import (POLICIES_BATTERY_FACTOR, POLICIES_CLAIRVOYANT_K, POLICIES_
                       POLICIES_SEED, POLICIES_STD_MPS)
 from ..files import log, write_csv
 from ..policies_measure import (breach_counts, cell_scenario, clairvoyant_scenario,
-                                episode_rows, fly, paired_figures, plan_lap_timing,
-                                write_scenario)
+                                episode_rows, floor_energy, fly, gusts_only, paired_figures,
+                                plan_lap_timing, write_scenario)
 from ..risk_measure import solve
 from ..scenarios import ISSUE24_GUSTS
 from ..stats import median
@@ -174,16 +174,24 @@ class Policies(Section):
                     breaches=breach_counts(out["episodes"], entry_s, lap_s))
 
     def _clairvoyant(self, runner, work, cell, row):
-        """The plan for the episode's true mean wind: its planned figures (`simulate --wind`
-        flies a constant wind, not the episode's gusts)."""
+        """The plan for the episode's true mean wind, planned, and flown once in gusts of the
+        cell's kind (a draw of its own: the episode's gusts come with its drawn error)."""
         key, std = cell
         name = "%s_clairvoyant_d%d" % (_cell_key(key, std), row["draw"])
         scenario = clairvoyant_scenario(self.nominal[key].scenario, row["mean_wind"])
-        plan, wall = solve(runner.exe, scenario, work / (name + ".json"),
-                           work / (name + ".plan.json"))
-        return dict(draw=row["draw"], mean_wind=row["mean_wind"], solve_s=wall,
-                    status=(plan or {}).get("status", "no plan"),
-                    energy_J=(plan or {}).get("energy_J"))
+        plan_path = work / (name + ".plan.json")
+        plan, wall = solve(runner.exe, scenario, work / (name + ".json"), plan_path)
+        out = dict(draw=row["draw"], mean_wind=row["mean_wind"], solve_s=wall,
+                   status=(plan or {}).get("status", "no plan"),
+                   energy_J=(plan or {}).get("energy_J"), flown_energy_J=None)
+        if out["status"] in ("optimal", "feasible"):
+            gusty = write_scenario(work / (name + "_gusts.json"),
+                                   gusts_only(scenario, ISSUE24_GUSTS))
+            flown = fly(runner.exe, gusty, plan_path, 1, "open",
+                        POLICIES_SEED + 1000 + row["draw"])
+            episodes = flown.get("episodes") or [{}]
+            out["flown_energy_J"] = episodes[0].get("energy_J")
+        return out
 
     # -- the page ---------------------------------------------------------------------------
     def report(self):
@@ -222,7 +230,7 @@ class Policies(Section):
                                paired_online_median_J=pairing["online_median_J"],
                                paired_clairvoyant_median_J=pairing["clairvoyant_median_J"])
                 rows.append(row)
-            floor = [c["energy_J"] for c in cell["clairvoyant"]
+            floor = [floor_energy(c) for c in cell["clairvoyant"]
                      if c.get("status") in ("optimal", "feasible")]
             rows.append(dict(scenario=key, std_mps=std, policy="clairvoyant",
                              label=CLAIRVOYANT_LABEL, episodes=len(floor),
@@ -240,7 +248,9 @@ class Policies(Section):
                 rows.append(dict(scenario=cell["scenario"], std_mps=cell["std_mps"],
                                  draw=c["draw"], mean_wind_e=c["mean_wind"][0],
                                  mean_wind_n=c["mean_wind"][1], clairvoyant_status=c["status"],
-                                 clairvoyant_J=c["energy_J"], online_J=o.get("energy_J"),
+                                 clairvoyant_J=c["energy_J"],
+                                 clairvoyant_flown_J=c.get("flown_energy_J"),
+                                 online_J=o.get("energy_J"),
                                  online_data_in=o.get("data_in"),
                                  online_envelope=o.get("envelope"),
                                  clairvoyant_solve_s=c["solve_s"]))
@@ -261,8 +271,9 @@ class Policies(Section):
             "is in); **(d)** "
             "clairvoyant: a plan solved for the episode's true mean wind (the `mean_wind` of "
             "its episode), known exactly, for the first K episodes of each cell (K = %s). "
-            "(d)'s figures are its **planned** energy: `simulate --wind` flies a constant "
-            "wind, not the episode's gusts, so (d) is not flown. The gap to (d): the median "
+            "(d)'s energy is its plan **flown once in gusts** of the cell's kind (std_mps 0, "
+            "the same gust process, a draw of its own): a plan for the true mean wind still "
+            "meets the gusts; its planned energy is in the paired CSV. The gap to (d): the median "
             "over the paired episodes of (c)'s energy / (d)'s − 1. Shares with Wilson 95 %% "
             "intervals; medians and p95 by nearest rank. Data: [policies.csv](%s), the "
             "paired episodes: [policies_paired.csv](%s).\n"
@@ -384,8 +395,8 @@ def _why(goal, cell, of, nominal_planned_J):
     if goal == 1:
         return "breaches: %s episodes; most at %s" % (kinds or "none", where or MISSING)
     if goal == 2:
-        return ("(c)'s paired median %s kJ against (d)'s %s kJ, planned: flown in the gusts, "
-                "(a)'s plan costs %s more than planned (median)" % (
+        return ("(c)'s paired median %s kJ against (d)'s %s kJ (flown in gusts); "
+                "(a)'s plan flown costs %s more than planned (median)" % (
                     kj(of["online"].get("paired_online_median_J")),
                     kj(of["online"].get("paired_clairvoyant_median_J")),
                     pct(verdicts.premium(of["nominal"].get("energy_median_J"),
