@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "api/csv.h"
+#include "api/flight_json.h"
 #include "api/geo.h"
 #include "api/geojson.h"
 #include "api/kml.h"
@@ -852,3 +853,44 @@ TEST_CASE("render: a flight's svg draws the flown track over the plan's, energy 
   broken["trajectory"][1] = 3;
   CHECK_THROWS_AS(buoyplan::api::render_flight_svg(small_plan(), broken), InvalidInput);
 }
+
+namespace {
+
+// The numbers of attribute `name` of every element of `svg` whose text holds `marker`.
+std::vector<double> attribute_of(const std::string& svg, const std::string& element,
+                                 const std::string& marker, const std::string& name) {
+  std::vector<double> out;
+  for (std::size_t at = svg.find("<" + element); at != std::string::npos;
+       at = svg.find("<" + element, at + 1)) {
+    const std::string tag = svg.substr(at, svg.find('>', at) - at);
+    const std::size_t value = tag.find(" " + name + "=\"");
+    if (tag.find(marker) == std::string::npos || value == std::string::npos) continue;
+    out.push_back(std::stod(tag.substr(value + name.size() + 3)));
+  }
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("render: the episodes' svg marks their mean and p95 energy on the histogram") {
+  std::vector<buoyplan::Episode> episodes(50);
+  std::vector<buoyplan::FlightOutcome> outcomes;
+  for (int i = 0; i < 50; ++i) {
+    episodes[i].draw = i;
+    episodes[i].outcome.energy_J = 100e3 + 2e3 * i;  // 100 to 198 kJ
+    outcomes.push_back(episodes[i].outcome);
+  }
+  const buoyplan::Risk summary = buoyplan::summarise_risk(outcomes, 3, true, false);
+  const std::string svg = buoyplan::api::render_episodes_svg(
+      buoyplan::api::episodes_to_json(buoyplan::Policy::kOnline, 3, episodes, summary));
+  CHECK(svg.find("50 episodes, policy online") != std::string::npos);
+  const std::vector<double> bars = attribute_of(svg, "rect", "#3b6ea8", "x");
+  const std::vector<double> marks = attribute_of(svg, "line", "stroke-dasharray", "x1");
+  REQUIRE(bars.size() == 30);
+  REQUIRE(marks.size() == 2);  // the mean, then p95
+  // 149 kJ and 196 kJ on a 100-198 kJ axis: a half and 97 % of the way along the bars.
+  const double left = bars.front(), right = bars.back();
+  CHECK((marks[0] - left) / (right - left) == doctest::Approx(0.5).epsilon(0.05));
+  CHECK((marks[1] - left) / (right - left) == doctest::Approx(0.98).epsilon(0.05));
+}
+
