@@ -41,6 +41,12 @@ std::optional<ResultFormat> format_from_name(std::string_view name) {
   return std::nullopt;
 }
 
+ResultFormat format_in_path(std::string_view name) {
+  if (std::optional<ResultFormat> format = format_from_name(name)) return *format;
+  throw ProblemError(ProblemCode::kNotFound, "no format " + std::string(name) +
+                                                 "; formats: " + api::output_format_names());
+}
+
 std::optional<ResultFormat> format_from_media_type(std::string_view type) {
   const std::string wanted = essence(type);
   const std::vector<api::OutputFormat>& formats = api::output_formats();

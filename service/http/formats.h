@@ -33,6 +33,9 @@ class ResultFormat {
 
 const char* to_string(const ResultFormat& format);
 std::optional<ResultFormat> format_from_name(std::string_view name);        // ?format=
+// The format a path names (/result.{format}, /replan.{format}); else throws the 404 that
+// lists the formats.
+ResultFormat format_in_path(std::string_view name);
 std::optional<ResultFormat> format_from_media_type(std::string_view type);  // Accept
 
 // The format an Accept header asks for, best quality first; the registry's first (json) for

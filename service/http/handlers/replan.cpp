@@ -118,11 +118,7 @@ void replan_job(HandlerContext& context, const httplib::Request& req, httplib::R
 // The formats of api/output_formats.h, by name, as /result.{format} offers them.
 void replan_job_in_format(HandlerContext& context, const httplib::Request& req,
                           httplib::Response& res, const PathParams& params) {
-  const std::optional<ResultFormat> format = format_from_name(params["format"]);
-  if (!format)
-    throw ProblemError(ProblemCode::kNotFound, "no format " + params["format"] +
-                                                   "; formats: " + api::output_format_names());
-  send_replan(context, req, params["id"], *format, res);
+  send_replan(context, req, params["id"], format_in_path(params["format"]), res);
 }
 
 }  // namespace buoyplan::service
