@@ -85,6 +85,13 @@ try:
     check(r.status == 422 and any(e["pointer"] == "/wind/mavlink" for e in r.json()["errors"]),
           "an unknown MAVLink message: 422 naming /wind/mavlink", r)
 
+    # A format no route offers: the spec has none, so around Prism.
+    for path in ("/v1/jobs/%s/replan.nope" % job, "/v1/jobs/%s/result.nope" % job):
+        r = (svc.direct.post(path, request) if "replan" in path else svc.direct.get(path))
+        check(r.status == 404 and r.json()["code"] == "not-found"
+              and "formats: json" in r.json().get("detail", ""),
+              "%s: 404 listing the formats" % path, r)
+
     r = api.post("/v1/jobs/j-no-such-job/replan", request)
     check(r.status == 404 and r.json()["code"] == "not-found", "an unknown job: 404", r)
 
