@@ -2198,7 +2198,11 @@ components:
           $ref: '#/components/schemas/Position'
     TourMission:
       type: object
-      description: Far-apart buoys visited in a good order from start to end.
+      description: |
+        Far-apart buoys visited in a good order from start to end: a cyclical loiter at every
+        cluster whose data is large, transit legs between them that collect the rest on the
+        way. `end` may equal `start` (launch and recovery at one place); a round trip that
+        loiters nowhere flies out to its farthest stop and back.
       required: [type, start, end]
       additionalProperties: false
       properties:
@@ -2212,9 +2216,13 @@ components:
         loiter_bits:
           type: number
           exclusiveMinimum: 0
+          default: 1000000000
+          description: A cluster whose buoys hold this much data together is loitered.
         cluster_radius_m:
           type: number
           minimum: 0
+          default: 300
+          description: Buoys this close to one another (transitively) form one cluster.
     Mission:
       oneOf:
         - $ref: '#/components/schemas/TransitMission'

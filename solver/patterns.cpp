@@ -119,12 +119,12 @@ std::vector<PatternSearch::RatedShape> PatternSearch::rate_shapes(Pattern patter
       const int circles = shape.pattern == Pattern::kEight ? 2 : 1;
       const Trajectory lap =
           pattern_lap(shape, period, wind, period / (kRateSlotsPerCircle * circles));
-      const ScheduleResult lp = schedule_lp(buoys, params, lap);
+      const double ratio = max_min_ratio(buoys, params, lap);
       for (int k : loops) {
         shape.loops = k;
         // A shape that cannot collect the data even at most_laps at its slowest is never a
         // candidate: skip its period search.
-        const double rate = lp.min_ratio / lap.duration_s();
+        const double rate = ratio / lap.duration_s();
         const double slowest = lap_length(shape) / ground_speed_range(shape, wind, params).first;
         const bool fits = rate > 0 && 1.0 / (static_cast<double>(most_laps) * rate) <= slowest;
         rated.push_back({shape, rate, fits ? free_period(shape) : kNaN});

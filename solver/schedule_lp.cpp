@@ -3,6 +3,7 @@
 #include <cmath>
 #include <optional>
 
+#include "solver/golden_section.h"
 #include "solver/internal/ipopt_run.h"
 
 namespace buoyplan {
@@ -158,6 +159,58 @@ ScheduleResult schedule_lp(const std::vector<Buoy>& buoys, const Parameters& par
                            const Trajectory& trajectory, Deadline deadline) {
   const std::vector<Vec2> slot_points(trajectory.q.begin(), trajectory.q.end() - 1);
   return schedule_lp(buoys, params, slot_points, trajectory.slot_s, deadline);
+}
+
+namespace {
+
+constexpr int kDualSteps = 45;  // golden steps per weight: the interval shrinks to 4e-10
+
+// T sum_n max_k mu_k r[k][n]: the dual's objective at the weights mu.
+double dual_objective(const std::vector<std::vector<double>>& r, const std::vector<double>& mu,
+                      double slot_s) {
+  double sum = 0;
+  for (std::size_t n = 0; n < r.front().size(); ++n) {
+    double most = 0;
+    for (std::size_t k = 0; k < r.size(); ++k) most = std::max(most, mu[k] * r[k][n]);
+    sum += most;
+  }
+  return slot_s * sum;
+}
+
+// The least dual objective over the weights mu[from..] that share what mu[0..from) leave,
+// given those: the last weight takes the rest; each other one is a golden section (a partial
+// minimum of a convex function is convex).
+double least_dual(const std::vector<std::vector<double>>& r, std::vector<double>& mu,
+                  std::size_t from, double slot_s) {
+  double left = 1;
+  for (std::size_t k = 0; k < from; ++k) left -= mu[k];
+  if (from + 1 == r.size()) {
+    mu[from] = std::max(0.0, left);
+    return dual_objective(r, mu, slot_s);
+  }
+  const auto at = [&](double share) {
+    mu[from] = share * left;
+    return least_dual(r, mu, from + 1, slot_s);
+  };
+  const auto [a, b] = golden_section(at, 0.0, 1.0, kDualSteps);
+  return at(0.5 * (a + b));
+}
+
+}  // namespace
+
+double max_min_ratio(const std::vector<Buoy>& buoys, const Parameters& params,
+                     const Trajectory& trajectory) {
+  std::vector<std::vector<double>> r;  // R_k[n] / Q_k of each buoy that needs data
+  for (const Buoy& b : buoys) {
+    if (!(b.data_bits > 0)) continue;
+    std::vector<double>& row = r.emplace_back();
+    for (int n = 0; n < trajectory.num_slots(); ++n)
+      row.push_back(rate(params, trajectory.q[n], b.position) / b.data_bits);
+  }
+  if (r.empty() || r.size() > kDualBuoys || trajectory.num_slots() == 0)
+    return schedule_lp(buoys, params, trajectory).min_ratio;
+  std::vector<double> mu(r.size(), 0.0);
+  return least_dual(r, mu, 0, trajectory.slot_s);
 }
 
 }  // namespace buoyplan

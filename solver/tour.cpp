@@ -18,19 +18,6 @@ namespace {
 
 using internal::seconds_since;
 
-constexpr int kExactOrderUpTo = 8;
-
-// Flight time from a to b at airspeed V in the wind: the ground speed along the track is
-// u.w + sqrt(V^2 - |w_perp|^2).
-double flight_time(const Vec2& a, const Vec2& b, const Vec2& wind, double airspeed) {
-  const Vec2 d = b - a;
-  const double length = d.norm();
-  if (length < 1e-9) return 0;
-  const Vec2 u = d / length;
-  const double along = u.dot(wind), across2 = std::max(0.0, wind.squaredNorm() - along * along);
-  return length / (along + std::sqrt(std::max(airspeed * airspeed - across2, 1e-9)));
-}
-
 double route_time(const Vec2& start, const Vec2& end, const std::vector<Vec2>& stops,
                   const std::vector<int>& order, const Vec2& wind, double airspeed) {
   double t = 0;
@@ -45,16 +32,22 @@ std::vector<Buoy> pick(const std::vector<Buoy>& buoys, const std::vector<int>& i
   return out;
 }
 
-// One point of the tour: a loitered cluster, or buoys collected on the way.
+constexpr double kShortestTurnM = 100;  // a round trip turns no nearer its start
+
+// One point of the tour: a loitered cluster, or buoys collected on the way; or the point a
+// round trip that loiters nowhere turns at.
 struct Stop {
   std::vector<int> buoys;
   Vec2 position;
   bool loiter = false;
+  bool turn = false;
 };
 
 // A transit leg to every loitered stop, its loiter, and the leg to the end.
 std::size_t legs_of(const std::vector<Stop>& stops) {
-  return 1 + 2 * std::count_if(stops.begin(), stops.end(), [](const Stop& s) { return s.loiter; });
+  std::size_t legs = 1;
+  for (const Stop& s : stops) legs += s.loiter ? 2 : s.turn ? 1 : 0;
+  return legs;
 }
 
 bool stopped(PlanStatus s) { return s == PlanStatus::kCancelled || s == PlanStatus::kTimeLimit; }
@@ -79,6 +72,19 @@ std::vector<Stop> stops_in_order(const Scenario& sc);
 
 }  // namespace
 
+double flight_time(const Vec2& a, const Vec2& b, const Vec2& wind, double airspeed) {
+  const Vec2 d = b - a;
+  const double length = d.norm();
+  if (length < 1e-9) return 0;
+  const Vec2 u = d / length;
+  const double along = u.dot(wind), across2 = std::max(0.0, wind.squaredNorm() - along * along);
+  return length / (along + std::sqrt(std::max(airspeed * airspeed - across2, 1e-9)));
+}
+
+double range_airspeed(const Parameters& params, const Vec2& wind) {
+  return std::max(std::pow(params.C / params.A, 0.25), min_airspeed(params, wind) + 1);
+}
+
 std::vector<std::vector<int>> clusters_of(const std::vector<Buoy>& buoys, double radius_m) {
   const int n = static_cast<int>(buoys.size());
   std::vector<int> label(n);
@@ -100,15 +106,14 @@ std::vector<std::vector<int>> clusters_of(const std::vector<Buoy>& buoys, double
 }
 
 std::vector<int> visiting_order(const Vec2& start, const Vec2& end, const std::vector<Vec2>& stops,
-                                const Vec2& wind, const Parameters& params) {
-  const double airspeed =
-      std::max(std::pow(params.C / params.A, 0.25), min_airspeed(params, wind) + 1);
+                                const Vec2& wind, const Parameters& params, int exact_up_to) {
+  const double airspeed = range_airspeed(params, wind);
   std::vector<int> order(stops.size());
   std::iota(order.begin(), order.end(), 0);
   auto cost = [&](const std::vector<int>& o) {
     return route_time(start, end, stops, o, wind, airspeed);
   };
-  if (stops.size() <= kExactOrderUpTo) {
+  if (static_cast<int>(stops.size()) <= exact_up_to) {
     std::vector<int> best = order;
     do {
       if (cost(order) < cost(best)) best = order;
@@ -141,13 +146,34 @@ std::vector<int> visiting_order(const Vec2& start, const Vec2& end, const std::v
 
 namespace {
 
+// A round trip that loiters nowhere would be one leg from its start to itself, which (P)
+// cannot pose (a transit's ends differ): it turns at its farthest stop instead, one leg out
+// and one back. A stop too near the start to turn at is loitered.
+void mark_turn(std::vector<Stop>& stops, const TourMission& m) {
+  const auto loitered = [](const Stop& s) { return s.loiter; };
+  if ((m.end - m.start).norm() >= kShortestTurnM || stops.empty() ||
+      std::any_of(stops.begin(), stops.end(), loitered))
+    return;
+  const auto farther = [&](const Stop& a, const Stop& b) {
+    return (a.position - m.start).norm() < (b.position - m.start).norm();
+  };
+  Stop& far = *std::max_element(stops.begin(), stops.end(), farther);
+  if ((far.position - m.start).norm() >= kShortestTurnM)
+    far.turn = true;
+  else
+    far.loiter = true;
+}
+
 // The clusters of buoys, each one stop, in the order the tour visits them.
 std::vector<Stop> stops_in_order(const Scenario& sc) {
   const TourMission& m = std::get<TourMission>(sc.mission);
   std::vector<Stop> stops;
   for (const std::vector<int>& group : clusters_of(sc.buoys, m.cluster_radius_m)) {
     Stop s{group, centroid(pick(sc.buoys, group)), false};
-    for (int i : group) s.loiter = s.loiter || sc.buoys[i].data_bits >= m.loiter_bits;
+    double data_bits = 0;
+    for (int i : group) data_bits += sc.buoys[i].data_bits;
+    // A cluster's data is collected in one place: what it holds together decides.
+    s.loiter = data_bits >= m.loiter_bits;
     stops.push_back(s);
   }
   std::vector<Vec2> positions;
@@ -155,6 +181,7 @@ std::vector<Stop> stops_in_order(const Scenario& sc) {
   std::vector<Stop> ordered;
   for (int i : visiting_order(m.start, m.end, positions, sc.wind, sc.params))
     ordered.push_back(stops[i]);
+  mark_turn(ordered, m);
   return ordered;
 }
 
@@ -209,9 +236,10 @@ ResourceEstimate estimate_tour(const Scenario& sc) {
   double longest = (m.end - m.start).norm();
   Vec2 at = m.start;
   for (const Stop& stop : stops) {
-    if (!stop.loiter) continue;
-    longest = std::max({longest, (stop.position - at).norm(),
-                        reaching_lap_m(pick(sc.buoys, stop.buoys), stop.position)});
+    if (!stop.loiter && !stop.turn) continue;
+    longest = std::max(longest, (stop.position - at).norm());
+    if (stop.loiter)
+      longest = std::max(longest, reaching_lap_m(pick(sc.buoys, stop.buoys), stop.position));
     at = stop.position;
   }
   return flight_estimate(sc, std::max(longest, (m.end - at).norm()));
@@ -264,6 +292,17 @@ class TourFlight {
     add_leg(Leg{"loiter", lap.trajectory, lap.schedule, lap.evaluation, per_lap(cluster, laps),
                 laps, lap.cyclical->shape});
     at_ = lap.trajectory.q.front(), v_at_ = lap.trajectory.v.front();
+    on_the_way_.clear();
+    return true;
+  }
+
+  // The transit leg out to a round trip's turning stop, collecting it last. False when the
+  // tour was stopped.
+  bool turn_at(const Stop& stop) {
+    collect_on_the_way(stop);
+    const Plan out = transit_to(stop.position, std::nullopt);
+    if (stopped(out.status)) return stop_with(out);
+    at_ = stop.position, v_at_ = out.trajectory.v.back();
     on_the_way_.clear();
     return true;
   }
@@ -404,7 +443,9 @@ Plan solve_tour(const Scenario& sc, const IterationCallback& progress) {
   const std::vector<Stop> stops = stops_in_order(sc);
   TourFlight tour(sc, progress, legs_of(stops));
   for (const Stop& stop : stops) {
-    if (!stop.loiter) {
+    if (stop.turn) {
+      if (!tour.turn_at(stop)) break;
+    } else if (!stop.loiter) {
       tour.collect_on_the_way(stop);
     } else if (!tour.visit(stop)) {
       break;

@@ -32,10 +32,20 @@ void join_legs(const std::vector<Buoy>& buoys, std::vector<Leg>& legs, Trajector
 // Buoys no farther than radius_m from some other buoy of the group (single linkage).
 std::vector<std::vector<int>> clusters_of(const std::vector<Buoy>& buoys, double radius_m);
 
+// Flight time from a to b at airspeed V in the wind: the ground speed along the track is
+// u.w + sqrt(V^2 - |w_perp|^2).
+double flight_time(const Vec2& a, const Vec2& b, const Vec2& wind, double airspeed);
+
+// The airspeed tours reckon their order at: the least power's (C/A)^(1/4), or 1 m/s above
+// V* in a stronger wind.
+double range_airspeed(const Parameters& params, const Vec2& wind);
+
 // The order of points (indices into `stops`) that least costs flight time from start to end
-// in the wind, flown at the range airspeed. Exact for up to 8 stops, nearest neighbour and
-// 2-opt beyond.
+// in the wind, flown at the range airspeed. Exact for up to exact_up_to stops (every order),
+// nearest neighbour and 2-opt beyond.
+inline constexpr int kExactOrderUpTo = 8;
 std::vector<int> visiting_order(const Vec2& start, const Vec2& end, const std::vector<Vec2>& stops,
-                                const Vec2& wind, const Parameters& params);
+                                const Vec2& wind, const Parameters& params,
+                                int exact_up_to = kExactOrderUpTo);
 
 }  // namespace buoyplan

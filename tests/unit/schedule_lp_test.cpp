@@ -2,6 +2,7 @@
 
 #include "solver/evaluate.h"
 #include "solver/paths.h"
+#include "solver/patterns.h"
 #include "solver/schedule_lp.h"
 
 using namespace buoyplan;
@@ -84,4 +85,25 @@ TEST_CASE("over a trajectory, the LP's ratio is the evaluator's, the last point 
   const Evaluation e = evaluate(buoys, Vec2::Zero(), p, ends, line, r.schedule);
   const double least = std::min(e.collected_bits[0] / 1e8, e.collected_bits[1] / 1e8);
   CHECK(r.min_ratio == doctest::Approx(least).epsilon(1e-6));
+}
+
+// The rating of a lap by the LP's dual (two or three buoys) must be the LP's optimum: a lap
+// rated too high gets too short a period, and the pattern search then picks it wrongly.
+// Buoys set about an 8-shape, inside and outside its loops, with unequal data.
+TEST_CASE("max_min_ratio is the LP's optimum for two and three buoys, and the LP's beyond") {
+  const Parameters p;
+  LapShape eight;
+  eight.pattern = Pattern::kEight;
+  eight.radius_m = 400;
+  eight.orientation_deg = 30;
+  const Trajectory lap = pattern_lap(eight, 2 * lap_length(eight) / 30, Vec2(-4, 3), 1.0);
+  const std::vector<Buoy> all = {{"a", Vec2(350, 200), 3e8},   {"b", Vec2(-500, -100), 1e8},
+                                 {"c", Vec2(0, 0), 2e8},       {"idle", Vec2(90, 90), 0},
+                                 {"d", Vec2(-100, 600), 1.5e8}};
+  for (std::size_t count : {2u, 3u, 4u, 5u}) {
+    const std::vector<Buoy> buoys(all.begin(), all.begin() + count);
+    CAPTURE(count);
+    const double lp = schedule_lp(buoys, p, lap).min_ratio;
+    CHECK(max_min_ratio(buoys, p, lap) == doctest::Approx(lp).epsilon(1e-7));
+  }
 }

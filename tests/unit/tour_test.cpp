@@ -94,3 +94,66 @@ TEST_CASE("a tour loiters where the data is large and collects the rest on the w
     CHECK(p.evaluation.collected_bits[k] >= s.buoys[k].data_bits * (1 - 1e-6));
   }
 }
+
+namespace {
+
+Scenario round_trip(std::vector<Buoy> buoys) {
+  Scenario s;
+  TourMission& m = s.mission.emplace<TourMission>();
+  m.start = m.end = Vec2(0, 0);
+  s.buoys = std::move(buoys);
+  s.wind = Vec2(-3, 2);
+  s.solver.time_limit_s = buoyplan::testing::kNoWallClockLimit_s;
+  return s;
+}
+
+std::vector<std::string> leg_names(const Plan& p) {
+  std::vector<std::string> names;
+  for (const Leg& leg : p.legs) names.push_back(leg.name);
+  return names;
+}
+
+}  // namespace
+
+// Launch and recovery at one place, the common case: (P) cannot pose a transit from a point
+// to itself, so a tour that loiters nowhere turns at its farthest stop.
+TEST_CASE("a round trip that loiters nowhere flies out to its farthest stop and back") {
+  const Scenario s = round_trip({{"x", Vec2(1500, 300), 1e8}, {"y", Vec2(3000, -500), 5e7}});
+  CHECK(validate_scenario(s).empty());
+  const Plan p = solve(s);
+  CHECK(p.status == PlanStatus::kOptimal);
+  CHECK(leg_names(p) == std::vector<std::string>{"transit", "transit"});
+  CHECK((p.legs[0].trajectory.q.back() - Vec2(3000, -500)).norm() < 1e-3);
+  CHECK(p.trajectory.q.front().norm() < 1e-3);
+  CHECK(p.trajectory.q.back().norm() < 1e-3);
+  CHECK(p.evaluation.feasible);
+  for (std::size_t k = 0; k < s.buoys.size(); ++k)
+    CHECK(p.evaluation.collected_bits[k] >= s.buoys[k].data_bits * (1 - 1e-6));
+}
+
+// Three buoys of 0.4-0.5 Gbit each, none of them above loiter_bits alone: together they hold
+// 1.35 Gbit in one place, which a loiter collects far cheaper than one transit over all.
+TEST_CASE("a cluster is loitered when its buoys together hold loiter_bits, and a round trip ends home") {
+  const Scenario s = round_trip({{"a1", Vec2(1000, 0), 4e8},
+                                 {"a2", Vec2(1200, 150), 4.5e8},
+                                 {"a3", Vec2(1150, -150), 5e8},
+                                 {"b1", Vec2(5000, 500), 4.2e8},
+                                 {"b2", Vec2(5200, 650), 4.8e8},
+                                 {"b3", Vec2(5100, 300), 4.4e8}});
+  const Plan p = solve(s);
+  CHECK(p.status == PlanStatus::kOptimal);
+  CHECK(leg_names(p) ==
+        std::vector<std::string>{"transit", "loiter", "transit", "loiter", "transit"});
+  CHECK(p.legs[1].buoys.size() == 3);
+  CHECK(p.legs[3].buoys.size() == 3);
+  CHECK(p.trajectory.q.back().norm() < 1e-3);
+  CHECK(p.evaluation.feasible);
+  for (std::size_t k = 0; k < s.buoys.size(); ++k)
+    CHECK(p.evaluation.collected_bits[k] >= s.buoys[k].data_bits * (1 - 1e-6));
+}
+
+TEST_CASE("a round trip whose buoys are all near its start loiters there rather than turning") {
+  const Scenario s = round_trip({{"x", Vec2(30, 20), 1e8}});
+  const Plan p = solve(s);
+  CHECK(leg_names(p) == std::vector<std::string>{"transit", "loiter", "transit"});
+}
