@@ -18,6 +18,13 @@ std::vector<Pointer> position_pointers(const Json& scenario) {
     for (std::size_t i = 0; i < buoys.value->size(); ++i)
       pointers.push_back(buoys.at / i / "position");
   for (const char* key : {"start", "end", "center"}) pointers.push_back(Pointer("/mission") / key);
+  const Json* uavs = scenario.contains(Pointer("/mission/uavs"))
+                         ? &scenario.at(Pointer("/mission/uavs"))
+                         : nullptr;
+  if (uavs && uavs->is_array())
+    for (std::size_t i = 0; i < uavs->size(); ++i)
+      for (const char* key : {"start", "end"})
+        pointers.push_back(Pointer("/mission/uavs") / i / key);
   return pointers;
 }
 

@@ -5,7 +5,8 @@
 namespace buoyplan::api {
 
 const std::vector<MissionJson>& mission_json_modules() {
-  static const std::vector<MissionJson> modules = {transit_json(), cyclical_json(), tour_json()};
+  static const std::vector<MissionJson> modules = {transit_json(), cyclical_json(), tour_json(),
+                                                   fleet_json()};
   return modules;
 }
 

@@ -28,5 +28,6 @@ const MissionJson& mission_json(const MissionOptions& mission);
 const MissionJson& transit_json();
 const MissionJson& cyclical_json();
 const MissionJson& tour_json();
+const MissionJson& fleet_json();
 
 }  // namespace buoyplan::api

@@ -82,16 +82,6 @@ Json summary_json(const Summary& s) {
           {"records", std::move(records)}};
 }
 
-// Same names as the scenario's "params" input, so the echo can be fed back as it is; an
-// unknown battery stays out, as the input leaves it out.
-Json params_json(const Parameters& p) {
-  Json out = Json::object();
-  for (const ParameterField& field : parameter_fields())
-    out[field.name] = number_or_null(p.*field.member);
-  if (p.battery_J) out["battery_J"] = number_or_null(*p.battery_J);
-  return out;
-}
-
 Json wind_json(const Scenario& scenario) {
   Json wind = {{"velocity", vec2_json(scenario.wind)}};
   if (scenario.wind_uncertainty)
@@ -190,6 +180,16 @@ Json shape_json(const LapShape& shape) {
   return out;
 }
 
+// Same names as the scenario's "params" input, so the echo can be fed back as it is; an
+// unknown battery stays out, as the input leaves it out.
+Json params_json(const Parameters& p) {
+  Json out = Json::object();
+  for (const ParameterField& field : parameter_fields())
+    out[field.name] = number_or_null(p.*field.member);
+  if (p.battery_J) out["battery_J"] = number_or_null(*p.battery_J);
+  return out;
+}
+
 Json number_or_null(double x) { return std::isfinite(x) ? Json(x) : Json(nullptr); }
 
 Json evaluation_to_json(const Evaluation& e) {
@@ -278,7 +278,8 @@ Json plan_to_json(const Plan& plan, const Scenario& scenario,
   out["energy_J"] = number_or_null(plan.energy_J);  // the whole mission
   mission.add_result(out, plan);
   if (plan.risk) out["risk"] = risk_to_json(*plan.risk);
-  if (out["trajectory"].empty()) without_figures(out);
+  // A fleet flies its parts' trajectories, not one of its own: its figures are theirs.
+  if (out["trajectory"].empty() && !plan.fleet) without_figures(out);
   if (origin) out["origin"] = origin_to_json(*origin);
   if (start_time) out["start_time"] = rfc3339(*start_time);
   out["version"] = plan.version;

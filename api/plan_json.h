@@ -63,6 +63,9 @@ nlohmann::json numbers_json(const std::vector<double>& xs);
 nlohmann::json trajectory_json(const Trajectory& t);
 nlohmann::json schedule_json(const Schedule& s);
 nlohmann::json buoys_json(const std::vector<Buoy>& buoys);
+// Parameters by the scenario's "params" names (battery_J only when known): it parses back
+// the same.
+nlohmann::json params_json(const Parameters& p);
 // A lap pattern: pattern, loops, radius_m, center (and orientation_deg for an 8-shape).
 nlohmann::json shape_json(const LapShape& shape);
 

@@ -308,33 +308,6 @@ void read_mission(JsonReader& r, const Field& f, Scenario& s) {
          "unsupported mission type \"" + *type + "\" (supported: " + supported + ")");
 }
 
-// The table's numbers, and battery_J: optional, so outside the table (model.h).
-std::vector<std::string_view> parameter_names() {
-  std::vector<std::string_view> names;
-  for (const ParameterField& field : parameter_fields()) names.push_back(field.name);
-  names.push_back("battery_J");
-  return names;
-}
-
-double number_or_nan(const Json& value) {
-  return finite_number(value).value_or(std::numeric_limits<double>::quiet_NaN());
-}
-
-// A value that is there is kept as given, even out of range, and a value that is no number
-// becomes NaN: never the default. Parameters::problems() (through validate_scenario) then
-// names the range of each bad one, and leaves it out of the relations (v_stall < v_max)
-// rather than judge the other field by a default the document never gave.
-void read_params(JsonReader& r, const Field& f, Parameters& params) {
-  if (!r.object(f, parameter_names())) return;
-  for (const ParameterField& field : parameter_fields()) {
-    const Field value = member(f, field.name);
-    if (!value.value) continue;
-    params.*field.member = number_or_nan(*value.value);
-  }
-  if (const Field battery = member(f, "battery_J"); battery.value)
-    params.battery_J = number_or_nan(*battery.value);
-}
-
 void read_method(JsonReader& r, const Field& f, Method& method) {
   const std::optional<std::string> name = r.string(f);
   if (!name) return;
@@ -387,7 +360,34 @@ void add_solver_checks(JsonReader& r, const BadFields& errors) {
   }
 }
 
+// The table's numbers, and battery_J: optional, so outside the table (model.h).
+std::vector<std::string_view> parameter_names() {
+  std::vector<std::string_view> names;
+  for (const ParameterField& field : parameter_fields()) names.push_back(field.name);
+  names.push_back("battery_J");
+  return names;
+}
+
+double number_or_nan(const Json& value) {
+  return finite_number(value).value_or(std::numeric_limits<double>::quiet_NaN());
+}
+
 }  // namespace
+
+// A value that is there is kept as given, even out of range, and a value that is no number
+// becomes NaN: never the default. Parameters::problems() (through validate_scenario) then
+// names the range of each bad one, and leaves it out of the relations (v_stall < v_max)
+// rather than judge the other field by a default the document never gave.
+void read_params(JsonReader& r, const Field& f, Parameters& params) {
+  if (!r.object(f, parameter_names())) return;
+  for (const ParameterField& field : parameter_fields()) {
+    const Field value = member(f, field.name);
+    if (!value.value) continue;
+    params.*field.member = number_or_nan(*value.value);
+  }
+  if (const Field battery = member(f, "battery_J"); battery.value)
+    params.battery_J = number_or_nan(*battery.value);
+}
 
 InputError input_error(const BadField& e) {
   Pointer pointer;
@@ -407,8 +407,9 @@ ScenarioReading read_scenario(const Json& document, const SolverOptions& solver_
                kRequired)) {
     read_buoys(r, member(root, "buoys"), s.buoys);
     read_wind(r, member(root, "wind"), s);
-    read_mission(r, member(root, "mission"), s);
+    // The params first: a fleet's aircraft take them as their defaults.
     read_params(r, member(root, "params"), s.params);
+    read_mission(r, member(root, "mission"), s);
     read_solver(r, member(root, "solver"), s.solver);
     // Checked here, echoed by the plan only. Only a fixed-duration transit's end is known
     // before it is planned; every export checks the plan's end again (api/plan_view.cpp).

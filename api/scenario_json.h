@@ -129,6 +129,11 @@ struct ScenarioReading {
 };
 ScenarioReading read_scenario(const Json& j, const SolverOptions& solver_defaults = {});
 
+// A "params" object into params: every field given is kept as given (a bad one as NaN, for
+// Parameters::problems() to name), the others stay as they were. A fleet's aircraft read
+// their overrides over the scenario's params this way.
+void read_params(JsonReader& r, const Field& f, Parameters& params);
+
 // read_scenario, throwing InvalidInput with every bad field unless the scenario is valid.
 Scenario parse_scenario(const Json& j);
 

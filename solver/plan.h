@@ -4,6 +4,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <type_traits>
@@ -49,13 +50,34 @@ struct CyclicalMission {
 struct TourMission {
   Vec2 start = Vec2::Zero();
   Vec2 end = Vec2::Zero();
-  double loiter_bits = 1e9;       // a cluster whose largest buoy holds this much is loitered
+  double loiter_bits = 1e9;       // a cluster whose buoys hold this much together is loitered
   double cluster_radius_m = 300;  // buoys this close form one cluster (one loiter)
+};
+
+// One aircraft of a fleet: where it launches and is recovered, its airframe and battery.
+struct FleetAircraft {
+  std::string id;
+  Vec2 start = Vec2::Zero();
+  Vec2 end = Vec2::Zero();  // the scenario document's default: its start
+  Parameters params;        // the scenario's, with the aircraft's overrides; battery_J is set
+};
+
+enum class FleetObjective { kEnergy, kMakespan };
+const char* to_string(FleetObjective objective);
+
+// Several aircraft share the buoys (issue 26): each buoy's data is collected by exactly one
+// of them, each flies a tour (loiter_bits and cluster_radius_m as a tour's) within its
+// battery, and the fleet's total energy, or the time until the last one is home, is least.
+struct FleetMission {
+  std::vector<FleetAircraft> uavs;
+  FleetObjective objective = FleetObjective::kEnergy;
+  double loiter_bits = 1e9;
+  double cluster_radius_m = 300;
 };
 
 // What the flight is for: one of the mission types, each planned by its module
 // (solver/mission.h). Its type is which alternative it holds.
-using MissionOptions = std::variant<TransitMission, CyclicalMission, TourMission>;
+using MissionOptions = std::variant<TransitMission, CyclicalMission, TourMission, FleetMission>;
 
 // The position of mission type M in MissionOptions: what a module names its type by.
 template <class M, std::size_t I = 0>
@@ -261,6 +283,30 @@ struct Risk {
   double worst_fraction_p5 = 0, worst_fraction_min = 0;  // the worst buoy's collected share
 };
 
+struct Plan;
+
+// One aircraft's part of a fleet plan: its buoys and its tour, judged by the one evaluator
+// against its own tour scenario.
+struct FleetPart {
+  std::string uav;
+  std::vector<std::string> buoys;    // in visiting order; empty: it stays at its launch point
+  Scenario tour;                     // its tour mission: its buoys, airframe, start and end
+  std::shared_ptr<const Plan> plan;  // its tour plan; null when it has nothing to do
+  double battery_J = 0;
+  bool within_battery() const;       // its plan's energy is at most its battery
+};
+
+struct FleetResult {
+  FleetObjective objective = FleetObjective::kEnergy;
+  std::vector<FleetPart> aircraft;  // in the mission's order of uavs
+  double makespan_s = 0;            // the longest tour's duration
+  // The baseline (clustered by position, nearest launch point), priced by the same exact
+  // tour solves: the plan is never worse. NaN when it did not fit the batteries.
+  double baseline_energy_J = 0, baseline_makespan_s = 0;
+  int assignments_priced = 0;  // candidate assignments whose every tour was solved
+  int tours_solved = 0;        // distinct tours (aircraft and buoys) solved
+};
+
 struct Plan {
   PlanStatus status = PlanStatus::kInfeasible;
   std::string message;  // why, for anything but optimal
@@ -275,6 +321,10 @@ struct Plan {
   std::optional<InfeasibilityBound> infeasibility;  // status kInfeasible: why, proven
   Parameters params;                                // effective, after defaults
   std::optional<Risk> risk;  // scenarios with wind uncertainty
+  // Fleets: every aircraft's tour. Evaluation holds the fleet's totals (energies summed,
+  // each buoy's bits from its aircraft, the worst violation, the duration the makespan);
+  // the plan has no trajectory of its own.
+  std::optional<FleetResult> fleet;
   std::string version = BUOYPLAN_VERSION;
 };
 

@@ -4,6 +4,7 @@
 
 #include "solver/cyclical.h"
 #include "solver/evaluate.h"
+#include "solver/fleet.h"
 #include "solver/progress.h"
 #include "solver/risk.h"
 #include "solver/risk_bounded.h"
@@ -14,7 +15,7 @@ namespace buoyplan {
 
 const std::vector<MissionModule>& mission_modules() {
   static const std::vector<MissionModule> modules = {transit_module(), cyclical_module(),
-                                                     tour_module()};
+                                                     tour_module(), fleet_module()};
   return modules;
 }
 
