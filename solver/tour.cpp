@@ -247,6 +247,40 @@ ResourceEstimate estimate_tour(const Scenario& sc) {
 
 namespace {
 
+Vec2 tour_end(const Scenario& sc) { return std::get<TourMission>(sc.mission).end; }
+
+// The closed lap flown from its point n on: the same slots in turn, so the same energy,
+// bits and dynamics (q[N+1] = q[0] again).
+void start_lap_at(Trajectory& lap, Schedule& schedule, int n) {
+  const int slots = lap.num_slots();
+  const auto turn = [&](std::vector<Vec2>& points) {
+    points.pop_back();
+    std::rotate(points.begin(), points.begin() + n, points.end());
+    points.push_back(points.front());
+  };
+  turn(lap.q);
+  turn(lap.v);
+  std::rotate(lap.a.begin(), lap.a.begin() + n, lap.a.end());
+  Eigen::MatrixXd tau(slots, schedule.tau.cols());
+  for (int m = 0; m < slots; ++m) tau.row(m) = schedule.tau.row((m + n) % slots);
+  schedule.tau = std::move(tau);
+}
+
+// The transit legs join a loiter's lap where it begins: there the aircraft must fly the
+// lap's airspeed. A lap begun heading away from where the tour comes from and goes to turns
+// a short leg into a reversal that (P) may not find (700 m from a lap heading 70 degrees
+// off: Ipopt reported the leg infeasible). The lap is begun at its point heading most
+// nearly along both.
+void join_where_heading(Plan& lap, const Vec2& from, const Vec2& to) {
+  Trajectory& t = lap.trajectory;
+  const Vec2 along = from.normalized() + to.normalized();
+  if (along.norm() < 1e-9 || t.num_slots() == 0) return;
+  int best = 0;
+  for (int n = 1; n < t.num_slots(); ++n)
+    if (t.v[n].normalized().dot(along) > t.v[best].normalized().dot(along)) best = n;
+  start_lap_at(t, lap.schedule, best);
+}
+
 // A tour flown leg by leg. Loiters come first at every loitered stop: their laps fix where
 // and how fast the transit legs join them.
 class TourFlight {
@@ -270,14 +304,14 @@ class TourFlight {
 
   // The transit leg to the stop's loiter, then the loiter. False when the tour ends here:
   // cancelled, out of time, or no lap for the cluster (the plan then says so).
-  bool visit(const Stop& stop) {
+  bool visit(const Stop& stop, const Vec2& next) {
     if (progress_ && !progress_(IterationSummary::of_phase("tour", 0, IterationSummary::kUnknown,
                                                            elapsed_s()))) {
       plan_.summary.termination = Termination::kCancelled;
       return false;
     }
     const std::vector<Buoy> cluster = pick(sc_.buoys, stop.buoys);
-    const Plan lap = loiter_at(cluster, stop.position);  // the leg after the one to it
+    Plan lap = loiter_at(cluster, stop.position);  // the leg after the one to it
     if (stopped(lap.status)) return stop_with(lap);
     if (!lap.cyclical || lap.trajectory.a.empty()) {
       plan_.status = PlanStatus::kFailed;
@@ -286,6 +320,11 @@ class TourFlight {
       no_lap_ = true;
       return false;
     }
+    join_where_heading(lap, stop.position - at_, next - stop.position);
+    Boundary closed;
+    closed.closed = true;
+    lap.evaluation = evaluate(per_lap(cluster, lap.cyclical->laps), sc_.wind, sc_.params, closed,
+                              lap.trajectory, lap.schedule);
     const Plan to_loiter = transit_to(lap.trajectory.q.front(), lap.trajectory.v.front());
     if (stopped(to_loiter.status)) return stop_with(to_loiter);
     const int laps = lap.cyclical->laps;
@@ -442,12 +481,14 @@ Plan solve_tour(const Scenario& sc, const IterationCallback& progress) {
   if (BadFields errors = validate_tour(sc); !errors.empty()) throw InvalidScenario(errors);
   const std::vector<Stop> stops = stops_in_order(sc);
   TourFlight tour(sc, progress, legs_of(stops));
-  for (const Stop& stop : stops) {
+  for (std::size_t i = 0; i < stops.size(); ++i) {
+    const Stop& stop = stops[i];
+    const Vec2 next = i + 1 < stops.size() ? stops[i + 1].position : tour_end(sc);
     if (stop.turn) {
       if (!tour.turn_at(stop)) break;
     } else if (!stop.loiter) {
       tour.collect_on_the_way(stop);
-    } else if (!tour.visit(stop)) {
+    } else if (!tour.visit(stop, next)) {
       break;
     }
   }
