@@ -59,6 +59,16 @@ BenchmarkResult benchmark(const Scenario& s, BenchmarkLine* line, Deadline deadl
   auto schedule_line = [&](const Trajectory& t) {
     return schedule_lp(s.buoys, s.params, t, deadline);
   };
+  // The LP's optimum alone, where no schedule is kept: the dual's, without Ipopt for up to
+  // three buoys (the slowest line of a 5 km leg has 2700 slots: its LP took seconds).
+  struct Ratio {
+    double min_ratio;
+    bool feasible;
+  };
+  auto rate_line = [&](const Trajectory& t) {
+    const double ratio = max_min_ratio(s.buoys, s.params, t, deadline);
+    return Ratio{ratio, ratio >= 1.0 - 1e-9};
+  };
   const double v_min = min_airspeed(s.params, s.wind);
   const Vec2 air_at_lo = lo * d.normalized() - s.wind;
   if (lo > hi || air_at_lo.norm() > s.params.v_max + 1e-9 || air_at_lo.norm() < v_min - 1e-9) {
@@ -70,7 +80,7 @@ BenchmarkResult benchmark(const Scenario& s, BenchmarkLine* line, Deadline deadl
   }
 
   // Capacity: slower is more time over the buoys, so the slowest allowed speed collects most.
-  ScheduleResult slowest = schedule_line(make(lo));
+  const Ratio slowest = rate_line(make(lo));
   double total_bits = 0;
   for (const Buoy& b : s.buoys) total_bits += b.data_bits;
   r.capacity_bits = std::isfinite(slowest.min_ratio) ? slowest.min_ratio * total_bits : 0.0;
@@ -82,13 +92,13 @@ BenchmarkResult benchmark(const Scenario& s, BenchmarkLine* line, Deadline deadl
     r.message = "the straight line cannot collect the data at any allowed airspeed";
     r.ground_speed_mps = lo;
   } else {
-    ScheduleResult at = schedule_line(make(hi));
+    Ratio at = rate_line(make(hi));
     for (int i = 0; i < kMaxSecantSteps && !(at.feasible && at.min_ratio < 1 + 1e-4) &&
                     !past(deadline);
          ++i) {
       // Aim just below the fixed point so that the last step lands on the feasible side.
       feasible_hi = std::clamp(feasible_hi * at.min_ratio * (1 - 1e-5), lo, hi);
-      at = schedule_line(make(feasible_hi));
+      at = rate_line(make(feasible_hi));
     }
     if (!at.feasible) feasible_hi = lo;  // the secant did not settle: the slowest line is safe
   }

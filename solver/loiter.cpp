@@ -212,7 +212,7 @@ std::optional<Trajectory> loiter_at(const LoiterRequest& r, const Vec2& centre, 
     const Route one = route_with_laps(r, centre, radius, 1);
     if (!fits(r, one.length() / speed)) return std::nullopt;
     const Trajectory t = fly(one, r.end, one.length() / speed, r.wind, r.params.slot_s);
-    const double ratio = schedule_lp(r.buoys, r.params, t, r.deadline).min_ratio;
+    const double ratio = max_min_ratio(r.buoys, r.params, t, r.deadline);
     if (!(ratio > 0)) return std::nullopt;
     const double needed = kDataMargin * t.duration_s() / ratio;
     const double lap_s = 2 * M_PI * radius / speed;

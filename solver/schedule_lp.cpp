@@ -199,7 +199,7 @@ double least_dual(const std::vector<std::vector<double>>& r, std::vector<double>
 }  // namespace
 
 double max_min_ratio(const std::vector<Buoy>& buoys, const Parameters& params,
-                     const Trajectory& trajectory) {
+                     const Trajectory& trajectory, Deadline deadline) {
   std::vector<std::vector<double>> r;  // R_k[n] / Q_k of each buoy that needs data
   for (const Buoy& b : buoys) {
     if (!(b.data_bits > 0)) continue;
@@ -208,7 +208,7 @@ double max_min_ratio(const std::vector<Buoy>& buoys, const Parameters& params,
       row.push_back(rate(params, trajectory.q[n], b.position) / b.data_bits);
   }
   if (r.empty() || r.size() > kDualBuoys || trajectory.num_slots() == 0)
-    return schedule_lp(buoys, params, trajectory).min_ratio;
+    return schedule_lp(buoys, params, trajectory, deadline).min_ratio;
   std::vector<double> mu(r.size(), 0.0);
   return least_dual(r, mu, 0, trajectory.slot_s);
 }

@@ -36,9 +36,9 @@ ScheduleResult schedule_lp(const std::vector<Buoy>& buoys, const Parameters& par
 // laps. With at most kDualBuoys buoys needing data it is the dual's value,
 // min over the simplex of T sum_n max_k mu_k R_k[n] / Q_k, which is convex in mu: nested
 // golden sections find it in about 1 ms for a lap of 96 slots and 3 buoys, where an Ipopt
-// solve of the LP took 30 ms. With more buoys, schedule_lp's.
+// solve of the LP took 30 ms. With more buoys, schedule_lp's (which stops at the deadline).
 inline constexpr int kDualBuoys = 3;
 double max_min_ratio(const std::vector<Buoy>& buoys, const Parameters& params,
-                     const Trajectory& trajectory);
+                     const Trajectory& trajectory, Deadline deadline = kNoDeadline);
 
 }  // namespace buoyplan
