@@ -99,9 +99,12 @@ void add_fleet(Json& out, const Plan& plan) {
   };
   out["baseline"] = {{"energy_J", number_or_null(f.baseline_energy_J)},
                      {"makespan_s", number_or_null(f.baseline_makespan_s)},
+                     {"fits", f.baseline_fits},
                      {"energy_gain", gain(plan.energy_J, f.baseline_energy_J)},
                      {"makespan_gain", gain(f.makespan_s, f.baseline_makespan_s)}};
-  out["search"] = {{"assignments_priced", f.assignments_priced}, {"tours_solved", f.tours_solved}};
+  out["search"] = {{"assignments_priced", f.assignments_priced},
+                   {"tours_solved", f.tours_solved},
+                   {"loiters_solved", f.loiters_solved}};
 }
 
 }  // namespace

@@ -29,19 +29,6 @@ PlanStatus status_named(const Field& f) {
   throw InvalidInput({{f.at.to_string(), "must be a plan status"}});
 }
 
-std::optional<LapShape> read_shape(JsonReader& r, const Field& f) {
-  if (!f.value) return std::nullopt;
-  LapShape shape;
-  const std::optional<std::string> pattern = r.string(member(f, "pattern"), Presence::kRequired);
-  for (Pattern p : {Pattern::kCircle, Pattern::kEight, Pattern::kLoops})
-    if (pattern && *pattern == to_string(p)) shape.pattern = p;
-  assign_if(r.integer(member(f, "loops"), kAtLeastOne), shape.loops);
-  assign_if(r.number(member(f, "radius_m"), kNonNegative), shape.radius_m);
-  assign_if(r.number(member(f, "orientation_deg")), shape.orientation_deg);
-  assign_if(r.vec2(member(f, "center")), shape.center);
-  return shape;
-}
-
 // Leg i of the flight: one pass (a loiter's one lap) cut out of the joined trajectory at its
 // first point, on its own slot; its schedule's columns are its buoys'.
 Leg read_leg(JsonReader& r, const Field& f, const FlownPlan& flight, const Scenario& tour) {
@@ -64,7 +51,7 @@ Leg read_leg(JsonReader& r, const Field& f, const FlownPlan& flight, const Scena
                 buoy.data_bits);
       leg.buoys.push_back(buoy);
     }
-  leg.shape = read_shape(r, member(f, "shape"));
+  leg.shape = read_lap_shape(r, member(f, "shape"));
   const Trajectory& t = flight.trajectory;
   const int slots = (last_point - leg.first_point) / std::max(leg.laps, 1);
   if (!r.ok() || slots < 1 || leg.first_point + slots >= static_cast<int>(t.q.size())) {
@@ -99,27 +86,50 @@ Json scenario_to_json(const Scenario& s) {
           {"solver", solver_json(s.solver)}};
 }
 
-Plan tour_plan_from_json(const Json& document, const Scenario& tour) {
+namespace {
+
+// A cyclical plan's own part: its laps and shape; its totals are those of laps x the lap
+// (and the entry, which a loiter has none of), re-evaluated.
+void read_cyclical_result(JsonReader& r, const Field& root, const Scenario& sc,
+                          const FlownPlan& flight, Plan& plan) {
+  CyclicalResult c;
+  assign_if(r.integer(member(root, "laps"), kAtLeastOne, Presence::kRequired), c.laps);
+  if (const auto shape = read_lap_shape(r, member(member(root, "initial"), "shape"))) c.shape = *shape;
+  r.throw_if_failed();
+  const MissionEvaluation whole = evaluate_mission(sc, flight);
+  c.mission = whole.total;
+  plan.evaluation = whole.main;
+  plan.energy_J = whole.total.energy_J;
+  plan.cyclical = c;
+}
+
+}  // namespace
+
+Plan plan_from_json(const Json& document, const Scenario& sc) {
   const Field root{&document, Pointer()};
   Plan plan;
   plan.status = status_named(member(root, "status"));
   if (const Field message = member(root, "message"); message.value && message.value->is_string())
     plan.message = message.value->get<std::string>();
-  plan.params = tour.params;
-  // A plan with nothing to fly (a failed or stopped tour's) has no trajectory to read.
+  plan.params = sc.params;
+  // A plan with nothing to fly (a failed or stopped solve's) has no trajectory to read.
   const Field points = member(root, "trajectory");
   if (points.value && points.value->is_array() && points.value->empty()) return plan;
   JsonReader r;
-  const FlownPlan flight = parse_plan(document, tour.buoys.size());
+  const FlownPlan flight = parse_plan(document, sc.buoys.size());
   plan.trajectory = flight.trajectory;
   plan.schedule = flight.schedule;
+  if (std::holds_alternative<CyclicalMission>(sc.mission)) {
+    read_cyclical_result(r, root, sc, flight, plan);
+    return plan;
+  }
   const Field legs = member(root, "legs");
   if (r.array(legs))
     for (std::size_t i = 0; i < legs.value->size(); ++i)
-      plan.legs.push_back(read_leg(r, element(legs, i), flight, tour));
+      plan.legs.push_back(read_leg(r, element(legs, i), flight, sc));
   r.throw_if_failed();
-  if (check_shapes(plan.trajectory, plan.schedule, tour.buoys.size()).empty()) {
-    plan.evaluation = evaluate_mission(tour, flight).total;
+  if (check_shapes(plan.trajectory, plan.schedule, sc.buoys.size()).empty()) {
+    plan.evaluation = evaluate_mission(sc, flight).total;
     plan.energy_J = plan.evaluation.energy_J;
   }
   return plan;

@@ -14,10 +14,11 @@ namespace buoyplan::api {
 // Equal scenarios give equal texts (the job store's result cache keys on the text).
 nlohmann::json scenario_to_json(const Scenario& scenario);
 
-// A tour plan document (plan_to_json of a tour's plan) as the plan of `tour`: its status
-// and message, trajectory and schedule, and its legs (each leg's lap cut out of the
-// flight); every figure of the plan and of each leg re-evaluated by the one evaluator.
+// A plan document (plan_to_json) of a tour or a cyclical scenario, as the scenario's plan:
+// its status and message, trajectory and schedule, and a tour's legs (each leg's lap cut
+// out of the flight) or a cyclical plan's laps and shape; every figure re-evaluated by the
+// one evaluator. What a fleet's children (its tours and the loiters they share) answer.
 // Throws InvalidInput (naming the field) for a document that is not such a plan.
-Plan tour_plan_from_json(const nlohmann::json& plan, const Scenario& tour);
+Plan plan_from_json(const nlohmann::json& plan, const Scenario& scenario);
 
 }  // namespace buoyplan::api

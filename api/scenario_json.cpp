@@ -558,7 +558,8 @@ void check_plan_shapes(JsonReader& r, const Field& plan, const Trajectory& traje
                                              "), got " + std::to_string(cols));
 }
 
-// One flight of a plan document (the plan itself, or its entry): trajectory and schedule.
+}  // namespace
+
 void read_flight(JsonReader& r, const Field& f, std::size_t num_buoys, Trajectory& trajectory,
                  Schedule& schedule) {
   read_plan_trajectory(r, f, trajectory);
@@ -566,7 +567,21 @@ void read_flight(JsonReader& r, const Field& f, std::size_t num_buoys, Trajector
   check_plan_shapes(r, f, trajectory, schedule, num_buoys);
 }
 
-}  // namespace
+std::optional<LapShape> read_lap_shape(JsonReader& r, const Field& f) {
+  if (!f.value || !r.object(f, {"pattern", "loops", "radius_m", "orientation_deg", "center"}))
+    return std::nullopt;
+  LapShape shape;
+  const std::optional<std::string> pattern = r.string(member(f, "pattern"), kRequired);
+  bool known = false;
+  for (Pattern p : {Pattern::kCircle, Pattern::kEight, Pattern::kLoops})
+    if (pattern && *pattern == to_string(p)) shape.pattern = p, known = true;
+  if (pattern && !known) r.fail(member(f, "pattern").at, "must be \"circle\", \"eight\" or \"loops\"");
+  assign_if(r.integer(member(f, "loops"), kAtLeastOne), shape.loops);
+  assign_if(r.number(member(f, "radius_m"), kNonNegative), shape.radius_m);
+  assign_if(r.number(member(f, "orientation_deg")), shape.orientation_deg);
+  assign_if(r.vec2(member(f, "center")), shape.center);
+  return shape;
+}
 
 Trajectory parse_trajectory(const Json& plan) {
   JsonReader r;

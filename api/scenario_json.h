@@ -151,6 +151,14 @@ Trajectory parse_trajectory(const Json& points, double slot_s);
 // one row per slot, one entry (seconds) per buoy.
 Schedule parse_schedule(const Json& plan_or_rows);
 
+// One flight of a document (a plan, its entry, a tour's given loiter): its slot_s (absent:
+// the points' t), trajectory and schedule, the schedule's shape checked against the
+// trajectory and num_buoys.
+void read_flight(JsonReader& r, const Field& f, std::size_t num_buoys, Trajectory& trajectory,
+                 Schedule& schedule);
+// A lap pattern as shape_json writes it (plan_json.h); nullopt when absent or bad.
+std::optional<LapShape> read_lap_shape(JsonReader& r, const Field& f);
+
 // Trajectory and schedule of a plan document together, its "laps" (a cyclical plan's
 // trajectory is one lap of that many) and its "entry" leg's, with every error of all, and
 // each schedule's shape checked against its trajectory and the number of buoys (pointers,

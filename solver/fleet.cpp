@@ -257,6 +257,7 @@ class FleetSearch {
 
   Plan run() {
     if (const std::optional<InfeasibilityBound> bound = proof()) return infeasible(*bound);
+    solve_loiters();
     const Tours baseline = baseline_tours();
     const Assignment seeded = improve_estimated(greedy_assignment());
     price({seeded}, {baseline});
@@ -511,6 +512,55 @@ class FleetSearch {
 
   // --- exact pricing ---
 
+  // Every cluster's loiter, once per airframe, in one call: each tour that loiters at the
+  // cluster is given the lap (a loiter is most of a tour's solve, and the same in each).
+  void solve_loiters() {
+    std::vector<std::pair<std::size_t, int>> wanted;
+    std::vector<Scenario> scenarios;
+    for (std::size_t i = 0; i < m_.uavs.size(); ++i) {
+      if (airframe(i) != i) continue;
+      for (std::size_t g = 0; g < groups_.size(); ++g) {
+        if (groups_[g].data_bits < m_.loiter_bits) continue;
+        const std::vector<Buoy> cluster = buoys_at(groups_[g].buoys);
+        wanted.push_back({i, static_cast<int>(g)});
+        scenarios.push_back(
+            loiter_scenario(aircraft_tour(sc_, i, cluster), cluster, groups_[g].position));
+      }
+    }
+    if (scenarios.empty() || !report()) return;
+    const std::vector<Plan> plans = tours_(scenarios);
+    for (std::size_t t = 0; t < wanted.size() && t < plans.size(); ++t) {
+      if (plans[t].status == PlanStatus::kCancelled) stopped_ = Termination::kCancelled;
+      const std::vector<Buoy> cluster = buoys_at(groups_[wanted[t].second].buoys);
+      if (std::optional<KnownLoiter> known = known_loiter(cluster, plans[t])) {
+        known_[wanted[t]] = std::move(*known);
+        const Evaluation& whole = plans[t].cyclical->mission;
+        loiters_[wanted[t]] = {whole.energy_J, whole.duration_s};
+      }
+    }
+    loiters_solved_ = static_cast<int>(plans.size());
+  }
+
+  std::vector<Buoy> buoys_at(const std::vector<int>& indices) const {
+    std::vector<Buoy> buoys;
+    for (int b : indices) buoys.push_back(sc_.buoys[b]);
+    return buoys;
+  }
+
+  // Aircraft i's tour of these buoys, given the laps of every whole cluster in it.
+  Scenario tour_of(std::size_t i, const std::vector<int>& buoys) const {
+    Scenario tour = aircraft_tour(sc_, i, buoys_at(buoys));
+    TourMission& m = std::get<TourMission>(tour.mission);
+    for (std::size_t g = 0; g < groups_.size(); ++g) {
+      const auto known = known_.find({airframe(i), static_cast<int>(g)});
+      const bool whole = std::all_of(groups_[g].buoys.begin(), groups_[g].buoys.end(), [&](int b) {
+        return std::binary_search(buoys.begin(), buoys.end(), b);
+      });
+      if (known != known_.end() && whole) m.loiters.push_back(known->second);
+    }
+    return tour;
+  }
+
   std::vector<int> buoys_of(const std::vector<int>& groups) const {
     std::vector<int> buoys;
     for (int g : groups) buoys.insert(buoys.end(), groups_[g].buoys.begin(), groups_[g].buoys.end());
@@ -541,16 +591,13 @@ class FleetSearch {
             std::find(wanted.begin(), wanted.end(), key) != wanted.end())
           continue;
         wanted.push_back(key);
-        std::vector<Buoy> buoys;
-        for (int b : tours[i]) buoys.push_back(sc_.buoys[b]);
-        scenarios.push_back(aircraft_tour(sc_, i, buoys));
+        scenarios.push_back(tour_of(i, tours[i]));
       }
     }
     if (!scenarios.empty() && !report()) return;
     std::vector<Plan> plans = scenarios.empty() ? std::vector<Plan>{} : tours_(scenarios);
     for (std::size_t t = 0; t < wanted.size() && t < plans.size(); ++t) {
       if (plans[t].status == PlanStatus::kCancelled) stopped_ = Termination::kCancelled;
-      learn(wanted[t], plans[t]);
       solved_.emplace(wanted[t], std::make_shared<const Plan>(std::move(plans[t])));
     }
     plan_.summary.iterations = static_cast<int>(solved_.size());
@@ -558,18 +605,6 @@ class FleetSearch {
       if (!stopped_ && !priced_.count(tours)) priced_[tours] = exact(tours);
     calibrate();
     report();
-  }
-
-  // Loiters an exact tour flew, for this airframe's estimates.
-  void learn(const TourKey& key, const Plan& plan) {
-    for (const Leg& leg : plan.legs) {
-      if (leg.name != "loiter" || leg.buoys.empty()) continue;
-      for (std::size_t g = 0; g < groups_.size(); ++g)
-        if (sc_.buoys[groups_[g].buoys.front()].id == leg.buoys.front().id &&
-            groups_[g].buoys.size() == leg.buoys.size())
-          loiters_[{airframe(key.first), static_cast<int>(g)}] = {
-              leg.laps * leg.evaluation.energy_J, leg.laps * leg.evaluation.duration_s};
-    }
   }
 
   // Each aircraft's exact tour of the best assignment against its estimate: the factors the
@@ -593,9 +628,7 @@ class FleetSearch {
       FleetPart part;
       part.uav = m_.uavs[i].id;
       part.battery_J = *m_.uavs[i].params.battery_J;
-      std::vector<Buoy> buoys;
-      for (int b : tours[i]) buoys.push_back(sc_.buoys[b]);
-      part.tour = aircraft_tour(sc_, i, buoys);
+      part.tour = tour_of(i, tours[i]);
       if (!tours[i].empty()) part.plan = solved_.at({i, tours[i]});
       part.buoys = visiting_order_of(part);
       parts.push_back(std::move(part));
@@ -683,8 +716,10 @@ class FleetSearch {
     r.objective = m_.objective;
     r.assignments_priced = static_cast<int>(priced_.size());
     r.tours_solved = static_cast<int>(solved_.size());
-    r.baseline_energy_J = baseline_.fits ? baseline_.energy_J : kNaN;
-    r.baseline_makespan_s = baseline_.fits ? baseline_.makespan_s : kNaN;
+    r.baseline_energy_J = baseline_.energy_J;
+    r.baseline_makespan_s = baseline_.makespan_s;
+    r.baseline_fits = baseline_.fits;
+    r.loiters_solved = loiters_solved_;
     if (const std::optional<Tours> best = best_tours()) r.aircraft = parts_of(*best);
     plan_.evaluation = evaluate_fleet(sc_, r.aircraft);
     plan_.energy_J = plan_.evaluation.energy_J;
@@ -727,6 +762,8 @@ class FleetSearch {
   std::set<Assignment> assignments_;  // priced assignments of groups
   mutable std::map<std::pair<std::size_t, std::vector<int>>, std::pair<double, double>> estimates_;
   std::map<std::pair<std::size_t, int>, std::pair<double, double>> loiters_;  // (airframe, group)
+  std::map<std::pair<std::size_t, int>, KnownLoiter> known_;                 // its lap
+  int loiters_solved_ = 0;
   std::map<std::size_t, std::pair<double, double>> calibration_;  // energy, time factors
   Priced baseline_;
   mutable std::string unreachable_;

@@ -22,6 +22,28 @@ struct Buoy {
   double data_bits = 0.0;  // Q_k, bits to collect
 };
 
+// Points n = 0..N+1 at t = n * slot_s. q is the ground position, v the airspeed vector;
+// a[n] (n = 0..N) is the constant acceleration over slot n.
+// A flight of several legs, each with its own slot (a tour), holds its points' times in t
+// instead: slot n lasts t[n+1] - t[n], and slot_s is not used. t is empty otherwise.
+struct Trajectory {
+  double slot_s = 0.0;
+  std::vector<Vec2> q, v;
+  std::vector<Vec2> a;
+  std::vector<double> t;  // s, one per point, when the slots vary
+
+  int num_slots() const { return static_cast<int>(a.size()); }  // N + 1
+  bool uniform() const { return t.empty(); }
+  double slot_length(int n) const { return uniform() ? slot_s : t[n + 1] - t[n]; }
+  double time_at(std::size_t n) const { return uniform() ? static_cast<double>(n) * slot_s : t[n]; }
+  double duration_s() const { return uniform() ? slot_s * num_slots() : t.back() - t.front(); }
+};
+
+// tau(n, k): seconds of slot n given to buoy k (TDMA), n = 0..N.
+struct Schedule {
+  Eigen::MatrixXd tau;
+};
+
 // One flight from start to end: problem (P) of the paper.
 struct TransitMission {
   Vec2 start = Vec2::Zero();
@@ -37,12 +59,33 @@ struct TransitMission {
 enum class Pattern { kCircle, kEight, kLoops, kAuto };
 const char* to_string(Pattern pattern);
 
+// A pattern shape (Algorithm 2): circle(s) of radius r about the center, or an 8-shape of
+// two tangent circles whose axis makes orientation_deg with the x axis (east).
+struct LapShape {
+  Pattern pattern = Pattern::kCircle;
+  int loops = 1;
+  double radius_m = 0;
+  double orientation_deg = 0;
+  Vec2 center = Vec2::Zero();
+};
+
 // M laps of one closed loop (the paper's cyclical framework, Algorithm 1).
 struct CyclicalMission {
   std::optional<int> laps;           // M; searched when absent
   Pattern pattern = Pattern::kAuto;  // auto tries circle, eight and loops
   std::optional<Vec2> center;        // of the patterns; default: the buoys' centroid
   std::optional<Vec2> start;         // when given, the entry leg start -> lap is planned too
+};
+
+// A loiter's lap planned beforehand: a fleet solves each cluster's once, for every tour
+// that loiters there. One closed lap (its schedule one column per buoy, in `buoys`' order),
+// flown `laps` times, refined from `shape`.
+struct KnownLoiter {
+  std::vector<std::string> buoys;  // ids: the cluster it serves, exactly
+  Trajectory lap;
+  Schedule schedule;
+  int laps = 1;
+  LapShape shape;
 };
 
 // Far-apart buoys: visit them in a good order from start to end, loitering (a cyclical
@@ -52,6 +95,7 @@ struct TourMission {
   Vec2 end = Vec2::Zero();
   double loiter_bits = 1e9;       // a cluster whose buoys hold this much together is loitered
   double cluster_radius_m = 300;  // buoys this close form one cluster (one loiter)
+  std::vector<KnownLoiter> loiters;  // laps to fly at these clusters rather than solve
 };
 
 // One aircraft of a fleet: where it launches and is recovered, its airframe and battery.
@@ -110,28 +154,6 @@ struct Scenario {
   SolverOptions solver;
 };
 
-// Points n = 0..N+1 at t = n * slot_s. q is the ground position, v the airspeed vector;
-// a[n] (n = 0..N) is the constant acceleration over slot n.
-// A flight of several legs, each with its own slot (a tour), holds its points' times in t
-// instead: slot n lasts t[n+1] - t[n], and slot_s is not used. t is empty otherwise.
-struct Trajectory {
-  double slot_s = 0.0;
-  std::vector<Vec2> q, v;
-  std::vector<Vec2> a;
-  std::vector<double> t;  // s, one per point, when the slots vary
-
-  int num_slots() const { return static_cast<int>(a.size()); }  // N + 1
-  bool uniform() const { return t.empty(); }
-  double slot_length(int n) const { return uniform() ? slot_s : t[n + 1] - t[n]; }
-  double time_at(std::size_t n) const { return uniform() ? static_cast<double>(n) * slot_s : t[n]; }
-  double duration_s() const { return uniform() ? slot_s * num_slots() : t.back() - t.front(); }
-};
-
-// tau(n, k): seconds of slot n given to buoy k (TDMA), n = 0..N.
-struct Schedule {
-  Eigen::MatrixXd tau;
-};
-
 // What the trajectory must meet at its ends: fixed points and velocities, or a closed lap.
 struct Boundary {
   std::optional<Vec2> start, end;
@@ -185,16 +207,6 @@ struct BenchmarkResult {
   double capacity_bits = 0;  // the most the straight line can collect (least data ratio
                              // over buoys times their data, at its slowest allowed speed)
   std::string message;
-};
-
-// A pattern shape (Algorithm 2): circle(s) of radius r about the center, or an 8-shape of
-// two tangent circles whose axis makes orientation_deg with the x axis (east).
-struct LapShape {
-  Pattern pattern = Pattern::kCircle;
-  int loops = 1;
-  double radius_m = 0;
-  double orientation_deg = 0;
-  Vec2 center = Vec2::Zero();
 };
 
 // One row of the laps sweep (the paper's Fig. MVE): total energies for M laps.
@@ -301,10 +313,12 @@ struct FleetResult {
   std::vector<FleetPart> aircraft;  // in the mission's order of uavs
   double makespan_s = 0;            // the longest tour's duration
   // The baseline (clustered by position, nearest launch point), priced by the same exact
-  // tour solves: the plan is never worse. NaN when it did not fit the batteries.
+  // tour solves: the plan is never worse. NaN when it was not priced (a stopped search).
   double baseline_energy_J = 0, baseline_makespan_s = 0;
+  bool baseline_fits = false;  // every tour of it feasible and within its battery
   int assignments_priced = 0;  // candidate assignments whose every tour was solved
   int tours_solved = 0;        // distinct tours (aircraft and buoys) solved
+  int loiters_solved = 0;      // clusters' laps, once per airframe, given to every tour
 };
 
 struct Plan {

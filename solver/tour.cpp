@@ -5,6 +5,7 @@
 #include <limits>
 #include <functional>
 #include <numeric>
+#include <set>
 
 #include "solver/cyclical.h"
 #include "solver/evaluate.h"
@@ -187,6 +188,37 @@ std::vector<Stop> stops_in_order(const Scenario& sc) {
 
 }  // namespace
 
+namespace {
+
+// A given lap is flown as it is, and the evaluator judges the tour that flies it; here only
+// what would make it no lap: buoys the scenario lacks, shapes that do not fit, a lap that
+// does not close or is longer than the grid allows.
+BadFields known_loiter_problems(const Scenario& sc, const KnownLoiter& known) {
+  BadFields errors;
+  std::set<std::string> seen;
+  for (std::size_t k = 0; k < known.buoys.size(); ++k) {
+    const std::string& id = known.buoys[k];
+    const bool in_scenario = std::any_of(sc.buoys.begin(), sc.buoys.end(),
+                                         [&](const Buoy& b) { return b.id == id; });
+    if (!in_scenario || !seen.insert(id).second)
+      errors.push_back({{"buoys", std::to_string(k)}, "must name a buoy of the scenario, once"});
+  }
+  if (known.buoys.empty()) errors.push_back({{"buoys"}, "must name the cluster's buoys"});
+  if (known.laps < 1) errors.push_back({{"laps"}, "must be an integer >= 1"});
+  const Trajectory& lap = known.lap;
+  if (const std::string unfit = check_shapes(lap, known.schedule, known.buoys.size());
+      !unfit.empty())
+    errors.push_back({{"trajectory"}, unfit});
+  else if (!lap.uniform() || lap.num_slots() > sc.solver.max_slots)
+    errors.push_back({{"trajectory"}, "must be one lap of equal slots, at most solver.max_slots"});
+  else if ((lap.q.back() - lap.q.front()).norm() > 1e-3 ||
+           (lap.v.back() - lap.v.front()).norm() > 1e-3)
+    errors.push_back({{"trajectory"}, "must be a closed lap: its last point its first"});
+  return errors;
+}
+
+}  // namespace
+
 // A round trip (end = start) is fine.
 BadFields validate_tour(const Scenario& sc) {
   BadFields errors = validate_common(sc);
@@ -197,6 +229,11 @@ BadFields validate_tour(const Scenario& sc) {
     errors.push_back({{"mission", "loiter_bits"}, "must be a positive number"});
   if (!(std::isfinite(m.cluster_radius_m) && m.cluster_radius_m >= 0))
     errors.push_back({{"mission", "cluster_radius_m"}, "must be a number >= 0"});
+  for (std::size_t i = 0; i < m.loiters.size(); ++i) {
+    BadFields own = known_loiter_problems(sc, m.loiters[i]);
+    for (BadField& e : own) e.field.insert(e.field.begin(), {"mission", "loiters", std::to_string(i)});
+    errors.insert(errors.end(), own.begin(), own.end());
+  }
   return errors;
 }
 
@@ -379,12 +416,38 @@ class TourFlight {
   // The tour's time limit covers all its legs: each sub-solve gets what is left of it.
   double remaining_s() const { return std::max(1e-3, sc_.solver.time_limit_s - elapsed_s()); }
 
+  // The cluster's lap: the one the mission gives for exactly these buoys, or solved.
   Plan loiter_at(const std::vector<Buoy>& cluster, const Vec2& center) const {
-    Scenario loiter = sc_;
-    loiter.buoys = cluster;
-    loiter.mission.emplace<CyclicalMission>().center = center;
+    if (std::optional<Plan> given = given_loiter(cluster)) return std::move(*given);
+    Scenario loiter = loiter_scenario(sc_, cluster, center);
     loiter.solver.time_limit_s = remaining_s();
     return solve_cyclical(loiter, leg_progress(plan_.legs.size() + 2));
+  }
+
+  // The mission's known lap for the cluster, its schedule's columns in the cluster's order.
+  std::optional<Plan> given_loiter(const std::vector<Buoy>& cluster) const {
+    for (const KnownLoiter& known : mission_.loiters) {
+      if (known.buoys.size() != cluster.size()) continue;
+      std::vector<int> column;
+      for (const Buoy& b : cluster) {
+        const auto at = std::find(known.buoys.begin(), known.buoys.end(), b.id);
+        if (at == known.buoys.end()) break;
+        column.push_back(static_cast<int>(at - known.buoys.begin()));
+      }
+      if (column.size() != cluster.size()) continue;
+      Plan lap;
+      lap.status = PlanStatus::kOptimal;
+      lap.trajectory = known.lap;
+      lap.schedule.tau.resize(known.lap.num_slots(), static_cast<Eigen::Index>(cluster.size()));
+      for (std::size_t k = 0; k < column.size(); ++k)
+        lap.schedule.tau.col(k) = known.schedule.tau.col(column[k]);
+      CyclicalResult result;
+      result.laps = known.laps;
+      result.shape = known.shape;
+      lap.cyclical = result;
+      return lap;
+    }
+    return std::nullopt;
   }
 
   // A transit leg from where the tour is to b, collecting the buoys on the way.
@@ -447,6 +510,27 @@ int flight_slots(const std::vector<Leg>& legs) {
 }
 
 }  // namespace
+
+Scenario loiter_scenario(const Scenario& tour, const std::vector<Buoy>& cluster,
+                         const Vec2& center) {
+  Scenario loiter = tour;
+  loiter.buoys = cluster;
+  loiter.mission.emplace<CyclicalMission>().center = center;
+  return loiter;
+}
+
+std::optional<KnownLoiter> known_loiter(const std::vector<Buoy>& cluster, const Plan& loiter) {
+  if (!loiter.cyclical || loiter.trajectory.a.empty() ||
+      !(loiter.status == PlanStatus::kOptimal || loiter.status == PlanStatus::kFeasible))
+    return std::nullopt;
+  KnownLoiter known;
+  for (const Buoy& b : cluster) known.buoys.push_back(b.id);
+  known.lap = loiter.trajectory;
+  known.schedule = loiter.schedule;
+  known.laps = loiter.cyclical->laps;
+  known.shape = loiter.cyclical->shape;
+  return known;
+}
 
 void join_legs(const std::vector<Buoy>& buoys, std::vector<Leg>& legs, Trajectory& flight,
                Schedule& schedule) {

@@ -22,6 +22,15 @@ ResourceEstimate estimate_tour(const Scenario& scenario);
 // joined (join_legs), which plan.evaluation and plan.energy_J are the evaluation of.
 Plan solve_tour(const Scenario& scenario, const IterationCallback& progress = {});
 
+// The cyclical scenario a tour loiters at a cluster by: the cluster's buoys about `center`
+// (its centroid), the tour's wind, airframe and solver options.
+Scenario loiter_scenario(const Scenario& tour, const std::vector<Buoy>& cluster,
+                         const Vec2& center);
+
+// A loiter's solved plan (of loiter_scenario) as a lap a tour may be given to fly there.
+// nullopt when the plan has no lap.
+std::optional<KnownLoiter> known_loiter(const std::vector<Buoy>& cluster, const Plan& loiter);
+
 // The whole flight of `legs` as one trajectory and schedule (one column per buoy of `buoys`,
 // matched by id; a leg's other buoys are dropped): every leg in order, a loiter's lap
 // `laps` times, each leg's first point standing for the last point of the one before.

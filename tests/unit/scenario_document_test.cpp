@@ -47,7 +47,7 @@ TEST_CASE("a tour plan document reads back as its plan: legs, figures, every num
   REQUIRE(solved.status == PlanStatus::kOptimal);
   REQUIRE(solved.legs.size() == 3);  // to the loiter, the loiter, home
   const nlohmann::json doc = api::plan_to_json(solved, s);
-  const Plan back = api::tour_plan_from_json(doc, s);
+  const Plan back = api::plan_from_json(doc, s);
   CHECK(back.status == solved.status);
   CHECK(back.energy_J == doctest::Approx(solved.energy_J).epsilon(1e-12));
   CHECK(back.evaluation.feasible);
@@ -71,11 +71,11 @@ TEST_CASE("a tour plan document reads back as its plan: legs, figures, every num
 TEST_CASE("a document that is no tour plan is refused at the field") {
   const Scenario s = small_tour();
   nlohmann::json doc = {{"status", "done"}};
-  CHECK_THROWS_AS(api::tour_plan_from_json(doc, s), api::InvalidInput);
+  CHECK_THROWS_AS(api::plan_from_json(doc, s), api::InvalidInput);
   doc["status"] = "failed";
   doc["trajectory"] = nlohmann::json::array();
   doc["schedule"] = nlohmann::json::array();
-  const Plan failed = api::tour_plan_from_json(doc, s);
+  const Plan failed = api::plan_from_json(doc, s);
   CHECK(failed.status == PlanStatus::kFailed);
   CHECK(failed.trajectory.q.empty());
 }
