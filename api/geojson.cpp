@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "api/fleet_plan.h"
 #include "api/geo_output.h"
 #include "api/plan_json.h"
 #include "api/plan_view.h"
@@ -44,13 +45,67 @@ Json leg_feature(const GeoFrame& frame, const PlanView& view, std::size_t leg) {
                  std::move(properties));
 }
 
+Json point(const GeoFrame& frame, const Vec2& q) {
+  return {{"type", "Point"}, {"coordinates", lon_lat(frame, q.x(), q.y())}};
+}
+
+Json buoy_properties(const PlanBuoy& buoy) {
+  return {{"kind", "buoy"},
+          {"id", buoy.id},
+          {"data_bits", number_or_null(buoy.data_bits)},
+          {"collected_bits", number_or_null(buoy.collected_bits)}};
+}
+
 Json buoy_feature(const GeoFrame& frame, const PlanBuoy& buoy) {
-  return feature(
-      {{"type", "Point"}, {"coordinates", lon_lat(frame, buoy.position.x(), buoy.position.y())}},
-      {{"kind", "buoy"},
-       {"id", buoy.id},
-       {"data_bits", number_or_null(buoy.data_bits)},
-       {"collected_bits", number_or_null(buoy.collected_bits)}});
+  return feature(point(frame, buoy.position), buoy_properties(buoy));
+}
+
+// A fleet's buoy: which aircraft collects its data (null: none does).
+Json fleet_buoy_feature(const GeoFrame& frame, const FleetView& fleet, const PlanBuoy& buoy) {
+  Json properties = buoy_properties(buoy);
+  const std::size_t uav = fleet.served_by(buoy.id);
+  properties["uav"] = uav == std::string::npos ? Json(nullptr) : Json(fleet.aircraft[uav].uav);
+  return feature(point(frame, buoy.position), std::move(properties));
+}
+
+Json aircraft_properties(const FleetFlight& a) {
+  return {{"uav", a.uav},
+          {"buoys", a.buoys},
+          {"energy_J", number_or_null(a.energy_J)},
+          {"battery_J", number_or_null(a.battery_J)},
+          {"battery_used", number_or_null(a.energy_J / a.battery_J)},
+          {"within_battery", a.within_battery},
+          {"duration_s", number_or_null(a.duration_s)}};
+}
+
+// One aircraft's whole flight, its legs joined (each loiter's lap drawn once); an aircraft
+// with nothing to fly is a point where it stays, with the reason.
+Json aircraft_feature(const GeoFrame& frame, const FleetFlight& a) {
+  Json properties = aircraft_properties(a);
+  if (!a.plan) {
+    properties["kind"] = "idle";
+    properties["message"] = a.message;
+    return feature(a.start ? point(frame, *a.start) : Json(nullptr), std::move(properties));
+  }
+  const PlanView& view = *a.plan;
+  properties["kind"] = "flight";
+  properties["status"] = view.status;
+  Json coordinates = Json::array();
+  for (const PlanLeg& leg : view.legs)
+    for (const PlanPoint& p : leg.points)
+      if (std::isfinite(p.x) && std::isfinite(p.y)) {
+        Json position = lon_lat(frame, p.x, p.y);
+        if (coordinates.empty() || coordinates.back() != position)
+          coordinates.push_back(std::move(position));
+      }
+  if (view.start_time && !view.legs.empty()) {
+    const std::size_t last = view.legs.size() - 1;
+    properties["start_time"] = rfc3339(*view.start_time);
+    properties["end_time"] =
+        rfc3339(later(*view.start_time, view.leg_start_s(last) + view.leg_flown_s(last)));
+  }
+  return feature({{"type", "LineString"}, {"coordinates", std::move(coordinates)}},
+                 std::move(properties));
 }
 
 }  // namespace
@@ -63,6 +118,16 @@ std::string render_geojson(const Json& plan) {
     features.push_back(leg_feature(frame, view, leg));
   for (const PlanBuoy& buoy : view.buoys) features.push_back(buoy_feature(frame, buoy));
   // RFC 7946 gives a FeatureCollection no "properties": the plan's figures are its legs'.
+  return Json{{"type", "FeatureCollection"}, {"features", std::move(features)}}.dump();
+}
+
+std::string render_fleet_geojson(const Json& plan) {
+  const FleetView fleet = read_fleet_view(plan);
+  const GeoFrame frame = plan_frame(fleet.totals, "geojson");
+  Json features = Json::array();
+  for (const FleetFlight& a : fleet.aircraft) features.push_back(aircraft_feature(frame, a));
+  for (const PlanBuoy& buoy : fleet.totals.buoys)
+    features.push_back(fleet_buoy_feature(frame, fleet, buoy));
   return Json{{"type", "FeatureCollection"}, {"features", std::move(features)}}.dump();
 }
 

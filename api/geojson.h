@@ -16,4 +16,11 @@ namespace buoyplan::api {
 // in metres only), and when the plan document has the wrong shape.
 std::string render_geojson(const nlohmann::json& plan);
 
+// A fleet plan (fleet_plan.h): a Feature per aircraft, kind "flight" (a LineString of its
+// whole ground track, each loiter's lap once) or "idle" (a Point where it stays, with its
+// message), with uav, buoys (visiting order), energy_J, battery_J, battery_used,
+// within_battery, duration_s, its plan's status and, with a start_time, its start_time and
+// end_time; and a Point per buoy as above, with the uav that serves it (null: none).
+std::string render_fleet_geojson(const nlohmann::json& plan);
+
 }  // namespace buoyplan::api

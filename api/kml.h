@@ -15,4 +15,9 @@ namespace buoyplan::api {
 // Throws InvalidInput at /origin without an origin, or naming what else it lacks.
 std::string render_kml(const nlohmann::json& plan);
 
+// A fleet plan (fleet_plan.h): a Folder per aircraft, named by its uav, with its energy of
+// its battery, its legs and the buoys it serves in its own colour (aircraft_colour); buoys no
+// aircraft serves in a Folder of their own.
+std::string render_fleet_kml(const nlohmann::json& plan);
+
 }  // namespace buoyplan::api

@@ -3,6 +3,7 @@
 #include <cctype>
 
 #include "api/csv.h"
+#include "api/fleet_plan.h"
 #include "api/geojson.h"
 #include "api/kml.h"
 #include "api/mavlink_wpl.h"
@@ -50,21 +51,35 @@ Rendering plan_document(const nlohmann::json& plan, const WaypointOptions&) {
   return {plan.dump(2) + "\n", std::nullopt};
 }
 
+std::string fleet_document(const nlohmann::json& plan) { return plan.dump(2) + "\n"; }
+
 }  // namespace
 
 const std::vector<OutputFormat>& output_formats() {
   static const std::vector<OutputFormat> formats = {
-      {"json", "application/json", "json", false, plan_document},
-      {"geojson", "application/geo+json", "geojson", true, text_only<render_geojson>},
-      {"csv", "text/csv; charset=utf-8", "csv", false, text_only<render_csv>},
-      {"svg", "image/svg+xml", "svg", false, text_only<render_svg>},
+      {"json", "application/json", "json", false, plan_document, fleet_document},
+      {"geojson", "application/geo+json", "geojson", true, text_only<render_geojson>,
+       render_fleet_geojson},
+      {"csv", "text/csv; charset=utf-8", "csv", false, text_only<render_csv>, nullptr},
+      {"svg", "image/svg+xml", "svg", false, text_only<render_svg>, render_fleet_svg},
       {"qgc-plan", "application/vnd.qgroundcontrol.plan+json", "plan", true,
-       with_waypoints<render_qgc_plan>},
+       with_waypoints<render_qgc_plan>, nullptr},
       {"mavlink-wpl", "text/plain; charset=utf-8", "waypoints", true,
-       with_waypoints<render_mavlink_wpl>},
-      {"kml", "application/vnd.google-earth.kml+xml", "kml", true, text_only<render_kml>},
+       with_waypoints<render_mavlink_wpl>, nullptr},
+      {"kml", "application/vnd.google-earth.kml+xml", "kml", true, text_only<render_kml>,
+       render_fleet_kml},
   };
   return formats;
+}
+
+Rendering render_plan(const OutputFormat& format, const nlohmann::json& plan,
+                 const WaypointOptions& options, const std::optional<std::string>& uav) {
+  if (uav) return format.render(aircraft_plan(plan, *uav), options);
+  if (!is_fleet_plan(plan)) return format.render(plan, options);
+  if (!format.render_fleet)
+    throw AircraftChoice(std::string(format.name) + " holds one aircraft's flight",
+                         fleet_uavs(plan));
+  return {format.render_fleet(plan), std::nullopt};
 }
 
 const OutputFormat* find_output_format(std::string_view name) {

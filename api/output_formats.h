@@ -42,11 +42,23 @@ struct OutputFormat {
   const char* media_type;  // Content-Type; Accept matches its type/subtype
   const char* extension;   // of a file holding it, without the dot
   bool needs_origin;       // without the plan's "origin" the renderer throws at /origin
-  // Throws InvalidInput naming the field when the plan lacks what the format needs, and
-  // NothingToFly (but the plan document's) when it has no trajectory. Only the waypoint
-  // formats read the options.
+  // One flight: a transit, cyclical or tour plan document, or one aircraft's of a fleet
+  // (aircraft_plan, fleet_plan.h). Throws InvalidInput naming the field when the plan lacks
+  // what the format needs, and NothingToFly (but the plan document's) when it has no
+  // trajectory. Only the waypoint formats read the options.
   Rendering (*render)(const nlohmann::json& plan, const WaypointOptions& options);
+  // A fleet plan, every aircraft in one document; nullptr for a format that holds one
+  // aircraft's flight (a mission to fly, a table of one trajectory).
+  std::string (*render_fleet)(const nlohmann::json& plan);
 };
+
+// The plan in that format. With `uav`, that aircraft's flight of a fleet plan; without, a
+// fleet plan is rendered whole by render_fleet, and any other plan by render. Throws
+// AircraftChoice (fleet_plan.h) for a uav the plan has not, and for a fleet plan in a format
+// without render_fleet; else as render.
+Rendering render_plan(const OutputFormat& format, const nlohmann::json& plan,
+                 const WaypointOptions& options = {},
+                 const std::optional<std::string>& uav = std::nullopt);
 
 // In the order offered: the first ("json", the plan document itself) is the default and
 // answers */*; a wildcard "type/*" picks the first entry of that type.

@@ -10,6 +10,7 @@
 #include <utility>
 #include <vector>
 
+#include "api/fleet_plan.h"
 #include "api/plan_view.h"
 #include "api/text.h"
 
@@ -569,10 +570,12 @@ LabelSpot label_spot(double x, double y, double width, const std::vector<Points>
   return *best;
 }
 
-void draw_buoys(std::string& out, const Axes& a, const PlanView& view) {
-  const std::vector<Points> track = track_pixels(a, view);
-  for (std::size_t k = 0; k < view.buoys.size(); ++k) {
-    const PlanBuoy& b = view.buoys[k];
+// Each buoy a diamond in its colour (colours[k] for buoys[k]), labelled where the track
+// leaves room.
+void draw_buoy_marks(std::string& out, const Axes& a, const std::vector<PlanBuoy>& buoys,
+                     const std::vector<Points>& track, const std::vector<std::string>& colours) {
+  for (std::size_t k = 0; k < buoys.size(); ++k) {
+    const PlanBuoy& b = buoys[k];
     const double x = a.x(b.position.x()), y = a.y(b.position.y());
     const std::string data = megabits(b.data_bits);
     const double width = std::max(text_width(b.id) * 13 / 12, text_width(data) * 11 / 12);
@@ -584,13 +587,19 @@ void draw_buoys(std::string& out, const Axes& a, const PlanView& view) {
       line(out, x, y, lx, ly, std::string("stroke=\"") + kMuted + "\" stroke-width=\"1\"");
     }
     out += "<path d=\"M" + px(x) + "," + px(y - 9) + " L" + px(x + 9) + "," + px(y) + " L" + px(x) +
-           "," + px(y + 9) + " L" + px(x - 9) + "," + px(y) + " Z\" fill=\"" + buoy_colour(k) +
+           "," + px(y + 9) + " L" + px(x - 9) + "," + px(y) + " Z\" fill=\"" + colours[k] +
            "\" stroke=\"" + kInk + "\" stroke-width=\"1.5\"/>\n";
     const std::string anchor = std::string(" text-anchor=\"") + spot.anchor + "\"";
     halo_text(out, spot.x, spot.y, b.id, "font-size=\"13\" font-weight=\"bold\"" + anchor);
     halo_text(out, spot.x, spot.y + 16, data, "font-size=\"11\"" + anchor);
     out += "</g>\n";
   }
+}
+
+void draw_buoys(std::string& out, const Axes& a, const PlanView& view) {
+  std::vector<std::string> colours;
+  for (std::size_t k = 0; k < view.buoys.size(); ++k) colours.push_back(buoy_colour(k));
+  draw_buoy_marks(out, a, view.buoys, track_pixels(a, view), colours);
 }
 
 // Above the map, top right (kWindBox): the direction the air moves, and its speed. The arrow
@@ -982,6 +991,146 @@ void energy_histogram(std::string& out, const Box& box, const std::vector<double
   x_axis_title(out, box, "energy (kJ)");
 }
 
+// ---------------------------------------------------------------------------------------
+// A fleet: every aircraft's track in its own colour on one map, each buoy in the colour of
+// the aircraft that serves it, and one legend: each aircraft's energy against its battery.
+
+constexpr double kFleetMinMapHeight = 300, kFleetMaxMapHeight = 560, kAircraftRow = 30;
+constexpr double kBatteryBarWidth = 220;
+
+Extent fleet_extent(const FleetView& fleet) {
+  Extent e;
+  for (const FleetFlight& a : fleet.aircraft) {
+    if (a.plan) {
+      const Extent own = extent_of(*a.plan);
+      e.x.include(own.x);
+      e.y.include(own.y);
+    }
+    if (a.start) {
+      e.x.include(a.start->x());
+      e.y.include(a.start->y());
+    }
+  }
+  for (const PlanBuoy& b : fleet.totals.buoys) {
+    e.x.include(b.position.x());
+    e.y.include(b.position.y());
+  }
+  return e;
+}
+
+// "2 aircraft · last home after 149.0 s · wind 3.6 m/s from 124° · baseline 34.12 kJ (0.0 %
+// saved)"
+std::string fleet_subtitle(const FleetView& fleet) {
+  std::string s = std::to_string(fleet.aircraft.size()) + " aircraft \u00b7 last home after " +
+                  label(fleet.totals.duration_s, 1) + " s \u00b7 " + wind_words(fleet.totals.wind);
+  if (std::isfinite(fleet.baseline_energy_J) && fleet.baseline_energy_J > 0)
+    s += " \u00b7 baseline " + label(fleet.baseline_energy_J / 1e3, 2) + " kJ (" +
+         label(100 * (1 - fleet.totals.energy_J / fleet.baseline_energy_J), 1) + " % saved)";
+  return s;
+}
+
+// One track per aircraft in its colour, over a dark shadow that keeps it apart from the
+// others where they cross, with arrowheads the way it is flown.
+void draw_aircraft_track(std::string& out, const Axes& a, const PlanView& view,
+                         const std::string& colour) {
+  double since_last_mark = kMarkSpacing / 2;
+  for (const Points& leg : track_pixels(a, view)) {
+    polyline(out, "polyline", leg,
+             "fill=\"none\" stroke=\"#000000\" stroke-opacity=\"0.3\" stroke-width=\"6\" "
+             "stroke-linejoin=\"round\" stroke-linecap=\"round\"");
+    polyline(out, "polyline", leg,
+             "fill=\"none\" stroke=\"" + colour +
+                 "\" stroke-width=\"3.5\" stroke-linejoin=\"round\" stroke-linecap=\"round\"");
+  }
+  for (const PlanLeg& leg : view.legs) draw_direction_marks(out, a, leg, since_last_mark);
+}
+
+// Where each aircraft launches: a circle in its colour, its id above.
+void draw_launch_points(std::string& out, const Axes& a, const FleetView& fleet) {
+  for (std::size_t i = 0; i < fleet.aircraft.size(); ++i) {
+    const FleetFlight& f = fleet.aircraft[i];
+    if (!f.start) continue;
+    const double x = a.x(f.start->x()), y = a.y(f.start->y());
+    circle(out, x, y, 8,
+           std::string("fill=\"#ffffff\" stroke=\"") + aircraft_colour(i) + "\" stroke-width=\"4\"");
+    halo_text(out, x, y - 14, f.uav,
+              "font-size=\"13\" font-weight=\"bold\" text-anchor=\"middle\"");
+  }
+}
+
+void draw_fleet_map(std::string& out, const Box& box, const FleetView& fleet, const Extent& e) {
+  const Axes a = map_axes(box, e);
+  panel_title(out, box,
+              std::string("Ground tracks, one colour per aircraft (equal scale") +
+                  (fleet.totals.origin ? "; dashed: latitude and longitude)" : ")"));
+  const double step = std::min(nice_step(a.x.data.span(), 10), nice_step(a.y.data.span(), 4));
+  vertical_grid(out, a, numeric_ticks(a.x.data, step));
+  horizontal_grid(out, a, step);
+  out += "<defs><clipPath id=\"map-clip\">";
+  rect(out, box, "");
+  out += "</clipPath></defs>\n<g clip-path=\"url(#map-clip)\">\n";
+  if (fleet.totals.origin) draw_graticule(out, a, *fleet.totals.origin);
+  draw_scale_bar(out, a);
+  std::vector<Points> tracks;
+  for (std::size_t i = 0; i < fleet.aircraft.size(); ++i) {
+    const FleetFlight& f = fleet.aircraft[i];
+    if (!f.plan) continue;
+    out += "<g class=\"aircraft\" data-uav=\"" + escape_xml(f.uav) + "\">\n";
+    draw_aircraft_track(out, a, *f.plan, aircraft_colour(i));
+    out += "</g>\n";
+    for (Points& leg : track_pixels(a, *f.plan)) tracks.push_back(std::move(leg));
+  }
+  std::vector<std::string> colours;
+  for (const PlanBuoy& b : fleet.totals.buoys) {
+    const std::size_t i = fleet.served_by(b.id);
+    colours.push_back(i == std::string::npos ? "#ffffff" : aircraft_colour(i));
+  }
+  draw_buoy_marks(out, a, fleet.totals.buoys, tracks, colours);
+  draw_launch_points(out, a, fleet);
+  out += "</g>\n";
+  draw_wind(out, fleet.totals.wind);
+  frame(out, box);
+  x_axis_title(out, box, "x east (m)");
+  vertical_text(out, box.left - 62, box.top + box.height / 2, "y north (m)");
+}
+
+// "16.95 of 40.00 kJ (42 %) · 148.5 s · w2 → w1", or why it stays.
+std::string aircraft_words(const FleetFlight& f) {
+  if (!f.plan) return "stays at its launch point: " + f.message;
+  std::string s = label(f.energy_J / 1e3, 2) + " of " + label(f.battery_J / 1e3, 2) + " kJ (" +
+                  label(100 * f.energy_J / f.battery_J, 0) + " %) \u00b7 " +
+                  label(f.duration_s, 1) + " s \u00b7 ";
+  for (std::size_t k = 0; k < f.buoys.size(); ++k) s += (k ? " \u2192 " : "") + f.buoys[k];
+  if (!f.within_battery) s += " \u00b7 OVER ITS BATTERY";
+  if (f.plan->status != "optimal") s += " \u00b7 tour " + f.plan->status;
+  return s;
+}
+
+// The legend: per aircraft its colour, its id, a bar of its battery filled to the energy
+// its tour takes (red past the end), and its figures.
+void draw_aircraft_legend(std::string& out, double top, const FleetView& fleet) {
+  text(out, kPlotLeft, top, "Aircraft: energy of its battery, flight time, buoys in visiting order",
+       std::string("font-size=\"14\" font-weight=\"bold\" fill=\"") + kInk + "\"");
+  for (std::size_t i = 0; i < fleet.aircraft.size(); ++i) {
+    const FleetFlight& f = fleet.aircraft[i];
+    const double y = top + 14 + kAircraftRow * static_cast<double>(i);
+    const std::string colour = aircraft_colour(i);
+    out += "<g class=\"legend-aircraft\" data-uav=\"" + escape_xml(f.uav) + "\">\n";
+    line(out, kPlotLeft, y + 10, kPlotLeft + 28, y + 10,
+         "stroke=\"" + colour + "\" stroke-width=\"5\" stroke-linecap=\"round\"");
+    text(out, kPlotLeft + 38, y + 15, f.uav,
+         std::string("font-size=\"13\" font-weight=\"bold\" fill=\"") + kInk + "\"");
+    const Box bar{kPlotLeft + 130, y + 2, kBatteryBarWidth, 16};
+    const double used = std::isfinite(f.energy_J / f.battery_J) ? f.energy_J / f.battery_J : 0;
+    rect(out, {bar.left, bar.top, bar.width * std::clamp(used, 0.0, 1.0), bar.height},
+         "fill=\"" + std::string(f.within_battery ? colour : "#c62828") + "\"");
+    rect(out, bar, std::string("fill=\"none\" stroke=\"") + kInk + "\"");
+    text(out, bar.right() + 12, y + 15, aircraft_words(f),
+         std::string("font-size=\"12\" fill=\"") + kInk + "\"");
+    out += "</g>\n";
+  }
+}
+
 }  // namespace
 
 std::string render_svg(const nlohmann::json& plan) {
@@ -995,6 +1144,23 @@ std::string render_svg(const nlohmann::json& plan) {
   draw_map(out, layout, view, e, speeds);
   draw_airspeed(out, layout.speed, view, e);
   draw_schedule(out, layout, view, e);
+  return out + "</svg>\n";
+}
+
+std::string render_fleet_svg(const nlohmann::json& plan) {
+  const FleetView fleet = read_fleet_view(plan);
+  const Extent e = fleet_extent(fleet);
+  const Range x = e.x.padded(0.06, 50), y = e.y.padded(0.10, 50);
+  const Box map{kPlotLeft, kMapTop, kPlotWidth,
+                std::clamp(kPlotWidth * y.span() / x.span(), kFleetMinMapHeight, kFleetMaxMapHeight)};
+  const double legend_top = map.bottom() + 72;
+  const double height = legend_top + 14 + kAircraftRow * static_cast<double>(fleet.aircraft.size()) + 24;
+  const std::string energy = label(fleet.totals.energy_J / 1e3, 2) + " kJ";
+  std::string out =
+      svg_head(height, "buoyplan fleet plan: " + fleet.totals.status + ", " + energy);
+  draw_title(out, fleet.totals, "Fleet energy " + energy, fleet_subtitle(fleet));
+  draw_fleet_map(out, map, fleet, e);
+  draw_aircraft_legend(out, legend_top, fleet);
   return out + "</svg>\n";
 }
 

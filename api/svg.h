@@ -19,6 +19,13 @@ namespace buoyplan::api {
 // prints its figures beside its status: P(any) with its 95 % interval, energy p95, draws.
 std::string render_svg(const nlohmann::json& plan);
 
+// A fleet plan (fleet_plan.h): one map of every aircraft's track in its own colour
+// (aircraft_colour), its launch point labelled with its id, each buoy in the colour of the
+// aircraft that serves it (white: none), and one legend, a row per aircraft: its energy as a
+// bar of its battery, its flight time and its buoys in visiting order. The title the fleet's
+// energy and status; the subtitle the makespan, the wind and the gain over the baseline.
+std::string render_fleet_svg(const nlohmann::json& plan);
+
 // One flight of the plan (`buoyplan simulate`, flight_to_json): the flown track coloured by
 // airspeed over the planned one (dashed), the flight's airspeed over time, and each buoy's
 // data collected of required; the title the flown energy against the plan's, and "met" or

@@ -3,6 +3,7 @@
 #include <fstream>
 #include <iostream>
 
+#include "api/fleet_plan.h"
 #include "api/output_formats.h"
 #include "api/scenario_json.h"
 #include "api/text.h"
@@ -17,6 +18,7 @@ constexpr const char* kDefaultFormat = "svg";
 
 struct RenderArgs {
   std::string path, format = kDefaultFormat, output;
+  std::optional<std::string> uav;  // one aircraft of a fleet plan
   api::WaypointOptions waypoints;
 };
 
@@ -39,6 +41,8 @@ RenderArgs parse_args(const std::vector<std::string>& args) {
     const bool has_value = i + 1 < args.size();
     if (a == "--format" && has_value) {
       out.format = args[++i];
+    } else if (a == "--uav" && has_value) {
+      out.uav = args[++i];
     } else if (a == "-o" && has_value) {
       out.output = args[++i];
     } else if (a == "--tolerance-m" && has_value) {
@@ -76,11 +80,13 @@ std::string render_usage() {
   }
   return "  buoyplan render PLAN.json [--format " + names +
          "] [-o FILE]\n"
-         "                  [--tolerance-m M] [--speed-step-mps V]\n"
+         "                  [--uav ID] [--tolerance-m M] [--speed-step-mps V]\n"
          "      Draws or converts a plan with the service's renderers (default: " +
          kDefaultFormat +
          ").\n      Formats that need the scenario's origin {lat, lon}: " + needing_origin +
          ".\n      A plan with nothing to fly (a failed solve's) renders as json only.\n"
+         "      A fleet plan renders whole as json, geojson, svg or kml; --uav ID renders one\n"
+         "      aircraft's flight, in any format.\n"
          "      Waypoint formats keep the track within M metres "
          "(default 5) and command a new\n      airspeed where the plan's departs by more than "
          "V m/s (default 0.05); stderr reports them.\n";
@@ -93,8 +99,8 @@ int render_command(const std::vector<std::string>& args, std::istream& in, std::
     const RenderArgs a = parse_args(args);
     path = a.path;
     const api::OutputFormat& renderer = format_named(a.format);
-    const api::Rendering rendering =
-        renderer.render(api::parse_json_text(read_input_file(path, in)), a.waypoints);
+    const api::Rendering rendering = api::render_plan(
+        renderer, api::parse_json_text(read_input_file(path, in)), a.waypoints, a.uav);
     if (a.output.empty()) {
       out << rendering.body;
     } else {
@@ -107,6 +113,10 @@ int render_command(const std::vector<std::string>& args, std::istream& in, std::
     // Not bad input: the plan is the record of a solve that found nothing to fly.
     err << "error: " << path << ": " << api::kNoFlightPointer << ": " << e.what() << "\n";
     return kExitInfeasible;
+  } catch (const api::AircraftChoice& e) {
+    err << "error: " << path << ": --uav: " << e.what();
+    if (!e.uavs.empty()) err << ": add --uav ID (one of " << e.uav_list() << ")";
+    err << "\n";
   } catch (const api::InvalidInput& e) {
     for (const api::InputError& x : e.errors)
       err << "error: " << path << ": " << x.pointer << ": " << x.message << "\n";

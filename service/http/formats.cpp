@@ -7,7 +7,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include "api/fleet_plan.h"
 #include "api/scenario_json.h"
+#include "service/http/params.h"
 #include "service/http/problem.h"
 
 namespace buoyplan::service {
@@ -97,13 +99,19 @@ std::string offered_media_types() {
 }
 
 RenderedResult render_result(const ResultFormat& format, const std::string& plan,
-                             const api::WaypointOptions& options) {
+                             const api::WaypointOptions& options,
+                             const std::optional<std::string>& uav) {
   const std::string media_type = format.format().media_type;
   // The worker wrote the plan with the json format's own indentation: it is its rendering.
-  if (format.is_plan_document()) return {plan, media_type, std::nullopt};
+  if (format.is_plan_document() && !uav) return {plan, media_type, std::nullopt};
   try {
-    api::Rendering rendering = format.format().render(Json::parse(plan), options);
+    api::Rendering rendering = api::render_plan(format.format(), Json::parse(plan), options, uav);
     return {std::move(rendering.body), media_type, rendering.waypoints};
+  } catch (const api::AircraftChoice& e) {
+    throw bad_parameter(kUavParameter, std::string(e.what()) +
+                                           (e.uavs.empty() ? std::string()
+                                                           : ": add ?" + std::string(kUavParameter) +
+                                                                 "=ID (one of " + e.uav_list() + ")"));
   } catch (const api::NothingToFly& e) {
     throw ProblemError(ProblemCode::kNothingToFly,
                        std::string(format.name()) + " of a plan with nothing to fly: " +

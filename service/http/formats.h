@@ -50,11 +50,17 @@ struct RenderedResult {
   std::string media_type;
   std::optional<api::WaypointReport> waypoints;  // of qgc-plan and mavlink-wpl
 };
-// Renders the plan document (JSON text). Throws ProblemError format-needs-input when the
-// plan lacks what the format needs (e.g. GeoJSON without an origin: pointer /origin), and
-// nothing-to-fly (pointer /trajectory) for any format but json of a plan without a
-// trajectory.
+// ?uav=ID: one aircraft of a fleet plan.
+inline constexpr const char* kUavParameter = "uav";
+
+// Renders the plan document (JSON text), with `uav` that aircraft's flight of a fleet plan.
+// Throws ProblemError format-needs-input when the plan lacks what the format needs (e.g.
+// GeoJSON without an origin: pointer /origin), nothing-to-fly (pointer /trajectory) for any
+// format but json of a plan without a trajectory (or of an aircraft with nothing to do), and
+// invalid-parameter uav for an aircraft the plan has not, or a fleet plan in a format that
+// holds one aircraft's flight (the message lists the fleet's aircraft).
 RenderedResult render_result(const ResultFormat& format, const std::string& plan,
-                             const api::WaypointOptions& options = {});
+                             const api::WaypointOptions& options = {},
+                             const std::optional<std::string>& uav = std::nullopt);
 
 }  // namespace buoyplan::service

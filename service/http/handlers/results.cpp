@@ -2,6 +2,7 @@
 // format of the registry (formats.h).
 #include <httplib.h>
 
+#include <cctype>
 #include <cstdio>
 
 #include "api/text.h"
@@ -36,11 +37,27 @@ bool etag_matches(const std::string& if_none_match, const std::string& tag) {
   return false;
 }
 
+// ?uav=ID: one aircraft's flight of a fleet plan.
+std::optional<std::string> uav_query(const httplib::Request& req) {
+  if (!req.has_param(kUavParameter)) return std::nullopt;
+  return req.get_param_value(kUavParameter);
+}
+
+// An aircraft's id as a part of a file name: letters, digits, '-' and '_' kept, the rest '_'
+// (an id is any string the scenario gave; a quote or a line break would end the header).
+std::string file_name_part(const std::string& id) {
+  std::string out = id;
+  for (char& c : out)
+    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '-' && c != '_') c = '_';
+  return out;
+}
+
 // A finished job's result never changes: it has an ETag, is immutable, and If-None-Match
 // answers 304.
 void send_result(const HandlerContext& context, const httplib::Request& req, const std::string& id,
                  const ResultFormat& format, httplib::Response& res) {
   const api::WaypointOptions waypoints = waypoint_query(req);
+  const std::optional<std::string> uav = uav_query(req);
   const JobRecord job = find_job(context, id, JobAction::kRead, true);
   if (!is_terminal(job.state))
     throw ProblemError(ProblemCode::kJobNotFinished,
@@ -50,7 +67,7 @@ void send_result(const HandlerContext& context, const httplib::Request& req, con
     throw ProblemError(ProblemCode::kNoResult,
                        "job " + job.id + " " + to_string(job.state) + " without a plan" +
                            (job.error ? ": " + job.error->message : std::string()));
-  RenderedResult rendered = render_result(format, *job.result, waypoints);
+  RenderedResult rendered = render_result(format, *job.result, waypoints, uav);
   char tag[24];
   std::snprintf(tag, sizeof tag, "\"%016llx\"",
                 static_cast<unsigned long long>(fingerprint(rendered.body)));
@@ -62,8 +79,9 @@ void send_result(const HandlerContext& context, const httplib::Request& req, con
     return;
   }
   if (!format.is_plan_document())
-    res.set_header("Content-Disposition",
-                   "inline; filename=\"" + job.id + "." + format.format().extension + "\"");
+    res.set_header("Content-Disposition", "inline; filename=\"" + job.id +
+                                              (uav ? "." + file_name_part(*uav) : std::string()) + "." +
+                                              format.format().extension + "\"");
   auto body = std::make_shared<const std::string>(std::move(rendered.body));
   send_ranged(req, res, *body, body, rendered.media_type.c_str(), tag);
 }
