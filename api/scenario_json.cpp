@@ -343,20 +343,30 @@ void read_solver(JsonReader& r, const Field& f, SolverOptions& solver) {
   read_risk(r, member(f, "risk"), solver.risk);
 }
 
+bool starts_with(const std::string& s, const std::string& prefix) {
+  return s.compare(0, prefix.size(), prefix) == 0;
+}
+
 // Whether a problem the solver's checks find at `pointer` may only echo one the document
 // already has: at that field or under it (a buoy's bad data_bits under "/buoys: needs some
 // data"), or anywhere in the mission, whose fields the checks relate (end != start, with a
-// bad start left at its default).
-bool echoes_a_listed_error(const JsonReader& r, const std::string& pointer) {
+// bad start left at its default). A fleet's aircraft are checked each on its own fields, so
+// a problem there is only ever an echo of one at the same field; and a parameter an aircraft
+// does not override is the scenario's, named at /params already.
+bool echoes_a_listed_error(const JsonReader& r, const Json& document, const std::string& pointer) {
   if (r.failed_under(pointer)) return true;
-  const std::string mission = "/mission";
-  return pointer.compare(0, mission.size() + 1, mission + "/") == 0 && r.failed_under(mission);
+  const std::string mission = "/mission", aircraft = "/mission/uavs/";
+  if (starts_with(pointer, aircraft))
+    return pointer.find("/params/") != std::string::npos &&
+           !document.contains(Json::json_pointer(pointer));
+  return starts_with(pointer, mission + "/") && r.failed_under(mission);
 }
 
-void add_solver_checks(JsonReader& r, const BadFields& errors) {
+void add_solver_checks(JsonReader& r, const Json& document, const BadFields& errors) {
   for (const BadField& e : errors) {
     InputError x = input_error(e);
-    if (!echoes_a_listed_error(r, x.pointer)) r.fail(std::move(x.pointer), std::move(x.message));
+    if (!echoes_a_listed_error(r, document, x.pointer))
+      r.fail(std::move(x.pointer), std::move(x.message));
   }
 }
 
@@ -420,7 +430,7 @@ ScenarioReading read_scenario(const Json& document, const SolverOptions& solver_
     }
     // The solver's own checks (ranges, relations, positions) on the scenario as far as the
     // document gives it, so that one answer lists every problem.
-    add_solver_checks(r, validate_scenario(s));
+    add_solver_checks(r, j, validate_scenario(s));
   }
   reading.errors = r.errors();
   return reading;
