@@ -325,6 +325,7 @@ paths:
       parameters:
         - $ref: '#/components/parameters/Range'
         - $ref: '#/components/parameters/IfRange'
+        - $ref: '#/components/parameters/Uav'
         - name: format
           in: query
           description: '`json`, or another format: then a `303` to `/result.{format}`.'
@@ -407,6 +408,7 @@ paths:
       parameters:
         - $ref: '#/components/parameters/Range'
         - $ref: '#/components/parameters/IfRange'
+        - $ref: '#/components/parameters/Uav'
       responses:
         '416':
           $ref: '#/components/responses/RangeNotSatisfiable'
@@ -422,7 +424,7 @@ paths:
             X-Request-Id:
               $ref: '#/components/headers/RequestId'
             Content-Disposition:
-              description: '`inline; filename="{id}.EXT"`, the registry''s extension.'
+              description: '`inline; filename="{id}.EXT"` (`{id}.{uav}.EXT` with `?uav=`), the registry''s extension.'
               schema:
                 type: string
           content:
@@ -459,6 +461,7 @@ paths:
       parameters:
         - $ref: '#/components/parameters/Range'
         - $ref: '#/components/parameters/IfRange'
+        - $ref: '#/components/parameters/Uav'
       responses:
         '416':
           $ref: '#/components/responses/RangeNotSatisfiable'
@@ -474,7 +477,7 @@ paths:
             X-Request-Id:
               $ref: '#/components/headers/RequestId'
             Content-Disposition:
-              description: '`inline; filename="{id}.EXT"`, the registry''s extension.'
+              description: '`inline; filename="{id}.EXT"` (`{id}.{uav}.EXT` with `?uav=`), the registry''s extension.'
               schema:
                 type: string
           content:
@@ -513,6 +516,7 @@ paths:
       parameters:
         - $ref: '#/components/parameters/Range'
         - $ref: '#/components/parameters/IfRange'
+        - $ref: '#/components/parameters/Uav'
       responses:
         '416':
           $ref: '#/components/responses/RangeNotSatisfiable'
@@ -528,7 +532,7 @@ paths:
             X-Request-Id:
               $ref: '#/components/headers/RequestId'
             Content-Disposition:
-              description: '`inline; filename="{id}.EXT"`, the registry''s extension.'
+              description: '`inline; filename="{id}.EXT"` (`{id}.{uav}.EXT` with `?uav=`), the registry''s extension.'
               schema:
                 type: string
           content:
@@ -568,6 +572,7 @@ paths:
       parameters:
         - $ref: '#/components/parameters/Range'
         - $ref: '#/components/parameters/IfRange'
+        - $ref: '#/components/parameters/Uav'
         - $ref: '#/components/parameters/ToleranceM'
         - $ref: '#/components/parameters/SpeedStepMps'
       responses:
@@ -585,7 +590,7 @@ paths:
             X-Request-Id:
               $ref: '#/components/headers/RequestId'
             Content-Disposition:
-              description: '`inline; filename="{id}.EXT"`, the registry''s extension.'
+              description: '`inline; filename="{id}.EXT"` (`{id}.{uav}.EXT` with `?uav=`), the registry''s extension.'
               schema:
                 type: string
             X-Waypoint-Tolerance-M:
@@ -634,6 +639,7 @@ paths:
       parameters:
         - $ref: '#/components/parameters/Range'
         - $ref: '#/components/parameters/IfRange'
+        - $ref: '#/components/parameters/Uav'
         - $ref: '#/components/parameters/ToleranceM'
         - $ref: '#/components/parameters/SpeedStepMps'
       responses:
@@ -651,7 +657,7 @@ paths:
             X-Request-Id:
               $ref: '#/components/headers/RequestId'
             Content-Disposition:
-              description: '`inline; filename="{id}.EXT"`, the registry''s extension.'
+              description: '`inline; filename="{id}.EXT"` (`{id}.{uav}.EXT` with `?uav=`), the registry''s extension.'
               schema:
                 type: string
             X-Waypoint-Tolerance-M:
@@ -701,6 +707,7 @@ paths:
       parameters:
         - $ref: '#/components/parameters/Range'
         - $ref: '#/components/parameters/IfRange'
+        - $ref: '#/components/parameters/Uav'
       responses:
         '416':
           $ref: '#/components/responses/RangeNotSatisfiable'
@@ -716,7 +723,7 @@ paths:
             X-Request-Id:
               $ref: '#/components/headers/RequestId'
             Content-Disposition:
-              description: '`inline; filename="{id}.EXT"`, the registry''s extension.'
+              description: '`inline; filename="{id}.EXT"` (`{id}.{uav}.EXT` with `?uav=`), the registry''s extension.'
               schema:
                 type: string
           content:
@@ -1451,6 +1458,18 @@ components:
       description: >-
         The representation's `ETag`: `Range` is answered only while it is current;
         another tag (or a date) gets the whole body.
+      schema:
+        type: string
+    Uav:
+      name: uav
+      in: query
+      description: |
+        A fleet plan's aircraft (an `id` of its `uavs`): that aircraft's tour plan, with the
+        fleet's `origin` and `start_time`, in this format. Without it a fleet plan is whole in
+        json, geojson, svg and kml; csv, qgc-plan and mavlink-wpl hold one aircraft's flight
+        and answer `400` naming `uav` with the fleet's ids. An id the fleet has not, or one
+        given for a plan that is not a fleet's, is `400` naming `uav`; an aircraft with nothing
+        to do is `422` nothing-to-fly.
       schema:
         type: string
     ToleranceM:
@@ -2223,11 +2242,69 @@ components:
           minimum: 0
           default: 300
           description: Buoys this close to one another (transitively) form one cluster.
+    FleetAircraft:
+      type: object
+      description: |
+        One aircraft of a fleet: its launch and recovery points, its usable battery and,
+        when it is another airframe, its own parameters over the scenario's.
+      required: [id, start, battery_J]
+      additionalProperties: false
+      properties:
+        id:
+          type: string
+          minLength: 1
+          description: Unique in the fleet; `?uav=` of the result routes names it.
+        start:
+          $ref: '#/components/schemas/Position'
+        end:
+          $ref: '#/components/schemas/Position'
+          description: Where it is recovered; its `start` when absent.
+        battery_J:
+          type: number
+          exclusiveMinimum: 0
+          description: Usable propulsion energy, J; its tour must fit it.
+        params:
+          $ref: '#/components/schemas/Parameters'
+          description: Overrides of the scenario's `params` for this airframe (`battery_J` may
+            stand here instead).
+    FleetMission:
+      type: object
+      description: |
+        Several aircraft share the buoys (issue 26): each buoy's data is collected by exactly
+        one of them, each flies a tour (as `TourMission`) within its battery, and the fleet's
+        total energy, or the time until the last one is home, is least.
+      required: [type, uavs]
+      additionalProperties: false
+      properties:
+        type:
+          type: string
+          const: fleet
+        uavs:
+          type: array
+          minItems: 1
+          items:
+            $ref: '#/components/schemas/FleetAircraft'
+        objective:
+          type: string
+          enum: [energy, makespan]
+          default: energy
+          description: The fleet's total energy, or the time until the last aircraft is home.
+        loiter_bits:
+          type: number
+          exclusiveMinimum: 0
+          default: 1000000000
+          description: As a tour's, for every aircraft's tour.
+        cluster_radius_m:
+          type: number
+          minimum: 0
+          default: 300
+          description: As a tour's, for every aircraft's tour.
     Mission:
       oneOf:
         - $ref: '#/components/schemas/TransitMission'
         - $ref: '#/components/schemas/CyclicalMission'
         - $ref: '#/components/schemas/TourMission'
+        - $ref: '#/components/schemas/FleetMission'
     Parameters:
       type: object
       description: |
@@ -3105,7 +3182,10 @@ components:
         number comes from the one evaluator. `energy_J`, `duration_s`, `collected_bits` and
         `lower_bound_J` are always the whole mission's; a cyclical plan's one lap is its
         `trajectory`, `schedule` and `lap`; a tour's `trajectory` and `schedule` are its
-        whole flight, every leg and every lap, and its `legs` say where each leg lies.
+        whole flight, every leg and every lap, and its `legs` say where each leg lies. A
+        fleet's `trajectory`, `schedule` and `power_W` are empty: each aircraft's tour plan
+        is in its entry of `fleet`, and the totals are theirs (energies summed, each buoy's
+        bits from its aircraft, `duration_s` the makespan).
       oneOf:
         - $ref: '#/components/schemas/FoundPlan'
         - $ref: '#/components/schemas/UnfoundPlan'
@@ -3113,7 +3193,7 @@ components:
       type: object
       description: What every plan has, whatever its status. Cyclical plans add `laps`,
         `lap`, `pattern`, `loops`, `orientation_deg`, `initial`, `sweep` and `entry`; tours
-        add `legs`.
+        add `legs`; fleets add `fleet`, `objective`, `makespan_s`, `baseline` and `search`.
       required: [message, collected_bits, violations, gap_to_lower_bound, trajectory,
                  schedule, power_W, buoys, benchmark, solver, params, warnings, wind, mission,
                  version]
@@ -3138,15 +3218,17 @@ components:
             the mission exceeds (`needed` > `limit`). `data_volume`: the buoys' bits against
             the duration times the rate directly above a buoy, in bits; `reach`:
             |end - start - wind * duration| against v_max * duration, in metres. Both widened
-            by the evaluator's tolerances.
+            by the evaluator's tolerances. Fleets: `battery_reach`, the least energy to fly
+            to a buoy and home against the largest battery, in J; `battery_data`, the buoys'
+            bits against what the batteries buy at the best bits per joule, in bits.
           required: [bound, unit, needed, limit]
           properties:
             bound:
               type: string
-              enum: [data_volume, reach]
+              enum: [data_volume, reach, battery_reach, battery_data]
             unit:
               type: string
-              enum: [bit, m]
+              enum: [bit, m, J]
             needed:
               type: number
             limit:
@@ -3260,7 +3342,7 @@ components:
           properties:
             type:
               type: string
-              enum: [transit, cyclical, tour]
+              enum: [transit, cyclical, tour, fleet]
         origin:
           $ref: '#/components/schemas/LatLon'
         start_time:
@@ -3312,6 +3394,90 @@ components:
           description: Tour; the legs in flight order.
           items:
             $ref: '#/components/schemas/TourLeg'
+        fleet:
+          type: array
+          description: Fleet; every aircraft's part, in the mission's order of `uavs`.
+          items:
+            $ref: '#/components/schemas/FleetPart'
+        objective:
+          type: string
+          enum: [energy, makespan]
+          description: Fleet; what the assignment made least.
+        makespan_s:
+          $ref: '#/components/schemas/NumberOrNull'
+          description: Fleet; the longest aircraft's tour, s (the plan's `duration_s`).
+        baseline:
+          type: object
+          description: |
+            Fleet; the baseline every search starts from (buoys clustered by position into as
+            many groups as aircraft, each to the nearest launch point), priced by the same
+            exact tour solves, and the plan's gain over it (1 - plan / baseline). All null
+            when the baseline does not fit the batteries.
+          required: [energy_J, makespan_s, energy_gain, makespan_gain]
+          properties:
+            energy_J:
+              $ref: '#/components/schemas/NumberOrNull'
+              description: J.
+            makespan_s:
+              $ref: '#/components/schemas/NumberOrNull'
+              description: s.
+            energy_gain:
+              $ref: '#/components/schemas/NumberOrNull'
+              description: Fraction of the baseline's energy saved (no unit).
+            makespan_gain:
+              $ref: '#/components/schemas/NumberOrNull'
+              description: Fraction of the baseline's makespan saved (no unit).
+        search:
+          type: object
+          description: Fleet; how much the assignment search priced.
+          required: [assignments_priced, tours_solved]
+          properties:
+            assignments_priced:
+              type: integer
+              minimum: 0
+              description: Candidate assignments whose every tour was solved.
+            tours_solved:
+              type: integer
+              minimum: 0
+              description: Distinct tours (aircraft and buoys) solved.
+    FleetPart:
+      type: object
+      description: |
+        One aircraft of a fleet plan: the buoys it serves in visiting order and its tour plan
+        document (a `Plan` of mission type `tour`, positions in metres; `?uav=` of the result
+        routes gives it with the fleet's `origin` and `start_time`), or, with nothing to do,
+        a null `plan`, 0 energy and a `message` saying so.
+      required: [uav, buoys, battery_J, energy_J, duration_s, within_battery, plan]
+      properties:
+        uav:
+          type: string
+        buoys:
+          type: array
+          description: The ids of the buoys it collects from, in visiting order.
+          items:
+            type: string
+        battery_J:
+          type: number
+          description: Its usable battery, J.
+        energy_J:
+          $ref: '#/components/schemas/NumberOrNull'
+          description: Its tour's exact energy, J.
+        duration_s:
+          $ref: '#/components/schemas/NumberOrNull'
+          description: Its tour's duration, s.
+        within_battery:
+          type: boolean
+          description: Its energy is at most its battery.
+        battery_used:
+          $ref: '#/components/schemas/NumberOrNull'
+          description: energy_J / battery_J (no unit); absent when it has nothing to do.
+        message:
+          type: string
+          description: Only when it has nothing to do; why.
+        plan:
+          oneOf:
+            - $ref: '#/components/schemas/Plan'
+            - type: 'null'
     GeoJsonPosition:
       type: array
       description: '[longitude, latitude], WGS84 degrees.'
@@ -3405,9 +3571,88 @@ components:
             collected_bits:
               type: number
               description: bits (per lap for a cyclical plan).
+            uav:
+              type: [string, 'null']
+              description: A fleet plan's; the aircraft that serves it (null when none does).
+    GeoJsonAircraftFeature:
+      type: object
+      description: |
+        A fleet's aircraft: kind `flight`, its whole ground track as a LineString (each
+        loiter's lap once), or kind `idle`, the Point where it stays with nothing to do.
+      required: [type, geometry, properties]
+      properties:
+        type:
+          type: string
+          const: Feature
+        geometry:
+          oneOf:
+            - type: object
+              required: [type, coordinates]
+              properties:
+                type:
+                  type: string
+                  const: LineString
+                coordinates:
+                  type: array
+                  items:
+                    $ref: '#/components/schemas/GeoJsonPosition'
+            - type: object
+              required: [type, coordinates]
+              properties:
+                type:
+                  type: string
+                  const: Point
+                coordinates:
+                  $ref: '#/components/schemas/GeoJsonPosition'
+        properties:
+          type: object
+          required: [kind, uav, buoys, energy_J, battery_J, battery_used, within_battery,
+                     duration_s]
+          properties:
+            kind:
+              type: string
+              enum: [flight, idle]
+            uav:
+              type: string
+            buoys:
+              type: array
+              description: The buoys it serves, in visiting order.
+              items:
+                type: string
+            energy_J:
+              $ref: '#/components/schemas/NumberOrNull'
+              description: Its tour's energy, J.
+            battery_J:
+              $ref: '#/components/schemas/NumberOrNull'
+              description: Its battery, J.
+            battery_used:
+              $ref: '#/components/schemas/NumberOrNull'
+              description: energy_J / battery_J (no unit).
+            within_battery:
+              type: boolean
+            duration_s:
+              $ref: '#/components/schemas/NumberOrNull'
+              description: Its tour's duration, s.
+            status:
+              $ref: '#/components/schemas/PlanStatus'
+              description: Kind `flight`; its tour plan's status.
+            message:
+              type: string
+              description: Kind `idle`; why it stays.
+            start_time:
+              type: string
+              format: date-time
+              description: With the plan's `start_time`, when it launches (UTC, RFC 3339).
+            end_time:
+              type: string
+              format: date-time
+              description: With the plan's `start_time`, when it is home (UTC).
     GeoJsonFeatureCollection:
       type: object
-      description: RFC 7946, WGS84 lon/lat; a LineString per leg or lap, a Point per buoy.
+      description: |
+        RFC 7946, WGS84 lon/lat; a LineString per leg or lap, a Point per buoy. A fleet plan
+        without `?uav=`: a feature per aircraft (`GeoJsonAircraftFeature`), and a Point per
+        buoy whose `uav` is the aircraft serving it.
       required: [type, features]
       properties:
         type:
@@ -3419,3 +3664,4 @@ components:
             oneOf:
               - $ref: '#/components/schemas/GeoJsonLegFeature'
               - $ref: '#/components/schemas/GeoJsonBuoyFeature'
+              - $ref: '#/components/schemas/GeoJsonAircraftFeature'

@@ -1,6 +1,7 @@
 #include "api/geojson.h"
 
 #include <cmath>
+#include <optional>
 
 #include "api/fleet_plan.h"
 #include "api/geo_output.h"
@@ -79,13 +80,15 @@ Json aircraft_properties(const FleetFlight& a) {
 }
 
 // One aircraft's whole flight, its legs joined (each loiter's lap drawn once); an aircraft
-// with nothing to fly is a point where it stays, with the reason.
-Json aircraft_feature(const GeoFrame& frame, const FleetFlight& a) {
+// with nothing to fly is a point where it stays, with the reason (none when the plan does
+// not say where that is).
+std::optional<Json> aircraft_feature(const GeoFrame& frame, const FleetFlight& a) {
   Json properties = aircraft_properties(a);
   if (!a.plan) {
+    if (!a.start) return std::nullopt;
     properties["kind"] = "idle";
     properties["message"] = a.message;
-    return feature(a.start ? point(frame, *a.start) : Json(nullptr), std::move(properties));
+    return feature(point(frame, *a.start), std::move(properties));
   }
   const PlanView& view = *a.plan;
   properties["kind"] = "flight";
@@ -125,7 +128,8 @@ std::string render_fleet_geojson(const Json& plan) {
   const FleetView fleet = read_fleet_view(plan);
   const GeoFrame frame = plan_frame(fleet.totals, "geojson");
   Json features = Json::array();
-  for (const FleetFlight& a : fleet.aircraft) features.push_back(aircraft_feature(frame, a));
+  for (const FleetFlight& a : fleet.aircraft)
+    if (std::optional<Json> f = aircraft_feature(frame, a)) features.push_back(std::move(*f));
   for (const PlanBuoy& buoy : fleet.totals.buoys)
     features.push_back(fleet_buoy_feature(frame, fleet, buoy));
   return Json{{"type", "FeatureCollection"}, {"features", std::move(features)}}.dump();
