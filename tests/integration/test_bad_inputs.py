@@ -128,6 +128,16 @@ try:
     both["solver"] = {"time_limit_s": 500}
     post_scenario("three problems at once are all named", both,
                   ["/buoys/1/id", "/params/v_stall", "/solver/time_limit_s"])
+
+    def fleet(*uavs, **mission):
+        return with_(lambda s: s.update(mission=dict(type="fleet", uavs=list(uavs), **mission)))
+
+    alpha = {"id": "alpha", "start": [-600, 0], "battery_J": 40000}
+    post_scenario("a fleet's aircraft id given twice (issue 26)",
+                  fleet(alpha, dict(alpha, start=[600, 0])), ["/mission/uavs/1/id"])
+    post_scenario("a fleet aircraft's own v_stall above its own v_max (issue 26)",
+                  fleet(alpha, dict(alpha, id="bravo", params={"v_stall": 60, "v_max": 50})),
+                  ["/mission/uavs/1/params/v_stall"])
     r = api.post("/v1/jobs", small_scenario(), headers={"Idempotency-Key": "has space"})
     expect("Idempotency-Key with a space", r, 400, parameter="Idempotency-Key",
            code="invalid-parameter")
@@ -199,6 +209,19 @@ try:
     direct_scenario("empty buoy id", with_(lambda s: set_path(s, ["buoys", 0, "id"], "")),
                     ["/buoys/0/id"])
     direct_scenario("misspelt top-level key", with_(lambda s: s.update(bouys=[])), ["/bouys"])
+    direct_scenario("a fleet of no aircraft (issue 26)", fleet(), ["/mission/uavs"])
+    direct_scenario("a fleet's uavs not an array", with_(lambda s: s.update(
+        mission={"type": "fleet", "uavs": alpha})), ["/mission/uavs"])
+    direct_scenario("a fleet with every field bad: all named in one answer", fleet(
+        alpha,
+        {"id": "alpha", "start": "here", "end": [1], "battery_J": 0, "params": {"v_max": -3}},
+        {"start": [0, 0]},
+        {"id": "d", "battery_J": -1},
+        objective="fastest", loiter_bits=0),
+        ["/mission/objective", "/mission/loiter_bits", "/mission/uavs/1/id",
+         "/mission/uavs/1/start", "/mission/uavs/1/end", "/mission/uavs/1/battery_J",
+         "/mission/uavs/1/params/v_max", "/mission/uavs/2/id", "/mission/uavs/2/battery_J",
+         "/mission/uavs/3/start", "/mission/uavs/3/battery_J"])
     direct_scenario("misspelt parameter", with_(lambda s: s.update(params={"vmax": 30})),
                     ["/params/vmax"])
     direct_scenario("mission missing", with_(lambda s: s.pop("mission")), ["/mission"])

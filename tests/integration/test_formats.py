@@ -1,12 +1,75 @@
 """The flyable formats over HTTP: qgc-plan, mavlink-wpl and kml of a job whose scenario has
 an origin, the X-Waypoint-* headers, ?tolerance_m=, and the 422 and 400 answers; every
-format of a failed plan with nothing to fly. WPL goes
+format of a failed plan with nothing to fly; a fleet plan (issue 26) per aircraft (?uav=) in
+every format, and whole where a format holds a fleet. WPL goes
 through Prism; the +json and +xml media types are fetched directly (Prism 5.16 drops a +suffix
 when it matches media types, see test_lifecycle.py)."""
 
 import xml.dom.minidom
 
 from harness import Checks, Service, example, small_scenario, submit, wait_terminal
+
+# Two aircraft, a buoy on either side: about 10 s of tour solves.
+FLEET = {"origin": {"lat": 54.32, "lon": 10.14}, "wind": {"velocity": [-3, 2]},
+         "buoys": [{"id": "w1", "position": [-1500, 300], "data_bits": 5e7},
+                   {"id": "e1", "position": [1600, 200], "data_bits": 6e7}],
+         "mission": {"type": "fleet", "uavs": [
+             {"id": "alpha", "start": [-300, 0], "battery_J": 40000},
+             {"id": "bravo", "start": [300, 0], "battery_J": 40000}]}}
+FLEET_FORMATS = ("geojson", "csv", "svg", "qgc-plan", "mavlink-wpl", "kml")
+
+
+def check_fleet(job):
+    """Every format of each aircraft's flight, the whole fleet where a format holds one, and
+    a 4xx naming uav for what a fleet plan cannot answer."""
+    done = wait_terminal(api, job, 150)
+    check(done and done["state"] == "succeeded", "the fleet job succeeds", done)
+    r = api.get("/v1/jobs/%s/result" % job)  # Prism checks it against the Plan schema
+    plan = r.json() if r.status == 200 else {"fleet": []}
+    check(r.status == 200 and plan["mission"]["type"] == "fleet", "the fleet plan document", r)
+    flying = [a["uav"] for a in plan["fleet"] if a["plan"]]
+    idle = [a["uav"] for a in plan["fleet"] if not a["plan"]]
+    check(flying, "some aircraft flies", plan["fleet"])
+    for uav in flying:
+        r = api.get("/v1/jobs/%s/result?uav=%s" % (job, uav))
+        tour = r.json() if r.status == 200 else {}
+        check(r.status == 200 and tour.get("mission", {}).get("type") == "tour"
+              and tour.get("origin") == FLEET["origin"] and tour.get("trajectory"),
+              "?uav=%s: its tour plan document, at the fleet's origin" % uav, r)
+        for fmt in FLEET_FORMATS:
+            client = api if fmt in ("csv", "svg", "mavlink-wpl") else direct
+            r = client.get("/v1/jobs/%s/result.%s?uav=%s" % (job, fmt, uav))
+            check(r.status == 200 and r.header("Content-Disposition").endswith(
+                '.%s.%s"' % (uav, fmt.replace("qgc-plan", "plan")
+                             .replace("mavlink-wpl", "waypoints"))),
+                  "%s of aircraft %s, its file named by it" % (fmt, uav), r)
+    r = direct.get("/v1/jobs/%s/result.geojson" % job)
+    features = r.json()["features"] if r.status == 200 else []
+    check(sorted(f["properties"]["uav"] for f in features if f["properties"]["kind"] != "buoy")
+          == ["alpha", "bravo"] and all(f["properties"]["uav"] in flying for f in features
+                                        if f["properties"]["kind"] == "buoy"),
+          "the fleet's GeoJSON: a feature per aircraft, each buoy with its aircraft", r)
+    r = direct.get("/v1/jobs/%s/result.kml" % job)
+    check(r.status == 200 and r.body.count(b"<Folder><name>") == 2,
+          "the fleet's KML: a Folder per aircraft", r)
+    r = api.get("/v1/jobs/%s/result.svg" % job)
+    check(r.status == 200 and xml.dom.minidom.parseString(r.body).documentElement.tagName
+          == "svg" and r.body.count(b'class="legend-aircraft"') == 2,
+          "the fleet's SVG, one legend row per aircraft", r)
+    for fmt in ("qgc-plan", "mavlink-wpl", "csv"):
+        client = api if fmt != "qgc-plan" else direct
+        r = client.get("/v1/jobs/%s/result.%s" % (job, fmt))
+        check(r.status == 400 and r.json()["errors"][0]["parameter"] == "uav"
+              and "add ?uav=ID (one of alpha, bravo)" in r.json()["detail"],
+              "%s of a whole fleet is 400 naming uav and the aircraft" % fmt, r)
+    r = api.get("/v1/jobs/%s/result.svg?uav=zulu" % job)
+    check(r.status == 400 and r.json()["errors"][0]["parameter"] == "uav"
+          and "alpha, bravo" in r.json()["detail"], "an unknown uav is 400 listing the ids", r)
+    for uav in idle:
+        r = api.get("/v1/jobs/%s/result.svg?uav=%s" % (job, uav))
+        check(r.status == 422 and r.json()["code"] == "nothing-to-fly"
+              and uav in r.json()["detail"], "aircraft %s with nothing to do: 422" % uav, r)
+
 
 checks = Checks("formats")
 check = checks.check
@@ -22,6 +85,7 @@ try:
     stormy = example("small_fixed_wing_6G_wind5_M15")
     stormy["wind"]["speed"] = 10
     nothing = submit(api, stormy).json()["id"]
+    fleet = submit(api, FLEET).json()["id"]
     for job in (metres, geo):
         done = wait_terminal(api, job, 60)
         check(done and done["state"] == "succeeded", "the job succeeds", done)
@@ -77,6 +141,11 @@ try:
     r = api.get("/v1/jobs/%s/result.csv" % geo)
     check(r.status == 200 and r.body.split(b"\r\n")[0].endswith(b",lat,lon"),
           "csv of a scenario with an origin has lat, lon", r)
+
+    r = api.get("/v1/jobs/%s/result.svg?uav=alpha" % geo)
+    check(r.status == 400 and r.json()["errors"][0]["parameter"] == "uav",
+          "?uav= of a plan that is no fleet's is 400 naming uav", r)
+    check_fleet(fleet)
 
     for bad in ("tolerance_m=0", "tolerance_m=abc", "speed_step_mps=-1"):
         r = direct.get("/v1/jobs/%s/result.qgc-plan?%s" % (geo, bad))
