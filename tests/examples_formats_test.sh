@@ -5,7 +5,8 @@
 # holds the same items, the KML and the SVG are well-formed XML (parsed by expat), the
 # waypoints keep the track within the tolerance, the GeoJSON is valid RFC 7946 (@placemarkio/check-geojson, from
 # node_modules/) with each leg's own energy, and `buoyplan check` of the plan
-# gives back its energy (a cyclical plan's: the mission's, all laps). An example without an
+# gives back its energy (a cyclical plan's: the mission's, all laps). A fleet example's plan is
+# checked so aircraft by aircraft (--uav), and as a whole in GeoJSON, SVG and KML. An example without an
 # origin is given one, and every example runs with no wall clock limit, so that a loaded
 # machine cannot stop a solve early with a partial iterate.
 # Solves two at a time: about two minutes on two cores.
@@ -30,24 +31,16 @@ export -f solve_one
 export bin work
 ls "$src"/examples/*.json | xargs -P 2 -I{} bash -c 'solve_one {}'
 
-failed=0
-while read -r name code; do
-  if [ "$code" -ne 0 ] && [ "$code" -ne 3 ]; then  # 3: a result that is not a plan to fly
-    echo "FAIL $name: solve exited $code"; failed=$((failed + 1)); continue
-  fi
-  plan="$work/$name.plan.json"
-  if ! python3 -c "import json, sys; sys.exit(0 if json.load(open(sys.argv[1]))['trajectory'] else 1)" \
-    "$plan"; then
-    echo "skip $name: its plan has no trajectory (exit $code, status $(python3 -c \
-      "import json, sys; print(json.load(open(sys.argv[1]))['status'])" "$plan")): nothing to fly"
-    continue
-  fi
-  ok=1
-  for fmt in qgc-plan mavlink-wpl kml geojson svg; do
+# One flight's plan ($2, of scenario $3) as NAME ($1): every format rendered, the plan's energy
+# given back by `buoyplan check`, the GeoJSON's legs summing to it, the mission formats'
+# structure. Sets ok=0 on any failure.
+check_flight() {
+  local name=$1 plan=$2 scenario=$3
+  for fmt in qgc-plan mavlink-wpl kml geojson svg csv; do
     "$bin" render "$plan" --format $fmt -o "$work/$name.$fmt" 2>"$work/err" || {
       echo "FAIL $name: render $fmt"; cat "$work/err"; ok=0; }
   done
-  "$bin" check "$work/$name.json" "$plan" >"$work/$name.check.json" 2>/dev/null
+  "$bin" check "$scenario" "$plan" >"$work/$name.check.json" 2>/dev/null
   python3 - "$plan" "$work/$name.check.json" <<'PY' || ok=0
 import json, sys
 plan = json.load(open(sys.argv[1]))
@@ -106,6 +99,73 @@ print("ok   %s: %d items, %d waypoints, largest deviation %.2f m" % (
     f["buoyplan"]["max_deviation_m"]))
 PY
     ok=0
+}
+
+# A fleet plan ($2) as NAME ($1): each aircraft's flight checked as a plan of its own (its
+# tour plan document, checked against the scenario it echoes), and the whole fleet as GeoJSON
+# (a feature per aircraft, its energy its part's, summing to the fleet's), SVG and KML (one
+# Folder per aircraft). Sets ok=0 on any failure.
+check_fleet() {
+  local name=$1 plan=$2 uav
+  for uav in $(python3 -c "import json, sys
+print(' '.join(a['uav'] for a in json.load(open(sys.argv[1]))['fleet'] if a['plan']))" "$plan"); do
+    "$bin" render "$plan" --uav "$uav" --format json -o "$work/$name.$uav.plan.json" || {
+      echo "FAIL $name: render json --uav $uav"; ok=0; continue; }
+    python3 -c "import json, sys
+p = json.load(open(sys.argv[1]))
+json.dump({k: p[k] for k in ('buoys', 'wind', 'params', 'mission', 'origin')}, open(sys.argv[2], 'w'))" \
+      "$work/$name.$uav.plan.json" "$work/$name.$uav.json"
+    check_flight "$name.$uav" "$work/$name.$uav.plan.json" "$work/$name.$uav.json"
+  done
+  for fmt in geojson svg kml; do
+    "$bin" render "$plan" --format $fmt -o "$work/$name.$fmt" 2>"$work/err" || {
+      echo "FAIL $name: render $fmt of the fleet"; cat "$work/err"; ok=0; }
+  done
+  python3 - "$plan" "$work/$name.geojson" "$work/$name.svg" "$work/$name.kml" <<'PY' || ok=0
+import json, sys, xml.dom.minidom
+plan, g = json.load(open(sys.argv[1])), json.load(open(sys.argv[2]))
+parts = {a["uav"]: a for a in plan["fleet"]}
+aircraft = [f["properties"] for f in g["features"] if f["properties"]["kind"] != "buoy"]
+assert sorted(a["uav"] for a in aircraft) == sorted(parts), aircraft  # idle ones where they stay
+for a in aircraft:
+    assert a["energy_J"] == parts[a["uav"]]["energy_J"], a
+total = sum(a["energy_J"] for a in aircraft)
+assert abs(total - plan["energy_J"]) <= 1e-6 * plan["energy_J"], (total, plan["energy_J"])
+for f in g["features"]:
+    if f["properties"]["kind"] == "buoy":
+        uav = f["properties"]["uav"]
+        assert f["properties"]["id"] in parts[uav]["buoys"], f["properties"]
+svg = xml.dom.minidom.parse(sys.argv[3]).documentElement
+assert svg.tagName == "svg", svg.tagName
+kml = xml.dom.minidom.parse(sys.argv[4])
+names = [f.getElementsByTagName("name")[0].firstChild.data
+         for f in kml.getElementsByTagName("Folder")]
+assert all(names.count(uav) == 1 for uav in parts), names
+print("ok   %s: a fleet of %d, %.1f kJ" % (sys.argv[1].split("/")[-1], len(parts),
+                                          plan["energy_J"] / 1e3))
+PY
+}
+
+failed=0
+while read -r name code; do
+  if [ "$code" -ne 0 ] && [ "$code" -ne 3 ]; then  # 3: a result that is not a plan to fly
+    echo "FAIL $name: solve exited $code"; failed=$((failed + 1)); continue
+  fi
+  plan="$work/$name.plan.json"
+  ok=1
+  if python3 -c "import json, sys; sys.exit(0 if 'fleet' in json.load(open(sys.argv[1])) else 1)" \
+    "$plan"; then
+    check_fleet "$name" "$plan"
+    [ $ok -eq 1 ] || { echo "FAIL $name"; failed=$((failed + 1)); }
+    continue
+  fi
+  if ! python3 -c "import json, sys; sys.exit(0 if json.load(open(sys.argv[1]))['trajectory'] else 1)" \
+    "$plan"; then
+    echo "skip $name: its plan has no trajectory (exit $code, status $(python3 -c \
+      "import json, sys; print(json.load(open(sys.argv[1]))['status'])" "$plan")): nothing to fly"
+    continue
+  fi
+  check_flight "$name" "$plan" "$work/$name.json"
   [ $ok -eq 1 ] || { echo "FAIL $name"; failed=$((failed + 1)); }
 done < <(sort "$work/solved")
 # RFC 7946, by a checker of its own (it rejects, e.g., properties on a FeatureCollection).
