@@ -3635,7 +3635,7 @@ components:
               description: Its tour's duration, s.
             status:
               $ref: '#/components/schemas/PlanStatus'
-              description: Kind `flight`; its tour plan's status.
+              description: Its tour plan's status; absent when it has no tour.
             message:
               type: string
               description: Kind `idle`; why it stays.

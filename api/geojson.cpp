@@ -79,20 +79,8 @@ Json aircraft_properties(const FleetFlight& a) {
           {"duration_s", number_or_null(a.duration_s)}};
 }
 
-// One aircraft's whole flight, its legs joined (each loiter's lap drawn once); an aircraft
-// with nothing to fly is a point where it stays, with the reason (none when the plan does
-// not say where that is).
-std::optional<Json> aircraft_feature(const GeoFrame& frame, const FleetFlight& a) {
-  Json properties = aircraft_properties(a);
-  if (!a.plan) {
-    if (!a.start) return std::nullopt;
-    properties["kind"] = "idle";
-    properties["message"] = a.message;
-    return feature(point(frame, *a.start), std::move(properties));
-  }
-  const PlanView& view = *a.plan;
-  properties["kind"] = "flight";
-  properties["status"] = view.status;
+// Its ground track, each leg's points once (a loiter's lap drawn once).
+Json track_coordinates(const GeoFrame& frame, const PlanView& view) {
   Json coordinates = Json::array();
   for (const PlanLeg& leg : view.legs)
     for (const PlanPoint& p : leg.points)
@@ -101,7 +89,26 @@ std::optional<Json> aircraft_feature(const GeoFrame& frame, const FleetFlight& a
         if (coordinates.empty() || coordinates.back() != position)
           coordinates.push_back(std::move(position));
       }
-  if (view.start_time && !view.legs.empty()) {
+  return coordinates;
+}
+
+// One aircraft's whole flight as a LineString; an aircraft with nothing to fly (nothing to
+// do, or a tour that failed without a trajectory) is the Point where it stays, with the
+// reason (none when the plan does not say where that is: RFC 7946 has no empty geometry).
+std::optional<Json> aircraft_feature(const GeoFrame& frame, const FleetFlight& a) {
+  Json properties = aircraft_properties(a);
+  Json coordinates = a.plan ? track_coordinates(frame, *a.plan) : Json::array();
+  if (a.plan) properties["status"] = a.plan->status;
+  if (coordinates.size() < 2) {  // a LineString has two positions at least
+    if (!a.start) return std::nullopt;
+    properties["kind"] = "idle";
+    properties["message"] =
+        a.plan ? "its " + a.plan->status + " tour has nothing to fly" : a.message;
+    return feature(point(frame, *a.start), std::move(properties));
+  }
+  const PlanView& view = *a.plan;
+  properties["kind"] = "flight";
+  if (view.start_time) {
     const std::size_t last = view.legs.size() - 1;
     properties["start_time"] = rfc3339(*view.start_time);
     properties["end_time"] =

@@ -189,6 +189,18 @@ TEST_CASE("a fleet's GeoJSON has a feature per aircraft's flight with its figure
   CHECK(std::abs(idle[0]["geometry"]["coordinates"][1].get<double>() - charlie.lat) < 1e-7);
 }
 
+TEST_CASE("a fleet's GeoJSON has an aircraft whose tour has no trajectory where it stays") {
+  Json failed = fleet_document();
+  failed["fleet"][1]["plan"]["status"] = "failed";
+  failed["fleet"][1]["plan"]["trajectory"] = Json::array();
+  const Json g = Json::parse(render_plan(format("geojson"), failed).body);
+  const std::vector<Json> idle = features_of_kind(g, "idle");
+  REQUIRE(idle.size() == 2);  // bravo, then charlie
+  CHECK(idle[0]["properties"]["uav"] == "bravo");
+  CHECK(idle[0]["geometry"]["type"] == "Point");  // RFC 7946: no LineString of one position
+  CHECK(idle[0]["properties"]["message"] == "its failed tour has nothing to fly");
+}
+
 TEST_CASE("a fleet's GeoJSON gives each buoy the aircraft that serves it") {
   const Json g = Json::parse(render_plan(format("geojson"), fleet_document()).body);
   const std::vector<Json> buoys = features_of_kind(g, "buoy");
