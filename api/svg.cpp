@@ -1094,9 +1094,10 @@ void draw_fleet_map(std::string& out, const Box& box, const FleetView& fleet, co
   vertical_text(out, box.left - 62, box.top + box.height / 2, "y north (m)");
 }
 
-// "16.95 of 40.00 kJ (42 %) · 148.5 s · w2 → w1", or why it stays.
+// "16.95 of 40.00 kJ (42 %) · 148.5 s · w2 → w1", or why it stays (the plan's message:
+// "nothing to collect: it stays at its launch point").
 std::string aircraft_words(const FleetFlight& f) {
-  if (!f.plan) return "stays at its launch point: " + f.message;
+  if (!f.plan) return f.message;
   std::string s = label(f.energy_J / 1e3, 2) + " of " + label(f.battery_J / 1e3, 2) + " kJ (" +
                   label(100 * f.energy_J / f.battery_J, 0) + " %) \u00b7 " +
                   label(f.duration_s, 1) + " s \u00b7 ";

@@ -237,7 +237,8 @@ TEST_CASE("a fleet's SVG draws each aircraft and the buoys it serves in its own 
   // One legend: a row per aircraft, the one with nothing to do saying so.
   const std::size_t charlie = svg.find("class=\"legend-aircraft\" data-uav=\"charlie\"");
   REQUIRE(charlie != std::string::npos);
-  CHECK(svg.find("stays at its launch point", charlie) != std::string::npos);
+  CHECK(svg.find(fleet_document()["fleet"][2]["message"].get<std::string>(), charlie) !=
+        std::string::npos);
 }
 
 TEST_CASE("a bad field of an aircraft's plan is named where it is in the fleet plan") {
