@@ -185,6 +185,10 @@ const std::vector<Option>& options() {
              "seconds a silent worker keeps its job (shared store)"),
       number("max-attempts", &Config::max_attempts, 3, at_least(1),
              "takes of one job before it fails worker_lost"),
+      // Each a thread and a store connection that waits for its tours' child jobs; a fleet
+      // job beyond them runs its tours one after another in one solver process.
+      number("fleet-coordinators", &Config::fleet_coordinators, 8, between(0, 256),
+             "fleet jobs this process fans out as child jobs at once"),
       // The scenario is refused 413; a larger result fails its job.
       number("max-job-bytes", &Config::max_job_bytes, std::size_t{4} << 20, at_least(1024),
              "largest stored scenario or plan of one job"),

@@ -36,6 +36,7 @@ struct Config {
   std::string store;
   double lease_s;
   int max_attempts;
+  int fleet_coordinators;
   std::size_t max_job_bytes;
   std::size_t max_store_bytes;
 

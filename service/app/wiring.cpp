@@ -34,6 +34,7 @@ WorkerOptions worker_options(const Config& config) {
   options.job_time_limit_s = config.job_time_limit_s;
   options.kill_grace_s = config.kill_grace_s;
   options.memory_limit_bytes = config.job_memory_limit_bytes;
+  options.fleet_coordinators = config.fleet_coordinators;
   return options;
 }
 
@@ -52,9 +53,11 @@ StoreOptions store_options(const Config& config) {
   options.lease = std::chrono::milliseconds(static_cast<long long>(config.lease_s * 1000));
   options.max_bytes = config.max_store_bytes;
   // A connection for each thread that may use the store at once (every HTTP connection,
-  // every worker, JobManager's janitor and lease keeper): no caller waits for one.
+  // every worker and fleet coordinator, JobManager's janitor and lease keeper): no caller
+  // waits for one.
   options.max_connections = static_cast<std::size_t>(config.max_connections) +
-                            static_cast<std::size_t>(config.effective_workers()) + 2;
+                            static_cast<std::size_t>(config.effective_workers()) +
+                            static_cast<std::size_t>(config.fleet_coordinators) + 2;
   return options;
 }
 

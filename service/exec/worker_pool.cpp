@@ -11,6 +11,7 @@
 
 #include "service/app/log.h"
 #include "service/exec/child_protocol.h"
+#include "service/exec/plan_outcome.h"
 #include "solver/number_text.h"
 
 namespace buoyplan::service {
@@ -24,28 +25,6 @@ std::string signal_text(int sig) {
 }
 
 JobError error(const char* code, std::string message) { return JobError{code, std::move(message)}; }
-
-// The plan the child wrote: parsed, then stored compact.
-struct ParsedPlan {
-  std::shared_ptr<const std::string> text;
-  std::string status;
-  std::string message;
-  std::optional<double> energy_J;
-};
-std::optional<ParsedPlan> parse_plan_output(const std::string& output) {
-  const nlohmann::json plan = nlohmann::json::parse(output, nullptr, false);
-  if (!plan.is_object() || !plan.contains("status") || !plan["status"].is_string())
-    return std::nullopt;
-  ParsedPlan p;
-  p.status = plan["status"].get<std::string>();
-  if (plan.contains("message") && plan["message"].is_string())
-    p.message = plan["message"].get<std::string>();
-  if (plan.contains("energy_J") && plan["energy_J"].is_number())
-    p.energy_J = plan["energy_J"].get<double>();
-  p.text = std::make_shared<const std::string>(
-      plan.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
-  return p;
-}
 
 // Another attempt runs the job now: this one writes nothing more (kLeaseLost stays).
 bool lease_lost(const Assignment& job) {
@@ -62,30 +41,14 @@ Outcome interpret_child_exit(const ChildExit& exit, StopReason why, const std::s
                              double job_time_limit_s, std::size_t memory_limit_bytes) {
   Outcome o;
   o.solve_seconds = exit.wall_s;
-  const JobError time_limit =
-      error(kJobErrorTimeLimit, "the solve exceeded this server's time limit of " +
-                                    number_text(job_time_limit_s) + " s");
-  const JobError cancelled = error(kJobErrorCancelled, "cancelled by request");
-  const JobError shutdown = error(kJobErrorShutdown, "cancelled: the server shut down");
-  // What a stop we asked for becomes; the plan the child wrote, if any, is kept with it.
-  auto stopped = [&]() -> Outcome& {
-    if (why == StopReason::kTimeLimit) {
-      o.state = JobState::kFailed;
-      o.error = time_limit;
-    } else {
-      o.state = JobState::kCancelled;
-      o.error = why == StopReason::kShutdown ? shutdown : cancelled;
-    }
-    return o;
-  };
-
   if (!exit.spawned) {
     o.error = error(kJobErrorInternal, "could not start a worker process: " + exit.spawn_error);
     return o;
   }
   if (exit.signaled) {
     if (why != StopReason::kNone) {
-      stopped();
+      o = stopped_outcome(why, job_time_limit_s);
+      o.solve_seconds = exit.wall_s;
       if (exit.killed) o.error->message += " (the worker was killed after the grace period)";
       return o;
     }
@@ -102,21 +65,8 @@ Outcome interpret_child_exit(const ChildExit& exit, StopReason why, const std::s
                                              : "the worker wrote no valid plan" + last_words(tail));
       return o;
     }
-    o.result = plan->text;
-    o.plan_status = plan->status;
-    o.energy_J = plan->energy_J;
-    if (exit.exit_code == kExitOk) {
-      o.state = JobState::kSucceeded;
-      return o;
-    }
-    if (why != StopReason::kNone) return stopped();
-    if (plan->status == "cancelled") {  // nobody asked: a signal from outside
-      o.error = error(kJobErrorInternal, "the worker stopped without being asked");
-      return o;
-    }
-    // Only a proof makes a job infeasible; a solver that found nothing says so (issue 15).
-    o.error = error(plan->status == "infeasible" ? kJobErrorInfeasible : kJobErrorNoPlanFound,
-                    plan->message.empty() ? "no feasible plan was found" : plan->message);
+    o = plan_outcome(*plan, exit.exit_code == kExitOk, why, job_time_limit_s);
+    o.solve_seconds = exit.wall_s;
     return o;
   }
   if (exit.exit_code == kExitOutOfMemory) {
@@ -138,7 +88,9 @@ Outcome interpret_child_exit(const ChildExit& exit, StopReason why, const std::s
 }
 
 WorkerPool::WorkerPool(JobManager& jobs, WorkerOptions options)
-    : jobs_(jobs), options_(std::move(options)) {}
+    : jobs_(jobs),
+      options_(std::move(options)),
+      fleets_(jobs, options_.fleet_coordinators, options_.job_time_limit_s) {}
 
 WorkerPool::~WorkerPool() { join(); }
 
@@ -150,6 +102,7 @@ void WorkerPool::join() {
   for (std::thread& t : threads_)
     if (t.joinable()) t.join();
   threads_.clear();
+  fleets_.join();
 }
 
 void WorkerPool::loop() {
@@ -163,27 +116,25 @@ void WorkerPool::loop() {
       continue;
     }
     if (!job) return;
+    if (fleets_.take(*job)) continue;
     ++busy_;
     run(*job);
     --busy_;
   }
 }
 
-// The end of a job is kept until the store takes it: a store that is down for a while
-// loses nothing a worker has finished (unless this process stops meanwhile, or its lease
-// is found lost when the store is back; then another worker runs the job again).
-void WorkerPool::finish(const Assignment& job, const Outcome& outcome) {
+void finish_job(JobManager& jobs, const Assignment& job, const Outcome& outcome) {
   for (int attempt = 0;; ++attempt) {
     try {
-      jobs_.report_finished(job, outcome);
+      jobs.report_finished(job, outcome);
       return;
     } catch (const StoreUnavailable& e) {
       if (attempt % 10 == 0)
         log::warn("job_end_waiting_for_store", {{"job_id", job.id}, {"reason", e.what()}});
-      if (jobs_.closed()) return;
+      if (jobs.closed()) return;
       std::this_thread::sleep_for(std::chrono::milliseconds(500));
       if (lease_lost(job)) {
-        jobs_.release(job);
+        jobs.release(job);
         return;
       }
     }
@@ -274,7 +225,7 @@ void WorkerPool::run(const Assignment& job) {
     jobs_.release(job);  // another worker runs it again; nothing is lost
     return;
   }
-  finish(job, interpret_child_exit(exit, why, tail, options_.job_time_limit_s,
+  finish_job(jobs_, job, interpret_child_exit(exit, why, tail, options_.job_time_limit_s,
                                    options_.memory_limit_bytes));
 }
 

@@ -43,6 +43,10 @@ JobListQuery job_list_query(const httplib::Request& req) {
     if (!query.state)
       throw bad_parameter("state", "must be queued, running, succeeded, failed or cancelled");
   }
+  if (req.has_param("parent")) {
+    query.parent = req.get_param_value("parent");
+    if (query.parent.empty()) throw bad_parameter("parent", "must be a job id");
+  }
   return query;
 }
 

@@ -29,6 +29,7 @@ struct JobListQuery {
   std::size_t limit = kDefaultLimit;
   std::optional<std::uint64_t> before;  // ?cursor=: a next_cursor of an earlier page
   std::optional<JobState> state;
+  std::string parent;  // ?parent=ID: a fleet job's children only ("" = every job)
 };
 JobListQuery job_list_query(const httplib::Request& req);
 

@@ -22,12 +22,20 @@ const char* to_string(JobState state);
 std::optional<JobState> job_state_from_string(std::string_view name);
 inline bool is_terminal(JobState s) { return s != JobState::kQueued && s != JobState::kRunning; }
 
-// The latest progress line of the worker: as `buoyplan solve --progress` writes it.
+// A fleet job's child jobs (its tours): how many have ended of those submitted so far.
+struct ChildCount {
+  int done = 0;
+  int total = 0;
+};
+
+// The latest progress line of the worker: as `buoyplan solve --progress` writes it; a fleet
+// job's coordinator adds its children's count (phase "fleet").
 struct JobProgress {
   std::string phase;
   int iteration = 0;
   std::optional<double> best_energy_J;  // absent until a feasible iterate exists
   double elapsed_s = 0;
+  std::optional<ChildCount> children;  // a fleet job's only
 };
 
 // Why a worker stops its child (what each does to it: service/exec/child_protocol.h). The
@@ -72,6 +80,7 @@ struct JobRecord {
   int attempts = 0;     // times a worker took the job (a lost worker's job is taken again)
 
   std::string owner;                // name of the API key that created it; "" = keys off
+  std::string parent;               // the fleet job whose tour this job solves; "" = none
   std::string idempotency_key;      // "" = none
   std::uint64_t body_hash = 0;      // of the request body: an Idempotency-Key replay must match
   std::uint64_t scenario_hash = 0;  // of the canonical scenario: the result cache key

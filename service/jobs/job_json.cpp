@@ -21,10 +21,12 @@ Json finite_or_null(std::optional<double> x) {
 }  // namespace
 
 Json progress_to_json(const JobProgress& p) {
-  return {{"phase", p.phase},
-          {"iteration", p.iteration},
-          {"best_energy_J", finite_or_null(p.best_energy_J)},
-          {"elapsed_s", std::isfinite(p.elapsed_s) ? p.elapsed_s : 0.0}};
+  Json out = {{"phase", p.phase},
+              {"iteration", p.iteration},
+              {"best_energy_J", finite_or_null(p.best_energy_J)},
+              {"elapsed_s", std::isfinite(p.elapsed_s) ? p.elapsed_s : 0.0}};
+  if (p.children) out["children"] = {{"done", p.children->done}, {"total", p.children->total}};
+  return out;
 }
 
 Json job_to_json(const JobRecord& job, std::optional<std::size_t> queue_position) {
@@ -32,6 +34,7 @@ Json job_to_json(const JobRecord& job, std::optional<std::size_t> queue_position
   Json out = {
       {"id", job.id},
       {"state", to_string(job.state)},
+      {"parent", job.parent.empty() ? Json(nullptr) : Json(job.parent)},
       {"created_at", log::timestamp(job.created_at)},
       {"started_at", time_or_null(job.started_at)},
       {"finished_at", time_or_null(job.finished_at)},

@@ -104,6 +104,7 @@ SubmitResult JobManager::submit(const SubmitRequest& request) {
   JobRecord job;
   job.created_at = WallClock::now();
   job.owner = request.owner;
+  job.parent = request.parent;
   job.idempotency_key = request.idempotency_key;
   job.body_hash = request.body_hash;
   job.scenario_hash = request.scenario_hash;
@@ -127,7 +128,7 @@ SubmitResult JobManager::submit(const SubmitRequest& request) {
     job.result = cached->result;
     job.plan_status = cached->plan_status;
     job.energy_J = cached->energy_J;
-  } else if (store_.queue_depth() >= queue_capacity_) {
+  } else if (request.parent.empty() && store_.queue_depth() >= queue_capacity_) {
     metrics_.count_rejected("queue_full");
     throw unavailable(
         ProblemCode::kQueueFull,
@@ -236,6 +237,15 @@ JobRecord JobManager::remove(const std::string& id) {
   if (!is_terminal(job->state))
     throw ProblemError(ProblemCode::kJobActive, "job " + id + " is " + to_string(job->state) +
                                                     ": cancel it first, or wait for it to end");
+  for (const JobRecord& child : children(id)) {
+    if (!is_terminal(child.state)) {
+      try {
+        cancel(child.id);
+      } catch (const ProblemError&) {  // it ended or went meanwhile
+      }
+    }
+    store_.erase(child.id);
+  }
   store_.erase(id);
   log::info("job_deleted", {{"job_id", id}});
   return *job;
@@ -244,6 +254,19 @@ JobRecord JobManager::remove(const std::string& id) {
 JobPage JobManager::list(std::size_t limit, std::optional<std::uint64_t> before,
                          std::optional<JobState> state) const {
   return store_.list(limit, before, state);
+}
+
+std::vector<JobRecord> JobManager::children(const std::string& parent) const {
+  constexpr std::size_t kPage = 100;
+  std::vector<JobRecord> found;
+  std::optional<std::uint64_t> before;
+  do {
+    const JobPage page = store_.list(kPage, before, std::nullopt);
+    for (const JobRecord& job : page.jobs)
+      if (job.parent == parent) found.push_back(job);
+    before = page.next;
+  } while (before);
+  return found;
 }
 
 void JobManager::stop_accepting() {

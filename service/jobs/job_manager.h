@@ -49,6 +49,10 @@ struct SubmitRequest {
   std::string idempotency_key;      // "" = none
   std::uint64_t body_hash = 0;      // fingerprint of the request body
   std::string owner;                // the API key's name ("" = keys off)
+  // The fleet job whose tour this is ("" = none). A child is admitted beyond the queue's
+  // capacity: its parent already holds a place in it, and refusing the child would leave
+  // the parent waiting for nothing.
+  std::string parent;
 };
 
 enum class SubmitKind {
@@ -110,19 +114,23 @@ class JobManager {
                                 const StillWanted& still_wanted = {});
 
   // A queued job ends cancelled at once; a running one is asked to stop (its worker gets
-  // SIGTERM) and ends cancelled shortly. A cancelled job is returned as it is. Throws
-  // ProblemError not-found, job-finished.
+  // SIGTERM; a fleet job's coordinator cancels its children) and ends cancelled shortly. A
+  // cancelled job is returned as it is. Throws ProblemError not-found, job-finished.
   JobRecord cancel(const std::string& id);
-  // Forgets a finished job. Throws ProblemError not-found, job-active.
+  // Forgets a finished job, and its children (a fleet job's: the unfinished ones are
+  // cancelled first). Throws ProblemError not-found, job-active.
   JobRecord remove(const std::string& id);
 
   JobPage list(std::size_t limit, std::optional<std::uint64_t> before,
                std::optional<JobState> state) const;
+  // Every job whose parent is `parent`, newest first (a scan of the whole store).
+  std::vector<JobRecord> children(const std::string& parent) const;
 
   // --- workers ---
   // Blocks until a job is queued (it is then running) or the manager closes (nullopt).
   // A job whose lease ran out is taken again, or ends failed worker_lost after
-  // max_attempts.
+  // max_attempts. A child whose parent is gone, has ended or is being cancelled ends
+  // cancelled instead (its fleet's coordinator was lost and nobody waits for it).
   std::optional<Assignment> take();
   // Both are fenced with the assignment's attempt: an attempt whose lease is lost (the job
   // was taken again) writes nothing; its write is refused, logged, and its stop set.
@@ -165,7 +173,10 @@ class JobManager {
     std::shared_ptr<std::atomic<int>> stop;
     Lease lease;
     SteadyClock::time_point renewed;
+    std::string parent;  // JobRecord::parent
   };
+  // Why a child's parent no longer wants it ("" = it does; no parent: it is wanted).
+  std::string orphaned_because(const std::string& parent) const;
   // What take() makes of a delivered job: it runs now, or it ended (lost, or already over).
   std::optional<JobRecord> start(const Lease& lease);
   // Tells the worker of this attempt to stop at once (its lease is lost); logs it once.

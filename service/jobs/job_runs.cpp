@@ -8,15 +8,30 @@
 
 namespace buoyplan::service {
 
+std::string JobManager::orphaned_because(const std::string& parent) const {
+  if (parent.empty()) return {};
+  const std::optional<JobRecord> p = store_.get_status(parent);
+  if (!p) return "its fleet job " + parent + " is gone";
+  if (is_terminal(p->state)) return "its fleet job " + parent + " has ended " + to_string(p->state);
+  if (p->cancel_requested) return "its fleet job " + parent + " is being cancelled";
+  return {};
+}
+
 std::optional<JobRecord> JobManager::start(const Lease& lease) {
   const int max_attempts = limits_.max_attempts;
+  const std::optional<JobRecord> before = store_.get_status(lease.job_id);
+  const std::string orphaned = before ? orphaned_because(before->parent) : std::string();
   bool changed = false;
   const auto job = store_.update(lease.job_id, [&](JobRecord& j) {
     changed = false;  // a shared store may apply the change more than once (a retry)
     if (is_terminal(j.state)) return false;
     const auto now = WallClock::now();
     changed = true;
-    if (j.state == JobState::kRunning && j.cancel_requested) {
+    if (!orphaned.empty()) {
+      j.state = JobState::kCancelled;
+      j.cancel_requested = true;
+      j.error = JobError{kJobErrorCancelled, "cancelled: " + orphaned};
+    } else if (j.state == JobState::kRunning && j.cancel_requested) {
       j.state = JobState::kCancelled;  // asked to stop while its worker was lost
       j.error = JobError{kJobErrorCancelled, "cancelled by request; its worker was lost"};
     } else if (j.attempts >= max_attempts) {
@@ -61,7 +76,7 @@ std::optional<Assignment> JobManager::take() {
       // a Redis outage, and one of its own slots took the job again): that one is lost.
       if (const auto it = running_.find(job->id); it != running_.end())
         lose_lease(job->id, it->second, "taken again by this process");
-      running_[job->id] = Running{stop, held, SteadyClock::now()};
+      running_[job->id] = Running{stop, held, SteadyClock::now(), job->parent};
     }
     if (!store_.shared()) {
       // submit() inserts and logs "queued" under this lock; waiting for it keeps the job's
@@ -205,9 +220,10 @@ void JobManager::keep_leases() {
           }
           it->second.renewed = SteadyClock::now();
         }
+        // A cancel from another replica, or a child its fleet no longer wants.
         const std::optional<JobRecord> now = store_.get_status(id);
         int expected = static_cast<int>(StopReason::kNone);
-        if (!now || now->cancel_requested)
+        if (!now || now->cancel_requested || !orphaned_because(job.parent).empty())
           job.stop->compare_exchange_strong(expected, static_cast<int>(StopReason::kCancel));
       } catch (const StoreUnavailable& e) {
         log::warn("lease_not_renewed", {{"job_id", id}, {"reason", e.what()}});

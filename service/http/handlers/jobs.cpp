@@ -28,9 +28,10 @@ std::string idempotency_key(const httplib::Request& req) {
   return key;
 }
 
-// A page of the client's own jobs: pages of every job, filtered, at most kScanPages of
-// them per request (then next points past what was scanned).
-JobPage own_jobs(const JobManager& jobs, const JobListQuery& query) {
+// A page of the jobs a client may list (a submitter its own), of one parent when asked:
+// pages of every job, filtered, at most kScanPages of them per request (then next points
+// past what was scanned).
+JobPage filtered_jobs(const JobManager& jobs, const JobListQuery& query, bool own_only) {
   constexpr int kScanPages = 20;
   const std::string& owner = current_request().client.name;
   std::optional<std::uint64_t> before = query.before;
@@ -38,7 +39,8 @@ JobPage own_jobs(const JobManager& jobs, const JobListQuery& query) {
   for (int scanned = 0; scanned < kScanPages; ++scanned) {
     const JobPage page = jobs.list(JobListQuery::kMaxLimit, before, query.state);
     for (const JobRecord& job : page.jobs) {
-      if (job.owner != owner) continue;
+      if ((own_only && job.owner != owner) || (!query.parent.empty() && job.parent != query.parent))
+        continue;
       out.jobs.push_back(job);
       if (out.jobs.size() == query.limit) {
         out.next = job.sequence;
@@ -87,8 +89,9 @@ void submit_job(HandlerContext& context, const httplib::Request& req, httplib::R
 void list_jobs(HandlerContext& context, const httplib::Request& req, httplib::Response& res,
                const PathParams&) {
   const JobListQuery query = job_list_query(req);
-  const JobPage page = current_request().client.role == ClientRole::kSubmit
-                           ? own_jobs(context.jobs, query)
+  const bool own_only = current_request().client.role == ClientRole::kSubmit;
+  const JobPage page = own_only || !query.parent.empty()
+                           ? filtered_jobs(context.jobs, query, own_only)
                            : context.jobs.list(query.limit, query.before, query.state);
   Json items = Json::array();
   for (const JobRecord& job : page.jobs) items.push_back(job_to_json(job, context.jobs));

@@ -26,10 +26,12 @@ std::optional<WallClock::time_point> time_from(const Json& j) {
 const std::shared_ptr<const std::string> kResultLeftOut = std::make_shared<const std::string>();
 
 Json progress_to_json(const JobProgress& p) {
-  return {{"phase", p.phase},
-          {"iteration", p.iteration},
-          {"best_energy_J", p.best_energy_J ? Json(*p.best_energy_J) : Json(nullptr)},
-          {"elapsed_s", p.elapsed_s}};
+  Json out = {{"phase", p.phase},
+              {"iteration", p.iteration},
+              {"best_energy_J", p.best_energy_J ? Json(*p.best_energy_J) : Json(nullptr)},
+              {"elapsed_s", p.elapsed_s}};
+  if (p.children) out["children"] = {{"done", p.children->done}, {"total", p.children->total}};
+  return out;
 }
 
 JobProgress progress_from_json(const Json& p) {
@@ -38,6 +40,9 @@ JobProgress progress_from_json(const Json& p) {
   progress.iteration = p.at("iteration").get<int>();
   if (p.at("best_energy_J").is_number()) progress.best_energy_J = p["best_energy_J"].get<double>();
   progress.elapsed_s = p.at("elapsed_s").get<double>();
+  if (p.contains("children"))
+    progress.children = ChildCount{p["children"].at("done").get<int>(),
+                                   p["children"].at("total").get<int>()};
   return progress;
 }
 
@@ -55,6 +60,7 @@ std::string record_to_meta(const JobRecord& j) {
               {"cached", j.cached},
               {"attempts", j.attempts},
               {"owner", j.owner},
+              {"parent", j.parent},
               {"idempotency_key", j.idempotency_key},
               {"body_hash", j.body_hash},
               {"scenario_hash", j.scenario_hash},
@@ -80,6 +86,7 @@ JobRecord record_from_meta(const std::string& meta) {
   j.cached = m.at("cached").get<bool>();
   j.attempts = m.value("attempts", 0);
   j.owner = m.value("owner", "");  // records written before keys had none
+  j.parent = m.value("parent", "");  // records written before fleets had none
   j.idempotency_key = m.at("idempotency_key").get<std::string>();
   j.body_hash = m.at("body_hash").get<std::uint64_t>();
   j.scenario_hash = m.at("scenario_hash").get<std::uint64_t>();

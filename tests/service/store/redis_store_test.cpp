@@ -45,3 +45,15 @@ TEST_CASE("a job's owner survives the Redis record") {
   job.owner = "alice";
   CHECK(record_from_meta(record_to_meta(job)).owner == "alice");
 }
+
+TEST_CASE("a fleet child's parent and a fleet job's children count survive the Redis record") {
+  JobRecord job = record("j1", JobState::kRunning);
+  job.parent = "j0";
+  job.progress = JobProgress{"fleet", 3, 5e4, 1.5, ChildCount{2, 5}};
+  const JobRecord back = record_from_meta(record_to_meta(job));
+  CHECK(back.parent == "j0");
+  REQUIRE(back.progress->children);
+  CHECK(back.progress->children->done == 2);
+  CHECK(back.progress->children->total == 5);
+  CHECK(record_from_meta(record_to_meta(record("j2"))).parent.empty());
+}
