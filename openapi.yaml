@@ -195,6 +195,13 @@ paths:
           description: Only jobs in this state.
           schema:
             $ref: '#/components/schemas/JobState'
+        - name: parent
+          in: query
+          description: Only the child jobs of this fleet job (its tours; see `Job.parent`).
+            Without it, children are listed beside every other job.
+          schema:
+            type: string
+            minLength: 1
       responses:
         '401':
           $ref: '#/components/responses/Unauthorized'
@@ -1830,7 +1837,7 @@ components:
       enum: [queued, running, succeeded, failed, cancelled]
     Job:
       type: object
-      required: [id, state, created_at, started_at, finished_at, progress, error,
+      required: [id, state, parent, created_at, started_at, finished_at, progress, error,
                  cancel_requested, cached, attempts, result_available, plan_status, energy_J,
                  queue_position, links]
       properties:
@@ -1838,6 +1845,17 @@ components:
           type: string
         state:
           $ref: '#/components/schemas/JobState'
+        parent:
+          type: [string, 'null']
+          description: |
+            The fleet job whose tour this job solves; null for a job a client submitted. A
+            fleet job (mission type `fleet`) fans out: the tours its assignment search
+            prices are child jobs any worker takes, with leases, attempts and the result
+            cache as for any job, owned by the fleet job's owner. Cancelling the fleet job
+            cancels its unfinished children; deleting it deletes them; a child whose fleet
+            job has ended, is gone or is being cancelled is cancelled when a worker takes
+            it. Children are admitted beyond `--queue-depth` (their fleet job holds a place
+            in the queue already); `GET /v1/jobs?parent=ID` lists them.
         created_at:
           type: string
           format: date-time
@@ -1918,14 +1936,15 @@ components:
       properties:
         phase:
           type: string
-          pattern: '^((leg [0-9]+/[0-9]+ |entry )?(benchmark|nlp|sca|patterns)|tour|done)$'
+          pattern: '^((leg [0-9]+/[0-9]+ |entry )?(benchmark|nlp|sca|patterns)|tour|fleet|done)$'
           description: |
             `benchmark` (the straight line), `nlp` or `sca` (an iteration of the optimiser),
             `patterns` (a cyclical search rating its initial laps), `tour` (between a
             tour's legs), `done` (the last event of a solve: the plan it returned). A
             tour's leg is named first, as the leg it is in the plan (`leg 2/3 nlp`; a
             loiter is solved before the leg to it), and so is a cyclical plan's entry leg
-            (`entry nlp`), planned once the lap is.
+            (`entry nlp`), planned once the lap is. `fleet`: a fleet job's assignment
+            search, its tours solved by child jobs (`children`).
         iteration:
           type: integer
           description: The optimiser's iterations (Ipopt's, over every solve of the job, a
@@ -1943,6 +1962,21 @@ components:
           type: number
           description: s since the solve began, on one clock for the whole job (a tour's
             legs included). It never goes back from one event to the next.
+        children:
+          type: object
+          description: A fleet job's only (phase `fleet`), its child jobs so far; its
+            `iteration` is the tours its search has priced, its `best_energy_J` the
+            least energy of a whole fleet plan found so far, by the evaluator.
+          required: [done, total]
+          properties:
+            done:
+              type: integer
+              minimum: 0
+              description: Children that have ended (succeeded, failed or cancelled).
+            total:
+              type: integer
+              minimum: 0
+              description: Children submitted so far; the search submits more round by round.
     JobList:
       type: object
       required: [jobs, next_cursor]

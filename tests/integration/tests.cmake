@@ -31,6 +31,10 @@ foreach(script ${_it_scripts})
   set_tests_properties(integration_${name} PROPERTIES
     FIXTURES_REQUIRED buoyplan_node_modules TIMEOUT 180)
 endforeach()
+# A fleet solves ten tours or more (each run of examples/fleet_two_aircraft.json ~45 s of
+# solves on one core), twice in the Redis test.
+set_tests_properties(integration_fleet_fanout integration_redis_fleet_fanout PROPERTIES
+  TIMEOUT 480)
 
 # The dispatcher page and /docs in Debian's headless chromium (playwright-core), against the
 # memory store and a real redis-server; and that the committed /docs is what openapi.yaml gives.

@@ -7,7 +7,8 @@ TEST_CASE("each option set by a flag reaches its part's options") {
        "--job-time-limit",  "12.5", "--job-memory-limit", "536870912", "--max-string-chars", "20",
        "--max-json-values", "777",  "--queue-depth",      "5",         "--retry-after",      "7",
        "--lease",           "3",    "--max-attempts",     "2",         "--max-job-bytes",    "2048",
-       "--workers",         "3",    "--kill-grace",       "0.5",       "--max-risk-samples", "250"});
+       "--workers",         "3",    "--kill-grace",       "0.5",       "--max-risk-samples", "250",
+       "--fleet-coordinators", "2"});
   REQUIRE(r.error.empty());
   const AdmissionLimits admission = admission_limits(r.config);
   CHECK(admission.max_buoys == 9);
@@ -31,6 +32,7 @@ TEST_CASE("each option set by a flag reaches its part's options") {
   CHECK(workers.job_time_limit_s == 12.5);
   CHECK(workers.kill_grace_s == 0.5);
   CHECK(workers.memory_limit_bytes == 536870912u);
+  CHECK(workers.fleet_coordinators == 2);
 
   CHECK(evaluate_child(r.config).memory_limit_bytes == 536870912u);
 }
