@@ -1936,7 +1936,7 @@ components:
       properties:
         phase:
           type: string
-          pattern: '^((leg [0-9]+/[0-9]+ |entry )?(benchmark|nlp|sca|patterns)|tour|fleet|done)$'
+          pattern: '^((tour [0-9]+/[0-9]+ )?((leg [0-9]+/[0-9]+ |entry )?(benchmark|nlp|sca|patterns)|tour|done)|fleet)$'
           description: |
             `benchmark` (the straight line), `nlp` or `sca` (an iteration of the optimiser),
             `patterns` (a cyclical search rating its initial laps), `tour` (between a
@@ -1944,7 +1944,8 @@ components:
             tour's leg is named first, as the leg it is in the plan (`leg 2/3 nlp`; a
             loiter is solved before the leg to it), and so is a cyclical plan's entry leg
             (`entry nlp`), planned once the lap is. `fleet`: a fleet job's assignment
-            search, its tours solved by child jobs (`children`).
+            search, its tours solved by child jobs (`children`); a fleet job solved in one worker
+            (every `--fleet-coordinators` busy) names each tour first (`tour 2/10 leg 1/2 nlp`).
         iteration:
           type: integer
           description: The optimiser's iterations (Ipopt's, over every solve of the job, a

@@ -39,7 +39,7 @@ try:
     end = wait_terminal(api, undisturbed["id"], 300)
     check(end and end["state"] == "succeeded", "an undisturbed fleet job succeeds", end)
     reference, reference_energy = parts(api, undisturbed["id"])
-    tours = len(api.get("/v1/jobs?limit=100&parent=" + undisturbed["id"]).json()["jobs"])
+    reference_children = api.get("/v1/jobs?limit=100&parent=" + undisturbed["id"]).json()["jobs"]
 
     disturbed = submit(api, FLEET).json()
     some_done = wait_for(lambda: ((api.get("/v1/jobs/" + disturbed["id"]).json()["progress"]
@@ -62,10 +62,13 @@ try:
               for u in got) and abs(energy - reference_energy) <= 1e-9 * reference_energy,
           "with the same energy, aircraft by aircraft", {"got": got, "reference": reference})
     children = api.get("/v1/jobs?limit=100&parent=" + disturbed["id"]).json()["jobs"]
-    check(len(children) == tours and all(c["state"] == "succeeded" for c in children),
-          "its %d children all succeeded: one per tour, as the undisturbed run's %d"
-          % (len(children), tours),
+    # A tour the search tried may fail (no_plan_found) in both runs alike.
+    check(sorted(c["state"] for c in children)
+          == sorted(c["state"] for c in reference_children),
+          "one child per tour, ended as the undisturbed run's (%d, %d)"
+          % (len(children), len(reference_children)),
           [(c["state"], c["attempts"]) for c in children])
+    print("children taken again:", sum(c["attempts"] > 1 for c in children), flush=True)
 finally:
     api_server.stop()
     for w in workers:
