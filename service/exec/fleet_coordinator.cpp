@@ -286,15 +286,10 @@ void FleetCoordinator::coordinate(const Assignment& job) {
         scenario, [&](const std::vector<Scenario>& tours) { return run.solve(tours); },
         [&](const IterationSummary& summary) { return run.progress(summary); });
     why = run.why();
-    const Json written = api::plan_to_json(plan, scenario, api::parse_origin(document),
-                                           api::parse_start_time(document));
-    ParsedPlan parsed;
-    parsed.text = std::make_shared<const std::string>(dump(written));
-    parsed.status = to_string(plan.status);
-    parsed.message = plan.message;
-    if (written.contains("energy_J") && written["energy_J"].is_number())
-      parsed.energy_J = written["energy_J"].get<double>();
-    outcome = plan_outcome(parsed, plan_found(plan.status), why, job_time_limit_s_);
+    // The plan document as `buoyplan solve` writes it, read as the worker reads a child's.
+    const std::optional<ParsedPlan> parsed = parse_plan_output(dump(api::plan_to_json(
+        plan, scenario, api::parse_origin(document), api::parse_start_time(document))));
+    outcome = plan_outcome(parsed.value(), plan_found(plan.status), why, job_time_limit_s_);
   } catch (const std::exception& e) {
     why = static_cast<StopReason>(job.stop->load());
     outcome.state = JobState::kFailed;

@@ -47,9 +47,13 @@ try:
     final = job["progress"]["children"]
     check(len(children) == final["total"] == final["done"] and len(children) >= 2,
           "?parent= lists every child (%d), all ended" % len(children), final)
-    check(all(c["parent"] == fleet["id"] and c["state"] == "succeeded" for c in children),
-          "each child is a succeeded job of this fleet job",
-          [(c["parent"], c["state"]) for c in children])
+    # A tour the search tries may have no plan (failed no_plan_found): a result, too.
+    check(all(c["parent"] == fleet["id"] and c["state"] in ("succeeded", "failed")
+              and c["result_available"] for c in children),
+          "each child is a job of this fleet job that ended with a plan",
+          [(c["parent"], c["state"], c["plan_status"]) for c in children])
+    check(sum(c["state"] == "succeeded" for c in children) >= 2,
+          "the two parts' tours, at least, succeeded")
     everything = [j["id"] for j in api.get("/v1/jobs?limit=100").json()["jobs"]]
     check(all(c["id"] in everything for c in children), "children are listed beside every job")
 
