@@ -2210,7 +2210,9 @@ components:
         - required: [samples]
     TransitMission:
       type: object
-      description: One flight from start to end (problem (P) of the paper).
+      description: |
+        One flight from start to end (problem (P) of the paper). `end` may equal `start`: a
+        round trip, its end velocity tied to its start's when neither is given.
       required: [type, start, end]
       additionalProperties: false
       properties:
@@ -2256,7 +2258,7 @@ components:
         Far-apart buoys visited in a good order from start to end: a cyclical loiter at every
         cluster whose data is large, transit legs between them that collect the rest on the
         way. `end` may equal `start` (launch and recovery at one place); a round trip that
-        loiters nowhere flies out to its farthest stop and back.
+        loiters nowhere is one transit from its start back to it.
       required: [type, start, end]
       additionalProperties: false
       properties:

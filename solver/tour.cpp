@@ -33,22 +33,16 @@ std::vector<Buoy> pick(const std::vector<Buoy>& buoys, const std::vector<int>& i
   return out;
 }
 
-constexpr double kShortestTurnM = 100;  // a round trip turns no nearer its start
-
-// One point of the tour: a loitered cluster, or buoys collected on the way; or the point a
-// round trip that loiters nowhere turns at.
+// One point of the tour: a loitered cluster, or buoys collected on the way.
 struct Stop {
   std::vector<int> buoys;
   Vec2 position;
   bool loiter = false;
-  bool turn = false;
 };
 
 // A transit leg to every loitered stop, its loiter, and the leg to the end.
 std::size_t legs_of(const std::vector<Stop>& stops) {
-  std::size_t legs = 1;
-  for (const Stop& s : stops) legs += s.loiter ? 2 : s.turn ? 1 : 0;
-  return legs;
+  return 1 + 2 * std::count_if(stops.begin(), stops.end(), [](const Stop& s) { return s.loiter; });
 }
 
 bool stopped(PlanStatus s) { return s == PlanStatus::kCancelled || s == PlanStatus::kTimeLimit; }
@@ -147,24 +141,6 @@ std::vector<int> visiting_order(const Vec2& start, const Vec2& end, const std::v
 
 namespace {
 
-// A round trip that loiters nowhere would be one leg from its start to itself, which (P)
-// cannot pose (a transit's ends differ): it turns at its farthest stop instead, one leg out
-// and one back. A stop too near the start to turn at is loitered.
-void mark_turn(std::vector<Stop>& stops, const TourMission& m) {
-  const auto loitered = [](const Stop& s) { return s.loiter; };
-  if ((m.end - m.start).norm() >= kShortestTurnM || stops.empty() ||
-      std::any_of(stops.begin(), stops.end(), loitered))
-    return;
-  const auto farther = [&](const Stop& a, const Stop& b) {
-    return (a.position - m.start).norm() < (b.position - m.start).norm();
-  };
-  Stop& far = *std::max_element(stops.begin(), stops.end(), farther);
-  if ((far.position - m.start).norm() >= kShortestTurnM)
-    far.turn = true;
-  else
-    far.loiter = true;
-}
-
 // The clusters of buoys, each one stop, in the order the tour visits them.
 std::vector<Stop> stops_in_order(const Scenario& sc) {
   const TourMission& m = std::get<TourMission>(sc.mission);
@@ -182,7 +158,6 @@ std::vector<Stop> stops_in_order(const Scenario& sc) {
   std::vector<Stop> ordered;
   for (int i : visiting_order(m.start, m.end, positions, sc.wind, sc.params))
     ordered.push_back(stops[i]);
-  mark_turn(ordered, m);
   return ordered;
 }
 
@@ -273,10 +248,9 @@ ResourceEstimate estimate_tour(const Scenario& sc) {
   double longest = (m.end - m.start).norm();
   Vec2 at = m.start;
   for (const Stop& stop : stops) {
-    if (!stop.loiter && !stop.turn) continue;
-    longest = std::max(longest, (stop.position - at).norm());
-    if (stop.loiter)
-      longest = std::max(longest, reaching_lap_m(pick(sc.buoys, stop.buoys), stop.position));
+    if (!stop.loiter) continue;
+    longest = std::max({longest, (stop.position - at).norm(),
+                        reaching_lap_m(pick(sc.buoys, stop.buoys), stop.position)});
     at = stop.position;
   }
   return flight_estimate(sc, std::max(longest, (m.end - at).norm()));
@@ -372,21 +346,14 @@ class TourFlight {
     return true;
   }
 
-  // The transit leg out to a round trip's turning stop, collecting it last. False when the
-  // tour was stopped.
-  bool turn_at(const Stop& stop) {
-    collect_on_the_way(stop);
-    const Plan out = transit_to(stop.position, std::nullopt);
-    if (stopped(out.status)) return stop_with(out);
-    at_ = stop.position, v_at_ = out.trajectory.v.back();
-    on_the_way_.clear();
-    return true;
-  }
-
-  // The last transit leg, to the tour's end, unless the tour was stopped.
+  // From a loiter it arrives at its own airspeed, heading for the end. Left free, the end
+  // velocity is tied to the start's (transit.h): it came home heading as it left the lap.
   void fly_home() {
     if (no_lap_ || plan_.summary.termination != Termination::kConverged) return;
-    const Plan last = transit_to(mission_.end, std::nullopt);
+    std::optional<Vec2> arrive;
+    const Vec2 way = mission_.end - at_;
+    if (v_at_ && way.norm() > 1e-6) arrive = v_at_->norm() * way.normalized();
+    const Plan last = transit_to(mission_.end, arrive);
     if (stopped(last.status)) plan_.summary.termination = last.summary.termination;
   }
 
@@ -568,9 +535,7 @@ Plan solve_tour(const Scenario& sc, const IterationCallback& progress) {
   for (std::size_t i = 0; i < stops.size(); ++i) {
     const Stop& stop = stops[i];
     const Vec2 next = i + 1 < stops.size() ? stops[i + 1].position : tour_end(sc);
-    if (stop.turn) {
-      if (!tour.turn_at(stop)) break;
-    } else if (!stop.loiter) {
+    if (!stop.loiter) {
       tour.collect_on_the_way(stop);
     } else if (!tour.visit(stop, next)) {
       break;

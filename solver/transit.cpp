@@ -36,10 +36,9 @@ BadFields validate_transit(const Scenario& sc) {
   const bool limits_known = errors.empty();  // V* and v_max mean something
   const TransitMission& m = std::get<TransitMission>(sc.mission);
   if (!is_position(m.start)) errors.push_back({{"mission", "start"}, kPositionRule});
-  if (!is_position(m.end))
-    errors.push_back({{"mission", "end"}, kPositionRule});
-  else if ((m.end - m.start).norm() < 1e-6)
-    errors.push_back({{"mission", "end"}, "must differ from mission.start"});
+  // end = start is a round trip: with its end velocity tied to its start's, a closed flight
+  // through the start, which the loiter start paths (there is no straight line) begin from.
+  if (!is_position(m.end)) errors.push_back({{"mission", "end"}, kPositionRule});
   if (m.duration_s && !(std::isfinite(*m.duration_s) && *m.duration_s > 0))
     errors.push_back({{"mission", "duration_s"}, "must be a positive finite number"});
   if (!limits_known) return errors;

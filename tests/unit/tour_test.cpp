@@ -115,15 +115,14 @@ std::vector<std::string> leg_names(const Plan& p) {
 
 }  // namespace
 
-// Launch and recovery at one place, the common case: (P) cannot pose a transit from a point
-// to itself, so a tour that loiters nowhere turns at its farthest stop.
-TEST_CASE("a round trip that loiters nowhere flies out to its farthest stop and back") {
+// Launch and recovery at one place, the common case: a tour that loiters nowhere is one
+// transit from its start back to it (a closed flight through the start).
+TEST_CASE("a round trip that loiters nowhere is one transit from its start back to it") {
   const Scenario s = round_trip({{"x", Vec2(1500, 300), 1e8}, {"y", Vec2(3000, -500), 5e7}});
   CHECK(validate_scenario(s).empty());
   const Plan p = solve(s);
   CHECK(p.status == PlanStatus::kOptimal);
-  CHECK(leg_names(p) == std::vector<std::string>{"transit", "transit"});
-  CHECK((p.legs[0].trajectory.q.back() - Vec2(3000, -500)).norm() < 1e-3);
+  CHECK(leg_names(p) == std::vector<std::string>{"transit"});
   CHECK(p.trajectory.q.front().norm() < 1e-3);
   CHECK(p.trajectory.q.back().norm() < 1e-3);
   CHECK(p.evaluation.feasible);
@@ -152,8 +151,13 @@ TEST_CASE("a cluster is loitered when its buoys together hold loiter_bits, and a
     CHECK(p.evaluation.collected_bits[k] >= s.buoys[k].data_bits * (1 - 1e-6));
 }
 
-TEST_CASE("a round trip whose buoys are all near its start loiters there rather than turning") {
-  const Scenario s = round_trip({{"x", Vec2(30, 20), 1e8}});
-  const Plan p = solve(s);
-  CHECK(leg_names(p) == std::vector<std::string>{"transit", "loiter", "transit"});
+// 500 m out and back at the range speed: a tour whose legs left the lap heading away, or came
+// home heading out again, turned twice in 500 m, which (P) did not find.
+TEST_CASE("a short round trip, and a buoy beside the start, are planned feasible") {
+  for (const Vec2& at : {Vec2(-500, 200), Vec2(30, 20)}) {
+    CAPTURE(at);
+    const Plan p = solve(round_trip({{"x", at, 3e7}}));
+    CHECK(p.status == PlanStatus::kOptimal);
+    CHECK(p.evaluation.feasible);
+  }
 }
