@@ -25,6 +25,9 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr int kMovesPerRound = 4;  // moves priced by exact tours in one round of the search
 constexpr int kMaxRounds = 8;      // rounds of exact pricing after the first candidates
 constexpr int kKMeansSteps = 100;
+// A move whose estimate is this much worse is still priced: the estimate prices flight
+// time at the range speed and knows the loiters, not how a transit collects on the way.
+constexpr double kEstimateSlack = 0.03;
 // An estimate's visiting order tries every order up to this many stops (the tours' own
 // up to 8: 40 320 orders, 4 ms, for each of thousands of estimates).
 constexpr int kExactEstimateOrderUpTo = 5;
@@ -363,11 +366,12 @@ class FleetSearch {
     }
     return {m_.objective == FleetObjective::kMakespan ? makespan : energy, overrun};
   }
-  bool estimated_better(const Assignment& a, const Assignment& b) const {
+  // Better by the estimate, or within `slack` of it (a share of b's objective).
+  bool estimated_better(const Assignment& a, const Assignment& b, double slack = -1e-9) const {
     const auto [x, xo] = estimated(a);
     const auto [y, yo] = estimated(b);
     if (xo > 1e-9 || yo > 1e-9) return xo < yo;
-    return x < y * (1 - 1e-9);
+    return x < y * (1 + slack);
   }
 
   // Every assignment one move away: a group to another aircraft, or two groups swapped.
@@ -480,11 +484,14 @@ class FleetSearch {
     return a;
   }
 
-  // The most promising unpriced neighbours of an assignment, by estimate.
+  // The most promising unpriced neighbours of an assignment: those the estimate says are
+  // better, best first. A move the estimate calls worse is not priced: the tours it asks
+  // for are the hard ones (an aircraft sent 4 km off its way for 200 Mbit: a 60 s solve).
   std::vector<Assignment> promising_moves(const Assignment& from) const {
     std::vector<Assignment> moves;
     for (const Assignment& b : neighbours(from))
-      if (!priced_.count(tours_of(b))) moves.push_back(b);
+      if (!priced_.count(tours_of(b)) && estimated_better(b, from, kEstimateSlack))
+        moves.push_back(b);
     std::stable_sort(moves.begin(), moves.end(), [&](const Assignment& x, const Assignment& y) {
       return estimated_better(x, y);
     });
