@@ -188,3 +188,30 @@ TEST_CASE("a fleet asked to stop ends cancelled after the round it is in") {
   });
   CHECK(p.status == PlanStatus::kCancelled);
 }
+
+// Two aircraft at one base, a buoy 2 km either side: one aircraft visiting both flies about
+// as far as two flying one each, but lands twice as late. Least makespan sends both.
+TEST_CASE("the makespan objective shares the buoys out where the energy objective need not") {
+  Scenario s;
+  FleetMission& m = s.mission.emplace<FleetMission>();
+  m.uavs = {aircraft("alpha", Vec2(0, 0), Vec2(0, 0), 60000),
+            aircraft("bravo", Vec2(0, 0), Vec2(0, 0), 60000)};
+  m.objective = FleetObjective::kMakespan;
+  s.buoys = {{"east", Vec2(2000, 0), 5e7}, {"west", Vec2(-2000, 0), 5e7}};
+  s.solver.time_limit_s = buoyplan::testing::kNoWallClockLimit_s;
+  const Plan p = solve(s);
+  CHECK(p.status == PlanStatus::kOptimal);
+  CHECK(part_of_uav(p, "alpha").buoys.size() == 1);
+  CHECK(part_of_uav(p, "bravo").buoys.size() == 1);
+  double longest = 0;
+  for (const FleetPart& part : p.fleet->aircraft)
+    longest = std::max(longest, part.plan->evaluation.duration_s);
+  CHECK(p.fleet->makespan_s == doctest::Approx(longest).epsilon(1e-12));
+  CHECK(p.fleet->makespan_s <= p.fleet->baseline_makespan_s * (1 + 1e-12));
+
+  m.objective = FleetObjective::kEnergy;
+  const Plan least_energy = solve(s);
+  CHECK(least_energy.status == PlanStatus::kOptimal);
+  CHECK(least_energy.energy_J < p.energy_J);
+  CHECK(least_energy.fleet->makespan_s > p.fleet->makespan_s);
+}
