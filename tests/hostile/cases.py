@@ -1077,8 +1077,9 @@ def limits_cases():
                                 every_problem_listed))),
         Case("limits/mission-beside-bad-params", c, Http("POST", "/v1/jobs", json_body=scenario(
             69, lambda s: (s.update(params={"a_max": 0}),
-                           s["mission"].update(end=s["mission"]["start"])))),
-            Expect(422, v422, ["/params/a_max", "/mission/end"], check=every_problem_listed)),
+                           s["mission"].update(duration_s=-5)))),
+            Expect(422, v422, ["/params/a_max", "/mission/duration_s"],
+                   check=every_problem_listed)),
         Case("limits/malformed-detail-starts-with-its-reason", c, Http(
             "POST", "/v1/jobs", body=b'{"buoys": [', headers={"Content-Type": "application/json"}),
             Expect(400, "malformed-json", [""], check=lambda a, ctx: [] if (

@@ -83,8 +83,8 @@ try:
                   ["/params/v_stall"])
     post_scenario("wind faster than v_max", with_(lambda s: s.update(wind={"velocity": [150, 0]})),
                   ["/wind"])
-    post_scenario("mission end equals start",
-                  with_(lambda s: set_path(s, ["mission", "end"], [-600, 0])), ["/mission/end"])
+    post_scenario("mission end beyond the frame",
+                  with_(lambda s: set_path(s, ["mission", "end"], [3e7, 0])), ["/mission/end"])
     many = small_scenario()
     many["buoys"] = [{"id": "b%d" % i, "position": [10 * i, 0], "data_bits": 1e6} for i in range(6)]
     post_scenario("more buoys than the server allows", many, ["/buoys"])
@@ -174,7 +174,7 @@ try:
     r = api.post("/v1/evaluate", {"scenario": small_scenario(), "plan": bad})
     expect("evaluate: two entries per row for one buoy", r, 422, ["/plan/schedule/0"])
     r = api.post("/v1/evaluate",
-                 {"scenario": with_(lambda s: set_path(s, ["mission", "end"], [-600, 0])),
+                 {"scenario": with_(lambda s: set_path(s, ["mission", "end"], [3e7, 0])),
                   "plan": plan})
     expect("evaluate: a bad scenario is named under /scenario", r, 422, ["/scenario/mission/end"])
 
