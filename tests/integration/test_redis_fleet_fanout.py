@@ -13,7 +13,9 @@ from harness import (Checks, Client, RedisServer, Server, example, kill_tree, su
 
 checks = Checks("redis_fleet_fanout")
 check = checks.check
-FLEET = example("fleet_two_aircraft")
+# Long enough to be killed in the middle of: 4 loiters, then rounds of tours (the
+# two-aircraft fleet's round trips end within seconds now).
+FLEET = example("fleet_twelve_buoys_three_aircraft")
 
 
 def parts(client, job_id):

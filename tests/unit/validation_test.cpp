@@ -175,7 +175,7 @@ TEST_CASE("api maps solver fields to JSON pointers, and parsing reports them") {
   const auto reading = api::read_scenario(nlohmann::json::parse(R"({
     "buoys": [{"position": [0, 0], "data_bits": 1e8}],
     "params": {"v_stall": 50, "v_max": 40},
-    "mission": {"type": "transit", "start": [0, 0], "end": [0, 0]}})"));
+    "mission": {"type": "transit", "start": [0, 0], "end": [3e7, 0]}})"));
   REQUIRE(reading.errors.size() == 2);  // the mission's own check does not wait for params
   CHECK(reading.errors[0].pointer == "/params/v_stall");
   CHECK(reading.errors[0].message == "must be below v_max (40 m/s)");
@@ -202,7 +202,7 @@ TEST_CASE("one reading lists every problem: ranges, the relation, buoys, wind an
     "params": {"v_stall": 90, "v_max": 80, "a_max": 1e-300, "mass_kg": 1e308,
                "altitude_m": "high"},
     "solver": {"max_iterations": 0},
-    "mission": {"type": "transit", "start": [0, 0], "end": [0, 0]}})");
+    "mission": {"type": "transit", "start": [0, 0], "end": [3e7, 0]}})");
   CHECK(problems.size() == 9);
   CHECK(problems.at("/params/v_stall") == "must be below v_max (80 m/s)");
   CHECK(problems.at("/params/a_max") == "must be a number in [0.5, 100] m/s^2");
