@@ -7,10 +7,13 @@
 
 namespace {
 
-// One aircraft, one buoy: its tour solves in about a second.
+// One aircraft, one buoy on its way: its tour, one transit, solves in about a second (a
+// minute under ThreadSanitizer, hence no time limit of the solver's to end it early).
 const std::string kOneAircraftFleet =
     R"({"buoys":[{"id":"w1","position":[-1500,300],"data_bits":5e7}],)"
-    R"("mission":{"type":"fleet","uavs":[{"id":"bravo","start":[300,0],"battery_J":40000}]}})";
+    R"("solver":{"time_limit_s":3600},)"
+    R"("mission":{"type":"fleet","uavs":[{"id":"bravo","start":[300,0],"end":[-3000,300],)"
+    R"("battery_J":40000}]}})";
 
 SubmitRequest child_of(const std::string& parent, const std::string& scenario) {
   SubmitRequest child = request(scenario);
@@ -52,6 +55,9 @@ TEST_CASE("a fleet job with one worker finishes, its tours solved by child jobs"
   WorkerOptions options;
   options.count = 1;  // the coordinator must not hold it while its children wait
   options.executable = BUOYPLAN_BINARY;
+  // No address-space limit: a sanitizer build's child maps terabytes of shadow memory, and
+  // under the default 2 GiB ThreadSanitizer's allocator cannot start (SIGSEGV at init).
+  options.memory_limit_bytes = 0;
   WorkerPool pool(jobs, options);
   pool.start();
   const std::string id = jobs.submit(request(kOneAircraftFleet)).job.id;
@@ -64,6 +70,7 @@ TEST_CASE("a fleet job with one worker finishes, its tours solved by child jobs"
   const std::vector<JobRecord> children = jobs.children(id);
   REQUIRE(!children.empty());
   for (const JobRecord& child : children) {
+    INFO("child error: " << (child.error ? child.error->message : std::string("none")));
     CHECK(child.state == JobState::kSucceeded);
     CHECK(child.parent == id);
   }
