@@ -1,4 +1,5 @@
 // `buoyplan check SCENARIO.json PLAN.json`: the plan judged by the one evaluator.
+#include "api/fleet_check.h"
 #include "api/plan_json.h"
 #include "service/cli/command.h"
 #include "solver/risk.h"   // risk_as_flown: the same risk as POST /v1/evaluate's
@@ -16,6 +17,14 @@ int check_command(const std::vector<std::string>& args, const Io& io) {
 
   const auto scenario = load(args[0], args[0], io, api::parse_scenario);
   if (!scenario) return kExitBadInput;
+  if (std::holds_alternative<FleetMission>(scenario->mission)) {
+    const auto verdict = load(args[1], args[1], io, [&](const api::Json& j) {
+      return api::check_fleet_plan(*scenario, j);
+    });
+    if (!verdict) return kExitBadInput;
+    Output(std::string(), io.out).write(*verdict);
+    return (*verdict)["feasible"].get<bool>() ? kExitOk : kExitInfeasible;
+  }
   const auto plan = load(args[1], args[1], io, [&](const api::Json& j) {
     return api::parse_plan(j, scenario->buoys.size());
   });

@@ -2,6 +2,7 @@
 
 #include <stdexcept>
 
+#include "api/fleet_check.h"
 #include "api/plan_json.h"
 #include "api/scenario_json.h"
 #include "service/http/problem.h"
@@ -81,6 +82,16 @@ Json evaluate_request(const Json& body, const AdmissionLimits& limits) {
       } catch (const ProblemError& e) {
         errors.insert(errors.end(), e.errors.begin(), e.errors.end());
       }
+    }
+  }
+  if (scenario && std::holds_alternative<FleetMission>(scenario->mission) && errors.empty()) {
+    // A fleet's plan is each aircraft's, judged against its own tour (api/fleet_check.h).
+    const std::vector<FieldError> too_large = oversized_plan(body["plan"], limits);
+    if (!too_large.empty()) reject(too_large);
+    try {
+      return api::check_fleet_plan(*scenario, body["plan"]);
+    } catch (const api::InvalidInput& e) {
+      reject(field_errors(e.errors, "/plan"));
     }
   }
   std::optional<FlownPlan> plan;

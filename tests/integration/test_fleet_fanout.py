@@ -62,6 +62,12 @@ try:
     check(len(parts) == 2, "the plan is a fleet of two parts", [p.get("uav") for p in parts])
     check(all(isinstance(p.get("plan"), dict) and p["plan"].get("trajectory") for p in parts),
           "each part is a tour plan", [p.get("message") for p in parts])
+    verdict = direct.post("/v1/evaluate", {"scenario": FLEET, "plan": plan})
+    check(verdict.status == 200 and verdict.json()["feasible"] is True
+          and abs(verdict.json()["energy_J"] - plan["energy_J"]) <= 1e-9 * plan["energy_J"]
+          and len(verdict.json()["fleet"]) == 2,
+          "POST /v1/evaluate judges the fleet plan aircraft by aircraft, as it was planned",
+          verdict.json())
     check(abs(plan["energy_J"] - job["energy_J"]) <= 1e-9 * plan["energy_J"],
           "the job's energy is the plan's")
 
