@@ -2886,6 +2886,25 @@ components:
           $ref: '#/components/schemas/EntryVerdict'
         risk:
           $ref: '#/components/schemas/Risk'
+        fleet:
+          type: array
+          description: |
+            A fleet's plan, aircraft by aircraft; the totals above are the fleet's (energies
+            summed, each buoy's bits from its aircraft, the makespan as the duration), feasible
+            when every aircraft's tour is and fits its battery and every buoy's data is in.
+          items:
+            type: object
+            required: [uav, battery_J, within_battery, evaluation]
+            properties:
+              uav:
+                type: string
+              battery_J:
+                type: number
+              within_battery:
+                type: boolean
+              evaluation:
+                description: Its tour's verdict (an Evaluation); null when it flies nothing.
+                type: [object, 'null']
     EntryVerdict:
       type: object
       description: The entry leg's own verdict, against its start, end and end velocity.
@@ -2910,6 +2929,34 @@ components:
         feasible:
           type: boolean
     PlanInput:
+      oneOf:
+        - $ref: '#/components/schemas/FlightPlanInput'
+        - $ref: '#/components/schemas/FleetPlanInput'
+    FleetPlanInput:
+      type: object
+      description: |
+        A fleet scenario's plan: each aircraft's tour plan, judged against that aircraft's
+        own tour (its buoys, airframe, start and end); the verdict's totals are the fleet's.
+      required: [fleet]
+      properties:
+        fleet:
+          type: array
+          items:
+            type: object
+            required: [uav, buoys]
+            properties:
+              uav:
+                type: string
+                description: One of the mission's `uavs`.
+              buoys:
+                type: array
+                description: The ids of the buoys it collects.
+                items:
+                  type: string
+              plan:
+                description: Its tour plan (a FlightPlanInput), or null when it flies nothing.
+                type: [object, 'null']
+    FlightPlanInput:
       type: object
       description: |
         What the evaluator reads of a plan; other members are ignored. A cyclical plan's
