@@ -121,3 +121,9 @@ POLICIES_SEED = 2025              # one seed for every policy and cell
 POLICIES_BATTERY_FACTOR = 1.3     # params.battery_J = this x the nominal plan's energy
 POLICIES_CLAIRVOYANT_K = {"eight": 40, "cluster": 20}  # clairvoyant solves per cell (the
                                   # first K episodes), as the section's ~15 min allow
+
+# Issue 26 (sections/fleets.py): every examples/fleet_*.json as a job of the service, and:
+FLEET_NO_SINGLE_BATTERY = "fleet_twelve_buoys_three_aircraft"  # also drawn, and the scale job
+FLEET_WIND = ("fleet_twelve_buoys_three_aircraft", "fleet_twelve_buoys_wind10")  # calm, wind
+FLEET_SINGLE_TOUR = "tour_four_clusters_round_trip"  # the same 12 buoys, one aircraft
+FLEET_LARGE = "fleet_40_buoys_5_aircraft"  # bench/scenarios/: the 120 s goal, 2 workers

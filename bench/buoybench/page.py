@@ -142,7 +142,7 @@ def _service_table(text):
 
 
 def _tail(total_wall_s):
-    tail = ["## 14. Service throughput\n"]
+    tail = ["## 15. Service throughput\n"]
     service = ROOT / "docs" / "service.md"
     if service.exists():
         table = _service_table(service.read_text())

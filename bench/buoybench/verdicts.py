@@ -458,3 +458,68 @@ def every_cell(verdicts):
     if any(v is False for v in verdicts):
         return False
     return None if any(v is None for v in verdicts) else True
+
+
+# ---- Issue 26: fleets ---------------------------------------------------------------------
+
+# Each fleet plan: every buoy's data in (by its aircraft's re-checked plan, to the evaluator's
+# own data tolerance), every aircraft within its battery by its re-checked energy, never worse
+# than the baseline (the search prices the baseline, so its figure at most the baseline's).
+# The 5-aircraft, 40-buoy fleet within 120 s with 2 workers; the same fleet at least 1.6x
+# faster with two worker processes than with one, with the same plan (each aircraft's buoys,
+# its energy to 1e-9: the same solves, one JSON round trip); the 10 m/s field assigned
+# otherwise than the calm one.
+FLEET_DATA_REL_TOL = 1e-4
+FLEET_SAME_PLAN_REL_TOL = 1e-9
+FLEET_LARGE_GOAL_S = 120.0
+FLEET_SPEEDUP_GOAL = 1.6
+
+
+def fleet_data_in(bits_by_buoy, data_by_buoy):
+    """Every buoy (id -> its data) got its data from the aircraft serving it."""
+    return bool(data_by_buoy) and all(
+        bits_by_buoy.get(b) is not None and bits_by_buoy[b] >= (1 - FLEET_DATA_REL_TOL) * data
+        for b, data in data_by_buoy.items())
+
+
+def within_battery(energy_J, battery_J):
+    """An aircraft's energy within its battery (None: no energy to judge)."""
+    if energy_J is None or battery_J is None:
+        return None
+    return energy_J <= battery_J
+
+
+def never_worse_than_baseline(value, baseline_value, baseline_fits):
+    """The plan's objective (energy or makespan) at most the baseline's; any fitting plan
+    beats a baseline that does not fit (None: nothing to compare)."""
+    if value is None:
+        return None
+    if baseline_fits is False:
+        return True
+    if baseline_value is None:
+        return None
+    return value <= baseline_value * (1 + FLEET_SAME_PLAN_REL_TOL)
+
+
+def speedup(one_worker_s, two_workers_s):
+    if not one_worker_s or not two_workers_s:
+        return None
+    return one_worker_s / two_workers_s
+
+
+def speedup_met(factor, goal=FLEET_SPEEDUP_GOAL):
+    return None if factor is None else factor >= goal
+
+
+def beyond_every_battery(energy_J, batteries_J):
+    """One tour of the whole field needs more than any one aircraft's battery."""
+    if energy_J is None or not batteries_J:
+        return None
+    return energy_J > max(batteries_J)
+
+
+def assigns_differently(assignment_a, assignment_b):
+    """Two fleet plans' assignments (aircraft -> buoys) differ (None: one is missing)."""
+    if not assignment_a or not assignment_b:
+        return None
+    return assignment_a != assignment_b

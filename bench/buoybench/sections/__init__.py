@@ -2,6 +2,7 @@
 (`add_jobs`) and, once they are done, writes its data, its figures and its text (`report`)."""
 
 from .curve import Curve
+from .fleets import Fleets
 from .goals import Issue15Goals
 from .lap_figures import LapFigures
 from .mb import FiveBuoys
@@ -20,4 +21,4 @@ SECTIONS = [("qve", EnergyVersusData), ("curve", Curve), ("mve", EnergyVersusLap
             ("laps", LapFigures), ("multi", ThreeBuoys), ("mb", FiveBuoys),
             ("scaling", Scaling), ("quality", Quality), ("goals", Issue15Goals),
             ("transits", LongTransits), ("risk", WindRisk),
-            ("replan", ReplanLatency), ("policies", Policies)]
+            ("replan", ReplanLatency), ("policies", Policies), ("fleets", Fleets)]
