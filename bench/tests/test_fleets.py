@@ -9,6 +9,7 @@ from buoybench import verdicts as v
 from buoybench.fleet_measure import (assignment, cluster_owners, clusters, fleet_figures,
                                      flight_time, part_scenario, range_airspeed,
                                      ranked_assignments, round_trip_s, same_plan, tour_time_s)
+from buoybench.sections.fleets import _example_met, _stretch
 
 PAPER = {"A": 9.26e-4, "C": 2250.0, "v_stall": 3.0}
 
@@ -64,7 +65,8 @@ class Clusters(unittest.TestCase):
         buoys = [buoy("a", 0, 0), buoy("far", 5000, 0), buoy("b", 250, 0), buoy("c", 500, 0)]
         self.assertEqual(clusters(buoys, 300), [["a", "b", "c"], ["far"]])
 
-    def test_beyond_the_radius_apart(self):
+    def test_at_the_radius_together_beyond_it_apart(self):
+        self.assertEqual(clusters([buoy("a", 0, 0), buoy("b", 300, 0)], 300), [["a", "b"]])
         self.assertEqual(clusters([buoy("a", 0, 0), buoy("b", 301, 0)], 300), [["a"], ["b"]])
 
     def test_best_order_over_every_permutation(self):
@@ -153,6 +155,25 @@ class Figures(unittest.TestCase):
         self.assertFalse(fleet_figures(fleet_plan([("west", ["a1"], 3e4),
                                                    ("east", ["b1"], 4e4)], energy=6.9e4),
                                        parts, self.DATA)["energy_agrees"])
+
+
+class ExampleVerdict(unittest.TestCase):
+    MET = dict(each_buoy_once=True, all_data_in=True, all_within_battery=True,
+               all_checked=True, energy_agrees=True, never_worse=True)
+
+    def test_met_only_when_every_figure_is(self):
+        self.assertTrue(_example_met({"figures": self.MET}))
+        for key in self.MET:
+            self.assertFalse(_example_met({"figures": dict(self.MET, **{key: False})}), key)
+        self.assertFalse(_example_met({}))  # no plan
+
+    def test_a_round_trip_stretched_by_the_wind(self):
+        along = round_trip_s([0, 0], [4000, 0], [10, 0], 40.0) / round_trip_s(
+            [0, 0], [4000, 0], [0, 0], 40.0)
+        across = round_trip_s([0, 0], [0, 4000], [10, 0], 40.0) / round_trip_s(
+            [0, 0], [0, 4000], [0, 0], 40.0)
+        self.assertAlmostEqual(_stretch([10, 0], 40.0, 1.0), along)
+        self.assertAlmostEqual(_stretch([10, 0], 40.0, 0.5), across)
 
 
 class Verdicts(unittest.TestCase):
