@@ -127,3 +127,5 @@ FLEET_NO_SINGLE_BATTERY = "fleet_twelve_buoys_three_aircraft"  # also drawn, and
 FLEET_WIND = ("fleet_twelve_buoys_three_aircraft", "fleet_twelve_buoys_wind10")  # calm, wind
 FLEET_SINGLE_TOUR = "tour_four_clusters_round_trip"  # the same 12 buoys, one aircraft
 FLEET_LARGE = "fleet_40_buoys_5_aircraft"  # bench/scenarios/: the 120 s goal, 2 workers
+FLEET_SCALE_REPEATS = 2  # the Redis job with 1 and 2 worker processes, in turn; the fastest
+                         # of each: a shared machine's other work only slows a run down

@@ -268,12 +268,23 @@ def cpu_s(pid):
     return sum(int(x) for x in fields[11:15]) / os.sysconf("SC_CLK_TCK")
 
 
+def machine_busy_s():
+    """The CPU seconds every core of the machine has been busy since boot (/proc/stat: user,
+    nice, system, irq, softirq, steal), whoever's work it was."""
+    with open("/proc/stat") as f:
+        fields = [int(x) for x in f.readline().split()[1:9]]
+    user, nice, system, _idle, _iowait, irq, softirq, steal = fields
+    return (user + nice + system + irq + softirq + steal) / os.sysconf("SC_CLK_TCK")
+
+
 def timed_job(port, scenario, processes):
-    """run_fleet_job with the CPU seconds its PROCESSES (and their solvers) spent on it, and
-    the load average around it."""
-    load, cpu = machine_info()["loadavg_1_5_15"], sum(cpu_s(p.pid) for p in processes)
+    """run_fleet_job with the CPU seconds its PROCESSES (and their solvers) spent on it, the
+    machine's busy CPU seconds meanwhile (others' work among them), and the load average."""
+    load, busy = machine_info()["loadavg_1_5_15"], machine_busy_s()
+    cpu = sum(cpu_s(p.pid) for p in processes)
     run = run_fleet_job(port, scenario)
-    return dict(run, cpu_s=sum(cpu_s(p.pid) for p in processes) - cpu, loadavg_start=load,
+    return dict(run, cpu_s=sum(cpu_s(p.pid) for p in processes) - cpu,
+                machine_busy_s=machine_busy_s() - busy, loadavg_start=load,
                 loadavg_end=machine_info()["loadavg_1_5_15"])
 
 
@@ -345,11 +356,13 @@ def examined(exe, run, scenario):
     return run, plan
 
 
-def measure_fleets(exe, examples, large, scale_scenario, svg_name, svg_path, keep):
+def measure_fleets(exe, examples, large, scale_scenario, svg_name, svg_path, keep,
+                   scale_repeats):
     """The section's raw results. EXAMPLES and LARGE: name -> scenario; every example and
     the large fleet as jobs of the memory store (the large one on a server of its own, timed);
-    the scale scenario on Redis with one and two worker processes; the plan SVG_NAME drawn
-    to SVG_PATH; KEEP(name, plan, scenario) keeps each fleet plan whole."""
+    the scale scenario on Redis with one and two worker processes, SCALE_REPEATS times in
+    turn; the plan SVG_NAME drawn to SVG_PATH; KEEP(name, plan, scenario) keeps each fleet
+    plan whole."""
     out = dict(examples={}, args="serve --store memory --workers 2")
     for name, run in memory_store_jobs(exe, examples).items():
         out["examples"][name], plan = examined(exe, run, examples[name])
@@ -364,12 +377,14 @@ def measure_fleets(exe, examples, large, scale_scenario, svg_name, svg_path, kee
     if plan:
         keep(name, plan, scenario)
     out["scale"] = []
-    for processes in (1, 2):
-        run = redis_job(exe, scale_scenario, processes)
-        run["same_as_memory"] = same_plan(run.get("plan"), out["examples"].get(
-            svg_name, {}).get("plan"))
-        run["plan"] = plan_summary(run.get("plan"))
-        out["scale"].append(run)
-    out["scale_same_plan"] = same_plan(*(r["plan"] for r in out["scale"]))
+    for repeat in range(scale_repeats):  # in turn: a change of the machine's load hits both
+        for processes in (1, 2):
+            run = dict(redis_job(exe, scale_scenario, processes), repeat=repeat)
+            run["same_as_memory"] = same_plan(run.get("plan"), out["examples"].get(
+                svg_name, {}).get("plan"))
+            run["plan"] = plan_summary(run.get("plan"))
+            out["scale"].append(run)
+    out["scale_same_plan"] = all(same_plan(out["scale"][0]["plan"], r["plan"])
+                                 for r in out["scale"])
     out["cpus"] = os.cpu_count()
     return out

@@ -4,7 +4,8 @@ fleet job with one and two `buoyplan worker` processes on Redis; the 12-buoy fie
 and in 10 m/s wind, assigned by flight time; and a picture of a fleet plan."""
 
 from .. import verdicts
-from ..config import (FLEET_LARGE, FLEET_NO_SINGLE_BATTERY, FLEET_SINGLE_TOUR, FLEET_WIND)
+from ..config import (FLEET_LARGE, FLEET_NO_SINGLE_BATTERY, FLEET_SCALE_REPEATS,
+                      FLEET_SINGLE_TOUR, FLEET_WIND)
 from ..files import dump_json, load_json, write_csv
 from ..fleet_measure import (centroid, cluster_owners, clusters, measure_fleets,
                              range_airspeed, ranked_assignments, round_trip_s)
@@ -43,7 +44,8 @@ class Fleets(Section):
         examples = {name: example(name) for name in example_names()}
         large = {FLEET_LARGE: load_json(LARGE_SCENARIO)}
         return measure_fleets(runner.exe, examples, large, examples[FLEET_NO_SINGLE_BATTERY],
-                              FLEET_NO_SINGLE_BATTERY, self.data_path(FIGURE), self._keep)
+                              FLEET_NO_SINGLE_BATTERY, self.data_path(FIGURE), self._keep,
+                              FLEET_SCALE_REPEATS)
 
     def _keep(self, name, plan, scenario):
         """A fleet plan whole, with its scenario, as plans/NAME.json (what render takes)."""
@@ -170,7 +172,8 @@ class Fleets(Section):
                 ["CPU of the server and its solver processes (user + system)",
                  secs(run.get("cpu_s"))],
                 ["CPU / client wall time (2 at most with 2 workers)",
-                 fnum(_parallelism(run), 3)]]
+                 fnum(_parallelism(run), 3)],
+                ["CPU of the machine's other work meanwhile", secs(_others_cpu_s(run))]]
         text = ("### The 5-aircraft, 40-buoy fleet with 2 workers\n\n"
                 "`bench/scenarios/%s.json` as a job of a fresh `buoyplan %s`: %s (%s), "
                 "%s kJ, makespan %s s, %s child jobs; all data in: %s; every aircraft within "
@@ -193,29 +196,34 @@ class Fleets(Section):
 
     def _scale_text(self, m):
         runs = m["scale"]
-        rows = [[r["worker_processes"], r.get("state"), secs(r.get("client_s")),
-                 secs(r.get("record_s")), r.get("children"),
-                 secs(r.get("cpu_s")), fnum(_parallelism(r), 3),
+        rows = [[r["worker_processes"], r.get("repeat", 0) + 1, r.get("state"),
+                 secs(r.get("client_s")), secs(r.get("record_s")), r.get("children"),
+                 secs(r.get("cpu_s")), fnum(_parallelism(r), 3), secs(_others_cpu_s(r)),
                  kj((r.get("plan") or {}).get("energy_J"), 6), _yes(r.get("same_as_memory")),
                  "%s → %s" % (" / ".join(r["loadavg_start"]), " / ".join(r["loadavg_end"]))]
                 for r in runs]
-        one, two = (r.get("client_s") if r.get("state") == "succeeded" else None for r in runs)
-        factor = verdicts.speedup(one, two)
+        fastest = [_fastest(runs, n) for n in (1, 2)]
+        factor = verdicts.speedup(*(r and r["client_s"] for r in fastest))
         met = verdicts.speedup_met(factor)
         return ("### Scale: one worker process against two\n\n"
                 "`examples/%s.json` as a job of an API replica (`serve --workers 0`) over a "
-                "fresh `redis-server` on 127.0.0.1 (nothing answered from a cache of an "
-                "earlier run), solved by one and then by two `buoyplan worker --workers 1` "
-                "processes, in this one run (the machine: %d CPUs, shared).\n\n"
-                % (FLEET_NO_SINGLE_BATTERY, m["cpus"])
-                + md_table(["worker processes", "job", "client: submit to end (s)",
-                            "job record (s)", "child jobs", "CPU of every process (s)",
-                            "CPU / wall", "energy (kJ)",
+                "fresh `redis-server` on 127.0.0.1 for each job (nothing answered from a "
+                "cache of an earlier one), solved by one and by two `buoyplan worker "
+                "--workers 1` processes, in turn, %d times each, in this one run. The machine "
+                "has %d CPUs and other work: beside each job's own CPU (the API's and the "
+                "workers' processes, their solver processes included), the CPU the machine "
+                "spent on everything else meanwhile (/proc/stat's busy time less ours).\n\n"
+                % (FLEET_NO_SINGLE_BATTERY, max(r.get("repeat", 0) for r in runs) + 1,
+                   m["cpus"])
+                + md_table(["worker processes", "run", "job", "client: submit to end (s)",
+                            "job record (s)", "child jobs", "CPU of its processes (s)",
+                            "CPU / wall", "others' CPU meanwhile (s)", "energy (kJ)",
                             "the memory store's plan", "load average before → after"], rows)
-                + "\nSpeed-up with two: **%s×** against the goal of %s×: %s%s. The same "
-                  "plan both ways (each aircraft's buoys, its energy to %s): %s.\n"
+                + "\nSpeed-up with two (the fastest run of each: other work only slows a run "
+                  "down): **%s×** against the goal of %s×: %s%s. The same plan every run "
+                  "(each aircraft's buoys, its energy to %s): %s.\n"
                 % (fnum(factor, 3), fnum(verdicts.FLEET_SPEEDUP_GOAL),
-                   verdicts.goal_verdict(met), _scale_why(runs, met),
+                   verdicts.goal_verdict(met), _scale_why(fastest, met),
                    fnum(verdicts.FLEET_SAME_PLAN_REL_TOL), _yes(m["scale_same_plan"])))
 
     # ---- 4. wind --------------------------------------------------------------------------
@@ -376,16 +384,36 @@ def _large_why(run, within):
         return ""
     if run.get("state") != "succeeded":
         return " (the job ended %s)" % run.get("state")
-    return (": %s s, %s child jobs on 2 workers, %s CPU seconds at %s CPU per wall second "
-            "(a load average of %s at submit: the two cores were shared)"
+    return (": %s s, %s child jobs on 2 workers, %s CPU seconds, %s"
             % (secs(run.get("client_s")), run.get("children"), secs(run.get("cpu_s")),
-               fnum(_parallelism(run), 3), " / ".join(run.get("loadavg_start") or [])))
+               _contention(run)))
 
 
-def _scale_why(runs, met):
-    if met is not False:
+def _fastest(runs, processes):
+    done = [r for r in runs if r["worker_processes"] == processes and r.get("state") ==
+            "succeeded" and r.get("client_s")]
+    return min(done, key=lambda r: r["client_s"], default=None)
+
+
+def _others_cpu_s(run):
+    """The CPU the machine spent on other work while the job ran (None before it was
+    recorded)."""
+    if run.get("machine_busy_s") is None or run.get("cpu_s") is None:
+        return None
+    return max(0.0, run["machine_busy_s"] - run["cpu_s"])
+
+
+def _contention(run):
+    """Why a run was slow, from its CPU figures: how many solves it kept busy at once, and
+    how many cores other work took meanwhile."""
+    others = _others_cpu_s(run)
+    return ("%s CPU per wall second of its own, while other work took %s CPU seconds, %s "
+            "cores on average" % (fnum(_parallelism(run), 3), secs(others),
+                                  fnum(others / run["client_s"], 2) if others is not None
+                                  else MISSING))
+
+
+def _scale_why(fastest, met):
+    if met is not False or None in fastest:
         return ""
-    return ("; %s and %s CPU per wall second with one and two workers, at load averages of "
-            "%s and %s: the two cores were shared"
-            % (tuple(fnum(_parallelism(r), 3) for r in runs)
-               + tuple(" / ".join(r["loadavg_start"]) for r in runs)))
+    return ("; with one worker %s; with two %s" % tuple(_contention(r) for r in fastest))
