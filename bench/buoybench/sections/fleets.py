@@ -100,8 +100,8 @@ class Fleets(Section):
                  secs(p["duration_s"]), _yes(p["checked"]), _yes(p["within_battery"])]
                 for p in run["parts"]]
         head = ("**`%s`**: %d aircraft, %d buoys, %s Gbit; %s, %s kJ, makespan %s s; "
-                "the job %s s from submit to its end (client), %s child jobs; the search "
-                "priced %s assignments with %s tour and %s loiter solves.\n"
+                "the job %s s from submit to its end (client), %s child jobs; the search: "
+                "%s assignments priced, %s tour and %s loiter solves.\n"
                 % (name, len(run["parts"]), len(plan["collected_bits"]),
                    _gbit(run["data_bits"]), plan["status"], kj(plan["energy_J"]),
                    secs(plan["makespan_s"]), secs(run["client_s"]), run.get("children"),
@@ -407,9 +407,9 @@ def _contention(run):
     """Why a run was slow, from its CPU figures: how many solves it kept busy at once, and
     how many cores other work took meanwhile."""
     others = _others_cpu_s(run)
-    return ("%s CPU per wall second of its own, while other work took %s CPU seconds, %s "
-            "cores on average" % (fnum(_parallelism(run), 3), secs(others),
-                                  fnum(others / run["client_s"], 2) if others is not None
+    return ("%s CPU per wall second of its own, while other work took %s CPU seconds (%s "
+            "per wall second)" % (fnum(_parallelism(run), 3), secs(others),
+                                  fnum(others / run["client_s"], 3) if others is not None
                                   else MISSING))
 
 
