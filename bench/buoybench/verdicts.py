@@ -473,6 +473,15 @@ FLEET_DATA_REL_TOL = 1e-4
 FLEET_SAME_PLAN_REL_TOL = 1e-9
 FLEET_LARGE_GOAL_S = 120.0
 FLEET_SPEEDUP_GOAL = 1.6
+FLEET_EXAMPLES_GOAL = 3  # examples/fleet_*.json: at least three fleets
+
+
+def example_fleets_met(fleet_verdicts, least=FLEET_EXAMPLES_GOAL):
+    """At least LEAST example fleets, and every one meeting its goals (every_cell)."""
+    fleet_verdicts = list(fleet_verdicts)
+    if len(fleet_verdicts) < least:
+        return False
+    return every_cell(fleet_verdicts)
 
 
 def fleet_data_in(bits_by_buoy, data_by_buoy):

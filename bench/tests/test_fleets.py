@@ -206,6 +206,11 @@ class Verdicts(unittest.TestCase):
         self.assertFalse(v.beyond_every_battery(6e4, [7e4, 5e4]))
         self.assertIsNone(v.beyond_every_battery(None, [7e4]))
 
+    def test_at_least_three_example_fleets_each_met(self):
+        self.assertTrue(v.example_fleets_met([True, True, True]))
+        self.assertFalse(v.example_fleets_met([True, True]))
+        self.assertFalse(v.example_fleets_met([True, False, True, True]))
+
     def test_assigns_differently(self):
         self.assertTrue(v.assigns_differently({"w": ["a"], "e": ["b"]},
                                               {"w": ["b"], "e": ["a"]}))

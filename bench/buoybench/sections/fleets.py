@@ -60,6 +60,7 @@ class Fleets(Section):
         if not m:
             return "\n".join(out + ["**Not measured** (no plans/fleets.json).\n"])
         self.show_on_page(self.single_tour)
+        self.goals = []  # (the goal, measured, verdict), as the subsections judge them
         write_csv(self.data_path("fleets.csv"), self._csv_rows(m))
         out.append(self._intro(m))
         out += [self._example_text(name, run) for name, run in m["examples"].items()]
@@ -68,6 +69,7 @@ class Fleets(Section):
         out.append(self._large_text(m["large"]))
         out.append(self._scale_text(m))
         out.append(self._wind_text(m["examples"]))
+        out.append(self._goals_table())
         out.append(self._figure_text(m))
         return "\n".join(out)
 
@@ -112,8 +114,7 @@ class Fleets(Section):
              "battery used", "duration (s)", "re-checked (feasible, energy agrees)",
              "within battery"], rows)
 
-    @staticmethod
-    def _examples_table(examples):
+    def _examples_table(self, examples):
         rows = []
         verdict_rows = []
         for name, run in examples.items():
@@ -130,7 +131,11 @@ class Fleets(Section):
                          _yes(f.get("all_within_battery") and f.get("all_checked")),
                          _yes(f.get("energy_agrees")), _yes(f.get("never_worse"))])
             verdict_rows.append(_example_met(run))
-        met = verdicts.every_cell(verdict_rows)
+        met = verdicts.example_fleets_met(verdict_rows)
+        self.goals.append(("at least %d example fleets, each: all data collected, every "
+                           "aircraft within its battery by the one evaluator, never worse "
+                           "than the baseline" % verdicts.FLEET_EXAMPLES_GOAL,
+                           "%d of %d fleets" % (sum(verdict_rows), len(verdict_rows)), met))
         return ("Every fleet against the issue's goal (all data collected, every aircraft "
                 "within its battery by the one evaluator, never worse than the baseline, the "
                 "gain over it reported): %s.\n\n" % verdicts.goal_verdict(met)
@@ -151,6 +156,10 @@ class Fleets(Section):
         batteries = [p["battery_J"] for p in (run or {}).get("parts") or []]
         tour_J = self._single_tour_J()
         beyond = verdicts.beyond_every_battery(tour_J, batteries)
+        self.goals.append(("one of them 12 buoys, 3 aircraft, no single battery covering all",
+                           "one tour: %s kJ, batteries %s kJ" % (
+                               kj(tour_J), " / ".join(kj(b, 0) for b in batteries) or MISSING),
+                           beyond))
         return ("Why `%s` needs more than one aircraft: one tour of all its 12 buoys "
                 "(`examples/%s.json`, the same buoys and wind, launched and recovered at "
                 "(0, 0), solved by `buoyplan solve`: %s, %s s) needs **%s kJ**, against "
@@ -166,6 +175,9 @@ class Fleets(Section):
         within = verdicts.under(run.get("client_s"), verdicts.FLEET_LARGE_GOAL_S)
         if run.get("state") != "succeeded":
             within = False
+        self.goals.append(("the 5-aircraft, 40-buoy fleet within %s s with 2 workers"
+                           % fnum(verdicts.FLEET_LARGE_GOAL_S),
+                           "%s s" % secs(run.get("client_s")), within))
         rows = [["client: submit to its end", secs(run.get("client_s"))],
                 ["job record: created to finished", secs(run.get("record_s"))],
                 ["job record: started to finished", secs(run.get("record_running_s"))],
@@ -205,6 +217,10 @@ class Fleets(Section):
         fastest = [_fastest(runs, n) for n in (1, 2)]
         factor = verdicts.speedup(*(r and r["client_s"] for r in fastest))
         met = verdicts.speedup_met(factor)
+        self.goals.append(("two worker processes at least %s× faster than one"
+                           % fnum(verdicts.FLEET_SPEEDUP_GOAL), "%s×" % fnum(factor, 3), met))
+        self.goals.append(("the same plan both ways", "%d runs compared" % len(runs),
+                           m["scale_same_plan"]))
         return ("### Scale: one worker process against two\n\n"
                 "`examples/%s.json` as a job of an API replica (`serve --workers 0`) over a "
                 "fresh `redis-server` on 127.0.0.1 for each job (nothing answered from a "
@@ -247,6 +263,8 @@ class Fleets(Section):
             rows.append([" ".join(group), owners[0][i] or "split", owners[1][i] or "split"]
                         + trips)
         differ = verdicts.assigns_differently(*(_assignment(run) for run in (calm, windy)))
+        self.goals.append(("the field in 10 m/s wind assigned differently", "the same "
+                           "buoys per aircraft" if differ is False else "", differ))
         return ("### In wind: the same field in 10 m/s\n\n"
                 "`%s` (wind %s m/s) against `%s` (wind %s m/s): the clusters (single linkage "
                 "within %s m), which aircraft serves each, and each cluster's round trip "
@@ -307,6 +325,12 @@ class Fleets(Section):
                    secs(best[1][0]), _runner_up_text(ranked) if same_best else "",
                    fnum(_stretch(winds[1], speeds[1], 1.0), 3),
                    fnum(_stretch(winds[1], speeds[1], 0.5), 3)))
+
+    def _goals_table(self):
+        return ("### The issue's goals\n\n"
+                + md_table(["goal", "measured", "verdict"],
+                           [[goal, measured, verdicts.goal_verdict(met)]
+                            for goal, measured, met in self.goals]))
 
     # ---- 5. the picture, the CSV ------------------------------------------------------------
 
