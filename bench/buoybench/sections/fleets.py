@@ -81,9 +81,8 @@ class Fleets(Section):
             "after another): the fleet job fans its loiters and tours out as child jobs to "
             "the two workers, and its plan is the search's best priced assignment. Each "
             "aircraft's tour plan was then re-checked by `buoyplan check` against the tour "
-            "scenario it echoes (its buoys, wind, mission and parameters): `check` of a whole "
-            "fleet plan is refused (exit 2, \"/trajectory: needs at least 2 points\"), so a "
-            "fleet's figures here are its aircraft's re-checked ones: each buoy's bits from "
+            "scenario it echoes (its buoys, wind, mission and parameters), so a fleet's "
+            "figures here are its aircraft's re-checked ones: each buoy's bits from "
             "the aircraft serving it (to %s of its data), each aircraft's energy against its "
             "battery, their sum against the plan's `energy_J` (to %s). Per aircraft: "
             "[fleets.csv](%s); the plans: `plans/fleet_*.json`.\n"
@@ -320,11 +319,16 @@ class Fleets(Section):
                 + "\nThe least in flight time is %s in both winds (%s s and %s s)%s. A wind w "
                   "at airspeed V stretches a round trip along it by 1/(1 − (w/V)²) and across "
                   "it by 1/√(1 − (w/V)²): %s× and %s× in the second wind, so every "
-                  "assignment's time grows by about as much, and their order hardly moves.\n"
+                  "assignment's time grows by about as much, and their order hardly moves.%s\n"
                 % ("the same" if same_best else "not the same", secs(best[0][0]),
                    secs(best[1][0]), _runner_up_text(ranked) if same_best else "",
                    fnum(_stretch(winds[1], speeds[1], 1.0), 3),
-                   fnum(_stretch(winds[1], speeds[1], 0.5), 3)))
+                   fnum(_stretch(winds[1], speeds[1], 0.5), 3),
+                   " The plans still differ: flight time at one airspeed is the search's "
+                   "estimate, which only ranks the moves it prices; the plan is the least exact "
+                   "energy of the tours it priced (the objective), and in the second wind that "
+                   "is the assignment this estimate ranks second." if same_best and
+                   len({o for o, _ in chosen}) > 1 else ""))
 
     def _goals_table(self):
         return ("### The issue's goals\n\n"
