@@ -176,6 +176,8 @@ struct Group {
 using Assignment = std::vector<int>;
 // The buoys (indices, ascending) each aircraft collects: what is priced.
 using Tours = std::vector<std::vector<int>>;
+// An assignment's estimated objective and its batteries' estimated overrun (J).
+using Estimate = std::pair<double, double>;
 
 // The airspeed the tours' visiting order is reckoned at, and its power: the range speed.
 struct Cruise {
@@ -222,8 +224,13 @@ class FleetSearch {
     plan_.summary.method = sc.solver.method;
   }
 
-  // The bound that proves no assignment fits the batteries, if one does.
-  std::optional<InfeasibilityBound> proof() const {
+  // The bound that proves no assignment fits the batteries, and the buoy it is about (a
+  // reach bound's), if one does.
+  struct Proof {
+    InfeasibilityBound bound;
+    std::string buoy;
+  };
+  std::optional<Proof> proof() const {
     // A buoy out of every aircraft's reach: its least energy there and back exceeds each
     // battery.
     for (const Buoy& b : sc_.buoys) {
@@ -241,10 +248,7 @@ class FleetSearch {
         if (!nearest || least - battery < nearest->needed - nearest->limit)
           nearest = InfeasibilityBound{"battery_reach", "J", least, battery};
       }
-      if (nearest) {
-        unreachable_ = b.id;
-        return nearest;
-      }
+      if (nearest) return Proof{*nearest, b.id};
     }
     // The data against what the batteries can buy at the best bits per joule.
     double data = 0, most = 0;
@@ -252,14 +256,12 @@ class FleetSearch {
     for (std::size_t i = 0; i < m_.uavs.size(); ++i)
       most += bounds_[i].best_rate * (*m_.uavs[i].params.battery_J + bounds_[i].kinetic_store_J) /
               bounds_[i].least_power_W;
-    if (data > most) return InfeasibilityBound{"battery_data", "bit", data, most};
+    if (data > most) return Proof{{"battery_data", "bit", data, most}, ""};
     return std::nullopt;
   }
 
-  const std::string& unreachable() const { return unreachable_; }
-
   Plan run() {
-    if (const std::optional<InfeasibilityBound> bound = proof()) return infeasible(*bound);
+    if (const std::optional<Proof> proven = proof()) return infeasible(*proven);
     solve_loiters();
     const Tours baseline = baseline_tours();
     const Assignment seeded = improve_estimated(greedy_assignment());
@@ -354,7 +356,7 @@ class FleetSearch {
 
   // The estimated objective of an assignment, with its batteries' estimated overrun. Where
   // an aircraft's exact tour is known, it counts, and the estimate only prices the change.
-  std::pair<double, double> estimated(const Assignment& a) const {
+  Estimate estimated(const Assignment& a) const {
     double energy = 0, makespan = 0, overrun = 0;
     const auto by = groups_of(a);
     for (std::size_t i = 0; i < by.size(); ++i) {
@@ -366,10 +368,11 @@ class FleetSearch {
     }
     return {m_.objective == FleetObjective::kMakespan ? makespan : energy, overrun};
   }
-  // Better by the estimate, or within `slack` of it (a share of b's objective).
-  bool estimated_better(const Assignment& a, const Assignment& b, double slack = -1e-9) const {
-    const auto [x, xo] = estimated(a);
-    const auto [y, yo] = estimated(b);
+  // Estimate a is better than b, or within `slack` of it (a share of b's objective): less
+  // battery overrun first, then the objective.
+  static bool ahead(const Estimate& a, const Estimate& b, double slack = -1e-9) {
+    const auto [x, xo] = a;
+    const auto [y, yo] = b;
     if (xo > 1e-9 || yo > 1e-9) return xo < yo;
     return x < y * (1 + slack);
   }
@@ -461,10 +464,12 @@ class FleetSearch {
     Assignment a(groups_.size(), -1);
     for (int g : order) {
       Assignment best;
+      Estimate best_estimate;
       for (std::size_t u = 0; u < m_.uavs.size(); ++u) {
         Assignment b = a;
         b[g] = static_cast<int>(u);
-        if (best.empty() || estimated_better(b, best)) best = b;
+        const Estimate e = estimated(b);
+        if (best.empty() || ahead(e, best_estimate)) best = b, best_estimate = e;
       }
       a = best;
     }
@@ -473,11 +478,12 @@ class FleetSearch {
 
   // Moves and swaps while the estimate improves.
   Assignment improve_estimated(Assignment a) const {
+    Estimate here = estimated(a);
     for (bool improved = true; improved;) {
       improved = false;
       for (const Assignment& b : neighbours(a))
-        if (estimated_better(b, a)) {
-          a = b;
+        if (const Estimate e = estimated(b); ahead(e, here)) {
+          a = b, here = e;
           improved = true;
         }
     }
@@ -488,14 +494,16 @@ class FleetSearch {
   // better, best first. A move the estimate calls worse is not priced: the tours it asks
   // for are the hard ones (an aircraft sent 4 km off its way for 200 Mbit: a 60 s solve).
   std::vector<Assignment> promising_moves(const Assignment& from) const {
-    std::vector<Assignment> moves;
+    const Estimate here = estimated(from);
+    std::vector<std::pair<Estimate, Assignment>> ranked;
     for (const Assignment& b : neighbours(from))
-      if (!priced_.count(tours_of(b)) && estimated_better(b, from, kEstimateSlack))
-        moves.push_back(b);
-    std::stable_sort(moves.begin(), moves.end(), [&](const Assignment& x, const Assignment& y) {
-      return estimated_better(x, y);
-    });
-    if (moves.size() > kMovesPerRound) moves.resize(kMovesPerRound);
+      if (const Estimate e = estimated(b); !priced_.count(tours_of(b)) && ahead(e, here, kEstimateSlack))
+        ranked.emplace_back(e, b);
+    std::stable_sort(ranked.begin(), ranked.end(),
+                     [](const auto& x, const auto& y) { return ahead(x.first, y.first); });
+    std::vector<Assignment> moves;
+    for (std::size_t i = 0; i < ranked.size() && i < kMovesPerRound; ++i)
+      moves.push_back(ranked[i].second);
     return moves;
   }
 
@@ -528,7 +536,7 @@ class FleetSearch {
       if (airframe(i) != i) continue;
       for (std::size_t g = 0; g < groups_.size(); ++g) {
         if (groups_[g].data_bits < m_.loiter_bits) continue;
-        const std::vector<Buoy> cluster = buoys_at(groups_[g].buoys);
+        const std::vector<Buoy> cluster = pick(sc_.buoys, groups_[g].buoys);
         wanted.push_back({i, static_cast<int>(g)});
         scenarios.push_back(
             loiter_scenario(aircraft_tour(sc_, i, cluster), cluster, groups_[g].position));
@@ -538,7 +546,7 @@ class FleetSearch {
     const std::vector<Plan> plans = tours_(scenarios);
     for (std::size_t t = 0; t < wanted.size() && t < plans.size(); ++t) {
       if (plans[t].status == PlanStatus::kCancelled) stopped_ = Termination::kCancelled;
-      const std::vector<Buoy> cluster = buoys_at(groups_[wanted[t].second].buoys);
+      const std::vector<Buoy> cluster = pick(sc_.buoys, groups_[wanted[t].second].buoys);
       if (std::optional<KnownLoiter> known = known_loiter(cluster, plans[t])) {
         known_[wanted[t]] = std::move(*known);
         const Evaluation& whole = plans[t].cyclical->mission;
@@ -548,15 +556,9 @@ class FleetSearch {
     loiters_solved_ = static_cast<int>(plans.size());
   }
 
-  std::vector<Buoy> buoys_at(const std::vector<int>& indices) const {
-    std::vector<Buoy> buoys;
-    for (int b : indices) buoys.push_back(sc_.buoys[b]);
-    return buoys;
-  }
-
   // Aircraft i's tour of these buoys, given the laps of every whole cluster in it.
   Scenario tour_of(std::size_t i, const std::vector<int>& buoys) const {
-    Scenario tour = aircraft_tour(sc_, i, buoys_at(buoys));
+    Scenario tour = aircraft_tour(sc_, i, pick(sc_.buoys, buoys));
     TourMission& m = std::get<TourMission>(tour.mission);
     for (std::size_t g = 0; g < groups_.size(); ++g) {
       const auto known = known_.find({airframe(i), static_cast<int>(g)});
@@ -690,12 +692,13 @@ class FleetSearch {
 
   // --- the plan ---
 
-  Plan infeasible(const InfeasibilityBound& bound) {
+  Plan infeasible(const Proof& proven) {
+    const InfeasibilityBound& bound = proven.bound;
     plan_.status = PlanStatus::kInfeasible;
     plan_.infeasibility = bound;
     plan_.summary.termination = Termination::kInfeasible;
     if (bound.bound == "battery_reach")
-      plan_.message = "buoy " + unreachable_ + " is out of every aircraft's reach: the least energy to fly there and back is " +
+      plan_.message = "buoy " + proven.buoy + " is out of every aircraft's reach: the least energy to fly there and back is " +
                       std::to_string(bound.needed) + " J, above its battery of " +
                       std::to_string(bound.limit) + " J";
     else
@@ -773,7 +776,6 @@ class FleetSearch {
   int loiters_solved_ = 0;
   std::map<std::size_t, std::pair<double, double>> calibration_;  // energy, time factors
   Priced baseline_;
-  mutable std::string unreachable_;
   std::optional<Termination> stopped_;
   Plan plan_;
 };

@@ -27,12 +27,6 @@ double route_time(const Vec2& start, const Vec2& end, const std::vector<Vec2>& s
   return t + flight_time(at, end, wind, airspeed);
 }
 
-std::vector<Buoy> pick(const std::vector<Buoy>& buoys, const std::vector<int>& indices) {
-  std::vector<Buoy> out;
-  for (int i : indices) out.push_back(buoys[i]);
-  return out;
-}
-
 // One point of the tour: a loitered cluster, or buoys collected on the way.
 struct Stop {
   std::vector<int> buoys;
@@ -66,6 +60,12 @@ Plan transit_leg(const Scenario& sc, const Vec2& a, const Vec2& b, std::optional
 std::vector<Stop> stops_in_order(const Scenario& sc);
 
 }  // namespace
+
+std::vector<Buoy> pick(const std::vector<Buoy>& buoys, const std::vector<int>& indices) {
+  std::vector<Buoy> out;
+  for (int i : indices) out.push_back(buoys[i]);
+  return out;
+}
 
 double flight_time(const Vec2& a, const Vec2& b, const Vec2& wind, double airspeed) {
   const Vec2 d = b - a;

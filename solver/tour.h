@@ -38,6 +38,9 @@ std::optional<KnownLoiter> known_loiter(const std::vector<Buoy>& cluster, const 
 void join_legs(const std::vector<Buoy>& buoys, std::vector<Leg>& legs, Trajectory& flight,
                Schedule& schedule);
 
+// buoys[i] for each i of indices, in that order.
+std::vector<Buoy> pick(const std::vector<Buoy>& buoys, const std::vector<int>& indices);
+
 // Buoys no farther than radius_m from some other buoy of the group (single linkage).
 std::vector<std::vector<int>> clusters_of(const std::vector<Buoy>& buoys, double radius_m);
 
