@@ -97,7 +97,11 @@ Scenario aircraft_tour(const Scenario& fleet, std::size_t uav, const std::vector
   Scenario tour;
   tour.buoys = buoys;
   tour.wind = fleet.wind;
+  // Without the battery: it changes nothing the tour solves (the fleet holds it, per part),
+  // and a tour of the same aircraft and buoys is then the same text, the same child job's
+  // cached plan, whichever fleet asks for it.
   tour.params = aircraft.params;
+  tour.params.battery_J.reset();
   tour.solver = fleet.solver;
   TourMission& t = tour.mission.emplace<TourMission>();
   t.start = aircraft.start;

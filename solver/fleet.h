@@ -33,8 +33,9 @@ using TourSolver = std::function<std::vector<Plan>(const std::vector<Scenario>& 
 TourSolver sequential_tours(const IterationCallback& progress);
 
 // The tour scenario of one aircraft collecting `buoys` (a subset of the scenario's): its
-// airframe, start and end, the fleet's loiter_bits and cluster_radius_m, the scenario's wind
-// and solver options. The same aircraft and buoys give the same scenario.
+// airframe (without its battery, which the fleet's part holds), start and end, the fleet's
+// loiter_bits and cluster_radius_m, the scenario's wind and solver options. The same
+// aircraft and buoys give the same scenario.
 Scenario aircraft_tour(const Scenario& fleet, std::size_t uav, const std::vector<Buoy>& buoys);
 
 // The fleet plan: plan.fleet holds every aircraft's part, plan.evaluation the fleet's

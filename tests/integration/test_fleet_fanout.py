@@ -13,7 +13,7 @@ from harness import Checks, Service, example, submit, wait_for, wait_terminal
 
 checks = Checks("fleet_fanout")
 check = checks.check
-FLEET = example("fleet_two_aircraft")  # ~45 s sequentially: 10 tours of ~4 s
+FLEET = example("fleet_two_aircraft")  # two round trips of two buoys each: seconds
 
 
 def children_of(client, fleet_id):
@@ -70,6 +70,23 @@ try:
           verdict.json())
     check(abs(plan["energy_J"] - job["energy_J"]) <= 1e-9 * plan["energy_J"],
           "the job's energy is the plan's")
+
+    # The same field for the least makespan, on larger batteries: another fleet job (not
+    # answered from the first's cache), whose tours of the same aircraft and buoys are the
+    # first's children's (a battery changes nothing a tour solves).
+    faster = copy.deepcopy(FLEET)
+    faster["mission"]["objective"] = "makespan"
+    for uav in faster["mission"]["uavs"]:
+        uav["battery_J"] += 5000
+    second = submit(direct, faster).json()
+    end = wait_terminal(direct, second["id"], 300)
+    check(end and end["state"] == "succeeded" and not end["cached"],
+          "the same field for the least makespan is a fleet job of its own", end)
+    reused = [c for c in children_of(direct, second["id"]) if c["cached"]]
+    check(reused, "its tours already solved come from the result cache, as any job's",
+          [(c["id"], c["cached"]) for c in children_of(direct, second["id"])])
+    r = api.delete("/v1/jobs/" + second["id"])
+    check(r.status == 204, "DELETE of the second fleet job", r)
 
     r = api.delete("/v1/jobs/" + fleet["id"])
     check(r.status == 204, "DELETE of the finished fleet job", r)
