@@ -34,10 +34,13 @@ test: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
 
 # Unit tests once more under AddressSanitizer + UndefinedBehaviorSanitizer, in their own tree.
+# The test suite "slow" (ten long solves, 3-18 s each in Release) runs in `make test` only:
+# under ASan they took about five minutes of CI, whose budget is 40.
 test-sanitize: deps
 	cmake -S . -B $(BUILD)-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DBUOYPLAN_SANITIZE=ON >/dev/null
 	cmake --build $(BUILD)-asan -j $(JOBS) --target unit_tests
-	ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 $(BUILD)-asan/unit_tests
+	ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 $(BUILD)-asan/unit_tests \
+	  --test-suite-exclude=slow
 
 # The service unit tests (tests/service/) under ThreadSanitizer, in their own tree.
 test-tsan: deps

@@ -97,7 +97,8 @@ TEST_CASE("calm air: the best circle is docs/model.md's (about 158 m, 25 m/s, 68
   CHECK(3e8 / c->energy_J == doctest::Approx(68.5e3).epsilon(0.02));
 }
 
-TEST_CASE("calm air crossover: the 8-shape is better at M = 6, the circle at M = 20") {
+TEST_CASE("calm air crossover: the 8-shape is better at M = 6, the circle at M = 20" *
+          doctest::test_suite("slow")) {
   const PatternSearch search = calm_search(6e9);
   const auto circles = search.rate_shapes(Pattern::kCircle),
              eights = search.rate_shapes(Pattern::kEight);
@@ -143,7 +144,8 @@ TEST_CASE("10 m/s wind: the refined 8-shape lap flies its axis across the wind")
   CHECK(x_hi - x_lo > y_hi - y_lo);
 }
 
-TEST_CASE("five buoys on a line: the lap is longer along the line than across it") {
+TEST_CASE("five buoys on a line: the lap is longer along the line than across it" *
+          doctest::test_suite("slow")) {
   Scenario s;
   s.mission = CyclicalMission{};
   for (int k = 0; k < 5; ++k)
@@ -202,11 +204,13 @@ void check_auto_beats_fixed_laps(Vec2 wind) {
 
 }  // namespace
 
-TEST_CASE("auto is never worse than the best fixed-M refinement: calm air") {
+TEST_CASE("auto is never worse than the best fixed-M refinement: calm air" *
+          doctest::test_suite("slow")) {
   check_auto_beats_fixed_laps(Vec2::Zero());
 }
 
-TEST_CASE("auto is never worse than the best fixed-M refinement: 10 m/s wind") {
+TEST_CASE("auto is never worse than the best fixed-M refinement: 10 m/s wind" *
+          doctest::test_suite("slow")) {
   check_auto_beats_fixed_laps(Vec2(0, 10));
 }
 

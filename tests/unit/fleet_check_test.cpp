@@ -24,7 +24,8 @@ Scenario two_sides() {
 
 }  // namespace
 
-TEST_CASE("a fleet plan checks as the solver judged it, and a changed flight does not") {
+TEST_CASE("a fleet plan checks as the solver judged it, and a changed flight does not" *
+          doctest::test_suite("slow")) {
   const Scenario s = two_sides();
   const Plan solved = solve(s);
   REQUIRE(solved.status == PlanStatus::kOptimal);

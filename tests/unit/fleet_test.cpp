@@ -191,7 +191,8 @@ TEST_CASE("a fleet asked to stop ends cancelled after the round it is in") {
 
 // Two aircraft at one base, a buoy 2 km either side: one aircraft visiting both flies about
 // as far as two flying one each, but lands twice as late. Least makespan sends both.
-TEST_CASE("the makespan objective shares the buoys out where the energy objective need not") {
+TEST_CASE("the makespan objective shares the buoys out where the energy objective need not" *
+          doctest::test_suite("slow")) {
   Scenario s;
   FleetMission& m = s.mission.emplace<FleetMission>();
   m.uavs = {aircraft("alpha", Vec2(0, 0), Vec2(0, 0), 60000),

@@ -33,7 +33,8 @@ TEST_CASE("the visiting order is the shortest in flight time, and wind changes i
   for (std::size_t i = 1; i < order.size(); ++i) CHECK(many[order[i]].x() > many[order[i - 1]].x());
 }
 
-TEST_CASE("a tour loiters where the data is large and collects the rest on the way") {
+TEST_CASE("a tour loiters where the data is large and collects the rest on the way" *
+          doctest::test_suite("slow")) {
   Scenario s;
   s.mission = TourMission{};
   s.buoys = {{"far", Vec2(3000, 1500), 2e9},
@@ -117,7 +118,8 @@ std::vector<std::string> leg_names(const Plan& p) {
 
 // Launch and recovery at one place, the common case: a tour that loiters nowhere is one
 // transit from its start back to it (a closed flight through the start).
-TEST_CASE("a round trip that loiters nowhere is one transit from its start back to it") {
+TEST_CASE("a round trip that loiters nowhere is one transit from its start back to it" *
+          doctest::test_suite("slow")) {
   const Scenario s = round_trip({{"x", Vec2(1500, 300), 1e8}, {"y", Vec2(3000, -500), 5e7}});
   CHECK(validate_scenario(s).empty());
   const Plan p = solve(s);
@@ -132,7 +134,8 @@ TEST_CASE("a round trip that loiters nowhere is one transit from its start back 
 
 // Three buoys of 0.4-0.5 Gbit each, none of them above loiter_bits alone: together they hold
 // 1.35 Gbit in one place, which a loiter collects far cheaper than one transit over all.
-TEST_CASE("a cluster is loitered when its buoys together hold loiter_bits, and a round trip ends home") {
+TEST_CASE("a cluster is loitered when its buoys together hold loiter_bits, and a round trip ends home" *
+          doctest::test_suite("slow")) {
   const Scenario s = round_trip({{"a1", Vec2(1000, 0), 4e8},
                                  {"a2", Vec2(1200, 150), 4.5e8},
                                  {"a3", Vec2(1150, -150), 5e8},

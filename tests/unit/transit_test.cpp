@@ -98,7 +98,8 @@ TEST_CASE("the SCA bound with y = |v| is never below the exact energy, even when
   CHECK(internal::sca_energy_bound(p, t) >= exact);
 }
 
-TEST_CASE("a free flight time grows over regrids until the data fits (tailwind, 3 Gbit)") {
+TEST_CASE("a free flight time grows over regrids until the data fits (tailwind, 3 Gbit)" *
+          doctest::test_suite("slow")) {
   // The first grid's slot stretches to its bound short of the data; each regrid must start
   // from the run before it. Regridding from the best run so far re-solved that short first
   // run unchanged and returned it, failed (seen in make bench, tailwind 2.6 and 3 Gbit).
