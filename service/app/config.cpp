@@ -195,12 +195,17 @@ const std::vector<Option>& options() {
       // Past it, with unfinished jobs alone, POST answers 507.
       number("max-store-bytes", &Config::max_store_bytes, std::size_t{64} << 20, any(),
              "bytes of scenarios and plans the store holds (finished jobs go first)"),
+      // Each a request and a plan document more in the job's stored bytes.
+      number("max-replans-kept", &Config::max_replans_kept, 10, between(0, 1000),
+             "a job's latest replans kept (GET /v1/jobs/{id}/replans); 0 = none"),
       number("max-body-bytes", &Config::max_body_bytes, std::size_t{1} << 20, at_least(1024),
              "largest request body"),
       number("max-buoys", &Config::max_buoys, 100, at_least(1), "most buoys in a scenario"),
       number("max-slots", &Config::max_slots, 20000, at_least(2), "most time slots of a flight"),
       number("max-string-chars", &Config::max_string_chars, std::size_t{64}, at_least(16),
              "longest string (a buoy id) or key of a scenario"),
+      number("max-job-name-bytes", &Config::max_job_name_bytes, std::size_t{100},
+             between(1, 4096), "longest job name (POST /v1/jobs?name=), in bytes of UTF-8"),
       // Counted before the body is parsed (service/jobs/admission.h, json_values_limit).
       number("max-json-values", &Config::max_json_values, std::size_t{0}, any(),
              "most values and keys of a scenario body; 0 = 16 per max-buoys + 3256, more "

@@ -39,6 +39,7 @@ struct Config {
   int fleet_coordinators;
   std::size_t max_job_bytes;
   std::size_t max_store_bytes;
+  int max_replans_kept;
 
   // Limits on a request.
   std::size_t max_body_bytes;
@@ -47,6 +48,7 @@ struct Config {
   int max_laps;
   int max_risk_samples;
   std::size_t max_string_chars;
+  std::size_t max_job_name_bytes;
   double job_time_limit_s;
   double kill_grace_s;
   std::size_t job_memory_limit_bytes;

@@ -25,6 +25,7 @@ JobManagerOptions job_manager_options(const Config& config) {
   options.limits.lease_s = config.lease_s;
   options.limits.max_attempts = config.max_attempts;
   options.limits.max_job_bytes = config.max_job_bytes;
+  options.limits.max_replans_kept = static_cast<std::size_t>(config.max_replans_kept);
   return options;
 }
 

@@ -9,6 +9,31 @@
 #include <cstdlib>
 
 namespace buoyplan::service {
+namespace {
+
+// Well-formed UTF-8 (shortest forms, no surrogates) of no control character (C0, DEL, C1).
+bool printable_utf8(const std::string& text) {
+  for (std::size_t i = 0; i < text.size();) {
+    const auto byte = [&](std::size_t k) { return static_cast<unsigned char>(text[k]); };
+    const unsigned char lead = byte(i);
+    const std::size_t length = lead < 0x80 ? 1 : lead < 0xC2 ? 0 : lead < 0xE0 ? 2
+                               : lead < 0xF0 ? 3 : lead < 0xF5 ? 4 : 0;
+    if (length == 0 || i + length > text.size()) return false;
+    std::uint32_t code = length == 1 ? lead : lead & (0x7F >> length);
+    for (std::size_t k = i + 1; k < i + length; ++k) {
+      if ((byte(k) & 0xC0) != 0x80) return false;
+      code = (code << 6) | (byte(k) & 0x3F);
+    }
+    const std::uint32_t least[] = {0, 0, 0x80, 0x800, 0x10000};
+    if (code < least[length] || code > 0x10FFFF || (code >= 0xD800 && code <= 0xDFFF) ||
+        code < 0x20 || (code >= 0x7F && code <= 0x9F))
+      return false;
+    i += length;
+  }
+  return true;
+}
+
+}  // namespace
 
 std::optional<std::uint64_t> parse_digits(const std::string& text) {
   // strtoull takes "-1" (as 2^64 - 1) and saturates past 2^64 - 1: digits first, then range.
@@ -48,6 +73,15 @@ JobListQuery job_list_query(const httplib::Request& req) {
     if (query.parent.empty()) throw bad_parameter("parent", "must be a job id");
   }
   return query;
+}
+
+std::string job_name_query(const httplib::Request& req, std::size_t max_bytes) {
+  if (!req.has_param("name")) return {};
+  std::string name = req.get_param_value("name");
+  if (name.empty() || name.size() > max_bytes || !printable_utf8(name))
+    throw bad_parameter("name", "must be 1 to " + std::to_string(max_bytes) +
+                                    " bytes of UTF-8 without control characters");
+  return name;
 }
 
 std::optional<double> wait_query(const httplib::Request& req) {

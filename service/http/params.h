@@ -33,6 +33,10 @@ struct JobListQuery {
 };
 JobListQuery job_list_query(const httplib::Request& req);
 
+// ?name= of POST /v1/jobs: "" when none is given; else 1 to max_bytes bytes of UTF-8 without
+// control characters (it is shown in lists and logs as it is).
+std::string job_name_query(const httplib::Request& req, std::size_t max_bytes);
+
 // ?wait=S: seconds, a number >= 0.
 std::optional<double> wait_query(const httplib::Request& req);
 

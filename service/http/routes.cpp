@@ -18,6 +18,9 @@ const std::vector<Route> kRoutes = {
     {"GET", "/v1/jobs/{id}/result", kRead, Body::kNone, kBytes, get_result},
     {"GET", "/v1/jobs/{id}/result.{format}", kRead, Body::kNone, kBytes, get_result_in_format},
     {"GET", "/v1/jobs/{id}/events", kRead, Body::kNone, kNoRanges, stream_job_events},
+    // Read as the job is: its owner (role submit), or a read or admin key.
+    {"GET", "/v1/jobs/{id}/scenario", kRead, Body::kNone, kNoRanges, get_job_scenario},
+    {"GET", "/v1/jobs/{id}/replans", kRead, Body::kNone, kNoRanges, list_job_replans},
     {"POST", "/v1/jobs/{id}/cancel", kChange, Body::kNone, kNoRanges, cancel_job},
     // A replan acts on the job as a cancel does: its owner (role submit) or an admin.
     {"POST", "/v1/jobs/{id}/replan", kChange, Body::kJson, kNoRanges, replan_job},

@@ -20,8 +20,16 @@ std::optional<JobState> job_state_from_string(std::string_view name) {
 }
 
 std::size_t stored_bytes(const JobRecord& j) {
-  return j.id.size() + j.idempotency_key.size() + (j.scenario ? j.scenario->size() : 0) +
-         (j.result ? j.result->size() : 0);
+  std::size_t bytes = j.id.size() + j.idempotency_key.size() + j.name.size() +
+                      (j.scenario ? j.scenario->size() : 0) + (j.result ? j.result->size() : 0);
+  for (const ReplanRecord& r : j.replans)
+    bytes += (r.request ? r.request->size() : 0) + (r.plan ? r.plan->size() : 0);
+  return bytes;
+}
+
+bool same_replans(const std::vector<ReplanRecord>& a, const std::vector<ReplanRecord>& b) {
+  return a.size() == b.size() &&
+         (a.empty() || (a.front().index == b.front().index && a.back().index == b.back().index));
 }
 
 std::uint64_t fingerprint(std::string_view text) {

@@ -9,6 +9,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace buoyplan::service {
 
@@ -66,6 +67,14 @@ inline constexpr const char* kJobErrorWorkerLost = "worker_lost";  // leases ran
 inline constexpr const char* kJobErrorTooLarge = "result_too_large";  // over --max-job-bytes
 inline constexpr const char* kJobErrorMemoryLimit = "memory_limit";   // over --job-memory-limit
 
+// One answer of POST /v1/jobs/{id}/replan, kept on its job (GET /v1/jobs/{id}/replans).
+struct ReplanRecord {
+  std::uint64_t index = 0;  // the job's replans counted from 0, the dropped ones included
+  WallClock::time_point received_at{};
+  std::shared_ptr<const std::string> request;  // the request body, canonical JSON
+  std::shared_ptr<const std::string> plan;     // the answer's plan document (JSON)
+};
+
 struct JobRecord {
   std::string id;
   std::uint64_t sequence = 0;  // creation order, assigned by the store: newer is larger
@@ -80,6 +89,7 @@ struct JobRecord {
   int attempts = 0;     // times a worker took the job (a lost worker's job is taken again)
 
   std::string owner;                // name of the API key that created it; "" = keys off
+  std::string name;                 // the client's name of the job (?name=); "" = none
   std::string parent;               // the fleet job whose tour this job solves; "" = none
   std::string idempotency_key;      // "" = none
   std::uint64_t body_hash = 0;      // of the request body: an Idempotency-Key replay must match
@@ -89,7 +99,13 @@ struct JobRecord {
   std::shared_ptr<const std::string> result;  // the plan document (JSON text), once there is one
   std::string plan_status;                    // the plan's "status", with the result
   std::optional<double> energy_J;             // the plan's "energy_J", with the result
+  // The latest replans of the plan, oldest first (at most --max-replans-kept). A texts
+  // field: a status (JobStore::get_status) and a snapshot leave them out.
+  std::vector<ReplanRecord> replans;
 };
+
+// The same replans (indices are unique and increasing: the ends decide).
+bool same_replans(const std::vector<ReplanRecord>& a, const std::vector<ReplanRecord>& b);
 
 // The bytes a job's texts hold: what grows with a client's input or a plan (the measure of
 // --max-store-bytes in both stores).

@@ -33,6 +33,7 @@ Json job_to_json(const JobRecord& job, std::optional<std::size_t> queue_position
   const std::string self = "/v1/jobs/" + job.id;
   Json out = {
       {"id", job.id},
+      {"name", job.name.empty() ? Json(nullptr) : Json(job.name)},
       {"state", to_string(job.state)},
       {"parent", job.parent.empty() ? Json(nullptr) : Json(job.parent)},
       {"created_at", log::timestamp(job.created_at)},
@@ -51,10 +52,23 @@ Json job_to_json(const JobRecord& job, std::optional<std::size_t> queue_position
        {{"self", self},
         {"result", self + "/result"},
         {"events", self + "/events"},
-        {"cancel", self + "/cancel"}}},
+        {"cancel", self + "/cancel"},
+        {"scenario", self + "/scenario"},
+        {"replans", self + "/replans"}}},
   };
   out["queue_position"] =
       job.state == JobState::kQueued && queue_position ? Json(*queue_position) : Json(nullptr);
+  return out;
+}
+
+Json replans_to_json(const std::vector<ReplanRecord>& replans) {
+  Json out = Json::array();
+  // Both texts were written by this service as JSON: a failure to read them is a bug.
+  for (const ReplanRecord& r : replans)
+    out.push_back({{"index", r.index},
+                   {"received_at", log::timestamp(r.received_at)},
+                   {"request", r.request ? Json::parse(*r.request) : Json(nullptr)},
+                   {"plan", r.plan ? Json::parse(*r.plan) : Json(nullptr)}});
   return out;
 }
 

@@ -13,12 +13,15 @@ namespace buoyplan::service {
 
 class JobManager;
 
-// id, state, timestamps, progress, error, plan summary, links. queue_position (0 = next)
+// id, name, state, timestamps, progress, error, plan summary, links. queue_position (0 = next)
 // only for a queued job.
 nlohmann::json job_to_json(const JobRecord& job, std::optional<std::size_t> queue_position);
 // The same, with the job's place in the queue asked of the manager when it is queued.
 nlohmann::json job_to_json(const JobRecord& job, const JobManager& jobs);
 
 nlohmann::json progress_to_json(const JobProgress& progress);
+
+// GET /v1/jobs/{id}/replans' items, oldest first: {index, received_at, request, plan}.
+nlohmann::json replans_to_json(const std::vector<ReplanRecord>& replans);
 
 }  // namespace buoyplan::service

@@ -2,6 +2,7 @@
 
 #include <sys/random.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdio>
 #include <stdexcept>
@@ -104,6 +105,7 @@ SubmitResult JobManager::submit(const SubmitRequest& request) {
   JobRecord job;
   job.created_at = WallClock::now();
   job.owner = request.owner;
+  job.name = request.name;
   job.parent = request.parent;
   job.idempotency_key = request.idempotency_key;
   job.body_hash = request.body_hash;
@@ -249,6 +251,26 @@ JobRecord JobManager::remove(const std::string& id) {
   store_.erase(id);
   log::info("job_deleted", {{"job_id", id}});
   return *job;
+}
+
+bool JobManager::record_replan(const std::string& id, std::string request, std::string plan) {
+  if (limits_.max_replans_kept == 0) return false;
+  ReplanRecord replan;
+  replan.received_at = WallClock::now();
+  replan.request = std::make_shared<const std::string>(std::move(request));
+  replan.plan = std::make_shared<const std::string>(std::move(plan));
+  return store_
+      .update(id,
+              [&](JobRecord& job) {
+                // Decided afresh on each call: a shared store may apply it again (a retry).
+                replan.index = job.replans.empty() ? 0 : job.replans.back().index + 1;
+                job.replans.push_back(replan);
+                const std::size_t over = job.replans.size() - std::min(job.replans.size(),
+                                                                       limits_.max_replans_kept);
+                job.replans.erase(job.replans.begin(), job.replans.begin() + over);
+                return true;
+              })
+      .has_value();
 }
 
 JobPage JobManager::list(std::size_t limit, std::optional<std::uint64_t> before,

@@ -41,6 +41,7 @@ struct JobLimits {
   double lease_s = 10;                  // a worker silent this long loses its job to another
   int max_attempts = 3;                 // takes of one job; then it fails worker_lost
   std::size_t max_job_bytes = 4 << 20;  // scenario (413 at submit) and result (job fails)
+  std::size_t max_replans_kept = 10;    // a job's latest replans kept (the oldest go)
 };
 
 struct SubmitRequest {
@@ -49,6 +50,7 @@ struct SubmitRequest {
   std::string idempotency_key;      // "" = none
   std::uint64_t body_hash = 0;      // fingerprint of the request body
   std::string owner;                // the API key's name ("" = keys off)
+  std::string name;                 // the client's name of the job ("" = none)
   // The fleet job whose tour this is ("" = none). A child is admitted beyond the queue's
   // capacity: its parent already holds a place in it, and refusing the child would leave
   // the parent waiting for nothing.
@@ -120,6 +122,11 @@ class JobManager {
   // Forgets a finished job, and its children (a fleet job's: the unfinished ones are
   // cancelled first). Throws ProblemError not-found, job-active.
   JobRecord remove(const std::string& id);
+
+  // Keeps a replan's request and answer on the job, its oldest beyond max_replans_kept
+  // dropped, in one atomic step of the store (any replica lists them). false: the job is
+  // gone, or max_replans_kept is 0.
+  bool record_replan(const std::string& id, std::string request, std::string plan);
 
   JobPage list(std::size_t limit, std::optional<std::uint64_t> before,
                std::optional<JobState> state) const;

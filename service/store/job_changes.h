@@ -19,9 +19,9 @@ class JobChanges {
 
   // Snapshots of the job newer than after_version, oldest first, waiting until deadline
   // for the first one (empty: none came, or there is no such job). Snapshots carry no
-  // scenario; a shared store leaves the result text out too (an empty text stands for
-  // it: result_available stays true). A store without history (memory) returns only the
-  // latest.
+  // scenario and no replans; a shared store leaves the result text out too (an empty text
+  // stands for it: result_available stays true). A store without history (memory) returns
+  // only the latest.
   virtual std::vector<JobRecord> changes(const std::string& id, std::uint64_t after_version,
                                          Deadline deadline) const = 0;
 };

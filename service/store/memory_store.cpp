@@ -156,6 +156,7 @@ std::vector<JobRecord> MemoryStore::changes(const std::string& id, std::uint64_t
     if (it->second.version > after_version) {
       JobRecord snapshot = it->second;
       snapshot.scenario.reset();
+      snapshot.replans.clear();
       return {snapshot};
     }
     if (closed_ || changed_.wait_until(lock, deadline) == std::cv_status::timeout) return {};

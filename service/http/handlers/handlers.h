@@ -45,6 +45,10 @@ JobRecord find_job(const HandlerContext& context, const std::string& id, JobActi
 void list_jobs(HandlerContext&, const httplib::Request&, httplib::Response&, const PathParams&);
 void submit_job(HandlerContext&, const httplib::Request&, httplib::Response&, const PathParams&);
 void get_job(HandlerContext&, const httplib::Request&, httplib::Response&, const PathParams&);
+void get_job_scenario(HandlerContext&, const httplib::Request&, httplib::Response&,
+                      const PathParams&);
+void list_job_replans(HandlerContext&, const httplib::Request&, httplib::Response&,
+                      const PathParams&);
 void delete_job(HandlerContext&, const httplib::Request&, httplib::Response&, const PathParams&);
 void cancel_job(HandlerContext&, const httplib::Request&, httplib::Response&, const PathParams&);
 // handlers/results.cpp

@@ -1,4 +1,5 @@
-// POST, GET /v1/jobs; GET, DELETE /v1/jobs/{id}; POST /v1/jobs/{id}/cancel.
+// POST, GET /v1/jobs; GET, DELETE /v1/jobs/{id}; POST /v1/jobs/{id}/cancel; GET
+// /v1/jobs/{id}/scenario and /v1/jobs/{id}/replans.
 #include <httplib.h>
 
 #include "service/http/handlers/handlers.h"
@@ -66,6 +67,9 @@ JobRecord find_job(const HandlerContext& context, const std::string& id, JobActi
 void submit_job(HandlerContext& context, const httplib::Request& req, httplib::Response& res,
                 const PathParams&) {
   const std::string key = idempotency_key(req);
+  // A query parameter, not a field: the canonical scenario (the result cache's key) stays
+  // the same whatever the job is called.
+  const std::string name = job_name_query(req, context.config.max_job_name_bytes);
   const Json body = parse_scenario_body(req.body, context.limits);
   const AdmittedScenario admitted = admit_scenario(body, context.limits);
   const std::string& client = current_request().client.name;
@@ -75,7 +79,10 @@ void submit_job(HandlerContext& context, const httplib::Request& req, httplib::R
   // Each client's keys are its own: another's key neither replays nor blocks its job.
   request.idempotency_key = key.empty() || client.empty() ? key : client + " " + key;
   request.owner = client;
-  request.body_hash = fingerprint(body.dump(-1, ' ', false, Json::error_handler_t::replace));
+  request.name = name;
+  // The name is part of what a replay must repeat (a named body hashes with its name).
+  const std::string body_text = body.dump(-1, ' ', false, Json::error_handler_t::replace);
+  request.body_hash = fingerprint(name.empty() ? body_text : name + '\n' + body_text);
   const SubmitResult submitted = context.jobs.submit(request);
   res.set_header("Location", "/v1/jobs/" + submitted.job.id);
   if (submitted.kind == SubmitKind::kReplayed) res.set_header("Idempotent-Replayed", "true");
@@ -124,6 +131,20 @@ void get_job(HandlerContext& context, const httplib::Request& req, httplib::Resp
     }
   }
   send_json(res, 200, job_to_json(job, context.jobs));
+}
+
+void get_job_scenario(HandlerContext& context, const httplib::Request&, httplib::Response& res,
+                      const PathParams& params) {
+  const JobRecord job = find_job(context, params["id"], JobAction::kRead, true);
+  if (!job.scenario) throw ProblemError(ProblemCode::kNotFound, "job " + job.id + " has no scenario");
+  res.status = 200;
+  res.set_content(*job.scenario, "application/json");
+}
+
+void list_job_replans(HandlerContext& context, const httplib::Request&, httplib::Response& res,
+                      const PathParams& params) {
+  const JobRecord job = find_job(context, params["id"], JobAction::kRead, true);
+  send_json(res, 200, {{"replans", replans_to_json(job.replans)}});
 }
 
 void delete_job(HandlerContext& context, const httplib::Request&, httplib::Response& res,

@@ -1,6 +1,7 @@
 // POST /v1/jobs/{id}/replan and /v1/jobs/{id}/replan.{format}: the rest of a finished
 // cyclical job's mission from the aircraft's state and the measured wind (solver/replan.h),
-// answered synchronously within the request's deadline.
+// answered synchronously within the request's deadline, and kept on the job (GET
+// /v1/jobs/{id}/replans lists them, from any replica).
 //
 // It runs here, on the request's HTTP thread, not in a solver process: a replan re-times the
 // job's lap and calls no Ipopt, so the rule that Ipopt stays out of the HTTP process holds,
@@ -19,6 +20,7 @@
 #include "service/http/handlers/handlers.h"
 #include "service/http/params.h"
 #include "service/http/respond.h"
+#include "service/app/log.h"
 #include "service/jobs/admission.h"
 
 namespace buoyplan::service {
@@ -75,13 +77,24 @@ FlownJob flown_job(const HandlerContext& context, const std::string& id) {
   return flown;
 }
 
-api::ReplanInput replan_input(const httplib::Request& req, const FlownJob& job) {
-  const api::Json body = parse_body(req.body);
+api::ReplanInput replan_input(const api::Json& body, const FlownJob& job) {
   try {
     return api::parse_replan_request(body, job.scenario, job.plan_document);
   } catch (const api::InvalidInput& e) {
     throw ProblemError(ProblemCode::kValidationFailed, "the replan request is invalid",
                        field_errors(e.errors));
+  }
+}
+
+// The answer is the aircraft's, recorded or not: a store that fails here is logged, and
+// the replan answered all the same.
+void record_replan(HandlerContext& context, const std::string& id, const api::Json& request,
+                   std::string plan) {
+  try {
+    context.jobs.record_replan(
+        id, request.dump(-1, ' ', false, api::Json::error_handler_t::replace), std::move(plan));
+  } catch (const StoreUnavailable& e) {
+    log::warn("replan_not_recorded", {{"job_id", id}, {"reason", e.what()}});
   }
 }
 
@@ -92,15 +105,16 @@ void send_replan(HandlerContext& context, const httplib::Request& req, const std
   const api::WaypointOptions waypoints = waypoint_query(req);
   ReplanSlot slot(context);
   const FlownJob job = flown_job(context, id);
-  const api::ReplanInput input = replan_input(req, job);
+  const api::Json body = parse_body(req.body);
+  const api::ReplanInput input = replan_input(body, job);
   const Deadline deadline =
       arrival + std::chrono::duration_cast<Deadline::duration>(
                     std::chrono::duration<double, std::milli>(input.deadline_ms));
   const Replan rest = replan(job.scenario, job.plan, input.request, deadline);
   const api::Json answer = api::replan_to_json(rest, input, job.plan_document);
-  RenderedResult rendered = render_result(format, answer.dump(-1, ' ', false,
-                                                              api::Json::error_handler_t::replace),
-                                          waypoints);
+  std::string plan = answer.dump(-1, ' ', false, api::Json::error_handler_t::replace);
+  RenderedResult rendered = render_result(format, plan, waypoints);
+  record_replan(context, id, body, std::move(plan));
   context.metrics.count_replan(
       std::chrono::duration<double>(std::chrono::steady_clock::now() - arrival).count());
   res.set_header("Cache-Control", "no-store");

@@ -60,6 +60,7 @@ std::string record_to_meta(const JobRecord& j) {
               {"cached", j.cached},
               {"attempts", j.attempts},
               {"owner", j.owner},
+              {"name", j.name},
               {"parent", j.parent},
               {"idempotency_key", j.idempotency_key},
               {"body_hash", j.body_hash},
@@ -86,6 +87,7 @@ JobRecord record_from_meta(const std::string& meta) {
   j.cached = m.at("cached").get<bool>();
   j.attempts = m.value("attempts", 0);
   j.owner = m.value("owner", "");  // records written before keys had none
+  j.name = m.value("name", "");    // records written before names had none
   j.parent = m.value("parent", "");  // records written before fleets had none
   j.idempotency_key = m.at("idempotency_key").get<std::string>();
   j.body_hash = m.at("body_hash").get<std::uint64_t>();
@@ -98,6 +100,29 @@ JobRecord record_from_meta(const std::string& meta) {
     j.error = JobError{m["error"].at("code").get<std::string>(),
                        m["error"].at("message").get<std::string>()};
   return j;
+}
+
+std::string replans_to_text(const std::vector<ReplanRecord>& replans) {
+  Json out = Json::array();
+  for (const ReplanRecord& r : replans)
+    out.push_back({{"index", r.index},
+                   {"received_at", to_ms(r.received_at)},
+                   {"request", r.request ? *r.request : std::string()},
+                   {"plan", r.plan ? *r.plan : std::string()}});
+  return out.dump(-1, ' ', false, Json::error_handler_t::replace);
+}
+
+std::vector<ReplanRecord> replans_from_text(const std::string& text) {
+  std::vector<ReplanRecord> replans;
+  for (const Json& r : Json::parse(text)) {
+    ReplanRecord replan;
+    replan.index = r.at("index").get<std::uint64_t>();
+    replan.received_at = from_ms(r.at("received_at").get<std::int64_t>());
+    replan.request = std::make_shared<const std::string>(r.at("request").get<std::string>());
+    replan.plan = std::make_shared<const std::string>(r.at("plan").get<std::string>());
+    replans.push_back(std::move(replan));
+  }
+  return replans;
 }
 
 namespace redis {
@@ -114,6 +139,7 @@ std::optional<JobRecord> decode_job(const Reply& fields) {
   job.result.reset();
   if (fields.elements.size() > 2 && !fields[2].nil())
     job.result = std::make_shared<const std::string>(fields[2].str);
+  if (fields.elements.size() > 3 && !fields[3].nil()) job.replans = replans_from_text(fields[3].str);
   return job;
 }
 

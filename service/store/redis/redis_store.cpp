@@ -40,6 +40,8 @@ std::string consumer_name() {
   return std::string(host) + ":" + std::to_string(getpid()) + ":" + std::to_string(rd() % 100000);
 }
 
+const std::vector<ReplanRecord> kNoReplans;
+
 // The commands that write a job's record, its indexes and its snapshot, after `before`
 // (nullopt: a new job).
 std::vector<Args> write_job(const JobRecord& job, const std::optional<JobRecord>& before,
@@ -50,6 +52,8 @@ std::vector<Args> write_job(const JobRecord& job, const std::optional<JobRecord>
   Args hset = {"HSET", key, "meta", meta};
   if (!before && job.scenario) hset.insert(hset.end(), {"scenario", *job.scenario});
   if (job.result && (!before || !before->result)) hset.insert(hset.end(), {"result", *job.result});
+  if (!job.replans.empty() && !same_replans(job.replans, before ? before->replans : kNoReplans))
+    hset.insert(hset.end(), {"replans", replans_to_text(job.replans)});
   out.push_back(hset);
   if (!before || before->state != job.state) {
     if (before) out.push_back({"ZREM", state_key(before->state), job.id});
@@ -117,7 +121,8 @@ std::string RedisStore::check_health() {
 // --- records ----------------------------------------------------------------------------
 
 std::optional<JobRecord> RedisStore::read_job(Connection& c, const std::string& id) const {
-  return redis::decode_job(c.run({"HMGET", job_key(id), "meta", "scenario", "result"}));
+  return redis::decode_job(
+      c.run({"HMGET", job_key(id), "meta", "scenario", "result", "replans"}));
 }
 
 // Claims job's Idempotency-Key; the job that holds it already, if any.

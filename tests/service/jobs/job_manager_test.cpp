@@ -97,6 +97,53 @@ TEST_CASE("an Idempotency-Key replays its job, and refuses another body") {
         ProblemCode::kIdempotencyKeyReused);
 }
 
+TEST_CASE("a job keeps its name, a cached answer included") {
+  MemoryStore store({100, std::chrono::hours(1), 10});
+  Metrics metrics;
+  JobManager jobs(store, metrics, 8, 1);
+  SubmitRequest named = request("{\"x\":1}");
+  named.name = "north";
+  const auto first = jobs.submit(named);
+  CHECK(jobs.get(first.job.id)->name == "north");
+  Outcome o;
+  o.state = JobState::kSucceeded;
+  o.result = std::make_shared<const std::string>("{}");
+  jobs.report_finished(*jobs.take(), o);
+  named.name = "south";  // the same scenario, another name: the cache answers, named anew
+  const auto second = jobs.submit(named);
+  CHECK(second.kind == SubmitKind::kCached);
+  CHECK(jobs.get(second.job.id)->name == "south");
+  CHECK(jobs.get(first.job.id)->name == "north");
+}
+
+TEST_CASE("a replan is kept on its job: the latest max_replans_kept, numbered on") {
+  MemoryStore store({100, std::chrono::hours(1), 0});
+  Metrics metrics;
+  JobLimits limits;
+  limits.max_replans_kept = 2;
+  JobManager jobs(store, metrics, 8, 1, limits);
+  const std::string id = jobs.submit(request("{\"x\":1}")).job.id;
+  for (int i = 0; i < 3; ++i)
+    CHECK(jobs.record_replan(id, "{\"n\":" + std::to_string(i) + "}", "{\"plan\":" +
+                                                                         std::to_string(i) + "}"));
+  const std::vector<ReplanRecord> kept = jobs.get(id)->replans;
+  REQUIRE(kept.size() == 2);
+  CHECK(kept[0].index == 1);
+  CHECK(*kept[0].request == "{\"n\":1}");
+  CHECK(kept[1].index == 2);
+  CHECK(*kept[1].plan == "{\"plan\":2}");
+  CHECK(kept[0].received_at <= kept[1].received_at);
+  CHECK(store.bytes() == stored_bytes(*jobs.get(id)));
+  CHECK(!jobs.record_replan("nobody", "{}", "{}"));
+
+  limits.max_replans_kept = 0;  // none kept
+  MemoryStore other({100, std::chrono::hours(1), 0});
+  JobManager keeps_none(other, metrics, 8, 1, limits);
+  const std::string unkept = keeps_none.submit(request("{\"x\":1}")).job.id;
+  CHECK(!keeps_none.record_replan(unkept, "{}", "{}"));
+  CHECK(keeps_none.get(unkept)->replans.empty());
+}
+
 TEST_CASE("queued jobs cancel at once, a long-poll returns when the job ends") {
   MemoryStore store({100, std::chrono::hours(1), 0});
   Metrics metrics;

@@ -57,3 +57,30 @@ TEST_CASE("a fleet child's parent and a fleet job's children count survive the R
   CHECK(back.progress->children->total == 5);
   CHECK(record_from_meta(record_to_meta(record("j2"))).parent.empty());
 }
+
+TEST_CASE("a job's name survives the Redis record; a record written before names has none") {
+  JobRecord job = record("j1");
+  job.name = "north survey";
+  CHECK(record_from_meta(record_to_meta(job)).name == "north survey");
+  nlohmann::json older = nlohmann::json::parse(record_to_meta(job));
+  older.erase("name");
+  CHECK(record_from_meta(older.dump()).name.empty());
+}
+
+TEST_CASE("a job's replans survive the Redis replans field") {
+  const WallClock::time_point at = std::chrono::time_point_cast<std::chrono::milliseconds>(
+      WallClock::now());
+  std::vector<ReplanRecord> replans = {
+      {3, at, std::make_shared<const std::string>("{\"state\":{}}"),
+       std::make_shared<const std::string>("{\"status\":\"optimal\"}")},
+      {4, at + std::chrono::seconds(1), std::make_shared<const std::string>("{}"),
+       std::make_shared<const std::string>("{}")}};
+  const std::vector<ReplanRecord> back = replans_from_text(replans_to_text(replans));
+  REQUIRE(back.size() == 2);
+  CHECK(back[0].index == 3);
+  CHECK(back[0].received_at == at);
+  CHECK(*back[0].request == "{\"state\":{}}");
+  CHECK(*back[0].plan == "{\"status\":\"optimal\"}");
+  CHECK(back[1].index == 4);
+  CHECK(back[1].received_at == at + std::chrono::seconds(1));
+}

@@ -7,6 +7,7 @@
 #include <hiredis.h>
 
 #include <chrono>
+#include <cstring>
 #include <cstdlib>
 #include <filesystem>
 #include <memory>
@@ -508,6 +509,61 @@ TEST_CASE_TEMPLATE("store conformance: results count in the bytes; past them ins
   store.erase("B");
   CHECK(backend.byte_count() == stored_bytes(*store.get("D")));
   counted_right();
+}
+
+// A replan kept on the job, as JobManager::record_replan keeps it.
+std::optional<JobRecord> add_replan(JobStore& store, const std::string& id, std::uint64_t index,
+                                    const std::string& plan) {
+  return store.update(id, [&](JobRecord& j) {
+    j.replans.push_back({index, now_ms(), text("{\"state\":" + std::to_string(index) + "}"),
+                         text(plan)});
+    if (j.replans.size() > 2) j.replans.erase(j.replans.begin());
+    return true;
+  });
+}
+
+TEST_CASE_TEMPLATE(
+    "store conformance: a job's name and replans are kept with it, counted in its bytes, and "
+    "go with it",
+    Backend, STORE_BACKENDS) {
+  Backend backend(StoreOptions{});
+  JobStore& store = backend.store();
+  JobRecord named = new_job("named", JobState::kSucceeded);
+  named.name = "Survey \xc3\xa9 north";
+  named.result = text("{\"plan\":1}");
+  CHECK(insert(store, named) == JobStore::InsertStatus::kInserted);
+  CHECK(backend.replica().get("named")->name == named.name);
+  CHECK(backend.replica().get_status("named")->name == named.name);
+  CHECK(store.list(10, std::nullopt, std::nullopt).jobs.at(0).name == named.name);
+  CHECK(backend.replica().get("named")->replans.empty());  // none yet: none written
+
+  const WallClock::time_point before = now_ms();
+  add_replan(store, "named", 0, "{\"rest\":0}");
+  add_replan(backend.replica(), "named", 1, "{\"rest\":1}");
+  add_replan(store, "named", 2, "{\"rest\":2}");  // the oldest goes
+  const std::optional<JobRecord> got = backend.replica().get("named");
+  REQUIRE(got);
+  REQUIRE(got->replans.size() == 2);
+  CHECK(got->replans[0].index == 1);
+  CHECK(got->replans[1].index == 2);
+  CHECK(*got->replans[0].request == "{\"state\":1}");
+  CHECK(*got->replans[1].plan == "{\"rest\":2}");
+  CHECK(got->replans[1].received_at >= before);
+  CHECK(got->name == named.name);
+  CHECK(backend.byte_count() == stored_bytes(*got));
+  CHECK(stored_bytes(*got) == stored_bytes(named) + 2 * (std::strlen("{\"state\":1}") +
+                                                          std::strlen("{\"rest\":1}")));
+  // A snapshot is the job without its texts.
+  const std::vector<JobRecord> snapshots = store.changes("named", 0, in(100ms));
+  REQUIRE(!snapshots.empty());
+  CHECK(snapshots.back().replans.empty());
+
+  store.erase("named");
+  CHECK(!backend.replica().get("named"));
+  CHECK(backend.byte_count() == 0);
+  CHECK(insert(store, new_job("named")) == JobStore::InsertStatus::kInserted);
+  CHECK(store.get("named")->replans.empty());  // nothing of the old job's is left
+  CHECK(store.get("named")->name.empty());
 }
 
 TEST_CASE_TEMPLATE(
