@@ -77,9 +77,21 @@ paths:
         job. An identical scenario may be answered from a bounded result cache: the new job
         is then born `succeeded` with `cached: true`. With an `Idempotency-Key`, a retry of
         the same body returns the same job (`Idempotent-Replayed: true`); the same key with a
-        different body is refused with `422`.
+        different body, or another `name`, is refused with `422`.
       parameters:
         - $ref: '#/components/parameters/IdempotencyKey'
+        - name: name
+          in: query
+          description: |
+            The job's name, shown as `name` in every Job document (lists included). A query
+            parameter, not a field of the scenario: identical scenarios of any names are
+            still answered from the result cache. 1 to `--max-job-name-bytes` (default 100)
+            bytes of UTF-8 without control characters; anything else is `400`
+            `invalid-parameter` naming `name`.
+          schema:
+            type: string
+            minLength: 1
+          example: North buoys, morning
       requestBody:
         required: true
         content:
@@ -811,6 +823,84 @@ paths:
         '503':
           $ref: '#/components/responses/Unavailable'
 
+  /v1/jobs/{id}/scenario:
+    parameters:
+      - $ref: '#/components/parameters/JobId'
+    get:
+      tags: [jobs]
+      operationId: getJobScenario
+      security:
+        - {}
+        - bearerAuth: [read, submit, admin]
+      summary: The scenario as the job ran it
+      description: |
+        The canonical scenario the job was solved for (what the result cache compares):
+        every default filled in, keys in order. A fleet job's child job answers its tour's
+        scenario. Whoever may read the job may read its scenario.
+      responses:
+        '401':
+          $ref: '#/components/responses/Unauthorized'
+        '403':
+          $ref: '#/components/responses/Forbidden'
+        '200':
+          headers:
+            X-Request-Id:
+              $ref: '#/components/headers/RequestId'
+          description: The canonical scenario.
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Scenario'
+        '404':
+          $ref: '#/components/responses/NotFound'
+        '500':
+          $ref: '#/components/responses/Internal'
+        '503':
+          $ref: '#/components/responses/Unavailable'
+
+  /v1/jobs/{id}/replans:
+    parameters:
+      - $ref: '#/components/parameters/JobId'
+    get:
+      tags: [jobs]
+      operationId: listJobReplans
+      security:
+        - {}
+        - bearerAuth: [read, submit, admin]
+      summary: The replans of a job's plan, oldest first
+      description: |
+        Every successful `POST /v1/jobs/{id}/replan` (in any format) is kept on its job, in
+        the job store (any replica lists it): when it came, its request and the plan document
+        it answered. The latest `--max-replans-kept` (default 10; 0 keeps none) are kept,
+        the oldest dropped first; `index` counts every replan of the job from 0, the dropped
+        ones included. They count in the job's stored bytes (`--max-store-bytes`), expire
+        with the job and are deleted with it. A job never replanned has none.
+      responses:
+        '401':
+          $ref: '#/components/responses/Unauthorized'
+        '403':
+          $ref: '#/components/responses/Forbidden'
+        '200':
+          headers:
+            X-Request-Id:
+              $ref: '#/components/headers/RequestId'
+          description: The kept replans.
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/JobReplans'
+              examples:
+                none:
+                  summary: A job never replanned
+                  value:
+                    replans: []
+        '404':
+          $ref: '#/components/responses/NotFound'
+        '500':
+          $ref: '#/components/responses/Internal'
+        '503':
+          $ref: '#/components/responses/Unavailable'
+
   /v1/jobs/{id}/cancel:
     parameters:
       - $ref: '#/components/parameters/JobId'
@@ -884,7 +974,8 @@ paths:
         bits each buoy has sent) and the wind it measures; the answer is a plan document of
         the rest of the mission from the aircraft's position (its t = 0 is the aircraft's
         now: `start_time` moves on by the state's time), re-timed for the measured wind, and
-        `replan` saying what was done. The answer's figures come from the one evaluator, as
+        `replan` saying what was done. Each answer is kept on the job (`GET
+        /v1/jobs/{id}/replans`), whatever its format. The answer's figures come from the one evaluator, as
         a job's do. It runs in the HTTP process: the re-timing calls no Ipopt. At most
         `--max-replans` (default 2) run at once; one more is refused at once with `503`
         `replan-busy` and `Retry-After: 1` rather than answered late.
@@ -1856,12 +1947,16 @@ components:
       enum: [queued, running, succeeded, failed, cancelled]
     Job:
       type: object
-      required: [id, state, parent, created_at, started_at, finished_at, progress, error,
+      required: [id, name, state, parent, created_at, started_at, finished_at, progress, error,
                  cancel_requested, cached, attempts, result_available, plan_status, energy_J,
                  queue_position, links]
       properties:
         id:
           type: string
+        name:
+          type: [string, 'null']
+          description: The `name` it was submitted with (`POST /v1/jobs?name=`); null for none
+            (a fleet job's children have none).
         state:
           $ref: '#/components/schemas/JobState'
         parent:
@@ -1919,7 +2014,7 @@ components:
           description: Jobs ahead of this one (queued jobs only).
         links:
           type: object
-          required: [self, result, events, cancel]
+          required: [self, result, events, cancel, scenario, replans]
           properties:
             self:
               type: string
@@ -1928,6 +2023,10 @@ components:
             events:
               type: string
             cancel:
+              type: string
+            scenario:
+              type: string
+            replans:
               type: string
     JobError:
       type: object
@@ -2008,6 +2107,33 @@ components:
         next_cursor:
           type: [string, 'null']
           description: Pass as `cursor` for the next (older) page; null on the last page.
+    JobReplans:
+      type: object
+      required: [replans]
+      properties:
+        replans:
+          type: array
+          description: Oldest first.
+          items:
+            $ref: '#/components/schemas/KeptReplan'
+    KeptReplan:
+      type: object
+      required: [index, received_at, request, plan]
+      properties:
+        index:
+          type: integer
+          minimum: 0
+          description: The job's replans counted from 0, the dropped ones included.
+        received_at:
+          type: string
+          format: date-time
+          description: When the server received the replan.
+        request:
+          $ref: '#/components/schemas/ReplanRequest'
+          description: The request body as sent, keys in order.
+        plan:
+          $ref: '#/components/schemas/ReplanAnswer'
+          description: The answer's plan document (JSON, whatever format was asked for).
     Readiness:
       type: object
       required: [status, reasons, workers, busy_workers, queue_depth, queue_capacity]
