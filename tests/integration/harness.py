@@ -429,6 +429,19 @@ def slow_scenario(variant=0):
     return s
 
 
+def mid_lap_state(plan, lap):
+    """A replan's state: the plan's own track halfway through lap `lap`: its position, its
+    ground velocity (airspeed + wind) and its time; each buoy has sent half its data."""
+    points = plan["trajectory"]
+    point = points[len(points) // 2]
+    wind = plan["wind"]["velocity"]
+    lap_s = points[-1]["t"]
+    return {"position": [point["x"], point["y"]],
+            "velocity": [point["vx"] + wind[0], point["vy"] + wind[1]],
+            "time_s": (lap - 1) * lap_s + point["t"], "lap": lap,
+            "collected_bits": [0.5 * b["data_bits"] for b in plan["buoys"]]}
+
+
 def submit(client, scenario, headers=None):
     return client.post("/v1/jobs", scenario, headers=headers)
 

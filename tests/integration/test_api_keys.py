@@ -67,7 +67,8 @@ def run(checks, label, *args):
         checks.check(wait_terminal(api_as(api, "alice"), job)["state"] == "succeeded",
                      label + ": alice's job succeeds")
         for name, status in (("alice", 200), ("reader", 200), ("root", 200), ("bob", 404)):
-            for path in ("/v1/jobs/" + job, "/v1/jobs/%s/result" % job):
+            for path in ("/v1/jobs/" + job, "/v1/jobs/%s/result" % job,
+                         "/v1/jobs/%s/scenario" % job, "/v1/jobs/%s/replans" % job):
                 r = api.get(path, headers=auth(name))
                 checks.check(r.status == status, label + ": %s GET %s -> %d" % (name, path, status),
                              r)

@@ -6,24 +6,12 @@ Roles (a read key's 403) are test_roles.py's rows."""
 
 import json
 
-from harness import Checks, Service, example, small_scenario, submit, wait_terminal
+from harness import (Checks, Service, example, mid_lap_state, small_scenario, submit,
+                     wait_terminal)
 
 checks = Checks("replan")
 check = checks.check
 RELATIVE = 1e-4
-
-
-def mid_lap_state(plan, lap):
-    """The plan's own track halfway through lap `lap`: its position, its ground velocity
-    (airspeed + wind) and its time; each buoy has sent half its data."""
-    points = plan["trajectory"]
-    point = points[len(points) // 2]
-    wind = plan["wind"]["velocity"]
-    lap_s = points[-1]["t"]
-    return {"position": [point["x"], point["y"]],
-            "velocity": [point["vx"] + wind[0], point["vy"] + wind[1]],
-            "time_s": (lap - 1) * lap_s + point["t"], "lap": lap,
-            "collected_bits": [0.5 * b["data_bits"] for b in plan["buoys"]]}
 
 
 def check_rest(body, request, plan):

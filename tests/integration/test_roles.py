@@ -36,6 +36,8 @@ TABLE = [
     ("GET", "/v1/jobs/{id}/result.mavlink-wpl", None, READ),
     ("GET", "/v1/jobs/{id}/result.kml", None, READ),
     ("GET", "/v1/jobs/{id}/events", None, READ),
+    ("GET", "/v1/jobs/{id}/scenario", None, READ),
+    ("GET", "/v1/jobs/{id}/replans", None, READ),
     # The job has ended: job-finished, once the role is let through.
     ("POST", "/v1/jobs/{id}/cancel", None, {"none": 401, "read": 403, "submit": 409, "admin": 409}),
 ] + [
