@@ -1,6 +1,8 @@
 #include "service/store/redis/codec.h"
 
 #include <memory>
+#include <sstream>
+#include <stdexcept>
 
 #include <nlohmann/json.hpp>
 
@@ -102,25 +104,40 @@ JobRecord record_from_meta(const std::string& meta) {
   return j;
 }
 
+// Each replan a header line, "INDEX RECEIVED_MS REQUEST_BYTES PLAN_BYTES\n", and its two
+// texts as they are: a list of some plan documents is read and written as often as a job
+// is replanned, and escaping them as JSON strings would cost more than the replan.
 std::string replans_to_text(const std::vector<ReplanRecord>& replans) {
-  Json out = Json::array();
-  for (const ReplanRecord& r : replans)
-    out.push_back({{"index", r.index},
-                   {"received_at", to_ms(r.received_at)},
-                   {"request", r.request ? *r.request : std::string()},
-                   {"plan", r.plan ? *r.plan : std::string()}});
-  return out.dump(-1, ' ', false, Json::error_handler_t::replace);
+  std::string out;
+  for (const ReplanRecord& r : replans) {
+    const std::string& request = r.request ? *r.request : std::string();
+    const std::string& plan = r.plan ? *r.plan : std::string();
+    out += std::to_string(r.index) + ' ' + std::to_string(to_ms(r.received_at)) + ' ' +
+           std::to_string(request.size()) + ' ' + std::to_string(plan.size()) + '\n';
+    out += request;
+    out += plan;
+  }
+  return out;
 }
 
 std::vector<ReplanRecord> replans_from_text(const std::string& text) {
   std::vector<ReplanRecord> replans;
-  for (const Json& r : Json::parse(text)) {
+  for (std::size_t at = 0; at < text.size();) {
+    const std::size_t end = text.find('\n', at);
+    std::istringstream header(text.substr(at, end == std::string::npos ? 0 : end - at));
+    std::uint64_t index = 0;
+    std::int64_t received_ms = 0;
+    std::size_t request_bytes = 0, plan_bytes = 0;
+    if (!(header >> index >> received_ms >> request_bytes >> plan_bytes) ||
+        end + 1 + request_bytes + plan_bytes > text.size())
+      throw std::runtime_error("redis: a job's replans field is damaged");
     ReplanRecord replan;
-    replan.index = r.at("index").get<std::uint64_t>();
-    replan.received_at = from_ms(r.at("received_at").get<std::int64_t>());
-    replan.request = std::make_shared<const std::string>(r.at("request").get<std::string>());
-    replan.plan = std::make_shared<const std::string>(r.at("plan").get<std::string>());
+    replan.index = index;
+    replan.received_at = from_ms(received_ms);
+    replan.request = std::make_shared<const std::string>(text, end + 1, request_bytes);
+    replan.plan = std::make_shared<const std::string>(text, end + 1 + request_bytes, plan_bytes);
     replans.push_back(std::move(replan));
+    at = end + 1 + request_bytes + plan_bytes;
   }
   return replans;
 }

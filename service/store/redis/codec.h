@@ -17,8 +17,8 @@ std::string record_to_meta(const JobRecord& job);
 // A record with a result stands for it with an empty text (the text is read apart).
 JobRecord record_from_meta(const std::string& meta);
 
-// The replans field: a JSON array of {index, received_at, request, plan}, the texts as
-// strings. A record written before replans were kept has none (nil: empty).
+// The replans field: each replan's index, time and the sizes of its two texts, then the
+// texts. A record written before replans were kept has none (nil: empty).
 std::string replans_to_text(const std::vector<ReplanRecord>& replans);
 std::vector<ReplanRecord> replans_from_text(const std::string& text);
 

@@ -73,8 +73,8 @@ TEST_CASE("a job's replans survive the Redis replans field") {
   std::vector<ReplanRecord> replans = {
       {3, at, std::make_shared<const std::string>("{\"state\":{}}"),
        std::make_shared<const std::string>("{\"status\":\"optimal\"}")},
-      {4, at + std::chrono::seconds(1), std::make_shared<const std::string>("{}"),
-       std::make_shared<const std::string>("{}")}};
+      {4, at + std::chrono::seconds(1), std::make_shared<const std::string>("{\n\"a\": 1}\n"),
+       std::make_shared<const std::string>("{\"x\":\"3 4 5 6\\n\"}")}};
   const std::vector<ReplanRecord> back = replans_from_text(replans_to_text(replans));
   REQUIRE(back.size() == 2);
   CHECK(back[0].index == 3);
@@ -83,4 +83,9 @@ TEST_CASE("a job's replans survive the Redis replans field") {
   CHECK(*back[0].plan == "{\"status\":\"optimal\"}");
   CHECK(back[1].index == 4);
   CHECK(back[1].received_at == at + std::chrono::seconds(1));
+  CHECK(*back[1].request == *replans[1].request);  // newlines and digits inside: as they were
+  CHECK(*back[1].plan == *replans[1].plan);
+  CHECK(replans_from_text("").empty());
+  const std::string text = replans_to_text(replans);
+  CHECK_THROWS(replans_from_text(text.substr(0, text.size() - 1)));
 }
