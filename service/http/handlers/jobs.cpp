@@ -136,7 +136,8 @@ void get_job(HandlerContext& context, const httplib::Request& req, httplib::Resp
 void get_job_scenario(HandlerContext& context, const httplib::Request&, httplib::Response& res,
                       const PathParams& params) {
   const JobRecord job = find_job(context, params["id"], JobAction::kRead, true);
-  if (!job.scenario) throw ProblemError(ProblemCode::kNotFound, "job " + job.id + " has no scenario");
+  if (!job.scenario)
+    throw ProblemError(ProblemCode::kNotFound, "job " + job.id + " has no scenario");
   res.status = 200;
   res.set_content(*job.scenario, "application/json");
 }

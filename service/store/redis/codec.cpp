@@ -156,7 +156,8 @@ std::optional<JobRecord> decode_job(const Reply& fields) {
   job.result.reset();
   if (fields.elements.size() > 2 && !fields[2].nil())
     job.result = std::make_shared<const std::string>(fields[2].str);
-  if (fields.elements.size() > 3 && !fields[3].nil()) job.replans = replans_from_text(fields[3].str);
+  if (fields.elements.size() > 3 && !fields[3].nil())
+    job.replans = replans_from_text(fields[3].str);
   return job;
 }
 

@@ -31,7 +31,8 @@ TEST_CASE("Params: a job's name is printable UTF-8 within its bytes, or a proble
   for (const std::string bad : {std::string(), std::string(101, 'x'), std::string("tab\there"),
                                 std::string("new\nline"), std::string("del\x7f"),
                                 std::string("c1 \xc2\x85"), std::string("cut \xc3"),
-                                std::string("overlong \xc0\xaf"), std::string("surrogate \xed\xa0\x80"),
+                                std::string("overlong \xc0\xaf"),
+                                std::string("surrogate \xed\xa0\x80"),
                                 std::string("lone \x80"), std::string("past \xf4\x90\x80\x80")}) {
     CAPTURE(bad);
     try {
