@@ -1,6 +1,8 @@
 #include "service/store/redis/codec.h"
 
 #include <memory>
+#include <sstream>
+#include <stdexcept>
 
 #include <nlohmann/json.hpp>
 
@@ -60,6 +62,7 @@ std::string record_to_meta(const JobRecord& j) {
               {"cached", j.cached},
               {"attempts", j.attempts},
               {"owner", j.owner},
+              {"name", j.name},
               {"parent", j.parent},
               {"idempotency_key", j.idempotency_key},
               {"body_hash", j.body_hash},
@@ -86,6 +89,7 @@ JobRecord record_from_meta(const std::string& meta) {
   j.cached = m.at("cached").get<bool>();
   j.attempts = m.value("attempts", 0);
   j.owner = m.value("owner", "");  // records written before keys had none
+  j.name = m.value("name", "");    // records written before names had none
   j.parent = m.value("parent", "");  // records written before fleets had none
   j.idempotency_key = m.at("idempotency_key").get<std::string>();
   j.body_hash = m.at("body_hash").get<std::uint64_t>();
@@ -98,6 +102,44 @@ JobRecord record_from_meta(const std::string& meta) {
     j.error = JobError{m["error"].at("code").get<std::string>(),
                        m["error"].at("message").get<std::string>()};
   return j;
+}
+
+// Each replan a header line, "INDEX RECEIVED_MS REQUEST_BYTES PLAN_BYTES\n", and its two
+// texts as they are: a list of some plan documents is read and written as often as a job
+// is replanned, and escaping them as JSON strings would cost more than the replan.
+std::string replans_to_text(const std::vector<ReplanRecord>& replans) {
+  std::string out;
+  for (const ReplanRecord& r : replans) {
+    const std::string& request = r.request ? *r.request : std::string();
+    const std::string& plan = r.plan ? *r.plan : std::string();
+    out += std::to_string(r.index) + ' ' + std::to_string(to_ms(r.received_at)) + ' ' +
+           std::to_string(request.size()) + ' ' + std::to_string(plan.size()) + '\n';
+    out += request;
+    out += plan;
+  }
+  return out;
+}
+
+std::vector<ReplanRecord> replans_from_text(const std::string& text) {
+  std::vector<ReplanRecord> replans;
+  for (std::size_t at = 0; at < text.size();) {
+    const std::size_t end = text.find('\n', at);
+    std::istringstream header(text.substr(at, end == std::string::npos ? 0 : end - at));
+    std::uint64_t index = 0;
+    std::int64_t received_ms = 0;
+    std::size_t request_bytes = 0, plan_bytes = 0;
+    if (!(header >> index >> received_ms >> request_bytes >> plan_bytes) ||
+        end + 1 + request_bytes + plan_bytes > text.size())
+      throw std::runtime_error("redis: a job's replans field is damaged");
+    ReplanRecord replan;
+    replan.index = index;
+    replan.received_at = from_ms(received_ms);
+    replan.request = std::make_shared<const std::string>(text, end + 1, request_bytes);
+    replan.plan = std::make_shared<const std::string>(text, end + 1 + request_bytes, plan_bytes);
+    replans.push_back(std::move(replan));
+    at = end + 1 + request_bytes + plan_bytes;
+  }
+  return replans;
 }
 
 namespace redis {
@@ -114,6 +156,8 @@ std::optional<JobRecord> decode_job(const Reply& fields) {
   job.result.reset();
   if (fields.elements.size() > 2 && !fields[2].nil())
     job.result = std::make_shared<const std::string>(fields[2].str);
+  if (fields.elements.size() > 3 && !fields[3].nil())
+    job.replans = replans_from_text(fields[3].str);
   return job;
 }
 
