@@ -1,18 +1,22 @@
-// The dispatcher page: a scenario in, a job followed by its event stream, the plan out. Every
-// call and field read goes through Api (api.js).
+// The dispatcher page: a scenario in, a job followed by its event stream, the plan out, jobs
+// compared. Every call and field read goes through Api (api.js).
 'use strict';
 
 const $ = (id) => document.getElementById(id);
-const PAGE_SIZE = 10;
+const PAGE_SIZE = 20;
 
 const state = {
   jobId: null, // the job shown
   events: null, // its EventSource while it runs
   planShown: null, // the job whose plan is shown
+  submittedId: null, // the last job this page submitted: its live state sits beside Submit
+  submitting: false, // a submission in flight: Submit is off until it is answered
+  loadedText: '', // the scenario as the page last put it in the editor (edits differ from it)
   timeLimits: new Map(), // job id -> the time limit its scenario set, for the progress bar
   formats: [],
   cursors: [null], // cursors[i] opens page i of the job list; the last is the next page's
   page: 0,
+  compareListeners: [], // called with the compared plans (the map draws their tracks)
 };
 
 // --- numbers for people --------------------------------------------------------------------
@@ -26,6 +30,17 @@ const per = (x, divisor) => (typeof x === 'number' ? x / divisor : null);
 const kJ = (joules) => `${fixed(per(joules, 1e3), 2)} kJ`;
 const Mbit = (bits) => `${fixed(per(bits, 1e6), 1)} Mbit`;
 const percent = (ratio, decimals = 1) => `${fixed(per(ratio, 0.01), decimals)} %`;
+const seconds = (s, decimals = 1) => `${fixed(s, decimals)} s`;
+
+// "3.6 m/s from 124°" (the direction it comes from, as the server's SVG says it).
+function windWords(velocity) {
+  if (!velocity) return 'n/a';
+  const [east, north] = velocity;
+  const speed = Math.hypot(east, north);
+  if (!(speed > 0)) return 'calm';
+  const from = ((Math.atan2(-east, -north) * 180) / Math.PI + 360) % 360;
+  return `${speed.toFixed(1)} m/s from ${String(Math.round(from) % 360).padStart(3, '0')}°`;
+}
 
 function element(tag, attrs = {}, ...children) {
   const e = document.createElement(tag);
@@ -37,19 +52,61 @@ function element(tag, attrs = {}, ...children) {
   return e;
 }
 
+const SVG_NS = 'http://www.w3.org/2000/svg';
+function svgElement(tag, attrs = {}, text = null) {
+  const e = document.createElementNS(SVG_NS, tag);
+  for (const [k, v] of Object.entries(attrs)) e.setAttribute(k, v);
+  if (text !== null) e.textContent = text;
+  return e;
+}
+
+// A two-column table of [name, value, bad] rows, each name a row header.
 function table(target, caption, rows) {
   target.replaceChildren(element('caption', {}, caption));
   for (const [name, value, bad] of rows)
-    target.append(element('tr', {}, element('th', {}, name),
+    target.append(element('tr', {}, element('th', { scope: 'row' }, name),
                           element('td', bad ? { class: 'bad' } : {}, value)));
 }
+
+// A table of column headers and rows of cells (strings or elements).
+function gridTable(caption, headers, rows, attrs = {}) {
+  const head = element('tr', {}, ...headers.map((h) => element('th', { scope: 'col' }, h)));
+  const body = rows.map((cells) => element('tr', {}, ...cells.map((c) => element('td', {}, c))));
+  return element('table', { class: 'numbers grid', ...attrs }, element('caption', {}, caption),
+                 element('thead', {}, head), element('tbody', {}, ...body));
+}
+
+// A message for the person (a job gone, a request refused): not an uncaught error.
+function notify(words) {
+  $('notice').textContent = words;
+  $('notice').hidden = !words;
+}
+
+// Runs an event handler, showing what went wrong rather than throwing it at the console.
+const guarded = (handler) => async (...args) => {
+  try {
+    await handler(...args);
+  } catch (e) {
+    notify(e instanceof Api.ProblemError ? e.message : `the page failed: ${e.message}`);
+  }
+};
+
+const isGone = (e) => e instanceof Api.ProblemError && e.status === 404;
 
 // --- the scenario --------------------------------------------------------------------------
 
 function setScenario(text) {
   $('scenario').value = text;
+  state.loadedText = text;
   $('fields').hidden = true;
-  $('submit-message').textContent = '';
+}
+
+// True when the editor may be replaced: nothing typed since the page filled it, or the
+// person says so.
+function mayReplaceEdits(what) {
+  const text = $('scenario').value;
+  if (text.trim() === '' || text === state.loadedText) return true;
+  return window.confirm(`Replace your edits of the scenario with ${what}?`);
 }
 
 async function loadExamples() {
@@ -60,11 +117,15 @@ async function loadExamples() {
 async function pickExample() {
   const name = $('example').value;
   if (!name) return;
+  if (!mayReplaceEdits(`the example ${name}`)) {
+    $('example').value = '';
+    return;
+  }
   setScenario(JSON.stringify(await Api.example(name), null, 2));
 }
 
 function readFile(file) {
-  if (file) file.text().then(setScenario);
+  if (file && mayReplaceEdits(`the file ${file.name}`)) file.text().then(setScenario);
 }
 
 function wireDrop() {
@@ -119,10 +180,24 @@ function showFieldErrors(scenario, errors) {
   $('fields').hidden = false;
 }
 
+// One job per click: Submit is off while the request is in flight, and the request carries a
+// key of its own, so that the server answers a retry of it with the same job.
 async function submit() {
-  const text = $('scenario').value;
+  if (state.submitting) return;
+  state.submitting = true;
+  $('submit').disabled = true;
+  try {
+    await submitScenario($('scenario').value, $('job-name').value.trim());
+  } finally {
+    state.submitting = false;
+    $('submit').disabled = false;
+  }
+}
+
+async function submitScenario(text, name) {
   $('fields').hidden = true;
   $('submit-message').textContent = 'submitting…';
+  notify('');
   let scenario = null;
   try {
     scenario = JSON.parse(text);
@@ -130,9 +205,11 @@ async function submit() {
     // The server's answer says it too (malformed-json); this says where.
   }
   try {
-    const job = Api.jobView(await Api.submit(text));
+    const job = Api.jobView(await Api.submit(text, { name,
+                                                    idempotencyKey: crypto.randomUUID() }));
     state.timeLimits.set(job.id, Api.timeLimitS(scenario));
-    $('submit-message').textContent = job.cached ? 'answered from the result cache' : 'queued';
+    state.submittedId = job.id;
+    state.loadedText = text; // what ran is no longer an unsaved edit
     showJob(job);
     refreshJobs(true);
   } catch (e) {
@@ -145,6 +222,14 @@ async function submit() {
 
 // --- the job -------------------------------------------------------------------------------
 
+// queue_position counts the queued jobs ahead (a running one is not among them): 0 is next.
+function stateWords(job) {
+  if (job.state === 'queued' && typeof job.queuePosition === 'number')
+    return job.queuePosition === 0 ? 'queued, next' : `queued, ${job.queuePosition} ahead`;
+  if (job.cached && job.terminal) return `${job.state} (from the result cache)`;
+  return job.state;
+}
+
 function showProgress(job) {
   const bar = $('progress-bar');
   const limit = state.timeLimits.get(job.id);
@@ -152,12 +237,11 @@ function showProgress(job) {
   if (job.terminal) bar.value = 1;
   else if (p && limit) bar.value = Math.min(1, p.elapsedS / limit);
   else bar.removeAttribute('value'); // indeterminate: the server's time limit is not known
-  let words = job.state;
-  if (job.queuePosition !== null && job.queuePosition !== undefined)
-    words += `, ${job.queuePosition} ahead`;
-  if (p) {
-    words = `${p.phase} · iteration ${p.iteration} · ${fixed(p.elapsedS, 1)} s`;
+  let words = stateWords(job);
+  if (p && !job.terminal) {
+    words = `${p.phase} · iteration ${p.iteration} · ${seconds(p.elapsedS)}`;
     if (limit) words += ` of ${limit} s`;
+    if (p.children) words += ` · tours ${p.children.done}/${p.children.total}`;
     if (p.bestEnergyJ !== null) words += ` · best ${kJ(p.bestEnergyJ)}`;
   }
   $('progress-text').textContent = words;
@@ -172,15 +256,17 @@ function showJob(job) {
   }
   $('job-panel').hidden = false;
   $('job-id').textContent = job.id;
+  $('job-name-shown').textContent = job.name || '';
   $('job-state').textContent = job.state;
   $('job-state').className = `state ${job.state}`;
   $('job-error').hidden = !job.error;
   $('job-error').textContent = job.error || '';
   $('cancel').hidden = job.terminal;
   $('delete').hidden = !job.terminal;
+  if (job.id === state.submittedId) $('submit-message').textContent = stateWords(job);
   showProgress(job);
   if (job.terminal) {
-    if (job.hasResult && state.planShown !== job.id) showPlan(job.id);
+    if (job.hasResult && state.planShown !== job.id) showPlan(job.id).catch(planGone(job.id));
   } else if (!state.events) {
     follow(job.id);
   }
@@ -188,12 +274,17 @@ function showJob(job) {
 }
 
 function follow(id) {
+  let latest = null; // the last job the stream sent, for each progress event to update
   state.events = Api.events(id, {
-    onJob: (job) => state.jobId === id && showJob(Api.jobView(job)),
+    onJob: (job) => {
+      latest = Api.jobView(job);
+      if (state.jobId === id) showJob(latest);
+    },
     onProgress: (p) => {
       if (state.jobId !== id) return;
       const text = $('progress-text').dataset;
-      showProgress({ id, state: 'running', terminal: false, progress: Api.progressView(p) });
+      const job = latest || { id, state: 'running', terminal: false, queuePosition: null };
+      showProgress({ ...job, state: 'running', terminal: false, progress: Api.progressView(p) });
       text.updates = String(Number(text.updates || 0) + 1);
     },
     onDone: (job) => {
@@ -209,52 +300,103 @@ function stopFollowing() {
   state.events = null;
 }
 
+// The job is gone (deleted elsewhere, or expired): say so, forget it, refresh the list.
+function forgetGoneJob(id) {
+  notify(`Job ${id} is gone: deleted, or expired from the store.`);
+  if (state.jobId === id) {
+    stopFollowing();
+    state.jobId = null;
+    $('job-panel').hidden = true;
+    $('plan-panel').hidden = true;
+  }
+  return refreshJobs(false);
+}
+
+const planGone = (id) => (e) => {
+  if (isGone(e)) return forgetGoneJob(id);
+  notify(e.message);
+  return null;
+};
+
 async function cancelJob() {
+  const id = state.jobId;
   try {
-    showJob(Api.jobView(await Api.cancel(state.jobId)));
+    showJob(Api.jobView(await Api.cancel(id)));
   } catch (e) {
+    if (isGone(e)) return forgetGoneJob(id);
     $('job-error').hidden = false;
     $('job-error').textContent = e.message;
   }
+  return null;
 }
 
 async function deleteJob() {
-  await Api.remove(state.jobId);
+  const id = state.jobId;
+  try {
+    await Api.remove(id);
+  } catch (e) {
+    if (!isGone(e)) throw e;
+  }
   stopFollowing();
   state.jobId = null;
   $('job-panel').hidden = true;
   $('plan-panel').hidden = true;
-  refreshJobs(false);
+  await refreshJobs(false);
 }
 
+// The job, and its scenario in the editor (with its name) to edit and submit again.
 async function openJob(id) {
-  showJob(Api.jobView(await Api.job(id)));
+  notify('');
+  let job;
+  try {
+    job = Api.jobView(await Api.job(id));
+  } catch (e) {
+    if (isGone(e)) return forgetGoneJob(id);
+    throw e;
+  }
+  showJob(job);
+  const scenario = await Api.scenario(id);
+  if (scenario && mayReplaceEdits(`the scenario of job ${id}`)) {
+    setScenario(JSON.stringify(scenario, null, 2));
+    $('job-name').value = job.name || '';
+  }
+  return null;
 }
 
 // --- the plan ------------------------------------------------------------------------------
 
 function summaryRows(plan) {
   const rows = [['energy (mission)', kJ(plan.energyJ)], ['lower bound', kJ(plan.lowerBoundJ)],
-                ['gap to the bound', percent(plan.gap)]];
+                ['gap to the bound', percent(plan.gap)],
+                ['mission time', seconds(plan.durationS)]];
   if (plan.laps !== null) {
-    rows.push(['laps', String(plan.laps)], ['period (one lap)', `${fixed(plan.periodS, 1)} s`],
-              ['mission time', `${fixed(plan.periodS * plan.laps, 1)} s`]);
+    rows.push(['laps', String(plan.laps)], ['energy (one lap)', kJ(plan.lapEnergyJ)],
+              ['period (one lap)', seconds(plan.lapDurationS)]);
     if (plan.pattern) rows.push(['pattern', plan.pattern]);
-  } else {
-    rows.push(['flight time', `${fixed(plan.durationS, 1)} s`]);
   }
   if (plan.legs !== null) rows.push(['legs', String(plan.legs)]);
-  rows.push(['slot', plan.slotS === null ? 'one per leg' : `${fixed(plan.slotS, 2)} s`]);
+  if (plan.fleet) rows.push(...fleetSummaryRows(plan.fleet));
+  else if (plan.hasFlight)
+    rows.push(['slot', plan.slotS === null ? 'one per leg' : seconds(plan.slotS, 2)]);
+  rows.push(['wind', windWords(plan.windVelocity)]);
   return rows;
 }
 
+function fleetSummaryRows(fleet) {
+  return [['aircraft', String(fleet.aircraft.length)], ['objective', fleet.objective],
+          ['makespan', seconds(fleet.makespanS)],
+          ['baseline energy', kJ(fleet.baselineEnergyJ)],
+          ['energy saved vs baseline', percent(fleet.energyGain)],
+          ['baseline makespan', seconds(fleet.baselineMakespanS)],
+          ['makespan saved vs baseline', percent(fleet.makespanGain)]];
+}
+
+// Bits are the whole mission's; a cyclical plan's lap collects its share of them.
 function buoyRows(plan) {
-  const perLap = plan.laps !== null ? ' per lap' : '';
   return plan.buoys.map((b) => {
-    const collected = plan.laps !== null ? b.collectedBits * plan.laps : b.collectedBits;
-    const short = collected < b.requiredBits * (1 - 1e-6);
-    return [b.id, `${Mbit(collected)} of ${Mbit(b.requiredBits)}` +
-            (perLap ? ` (${Mbit(b.collectedBits)}${perLap})` : ''), short];
+    const short = !(b.collectedBits >= b.requiredBits * (1 - 1e-6));
+    const lap = plan.laps !== null ? ` (${Mbit(b.lapCollectedBits)} per lap)` : '';
+    return [b.id, `${Mbit(b.collectedBits)} of ${Mbit(b.requiredBits)}${lap}`, short];
   });
 }
 
@@ -267,6 +409,14 @@ function violationRows(plan) {
   }
   rows.push(['feasible', String(plan.feasible), !plan.feasible]);
   return rows;
+}
+
+// A plan with nothing to fly has no violations to speak of: no table of zeros.
+function showViolations(plan) {
+  const target = $('plan-violations');
+  target.hidden = !plan.hasFlight;
+  if (plan.hasFlight) table(target, 'Worst violations', violationRows(plan));
+  else target.replaceChildren();
 }
 
 // "41.2 % (95 %: 38.2–44.3 %)".
@@ -289,28 +439,137 @@ function riskRows(risk) {
           ['worst buoy\'s share p5 / min', `${percent(worst.p5, 2)} / ${percent(worst.min, 2)}`]];
 }
 
+const SPREAD_MARKS = ['p50', 'mean', 'p95', 'max'];
+
+// A spread over the draws (schema Spread) as a small strip: a tick at each of p50, mean, p95
+// and max on an axis from just below the least of them to the max.
+function spreadPlot(spread, { title, scale, unit, decimals }) {
+  const width = 260;
+  const height = 46;
+  const margin = 10;
+  const values = SPREAD_MARKS.map((k) => spread[k]).filter((v) => typeof v === 'number');
+  const svg = svgElement('svg', { viewBox: `0 0 ${width} ${height}`, class: 'spread',
+                                  role: 'img', 'aria-label': title });
+  svg.append(svgElement('title', {}, title));
+  if (values.length === 0) return svg;
+  const low = Math.min(...values);
+  const high = Math.max(...values);
+  const span = high - low || Math.abs(high) || 1;
+  const x = (v) => margin + ((v - (low - 0.05 * span)) / (1.1 * span)) * (width - 2 * margin);
+  svg.append(svgElement('line', { x1: margin, x2: width - margin, y1: 20, y2: 20,
+                                  class: 'axis' }));
+  for (const [k, index] of SPREAD_MARKS.map((m, i) => [m, i])) {
+    const v = spread[k];
+    if (typeof v !== 'number') continue;
+    const words = `${k} ${fixed(v / scale, decimals)} ${unit}`;
+    const mark = svgElement('line', { x1: x(v), x2: x(v), y1: 10, y2: 30, class: `mark ${k}`,
+                                      'data-stat': k });
+    mark.append(svgElement('title', {}, words));
+    svg.append(mark, svgElement('text', { x: x(v), y: index % 2 ? 44 : 8, class: 'mark-label',
+                                          'text-anchor': 'middle' }, k));
+  }
+  return svg;
+}
+
 // Only a plan of a scenario with wind.uncertainty has a risk; no empty table for the others.
 function showRisk(risk) {
   const target = $('plan-risk');
+  const plots = $('risk-plots');
   target.hidden = risk === null;
-  if (risk) table(target, riskCaption(risk), riskRows(risk));
-  else target.replaceChildren();
+  plots.hidden = risk === null;
+  if (!risk) {
+    target.replaceChildren();
+    plots.replaceChildren();
+    return;
+  }
+  table(target, riskCaption(risk), riskRows(risk));
+  plots.replaceChildren(
+    element('figure', {}, spreadPlot(risk.energyJ, { title: 'energy as flown over the draws',
+                                                     scale: 1e3, unit: 'kJ', decimals: 2 }),
+            element('figcaption', {}, 'energy as flown, kJ')),
+    element('figure', {}, spreadPlot(risk.durationS, { title: 'mission time as flown over the draws',
+                                                       scale: 1, unit: 's', decimals: 1 }),
+            element('figcaption', {}, 'mission time as flown, s')));
 }
 
-function showDownloads(id, plan) {
-  const list = $('downloads');
-  list.replaceChildren();
-  for (const f of state.formats) {
-    // Every format but the plan document (the first) is 422 for a plan with nothing to fly.
-    const why = !plan.hasFlight && f !== state.formats[0] ? 'the plan has nothing to fly'
-      : f.needsOrigin && !plan.hasOrigin ? 'needs an origin in the scenario' : null;
-    if (why) {
-      list.append(element('li', {}, element('span', { class: 'off', title: why }, f.name)));
-      continue;
-    }
-    list.append(element('li', {}, element('a', { href: Api.resultUrl(id, f.name),
-      download: `${id}.${f.extension}`, 'data-format': f.name }, f.name)));
+// Why a format cannot be had of this plan, or null: every format but the plan document (the
+// first of the registry) is 422 for a plan with nothing to fly.
+function unavailable(format, plan) {
+  if (!plan.hasFlight && format !== state.formats[0]) return 'the plan has nothing to fly';
+  if (format.needsOrigin && !plan.hasOrigin) return 'needs an origin in the scenario';
+  return null;
+}
+
+function downloadItems(id, plan, uav = null) {
+  return state.formats.map((f) => {
+    const why = unavailable(f, plan);
+    if (why) return element('li', {}, element('span', { class: 'off', title: why }, f.name));
+    const file = uav === null ? `${id}.${f.extension}` : `${id}-${uav}.${f.extension}`;
+    const label = uav === null ? `download the plan as ${f.name}`
+      : `download aircraft ${uav}'s tour as ${f.name}`;
+    return element('li', {}, element('a', { href: Api.resultUrl(id, f.name, uav),
+      download: file, 'data-format': f.name, 'aria-label': label }, f.name));
+  });
+}
+
+// Each aircraft in the colour the server's fleet SVG gives it (api/fleet_plan.cpp).
+const AIRCRAFT_COLOURS = ['#4e79a7', '#f28e2b', '#e15759', '#76b7b2', '#59a14f',
+                          '#edc948', '#b07aa1', '#ff9da7', '#9c755f', '#bab0ac'];
+const aircraftColour = (i) => AIRCRAFT_COLOURS[i % AIRCRAFT_COLOURS.length];
+
+function batteryBar(aircraft, colour) {
+  const used = aircraft.batteryUsed;
+  const bar = element('span', { class: 'battery', role: 'img',
+    'aria-label': `battery ${percent(used)} used of ${kJ(aircraft.batteryJ)}` });
+  const fill = element('span', { class: 'battery-used' });
+  fill.style.width = `${Math.min(100, Math.max(0, (used ?? 0) * 100))}%`;
+  fill.style.background = aircraft.withinBattery ? colour : '#c62828';
+  bar.append(fill);
+  return element('span', { class: 'battery-cell' }, bar,
+                 ` ${percent(used)} of ${kJ(aircraft.batteryJ)}`);
+}
+
+function showFleet(id, plan) {
+  const target = $('plan-fleet');
+  target.hidden = plan.fleet === null;
+  if (!plan.fleet) {
+    target.replaceChildren();
+    return;
   }
+  const rows = plan.fleet.aircraft.map((a, i) => {
+    const colour = aircraftColour(i);
+    const swatch = element('span', { class: 'swatch', 'aria-hidden': 'true' });
+    swatch.style.background = colour;
+    const downloads = a.hasPlan
+      ? element('ul', { class: 'downloads' }, ...downloadItems(id, plan, a.uav))
+      : (a.message || 'nothing to do');
+    return [element('span', { 'data-uav': a.uav, 'data-colour': colour }, swatch, a.uav),
+            a.buoys.join(', ') || 'none', kJ(a.energyJ), seconds(a.durationS),
+            batteryBar(a, colour), downloads];
+  });
+  target.replaceChildren(gridTable('Aircraft', ['aircraft', 'buoys', 'energy', 'time',
+                                                'battery used', 'downloads'], rows,
+                                   { id: 'fleet-table' }));
+}
+
+// A plan's replans (null: the server does not list them): each one's time, wind, energy and
+// status, and the latest's figures.
+async function showReplans(id) {
+  const target = $('plan-replans');
+  target.hidden = true;
+  target.replaceChildren();
+  const replans = await Api.replans(id);
+  if (state.jobId !== id || !replans || replans.length === 0) return;
+  const rows = replans.map((r) => [String(r.index), seconds(r.fromTimeS), windWords(r.windVelocity),
+                                   kJ(r.plan.energyJ), r.plan.status]);
+  const latest = replans[replans.length - 1];
+  const figures = element('table', { class: 'numbers', id: 'replan-latest' });
+  table(figures, `Latest replan (${latest.index}): the rest of the mission`,
+        summaryRows(latest.plan));
+  target.append(gridTable('Replans', ['replan', 'from (mission time)', 'wind measured',
+                                      'energy (rest)', 'status'], rows, { id: 'replan-list' }),
+                figures);
+  target.hidden = false;
 }
 
 async function showPlan(id) {
@@ -322,11 +581,13 @@ async function showPlan(id) {
   $('plan-message').textContent = plan.message + plan.warnings.map((w) => ` ⚠ ${w}`).join('');
   table($('plan-summary'), 'Plan', summaryRows(plan));
   table($('plan-buoys'), 'Bits per buoy', buoyRows(plan));
-  table($('plan-violations'), 'Worst violations', violationRows(plan));
+  showViolations(plan);
   showRisk(plan.risk);
-  showDownloads(id, plan);
+  showFleet(id, plan);
+  $('downloads').replaceChildren(...downloadItems(id, plan));
   $('plan-svg').replaceChildren(); // not the previous plan's drawing beside this plan's figures
   $('plan-panel').hidden = false;
+  await showReplans(id);
   if (!plan.hasFlight) {
     $('plan-svg').textContent = 'No trajectory: the plan has nothing to fly.';
     return;
@@ -336,11 +597,71 @@ async function showPlan(id) {
   if (state.jobId === id) $('plan-svg').innerHTML = svg.slice(svg.indexOf('<svg'));
 }
 
+// --- comparing plans -----------------------------------------------------------------------
+
+function selectedForCompare() {
+  return [...document.querySelectorAll('#jobs input.compare:checked')].map((c) => ({
+    id: c.dataset.id, name: c.dataset.name || '',
+  }));
+}
+
+function updateCompareButton() {
+  $('compare').disabled = selectedForCompare().length < 2;
+}
+
+function compareRow(job, plan) {
+  const risk = plan.risk ? probability(plan.risk.any) : 'n/a';
+  return [job.name || job.id, plan.missionType || 'n/a', kJ(plan.energyJ),
+          seconds(plan.durationS), plan.laps === null ? 'n/a' : String(plan.laps),
+          plan.pattern || 'n/a', windWords(plan.windVelocity), risk];
+}
+
+// The selected jobs' plans side by side; each listener (the map) gets the plan documents.
+async function comparePlans() {
+  const jobs = selectedForCompare();
+  const documents = await Promise.all(jobs.map((j) => Api.plan(j.id).catch((e) => {
+    if (isGone(e) || e.status === 409) return null;
+    throw e;
+  })));
+  const compared = jobs.map((job, k) => ({ ...job, plan: documents[k] }))
+    .filter((c) => c.plan !== null);
+  const rows = compared.map((c) => compareRow(c, Api.planView(c.plan)));
+  $('compare-table').replaceChildren(gridTable('Plans compared', ['job', 'mission', 'energy',
+    'time', 'laps', 'pattern', 'wind', 'P(any failure)'], rows, { id: 'compare-grid' }));
+  $('compare-panel').hidden = false;
+  if (compared.length < jobs.length) notify('Some selected jobs have no plan to compare.');
+  for (const listener of state.compareListeners) listener(compared);
+}
+
+// The hook for the map: listener([{id, name, plan}]) with each compared plan document.
+function whenPlansCompared(listener) {
+  state.compareListeners.push(listener);
+}
+
 // --- the job list --------------------------------------------------------------------------
 
 function markCurrentRow() {
   for (const tr of document.querySelectorAll('#jobs tbody tr'))
     tr.classList.toggle('current', tr.dataset.id === state.jobId);
+}
+
+function jobRow(job, checked) {
+  const open = element('button', { type: 'button', 'aria-label': `open job ${job.id}` }, 'open');
+  open.addEventListener('click', guarded(() => openJob(job.id)));
+  const pick = element('input', { type: 'checkbox', class: 'compare', 'data-id': job.id,
+                                  'data-name': job.name || '',
+                                  'aria-label': `compare job ${job.name || job.id}` });
+  pick.checked = checked;
+  pick.disabled = !job.hasResult;
+  pick.addEventListener('change', updateCompareButton);
+  return element('tr', { 'data-id': job.id }, element('td', {}, pick),
+                 element('td', {}, element('code', {}, job.id)),
+                 element('td', { class: 'name' }, job.name || ''),
+                 element('td', {}, element('span', { class: `state ${job.state}` }, job.state)),
+                 element('td', { class: 'created' }, job.createdAt),
+                 element('td', {}, job.planStatus || ''),
+                 element('td', {}, job.energyJ === null ? '' : kJ(job.energyJ)),
+                 element('td', {}, open));
 }
 
 async function refreshJobs(toFirstPage) {
@@ -351,43 +672,37 @@ async function refreshJobs(toFirstPage) {
   const page = await Api.list(PAGE_SIZE, state.cursors[state.page]);
   state.cursors.length = state.page + 1;
   if (page.next_cursor) state.cursors.push(page.next_cursor);
+  const kept = new Set(selectedForCompare().map((j) => j.id));
   const body = document.querySelector('#jobs tbody');
-  body.replaceChildren();
-  for (const raw of page.jobs) {
+  body.replaceChildren(...page.jobs.map((raw) => {
     const job = Api.jobView(raw);
-    const open = element('button', { type: 'button' }, 'open');
-    open.addEventListener('click', () => openJob(job.id));
-    const tr = element('tr', { 'data-id': job.id }, element('td', {}, element('code', {}, job.id)),
-                       element('td', {}, element('span', { class: `state ${job.state}` },
-                                                 job.state)),
-                       element('td', {}, job.createdAt), element('td', {}, job.planStatus || ''),
-                       element('td', {}, job.energyJ === null ? '' : kJ(job.energyJ)),
-                       element('td', {}, open));
-    body.append(tr);
-  }
+    return jobRow(job, kept.has(job.id));
+  }));
   $('page-number').textContent = `page ${state.page + 1}`;
   $('newer').disabled = state.page === 0;
   $('older').disabled = state.cursors.length <= state.page + 1;
+  updateCompareButton();
   markCurrentRow();
 }
 
 function turnPage(delta) {
   state.page += delta;
-  refreshJobs(false);
+  return refreshJobs(false);
 }
 
 // --- start ---------------------------------------------------------------------------------
 
 async function start() {
-  $('example').addEventListener('change', pickExample);
+  $('example').addEventListener('change', guarded(pickExample));
   $('file').addEventListener('change', (e) => readFile(e.target.files[0]));
   wireDrop();
-  $('submit').addEventListener('click', submit);
-  $('cancel').addEventListener('click', cancelJob);
-  $('delete').addEventListener('click', deleteJob);
-  $('refresh').addEventListener('click', () => refreshJobs(false));
-  $('newer').addEventListener('click', () => turnPage(-1));
-  $('older').addEventListener('click', () => turnPage(+1));
+  $('submit').addEventListener('click', guarded(submit));
+  $('cancel').addEventListener('click', guarded(cancelJob));
+  $('delete').addEventListener('click', guarded(deleteJob));
+  $('refresh').addEventListener('click', guarded(() => refreshJobs(false)));
+  $('newer').addEventListener('click', guarded(() => turnPage(-1)));
+  $('older').addEventListener('click', guarded(() => turnPage(+1)));
+  $('compare').addEventListener('click', guarded(comparePlans));
   state.formats = (await Api.formats()).map(Api.formatView);
   await Promise.all([loadExamples(), refreshJobs(true)]);
   document.body.dataset.ready = 'true';
