@@ -99,6 +99,7 @@ const Api = (() => {
     jobView: (job) => ({
       id: job.id,
       name: job.name ?? null, // given on submission (?name=), else absent or null
+      parent: job.parent ?? null, // the fleet job whose tour this job solves
       state: job.state, // queued, running, succeeded, failed, cancelled
       terminal: ['succeeded', 'failed', 'cancelled'].includes(job.state),
       createdAt: job.created_at,

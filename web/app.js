@@ -3,7 +3,7 @@
 'use strict';
 
 const $ = (id) => document.getElementById(id);
-const PAGE_SIZE = 20;
+const PAGE_SIZE = 50;
 
 const state = {
   jobId: null, // the job shown
@@ -652,7 +652,9 @@ function jobRow(job, checked) {
                                   'data-name': job.name || '',
                                   'aria-label': `compare job ${job.name || job.id}` });
   pick.checked = checked;
-  pick.disabled = !job.hasResult;
+  // Any ended job may have a plan (the Redis store's list says result_available false for
+  // all): one without is left out of the comparison.
+  pick.disabled = !job.terminal;
   pick.addEventListener('change', updateCompareButton);
   return element('tr', { 'data-id': job.id }, element('td', {}, pick),
                  element('td', {}, element('code', {}, job.id)),
@@ -673,11 +675,13 @@ async function refreshJobs(toFirstPage) {
   state.cursors.length = state.page + 1;
   if (page.next_cursor) state.cursors.push(page.next_cursor);
   const kept = new Set(selectedForCompare().map((j) => j.id));
-  const body = document.querySelector('#jobs tbody');
-  body.replaceChildren(...page.jobs.map((raw) => {
-    const job = Api.jobView(raw);
-    return jobRow(job, kept.has(job.id));
-  }));
+  // A fleet job's tours are jobs of their own (Job.parent), listed beside it: they are its
+  // plan's parts, not a dispatcher's jobs.
+  const jobs = page.jobs.map(Api.jobView);
+  const tours = jobs.filter((job) => job.parent !== null).length;
+  document.querySelector('#jobs tbody').replaceChildren(...jobs
+    .filter((job) => job.parent === null).map((job) => jobRow(job, kept.has(job.id))));
+  $('fleet-tours').textContent = tours ? `${tours} tours of fleet jobs on this page not shown` : '';
   $('page-number').textContent = `page ${state.page + 1}`;
   $('newer').disabled = state.page === 0;
   $('older').disabled = state.cursors.length <= state.page + 1;

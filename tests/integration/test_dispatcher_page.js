@@ -485,10 +485,12 @@ async function goneJobs(page, base, label) {
   await loadMission(page, { scenario: { ...SMALL_TOUR, wind: { velocity: [-2, 0] } } });
   const second = await submitForPlan(page);
   await fetch(`${base}/v1/jobs/${second}`, { method: 'DELETE' });
+  await page.click('#refresh');
+  await page.waitForSelector(`#jobs tr[data-id="${second}"]`);
   await page.click('#delete');
-  await page.waitForFunction(() => document.getElementById('job-panel').hidden);
-  check(!(await page.$(`#jobs tr[data-id="${second}"]`)),
-        `${label}: deleting a job already gone ends quietly, the list refreshed`);
+  await page.waitForFunction((jid) => document.getElementById('job-panel').hidden &&
+    !document.querySelector(`#jobs tr[data-id="${jid}"]`), second);
+  check(true, `${label}: deleting a job already gone ends quietly, the list refreshed`);
 }
 
 // Two or more jobs ticked in the list, side by side; the map's hook gets their plans.
