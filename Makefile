@@ -3,7 +3,7 @@ BUILD ?= build
 JOBS  ?= $(shell nproc)
 
 .PHONY: deps deps-fuzz build run test test-sanitize test-tsan fuzz bench bench-service docker-test \
-        mutate mutate-sample docs-html clean
+        mutate mutate-sample docs-html screenshots clean
 
 # apt-get only when a package of the list is missing (see deps.txt's header for
 # `unless-command`): deps.txt for building and testing, deps-fuzz.txt for `make fuzz` alone.
@@ -83,6 +83,11 @@ docker-test:
 # web/redoc.standalone.js; the test web_docs_current fails until they are current).
 docs-html:
 	bash web/build_docs.sh
+
+# The dispatcher page's screenshots in docs/screenshots/, written by its browser test (commit
+# them): the page as the test leaves it at each step, so they show the page as it is.
+screenshots: build
+	BUOYPLAN=$(BUILD)/buoyplan BUOYPLAN_SCREENSHOTS=1 node tests/integration/test_dispatcher_page.js
 
 clean:
 	rm -rf $(BUILD) $(BUILD)-asan $(BUILD)-tsan $(BUILD)-fuzz

@@ -1,13 +1,18 @@
 // The dispatcher page (/) and the API reference (/docs) in a real browser: Debian's chromium
 // driven by playwright-core, against the real `buoyplan serve` on 127.0.0.1, once with the
-// memory store and once with a real redis-server started here.
-// Steps: the page loads; a scenario with three bad fields shows each error beside its field;
-// the risk example's plan, and a risk-bounded one's, show each risk figure of the plan document;
-// an example is picked and submitted, its plan appears (tables, inline SVG; no risk: it has no
-// uncertainty) and one format is downloaded and compared with GET /result; a plan with nothing
-// to fly shows no figures; a long job's progress moves and it is cancelled;
-// the job list opens a job. /docs renders the operations and the example with no request to
-// any address but the server's.
+// memory store and once with a real redis-server started here; each on a desktop (1400x1000)
+// and then a phone (390x844, and a tablet's 768 px) viewport.
+// Desktop: validation errors beside their fields; a plan of every mission type (cyclical,
+// transit, tour, fleet, risk), each figure shown compared with the plan document's (summary,
+// bits per buoy, risk and its plots, each aircraft's row, colour, battery bar and download);
+// labels and table captions; a plan with nothing to fly (no zero figures, downloads off with
+// their reason, the error shown); a double-click submits once, each submission with its own
+// Idempotency-Key; an example over edits asks; a job's name, and its scenario when opened
+// (when the server has them); a job gone (opened, deleted) is said to be; plans compared,
+// and the compare hook; a replan's list (when the server has GET /replans); progress, each
+// update's best energy, the queue ("next", "1 ahead"), cancel. Phone: every plan again (from
+// the result cache) with no horizontal overflow. No console error, no request off the server.
+// BUOYPLAN_SCREENSHOTS=1 (`make screenshots`) writes docs/screenshots/page-*.png and docs.png.
 // Environment: BUOYPLAN (the binary), SOURCE_DIR; CHROMIUM (default /usr/bin/chromium).
 'use strict';
 
@@ -734,7 +739,7 @@ async function run(browser, store, label) {
 }
 
 async function docs(browser, base) {
-  const page = await browser.newPage();
+  const page = await browser.newPage({ viewport: DESKTOP });
   page.setDefaultTimeout(STEP_TIMEOUT_MS);
   const elsewhere = [];
   page.on('request', (r) => {
@@ -758,6 +763,7 @@ async function docs(browser, base) {
   check(/"type": "transit"/.test(sample.slice(0, 400)), '/docs: the request example is rendered',
         sample.slice(0, 400));
   check(elsewhere.length === 0, '/docs: no request leaves the server', elsewhere.join(' '));
+  await screenshot(page, 'docs.png');
   check(errors.length === 0, '/docs: no script error', errors.join(' '));
   await page.close();
 }
