@@ -358,7 +358,8 @@ async function missionPlans(page, base, label, viewport) {
   for (const mission of MISSIONS) {
     const what = `${label}: ${mission.label}`;
     await loadMission(page, mission);
-    const id = await submitForPlan(page);
+    const id = await (mission.label === 'transit' ? submitHoldingDrawing(page, what)
+      : submitForPlan(page));
     ids[mission.label] = id;
     check((await page.textContent('#job-state')) === 'succeeded', `${what}: the job succeeded`);
     check((await page.textContent('#submit-message')).startsWith('succeeded'),
@@ -368,7 +369,49 @@ async function missionPlans(page, base, label, viewport) {
     if (mission.shot && viewport === DESKTOP) await screenshot(page, mission.shot, { fullPage: true });
     if (mission.label === 'cyclical' && viewport === PHONE) await screenshot(page, 'page-phone.png');
   }
+  const [download] = await Promise.all([page.waitForEvent('download'),
+                                        page.click('#downloads a[data-format=csv]')]);
+  const file = fs.readFileSync(await download.path(), 'utf8');
+  const direct = await (await fetch(`${base}/v1/jobs/${ids.risk}/result?format=csv`)).text();
+  check(download.suggestedFilename() === `${ids.risk}.csv` && file === direct && file.includes(','),
+        `${label}: the csv download is GET /result?format=csv`, download.suggestedFilename());
   return ids;
+}
+
+// The previous plan's drawing must not sit beside this plan's figures: this job's drawing is
+// held back until the page shows its figures.
+async function submitHoldingDrawing(page, what) {
+  const isSvg = (url) => url.searchParams.get('format') === 'svg';
+  let release;
+  const held = new Promise((resolve) => { release = resolve; });
+  await page.route(isSvg, async (route) => {
+    await held;
+    await route.continue();
+  });
+  const before = await page.textContent('#job-id');
+  await page.click('#submit');
+  await page.waitForFunction((old) => document.getElementById('job-id').textContent !== old
+    && !document.getElementById('plan-panel').hidden, before);
+  check((await page.$('#plan-svg svg')) === null,
+        `${what}: the previous plan's drawing is gone before this plan's arrives`);
+  release();
+  await page.waitForSelector('#plan-panel:not([hidden]) #plan-svg svg');
+  await page.unroute(isSvg);
+  return page.textContent('#job-id');
+}
+
+// A risk-bounded plan of the risk example with a battery: its risk from fresh draws (a seed
+// above 2^53, held rounded by the page and this test alike), each figure the plan's.
+async function riskBounded(page, base, label) {
+  await loadMission(page, MISSIONS.find((m) => m.label === 'risk'));
+  const scenario = JSON.parse(await page.inputValue('#scenario'));
+  scenario.params = { ...(scenario.params || {}), battery_J: 90000 };
+  scenario.solver = { risk: { samples: 200, max_probability: 0.05 } };
+  await page.fill('#scenario', JSON.stringify(scenario, null, 2));
+  const id = await submitForPlan(page);
+  const plan = await planFigures(page, base, id, `${label}: a risk-bounded plan`);
+  check(plan.risk && plan.risk.out_of_sample && plan.risk.probability.battery !== null,
+        `${label}: the risk-bounded plan's risk is out of sample, with a battery`);
 }
 
 // Issue 21: a failed plan with no trajectory (the small fixed wing in 10 m/s wind) showed
@@ -698,6 +741,7 @@ async function desktop(browser, base, label) {
   check((await page.$$('#example option')).length > 20, `${label}: the examples are offered`);
   await validationErrors(page, label);
   const ids = await missionPlans(page, base, label, DESKTOP);
+  await riskBounded(page, base, label);
   await accessible(page, label);
   const failedPlan = await nothingToFly(page, base, label);
   await doubleClick(page, base, label);
