@@ -3,7 +3,7 @@ BUILD ?= build
 JOBS  ?= $(shell nproc)
 
 .PHONY: deps deps-fuzz build run test test-sanitize test-tsan fuzz bench bench-service docker-test \
-        mutate mutate-sample docs-html clean
+        mutate mutate-sample docs-html world-asset clean
 
 # apt-get only when a package of the list is missing (see deps.txt's header for
 # `unless-command`): deps.txt for building and testing, deps-fuzz.txt for `make fuzz` alone.
@@ -83,6 +83,11 @@ docker-test:
 # web/redoc.standalone.js; the test web_docs_current fails until they are current).
 docs-html:
 	bash web/build_docs.sh
+
+# The map's coastlines (web/world.json) from Natural Earth via the pinned npm world-atlas,
+# ahead of time (commit web/world.json; the test web_world_current fails until it is current).
+world-asset:
+	bash web/world/build_world.sh
 
 clean:
 	rm -rf $(BUILD) $(BUILD)-asan $(BUILD)-tsan $(BUILD)-fuzz

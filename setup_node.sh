@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs the Node tools of the tests and of the generated /docs (Redocly CLI, Prism,
-# openapi-typescript, openapi-fetch, TypeScript, check-geojson, playwright-core) into
+# openapi-typescript, openapi-fetch, TypeScript, check-geojson, playwright-core; world-atlas, the
+# map's coastlines for make world-asset) into
 # node_modules/ at the top of the tree, from the committed package-lock.json, when they are
 # missing. Every script below the top finds them there by Node's upward module lookup.
 # Needs node and npm on PATH: `make deps` installs Debian's nodejs and npm (deps.txt) unless the

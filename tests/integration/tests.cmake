@@ -49,3 +49,6 @@ if(BUOYPLAN_NODE)
 endif()
 add_test(NAME web_docs_current COMMAND bash ${CMAKE_SOURCE_DIR}/web/build_docs.sh --check)
 set_tests_properties(web_docs_current PROPERTIES FIXTURES_REQUIRED buoyplan_node_modules TIMEOUT 120)
+# The map's coastlines: the committed web/world.json is what world-atlas gives (make world-asset).
+add_test(NAME web_world_current COMMAND bash ${CMAKE_SOURCE_DIR}/web/world/build_world.sh --check)
+set_tests_properties(web_world_current PROPERTIES FIXTURES_REQUIRED buoyplan_node_modules TIMEOUT 120)
