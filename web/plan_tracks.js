@@ -1,0 +1,65 @@
+// Plan documents (openapi.yaml, Plan and ReplanAnswer) as what the map draws:
+// [{key, label, colour, tracks: [[[x, y], ...], ...], buoys: [{id, position: [x, y]}]}],
+// in the local frame (metres), as MapView.setPlans takes them.
+'use strict';
+
+const PlanTracks = (() => {
+  // Told apart on white and on the map's land, and by most colour-blind eyes.
+  const COLOURS = ['#d62728', '#1f77b4', '#2ca02c', '#9467bd', '#ff7f0e', '#8c564b', '#e377c2',
+                   '#17becf'];
+
+  const points = (trajectory) =>
+    (Array.isArray(trajectory) ? trajectory : []).map((p) => [p.x, p.y]);
+
+  // A flight's tracks: a cyclical plan's entry leg (from the mission's start, or a replan's
+  // rest of the current lap) and its one lap, flown `laps` times over the same track; a
+  // transit's or a tour's whole flight (a tour's `trajectory` holds every leg and lap).
+  function flightTracks(plan) {
+    const tracks = [];
+    if (plan.entry) tracks.push(points(plan.entry.trajectory));
+    tracks.push(points(plan.trajectory));
+    return tracks.filter((t) => t.length >= 2);
+  }
+
+  const buoysOf = (plan, ids = null) => (plan.buoys || [])
+    .filter((b) => ids === null || ids.includes(b.id))
+    .filter((b) => Array.isArray(b.position))
+    .map((b) => ({ id: b.id, position: b.position }));
+
+  function defaultLabel(plan) {
+    const type = plan.mission ? plan.mission.type : 'plan';
+    if (plan.replan) return `rest of the mission from t = ${Math.round(plan.replan.from_time_s)} s`;
+    if (type === 'cyclical' && plan.laps) return `cyclical, ${plan.laps} laps of ${plan.pattern}`;
+    return type;
+  }
+
+  // One plan: one entry, or for a fleet one per aircraft with a tour (an aircraft with nothing
+  // to do has no plan and no track), each in its own colour, from COLOURS[colourIndex] on.
+  // options: {key = 'plan', label (default: its mission), colourIndex = 0}.
+  function of(plan, { key = 'plan', label = null, colourIndex = 0 } = {}) {
+    if (!plan || typeof plan !== 'object') return [];
+    label = label ?? defaultLabel(plan);
+    if (Array.isArray(plan.fleet)) {
+      return plan.fleet.filter((part) => part.plan).map((part, i) => ({
+        key: `${key}/${part.uav}`,
+        label: `${label}: ${part.uav}`,
+        colour: COLOURS[(colourIndex + i) % COLOURS.length],
+        tracks: flightTracks(part.plan),
+        buoys: buoysOf(plan, part.buoys),
+      }));
+    }
+    return [{ key, label, colour: COLOURS[colourIndex % COLOURS.length],
+              tracks: flightTracks(plan), buoys: buoysOf(plan) }];
+  }
+
+  // Several plans on one map (a comparison): [{key, label, plan}] -> entries, colours in turn
+  // across all of them (a fleet's aircraft take one each).
+  function compare(items) {
+    const entries = [];
+    for (const { key, label, plan } of items)
+      entries.push(...of(plan, { key, label, colourIndex: entries.length }));
+    return entries;
+  }
+
+  return { COLOURS, of, compare };
+})();
