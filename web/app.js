@@ -379,6 +379,7 @@ function turnPage(delta) {
 // --- start ---------------------------------------------------------------------------------
 
 async function start() {
+  state.editor = Editor.mount({ panel: $('map-panel'), textarea: $('scenario') });
   $('example').addEventListener('change', pickExample);
   $('file').addEventListener('change', (e) => readFile(e.target.files[0]));
   wireDrop();

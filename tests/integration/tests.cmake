@@ -46,6 +46,13 @@ if(BUOYPLAN_NODE)
     WORKING_DIRECTORY ${_it})
   set_tests_properties(integration_dispatcher_page PROPERTIES
     FIXTURES_REQUIRED buoyplan_node_modules TIMEOUT 240)
+  # The map and the scenario editor (web/map.js, web/editor.js), desktop and phone.
+  add_test(NAME integration_map_page
+    COMMAND ${CMAKE_COMMAND} -E env BUOYPLAN=$<TARGET_FILE:buoyplan> SOURCE_DIR=${CMAKE_SOURCE_DIR}
+            ${BUOYPLAN_NODE} ${_it}/test_map_page.js
+    WORKING_DIRECTORY ${_it})
+  set_tests_properties(integration_map_page PROPERTIES
+    FIXTURES_REQUIRED buoyplan_node_modules TIMEOUT 240)
 endif()
 add_test(NAME web_docs_current COMMAND bash ${CMAKE_SOURCE_DIR}/web/build_docs.sh --check)
 set_tests_properties(web_docs_current PROPERTIES FIXTURES_REQUIRED buoyplan_node_modules TIMEOUT 120)
