@@ -69,10 +69,12 @@ def read_mutant(path):
                 m.catch.append((suite, filters.strip()))
             elif key == "# Equivalent":
                 m.equivalent = value
+            elif key == "# Ctest":  # a fault of the page (web/): the browser test, not the suites
+                m.ctest, m.suites, m.targets = (value, "^$"), [], ["buoyplan"]
     if not m.summary or not m.files:
         sys.exit(f"{path}: needs a '# Mutant: ...' line and a git diff")
-    if not m.catch and not m.equivalent:
-        sys.exit(f"{path}: needs '# Catch:' lines, or '# Equivalent: <why>'")
+    if not m.catch and not m.equivalent and not m.ctest:
+        sys.exit(f"{path}: needs '# Catch:' or '# Ctest:' lines, or '# Equivalent: <why>'")
     return m
 
 
@@ -247,7 +249,7 @@ class Runner:
                 with open(times_file, encoding="utf-8") as f:
                     self.unmutated_s = json.load(f)
             return
-        for suite in SUITES:
+        for suite in [s for s in SUITES if s in targets]:
             start = time.monotonic()
             verdict, _, out = run_suite(self.build_dir, suite, "", self.timeout)
             if verdict != "pass":
@@ -356,7 +358,11 @@ def main():
     runner = Runner(args.scratch, args.jobs, args.timeout, args.tests_at)
     log(f"{len(mutants)} mutants")
     t0 = time.monotonic()
-    runner.prepare(baseline=not args.no_baseline)
+    # Only page mutants: the binary and their browser tests, not the C++ suites.
+    page_only = all(m.ctest and not m.catch for m in mutants)
+    ctest = ("|".join(sorted({m.ctest[0] for m in mutants})), "^$") if page_only else None
+    runner.prepare(baseline=not args.no_baseline, targets=["buoyplan"] if page_only else SUITES,
+                   ctest=ctest)
     results = []
     for i, m in enumerate(mutants, 1):
         start = time.monotonic()
