@@ -268,8 +268,22 @@ async function shoot(page, name) {
   await page.locator('#map-panel').screenshot({ path: path.join(SOURCE_DIR, 'docs', 'screenshots', name) });
 }
 
+async function noOrigin(page, label) {
+  await setJson(page, { buoys: [{ id: 'b1', position: [0, 0], data_bits: 1e8 }], mission: { type: 'cyclical' } });
+  const note = await page.textContent('.map-note');
+  const lines = await page.$eval('svg.map .map-grid', (g) => Number(g.dataset.lines));
+  check(/No origin: a metre grid/.test(note) && lines >= 2 && (await page.$('svg.map path.map-coast')) === null,
+        `${label}: no origin: a metre grid, no coastline, and a note saying why`, note);
+}
+
+// The three-buoy example with b2 given as {lat, lon}: the editor's x, y of it (map_geo.js) are
+// the server's (api/geo.cpp, GeographicLib), which the plan's buoys echo in metres.
+const B2_GEO = { lat: 54.4989, lon: 10.4093 };
+
 async function planOnMap(page, base, label, screenshot) {
-  const example = fs.readFileSync(path.join(SOURCE_DIR, 'examples', 'three_buoys_far_calm.json'), 'utf8');
+  const scenarioOf = JSON.parse(fs.readFileSync(path.join(SOURCE_DIR, 'examples', 'three_buoys_far_calm.json'), 'utf8'));
+  scenarioOf.buoys[1].position = B2_GEO;
+  const example = JSON.stringify(scenarioOf, null, 2);
   const job = await (await fetch(`${base}/v1/jobs`, { method: 'POST', body: example,
     headers: { 'Content-Type': 'application/json' } })).json();
   let state = job.state;
@@ -279,6 +293,12 @@ async function planOnMap(page, base, label, screenshot) {
   }
   const plan = await (await fetch(`${base}/v1/jobs/${job.id}/result?format=json`)).json();
   await setJson(page, example);
+  const server = plan.buoys[1].position;
+  const editor = [await page.inputValue('.editor-buoys input[aria-label="b2 x (m)"]'),
+                  await page.inputValue('.editor-buoys input[aria-label="b2 y (m)"]')].map(Number);
+  check(Math.abs(editor[0] - server[0]) <= 0.051 && Math.abs(editor[1] - server[1]) <= 0.051,
+        `${label}: a buoy given as {lat, lon} is where the server puts it (to the table's 0.1 m)`,
+        JSON.stringify({ editor, server }));
   const drawn = await page.evaluate((p) => {
     const map = state.editor.map;
     map.setPlans(PlanTracks.of(p, { key: 'a', label: 'three buoys, calm' }));
@@ -314,6 +334,7 @@ async function run(browser, base, label, viewport) {
   await dragAndType(page, label);
   await windAndMission(page, label);
   await invalidJson(page, label);
+  await noOrigin(page, label);
   await planOnMap(page, base, label, label === 'desktop');
   const mapWidth = await page.$eval('svg.map', (s) => s.getBoundingClientRect().width);
   check(mapWidth <= viewport.width, `${label}: the map fits the viewport (${mapWidth} of ${viewport.width} px; page ${width} px)`);
