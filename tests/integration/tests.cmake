@@ -36,23 +36,19 @@ endforeach()
 set_tests_properties(integration_fleet_fanout integration_redis_fleet_fanout PROPERTIES
   TIMEOUT 480)
 
-# The dispatcher page and /docs in Debian's headless chromium (playwright-core), against the
+# The dispatcher page (its flows; its map and editor) and /docs in Debian's headless chromium (playwright-core), against the
 # memory store and a real redis-server; and that the committed /docs is what openapi.yaml gives.
 find_program(BUOYPLAN_NODE node)
 if(BUOYPLAN_NODE)
-  add_test(NAME integration_dispatcher_page
-    COMMAND ${CMAKE_COMMAND} -E env BUOYPLAN=$<TARGET_FILE:buoyplan> SOURCE_DIR=${CMAKE_SOURCE_DIR}
-            ${BUOYPLAN_NODE} ${_it}/test_dispatcher_page.js
-    WORKING_DIRECTORY ${_it})
-  set_tests_properties(integration_dispatcher_page PROPERTIES
-    FIXTURES_REQUIRED buoyplan_node_modules TIMEOUT 240)
-  # The map and the scenario editor (web/map.js, web/editor.js), desktop and phone.
-  add_test(NAME integration_map_page
-    COMMAND ${CMAKE_COMMAND} -E env BUOYPLAN=$<TARGET_FILE:buoyplan> SOURCE_DIR=${CMAKE_SOURCE_DIR}
-            ${BUOYPLAN_NODE} ${_it}/test_map_page.js
-    WORKING_DIRECTORY ${_it})
-  set_tests_properties(integration_map_page PROPERTIES
-    FIXTURES_REQUIRED buoyplan_node_modules TIMEOUT 240)
+  # test_dispatcher_page.js: the page's flows; test_map_page.js: its map and scenario editor.
+  foreach(page dispatcher_page map_page)
+    add_test(NAME integration_${page}
+      COMMAND ${CMAKE_COMMAND} -E env BUOYPLAN=$<TARGET_FILE:buoyplan> SOURCE_DIR=${CMAKE_SOURCE_DIR}
+              ${BUOYPLAN_NODE} ${_it}/test_${page}.js
+      WORKING_DIRECTORY ${_it})
+    set_tests_properties(integration_${page} PROPERTIES
+      FIXTURES_REQUIRED buoyplan_node_modules TIMEOUT 240)
+  endforeach()
 endif()
 add_test(NAME web_docs_current COMMAND bash ${CMAKE_SOURCE_DIR}/web/build_docs.sh --check)
 set_tests_properties(web_docs_current PROPERTIES FIXTURES_REQUIRED buoyplan_node_modules TIMEOUT 120)
