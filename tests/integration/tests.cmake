@@ -36,8 +36,9 @@ endforeach()
 set_tests_properties(integration_fleet_fanout integration_redis_fleet_fanout PROPERTIES
   TIMEOUT 480)
 
-# The dispatcher page (its flows; its map and editor) and /docs in Debian's headless chromium (playwright-core), against the
-# memory store and a real redis-server; and that the committed /docs is what openapi.yaml gives.
+# The dispatcher page (its flows; its map and editor) and /docs in Debian's headless chromium
+# (playwright-core), against the memory store (and a real redis-server for the flows); and that
+# the committed /docs is what openapi.yaml gives.
 find_program(BUOYPLAN_NODE node)
 if(BUOYPLAN_NODE)
   # test_dispatcher_page.js: the page's flows; test_map_page.js: its map and scenario editor.
