@@ -139,7 +139,7 @@ const MapView = (() => {
                                        : state.frame.toLocal(middle[0], line.value));
           const text = `${Math.abs(line.value).toFixed(digits)}° ${meridian
             ? (line.value < 0 ? 'W' : 'E') : (line.value < 0 ? 'S' : 'N')}`;
-          labels.push(meridian ? svg('text', { x: at[0] + 3, y: state.size.h - 24 }, text)
+          labels.push(meridian ? svg('text', { x: at[0] + 3, y: 12 }, text)
                                : svg('text', { x: 4, y: at[1] - 3 }, text));
         }
       } else {
