@@ -8,8 +8,9 @@
 // the map; the buoy table, the compass and the wind fields, the mission type, laps and pattern,
 // an aircraft, the airframe preset write their members and leave every member the editor does
 // not show (an unknown field too) as it was; text that does not parse is never overwritten; a
-// real plan is drawn in its colour. Screenshots: docs/screenshots/map-editor.png (the coast off
-// Kiel), map-plan.png (a plan on the map), both of the desktop viewport.
+// real plan is drawn in its colour; PlanTracks reads real cyclical, replan and fleet plans. Screenshots: docs/screenshots/map-editor.png (the coast off
+// Kiel), map-plan.png (a plan on the map), map-fleet.png (a fleet's aircraft in their colours),
+// of the desktop viewport.
 // Environment: BUOYPLAN (the binary), SOURCE_DIR; CHROMIUM (default /usr/bin/chromium).
 'use strict';
 
@@ -40,7 +41,8 @@ function check(condition, what, detail = '') {
 
 function startServer() {
   return new Promise((resolve, reject) => {
-    const child = spawn(BUOYPLAN, ['serve', '--host', HOST, '--port', '0', '--workers', '1'],
+    // Two workers: a fleet's tours are child jobs of its job.
+    const child = spawn(BUOYPLAN, ['serve', '--host', HOST, '--port', '0', '--workers', '2'],
                         { stdio: ['ignore', 'pipe', 'pipe'] });
     let output = '';
     const timer = setTimeout(() => reject(new Error(`no server:\n${output}`)), 20000);
@@ -280,18 +282,71 @@ async function noOrigin(page, label) {
 // the server's (api/geo.cpp, GeographicLib), which the plan's buoys echo in metres.
 const B2_GEO = { lat: 54.4989, lon: 10.4093 };
 
-async function planOnMap(page, base, label, screenshot) {
-  const scenarioOf = JSON.parse(fs.readFileSync(path.join(SOURCE_DIR, 'examples', 'three_buoys_far_calm.json'), 'utf8'));
-  scenarioOf.buoys[1].position = B2_GEO;
-  const example = JSON.stringify(scenarioOf, null, 2);
-  const job = await (await fetch(`${base}/v1/jobs`, { method: 'POST', body: example,
-    headers: { 'Content-Type': 'application/json' } })).json();
+const readExample = (name) =>
+  JSON.parse(fs.readFileSync(path.join(SOURCE_DIR, 'examples', name), 'utf8'));
+const post = async (url, body) => (await fetch(url, { method: 'POST', body: JSON.stringify(body),
+  headers: { 'Content-Type': 'application/json' } })).json();
+
+// The plan of a scenario, solved by the server: {id, plan}.
+async function solved(base, scenarioJson) {
+  const job = await post(`${base}/v1/jobs`, scenarioJson);
   let state = job.state;
-  for (let i = 0; i < 600 && !['succeeded', 'failed', 'cancelled'].includes(state); ++i) {
+  for (let i = 0; i < 1500 && !['succeeded', 'failed', 'cancelled'].includes(state); ++i) {
     await new Promise((r) => setTimeout(r, 200));
     state = (await (await fetch(`${base}/v1/jobs/${job.id}`)).json()).state;
   }
-  const plan = await (await fetch(`${base}/v1/jobs/${job.id}/result?format=json`)).json();
+  return { id: job.id, plan: await (await fetch(`${base}/v1/jobs/${job.id}/result?format=json`)).json() };
+}
+
+const sameLengths = (tracks, trajectories) => JSON.stringify(tracks.map((t) => t.length)) ===
+  JSON.stringify(trajectories.map((t) => t.length));
+
+// PlanTracks on real plans: a cyclical plan with its entry leg, its replan's rest, a fleet's
+// aircraft each in a colour of its own; then all of them on the map at once.
+async function plansOfEveryKind(page, base, label, screenshot) {
+  const cyclical = readExample('cyclical_6G_calm_M6_eight.json');
+  cyclical.mission.start = [-800, -300];
+  const lap = await solved(base, cyclical);
+  const point = lap.plan.trajectory[40];
+  const replan = await post(`${base}/v1/jobs/${lap.id}/replan`, {
+    state: { position: [point.x, point.y], velocity: [point.vx, point.vy], lap: 2,
+             time_s: lap.plan.entry.duration_s + lap.plan.lap.duration_s + point.t,
+             collected_bits: [lap.plan.collected_bits[0] / 4] },
+    wind: { velocity: [1, 0] } });
+  const fleet = await solved(base, readExample('fleet_two_aircraft.json'));
+  const entries = await page.evaluate(([c, r, f]) => ({
+    cyclical: PlanTracks.of(c), replan: PlanTracks.of(r), fleet: PlanTracks.of(f, { key: 'fleet' }),
+  }), [lap.plan, replan, fleet.plan]);
+  check(entries.cyclical.length === 1 &&
+        sameLengths(entries.cyclical[0].tracks, [lap.plan.entry.trajectory, lap.plan.trajectory]),
+        `${label}: a cyclical plan's tracks are its entry leg and its lap`,
+        JSON.stringify(entries.cyclical.map((e) => e.tracks.map((t) => t.length))));
+  check(entries.replan.length === 1 && /rest of the mission/.test(entries.replan[0].label) &&
+        sameLengths(entries.replan[0].tracks, [replan.entry.trajectory, replan.trajectory]),
+        `${label}: a replan's tracks are the rest of the lap and the laps left`, entries.replan[0] && entries.replan[0].label);
+  const parts = fleet.plan.fleet.filter((part) => part.plan);
+  check(parts.length === 2 && entries.fleet.length === 2 &&
+        new Set(entries.fleet.map((e) => e.colour)).size === 2 &&
+        entries.fleet.every((e, i) => sameLengths(e.tracks, [parts[i].plan.trajectory]) &&
+          JSON.stringify(e.buoys.map((b) => b.id).sort()) === JSON.stringify([...parts[i].buoys].sort())),
+        `${label}: each fleet aircraft is a track of its own colour over its own buoys`,
+        JSON.stringify(entries.fleet.map((e) => [e.key, e.colour, e.buoys.map((b) => b.id)])));
+  await setJson(page, readExample('fleet_two_aircraft.json'));
+  const drawn = await page.evaluate((f) => {
+    state.editor.map.setPlans(PlanTracks.compare([{ key: 'fleet', label: 'fleet', plan: f }]));
+    state.editor.map.fit();
+    return [...document.querySelectorAll('svg.map .map-plan')].map((g) => g.querySelector('path').getAttribute('stroke'));
+  }, fleet.plan);
+  check(JSON.stringify(drawn) === JSON.stringify(entries.fleet.map((e) => e.colour)),
+        `${label}: the fleet's aircraft are drawn in their colours`, JSON.stringify(drawn));
+  if (screenshot) await shoot(page, 'map-fleet.png');
+}
+
+async function planOnMap(page, base, label, screenshot) {
+  const scenarioOf = readExample('three_buoys_far_calm.json');
+  scenarioOf.buoys[1].position = B2_GEO;
+  const example = JSON.stringify(scenarioOf, null, 2);
+  const { plan } = await solved(base, scenarioOf);
   await setJson(page, example);
   const server = plan.buoys[1].position;
   const editor = [await page.inputValue('.editor-buoys input[aria-label="b2 x (m)"]'),
@@ -336,8 +391,11 @@ async function run(browser, base, label, viewport) {
   await invalidJson(page, label);
   await noOrigin(page, label);
   await planOnMap(page, base, label, label === 'desktop');
+  if (label === 'desktop') await plansOfEveryKind(page, base, label, true);
   const mapWidth = await page.$eval('svg.map', (s) => s.getBoundingClientRect().width);
   check(mapWidth <= viewport.width, `${label}: the map fits the viewport (${mapWidth} of ${viewport.width} px; page ${width} px)`);
+  const panel = await page.$eval('#map-panel', (p) => [p.scrollWidth, p.clientWidth]);
+  check(panel[0] <= panel[1], `${label}: nothing in the map panel is wider than the panel`, JSON.stringify(panel));
   check(offMachine.length === 0, `${label}: no request left the machine`, offMachine.join(' '));
   check(errors.length === 0, `${label}: no console error`, errors.join(' '));
   await context.close();
