@@ -3,7 +3,7 @@ BUILD ?= build
 JOBS  ?= $(shell nproc)
 
 .PHONY: deps deps-fuzz build run test test-sanitize test-tsan fuzz bench bench-service docker-test \
-        mutate mutate-sample docs-html screenshots clean
+        mutate mutate-sample docs-html screenshots world-asset clean
 
 # apt-get only when a package of the list is missing (see deps.txt's header for
 # `unless-command`): deps.txt for building and testing, deps-fuzz.txt for `make fuzz` alone.
@@ -87,10 +87,16 @@ docker-test:
 docs-html:
 	bash web/build_docs.sh
 
-# The dispatcher page's screenshots in docs/screenshots/, written by its browser test (commit
+# The dispatcher page's screenshots in docs/screenshots/, written by its browser tests (commit
 # them): the page as the test leaves it at each step, so they show the page as it is.
 screenshots: build
 	BUOYPLAN=$(BUILD)/buoyplan BUOYPLAN_SCREENSHOTS=1 node tests/integration/test_dispatcher_page.js
+	BUOYPLAN=$(BUILD)/buoyplan BUOYPLAN_SCREENSHOTS=1 node tests/integration/test_map_page.js
+
+# The map's coastlines (web/world.json) from Natural Earth via the pinned npm world-atlas,
+# ahead of time (commit web/world.json; the test web_world_current fails until it is current).
+world-asset:
+	bash web/world/build_world.sh
 
 clean:
 	rm -rf $(BUILD) $(BUILD)-asan $(BUILD)-tsan $(BUILD)-fuzz

@@ -186,6 +186,7 @@ const Api = (() => {
       lapsLeft: r.plan.replan.laps_left,
       deadlineReached: r.plan.replan.deadline_reached,
       plan: Api.planView(r.plan),
+      document: r.plan, // the rest of the mission as a plan document, for the map
     }),
     // A plan's risk as flown (schema Risk): probabilities {value, low, high}; spreads as sent.
     riskView: (r) => ({

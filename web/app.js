@@ -99,6 +99,8 @@ function setScenario(text) {
   $('scenario').value = text;
   state.loadedText = text;
   $('fields').hidden = true;
+  // The map editor follows the JSON by its input events.
+  $('scenario').dispatchEvent(new Event('input', { bubbles: true }));
 }
 
 // True when the editor may be replaced: nothing typed since the page filled it, or the
@@ -512,10 +514,8 @@ function downloadItems(id, plan, uav = null) {
   });
 }
 
-// Each aircraft in the colour the server's fleet SVG gives it (api/fleet_plan.cpp).
-const AIRCRAFT_COLOURS = ['#4e79a7', '#f28e2b', '#e15759', '#76b7b2', '#59a14f',
-                          '#edc948', '#b07aa1', '#ff9da7', '#9c755f', '#bab0ac'];
-const aircraftColour = (i) => AIRCRAFT_COLOURS[i % AIRCRAFT_COLOURS.length];
+// Each aircraft in the colour the server's fleet SVG gives it, as the map does.
+const aircraftColour = (i) => PlanTracks.COLOURS[i % PlanTracks.COLOURS.length];
 
 function batteryBar(aircraft, colour) {
   const used = aircraft.batteryUsed;
@@ -559,7 +559,7 @@ async function showReplans(id) {
   target.hidden = true;
   target.replaceChildren();
   const replans = await Api.replans(id);
-  if (state.jobId !== id || !replans || replans.length === 0) return;
+  if (state.jobId !== id || !replans || replans.length === 0) return null;
   const rows = replans.map((r) => [String(r.index), seconds(r.fromTimeS), windWords(r.windVelocity),
                                    kJ(r.plan.energyJ), r.plan.status]);
   const latest = replans[replans.length - 1];
@@ -570,11 +570,23 @@ async function showReplans(id) {
                                       'energy (rest)', 'status'], rows, { id: 'replan-list' }),
                 figures);
   target.hidden = false;
+  return latest;
+}
+
+// The plan's tracks on the map, and the latest replan's rest of the mission over them.
+function drawOnMap(id, planDocument, latestReplan) {
+  const drawn = [{ key: id, label: null, plan: planDocument }];
+  if (latestReplan) {
+    drawn.push({ key: `${id}/replan`, label: `latest replan (${latestReplan.index})`,
+                 plan: latestReplan.document });
+  }
+  state.editor.map.setPlans(PlanTracks.compare(drawn));
 }
 
 async function showPlan(id) {
   state.planShown = id;
-  const plan = Api.planView(await Api.plan(id));
+  const planDocument = await Api.plan(id);
+  const plan = Api.planView(planDocument);
   if (state.jobId !== id) return;
   $('plan-status').textContent = plan.status;
   $('plan-status').className = `state ${plan.status}`;
@@ -587,7 +599,9 @@ async function showPlan(id) {
   $('downloads').replaceChildren(...downloadItems(id, plan));
   $('plan-svg').replaceChildren(); // not the previous plan's drawing beside this plan's figures
   $('plan-panel').hidden = false;
-  await showReplans(id);
+  const latestReplan = await showReplans(id);
+  if (state.jobId !== id) return;
+  drawOnMap(id, planDocument, latestReplan);
   if (!plan.hasFlight) {
     $('plan-svg').textContent = 'No trajectory: the plan has nothing to fly.';
     return;
@@ -697,6 +711,9 @@ function turnPage(delta) {
 // --- start ---------------------------------------------------------------------------------
 
 async function start() {
+  state.editor = Editor.mount({ panel: $('map-panel'), textarea: $('scenario') });
+  whenPlansCompared((compared) => state.editor.map.setPlans(PlanTracks.compare(
+    compared.map((c) => ({ key: c.id, label: c.name || c.id, plan: c.plan })))));
   $('example').addEventListener('change', guarded(pickExample));
   $('file').addEventListener('change', (e) => readFile(e.target.files[0]));
   wireDrop();
