@@ -153,9 +153,11 @@ std::optional<JobRecord> decode_job(const Reply& fields) {
   JobRecord job = record_from_meta(fields[0].str);
   if (fields.elements.size() > 1 && !fields[1].nil())
     job.scenario = std::make_shared<const std::string>(fields[1].str);
-  job.result.reset();
-  if (fields.elements.size() > 2 && !fields[2].nil())
-    job.result = std::make_shared<const std::string>(fields[2].str);
+  // A read of the meta alone (a list) keeps the meta's word that a result exists.
+  if (fields.elements.size() > 2) {
+    job.result.reset();
+    if (!fields[2].nil()) job.result = std::make_shared<const std::string>(fields[2].str);
+  }
   if (fields.elements.size() > 3 && !fields[3].nil())
     job.replans = replans_from_text(fields[3].str);
   return job;

@@ -615,6 +615,9 @@ TEST_CASE_TEMPLATE("store conformance: list pages newest first, by state, from a
 
   const JobPage first = backend.replica().list(4, std::nullopt, std::nullopt);
   CHECK(ids_of(first) == std::vector<std::string>{"j6", "j5", "j4", "j3"});
+  // A listed job says whether it has a result, as GET job does (the page's plan column).
+  for (const JobRecord& job : first.jobs)
+    CHECK_MESSAGE(static_cast<bool>(job.result) == (job.state == JobState::kSucceeded), job.id);
   REQUIRE(first.next);
   CHECK(*first.next == sequence_of_j3);
   const JobPage last = store.list(4, first.next, std::nullopt);
