@@ -17,6 +17,7 @@ const state = {
   cursors: [null], // cursors[i] opens page i of the job list; the last is the next page's
   page: 0,
   compareListeners: [], // called with the compared plans (the map draws their tracks)
+  compareMap: null, // the MapView of the compared plans, made at the first comparison
 };
 
 // --- numbers for people --------------------------------------------------------------------
@@ -580,7 +581,20 @@ function drawOnMap(id, planDocument, latestReplan) {
     drawn.push({ key: `${id}/replan`, label: `latest replan (${latestReplan.index})`,
                  plan: latestReplan.document });
   }
-  state.editor.map.setPlans(PlanTracks.compare(drawn));
+  const map = state.editor.map;
+  map.setPlans(PlanTracks.compare(drawn, map.frame()));
+}
+
+// The compared plans' tracks on a map of their own, about the first one's origin (each plan
+// is drawn through latitude and longitude, so plans of other origins fall where they fly).
+function drawCompared(compared) {
+  if (!state.compareMap) state.compareMap = MapView.create($('compare-map'));
+  const map = state.compareMap;
+  const origin = (compared.find((c) => c.plan.origin) || { plan: {} }).plan.origin || null;
+  map.setScenario(null, { fallbackOrigin: origin });
+  map.setPlans(PlanTracks.compare(compared.map((c) => ({ key: c.id, label: c.name || c.id,
+                                                          plan: c.plan })), map.frame()));
+  map.fit();
 }
 
 async function showPlan(id) {
@@ -712,8 +726,7 @@ function turnPage(delta) {
 
 async function start() {
   state.editor = Editor.mount({ panel: $('map-panel'), textarea: $('scenario') });
-  whenPlansCompared((compared) => state.editor.map.setPlans(PlanTracks.compare(
-    compared.map((c) => ({ key: c.id, label: c.name || c.id, plan: c.plan })))));
+  whenPlansCompared(drawCompared);
   $('example').addEventListener('change', guarded(pickExample));
   $('file').addEventListener('change', (e) => readFile(e.target.files[0]));
   wireDrop();

@@ -12,6 +12,26 @@ const PlanTracks = (() => {
   const points = (trajectory) =>
     (Array.isArray(trajectory) ? trajectory : []).map((p) => [p.x, p.y]);
 
+  // A plan's points (metres about its own origin) in the map's frame (MapGeo.frame), through
+  // latitude and longitude: plans of other origins, or none, share one map. Unchanged when
+  // either has no origin, or both the same.
+  function reframer(plan, into) {
+    const from = plan.origin;
+    if (!into || !from || (from.lat === into.origin.lat && from.lon === into.origin.lon))
+      return (p) => p;
+    const own = MapGeo.frame(from);
+    return (p) => {
+      const g = own.toGeo(p);
+      return into.toLocal(g.lon, g.lat);
+    };
+  }
+
+  const inFrame = (entry, move) => ({
+    ...entry,
+    tracks: entry.tracks.map((t) => t.map(move)),
+    buoys: entry.buoys.map((b) => ({ ...b, position: move(b.position) })),
+  });
+
   // A flight's tracks: a cyclical plan's entry leg (from the mission's start, or a replan's
   // rest of the current lap) and its one lap, flown `laps` times over the same track; a
   // transit's or a tour's whole flight (a tour's `trajectory` holds every leg and lap).
@@ -36,10 +56,16 @@ const PlanTracks = (() => {
 
   // One plan: one entry, or for a fleet one per aircraft with a tour (an aircraft with nothing
   // to do has no plan and no track), each in its own colour, from COLOURS[colourIndex] on.
-  // options: {key = 'plan', label (default: its mission), colourIndex = 0}.
-  function of(plan, { key = 'plan', label = null, colourIndex = 0 } = {}) {
+  // options: {key = 'plan', label (default: its mission), colourIndex = 0, into: the map's
+  // frame (MapView.frame()), null to draw in the plan's own}.
+  function of(plan, { key = 'plan', label = null, colourIndex = 0, into = null } = {}) {
     if (!plan || typeof plan !== 'object') return [];
-    label = label ?? defaultLabel(plan);
+    const move = reframer(plan, into);
+    return entriesOf(plan, key, label ?? defaultLabel(plan), colourIndex)
+      .map((entry) => inFrame(entry, move));
+  }
+
+  function entriesOf(plan, key, label, colourIndex) {
     if (Array.isArray(plan.fleet)) {
       // Colours by the aircraft's place in the fleet, idle ones included, as the server's.
       return plan.fleet.map((part, i) => part.plan && {
@@ -55,12 +81,12 @@ const PlanTracks = (() => {
   }
 
   // Several plans on one map (a comparison): [{key, label, plan}] -> entries, colours in turn
-  // across all of them (a fleet's aircraft take one each).
-  function compare(items) {
+  // across all of them (a fleet's aircraft take one each), in the frame `into` (see of()).
+  function compare(items, into = null) {
     const entries = [];
     let colourIndex = 0;
     for (const { key, label, plan } of items) {
-      entries.push(...of(plan, { key, label, colourIndex }));
+      entries.push(...of(plan, { key, label, colourIndex, into }));
       colourIndex += Array.isArray(plan && plan.fleet) ? plan.fleet.length : 1;
     }
     return entries;

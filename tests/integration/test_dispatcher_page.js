@@ -495,26 +495,20 @@ async function namesAndReopen(page, base, ids, label) {
   await page.click('#refresh');
   await page.waitForSelector(`#jobs tr[data-id="${id}"]`);
   const listed = await page.textContent(`#jobs tr[data-id="${id}"] td.name`);
-  if ('name' in job) {
-    check(job.name === 'morning tour' && listed === 'morning tour',
-          `${label}: the job's name is sent and shown in the list`, `${job.name} / ${listed}`);
-  } else {
-    check(listed === '', `${label}: (server without Job.name) no name shown`);
-  }
-  const served = await fetch(`${base}/v1/jobs/${ids.cyclical}/scenario`);
+  check(job.name === 'morning tour' && listed === 'morning tour',
+        `${label}: the job's name is sent and shown in the list`, `${job.name} / ${listed}`);
+  const scenario = await getJson(base, `/v1/jobs/${ids.cyclical}/scenario`);
   await page.click(`#jobs tr[data-id="${ids.cyclical}"] button`);
   await page.waitForFunction((jid) => document.getElementById('job-id').textContent === jid &&
     !document.getElementById('plan-panel').hidden, ids.cyclical);
-  if (served.ok) {
-    const scenario = await served.json();
-    await page.waitForFunction((text) => document.getElementById('scenario').value === text,
-      JSON.stringify(scenario, null, 2)).catch(() => null);
-    check((await page.inputValue('#scenario')) === JSON.stringify(scenario, null, 2),
-          `${label}: opening a job puts its scenario in the editor`);
-  } else {
-    check(served.status === 404 && (await page.inputValue('#scenario')).includes('morning') === false,
-          `${label}: (server without GET /scenario) the editor is left alone`);
-  }
+  await page.waitForFunction((text) => document.getElementById('scenario').value === text,
+    JSON.stringify(scenario, null, 2)).catch(() => null);
+  check((await page.inputValue('#scenario')) === JSON.stringify(scenario, null, 2),
+        `${label}: opening a job puts its scenario in the editor`);
+  const onMap = await page.$$eval('#map-panel svg.map .map-marker.buoy text',
+                                  (labels) => labels.map((t) => t.textContent));
+  check(scenario.buoys.every((b) => onMap.includes(b.id)),
+        `${label}: the opened job's buoys are on the map`, JSON.stringify(onMap));
 }
 
 // A job that is gone (deleted elsewhere): opening it, or deleting it, says so and refreshes
@@ -567,6 +561,14 @@ async function compare(page, base, ids, label) {
   check(hooked.length === 3 && picked.every((id) => hooked.some(([h]) => h === id)) &&
         hooked.every(([, energy]) => typeof energy === 'number'),
         `${label}: the compare hook receives the plan documents`, JSON.stringify(hooked));
+  const plans = await Promise.all(picked.map((id) => planOf(base, id)));
+  const drawn = await tracksDrawn(page, '#compare-panel');
+  const legend = await page.textContent('#compare-panel .map-legend');
+  check(JSON.stringify(drawn.map((d) => d.tracks)) === JSON.stringify(plans.map(trackCount)) &&
+        new Set(drawn.map((t) => t.colour)).size === picked.length &&
+        picked.every((id) => legend.includes(id)),
+        `${label}: the compared plans' tracks on one map, each in its colour, named`,
+        `${JSON.stringify(drawn)} ${legend}`);
   await screenshot(page, 'page-compare.png', { fullPage: true });
 }
 
@@ -591,11 +593,7 @@ async function replans(page, base, ids, label) {
   await page.waitForFunction((id) => document.getElementById('job-id').textContent === id &&
     !document.getElementById('plan-panel').hidden && document.querySelector('#plan-svg svg'),
     ids.cyclical);
-  if (!listed.ok) {
-    check(listed.status === 404 && !(await page.isVisible('#plan-replans')),
-          `${label}: (server without GET /replans) no replan list`);
-    return;
-  }
+  check(listed.ok, `${label}: GET /replans answers`, listed.status);
   await page.waitForSelector('#plan-replans:not([hidden])');
   const records = (await listed.json()).replans;
   same(`${label}: each replan's time, wind, energy and status`,
@@ -607,7 +605,24 @@ async function replans(page, base, ids, label) {
   same(`${label}: the latest replan's figures are its plan's`, { ...figures, caption: null },
        { ...summaryShown(latest.plan), caption: null });
   check(replan.ok && rest.replan, `${label}: the replan was made`);
+  await page.waitForFunction(() => /latest replan/.test(
+    document.querySelector('#map-panel .map-legend').textContent));
+  const drawn = await tracksDrawn(page, '#map-panel');
+  const expected = [trackCount(plan), trackCount(latest.plan)];
+  check(JSON.stringify(drawn.map((d) => d.tracks)) === JSON.stringify(expected) &&
+        new Set(drawn.map((t) => t.colour)).size === 2,
+        `${label}: the map draws the plan and the latest replan's rest, each in its colour`,
+        `${JSON.stringify(drawn)} of ${expected}`);
 }
+
+// What PlanTracks draws of a (non-fleet) plan: its entry leg, when it has one, and its flight.
+const trackCount = (plan) => (plan.entry && plan.entry.trajectory.length > 1 ? 1 : 0) +
+  (plan.trajectory.length > 1 ? 1 : 0);
+
+// The plans a map in `panel` draws (a path each): their colours and tracks (subpaths).
+const tracksDrawn = (page, panel) => page.$$eval(`${panel} svg.map .map-plan path.map-track`,
+  (paths) => paths.map((p) => ({ colour: p.getAttribute('stroke'),
+                                 tracks: (p.getAttribute('d').match(/M/g) || []).length })));
 
 // A long job (a cyclical sweep by sca in wind) with two behind it: the one behind a running
 // job is next, the one behind that 1 ahead. Each progress event's best energy is shown at

@@ -334,6 +334,21 @@ async function plansOfEveryKind(page, base, label, screenshot) {
           JSON.stringify(e.buoys.map((b) => b.id).sort()) === JSON.stringify([...parts[i].buoys].sort())),
         `${label}: each fleet aircraft is a track of its own colour over its own buoys`,
         JSON.stringify(entries.fleet.map((e) => [e.key, e.colour, e.buoys.map((b) => b.id)])));
+  // A plan about one origin on a map about another, 0.01 degree of longitude west of it: its
+  // points move by what that degree is at 54.5 N (N cos(lat) dlon, N the prime vertical radius).
+  const moved = await page.evaluate(() => PlanTracks.of({
+    origin: { lat: 54.5, lon: 10.4 }, trajectory: [{ x: 0, y: 0 }, { x: 1000, y: 0 }],
+    buoys: [{ id: 'b', position: [0, 0] }],
+  }, { into: MapGeo.frame({ lat: 54.5, lon: 10.41 }) })[0]);
+  const a = 6378137;
+  const e2 = 0.00669437999014;
+  const lat = (54.5 * Math.PI) / 180;
+  const degree = (a / Math.sqrt(1 - e2 * Math.sin(lat) ** 2)) * Math.cos(lat) * (0.01 * Math.PI / 180);
+  check(Math.abs(moved.tracks[0][0][0] + degree) < 1 && Math.abs(moved.tracks[0][0][1]) < 1 &&
+        Math.abs(moved.tracks[0][1][0] - (1000 - degree)) < 1 &&
+        Math.abs(moved.buoys[0].position[0] + degree) < 1,
+        `${label}: a plan about another origin is drawn where it flies (through lat, lon)`,
+        JSON.stringify(moved) + ` ${degree}`);
   await setJson(page, readExample('fleet_two_aircraft.json'));
   const drawn = await page.evaluate((f) => {
     state.editor.map.setPlans(PlanTracks.compare([{ key: 'fleet', label: 'fleet', plan: f }]));
