@@ -31,9 +31,9 @@ const Api = (() => {
 
   const get = (path) => fetch(path, { headers: { Accept: 'application/json' } }).then(answer);
   const jobPath = (id) => `/v1/jobs/${encodeURIComponent(id)}`;
-  // A read the server may not have (a route newer than the server): null for a 404, so that
-  // the page hides what it would show.
-  const getIfServed = (path) => get(path).catch((e) => {
+  // A read of a job's part: null for a 404 (the job gone since it was read), so that the page
+  // shows nothing of it rather than an error.
+  const getUnlessGone = (path) => get(path).catch((e) => {
     if (e instanceof ProblemError && e.status === 404) return null;
     throw e;
   });
@@ -61,31 +61,34 @@ const Api = (() => {
       return get(`/v1/jobs?${query}`);
     },
     job: (id) => get(jobPath(id)),
-    // GET /v1/jobs/{id}/scenario: the canonical scenario as the job ran it (null: not served).
-    scenario: (id) => getIfServed(`${jobPath(id)}/scenario`),
+    // GET /v1/jobs/{id}/scenario: the canonical scenario as the job ran it (null: gone).
+    scenario: (id) => getUnlessGone(`${jobPath(id)}/scenario`),
     // GET /v1/jobs/{id}/replans: {replans: [{index, received_at, request, plan}]}, plan a
-    // ReplanAnswer (null: not served).
-    replans: (id) => getIfServed(`${jobPath(id)}/replans`)
+    // ReplanAnswer (null: gone).
+    replans: (id) => getUnlessGone(`${jobPath(id)}/replans`)
       .then((r) => (r ? r.replans.map(Api.replanView) : null)),
     cancel: (id) =>
-      fetch(`/v1/jobs/${encodeURIComponent(id)}/cancel`, { method: 'POST' }).then(answer),
+      fetch(`${jobPath(id)}/cancel`, { method: 'POST' }).then(answer),
     remove: (id) =>
-      fetch(`/v1/jobs/${encodeURIComponent(id)}`, { method: 'DELETE' }).then((r) => {
+      fetch(jobPath(id), { method: 'DELETE' }).then((r) => {
         if (!r.ok) return answer(r);
       }),
     // GET /v1/jobs/{id}/result?format=: the plan (JSON) or the text of another format.
     // ?uav=ID: one aircraft's tour of a fleet plan.
     resultUrl: (id, format, uav = null) => `${jobPath(id)}/result?format=${format}` +
       (uav === null ? '' : `&uav=${encodeURIComponent(uav)}`),
-    plan: (id) => get(`/v1/jobs/${encodeURIComponent(id)}/result?format=json`),
-    svg: (id) =>
-      fetch(`/v1/jobs/${encodeURIComponent(id)}/result?format=svg`).then(answer),
+    plan: (id) => get(`${jobPath(id)}/result?format=json`),
+    svg: (id) => fetch(`${jobPath(id)}/result?format=svg`).then(answer),
 
     // GET /v1/jobs/{id}/events: calls onJob(job) for `state` and `done` (data: Job), and
     // onProgress(progress) for `progress` (data: Progress). Returns the EventSource; the caller
-    // closes it. EventSource reconnects by itself with Last-Event-ID.
-    events: (id, { onJob, onProgress, onDone }) => {
-      const source = new EventSource(`/v1/jobs/${encodeURIComponent(id)}/events`);
+    // closes it. EventSource reconnects by itself with Last-Event-ID after a network error;
+    // onClosed() when it gives up (an answer that is not a stream: the job is gone).
+    events: (id, { onJob, onProgress, onDone, onClosed }) => {
+      const source = new EventSource(`${jobPath(id)}/events`);
+      source.addEventListener('error', () => {
+        if (source.readyState === EventSource.CLOSED) onClosed();
+      });
       source.addEventListener('state', (e) => onJob(JSON.parse(e.data)));
       source.addEventListener('progress', (e) => onProgress(JSON.parse(e.data)));
       source.addEventListener('done', (e) => {

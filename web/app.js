@@ -16,7 +16,10 @@ const state = {
   formats: [],
   cursors: [null], // cursors[i] opens page i of the job list; the last is the next page's
   page: 0,
+  listing: 0, // the latest job-list request: an answer to an older one is dropped
+  opening: 0, // the latest job opened: what an older opening fetched is dropped
   compareListeners: [], // called with the compared plans (the map draws their tracks)
+  drawn: [], // the plans on the main map: [{key, label, plan}] (PlanTracks.compare)
   compareMap: null, // the MapView of the compared plans, made at the first comparison
 };
 
@@ -83,12 +86,16 @@ function notify(words) {
   $('notice').hidden = !words;
 }
 
-// Runs an event handler, showing what went wrong rather than throwing it at the console.
+// What went wrong, shown on the page rather than thrown at the console.
+const noticed = (e) =>
+  notify(e instanceof Api.ProblemError ? e.message : `the page failed: ${e.message}`);
+
+// Runs an event handler, its errors noticed.
 const guarded = (handler) => async (...args) => {
   try {
     await handler(...args);
   } catch (e) {
-    notify(e instanceof Api.ProblemError ? e.message : `the page failed: ${e.message}`);
+    noticed(e);
   }
 };
 
@@ -102,6 +109,12 @@ function setScenario(text) {
   $('fields').hidden = true;
   // The map editor follows the JSON by its input events.
   $('scenario').dispatchEvent(new Event('input', { bubbles: true }));
+}
+
+// A scenario of no job (an example, a file): the map shows no plan over it.
+function newScenario(text) {
+  state.drawn = [];
+  setScenario(text);
 }
 
 // True when the editor may be replaced: nothing typed since the page filled it, or the
@@ -124,11 +137,11 @@ async function pickExample() {
     $('example').value = '';
     return;
   }
-  setScenario(JSON.stringify(await Api.example(name), null, 2));
+  newScenario(JSON.stringify(await Api.example(name), null, 2));
 }
 
 function readFile(file) {
-  if (file && mayReplaceEdits(`the file ${file.name}`)) file.text().then(setScenario);
+  if (file && mayReplaceEdits(`the file ${file.name}`)) file.text().then(newScenario, noticed);
 }
 
 function wireDrop() {
@@ -197,8 +210,16 @@ async function submit() {
   }
 }
 
+// A fresh key per submission: 32 hex digits. Not crypto.randomUUID, which browsers give only
+// to secure contexts (https, localhost): the page is served over plain HTTP to other hosts too.
+function submissionKey() {
+  const bytes = crypto.getRandomValues(new Uint8Array(16));
+  return Array.from(bytes, (b) => b.toString(16).padStart(2, '0')).join('');
+}
+
 async function submitScenario(text, name) {
   $('fields').hidden = true;
+  $('job-name-error').textContent = '';
   $('submit-message').textContent = 'submitting…';
   notify('');
   let scenario = null;
@@ -208,18 +229,20 @@ async function submitScenario(text, name) {
     // The server's answer says it too (malformed-json); this says where.
   }
   try {
-    const job = Api.jobView(await Api.submit(text, { name,
-                                                    idempotencyKey: crypto.randomUUID() }));
+    const job = Api.jobView(await Api.submit(text, { name, idempotencyKey: submissionKey() }));
     state.timeLimits.set(job.id, Api.timeLimitS(scenario));
     state.submittedId = job.id;
     state.loadedText = text; // what ran is no longer an unsaved edit
     showJob(job);
-    refreshJobs(true);
+    refreshJobs(true).catch(noticed);
   } catch (e) {
     if (!(e instanceof Api.ProblemError)) throw e;
     $('submit-message').textContent = e.message;
     const errors = e.fieldErrors();
-    if (scenario !== null && errors.length > 0) showFieldErrors(scenario, errors);
+    const name = errors.filter((f) => f.pointer === 'name');
+    $('job-name-error').textContent = name.map((f) => f.message).join(' ');
+    const fields = errors.filter((f) => f.pointer !== 'name');
+    if (scenario !== null && fields.length > 0) showFieldErrors(scenario, fields);
   }
 }
 
@@ -256,6 +279,8 @@ function showJob(job) {
     state.jobId = job.id;
     state.planShown = null;
     $('plan-panel').hidden = true;
+    state.drawn = []; // not the last job's tracks beside this job
+    redrawPlans();
   }
   $('job-panel').hidden = false;
   $('job-id').textContent = job.id;
@@ -293,7 +318,12 @@ function follow(id) {
     onDone: (job) => {
       state.events = null;
       if (state.jobId === id) showJob(Api.jobView(job));
-      refreshJobs(false);
+      refreshJobs(false).catch(noticed);
+    },
+    // The stream closed for good (the job deleted meanwhile): what is the job now?
+    onClosed: () => {
+      state.events = null;
+      if (state.jobId === id) openJob(id).catch(noticed);
     },
   });
 }
@@ -304,20 +334,28 @@ function stopFollowing() {
 }
 
 // The job is gone (deleted elsewhere, or expired): say so, forget it, refresh the list.
+// No job shown: its stream closed, its panels hidden, its tracks off the map.
+function closeJob() {
+  stopFollowing();
+  state.jobId = null;
+  $('job-panel').hidden = true;
+  $('plan-panel').hidden = true;
+  state.drawn = [];
+  redrawPlans();
+}
+
 function forgetGoneJob(id) {
   notify(`Job ${id} is gone: deleted, or expired from the store.`);
-  if (state.jobId === id) {
-    stopFollowing();
-    state.jobId = null;
-    $('job-panel').hidden = true;
-    $('plan-panel').hidden = true;
-  }
+  if (state.jobId === id) closeJob();
   return refreshJobs(false);
 }
 
+// A plan that could not be had: its job gone, or a failure noticed (and the plan fetched again
+// when the job is shown again).
 const planGone = (id) => (e) => {
+  if (state.planShown === id) state.planShown = null;
   if (isGone(e)) return forgetGoneJob(id);
-  notify(e.message);
+  noticed(e);
   return null;
 };
 
@@ -340,16 +378,14 @@ async function deleteJob() {
   } catch (e) {
     if (!isGone(e)) throw e;
   }
-  stopFollowing();
-  state.jobId = null;
-  $('job-panel').hidden = true;
-  $('plan-panel').hidden = true;
+  closeJob();
   await refreshJobs(false);
 }
 
 // The job, and its scenario in the editor (with its name) to edit and submit again.
 async function openJob(id) {
   notify('');
+  const opening = ++state.opening;
   let job;
   try {
     job = Api.jobView(await Api.job(id));
@@ -357,8 +393,10 @@ async function openJob(id) {
     if (isGone(e)) return forgetGoneJob(id);
     throw e;
   }
+  if (state.opening !== opening) return null; // another job was opened meanwhile
   showJob(job);
   const scenario = await Api.scenario(id);
+  if (state.opening !== opening) return null;
   if (scenario && mayReplaceEdits(`the scenario of job ${id}`)) {
     setScenario(JSON.stringify(scenario, null, 2));
     $('job-name').value = job.name || '';
@@ -576,13 +614,19 @@ async function showReplans(id) {
 
 // The plan's tracks on the map, and the latest replan's rest of the mission over them.
 function drawOnMap(id, planDocument, latestReplan) {
-  const drawn = [{ key: id, label: null, plan: planDocument }];
+  state.drawn = [{ key: id, label: null, plan: planDocument }];
   if (latestReplan) {
-    drawn.push({ key: `${id}/replan`, label: `latest replan (${latestReplan.index})`,
-                 plan: latestReplan.document });
+    state.drawn.push({ key: `${id}/replan`, label: `latest replan (${latestReplan.index})`,
+                       plan: latestReplan.document });
   }
+  redrawPlans();
+}
+
+// The shown plans in the map's frame, again after each edit of the scenario (its origin may
+// have moved: each plan stays where it flies).
+function redrawPlans() {
   const map = state.editor.map;
-  map.setPlans(PlanTracks.compare(drawn, map.frame()));
+  map.setPlans(PlanTracks.compare(state.drawn, map.frame()));
 }
 
 // The compared plans' tracks on a map of their own, about the first one's origin (each plan
@@ -699,7 +743,10 @@ async function refreshJobs(toFirstPage) {
     state.cursors = [null];
     state.page = 0;
   }
+  const listing = ++state.listing;
+  $('newer').disabled = $('older').disabled = true; // until this page is shown
   const page = await Api.list(PAGE_SIZE, state.cursors[state.page]);
+  if (listing !== state.listing) return; // a newer listing was asked for meanwhile
   state.cursors.length = state.page + 1;
   if (page.next_cursor) state.cursors.push(page.next_cursor);
   const kept = new Set(selectedForCompare().map((j) => j.id));
@@ -726,6 +773,7 @@ function turnPage(delta) {
 
 async function start() {
   state.editor = Editor.mount({ panel: $('map-panel'), textarea: $('scenario') });
+  $('scenario').addEventListener('input', redrawPlans); // after the editor's: its frame is new
   whenPlansCompared(drawCompared);
   $('example').addEventListener('change', guarded(pickExample));
   $('file').addEventListener('change', (e) => readFile(e.target.files[0]));

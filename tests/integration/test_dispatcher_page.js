@@ -463,7 +463,7 @@ async function doubleClick(page, base, label) {
   page.off('request', onRequest);
   check((await count()) === before + 2, `${label}: a double-click on Submit makes one job`,
         `${before} -> ${await count()} after a double-click and a click`);
-  check(keys.length === 2 && keys.every((k) => /^[0-9a-f-]{36}$/.test(k)) && keys[0] !== keys[1],
+  check(keys.length === 2 && keys.every((k) => /^[0-9a-f]{32}$/.test(k)) && keys[0] !== keys[1],
         `${label}: each submission has an Idempotency-Key of its own`, keys.join(' '));
 }
 
@@ -526,13 +526,13 @@ async function goneJobs(page, base, label) {
         `${label}: opening a deleted job says it is gone and drops it from the list`);
   await loadMission(page, { scenario: { ...SMALL_TOUR, wind: { velocity: [-2, 0] } } });
   const second = await submitForPlan(page);
+  await page.waitForSelector(`#jobs tr[data-id="${second}"]`); // listed, then deleted elsewhere
   await fetch(`${base}/v1/jobs/${second}`, { method: 'DELETE' });
-  await page.click('#refresh');
-  await page.waitForSelector(`#jobs tr[data-id="${second}"]`);
   await page.click('#delete');
-  await page.waitForFunction((jid) => document.getElementById('job-panel').hidden &&
-    !document.querySelector(`#jobs tr[data-id="${jid}"]`), second);
-  check(true, `${label}: deleting a job already gone ends quietly, the list refreshed`);
+  const ended = await page.waitForFunction((jid) => document.getElementById('job-panel').hidden &&
+    !document.querySelector(`#jobs tr[data-id="${jid}"]`), second).then(() => true, () => false);
+  check(ended && (await page.isHidden('#plan-panel')),
+        `${label}: deleting a job already gone ends quietly, the list refreshed`);
 }
 
 // Two or more jobs ticked in the list, side by side; the map's hook gets their plans.
@@ -572,8 +572,8 @@ async function compare(page, base, ids, label) {
   await screenshot(page, 'page-compare.png', { fullPage: true });
 }
 
-// A replan of the cyclical plan, listed with the latest's figures, when the server lists them
-// (GET /replans); without the route the list is hidden.
+// Two replans of the cyclical plan in two winds, listed, with the latest's figures and its rest
+// of the mission on the map.
 async function replans(page, base, ids, label) {
   const plan = await planOf(base, ids.cyclical);
   const points = plan.trajectory;
@@ -581,9 +581,11 @@ async function replans(page, base, ids, label) {
   const state = { position: [point.x, point.y], velocity: [point.vx, point.vy],
                   time_s: 2 * points[points.length - 1].t + point.t, lap: 3,
                   collected_bits: plan.buoys.map((b) => 0.5 * b.data_bits) };
-  const replan = await fetch(`${base}/v1/jobs/${ids.cyclical}/replan`, { method: 'POST',
+  const asked = (velocity) => fetch(`${base}/v1/jobs/${ids.cyclical}/replan`, { method: 'POST',
     headers: { 'Content-Type': 'application/json' },
-    body: JSON.stringify({ state, wind: { velocity: [0.5, 1] } }) });
+    body: JSON.stringify({ state, wind: { velocity } }) });
+  await asked([0.5, 1]);
+  const replan = await asked([1.5, -0.5]); // the latest
   const rest = await replan.json();
   const listed = await fetch(`${base}/v1/jobs/${ids.cyclical}/replans`);
   await page.click(`#jobs tr[data-id="${ids.transit}"] button`);
@@ -601,12 +603,16 @@ async function replans(page, base, ids, label) {
          secs(r.plan.replan.from_time_s), wind(r.plan.replan.wind), kJ(r.plan.energy_J),
          r.plan.status]));
   const latest = records[records.length - 1];
+  check(records.length >= 2 && JSON.stringify(latest.plan.replan.wind) === '[1.5,-0.5]' &&
+        JSON.stringify(latest.plan.replan.wind) !== JSON.stringify(records[0].plan.replan.wind),
+        `${label}: the latest replan is the last one asked for`,
+        JSON.stringify(records.map((r) => r.plan.replan.wind)));
   const figures = await tableShown(page, '#replan-latest');
   same(`${label}: the latest replan's figures are its plan's`, { ...figures, caption: null },
        { ...summaryShown(latest.plan), caption: null });
   check(replan.ok && rest.replan, `${label}: the replan was made`);
-  await page.waitForFunction(() => /latest replan/.test(
-    document.querySelector('#map-panel .map-legend').textContent));
+  await page.waitForFunction((index) => new RegExp(`latest replan \\(${index}\\)`).test(
+    document.querySelector('#map-panel .map-legend').textContent), latest.index);
   const drawn = await tracksDrawn(page, '#map-panel');
   const expected = [trackCount(plan), trackCount(latest.plan)];
   check(JSON.stringify(drawn.map((d) => d.tracks)) === JSON.stringify(expected) &&
@@ -718,7 +724,9 @@ async function openPage(browser, base, viewport) {
   page.setDefaultTimeout(STEP_TIMEOUT_MS);
   const problems = { errors: [], elsewhere: [] };
   page.on('pageerror', (e) => problems.errors.push(e.message));
-  page.on('console', (m) => { if (m.type() === 'error') problems.errors.push(m.text()); });
+  page.on('console', (m) => {
+    if (m.type() === 'error') problems.errors.push(`${m.text()} (${m.location().url})`);
+  });
   // Every confirm is answered yes, but for one the test says no to (dismissNextDialog).
   page.dialogs = [];
   page.on('dialog', (dialog) => {
@@ -736,15 +744,19 @@ async function openPage(browser, base, viewport) {
     return route.abort();
   });
   await page.addInitScript(recordProgress);
+  // As a browser on plain HTTP to another host has it (not a secure context): the page must
+  // not need crypto.randomUUID.
+  await page.addInitScript(() => { delete Crypto.prototype.randomUUID; });
   await page.goto(`${base}/`);
   await page.waitForSelector('body[data-ready=true]', { timeout: STEP_TIMEOUT_MS });
   return { context, page, problems };
 }
 
 function noProblems(problems, label) {
-  // A refused request (a 4xx the page expects and shows) is logged by Chrome as a console
-  // error: only script errors and others count.
-  const refused = /^Failed to load resource: the server responded with a status of (404|409|422)/;
+  // A refused request of the jobs API (a 4xx the test provokes and the page shows: a job gone,
+  // no plan yet, a bad scenario) is logged by Chrome as a console error: only script errors and
+  // others count; a page asset missing (/ui/...) is one.
+  const refused = /^Failed to load resource: the server responded with a status of (404|409|422)\b.*\(http:\/\/127\.0\.0\.1:\d+\/v1\/jobs\b[^)]*\)$/;
   const errors = problems.errors.filter((e) => !refused.test(e));
   check(errors.length === 0, `${label}: no console or script error`, errors.join(' | '));
   check(problems.elsewhere.length === 0, `${label}: no request leaves 127.0.0.1`,
