@@ -57,7 +57,12 @@ inline JobRecord record(const std::string& id, JobState state = JobState::kQueue
 }
 
 inline SubmitRequest request(const std::string& scenario, const std::string& key = "") {
-  return {scenario, fingerprint(scenario), key, fingerprint(scenario), ""};
+  SubmitRequest r;
+  r.scenario = scenario;
+  r.scenario_hash = fingerprint(scenario);
+  r.idempotency_key = key;
+  r.body_hash = fingerprint(scenario);
+  return r;
 }
 
 inline ProblemCode code_of(const std::function<void()>& f) {

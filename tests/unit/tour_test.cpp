@@ -134,8 +134,9 @@ TEST_CASE("a round trip that loiters nowhere is one transit from its start back 
 
 // Three buoys of 0.4-0.5 Gbit each, none of them above loiter_bits alone: together they hold
 // 1.35 Gbit in one place, which a loiter collects far cheaper than one transit over all.
-TEST_CASE("a cluster is loitered when its buoys together hold loiter_bits, and a round trip ends home" *
-          doctest::test_suite("slow")) {
+TEST_CASE(
+    "a cluster is loitered when its buoys together hold loiter_bits, and a round trip ends home" *
+    doctest::test_suite("slow")) {
   const Scenario s = round_trip({{"a1", Vec2(1000, 0), 4e8},
                                  {"a2", Vec2(1200, 150), 4.5e8},
                                  {"a3", Vec2(1150, -150), 5e8},
