@@ -71,11 +71,14 @@ Evaluation evaluate(const std::vector<Buoy>& buoys, const Vec2& wind, const Para
     raise(x.position_dynamics_m, (t.q[n + 1] - q_next).norm());
     raise(x.velocity_dynamics_mps, (t.v[n + 1] - t.v[n] - t.a[n] * T).norm());
     raise(x.max_acceleration_mps2, t.a[n].norm() - params.a_max);
-    raise(x.tdma_s, s.tau.row(n).sum() - T);
+    // Summed here, not by tau.row(n): a row of a plan with no buoys is a null pointer offset.
+    double shared_s = 0;
     for (std::size_t k = 0; k < buoys.size(); ++k) {
       raise(x.negative_tau_s, -s.tau(n, k));
+      shared_s += s.tau(n, k);
       e.collected_bits[k] += s.tau(n, k) * rate(params, t.q[n], buoys[k].position);
     }
+    raise(x.tdma_s, shared_s - T);
   }
   // Airspeed limits hold at every point, the last one included: the UAV still flies there.
   for (const Vec2& v : t.v) {
