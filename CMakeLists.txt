@@ -8,13 +8,9 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
 
-option(BUOYPLAN_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
-if(BUOYPLAN_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
-  add_link_options(-fsanitize=address,undefined)
-endif()
-# The libFuzzer targets of tests/fuzz/ (`make fuzz`): clang only; every object instrumented.
-option(BUOYPLAN_FUZZ "Build the libFuzzer targets (clang) with ASan and UBSan" OFF)
+# The libFuzzer targets of tests/fuzz/ (`make fuzz`) and the unit tests under ASan and UBSan
+# (`make test-sanitize`): clang only; every object instrumented.
+option(BUOYPLAN_FUZZ "Build with ASan and UBSan (clang), and the libFuzzer targets" OFF)
 if(BUOYPLAN_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
     message(FATAL_ERROR "BUOYPLAN_FUZZ needs clang++ (-DCMAKE_CXX_COMPILER=clang++)")

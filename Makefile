@@ -33,13 +33,16 @@ run: build
 test: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
 
-# Unit tests once more under AddressSanitizer + UndefinedBehaviorSanitizer, in their own tree.
-# The test suite "slow" (ten long solves, 3-18 s each in Release) runs in `make test` only:
-# under ASan they took about five minutes of CI, whose budget is 40.
-test-sanitize: deps
-	cmake -S . -B $(BUILD)-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DBUOYPLAN_SANITIZE=ON >/dev/null
-	cmake --build $(BUILD)-asan -j $(JOBS) --target unit_tests
-	ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 $(BUILD)-asan/unit_tests \
+# Unit tests once more under AddressSanitizer + UndefinedBehaviorSanitizer, in the fuzz tree
+# (clang, every object instrumented as `make fuzz` needs): CI runs both, and the second reuses
+# the first's objects rather than compiling the solver and the API once more.
+# The test suite "slow" (ten long solves, about 100 s together in Release, several times that
+# under ASan) runs in `make test` only, to keep CI within its 40 minutes.
+test-sanitize: deps-fuzz
+	cmake -S . -B $(BUILD)-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ \
+	  -DBUOYPLAN_FUZZ=ON >/dev/null
+	cmake --build $(BUILD)-fuzz -j $(JOBS) --target unit_tests
+	ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 $(BUILD)-fuzz/unit_tests \
 	  --test-suite-exclude=slow
 
 # The service unit tests (tests/service/) under ThreadSanitizer, in their own tree.
@@ -99,4 +102,4 @@ world-asset:
 	bash web/world/build_world.sh
 
 clean:
-	rm -rf $(BUILD) $(BUILD)-asan $(BUILD)-tsan $(BUILD)-fuzz
+	rm -rf $(BUILD) $(BUILD)-tsan $(BUILD)-fuzz
