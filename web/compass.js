@@ -4,15 +4,8 @@
 'use strict';
 
 const Compass = (() => {
-  const SVG = 'http://www.w3.org/2000/svg';
+  const { svg } = Dom;
   const R = 46; // the dial's radius in its 120 x 120 box
-
-  function svg(tag, attrs = {}, text = null) {
-    const e = document.createElementNS(SVG, tag);
-    for (const [k, v] of Object.entries(attrs)) e.setAttribute(k, v);
-    if (text !== null) e.textContent = text;
-    return e;
-  }
 
   // Compass degrees (clockwise from north) of the point [x, y] of the box about its centre.
   const bearingOf = (x, y) => ((Math.atan2(x - 60, 60 - y) * 180) / Math.PI + 360) % 360;

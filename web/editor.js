@@ -6,12 +6,7 @@
 'use strict';
 
 const Editor = (() => {
-  function html(tag, attrs = {}, ...children) {
-    const e = document.createElement(tag);
-    for (const [k, v] of Object.entries(attrs)) e.setAttribute(k, v);
-    for (const c of children) e.append(c);
-    return e;
-  }
+  const { html } = Dom;
 
   const labelled = (text, control) => html('label', {}, `${text} `, control);
   const numberInput = (attrs) => html('input', { type: 'number', inputmode: 'decimal', ...attrs });

@@ -6,24 +6,10 @@
 'use strict';
 
 const MapView = (() => {
-  const SVG = 'http://www.w3.org/2000/svg';
+  const { html, svg } = Dom;
   const DRAG_PX = 4; // a press that moves less is a click
   const MIN_M_PER_PX = 0.05;
   const MAX_VIEW_M = 1.2e6; // the coastlines end ~550 km from the origin (map_geo.js)
-
-  function svg(tag, attrs = {}, text = null) {
-    const e = document.createElementNS(SVG, tag);
-    for (const [k, v] of Object.entries(attrs)) e.setAttribute(k, v);
-    if (text !== null) e.textContent = text;
-    return e;
-  }
-
-  function html(tag, attrs = {}, text = null) {
-    const e = document.createElement(tag);
-    for (const [k, v] of Object.entries(attrs)) e.setAttribute(k, v);
-    if (text !== null) e.textContent = text;
-    return e;
-  }
 
   const pathOf = (lines, closed) => lines.filter((l) => l.length >= 2)
     .map((l) => `M${l.map(([x, y]) => `${x.toFixed(1)},${y.toFixed(1)}`).join('L')}${closed ? 'Z' : ''}`)
@@ -193,8 +179,8 @@ const MapView = (() => {
         }
       if (state.origin || state.scenario) {
         const [x, y] = toScreen([0, 0]);
-        layers.overlay.append(svg('path', { class: 'map-origin', d: `M${x - 8},${y}h16M${x},${y - 8}v16` },
-                                  null));
+        layers.overlay.append(svg('path', { class: 'map-origin',
+                                            d: `M${x - 8},${y}h16M${x},${y - 8}v16` }));
       }
       const markers = state.scenario ? markersOf(state.scenario, local) : [];
       layers.overlay.append(...markers.map(markerShape));
