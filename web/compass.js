@@ -58,8 +58,8 @@ const Compass = (() => {
       onChange(((fromDeg ?? 0) + turn + 360) % 360);
     });
     show(null);
-    return { show, element: dial };
+    return { show };
   }
 
-  return { create, bearingOf };
+  return { create };
 })();

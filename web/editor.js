@@ -295,9 +295,8 @@ const Editor = (() => {
 
     wire();
     read(false);
-    // map: the MapView (setPlans, fit); refresh(): read the textarea again, for a page that
-    // set its value without an input event.
-    return { map, refresh: () => read(false) };
+    // map: the MapView (setPlans, fit).
+    return { map };
   }
 
   return { mount };

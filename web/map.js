@@ -303,7 +303,6 @@ const MapView = (() => {
     });
 
     return {
-      element: root,
       // The scenario as parsed from its JSON (positions [x, y] or {lat, lon}), or null; an
       // origin to draw the coastlines of when the scenario has none (a fresh map's).
       setScenario(scenario, { fallbackOrigin = null } = {}) {

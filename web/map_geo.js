@@ -171,17 +171,5 @@ const MapGeo = (() => {
     return out;
   }
 
-  // Even-odd rule: whether [x, y] lies inside the ring (of [x, y]).
-  function insideRing(point, ring) {
-    let inside = false;
-    for (let i = 0, j = ring.length - 1; i < ring.length; j = i++) {
-      const [xi, yi] = ring[i];
-      const [xj, yj] = ring[j];
-      if ((yi > point[1]) !== (yj > point[1]) &&
-          point[0] < ((xj - xi) * (point[1] - yi)) / (yj - yi) + xi) inside = !inside;
-    }
-    return inside;
-  }
-
-  return { frame, region, loadWorld, landNear, graticule, niceStep, insideRing };
+  return { frame, region, loadWorld, landNear, graticule, niceStep };
 })();

@@ -157,6 +157,6 @@ const ScenarioEdit = (() => {
     else delete s.params;
   }
 
-  return { DEFAULT_ORIGIN, PRESETS, MISSION_MEMBERS, fresh, position, addBuoy, addAircraft, move,
+  return { DEFAULT_ORIGIN, PRESETS, MISSION_MEMBERS, fresh, addBuoy, addAircraft, move,
            setMissionType, windOf, setWind, setUncertainty, presetOf, setPreset };
 })();
