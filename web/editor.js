@@ -25,11 +25,13 @@ const Editor = (() => {
                        aircraft: ['fleet'] };
 
   function buildTools() {
-    const group = html('fieldset', { class: 'editor-tools' }, html('legend', {}, 'A click on the map'));
-    for (const [value, words] of TOOLS)
+    const group = html('fieldset', { class: 'editor-tools' },
+      html('legend', {}, 'A click on the map'));
+    for (const [value, words] of TOOLS) {
+      const checked = value === 'pan' ? { checked: '' } : {};
       group.append(html('label', { 'data-tool': value },
-        html('input', { type: 'radio', name: 'map-tool', value, ...(value === 'pan' ? { checked: '' } : {}) }),
-        ` ${words}`));
+        html('input', { type: 'radio', name: 'map-tool', value, ...checked }), ` ${words}`));
+    }
     return group;
   }
 
@@ -51,11 +53,14 @@ const Editor = (() => {
       addBuoy: html('button', { type: 'button' }, 'add a buoy'),
       addAircraft: html('button', { type: 'button' }, 'add an aircraft'),
     };
-    for (const t of Object.keys(ScenarioEdit.MISSION_MEMBERS)) c.type.append(html('option', { value: t }, t));
-    for (const p of ['auto', 'circle', 'eight', 'loops']) c.pattern.append(html('option', { value: p }, p));
+    for (const t of Object.keys(ScenarioEdit.MISSION_MEMBERS))
+      c.type.append(html('option', { value: t }, t));
+    for (const p of ['auto', 'circle', 'eight', 'loops'])
+      c.pattern.append(html('option', { value: p }, p));
     for (const [name, p] of Object.entries(ScenarioEdit.PRESETS))
       c.preset.append(html('option', { value: name }, p.label));
-    c.preset.append(html('option', { value: 'custom', disabled: '' }, 'custom (params in the JSON)'));
+    c.preset.append(html('option', { value: 'custom', disabled: '' },
+                         'custom (params in the JSON)'));
     return c;
   }
 
@@ -69,7 +74,8 @@ const Editor = (() => {
       html('thead', {}, html('tr', {}, ...head.map((h) => html('th', { scope: 'col' }, h)))), body);
     return [
       group('Mission', 'mission', labelled('type', c.type),
-        html('span', { class: 'only-cyclical' }, labelled('laps', c.laps), labelled('pattern', c.pattern)),
+        html('span', { class: 'only-cyclical' }, labelled('laps', c.laps),
+             labelled('pattern', c.pattern)),
         html('span', { class: 'only-transit' }, labelled('flight time (s)', c.duration)),
         html('span', { class: 'only-start' }, point('start', c.startX, c.startY)),
         html('span', { class: 'only-end' }, point('end', c.endX, c.endY)),
@@ -114,6 +120,9 @@ const Editor = (() => {
         state.writing = false;
       }
     }
+
+    // A marker (target: {kind, index}) moved to `at`, from the map or the rows' x and y.
+    const moveTo = (target, at) => edit((n) => ScenarioEdit.move(n, target, at, map.frame()));
 
     function read(fromEditor) {
       const text = textarea.value;
@@ -161,7 +170,8 @@ const Editor = (() => {
       panel.dataset.mission = type;
       for (const [name, types] of Object.entries({ cyclical: ['cyclical'], transit: ['transit'],
         start: TOOL_TYPES.start, end: TOOL_TYPES.end, fleet: ['fleet'] }))
-        for (const e of controls.querySelectorAll(`.only-${name}`)) e.hidden = !types.includes(type);
+        for (const e of controls.querySelectorAll(`.only-${name}`))
+          e.hidden = !types.includes(type);
       for (const [name, types] of Object.entries(TOOL_TYPES))
         tools.querySelector(`[data-tool="${name}"]`).hidden = !types.includes(type);
       put(c.laps, shown(m.laps, 0));
@@ -176,7 +186,7 @@ const Editor = (() => {
       const uavs = Array.isArray(m.uavs) ? m.uavs : [];
       rows(c.uavs, uavs, (u, i) => [
         text(`aircraft ${i + 1} id`, u.id, (v) => edit((n) => { n.mission.uavs[i].id = v; })),
-        ...xy(`aircraft ${i + 1}`, u.start, (at) => edit((n) => ScenarioEdit.move(n, { kind: 'uav', index: i }, at, map.frame()))),
+        ...xy(`aircraft ${i + 1}`, u.start, (at) => moveTo({ kind: 'uav', index: i }, at)),
         number(`aircraft ${i + 1} battery (kJ)`, shown(u.battery_J / 1e3, 3),
                (v) => edit((n) => { n.mission.uavs[i].battery_J = v * 1e3; })),
         remove(`remove aircraft ${i + 1}`, () => edit((n) => n.mission.uavs.splice(i, 1))),
@@ -189,7 +199,8 @@ const Editor = (() => {
       put(c.speed, shown(w.speed, 2));
       put(c.std, shown(w.std, 2));
       c.std.disabled = w.ensemble; // an ensemble's members are the JSON's to edit
-      c.std.title = w.ensemble ? 'the uncertainty is an ensemble (samples): edit it in the JSON' : '';
+      c.std.title = w.ensemble
+        ? 'the uncertainty is an ensemble (samples): edit it in the JSON' : '';
       compass.show(w.speed ? w.fromDeg : null);
     }
 
@@ -203,7 +214,7 @@ const Editor = (() => {
           })),
           number(`${name} data (Mbit)`, shown(b.data_bits / 1e6, 3),
                  (v) => edit((n) => { n.buoys[i].data_bits = v * 1e6; })),
-          ...xy(name, b.position, (at) => edit((n) => ScenarioEdit.move(n, { kind: 'buoy', index: i }, at, map.frame()))),
+          ...xy(name, b.position, (at) => moveTo({ kind: 'buoy', index: i }, at)),
           remove(`remove ${name}`, () => edit((n) => n.buoys.splice(i, 1))),
         ];
       });
@@ -214,7 +225,8 @@ const Editor = (() => {
     function rows(body, items, cellsOf) {
       const made = items.map((item, i) => cellsOf(item && typeof item === 'object' ? item : {}, i));
       if (body.rows.length !== made.length) {
-        body.replaceChildren(...made.map((cells) => html('tr', {}, ...cells.map((e) => html('td', {}, e)))));
+        body.replaceChildren(...made.map((cells) =>
+          html('tr', {}, ...cells.map((e) => html('td', {}, e)))));
         return;
       }
       made.forEach((cells, r) => cells.forEach((cell, k) => {
@@ -254,19 +266,25 @@ const Editor = (() => {
       return e;
     }
 
-    const compass = Compass.create(compassBox, (fromDeg) => edit((n) => ScenarioEdit.setWind(n, { fromDeg })));
+    const compass = Compass.create(compassBox,
+      (fromDeg) => edit((n) => ScenarioEdit.setWind(n, { fromDeg })));
 
     function wire() {
       const onNumber = (input, write) => input.addEventListener('input', () => {
         const v = finite(input);
         if (v === null || Number.isFinite(v)) edit((n) => write(n, v));
       });
-      const mission = (n) => (n.mission && typeof n.mission === 'object' ? n.mission : (n.mission = {}));
-      const setOrDrop = (object, key, v) => { if (v === null) delete object[key]; else object[key] = v; };
-      c.type.addEventListener('change', () => edit((n) => ScenarioEdit.setMissionType(n, c.type.value, local)));
+      const onChange = (select, write) =>
+        select.addEventListener('change', () => edit((n) => write(n, select.value)));
+      const mission = (n) =>
+        (n.mission && typeof n.mission === 'object' ? n.mission : (n.mission = {}));
+      const setOrDrop = (object, key, v) => {
+        if (v === null) delete object[key];
+        else object[key] = v;
+      };
+      onChange(c.type, (n, type) => ScenarioEdit.setMissionType(n, type, local));
       onNumber(c.laps, (n, v) => setOrDrop(mission(n), 'laps', v));
-      c.pattern.addEventListener('change', () => edit((n) => setOrDrop(mission(n), 'pattern',
-                                                                      c.pattern.value === 'auto' ? null : c.pattern.value)));
+      onChange(c.pattern, (n, p) => setOrDrop(mission(n), 'pattern', p === 'auto' ? null : p));
       onNumber(c.duration, (n, v) => setOrDrop(mission(n), 'duration_s', v));
       for (const [key, x, y] of [['start', c.startX, c.startY], ['end', c.endX, c.endY]])
         for (const input of [x, y])
@@ -275,20 +293,21 @@ const Editor = (() => {
       onNumber(c.fromDeg, (n, v) => v !== null && ScenarioEdit.setWind(n, { fromDeg: v }));
       onNumber(c.speed, (n, v) => v !== null && ScenarioEdit.setWind(n, { speed: v }));
       onNumber(c.std, (n, v) => ScenarioEdit.setUncertainty(n, v));
-      c.preset.addEventListener('change', () => edit((n) => ScenarioEdit.setPreset(n, c.preset.value)));
+      onChange(c.preset, (n, name) => ScenarioEdit.setPreset(n, name));
       for (const [key, input] of [['lat', c.lat], ['lon', c.lon]])
         onNumber(input, (n, v) => {
           if (v === null) return;
           n.origin = { ...(n.origin || ScenarioEdit.DEFAULT_ORIGIN), [key]: v };
         });
-      c.addBuoy.addEventListener('click', () => edit((n) => ScenarioEdit.addBuoy(n, [0, 0], map.frame())));
-      c.addAircraft.addEventListener('click', () => edit((n) => ScenarioEdit.addAircraft(n, [0, 0], map.frame())));
+      const addBuoy = (at) => edit((n) => ScenarioEdit.addBuoy(n, at, map.frame()));
+      const addAircraft = (at) => edit((n) => ScenarioEdit.addAircraft(n, at, map.frame()));
+      c.addBuoy.addEventListener('click', () => addBuoy([0, 0]));
+      c.addAircraft.addEventListener('click', () => addAircraft([0, 0]));
       map.onEdit((e) => {
-        if (e.type === 'move') edit((n) => ScenarioEdit.move(n, e.target, e.at, map.frame()));
-        else if (tool() === 'buoy') edit((n) => ScenarioEdit.addBuoy(n, e.at, map.frame()));
-        else if (tool() === 'aircraft') edit((n) => ScenarioEdit.addAircraft(n, e.at, map.frame()));
-        else if (tool() === 'start' || tool() === 'end')
-          edit((n) => ScenarioEdit.move(n, { kind: tool() }, e.at, map.frame()));
+        if (e.type === 'move') moveTo(e.target, e.at);
+        else if (tool() === 'buoy') addBuoy(e.at);
+        else if (tool() === 'aircraft') addAircraft(e.at);
+        else if (tool() === 'start' || tool() === 'end') moveTo({ kind: tool() }, e.at);
       });
       textarea.addEventListener('input', () => read(state.writing));
     }

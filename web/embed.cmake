@@ -1,7 +1,8 @@
-# Embeds the dispatcher page (web/, the map's coastlines web/world.json among it) and the examples (examples/*.json) in the binary, as
-# service/http/openapi_spec.cpp embeds openapi.yaml: a generated source holds one .incbin per file
-# and the table that service/http/web_assets.cpp serves from. A file added to either folder is
-# picked up at the next build (CONFIGURE_DEPENDS); an edit rebuilds the object (OBJECT_DEPENDS).
+# Embeds the dispatcher page (web/, the map's coastlines web/world.json among it) and the
+# examples (examples/*.json) in the binary, as service/http/openapi_spec.cpp embeds openapi.yaml:
+# a generated source holds one .incbin per file and the table that service/http/web_assets.cpp
+# serves from. A file added to either folder is picked up at the next build (CONFIGURE_DEPENDS);
+# an edit rebuilds the object (OBJECT_DEPENDS).
 file(GLOB _web_files CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/web/*.html ${CMAKE_SOURCE_DIR}/web/*.js
      ${CMAKE_SOURCE_DIR}/web/*.css ${CMAKE_SOURCE_DIR}/web/*.json)
 file(GLOB _example_files CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/examples/*.json)

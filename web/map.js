@@ -11,8 +11,9 @@ const MapView = (() => {
   const MIN_M_PER_PX = 0.05;
   const MAX_VIEW_M = 1.2e6; // the coastlines end ~550 km from the origin (map_geo.js)
 
+  const pointsOf = (line) => line.map(([x, y]) => `${x.toFixed(1)},${y.toFixed(1)}`).join('L');
   const pathOf = (lines, closed) => lines.filter((l) => l.length >= 2)
-    .map((l) => `M${l.map(([x, y]) => `${x.toFixed(1)},${y.toFixed(1)}`).join('L')}${closed ? 'Z' : ''}`)
+    .map((l) => `M${pointsOf(l)}${closed ? 'Z' : ''}`)
     .join('');
 
   const isPoint = (p) => Array.isArray(p) && p.length === 2 && p.every(Number.isFinite);
@@ -132,8 +133,10 @@ const MapView = (() => {
         const [x0, y1] = fromScreen([0, 0]);
         const [x1, y0] = fromScreen([state.size.w, state.size.h]);
         const step = MapGeo.niceStep(Math.max(x1 - x0, y1 - y0) / 6);
-        for (let x = Math.ceil(x0 / step) * step; x <= x1; x += step) lines.push([[x, y0], [x, y1]]);
-        for (let y = Math.ceil(y0 / step) * step; y <= y1; y += step) lines.push([[x0, y], [x1, y]]);
+        for (let x = Math.ceil(x0 / step) * step; x <= x1; x += step)
+          lines.push([[x, y0], [x, y1]]);
+        for (let y = Math.ceil(y0 / step) * step; y <= y1; y += step)
+          lines.push([[x0, y], [x1, y]]);
       }
       layers.grid.replaceChildren(svg('path', { class: 'map-graticule', d: pathOf(lines, false) }));
       const labelGroup = svg('g', { class: 'map-grid-labels' });
@@ -159,13 +162,15 @@ const MapView = (() => {
     function markerShape(marker) {
       const [x, y] = toScreen(marker.at);
       const kind = marker.target.kind;
-      const g = svg('g', { class: `map-marker ${kind}`, transform: `translate(${x.toFixed(1)},${y.toFixed(1)})`,
+      const g = svg('g', { class: `map-marker ${kind}`,
+                           transform: `translate(${x.toFixed(1)},${y.toFixed(1)})`,
                            'data-kind': kind, 'data-index': marker.target.index ?? '' });
       if (kind === 'buoy') g.append(svg('circle', { r: 7 }));
       else if (kind === 'end') g.append(svg('rect', { x: -6, y: -6, width: 12, height: 12 }));
       else g.append(svg('path', { d: 'M0,-9L8,6L-8,6Z' }));
       g.append(svg('text', { x: 10, y: -8 }, marker.label));
-      g.append(svg('title', {}, `${marker.label}: x ${marker.at[0].toFixed(0)} m, y ${marker.at[1].toFixed(0)} m (drag to move)`));
+      const [mx, my] = marker.at.map((v) => v.toFixed(0));
+      g.append(svg('title', {}, `${marker.label}: x ${mx} m, y ${my} m (drag to move)`));
       return g;
     }
 
@@ -206,8 +211,9 @@ const MapView = (() => {
       drawLand();
       drawOverlay(drawGrid());
       drawScale();
-      note.textContent = !state.origin ? 'No origin: a metre grid. Coastlines need the scenario\'s ' +
-        'origin {lat, lon} (placing the first buoy on a fresh map sets one).'
+      note.textContent = !state.origin
+        ? 'No origin: a metre grid. Coastlines need the scenario\'s origin {lat, lon} ' +
+          '(placing the first buoy on a fresh map sets one).'
         : !state.world ? 'Loading the coastlines…' : '';
       note.hidden = note.textContent === '';
     }
@@ -242,7 +248,8 @@ const MapView = (() => {
                             points.length > 1 ? 400 : 4000);
       const { w, h } = state.size.w ? state.size : { w: 600, h: 400 };
       state.view = { cx: (Math.max(...xs) + Math.min(...xs)) / 2,
-                     cy: (Math.max(...ys) + Math.min(...ys)) / 2, m: (span * 1.3) / Math.min(w, h) };
+                     cy: (Math.max(...ys) + Math.min(...ys)) / 2,
+                     m: (span * 1.3) / Math.min(w, h) };
       if (state.size.w) draw();
     }
 
@@ -275,7 +282,8 @@ const MapView = (() => {
       state.drag = null;
       if (!d || e.type === 'pointercancel') return;
       const p = eventPoint(e);
-      if (d.target && d.moved) state.edit({ type: 'move', target: d.target, at: fromScreen(p), final: true });
+      if (d.target && d.moved)
+        state.edit({ type: 'move', target: d.target, at: fromScreen(p), final: true });
       else if (!d.target && !d.moved) state.edit({ type: 'place', at: fromScreen(p) });
     };
     box.addEventListener('pointerup', release);

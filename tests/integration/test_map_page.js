@@ -25,7 +25,8 @@ const BUOYPLAN = process.env.BUOYPLAN || path.join(SOURCE_DIR, 'build', 'buoypla
 const CHROMIUM = process.env.CHROMIUM || '/usr/bin/chromium';
 const HOST = '127.0.0.1';
 const STEP_TIMEOUT_MS = 60000; // a bound on each wait, not a measure of speed
-const VIEWPORTS = [['desktop', { width: 1400, height: 1000 }], ['phone', { width: 390, height: 844 }]];
+const VIEWPORTS = [['desktop', { width: 1400, height: 1000 }],
+                   ['phone', { width: 390, height: 844 }]];
 
 let passed = 0;
 let failed = 0;
@@ -154,8 +155,10 @@ async function coastlines(page, label, screenshot) {
   const box = await showMap(page);
   const inland = await toPage(page, approxLocal(INLAND));
   const sea = await toPage(page, approxLocal(AT_SEA));
-  const inside = ([x, y]) => x > box.x && x < box.x + box.width && y > box.y && y < box.y + box.height;
-  check(inside(inland), `${label}: the land point 54.36N 10.40E is in view`, JSON.stringify({ inland, box }));
+  const inside = ([x, y]) =>
+    x > box.x && x < box.x + box.width && y > box.y && y < box.y + box.height;
+  check(inside(inland), `${label}: the land point 54.36N 10.40E is in view`,
+        JSON.stringify({ inland, box }));
   const onLand = await drawnAt(page, inland);
   check(onLand.includes('map-coast'), `${label}: 54.36N 10.40E (inland) is drawn on land`,
         onLand.join(' '));
@@ -166,7 +169,8 @@ async function coastlines(page, label, screenshot) {
   const scale = await page.$eval('svg.map .map-scale', (g) => Number(g.dataset.metres));
   check(scale > 0, `${label}: a scale bar of ${scale} m is drawn`);
   const grid = await page.$eval('svg.map .map-grid', (g) => Number(g.dataset.lines));
-  const labels = await page.$$eval('svg.map .map-grid-labels text', (t) => t.map((e) => e.textContent));
+  const labels = await page.$$eval('svg.map .map-grid-labels text',
+                                   (t) => t.map((e) => e.textContent));
   check(grid >= 2 && labels.some((t) => /° N$/.test(t)) && labels.some((t) => /° E$/.test(t)),
         `${label}: a lon/lat graticule with labels`, labels.join(' '));
 }
@@ -194,8 +198,10 @@ async function dragAndType(page, label) {
   const want = await toPage(page, [1500, -700]);
   const centre = [drawn.x + drawn.width / 2, drawn.y + drawn.height / 2];
   check(Math.abs(centre[0] - want[0]) < 12 && Math.abs(centre[1] - want[1]) < 12,
-        `${label}: typing b1's position in the JSON moves it on the map`, JSON.stringify({ centre, want }));
-  const cell = await page.inputValue('.editor-buoys tbody tr:first-child input[aria-label="b1 x (m)"]');
+        `${label}: typing b1's position in the JSON moves it on the map`,
+        JSON.stringify({ centre, want }));
+  const cell = await page.inputValue(
+    '.editor-buoys tbody tr:first-child input[aria-label="b1 x (m)"]');
   check(cell === '1500', `${label}: the buoy table shows the typed x`, cell);
   await page.fill('.editor-buoys input[aria-label="b1 data (Mbit)"]', '250');
   await page.fill('.editor-buoys input[aria-label="b2 y (m)"]', '2100');
@@ -211,7 +217,8 @@ async function windAndMission(page, label) {
   await page.mouse.click(dial.x + dial.width * 0.95, dial.y + dial.height / 2); // the east rim
   let s = await parsed(page);
   check(s.wind.from_deg === 90 && s.wind.speed === 5 && !('velocity' in s.wind),
-        `${label}: the compass writes the direction the wind comes from (east: 90)`, JSON.stringify(s.wind));
+        `${label}: the compass writes the direction the wind comes from (east: 90)`,
+        JSON.stringify(s.wind));
   await page.fill('.editor-group.wind input[type=number] >> nth=1', '7.5');
   await page.fill('.editor-group.wind input[type=number] >> nth=2', '1.5');
   s = await parsed(page);
@@ -223,8 +230,10 @@ async function windAndMission(page, label) {
   await page.fill('.only-cyclical input', '4');
   await page.selectOption('.only-cyclical select', 'eight');
   s = await parsed(page);
-  check(JSON.stringify(s.mission) === JSON.stringify({ type: 'cyclical', start: [-2000, -17000], laps: 4, pattern: 'eight' }),
-        `${label}: switching to cyclical writes the mission, laps and pattern`, JSON.stringify(s.mission));
+  const cyclical = { type: 'cyclical', start: [-2000, -17000], laps: 4, pattern: 'eight' };
+  check(JSON.stringify(s.mission) === JSON.stringify(cyclical),
+        `${label}: switching to cyclical writes the mission, laps and pattern`,
+        JSON.stringify(s.mission));
   await page.selectOption('#mission-type', 'fleet');
   await page.check('input[name=map-tool][value=aircraft]');
   const box = await showMap(page);
@@ -235,13 +244,15 @@ async function windAndMission(page, label) {
         !('laps' in s.mission) && !('pattern' in s.mission),
         `${label}: a fleet mission with an aircraft placed on the map`, JSON.stringify(s.mission));
   await page.fill('.only-fleet input[aria-label="aircraft 2 battery (kJ)"]', '55');
-  check((await parsed(page)).mission.uavs[1].battery_J === 55000, `${label}: an aircraft's battery is written`);
+  check((await parsed(page)).mission.uavs[1].battery_J === 55000,
+        `${label}: an aircraft's battery is written`);
   await page.check('input[name=map-tool][value=pan]');
   await page.selectOption('#mission-type', 'transit');
 
   await page.selectOption('#airframe-preset', 'small_fixed_wing');
   s = await parsed(page);
-  check(JSON.stringify(s.params) === JSON.stringify({ mass_kg: 12, v_stall: 12, v_max: 30, a_max: 4 }),
+  check(JSON.stringify(s.params) ===
+        JSON.stringify({ mass_kg: 12, v_stall: 12, v_max: 30, a_max: 4 }),
         `${label}: the small fixed wing preset writes its envelope`, JSON.stringify(s.params));
   await page.selectOption('#airframe-preset', 'paper');
   s = await parsed(page);
@@ -261,7 +272,8 @@ async function invalidJson(page, label) {
   await page.check('input[name=map-tool][value=buoy]');
   const box = await showMap(page);
   await page.mouse.click(box.x + box.width * 0.5, box.y + box.height * 0.7);
-  check((await scenario(page)) === broken, `${label}: a map click leaves text that does not parse as it is`);
+  check((await scenario(page)) === broken,
+        `${label}: a map click leaves text that does not parse as it is`);
   await page.check('input[name=map-tool][value=pan]');
   await setJson(page, KIEL);
 }
@@ -274,10 +286,12 @@ async function shoot(page, name) {
 }
 
 async function noOrigin(page, label) {
-  await setJson(page, { buoys: [{ id: 'b1', position: [0, 0], data_bits: 1e8 }], mission: { type: 'cyclical' } });
+  await setJson(page, { buoys: [{ id: 'b1', position: [0, 0], data_bits: 1e8 }],
+                        mission: { type: 'cyclical' } });
   const note = await page.textContent('.map-note');
   const lines = await page.$eval('svg.map .map-grid', (g) => Number(g.dataset.lines));
-  check(/No origin: a metre grid/.test(note) && lines >= 2 && (await page.$('svg.map path.map-coast')) === null,
+  const coast = await page.$('svg.map path.map-coast');
+  check(/No origin: a metre grid/.test(note) && lines >= 2 && coast === null,
         `${label}: no origin: a metre grid, no coastline, and a note saying why`, note);
 }
 
@@ -298,7 +312,8 @@ async function solved(base, scenarioJson) {
     await new Promise((r) => setTimeout(r, 200));
     state = (await (await fetch(`${base}/v1/jobs/${job.id}`)).json()).state;
   }
-  return { id: job.id, plan: await (await fetch(`${base}/v1/jobs/${job.id}/result?format=json`)).json() };
+  const result = await fetch(`${base}/v1/jobs/${job.id}/result?format=json`);
+  return { id: job.id, plan: await result.json() };
 }
 
 const sameLengths = (tracks, trajectories) => JSON.stringify(tracks.map((t) => t.length)) ===
@@ -326,12 +341,14 @@ async function plansOfEveryKind(page, base, label, screenshot) {
         JSON.stringify(entries.cyclical.map((e) => e.tracks.map((t) => t.length))));
   check(entries.replan.length === 1 && /rest of the mission/.test(entries.replan[0].label) &&
         sameLengths(entries.replan[0].tracks, [replan.entry.trajectory, replan.trajectory]),
-        `${label}: a replan's tracks are the rest of the lap and the laps left`, entries.replan[0] && entries.replan[0].label);
+        `${label}: a replan's tracks are the rest of the lap and the laps left`,
+        entries.replan[0] && entries.replan[0].label);
   const parts = fleet.plan.fleet.filter((part) => part.plan);
   check(parts.length === 2 && entries.fleet.length === 2 &&
         new Set(entries.fleet.map((e) => e.colour)).size === 2 &&
         entries.fleet.every((e, i) => sameLengths(e.tracks, [parts[i].plan.trajectory]) &&
-          JSON.stringify(e.buoys.map((b) => b.id).sort()) === JSON.stringify([...parts[i].buoys].sort())),
+          JSON.stringify(e.buoys.map((b) => b.id).sort()) ===
+            JSON.stringify([...parts[i].buoys].sort())),
         `${label}: each fleet aircraft is a track of its own colour over its own buoys`,
         JSON.stringify(entries.fleet.map((e) => [e.key, e.colour, e.buoys.map((b) => b.id)])));
   // A plan about one origin on a map about another, 0.01 degree of longitude west of it: its
@@ -343,7 +360,8 @@ async function plansOfEveryKind(page, base, label, screenshot) {
   const a = 6378137;
   const e2 = 0.00669437999014;
   const lat = (54.5 * Math.PI) / 180;
-  const degree = (a / Math.sqrt(1 - e2 * Math.sin(lat) ** 2)) * Math.cos(lat) * (0.01 * Math.PI / 180);
+  const primeVertical = a / Math.sqrt(1 - e2 * Math.sin(lat) ** 2);
+  const degree = primeVertical * Math.cos(lat) * (0.01 * Math.PI / 180);
   check(Math.abs(moved.tracks[0][0][0] + degree) < 1 && Math.abs(moved.tracks[0][0][1]) < 1 &&
         Math.abs(moved.tracks[0][1][0] - (1000 - degree)) < 1 &&
         Math.abs(moved.buoys[0].position[0] + degree) < 1,
@@ -353,7 +371,8 @@ async function plansOfEveryKind(page, base, label, screenshot) {
   const drawn = await page.evaluate((f) => {
     state.editor.map.setPlans(PlanTracks.compare([{ key: 'fleet', label: 'fleet', plan: f }]));
     state.editor.map.fit();
-    return [...document.querySelectorAll('svg.map .map-plan')].map((g) => g.querySelector('path').getAttribute('stroke'));
+    return [...document.querySelectorAll('svg.map .map-plan')]
+      .map((g) => g.querySelector('path').getAttribute('stroke'));
   }, fleet.plan);
   check(JSON.stringify(drawn) === JSON.stringify(entries.fleet.map((e) => e.colour)),
         `${label}: the fleet's aircraft are drawn in their colours`, JSON.stringify(drawn));
@@ -377,11 +396,13 @@ async function planOnMap(page, base, label, screenshot) {
     map.setPlans(PlanTracks.of(p, { key: 'a', label: 'three buoys, calm' }));
     map.fit();
     return [...document.querySelectorAll('svg.map .map-plan path.map-track')].map((e) => ({
-      colour: e.getAttribute('stroke'), segments: (e.getAttribute('d').match(/L/g) || []).length }));
+      colour: e.getAttribute('stroke'),
+      segments: (e.getAttribute('d').match(/L/g) || []).length }));
   }, plan);
   check(drawn.length === 1 && drawn[0].colour === '#4e79a7' &&
         drawn[0].segments === plan.trajectory.length - 1,
-        `${label}: the plan's track is drawn in its colour, one segment per slot`, JSON.stringify(drawn));
+        `${label}: the plan's track is drawn in its colour, one segment per slot`,
+        JSON.stringify(drawn));
   const legend = await page.textContent('.map-legend');
   check(legend.includes('three buoys, calm'), `${label}: the legend names the plan`);
   if (screenshot) await shoot(page, 'map-plan.png');
@@ -392,7 +413,8 @@ async function run(browser, base, label, viewport) {
   const page = await context.newPage();
   page.setDefaultTimeout(STEP_TIMEOUT_MS);
   const offMachine = [];
-  await page.route((url) => url.host !== new URL(base).host && url.protocol !== 'data:', (route) => {
+  const leaves = (url) => url.host !== new URL(base).host && url.protocol !== 'data:';
+  await page.route(leaves, (route) => {
     offMachine.push(route.request().url());
     route.abort();
   });
@@ -411,9 +433,12 @@ async function run(browser, base, label, viewport) {
   await planOnMap(page, base, label, label === 'desktop');
   if (label === 'desktop') await plansOfEveryKind(page, base, label, true);
   const mapWidth = await page.$eval('svg.map', (s) => s.getBoundingClientRect().width);
-  check(mapWidth <= viewport.width, `${label}: the map fits the viewport (${mapWidth} of ${viewport.width} px; page ${width} px)`);
+  check(mapWidth <= viewport.width,
+        `${label}: the map fits the viewport (${mapWidth} of ${viewport.width} px; ` +
+        `page ${width} px)`);
   const panel = await page.$eval('#map-panel', (p) => [p.scrollWidth, p.clientWidth]);
-  check(panel[0] <= panel[1], `${label}: nothing in the map panel is wider than the panel`, JSON.stringify(panel));
+  check(panel[0] <= panel[1], `${label}: nothing in the map panel is wider than the panel`,
+        JSON.stringify(panel));
   check(offMachine.length === 0, `${label}: no request left the machine`, offMachine.join(' '));
   check(errors.length === 0, `${label}: no console error`, errors.join(' '));
   await context.close();

@@ -44,15 +44,17 @@ if(BUOYPLAN_NODE)
   # test_dispatcher_page.js: the page's flows; test_map_page.js: its map and scenario editor.
   foreach(page dispatcher_page map_page)
     add_test(NAME integration_${page}
-      COMMAND ${CMAKE_COMMAND} -E env BUOYPLAN=$<TARGET_FILE:buoyplan> SOURCE_DIR=${CMAKE_SOURCE_DIR}
-              ${BUOYPLAN_NODE} ${_it}/test_${page}.js
+      COMMAND ${CMAKE_COMMAND} -E env BUOYPLAN=$<TARGET_FILE:buoyplan>
+              SOURCE_DIR=${CMAKE_SOURCE_DIR} ${BUOYPLAN_NODE} ${_it}/test_${page}.js
       WORKING_DIRECTORY ${_it})
     set_tests_properties(integration_${page} PROPERTIES
       FIXTURES_REQUIRED buoyplan_node_modules TIMEOUT 240)
   endforeach()
 endif()
 add_test(NAME web_docs_current COMMAND bash ${CMAKE_SOURCE_DIR}/web/build_docs.sh --check)
-set_tests_properties(web_docs_current PROPERTIES FIXTURES_REQUIRED buoyplan_node_modules TIMEOUT 120)
+set_tests_properties(web_docs_current PROPERTIES
+  FIXTURES_REQUIRED buoyplan_node_modules TIMEOUT 120)
 # The map's coastlines: the committed web/world.json is what world-atlas gives (make world-asset).
 add_test(NAME web_world_current COMMAND bash ${CMAKE_SOURCE_DIR}/web/world/build_world.sh --check)
-set_tests_properties(web_world_current PROPERTIES FIXTURES_REQUIRED buoyplan_node_modules TIMEOUT 120)
+set_tests_properties(web_world_current PROPERTIES
+  FIXTURES_REQUIRED buoyplan_node_modules TIMEOUT 120)
