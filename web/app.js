@@ -46,23 +46,7 @@ function windWords(velocity) {
   return `${speed.toFixed(1)} m/s from ${String(Math.round(from) % 360).padStart(3, '0')}°`;
 }
 
-function element(tag, attrs = {}, ...children) {
-  const e = document.createElement(tag);
-  for (const [k, v] of Object.entries(attrs)) {
-    if (k === 'class') e.className = v;
-    else e.setAttribute(k, v);
-  }
-  for (const c of children) e.append(c);
-  return e;
-}
-
-const SVG_NS = 'http://www.w3.org/2000/svg';
-function svgElement(tag, attrs = {}, text = null) {
-  const e = document.createElementNS(SVG_NS, tag);
-  for (const [k, v] of Object.entries(attrs)) e.setAttribute(k, v);
-  if (text !== null) e.textContent = text;
-  return e;
-}
+const { html: element, svg: svgElement } = Dom;
 
 // A two-column table of [name, value, bad] rows, each name a row header.
 function table(target, caption, rows) {
