@@ -16,62 +16,14 @@
 // Environment: BUOYPLAN (the binary), SOURCE_DIR; CHROMIUM (default /usr/bin/chromium).
 'use strict';
 
-const { spawn } = require('node:child_process');
 const fs = require('node:fs');
-const net = require('node:net');
 const os = require('node:os');
 const path = require('node:path');
 const { chromium } = require('playwright-core');
+const { SOURCE_DIR, CHROMIUM, HOST, checks, check, freePort, start, startServer: serve } =
+  require('./browser_harness');
 
-const SOURCE_DIR = process.env.SOURCE_DIR || path.resolve(__dirname, '..', '..');
-const BUOYPLAN = process.env.BUOYPLAN || path.join(SOURCE_DIR, 'build', 'buoyplan');
-const CHROMIUM = process.env.CHROMIUM || '/usr/bin/chromium';
-const HOST = '127.0.0.1';
 const STEP_TIMEOUT_MS = 60000; // a bound on each wait, not a measure of speed
-
-let passed = 0;
-let failed = 0;
-function check(condition, what, detail = '') {
-  if (condition) {
-    passed += 1;
-    console.log(`ok   ${what}`);
-  } else {
-    failed += 1;
-    console.log(`FAIL ${what}${detail ? `\n     ${String(detail).slice(0, 1500)}` : ''}`);
-  }
-  return condition;
-}
-
-function freePort() {
-  return new Promise((resolve, reject) => {
-    const server = net.createServer();
-    server.listen(0, HOST, () => {
-      const { port } = server.address();
-      server.close(() => resolve(port));
-    });
-    server.on('error', reject);
-  });
-}
-
-// Starts a process and resolves once a line of its output matches `ready` (with the match).
-function start(command, args, ready, what) {
-  return new Promise((resolve, reject) => {
-    const child = spawn(command, args, { stdio: ['ignore', 'pipe', 'pipe'] });
-    let output = '';
-    const timer = setTimeout(() => reject(new Error(`${what} did not start:\n${output}`)), 20000);
-    const read = (chunk) => {
-      output += chunk;
-      const match = output.match(ready);
-      if (match) {
-        clearTimeout(timer);
-        resolve({ child, match });
-      }
-    };
-    child.stdout.on('data', read);
-    child.stderr.on('data', read);
-    child.on('exit', (code) => reject(new Error(`${what} exited ${code}:\n${output}`)));
-  });
-}
 
 async function startRedis() {
   const port = await freePort();
@@ -81,11 +33,7 @@ async function startRedis() {
   return { child, url: `redis://${HOST}:${port}`, dir };
 }
 
-async function startServer(store) {
-  const { child, match } = await start(BUOYPLAN, ['serve', '--host', HOST, '--port', '0',
-    '--workers', '1', '--store', store], /listening .*port=(\d+)/, 'buoyplan serve');
-  return { child, base: `http://${HOST}:${match[1]}` };
-}
+const startServer = (store) => serve(['--workers', '1', '--store', store]);
 
 const SCREENSHOTS = process.env.BUOYPLAN_SCREENSHOTS === '1';
 const SCREENSHOT_DIR = path.join(SOURCE_DIR, 'docs', 'screenshots');
@@ -857,8 +805,8 @@ async function main() {
     }
   }
   const took = ((Date.now() - started) / 1000).toFixed(1);
-  console.log(`dispatcher_page: ${passed} passed, ${failed} failed (${took} s)`);
-  process.exit(failed ? 1 : 0);
+  console.log(`dispatcher_page: ${checks.passed} passed, ${checks.failed} failed (${took} s)`);
+  process.exit(checks.failed ? 1 : 0);
 }
 
 main();

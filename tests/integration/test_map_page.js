@@ -15,52 +15,18 @@
 // Environment: BUOYPLAN (the binary), SOURCE_DIR; CHROMIUM (default /usr/bin/chromium).
 'use strict';
 
-const { spawn } = require('node:child_process');
 const fs = require('node:fs');
 const path = require('node:path');
 const { chromium } = require('playwright-core');
+const { SOURCE_DIR, CHROMIUM, checks, check, startServer: serve } =
+  require('./browser_harness');
 
-const SOURCE_DIR = process.env.SOURCE_DIR || path.resolve(__dirname, '..', '..');
-const BUOYPLAN = process.env.BUOYPLAN || path.join(SOURCE_DIR, 'build', 'buoyplan');
-const CHROMIUM = process.env.CHROMIUM || '/usr/bin/chromium';
-const HOST = '127.0.0.1';
 const STEP_TIMEOUT_MS = 60000; // a bound on each wait, not a measure of speed
 const VIEWPORTS = [['desktop', { width: 1400, height: 1000 }],
                    ['phone', { width: 390, height: 844 }]];
 
-let passed = 0;
-let failed = 0;
-function check(condition, what, detail = '') {
-  if (condition) {
-    passed += 1;
-    console.log(`ok   ${what}`);
-  } else {
-    failed += 1;
-    console.log(`FAIL ${what}${detail ? `\n     ${String(detail).slice(0, 1500)}` : ''}`);
-  }
-  return condition;
-}
-
-function startServer() {
-  return new Promise((resolve, reject) => {
-    // Two workers: a fleet's tours are child jobs of its job.
-    const child = spawn(BUOYPLAN, ['serve', '--host', HOST, '--port', '0', '--workers', '2'],
-                        { stdio: ['ignore', 'pipe', 'pipe'] });
-    let output = '';
-    const timer = setTimeout(() => reject(new Error(`no server:\n${output}`)), 20000);
-    const read = (chunk) => {
-      output += chunk;
-      const match = output.match(/listening .*port=(\d+)/);
-      if (match) {
-        clearTimeout(timer);
-        resolve({ child, base: `http://${HOST}:${match[1]}` });
-      }
-    };
-    child.stdout.on('data', read);
-    child.stderr.on('data', read);
-    child.on('exit', (code) => reject(new Error(`buoyplan serve exited ${code}:\n${output}`)));
-  });
-}
+// Two workers: a fleet's tours are child jobs of its job.
+const startServer = () => serve(['--workers', '2']);
 
 // Off Kiel, at sea (examples/README.md), a transit launched from the shore 17 km south.
 const ORIGIN = { lat: 54.5, lon: 10.4 };
@@ -455,8 +421,8 @@ async function main() {
     await browser.close();
     server.child.kill('SIGTERM');
   }
-  console.log(`map_page: ${passed} passed, ${failed} failed`);
-  process.exit(failed ? 1 : 0);
+  console.log(`map_page: ${checks.passed} passed, ${checks.failed} failed`);
+  process.exit(checks.failed ? 1 : 0);
 }
 
 main();
