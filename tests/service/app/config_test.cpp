@@ -40,6 +40,22 @@ TEST_CASE(
   CHECK(c.lease_s == 10);
 }
 
+// The job API's limits, as `serve --help` states them, and their ranges' ends.
+TEST_CASE("replans kept: 10, from 0 to 1000; job names: 100 bytes, from 1 to 4096") {
+  const Config c = parse({}).config;
+  CHECK(c.max_replans_kept == 10);
+  CHECK(c.max_job_name_bytes == 100u);
+  for (const char* kept : {"0", "1000"})
+    CHECK_MESSAGE(parse({"--max-replans-kept", kept}).error.empty(), kept);
+  for (const char* kept : {"-1", "1001"})
+    CHECK(parse({"--max-replans-kept", kept}).error.find("max-replans-kept") != std::string::npos);
+  for (const char* bytes : {"1", "4096"})
+    CHECK_MESSAGE(parse({"--max-job-name-bytes", bytes}).error.empty(), bytes);
+  for (const char* bytes : {"0", "4097"})
+    CHECK(parse({"--max-job-name-bytes", bytes}).error.find("max-job-name-bytes") !=
+          std::string::npos);
+}
+
 TEST_CASE("a flag overrides its environment variable, which overrides the default") {
   const ConfigResult r = parse({"--queue-depth", "7", "--port=0"},
                                {{"BUOYPLAN_QUEUE_DEPTH", "3"}, {"BUOYPLAN_MAX_BUOYS", "9"}});
